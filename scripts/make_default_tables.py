@@ -14,7 +14,8 @@ import numpy as np
 import scipy
 
 from stabnoise.defaults import DEFAULT_TABLE_SEEDS, generate_default_table
-from stabnoise.tables import atomic_write, save_table
+from stabnoise.io.files import atomic_write
+from stabnoise.io.tables import save_table
 
 DATA = Path(__file__).resolve().parent.parent / "src" / "stabnoise" / "data"
 

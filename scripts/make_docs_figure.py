@@ -14,7 +14,7 @@ from matplotlib.figure import Figure
 from matplotlib.patches import Rectangle
 
 import stabnoise
-from stabnoise.tables import atomic_write
+from stabnoise.io.files import atomic_write
 
 OUTPUT = Path(__file__).resolve().parent.parent / "docs" / "plain-vs-stabilized.png"
 TABLES = 16

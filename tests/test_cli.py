@@ -7,7 +7,8 @@ import pytest
 
 import stabnoise
 from stabnoise.cli.main import main
-from stabnoise.tables import load_table, save_table
+from stabnoise.defaults import open_table as load_table
+from stabnoise.io.tables import save_table
 
 from cli_helpers import run
 

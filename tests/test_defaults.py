@@ -6,7 +6,7 @@ import scipy
 
 import stabnoise
 from stabnoise.defaults import DEFAULT_TABLE_SEEDS, DEFAULT_TABLE_SHAPES, generate_default_table
-from stabnoise.tables import load_table
+from stabnoise.defaults import open_table as load_table
 
 
 @pytest.mark.parametrize("dim", [1, 2, 3])

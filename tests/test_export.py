@@ -18,7 +18,7 @@ from PIL import Image
 import stabnoise
 from stabnoise import TableNoise
 from stabnoise.cli.main import main
-from stabnoise.export import (
+from stabnoise.io.export import (
     EXPORT_FORMATS,
     FORMAT_SUFFIXES,
     PNG_MAX,
@@ -29,7 +29,7 @@ from stabnoise.export import (
     table_from_atlas,
     table_to_atlas,
 )
-from stabnoise.tables import save_table
+from stabnoise.io.tables import save_table
 
 from cli_helpers import run
 
@@ -317,7 +317,7 @@ def test_a_failure_while_writing_leaves_no_file_behind(tmp_path, rng, monkeypatc
         path.write_bytes(b"half")
         raise OSError("disk full")
 
-    monkeypatch.setattr("stabnoise.export._write_raw", broken)
+    monkeypatch.setattr("stabnoise.io.export._write_raw", broken)
     with pytest.raises(OSError, match="disk full"):
         export_table(rng.uniform(-1, 1, (4, 4)), tmp_path / "noise.glsl")
     assert list(tmp_path.iterdir()) == []

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 import stabnoise
-from stabnoise.fractal import MAX_OCTAVES, FractalNoise, octave_rotations
+from stabnoise.noise.fractal import MAX_OCTAVES, FractalNoise, octave_rotations
 
 
 def _finite_difference(noise, points, h=1e-6):

@@ -6,18 +6,17 @@ import numpy as np
 import pytest
 
 import stabnoise
-from stabnoise import _kernels
-from stabnoise.noise import (
-    MAX_COORDINATE,
+from stabnoise.noise import _kernels
+from stabnoise.noise.base import MAX_COORDINATE, grid_coordinates
+from stabnoise.noise.bspline import (
     _SPLINE_AUTOCORRELATION,
     _grid_operator,
     bspline_gradient,
     bspline_value,
     bspline_weights,
     contract_axis_reference,
-    grid_coordinates,
-    wavelet_tile,
 )
+from stabnoise.noise.wavelet import wavelet_tile
 
 # Tolerances: float64 paths agree to rounding; float32 outputs to a few float32 ulps of |values| <= 1.
 RTOL64 = 1e-12

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import stabnoise
-from stabnoise.perlin import FADES, PERLIN_PERMUTATION, gradient_noise_bound, improved_gradients
+from stabnoise.noise.perlin import FADES, PERLIN_PERMUTATION, gradient_noise_bound, improved_gradients
 
 
 def _finite_difference(noise, points, h=1e-6):

@@ -8,7 +8,7 @@ from PIL import Image
 
 import stabnoise
 from stabnoise.cli.main import main
-from stabnoise.images import to_uint16
+from stabnoise.io.images import to_uint16
 
 from cli_helpers import run
 
@@ -82,7 +82,7 @@ def test_3d_volume_npy_and_png_stack(tmp_path):
 def test_turbulence_mode_and_scale(tmp_path):
     out = tmp_path / "t.npy"
     main(["render", "--kind", "perlin", "--size", "8x8", "--scale", "0.3", "--offset", "2", "--mode", "turbulence", "--octaves", "2", "-o", str(out)])
-    expected = stabnoise.fractal.FractalNoise(stabnoise.PerlinNoise(dim=2), mode="turbulence", octaves=2).grid((8, 8), scale=0.3, offset=2.0)
+    expected = stabnoise.FractalNoise(stabnoise.PerlinNoise(dim=2), mode="turbulence", octaves=2).grid((8, 8), scale=0.3, offset=2.0)
     np.testing.assert_allclose(np.load(out), expected)
 
 

@@ -5,7 +5,7 @@ import pytest
 
 from stabnoise.cli import options
 from stabnoise.cli.main import main
-from stabnoise.tables import load_table
+from stabnoise.defaults import open_table as load_table
 
 from cli_helpers import run
 

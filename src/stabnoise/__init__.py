@@ -11,12 +11,10 @@ from ._validation import InputError
 from ._version import __version__
 from .analysis import NoiseAnalysis, TableAnalysis, analyze_fields, analyze_noise, analyze_table
 from .defaults import default_table
-from .export import EXPORT_FORMATS, export_table
+from .io.export import EXPORT_FORMATS, export_table
 from .filters import band_limit_projection, down_up, downsample, upsample
-from .fractal import FractalNoise, fbm, turbulence
 from .measures import DEFAULT_BOUNDS, Measures, ac, autocorrelation, bl, chi_squared, cs, measure
-from .noise import Noise, TableNoise, ValueNoise, WaveletNoise
-from .perlin import PerlinNoise, TableGradientNoise
+from .noise import FractalNoise, Noise, PerlinNoise, TableGradientNoise, TableNoise, ValueNoise, WaveletNoise, fbm, turbulence
 from .report import Comparison, compare, write_report
 from .spectrum import PowerSpectrum, power_spectrum, radial_profile
 from .stabilize import PRESETS, Iterate, StabilizationResult, stabilize

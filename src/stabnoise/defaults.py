@@ -15,9 +15,16 @@ from importlib import resources
 from pathlib import Path
 
 from ._validation import InputError
-from .tables import LoadedTable, load_table
+from .io.tables import LoadedTable, load_table
 
-__all__ = ["DEFAULT_TABLE_SEEDS", "DEFAULT_TABLE_SHAPES", "default_table", "default_table_path", "generate_default_table"]
+__all__ = [
+    "DEFAULT_TABLE_SEEDS",
+    "DEFAULT_TABLE_SHAPES",
+    "default_table",
+    "default_table_path",
+    "generate_default_table",
+    "open_table",
+]
 
 #: Shapes of the shipped tables: 128 per axis in 1D and 2D; 64³ in 3D keeps the package small
 #: (a 128³ table is 16 MiB; make one with ``stabnoise stabilize --dim 3 --size 128``).
@@ -56,3 +63,18 @@ def generate_default_table(dim: int):
 
     dim = _check_dim(dim)
     return stabilize(DEFAULT_TABLE_SHAPES[dim], rng=DEFAULT_TABLE_SEEDS[dim])
+
+
+def open_table(source) -> LoadedTable:
+    """A table file (``.npy``/``.npz``), or a shipped table by name (``default-1d``, ``-2d``, ``-3d``).
+
+    A name is taken as a shipped table only when no file of that name exists.
+    """
+    path = Path(source)
+    if path.suffix == "" and not path.exists():
+        if str(path) in NAMES:
+            return default_table(NAMES[str(path)])
+        raise InputError(
+            f"TABLE {str(path)!r} must be a .npy or .npz file, or one of {', '.join(NAMES)}; got no suffix"
+        )
+    return load_table(path)

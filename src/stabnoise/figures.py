@@ -23,7 +23,7 @@ import numpy as np
 
 from ._validation import InputError
 from .analysis import TableAnalysis, analyze_table
-from .tables import atomic_write
+from .io.files import atomic_write
 
 __all__ = [
     "DPI",

@@ -22,9 +22,8 @@ import numpy as np
 from . import analysis
 from ._validation import InputError, as_table
 from ._version import __version__
-from .noise import TableNoise, ValueNoise, WaveletNoise
-from .perlin import PerlinNoise, TableGradientNoise
-from .tables import atomic_write
+from .noise import PerlinNoise, TableGradientNoise, TableNoise, ValueNoise, WaveletNoise
+from .io.files import atomic_write
 
 __all__ = [
     "BASELINE_KINDS", "PROPERTIES", "Comparison", "compare", "noise_factory", "prepare_output_dir", "write_report",

@@ -6,7 +6,7 @@ import click
 
 from .. import analysis
 from ..report import BASELINE_KINDS, TABLE_KINDS, compare, prepare_output_dir, write_report
-from ..tables import load_table
+from ..defaults import open_table
 from .options import bounds_option
 
 
@@ -28,7 +28,7 @@ def parse_kinds(ctx, param, value):
 def _stabilized(table, stabilized_path, periodic, bounds, seed, echo):
     """The 'after' table: from a file, else the stabilizer run on TABLE."""
     if stabilized_path is not None:
-        return load_table(stabilized_path).table
+        return open_table(stabilized_path).table
     try:
         from ..stabilize import stabilize
     except ImportError:
@@ -66,7 +66,7 @@ def command(table, kinds, stabilized_path, output_dir, tiles, size, seed, period
     def echo(message):
         click.echo(message, err=True)
 
-    loaded = load_table(table) if table is not None else None
+    loaded = open_table(table) if table is not None else None
     prepare_output_dir(output_dir, overwrite=overwrite)
     if kinds is None:
         kinds = [] if loaded is not None else list(BASELINE_KINDS)

@@ -13,11 +13,11 @@ import click
 import numpy as np
 
 from .._validation import InputError
-from ..fractal import FractalNoise
-from ..images import to_uint16, write_png16
-from ..noise import TableNoise
+from ..noise import FractalNoise, TableNoise
+from ..io.images import to_uint16, write_png16
 from ..stabilize import stabilize
-from ..tables import atomic_write, save_table
+from ..io.files import atomic_write
+from ..io.tables import save_table
 from .options import ProgressBar
 from .stabilize import results_table
 

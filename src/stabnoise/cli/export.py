@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import click
 
-from ..export import DEFAULT_EXPORT_NAME, EXPORT_FORMATS, export_table
-from ..tables import load_table
+from ..io.export import DEFAULT_EXPORT_NAME, EXPORT_FORMATS, export_table
+from ..defaults import open_table
 from .options import bounds_option
 
 
@@ -22,7 +22,7 @@ from .options import bounds_option
 @click.option("--overwrite", is_flag=True, help="Replace existing output files.")
 def command(table, format_, output, bounds, dims, name, overwrite):
     """Write TABLE (.npy or .npz) for shaders and engines, with a JSON sidecar."""
-    loaded = load_table(table)
+    loaded = open_table(table)
     written = export_table(
         loaded, output, format=format_, bounds=bounds, dims=dims, name=name, overwrite=overwrite
     )

@@ -7,7 +7,7 @@ import json
 import click
 
 from ..measures import measure
-from ..tables import load_table
+from ..defaults import open_table
 from .options import bounds_option, json_option
 
 
@@ -28,7 +28,7 @@ def measures_table(rows) -> str:
 @json_option
 def command(table, periodic, bounds, buckets, as_json):
     """Print the measures CS, AC, BL, D² and its p-value of TABLE (.npy or .npz)."""
-    loaded = load_table(table)
+    loaded = open_table(table)
     result = measure(loaded.table, bounds=bounds or loaded.bounds, periodic=periodic, buckets=buckets)
     if as_json:
         click.echo(json.dumps(result.as_dict()))

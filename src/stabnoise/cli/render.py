@@ -16,11 +16,12 @@ import numpy as np
 
 from .._validation import InputError
 from .._version import __version__
-from ..images import to_uint16, write_png16
-from ..fractal import DEFAULT_GAIN, DEFAULT_LACUNARITY, DEFAULT_OCTAVES, FractalNoise
+from ..io.images import to_uint16, write_png16
+from ..noise.fractal import DEFAULT_GAIN, DEFAULT_LACUNARITY, DEFAULT_OCTAVES, FractalNoise
 from ..noise import NONPERIODIC_DEFAULT_SCALE, TableNoise, ValueNoise, WaveletNoise
-from ..perlin import PerlinNoise
-from ..tables import atomic_write, load_table
+from ..noise import PerlinNoise
+from ..defaults import open_table
+from ..io.files import atomic_write
 
 KINDS = ("value", "wavelet", "perlin", "perlin-classic")
 MODES = ("noise", "fbm", "turbulence")
@@ -45,7 +46,7 @@ def build_source(table, kind, seed, period, order, dim):
     if table is not None:
         if kind is not None:
             raise InputError("give either TABLE or --kind, not both")
-        loaded = load_table(table)
+        loaded = open_table(table)
         if loaded.table.ndim != dim:
             raise InputError(
                 f"--size has {dim} axes but TABLE {table!r} has {loaded.table.ndim} (shape {loaded.table.shape})"

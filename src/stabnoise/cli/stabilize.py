@@ -5,7 +5,9 @@ from __future__ import annotations
 import click
 
 from ..stabilize import METHODS, PRESETS, stabilize
-from ..tables import check_output, load_table, save_table
+from ..defaults import open_table
+from ..io.files import check_output
+from ..io.tables import save_table
 from .options import ProgressBar, bounds_option, parse_numbers
 
 TERMS = (("CS", "cs"), ("AC", "ac"), ("BL", "bl"), ("D²", "d2"), ("p", "p_value"))
@@ -59,7 +61,7 @@ def command(shape, dim, size, initial, seed, preset, weights, method, bounds, au
     if not output.endswith((".npy", ".npz")):
         raise click.BadParameter(f"must end in .npy or .npz; got {output!r}", param_hint="--output")
     check_output(output, overwrite=overwrite)
-    start = load_table(initial).table if initial else shape
+    start = open_table(initial).table if initial else shape
     progress = ProgressBar(enabled=not quiet, total=max_iter)
     try:
         result = stabilize(

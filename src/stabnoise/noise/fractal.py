@@ -23,8 +23,8 @@ import numbers
 
 import numpy as np
 
-from ._validation import InputError, check_choice, describe
-from .noise import Noise
+from .._validation import InputError, check_choice, describe
+from .base import Noise
 
 __all__ = [
     "DEFAULT_GAIN",

@@ -33,8 +33,8 @@ import math
 
 import numpy as np
 
-from ._validation import InputError, as_table, check_bounds, check_choice, describe
-from .noise import Noise
+from .._validation import InputError, as_table, check_bounds, check_choice, describe
+from .base import Noise
 
 __all__ = [
     "FADES",

@@ -57,12 +57,12 @@ from pathlib import Path
 
 import numpy as np
 
-from ._validation import InputError, as_table, check_bounds, check_choice, check_within_bounds, describe
-from ._version import __version__
-from .fractal import DEFAULT_GAIN, DEFAULT_LACUNARITY, DEFAULT_OCTAVES, MAX_OCTAVES, octave_offsets
+from .._validation import InputError, as_table, check_bounds, check_choice, check_within_bounds, describe
+from .._version import __version__
+from ..noise.fractal import DEFAULT_GAIN, DEFAULT_LACUNARITY, DEFAULT_OCTAVES, MAX_OCTAVES, octave_offsets
 from .images import PNG_MAX, save_png16, to_uint16
-from .measures import measure
-from .tables import atomic_write
+from ..measures import measure
+from .files import atomic_write
 
 __all__ = [
     "DEFAULT_EXPORT_NAME",

@@ -8,19 +8,17 @@ already saved.
 
 from __future__ import annotations
 
-import contextlib
 import dataclasses
 import json
-import os
-import tempfile
 import zipfile
 from pathlib import Path
 
 import numpy as np
 
-from ._validation import InputError, as_table, check_bounds
+from .._validation import InputError, as_table, check_bounds
+from .files import atomic_write
 
-__all__ = ["LoadedTable", "atomic_write", "check_output", "load_table", "save_table"]
+__all__ = ["LoadedTable", "load_table", "save_table"]
 
 #: Fixed timestamp of the members of .npz files, so that the same table gives the same bytes.
 _ZIP_DATE = (1980, 1, 1, 0, 0, 0)
@@ -36,51 +34,6 @@ class LoadedTable:
     bounds: tuple[float, float] | None
     metadata: dict
     path: Path
-
-
-def check_output(path, *, overwrite: bool = False) -> Path:
-    """Refuse an output that exists (unless `overwrite`) or whose folder is missing or not writable.
-
-    Called before long work, so that a run does not end by failing to save.
-    """
-    path = Path(path)
-    if path.is_dir():
-        raise InputError(f"output {str(path)!r} is a folder; give a file name")
-    if path.exists() and not overwrite:
-        raise InputError(f"output {str(path)!r} exists; pass overwrite (--overwrite) to replace it")
-    folder = path.parent
-    if not folder.is_dir():
-        raise InputError(f"output {str(path)!r}: folder {str(folder)!r} does not exist")
-    if not os.access(folder, os.W_OK):
-        raise InputError(f"output {str(path)!r}: folder {str(folder)!r} is not writable")
-    return path
-
-
-@contextlib.contextmanager
-def atomic_write(path, *, overwrite: bool = False, suffix: str = ""):
-    """Yield a temporary path beside `path`; on success rename it onto `path`, on failure remove it.
-
-    Refuses an existing `path` unless `overwrite`, and a folder that does not exist.
-    """
-    path = check_output(path, overwrite=overwrite)
-    folder = path.parent
-    handle, temporary = tempfile.mkstemp(dir=folder, prefix=f".{path.name}.", suffix=suffix or path.suffix)
-    os.close(handle)
-    try:
-        yield Path(temporary)
-        # mkstemp creates the file private (0600); the output gets the permissions of any new file
-        os.chmod(temporary, _new_file_mode())
-        os.replace(temporary, path)
-    finally:
-        with contextlib.suppress(FileNotFoundError):
-            os.unlink(temporary)
-
-
-def _new_file_mode() -> int:
-    """Permissions of a newly created file under the current umask (0666 minus the umask)."""
-    umask = os.umask(0)
-    os.umask(umask)
-    return 0o666 & ~umask
 
 
 def _json_default(value):
@@ -128,19 +81,12 @@ def save_table(path, table, metadata: dict | None = None, *, overwrite: bool = F
 def load_table(path) -> LoadedTable:
     """Read a table from ``.npy`` or ``.npz`` and check it (finite values, 1-3 dimensions, even sizes).
 
-    The names ``default-1d``, ``default-2d`` and ``default-3d`` (when no such file exists) are the
-    shipped default tables of :mod:`stabnoise.defaults`.
+    :func:`stabnoise.defaults.open_table` also accepts the names of the shipped tables.
     """
     path = Path(path)
-    if path.suffix == "" and not path.exists():
-        from . import defaults  # the shipped tables are themselves loaded through this function
-
-        if str(path) in defaults.NAMES:
-            return load_table(defaults.default_table_path(defaults.NAMES[str(path)]))
     if path.suffix not in TABLE_SUFFIXES:
         raise InputError(
-            f"TABLE {str(path)!r} must be a .npy or .npz file, or default-1d, default-2d, default-3d; "
-            f"got suffix {path.suffix!r}"
+            f"TABLE {str(path)!r} must be a .npy or .npz file; got suffix {path.suffix!r}"
         )
     if not path.is_file():
         raise InputError(f"TABLE {str(path)!r} does not exist or is not a file")

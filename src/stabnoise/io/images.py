@@ -6,7 +6,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .tables import atomic_write
+from .files import atomic_write
 
 __all__ = ["PNG_MAX", "save_png16", "to_uint16", "write_png16"]
 

@@ -1,0 +1,27 @@
+"""Noise kinds behind one interface (:class:`Noise`): table noise, value, wavelet and gradient noise, fractals.
+
+- :mod:`~stabnoise.noise.base` — the :class:`Noise` interface and the checks of points and grids;
+- :mod:`~stabnoise.noise.bspline` — B-spline table noise (the paper's) and value noise, with the
+  plain-numpy reference kernels; :mod:`~stabnoise.noise._kernels` holds the compiled fast paths;
+- :mod:`~stabnoise.noise.wavelet` — Cook & DeRose's wavelet noise;
+- :mod:`~stabnoise.noise.perlin` — Perlin's gradient noise and gradient noise fed by tables;
+- :mod:`~stabnoise.noise.fractal` — fBm and turbulence over any of them.
+"""
+
+from .base import NONPERIODIC_DEFAULT_SCALE, Noise
+from .bspline import TableNoise, ValueNoise
+from .fractal import FractalNoise, fbm, turbulence
+from .perlin import PerlinNoise, TableGradientNoise
+from .wavelet import WaveletNoise
+
+__all__ = [
+    "FractalNoise",
+    "Noise",
+    "PerlinNoise",
+    "TableGradientNoise",
+    "TableNoise",
+    "ValueNoise",
+    "WaveletNoise",
+    "fbm",
+    "turbulence",
+]

@@ -1,0 +1,200 @@
+"""The noise interface every kind implements, and the checks of points and grids it shares.
+
+Every noise object in :mod:`stabnoise.noise` follows one small interface (:class:`Noise`):
+
+- ``noise(points)`` evaluates at points of shape ``(..., d)`` (float32 or float64, the dtype is kept)
+  and returns shape ``(...)``;
+- ``noise.gradient(points)`` returns the analytic gradient, shape ``(..., d)``;
+- ``noise.grid(shape, *, spacing=None, offset=None, dtype=None)`` samples a regular grid: sample
+  ``(i_0, ..., i_{d-1})`` is the point ``p_k = offset_k + i_k * spacing_k``; the default spacing puts
+  one whole period on the grid (so the result tiles) and the default offset is 0;
+- ``noise.dim``, ``noise.range`` (documented bounds ``(lo, hi)`` the output never leaves) and
+  ``noise.period`` (the lattice periods, or None).
+"""
+
+from __future__ import annotations
+
+import math
+import numbers
+
+import numpy as np
+
+from .._validation import InputError, describe, float_dtype
+
+#: noise would be meaningless, so such points are refused.
+MAX_COORDINATE = 2.0**50
+
+#: Largest number of samples a single ``grid`` call may produce (2**31, an 8 GiB float32 array).
+MAX_GRID_SAMPLES = 2**31
+
+#: Grid spacing (lattice units per sample) used when a noise has no period to fill.
+NONPERIODIC_DEFAULT_SCALE = 0.125
+
+
+# ----------------------------------------------------------------------------------------------- checks
+def as_points(points, dim: int, *, name: str = "points") -> tuple[np.ndarray, tuple[int, ...]]:
+    """Check `points` of shape ``(..., dim)`` and return them flattened to ``(N, dim)`` plus the lead shape.
+
+    float32 stays float32; other real dtypes become float64. NaN, infinite and too large coordinates
+    (beyond :data:`MAX_COORDINATE`) raise :class:`~stabnoise.InputError`.
+    """
+    try:
+        array = np.asarray(points)
+    except Exception as error:  # ragged nested lists and objects numpy cannot hold
+        raise InputError(f"{name} must be a numeric array of shape (..., {dim}); got {describe(points)}") from error
+    if array.dtype.kind not in "iuf":
+        raise InputError(f"{name} must hold real numbers; got dtype {array.dtype} (allowed: integer or float arrays)")
+    if array.ndim == 0 or array.shape[-1] != dim:
+        raise InputError(
+            f"{name} must have shape (..., {dim}) for this {dim}-dimensional noise; got shape {array.shape}"
+        )
+    array = np.ascontiguousarray(array, dtype=float_dtype(array.dtype))
+    flat = array.reshape(-1, dim)
+    if flat.size:
+        lo, hi = float(flat.min()), float(flat.max())
+        if not (np.isfinite(lo) and np.isfinite(hi)):
+            bad = int(flat.size - np.count_nonzero(np.isfinite(flat)))
+            raise InputError(f"{name} contains {bad} NaN or infinite coordinate(s); all must be finite")
+        if max(-lo, hi) > MAX_COORDINATE:
+            raise InputError(
+                f"{name} has a coordinate of magnitude {max(-lo, hi):.3g}; at most {MAX_COORDINATE:.3g} is "
+                f"allowed (beyond it a float64 cannot resolve a lattice cell)"
+            )
+    return flat, array.shape[:-1]
+
+
+def _per_axis(value, dim: int, *, name: str, positive: bool) -> np.ndarray:
+    """A scalar or a length-`dim` sequence of finite numbers as a float64 array of length `dim`."""
+    try:
+        array = np.array(value, dtype=float)
+    except (TypeError, ValueError) as error:
+        raise InputError(f"{name} must be a number or {dim} numbers; got {describe(value)}") from error
+    if array.ndim == 0:
+        array = np.full(dim, float(array))
+    if array.shape != (dim,):
+        raise InputError(f"{name} must be a number or {dim} numbers (one per axis); got {describe(value)}")
+    if not np.all(np.isfinite(array)):
+        raise InputError(f"{name} must be finite; got {describe(value)}")
+    if positive and not np.all(array > 0):
+        raise InputError(f"{name} must be > 0 (lattice units per sample); got {describe(value)}")
+    return array
+
+
+def grid_coordinates(shape, dim: int, period, *, scale=None, offset=None) -> list[np.ndarray]:
+    """Per-axis sample coordinates ``offset_k + i * scale_k`` (float64) of a regular grid.
+
+    Parameters
+    ----------
+    shape : sequence of int
+        Number of samples along each of the `dim` axes.
+    dim : int
+        Dimension of the noise.
+    period : tuple of float or None
+        Lattice periods; the default `scale` is ``period_k / shape_k`` (one whole period, so the grid
+        tiles), or :data:`NONPERIODIC_DEFAULT_SCALE` without a period.
+    scale, offset : float or sequence of float, optional
+        Lattice units per sample (> 0) and the coordinate of sample 0, scalar or per axis (default 0).
+
+    Returns
+    -------
+    list of ndarray
+        One float64 coordinate vector per axis.
+    """
+    if isinstance(shape, numbers.Integral):
+        shape = (shape,)
+    try:
+        sizes = tuple(int(n) for n in shape)
+        ok = all(isinstance(n, numbers.Integral) for n in shape)
+    except (TypeError, ValueError):
+        ok = False
+    if not ok or len(sizes) != dim or min(sizes) < 1:
+        raise InputError(f"shape must be {dim} positive integers (one per axis); got {describe(shape)}")
+    if math.prod(sizes) > MAX_GRID_SAMPLES:
+        raise InputError(f"shape {sizes} has {math.prod(sizes)} samples; at most {MAX_GRID_SAMPLES} allowed")
+    if scale is None:
+        scale = [p / n for p, n in zip(period, sizes)] if period is not None else NONPERIODIC_DEFAULT_SCALE
+    scale = _per_axis(scale, dim, name="scale", positive=True)
+    offset = _per_axis(0.0 if offset is None else offset, dim, name="offset", positive=False)
+    axes = [offset[k] + np.arange(sizes[k]) * scale[k] for k in range(dim)]
+    extreme = max(float(np.max(np.abs(axis))) for axis in axes)
+    if extreme > MAX_COORDINATE:
+        raise InputError(
+            f"grid reaches coordinate {extreme:.3g} (offset {describe(offset.tolist())}, scale "
+            f"{describe(scale.tolist())}); at most {MAX_COORDINATE:.3g} is allowed"
+        )
+    return axes
+
+
+
+def _check_dtype(dtype, default) -> np.dtype:
+    if dtype is None:
+        return np.dtype(default)
+    try:
+        dtype = np.dtype(dtype)
+    except TypeError as error:
+        raise InputError(f"dtype must be float32 or float64; got {describe(dtype)}") from error
+    if dtype not in (np.float32, np.float64):
+        raise InputError(f"dtype must be float32 or float64; got {dtype}")
+    return dtype
+
+
+# ------------------------------------------------------------------------------------------- interface
+class Noise:
+    """Base of every noise: validation of points and grids around a few private evaluation methods.
+
+    Subclasses set ``dim``, ``range`` and ``period`` and implement ``_evaluate(flat)`` and
+    ``_gradient(flat)`` on checked ``(N, d)`` arrays; they may override ``_grid(axes, dtype)`` with a
+    faster separable evaluation.
+    """
+
+    dim: int
+    range: tuple[float, float]
+    period: tuple[int, ...] | None
+
+    def __call__(self, points) -> np.ndarray:
+        """Noise values at `points` of shape ``(..., dim)``; returns shape ``(...)`` in the points' dtype."""
+        flat, lead = as_points(points, self.dim)
+        return self._evaluate(flat).astype(flat.dtype, copy=False).reshape(lead)
+
+    def gradient(self, points) -> np.ndarray:
+        """Analytic gradient at `points` of shape ``(..., dim)``; returns shape ``(..., dim)``."""
+        flat, lead = as_points(points, self.dim)
+        return self._gradient(flat).astype(flat.dtype, copy=False).reshape(lead + (self.dim,))
+
+    def grid(self, shape, *, scale=None, offset=None, dtype=None) -> np.ndarray:
+        """Noise on a regular grid: sample ``i`` is the point ``offset + i * scale`` (per axis).
+
+        Parameters
+        ----------
+        shape : sequence of int
+            Samples per axis (``dim`` values); axis 0 is the first index of the result.
+        scale : float or sequence of float, optional
+            Lattice units per sample. Default: ``period_k / shape_k``, one whole period, so the grid
+            tiles seamlessly; without a period, :data:`NONPERIODIC_DEFAULT_SCALE`.
+        offset : float or sequence of float, optional
+            Coordinate of sample 0 (default 0).
+        dtype : {None, float32, float64}
+            Result dtype; default :attr:`grid_dtype`.
+
+        Returns
+        -------
+        ndarray of `shape`
+        """
+        axes = grid_coordinates(shape, self.dim, self.period, scale=scale, offset=offset)
+        return self._grid(axes, _check_dtype(dtype, self.grid_dtype))
+
+    #: Default dtype of :meth:`grid`.
+    grid_dtype = np.dtype(np.float64)
+
+    def _grid(self, axes, dtype) -> np.ndarray:
+        mesh = np.meshgrid(*axes, indexing="ij")
+        flat = np.stack([m.ravel() for m in mesh], axis=-1)
+        return self._evaluate(flat).astype(dtype, copy=False).reshape(tuple(a.size for a in axes))
+
+    def _evaluate(self, flat):  # pragma: no cover - abstract
+        raise NotImplementedError
+
+    def _gradient(self, flat):  # pragma: no cover - abstract
+        raise NotImplementedError
+
+

@@ -1,0 +1,347 @@
+"""B-spline table noise: the plain-numpy reference kernels, :class:`TableNoise` and :class:`ValueNoise`.
+
+Table noise (the paper's Fig. 1) interpolates a table with a quadratic (or cubic) B-spline: table value
+``i`` sits at lattice coordinate ``i`` and the table wraps periodically. The B-spline weights are a
+partition of unity and nonnegative, so every output is a convex combination of table values and lies
+within the table's bounds.
+
+References
+----------
+.. [1] J.-C. Yoon and I.-K. Lee, "Stabilized noise", Eurographics 2007 (short papers).
+.. [2] R. L. Cook and T. DeRose, "Wavelet noise", ACM SIGGRAPH 2005, pp. 803-811.
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+import numbers
+
+import numpy as np
+
+from .._validation import InputError, as_table, check_bounds, check_within_bounds, describe
+from . import _kernels
+from .base import MAX_GRID_SAMPLES, Noise
+
+#: B-spline orders: 2 (quadratic, the paper's and Cook & DeRose's) and 3 (cubic).
+ORDERS = (2, 3)
+
+#: ``A(k) = ∫ B(x) B(x - k) dx`` at integer lags ``k = -m..m``: the centered B-spline of degree
+#: ``2*order + 1`` at the integers (used for the exact spatial variance of table noise).
+_SPLINE_AUTOCORRELATION = {
+    2: np.array([1.0, 26.0, 66.0, 26.0, 1.0]) / 120.0,
+    3: np.array([1.0, 120.0, 1191.0, 2416.0, 1191.0, 120.0, 1.0]) / 5040.0,
+}
+
+
+def _check_order(order) -> int:
+    if isinstance(order, bool) or not isinstance(order, numbers.Integral) or order not in ORDERS:
+        raise InputError(f"order must be 2 (quadratic B-spline) or 3 (cubic); got {describe(order)}")
+    return int(order)
+
+
+
+# ------------------------------------------------------------------------------------- B-spline kernels
+def bspline_weights(coords, order: int = 2, *, derivative: bool = False):
+    """First cell and weights of the centered B-spline at coordinates `coords` (one axis).
+
+    Parameters
+    ----------
+    coords : (N,) array_like
+        Coordinates in lattice units (float64 is used for the split of the cell index).
+    order : {2, 3}
+        Quadratic or cubic B-spline.
+    derivative : bool
+        Return the weights of the derivative ``d/dp`` instead.
+
+    Returns
+    -------
+    base : (N,) int64 ndarray
+        Cell index of the first weight (not wrapped); weight ``j`` belongs to cell ``base + j``.
+    weights : (N, order + 1) float64 ndarray
+
+    Notes
+    -----
+    Quadratic (Cook & DeRose's evaluation): ``mid = ceil(p - 1/2)``, ``t = mid - (p - 1/2)``,
+
+    .. math:: w = (t^2/2,\\; 1 - t^2/2 - (1-t)^2/2,\\; (1-t)^2/2) \\text{ on } mid-1, mid, mid+1,
+
+    with derivative weights :math:`(-t, 2t - 1, 1 - t)`. Cubic: ``c = floor(p)``, ``f = p - c``,
+    :math:`w = ((1-f)^3, 3f^3 - 6f^2 + 4, -3f^3 + 3f^2 + 3f + 1, f^3)/6` on ``c-1 .. c+2``, derivative
+    :math:`(-(1-f)^2, 3f^2 - 4f, -3f^2 + 2f + 1, f^2)/2`. Both are nonnegative and sum to 1 (derivative
+    weights sum to 0), and place table value ``i`` at lattice coordinate ``i``.
+    """
+    p = np.asarray(coords, dtype=np.float64)
+    if order == 2:
+        mid = np.ceil(p - 0.5)
+        t = mid - (p - 0.5)
+        u = 1.0 - t
+        if derivative:
+            weights = np.stack([-t, 2.0 * t - 1.0, u], axis=-1)
+        else:
+            weights = np.stack([0.5 * t * t, 1.0 - 0.5 * t * t - 0.5 * u * u, 0.5 * u * u], axis=-1)
+        return mid.astype(np.int64) - 1, weights
+    cell = np.floor(p)
+    f = p - cell
+    u = 1.0 - f
+    if derivative:
+        weights = np.stack([-u * u, 3 * f * f - 4 * f, -3 * f * f + 2 * f + 1, f * f], axis=-1) / 2.0
+    else:
+        weights = np.stack([u**3, 3 * f**3 - 6 * f * f + 4, -3 * f**3 + 3 * f * f + 3 * f + 1, f**3], axis=-1) / 6.0
+    return cell.astype(np.int64) - 1, weights
+
+
+def _bspline_sum(points, table, order, derivative_axis=None):
+    """Σ over the (order+1)^d neighbours of Π_k w_k · table, the plain-numpy reference."""
+    points = np.asarray(points, dtype=np.float64)
+    dim = table.ndim
+    taps = []
+    for k in range(dim):
+        base, weights = bspline_weights(points[:, k], order, derivative=(k == derivative_axis))
+        taps.append((base, weights))
+    total = np.zeros(points.shape[0])
+    for combination in np.ndindex(*(order + 1,) * dim):
+        index = tuple((taps[k][0] + j) % table.shape[k] for k, j in enumerate(combination))
+        weight = np.prod([taps[k][1][:, j] for k, j in enumerate(combination)], axis=0)
+        total += weight * table[index]
+    return total
+
+
+def bspline_value(points, table, *, order: int = 2) -> np.ndarray:
+    """B-spline interpolation of a periodic `table` at `points` (plain numpy, float64 result).
+
+    Parameters
+    ----------
+    points : (N, d) array_like
+        Point component ``k`` indexes table axis ``k``; table value ``i`` sits at coordinate ``i``.
+    table : ndarray with d dimensions
+    order : {2, 3}
+
+    Returns
+    -------
+    (N,) float64 ndarray
+
+    Notes
+    -----
+    .. math:: N(p) = \\sum_{i \\in \\mathbb{Z}^d} T[i \\bmod n] \\prod_k B(p_k - i_k)
+
+    with :math:`B` the centered B-spline of the given order (see :func:`bspline_weights`). This gathers
+    the :math:`(order+1)^d` neighbours of every point; :class:`TableNoise` uses a compiled kernel that is
+    tested against it.
+    """
+    return _bspline_sum(points, np.asarray(table), order)
+
+
+def bspline_gradient(points, table, *, order: int = 2) -> np.ndarray:
+    """Analytic gradient of :func:`bspline_value`, shape ``(N, d)`` (plain numpy, float64)."""
+    table = np.asarray(table)
+    return np.stack([_bspline_sum(points, table, order, derivative_axis=k) for k in range(table.ndim)], axis=-1)
+
+
+def _grid_operator(coords, order, n, dtype):
+    """Cells one grid axis uses (wrapped, in order) and its taps as positions in that list, with weights.
+
+    The coordinates increase along the axis, so the cells form the run ``first .. last`` (unwrapped);
+    when it is shorter than the period `n` only those cells are kept.
+    """
+    base, weights = bspline_weights(coords, order)
+    taps = base[:, None] + np.arange(order + 1)
+    first, last = int(base[0]), int(base[-1]) + order
+    if last - first + 1 < n:
+        used = (first + np.arange(last - first + 1)) % n
+        index = taps - first
+    else:
+        used = np.arange(n)
+        index = taps % n
+    return used, np.ascontiguousarray(index), np.ascontiguousarray(weights, dtype=dtype)
+
+
+def contract_axis_reference(inp, index, weight) -> np.ndarray:
+    """``out[p, r, q] = Σ_j weight[r, j] · inp[p, index[r, j], q]`` in plain numpy (test oracle)."""
+    return np.einsum("rj,prjq->prq", weight, inp[:, index, :])
+
+
+# ---------------------------------------------------------------------------------------- table noise
+class TableNoise(Noise):
+    """Periodic B-spline noise from any 1D, 2D or 3D table (the paper's noise, Fig. 1).
+
+    Parameters
+    ----------
+    table : array_like, 1 to 3 dimensions
+        Random-number table (for example a stabilized table's ``.table``). Point component ``k``
+        indexes axis ``k``; value ``i`` sits at lattice coordinate ``i``; the table wraps, so
+        :attr:`period` is ``table.shape``. float32 tables stay float32.
+    order : {2, 3}
+        Quadratic (default, as in the paper and in wavelet noise) or cubic B-spline.
+    bounds : (float, float), optional
+        Declared bounds of the table values; default: the table's min and max. The table must lie
+        within them.
+
+    Notes
+    -----
+    .. math:: N(p) = \\sum_{i} T[i \\bmod n] \\prod_{k} B(p_k - i_k)
+
+    The weights are nonnegative and sum to one, so ``N`` is a convex combination of table values and
+    never leaves :attr:`range` (the result is clipped to it only to absorb the last rounding error).
+    A constant table is reproduced exactly. The noise is :math:`C^{order-1}`: values and first
+    derivatives are continuous across cell boundaries for both orders.
+
+    Scattered points use a compiled kernel (numba) when available, the numpy reference
+    :func:`bspline_value` otherwise. The arithmetic is in the points' dtype, as on grids: float32
+    points are computed in float32 (on a float32 copy of the table) after the lattice index is split
+    off in float64. :meth:`grid` is separable: per axis a list of
+    ``order + 1`` cell indices and weights per sample, contracted one axis at a time (``order + 1``
+    multiply-adds per output and axis instead of ``(order + 1)^d`` gathers), on the block of the table
+    the grid covers. Results do not depend on the thread count.
+
+    Examples
+    --------
+    >>> import numpy as np, stabnoise
+    >>> noise = stabnoise.TableNoise(np.random.default_rng(1).uniform(-1, 1, (64, 64)))
+    >>> noise([[0.5, 2.25], [10.0, 3.0]]).shape
+    (2,)
+    >>> noise.grid((256, 256)).shape  # one whole period: tiles seamlessly
+    (256, 256)
+    """
+
+    def __init__(self, table, *, order: int = 2, bounds=None):
+        self._order = _check_order(order)
+        table = as_table(table, name="table", even=False)
+        self._table = np.ascontiguousarray(table)
+        self._table.setflags(write=False)
+        low, high = float(table.min()), float(table.max())
+        if bounds is None:
+            self._range = (low, high)
+        else:
+            self._range = check_bounds(bounds, name="bounds")
+            check_within_bounds(table, self._range)
+
+    @classmethod
+    def default(cls, dim: int = 2, *, order: int = 2) -> "TableNoise":
+        """Noise on the shipped stabilized table of `dim` dimensions (see :mod:`stabnoise.defaults`)."""
+        from ..defaults import default_table  # the shipped tables are read only when asked for
+
+        loaded = default_table(dim)
+        return cls(loaded.table, order=order, bounds=loaded.bounds)
+
+    table = property(lambda self: self._table, doc="The table (read-only).")
+    order = property(lambda self: self._order, doc="B-spline order (2 or 3).")
+    dim = property(lambda self: self._table.ndim, doc="Dimension d.")
+    range = property(lambda self: self._range, doc="Output bounds (lo, hi): the table's bounds.")
+    period = property(lambda self: self._table.shape, doc="Lattice periods: the table shape.")
+    grid_dtype = property(lambda self: self._table.dtype, doc="Default grid dtype: the table's.")
+
+    def __repr__(self) -> str:
+        return f"{type(self).__name__}(table of shape {self._table.shape}, order={self._order})"
+
+    @functools.cached_property
+    def variance(self) -> float:
+        """Exact spatial variance of the noise over one period.
+
+        Notes
+        -----
+        With :math:`x = T - \\bar T` and the circular autocorrelation :math:`R(k) = \\sum_i x_i x_{i+k}`,
+
+        .. math:: \\frac{1}{|n|}\\int_{\\text{period}} (N - \\bar T)^2\\,dp = \\frac{1}{|n|}
+                  \\sum_{k} R(k) \\prod_a A(k_a),\\qquad A(k) = \\int B(x) B(x-k)\\,dx,
+
+        where :math:`A` at the integers is the centered B-spline of degree ``2*order + 1``.
+        """
+        x = self._table.astype(np.float64) - self._table.mean(dtype=np.float64)
+        spectrum = np.fft.fftn(x)
+        correlation = np.fft.ifftn(spectrum * np.conj(spectrum)).real
+        lags = _SPLINE_AUTOCORRELATION[self._order]
+        half = lags.size // 2
+        total = 0.0
+        for combination in np.ndindex(*(lags.size,) * x.ndim):
+            shift = tuple((j - half) % n for j, n in zip(combination, x.shape))
+            total += correlation[shift] * np.prod([lags[j] for j in combination])
+        return float(total / x.size)
+
+    def _padded(self, dtype) -> np.ndarray:
+        """The table in `dtype`, extended periodically by ``order`` values per axis (compiled kernels)."""
+        cache = self.__dict__.setdefault("_padded_tables", {})
+        if dtype not in cache:
+            cache[dtype] = _kernels.pad_table(self._table.astype(dtype, copy=False), self._order)
+        return cache[dtype]
+
+    def _evaluate(self, flat):
+        lo, hi = self._range
+        if not _kernels.AVAILABLE:
+            return np.clip(bspline_value(flat, self._table, order=self._order), lo, hi)
+        out = np.empty(flat.shape[0], dtype=flat.dtype)
+        # Arithmetic in the output dtype, as on grids: float32 points read a float32 copy of the table,
+        # half the bytes of a float64 one (scattered 3D points wait on memory, not on arithmetic).
+        padded = self._padded(flat.dtype)
+        _kernels.bspline_points(flat, padded, self._order, lo, hi, out)
+        return out
+
+    def _gradient(self, flat):
+        return bspline_gradient(flat, self._table, order=self._order)
+
+    def _grid(self, axes, dtype):
+        lo, hi = self._range
+        # A grid that covers less than a period per axis needs only a block of the table: cut it out
+        # first (a 128x128x64 grid at scale 1/8 reads 19x19x11 of a 128^3 table).
+        cells, operators = [], []
+        for k, n in enumerate(self._table.shape):
+            used, index, weight = _grid_operator(axes[k], self._order, n, dtype)
+            cells.append(used)
+            operators.append((index, weight))
+        current = self._table[np.ix_(*cells)] if any(c.size < n for c, n in zip(cells, self.period)) else self._table
+        current = np.ascontiguousarray(current, dtype=dtype)
+        # Contract the last axis first: the final (largest) step then combines whole contiguous rows.
+        for k in reversed(range(self.dim)):
+            index, weight = operators[k]
+            before = math.prod(current.shape[:k])
+            after = math.prod(current.shape[k + 1 :])
+            inp = np.ascontiguousarray(current).reshape(before, current.shape[k], after)
+            if _kernels.AVAILABLE:
+                out = np.empty((before, axes[k].size, after), dtype=dtype)
+                _kernels.contract_axis(inp, index, weight, out, lo, hi)
+            else:
+                out = contract_axis_reference(inp, index, weight)
+            current = out.reshape(current.shape[:k] + (axes[k].size,) + current.shape[k + 1 :])
+        if not _kernels.AVAILABLE:  # the compiled contraction clips as it goes
+            np.clip(current, lo, hi, out=current)
+        return current
+
+
+class ValueNoise(TableNoise):
+    """Value noise: :class:`TableNoise` on a plain uniform random table (the paper's "before").
+
+    Parameters
+    ----------
+    shape : int or sequence of int
+        Table shape (1 to 3 axes); an int means a 1D table.
+    rng : {None, int, numpy.random.Generator}
+        Source of the table values.
+    bounds : (float, float)
+        The values are uniform in ``[lo, hi)``; :attr:`range` is `bounds`. Default (-1, 1).
+    order : {2, 3}
+        B-spline order.
+    """
+
+    def __init__(self, shape=(128, 128), *, rng=None, bounds=(-1.0, 1.0), order: int = 2):
+        lo, hi = check_bounds(bounds, name="bounds")
+        shape = _table_shape(shape)
+        table = np.random.default_rng(rng).uniform(lo, hi, shape)
+        super().__init__(table, order=order, bounds=(lo, hi))
+
+
+def _table_shape(shape, *, even: bool = False) -> tuple[int, ...]:
+    if isinstance(shape, numbers.Integral):
+        shape = (shape,)
+    try:
+        sizes = tuple(int(n) for n in shape)
+        ok = all(isinstance(n, numbers.Integral) and not isinstance(n, bool) for n in shape)
+    except (TypeError, ValueError):
+        ok = False
+    if not ok or not 1 <= len(sizes) <= 3 or min(sizes) < (2 if even else 1) or (even and any(n % 2 for n in sizes)):
+        need = "even integers >= 2" if even else "positive integers"
+        raise InputError(f"shape must be 1 to 3 {need}; got {describe(shape)}")
+    if math.prod(sizes) > MAX_GRID_SAMPLES:
+        raise InputError(f"shape {sizes} is too large ({math.prod(sizes)} values; at most {MAX_GRID_SAMPLES})")
+    return sizes
+
+

@@ -10,7 +10,15 @@ import numbers
 
 import numpy as np
 
-__all__ = ["InputError", "as_table", "check_bounds", "check_choice", "check_within_bounds", "describe"]
+__all__ = [
+    "InputError",
+    "as_generator",
+    "as_table",
+    "check_bounds",
+    "check_choice",
+    "check_within_bounds",
+    "describe",
+]
 
 #: Table dimensions the measures, the optimizer and the noise support.
 SUPPORTED_DIMS = (1, 2, 3)
@@ -106,3 +114,22 @@ def check_choice(value, choices, *, name: str) -> str:
             if choice == lowered:
                 return choice
     raise InputError(f"{name} must be one of {', '.join(map(repr, choices))}; got {describe(value)}")
+
+
+def as_generator(rng, *, name: str = "rng") -> np.random.Generator:
+    """`rng` (None, a non-negative integer seed, a SeedSequence or a Generator) as a Generator (SPEC 7).
+
+    A Generator passed in is used as it is (its state advances); anything else that
+    :func:`numpy.random.default_rng` would misread — text, floats, booleans, negative seeds — is refused.
+    """
+    if isinstance(rng, np.random.Generator):
+        return rng
+    if rng is None or isinstance(rng, np.random.SeedSequence):
+        return np.random.default_rng(rng)
+    if isinstance(rng, numbers.Integral) and not isinstance(rng, bool):
+        if rng < 0:
+            raise InputError(f"{name} must be a seed >= 0 or a numpy.random.Generator; got {rng!r}")
+        return np.random.default_rng(int(rng))
+    raise InputError(
+        f"{name} must be None, an integer seed >= 0 or a numpy.random.Generator; got {describe(rng)}"
+    )

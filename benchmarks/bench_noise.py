@@ -44,7 +44,7 @@ def ours(dim, rng, noise=None):
         noise = stabnoise.TableNoise(rng.uniform(-1, 1, (TABLE,) * dim).astype(np.float32))
     points = rng.uniform(0, 4 * TABLE, (POINTS, dim)).astype(np.float32)
     return {
-        "grid": lambda: noise.grid(GRIDS[dim], scale=0.125, dtype=np.float32),
+        "grid": lambda: noise.grid(GRIDS[dim], spacing=0.125, dtype=np.float32),
         "points": lambda: noise(points),
     }
 

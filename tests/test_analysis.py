@@ -10,6 +10,7 @@ from stabnoise.analysis import (
     analyze_fields,
     analyze_noise,
     analyze_table,
+    Reproducibility,
     sample_tiles,
     white_noise_level,
 )
@@ -217,86 +218,83 @@ def test_table_analysis_rejects_bad_tables():
 # ----------------------------------------------------------------------------------------------- noise
 
 
-class BilinearTableNoise:
-    """Test double of the noise interface: bilinear interpolation of a periodic random table.
+class BilinearTableNoise(stabnoise.Noise):
+    """A noise of known properties: bilinear interpolation of a periodic random table.
 
     Optionally multiplied by |sin(πx) sin(πy)| so that it vanishes at every lattice point.
     """
 
-    range = (-1.0, 1.0)
-    dim = 2
-
     def __init__(self, seed, period=64, zero_on_lattice=False):
-        self.table = np.random.default_rng(seed).uniform(-1, 1, (period, period))
-        self.period = (period, period)
-        self.zero_on_lattice = zero_on_lattice
+        self._table = np.random.default_rng(seed).uniform(-1, 1, (period, period))
+        self._dim = 2
+        self._range = (-1.0, 1.0)
+        self._period = (period, period)
+        self._zero_on_lattice = zero_on_lattice
 
-    def __call__(self, points):
-        points = np.asarray(points, dtype=np.float64)
+    def _evaluate(self, points):
         cell = np.floor(points).astype(np.int64)
         t = points - cell
-        n = self.table.shape[0]
+        n = self._table.shape[0]
         value = 0.0
         for dx in (0, 1):
             for dy in (0, 1):
                 weight = (t[..., 0] if dx else 1 - t[..., 0]) * (t[..., 1] if dy else 1 - t[..., 1])
-                value = value + weight * self.table[(cell[..., 0] + dx) % n, (cell[..., 1] + dy) % n]
-        if self.zero_on_lattice:
+                value = value + weight * self._table[(cell[..., 0] + dx) % n, (cell[..., 1] + dy) % n]
+        if self._zero_on_lattice:
             value = value * np.abs(np.sin(np.pi * points[..., 0]) * np.sin(np.pi * points[..., 1]))
         return value
-
-    def grid(self, shape, *, scale, offset):
-        axes = [o + s * np.arange(n) for n, s, o in zip(shape, scale, offset)]
-        return self(np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1))
 
 
 def test_sample_tiles_is_deterministic_and_shaped():
     make = BilinearTableNoise
-    first = sample_tiles(make, tiles=3, size=16, seed=5)
+    first = sample_tiles(make, tiles=3, size=16, rng=5)
     assert first.shape == (3, 16, 16)
-    assert first.tobytes() == sample_tiles(make, tiles=3, size=16, seed=5).tobytes()
-    assert not np.array_equal(first, sample_tiles(make, tiles=3, size=16, seed=6))
+    assert first.tobytes() == sample_tiles(make, tiles=3, size=16, rng=5).tobytes()
+    assert not np.array_equal(first, sample_tiles(make, tiles=3, size=16, rng=6))
 
 
 def test_noise_analysis_finds_the_period_and_lattice_zeros():
     short = analyze_noise(lambda seed: BilinearTableNoise(seed, period=64), tiles=4, size=32, periodicity_size=256)
     long = analyze_noise(lambda seed: BilinearTableNoise(seed, period=512), tiles=4, size=32, periodicity_size=256)
-    numbers = short.numbers
-    assert numbers["periodicity"]["period_peak"] == pytest.approx(1.0, abs=1e-9)
-    assert long.numbers["periodicity"]["period_peak"] is None  # period 512: no whole period in 256 cells
+    numbers = short
+    assert numbers.periodicity.period_peak == pytest.approx(1.0, abs=1e-9)
+    assert long.periodicity.period_peak is None  # period 512: no whole period in 256 cells
     # A random table with no whole period in the field shows no peak (the short one repeats its 64²
     # values 16 times, so its sampling level is 4× too low and it is not compared here).
-    assert long.numbers["periodicity"]["peak_over_level"] < 2.0
+    assert long.periodicity.peak_over_level < 2.0
 
     class Undeclared(BilinearTableNoise):  # the same period, hidden: found as a peak at lag 64
         def __init__(self, seed, period):
             super().__init__(seed, period)
-            self.period = None
+            self._period = None
 
     hidden = analyze_noise(lambda seed: Undeclared(seed, period=64), tiles=4, size=32, periodicity_size=256)
-    assert hidden.numbers["periodicity"]["peak"] == pytest.approx(1.0, abs=1e-9)
-    assert max(abs(k) for k in hidden.numbers["periodicity"]["peak_lag"]) == 64
-    assert hidden.numbers["periodicity"]["peak_over_level"] > 10
-    assert numbers["reproducibility"] == {"same_seed_identical": True, "other_seed_differs": True}
-    assert numbers["amplitude"]["outside_range_fraction"] == 0
+    assert hidden.periodicity.peak == pytest.approx(1.0, abs=1e-9)
+    assert max(abs(k) for k in hidden.periodicity.peak_lag) == 64
+    assert hidden.periodicity.peak_over_level > 10
+    assert numbers.reproducibility == Reproducibility(same_seed_identical=True, other_seed_differs=True)
+    assert numbers.amplitude.outside_range_fraction == 0
     # bilinear: variance at the lattice σ² against (4/9)σ² on average over a cell → std ratio 1.5
-    assert numbers["lattice"]["lattice_std_ratio"] == pytest.approx(1.5, rel=0.1)
+    assert numbers.lattice.lattice_std_ratio == pytest.approx(1.5, rel=0.1)
     zero = analyze_noise(lambda seed: BilinearTableNoise(seed, zero_on_lattice=True), tiles=4, size=32,
                          periodicity_size=64)
-    assert zero.numbers["lattice"]["lattice_std_ratio"] < 1e-9
+    assert zero.lattice.lattice_std_ratio < 1e-9
 
 
 def test_field_analysis_of_white_and_gaussian_fields(rng):
-    white = analyze_fields(rng.normal(size=(16, 64, 64)), spacing=0.25).numbers
-    assert white["band"]["outside"] > 0.9
-    assert white["amplitude"]["gaussian_ks_distance"] < 0.01
-    assert white["amplitude"]["variance"] == pytest.approx(1.0, rel=0.02)
-    assert white["stationarity"]["local_variance_cv"] < 0.2
-    uniform = analyze_fields(rng.uniform(-1, 1, (16, 64, 64)), bounds=(-1, 1)).numbers
-    assert uniform["amplitude"]["excess_kurtosis"] == pytest.approx(-1.2, abs=0.05)
-    assert uniform["amplitude"]["outside_range_fraction"] == 0
+    white = analyze_fields(rng.normal(size=(16, 64, 64)), spacing=0.25)
+    assert white.band.outside > 0.9
+    assert white.amplitude.gaussian_ks_distance < 0.01
+    assert white.amplitude.variance == pytest.approx(1.0, rel=0.02)
+    assert white.stationarity.local_variance_cv < 0.2
+    assert white.periodicity is None  # needs the noise function, not just tiles
+    assert set(white.as_dict()) == {"name", "spectrum", "band", "anisotropy", "axis_energy_ratio", "amplitude",
+                                    "stationarity"}
+    uniform = analyze_fields(rng.uniform(-1, 1, (16, 64, 64)), bounds=(-1, 1))
+    assert uniform.amplitude.excess_kurtosis == pytest.approx(-1.2, abs=0.05)
+    assert uniform.amplitude.outside_range_fraction == 0
     ramp = rng.normal(size=(4, 64, 64)) * np.linspace(0.1, 2, 64)  # variance grows across the tile
-    assert analyze_fields(ramp).numbers["stationarity"]["local_variance_cv"] > 0.5
+    assert analyze_fields(ramp).stationarity.local_variance_cv > 0.5
 
 
 def test_noise_analysis_rejects_bad_input():
@@ -306,7 +304,9 @@ def test_noise_analysis_rejects_bad_input():
         sample_tiles(BilinearTableNoise, size=4)
 
     class OneD(BilinearTableNoise):
-        dim = 1
+        def __init__(self, seed):
+            super().__init__(seed)
+            self._dim = 1
 
     with pytest.raises(stabnoise.InputError, match="2D or 3D"):
         sample_tiles(OneD, tiles=1, size=16)

@@ -49,7 +49,7 @@ def test_grid_equals_points_and_tiles(mode, source):
     axes = [np.arange(64) * 0.5] * 2
     points = np.stack(np.meshgrid(*axes, indexing="ij"), -1)
     np.testing.assert_allclose(image, fractal(points), atol=1e-12)
-    past = fractal.grid((64, 65), scale=0.5)
+    past = fractal.grid((64, 65), spacing=0.5)
     np.testing.assert_allclose(past[:, 64], image[:, 0], atol=1e-12)
 
 
@@ -92,9 +92,10 @@ def test_non_integer_lacunarity_or_rotation_is_not_periodic(source):
 @pytest.mark.parametrize(
     ("kwargs", "match"),
     [
-        ({"octaves": 0}, "octaves must be an integer from 1"),
-        ({"octaves": MAX_OCTAVES + 1}, "octaves must be an integer from 1"),
-        ({"octaves": 2.5}, "octaves must be an integer"),
+        ({"octaves": 0}, "octaves must be a whole number from 1"),
+        ({"octaves": MAX_OCTAVES + 1}, "octaves must be a whole number from 1"),
+        ({"octaves": 2.5}, "octaves must be a whole number"),
+        ({"gain": 1e100}, "output range .* is not finite"),
         ({"lacunarity": 0.0}, "lacunarity must be > 0"),
         ({"lacunarity": np.nan}, "lacunarity must be a finite"),
         ({"gain": np.inf}, "gain must be a finite"),
@@ -109,7 +110,18 @@ def test_bad_options_raise(kwargs, match, source):
 
 
 def test_bad_source_and_missing_variance():
-    with pytest.raises(stabnoise.InputError, match="source must be a noise object"):
+    with pytest.raises(TypeError, match="source must be a stabnoise noise"):
         stabnoise.fbm(np.zeros(4), np.zeros((1, 1)))
     with pytest.raises(stabnoise.InputError, match="normalize needs"):
         FractalNoise(stabnoise.PerlinNoise(), normalize=True)
+
+
+def test_fractal_noise_is_immutable(source):
+    """Settings cannot change after construction, so the range derived from them cannot go stale."""
+    fractal = FractalNoise(source, octaves=3)
+    for name, value in (("octaves", 5), ("gain", 0.9), ("range", (0, 1)), ("dim", 3)):
+        with pytest.raises(AttributeError, match="immutable"):
+            setattr(fractal, name, value)
+    with pytest.raises(ValueError, match="read-only"):
+        fractal.weights[0] = 10.0
+    assert fractal.range == FractalNoise(source, octaves=3).range

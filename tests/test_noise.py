@@ -106,9 +106,9 @@ def test_numpy_path_equals_compiled_path(order, rng, monkeypatch):
     """Without numba the reference kernels run; points and (partial-period) grids agree with numba's."""
     noise = stabnoise.TableNoise(_table(rng, (12, 10, 8)), order=order)
     points = _points(rng, 500, 3)
-    compiled = noise(points), noise.grid((15, 7, 9), scale=0.4, offset=(-3.0, 2.5, 11.0))
+    compiled = noise(points), noise.grid((15, 7, 9), spacing=0.4, offset=(-3.0, 2.5, 11.0))
     monkeypatch.setattr(_kernels, "AVAILABLE", False)
-    reference = noise(points), noise.grid((15, 7, 9), scale=0.4, offset=(-3.0, 2.5, 11.0))
+    reference = noise(points), noise.grid((15, 7, 9), spacing=0.4, offset=(-3.0, 2.5, 11.0))
     for fast, slow in zip(compiled, reference):
         np.testing.assert_allclose(fast, slow, rtol=RTOL64, atol=1e-14)
 
@@ -137,8 +137,8 @@ def test_grid_of_part_of_a_period_equals_points(order, rng):
     """A grid covering a block of the table (cut out first), also across the wrap, equals the points."""
     noise = stabnoise.TableNoise(_table(rng, (32, 24, 16)), order=order)
     for offset in ([3.3, -5.1, 14.2], [-0.5, 0.5, 0.0]):
-        grid = noise.grid((20, 9, 7), scale=0.3, offset=offset)
-        axes = grid_coordinates((20, 9, 7), 3, noise.period, scale=0.3, offset=offset)
+        grid = noise.grid((20, 9, 7), spacing=0.3, offset=offset)
+        axes = grid_coordinates((20, 9, 7), 3, noise.period, spacing=0.3, offset=offset)
         points = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1)
         np.testing.assert_allclose(grid, noise(points), rtol=1e-12, atol=1e-14)
 
@@ -162,13 +162,13 @@ def test_grid_equals_points(shape, order, rng):
     grid_shape = tuple(n + 3 for n in shape)
     scale = rng.uniform(0.2, 1.5, len(shape))
     offset = rng.uniform(-30, 30, len(shape))
-    axes = grid_coordinates(grid_shape, len(shape), noise.period, scale=scale, offset=offset)
+    axes = grid_coordinates(grid_shape, len(shape), noise.period, spacing=scale, offset=offset)
     points = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1)
-    np.testing.assert_allclose(noise.grid(grid_shape, scale=scale, offset=offset), noise(points), rtol=1e-12, atol=1e-14)
+    np.testing.assert_allclose(noise.grid(grid_shape, spacing=scale, offset=offset), noise(points), rtol=1e-12, atol=1e-14)
     # p_k = offset_k + i_k * scale_k, checked at one sample
     index = tuple(n - 1 for n in grid_shape)
     point = offset + np.array(index) * scale
-    assert noise.grid(grid_shape, scale=scale, offset=offset)[index] == pytest.approx(float(noise(point)), abs=1e-12)
+    assert noise.grid(grid_shape, spacing=scale, offset=offset)[index] == pytest.approx(float(noise(point)), abs=1e-12)
 
 
 @pytest.mark.parametrize("order", ORDERS)
@@ -202,8 +202,9 @@ def test_continuity_across_cell_boundaries(order, rng):
 @pytest.mark.parametrize("order", ORDERS)
 def test_constant_table_is_reproduced_exactly(order, rng):
     noise = stabnoise.TableNoise(np.full((6, 8), 0.375), order=order)
-    assert np.all(noise(_points(rng, 1000, 2)) == 0.375)
-    assert np.all(noise.grid((20, 30)) == 0.375)
+    # The weights sum to one up to rounding, so the constant comes back to within a few ulps.
+    np.testing.assert_allclose(noise(_points(rng, 1000, 2)), 0.375, rtol=0, atol=4e-16)
+    np.testing.assert_allclose(noise.grid((20, 30)), 0.375, rtol=0, atol=4e-16)
     np.testing.assert_allclose(noise.gradient(_points(rng, 50, 2)), 0.0, atol=1e-14)
 
 
@@ -215,8 +216,12 @@ def test_output_never_leaves_table_bounds(order, rng):
     assert noise.range == (-1.0, 1.0)
     for values in (noise(_points(rng, 100000, 2)), noise.grid((257, 129))):
         assert values.min() >= -1.0 and values.max() <= 1.0
-    # Default range is the table's min and max.
-    assert stabnoise.TableNoise(table * 0.5).range == (float(table.min() * 0.5), float(table.max() * 0.5))
+    # Default range: the bounds the table declares, else (-1, 1) — never silently the table's extremes.
+    assert stabnoise.TableNoise(table * 0.5).range == stabnoise.DEFAULT_BOUNDS
+    declared = stabnoise.io.tables.LoadedTable(table * 0.5, (-0.5, 0.5), {}, None)
+    assert stabnoise.TableNoise(declared).range == (-0.5, 0.5)
+    with pytest.raises(stabnoise.InputError, match="outside bounds"):
+        stabnoise.TableNoise(table * 2)
 
 
 def test_periodicity_and_seamless_tiling(rng):
@@ -228,7 +233,7 @@ def test_periodicity_and_seamless_tiling(rng):
     image = noise.grid((48, 32))  # default scale: one period
     assert noise.period == (12, 8)
     # The sample one step past the last column equals the first column: the image tiles.
-    past_edge = noise.grid((48, 33), scale=(12 / 48, 8 / 32))
+    past_edge = noise.grid((48, 33), spacing=(12 / 48, 8 / 32))
     np.testing.assert_allclose(past_edge[:, 32], image[:, 0], atol=1e-12)
 
 
@@ -299,7 +304,7 @@ def test_same_seed_same_values():
 
 
 def test_wavelet_tile_is_band_limited_before_the_offset_fix(rng):
-    tile = wavelet_tile((32, 32), rng)
+    tile = wavelet_tile((32, 32), rng=rng)
     # The tile is N + shift(N) with N = R - R↓↑; X↓↑ of it is small but N itself satisfies N↓↑ ≈ 0 only
     # approximately (the filters are not exact projections), so check the energy ratio.
     assert np.sum(stabnoise.down_up(tile) ** 2) < 0.05 * np.sum(tile**2)
@@ -449,8 +454,8 @@ def test_bad_points_raise(points, match, rng):
     [
         ({"shape": (8,)}, "shape must be 2"),
         ({"shape": (8, 0)}, "shape must be 2"),
-        ({"shape": (8, 8), "scale": 0.0}, "scale must be > 0"),
-        ({"shape": (8, 8), "scale": (1.0, 2.0, 3.0)}, "scale must be a number or 2"),
+        ({"shape": (8, 8), "spacing": 0.0}, "spacing must be > 0"),
+        ({"shape": (8, 8), "spacing": (1.0, 2.0, 3.0)}, "spacing must be a number or 2"),
         ({"shape": (8, 8), "offset": np.nan}, "offset must be finite"),
         ({"shape": (8, 8), "offset": 2.0**55}, "grid reaches"),
         ({"shape": (8, 8), "dtype": np.int32}, "dtype must be"),

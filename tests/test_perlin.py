@@ -15,7 +15,7 @@ def _finite_difference(noise, points, h=1e-6):
 
 def test_improved_noise_reference_values():
     """Outputs of Perlin's reference Java ImprovedNoise (FACTS section 4), to 1e-12."""
-    noise = stabnoise.PerlinNoise()
+    noise = stabnoise.PerlinNoise(dim=3)
     assert float(noise([3.14, 42, 7])) == pytest.approx(0.13691995878400012, abs=1e-12)
     assert float(noise([-4.20, 10, 6])) == pytest.approx(0.14208000000000043, abs=1e-12)
 
@@ -39,7 +39,7 @@ def test_improved_gradients_are_the_cube_edges():
 @pytest.mark.parametrize("kind", ["improved", "classic"])
 @pytest.mark.parametrize("dim", [1, 2, 3])
 def test_zero_at_lattice_points_and_periodic(kind, dim, rng):
-    noise = stabnoise.PerlinNoise(5, kind=kind, dim=dim)
+    noise = stabnoise.PerlinNoise(rng=5, kind=kind, dim=dim)
     lattice = rng.integers(-600, 600, (300, dim)).astype(float)
     np.testing.assert_allclose(noise(lattice), 0.0, atol=1e-15)
     points = rng.uniform(-300, 300, (500, dim))
@@ -50,7 +50,7 @@ def test_zero_at_lattice_points_and_periodic(kind, dim, rng):
 @pytest.mark.parametrize("kind", ["improved", "classic"])
 @pytest.mark.parametrize("dim", [1, 2, 3])
 def test_gradient_matches_finite_differences(kind, dim, rng):
-    noise = stabnoise.PerlinNoise(None, kind=kind, dim=dim)
+    noise = stabnoise.PerlinNoise(kind=kind, dim=dim)
     points = rng.uniform(-50, 50, (300, dim))
     np.testing.assert_allclose(noise.gradient(points), _finite_difference(noise, points), atol=1e-6)
 
@@ -58,7 +58,7 @@ def test_gradient_matches_finite_differences(kind, dim, rng):
 @pytest.mark.parametrize("kind", ["improved", "classic"])
 @pytest.mark.parametrize("dim", [1, 2, 3])
 def test_range_bound_holds(kind, dim, rng):
-    noise = stabnoise.PerlinNoise(1, kind=kind, dim=dim)
+    noise = stabnoise.PerlinNoise(rng=1, kind=kind, dim=dim)
     values = noise(rng.uniform(0, 256, (200000, dim)))
     lo, hi = noise.range
     assert lo <= values.min() and values.max() <= hi
@@ -66,7 +66,7 @@ def test_range_bound_holds(kind, dim, rng):
 
 
 def test_improved_lower_dimensions_are_slices_of_3d(rng):
-    full = stabnoise.PerlinNoise()
+    full = stabnoise.PerlinNoise(dim=3)
     for dim in (1, 2):
         points = rng.uniform(-20, 20, (200, dim))
         padded = np.concatenate([points, np.zeros((200, 3 - dim))], axis=1)
@@ -90,9 +90,9 @@ def test_fade_bound_lemmas():
 
 def test_seed_changes_permutation_and_is_deterministic(rng):
     points = rng.uniform(-10, 10, (100, 3))
-    a, b = stabnoise.PerlinNoise(3)(points), stabnoise.PerlinNoise(3)(points)
+    a, b = stabnoise.PerlinNoise(dim=3, rng=3)(points), stabnoise.PerlinNoise(dim=3, rng=3)(points)
     assert a.tobytes() == b.tobytes()
-    assert not np.allclose(a, stabnoise.PerlinNoise(4)(points))
+    assert not np.allclose(a, stabnoise.PerlinNoise(dim=3, rng=4)(points))
 
 
 @pytest.mark.parametrize("dim", [1, 2, 3])
@@ -124,7 +124,7 @@ def test_table_gradient_noise_from_angles(rng):
 
 def test_grid_of_gradient_noise_equals_points(rng):
     noise = stabnoise.PerlinNoise(dim=2)
-    image = noise.grid((16, 8), scale=0.3, offset=(1.0, -2.0))
+    image = noise.grid((16, 8), spacing=0.3, offset=(1.0, -2.0))
     np.testing.assert_allclose(image[3, 5], noise([1.0 + 3 * 0.3, -2.0 + 5 * 0.3]), atol=1e-15)
 
 
@@ -140,4 +140,4 @@ def test_bad_input():
     with pytest.raises(stabnoise.InputError, match="fade must be one of"):
         stabnoise.TableGradientNoise([np.zeros(4)], fade="linear")
     with pytest.raises(stabnoise.InputError, match="NaN or infinite"):
-        stabnoise.PerlinNoise()([[np.nan, 0, 0]])
+        stabnoise.PerlinNoise(dim=3)([[np.nan, 0, 0]])

@@ -51,10 +51,10 @@ def test_whole_periods_tile_seamlessly(kind, tmp_path):
     source = {
         "value": lambda: stabnoise.ValueNoise((16, 16), rng=3),
         "wavelet": lambda: stabnoise.WaveletNoise((16, 16), rng=3),
-        "perlin": lambda: stabnoise.PerlinNoise(3, dim=2),
-        "perlin-classic": lambda: stabnoise.PerlinNoise(3, kind="classic", dim=2),
+        "perlin": lambda: stabnoise.PerlinNoise(rng=3, dim=2),
+        "perlin-classic": lambda: stabnoise.PerlinNoise(rng=3, kind="classic", dim=2),
     }[kind]()
-    wider = source.grid((65, 65), scale=step)
+    wider = source.grid((65, 65), spacing=step)
     np.testing.assert_allclose(wider[:64, :64], image, atol=1e-12)
     np.testing.assert_allclose(wider[:64, 64], image[:, 0], atol=1e-12)
     np.testing.assert_allclose(wider[64, :64], image[0, :], atol=1e-12)
@@ -82,7 +82,7 @@ def test_3d_volume_npy_and_png_stack(tmp_path):
 def test_turbulence_mode_and_scale(tmp_path):
     out = tmp_path / "t.npy"
     main(["render", "--kind", "perlin", "--size", "8x8", "--scale", "0.3", "--offset", "2", "--mode", "turbulence", "--octaves", "2", "-o", str(out)])
-    expected = stabnoise.FractalNoise(stabnoise.PerlinNoise(dim=2), mode="turbulence", octaves=2).grid((8, 8), scale=0.3, offset=2.0)
+    expected = stabnoise.FractalNoise(stabnoise.PerlinNoise(dim=2), mode="turbulence", octaves=2).grid((8, 8), spacing=0.3, offset=2.0)
     np.testing.assert_allclose(np.load(out), expected)
 
 
@@ -94,7 +94,7 @@ def test_turbulence_mode_and_scale(tmp_path):
         (["--kind", "perlin", "--size", "8", "-o", "x.png"], "1D"),
         (["--kind", "perlin", "--size", "8xA", "-o", "x.png"], "expected sizes"),
         (["--kind", "perlin", "--size", "8x8", "--octaves", "3", "-o", "x.png"], "--octaves needs"),
-        (["--kind", "perlin", "--size", "8x8", "--scale", "-1", "-o", "x.png"], "scale must be > 0"),
+        (["--kind", "perlin", "--size", "8x8", "--scale", "-1", "-o", "x.png"], "spacing must be > 0"),
         (["--kind", "wavelet", "--period", "9", "--size", "8x8", "-o", "x.png"], "even"),
         (["--kind", "perlin", "--size", "8x8", "--mode", "fbm", "--lacunarity", "0", "-o", "x.png"], "lacunarity"),
         (["missing.npy", "--size", "8x8", "-o", "x.png"], "does not exist"),

@@ -4,17 +4,29 @@ A Perlin-style noise interpolates a table of random numbers. stabnoise measures 
 three terms of Yoon & Lee's "Stabilized Noise" (Eurographics 2007) — uniformity (CS), periodicity (AC)
 and band limitation (BL) — and optimizes them.
 
-Data flows one way: ``filters`` → ``measures`` → ``stabilize`` → ``noise`` → analysis and export.
+Data flows one way: ``filters`` → ``measures`` → ``stabilize`` → ``noise`` → ``spectrum``/``analysis``/
+``report``/``figures`` and ``io`` (files and exports); ``defaults`` serves the shipped tables.
 """
 
-from ._validation import InputError
+from ._validation import DEFAULT_BOUNDS, InputError
 from ._version import __version__
 from .analysis import NoiseAnalysis, TableAnalysis, analyze_fields, analyze_noise, analyze_table
 from .defaults import default_table
 from .io.export import EXPORT_FORMATS, export_table
 from .filters import band_limit_projection, down_up, downsample, upsample
-from .measures import DEFAULT_BOUNDS, Measures, ac, autocorrelation, bl, chi_squared, cs, measure
-from .noise import FractalNoise, Noise, PerlinNoise, TableGradientNoise, TableNoise, ValueNoise, WaveletNoise, fbm, turbulence
+from .measures import Measures, ac, autocorrelation, bl, chi_squared, cs, measure
+from .noise import (
+    FractalNoise,
+    Noise,
+    PerlinNoise,
+    TableGradientNoise,
+    TableNoise,
+    ValueNoise,
+    WaveletNoise,
+    fbm,
+    make_noise,
+    turbulence,
+)
 from .report import Comparison, compare, write_report
 from .spectrum import PowerSpectrum, power_spectrum, radial_profile
 from .stabilize import PRESETS, Iterate, StabilizationResult, stabilize
@@ -54,6 +66,7 @@ __all__ = [
     "downsample",
     "export_table",
     "fbm",
+    "make_noise",
     "measure",
     "power_spectrum",
     "radial_profile",

@@ -11,17 +11,29 @@ import numbers
 import numpy as np
 
 __all__ = [
+    "DEFAULT_BOUNDS",
     "InputError",
     "as_generator",
     "as_table",
     "check_bounds",
     "check_choice",
+    "check_count",
+    "check_shape",
     "check_within_bounds",
     "describe",
+    "table_and_bounds",
 ]
 
 #: Table dimensions the measures, the optimizer and the noise support.
 SUPPORTED_DIMS = (1, 2, 3)
+
+#: Value bounds used when neither the call nor the table declares any: the range of stabnoise's
+#: default tables. This is the one meaning of ``bounds=None`` everywhere (measures, stabilizer, noise,
+#: export): the bounds the table declares (a loaded file's or a stabilization result's), else these.
+DEFAULT_BOUNDS = (-1.0, 1.0)
+
+#: Largest number of values a table or a grid may hold (2**31, an 8 GiB float32 array).
+MAX_SIZE = 2**31
 
 
 class InputError(ValueError):
@@ -133,3 +145,57 @@ def as_generator(rng, *, name: str = "rng") -> np.random.Generator:
     raise InputError(
         f"{name} must be None, an integer seed >= 0 or a numpy.random.Generator; got {describe(rng)}"
     )
+
+
+def table_and_bounds(table, bounds=None, *, name: str = "table", even: bool = True) -> tuple[np.ndarray, tuple[float, float]]:
+    """Split a table-like input into its checked array and its bounds.
+
+    `table` is an array or an object with ``.table`` and ``.bounds`` (a loaded table file, a
+    stabilization result). `bounds` given wins; else the declared bounds; else :data:`DEFAULT_BOUNDS`.
+    The values must lie within the bounds (they are never clamped).
+    """
+    declared = None
+    if hasattr(table, "table") and hasattr(table, "bounds"):
+        table, declared = table.table, table.bounds
+    if bounds is None:
+        bounds = declared if declared is not None else DEFAULT_BOUNDS
+    array = as_table(table, name=name, even=even)
+    checked = check_bounds(bounds)
+    return array, checked
+
+
+def check_count(value, *, name: str, minimum: int = 1, maximum: int | None = None) -> int:
+    """`value` as an int in ``[minimum, maximum]``; booleans and non-integers are refused."""
+    if isinstance(value, bool) or not isinstance(value, numbers.Integral):
+        raise InputError(f"{name} must be a whole number; got {describe(value)}")
+    if value < minimum or (maximum is not None and value > maximum):
+        allowed = f"from {minimum} to {maximum}" if maximum is not None else f"at least {minimum}"
+        raise InputError(f"{name} must be a whole number {allowed}; got {value!r}")
+    return int(value)
+
+
+def check_shape(shape, *, name: str = "shape", dims=SUPPORTED_DIMS, even: bool = False) -> tuple[int, ...]:
+    """`shape` (an int for one axis, or a sequence of ints) as a tuple with a supported number of axes.
+
+    Sizes must be positive (even and at least 2 with `even`, as the wavelet filters need), and the
+    total at most :data:`MAX_SIZE`.
+    """
+    if isinstance(shape, numbers.Integral) and not isinstance(shape, bool):
+        shape = (shape,)
+    try:
+        sizes = tuple(int(n) for n in shape)
+        ok = all(isinstance(n, numbers.Integral) and not isinstance(n, bool) for n in shape)
+    except (TypeError, ValueError):
+        ok = False
+    if ok:
+        ok = len(sizes) in dims and min(sizes) >= (2 if even else 1) and not (even and any(n % 2 for n in sizes))
+    if not ok:
+        need = "even integers >= 2" if even else "positive integers"
+        axes = f"{min(dims)} to {max(dims)}" if len(dims) > 1 else f"{dims[0]}"
+        raise InputError(f"{name} must be {axes} {need} (one per axis); got {describe(shape)}")
+    total = 1
+    for n in sizes:
+        total *= n
+    if total > MAX_SIZE:
+        raise InputError(f"{name} {sizes} has {total} values; at most {MAX_SIZE} are allowed")
+    return sizes

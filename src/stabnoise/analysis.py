@@ -30,15 +30,25 @@ import numpy as np
 import scipy.special
 
 from . import spectrum as _spectrum
-from ._validation import InputError, as_table, describe
+from ._validation import InputError, as_generator, as_table, check_count, describe
 from .measures import Measures, autocorrelation, measure
+from .noise.base import Noise
 
 __all__ = [
+    "Amplitude",
+    "AnalysisSetup",
+    "Anisotropy",
+    "BandLimitation",
     "DEFAULT_SIGMAS",
     "DEFAULT_SPACING",
     "DEFAULT_TILES",
     "DEFAULT_TILE_SIZE",
+    "LatticeArtefacts",
     "NoiseAnalysis",
+    "Periodicity",
+    "RadialSpectrum",
+    "Reproducibility",
+    "Stationarity",
     "TableAnalysis",
     "analyze_fields",
     "analyze_noise",
@@ -251,26 +261,166 @@ def analyze_table(table, *, periodic: bool = False, bounds=None, sigmas: float =
 # ---------------------------------------------------------------------------------------------- noise
 
 
-def _check_count(value, name: str, minimum: int) -> int:
-    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < minimum:
-        raise InputError(f"{name} must be a whole number of at least {minimum}; got {describe(value)}")
-    return int(value)
+@dataclasses.dataclass(frozen=True)
+class RadialSpectrum:
+    """The radially averaged power of the averaged periodogram (frequencies in cycles per unit)."""
+
+    frequency: list
+    power: list
+    tiles: int
+    window: str
+
+
+@dataclasses.dataclass(frozen=True)
+class BandLimitation:
+    """Shares of the energy below, inside and above the octave ``[low, high]`` (cycles per unit)."""
+
+    low: float
+    high: float
+    below: float
+    inside: float
+    above: float
+    outside: float
+
+
+@dataclasses.dataclass(frozen=True)
+class Anisotropy:
+    """Power per angular wedge over what an isotropic spectrum would put there, and their spread."""
+
+    value: float  # coefficient of variation of the wedges (:func:`stabnoise.spectrum.anisotropy`)
+    wedges: list
+
+
+@dataclasses.dataclass(frozen=True)
+class Amplitude:
+    """The distribution of the values: moments, distance to a Gaussian, histogram, use of the range."""
+
+    min: float
+    max: float
+    mean: float
+    variance: float
+    skewness: float
+    excess_kurtosis: float
+    gaussian_ks_distance: float
+    histogram: dict  # ``counts`` and ``edges``
+    range: list | None  # the declared range, if any
+    outside_range_fraction: float | None
+    range_used: float | None
+
+
+@dataclasses.dataclass(frozen=True)
+class Stationarity:
+    """Local statistics over blocks of each tile."""
+
+    block_samples: int
+    local_variance_cv: float  # coefficient of variation of the block variances
+    local_mean_spread: float  # spread of the block means over the overall standard deviation
+
+
+@dataclasses.dataclass(frozen=True)
+class Periodicity:
+    """Autocorrelation peaks of a field sampled once per cell, away from the noise's own correlation."""
+
+    field_samples: int
+    peak: float
+    peak_lag: list
+    peak_over_level: float
+    marked_fraction: float
+    declared_period: list | None
+    period_peak: float | None
+
+
+@dataclasses.dataclass(frozen=True)
+class LatticeArtefacts:
+    """Values at lattice points against values anywhere, and energy on the frequency axes."""
+
+    lattice_std_ratio: float
+    lattice_mean_abs: float
+    axis_energy_ratio: float
+
+
+@dataclasses.dataclass(frozen=True)
+class Reproducibility:
+    """Same seed, same bytes; another seed, other bytes (None when the noise has no seed)."""
+
+    same_seed_identical: bool
+    other_seed_differs: bool | None
+
+
+@dataclasses.dataclass(frozen=True)
+class AnalysisSetup:
+    """How a noise was sampled."""
+
+    dim: int
+    tiles: int
+    size: int
+    spacing: float
+    seed: int
+    seconds: float
+
+
+@dataclasses.dataclass(frozen=True)
+class NoiseAnalysis:
+    """Every property :func:`analyze_fields` / :func:`analyze_noise` measured.
+
+    Attributes
+    ----------
+    name : str
+    spectrum : PowerSpectrum
+        The averaged power spectrum (kept out of :meth:`as_dict`; its radial profile is `radial`).
+    sample : ndarray
+        The first tile, for pictures.
+    radial, band, anisotropy, axis_energy_ratio, amplitude, stationarity
+        What the tiles show (:func:`analyze_fields`).
+    periodicity, lattice, reproducibility, setup
+        What needs the noise function itself (:func:`analyze_noise`); None for plain fields.
+    """
+
+    name: str
+    spectrum: _spectrum.PowerSpectrum
+    sample: np.ndarray
+    radial: RadialSpectrum
+    band: BandLimitation
+    anisotropy: Anisotropy
+    axis_energy_ratio: float
+    amplitude: Amplitude
+    stationarity: Stationarity
+    periodicity: Periodicity | None = None
+    lattice: LatticeArtefacts | None = None
+    reproducibility: Reproducibility | None = None
+    setup: AnalysisSetup | None = None
+
+    def as_dict(self) -> dict:
+        """Every number as plain JSON-ready values (the radial profile under ``spectrum``)."""
+        out = {"name": self.name, "spectrum": dataclasses.asdict(self.radial)}
+        for field in dataclasses.fields(self)[4:]:
+            value = getattr(self, field.name)
+            if value is not None:
+                out[field.name] = dataclasses.asdict(value) if dataclasses.is_dataclass(value) else value
+        return out
 
 
 def _noise_dim(noise) -> int:
-    dim = getattr(noise, "dim", None)
-    if dim not in (2, 3):
+    if not isinstance(noise, Noise):
+        raise TypeError(f"noise analysis needs a stabnoise noise (a Noise); got {describe(noise)}")
+    if noise.dim not in (2, 3):
         raise InputError(
-            f"noise analysis needs a 2D or 3D noise (3D noise is analysed on 2D slices); got dim={dim!r}"
+            f"noise analysis needs a 2D or 3D noise (3D noise is analysed on 2D slices); got dim={noise.dim!r}"
         )
-    return dim
+    return noise.dim
+
+
+def root_seed(rng) -> int:
+    """The integer every sample is derived from: a seed as given, else one drawn from `rng`."""
+    if isinstance(rng, (int, np.integer)) and not isinstance(rng, bool) and rng >= 0:
+        return int(rng)
+    return int(as_generator(rng).integers(2**63))
 
 
 def _offset(noise, rng: np.random.Generator) -> np.ndarray:
     """A random sampling origin: anywhere in the period, or far out in an aperiodic noise."""
     dim = noise.dim
-    period = getattr(noise, "period", None)
-    span = np.asarray(period, dtype=np.float64) if period is not None else np.full(dim, APERIODIC_OFFSET_SPAN)
+    span = np.asarray(noise.period, dtype=np.float64) if noise.period is not None else np.full(dim, APERIODIC_OFFSET_SPAN)
     return rng.uniform(0.0, 1.0, dim) * np.broadcast_to(span, (dim,))
 
 
@@ -278,34 +428,34 @@ def _grid_slice(noise, size: int, spacing: float, offset) -> np.ndarray:
     """A size × size grid of samples in the plane of the first two axes (the others fixed at `offset`)."""
     dim = noise.dim
     shape = (size, size) + (1,) * (dim - 2)
-    values = noise.grid(shape, scale=(spacing,) * dim, offset=tuple(float(o) for o in offset))
+    values = noise.grid(shape, spacing=(spacing,) * dim, offset=tuple(float(o) for o in offset))
     return np.asarray(values, dtype=np.float64).reshape(size, size)
 
 
 def sample_tiles(make_noise, *, tiles: int = DEFAULT_TILES, size: int = DEFAULT_TILE_SIZE,
-                 spacing: float = DEFAULT_SPACING, seed: int = 0) -> np.ndarray:
+                 spacing: float = DEFAULT_SPACING, rng=0) -> np.ndarray:
     """Sample `tiles` independent square tiles of a noise.
 
     Parameters
     ----------
-    make_noise : callable ``seed -> noise``
-        Builds the noise for a seed. Tile ``t`` uses its own seed (spawned from `seed`) and a random
+    make_noise : callable ``rng -> Noise``
+        Builds the noise for a seed. Tile ``t`` uses its own seed (spawned from `rng`) and a random
         origin, so a seeded noise gives independent tiles; a noise that ignores the seed (one fixed
         table) gives tiles at independent random places of its period.
     tiles, size : int
         Number of tiles and samples per side.
     spacing : float
         Units between samples.
-    seed : int
-        Seeds the tile seeds and origins: the same `seed` gives the same samples.
+    rng : {int, None, numpy.random.Generator}
+        Seeds the tile seeds and origins: the same seed gives the same samples (default 0).
 
     Returns
     -------
     (tiles, size, size) ndarray of float64
     """
-    tiles = _check_count(tiles, "tiles", 1)
-    size = _check_count(size, "size", _spectrum.MIN_TILE_SIZE)
-    children = np.random.SeedSequence(seed).spawn(tiles)
+    tiles = check_count(tiles, name="tiles")
+    size = check_count(size, name="size", minimum=_spectrum.MIN_TILE_SIZE)
+    children = np.random.SeedSequence(root_seed(rng)).spawn(tiles)
     out = np.empty((tiles, size, size))
     for index, child in enumerate(children):
         tile_seed = int(child.generate_state(1)[0])
@@ -315,32 +465,7 @@ def sample_tiles(make_noise, *, tiles: int = DEFAULT_TILES, size: int = DEFAULT_
     return out
 
 
-@dataclasses.dataclass(frozen=True)
-class NoiseAnalysis:
-    """Every property :func:`analyze_fields` / :func:`analyze_noise` measured (dicts of plain numbers).
-
-    Attributes
-    ----------
-    name : str
-    spectrum : PowerSpectrum
-        The averaged power spectrum (kept out of :meth:`as_dict`; its radial profile is in it).
-    sample : ndarray
-        The first tile, for pictures.
-    numbers : dict
-        ``spectrum`` (radial profile), ``band``, ``anisotropy``, ``amplitude``, ``stationarity`` and, from
-        :func:`analyze_noise`, ``periodicity``, ``lattice``, ``reproducibility``, ``setup``.
-    """
-
-    name: str
-    spectrum: _spectrum.PowerSpectrum
-    sample: np.ndarray
-    numbers: dict
-
-    def as_dict(self) -> dict:
-        return {"name": self.name, **self.numbers}
-
-
-def _amplitude(values: np.ndarray, bounds) -> dict:
+def _amplitude(values: np.ndarray, bounds) -> Amplitude:
     values = values.ravel()
     mean, std = float(values.mean()), float(values.std())
     lo, hi = (float(values.min()), float(values.max())) if bounds is None else bounds
@@ -349,33 +474,32 @@ def _amplitude(values: np.ndarray, bounds) -> dict:
     import scipy.stats  # most of a second to import: only these statistics need it
 
     gaussian = float(scipy.stats.kstest(subsample, "norm", args=(mean, std)).statistic) if std > 0 else 1.0
-    out = {
-        "min": float(values.min()), "max": float(values.max()), "mean": mean, "variance": std * std,
-        "skewness": float(scipy.stats.skew(values)), "excess_kurtosis": float(scipy.stats.kurtosis(values)),
-        "gaussian_ks_distance": gaussian,
-        "histogram": {"counts": counts.astype(int).tolist(), "edges": edges.tolist()},
-        "range": None if bounds is None else [float(bounds[0]), float(bounds[1])],
-        "outside_range_fraction": None,
-    }
+    outside = used = None
     if bounds is not None:
-        outside = np.count_nonzero((values < bounds[0]) | (values > bounds[1]))
-        out["outside_range_fraction"] = float(outside) / values.size
-        out["range_used"] = float((values.max() - values.min()) / (bounds[1] - bounds[0]))
-    return out
+        outside = float(np.count_nonzero((values < bounds[0]) | (values > bounds[1]))) / values.size
+        used = float((values.max() - values.min()) / (bounds[1] - bounds[0]))
+    return Amplitude(
+        min=float(values.min()), max=float(values.max()), mean=mean, variance=std * std,
+        skewness=float(scipy.stats.skew(values)), excess_kurtosis=float(scipy.stats.kurtosis(values)),
+        gaussian_ks_distance=gaussian,
+        histogram={"counts": counts.astype(int).tolist(), "edges": edges.tolist()},
+        range=None if bounds is None else [float(bounds[0]), float(bounds[1])],
+        outside_range_fraction=outside, range_used=used,
+    )
 
 
-def _stationarity(fields: np.ndarray, blocks: int) -> dict:
+def _stationarity(fields: np.ndarray, blocks: int) -> Stationarity:
     tiles, size = fields.shape[0], fields.shape[1]
     side = size // blocks
     cut = fields[:, : side * blocks, : side * blocks].reshape(tiles, blocks, side, blocks, side)
     local_mean = cut.mean(axis=(2, 4))
     local_variance = cut.var(axis=(2, 4))
     std = float(fields.std())
-    return {
-        "block_samples": side,
-        "local_variance_cv": float(local_variance.std() / local_variance.mean()),
-        "local_mean_spread": float(local_mean.std() / std) if std > 0 else 0.0,
-    }
+    return Stationarity(
+        block_samples=side,
+        local_variance_cv=float(local_variance.std() / local_variance.mean()),
+        local_mean_spread=float(local_mean.std() / std) if std > 0 else 0.0,
+    )
 
 
 def analyze_fields(fields, *, spacing: float = DEFAULT_SPACING, band=(0.25, 0.5), bounds=None,
@@ -402,34 +526,33 @@ def analyze_fields(fields, *, spacing: float = DEFAULT_SPACING, band=(0.25, 0.5)
     Returns
     -------
     NoiseAnalysis
-        With ``numbers``: ``spectrum`` (radial ``frequency``/``power``), ``band`` (below, inside, above,
-        outside), ``anisotropy`` (``value`` and ``wedges``), ``axis_energy_ratio``, ``amplitude`` (min,
-        max, mean, variance, skewness, excess kurtosis, Kolmogorov-Smirnov distance to the Gaussian of the
-        same mean and variance, histogram, fraction outside `bounds`) and ``stationarity`` (coefficient of
-        variation of the block variances, spread of the block means over the overall standard deviation).
+        With the radial profile, the band fractions, the anisotropy (:func:`stabnoise.spectrum.anisotropy`
+        and its wedges), the axis energy ratio, the amplitude distribution (moments,
+        Kolmogorov-Smirnov distance to the Gaussian of the same mean and variance, histogram, fraction
+        outside `bounds`) and the stationarity; the properties that need the noise itself are None.
     """
     array = np.asarray(fields)
     if array.ndim != 3 or array.shape[1] != array.shape[2]:
         raise InputError(f"fields must be square tiles of shape (tiles, n, n); got {describe(array)}")
-    blocks = _check_count(blocks, "blocks", 2)
+    blocks = check_count(blocks, name="blocks", minimum=2)
     if array.shape[1] // blocks < 2:
         raise InputError(f"blocks={blocks} leaves fewer than 2 samples per block in tiles of side {array.shape[1]}")
     power = _spectrum.power_spectrum(array, spacing=spacing, window=window)
     frequency, radial, _ = _spectrum.radial_profile(power)
-    wedges = _spectrum.wedge_power(power)
-    numbers = {
-        "spectrum": {"frequency": frequency.tolist(), "power": radial.tolist(), "tiles": power.tiles,
-                     "window": power.window},
-        "band": {"low": float(band[0]), "high": float(band[1]), **_spectrum.band_fractions(power, band)},
-        "anisotropy": {"value": float(np.std(wedges) / np.mean(wedges)), "wedges": wedges.tolist()},
-        "axis_energy_ratio": _spectrum.axis_energy_ratio(power),
-        "amplitude": _amplitude(np.asarray(array, dtype=np.float64), bounds),
-        "stationarity": _stationarity(np.asarray(array, dtype=np.float64), blocks),
-    }
-    return NoiseAnalysis(name=name, spectrum=power, sample=np.asarray(array[0], dtype=np.float64), numbers=numbers)
+    values = np.asarray(array, dtype=np.float64)
+    return NoiseAnalysis(
+        name=name, spectrum=power, sample=values[0],
+        radial=RadialSpectrum(frequency=frequency.tolist(), power=radial.tolist(), tiles=power.tiles,
+                              window=power.window),
+        band=BandLimitation(low=float(band[0]), high=float(band[1]), **_spectrum.band_fractions(power, band)),
+        anisotropy=Anisotropy(value=_spectrum.anisotropy(power), wedges=_spectrum.wedge_power(power).tolist()),
+        axis_energy_ratio=_spectrum.axis_energy_ratio(power),
+        amplitude=_amplitude(values, bounds),
+        stationarity=_stationarity(values, blocks),
+    )
 
 
-def _periodicity(noise, size: int, rng: np.random.Generator) -> dict:
+def _periodicity(noise, size: int, rng: np.random.Generator) -> Periodicity:
     """Autocorrelation peaks of a field sampled once per cell, away from the noise's own correlation.
 
     Lags at whole numbers of the declared period (the documented tiling) are reported apart, as
@@ -444,7 +567,7 @@ def _periodicity(noise, size: int, rng: np.random.Generator) -> dict:
     distance = np.maximum(np.abs(k0), np.abs(k1))
     near = distance < CORRELATION_RADIUS
     candidates = (~near) & (distance <= size // 2)
-    period = getattr(noise, "period", None)
+    period = noise.period
     tiling = np.zeros(k0.shape, dtype=bool)
     if period is not None:  # the documented tiling: lags near a whole number of periods on both axes
         tiling = np.ones(k0.shape, dtype=bool)
@@ -456,18 +579,19 @@ def _periodicity(noise, size: int, rng: np.random.Generator) -> dict:
     level = DEFAULT_SIGMAS * np.sqrt(np.sum(r[near] ** 2) / pairs)
     excess = np.where(candidates, np.abs(r) / level, 0.0)
     at = np.unravel_index(int(np.argmax(excess)), excess.shape)
-    return {
-        "field_samples": size,
-        "peak": float(np.abs(r[at])),
-        "peak_lag": [int(k0[at]), int(k1[at])],
-        "peak_over_level": float(excess[at]),
-        "marked_fraction": float(np.count_nonzero(excess > 1.0)) / int(np.count_nonzero(candidates)),
-        "declared_period": None if period is None else [float(p) for p in period],
-        "period_peak": float(np.abs(r[tiling & (distance <= size // 2)]).max()) if np.any(tiling & (distance <= size // 2)) else None,
-    }
+    at_period = tiling & (distance <= size // 2)
+    return Periodicity(
+        field_samples=size,
+        peak=float(np.abs(r[at])),
+        peak_lag=[int(k0[at]), int(k1[at])],
+        peak_over_level=float(excess[at]),
+        marked_fraction=float(np.count_nonzero(excess > 1.0)) / int(np.count_nonzero(candidates)),
+        declared_period=None if period is None else [float(p) for p in period],
+        period_peak=float(np.abs(r[at_period]).max()) if np.any(at_period) else None,
+    )
 
 
-def _lattice(noise, rng: np.random.Generator, spectrum: _spectrum.PowerSpectrum) -> dict:
+def _lattice(noise, rng: np.random.Generator, spectrum: _spectrum.PowerSpectrum) -> LatticeArtefacts:
     dim = noise.dim
     origin = np.floor(_offset(noise, rng))
     integer = origin + rng.integers(0, 256, (LATTICE_POINTS, dim))
@@ -475,30 +599,29 @@ def _lattice(noise, rng: np.random.Generator, spectrum: _spectrum.PowerSpectrum)
     at_lattice = np.asarray(noise(integer.astype(np.float64)), dtype=np.float64)
     at_random = np.asarray(noise(anywhere), dtype=np.float64)
     spread = float(at_random.std())
-    return {
-        "lattice_std_ratio": float(at_lattice.std()) / spread if spread > 0 else float("nan"),
-        "lattice_mean_abs": float(np.mean(np.abs(at_lattice))),
-        "axis_energy_ratio": _spectrum.axis_energy_ratio(spectrum),
-    }
+    return LatticeArtefacts(
+        lattice_std_ratio=float(at_lattice.std()) / spread if spread > 0 else float("nan"),
+        lattice_mean_abs=float(np.mean(np.abs(at_lattice))),
+        axis_energy_ratio=_spectrum.axis_energy_ratio(spectrum),
+    )
 
 
 def analyze_noise(make_noise, *, name: str = "noise", tiles: int = DEFAULT_TILES,
-                  size: int = DEFAULT_TILE_SIZE, spacing: float = DEFAULT_SPACING, seed: int = 0,
+                  size: int = DEFAULT_TILE_SIZE, spacing: float = DEFAULT_SPACING, rng=0,
                   band=(0.25, 0.5), periodicity_size: int = DEFAULT_PERIODICITY_SIZE,
                   seeded: bool = True) -> NoiseAnalysis:
     """Measure every property of section 1 of the paper on a noise.
 
     Parameters
     ----------
-    make_noise : callable ``seed -> noise``
-        Builds the noise (an object with ``__call__(points)``, ``.grid``, ``.dim``, ``.range``,
-        ``.period``) for a seed; see :func:`sample_tiles`.
+    make_noise : callable ``seed -> Noise``
+        Builds the noise for a seed; see :func:`sample_tiles`.
     name : str
         Label (the noise kind).
     tiles, size, spacing : int, int, float
         Tiles averaged for the spectrum, their side in samples, and units between samples.
-    seed : int
-        Same seed, same numbers.
+    rng : {int, None, numpy.random.Generator}
+        Seed of every sample (default 0): same seed, same numbers.
     band : (float, float)
         The octave in cycles per unit; the default is that of one lattice cell per unit.
     periodicity_size : int
@@ -509,7 +632,7 @@ def analyze_noise(make_noise, *, name: str = "noise", tiles: int = DEFAULT_TILES
     Returns
     -------
     NoiseAnalysis
-        The numbers of :func:`analyze_fields` plus ``periodicity`` (largest autocorrelation beyond the
+        The properties of :func:`analyze_fields` plus ``periodicity`` (largest autocorrelation beyond the
         correlation radius and away from multiples of the declared period, its lag in cells, its ratio
         to the 3σ sampling level; the declared period and the correlation at it),
         ``lattice`` (standard deviation at lattice points over that anywhere — 0 for noise that is
@@ -518,29 +641,30 @@ def analyze_noise(make_noise, *, name: str = "noise", tiles: int = DEFAULT_TILES
         gives different ones) and ``setup``.
     """
     start = time.perf_counter()
-    periodicity_size = _check_count(periodicity_size, "periodicity_size", 4 * CORRELATION_RADIUS)
+    periodicity_size = check_count(periodicity_size, name="periodicity_size", minimum=4 * CORRELATION_RADIUS)
     if periodicity_size % 2:
         raise InputError(f"periodicity_size must be even; got {periodicity_size}")
     if tiles < _spectrum.MIN_TILES_WARNING:
         warnings.warn(f"tiles={tiles} gives a noisy spectrum; use at least {_spectrum.MIN_TILES_WARNING}",
                       stacklevel=2)
-    fields = sample_tiles(make_noise, tiles=tiles, size=size, spacing=spacing, seed=seed)
+    seed = root_seed(rng)
+    fields = sample_tiles(make_noise, tiles=tiles, size=size, spacing=spacing, rng=seed)
     noise = make_noise(seed)
     dim = _noise_dim(noise)
-    bounds = getattr(noise, "range", None)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # the tile count was already warned about above
-        result = analyze_fields(fields, spacing=spacing, band=band, bounds=bounds, name=name)
-    rng = np.random.default_rng(np.random.SeedSequence([seed, 1]))
-    again = sample_tiles(make_noise, tiles=1, size=size, spacing=spacing, seed=seed)
-    other = sample_tiles(make_noise, tiles=1, size=size, spacing=spacing, seed=seed + 1)
-    numbers = dict(result.numbers)
-    numbers["periodicity"] = _periodicity(noise, periodicity_size, rng)
-    numbers["lattice"] = _lattice(noise, rng, result.spectrum)
-    numbers["reproducibility"] = {
-        "same_seed_identical": bool(again[0].tobytes() == fields[0].tobytes()),
-        "other_seed_differs": bool(other[0].tobytes() != fields[0].tobytes()) if seeded else None,
-    }
-    numbers["setup"] = {"dim": dim, "tiles": tiles, "size": size, "spacing": float(spacing), "seed": seed,
-                        "seconds": time.perf_counter() - start}
-    return NoiseAnalysis(name=name, spectrum=result.spectrum, sample=result.sample, numbers=numbers)
+        result = analyze_fields(fields, spacing=spacing, band=band, bounds=noise.range, name=name)
+    generator = np.random.default_rng(np.random.SeedSequence([seed, 1]))
+    again = sample_tiles(make_noise, tiles=1, size=size, spacing=spacing, rng=seed)
+    other = sample_tiles(make_noise, tiles=1, size=size, spacing=spacing, rng=seed + 1)
+    return dataclasses.replace(
+        result,
+        periodicity=_periodicity(noise, periodicity_size, generator),
+        lattice=_lattice(noise, generator, result.spectrum),
+        reproducibility=Reproducibility(
+            same_seed_identical=bool(again[0].tobytes() == fields[0].tobytes()),
+            other_seed_differs=bool(other[0].tobytes() != fields[0].tobytes()) if seeded else None,
+        ),
+        setup=AnalysisSetup(dim=dim, tiles=tiles, size=size, spacing=float(spacing), seed=seed,
+                            seconds=time.perf_counter() - start),
+    )

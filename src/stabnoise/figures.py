@@ -218,10 +218,10 @@ def spectra_figure(analyses, path, *, overwrite: bool = False) -> Path:
     for ax, analysis, log in zip(axes, analyses, logs):
         f0, f1 = analysis.spectrum.frequencies
         ax.imshow(log, cmap="magma", vmin=-6, vmax=0, extent=(f1[0], f1[-1], f0[-1], f0[0]))
-        low, high = analysis.numbers["band"]["low"], analysis.numbers["band"]["high"]
+        low, high = analysis.band.low, analysis.band.high
         for edge in (low, high):
             ax.plot([-edge, edge, edge, -edge, -edge], [-edge, -edge, edge, edge, -edge], color="cyan", lw=0.6)
-        ax.set_title(f"{analysis.name}\noutside band {analysis.numbers['band']['outside']:.1%}", fontsize=9)
+        ax.set_title(f"{analysis.name}\noutside band {analysis.band.outside:.1%}", fontsize=9)
         ax.set_xlabel("cycles per unit", fontsize=8)
     return _save(figure, path, overwrite)
 
@@ -232,11 +232,11 @@ def radial_figure(analyses, path, *, overwrite: bool = False) -> Path:
     figure = _figure((2 * PANEL_PIXELS, PANEL_PIXELS + PANEL_PIXELS // 2))
     ax = figure.subplots()
     for analysis in analyses:
-        frequency = np.asarray(analysis.numbers["spectrum"]["frequency"])
-        power = np.asarray(analysis.numbers["spectrum"]["power"])
+        frequency = np.asarray(analysis.radial.frequency)
+        power = np.asarray(analysis.radial.power)
         ax.semilogy(frequency[1:], np.maximum(power[1:] / power.max(), 1e-12), lw=1, label=analysis.name)
-    band = analyses[0].numbers["band"]
-    ax.axvspan(band["low"], band["high"], color="0.85", zorder=0, label="octave")
+    band = analyses[0].band
+    ax.axvspan(band.low, band.high, color="0.85", zorder=0, label="octave")
     ax.set_ylim(1e-8, 2)
     ax.set_xlabel("frequency (cycles per unit)")
     ax.set_ylabel("power / peak")
@@ -249,17 +249,17 @@ def histogram_figure(analyses, path, *, overwrite: bool = False) -> Path:
     analyses = _check_analyses(analyses)
     figure, axes = _panels(len(analyses))
     for ax, analysis in zip(axes, analyses):
-        amplitude = analysis.numbers["amplitude"]
-        counts = np.asarray(amplitude["histogram"]["counts"], dtype=np.float64)
-        edges = np.asarray(amplitude["histogram"]["edges"])
+        amplitude = analysis.amplitude
+        counts = np.asarray(amplitude.histogram["counts"], dtype=np.float64)
+        edges = np.asarray(amplitude.histogram["edges"])
         density = counts / max(counts.sum(), 1) / np.diff(edges)
         ax.stairs(density, edges, fill=True, color="0.6")
         x = np.linspace(edges[0], edges[-1], 200)
-        std = math.sqrt(amplitude["variance"]) or 1.0
-        ax.plot(x, np.exp(-0.5 * ((x - amplitude["mean"]) / std) ** 2) / (std * math.sqrt(2 * math.pi)), "r-", lw=1)
-        for bound in amplitude["range"] or ():
+        std = math.sqrt(amplitude.variance) or 1.0
+        ax.plot(x, np.exp(-0.5 * ((x - amplitude.mean) / std) ** 2) / (std * math.sqrt(2 * math.pi)), "r-", lw=1)
+        for bound in amplitude.range or ():
             ax.axvline(bound, color="blue", lw=0.8, ls="--")
-        ax.set_title(f"{analysis.name}\nvar {amplitude['variance']:.3g}, KS {amplitude['gaussian_ks_distance']:.3f}",
+        ax.set_title(f"{analysis.name}\nvar {amplitude.variance:.3g}, KS {amplitude.gaussian_ks_distance:.3f}",
                      fontsize=9)
     return _save(figure, path, overwrite)
 
@@ -270,8 +270,7 @@ def samples_figure(analyses, path, *, overwrite: bool = False) -> Path:
     figure, axes = _panels(len(analyses))
     for ax, analysis in zip(axes, analyses):
         ax.imshow(analysis.sample, cmap="gray", interpolation="nearest")
-        setup = analysis.numbers.get("setup", {})
-        spacing = setup.get("spacing", analysis.spectrum.spacing)
+        spacing = analysis.setup.spacing if analysis.setup is not None else analysis.spectrum.spacing
         ax.set_title(f"{analysis.name}\n{analysis.sample.shape[0] * spacing:g} units wide", fontsize=9)
         ax.set_xticks([])
         ax.set_yticks([])

@@ -32,7 +32,7 @@ import scipy.fft
 import scipy.special
 
 from . import filters
-from ._validation import InputError, as_table, check_bounds, check_within_bounds
+from ._validation import DEFAULT_BOUNDS, InputError, as_table, check_bounds, check_within_bounds
 
 __all__ = [
     "DEFAULT_AC_SMOOTHING",
@@ -51,9 +51,6 @@ __all__ = [
     "measure",
     "soft_bucket_counts",
 ]
-
-#: Value range of stabnoise's default tables, used when neither the call nor the table gives bounds.
-DEFAULT_BOUNDS = (-1.0, 1.0)
 
 #: Default ε of the smoothed absolute value ``sqrt(r² + ε²) - ε`` used by ``ac(..., gradient=True)``.
 #: Each |autocorrelation| moves by at most ε, and a lag with ``|r| >> ε`` keeps its exact slope ±1.

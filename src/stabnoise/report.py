@@ -22,30 +22,30 @@ import numpy as np
 from . import analysis
 from ._validation import InputError, as_table
 from ._version import __version__
-from .noise import PerlinNoise, TableGradientNoise, TableNoise, ValueNoise, WaveletNoise
+from .noise.registry import KINDS, make_noise, table_noise
 from .io.files import atomic_write
 
 __all__ = [
     "BASELINE_KINDS", "PROPERTIES", "Comparison", "compare", "noise_factory", "prepare_output_dir", "write_report",
 ]
 
-#: Noise kinds that need no table, with what they are.
-BASELINE_KINDS = {
-    "value": "value noise: quadratic B-spline of a uniform random 128×128 table (the paper's before)",
-    "wavelet": "wavelet noise (Cook & DeRose 2005), 128×128 tile",
-    "perlin": "Perlin's improved noise (2002)",
-    "perlin-classic": "Perlin's classic noise (1985)",
+#: Noise kinds that need no table (:data:`stabnoise.noise.KINDS`), with what they are.
+BASELINE_KINDS = {name: kind.description for name, kind in KINDS.items()}
+#: Rows made from the user's table and its stabilized version: the registry's table kind
+#: (:data:`stabnoise.noise.TABLE_KINDS`) and the table it is fed with.
+TABLE_ROWS = {
+    "table": ("table", "table"),
+    "stabilized": ("table", "stabilized"),
+    "table-gradient": ("table-gradient", "table"),
+    "stabilized-gradient": ("table-gradient", "stabilized"),
 }
-#: Kinds made from the user's table and its stabilized version: B-spline (value) noise of each, and
-#: gradient noise whose lattice gradient angles come from each (2D tables).
+#: What each table row is.
 TABLE_KINDS = {
     "table": "quadratic B-spline of the given table",
     "stabilized": "the given table, stabilized",
     "table-gradient": "gradient noise with lattice gradient angles from the given 2D table",
     "stabilized-gradient": "gradient noise with lattice gradient angles from the stabilized table",
 }
-#: Which table each table kind is made from.
-TABLE_SOURCES = {"table": "table", "stabilized": "stabilized", "table-gradient": "table", "stabilized-gradient": "stabilized"}
 #: Pairs compared in the findings: before and after stabilization, for each mechanism.
 STABILIZED_PAIRS = (("table", "stabilized", "Noise"), ("table-gradient", "stabilized-gradient", "Gradient noise"))
 
@@ -59,89 +59,79 @@ class Property:
 
     label: str
     ideal: str
-    number: object  # numbers dict -> float (the score compared; lower is better)
-    text: object  # numbers dict -> str
+    number: object  # NoiseAnalysis -> float (the score compared; lower is better)
+    text: object  # NoiseAnalysis -> str
 
 
 def _periodicity_text(n):
-    p = n["periodicity"]
-    return f"{p['peak']:.3f} at {tuple(p['peak_lag'])} ({p['peak_over_level']:.1f}× 3σ)"
+    p = n.periodicity
+    return f"{p.peak:.3f} at {tuple(p.peak_lag)} ({p.peak_over_level:.1f}× 3σ)"
 
 
 #: The properties of the paper's section 1, each scored so that lower is better.
 PROPERTIES = {
     "reproducible": Property(
         "reproducible", "same seed, same bytes",
-        lambda n: 0.0 if n["reproducibility"]["same_seed_identical"] else 1.0,
-        lambda n: "yes" if n["reproducibility"]["same_seed_identical"] else "NO",
+        lambda n: 0.0 if n.reproducibility.same_seed_identical else 1.0,
+        lambda n: "yes" if n.reproducibility.same_seed_identical else "NO",
     ),
     "bounded": Property(
         "bounded", "no sample outside the documented range",
-        lambda n: n["amplitude"]["outside_range_fraction"] if n["amplitude"]["range"] else math.nan,
-        lambda n: (f"{n['amplitude']['outside_range_fraction']:.2%} out, uses {n['amplitude']['range_used']:.0%}"
-                   if n["amplitude"]["range"] else "no range declared"),
+        lambda n: n.amplitude.outside_range_fraction if n.amplitude.range else math.nan,
+        lambda n: (f"{n.amplitude.outside_range_fraction:.2%} out, uses {n.amplitude.range_used:.0%}"
+                   if n.amplitude.range else "no range declared"),
     ),
     "band_limited": Property(
         "band-limited", "no energy outside the octave [1/4, 1/2]",
-        lambda n: n["band"]["outside"],
-        lambda n: f"{n['band']['outside']:.1%} outside ({n['band']['below']:.1%} below)",
+        lambda n: n.band.outside,
+        lambda n: f"{n.band.outside:.1%} outside ({n.band.below:.1%} below)",
     ),
     "non_periodic": Property(
         "non-periodic", "no autocorrelation peak beyond the 3σ level",
-        lambda n: n["periodicity"]["peak_over_level"], _periodicity_text,
+        lambda n: n.periodicity.peak_over_level, _periodicity_text,
     ),
     "stationary": Property(
         "stationary", "equal local variance everywhere",
-        lambda n: n["stationarity"]["local_variance_cv"],
-        lambda n: f"CV {n['stationarity']['local_variance_cv']:.3f}",
+        lambda n: n.stationarity.local_variance_cv,
+        lambda n: f"CV {n.stationarity.local_variance_cv:.3f}",
     ),
     "isotropic": Property(
         "isotropic", "equal power in every direction",
-        lambda n: n["anisotropy"]["value"], lambda n: f"{n['anisotropy']['value']:.3f}",
+        lambda n: n.anisotropy.value, lambda n: f"{n.anisotropy.value:.3f}",
     ),
     "lattice": Property(
         "lattice-free", "lattice points like any other (std ratio 1, axis energy 1)",
-        lambda n: abs(math.log(max(n["lattice"]["lattice_std_ratio"], 1e-12)))
-        + abs(math.log(max(n["lattice"]["axis_energy_ratio"], 1e-12))),
-        lambda n: f"std {n['lattice']['lattice_std_ratio']:.2f}, axes {n['lattice']['axis_energy_ratio']:.2f}",
+        lambda n: abs(math.log(max(n.lattice.lattice_std_ratio, 1e-12)))
+        + abs(math.log(max(n.lattice.axis_energy_ratio, 1e-12))),
+        lambda n: f"std {n.lattice.lattice_std_ratio:.2f}, axes {n.lattice.axis_energy_ratio:.2f}",
     ),
 }
 
 
-def noise_factory(kind: str, *, table=None):
+def noise_factory(kind: str, *, table=None, bounds=None):
     """A ``seed -> noise`` builder for a kind, and whether the noise depends on the seed.
 
     Parameters
     ----------
     kind : str
-        One of :data:`BASELINE_KINDS`, or ``"table"`` with `table` given.
+        One of :data:`BASELINE_KINDS` (2D, a 128 x 128 table for the table-based ones), or a table
+        kind of :data:`stabnoise.noise.TABLE_KINDS` with `table` given.
     table : ndarray, optional
-        The table of the ``"table"`` (and ``"stabilized"``) kinds.
+        The table of a table kind.
+    bounds : (float, float), optional
+        Its value bounds (default: declared, else (-1, 1)).
 
     Returns
     -------
     (callable, bool)
     """
-    shape = (BASELINE_TABLE_SIZE, BASELINE_TABLE_SIZE)
-    if kind == "value":
-        return (lambda seed: ValueNoise(shape, rng=seed)), True
-    if kind == "wavelet":
-        return (lambda seed: WaveletNoise(shape, rng=seed)), True
-    if kind in ("perlin", "perlin-classic"):
-        flavour = "improved" if kind == "perlin" else "classic"
-        return (lambda seed: PerlinNoise(seed, kind=flavour)), True
-    if kind in TABLE_KINDS:
-        if table is None:
-            raise InputError(f"noise kind {kind!r} needs a TABLE")
-        if kind.endswith("-gradient"):
-            if np.ndim(table) != 2:
-                raise InputError(f"noise kind {kind!r} needs a 2D table; got {np.ndim(table)} dimensions")
-            fixed = TableGradientNoise.from_angles(table)
-        else:
-            fixed = TableNoise(table)
-        return (lambda seed: fixed), False
-    choices = ", ".join(map(repr, [*BASELINE_KINDS, *TABLE_KINDS]))
-    raise InputError(f"unknown noise kind {kind!r}; choose from {choices}")
+    if kind in KINDS:
+        return (lambda seed: make_noise(kind, dim=2, rng=seed)), True
+    if table is None:
+        choices = ", ".join(map(repr, [*BASELINE_KINDS, *TABLE_KINDS]))
+        raise InputError(f"unknown noise kind {kind!r}; choose from {choices}")
+    fixed = table_noise(kind, table, bounds=bounds)
+    return (lambda seed: fixed), False
 
 
 @dataclasses.dataclass(frozen=True)
@@ -166,12 +156,12 @@ class Comparison:
                 lines.append(f"Table {label}: {old:.4g} before, {new:.4g} after — {_verdict(old, new)}.")
         for plain, stabilized, mechanism in STABILIZED_PAIRS:
             if plain in self.noises and stabilized in self.noises:
-                old, new = self.noises[plain].numbers, self.noises[stabilized].numbers
+                old, new = self.noises[plain], self.noises[stabilized]
                 for key, prop in PROPERTIES.items():
                     verdict = _verdict(prop.number(old), prop.number(new))
                     lines.append(f"{mechanism} {prop.label}: stabilized {prop.text(new)} vs table {prop.text(old)} — {verdict}.")
         for key, prop in PROPERTIES.items():
-            scores = {name: prop.number(result.numbers) for name, result in self.noises.items()}
+            scores = {name: prop.number(result) for name, result in self.noises.items()}
             scores = {name: s for name, s in scores.items() if not math.isnan(s)}
             if len(scores) > 1 and key != "reproducible":
                 best = min(scores, key=scores.get)
@@ -201,7 +191,7 @@ def _verdict(old: float, new: float) -> str:
 
 def compare(kinds=(), *, table=None, stabilized=None, periodic: bool = True, bounds=None,
             tiles: int = analysis.DEFAULT_TILES, size: int = analysis.DEFAULT_TILE_SIZE,
-            spacing: float = analysis.DEFAULT_SPACING, seed: int = 0, progress=None) -> Comparison:
+            spacing: float = analysis.DEFAULT_SPACING, rng=0, progress=None) -> Comparison:
     """Analyse a table (before and after) and noise kinds with the same settings.
 
     Parameters
@@ -215,7 +205,7 @@ def compare(kinds=(), *, table=None, stabilized=None, periodic: bool = True, bou
         Circular (True, tiles that wrap) or zero-padded (False, the paper's) autocorrelation for the tables.
     bounds : (float, float), optional
         Value bounds of the tables.
-    tiles, size, spacing, seed
+    tiles, size, spacing, rng
         Sampling of every noise (see :func:`stabnoise.analysis.analyze_noise`).
     progress : callable ``str -> None``, optional
         Told the name of each step as it starts.
@@ -226,10 +216,11 @@ def compare(kinds=(), *, table=None, stabilized=None, periodic: bool = True, bou
     """
     kinds = list(dict.fromkeys(kinds))
     for kind in kinds:  # fail before any long work: unknown kinds, or kinds this version lacks
-        if kind not in TABLE_KINDS:
+        if kind not in TABLE_ROWS:
             noise_factory(kind)
     if not kinds and table is None:
         raise InputError("nothing to analyse: give a table and/or noise kinds")
+    seed = analysis.root_seed(rng)  # one seed for every kind, recorded in the settings
     tables = {"table": table, "stabilized": stabilized}
     before = after = None
     if table is not None:
@@ -240,14 +231,19 @@ def compare(kinds=(), *, table=None, stabilized=None, periodic: bool = True, bou
     for kind in kinds:
         if progress:
             progress(kind)
-        source = tables.get(TABLE_SOURCES.get(kind))
-        if kind in TABLE_KINDS and source is None:
-            raise InputError(f"noise kind {kind!r} needs {'a TABLE' if TABLE_SOURCES[kind] == 'table' else 'a stabilized table'}")
-        if source is not None and as_table(source).ndim == 1:
-            raise InputError(f"noise kind {kind!r}: a 1D table makes 1D noise; noise analysis needs 2D or 3D")
-        make, seeded = noise_factory(kind, table=None if source is None else as_table(source))
+        registry_kind, role = TABLE_ROWS.get(kind, (kind, None))
+        source = tables.get(role)
+        if role is not None and source is None:
+            raise InputError(f"noise kind {kind!r} needs {'a TABLE' if role == 'table' else 'a stabilized table'}")
+        if source is not None:
+            ndim = as_table(getattr(source, "table", source)).ndim
+            if ndim == 1:
+                raise InputError(f"noise kind {kind!r}: a 1D table makes 1D noise; noise analysis needs 2D or 3D")
+            if registry_kind == "table-gradient" and ndim != 2:
+                raise InputError(f"noise kind {kind!r} needs a 2D table; got {ndim} dimensions")
+        make, seeded = noise_factory(registry_kind, table=source, bounds=bounds)
         noises[kind] = analysis.analyze_noise(make, name=kind, tiles=tiles, size=size, spacing=spacing,
-                                              seed=seed, seeded=seeded)
+                                              rng=seed, seeded=seeded)
     settings = {"kinds": kinds, "periodic": bool(periodic), "tiles": tiles, "size": size, "spacing": spacing,
                 "seed": seed, "table_shape": None if table is None else list(np.shape(table))}
     return Comparison(before=before, after=after, noises=noises, settings=settings)
@@ -269,9 +265,8 @@ def _markdown(comparison: Comparison, figures: dict) -> str:
         lines += ["## Noise kinds", "", "| kind | " + " | ".join(p.label for p in PROPERTIES.values())
                   + " | variance |", "|---" * (len(PROPERTIES) + 2) + "|"]
         for name, result in comparison.noises.items():
-            n = result.numbers
-            cells = [prop.text(n) for prop in PROPERTIES.values()]
-            lines.append(f"| {name} | " + " | ".join(cells) + f" | {n['amplitude']['variance']:.4g} |")
+            cells = [prop.text(result) for prop in PROPERTIES.values()]
+            lines.append(f"| {name} | " + " | ".join(cells) + f" | {result.amplitude.variance:.4g} |")
         lines += ["", "Ideal: " + "; ".join(f"{p.label}: {p.ideal}" for p in PROPERTIES.values()) + ".", ""]
     lines += ["## What the numbers show", ""] + [f"- {line}" for line in comparison.findings()] + [""]
     for title, name in figures.items():

@@ -78,7 +78,7 @@ def command(table, kinds, stabilized_path, output_dir, tiles, size, seed, period
         kinds = own + [k for k in kinds if k not in TABLE_KINDS]
     comparison = compare(
         kinds, table=None if loaded is None else loaded.table, stabilized=after, periodic=periodic,
-        bounds=bounds or (None if loaded is None else loaded.bounds), tiles=tiles, size=size, seed=seed,
+        bounds=bounds or (None if loaded is None else loaded.bounds), tiles=tiles, size=size, rng=seed,
         progress=lambda kind: echo(f"analysing {kind} ..."),
     )
     written = write_report(comparison, output_dir, overwrite=overwrite, figures=not no_figures)

@@ -18,12 +18,13 @@ from .._validation import InputError
 from .._version import __version__
 from ..io.images import to_uint16, write_png16
 from ..noise.fractal import DEFAULT_GAIN, DEFAULT_LACUNARITY, DEFAULT_OCTAVES, FractalNoise
-from ..noise import NONPERIODIC_DEFAULT_SCALE, TableNoise, ValueNoise, WaveletNoise
-from ..noise import PerlinNoise
+from ..noise import KINDS as NOISE_KINDS
+from ..noise import TableNoise, make_noise
+from ..noise.base import default_spacing
 from ..defaults import open_table
 from ..io.files import atomic_write
 
-KINDS = ("value", "wavelet", "perlin", "perlin-classic")
+KINDS = tuple(NOISE_KINDS)
 MODES = ("noise", "fbm", "turbulence")
 #: Seed of --kind value and wavelet when --seed is not given (Perlin then uses his own permutation).
 DEFAULT_TABLE_SEED = 0
@@ -54,12 +55,11 @@ def build_source(table, kind, seed, period, order, dim):
         return TableNoise(loaded.table, order=order, bounds=loaded.bounds), f"table {Path(table).name}"
     if kind is None:
         raise InputError("give a TABLE (.npy or .npz) or --kind (one of: " + ", ".join(KINDS) + ")")
-    if kind in ("value", "wavelet"):
+    if "period" in NOISE_KINDS[kind].options:
         seed = DEFAULT_TABLE_SEED if seed is None else seed
-        shape = (period,) * dim
-        noise = ValueNoise(shape, rng=seed, order=order) if kind == "value" else WaveletNoise(shape, rng=seed, order=order)
-        return noise, f"{kind} noise, table {'x'.join(map(str, shape))}, seed {seed}"
-    noise = PerlinNoise(seed, kind="improved" if kind == "perlin" else "classic", dim=dim)
+        noise = make_noise(kind, dim=dim, rng=seed, period=period, order=order)
+        return noise, f"{kind} noise, table {'x'.join(map(str, noise.period))}, seed {seed}"
+    noise = make_noise(kind, dim=dim, rng=seed)
     return noise, f"{noise.kind} Perlin noise, " + (f"seed {seed}" if seed is not None else "Perlin's permutation")
 
 
@@ -92,11 +92,8 @@ def command(table, kind, seed, period, order, size, scale, offset, mode, octaves
     noise = source
     if mode != "noise":
         noise = FractalNoise(source, mode=mode, octaves=octaves or DEFAULT_OCTAVES, lacunarity=lacunarity, gain=gain)
-    values = noise.grid(size, scale=scale, offset=offset)
-    if scale is None:
-        scale_used = [p / n for p, n in zip(noise.period, size)] if noise.period else [NONPERIODIC_DEFAULT_SCALE] * len(size)
-    else:
-        scale_used = [scale] * len(size)
+    values = noise.grid(size, spacing=scale, offset=offset)
+    scale_used = default_spacing(noise.period, size) if scale is None else [scale] * len(size)
     if output.suffix.lower() == ".npy":
         with atomic_write(output, overwrite=overwrite) as temporary:
             with open(temporary, "wb") as stream:

@@ -5,16 +5,20 @@
   plain-numpy reference kernels; :mod:`~stabnoise.noise._kernels` holds the compiled fast paths;
 - :mod:`~stabnoise.noise.wavelet` — Cook & DeRose's wavelet noise;
 - :mod:`~stabnoise.noise.perlin` — Perlin's gradient noise and gradient noise fed by tables;
-- :mod:`~stabnoise.noise.fractal` — fBm and turbulence over any of them.
+- :mod:`~stabnoise.noise.fractal` — fBm and turbulence over any of them;
+- :mod:`~stabnoise.noise.registry` — the kinds by name, for the command line and comparisons.
 """
 
-from .base import NONPERIODIC_DEFAULT_SCALE, Noise
+from .base import Noise
 from .bspline import TableNoise, ValueNoise
 from .fractal import FractalNoise, fbm, turbulence
 from .perlin import PerlinNoise, TableGradientNoise
+from .registry import KINDS, TABLE_KINDS, make_noise, table_noise
 from .wavelet import WaveletNoise
 
 __all__ = [
+    "KINDS",
+    "TABLE_KINDS",
     "FractalNoise",
     "Noise",
     "PerlinNoise",
@@ -23,5 +27,7 @@ __all__ = [
     "ValueNoise",
     "WaveletNoise",
     "fbm",
+    "make_noise",
+    "table_noise",
     "turbulence",
 ]

@@ -14,21 +14,19 @@ Every noise object in :mod:`stabnoise.noise` follows one small interface (:class
 
 from __future__ import annotations
 
-import math
-import numbers
-
 import numpy as np
 
-from .._validation import InputError, describe, float_dtype
+from .._validation import InputError, check_shape, describe, float_dtype
 
+__all__ = ["MAX_COORDINATE", "NONPERIODIC_DEFAULT_SPACING", "Noise", "as_points", "default_spacing", "grid_coordinates"]
+
+#: Largest accepted coordinate magnitude. The lattice index is split off in float64, so the fraction is
+#: exact for any float; beyond 2**50 a float64 has less than 1/4 lattice unit of resolution left and the
 #: noise would be meaningless, so such points are refused.
 MAX_COORDINATE = 2.0**50
 
-#: Largest number of samples a single ``grid`` call may produce (2**31, an 8 GiB float32 array).
-MAX_GRID_SAMPLES = 2**31
-
 #: Grid spacing (lattice units per sample) used when a noise has no period to fill.
-NONPERIODIC_DEFAULT_SCALE = 0.125
+NONPERIODIC_DEFAULT_SPACING = 0.125
 
 
 # ----------------------------------------------------------------------------------------------- checks
@@ -80,8 +78,18 @@ def _per_axis(value, dim: int, *, name: str, positive: bool) -> np.ndarray:
     return array
 
 
-def grid_coordinates(shape, dim: int, period, *, scale=None, offset=None) -> list[np.ndarray]:
-    """Per-axis sample coordinates ``offset_k + i * scale_k`` (float64) of a regular grid.
+def default_spacing(period, shape) -> list[float]:
+    """The grid spacing used when none is given: one whole period over the grid (so it tiles seamlessly).
+
+    ``period_k / shape_k`` per axis, or :data:`NONPERIODIC_DEFAULT_SPACING` for a noise without a period.
+    """
+    if period is None:
+        return [NONPERIODIC_DEFAULT_SPACING] * len(shape)
+    return [p / n for p, n in zip(period, shape)]
+
+
+def grid_coordinates(shape, dim: int, period, *, spacing=None, offset=None) -> list[np.ndarray]:
+    """Per-axis sample coordinates ``offset_k + i * spacing_k`` (float64) of a regular grid.
 
     Parameters
     ----------
@@ -90,9 +98,8 @@ def grid_coordinates(shape, dim: int, period, *, scale=None, offset=None) -> lis
     dim : int
         Dimension of the noise.
     period : tuple of float or None
-        Lattice periods; the default `scale` is ``period_k / shape_k`` (one whole period, so the grid
-        tiles), or :data:`NONPERIODIC_DEFAULT_SCALE` without a period.
-    scale, offset : float or sequence of float, optional
+        Lattice periods, for the default spacing (:func:`default_spacing`).
+    spacing, offset : float or sequence of float, optional
         Lattice units per sample (> 0) and the coordinate of sample 0, scalar or per axis (default 0).
 
     Returns
@@ -100,30 +107,19 @@ def grid_coordinates(shape, dim: int, period, *, scale=None, offset=None) -> lis
     list of ndarray
         One float64 coordinate vector per axis.
     """
-    if isinstance(shape, numbers.Integral):
-        shape = (shape,)
-    try:
-        sizes = tuple(int(n) for n in shape)
-        ok = all(isinstance(n, numbers.Integral) for n in shape)
-    except (TypeError, ValueError):
-        ok = False
-    if not ok or len(sizes) != dim or min(sizes) < 1:
-        raise InputError(f"shape must be {dim} positive integers (one per axis); got {describe(shape)}")
-    if math.prod(sizes) > MAX_GRID_SAMPLES:
-        raise InputError(f"shape {sizes} has {math.prod(sizes)} samples; at most {MAX_GRID_SAMPLES} allowed")
-    if scale is None:
-        scale = [p / n for p, n in zip(period, sizes)] if period is not None else NONPERIODIC_DEFAULT_SCALE
-    scale = _per_axis(scale, dim, name="scale", positive=True)
+    sizes = check_shape(shape, dims=(dim,))
+    if spacing is None:
+        spacing = default_spacing(period, sizes)
+    spacing = _per_axis(spacing, dim, name="spacing", positive=True)
     offset = _per_axis(0.0 if offset is None else offset, dim, name="offset", positive=False)
-    axes = [offset[k] + np.arange(sizes[k]) * scale[k] for k in range(dim)]
+    axes = [offset[k] + np.arange(sizes[k]) * spacing[k] for k in range(dim)]
     extreme = max(float(np.max(np.abs(axis))) for axis in axes)
     if extreme > MAX_COORDINATE:
         raise InputError(
-            f"grid reaches coordinate {extreme:.3g} (offset {describe(offset.tolist())}, scale "
-            f"{describe(scale.tolist())}); at most {MAX_COORDINATE:.3g} is allowed"
+            f"grid reaches coordinate {extreme:.3g} (offset {describe(offset.tolist())}, spacing "
+            f"{describe(spacing.tolist())}); at most {MAX_COORDINATE:.3g} is allowed"
         )
     return axes
-
 
 
 def _check_dtype(dtype, default) -> np.dtype:
@@ -140,16 +136,24 @@ def _check_dtype(dtype, default) -> np.dtype:
 
 # ------------------------------------------------------------------------------------------- interface
 class Noise:
-    """Base of every noise: validation of points and grids around a few private evaluation methods.
+    """The interface of every noise: checked points and grids around a few private evaluation methods.
 
-    Subclasses set ``dim``, ``range`` and ``period`` and implement ``_evaluate(flat)`` and
-    ``_gradient(flat)`` on checked ``(N, d)`` arrays; they may override ``_grid(axes, dtype)`` with a
-    faster separable evaluation.
+    Subclasses set ``_dim``, ``_range`` and ``_period`` in ``__init__`` and implement ``_evaluate(flat)``
+    and ``_gradient(flat)`` on checked ``(N, d)`` arrays; they may override ``_grid(axes, dtype)`` with a
+    faster separable evaluation. Noise objects are immutable: public attributes cannot be set, so a
+    derived value such as :attr:`range` can never go stale (make a new noise instead).
     """
 
-    dim: int
-    range: tuple[float, float]
-    period: tuple[int, ...] | None
+    dim = property(lambda self: self._dim, doc="Dimension d of the points.")
+    range = property(lambda self: self._range, doc="Documented bounds (lo, hi) the output never leaves.")
+    period = property(lambda self: self._period, doc="Lattice periods per axis, or None (aperiodic).")
+    #: Default dtype of :meth:`grid`.
+    grid_dtype = np.dtype(np.float64)
+
+    def __setattr__(self, name, value):
+        if not name.startswith("_"):
+            raise AttributeError(f"{type(self).__name__} is immutable: cannot set {name!r}; make a new noise")
+        object.__setattr__(self, name, value)
 
     def __call__(self, points) -> np.ndarray:
         """Noise values at `points` of shape ``(..., dim)``; returns shape ``(...)`` in the points' dtype."""
@@ -161,16 +165,17 @@ class Noise:
         flat, lead = as_points(points, self.dim)
         return self._gradient(flat).astype(flat.dtype, copy=False).reshape(lead + (self.dim,))
 
-    def grid(self, shape, *, scale=None, offset=None, dtype=None) -> np.ndarray:
-        """Noise on a regular grid: sample ``i`` is the point ``offset + i * scale`` (per axis).
+    def grid(self, shape, *, spacing=None, offset=None, dtype=None) -> np.ndarray:
+        """Noise on a regular grid: sample ``i`` is the point ``offset + i * spacing`` (per axis).
 
         Parameters
         ----------
         shape : sequence of int
             Samples per axis (``dim`` values); axis 0 is the first index of the result.
-        scale : float or sequence of float, optional
-            Lattice units per sample. Default: ``period_k / shape_k``, one whole period, so the grid
-            tiles seamlessly; without a period, :data:`NONPERIODIC_DEFAULT_SCALE`.
+        spacing : float or sequence of float, optional
+            Lattice units per sample. Default (:func:`default_spacing`): ``period_k / shape_k``, one
+            whole period, so the grid tiles seamlessly; without a period,
+            :data:`NONPERIODIC_DEFAULT_SPACING`.
         offset : float or sequence of float, optional
             Coordinate of sample 0 (default 0).
         dtype : {None, float32, float64}
@@ -180,11 +185,8 @@ class Noise:
         -------
         ndarray of `shape`
         """
-        axes = grid_coordinates(shape, self.dim, self.period, scale=scale, offset=offset)
+        axes = grid_coordinates(shape, self.dim, self.period, spacing=spacing, offset=offset)
         return self._grid(axes, _check_dtype(dtype, self.grid_dtype))
-
-    #: Default dtype of :meth:`grid`.
-    grid_dtype = np.dtype(np.float64)
 
     def _grid(self, axes, dtype) -> np.ndarray:
         mesh = np.meshgrid(*axes, indexing="ij")
@@ -196,5 +198,3 @@ class Noise:
 
     def _gradient(self, flat):  # pragma: no cover - abstract
         raise NotImplementedError
-
-

@@ -19,9 +19,28 @@ import numbers
 
 import numpy as np
 
-from .._validation import InputError, as_table, check_bounds, check_within_bounds, describe
+from .._validation import (
+    DEFAULT_BOUNDS,
+    InputError,
+    as_generator,
+    check_bounds,
+    check_shape,
+    check_within_bounds,
+    describe,
+    table_and_bounds,
+)
 from . import _kernels
-from .base import MAX_GRID_SAMPLES, Noise
+from .base import Noise
+
+__all__ = [
+    "ORDERS",
+    "TableNoise",
+    "ValueNoise",
+    "bspline_gradient",
+    "bspline_value",
+    "bspline_weights",
+    "contract_axis_reference",
+]
 
 #: B-spline orders: 2 (quadratic, the paper's and Cook & DeRose's) and 3 (cubic).
 ORDERS = (2, 3)
@@ -167,15 +186,16 @@ class TableNoise(Noise):
 
     Parameters
     ----------
-    table : array_like, 1 to 3 dimensions
-        Random-number table (for example a stabilized table's ``.table``). Point component ``k``
-        indexes axis ``k``; value ``i`` sits at lattice coordinate ``i``; the table wraps, so
-        :attr:`period` is ``table.shape``. float32 tables stay float32.
+    table : array_like with 1 to 3 dimensions, or a table with bounds
+        Random-number table: an array, or an object with ``.table`` and ``.bounds`` (a stabilization
+        result, a loaded table file). Point component ``k`` indexes axis ``k``; value ``i`` sits at
+        lattice coordinate ``i``; the table wraps, so :attr:`period` is ``table.shape``. float32 tables
+        stay float32.
     order : {2, 3}
         Quadratic (default, as in the paper and in wavelet noise) or cubic B-spline.
     bounds : (float, float), optional
-        Declared bounds of the table values; default: the table's min and max. The table must lie
-        within them.
+        Bounds of the table values, the noise's :attr:`range`. Default: the bounds the table declares,
+        else (-1, 1). The table must lie within them.
 
     Notes
     -----
@@ -183,7 +203,7 @@ class TableNoise(Noise):
 
     The weights are nonnegative and sum to one, so ``N`` is a convex combination of table values and
     never leaves :attr:`range` (the result is clipped to it only to absorb the last rounding error).
-    A constant table is reproduced exactly. The noise is :math:`C^{order-1}`: values and first
+    A constant table is reproduced to rounding. The noise is :math:`C^{order-1}`: values and first
     derivatives are continuous across cell boundaries for both orders.
 
     Scattered points use a compiled kernel (numba) when available, the numpy reference
@@ -206,29 +226,22 @@ class TableNoise(Noise):
 
     def __init__(self, table, *, order: int = 2, bounds=None):
         self._order = _check_order(order)
-        table = as_table(table, name="table", even=False)
+        table, self._range = table_and_bounds(table, bounds, even=False)
+        check_within_bounds(table, self._range)
         self._table = np.ascontiguousarray(table)
         self._table.setflags(write=False)
-        low, high = float(table.min()), float(table.max())
-        if bounds is None:
-            self._range = (low, high)
-        else:
-            self._range = check_bounds(bounds, name="bounds")
-            check_within_bounds(table, self._range)
+        self._dim = self._table.ndim
+        self._period = self._table.shape
 
     @classmethod
     def default(cls, dim: int = 2, *, order: int = 2) -> "TableNoise":
         """Noise on the shipped stabilized table of `dim` dimensions (see :mod:`stabnoise.defaults`)."""
         from ..defaults import default_table  # the shipped tables are read only when asked for
 
-        loaded = default_table(dim)
-        return cls(loaded.table, order=order, bounds=loaded.bounds)
+        return cls(default_table(dim), order=order)
 
     table = property(lambda self: self._table, doc="The table (read-only).")
     order = property(lambda self: self._order, doc="B-spline order (2 or 3).")
-    dim = property(lambda self: self._table.ndim, doc="Dimension d.")
-    range = property(lambda self: self._range, doc="Output bounds (lo, hi): the table's bounds.")
-    period = property(lambda self: self._table.shape, doc="Lattice periods: the table shape.")
     grid_dtype = property(lambda self: self._table.dtype, doc="Default grid dtype: the table's.")
 
     def __repr__(self) -> str:
@@ -313,35 +326,18 @@ class ValueNoise(TableNoise):
     Parameters
     ----------
     shape : int or sequence of int
-        Table shape (1 to 3 axes); an int means a 1D table.
+        Table shape (1 to 3 axes); an int means a 1D table. Default 128 x 128.
     rng : {None, int, numpy.random.Generator}
         Source of the table values.
-    bounds : (float, float)
+    bounds : (float, float), optional
         The values are uniform in ``[lo, hi)``; :attr:`range` is `bounds`. Default (-1, 1).
     order : {2, 3}
         B-spline order.
     """
 
-    def __init__(self, shape=(128, 128), *, rng=None, bounds=(-1.0, 1.0), order: int = 2):
-        lo, hi = check_bounds(bounds, name="bounds")
-        shape = _table_shape(shape)
-        table = np.random.default_rng(rng).uniform(lo, hi, shape)
+    def __init__(self, shape=(128, 128), *, rng=None, bounds=None, order: int = 2):
+        lo, hi = check_bounds(DEFAULT_BOUNDS if bounds is None else bounds, name="bounds")
+        table = as_generator(rng).uniform(lo, hi, check_shape(shape))
         super().__init__(table, order=order, bounds=(lo, hi))
-
-
-def _table_shape(shape, *, even: bool = False) -> tuple[int, ...]:
-    if isinstance(shape, numbers.Integral):
-        shape = (shape,)
-    try:
-        sizes = tuple(int(n) for n in shape)
-        ok = all(isinstance(n, numbers.Integral) and not isinstance(n, bool) for n in shape)
-    except (TypeError, ValueError):
-        ok = False
-    if not ok or not 1 <= len(sizes) <= 3 or min(sizes) < (2 if even else 1) or (even and any(n % 2 for n in sizes)):
-        need = "even integers >= 2" if even else "positive integers"
-        raise InputError(f"shape must be 1 to 3 {need}; got {describe(shape)}")
-    if math.prod(sizes) > MAX_GRID_SAMPLES:
-        raise InputError(f"shape {sizes} is too large ({math.prod(sizes)} values; at most {MAX_GRID_SAMPLES})")
-    return sizes
 
 

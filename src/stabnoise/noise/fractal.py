@@ -5,7 +5,7 @@
 
 with octaves ``B``, lacunarity ``L``, band weights ``w_b = gain^b`` (or given, as in wavelet noise),
 per-band offsets ``o_b`` and optional rotations ``R_b`` so that the bands' lattices do not line up, and
-the scale ``s = 1`` or, with ``normalize``, ``s = 1 / sqrt(σ² Σ w_b²)`` where ``σ²`` is the single-band
+the amplitude ``s = 1`` or, with ``normalize``, ``s = 1 / sqrt(σ² Σ w_b²)`` where ``σ²`` is the single-band
 variance. For band-limited bands (wavelet noise, stabilized tables) the bands are nearly uncorrelated
 and the fBm variance is :math:`σ^2 \\sum_b w_b^2` (Cook & DeRose 2005, section 5), so the normalized fBm
 has unit variance.
@@ -23,7 +23,7 @@ import numbers
 
 import numpy as np
 
-from .._validation import InputError, check_choice, describe
+from .._validation import InputError, check_choice, check_count, describe
 from .base import Noise
 
 __all__ = [
@@ -85,14 +85,16 @@ def octave_rotations(octaves: int, dim: int) -> np.ndarray:
     return out
 
 
-def _check_source(source):
-    required = ("dim", "range", "period", "gradient", "grid")
-    if not callable(source) or any(not hasattr(source, name) for name in required):
-        raise InputError(
-            f"source must be a noise object (callable with .dim, .range, .period, .gradient, .grid); "
-            f"got {describe(source)}"
-        )
+def _check_source(source) -> Noise:
+    if not isinstance(source, Noise):
+        raise TypeError(f"source must be a stabnoise noise (a Noise such as TableNoise or PerlinNoise); got {describe(source)}")
     return source
+
+
+def _frozen(array: np.ndarray) -> np.ndarray:
+    array = np.array(array, dtype=np.float64)
+    array.setflags(write=False)
+    return array
 
 
 def _check_real(value, *, name: str, low=None, low_open=True) -> float:
@@ -142,35 +144,51 @@ class FractalNoise(Noise):
     def __init__(self, source, *, mode="fbm", octaves=DEFAULT_OCTAVES, lacunarity=DEFAULT_LACUNARITY,
                  gain=DEFAULT_GAIN, weights=None, offset_octaves=True, rotate=False, normalize=False,
                  variance=None):
-        self.source = _check_source(source)
-        self.mode = check_choice(mode, MODES, name="mode")
-        if isinstance(octaves, bool) or not isinstance(octaves, numbers.Integral) or not 1 <= octaves <= MAX_OCTAVES:
-            raise InputError(f"octaves must be an integer from 1 to {MAX_OCTAVES}; got {describe(octaves)}")
-        self.octaves = int(octaves)
-        self.lacunarity = _check_real(lacunarity, name="lacunarity", low=0.0)
+        self._source = _check_source(source)
+        self._mode = check_choice(mode, MODES, name="mode")
+        self._octaves = check_count(octaves, name="octaves", minimum=1, maximum=MAX_OCTAVES)
+        self._lacunarity = _check_real(lacunarity, name="lacunarity", low=0.0)
         if weights is None:
             gain = _check_real(gain, name="gain")
-            weights = gain ** np.arange(self.octaves)
+            with np.errstate(over="ignore"):  # an overflowing weight is refused below, by the range check
+                weights = gain ** np.arange(self._octaves)
         else:
             weights = np.asarray(weights, dtype=float) if np.ndim(weights) == 1 else None
-            if weights is None or weights.size != self.octaves or not np.all(np.isfinite(weights)):
-                raise InputError(f"weights must be {self.octaves} finite numbers (one per octave); got {describe(weights)}")
-        self.weights = weights
-        self.dim = source.dim
-        self.frequencies = self.lacunarity ** np.arange(self.octaves)
-        self.offsets = octave_offsets(self.octaves, self.dim) if offset_octaves else np.zeros((self.octaves, self.dim))
-        self.rotations = octave_rotations(self.octaves, self.dim) if rotate else None
-        self.scale = 1.0
+            if weights is None or weights.size != self._octaves or not np.all(np.isfinite(weights)):
+                raise InputError(f"weights must be {self._octaves} finite numbers (one per octave); got {describe(weights)}")
+        self._dim = source.dim
+        self._weights = _frozen(weights)
+        self._frequencies = _frozen(self._lacunarity ** np.arange(self._octaves))
+        offsets = octave_offsets(self._octaves, self._dim) if offset_octaves else np.zeros((self._octaves, self._dim))
+        self._offsets = _frozen(offsets)
+        self._rotations = _frozen(octave_rotations(self._octaves, self._dim)) if rotate else None
+        self._amplitude = 1.0
         if normalize:
             if variance is None:
                 variance = getattr(source, "variance", None)
                 if variance is None:
                     raise InputError(f"normalize needs the single-band variance: pass variance= (the source {describe(source)} has none)")
             variance = _check_real(variance, name="variance", low=0.0)
-            self.scale = 1.0 / math.sqrt(variance * float(np.sum(weights**2)))
-        integer_lacunarity = float(self.lacunarity).is_integer()
-        self.period = source.period if (integer_lacunarity and not rotate) else None
-        self.range = self._bounds(source.range)
+            self._amplitude = 1.0 / math.sqrt(variance * float(np.sum(weights**2)))
+        integer_lacunarity = float(self._lacunarity).is_integer()
+        self._period = source.period if (integer_lacunarity and not rotate) else None
+        with np.errstate(over="ignore", invalid="ignore"):
+            self._range = self._bounds(source.range)
+        if not all(math.isfinite(end) for end in self._range):
+            raise InputError(
+                f"the output range {self._range} is not finite for gain/weights {describe(weights.tolist())} over "
+                f"{self._octaves} octaves; use smaller weights"
+            )
+
+    source = property(lambda self: self._source, doc="The single-band noise.")
+    mode = property(lambda self: self._mode, doc="'fbm' or 'turbulence'.")
+    octaves = property(lambda self: self._octaves, doc="Number of bands B.")
+    lacunarity = property(lambda self: self._lacunarity, doc="Frequency ratio L of successive bands.")
+    weights = property(lambda self: self._weights, doc="Band weights w_b (read-only array).")
+    frequencies = property(lambda self: self._frequencies, doc="Band frequencies L**b (read-only array).")
+    offsets = property(lambda self: self._offsets, doc="Per-band offsets o_b, shape (octaves, dim).")
+    rotations = property(lambda self: self._rotations, doc="Per-band rotations R_b, or None.")
+    amplitude = property(lambda self: self._amplitude, doc="The factor s of the sum: 1, or the normalization.")
 
     def _bounds(self, source_range):
         lo, hi = source_range
@@ -179,7 +197,7 @@ class FractalNoise(Noise):
             lo, hi = (0.0 if lo <= 0.0 <= hi else min(abs(lo), abs(hi))), top
         low = sum(min(w * lo, w * hi) for w in self.weights)
         high = sum(max(w * lo, w * hi) for w in self.weights)
-        return (self.scale * low, self.scale * high)
+        return (self._amplitude * low, self._amplitude * high)
 
     @property
     def grid_dtype(self):
@@ -198,7 +216,7 @@ class FractalNoise(Noise):
         for b in range(self.octaves):
             band = self.source(self._band_points(flat, b)).astype(np.float64)
             total += self.weights[b] * (np.abs(band) if self.mode == "turbulence" else band)
-        return self.scale * total
+        return self._amplitude * total
 
     def _gradient(self, flat):
         flat = flat.astype(np.float64)
@@ -211,7 +229,7 @@ class FractalNoise(Noise):
             if self.mode == "turbulence":
                 g *= np.sign(self.source(x).astype(np.float64))[:, None]
             total += self.weights[b] * g
-        return self.scale * total
+        return self._amplitude * total
 
     def _grid(self, axes, dtype):
         if self.rotations is not None:
@@ -219,12 +237,12 @@ class FractalNoise(Noise):
         total = None
         for b in range(self.octaves):
             f = self.frequencies[b]
-            scale = [f * (a[1] - a[0]) if a.size > 1 else 1.0 for a in axes]
+            spacing = [f * (a[1] - a[0]) if a.size > 1 else 1.0 for a in axes]
             offset = [f * a[0] + o for a, o in zip(axes, self.offsets[b])]
-            band = self.source.grid(tuple(a.size for a in axes), scale=scale, offset=offset, dtype=dtype)
+            band = self.source.grid(tuple(a.size for a in axes), spacing=spacing, offset=offset, dtype=dtype)
             if self.mode == "turbulence":
                 np.abs(band, out=band)
-            band *= dtype.type(self.weights[b] * self.scale)
+            band *= dtype.type(self.weights[b] * self._amplitude)
             if total is None:
                 total = band
             else:
@@ -236,7 +254,7 @@ def fbm(source, points, **options) -> np.ndarray:
     """Fractal Brownian motion of `source` at `points` (..., d); options as :class:`FractalNoise`.
 
     Output range: ``FractalNoise(source, **options).range``; for weights ``gain**b > 0`` and a source in
-    ``[lo, hi]`` that is ``[lo, hi] · Σ_b gain^b`` (times the normalization scale).
+    ``[lo, hi]`` that is ``[lo, hi] · Σ_b gain^b`` (times the amplitude).
     """
     return FractalNoise(source, mode="fbm", **options)(points)
 

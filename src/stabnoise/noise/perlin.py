@@ -33,7 +33,16 @@ import math
 
 import numpy as np
 
-from .._validation import InputError, as_table, check_bounds, check_choice, describe
+from .._validation import (
+    InputError,
+    as_generator,
+    as_table,
+    check_choice,
+    check_count,
+    check_within_bounds,
+    describe,
+    table_and_bounds,
+)
 from .base import Noise
 
 __all__ = [
@@ -170,16 +179,17 @@ class PerlinNoise(_GradientNoise):
 
     Parameters
     ----------
-    seed : {None, int, numpy.random.Generator}
-        None: Perlin's own permutation (:data:`PERLIN_PERMUTATION`), which reproduces his reference
-        outputs. Otherwise the permutation is ``default_rng(seed).permutation(256)``.
+    dim : {1, 2, 3}
+        Dimension (default 2, as for every noise kind).
     kind : {"improved", "classic"}
         Improved: quintic fade, the 16 edge gradients of :func:`improved_gradients`, hash
         ``P[P[P[X] + Y] + Z]``; in 1D and 2D it is Perlin's 3D function with the missing coordinates 0.
         Classic: cubic fade, random unit gradients (components ``(random() % 512 - 256) / 256``,
         normalized), hash ``P[P[X] + Y] + Z`` (mod 256) in 3D, ``P[P[X] + Y]`` in 2D, ``P[X]`` in 1D.
-    dim : {1, 2, 3}
-        Dimension (default 3).
+    rng : {None, int, numpy.random.Generator}
+        None: Perlin's own permutation (:data:`PERLIN_PERMUTATION`), which reproduces his reference
+        outputs. Otherwise the permutation is drawn from `rng` (a seed or a Generator); the classic
+        kind's gradients are drawn from it too.
 
     Notes
     -----
@@ -190,16 +200,15 @@ class PerlinNoise(_GradientNoise):
     negative coordinates valid.
     """
 
-    def __init__(self, seed=None, *, kind: str = "improved", dim: int = 3):
+    def __init__(self, *, dim: int = 2, kind: str = "improved", rng=None):
         self._kind = check_choice(kind, ("improved", "classic"), name="kind")
-        if isinstance(dim, bool) or dim not in (1, 2, 3):
-            raise InputError(f"dim must be 1, 2 or 3; got {describe(dim)}")
-        self.dim = int(dim)
-        self.seed = seed
-        if seed is None:
+        self._dim = check_count(dim, name="dim", minimum=1, maximum=3)
+        self._seeded = rng is not None
+        generator = as_generator(rng)
+        if rng is None:
             permutation = PERLIN_PERMUTATION
         else:
-            permutation = np.random.default_rng(seed).permutation(PERLIN_PERIOD)
+            permutation = generator.permutation(PERLIN_PERIOD)
         self._permutation = np.concatenate([permutation, permutation])  # P[k] = p[k mod 256]
         if self._kind == "improved":
             self._fade = "quintic"
@@ -207,17 +216,18 @@ class PerlinNoise(_GradientNoise):
             bound_source = self._table[:, : self.dim]
         else:
             self._fade = "cubic"
-            gradient_rng = np.random.default_rng(CLASSIC_DEFAULT_GRADIENT_SEED if seed is None else seed)
+            gradient_rng = as_generator(CLASSIC_DEFAULT_GRADIENT_SEED) if rng is None else generator
             self._table = _classic_gradients(gradient_rng, self.dim)
             bound_source = self._table
         bound = gradient_noise_bound(bound_source, self.dim)
-        self.range = (-bound, bound)
-        self.period = (PERLIN_PERIOD,) * self.dim
+        self._range = (-bound, bound)
+        self._period = (PERLIN_PERIOD,) * self.dim
 
     kind = property(lambda self: self._kind, doc="'improved' or 'classic'.")
 
     def __repr__(self) -> str:
-        return f"PerlinNoise(seed={self.seed!r}, kind={self._kind!r}, dim={self.dim})"
+        source = "drawn from rng" if self._seeded else "Perlin's"
+        return f"PerlinNoise(dim={self.dim}, kind={self._kind!r}, permutation {source})"
 
     def _lattice_gradients(self, corners):
         P = self._permutation
@@ -285,21 +295,23 @@ class TableGradientNoise(_GradientNoise):
             )
         self._components = np.stack(arrays, axis=-1).astype(np.float64)  # (n_0, ..., n_{d-1}, d)
         self._components.setflags(write=False)
-        self.dim = dim
-        self.period = arrays[0].shape
+        self._dim = dim
+        self._period = arrays[0].shape
         bound = gradient_noise_bound(self._components, dim)
-        self.range = (-bound, bound)
+        self._range = (-bound, bound)
 
     @classmethod
     def from_angles(cls, table, *, bounds=None, fade: str = "quintic") -> "TableGradientNoise":
         """2D gradient noise with unit gradients at angles ``2π (T - lo) / (hi - lo)`` from one 2D table.
 
-        A table uniform in its bounds gives gradient directions uniform on the circle.
+        `table` is an array or a table with bounds (as :class:`TableNoise` takes); `bounds` default to
+        the declared ones, else (-1, 1). A table uniform in its bounds gives gradient directions
+        uniform on the circle.
         """
-        table = as_table(table, name="table", dims=(2,), even=False)
-        lo, hi = check_bounds(bounds, name="bounds") if bounds is not None else (float(table.min()), float(table.max()))
-        if hi <= lo:
-            raise InputError("table is constant; pass bounds (lo, hi) to map its values to angles")
+        table, (lo, hi) = table_and_bounds(table, bounds, even=False)
+        if table.ndim != 2:
+            raise InputError(f"table must have 2 dimensions for 2D gradients; got shape {table.shape}")
+        check_within_bounds(table, (lo, hi))
         angle = 2.0 * np.pi * (table - lo) / (hi - lo)
         return cls([np.cos(angle), np.sin(angle)], fade=fade)
 

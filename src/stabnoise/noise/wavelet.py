@@ -12,13 +12,15 @@ import math
 
 import numpy as np
 
-from .._validation import InputError, describe
+from .._validation import InputError, as_generator, check_shape, describe
 from ..filters import down_up
 from .base import as_points
-from .bspline import TableNoise, _table_shape
+from .bspline import TableNoise
+
+__all__ = ["WaveletNoise", "projected_bspline_value", "wavelet_tile"]
 
 # ---------------------------------------------------------------------------------------- wavelet noise
-def wavelet_tile(shape, rng=None) -> np.ndarray:
+def wavelet_tile(shape, *, rng=None) -> np.ndarray:
     """Cook & DeRose's wavelet-noise tile: band-limited, periodic, from Gaussian random numbers.
 
     Parameters
@@ -38,8 +40,8 @@ def wavelet_tile(shape, rng=None) -> np.ndarray:
     :math:`o_k = n_k/2`, made odd, along every axis — the paper's fix for the variance difference of
     even and odd cells.
     """
-    shape = _table_shape(shape, even=True)
-    random = np.random.default_rng(rng).standard_normal(shape)
+    shape = check_shape(shape, even=True)
+    random = as_generator(rng).standard_normal(shape)
     tile = random - down_up(random)
     offsets = [(n // 2 + 1 if (n // 2) % 2 == 0 else n // 2) % n for n in shape]
     return tile + np.roll(tile, [-o for o in offsets], axis=tuple(range(len(shape))))
@@ -119,7 +121,8 @@ class WaveletNoise(TableNoise):
     """
 
     def __init__(self, shape=(128, 128), *, rng=None, order: int = 2):
-        super().__init__(wavelet_tile(shape, rng), order=order)
+        tile = wavelet_tile(shape, rng=rng)
+        super().__init__(tile, order=order, bounds=(float(tile.min()), float(tile.max())))
 
     def projected(self, points, normal) -> np.ndarray:
         """3D noise projected onto the surface with `normal` at `points` (Cook & DeRose's 3D-on-2D noise).

@@ -1,0 +1,109 @@
+"""The one table of noise kinds by name, used by ``render``, ``analyze`` and :func:`stabnoise.compare`.
+
+Two families:
+
+- :data:`KINDS` — noises that need no table (value, wavelet, Perlin's): ``make_noise(name, dim=...,
+  rng=...)``, with the options each takes (table ``period``, B-spline ``order``);
+- :data:`TABLE_KINDS` — noises fed by a given table (B-spline table noise, gradient noise with angles
+  from the table): ``table_noise(name, table)``.
+
+A kind refuses the options it has no use for, so that no option is silently ignored.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from typing import Callable
+
+from .._validation import InputError, check_choice
+from .base import Noise
+from .bspline import TableNoise, ValueNoise
+from .perlin import PerlinNoise, TableGradientNoise
+from .wavelet import WaveletNoise
+
+__all__ = ["DEFAULT_PERIOD", "KINDS", "TABLE_KINDS", "NoiseKind", "make_noise", "table_noise"]
+
+#: Table side of the seeded table kinds (value, wavelet) when no period is given.
+DEFAULT_PERIOD = 128
+
+
+@dataclasses.dataclass(frozen=True)
+class NoiseKind:
+    """A noise kind: its name, what it is, how to build it and which options it takes."""
+
+    name: str
+    description: str
+    build: Callable[..., Noise]
+    options: tuple[str, ...] = ()
+
+
+def _value(*, dim, rng, period=DEFAULT_PERIOD, order=2):
+    return ValueNoise((period,) * dim, rng=rng, order=order)
+
+
+def _wavelet(*, dim, rng, period=DEFAULT_PERIOD, order=2):
+    return WaveletNoise((period,) * dim, rng=rng, order=order)
+
+
+def _perlin(kind):
+    return lambda *, dim, rng: PerlinNoise(dim=dim, kind=kind, rng=rng)
+
+
+#: Kinds that need no table, by name.
+KINDS = {
+    kind.name: kind
+    for kind in (
+        NoiseKind("value", "value noise: quadratic B-spline of a uniform random table (the paper's before)",
+                  _value, ("period", "order")),
+        NoiseKind("wavelet", "wavelet noise (Cook & DeRose 2005)", _wavelet, ("period", "order")),
+        NoiseKind("perlin", "Perlin's improved noise (2002)", _perlin("improved")),
+        NoiseKind("perlin-classic", "Perlin's classic noise (1985)", _perlin("classic")),
+    )
+}
+
+#: Kinds fed by a given table, by name.
+TABLE_KINDS = {
+    kind.name: kind
+    for kind in (
+        NoiseKind("table", "quadratic B-spline of the table",
+                  lambda table, *, bounds=None, order=2: TableNoise(table, bounds=bounds, order=order),
+                  ("bounds", "order")),
+        NoiseKind("table-gradient", "gradient noise with lattice gradient angles from the 2D table",
+                  lambda table, *, bounds=None: TableGradientNoise.from_angles(table, bounds=bounds),
+                  ("bounds",)),
+    )
+}
+
+
+def _options(kind: NoiseKind, options: dict) -> dict:
+    """The options given (None means not given), refusing those the kind does not take."""
+    given = {name: value for name, value in options.items() if value is not None}
+    unused = [name for name in given if name not in kind.options]
+    if unused:
+        takes = ", ".join(kind.options) or "no options"
+        raise InputError(f"{unused[0]} does not apply to {kind.name} noise (it takes {takes})")
+    return given
+
+
+def make_noise(name: str, *, dim: int = 2, rng=None, **options) -> Noise:
+    """The noise kind `name` of :data:`KINDS` in `dim` dimensions.
+
+    Parameters
+    ----------
+    name : str
+        A key of :data:`KINDS` (case-insensitive).
+    dim : {1, 2, 3}
+    rng : {None, int, numpy.random.Generator}
+        Table values or permutation (Perlin's kinds with None use Perlin's own permutation).
+    **options
+        ``period`` (table side) and ``order`` (B-spline order) for the table-based kinds; None means
+        the default. An option the kind does not take is refused.
+    """
+    kind = KINDS[check_choice(name, tuple(KINDS), name="kind")]
+    return kind.build(dim=dim, rng=rng, **_options(kind, options))
+
+
+def table_noise(name: str, table, **options) -> Noise:
+    """The table-fed kind `name` of :data:`TABLE_KINDS` on `table` (an array or a table with bounds)."""
+    kind = TABLE_KINDS[check_choice(name, tuple(TABLE_KINDS), name="kind")]
+    return kind.build(table, **_options(kind, options))

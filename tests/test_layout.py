@@ -1,0 +1,88 @@
+"""The package's shape: data flows one way (no import cycle) and every public name has one home."""
+
+import ast
+import importlib
+import pathlib
+
+import pytest
+
+import stabnoise
+
+PACKAGE = pathlib.Path(stabnoise.__file__).parent
+
+
+def _module_name(path: pathlib.Path) -> str:
+    parts = path.relative_to(PACKAGE.parent).with_suffix("").parts
+    return ".".join(parts[:-1] if parts[-1] == "__init__" else parts)
+
+
+def _modules() -> dict:
+    return {_module_name(path): path for path in sorted(PACKAGE.rglob("*.py"))}
+
+
+def _imports(name: str, path: pathlib.Path, modules) -> set:
+    """Modules of the package that `name` imports anywhere in its file (inside functions too)."""
+    package = name if path.name == "__init__.py" else name.rpartition(".")[0]
+    found = set()
+    for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+        if isinstance(node, ast.ImportFrom):
+            if node.level:
+                parts = package.split(".")[: len(package.split(".")) - node.level + 1]
+                base = ".".join(parts + ([node.module] if node.module else []))
+            else:
+                base = node.module or ""
+            for alias in node.names:  # `from . import x` imports the module x when there is one
+                found.add(f"{base}.{alias.name}" if f"{base}.{alias.name}" in modules else base)
+        elif isinstance(node, ast.Import):
+            found.update(alias.name for alias in node.names)
+    return {target for target in found if target in modules and target != name}
+
+
+def test_no_import_cycle():
+    """The modules form a directed acyclic graph: data flows one way."""
+    modules = _modules()
+    graph = {name: _imports(name, path, modules) for name, path in modules.items()}
+    state = {}
+
+    def visit(node, trail):
+        state[node] = "open"
+        for target in sorted(graph[node]):
+            if state.get(target) == "open":
+                pytest.fail("import cycle: " + " -> ".join(trail + [node, target]))
+            if target not in state:
+                visit(target, trail + [node])
+        state[node] = "done"
+
+    for name in sorted(graph):
+        if name not in state:
+            visit(name, [])
+
+
+def test_each_public_name_is_defined_in_one_module():
+    """Every name a module lists in ``__all__`` is defined (not just imported) in exactly one module."""
+    homes = {}
+    for name, path in _modules().items():
+        tree = ast.parse(path.read_text(encoding="utf-8"))
+        defined = set()
+        for node in tree.body:
+            if isinstance(node, (ast.FunctionDef, ast.ClassDef)):
+                defined.add(node.name)
+            elif isinstance(node, (ast.Assign, ast.AnnAssign)):
+                targets = node.targets if isinstance(node, ast.Assign) else [node.target]
+                defined.update(t.id for t in targets if isinstance(t, ast.Name))
+        module = importlib.import_module(name)
+        for public in getattr(module, "__all__", ()):
+            assert hasattr(module, public), f"{name}.__all__ lists {public!r}, which it does not have"
+            if public in defined:
+                homes.setdefault(public, []).append(name)
+    twice = {public: where for public, where in homes.items() if len(where) > 1 and public != "__all__"}
+    assert not twice, f"public names defined in more than one module: {twice}"
+
+
+def test_top_level_exports_what_users_call():
+    """The top-level namespace holds the user's API, not optimizer plumbing."""
+    plumbing = {"autocorrelation_jvp", "autocorrelation_vjp", "lag_products", "soft_bucket_counts", "Objective",
+                "least_squares_problem"}
+    assert not plumbing & set(stabnoise.__all__)
+    for name in stabnoise.__all__:
+        assert hasattr(stabnoise, name)

@@ -319,38 +319,43 @@ def test_wavelet_variance_2d_matches_cook_derose():
     assert np.mean(values) == pytest.approx(0.265, rel=0.05)
 
 
-@pytest.mark.xfail(strict=True, reason="spatial variance 0.194-0.196, 7% below the published 0.210 (see docstring)")
-def test_wavelet_variance_3d_matches_cook_derose():
-    """Cook & DeRose 2005 (section 5): single-band variance 0.210 for 3D noise from unit Gaussian input.
-
-    Not reproduced, and we believe our tile and evaluation are faithful: the tile equals a direct
-    loop-by-loop transcription of the paper's appendix (down/up per axis with the 32-tap filter, then
-    the copy offset by ``n/2`` made odd on every axis) to 1e-15; the appendix's loop order adds that copy
-    with x and z swapped, which leaves the spatial variance unchanged (0.1933 vs 0.1934 on 32³); reading
-    the printed ``<=`` bound as a 33rd tap raises the 2D value too (0.329 for a tap of 1/4), so it cannot
-    explain 2D 0.265 and 3D 0.210 at once. The variance over the whole period (exact, from the tile's
-    autocorrelation) and over uniform random points agree: 0.194-0.196 for 32³-128³ tiles. Sampling
-    planes at an integer lattice coordinate z gives 0.221 (128³ tiles, exact), at z + 1/4 0.197 and at
-    z + 1/2 0.166, so a published figure from axis-aligned slices would depend on where they were cut;
-    the paper does not say how its variances were sampled. The same tiles reproduce the paper's two
-    other figures: 0.267 in 2D (published 0.265) and 0.29-0.31 for projected noise (published 0.296, see
-    test_projected_variance_matches_cook_derose), so the tile generation is not what differs.
-    """
-    values = [stabnoise.WaveletNoise((32, 32, 32), rng=seed).variance for seed in range(3)]
-    assert np.mean(values) == pytest.approx(0.210, rel=0.05)
-
-
 def test_wavelet_variance_3d_value_measured():
-    """Our 3D spatial variance is stable across seeds at 0.195 ± 0.003 (32³ tiles); records what we reach.
+    """3D single-band variance for unit Gaussian input: 0.195 ± 0.003 over the whole period (32³ tiles).
 
-    Random points give the same value as the exact period average (see the test above).
+    Cook & DeRose 2005 (section 5) publish 0.210; the README's Limitations say why we believe our tile is
+    faithful (it equals a loop-by-loop transcription of their appendix, and the same tiles reproduce
+    their 2D 0.265 and projected 0.296). Random points agree with the exact period average.
     """
     values = [stabnoise.WaveletNoise((32, 32, 32), rng=seed).variance for seed in range(3)]
+    # Seed-to-seed spread of the exact variance on 32³ is about 0.003: 2σ tolerance.
     assert np.mean(values) == pytest.approx(0.195, abs=0.006)
     noise = stabnoise.WaveletNoise((32, 32, 32), rng=0)
     points = np.random.default_rng(5).uniform(0, 32, (200_000, 3))
     # 200k random points: the sample variance's relative standard error is ~1% for this correlated field.
     assert noise(points).var() == pytest.approx(noise.variance, rel=0.04)
+
+
+def _plane_variance(tile, fraction):
+    """Mean exact variance of the axis-2 planes at z + `fraction` of a 3D tile's quadratic B-spline noise."""
+    base, weights = bspline_weights(np.array([fraction]))
+    variances = []
+    for z in range(tile.shape[2]):
+        plane = sum(weights[0, j] * tile[:, :, (z + base[0] + j) % tile.shape[2]] for j in range(3))
+        variances.append(stabnoise.TableNoise(plane, bounds=(plane.min(), plane.max())).variance)
+    return float(np.mean(variances))
+
+
+def test_wavelet_variance_3d_depends_on_where_slices_are_cut():
+    """Planes at integer z give 0.221, at z + 1/4 0.197, at z + 1/2 0.167 (64³ tile, exact per plane).
+
+    A figure read off axis-aligned slices depends on where they are cut; the published 0.210 lies inside
+    this spread, and the paper does not say how it was sampled.
+    """
+    tile = stabnoise.WaveletNoise((64, 64, 64), rng=0).table
+    # Seed-to-seed spread on 64³ is below 3e-4 (measured over 3 seeds); 0.003 leaves room for rounding.
+    assert _plane_variance(tile, 0.0) == pytest.approx(0.221, abs=0.003)
+    assert _plane_variance(tile, 0.25) == pytest.approx(0.197, abs=0.003)
+    assert _plane_variance(tile, 0.5) == pytest.approx(0.167, abs=0.003)
 
 
 def _projected_by_appendix_loops(table, point, normal):

@@ -26,7 +26,7 @@ import warnings
 import numpy as np
 import scipy.fft
 
-from ._validation import InputError, check_choice, describe
+from ._validation import InputError, check_choice, check_count, describe
 
 __all__ = [
     "DEFAULT_WEDGES",
@@ -256,8 +256,7 @@ def wedge_power(spectrum: PowerSpectrum, *, wedges: int = DEFAULT_WEDGES) -> np.
     """
     if spectrum.power.ndim != 2:
         raise InputError(f"wedge power needs a 2D spectrum; got one of shape {spectrum.power.shape}")
-    if isinstance(wedges, bool) or not isinstance(wedges, (int, np.integer)) or not 2 <= wedges <= 360:
-        raise InputError(f"wedges must be a whole number from 2 to 360; got {describe(wedges)}")
+    wedges = check_count(wedges, name="wedges", minimum=2, maximum=360)
     f0, f1 = spectrum.grids()
     radius = np.hypot(f0, f1)
     inside = (radius > 0) & (radius <= spectrum.nyquist)

@@ -44,7 +44,10 @@ def test_weights_partition_of_unity_and_nonnegative(order, rng):
 
 
 def test_quadratic_weights_match_cook_derose_formula():
-    """FACTS section 3: mid = ceil(p - 1/2), t = mid - (p - 1/2), weights t²/2, 1-t²/2-(1-t)²/2, (1-t)²/2."""
+    """Cook & DeRose 2005, appendix (quadratic B-spline evaluation).
+
+    mid = ceil(p - 1/2), t = mid - (p - 1/2), weights t²/2, 1-t²/2-(1-t)²/2, (1-t)²/2.
+    """
     p = np.array([0.0, 0.3, 1.7, -2.2])
     base, w = bspline_weights(p, 2)
     mid = np.ceil(p - 0.5)

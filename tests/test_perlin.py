@@ -14,14 +14,17 @@ def _finite_difference(noise, points, h=1e-6):
 
 
 def test_improved_noise_reference_values():
-    """Outputs of Perlin's reference Java ImprovedNoise (FACTS section 4), to 1e-12."""
+    """Outputs of Perlin's reference Java ImprovedNoise, to 1e-12.
+
+    K. Perlin, "Improving noise", SIGGRAPH 2002; code at https://mrl.cs.nyu.edu/~perlin/noise/.
+    """
     noise = stabnoise.PerlinNoise(dim=3)
     assert float(noise([3.14, 42, 7])) == pytest.approx(0.13691995878400012, abs=1e-12)
     assert float(noise([-4.20, 10, 6])) == pytest.approx(0.14208000000000043, abs=1e-12)
 
 
 def test_quintic_fade_reference_value():
-    """Perlin's fade(0.75) = 0.896484375 (FACTS section 4)."""
+    """Perlin's fade(0.75) = 0.896484375 (Perlin's reference Java code, ImprovedNoise.fade)."""
     assert FADES["quintic"](0.75)[0] == 0.896484375
 
 

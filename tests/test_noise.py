@@ -489,3 +489,54 @@ def test_bad_tables_raise(rng):
         stabnoise.WaveletNoise((9, 8))
     with pytest.raises(stabnoise.InputError, match="shape must be"):
         stabnoise.ValueNoise((4, -1))
+
+
+@pytest.mark.parametrize(
+    ("build", "error", "match"),
+    [
+        (lambda: stabnoise.PerlinNoise(rng=-1), stabnoise.InputError, "rng must be a seed >= 0"),
+        (lambda: stabnoise.PerlinNoise(rng="abc"), stabnoise.InputError, "rng must be None, an integer seed"),
+        (lambda: stabnoise.PerlinNoise(3), TypeError, "positional"),
+        (lambda: stabnoise.PerlinNoise(dim=True), stabnoise.InputError, "dim must be a whole number"),
+        (lambda: stabnoise.ValueNoise((8, 8), rng=1.5), stabnoise.InputError, "rng must be None"),
+        (lambda: stabnoise.ValueNoise((8, 8, 8, 8)), stabnoise.InputError, "shape must be 1 to 3"),
+        (lambda: stabnoise.ValueNoise((8, 8), bounds=(1, 0)), stabnoise.InputError, "lo < hi"),
+        (lambda: stabnoise.WaveletNoise((8, 7)), stabnoise.InputError, "even integers"),
+        (lambda: stabnoise.WaveletNoise((8, 8), rng=True), stabnoise.InputError, "rng must be None"),
+        (lambda: stabnoise.TableGradientNoise.from_angles(np.zeros((4, 4, 4))), stabnoise.InputError, "2 dimensions"),
+        (lambda: stabnoise.TableGradientNoise.from_angles(np.full((4, 4), 3.0)), stabnoise.InputError, "outside bounds"),
+        (lambda: stabnoise.make_noise("simplex"), stabnoise.InputError, "kind must be one of"),
+        (lambda: stabnoise.make_noise("perlin", order=3), stabnoise.InputError, "order does not apply to perlin"),
+    ],
+)
+def test_bad_noise_arguments_give_one_line_errors(build, error, match):
+    with pytest.raises(error, match=match) as raised:
+        build()
+    assert "\n" not in str(raised.value)
+
+
+@pytest.mark.parametrize(
+    "noise",
+    [
+        lambda: stabnoise.TableNoise(np.zeros((4, 4))),
+        lambda: stabnoise.ValueNoise((8, 8), rng=0),
+        lambda: stabnoise.WaveletNoise((8, 8), rng=0),
+        lambda: stabnoise.PerlinNoise(),
+        lambda: stabnoise.TableGradientNoise.from_angles(np.zeros((4, 4))),
+    ],
+)
+def test_every_noise_is_2d_by_default_and_immutable(noise):
+    noise = noise()
+    assert noise.dim == 2
+    for name in ("dim", "range", "period", "table", "order", "kind"):
+        with pytest.raises(AttributeError):
+            setattr(noise, name, None)
+
+
+def test_registry_builds_each_kind_and_refuses_unused_options():
+    for name in stabnoise.noise.KINDS:
+        noise = stabnoise.make_noise(name, dim=3, rng=1)
+        assert isinstance(noise, stabnoise.Noise) and noise.dim == 3
+    assert stabnoise.make_noise("value", rng=0, period=16).period == (16, 16)
+    assert stabnoise.make_noise("value", rng=0, period=None).period == (128, 128)  # None: the default
+    assert np.array_equal(stabnoise.make_noise("value", rng=4).table, stabnoise.ValueNoise((128, 128), rng=4).table)

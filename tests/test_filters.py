@@ -81,3 +81,23 @@ def test_preserves_float32(rng):
 def test_odd_axis_is_refused():
     with pytest.raises(InputError, match="even length"):
         filters.downsample(np.zeros(7))
+
+
+@pytest.mark.parametrize("n", [4, 16, 34, 256])
+def test_half_band_response_splits_the_power_of_the_analysis_filter(n):
+    """L(ω) + L(ω + π) = 1, and L is |a(ω)|² normalized, a(ω) the DFT of Cook & DeRose's wrapped taps."""
+    response = filters.half_band_response(n)
+    np.testing.assert_allclose(response + np.roll(response, n // 2), 1.0, atol=1e-15)
+    a = filters.ANALYSIS_COEFFS
+    taps = np.zeros(n)
+    for k, tap in zip(range(-16, 16), a):
+        taps[k % n] += tap
+    power = np.abs(np.fft.fft(taps)) ** 2
+    np.testing.assert_allclose(response, power / (power + np.roll(power, n // 2)), rtol=1e-14)
+    assert response[0] > 0.99 and response[n // 2] < 0.01  # low-pass: keeps ω = 0, removes ω = π
+
+
+@pytest.mark.parametrize("n", [0, 3, 7])
+def test_half_band_response_needs_an_even_length(n):
+    with pytest.raises(InputError, match="even length"):
+        filters.half_band_response(n)

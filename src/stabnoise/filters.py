@@ -34,6 +34,7 @@ __all__ = [
     "down_up",
     "down_up_adjoint",
     "downsample",
+    "half_band_response",
     "downsample_adjoint",
     "upsample",
     "upsample_adjoint",
@@ -60,15 +61,36 @@ def _check_axis_length(x: np.ndarray, axis: int) -> int:
     return n
 
 
-@functools.lru_cache(maxsize=32)
-def _analysis_spectrum(n: int) -> np.ndarray:
-    """rfft of the analysis taps wrapped onto a periodic axis of length n (taps fold when n < 32)."""
+def _wrapped_taps(n: int) -> np.ndarray:
+    """The analysis taps wrapped onto a periodic axis of length n (taps fold when n < 32)."""
     kernel = np.zeros(n)
     offsets = np.arange(ANALYSIS_COEFFS.size) - _ANALYSIS_RADIUS
     np.add.at(kernel, offsets % n, ANALYSIS_COEFFS)
-    spectrum = scipy.fft.rfft(kernel)
+    return kernel
+
+
+@functools.lru_cache(maxsize=32)
+def _analysis_spectrum(n: int) -> np.ndarray:
+    """rfft of the wrapped analysis taps on a periodic axis of length n."""
+    spectrum = scipy.fft.rfft(_wrapped_taps(n))
     spectrum.setflags(write=False)
     return spectrum
+
+
+@functools.lru_cache(maxsize=16)
+def half_band_response(n: int) -> np.ndarray:
+    """Half-band response ``L(ω) = |a(ω)|² / (|a(ω)|² + |a(ω+π)|²)`` of the analysis filter at n points.
+
+    Entry ``k`` is the frequency ``k / n`` cycles per sample (FFT order, n even). ``L(ω) + L(ω+π) = 1``:
+    the share of power at ω that downsampling keeps; the band-limited tables (X↓↑ = 0) have power
+    ``1 - L`` on average along each axis.
+    """
+    if n < 2 or n % 2:
+        raise InputError(f"n must be an even length >= 2; got {n!r}")
+    power = np.abs(np.fft.fft(_wrapped_taps(n))) ** 2
+    response = power / (power + np.roll(power, n // 2))
+    response.setflags(write=False)
+    return response
 
 
 def _spectrum_along(n: int, axis: int, ndim: int) -> np.ndarray:

@@ -44,7 +44,6 @@ References
 from __future__ import annotations
 
 import dataclasses
-import functools
 import time
 
 import numpy as np
@@ -310,26 +309,13 @@ class _Tracker:
 # --- the spectral method -------------------------------------------------------------------------
 
 
-@functools.lru_cache(maxsize=16)
-def _half_band(m: int) -> np.ndarray:
-    """Half-band response ``L(ω) = |a(ω)|² / (|a(ω)|² + |a(ω+π)|²)`` of the analysis filter at m points.
-
-    ``L(ω) + L(ω+π) = 1``; the band-limited tables have power ``1 - L`` on average (per axis).
-    """
-    kernel = np.zeros(m)
-    offsets = np.arange(filters.ANALYSIS_COEFFS.size) - 16
-    np.add.at(kernel, offsets % m, filters.ANALYSIS_COEFFS)
-    power = np.abs(np.fft.fft(kernel)) ** 2
-    return power / (power + np.roll(power, m // 2))
-
-
 def _target_amplitude(lag_shape, band_limited: bool) -> np.ndarray:
     """Target amplitude spectrum on the rfft grid of `lag_shape`, zero at frequency 0."""
     rfft_shape = (*lag_shape[:-1], lag_shape[-1] // 2 + 1)
     low = np.ones(rfft_shape)
     if band_limited:
         for axis, m in enumerate(lag_shape):
-            response = _half_band(m)[: rfft_shape[axis]]
+            response = filters.half_band_response(m)[: rfft_shape[axis]]
             view = [1] * len(lag_shape)
             view[axis] = rfft_shape[axis]
             low = low * response.reshape(view)

@@ -88,15 +88,19 @@ def test_smoothed_ac_is_close_to_exact(rng):
 def test_table1_before_row():
     """Table 1 "before" row of Yoon & Lee 2007: AC 12.2456, BL 5.7672 (mean of 100 tables).
 
-    Provenance: the paper's Table 1, read (shared notes, section 1) as 1D tables of 128 values uniform in
-    [-0.5, 0.5], with the aperiodic autocorrelation summed over offsets ±1..±127 and the Cook-DeRose
-    filters for BL. The paper's tables are unknown, so we average 100 seeded ones of our own; the
-    issue allows 5% (AC) and 10% (BL).
+    Provenance: Yoon & Lee, Table 1, for 1D tables of 128 values uniform in [-0.5, 0.5] (section 4),
+    AC by eqs. (4)-(5) (the aperiodic autocorrelation over offsets ±1..±127) and BL by eq. (6) with
+    Cook & DeRose's filters. Their tables are unknown, so we average 100 seeded tables of our own. Both
+    numbers are then means of 100 random tables, which differ by sampling error alone with a standard
+    deviation of sqrt(2) s / sqrt(100), s the spread of one table's value (estimated from ours): the
+    band is 4 of those (a correct implementation fails it about once in 15,000).
     """
     rng = np.random.default_rng(128)
     rows = [stabnoise.measure(rng.uniform(-0.5, 0.5, 128), bounds=HALF) for _ in range(100)]
-    assert np.mean([r.ac for r in rows]) == pytest.approx(12.2456, rel=0.05)
-    assert np.mean([r.bl for r in rows]) == pytest.approx(5.7672, rel=0.10)
+    for key, paper in (("ac", 12.2456), ("bl", 5.7672)):
+        values = np.array([getattr(r, key) for r in rows])
+        band = 4 * np.sqrt(2) * values.std(ddof=1) / np.sqrt(values.size)
+        assert abs(values.mean() - paper) <= band, (key, values.mean(), band)
 
 
 # --- mathematical checks -----------------------------------------------------------------------------
@@ -155,11 +159,23 @@ def test_cs_of_random_tables_matches_its_expectation():
     assert abs(values.mean() - expected) < 3 * values.std() / np.sqrt(values.size)
 
 
-def test_cs_counts_every_value_once(rng):
-    """The smooth kernel is a partition of unity: soft counts sum to N, so CS >= 0 and CS of a single
-    bucket is 0."""
-    x = rng.uniform(-1, 1, 100)
-    assert stabnoise.cs(x, buckets=1) == pytest.approx(0.0, abs=1e-18)
+@pytest.mark.parametrize("buckets", [2, 7, 20])
+def test_cs_counts_every_value_once(rng, buckets):
+    """The smooth kernel is a partition of unity with its edge weight reflected: every value, wherever
+    it lies (bucket centres, edges, the bounds themselves), adds exactly 1 to the counts."""
+    values = np.concatenate([rng.uniform(-1, 1, 94), [-1.0, 1.0, -1 + 1 / buckets, 0.0, 1 - 1e-12, 0.5]])
+    for value in values:
+        counts, *_ = stabnoise.measures.soft_bucket_counts(np.array([value]), (-1.0, 1.0), buckets)
+        assert counts.sum() == pytest.approx(1.0, abs=1e-12) and counts.min() >= 0.0
+
+
+def test_cs_bucket_kernel_is_the_rounded_boxcar():
+    """phi(t) = 1 - 2t² for |t| <= 1/2 and 2(1 - |t|)² beyond (cs docstring): a value at a bucket's
+    centre counts fully there, a quarter bucket off it counts 7/8, half a bucket off 1/2 in each."""
+    bounds, k = (0.0, 10.0), 10  # bucket j spans [j, j + 1], its centre at j + 0.5
+    for position, expected in ((4.5, 1.0), (4.75, 0.875), (5.0, 0.5), (5.25, 0.125)):
+        counts, *_ = stabnoise.measures.soft_bucket_counts(np.array([position]), bounds, k)
+        assert counts[4] == pytest.approx(expected, abs=1e-12)
 
 
 def test_d2_follows_chi_squared_distribution():
@@ -195,7 +211,10 @@ def test_float32_gives_float32_accuracy(periodic, rng):
 
 def test_measure_returns_all_fields(rng):
     m = stabnoise.measure(rng.uniform(-1, 1, (16, 16)), periodic=True)
-    assert set(m.as_dict()) == {"cs", "ac", "bl", "d2", "p_value"}
+    assert m.as_dict() == {
+        "cs": m.cs, "ac": m.ac, "ac_kind": "periodic", "bl": m.bl, "band_limit": "separable",
+        "d2": m.d2, "p_value": m.p_value,
+    }
     assert m.bounds == DEFAULT_BOUNDS and m.buckets == 51 and m.periodic
     assert 0.0 <= m.p_value <= 1.0
 
@@ -223,6 +242,7 @@ def test_measure_uses_declared_bounds(rng):
         (np.array(["a", "b"]), "real numbers"),
         (np.zeros(4, dtype=complex), "real numbers"),
         ([[1.0, 2.0], [3.0]], "numeric array"),
+        (np.ma.masked_array(np.zeros(4), mask=[0, 1, 0, 0]), "masked array with 1 masked value"),
     ],
 )
 @pytest.mark.parametrize("function", [stabnoise.cs, stabnoise.ac, stabnoise.bl, stabnoise.measure])
@@ -236,10 +256,8 @@ def test_values_outside_bounds_are_refused(rng):
         stabnoise.cs(rng.uniform(-1, 1, 64), bounds=HALF)
 
 
-@pytest.mark.parametrize("bounds", [(1, 0), (0, 0), (0, np.inf), (0,), "ab", None])
+@pytest.mark.parametrize("bounds", [(1, 0), (0, 0), (0, np.inf), (0,), "ab", (False, True)])
 def test_bad_bounds_are_refused(bounds, rng):
-    if bounds is None:
-        return  # None means the default bounds
     with pytest.raises(InputError, match="bounds"):
         stabnoise.cs(rng.uniform(0, 0.5, 64), bounds=bounds)
 
@@ -258,3 +276,90 @@ def test_constant_table_has_no_autocorrelation():
 def test_bad_smoothing_is_refused(rng):
     with pytest.raises(InputError, match="smoothing"):
         stabnoise.ac(rng.uniform(-1, 1, 16), gradient=True, smoothing=0.0)
+
+
+@pytest.mark.parametrize("periodic", ["no", "yes", 1, 0.0])
+def test_periodic_must_be_a_bool(periodic, rng):
+    """Text such as "no" is truthy: reading it as a flag would silently measure the wrong AC."""
+    with pytest.raises(InputError, match="periodic must be True or False"):
+        stabnoise.measure(rng.uniform(-1, 1, 16), periodic=periodic)
+
+
+def test_unknown_band_limit_is_refused(rng):
+    with pytest.raises(InputError, match="band_limit must be one of 'separable'"):
+        stabnoise.measure(rng.uniform(-1, 1, 16), band_limit="radial")
+
+
+def test_masked_array_without_masked_values_is_a_table(rng):
+    x = rng.uniform(-1, 1, 16)
+    assert stabnoise.measure(np.ma.masked_array(x)) == stabnoise.measure(x)
+
+
+# --- what a table declares -------------------------------------------------------------------------
+
+
+class Declared:
+    """A table that declares its bounds and kind of AC, as results and table files do."""
+
+    def __init__(self, table, bounds, periodic=None):
+        self.table, self.bounds, self.periodic = table, bounds, periodic
+
+
+@pytest.mark.parametrize("periodic", [True, False])
+def test_measure_inherits_the_declared_kind_of_ac(periodic, rng):
+    x = rng.uniform(-1, 1, (16, 16))
+    m = stabnoise.measure(Declared(x, (-1, 1), periodic))
+    assert m.periodic is periodic and m.as_dict()["ac_kind"] == ("periodic" if periodic else "aperiodic")
+    assert m.ac == stabnoise.ac(x, periodic=periodic) == stabnoise.ac(Declared(x, (-1, 1), periodic))
+    assert stabnoise.measure(Declared(x, (-1, 1), periodic), periodic=not periodic).periodic is (not periodic)
+    assert stabnoise.measure(Declared(x, (-1, 1))).periodic is False  # nothing declared: the paper's
+
+
+def test_a_stabilization_result_is_measured_as_it_was_stabilized():
+    """measure(result) gives result.after: the same bounds, kind of AC and buckets."""
+    result = stabnoise.stabilize((32, 32), rng=0, max_iter=10)
+    assert result.periodic is True and result.band_limit == "separable"
+    assert stabnoise.measure(result, buckets=result.after.buckets) == result.after
+    assert result.metadata["after"]["ac_kind"] == "periodic"
+
+
+# --- extreme magnitudes and shifted bounds -------------------------------------------------------------
+
+
+@pytest.mark.parametrize("exponent", [-1000, -700, -200, 200, 700, 1000])
+def test_ac_is_exact_at_extreme_magnitudes(exponent, rng):
+    """AC is scale-invariant (eq. 4 divides by the variance), so a table times 2**e has the same AC and
+    its gradient scaled by 2**-e; near 1e-300 the squared sums alone would underflow to 0/0."""
+    x = rng.uniform(-1, 1, (8, 8))
+    scaled = np.ldexp(x, exponent)
+    for periodic in (False, True):
+        assert stabnoise.ac(scaled, periodic=periodic) == pytest.approx(stabnoise.ac(x, periodic=periodic), rel=1e-12)
+        value, grad = stabnoise.ac(scaled, periodic=periodic, gradient=True)
+        reference, reference_grad = stabnoise.ac(x, periodic=periodic, gradient=True)
+        assert value == pytest.approx(reference, rel=1e-12)
+        np.testing.assert_allclose(np.ldexp(grad, exponent), reference_grad, rtol=1e-10, atol=1e-12 * np.abs(reference_grad).max())
+
+
+def test_tiny_table_has_finite_measures(rng):
+    x = rng.uniform(-1, 1, (16, 16)) * 1e-200
+    m = stabnoise.measure(x, bounds=(-1e-200, 1e-200))
+    assert all(np.isfinite(v) for v in (m.cs, m.ac, m.bl, m.d2, m.p_value)) and m.ac > 1
+
+
+@pytest.mark.parametrize("shape", SHAPES)
+def test_measures_do_not_depend_on_where_the_bounds_sit(shape, rng):
+    """Shifting a table and its bounds together changes no measure: BL is measured about the centre of
+    the bounds, so a table in [0, 1] is not charged for its offset 0.5."""
+    x = rng.uniform(-0.5, 0.5, shape)
+    centred, shifted = stabnoise.measure(x, bounds=HALF), stabnoise.measure(x + 0.5, bounds=(0.0, 1.0))
+    for key in ("cs", "ac", "bl", "d2"):
+        assert getattr(shifted, key) == pytest.approx(getattr(centred, key), rel=1e-9)
+    _, grad = stabnoise.bl(x, bounds=HALF, gradient=True)
+    _, shifted_grad = stabnoise.bl(x + 0.5, bounds=(0.0, 1.0), gradient=True)
+    np.testing.assert_allclose(shifted_grad, grad, atol=1e-12)
+
+
+def test_bl_on_bounds_centred_on_zero_is_the_papers():
+    """For bounds centred on 0, BL is ||X↓↑||² itself (eq. 6), bit for bit."""
+    x = structured_table((16, 8))
+    assert stabnoise.bl(x, bounds=(-3.0, 3.0)) == float(np.sum(filters.down_up(x) ** 2))

@@ -55,6 +55,9 @@ def as_table(table, *, name: str = "table", dims=SUPPORTED_DIMS, even: bool = Tr
     even : bool
         Require an even size (at least 2) along every axis, as the wavelet filters do.
     """
+    if np.ma.is_masked(table):  # np.asarray would drop the mask and keep the hidden values
+        masked = int(np.ma.count_masked(table))
+        raise InputError(f"{name} is a masked array with {masked} masked value(s); a table needs every value")
     try:
         array = np.asarray(table)
     except Exception as error:  # ragged lists and other objects numpy cannot hold
@@ -87,7 +90,7 @@ def check_bounds(bounds, *, name: str = "bounds") -> tuple[float, float]:
     """Return `bounds` as a pair of finite floats ``(lo, hi)`` with ``lo < hi``."""
     try:
         lo, hi = bounds
-        ok = all(isinstance(v, numbers.Real) or np.ndim(v) == 0 for v in (lo, hi))
+        ok = all((isinstance(v, numbers.Real) or np.ndim(v) == 0) and not isinstance(v, (bool, np.bool_)) for v in (lo, hi))
         lo, hi = float(lo), float(hi)
     except (TypeError, ValueError):
         ok = False

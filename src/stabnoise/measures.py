@@ -11,12 +11,15 @@
 Every measure works on 1D, 2D and 3D tables of even sizes in float32 or float64; values are computed in
 float64 and gradients returned in the table's dtype. Each costs O(N log N) for N values.
 
-Bounds
-------
-CS and D² bucket the values over ``bounds = (lo, hi)``. When `bounds` is None they are the bounds the
-table declares (an object with ``.table`` and ``.bounds``, such as a stabilization result) or else
-:data:`DEFAULT_BOUNDS`, the value range of stabnoise's default tables. Values outside the bounds are an
-error, never clamped.
+What a table declares
+---------------------
+CS and D² bucket the values over ``bounds = (lo, hi)``, and BL measures the table about the centre of
+its bounds, its zero level: shifting a table and its bounds together changes no measure. A table may
+declare its bounds, its kind of AC (``periodic``) and its band limit (``band_limit``, today always
+``"separable"``): a stabilization result and a table read from a file do. Every measure takes them from
+the table when the call does not give them (explicit arguments win), else :data:`DEFAULT_BOUNDS` (the
+value range of stabnoise's default tables) and the paper's aperiodic AC. Values outside the bounds are
+an error, never clamped.
 
 References
 ----------
@@ -32,9 +35,10 @@ import scipy.fft
 import scipy.special
 
 from . import filters
-from ._validation import InputError, as_table, check_bounds, check_within_bounds
+from ._validation import InputError, as_table, check_bounds, check_choice, check_within_bounds, describe
 
 __all__ = [
+    "BAND_LIMITS",
     "DEFAULT_AC_SMOOTHING",
     "DEFAULT_BOUNDS",
     "Measures",
@@ -45,6 +49,8 @@ __all__ = [
     "bl",
     "lag_products",
     "bucket_count",
+    "check_band_limit",
+    "check_periodic",
     "chi_squared",
     "cs",
     "expected_terms",
@@ -61,6 +67,13 @@ DEFAULT_AC_SMOOTHING = 1e-6
 
 #: The paper's rule of thumb: at least five values per bucket, so K = N / 5.
 VALUES_PER_BUCKET = 5
+
+#: Band limits BL can measure: the separable down-up operator X↓↑ of Cook & DeRose (one filter per axis).
+BAND_LIMITS = ("separable",)
+
+#: Centred tables whose largest magnitude lies outside this range are rescaled by a power of two (exact)
+#: before their autocorrelation: its squared sums would underflow or overflow (AC is scale-invariant).
+_SAFE_MAGNITUDE = (2.0**-200, 2.0**200)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -85,6 +98,8 @@ class Measures:
         Value bounds the buckets span.
     periodic : bool
         Whether AC is circular (True) or zero-padded (False, the paper's).
+    band_limit : str
+        The band limit BL measures (one of :data:`BAND_LIMITS`).
     """
 
     cs: float
@@ -95,20 +110,59 @@ class Measures:
     buckets: int
     bounds: tuple[float, float]
     periodic: bool
+    band_limit: str = "separable"
+
+    @property
+    def ac_kind(self) -> str:
+        """``"periodic"`` or ``"aperiodic"``: which AC :attr:`ac` is."""
+        return "periodic" if self.periodic else "aperiodic"
 
     def as_dict(self) -> dict:
-        """The five measures as a plain dict (``cs, ac, bl, d2, p_value``)."""
-        return {"cs": self.cs, "ac": self.ac, "bl": self.bl, "d2": self.d2, "p_value": self.p_value}
+        """The five measures as a plain dict, each with the kind it is of.
+
+        ``cs, ac, ac_kind, bl, band_limit, d2, p_value``: a number is never separated from its kind.
+        """
+        return {
+            "cs": self.cs,
+            "ac": self.ac,
+            "ac_kind": self.ac_kind,
+            "bl": self.bl,
+            "band_limit": self.band_limit,
+            "d2": self.d2,
+            "p_value": self.p_value,
+        }
 
 
-def _resolve(table, bounds):
-    """Split a table-like object into its array and its bounds (declared, given, or default)."""
-    declared = None
+def check_periodic(periodic, *, name: str = "periodic") -> bool:
+    """`periodic` as a bool: True or False only (text such as "no" is not read as a truth value)."""
+    if not isinstance(periodic, (bool, np.bool_)):
+        raise InputError(f"{name} must be True or False; got {describe(periodic)}")
+    return bool(periodic)
+
+
+def check_band_limit(band_limit, *, name: str = "band_limit") -> str:
+    """`band_limit` as one of :data:`BAND_LIMITS`."""
+    return check_choice(band_limit, BAND_LIMITS, name=name)
+
+
+def _resolve(table, bounds=None, periodic=None, band_limit=None):
+    """Split a table-like object into its array, bounds, kind of AC and band limit.
+
+    Each is the argument when given, else what the table declares (attributes ``bounds``, ``periodic``,
+    ``band_limit`` beside ``table``), else the default.
+    """
     if hasattr(table, "table") and hasattr(table, "bounds"):
-        table, declared = table.table, table.bounds
-    if bounds is None:
-        bounds = declared if declared is not None else DEFAULT_BOUNDS
-    return as_table(table), check_bounds(bounds)
+        declared = table
+        table = declared.table
+        bounds = declared.bounds if bounds is None else bounds
+        periodic = getattr(declared, "periodic", None) if periodic is None else periodic
+        band_limit = getattr(declared, "band_limit", None) if band_limit is None else band_limit
+    return (
+        as_table(table),
+        check_bounds(DEFAULT_BOUNDS if bounds is None else bounds),
+        False if periodic is None else check_periodic(periodic),
+        BAND_LIMITS[0] if band_limit is None else check_band_limit(band_limit),
+    )
 
 
 def bucket_count(table_size: int, buckets=None) -> int:
@@ -165,7 +219,7 @@ def cs(table, *, bounds=None, buckets=None, gradient: bool = False):
     count of every bucket at N/K for uniformly distributed values. For N values uniform in the bounds,
     ``E[CS] = N (1 - 1/K) (23/30)``; an exactly uniform table (the uniform quantiles) has CS near 0.
     """
-    x, bounds = _resolve(table, bounds)
+    x, bounds, _, _ = _resolve(table, bounds)
     k = bucket_count(x.size, buckets)
     counts, left, right, slope = soft_bucket_counts(x, bounds, k)
     excess = counts - x.size / k
@@ -214,7 +268,7 @@ def chi_squared(table, *, bounds=None, buckets=None) -> tuple[float, float]:
         ``P(chi2(K-1) >= D²)``, the chi-squared survival function (:func:`scipy.special.chdtrc`,
         which ``scipy.stats.chi2.sf`` also evaluates); for K = 1 it is 1.
     """
-    x, bounds = _resolve(table, bounds)
+    x, bounds, _, _ = _resolve(table, bounds)
     k = bucket_count(x.size, buckets)
     u = _bucket_positions(x, bounds, k)
     counts = np.bincount(np.minimum(u.astype(np.int64), k - 1), minlength=k)
@@ -228,15 +282,38 @@ def _lag_shape(shape, periodic: bool):
     return tuple(shape) if periodic else tuple(2 * n for n in shape)
 
 
-def autocorrelation(table, *, periodic: bool = False) -> np.ndarray:
+def _centred(x: np.ndarray) -> tuple[np.ndarray, int]:
+    """``x - mean(x)`` in float64, times ``2**exponent``; returns ``(centred, exponent)``.
+
+    The exponent is 0 unless the centred values are so small or so large that the squared sums of the
+    autocorrelation would underflow or overflow (tables around 1e-200 would give 0/0): then they are
+    rescaled by a power of two, which is exact and leaves every autocorrelation unchanged.
+    """
+    centred = x.astype(np.float64) - x.mean(dtype=np.float64)
+    peak = float(np.max(np.abs(centred)))
+    low, high = _SAFE_MAGNITUDE
+    if peak == 0.0 or low <= peak <= high:
+        return centred, 0
+    # Rescale before centring too: the mean of values near the float64 limit can overflow.
+    values = x.astype(np.float64)
+    first = -int(np.frexp(np.max(np.abs(values)))[1])
+    values = np.ldexp(values, first)
+    centred = values - values.mean()
+    peak = float(np.max(np.abs(centred)))
+    second = -int(np.frexp(peak)[1]) if peak > 0.0 else 0
+    return np.ldexp(centred, second), first + second
+
+
+def autocorrelation(table, *, periodic=None) -> np.ndarray:
     """Autocorrelation ``autoc(k)`` (eq. 4) of a table at every offset vector.
 
     Returns an array in FFT lag order: entry ``k`` (indices modulo the array size) is the offset ``k``;
     entry 0 is 1. Periodic: the table's shape, every circular offset. Aperiodic (zero-padded): twice
-    the size per axis, offsets ``-(n-1) .. n-1``; the entries at offset ``n`` are exactly 0.
+    the size per axis, offsets ``-(n-1) .. n-1``; the entries at offset ``n`` are exactly 0. `periodic`
+    None: the table's declared kind, else aperiodic.
     """
-    x = as_table(table)
-    centred = x.astype(np.float64) - x.mean(dtype=np.float64)
+    x, _, periodic, _ = _resolve(table, periodic=periodic)
+    centred, _ = _centred(x)
     lags, _ = lag_products(centred, periodic)
     return lags / lags.flat[0]
 
@@ -267,16 +344,16 @@ def _zero_padding_offsets(lags: np.ndarray, shape, periodic: bool) -> None:
         lags[tuple(index)] = 0.0
 
 
-def ac(table, *, periodic: bool = False, gradient: bool = False, smoothing: float = DEFAULT_AC_SMOOTHING):
+def ac(table, *, periodic=None, gradient: bool = False, smoothing: float = DEFAULT_AC_SMOOTHING):
     """Autocorrelation term AC (Yoon & Lee eqs. 4-5): the sum of ``|autoc(k)|`` over offsets ``k != 0``.
 
     Parameters
     ----------
     table : (n,) or (n, m) or (n, m, l) array_like
         A table that is not constant.
-    periodic : bool
+    periodic : bool, optional
         False (the paper's): zero-padded, offsets ``-(n-1) .. n-1`` per axis. True: circular offsets,
-        for tables used as wrapping tiles.
+        for tables used as wrapping tiles. None: the kind the table declares, else False.
     gradient : bool
         Return the value and gradient of the smoothed term instead of the exact value.
     smoothing : float
@@ -295,10 +372,10 @@ def ac(table, *, periodic: bool = False, gradient: bool = False, smoothing: floa
     ``y = x - mean(x)``, the gradient is ``2 (w * y - c y)`` minus its mean, where
     ``w_k = s'(r_k) / R_0`` and ``c = sum_k s'(r_k) r_k / R_0``: two more FFTs.
     """
-    x = as_table(table)
+    x, _, periodic, _ = _resolve(table, periodic=periodic)
     if gradient and not (np.isfinite(smoothing) and smoothing > 0):
         raise InputError(f"smoothing must be a positive number; got {smoothing!r}")
-    centred = x.astype(np.float64) - x.mean(dtype=np.float64)
+    centred, exponent = _centred(x)
     lags, spectrum = lag_products(centred, periodic)
     energy = lags.flat[0]
     r = np.divide(lags, energy, out=lags)  # in place: the zero-padded lag grid is 8x the table
@@ -311,7 +388,8 @@ def ac(table, *, periodic: bool = False, gradient: bool = False, smoothing: floa
     value = float(soft.sum() - smoothing * soft.size)
     # s'(r) = r / soft is 0 at the excluded offset 0 and at the padding offsets, where r is 0.
     grad = autocorrelation_vjp(centred, spectrum, np.divide(r, soft, out=soft), r, energy)
-    return value, grad.astype(x.dtype, copy=False)
+    # centred = 2**exponent (x - mean) and AC is scale-invariant, so d/dx = 2**exponent d/d(centred)
+    return value, np.ldexp(grad, exponent).astype(x.dtype, copy=False)
 
 
 def autocorrelation_vjp(centred, spectrum, weights, r, energy) -> np.ndarray:
@@ -350,51 +428,78 @@ def autocorrelation_jvp(centred, spectrum, direction, r, energy, periodic: bool)
     return d_r
 
 
-def bl(table, *, gradient: bool = False):
+def bl(table, *, bounds=None, gradient: bool = False):
     """Band-limitation term BL (Yoon & Lee eq. 6): ``||X↓↑||²``, the energy the wavelet pyramid removes.
 
-    Returns the value, and with `gradient` also ``2 (X↓↑)ᵀ-applied``: ``2 M^T M X`` for the down-up
-    operator M. BL is 0 exactly for tables in the range of
-    :func:`stabnoise.filters.band_limit_projection`.
+    Parameters
+    ----------
+    table : (n,) or (n, m) or (n, m, l) array_like
+    bounds : (float, float), optional
+        BL is measured about their centre ``c``: ``||(X - c)↓↑||²``. The down-up operator passes a
+        constant (the mean) almost unchanged, so without it a table in [0, 1] would count its offset
+        0.5 as low band and BL would depend on where the bounds sit. Default: the table's declared
+        bounds, else :data:`DEFAULT_BOUNDS`; for bounds centred on 0 it is the paper's ``||X↓↑||²``.
+    gradient : bool
+        Also return the gradient ``2 MᵀM (X - c)`` for the down-up operator M.
+
+    Returns
+    -------
+    value : float
+        0 exactly for ``X - c`` in the range of :func:`stabnoise.filters.band_limit_projection`.
+    grad : ndarray, only if `gradient`
     """
-    x = as_table(table)
-    low = filters.down_up(x.astype(np.float64))
-    value = float(np.sum(low * low))
+    x, bounds, _, _ = _resolve(table, bounds)
+    low = filters.down_up(_about_centre(x.astype(np.float64), bounds))
+    with np.errstate(over="ignore"):  # beyond the float64 range BL is inf, as it should be
+        value = float(np.sum(low * low))
     if not gradient:
         return value
     return value, (2.0 * filters.down_up_adjoint(low)).astype(x.dtype, copy=False)
 
 
-def measure(table, *, bounds=None, periodic: bool = False, buckets=None) -> Measures:
+def _about_centre(x: np.ndarray, bounds) -> np.ndarray:
+    """`x` minus the centre of `bounds` (untouched when the bounds are centred on 0)."""
+    centre = (bounds[0] + bounds[1]) / 2.0
+    return x - centre if centre else x
+
+
+def measure(table, *, bounds=None, periodic=None, buckets=None, band_limit=None) -> Measures:
     """All measures of a table in one call.
 
     Parameters
     ----------
     table : array_like or object with ``.table`` and ``.bounds``
-        The table (1D, 2D or 3D, even sizes, finite values inside the bounds).
+        The table (1D, 2D or 3D, even sizes, finite values inside the bounds), or an object declaring
+        its bounds and optionally ``periodic`` and ``band_limit`` (a stabilization result, a table read
+        from a file).
     bounds : (float, float), optional
-        Value bounds for CS and D²; default: the table's declared bounds, else :data:`DEFAULT_BOUNDS`.
-    periodic : bool
-        Circular (True) or zero-padded (False, the paper's) autocorrelation for AC.
+        Value bounds for CS, D² and BL; default: the table's declared bounds, else
+        :data:`DEFAULT_BOUNDS`.
+    periodic : bool, optional
+        Circular (True) or zero-padded (False, the paper's) autocorrelation for AC; default: the
+        table's declared kind, else False.
     buckets : int, optional
         Number of buckets K; default ``N // 5``.
+    band_limit : str, optional
+        One of :data:`BAND_LIMITS`; default: the table's declared band limit, else ``"separable"``.
 
     Returns
     -------
     Measures
     """
-    x, bounds = _resolve(table, bounds)
+    x, bounds, periodic, band_limit = _resolve(table, bounds, periodic, band_limit)
     k = bucket_count(x.size, buckets)
     d2, p_value = chi_squared(x, bounds=bounds, buckets=k)
     return Measures(
         cs=cs(x, bounds=bounds, buckets=k),
         ac=ac(x, periodic=periodic),
-        bl=bl(x),
+        bl=bl(x, bounds=bounds),
         d2=d2,
         p_value=p_value,
         buckets=k,
         bounds=bounds,
-        periodic=bool(periodic),
+        periodic=periodic,
+        band_limit=band_limit,
     )
 
 
@@ -411,8 +516,9 @@ def expected_terms(shape, *, bounds=DEFAULT_BOUNDS, periodic: bool = False, buck
     Notes
     -----
     - CS: exactly ``N (1 - 1/K) 23/30`` for the smooth bucket kernel (see :func:`cs`).
-    - BL: exactly ``σ² tr(MᵀM) + μ² ||M 1||²`` with ``μ, σ²`` the mean and variance of the uniform
-      distribution and ``M`` the down-up operator; both factors are products over the axes.
+    - BL: exactly ``σ² tr(MᵀM)`` with ``σ²`` the variance of the uniform distribution and ``M`` the
+      down-up operator (a product over the axes); BL is measured about the centre of the bounds, which
+      is the distribution's mean, so the mean adds nothing.
     - AC: the large-N value. The autocorrelation at an offset covering ``P_k`` pairs of values is close
       to normal with standard deviation ``sqrt(P_k) / N``, so ``E|autoc(k)| = sqrt(2/π) sqrt(P_k) / N``,
       summed over the offsets ``k != 0``; ``P_k = N`` for every circular offset, and
@@ -429,11 +535,10 @@ def expected_terms(shape, *, bounds=DEFAULT_BOUNDS, periodic: bool = False, buck
         per_axis = [np.sqrt(n - np.abs(np.arange(-(n - 1), n))) for n in shape]
         pair_root_sum = float(np.prod([axis.sum() for axis in per_axis])) - np.sqrt(size)
     expected_ac = float(np.sqrt(2.0 / np.pi) * pair_root_sum / size)
-    mean, variance = (lo + hi) / 2.0, (hi - lo) ** 2 / 12.0
-    trace, ones = 1.0, 1.0
+    variance = (hi - lo) ** 2 / 12.0
+    trace = 1.0
     for n in shape:
         matrix = filters.upsample(filters.downsample(np.eye(n), axis=0), axis=0)
         trace *= float(np.sum(matrix * matrix))
-        ones *= float(np.sum(matrix.sum(axis=1) ** 2))
-    expected_bl = variance * trace + mean * mean * ones
+    expected_bl = variance * trace
     return expected_cs, expected_ac, expected_bl

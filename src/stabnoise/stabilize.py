@@ -43,7 +43,9 @@ References
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
+import os
 import time
 
 import numpy as np
@@ -51,9 +53,10 @@ import scipy.fft
 import scipy.optimize
 import scipy.sparse
 import scipy.sparse.linalg
+from threadpoolctl import threadpool_limits
 
 from . import filters, measures
-from ._validation import InputError, as_table, check_bounds, check_choice, check_within_bounds, describe
+from ._validation import InputError, as_generator, as_table, check_bounds, check_choice, check_within_bounds, describe
 from ._version import __version__
 
 __all__ = [
@@ -104,6 +107,21 @@ POLISH_SMOOTHING = (1e-3, 1e-4, 1e-5, AC_SMOOTHING)
 STAGE_GAIN = 1e-3
 #: Smallest table size per axis: the wavelet filters halve each axis, and 4 keeps a low band.
 MIN_SIZE = 4
+#: Widths ``hi - lo`` of the bounds the stabilizer accepts. BL grows with the width squared and the CS
+#: gradient with its inverse; inside this range both stay normal float64 numbers for any table size,
+#: and the optimizers' absolute tolerances keep their meaning.
+WIDTH_RANGE = (1e-100, 1e100)
+#: BLAS threads inside the optimizers' calls. L-BFGS-B and the trust-region solver do many small
+#: vector operations per iteration, where OpenBLAS threads cost more than they gain (a 2D 128² table
+#: stabilized 2-3x faster on one thread on two busy cores; benchmarks/results/stabilize.md). The
+#: limit holds only inside those calls; None leaves the threads as they are.
+OPTIMIZER_BLAS_THREADS = 1
+#: Bytes per table value the stabilizer holds at its peak, besides the lag grid: the L-BFGS-B history
+#: (2 x 10 vectors) and about a dozen working tables, all float64.
+_BYTES_PER_VALUE = 8 * (2 * 10 + 12)
+#: Bytes per value of the lag grid (the table's size, or 2^d times it zero-padded): its lags, their
+#: ratios, the smoothed |r| and the half-size complex spectrum.
+_BYTES_PER_LAG = 8 * 4
 
 
 @dataclasses.dataclass(frozen=True)
@@ -129,15 +147,19 @@ class Objective:
 
     @property
     def factors(self) -> np.ndarray:
-        """Weight over scale of every term: the objective is ``factors @ (cs, ac, bl)``."""
-        return np.array(self.weights) / np.array(self.scales)
+        """Weight over scale of every term: the objective is ``factors @ (cs, ac, bl)``.
+
+        A term of weight 0 has factor 0 whatever its scale (CS of one bucket has the scale 0).
+        """
+        weights, scales = np.array(self.weights), np.array(self.scales)
+        return np.divide(weights, scales, out=np.zeros(3), where=weights != 0)
 
     def terms(self, table) -> tuple[float, float, float]:
         """Exact CS, AC and BL of `table`."""
         return (
             measures.cs(table, bounds=self.bounds, buckets=self.buckets),
             measures.ac(table, periodic=self.periodic),
-            measures.bl(table),
+            measures.bl(table, bounds=self.bounds),
         )
 
     def value(self, terms) -> float:
@@ -149,7 +171,7 @@ class Objective:
         parts = (
             lambda t: measures.cs(t, bounds=self.bounds, buckets=self.buckets, gradient=True),
             lambda t: measures.ac(t, periodic=self.periodic, gradient=True, smoothing=smoothing),
-            lambda t: measures.bl(t, gradient=True),
+            lambda t: measures.bl(t, bounds=self.bounds, gradient=True),
         )
         for factor, part in zip(self.factors, parts):
             if factor:
@@ -219,6 +241,16 @@ class StabilizationResult:
     def bounds(self) -> tuple[float, float]:
         """The value bounds the table was stabilized in (so ``measure(result)`` uses them)."""
         return tuple(self.parameters["bounds"])
+
+    @property
+    def periodic(self) -> bool:
+        """The kind of AC the table was stabilized for (so ``measure(result)`` measures that one)."""
+        return self.parameters["periodic"]
+
+    @property
+    def band_limit(self) -> str:
+        """The band limit the table was stabilized for (one of :data:`stabnoise.measures.BAND_LIMITS`)."""
+        return self.parameters["band_limit"]
 
     @property
     def metadata(self) -> dict:
@@ -303,7 +335,8 @@ class _Tracker:
         gain = earlier - min(values[-PATIENCE:])
         gained_so_far = self.history[0].objective - earlier
         tolerance = STALL_TOLERANCE[phase.split()[0]]  # "polish 1e-05" is a stage of the polish
-        return gain < max(tolerance * earlier, PROGRESS_TOLERANCE * gained_so_far)
+        # "not greater": no gain at all stalls too (an objective that is 0 or NaN throughout)
+        return not gain > max(tolerance * earlier, PROGRESS_TOLERANCE * gained_so_far)
 
 
 # --- the spectral method -------------------------------------------------------------------------
@@ -363,6 +396,7 @@ def _spectral(x0, objective: Objective, tracker: _Tracker) -> tuple[str, bool]:
     lag_shape = shape if objective.periodic else tuple(2 * n for n in shape)
     target = _target_amplitude(lag_shape, band_limited=w_bl > 0)
     uniform_cs = None  # every rank-mapped table has the same values, hence the same CS
+    centre = (objective.bounds[0] + objective.bounds[1]) / 2.0
     y, phase = x0, "start"
     while True:
         # One FFT serves both the exact AC of this iterate and the spectral step that follows.
@@ -371,16 +405,28 @@ def _spectral(x0, objective: Objective, tracker: _Tracker) -> tuple[str, bool]:
         cs = uniform_cs if uniform_cs is not None else measures.cs(y, bounds=objective.bounds, buckets=objective.buckets)
         if phase == "projection" and w_cs > 0:
             uniform_cs = cs
-        tracker.record(y, phase, (cs, ac, measures.bl(y)))
+        tracker.record(y, phase, (cs, ac, measures.bl(y, bounds=objective.bounds)))
         if phase == "projection" and tracker.stalled(phase):
             break
         phase = "projection"
         if w_ac > 0:
             y = _impose_spectrum(spectrum, target, lag_shape, shape)
-        if w_bl > 0:
-            y = filters.band_limit_projection(y)
+        if w_bl > 0:  # BL measures the table about the centre of its bounds
+            y = _shifted(filters.band_limit_projection(_shifted(y, -centre)), centre)
         y = _uniform_by_rank(y, objective.bounds) if w_cs > 0 else _fit_into_bounds(y, objective.bounds)
     return _polish(tracker.best_table, objective, tracker)
+
+
+def _shifted(y, by: float):
+    """``y + by``; `y` itself when `by` is 0, so that tables on bounds centred on 0 keep every bit."""
+    return y + by if by else y
+
+
+def _blas_limited():
+    """Limit BLAS threads to :data:`OPTIMIZER_BLAS_THREADS` for one optimizer call (then restore them)."""
+    if OPTIMIZER_BLAS_THREADS is None:
+        return contextlib.nullcontext()
+    return threadpool_limits(limits=OPTIMIZER_BLAS_THREADS, user_api="blas")
 
 
 def _polish(x, objective: Objective, tracker: _Tracker) -> tuple[str, bool]:
@@ -397,15 +443,16 @@ def _polish(x, objective: Objective, tracker: _Tracker) -> tuple[str, bool]:
             return value, grad.ravel()
 
         try:
-            result = scipy.optimize.minimize(
-                function,
-                tracker.best_table.astype(np.float64).ravel(),
-                jac=True,
-                method="L-BFGS-B",
-                bounds=scipy.optimize.Bounds(*objective.bounds),
-                callback=lambda flat, phase=phase: _record_until_stalled(tracker, flat.reshape(shape), phase),
-                options={"maxiter": 10**9, "maxcor": 10},
-            )
+            with _blas_limited():
+                result = scipy.optimize.minimize(
+                    function,
+                    tracker.best_table.astype(np.float64).ravel(),
+                    jac=True,
+                    method="L-BFGS-B",
+                    bounds=scipy.optimize.Bounds(*objective.bounds),
+                    callback=lambda flat, phase=phase: _record_until_stalled(tracker, flat.reshape(shape), phase),
+                    options={"maxiter": 10**9, "maxcor": 10},
+                )
             message = f"converged: {result.message}"
         except _Stalled as stalled:
             message = str(stalled)
@@ -440,6 +487,7 @@ def least_squares_problem(objective: Objective, shape):
     periodic, bounds, k = objective.periodic, objective.bounds, objective.buckets
     roots = np.sqrt(objective.factors)
     eps = AC_SMOOTHING
+    centre = (bounds[0] + bounds[1]) / 2.0  # BL measures the table about it
     cache = {}
 
     def linearize(flat):
@@ -469,7 +517,7 @@ def least_squares_problem(objective: Objective, shape):
         )
         cache["last"] = dict(
             x=flat.copy(), counts=counts, cs_jacobian=cs_jacobian, centred=centred, spectrum=spectrum,
-            energy=energy, r=r, rho=rho, d_rho=d_rho, low=filters.down_up(x),
+            energy=energy, r=r, rho=rho, d_rho=d_rho, low=filters.down_up(_shifted(x, -centre)),
         )
         return cache["last"]
 
@@ -536,9 +584,10 @@ def _paper(x0, objective: Objective, tracker: _Tracker) -> tuple[str, bool]:
     lo, hi = objective.bounds
     # trf needs a strictly feasible start; uniform tables can touch the bounds only by rounding
     start = np.clip(x0.ravel(), lo + 1e-12 * (hi - lo), hi - 1e-12 * (hi - lo))
-    result = scipy.optimize.least_squares(
-        counted_residuals, start, jac=recorded_jacobian, bounds=(lo, hi), method="trf", tr_solver="lsmr"
-    )
+    with _blas_limited():
+        result = scipy.optimize.least_squares(
+            counted_residuals, start, jac=recorded_jacobian, bounds=(lo, hi), method="trf", tr_solver="lsmr"
+        )
     return f"converged: {result.message}", True
 
 
@@ -547,6 +596,8 @@ def _paper(x0, objective: Objective, tracker: _Tracker) -> tuple[str, bool]:
 
 def _check_weights(weights):
     try:
+        if isinstance(weights, (str, bytes)):  # "114" would iterate as (1, 1, 4)
+            raise TypeError
         values = tuple(float(w) for w in weights)
     except (TypeError, ValueError):
         values = ()
@@ -559,6 +610,18 @@ def _check_weights(weights):
     return values
 
 
+def _check_width(bounds):
+    low, high = WIDTH_RANGE
+    with np.errstate(over="ignore"):
+        width = bounds[1] - bounds[0]
+    if not low <= width <= high:
+        raise InputError(
+            f"bounds [{bounds[0]:g}, {bounds[1]:g}] have width {width:g}; the stabilizer needs a width from "
+            f"{low:g} to {high:g} (rescale the table into such bounds, and back afterwards)"
+        )
+    return bounds
+
+
 def _check_limit(value, name, integer):
     if value is None:
         return None
@@ -569,24 +632,88 @@ def _check_limit(value, name, integer):
     return int(value) if integer else float(value)
 
 
-def _initial_table(initial_or_shape, rng, bounds):
+def _is_shape(value) -> bool:
+    return isinstance(value, (tuple, list)) and all(
+        isinstance(n, (int, np.integer)) and not isinstance(n, bool) for n in value
+    )
+
+
+def _check_shape(shape) -> tuple[int, ...]:
+    shape = tuple(int(n) for n in shape)
+    if not 1 <= len(shape) <= 3:
+        raise InputError(f"shape must have 1, 2 or 3 sizes; got {shape}")
+    if any(n < MIN_SIZE or n % 2 for n in shape):
+        raise InputError(f"shape sizes must be even and at least {MIN_SIZE}; got {shape}")
+    return shape
+
+
+def working_memory(shape, periodic: bool) -> int:
+    """Estimated peak bytes of stabilizing a table of `shape` (within a factor of about 1.5)."""
+    size = int(np.prod([int(n) for n in shape], dtype=object))
+    lag_values = size if periodic else size * 2 ** len(shape)
+    return size * _BYTES_PER_VALUE + lag_values * _BYTES_PER_LAG
+
+
+def _available_memory():
+    """Bytes of memory available to this process (Linux MemAvailable, else physical), or None."""
+    with contextlib.suppress(OSError, ValueError, StopIteration):
+        with open("/proc/meminfo") as info:
+            line = next(line for line in info if line.startswith("MemAvailable:"))
+        return int(line.split()[1]) * 1024
+    with contextlib.suppress(AttributeError, ValueError, OSError):
+        return os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES")
+    return None
+
+
+def _check_memory(shape, periodic: bool) -> None:
+    """Refuse, before allocating anything, a table whose stabilization would not fit in memory."""
+    needed, available = working_memory(shape, periodic), _available_memory()
+    if available is not None and needed > available:
+        raise InputError(
+            f"a table of shape {tuple(shape)} needs about {needed / 2**30:.3g} GiB to stabilize; "
+            f"{available / 2**30:.3g} GiB of memory are available"
+        )
+
+
+def _initial_table(initial_or_shape, rng, bounds, periodic):
     """The starting table: given, or uniform random in the bounds for a shape. Returns (table, seed)."""
-    if isinstance(initial_or_shape, (tuple, list)) and all(
-        isinstance(n, (int, np.integer)) and not isinstance(n, bool) for n in initial_or_shape
-    ):
-        shape = tuple(int(n) for n in initial_or_shape)
-        if not 1 <= len(shape) <= 3:
-            raise InputError(f"shape must have 1, 2 or 3 sizes; got {shape}")
-        if any(n < MIN_SIZE or n % 2 for n in shape):
-            raise InputError(f"shape sizes must be even and at least {MIN_SIZE}; got {shape}")
-        seed = rng if isinstance(rng, (int, np.integer)) else None
-        generator = np.random.default_rng(rng)
+    generator = as_generator(rng)  # checked even when a table is given: a bad rng is a mistake anyway
+    if _is_shape(initial_or_shape):
+        shape = _check_shape(initial_or_shape)
+        _check_memory(shape, periodic)
+        seed = int(rng) if isinstance(rng, (int, np.integer)) else None
         return generator.uniform(bounds[0], bounds[1], shape), seed
     table = as_table(initial_or_shape, name="initial table")
     if min(table.shape) < MIN_SIZE:
         raise InputError(f"initial table sizes must be at least {MIN_SIZE}; got shape {table.shape}")
+    _check_memory(table.shape, periodic)
     check_within_bounds(table, bounds, name="initial table")
     return table, None
+
+
+def _check_buckets(size: int, buckets, w_cs: float) -> int:
+    k = measures.bucket_count(size, buckets)
+    if w_cs > 0 and k < 2:
+        raise InputError(
+            f"CS needs at least 2 buckets, and a table of {size} values gets {k} (buckets={buckets!r}; "
+            f"default N // {measures.VALUES_PER_BUCKET}): one bucket holds every value, so CS is always 0. "
+            f"Give buckets >= 2, a larger table, or weights with w_cs = 0"
+        )
+    return k
+
+
+def _inside_bounds(table: np.ndarray, bounds) -> np.ndarray:
+    """`table` clipped to the bounds in its own dtype, to the nearest representable values inside.
+
+    In float32 the bound itself may not be representable (float32(-0.1) < -0.1): clipping to it would
+    leave the value outside; the next float32 towards the inside is used instead.
+    """
+    lo, hi = (np.asarray(bound, dtype=table.dtype) for bound in bounds)
+    if lo < bounds[0]:
+        lo = np.nextafter(lo, np.asarray(np.inf, dtype=table.dtype))
+    if hi > bounds[1]:
+        hi = np.nextafter(hi, np.asarray(-np.inf, dtype=table.dtype))
+    return np.clip(table, lo, hi)
 
 
 def stabilize(
@@ -607,23 +734,26 @@ def stabilize(
 
     Parameters
     ----------
-    initial_or_shape : tuple of int or array_like
+    initial_or_shape : tuple of int, array_like, or object with ``.table`` and ``.bounds``
         A shape (1 to 3 even sizes, each at least 4) to start from a uniform random table, or the
-        initial table itself (inside the bounds).
+        initial table itself (inside the bounds). A table that declares its bounds and ``periodic``
+        (a :class:`~stabnoise.io.tables.LoadedTable`, an earlier result) lends them as defaults.
     weights : (float, float, float), optional
         w1, w2, w3 of CS, AC and BL; not negative, not all zero. Default: the preset's.
     bounds : (float, float), optional
-        Value bounds of the table (box constraints). Default: the preset's.
+        Value bounds of the table (box constraints), of a width within :data:`WIDTH_RANGE`. Default:
+        the table's declared bounds, else the preset's.
     periodic : bool, optional
-        Circular (True) or zero-padded (False) autocorrelation in AC. Default: the preset's.
+        Circular (True) or zero-padded (False) autocorrelation in AC. Default: the table's declared
+        kind, else the preset's.
     preset : {"default", "paper"}
         See the module notes: "default" normalizes the terms, "paper" uses them raw.
     method : {"spectral", "paper"}
         The fast default or the paper's trust-region reflective least squares.
-    rng : None, int or numpy.random.Generator
+    rng : None, int >= 0, numpy.random.SeedSequence or numpy.random.Generator
         Source of the random initial table when a shape is given.
     buckets : int, optional
-        Number of CS buckets; default N // 5.
+        Number of CS buckets (at least 2 when w_cs > 0); default N // 5.
     max_iter : int, optional
         Stop after this many iterations.
     max_time : float, optional
@@ -635,21 +765,39 @@ def stabilize(
     -------
     StabilizationResult
         The best table found. Ctrl-C (KeyboardInterrupt) during the run stops it cleanly and returns
-        the best table so far, with ``success=False`` and a message saying so.
+        the best table so far, with ``success=False``, ``interrupted=True`` and a message saying so;
+        during the final measures it measures the table again (a second Ctrl-C then propagates).
+
+    Raises
+    ------
+    InputError
+        For any bad argument, and before any work for a table whose estimated working memory
+        (:func:`working_memory`) exceeds the memory available.
+
+    Notes
+    -----
+    Inside the optimizers' calls (the polish, the paper's method) BLAS runs on
+    :data:`OPTIMIZER_BLAS_THREADS` threads; `callback` runs there too. The caller's own limits apply
+    everywhere else and are restored after each call.
     """
     preset_name = check_choice(preset, tuple(PRESETS), name="preset")
     chosen = PRESETS[preset_name]
     method = check_choice(method, METHODS, name="method")
+    if hasattr(initial_or_shape, "table") and hasattr(initial_or_shape, "bounds"):
+        # a table that declares its bounds and kind of AC (a file, an earlier result) keeps them
+        declared, initial_or_shape = initial_or_shape, initial_or_shape.table
+        bounds = declared.bounds if bounds is None else bounds
+        periodic = getattr(declared, "periodic", None) if periodic is None else periodic
     weights = _check_weights(chosen.weights if weights is None else weights)
-    bounds = check_bounds(chosen.bounds if bounds is None else bounds)
-    periodic = chosen.periodic if periodic is None else bool(periodic)
+    bounds = _check_width(check_bounds(chosen.bounds if bounds is None else bounds))
+    periodic = chosen.periodic if periodic is None else measures.check_periodic(periodic)
     max_iter = _check_limit(max_iter, "max_iter", integer=True)
     max_time = _check_limit(max_time, "max_time", integer=False)
     if callback is not None and not callable(callback):
         raise InputError(f"callback must be callable or None; got {describe(callback)}")
 
-    initial, seed = _initial_table(initial_or_shape, rng, bounds)
-    k = measures.bucket_count(initial.size, buckets)
+    initial, seed = _initial_table(initial_or_shape, rng, bounds, periodic)
+    k = _check_buckets(initial.size, buckets, weights[0])
     scales = (
         measures.expected_terms(initial.shape, bounds=bounds, periodic=periodic, buckets=k)
         if chosen.normalized
@@ -666,10 +814,22 @@ def stabilize(
     except KeyboardInterrupt:
         message, success = f"interrupted after {tracker.nit} iterations; returning the best table so far", False
         interrupted = True
-    if tracker.best_table is None:  # interrupted before the first evaluation
-        tracker.best_table = np.array(initial)
-        tracker.best_value = objective.value(objective.terms(initial))
-    table = np.clip(tracker.best_table, *bounds)  # rounding only: every iterate is inside the bounds
+
+    def measured():
+        """The best table inside the bounds, and the measures of the initial and the best table."""
+        best = initial if tracker.best_table is None else tracker.best_table  # None: interrupted at once
+        table = _inside_bounds(best, bounds)  # rounding only: every iterate is inside the bounds
+        options = {"bounds": bounds, "periodic": periodic, "buckets": k}
+        return table, measures.measure(initial, **options), measures.measure(table, **options)
+
+    try:
+        table, before, after = measured()
+    except KeyboardInterrupt:
+        # Ctrl-C after the run: the table is there, only its measures were cut short; measure it again.
+        if not interrupted:
+            message = f"interrupted after {tracker.nit} iterations; returning the best table so far"
+        success, interrupted = False, True
+        table, before, after = measured()
     parameters = {
         "shape": list(initial.shape),
         "seed": seed,
@@ -677,6 +837,7 @@ def stabilize(
         "scales": list(scales),
         "bounds": list(bounds),
         "periodic": periodic,
+        "band_limit": after.band_limit,
         "buckets": k,
         "method": method,
         "preset": preset_name,
@@ -684,8 +845,6 @@ def stabilize(
         "max_time": max_time,
         "stabnoise_version": __version__,
     }
-    before = measures.measure(initial, bounds=bounds, periodic=periodic, buckets=k)
-    after = measures.measure(table, bounds=bounds, periodic=periodic, buckets=k)
     return StabilizationResult(
         table=table,
         before=before,

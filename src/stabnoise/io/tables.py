@@ -15,7 +15,8 @@ from pathlib import Path
 
 import numpy as np
 
-from .._validation import InputError, as_table, check_bounds
+from .._validation import InputError, as_table, check_bounds, describe
+from ..measures import check_band_limit, check_periodic
 from .files import atomic_write
 
 __all__ = ["LoadedTable", "load_table", "save_table"]
@@ -28,12 +29,29 @@ TABLE_SUFFIXES = (".npy", ".npz")
 
 @dataclasses.dataclass(frozen=True)
 class LoadedTable:
-    """A table read from a file, with the bounds and metadata it declares (``bounds`` may be None)."""
+    """A table read from a file, with what it declares (each None when the file does not say).
+
+    Attributes
+    ----------
+    table : ndarray
+    bounds : (float, float) or None
+        The value bounds (metadata ``bounds``).
+    metadata : dict
+        Everything the file stores beside the table.
+    path : Path
+    periodic : bool or None
+        The kind of AC the table was made for (metadata ``periodic``), which :func:`~stabnoise.measure`
+        inherits.
+    band_limit : str or None
+        The band limit it was made for (metadata ``band_limit``).
+    """
 
     table: np.ndarray
     bounds: tuple[float, float] | None
     metadata: dict
     path: Path
+    periodic: bool | None = None
+    band_limit: str | None = None
 
 
 def _json_default(value):
@@ -90,25 +108,55 @@ def load_table(path) -> LoadedTable:
         )
     if not path.is_file():
         raise InputError(f"TABLE {str(path)!r} does not exist or is not a file")
+    where = f"TABLE {str(path)!r}"
     metadata: dict = {}
     try:
         if path.suffix == ".npy":
             array = np.load(path, allow_pickle=False)
         else:
-            with np.load(path, allow_pickle=False) as archive:
-                if "table" not in archive.files:
-                    raise InputError(f"TABLE {str(path)!r} has no array named 'table' (found: {archive.files})")
-                array = archive["table"]
-                if "metadata" in archive.files:
-                    metadata = json.loads(str(archive["metadata"]))
-    except (ValueError, OSError, EOFError, zipfile.BadZipFile, json.JSONDecodeError) as error:
+            array, metadata = _read_npz(path, where)
+    except (ValueError, OSError, EOFError, zipfile.BadZipFile) as error:
         if isinstance(error, InputError):
             raise
-        raise InputError(f"TABLE {str(path)!r} is not a readable {path.suffix} table: {error}") from error
-    bounds = metadata.get("bounds")
+        raise InputError(f"{where} is not a readable {path.suffix} table: {error}") from error
     return LoadedTable(
-        table=as_table(array, name=f"TABLE {str(path)!r}"),
-        bounds=check_bounds(bounds, name=f"bounds in {str(path)!r}") if bounds is not None else None,
+        table=as_table(array, name=where),
+        bounds=_declared(metadata, "bounds", _check_file_bounds, where),
         metadata=metadata,
         path=path,
+        periodic=_declared(metadata, "periodic", check_periodic, where),
+        band_limit=_declared(metadata, "band_limit", check_band_limit, where),
     )
+
+
+def _read_npz(path: Path, where: str):
+    """The table and the metadata dict of an .npz file; refuses anything else under that suffix."""
+    contents = np.load(path, allow_pickle=False)
+    if not isinstance(contents, np.lib.npyio.NpzFile):
+        raise InputError(f"{where} is a bare .npy array, not an .npz archive; rename it to .npy")
+    with contents as archive:
+        if "table" not in archive.files:
+            raise InputError(f"{where} has no array named 'table' (found: {archive.files})")
+        array = archive["table"]
+        if "metadata" not in archive.files:
+            return array, {}
+        try:
+            metadata = json.loads(str(archive["metadata"]))
+        except json.JSONDecodeError as error:
+            raise InputError(f"{where} has metadata that is not JSON: {error}") from error
+    if not isinstance(metadata, dict):
+        raise InputError(f"{where} has metadata {describe(metadata)}; it must be a JSON object")
+    return array, metadata
+
+
+def _check_file_bounds(bounds, *, name):
+    # JSON true/false are numbers to Python; as bounds they are a mistake.
+    if not isinstance(bounds, list) or any(isinstance(v, bool) for v in bounds):
+        raise InputError(f"{name} must be a list of two numbers [lo, hi]; got {describe(bounds)}")
+    return check_bounds(bounds, name=name)
+
+
+def _declared(metadata: dict, key: str, check, where: str):
+    """``metadata[key]`` checked, or None when absent (a JSON null counts as absent)."""
+    value = metadata.get(key)
+    return None if value is None else check(value, name=f"{key} in {where}")

@@ -4,6 +4,7 @@ import time
 
 import numpy as np
 import pytest
+from threadpoolctl import threadpool_info, threadpool_limits
 
 import stabnoise
 from stabnoise import InputError
@@ -180,8 +181,116 @@ def test_paper_jacobian_matches_finite_differences(shape, periodic, rng):
         ({"initial_or_shape": (16,), "max_iter": 0}, "max_iter"),
         ({"initial_or_shape": (16,), "max_time": -1.0}, "max_time"),
         ({"initial_or_shape": (16,), "callback": 3}, "callback"),
+        ({"initial_or_shape": (16,), "rng": "abc"}, "rng must be None, an integer seed >= 0"),
+        ({"initial_or_shape": (16,), "rng": -1}, "rng must be a seed >= 0"),
+        ({"initial_or_shape": (16,), "rng": 1.5}, "rng must be None"),
+        ({"initial_or_shape": (16,), "weights": "114"}, "three finite numbers"),
+        ({"initial_or_shape": (16,), "periodic": "no"}, "periodic must be True or False"),
+        ({"initial_or_shape": (16,), "bounds": (False, True)}, "pair of finite numbers"),
+        ({"initial_or_shape": (16,), "bounds": (-1e308, 1e308)}, "width inf"),
+        ({"initial_or_shape": (16,), "bounds": (1e-300, 2e-300)}, "width 1e-300"),
+        ({"initial_or_shape": (16,), "buckets": 1}, "CS needs at least 2 buckets"),
+        ({"initial_or_shape": (4,)}, "CS needs at least 2 buckets, and a table of 4 values gets 1"),
+        ({"initial_or_shape": (6,)}, "CS needs at least 2 buckets"),
+        ({"initial_or_shape": (8,), "preset": "paper", "weights": (1, 0, 0)}, "CS needs at least 2 buckets"),
+        ({"initial_or_shape": np.ma.masked_array(np.zeros(8), mask=[1] + [0] * 7)}, "masked array"),
+        ({"initial_or_shape": (100000, 100000)}, r"needs about [\d,.]+ GiB to stabilize"),
     ],
 )
 def test_bad_input_is_refused(arguments, message):
     with pytest.raises(InputError, match=message):
         stabnoise.stabilize(**arguments)
+
+
+def test_one_bucket_without_cs_is_fine():
+    """With w_cs = 0 the number of buckets does not matter, even if it is 1 (and CS's scale is 0)."""
+    result = stabnoise.stabilize((8,), rng=1, weights=(0, 1, 1), max_iter=50)
+    assert result.after.buckets == 1 and np.isfinite(result.objective_after)
+    assert result.objective_after <= result.objective_before
+
+
+def test_a_huge_shape_is_refused_before_any_work():
+    start = time.perf_counter()
+    with pytest.raises(InputError, match="needs about"):
+        stabnoise.stabilize((100000, 100000))
+    assert time.perf_counter() - start < 1.0
+
+
+def test_tiny_weights_end_by_their_own_criterion():
+    """A weight of 1e-320 (subnormal) makes the objective 0 throughout; the run must still stall."""
+    result = stabnoise.stabilize((16, 16), rng=1, weights=(1e-320, 0, 0), max_iter=5000)
+    assert result.success and "converged" in result.message
+
+
+@pytest.mark.parametrize("bounds", [(1e-100, 2e-100), (-5e99, 5e99)])
+def test_extreme_but_accepted_widths_stabilize(bounds):
+    result = stabnoise.stabilize((16, 16), rng=1, bounds=bounds, max_iter=5000)
+    assert result.success and np.all(ratios(result) < 0.5)
+
+
+def test_float32_table_keeps_inside_bounds_that_float32_cannot_represent():
+    """float32(-0.1) < -0.1: clipping in float32 to the bound itself would leave the table outside."""
+    initial = np.random.default_rng(3).uniform(-0.1, 0.1, (16, 16)).astype(np.float32)
+    initial = np.clip(initial, np.nextafter(np.float32(-0.1), 0), np.nextafter(np.float32(0.1), 0))
+    result = stabnoise.stabilize(initial, bounds=(-0.1, 0.1))
+    assert result.table.dtype == np.float32
+    assert -0.1 <= float(result.table.min()) and float(result.table.max()) <= 0.1
+    assert result.after.cs < 0.5 * result.before.cs
+
+
+@pytest.mark.parametrize("shape, preset", [((128,), "default"), ((128,), "paper"), ((32, 32), "default")])
+def test_shifted_bounds_stabilize_as_well_as_centred_ones(shape, preset):
+    """The same run on [0, 1] and on [-0.5, 0.5]: the band limit does not depend on where the bounds sit,
+    so neither does the result (before BL was measured about the centre, [0, 1] was 27x worse in CS)."""
+    centred = stabnoise.stabilize(shape, rng=3, bounds=(-0.5, 0.5), preset=preset)
+    shifted = stabnoise.stabilize(shape, rng=3, bounds=(0.0, 1.0), preset=preset)
+    assert shifted.before.bl == pytest.approx(centred.before.bl, rel=1e-9)
+    assert np.all(ratios(shifted) <= 1.5 * ratios(centred)), (ratios(shifted), ratios(centred))
+    assert shifted.objective_after <= 1.1 * centred.objective_after
+
+
+def test_declared_bounds_and_kind_are_inherited():
+    """A table that declares its bounds and kind of AC (a file, an earlier result) keeps them."""
+    first = stabnoise.stabilize((16, 16), rng=2, bounds=(0, 1), periodic=False, max_iter=5)
+    again = stabnoise.stabilize(first, max_iter=5)
+    assert again.bounds == (0.0, 1.0) and again.periodic is False
+    assert again.before.cs == pytest.approx(first.after.cs)
+    assert stabnoise.stabilize(first, periodic=True, bounds=(-1, 1), max_iter=2).periodic is True
+
+
+def blas_threads():
+    return [info["num_threads"] for info in threadpool_info() if info["user_api"] == "blas"]
+
+
+def test_blas_threads_are_limited_inside_the_optimizer_only():
+    """L-BFGS-B runs on one BLAS thread; the caller's setting is back after the call."""
+    before = blas_threads()
+    seen = []
+    result = stabnoise.stabilize((16, 16), rng=1, callback=lambda it: it.phase.startswith("polish") and seen.append(blas_threads()))
+    assert "polish" in result.history[-1].phase and seen
+    assert all(threads == [1] * len(before) for threads in seen)
+    assert blas_threads() == before
+
+
+def test_a_callers_blas_limit_is_respected():
+    with threadpool_limits(limits=1, user_api="blas"):
+        limited = blas_threads()
+        stabnoise.stabilize((16, 16), rng=1, method="paper", max_iter=3)
+        assert blas_threads() == limited
+
+
+def test_interrupt_while_measuring_the_result_keeps_the_table(monkeypatch):
+    """Ctrl-C during the final measures: the run is over, so the table is measured again and returned."""
+    real = stabnoise.measures.measure
+    calls = []
+
+    def interrupted_once(*args, **kwargs):
+        calls.append(1)
+        if len(calls) == 2:  # the measures of the best table, after those of the initial one
+            raise KeyboardInterrupt
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(stabnoise.measures, "measure", interrupted_once)
+    result = stabnoise.stabilize((16, 16), rng=1)
+    assert result.interrupted and not result.success and "interrupted" in result.message
+    assert result.after == real(result.table, bounds=result.bounds, periodic=True)

@@ -670,8 +670,8 @@ def _check_memory(shape, periodic: bool) -> None:
     needed, available = working_memory(shape, periodic), _available_memory()
     if available is not None and needed > available:
         raise InputError(
-            f"a table of shape {tuple(shape)} needs about {needed / 2**30:.3g} GiB to stabilize; "
-            f"{available / 2**30:.3g} GiB of memory are available"
+            f"a table of shape {tuple(shape)} needs about {needed / 2**30:,.1f} GiB to stabilize; "
+            f"{available / 2**30:,.1f} GiB of memory are available"
         )
 
 

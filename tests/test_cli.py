@@ -32,7 +32,7 @@ def test_version(capsys):
 def test_measure_json_matches_api(table_file, capsys):
     out = run_ok(["measure", str(table_file), "--json", "--periodic"], capsys)
     data = json.loads(out)
-    assert set(data) == {"cs", "ac", "bl", "d2", "p_value"}
+    assert set(data) == {"cs", "ac", "ac_kind", "bl", "band_limit", "d2", "p_value"}
     expected = stabnoise.measure(np.load(table_file), periodic=True)
     assert data == pytest.approx(expected.as_dict())
 

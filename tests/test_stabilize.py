@@ -230,7 +230,7 @@ def test_extreme_but_accepted_widths_stabilize(bounds):
 
 def test_float32_table_keeps_inside_bounds_that_float32_cannot_represent():
     """float32(-0.1) < -0.1: clipping in float32 to the bound itself would leave the table outside."""
-    initial = np.random.default_rng(3).uniform(-0.1, 0.1, (16, 16)).astype(np.float32)
+    initial = np.random.default_rng(2).uniform(-0.1, 0.1, (16, 16)).astype(np.float32)
     initial = np.clip(initial, np.nextafter(np.float32(-0.1), 0), np.nextafter(np.float32(0.1), 0))
     result = stabnoise.stabilize(initial, bounds=(-0.1, 0.1))
     assert result.table.dtype == np.float32

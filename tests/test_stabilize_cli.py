@@ -1,9 +1,21 @@
 """``stabnoise stabilize``: outputs with metadata, reproducible bytes, Ctrl-C, one-line errors."""
 
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+import types
+import zipfile
+
 import numpy as np
 import pytest
 
 from stabnoise.cli import options
+from stabnoise.cli import stabilize as stabilize_command
+from stabnoise.io.tables import save_table
+from stabnoise.measures import Measures
 from stabnoise.cli.main import main
 from stabnoise.defaults import open_table as load_table
 
@@ -20,7 +32,8 @@ def test_npz_carries_table_and_metadata(tmp_path, capsys):
     assert loaded.table.shape == (16, 16) and loaded.bounds == (-1.0, 1.0)
     assert meta["shape"] == [16, 16] and meta["seed"] == 4 and meta["method"] == "spectral"
     assert meta["weights"] == [1.0, 1.0, 4.0] and meta["periodic"] is True
-    assert set(meta["before"]) == set(meta["after"]) == {"cs", "ac", "bl", "d2", "p_value"}
+    assert set(meta["before"]) == set(meta["after"]) == {"cs", "ac", "ac_kind", "bl", "band_limit", "d2", "p_value"}
+    assert meta["after"]["ac_kind"] == "periodic" and meta["band_limit"] == "separable"
     assert meta["after"]["ac"] < meta["before"]["ac"] and meta["stabnoise_version"]
 
 
@@ -60,9 +73,8 @@ def test_ctrl_c_saves_the_best_table(tmp_path, capsys, monkeypatch):
 
     monkeypatch.setattr(options.ProgressBar, "__call__", interrupting)
     output = tmp_path / "t.npz"
-    main(["stabilize", "--shape", "32,32", "-o", str(output)])
-    err = capsys.readouterr().err
-    assert "Interrupted: saved the best table so far" in err
+    code, _, err = run(["stabilize", "--shape", "32,32", "-o", str(output)], capsys)
+    assert code == 130 and "Interrupted: saved the best table so far" in err
     meta = load_table(output).metadata
     assert meta["success"] is False and meta["interrupted"] is True and "interrupted" in meta["message"]
     assert meta["objective_after"] == pytest.approx(min(it.objective for it in calls))
@@ -90,6 +102,13 @@ def test_existing_output_needs_overwrite(tmp_path, capsys):
         (["--shape", "16", "--weights", "1,1"], "3 comma-separated"),
         (["--shape", "16", "--bounds", "1,0"], "lo < hi"),
         (["--shape", "16", "--method", "newton"], "newton"),
+        (["--shape", "8"], "CS needs at least 2 buckets"),
+        (["--shape", "4"], "CS needs at least 2 buckets"),
+        (["--shape", "6"], "CS needs at least 2 buckets"),
+        (["--shape", "8", "--weights", "1,0,0", "--preset", "paper", "--max-time", "1"], "CS needs at least 2 buckets"),
+        (["--shape", "16", "--bounds=-1e308,1e308"], "width inf"),
+        (["--shape", "16", "--bounds=1e-300,2e-300"], "width 1e-300"),
+        (["--shape", "100000,100000"], "GiB to stabilize"),
         ([], "exactly one of"),
     ],
 )
@@ -107,3 +126,112 @@ def test_bad_outputs(tmp_path, capsys):
     np.save(initial, np.array([0.1, np.nan, 0.2, 0.3]))
     code, _, err = run(["stabilize", "--initial", str(initial), "-o", str(tmp_path / "o.npy")], capsys)
     assert code == 2 and "NaN" in err
+
+
+def test_tiny_weights_finish(tmp_path, capsys):
+    output = tmp_path / "t.npy"
+    main(["stabilize", "--shape", "16", "--weights", "1e-320,0,0", "-q", "-o", str(output)])
+    assert np.load(output).shape == (16,)
+
+
+def test_float32_initial_table_on_bounds_float32_cannot_represent(tmp_path, capsys):
+    initial = tmp_path / "f32.npy"
+    table = np.random.default_rng(2).uniform(-0.1, 0.1, (16, 16)).astype(np.float32)
+    np.save(initial, np.clip(table, np.nextafter(np.float32(-0.1), 0), np.nextafter(np.float32(0.1), 0)))
+    output = tmp_path / "out.npy"
+    main(["stabilize", "--initial", str(initial), "--bounds=-0.1,0.1", "-q", "-o", str(output)])
+    saved = np.load(output)
+    assert saved.dtype == np.float32 and -0.1 <= float(saved.min()) and float(saved.max()) <= 0.1
+
+
+def test_initial_table_lends_its_declared_bounds(tmp_path, capsys):
+    initial = tmp_path / "initial.npz"
+    save_table(initial, np.random.default_rng(1).uniform(0, 1, (16, 16)), {"bounds": [0, 1], "periodic": False})
+    output = tmp_path / "out.npz"
+    main(["stabilize", "--initial", str(initial), "--max-iter", "4", "-q", "-o", str(output)])
+    loaded = load_table(output)
+    assert loaded.bounds == (0.0, 1.0) and loaded.periodic is False
+    main(["stabilize", "--initial", str(initial), "--bounds=-1,1", "--max-iter", "4", "-q", "-o", str(tmp_path / "b.npz")])
+    assert load_table(tmp_path / "b.npz").bounds == (-1.0, 1.0)  # --bounds wins
+
+
+def _npz(path, members):
+    with zipfile.ZipFile(path, "w") as archive:
+        for name, array in members.items():
+            with archive.open(f"{name}.npy", "w") as member:
+                np.lib.format.write_array(member, array)
+    return path
+
+
+@pytest.mark.parametrize(
+    "make, message",
+    [
+        (lambda p: np.save(open(p, "wb"), np.zeros((8, 8))), "bare .npy array, not an .npz archive"),
+        (lambda p: _npz(p, {"table": np.zeros((8, 8)), "metadata": np.array("[1, 2]")}), "it must be a JSON object"),
+        (lambda p: _npz(p, {"table": np.zeros((8, 8)), "metadata": np.array("{nope")}), "metadata that is not JSON"),
+        (lambda p: _npz(p, {"table": np.zeros((8, 8)), "metadata": np.array('{"bounds": [false, true]}')}), "two numbers"),
+        (lambda p: _npz(p, {"table": np.zeros((8, 8)), "metadata": np.array('{"periodic": "no"}')}), "periodic in"),
+        (lambda p: _npz(p, {"table": np.zeros((8, 8)), "metadata": np.array('{"band_limit": 3}')}), "band_limit in"),
+    ],
+)
+def test_malformed_initial_files(tmp_path, capsys, make, message):
+    initial = tmp_path / "bad.npz"
+    make(initial)
+    code, _, err = run(["stabilize", "--initial", str(initial), "-o", str(tmp_path / "o.npy")], capsys)
+    assert code == 2 and message in err and len(err.strip().splitlines()) == 1, err
+
+
+def test_existing_output_is_refused_before_the_run(tmp_path, capsys, monkeypatch):
+    output = tmp_path / "t.npz"
+    output.write_bytes(b"")
+
+    def never(*args, **kwargs):
+        raise AssertionError("the run started although its output exists")
+
+    monkeypatch.setattr(stabilize_command, "stabilize", never)
+    code, _, err = run(["stabilize", "--shape", "16", "-o", str(output)], capsys)
+    assert code == 2 and "exists" in err
+
+
+def test_results_table_has_no_ratio_to_zero():
+    zero = Measures(cs=0.0, ac=1.5, bl=0.0, d2=0.0, p_value=1.0, buckets=1, bounds=(-1, 1), periodic=False)
+    result = types.SimpleNamespace(before=zero, after=zero, objective_before=0.0, objective_after=0.0)
+    lines = stabilize_command.results_table(result).splitlines()
+    assert lines[-1].split() == ["objective", "0", "0"] and lines[2].split() == ["AC", "1.5", "1.5", "1"]
+
+
+def test_signal_during_the_save_still_saves_and_exits_130(tmp_path, capsys, monkeypatch):
+    """A Ctrl-C once the run is over (the save): the table is written completely, then exit 130."""
+    real = stabilize_command.save_table
+
+    def interrupted_save(*args, **kwargs):
+        os.kill(os.getpid(), signal.SIGINT)
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(stabilize_command, "save_table", interrupted_save)
+    output = tmp_path / "t.npz"
+    code, _, err = run(["stabilize", "--shape", "16,16", "-o", str(output)], capsys)
+    assert code == 130 and "Interrupted: saved" in err
+    assert load_table(output).table.shape == (16, 16)
+    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler  # the handler is restored
+
+
+@pytest.mark.parametrize("number", [signal.SIGINT, signal.SIGTERM])
+def test_a_signal_mid_run_saves_the_best_table_and_exits_130(tmp_path, number):
+    """A real process sent SIGINT or SIGTERM while it optimizes a 3D table (many seconds)."""
+    output = tmp_path / "t.npz"
+    code = "import sys; from stabnoise.cli.main import main; sys.argv[0] = 'stabnoise'; main()"
+    argv = [sys.executable, "-c", code, "stabilize", "--shape", "48,48,48", "--max-time", "120", "-o", str(output)]
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join(sys.path)}
+    process = subprocess.Popen(argv, stderr=subprocess.PIPE, stdout=subprocess.PIPE, text=True, env=env)
+    started = process.stderr.readline()  # printed just before the run
+    assert "stabilizing a 48x48x48 table" in started, started
+    time.sleep(1.0)
+    process.send_signal(number)
+    out, err = process.communicate(timeout=120)
+    assert process.returncode == 130, (out, err)
+    lines = err.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("Interrupted: saved the best table so far"), err
+    meta = load_table(output).metadata
+    assert meta["interrupted"] is True and meta["success"] is False
+    assert meta["objective_after"] < meta["objective_before"]

@@ -709,9 +709,10 @@ def _inside_bounds(table: np.ndarray, bounds) -> np.ndarray:
     leave the value outside; the next float32 towards the inside is used instead.
     """
     lo, hi = (np.asarray(bound, dtype=table.dtype) for bound in bounds)
-    if lo < bounds[0]:
+    # compared as Python floats: numpy would round a Python float to float32 before comparing
+    if float(lo) < bounds[0]:
         lo = np.nextafter(lo, np.asarray(np.inf, dtype=table.dtype))
-    if hi > bounds[1]:
+    if float(hi) > bounds[1]:
         hi = np.nextafter(hi, np.asarray(-np.inf, dtype=table.dtype))
     return np.clip(table, lo, hi)
 

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import math
 
 import click
 
@@ -20,22 +21,36 @@ def measures_table(rows) -> str:
     return "\n".join(lines)
 
 
+def _json_number(value):
+    """JSON has no NaN or infinity: a measure beyond the float range is written as null."""
+    return value if not isinstance(value, float) or math.isfinite(value) else None
+
+
 @click.command("measure")
 @click.argument("table", type=click.Path(dir_okay=False))
-@click.option("--periodic", is_flag=True, help="Circular autocorrelation (for wrapping tiles) instead of the paper's zero-padded one.")
+@click.option(
+    "--periodic/--aperiodic",
+    default=None,
+    help="Circular autocorrelation (for wrapping tiles) or the paper's zero-padded one "
+    "(default: the kind the table declares, else aperiodic).",
+)
 @bounds_option
 @click.option("--buckets", type=click.IntRange(min=1), help="Number of buckets K for CS and D² (default N/5).")
 @json_option
 def command(table, periodic, bounds, buckets, as_json):
-    """Print the measures CS, AC, BL, D² and its p-value of TABLE (.npy or .npz)."""
+    """Print the measures CS, AC, BL, D² and its p-value of TABLE (.npy or .npz, or default-1d/2d/3d).
+
+    Bounds and the kind of AC default to those the table file declares; every number is printed with
+    its kind (``ac_kind``, ``band_limit`` in the JSON).
+    """
     loaded = open_table(table)
-    result = measure(loaded.table, bounds=bounds or loaded.bounds, periodic=periodic, buckets=buckets)
+    result = measure(loaded, bounds=bounds, periodic=periodic, buckets=buckets)
     if as_json:
-        click.echo(json.dumps(result.as_dict()))
+        click.echo(json.dumps({key: _json_number(value) for key, value in result.as_dict().items()}, allow_nan=False))
         return
     shape = "x".join(map(str, loaded.table.shape))
     click.echo(
         f"{table}: {shape} {loaded.table.dtype}, bounds [{result.bounds[0]:g}, {result.bounds[1]:g}], "
-        f"K = {result.buckets} buckets, {'periodic' if periodic else 'aperiodic'} AC"
+        f"K = {result.buckets} buckets, {result.ac_kind} AC, {result.band_limit} band limit"
     )
     click.echo(measures_table({"value": result}))

@@ -2,6 +2,10 @@
 
 from __future__ import annotations
 
+import signal
+import sys
+import threading
+
 import click
 
 from ..stabilize import METHODS, PRESETS, stabilize
@@ -23,35 +27,70 @@ def _shape(ctx, param, value):
 def results_table(result) -> str:
     """The paper's Table 1 layout: before, after and their ratio for every term."""
     lines = [f"{'':<10}{'before':>14}{'after':>14}{'after/before':>14}"]
-    for label, key in TERMS:
-        before, after = getattr(result.before, key), getattr(result.after, key)
-        ratio = f"{after / before:>14.4g}" if key != "p_value" and before else f"{'':>14}"
+    rows = [(label, getattr(result.before, key), getattr(result.after, key), key != "p_value") for label, key in TERMS]
+    rows.append(("objective", result.objective_before, result.objective_after, True))
+    for label, before, after, has_ratio in rows:
+        ratio = f"{after / before:>14.4g}" if has_ratio and before else f"{'':>14}"  # no ratio to a 0
         lines.append(f"{label:<10}{before:>14.6g}{after:>14.6g}{ratio}")
-    lines.append(
-        f"{'objective':<10}{result.objective_before:>14.6g}{result.objective_after:>14.6g}"
-        f"{result.objective_after / result.objective_before:>14.4g}"
-    )
     return "\n".join(lines)
+
+
+class _Interrupts:
+    """SIGINT and SIGTERM during a run: the first stops the optimizer, none loses the table.
+
+    The first signal raises KeyboardInterrupt, which :func:`stabilize` turns into a result holding the
+    best table so far; later ones, and any that arrive once the run is over (while saving), are only
+    recorded. SIGTERM is handled like Ctrl-C so that a stopped job also keeps its table. The previous
+    handlers are restored on exit.
+    """
+
+    SIGNALS = tuple(getattr(signal, name) for name in ("SIGINT", "SIGTERM") if hasattr(signal, name))
+
+    def __init__(self):
+        self.received, self.armed, self.previous = [], True, {}
+
+    def __enter__(self):
+        if threading.current_thread() is threading.main_thread():  # signals reach the main thread only
+            self.previous = {number: signal.signal(number, self._handle) for number in self.SIGNALS}
+        return self
+
+    def __exit__(self, *exc):
+        for number, handler in self.previous.items():
+            signal.signal(number, handler)
+        return False
+
+    def _handle(self, number, frame):
+        self.received.append(number)
+        if self.armed:
+            self.armed = False
+            raise KeyboardInterrupt
+
+    def disarm(self):
+        """From now on signals are recorded only: the table is being saved."""
+        self.armed = False
 
 
 @click.command("stabilize")
 @click.option("--shape", callback=_shape, metavar="N[,M[,L]]", help="Table shape, e.g. 128,128.")
 @click.option("--dim", type=click.IntRange(1, 3), help="Number of dimensions (with --size).")
 @click.option("--size", type=click.IntRange(min=1), help="Size of every axis (with --dim).")
-@click.option("--initial", type=click.Path(dir_okay=False), help="Start from this table (.npy/.npz) instead of a random one.")
+@click.option("--initial", type=click.Path(dir_okay=False), help="Start from this table (.npy/.npz, or default-1d/2d/3d) instead of a random one; it lends its declared bounds and kind of AC.")
 @click.option("--seed", type=click.IntRange(min=0), default=0, show_default=True, help="Seed of the random initial table.")
 @click.option("--preset", type=click.Choice(sorted(PRESETS)), default="default", show_default=True, help="default: normalized terms, [-1, 1], periodic AC; paper: the paper's Table 1 setting.")
 @click.option("--weights", callback=lambda c, p, v: parse_numbers(v, p, count=3, example="1,1,4"), metavar="W1,W2,W3", help="Weights of CS, AC, BL (default: the preset's).")
 @click.option("--method", type=click.Choice(METHODS), default="spectral", show_default=True, help="spectral: fast alternating projections + polish; paper: trust-region reflective least squares.")
 @bounds_option
-@click.option("--autocorrelation", type=click.Choice(["periodic", "aperiodic"]), help="Kind of AC (default: the preset's).")
+@click.option("--autocorrelation", type=click.Choice(["periodic", "aperiodic"]), help="Kind of AC (default: the initial table's, else the preset's).")
 @click.option("--max-time", type=click.FloatRange(min=0, min_open=True), help="Stop after this many seconds.")
 @click.option("--max-iter", type=click.IntRange(min=1), help="Stop after this many iterations.")
 @click.option("--output", "-o", required=True, type=click.Path(dir_okay=False), help="Output table: FILE.npy (bare) or FILE.npz (with metadata).")
 @click.option("--overwrite", is_flag=True, help="Replace an existing output file.")
 @click.option("--quiet", "-q", is_flag=True, help="No progress bar and no table.")
 def command(shape, dim, size, initial, seed, preset, weights, method, bounds, autocorrelation, max_time, max_iter, output, overwrite, quiet):
-    """Stabilize a random-number table (minimize w1·CS + w2·AC + w3·BL within the bounds)."""
+    """Stabilize a random-number table (minimize w1·CS + w2·AC + w3·BL within the bounds).
+
+    Ctrl-C or SIGTERM stops the run, saves the best table so far and exits with status 130.
+    """
     if sum(x is not None for x in (shape, initial)) + (dim is not None or size is not None) != 1:
         raise click.UsageError("give exactly one of --shape, --dim with --size, or --initial")
     if (dim is None) != (size is None):
@@ -60,33 +99,46 @@ def command(shape, dim, size, initial, seed, preset, weights, method, bounds, au
         shape = (size,) * dim
     if not output.endswith((".npy", ".npz")):
         raise click.BadParameter(f"must end in .npy or .npz; got {output!r}", param_hint="--output")
-    check_output(output, overwrite=overwrite)
-    start = open_table(initial).table if initial else shape
-    progress = ProgressBar(enabled=not quiet, total=max_iter)
-    try:
-        result = stabilize(
-            start,
-            weights=weights,
-            bounds=bounds,
-            periodic=None if autocorrelation is None else autocorrelation == "periodic",
-            preset=preset,
-            method=method,
-            rng=seed,
-            max_iter=max_iter,
-            max_time=max_time,
-            callback=progress,
-        )
-    finally:
-        progress.close()
-    metadata = {**result.metadata, "seed": seed if initial is None else None, "initial": initial}
-    save_table(output, result.table, metadata, overwrite=overwrite)
+    check_output(output, overwrite=overwrite)  # before the run, not after it
+    start = open_table(initial) if initial else shape
+    with _Interrupts() as interrupts:
+        progress = ProgressBar(enabled=not quiet, total=max_iter)
+
+        def callback(iterate):
+            if iterate.iteration == 0 and not quiet:  # the checks have passed and the run begins
+                size = "x".join(map(str, start.table.shape if initial else shape))
+                click.echo(f"stabilizing a {size} table (Ctrl-C stops and saves the best so far)", err=True)
+            return progress(iterate)
+
+        try:
+            result = stabilize(
+                start,
+                weights=weights,
+                bounds=bounds,
+                periodic=None if autocorrelation is None else autocorrelation == "periodic",
+                preset=preset,
+                method=method,
+                rng=seed,
+                max_iter=max_iter,
+                max_time=max_time,
+                callback=callback,
+            )
+        except KeyboardInterrupt:  # before the first iteration: there is no table yet
+            click.echo("Interrupted before the first iteration; nothing saved.", err=True)
+            sys.exit(130)
+        finally:
+            interrupts.disarm()
+            progress.close()
+        metadata = {**result.metadata, "seed": seed if initial is None else None, "initial": initial}
+        save_table(output, result.table, metadata, overwrite=overwrite)
     if not quiet:
         shape_text = "x".join(map(str, result.table.shape))
         periodic = "periodic" if result.parameters["periodic"] else "aperiodic"
         click.echo(f"{shape_text} table, method {method}, preset {preset}, {periodic} AC, "
                    f"{result.nit} iterations in {result.elapsed:.2f} s: {result.message}")
         click.echo(results_table(result))
-    if result.interrupted:
+    if result.interrupted or interrupts.received:
         click.echo(f"Interrupted: saved the best table so far ({result.nit} iterations) to {output}", err=True)
-    elif not quiet:
+        sys.exit(130)
+    if not quiet:
         click.echo(f"saved {output}")

@@ -205,7 +205,9 @@ def export_metadata(table, *, bounds, format: str, files: dict, metadata: dict |
         "axis_order": _AXIS_ORDER,
         "bounds": [lo, hi],
         "seed": metadata.get("seed"),
-        "measures": measure(table, bounds=bounds).as_dict(),
+        "measures": measure(
+            table, bounds=bounds, periodic=metadata.get("periodic"), band_limit=metadata.get("band_limit")
+        ).as_dict(),
         "evaluation": "quadratic B-spline: per axis m = ceil(p - 1/2), t = m - (p - 1/2), weights "
         "t^2/2, 1 - t^2/2 - (1-t)^2/2, (1-t)^2/2 on cells m-1, m, m+1 (mod size); tensor product",
         "stabnoise_version": __version__,

@@ -15,7 +15,9 @@ def test_shipped_table_is_stabilized(dim):
     assert loaded.table.shape == DEFAULT_TABLE_SHAPES[dim] and loaded.bounds == (-1.0, 1.0)
     meta = loaded.metadata
     assert meta["seed"] == DEFAULT_TABLE_SEEDS[dim] and meta["method"] == "spectral"
-    measured = stabnoise.measure(loaded, periodic=True)
+    assert loaded.periodic is True and loaded.band_limit == "separable"
+    measured = stabnoise.measure(loaded)  # the table's declared kind: periodic AC, as it was stabilized
+    assert measured.periodic and meta["after"]["ac_kind"] == "periodic"
     assert measured.cs == pytest.approx(meta["after"]["cs"]) and measured.ac == pytest.approx(meta["after"]["ac"])
     for key in ("cs", "ac", "bl"):
         assert meta["after"][key] < 0.25 * meta["before"][key]
@@ -25,7 +27,8 @@ def test_shipped_table_is_stabilized(dim):
 def test_regenerating_gives_the_shipped_table(dim):
     """The shipped 1D and 2D tables are what the default method makes from their seeds.
 
-    With the numpy and scipy the tables were made with, the regenerated table is identical. Other
+    With the numpy and scipy the tables were made with, the regenerated table is identical (on any
+    number of cores: the optimizers run BLAS on one thread, whose sums do not depend on it). Other
     versions may round FFTs and BLAS products differently in the last bit, which sends the rank steps
     of the optimizer down another path: then the regenerated table must reach the same measures
     (within 5%, or within 1e-4 of the random table's value for terms driven to about zero).

@@ -7,21 +7,30 @@ Writes benchmarks/results/stabilize.md.
 
 Options: ``--seeds N`` (Table 1 seeds for the default method, 100), ``--paper-seeds N`` (for the
 paper's method, 5), ``--paper-time S`` (time limit of one run of the paper's method, 60 s),
-``--skip-3d``.
+``--skip-3d``; ``--blas-only [--blas-runs N]`` runs only the BLAS-threads comparison (2D 128², default
+method, with and without the optimizers' one-thread limit, alternating, N runs each) and appends it
+to the results.
 """
 
 from __future__ import annotations
 
 import argparse
+import datetime
 import json
+import os
 import resource
 import subprocess
 import sys
+import time
 
 import numpy as np
 
 import stabnoise
-from _common import write_results
+from _common import RESULTS, machine, write_results
+from threadpoolctl import threadpool_info
+
+#: The stabilizer's module (``stabnoise.stabilize`` is also the name of the function).
+STABILIZER = sys.modules["stabnoise.stabilize"]
 
 HALF = (-0.5, 0.5)
 PAPER_TABLE1 = {  # Yoon & Lee 2007, Table 1 (mean of 100 tables)
@@ -101,13 +110,73 @@ def side_by_side(shape, preset, paper_time):
     return fast, given, longer
 
 
+def blas_threads(runs: int):
+    """2D 128² default stabilizations, alternately with and without the optimizers' BLAS limit.
+
+    Alternating runs in one process see the same load on the machine; both rows make the same table.
+    """
+    limit = STABILIZER.OPTIMIZER_BLAS_THREADS
+    times = {"one thread": [], "unlimited": []}
+    tables = {}
+    try:
+        for _ in range(runs):
+            for label, threads in (("unlimited", None), ("one thread", limit)):
+                STABILIZER.OPTIMIZER_BLAS_THREADS = threads
+                start = time.perf_counter()
+                result = stabnoise.stabilize((128, 128), rng=0)
+                times[label].append(time.perf_counter() - start)
+                tables[label] = result
+    finally:
+        STABILIZER.OPTIMIZER_BLAS_THREADS = limit
+    return times, tables
+
+
+def blas_lines(runs: int):
+    threads = sorted({info["num_threads"] for info in threadpool_info() if info["user_api"] == "blas"})
+    load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
+    times, tables = blas_threads(runs)
+    lines = [
+        f"## BLAS threads in the optimizers: 2D 128², default method and preset, seed 0 ({datetime.date.today()})",
+        "",
+        f"{machine()}; BLAS threads by default {threads}; load average {load:.2f} at the start. {runs} runs of"
+        " each, alternating, in one process (`python benchmarks/bench_stabilize.py --blas-only`).",
+        "",
+        "| BLAS in L-BFGS-B | best | median | worst | iterations | objective after |",
+        "|---|---:|---:|---:|---:|---:|",
+    ]
+    for label, values in times.items():
+        result = tables[label]
+        lines.append(
+            f"| {label} | {min(values):.2f} s | {float(np.median(values)):.2f} s | {max(values):.2f} s | "
+            f"{result.nit} | {result.objective_after:.6g} |"
+        )
+    speedup = float(np.median(times["unlimited"]) / np.median(times["one thread"]))
+    lines += ["", f"Median speed-up of the limit: {speedup:.2f}x.", ""]
+    return lines
+
+
+def append_section(name: str, lines: list[str]) -> None:
+    """Append a section to ``results/<name>.md`` (atomically), keeping what is there."""
+    path = RESULTS / f"{name}.md"
+    text = path.read_text().rstrip("\n") + "\n\n" + "\n".join(lines)
+    temporary = path.with_suffix(".md.tmp")
+    temporary.write_text(text)
+    temporary.replace(path)
+    print("\n".join(lines))
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--seeds", type=int, default=100)
     parser.add_argument("--paper-seeds", type=int, default=5)
     parser.add_argument("--paper-time", type=float, default=60.0)
     parser.add_argument("--skip-3d", action="store_true")
+    parser.add_argument("--blas-only", action="store_true", help="only the BLAS-threads comparison, appended")
+    parser.add_argument("--blas-runs", type=int, default=5)
     args = parser.parse_args()
+    if args.blas_only:
+        append_section("stabilize", blas_lines(args.blas_runs))
+        return
 
     lines = ["## Table 1: 1D tables of 128 values in [-0.5, 0.5], aperiodic AC", ""]
     lines += [
@@ -165,7 +234,8 @@ def main():
             f"{longer.objective_after:.5g}, {longer.elapsed:.1f} s, {longer.nit} it. ({longer.message}) | "
             f"{'yes' if fast.objective_after < given.objective_after else 'NO'} |"
         )
-    lines += ["", f"Peak resident memory of this whole run: {resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024:.0f} MiB."]
+    lines += ["", f"Peak resident memory of this whole run: {resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024:.0f} MiB.", ""]
+    lines += blas_lines(args.blas_runs)
     write_results("stabilize", "Stabilization against the paper's Tables 1 and 2", lines)
 
 

@@ -1,5 +1,7 @@
 """Shipped default tables: present, stabilized, reproducible from their seeds, loadable by name."""
 
+import json
+
 import numpy as np
 import pytest
 import scipy
@@ -7,6 +9,7 @@ import scipy
 import stabnoise
 from stabnoise.defaults import DEFAULT_TABLE_SEEDS, DEFAULT_TABLE_SHAPES, generate_default_table
 from stabnoise.defaults import open_table as load_table
+from stabnoise.io.export import export_table
 
 
 @pytest.mark.parametrize("dim", [1, 2, 3])
@@ -52,3 +55,12 @@ def test_table_noise_default_and_names():
 def test_bad_dimension():
     with pytest.raises(stabnoise.InputError, match="dim must be 1, 2 or 3"):
         stabnoise.default_table(4)
+
+
+def test_export_sidecar_measures_the_table_as_it_was_stabilized(tmp_path):
+    """The sidecar's measures use the table's declared kind of AC: the same AC as its own metadata."""
+    loaded = stabnoise.default_table(2)
+    _, sidecar_path = export_table(loaded, tmp_path / "t.raw")
+    sidecar = json.loads(sidecar_path.read_text())
+    assert sidecar["measures"]["ac_kind"] == "periodic" and sidecar["measures"]["band_limit"] == "separable"
+    assert sidecar["measures"]["ac"] == pytest.approx(sidecar["source"]["after"]["ac"])

@@ -1,5 +1,7 @@
 """Shipped default tables: present, stabilized, reproducible from their seeds, loadable by name."""
 
+import json
+
 import numpy as np
 import pytest
 import scipy
@@ -7,6 +9,7 @@ import scipy
 import stabnoise
 from stabnoise.defaults import DEFAULT_TABLE_SEEDS, DEFAULT_TABLE_SHAPES, generate_default_table
 from stabnoise.defaults import open_table as load_table
+from stabnoise.io.export import export_table
 
 
 @pytest.mark.parametrize("dim", [1, 2, 3])
@@ -15,7 +18,9 @@ def test_shipped_table_is_stabilized(dim):
     assert loaded.table.shape == DEFAULT_TABLE_SHAPES[dim] and loaded.bounds == (-1.0, 1.0)
     meta = loaded.metadata
     assert meta["seed"] == DEFAULT_TABLE_SEEDS[dim] and meta["method"] == "spectral"
-    measured = stabnoise.measure(loaded, periodic=True)
+    assert loaded.periodic is True and loaded.band_limit == "separable"
+    measured = stabnoise.measure(loaded)  # the table's declared kind: periodic AC, as it was stabilized
+    assert measured.periodic and meta["after"]["ac_kind"] == "periodic"
     assert measured.cs == pytest.approx(meta["after"]["cs"]) and measured.ac == pytest.approx(meta["after"]["ac"])
     for key in ("cs", "ac", "bl"):
         assert meta["after"][key] < 0.25 * meta["before"][key]
@@ -25,7 +30,8 @@ def test_shipped_table_is_stabilized(dim):
 def test_regenerating_gives_the_shipped_table(dim):
     """The shipped 1D and 2D tables are what the default method makes from their seeds.
 
-    With the numpy and scipy the tables were made with, the regenerated table is identical. Other
+    With the numpy and scipy the tables were made with, the regenerated table is identical (on any
+    number of cores: the optimizers run BLAS on one thread, whose sums do not depend on it). Other
     versions may round FFTs and BLAS products differently in the last bit, which sends the rank steps
     of the optimizer down another path: then the regenerated table must reach the same measures
     (within 5%, or within 1e-4 of the random table's value for terms driven to about zero).
@@ -49,3 +55,12 @@ def test_table_noise_default_and_names():
 def test_bad_dimension():
     with pytest.raises(stabnoise.InputError, match="dim must be 1, 2 or 3"):
         stabnoise.default_table(4)
+
+
+def test_export_sidecar_measures_the_table_as_it_was_stabilized(tmp_path):
+    """The sidecar's measures use the table's declared kind of AC: the same AC as its own metadata."""
+    loaded = stabnoise.default_table(2)
+    _, sidecar_path = export_table(loaded, tmp_path / "t.raw")
+    sidecar = json.loads(sidecar_path.read_text())
+    assert sidecar["measures"]["ac_kind"] == "periodic" and sidecar["measures"]["band_limit"] == "separable"
+    assert sidecar["measures"]["ac"] == pytest.approx(sidecar["source"]["after"]["ac"])

@@ -1,13 +1,14 @@
 """Running the command line inside a test."""
 
-import pytest
-
 from stabnoise.cli.main import main
 
 
 def run(argv, capsys):
-    """Run ``stabnoise ARGV`` expecting it to exit; return (exit status, stdout, stderr)."""
-    with pytest.raises(SystemExit) as stop:
+    """Run ``stabnoise ARGV``; return (exit status, stdout, stderr), status 0 when it returns normally."""
+    try:
         main(argv)
+        code = 0
+    except SystemExit as stop:
+        code = stop.code
     captured = capsys.readouterr()
-    return stop.value.code, captured.out, captured.err
+    return code, captured.out, captured.err

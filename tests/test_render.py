@@ -14,8 +14,11 @@ from cli_helpers import run
 
 
 def read_png(path):
-    with Image.open(path) as image:
-        return np.array(image), dict(image.text)
+    """Pixels and text chunks of a PNG that must be 16-bit grayscale (checked in its IHDR header)."""
+    header = path.read_bytes()[:26]
+    assert header[12:16] == b"IHDR" and header[24] == 16 and header[25] == 0, "not a 16-bit grayscale PNG"
+    with Image.open(path) as image:  # Pillow before 10 reads such PNGs as 32-bit integers
+        return np.array(image).astype(np.uint16), dict(image.text)
 
 
 def test_png_is_16_bit_mapped_from_the_range_with_metadata(tmp_path, rng):
@@ -28,7 +31,7 @@ def test_png_is_16_bit_mapped_from_the_range_with_metadata(tmp_path, rng):
     noise = stabnoise.TableNoise(table)
     lo, hi = json.loads(text["stabnoise:range"])
     assert (lo, hi) == noise.range
-    assert json.loads(text["stabnoise:scale"]) == [0.5, 32 / 48]
+    assert json.loads(text["stabnoise:spacing"]) == [0.5, 32 / 48]
     assert json.loads(text["stabnoise:offset"]) == [0.0, 0.0]
     assert text["stabnoise:mode"] == "noise" and "table t.npy" in text["stabnoise:kind"]
     expected = noise.grid((64, 48))
@@ -43,7 +46,8 @@ def test_to_uint16_maps_ends():
 def test_whole_periods_tile_seamlessly(kind, tmp_path):
     """Opposite edges continue each other: the column after the last equals the first one."""
     out = tmp_path / "n.npy"
-    main(["render", "--kind", kind, "--seed", "3", "--period", "16", "--size", "64x64", "--output", str(out)])
+    period = ["--period", "16"] if kind in ("value", "wavelet") else []
+    main(["render", "--kind", kind, "--seed", "3", *period, "--size", "64x64", "--output", str(out)])
     image = np.load(out)
     period = 16 if kind in ("value", "wavelet") else 256
     step = period / 64
@@ -81,7 +85,7 @@ def test_3d_volume_npy_and_png_stack(tmp_path):
 
 def test_turbulence_mode_and_scale(tmp_path):
     out = tmp_path / "t.npy"
-    main(["render", "--kind", "perlin", "--size", "8x8", "--scale", "0.3", "--offset", "2", "--mode", "turbulence", "--octaves", "2", "-o", str(out)])
+    main(["render", "--kind", "perlin", "--size", "8x8", "--spacing", "0.3", "--offset", "2", "--mode", "turbulence", "--octaves", "2", "-o", str(out)])
     expected = stabnoise.FractalNoise(stabnoise.PerlinNoise(dim=2), mode="turbulence", octaves=2).grid((8, 8), scale=0.3, offset=2.0)
     np.testing.assert_allclose(np.load(out), expected)
 
@@ -93,8 +97,8 @@ def test_turbulence_mode_and_scale(tmp_path):
         (["--kind", "perlin", "--size", "8x8", "-o", "x.jpg"], "must end in .png or .npy"),
         (["--kind", "perlin", "--size", "8", "-o", "x.png"], "1D"),
         (["--kind", "perlin", "--size", "8xA", "-o", "x.png"], "expected sizes"),
-        (["--kind", "perlin", "--size", "8x8", "--octaves", "3", "-o", "x.png"], "--octaves needs"),
-        (["--kind", "perlin", "--size", "8x8", "--scale", "-1", "-o", "x.png"], "scale must be > 0"),
+        (["--kind", "perlin", "--size", "8x8", "--octaves", "3", "-o", "x.png"], "--octaves 3 does not apply to --mode noise"),
+        (["--kind", "perlin", "--size", "8x8", "--spacing", "-1", "-o", "x.png"], "--spacing"),
         (["--kind", "wavelet", "--period", "9", "--size", "8x8", "-o", "x.png"], "even"),
         (["--kind", "perlin", "--size", "8x8", "--mode", "fbm", "--lacunarity", "0", "-o", "x.png"], "lacunarity"),
         (["missing.npy", "--size", "8x8", "-o", "x.png"], "does not exist"),
@@ -120,3 +124,92 @@ def test_table_dimension_must_match_size(tmp_path, capsys, rng):
     np.save(tmp_path / "t.npy", rng.uniform(-1, 1, (8, 8)))
     code, _, err = run(["render", str(tmp_path / "t.npy"), "--size", "8x8x8", "-o", str(tmp_path / "x.npy")], capsys)
     assert code == 2 and "3 axes" in err
+
+
+@pytest.mark.parametrize(
+    ("argv", "message"),
+    [
+        # options the chosen source or mode would silently ignore
+        (["default-2d", "--seed", "3"], "--seed 3 does not apply to a TABLE"),
+        (["default-2d", "--period", "16"], "--period 16 does not apply to a TABLE"),
+        (["--kind", "perlin", "--order", "3"], "--order 3 does not apply to --kind perlin"),
+        (["--kind", "perlin-classic", "--period", "64"], "--period 64 does not apply to --kind perlin-classic"),
+        (["--kind", "value", "--gain", "0.7"], "--gain 0.7 does not apply to --mode noise"),
+        (["--kind", "value", "--lacunarity", "3"], "--lacunarity 3.0 does not apply to --mode noise"),
+        # fractal settings whose range or band coordinates overflow
+        (["--kind", "value", "--mode", "fbm", "--gain", "1e100"], "--gain 1e+100 with 6 octaves makes the range"),
+        (["--kind", "perlin", "--mode", "turbulence", "--octaves", "8", "--gain", "-1e50"], "range of the noise overflow"),
+        (["--kind", "value", "--mode", "fbm", "--octaves", "3", "--lacunarity", "1e300"], "--lacunarity 1e+300 with 3"),
+        (["--kind", "value", "--mode", "fbm", "--octaves", "32", "--lacunarity", "4"], "beyond coordinate"),
+        # per-axis values
+        (["--kind", "value", "--offset", "1,2,3"], "--offset has 3 values"),
+        (["--kind", "value", "--spacing", "0.5,0.5,0.5"], "--spacing has 3 values"),
+        (["--kind", "value", "--spacing", "0"], "--spacing"),
+        (["--kind", "value", "--spacing", "inf"], "--spacing"),
+        (["--kind", "value", "--offset", "nan"], "offset must be finite"),
+        (["--kind", "value", "--offset", "1e300"], "at most"),
+    ],
+)
+def test_ignored_or_overflowing_options_are_refused(argv, message, tmp_path, capsys, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    code, _, err = run(["render", *argv, "--size", "8x8", "-o", "x.png"], capsys)
+    assert code == 2 and message in err and err.count("\n") == 1, err
+    assert not list(tmp_path.iterdir())
+
+
+@pytest.mark.parametrize(
+    "argv",
+    [
+        ["default-2d", "--size", "40000x40000"],  # 1.6e9 float64 samples
+        ["--kind", "value", "--period", "1290", "--size", "4x4x4"],  # a 1290^3 random table
+        ["--kind", "wavelet", "--period", "600", "--size", "4x4x4"],
+        ["--kind", "perlin", "--size", "2000x2000"],  # evaluated point by point
+    ],
+)
+def test_sizes_beyond_available_memory_are_refused_before_any_work(argv, tmp_path, capsys, monkeypatch):
+    from stabnoise.cli import options
+
+    monkeypatch.chdir(tmp_path)
+    monkeypatch.setattr(options, "available_memory", lambda: 2**30)  # a machine with 1 GiB free
+    code, _, err = run(["render", *argv, "-o", "x.npy"], capsys)
+    assert code == 2 and "GiB of memory; this machine has 1 GiB available" in err and err.count("\n") == 1, err
+    assert not list(tmp_path.iterdir())
+
+
+def test_memory_limit_leaves_ordinary_sizes_alone(tmp_path, capsys, monkeypatch):
+    from stabnoise.cli import options
+
+    monkeypatch.setattr(options, "available_memory", lambda: 2**30)
+    for argv in (["--kind", "perlin", "--size", "256x256"], ["--kind", "value", "--period", "64", "--size", "32x32x32"]):
+        code, _, err = run(["render", *argv, "-o", str(tmp_path / "x.npy"), "--overwrite"], capsys)
+        assert code == 0, err
+
+
+def test_available_memory_is_read_from_the_machine():
+    import os
+
+    from stabnoise.cli.options import available_memory
+
+    available = available_memory()
+    assert available is not None and 0 < available <= os.sysconf("SC_PHYS_PAGES") * os.sysconf("SC_PAGE_SIZE")
+
+
+def test_offset_and_spacing_per_axis(tmp_path):
+    out = tmp_path / "n.png"
+    main(["render", "--kind", "value", "--seed", "1", "--period", "8", "--size", "8x6", "--offset", "3,5",
+          "--spacing", "0.5,0.25", "-o", str(out)])
+    pixels, text = read_png(out)
+    assert json.loads(text["stabnoise:offset"]) == [3.0, 5.0] and json.loads(text["stabnoise:spacing"]) == [0.5, 0.25]
+    noise = stabnoise.ValueNoise((8, 8), rng=1)
+    lo, hi = noise.range
+    expected = noise.grid((8, 6), scale=(0.5, 0.25), offset=(3.0, 5.0))
+    np.testing.assert_allclose(lo + (hi - lo) * pixels / 65535.0, expected, atol=(hi - lo) / 65535)
+
+
+def test_png_range_is_finite_for_a_large_finite_gain(tmp_path):
+    """A gain whose sum stays finite is accepted, and the PNG states a finite range (not ±Infinity)."""
+    out = tmp_path / "n.png"
+    main(["render", "--kind", "value", "--period", "8", "--size", "8x8", "--mode", "fbm", "--octaves", "3",
+          "--gain", "1e100", "-o", str(out)])
+    _, text = read_png(out)
+    assert all(np.isfinite(json.loads(text["stabnoise:range"])))

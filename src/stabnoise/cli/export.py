@@ -13,7 +13,10 @@ from .options import bounds_option
 @click.argument("table", type=click.Path(dir_okay=False))
 @click.option(
     "--format", "format_", metavar="|".join(EXPORT_FORMATS),
-    help="Output format (default: from the output's suffix: .npy .raw .png .exr .h .glsl).",
+    help="npy: the table in its own dtype; raw: little-endian float32, C order; png: 16-bit grayscale (3D as "
+    'an atlas of slices); exr: the same image as float32 (pip install "stabnoise[exr]"); c: a C header with a '
+    "reference function; glsl: a GLSL ES 3.00/3.30 snippet and its .raw texture (default: from the output's "
+    "suffix: .npy .raw .png .exr .h .glsl).",
 )
 @click.option("--output", "-o", required=True, type=click.Path(dir_okay=False), help="Output file; a .json sidecar is written beside it.")
 @bounds_option

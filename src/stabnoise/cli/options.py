@@ -1,10 +1,25 @@
-"""Options shared by several commands, each defined once."""
+"""Options and checks shared by several commands, each defined once.
+
+- :func:`parse_numbers`, :func:`parse_bounds`, ``bounds_option``, ``json_option``: number lists and
+  the options built on them;
+- :func:`require_extra`: refuse, before anything is written, work that needs an optional dependency
+  that is not installed (naming the extra that brings it);
+- :func:`check_memory`: refuse, before anything is computed, work whose estimated memory exceeds what
+  the machine has available;
+- :class:`ProgressBar`: the progress of long stabilizations.
+"""
 
 from __future__ import annotations
+
+import importlib
+import os
 
 import click
 
 from .._validation import InputError, check_bounds
+
+#: Bytes of one float64 value, the unit of the commands' memory estimates.
+FLOAT64_BYTES = 8
 
 
 def parse_numbers(value, param, count=None, example="1,2"):
@@ -38,6 +53,60 @@ bounds_option = click.option(
     help="Value bounds of the table (default: those the table file declares, else -1,1).",
 )
 json_option = click.option("--json", "as_json", is_flag=True, help="Print one JSON object instead of text.")
+
+
+def require_extra(module: str, *, extra: str, needed_for: str, instead: str) -> None:
+    """Refuse with one line naming the extra to install if `module` cannot be imported.
+
+    Parameters
+    ----------
+    module : str
+        The optional dependency (``"matplotlib"``).
+    extra : str
+        The stabnoise extra that installs it (``"plot"``).
+    needed_for : str
+        What the command was asked to do that needs it (``"drawing the figures"``).
+    instead : str
+        How to run the command without it (``"pass --no-figures"``).
+    """
+    try:
+        importlib.import_module(module)
+    except ImportError:
+        raise InputError(
+            f'{needed_for} needs {module}, which is not installed: pip install "stabnoise[{extra}]" (or {instead})'
+        ) from None
+
+
+def available_memory() -> int | None:
+    """Bytes of memory the system can give this process now, or None where that cannot be read.
+
+    Linux's ``MemAvailable`` (free memory plus what the kernel can reclaim), else the free physical
+    pages that ``os.sysconf`` reports.
+    """
+    try:
+        with open("/proc/meminfo", encoding="ascii") as meminfo:
+            for line in meminfo:
+                if line.startswith("MemAvailable:"):
+                    return int(line.split()[1]) * 1024
+    except (OSError, ValueError, IndexError):
+        pass
+    try:
+        return os.sysconf("SC_AVPHYS_PAGES") * os.sysconf("SC_PAGE_SIZE")
+    except (AttributeError, ValueError, OSError):
+        return None
+
+
+def check_memory(needed: float, what: str) -> None:
+    """Refuse work estimated to need `needed` bytes when less memory is available.
+
+    Called before the work starts, so that a size too large for the machine fails at once with the
+    numbers instead of with a ``MemoryError`` (or the system's out-of-memory killer) part way through.
+    """
+    limit = available_memory()
+    if limit is not None and needed > limit:
+        raise InputError(
+            f"{what} needs about {needed / 2**30:.3g} GiB of memory; this machine has {limit / 2**30:.3g} GiB available"
+        )
 
 
 class ProgressBar:

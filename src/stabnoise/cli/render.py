@@ -1,14 +1,19 @@
 """``stabnoise render``: noise from a table file or a built-in kind, as a 16-bit PNG (or stack) or ``.npy``.
 
-Image row ``r``, column ``c`` is grid sample ``(r, c)``: the point ``(offset + r*scale, offset + c*scale)``,
-so rows follow axis 0 and columns axis 1; a 3D volume is written as one PNG per index along axis 2
-(``NAME_0000.png``, ...). PNG values map the noise's documented range linearly, ``lo → 0`` and
-``hi → 65535``, and the PNG's text chunk states the range, kind, scale, offset and mode.
+Image row ``r``, column ``c`` is grid sample ``(r, c)``: the point ``(offset_0 + r*spacing_0,
+offset_1 + c*spacing_1)``, so rows follow axis 0 and columns axis 1; a 3D volume is written as one PNG
+per index along axis 2 (``NAME_0000.png``, ...). PNG values map the noise's documented range linearly,
+``lo → 0`` and ``hi → 65535``, and the PNG's text chunk states the range, kind, spacing, offset and mode.
+
+Every check runs before any noise is computed: options that would be ignored, fractal settings whose
+range overflows, and sizes whose estimated memory exceeds what the machine has available.
 """
 
 from __future__ import annotations
 
 import json
+import math
+import sys
 from pathlib import Path
 
 import click
@@ -16,18 +21,42 @@ import numpy as np
 
 from .._validation import InputError
 from .._version import __version__
-from ..io.images import to_uint16, write_png16
-from ..noise.fractal import DEFAULT_GAIN, DEFAULT_LACUNARITY, DEFAULT_OCTAVES, FractalNoise
-from ..noise import NONPERIODIC_DEFAULT_SCALE, TableNoise, ValueNoise, WaveletNoise
-from ..noise import PerlinNoise
 from ..defaults import open_table
-from ..io.files import atomic_write
+from ..io.files import atomic_write, check_output
+from ..io.images import to_uint16, write_png16
+from ..noise import NONPERIODIC_DEFAULT_SCALE, PerlinNoise, TableNoise, ValueNoise, WaveletNoise
+from ..noise.base import MAX_COORDINATE, grid_coordinates
+from ..noise.fractal import DEFAULT_GAIN, DEFAULT_LACUNARITY, DEFAULT_OCTAVES, FractalNoise, octave_offsets
+from .options import FLOAT64_BYTES, check_memory, parse_numbers
 
 KINDS = ("value", "wavelet", "perlin", "perlin-classic")
-MODES = ("noise", "fbm", "turbulence")
+#: What each --mode draws (the option's help lists them).
+MODES = {
+    "noise": "the single band",
+    "fbm": "fractional Brownian motion, the sum of --octaves bands, band b at frequency lacunarity**b "
+           "with amplitude gain**b",
+    "turbulence": "the same sum of the bands' absolute values (Perlin's turbulence)",
+}
 #: Seed of --kind value and wavelet when --seed is not given (Perlin then uses his own permutation).
 DEFAULT_TABLE_SEED = 0
+#: Table size per axis of --kind value and wavelet when --period is not given.
+DEFAULT_PERIOD = 128
+#: B-spline order of table noise when --order is not given.
+DEFAULT_ORDER = 2
 OUTPUT_SUFFIXES = (".png", ".npy")
+
+# Peak working memory of a grid, in float64 values per sample, measured as the growth of peak RSS over
+# 2000x2000 and 150x150x150 renders: table noise (files, value, wavelet) evaluates separably, axis by
+# axis (the result and partial contractions: up to 2.5 values in 3D); Perlin noise evaluates point by
+# point (coordinates, lattice corners, gradients and fades: up to 41 values in 3D).
+SEPARABLE_VALUES_PER_SAMPLE = 3
+POINTWISE_VALUES_PER_SAMPLE = 48
+# fbm/turbulence add their running sum; a PNG adds the 16-bit pixels and their float64 scaling.
+FRACTAL_VALUES_PER_SAMPLE = 1
+PNG_VALUES_PER_SAMPLE = 1.25
+# Building a --kind table, in float64 values per entry (measured the same way on 256^3 tables):
+# value noise keeps the random table and its padded copy; the wavelet tile about four copies.
+TABLE_VALUES_PER_ENTRY = {"value": 2, "wavelet": 5}
 
 
 def parse_size(ctx, param, value):
@@ -41,19 +70,79 @@ def parse_size(ctx, param, value):
     return sizes
 
 
+def parse_spacing(ctx, param, value):
+    """``S`` or ``S0,S1[,S2]`` → tuple of lattice units per sample, each > 0, or None."""
+    spacing = parse_numbers(value, param, example="0.25 or 0.25,0.5")
+    if spacing is not None and not all(0 < s < math.inf for s in spacing):
+        raise click.BadParameter(f"must be finite numbers > 0 (lattice units per sample); got {value!r}", param=param)
+    return spacing
+
+
+def check_combination(table, kind, seed, period, order, mode, octaves, lacunarity, gain):
+    """Refuse options that the chosen source or mode would silently ignore."""
+    if table is not None and kind is not None:
+        raise InputError("give either TABLE or --kind, not both")
+    if table is None and kind is None:
+        raise InputError(f"give a TABLE (.npy or .npz, or default-1d/2d/3d) or --kind (one of: {', '.join(KINDS)})")
+    ignored = []  # (option, its value, what it does not apply to, why)
+    if table is not None:
+        ignored += [("--seed", seed, "a TABLE", "the table is fixed (stabnoise stabilize --seed makes a new one)"),
+                    ("--period", period, "a TABLE", "the period of a table is its shape")]
+    elif kind.startswith("perlin"):
+        ignored += [("--period", period, f"--kind {kind}", "Perlin noise has period 256"),
+                    ("--order", order, f"--kind {kind}", "Perlin noise is gradient noise, not a B-spline of a table")]
+    if mode == "noise":
+        ignored += [(name, value, "--mode noise", "it needs --mode fbm or turbulence")
+                    for name, value in (("--octaves", octaves), ("--lacunarity", lacunarity), ("--gain", gain))]
+    for name, value, target, reason in ignored:
+        if value is not None:
+            raise InputError(f"{name} {value} does not apply to {target}: {reason}")
+
+
+def check_fractal(octaves, lacunarity, gain, source_range, extent, dim):
+    """Refuse fBm/turbulence settings whose range or band coordinates overflow, before building them.
+
+    The range of the sum is at most ``octaves * |gain|**(octaves-1) * max(|lo|, |hi|)`` and the top band
+    samples coordinates up to ``extent * lacunarity**(octaves-1)`` (plus the band offsets); compared in
+    logarithms so that the check itself cannot overflow.
+    """
+    top = octaves - 1
+    if top == 0:
+        return
+    reach = max(abs(v) for v in source_range)
+    if gain != 0 and reach > 0 and top * math.log(abs(gain)) + math.log(octaves * reach) >= math.log(sys.float_info.max):
+        raise InputError(
+            f"--gain {gain:g} with {octaves} octaves makes the range of the noise overflow (gain**{top} * {reach:g} "
+            f"is not a finite number); choose a smaller --gain or fewer --octaves"
+        )
+    shift = float(np.max(octave_offsets(octaves, dim)))
+    if lacunarity > 1 and extent > 0 and math.log(extent) + top * math.log(lacunarity) > math.log(MAX_COORDINATE - shift):
+        raise InputError(
+            f"--lacunarity {lacunarity:g} with {octaves} octaves samples the top band (frequency lacunarity**{top}) "
+            f"beyond coordinate {MAX_COORDINATE:.3g}, where a float64 cannot resolve a lattice cell; choose a smaller "
+            f"--lacunarity or fewer --octaves"
+        )
+
+
+def estimate_memory(kind, is_table, size, period, fractal, png) -> float:
+    """Peak bytes a render of `size` samples is expected to need (see the constants above)."""
+    per_sample = SEPARABLE_VALUES_PER_SAMPLE if (is_table or kind in TABLE_VALUES_PER_ENTRY) else POINTWISE_VALUES_PER_SAMPLE
+    per_sample += FRACTAL_VALUES_PER_SAMPLE * fractal + PNG_VALUES_PER_SAMPLE * png
+    needed = per_sample * math.prod(size)
+    if kind in TABLE_VALUES_PER_ENTRY:
+        needed += TABLE_VALUES_PER_ENTRY[kind] * period ** len(size)
+    return needed * FLOAT64_BYTES
+
+
 def build_source(table, kind, seed, period, order, dim):
     """The single-band noise named by the options (a table file or a kind) and its description."""
     if table is not None:
-        if kind is not None:
-            raise InputError("give either TABLE or --kind, not both")
         loaded = open_table(table)
         if loaded.table.ndim != dim:
             raise InputError(
                 f"--size has {dim} axes but TABLE {table!r} has {loaded.table.ndim} (shape {loaded.table.shape})"
             )
         return TableNoise(loaded.table, order=order, bounds=loaded.bounds), f"table {Path(table).name}"
-    if kind is None:
-        raise InputError("give a TABLE (.npy or .npz) or --kind (one of: " + ", ".join(KINDS) + ")")
     if kind in ("value", "wavelet"):
         seed = DEFAULT_TABLE_SEED if seed is None else seed
         shape = (period,) * dim
@@ -63,40 +152,72 @@ def build_source(table, kind, seed, period, order, dim):
     return noise, f"{noise.kind} Perlin noise, " + (f"seed {seed}" if seed is not None else "Perlin's permutation")
 
 
+def _mode_help() -> str:
+    return "; ".join(f"{name}: {what}" for name, what in MODES.items()) + "."
+
+
 @click.command("render")
 @click.argument("table", required=False, type=click.Path(dir_okay=False))
-@click.option("--kind", type=click.Choice(KINDS, case_sensitive=False), help="Built-in noise instead of a TABLE.")
-@click.option("--seed", type=click.IntRange(min=0), help=f"Seed of --kind (value/wavelet default {DEFAULT_TABLE_SEED}; perlin default: Perlin's permutation).")
-@click.option("--period", default=128, show_default=True, type=click.IntRange(min=2, max=4096), help="Table size per axis for --kind value and wavelet (even for wavelet).")
-@click.option("--order", default=2, show_default=True, type=click.Choice(["2", "3"]), help="B-spline order of table noise.")
-@click.option("--size", default="1024x1024", show_default=True, callback=parse_size, help="Samples per axis, axis 0 first: ROWSxCOLS or ROWSxCOLSxSLICES.")
-@click.option("--scale", type=float, help="Lattice units per pixel (default: one whole period over the image, so it tiles).")
-@click.option("--offset", default=0.0, show_default=True, type=float, help="Coordinate of pixel 0 on every axis.")
-@click.option("--mode", default="noise", show_default=True, type=click.Choice(MODES, case_sensitive=False))
+@click.option("--kind", type=click.Choice(KINDS, case_sensitive=False),
+              help="Built-in noise instead of a TABLE: value (B-spline of a random table), wavelet (Cook & DeRose), "
+                   "perlin (Perlin's improved noise, 2002), perlin-classic (his 1985 gradients).")
+@click.option("--seed", type=click.IntRange(min=0),
+              help=f"Seed of --kind (value/wavelet default {DEFAULT_TABLE_SEED}; perlin default: Perlin's permutation).")
+@click.option("--period", type=click.IntRange(min=2, max=4096),
+              help=f"Table size per axis of --kind value and wavelet (even for wavelet; default {DEFAULT_PERIOD}).")
+@click.option("--order", type=click.Choice(["2", "3"]),
+              help=f"B-spline order of table noise: 2 quadratic (the paper's), 3 cubic (default {DEFAULT_ORDER}).")
+@click.option("--size", default="1024x1024", show_default=True, callback=parse_size,
+              help="Samples per axis, axis 0 first: ROWSxCOLS or ROWSxCOLSxSLICES.")
+@click.option("--spacing", callback=parse_spacing, metavar="S[,S...]",
+              help="Lattice units per sample, one for all axes or one per axis (default: one whole period over the "
+                   f"image, so it tiles; {NONPERIODIC_DEFAULT_SCALE} for noise without a period).")
+@click.option("--offset", default="0", show_default=True, callback=lambda c, p, v: parse_numbers(v, p, example="3 or 3,5"),
+              metavar="X[,X...]", help="Coordinate of sample 0, one for all axes or one per axis (e.g. 3,5).")
+@click.option("--mode", default="noise", show_default=True, type=click.Choice(list(MODES), case_sensitive=False),
+              help=_mode_help())
 @click.option("--octaves", type=click.IntRange(min=1), help=f"Bands of fbm/turbulence (default {DEFAULT_OCTAVES}).")
-@click.option("--lacunarity", default=DEFAULT_LACUNARITY, show_default=True, type=float, help="Frequency ratio of bands.")
-@click.option("--gain", default=DEFAULT_GAIN, show_default=True, type=float, help="Amplitude ratio of bands.")
+@click.option("--lacunarity", type=click.FloatRange(min=0, min_open=True),
+              help=f"Frequency ratio of successive bands (default {DEFAULT_LACUNARITY:g}).")
+@click.option("--gain", type=float, help=f"Amplitude ratio of successive bands (default {DEFAULT_GAIN:g}).")
 @click.option("--output", "-o", required=True, type=click.Path(dir_okay=False), help="image.png (16-bit) or volume.npy.")
 @click.option("--overwrite", is_flag=True, help="Replace existing output files.")
-def command(table, kind, seed, period, order, size, scale, offset, mode, octaves, lacunarity, gain, output, overwrite):
-    """Render noise from TABLE (.npy/.npz) or --kind to a 16-bit PNG (a stack for 3D) or .npy."""
+def command(table, kind, seed, period, order, size, spacing, offset, mode, octaves, lacunarity, gain, output, overwrite):
+    """Render noise from TABLE or --kind to a 16-bit PNG (a stack of PNGs for 3D) or .npy."""
     output = Path(output)
     if output.suffix.lower() not in OUTPUT_SUFFIXES:
         raise InputError(f"--output {str(output)!r} must end in .png or .npy; got suffix {output.suffix!r}")
     if output.suffix.lower() == ".png" and len(size) == 1:
         raise InputError(f"--size {size[0]} is 1D; a PNG needs 2 or 3 axes (write .npy instead)")
-    mode = mode.lower()
-    if octaves is not None and mode == "noise":
-        raise InputError("--octaves needs --mode fbm or turbulence")
-    source, description = build_source(table, kind and kind.lower(), seed, period, int(order), len(size))
+    if output.suffix.lower() == ".npy" or len(size) == 2:  # (a stack checks its slices itself)
+        check_output(output, overwrite=overwrite)
+    mode, kind = mode.lower(), kind and kind.lower()
+    check_combination(table, kind, seed, period, order, mode, octaves, lacunarity, gain)
+    dim = len(size)
+    for name, values in (("--spacing", spacing), ("--offset", offset)):
+        if values is not None and len(values) not in (1, dim):
+            raise InputError(f"{name} has {len(values)} values; give one for all axes or {dim} (one per axis of --size)")
+    period = DEFAULT_PERIOD if period is None else period
+    order = DEFAULT_ORDER if order is None else int(order)
+    octaves = DEFAULT_OCTAVES if octaves is None else octaves
+    lacunarity = DEFAULT_LACUNARITY if lacunarity is None else lacunarity
+    gain = DEFAULT_GAIN if gain is None else gain
+    check_memory(estimate_memory(kind, table is not None, size, period, mode != "noise", output.suffix.lower() == ".png"),
+                 f"--size {'x'.join(map(str, size))}" + (f" with --period {period}" if kind in TABLE_VALUES_PER_ENTRY else ""))
+
+    source, description = build_source(table, kind, seed, period, order, dim)
+    scale = None if spacing is None else (spacing * dim if len(spacing) == 1 else spacing)
+    offset = offset * dim if len(offset) == 1 else offset
+    axes = grid_coordinates(size, dim, source.period, scale=scale, offset=offset)  # checks them before any work
     noise = source
     if mode != "noise":
-        noise = FractalNoise(source, mode=mode, octaves=octaves or DEFAULT_OCTAVES, lacunarity=lacunarity, gain=gain)
+        check_fractal(octaves, lacunarity, gain, source.range, max(float(np.max(np.abs(a))) for a in axes), dim)
+        noise = FractalNoise(source, mode=mode, octaves=octaves, lacunarity=lacunarity, gain=gain)
     values = noise.grid(size, scale=scale, offset=offset)
     if scale is None:
         scale_used = [p / n for p, n in zip(noise.period, size)] if noise.period else [NONPERIODIC_DEFAULT_SCALE] * len(size)
     else:
-        scale_used = [scale] * len(size)
+        scale_used = list(scale)
     if output.suffix.lower() == ".npy":
         with atomic_write(output, overwrite=overwrite) as temporary:
             with open(temporary, "wb") as stream:
@@ -109,9 +230,9 @@ def command(table, kind, seed, period, order, size, scale, offset, mode, octaves
         "stabnoise:mode": mode if mode == "noise" else f"{mode}, {noise.octaves} octaves, lacunarity {lacunarity}, gain {gain}",
         "stabnoise:range": json.dumps(list(noise.range)),
         "stabnoise:mapping": "value = lo + (hi - lo) * pixel / 65535",
-        "stabnoise:scale": json.dumps(scale_used),
-        "stabnoise:offset": json.dumps([offset] * len(size)),
-        "stabnoise:axes": "row r = axis 0, column c = axis 1: point (offset + r*scale, offset + c*scale)",
+        "stabnoise:spacing": json.dumps(scale_used),
+        "stabnoise:offset": json.dumps(list(offset)),
+        "stabnoise:axes": "row r = axis 0, column c = axis 1: point (offset_0 + r*spacing_0, offset_1 + c*spacing_1)",
     }
     pixels = to_uint16(values, noise.range)
     if pixels.ndim == 2:

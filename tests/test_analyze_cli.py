@@ -1,6 +1,7 @@
 """``stabnoise analyze``: the report folder, and one-line errors with exit status 2."""
 
 import json
+import sys
 
 import numpy as np
 import pytest
@@ -97,3 +98,33 @@ def test_bad_tables_and_folders_exit_2(tmp_path, rng, capsys):
     np.save(good, rng.uniform(-1, 1, 16))
     code, _, err = run(["analyze", str(good), "--stabilized", str(good), "-o", str(blocker / "r")], capsys)
     assert code == 2 and "cannot be created" in err and len(err.strip().splitlines()) == 1
+
+
+@pytest.mark.parametrize(
+    "argv",
+    [
+        ["--size", "100000"],  # one tile of 1e10 samples
+        ["--tiles", "100000000"],  # refused at once, not after spawning 1e8 seeds
+        ["--tiles", "4096", "--size", "256"],
+    ],
+)
+def test_sampling_beyond_available_memory_is_refused_before_any_work(argv, tmp_path, capsys, monkeypatch):
+    from stabnoise.cli import options
+
+    monkeypatch.setattr(options, "available_memory", lambda: 2**30)  # a machine with 1 GiB free
+    code, _, err = run(["analyze", "--compare", "value", "-o", str(tmp_path / "r"), *argv], capsys)
+    assert code == 2 and "GiB of memory; this machine has 1 GiB available" in err and err.count("\n") == 1, err
+    assert not (tmp_path / "r").exists()
+
+
+def test_figures_without_matplotlib_fail_before_writing(tmp_path, rng, capsys, monkeypatch):
+    path = tmp_path / "t.npy"
+    np.save(path, rng.uniform(-1, 1, 64))
+    monkeypatch.setitem(sys.modules, "matplotlib", None)  # import matplotlib now raises ImportError
+    code, _, err = run(["analyze", str(path), "--stabilized", str(path), "-o", str(tmp_path / "r")], capsys)
+    assert code == 2 and err.count("\n") == 1
+    assert 'pip install "stabnoise[plot]"' in err and "--no-figures" in err
+    assert not (tmp_path / "r").exists()
+    # the numbers alone need no matplotlib
+    main(["analyze", str(path), "--stabilized", str(path), "-o", str(tmp_path / "r"), "--no-figures"])
+    assert {p.name for p in (tmp_path / "r").iterdir()} >= {"report.json", "report.md"}

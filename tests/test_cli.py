@@ -1,12 +1,18 @@
-"""The command line: output formats, and one-line errors with exit status 2."""
+"""The command line: help, output formats, one-line errors with exit status 2, and signals (status 130)."""
 
 import json
+import os
+import shlex
+import signal
+import subprocess
+import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
 
 import stabnoise
-from stabnoise.cli.main import main
+from stabnoise.cli.main import COMMANDS, cli, main
 from stabnoise.defaults import open_table as load_table
 from stabnoise.io.tables import save_table
 
@@ -84,3 +90,78 @@ def test_save_table_is_atomic_and_refuses_overwrite(tmp_path, rng):
         save_table(path, np.zeros(8))
     save_table(path, np.zeros(8), overwrite=True)
     assert not np.any(np.load(path)) and sorted(p.name for p in tmp_path.iterdir()) == ["t.npy"]
+
+
+def test_bare_command_prints_help_with_status_2(capsys):
+    code, out, err = run([], capsys)
+    assert code == 2 and out.startswith("Usage: stabnoise") and not err
+
+
+def test_unknown_command_is_one_line(capsys):
+    code, _, err = run(["simplex"], capsys)
+    assert code == 2 and "No such command" in err and err.count("\n") == 1
+
+
+def test_command_list_shows_whole_summaries(capsys):
+    code, out, _ = run(["--help"], capsys)
+    assert code == 0 and "default-1d, default-2d and default-3d" in " ".join(out.split())
+    for name, (summary, _) in COMMANDS.items():
+        assert f"  {name}  " in out and summary in out, name  # not cut with "..."
+
+
+@pytest.mark.parametrize("name", list(COMMANDS))
+def test_every_help_ends_with_an_example_that_parses(name, capsys):
+    code, out, _ = run([name, "--help"], capsys)
+    _, example = COMMANDS[name]
+    assert code == 0 and "Example:" in out and example in out
+    command = cli.get_command(None, name)
+    command.make_context(name, shlex.split(example)[2:])  # raises if an option or value is wrong
+    if any(param.name == "table" for param in command.params):
+        assert "default-1d, default-2d or default-3d" in " ".join(out.split())
+
+
+def test_render_modes_and_export_formats_are_described(capsys):
+    out = " ".join(run(["render", "--help"], capsys)[1].split())
+    for mode in ("noise:", "fbm:", "turbulence:"):
+        assert mode in out
+    out = " ".join(run(["export", "--help"], capsys)[1].split())
+    for format_ in stabnoise.EXPORT_FORMATS:
+        assert f"{format_}:" in out
+
+
+def _stabnoise(args, cwd, **popen):
+    """Start ``python -m stabnoise.cli.main ARGS`` on this source tree."""
+    source = Path(stabnoise.__file__).parents[1]
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(source), os.environ.get("PYTHONPATH", "")])}
+    return subprocess.Popen([sys.executable, *args], cwd=cwd, env=env, stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True, **popen)
+
+
+@pytest.mark.parametrize("signum", [signal.SIGINT, signal.SIGTERM])
+def test_signal_stops_with_status_130_and_one_line(signum, tmp_path):
+    # a run of several seconds that says on stderr when its long part starts
+    process = _stabnoise(["-m", "stabnoise.cli.main", "analyze", "--compare", "perlin", "--tiles", "64",
+                          "--size", "256", "--no-figures", "-o", "r"], tmp_path)
+    assert process.stderr.readline().startswith("analysing perlin")
+    process.send_signal(signum)
+    _, err = process.communicate(timeout=120)
+    assert process.returncode == 130 and err.strip().splitlines() == [f"Interrupted ({signum.name})."], err
+    assert not (tmp_path / "r" / "report.json").exists()
+
+
+def test_interrupt_while_commands_are_imported_is_one_line(tmp_path):
+    """Ctrl-C while ``render`` is still being imported: status 130 and one line, not a traceback."""
+    script = (
+        "import sys\n"
+        "class InterruptImport:\n"
+        "    def find_spec(self, name, path=None, target=None):\n"
+        "        if name == 'stabnoise.cli.render':\n"
+        "            raise KeyboardInterrupt\n"
+        "sys.meta_path.insert(0, InterruptImport())\n"
+        "from stabnoise.cli.main import main\n"
+        "main(['render', '--kind', 'perlin', '--size', '8x8', '-o', 'x.png'])\n"
+    )
+    process = _stabnoise(["-c", script], tmp_path)
+    _, err = process.communicate(timeout=120)
+    assert process.returncode == 130 and err.strip().splitlines() == ["Interrupted (SIGINT)."], err
+    assert not list(tmp_path.iterdir())

@@ -1,11 +1,16 @@
 """``stabnoise demo``: every file it promises, a README pointing at them, no silent overwrite."""
 
+import sys
+
 import numpy as np
 import pytest
 from PIL import Image
 
+from stabnoise import InputError
 from stabnoise.cli.demo import FILES
 from stabnoise.cli.main import main
+
+from cli_helpers import run
 
 
 def test_demo_writes_everything(tmp_path, capsys):
@@ -17,8 +22,29 @@ def test_demo_writes_everything(tmp_path, capsys):
         assert (folder / name).stat().st_size > 0, name
         assert f"({name})" in (folder / "README.md").read_text()
     for name in ("noise-plain.png", "noise-stabilized.png", "fbm-plain.png", "fbm-stabilized.png"):
-        image = np.array(Image.open(folder / name))
-        assert image.shape == (512, 512) and image.dtype == np.uint16 and image.std() > 1000
+        header = (folder / name).read_bytes()[:26]
+        assert header[24] == 16 and header[25] == 0, "not a 16-bit grayscale PNG"
+        image = np.array(Image.open(folder / name))  # Pillow before 10 reads it as 32-bit integers
+        assert image.shape == (512, 512) and image.std() > 1000
     with pytest.raises(SystemExit) as stop:
         main(["demo", "--output-dir", str(folder)])
     assert stop.value.code == 2 and "--overwrite" in capsys.readouterr().err
+
+
+def test_without_matplotlib_demo_refuses_before_writing(tmp_path, capsys, monkeypatch):
+    from stabnoise.cli import demo
+
+    folder = tmp_path / "demo"
+    monkeypatch.setitem(sys.modules, "matplotlib", None)  # import matplotlib now raises ImportError
+    code, _, err = run(["demo", "--output-dir", str(folder)], capsys)
+    assert code == 2 and err.count("\n") == 1
+    assert 'pip install "stabnoise[plot]"' in err and "--no-figures" in err
+    assert not folder.exists()
+
+    # --no-figures gets past the check without matplotlib (stopped at the stabilization to stay fast)
+    def stop(*args, **kwargs):
+        raise InputError("reached the stabilization")
+
+    monkeypatch.setattr(demo, "stabilize", stop)
+    code, _, err = run(["demo", "--output-dir", str(folder), "--no-figures"], capsys)
+    assert code == 2 and "reached the stabilization" in err

@@ -1,13 +1,21 @@
-"""``stabnoise analyze``: measure a table and noise kinds side by side and write a report folder."""
+"""``stabnoise analyze``: measure a table and noise kinds side by side and write a report folder.
+
+Before any work it refuses figures without matplotlib (the ``plot`` extra) and sampling whose
+estimated memory exceeds what the machine has available.
+"""
 
 from __future__ import annotations
 
 import click
 
 from .. import analysis
-from ..report import BASELINE_KINDS, TABLE_KINDS, compare, prepare_output_dir, write_report
 from ..defaults import open_table
-from .options import bounds_option
+from ..report import BASELINE_KINDS, TABLE_KINDS, compare, prepare_output_dir, write_report
+from .options import FLOAT64_BYTES, POINTWISE_VALUES_PER_SAMPLE, bounds_option, check_memory, require_extra
+
+#: Float64 values held per sample of all tiles at once (measured as the growth of peak RSS with 16
+#: tiles of 512x512): the tiles, their tapered copy, the complex FFT and the averaged spectrum.
+SPECTRUM_VALUES_PER_SAMPLE = 5
 
 
 def parse_kinds(ctx, param, value):
@@ -66,6 +74,12 @@ def command(table, kinds, stabilized_path, output_dir, tiles, size, seed, period
     def echo(message):
         click.echo(message, err=True)
 
+    if not no_figures:
+        require_extra("matplotlib", extra="plot", needed_for="drawing the figures", instead="pass --no-figures")
+    # All tiles are held together for their spectrum; one tile at a time is evaluated (point by point
+    # for gradient noise).
+    needed = (SPECTRUM_VALUES_PER_SAMPLE * tiles + POINTWISE_VALUES_PER_SAMPLE) * size**2 * FLOAT64_BYTES
+    check_memory(needed, f"--tiles {tiles} of --size {size}x{size}")
     loaded = open_table(table) if table is not None else None
     prepare_output_dir(output_dir, overwrite=overwrite)
     if kinds is None:

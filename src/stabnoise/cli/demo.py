@@ -3,6 +3,9 @@
 Stabilizes a 2D 128x128 table from a fixed seed, prints its measures before and after beside the
 paper's Table 1 (and a 1D reproduction of that table), renders noise and fBm from the plain and the
 stabilized table, draws the paper's Fig. 4 and writes a README pointing at every file.
+
+Fig. 4 needs matplotlib (the ``plot`` extra): without it the demo refuses before writing anything
+unless ``--no-figures`` is given, as ``stabnoise analyze`` does.
 """
 
 from __future__ import annotations
@@ -18,7 +21,7 @@ from ..io.images import to_uint16, write_png16
 from ..stabilize import stabilize
 from ..io.files import atomic_write
 from ..io.tables import save_table
-from .options import ProgressBar
+from .options import ProgressBar, require_extra
 from .stabilize import results_table
 
 #: The paper's Table 1 (1D tables of 128 values, mean of 100): before, and after the composite run.
@@ -64,21 +67,14 @@ def _render(table, bounds, folder: Path, name: str, overwrite: bool) -> None:
         write_png16(folder / f"{kind}-{name}.png", to_uint16(values, source.range), text, overwrite=overwrite)
 
 
-def _figure4(before, after, path: Path, overwrite: bool) -> bool:
-    try:
-        from .. import figures
-    except ImportError:
-        click.echo("figure4.png skipped: drawing figures needs matplotlib (pip install 'stabnoise[plot]')", err=True)
-        return False
-    figures.figure4(before, after, path, periodic=True, bounds=(-1.0, 1.0), overwrite=overwrite)
-    return True
-
-
 @click.command("demo")
 @click.option("--output-dir", default="demo", show_default=True, type=click.Path(file_okay=False), help="Folder for the tables, images and figure.")
+@click.option("--no-figures", is_flag=True, help="Skip figure4.png (no matplotlib needed).")
 @click.option("--overwrite", is_flag=True, help="Replace the files of an earlier demo in the folder.")
-def command(output_dir, overwrite):
+def command(output_dir, no_figures, overwrite):
     """Stabilize a 2D table, compare with the paper's Table 1, render noise and draw Fig. 4."""
+    if not no_figures:
+        require_extra("matplotlib", extra="plot", needed_for="drawing Fig. 4", instead="pass --no-figures")
     folder = Path(output_dir)
     try:
         folder.mkdir(parents=True, exist_ok=True)
@@ -110,8 +106,11 @@ def command(output_dir, overwrite):
     )
     _render(plain, (-1.0, 1.0), folder, "plain", overwrite)
     _render(result.table, (-1.0, 1.0), folder, "stabilized", overwrite)
-    drawn = _figure4(plain, result.table, folder / "figure4.png", overwrite)
-    written = [name for name in FILES if name != "figure4.png" or drawn]
+    if not no_figures:
+        from .. import figures
+
+        figures.figure4(plain, result.table, folder / "figure4.png", periodic=True, bounds=(-1.0, 1.0), overwrite=overwrite)
+    written = [name for name in FILES if name != "figure4.png" or not no_figures]
     readme = [
         "# stabnoise demo",
         "",

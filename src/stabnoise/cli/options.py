@@ -21,6 +21,13 @@ from .._validation import InputError, check_bounds
 #: Bytes of one float64 value, the unit of the commands' memory estimates.
 FLOAT64_BYTES = 8
 
+# Peak working memory of a grid, in float64 values per sample, measured as the growth of peak RSS over
+# 2000x2000 and 150x150x150 renders: table noise (files, value, wavelet) evaluates separably, axis by
+# axis (the result and partial contractions: up to 2.5 values in 3D); Perlin noise evaluates point by
+# point (coordinates, lattice corners, gradients and fades: up to 41 values in 3D).
+SEPARABLE_VALUES_PER_SAMPLE = 3
+POINTWISE_VALUES_PER_SAMPLE = 48
+
 
 def parse_numbers(value, param, count=None, example="1,2"):
     """``A,B,...`` → tuple of floats (exactly `count` of them when given), or None."""

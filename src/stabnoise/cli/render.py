@@ -27,7 +27,7 @@ from ..io.images import to_uint16, write_png16
 from ..noise import NONPERIODIC_DEFAULT_SCALE, PerlinNoise, TableNoise, ValueNoise, WaveletNoise
 from ..noise.base import MAX_COORDINATE, grid_coordinates
 from ..noise.fractal import DEFAULT_GAIN, DEFAULT_LACUNARITY, DEFAULT_OCTAVES, FractalNoise, octave_offsets
-from .options import FLOAT64_BYTES, check_memory, parse_numbers
+from .options import FLOAT64_BYTES, POINTWISE_VALUES_PER_SAMPLE, SEPARABLE_VALUES_PER_SAMPLE, check_memory, parse_numbers
 
 KINDS = ("value", "wavelet", "perlin", "perlin-classic")
 #: What each --mode draws (the option's help lists them).
@@ -45,12 +45,6 @@ DEFAULT_PERIOD = 128
 DEFAULT_ORDER = 2
 OUTPUT_SUFFIXES = (".png", ".npy")
 
-# Peak working memory of a grid, in float64 values per sample, measured as the growth of peak RSS over
-# 2000x2000 and 150x150x150 renders: table noise (files, value, wavelet) evaluates separably, axis by
-# axis (the result and partial contractions: up to 2.5 values in 3D); Perlin noise evaluates point by
-# point (coordinates, lattice corners, gradients and fades: up to 41 values in 3D).
-SEPARABLE_VALUES_PER_SAMPLE = 3
-POINTWISE_VALUES_PER_SAMPLE = 48
 # fbm/turbulence add their running sum; a PNG adds the 16-bit pixels and their float64 scaling.
 FRACTAL_VALUES_PER_SAMPLE = 1
 PNG_VALUES_PER_SAMPLE = 1.25

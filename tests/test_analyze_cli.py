@@ -7,9 +7,8 @@ import numpy as np
 import pytest
 
 import stabnoise
-from stabnoise.cli.main import main
-
 from cli_helpers import run
+from stabnoise.cli.main import main
 
 pytest.importorskip("matplotlib")
 needs_noise = pytest.mark.skipif(not hasattr(stabnoise, "TableNoise"), reason="needs the noise classes")

@@ -12,11 +12,10 @@ import numpy as np
 import pytest
 
 import stabnoise
+from cli_helpers import run
 from stabnoise.cli.main import COMMANDS, cli, main
 from stabnoise.defaults import open_table as load_table
 from stabnoise.io.tables import save_table
-
-from cli_helpers import run
 
 
 def run_ok(argv, capsys):
@@ -78,7 +77,8 @@ def test_measure_bad_files(tmp_path, capsys):
     np.save(odd, np.zeros(5))
     text = tmp_path / "table.txt"
     text.write_text("1 2")
-    for path, message in [(missing, "does not exist"), (garbage, "not a readable"), (odd, "even"), (text, ".npy or .npz")]:
+    cases = [(missing, "does not exist"), (garbage, "not a readable"), (odd, "even"), (text, ".npy or .npz")]
+    for path, message in cases:
         code, _, err = run(["measure", str(path)], capsys)
         assert code == 2 and message in err and len(err.strip().splitlines()) == 1
 

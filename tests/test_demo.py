@@ -6,11 +6,10 @@ import numpy as np
 import pytest
 from PIL import Image
 
+from cli_helpers import run
 from stabnoise import InputError
 from stabnoise.cli.demo import FILES
 from stabnoise.cli.main import main
-
-from cli_helpers import run
 
 
 def test_demo_writes_everything(tmp_path, capsys):

@@ -7,10 +7,9 @@ import pytest
 from PIL import Image
 
 import stabnoise
+from cli_helpers import run
 from stabnoise.cli.main import main
 from stabnoise.io.images import to_uint16
-
-from cli_helpers import run
 
 
 def read_png(path):
@@ -67,15 +66,17 @@ def test_whole_periods_tile_seamlessly(kind, tmp_path):
 def test_same_seed_same_bytes(tmp_path):
     a, b = tmp_path / "a.png", tmp_path / "b.png"
     for path in (a, b):
-        main(["render", "--kind", "wavelet", "--seed", "5", "--period", "16", "--size", "32x32", "--mode", "fbm", "--octaves", "3", "-o", str(path)])
+        main(["render", "--kind", "wavelet", "--seed", "5", "--period", "16", "--size", "32x32", "--mode", "fbm",
+              "--octaves", "3", "-o", str(path)])
     assert a.read_bytes() == b.read_bytes()
 
 
 def test_3d_volume_npy_and_png_stack(tmp_path):
-    main(["render", "--kind", "value", "--seed", "1", "--period", "8", "--size", "16x8x3", "-o", str(tmp_path / "v.npy")])
+    value = ["render", "--kind", "value", "--seed", "1", "--period", "8", "--size", "16x8x3"]
+    main([*value, "-o", str(tmp_path / "v.npy")])
     volume = np.load(tmp_path / "v.npy")
     assert volume.shape == (16, 8, 3)
-    main(["render", "--kind", "value", "--seed", "1", "--period", "8", "--size", "16x8x3", "-o", str(tmp_path / "v.png")])
+    main([*value, "-o", str(tmp_path / "v.png")])
     for k in range(3):
         pixels, text = read_png(tmp_path / f"v_{k:04d}.png")
         assert pixels.shape == (16, 8) and text["stabnoise:slice"].startswith(f"axis 2 index {k}")
@@ -85,8 +86,10 @@ def test_3d_volume_npy_and_png_stack(tmp_path):
 
 def test_turbulence_mode_and_scale(tmp_path):
     out = tmp_path / "t.npy"
-    main(["render", "--kind", "perlin", "--size", "8x8", "--spacing", "0.3", "--offset", "2", "--mode", "turbulence", "--octaves", "2", "-o", str(out)])
-    expected = stabnoise.FractalNoise(stabnoise.PerlinNoise(dim=2), mode="turbulence", octaves=2).grid((8, 8), scale=0.3, offset=2.0)
+    main(["render", "--kind", "perlin", "--size", "8x8", "--spacing", "0.3", "--offset", "2", "--mode", "turbulence",
+          "--octaves", "2", "-o", str(out)])
+    turbulence = stabnoise.FractalNoise(stabnoise.PerlinNoise(dim=2), mode="turbulence", octaves=2)
+    expected = turbulence.grid((8, 8), scale=0.3, offset=2.0)
     np.testing.assert_allclose(np.load(out), expected)
 
 
@@ -97,7 +100,7 @@ def test_turbulence_mode_and_scale(tmp_path):
         (["--kind", "perlin", "--size", "8x8", "-o", "x.jpg"], "must end in .png or .npy"),
         (["--kind", "perlin", "--size", "8", "-o", "x.png"], "1D"),
         (["--kind", "perlin", "--size", "8xA", "-o", "x.png"], "expected sizes"),
-        (["--kind", "perlin", "--size", "8x8", "--octaves", "3", "-o", "x.png"], "--octaves 3 does not apply to --mode noise"),
+        (["--kind", "perlin", "--size", "8x8", "--octaves", "3", "-o", "x.png"], "--octaves 3 does not apply"),
         (["--kind", "perlin", "--size", "8x8", "--spacing", "-1", "-o", "x.png"], "--spacing"),
         (["--kind", "wavelet", "--period", "9", "--size", "8x8", "-o", "x.png"], "even"),
         (["--kind", "perlin", "--size", "8x8", "--mode", "fbm", "--lacunarity", "0", "-o", "x.png"], "lacunarity"),
@@ -138,7 +141,7 @@ def test_table_dimension_must_match_size(tmp_path, capsys, rng):
         (["--kind", "value", "--lacunarity", "3"], "--lacunarity 3.0 does not apply to --mode noise"),
         # fractal settings whose range or band coordinates overflow
         (["--kind", "value", "--mode", "fbm", "--gain", "1e100"], "--gain 1e+100 with 6 octaves makes the range"),
-        (["--kind", "perlin", "--mode", "turbulence", "--octaves", "8", "--gain", "-1e50"], "range of the noise overflow"),
+        (["--kind", "perlin", "--mode", "turbulence", "--octaves", "8", "--gain", "-1e50"], "range of the noise"),
         (["--kind", "value", "--mode", "fbm", "--octaves", "3", "--lacunarity", "1e300"], "--lacunarity 1e+300 with 3"),
         (["--kind", "value", "--mode", "fbm", "--octaves", "32", "--lacunarity", "4"], "beyond coordinate"),
         # per-axis values
@@ -180,7 +183,8 @@ def test_memory_limit_leaves_ordinary_sizes_alone(tmp_path, capsys, monkeypatch)
     from stabnoise.cli import options
 
     monkeypatch.setattr(options, "available_memory", lambda: 2**30)
-    for argv in (["--kind", "perlin", "--size", "256x256"], ["--kind", "value", "--period", "64", "--size", "32x32x32"]):
+    ordinary = (["--kind", "perlin", "--size", "256x256"], ["--kind", "value", "--period", "64", "--size", "32x32x32"])
+    for argv in ordinary:
         code, _, err = run(["render", *argv, "-o", str(tmp_path / "x.npy"), "--overwrite"], capsys)
         assert code == 0, err
 

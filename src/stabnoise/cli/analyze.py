@@ -34,7 +34,7 @@ def parse_kinds(ctx, param, value):
 
 
 def _stabilized(table, stabilized_path, periodic, bounds, seed, echo):
-    """The 'after' table: from a file, else the stabilizer run on TABLE."""
+    """Return the 'after' table: from a file, else the stabilizer run on TABLE."""
     if stabilized_path is not None:
         return open_table(stabilized_path).table
     try:

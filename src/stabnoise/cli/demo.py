@@ -16,11 +16,11 @@ import click
 import numpy as np
 
 from .._validation import InputError
-from ..noise import FractalNoise, TableNoise
-from ..io.images import to_uint16, write_png16
-from ..stabilize import stabilize
 from ..io.files import atomic_write
+from ..io.images import to_uint16, write_png16
 from ..io.tables import save_table
+from ..noise import FractalNoise, TableNoise
+from ..stabilize import stabilize
 from .options import ProgressBar, require_extra
 from .stabilize import results_table
 
@@ -36,7 +36,8 @@ FILES = {
     "noise-stabilized.png": "the same noise of the stabilized table",
     "fbm-plain.png": "fBm (6 octaves, lacunarity 2, gain 1/2) of the plain table",
     "fbm-stabilized.png": "the same fBm of the stabilized table",
-    "figure4.png": "the paper's Fig. 4: autocorrelation over all offsets (unstable offsets marked) and energy spectrum, before and after",
+    "figure4.png": "the paper's Fig. 4: autocorrelation over all offsets (unstable offsets marked) and energy "
+                   "spectrum, before and after",
 }
 
 
@@ -47,7 +48,8 @@ def _table1_lines() -> list[str]:
     after = np.mean([[r.after.cs, r.after.ac, r.after.bl] for r in rows], axis=0)
     seconds = np.mean([r.elapsed for r in rows])
     lines = [
-        f"Table 1 setting (1D, 128 values in [-0.5, 0.5], aperiodic AC, weights 0.1, 1, 2), mean of {len(rows)} tables:",
+        f"Table 1 setting (1D, 128 values in [-0.5, 0.5], aperiodic AC, weights 0.1, 1, 2), "
+        f"mean of {len(rows)} tables:",
         f"{'':<6}{'paper before':>14}{'paper after':>14}{'ours before':>14}{'ours after':>14}",
     ]
     for i, label in enumerate(("CS", "AC", "BL")):
@@ -68,7 +70,8 @@ def _render(table, bounds, folder: Path, name: str, overwrite: bool) -> None:
 
 
 @click.command("demo")
-@click.option("--output-dir", default="demo", show_default=True, type=click.Path(file_okay=False), help="Folder for the tables, images and figure.")
+@click.option("--output-dir", default="demo", show_default=True, type=click.Path(file_okay=False),
+              help="Folder for the tables, images and figure.")
 @click.option("--no-figures", is_flag=True, help="Skip figure4.png (no matplotlib needed).")
 @click.option("--overwrite", is_flag=True, help="Replace the files of an earlier demo in the folder.")
 def command(output_dir, no_figures, overwrite):
@@ -82,7 +85,9 @@ def command(output_dir, no_figures, overwrite):
         raise InputError(f"--output-dir {output_dir!r} cannot be created: {error.strerror or error}") from error
     existing = [name for name in (*FILES, "README.md") if (folder / name).exists()]
     if existing and not overwrite:
-        raise InputError(f"--output-dir {output_dir!r} already holds {', '.join(existing)}; pass --overwrite to replace them")
+        raise InputError(
+            f"--output-dir {output_dir!r} already holds {', '.join(existing)}; pass --overwrite to replace them"
+        )
 
     plain = np.random.default_rng(DEMO_SEED).uniform(-1.0, 1.0, (128, 128))
     click.echo(f"Stabilizing a 128x128 table (seed {DEMO_SEED}, default method and preset) ...")
@@ -109,7 +114,8 @@ def command(output_dir, no_figures, overwrite):
     if not no_figures:
         from .. import figures
 
-        figures.figure4(plain, result.table, folder / "figure4.png", periodic=True, bounds=(-1.0, 1.0), overwrite=overwrite)
+        figures.figure4(plain, result.table, folder / "figure4.png", periodic=True, bounds=(-1.0, 1.0),
+                        overwrite=overwrite)
     written = [name for name in FILES if name != "figure4.png" or not no_figures]
     readme = [
         "# stabnoise demo",

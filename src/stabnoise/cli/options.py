@@ -36,9 +36,13 @@ def parse_numbers(value, param, count=None, example="1,2"):
     try:
         numbers = tuple(float(part) for part in value.split(","))
     except ValueError:
-        raise click.BadParameter(f"expected comma-separated numbers such as {example}; got {value!r}", param=param) from None
+        raise click.BadParameter(
+            f"expected comma-separated numbers such as {example}; got {value!r}", param=param
+        ) from None
     if count is not None and len(numbers) != count:
-        raise click.BadParameter(f"expected {count} comma-separated numbers such as {example}; got {value!r}", param=param)
+        raise click.BadParameter(
+            f"expected {count} comma-separated numbers such as {example}; got {value!r}", param=param
+        )
     return numbers
 
 
@@ -126,6 +130,7 @@ class ProgressBar:
         self.bar = tqdm(total=total, unit="it", delay=0.5, disable=None if enabled else True, leave=False)
 
     def __call__(self, iterate) -> bool:
+        """Advance the bar by one iterate and show its terms; never asks the run to stop."""
         self.bar.set_postfix_str(
             f"obj {iterate.objective:.4g} CS {iterate.cs:.3g} AC {iterate.ac:.4g} BL {iterate.bl:.3g}", refresh=False
         )
@@ -133,4 +138,5 @@ class ProgressBar:
         return False
 
     def close(self):
+        """Remove the bar from the terminal."""
         self.bar.close()

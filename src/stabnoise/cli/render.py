@@ -27,7 +27,13 @@ from ..io.images import to_uint16, write_png16
 from ..noise import NONPERIODIC_DEFAULT_SCALE, PerlinNoise, TableNoise, ValueNoise, WaveletNoise
 from ..noise.base import MAX_COORDINATE, grid_coordinates
 from ..noise.fractal import DEFAULT_GAIN, DEFAULT_LACUNARITY, DEFAULT_OCTAVES, FractalNoise, octave_offsets
-from .options import FLOAT64_BYTES, POINTWISE_VALUES_PER_SAMPLE, SEPARABLE_VALUES_PER_SAMPLE, check_memory, parse_numbers
+from .options import (
+    FLOAT64_BYTES,
+    POINTWISE_VALUES_PER_SAMPLE,
+    SEPARABLE_VALUES_PER_SAMPLE,
+    check_memory,
+    parse_numbers,
+)
 
 KINDS = ("value", "wavelet", "perlin", "perlin-classic")
 #: What each --mode draws (the option's help lists them).
@@ -104,13 +110,15 @@ def check_fractal(octaves, lacunarity, gain, source_range, extent, dim):
     if top == 0:
         return
     reach = max(abs(v) for v in source_range)
-    if gain != 0 and reach > 0 and top * math.log(abs(gain)) + math.log(octaves * reach) >= math.log(sys.float_info.max):
+    largest = math.log(sys.float_info.max)
+    if gain != 0 and reach > 0 and top * math.log(abs(gain)) + math.log(octaves * reach) >= largest:
         raise InputError(
             f"--gain {gain:g} with {octaves} octaves makes the range of the noise overflow (gain**{top} * {reach:g} "
             f"is not a finite number); choose a smaller --gain or fewer --octaves"
         )
     shift = float(np.max(octave_offsets(octaves, dim)))
-    if lacunarity > 1 and extent > 0 and math.log(extent) + top * math.log(lacunarity) > math.log(MAX_COORDINATE - shift):
+    furthest = math.log(MAX_COORDINATE - shift)
+    if lacunarity > 1 and extent > 0 and math.log(extent) + top * math.log(lacunarity) > furthest:
         raise InputError(
             f"--lacunarity {lacunarity:g} with {octaves} octaves samples the top band (frequency lacunarity**{top}) "
             f"beyond coordinate {MAX_COORDINATE:.3g}, where a float64 cannot resolve a lattice cell; choose a smaller "
@@ -120,7 +128,8 @@ def check_fractal(octaves, lacunarity, gain, source_range, extent, dim):
 
 def estimate_memory(kind, is_table, size, period, fractal, png) -> float:
     """Peak bytes a render of `size` samples is expected to need (see the constants above)."""
-    per_sample = SEPARABLE_VALUES_PER_SAMPLE if (is_table or kind in TABLE_VALUES_PER_ENTRY) else POINTWISE_VALUES_PER_SAMPLE
+    separable = is_table or kind in TABLE_VALUES_PER_ENTRY
+    per_sample = SEPARABLE_VALUES_PER_SAMPLE if separable else POINTWISE_VALUES_PER_SAMPLE
     per_sample += FRACTAL_VALUES_PER_SAMPLE * fractal + PNG_VALUES_PER_SAMPLE * png
     needed = per_sample * math.prod(size)
     if kind in TABLE_VALUES_PER_ENTRY:
@@ -129,7 +138,7 @@ def estimate_memory(kind, is_table, size, period, fractal, png) -> float:
 
 
 def build_source(table, kind, seed, period, order, dim):
-    """The single-band noise named by the options (a table file or a kind) and its description."""
+    """Return the single-band noise named by the options (a table file or a kind) and its description."""
     if table is not None:
         loaded = open_table(table)
         if loaded.table.ndim != dim:
@@ -140,7 +149,8 @@ def build_source(table, kind, seed, period, order, dim):
     if kind in ("value", "wavelet"):
         seed = DEFAULT_TABLE_SEED if seed is None else seed
         shape = (period,) * dim
-        noise = ValueNoise(shape, rng=seed, order=order) if kind == "value" else WaveletNoise(shape, rng=seed, order=order)
+        make = ValueNoise if kind == "value" else WaveletNoise
+        noise = make(shape, rng=seed, order=order)
         return noise, f"{kind} noise, table {'x'.join(map(str, shape))}, seed {seed}"
     noise = PerlinNoise(seed, kind="improved" if kind == "perlin" else "classic", dim=dim)
     return noise, f"{noise.kind} Perlin noise, " + (f"seed {seed}" if seed is not None else "Perlin's permutation")
@@ -156,7 +166,8 @@ def _mode_help() -> str:
               help="Built-in noise instead of a TABLE: value (B-spline of a random table), wavelet (Cook & DeRose), "
                    "perlin (Perlin's improved noise, 2002), perlin-classic (his 1985 gradients).")
 @click.option("--seed", type=click.IntRange(min=0),
-              help=f"Seed of --kind (value/wavelet default {DEFAULT_TABLE_SEED}; perlin default: Perlin's permutation).")
+              help=f"Seed of --kind (value/wavelet default {DEFAULT_TABLE_SEED}; "
+                   "perlin default: Perlin's permutation).")
 @click.option("--period", type=click.IntRange(min=2, max=4096),
               help=f"Table size per axis of --kind value and wavelet (even for wavelet; default {DEFAULT_PERIOD}).")
 @click.option("--order", type=click.Choice(["2", "3"]),
@@ -166,7 +177,8 @@ def _mode_help() -> str:
 @click.option("--spacing", callback=parse_spacing, metavar="S[,S...]",
               help="Lattice units per sample, one for all axes or one per axis (default: one whole period over the "
                    f"image, so it tiles; {NONPERIODIC_DEFAULT_SCALE} for noise without a period).")
-@click.option("--offset", default="0", show_default=True, callback=lambda c, p, v: parse_numbers(v, p, example="3 or 3,5"),
+@click.option("--offset", default="0", show_default=True,
+              callback=lambda c, p, v: parse_numbers(v, p, example="3 or 3,5"),
               metavar="X[,X...]", help="Coordinate of sample 0, one for all axes or one per axis (e.g. 3,5).")
 @click.option("--mode", default="noise", show_default=True, type=click.Choice(list(MODES), case_sensitive=False),
               help=_mode_help())
@@ -174,9 +186,11 @@ def _mode_help() -> str:
 @click.option("--lacunarity", type=click.FloatRange(min=0, min_open=True),
               help=f"Frequency ratio of successive bands (default {DEFAULT_LACUNARITY:g}).")
 @click.option("--gain", type=float, help=f"Amplitude ratio of successive bands (default {DEFAULT_GAIN:g}).")
-@click.option("--output", "-o", required=True, type=click.Path(dir_okay=False), help="image.png (16-bit) or volume.npy.")
+@click.option("--output", "-o", required=True, type=click.Path(dir_okay=False),
+              help="image.png (16-bit) or volume.npy.")
 @click.option("--overwrite", is_flag=True, help="Replace existing output files.")
-def command(table, kind, seed, period, order, size, spacing, offset, mode, octaves, lacunarity, gain, output, overwrite):
+def command(table, kind, seed, period, order, size, spacing, offset, mode, octaves, lacunarity, gain, output,
+            overwrite):
     """Render noise from TABLE or --kind to a 16-bit PNG (a stack of PNGs for 3D) or .npy."""
     output = Path(output)
     if output.suffix.lower() not in OUTPUT_SUFFIXES:
@@ -190,14 +204,17 @@ def command(table, kind, seed, period, order, size, spacing, offset, mode, octav
     dim = len(size)
     for name, values in (("--spacing", spacing), ("--offset", offset)):
         if values is not None and len(values) not in (1, dim):
-            raise InputError(f"{name} has {len(values)} values; give one for all axes or {dim} (one per axis of --size)")
+            raise InputError(
+                f"{name} has {len(values)} values; give one for all axes or {dim} (one per axis of --size)"
+            )
     period = DEFAULT_PERIOD if period is None else period
     order = DEFAULT_ORDER if order is None else int(order)
     octaves = DEFAULT_OCTAVES if octaves is None else octaves
     lacunarity = DEFAULT_LACUNARITY if lacunarity is None else lacunarity
     gain = DEFAULT_GAIN if gain is None else gain
-    check_memory(estimate_memory(kind, table is not None, size, period, mode != "noise", output.suffix.lower() == ".png"),
-                 f"--size {'x'.join(map(str, size))}" + (f" with --period {period}" if kind in TABLE_VALUES_PER_ENTRY else ""))
+    needed = estimate_memory(kind, table is not None, size, period, mode != "noise", output.suffix.lower() == ".png")
+    with_table = f" with --period {period}" if kind in TABLE_VALUES_PER_ENTRY else ""
+    check_memory(needed, f"--size {'x'.join(map(str, size))}{with_table}")
 
     source, description = build_source(table, kind, seed, period, order, dim)
     scale = None if spacing is None else (spacing * dim if len(spacing) == 1 else spacing)
@@ -209,7 +226,8 @@ def command(table, kind, seed, period, order, size, spacing, offset, mode, octav
         noise = FractalNoise(source, mode=mode, octaves=octaves, lacunarity=lacunarity, gain=gain)
     values = noise.grid(size, scale=scale, offset=offset)
     if scale is None:
-        scale_used = [p / n for p, n in zip(noise.period, size)] if noise.period else [NONPERIODIC_DEFAULT_SCALE] * len(size)
+        scale_used = ([p / n for p, n in zip(noise.period, size)] if noise.period
+                      else [NONPERIODIC_DEFAULT_SCALE] * len(size))
     else:
         scale_used = list(scale)
     if output.suffix.lower() == ".npy":
@@ -221,7 +239,8 @@ def command(table, kind, seed, period, order, size, spacing, offset, mode, octav
     text = {
         "Software": f"stabnoise {__version__}",
         "stabnoise:kind": description,
-        "stabnoise:mode": mode if mode == "noise" else f"{mode}, {noise.octaves} octaves, lacunarity {lacunarity}, gain {gain}",
+        "stabnoise:mode": mode if mode == "noise"
+        else f"{mode}, {noise.octaves} octaves, lacunarity {lacunarity}, gain {gain}",
         "stabnoise:range": json.dumps(list(noise.range)),
         "stabnoise:mapping": "value = lo + (hi - lo) * pixel / 65535",
         "stabnoise:spacing": json.dumps(scale_used),

@@ -188,7 +188,8 @@ def test_less_periodic_table_has_fewer_marks(rng):
 
 def test_band_limited_table_has_little_low_frequency_energy(rng):
     table = stabnoise.band_limit_projection(rng.uniform(-1, 1, (64, 64)))
-    result = analyze_table(table, bounds=(table.min(), table.max()))
+    reach = float(np.abs(table).max())  # BL is measured about the bounds' centre: centre them on 0
+    result = analyze_table(table, bounds=(-reach, reach))
     assert result.low_frequency_fraction < 0.05
     assert result.measures.bl == pytest.approx(0, abs=1e-18)
 
@@ -314,3 +315,11 @@ def test_noise_analysis_rejects_bad_input():
         analyze_fields(np.zeros((2, 8, 16)))
     with pytest.warns(UserWarning, match="tiles=1"):
         analyze_noise(BilinearTableNoise, tiles=1, size=16, periodicity_size=64)
+
+
+def test_table_analysis_inherits_the_declared_kind_of_autocorrelation():
+    loaded = stabnoise.default_table(2)  # declares periodic: true
+    assert loaded.periodic is True
+    assert analyze_table(loaded).periodic is True
+    assert analyze_table(loaded).measures.ac == pytest.approx(stabnoise.ac(loaded.table, periodic=True))
+    assert analyze_table(loaded, periodic=False).periodic is False

@@ -16,6 +16,7 @@ from stabnoise.noise.bspline import (
     bspline_weights,
     contract_axis_reference,
 )
+from stabnoise.io.tables import LoadedTable
 from stabnoise.noise.wavelet import wavelet_tile
 
 # Tolerances: float64 paths agree to rounding; float32 outputs to a few float32 ulps of |values| <= 1.
@@ -221,7 +222,7 @@ def test_output_never_leaves_table_bounds(order, rng):
         assert values.min() >= -1.0 and values.max() <= 1.0
     # Default range: the bounds the table declares, else (-1, 1) — never silently the table's extremes.
     assert stabnoise.TableNoise(table * 0.5).range == stabnoise.DEFAULT_BOUNDS
-    declared = stabnoise.io.tables.LoadedTable(table * 0.5, (-0.5, 0.5), {}, None)
+    declared = LoadedTable(table * 0.5, (-0.5, 0.5), {}, None)
     assert stabnoise.TableNoise(declared).range == (-0.5, 0.5)
     with pytest.raises(stabnoise.InputError, match="outside bounds"):
         stabnoise.TableNoise(table * 2)

@@ -10,26 +10,41 @@ Data flows one way: ``filters`` → ``measures`` → ``stabilize`` → ``noise``
 
 from ._validation import DEFAULT_BOUNDS, InputError
 from ._version import __version__
-from .analysis import NoiseAnalysis, TableAnalysis, analyze_fields, analyze_noise, analyze_table
-from .defaults import default_table
-from .io.export import EXPORT_FORMATS, export_table
-from .filters import band_limit_projection, down_up, downsample, upsample
-from .measures import Measures, ac, autocorrelation, bl, chi_squared, cs, measure
-from .noise import (
-    FractalNoise,
-    Noise,
-    PerlinNoise,
-    TableGradientNoise,
-    TableNoise,
-    ValueNoise,
-    WaveletNoise,
-    fbm,
-    make_noise,
-    turbulence,
-)
-from .report import Comparison, compare, write_report
-from .spectrum import PowerSpectrum, power_spectrum, radial_profile
-from .stabilize import PRESETS, Iterate, StabilizationResult, stabilize
+
+# Where each public name lives. They are imported on first use (PEP 562), so ``import stabnoise`` costs
+# almost nothing and a command-line run loads only what it needs; ``__all__`` and ``dir()`` list them all.
+_HOMES = {
+    "analysis": ("NoiseAnalysis", "TableAnalysis", "analyze_fields", "analyze_noise", "analyze_table"),
+    "defaults": ("default_table",),
+    "filters": ("band_limit_projection", "down_up", "downsample", "upsample"),
+    "io.export": ("EXPORT_FORMATS", "export_table"),
+    "measures": ("Measures", "ac", "autocorrelation", "bl", "chi_squared", "cs", "measure"),
+    "noise": ("FractalNoise", "Noise", "PerlinNoise", "TableGradientNoise", "TableNoise", "ValueNoise",
+              "WaveletNoise", "fbm", "make_noise", "turbulence"),
+    "report": ("Comparison", "compare", "write_report"),
+    "spectrum": ("PowerSpectrum", "power_spectrum", "radial_profile"),
+    "stabilize": ("PRESETS", "Iterate", "StabilizationResult", "stabilize"),
+}
+_HOME_OF = {name: module for module, names in _HOMES.items() for name in names}
+_SUBPACKAGES = ("analysis", "cli", "defaults", "figures", "filters", "io", "measures", "noise", "report",
+                "spectrum", "stabilize")
+
+
+def __getattr__(name):
+    import importlib
+
+    if name in _HOME_OF:
+        value = getattr(importlib.import_module(f".{_HOME_OF[name]}", __name__), name)
+        globals()[name] = value  # later lookups skip this function
+        return value
+    if name in _SUBPACKAGES:
+        return importlib.import_module(f".{name}", __name__)
+    raise AttributeError(f"module 'stabnoise' has no attribute {name!r}")
+
+
+def __dir__():
+    return sorted(set(__all__) | set(_SUBPACKAGES))
+
 
 __all__ = [
     "Comparison",

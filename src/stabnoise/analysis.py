@@ -213,15 +213,16 @@ class TableAnalysis:
         }
 
 
-def analyze_table(table, *, periodic: bool = False, bounds=None, sigmas: float = DEFAULT_SIGMAS) -> TableAnalysis:
+def analyze_table(table, *, periodic=None, bounds=None, sigmas: float = DEFAULT_SIGMAS) -> TableAnalysis:
     """Autocorrelation, spectrum, histogram and measures of a table (the paper's Fig. 4).
 
     Parameters
     ----------
     table : (n,) or (n, m) or (n, m, l) array_like, or an object with ``.table`` and ``.bounds``
         A non-constant table of even sizes.
-    periodic : bool
+    periodic : bool, optional
         Circular offsets (for tables used as wrapping tiles) instead of the paper's zero-padded ones.
+        Default: the kind the table declares (a stabilization result, a loaded file), else False.
     bounds : (float, float), optional
         Value bounds for the histogram and CS; default: the table's declared bounds, else (-1, 1).
     sigmas : float
@@ -238,6 +239,7 @@ def analyze_table(table, *, periodic: bool = False, bounds=None, sigmas: float =
     a table has beyond chance.
     """
     result = measure(table, bounds=bounds, periodic=periodic)
+    periodic = result.periodic  # as given, else as the table declares
     x = as_table(getattr(table, "table", table))
     r = _centred_lags(autocorrelation(x, periodic=periodic), periodic)
     level = white_noise_level(x.shape, periodic=periodic, sigmas=sigmas)

@@ -41,7 +41,7 @@ GLSLANG = shutil.which("glslangValidator")
 
 def export_all(table, folder, **options):
     """Export `table` in every format (EXR only when OpenEXR is installed); format → written paths."""
-    formats = [f for f in EXPORT_FORMATS if f != "exr" or _has_openexr()]
+    formats = [f for f in FORMAT_SUFFIXES if f != "exr" or _has_openexr()]
     return {f: export_table(table, folder / f"t_{f}{FORMAT_SUFFIXES[f][0]}", format=f, **options) for f in formats}
 
 
@@ -90,8 +90,8 @@ def test_sidecar_carries_seed_and_bounds_declared_by_an_npz_table(tmp_path, rng,
     save_table(source, rng.uniform(0, 1, (8, 8)), {"bounds": [0, 1], "seed": 42, "method": "test"})
     main(["export", str(source), "--output", str(tmp_path / "out.raw")])
     out = capsys.readouterr().out.split()
-    assert out == [str(tmp_path / "out.raw"), str(tmp_path / "out.json")]
-    sidecar = json.loads((tmp_path / "out.json").read_text())
+    assert out == [str(tmp_path / "out.raw"), str(tmp_path / "out.raw.json")]
+    sidecar = json.loads((tmp_path / "out.raw.json").read_text())
     assert sidecar["seed"] == 42 and sidecar["bounds"] == [0.0, 1.0]
     assert sidecar["source"]["method"] == "test"
 
@@ -248,11 +248,11 @@ def test_glsl_compiles_as_es300_and_330(tmp_path, rng, shape, version):
 def test_glsl_export_writes_its_texture_beside_it(tmp_path, rng):
     table = rng.uniform(-1, 1, (8, 6))
     written = export_table(table, tmp_path / "noise.glsl")
-    assert [p.name for p in written] == ["noise.glsl", "noise.json", "noise.raw"]
-    sidecar = json.loads((tmp_path / "noise.json").read_text())
-    assert sidecar["files"] == {"shader": "noise.glsl", "texture": "noise.raw"}
+    assert [p.name for p in written] == ["noise.glsl", "noise.glsl.json", "noise.glsl.raw"]
+    sidecar = json.loads((tmp_path / "noise.glsl.json").read_text())
+    assert sidecar["files"] == {"shader": "noise.glsl", "texture": "noise.glsl.raw"}
     assert sidecar["texture"]["width"] == 6 and sidecar["texture"]["height"] == 8
-    np.testing.assert_array_equal(np.fromfile(tmp_path / "noise.raw", "<f4").reshape(8, 6), table.astype(np.float32))
+    np.testing.assert_array_equal(np.fromfile(tmp_path / "noise.glsl.raw", "<f4").reshape(8, 6), table.astype(np.float32))
     text = (tmp_path / "noise.glsl").read_text()
     assert "float stabnoise(vec2 p)" in text and "float stabnoise_fbm(vec2 p)" in text and "texelFetch" in text
     assert "float stabnoise(vec3 p)" in glsl_source(rng.uniform(-1, 1, (4, 4, 4)))
@@ -274,7 +274,7 @@ def table_file(tmp_path, rng):
         (["--format", "tiff", "--output", "out.tiff"], "format must be one of 'npy', 'raw'"),
         (["--output", "out.tiff"], "output suffix '.tiff' is not one of"),
         (["--format", "png", "--output", "out.raw"], "must end in .png for format 'png'"),
-        (["--format", "glsl", "--dims", "2", "--output", "out.glsl"], "cannot export a 3D table .* as glsl 2D"),
+        (["--format", "glsl", "--dim", "2", "--output", "out.glsl"], "cannot export a 3D table .* as glsl 2D"),
         (["--output", "out.json"], "not one of"),
         (["--format", "c", "--name", "2bad", "--output", "out.h"], "name must be a C/GLSL identifier"),
         (["--bounds", "-0.5,0.5", "--output", "out.raw"], r"outside bounds \[-0.5, 0.5\]"),
@@ -300,14 +300,14 @@ def test_existing_output_is_kept_unless_overwrite(tmp_path, table_file, capsys):
     output = tmp_path / "out.glsl"
     main(["export", str(table_file), "--output", str(output)])
     capsys.readouterr()
-    (tmp_path / "out.raw").write_bytes(b"keep me")  # one of the three files exists: refuse them all
+    (tmp_path / "out.glsl.raw").write_bytes(b"keep me")  # one of the three files exists: refuse them all
     shader = output.read_bytes()
     output.unlink()
     code, _, err = run(["export", str(table_file), "--output", str(output)], capsys)
-    assert code == 2 and "exists; pass overwrite (--overwrite)" in err
-    assert not output.exists() and (tmp_path / "out.raw").read_bytes() == b"keep me"
+    assert code == 2 and "exists" in err and "pass overwrite (--overwrite)" in err
+    assert not output.exists() and (tmp_path / "out.glsl.raw").read_bytes() == b"keep me"
     main(["export", str(table_file), "--output", str(output), "--overwrite"])
-    assert output.read_bytes() == shader and (tmp_path / "out.raw").stat().st_size == 4 * 6 * 8 * 4
+    assert output.read_bytes() == shader and (tmp_path / "out.glsl.raw").stat().st_size == 4 * 6 * 8 * 4
 
 
 def test_a_failure_while_writing_leaves_no_file_behind(tmp_path, rng, monkeypatch):
@@ -327,7 +327,7 @@ def test_a_failure_while_writing_leaves_no_file_behind(tmp_path, rng, monkeypatc
     "kwargs, message",
     [
         ({"format": "NPY"}, None),  # formats are case-insensitive
-        ({"dims": 3}, "cannot export a 2D table"),
+        ({"dim": 3}, "cannot export a 2D table"),
         ({"format": "png", "bounds": (1, 0)}, "lo < hi"),
         ({"format": "png", "table": np.full((4, 4), 0.25)}, r"table is constant \(every value is 0.25\)"),
     ],

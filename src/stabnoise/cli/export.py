@@ -1,4 +1,4 @@
-"""``stabnoise export``: a stored table as .npy, raw float32, 16-bit PNG, EXR, a C header or GLSL."""
+"""``stabnoise export``: a stored table as .npy, raw float32, 16-bit PNG, EXR, a C header, GLSL or a web page."""
 
 from __future__ import annotations
 
@@ -13,18 +13,22 @@ from .options import bounds_option
 @click.argument("table", type=click.Path(dir_okay=False))
 @click.option(
     "--format", "format_", metavar="|".join(EXPORT_FORMATS),
-    help="Output format (default: from the output's suffix: .npy .raw .png .exr .h .glsl).",
+    help="Output format (default: from the output's suffix: .npy .raw .png .exr .h .glsl); "
+    "web writes a folder with a WebGL2 page that renders the GLSL export.",
 )
-@click.option("--output", "-o", required=True, type=click.Path(dir_okay=False), help="Output file; a .json sidecar is written beside it.")
+@click.option(
+    "--output", "-o", required=True, type=click.Path(),
+    help="Output file; its sidecar is the same name with .json appended (for --format web: a folder).",
+)
 @bounds_option
-@click.option("--dims", type=click.IntRange(1, 3), help="Refuse a table that does not have this many axes (e.g. 2 for vec2 GLSL).")
-@click.option("--name", default=DEFAULT_EXPORT_NAME, show_default=True, help="Prefix of the C/GLSL names.")
+@click.option("--dim", type=click.IntRange(1, 3), help="Refuse a table that does not have this many axes (e.g. 2 for vec2 GLSL).")
+@click.option("--name", default=DEFAULT_EXPORT_NAME, show_default=True, help="Prefix of the C/GLSL names (not a keyword or built-in).")
 @click.option("--overwrite", is_flag=True, help="Replace existing output files.")
-def command(table, format_, output, bounds, dims, name, overwrite):
+def command(table, format_, output, bounds, dim, name, overwrite):
     """Write TABLE (.npy or .npz) for shaders and engines, with a JSON sidecar."""
     loaded = open_table(table)
     written = export_table(
-        loaded, output, format=format_, bounds=bounds, dims=dims, name=name, overwrite=overwrite
+        loaded, output, format=format_, bounds=bounds, dim=dim, name=name, overwrite=overwrite
     )
     for path in written:
         click.echo(str(path))

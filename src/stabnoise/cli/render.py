@@ -16,12 +16,12 @@ import numpy as np
 
 from .._validation import InputError
 from .._version import __version__
-from ..io.images import to_uint16, write_png16
+from ..io.images import save_png16, to_uint16, write_png16
 from ..noise.fractal import DEFAULT_GAIN, DEFAULT_LACUNARITY, DEFAULT_OCTAVES, FractalNoise
 from ..noise import NONPERIODIC_DEFAULT_SCALE, TableNoise, ValueNoise, WaveletNoise
 from ..noise import PerlinNoise
 from ..defaults import open_table
-from ..io.files import atomic_write
+from ..io.files import atomic_write, atomic_write_group
 
 KINDS = ("value", "wavelet", "perlin", "perlin-classic")
 MODES = ("noise", "fbm", "turbulence")
@@ -119,9 +119,7 @@ def command(table, kind, seed, period, order, size, scale, offset, mode, octaves
         click.echo(f"{output}: {size[0]} rows x {size[1]} columns, 16-bit, {mode} of {description}")
         return
     paths = [output.with_name(f"{output.stem}_{k:04d}{output.suffix}") for k in range(pixels.shape[2])]
-    existing = [str(p) for p in paths if p.exists()]
-    if existing and not overwrite:
-        raise InputError(f"output {existing[0]!r} exists ({len(existing)} of the stack); pass --overwrite to replace")
-    for k, path in enumerate(paths):
-        write_png16(path, pixels[:, :, k], {**text, "stabnoise:slice": f"axis 2 index {k} of {len(paths)}"}, overwrite=overwrite)
+    with atomic_write_group(paths, overwrite=overwrite) as temporaries:  # every slice or none
+        for k, temporary in enumerate(temporaries):
+            save_png16(temporary, pixels[:, :, k], {**text, "stabnoise:slice": f"axis 2 index {k} of {len(paths)}"})
     click.echo(f"{paths[0]} .. {paths[-1].name}: {len(paths)} slices of {size[0]}x{size[1]}, 16-bit, {mode} of {description}")

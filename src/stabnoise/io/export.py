@@ -1,14 +1,16 @@
-"""Exports of a table for shaders and engines: ``.npy``, raw float32, 16-bit PNG, float EXR, C, GLSL.
+"""Exports of a table for shaders and engines: ``.npy``, raw float32, 16-bit PNG, float EXR, C, GLSL, a web page.
 
-Every export writes its data file(s) and a JSON sidecar beside them (``<output stem>.json``) that says
-how to read them back: shape, value bounds, axis order, seed, the measures CS/AC/BL of the table and the
-stabnoise version. All files of one export are written atomically together: an existing file is
-refused (unless `overwrite`) before anything is written, and an error leaves nothing behind.
+Every export writes its data file(s) and a JSON sidecar beside them, named after the output with
+``.json`` appended (``noise.h`` → ``noise.h.json``, so that several formats of one table sit side by
+side), that says how to read them back: shape, value bounds, axis order, seed, the measures CS/AC/BL of
+the table and the stabnoise version. All files of one export appear together or not at all
+(:func:`~stabnoise.io.files.atomic_write_group`): an existing file is refused (unless `overwrite`)
+before anything is written, and an error or an interruption leaves nothing behind.
 
 Formats
 -------
 ``npy``
-    The table as a NumPy ``.npy`` array, in its own dtype.
+    The table as a NumPy ``.npy`` array, in its own dtype (the dtype a table file stores it in).
 ``raw``
     Little-endian float32 values in C order (the last axis varies fastest), no header.
 ``png``
@@ -24,7 +26,17 @@ Formats
 ``glsl``
     A self-contained GLSL ES 3.00 / GLSL 3.30 snippet with ``float stabnoise(vec2 p)`` (or ``float``/
     ``vec3`` for 1D/3D tables) and an fBm helper, reading the table with ``texelFetch``; the texture data
-    is written beside it as ``<output stem>.raw`` (float32, see ``raw``).
+    is written beside it as ``<output>.raw`` (float32, see ``raw``).
+``web``
+    A folder (the output) with a WebGL2 page, ``index.html`` and ``stabnoise.js``, that renders the
+    ``glsl`` export written beside them (``stabnoise.glsl`` and its texture): serve the folder over HTTP
+    and open the page. 2D tables and slices of 3D tables.
+
+The C and GLSL code comes from the template files ``templates/noise.h`` and ``templates/noise.glsl``:
+the exporter keeps the branch of each ``#if DIM == k`` block that matches the table's dimension and
+fills in the ``${fields}`` (name, sizes, bounds, values); everything else is the exported code as it
+stands. Every float is written as a literal that reads back exactly (``-1.0f``, not ``-1f``), and text
+from metadata (the seed) as text that cannot end a comment.
 
 Notes
 -----
@@ -50,19 +62,25 @@ References
 from __future__ import annotations
 
 import contextlib
+import dataclasses
+import functools
 import json
 import math
+import os
 import re
+import string
+from importlib import resources
 from pathlib import Path
 
 import numpy as np
 
 from .._validation import InputError, as_table, check_bounds, check_choice, check_within_bounds, describe
 from .._version import __version__
-from ..noise.fractal import DEFAULT_GAIN, DEFAULT_LACUNARITY, DEFAULT_OCTAVES, MAX_OCTAVES, octave_offsets
-from .images import PNG_MAX, save_png16, to_uint16
 from ..measures import measure
-from .files import atomic_write
+from ..noise.fractal import DEFAULT_GAIN, DEFAULT_LACUNARITY, DEFAULT_OCTAVES, MAX_OCTAVES, octave_offsets
+from ._identifiers import reserved_reason
+from .files import atomic_write_group
+from .images import PNG_MAX, save_png16, to_uint16
 
 __all__ = [
     "DEFAULT_EXPORT_NAME",
@@ -79,8 +97,9 @@ __all__ = [
 ]
 
 #: Formats :func:`export_table` writes.
-EXPORT_FORMATS = ("npy", "raw", "png", "exr", "c", "glsl")
-#: File suffixes each format accepts for its output (the first is the usual one).
+EXPORT_FORMATS = ("npy", "raw", "png", "exr", "c", "glsl", "web")
+#: File suffixes each file format accepts for its output (the first is the usual one); ``web`` writes a
+#: folder, whatever its name.
 FORMAT_SUFFIXES = {
     "npy": (".npy",),
     "raw": (".raw", ".f32", ".bin"),
@@ -97,6 +116,12 @@ _AXIS_ORDER = (
     "table value i sits at lattice coordinate i and the table wraps periodically"
 )
 _IDENTIFIER = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
+#: Formats that store the values as float32 (the others keep them as they are or map them to levels).
+_FLOAT32_FORMATS = ("raw", "exr", "c", "glsl", "web")
+_FLOAT32_MAX = float(np.finfo(np.float32).max)
+#: The web page's files (copied from templates/web) and the name of the GLSL export it renders.
+_WEB_PAGE = ("index.html", "stabnoise.js")
+_WEB_SHADER = "stabnoise.glsl"
 
 
 # --- pure helpers: layout, metadata and source text -------------------------------------------------
@@ -172,27 +197,32 @@ def table_from_atlas(image, shape) -> np.ndarray:
     return tiles[: shape[0]]
 
 
-def export_metadata(table, *, bounds, format: str, files: dict, metadata: dict | None = None) -> dict:
+def export_metadata(table, *, bounds, format: str, files: dict, metadata: dict | None = None,
+                    name: str | None = None) -> dict:
     """The JSON sidecar of an export.
 
     Parameters
     ----------
     table : ndarray
-        The exported table.
+        The exported table (for ``npy``, in the dtype written).
     bounds : (float, float)
         Value bounds of the table (the noise's output range).
     format : str
         One of :data:`EXPORT_FORMATS`.
     files : dict
-        Role (``"data"``, ``"shader"``, ``"texture"``) → file name, relative to the sidecar.
+        Role (``"data"``, ``"shader"``, ``"texture"``, ``"page"``, ``"script"``) → file name, relative
+        to the sidecar.
     metadata : dict, optional
         Metadata the table file declared; its ``seed`` is copied and the whole dict kept as ``source``.
+    name : str, optional
+        The prefix of the names in the code (``c``, ``glsl``, ``web``).
 
     Returns
     -------
     dict
         ``format, files, shape, dtype, byte_order, axis_order, bounds, seed, measures, evaluation,
-        stabnoise_version, source`` and, for ``png``/``exr``, ``atlas`` and ``encoding``.
+        stabnoise_version, source``; for ``png``/``exr`` also ``atlas`` and ``encoding``, for the code
+        formats ``name``, for ``glsl``/``web`` ``texture``.
     """
     metadata = dict(metadata or {})
     lo, hi = bounds
@@ -217,7 +247,9 @@ def export_metadata(table, *, bounds, format: str, files: dict, metadata: dict |
         sidecar["encoding"] = f"16-bit grayscale; value = lo + (hi - lo) * pixel / {PNG_MAX}"
     elif format == "exr":
         sidecar["encoding"] = "one float32 channel 'Y' holding the table values"
-    if format == "glsl":
+    if name is not None:
+        sidecar["name"] = name
+    if format in ("glsl", "web"):
         sidecar["texture"] = _texture_description(table.shape)
     return sidecar
 
@@ -236,17 +268,40 @@ def _texture_description(shape) -> dict:
     }
 
 
-def _header_lines(table, bounds, metadata) -> list[str]:
-    """Lines (without comment markers) that open both code exports."""
-    lo, hi = bounds
-    seed = (metadata or {}).get("seed")
-    return [
-        f"stabnoise {__version__}: quadratic B-spline noise of a {'x'.join(map(str, table.shape))} table.",
-        f"Values lie in [{lo!r}, {hi!r}] (the noise's output range); seed: {seed if seed is not None else 'unknown'}.",
-        "Point component k indexes table axis k; table value i sits at lattice coordinate i; periodic.",
-        "Per axis: m = ceil(p - 1/2), t = m - (p - 1/2); weights t^2/2, 1 - t^2/2 - (1-t)^2/2, (1-t)^2/2",
-        "on cells m-1, m, m+1 (mod size); 2D/3D is the tensor product (Yoon & Lee 2007, Cook & DeRose 2005).",
-    ]
+def _json_text(document, *, name: str = "metadata") -> str:
+    """`document` as indented JSON with sorted keys; a value JSON cannot hold is an InputError."""
+    return json.dumps(_plain_json(document, name), indent=2, sort_keys=True, allow_nan=False) + "\n"
+
+
+def _plain_json(value, where: str):
+    """`value` as plain JSON data (NumPy scalars and arrays, tuples and dataclasses converted).
+
+    A number that is not finite (a measure of a table near the float range's ends) becomes ``null``:
+    JSON has no NaN or infinity.
+    """
+    if isinstance(value, np.generic):
+        value = value.item()
+    elif isinstance(value, np.ndarray):
+        value = value.tolist()
+    elif dataclasses.is_dataclass(value) and not isinstance(value, type):
+        value = dataclasses.asdict(value)
+    if value is None or isinstance(value, (str, bool, int)):
+        return value
+    if isinstance(value, float):
+        return value if math.isfinite(value) else None
+    if isinstance(value, dict):
+        plain = {}
+        for key, item in value.items():
+            if not isinstance(key, (str, int)) or isinstance(key, bool):
+                raise InputError(f"{where} has key {describe(key)}; keys must be text")
+            plain[str(key)] = _plain_json(item, f"{where}[{str(key)!r}]")
+        return plain
+    if isinstance(value, (list, tuple)):
+        return [_plain_json(item, f"{where}[{i}]") for i, item in enumerate(value)]
+    raise InputError(
+        f"{where} is {describe(value)} ({type(value).__name__}); it must be JSON data: text, numbers, "
+        "booleans, None, lists and dicts"
+    )
 
 
 def _resolve_bounds(table, bounds) -> tuple[float, float]:
@@ -260,24 +315,124 @@ def _resolve_bounds(table, bounds) -> tuple[float, float]:
 
 
 def _check_name(name) -> str:
-    if not isinstance(name, str) or not _IDENTIFIER.match(name) or name.lower().startswith("gl_"):
+    """`name` if every name the code exports derives from it validly in C and GLSL."""
+    if not isinstance(name, str) or not _IDENTIFIER.match(name):
         raise InputError(
-            "name must be a C/GLSL identifier (letters, digits, '_', not starting with a digit or 'gl_'); "
+            "name must be a C/GLSL identifier (letters, digits and '_', not starting with a digit); "
             f"got {describe(name)}"
+        )
+    reason = reserved_reason(name, _template_names())
+    if reason is not None:
+        raise InputError(
+            f"name {name!r} is {reason}, so the exported code would not compile; choose another, "
+            f"for example {'_'.join(['noise', *re.findall('[A-Za-z0-9]+', name)])!r}"
         )
     return name
 
 
-def _loop_sum(dims: int, fetch: str, scalar: str, indent: str) -> list[str]:
-    """Lines summing ``w0[i] * w1[j] * ... * fetch`` over the 3^dims neighbouring cells."""
-    index = "ijk"[:dims]
-    lines = [f"{indent}{scalar} value = 0.0;"]
-    for depth, variable in enumerate(index):
-        lines.append(f"{indent}{'    ' * depth}for (int {variable} = 0; {variable} < 3; ++{variable})")
-    weights = " * ".join(f"w{k}[{variable}]" for k, variable in enumerate(index))
-    lines.append(f"{indent}{'    ' * dims}value += {weights} * {fetch};")
-    lines.append(f"{indent}return value;")
-    return lines
+# --- the code templates -----------------------------------------------------------------------------
+
+_DIM_BRANCH = re.compile(r"#(if|elif) DIM == ([123])")
+_CONDITIONAL = re.compile(r"#\s*(if|ifdef|ifndef|elif|else|endif)\b")
+_PLACEHOLDER = re.compile(r"\w*\$\{\w+\}\w*")  # with the name parts around it (NAME_LO)
+_COMMENT = re.compile(r"/\*.*?\*/|//[^\n]*", re.S)
+
+
+def _template(file_name: str) -> str:
+    return (resources.files(__package__) / "templates" / file_name).read_text(encoding="utf-8")
+
+
+def _select_dim(text: str, dim: int) -> str:
+    """`text` with each ``#if DIM == k`` / ``#elif DIM == k`` / ``#endif`` block cut to the branch for `dim`.
+
+    These blocks are the templates' own and are resolved here, so that an export holds only the code
+    of its dimension; every other preprocessor line belongs to the exported code and stays (a DIM block
+    therefore holds no other conditional).
+    """
+    kept, branch = [], None
+    for line in text.splitlines(keepends=True):
+        directive = line.rstrip("\n")
+        match = _DIM_BRANCH.fullmatch(directive)
+        if match:
+            if (match[1] == "if") != (branch is None):
+                raise RuntimeError(f"template: {directive!r} out of place")
+            branch = int(match[2])
+        elif branch is not None and _CONDITIONAL.match(directive):
+            if directive != "#endif":
+                raise RuntimeError(f"template: {directive!r} inside a DIM block")
+            branch = None
+        elif branch in (None, dim):
+            kept.append(line)
+    if branch is not None:
+        raise RuntimeError("template: a DIM block has no #endif")
+    return "".join(kept)
+
+
+def _render(file_name: str, dim: int, fields: dict) -> str:
+    """The template `file_name` for a `dim`-D table with its ``${fields}`` filled in.
+
+    The DIM blocks are resolved first, so that field values (seed text, say) are never read as blocks.
+    """
+    return string.Template(_select_dim(_template(file_name), dim)).substitute(fields)
+
+
+#: Names the web page's own shader declares around the snippet (templates/web/stabnoise.js).
+_PAGE_SHADER_NAMES = frozenset({"corner", "scale", "offset", "height", "depth", "lo", "hi", "fbm", "color", "sample_index"})
+
+
+@functools.cache
+def _template_names() -> frozenset[str]:
+    """Identifiers the exported code declares or calls (outside comments, directives and ``.member``)."""
+    names = set(_PAGE_SHADER_NAMES)
+    for file_name in ("noise.h", "noise.glsl"):
+        code = _COMMENT.sub(" ", _PLACEHOLDER.sub(" ", _template(file_name)))
+        code = "\n".join(line for line in code.splitlines() if not line.lstrip().startswith("#"))
+        names |= set(re.findall(r"(?<![.\w])[A-Za-z_]\w*", code))
+    return frozenset(names)
+
+
+def _with_point(text: str) -> str:
+    """`text` (a number) as a floating literal: ``-1`` alone is an integer in C and GLSL."""
+    return text if any(ch in text for ch in ".e") else text + ".0"
+
+
+def _float_literal(value) -> str:
+    """A C double / GLSL float literal: Python's shortest round-trip form (``1.0``, ``-0.0``, ``1e-30``)."""
+    return _with_point(repr(float(value)))
+
+
+def _c_float(value) -> str:
+    """A C ``float`` literal that reads back as exactly the float32 `value` (9 significant digits)."""
+    return _with_point(f"{float(value):.9g}") + "f"
+
+
+def _comment_text(value) -> str:
+    """`value` as text that can neither end nor break a C or GLSL comment.
+
+    Printable ASCII without ``*/`` or a backslash stays as it is; anything else (a newline, ``*/``,
+    non-ASCII) is written as a JSON string with ``/`` escaped, which any JSON parser reads back.
+    """
+    text = str(value)
+    if text.isascii() and text.isprintable() and "*/" not in text and "\\" not in text:
+        return text
+    return json.dumps(text).replace("/", "\\/")
+
+
+def _common_fields(table, bounds, name: str, metadata) -> dict:
+    """The fields both templates share: the table's description, its sizes and the names."""
+    seed = (metadata or {}).get("seed")
+    fields = {
+        "version": __version__,
+        "shape": "x".join(map(str, table.shape)),
+        "seed": _comment_text(seed) if seed is not None else "unknown",
+        "lo": _float_literal(bounds[0]),
+        "hi": _float_literal(bounds[1]),
+        "name": name,
+        "NAME": name.upper(),
+        "dim": table.ndim,
+    }
+    fields.update({f"size{k}": n for k, n in enumerate(table.shape)})
+    return fields
 
 
 def c_header(table, *, bounds=None, name: str = DEFAULT_EXPORT_NAME, metadata: dict | None = None) -> str:
@@ -286,7 +441,7 @@ def c_header(table, *, bounds=None, name: str = DEFAULT_EXPORT_NAME, metadata: d
     Parameters
     ----------
     table : (n0[, n1[, n2]]) array_like
-        The table; stored as float32 (9 significant digits, which round-trip exactly).
+        The table; stored as float32 literals of 9 significant digits, which read back exactly.
     bounds : (float, float), optional
         Value bounds, written as ``NAME_LO``/``NAME_HI`` (default: the table's min and max).
     name : str
@@ -298,58 +453,20 @@ def c_header(table, *, bounds=None, name: str = DEFAULT_EXPORT_NAME, metadata: d
     Returns
     -------
     str
-        C99 source; include it in one translation unit and link with ``-lm``.
+        C99 source (from ``templates/noise.h``); include it in one translation unit and link with
+        ``-lm``.
     """
     table = as_table(table)
     bounds = _resolve_bounds(table, bounds)
     name = _check_name(name)
-    macro, dims = name.upper(), table.ndim
+    _check_float32(table, "c")
     values = np.asarray(table, dtype=np.float32).ravel()
     rows = [
-        "    " + " ".join(f"{float(v):.9g}f," for v in values[start : start + 8])
+        "    " + " ".join(f"{_c_float(v)}," for v in values[start : start + 8])
         for start in range(0, values.size, 8)
     ]
-    arguments = ", ".join(f"double x{k}" for k in range(dims))
-    flat = "c0[i]"
-    for k in range(1, dims):
-        flat = f"({flat} * {macro}_SIZE{k} + c{k}[{'ijk'[k]}])"
-    lines = ["/*", *(f" * {line}" for line in _header_lines(table, bounds, metadata)), " */"]
-    lines += [f"#ifndef {macro}_H", f"#define {macro}_H", "", "#include <math.h>", ""]
-    lines += [f"#define {macro}_DIM {dims}"]
-    lines += [f"#define {macro}_SIZE{k} {n}" for k, n in enumerate(table.shape)]
-    lines += [f"#define {macro}_LO {bounds[0]!r}", f"#define {macro}_HI {bounds[1]!r}", ""]
-    lines += ["/* The table in C order (the last axis varies fastest). */"]
-    sizes = " * ".join(f"{macro}_SIZE{k}" for k in range(dims))
-    lines += [f"static const float {name}_table[{sizes}] = {{", *rows, "};", ""]
-    lines += [
-        "/* Cells m-1, m, m+1 (wrapped into [0, n)) and their quadratic B-spline weights along one axis. */",
-        f"static void {name}_axis(double p, long n, long cells[3], double weights[3])",
-        "{",
-        "    double m = ceil(p - 0.5);",
-        "    double t = m - (p - 0.5);",
-        "    long c = (long)fmod(m, (double)n);",
-        "    if (c < 0) c += n;",
-        "    weights[0] = 0.5 * t * t;",
-        "    weights[1] = 1.0 - 0.5 * t * t - 0.5 * (1.0 - t) * (1.0 - t);",
-        "    weights[2] = 0.5 * (1.0 - t) * (1.0 - t);",
-        "    cells[0] = c == 0 ? n - 1 : c - 1;",
-        "    cells[1] = c;",
-        "    cells[2] = c == n - 1 ? 0 : c + 1;",
-        "}",
-        "",
-        f"/* The noise at point (x0, ...): x_k indexes table axis k; the value lies in [{macro}_LO, {macro}_HI]. */",
-        f"static double {name}({arguments})",
-        "{",
-        f"    long c0[3]{''.join(f', c{k}[3]' for k in range(1, dims))};",
-        f"    double w0[3]{''.join(f', w{k}[3]' for k in range(1, dims))};",
-        *(f"    {name}_axis(x{k}, {macro}_SIZE{k}, c{k}, w{k});" for k in range(dims)),
-        *_loop_sum(dims, f"{name}_table[{flat}]", "double", "    "),
-        "}",
-        "",
-        f"#endif /* {macro}_H */",
-        "",
-    ]
-    return "\n".join(lines)
+    fields = {**_common_fields(table, bounds, name, metadata), "values": "\n".join(rows)}
+    return _render("noise.h", table.ndim, fields)
 
 
 def glsl_source(table, *, bounds=None, name: str = DEFAULT_EXPORT_NAME, metadata: dict | None = None,
@@ -373,7 +490,8 @@ def glsl_source(table, *, bounds=None, name: str = DEFAULT_EXPORT_NAME, metadata
     Returns
     -------
     str
-        GLSL without a ``#version`` line: put ``#version 300 es`` or ``#version 330`` before it.
+        GLSL (from ``templates/noise.glsl``) without a ``#version`` line: put ``#version 300 es`` or
+        ``#version 330`` before it.
 
     Notes
     -----
@@ -392,132 +510,117 @@ def glsl_source(table, *, bounds=None, name: str = DEFAULT_EXPORT_NAME, metadata
     table = as_table(table)
     bounds = _resolve_bounds(table, bounds)
     name = _check_name(name)
-    macro, dims = name.upper(), table.ndim
-    point = {1: "float", 2: "vec2", 3: "vec3"}[dims]
-    sampler = "sampler3D" if dims == 3 else "sampler2D"
-    # table axis k runs along texture coordinate dims-1-k; a 1D table is a texture one texel high
-    components = ["p"] if dims == 1 else ["p.x", "p.y", "p.z"][:dims]
-    extents = {1: ["size.x"], 2: ["size.y", "size.x"], 3: ["size.z", "size.y", "size.x"]}[dims]
-    cells = ", ".join(f"c{k}[{'ijk'[k]}]" for k in reversed(range(dims)))
-    texel = {1: "ivec2(c0[i], 0)", 2: f"ivec2({cells})", 3: f"ivec3({cells})"}[dims]
-    texture_note = f" ({texture_file})" if texture_file else ""
-    shape = table.shape
-    upload = (
-        f"width {shape[-1]}, height {shape[0] if dims == 2 else 1}" if dims < 3
-        else f"width {shape[2]}, height {shape[1]}, depth {shape[0]}"
-    )
-    lines = [*(f"// {line}" for line in _header_lines(table, bounds, metadata))]
-    lines += [
-        "//",
-        "// GLSL ES 3.00 and GLSL 3.30: put `#version 300 es` or `#version 330` before this snippet.",
-        f"// Bind the table{texture_note}, little-endian float32 in C order, as an R32F {sampler} of",
-        f"// {upload} (the last table axis runs along the width); it is read with texelFetch only,",
-        "// so no filtering or mipmaps are needed.",
-        "",
-        "#ifdef GL_ES",
-        "precision highp float;",
-        "precision highp int;",
-        f"precision highp {sampler};",
-        "#endif",
-        "",
-        f"uniform highp {sampler} {name}_table;",
-        "",
-        f"#define {macro}_LO {_glsl_float(bounds[0])}",
-        f"#define {macro}_HI {_glsl_float(bounds[1])}",
-        f"#define {macro}_FBM_OCTAVES {DEFAULT_OCTAVES}",
-        f"#define {macro}_FBM_LACUNARITY {_glsl_float(DEFAULT_LACUNARITY)}",
-        f"#define {macro}_FBM_GAIN {_glsl_float(DEFAULT_GAIN)}",
-        f"#define {macro}_MAX_OCTAVES {MAX_OCTAVES}",
-        "",
-        "// Cells m-1, m, m+1 (wrapped into [0, n)) and their quadratic B-spline weights along one axis.",
-        f"void {name}_axis(float p, int n, out ivec3 cells, out vec3 weights)",
-        "{",
-        "    float m = ceil(p - 0.5);",
-        "    float t = m - (p - 0.5);",
-        "    weights = vec3(0.5 * t * t, 1.0 - 0.5 * t * t - 0.5 * (1.0 - t) * (1.0 - t), 0.5 * (1.0 - t) * (1.0 - t));",
-        "    float size = float(n);",
-        "    // floor-based modulo: GLSL leaves % of negative integers undefined",
-        "    int c = int(m - size * floor(m / size));",
-        "    if (c >= n) c -= n;  // a rounding of the division can land one period off",
-        "    if (c < 0) c += n;",
-        "    cells = ivec3(c == 0 ? n - 1 : c - 1, c, c == n - 1 ? 0 : c + 1);",
-        "}",
-        "",
-        f"// The noise at p: component k indexes table axis k; the value lies in [{macro}_LO, {macro}_HI].",
-        f"float {name}({point} p)",
-        "{",
-        f"    ivec{3 if dims == 3 else 2} size = textureSize({name}_table, 0);",
-        f"    ivec3 c0{''.join(f', c{k}' for k in range(1, dims))};",
-        f"    vec3 w0{''.join(f', w{k}' for k in range(1, dims))};",
-        *(f"    {name}_axis({components[k]}, {extents[k]}, c{k}, w{k});" for k in range(dims)),
-        *_loop_sum(dims, f"texelFetch({name}_table, {texel}, 0).r", "float", "    "),
-        "}",
-        "",
-        "// Per-band offsets o_b (lattice units), so that the lattices of the bands do not line up.",
-        f"const {point} {name}_band_offsets[{MAX_OCTAVES}] = {point}[{MAX_OCTAVES}](",
-        *_glsl_rows(octave_offsets(MAX_OCTAVES, dims), point),
-        ");",
-        "",
-        "// Fractal sum of `octaves` bands (at most MAX_OCTAVES): sum of gain^b * noise(lacunarity^b * p + o_b),",
-        "// as stabnoise.fbm with its default options; for gain > 0 the range is [LO, HI] times sum gain^b.",
-        f"float {name}_fbm({point} p, int octaves, float lacunarity, float gain)",
-        "{",
-        "    float value = 0.0;",
-        "    float amplitude = 1.0;",
-        "    float frequency = 1.0;",
-        f"    for (int b = 0; b < min(octaves, {macro}_MAX_OCTAVES); ++b) {{",
-        f"        value += amplitude * {name}(frequency * p + {name}_band_offsets[b]);",
-        "        frequency *= lacunarity;",
-        "        amplitude *= gain;",
-        "    }",
-        "    return value;",
-        "}",
-        "",
-        f"float {name}_fbm({point} p)",
-        "{",
-        f"    return {name}_fbm(p, {macro}_FBM_OCTAVES, {macro}_FBM_LACUNARITY, {macro}_FBM_GAIN);",
-        "}",
-        "",
+    _check_float32(table, "glsl", bounds)
+    dim, shape = table.ndim, table.shape
+    point = {1: "float", 2: "vec2", 3: "vec3"}[dim]
+    offsets = [
+        _float_literal(row[0]) if dim == 1 else f"{point}({', '.join(_float_literal(v) for v in row)})"
+        for row in octave_offsets(MAX_OCTAVES, dim)
     ]
-    return "\n".join(lines)
+    fields = {
+        **_common_fields(table, bounds, name, metadata),
+        "point": point,
+        "sampler": "sampler3D" if dim == 3 else "sampler2D",
+        "texture_file": f" ({_comment_text(texture_file)})" if texture_file else "",
+        "texture_size": (
+            f"width {shape[-1]}, height {shape[0] if dim == 2 else 1}" if dim < 3
+            else f"width {shape[2]}, height {shape[1]}, depth {shape[0]}"
+        ),
+        "octaves": DEFAULT_OCTAVES,
+        "lacunarity": _float_literal(DEFAULT_LACUNARITY),
+        "gain": _float_literal(DEFAULT_GAIN),
+        "max_octaves": MAX_OCTAVES,
+        "band_offsets": ",\n".join(f"    {item}" for item in offsets),
+    }
+    return _render("noise.glsl", dim, fields)
 
 
-def _glsl_rows(values, point: str) -> list[str]:
-    """Constructor arguments ``vec2(a, b),`` ... for a GLSL array of `point` values (no trailing comma)."""
-    items = [
-        _glsl_float(row[0]) if point == "float" else f"{point}({', '.join(_glsl_float(v) for v in row)})"
-        for row in np.atleast_2d(values)
-    ]
-    return [f"    {item}{',' if i < len(items) - 1 else ''}" for i, item in enumerate(items)]
-
-
-def _glsl_float(value: float) -> str:
-    """A GLSL float literal (always with a decimal point or exponent)."""
-    text = repr(float(value))
-    return text if any(ch in text for ch in ".e") else text + ".0"
+def _check_float32(table, format: str, bounds=None) -> None:
+    """Refuse values (and GLSL bounds) that float32, the type `format` stores them in, cannot hold."""
+    largest = float(np.max(np.abs(table)))
+    if largest > _FLOAT32_MAX:
+        raise InputError(
+            f"table values reach {largest:.6g}; format {format!r} stores float32, whose largest value is "
+            f"{_FLOAT32_MAX:.8g} (export as npy or png instead)"
+        )
+    if bounds is not None and max(abs(b) for b in bounds) > _FLOAT32_MAX:
+        raise InputError(
+            f"bounds {list(bounds)} do not fit the float32 of format {format!r} (largest {_FLOAT32_MAX:.8g}); "
+            "pass bounds (--bounds LO,HI) within it"
+        )
 
 
 # --- writing files ----------------------------------------------------------------------------------
 
 
+def _output_path(output) -> Path:
+    if not isinstance(output, (str, os.PathLike)):
+        raise InputError(f"output must be a file name (a str or a path); got {describe(output)}")
+    return Path(output)
+
+
 def _format_for(output: Path, format) -> str:
-    """The export format: `format` checked, or inferred from the output suffix."""
+    """The export format: `format` checked, or inferred from the output suffix (any case)."""
     if format is None:
         for choice, suffixes in FORMAT_SUFFIXES.items():
             if output.suffix.lower() in suffixes:
                 return choice
         known = ", ".join(f"{s} ({f})" for f, ss in FORMAT_SUFFIXES.items() for s in ss)
-        raise InputError(f"format not given and output suffix {output.suffix!r} is not one of {known}")
+        raise InputError(
+            f"format not given and output suffix {output.suffix!r} is not one of {known} "
+            "(a folder needs format 'web')"
+        )
     format = check_choice(format, EXPORT_FORMATS, name="format")
-    if output.suffix.lower() not in FORMAT_SUFFIXES[format]:
+    if format != "web" and output.suffix.lower() not in FORMAT_SUFFIXES[format]:
         raise InputError(
             f"output {str(output)!r} must end in {' or '.join(FORMAT_SUFFIXES[format])} for format {format!r}"
         )
     return format
 
 
-def _check_inside(table, bounds) -> None:
-    check_within_bounds(table, bounds, hint="pass bounds (--bounds LO,HI) that contain them")
+def _beside(path: Path, suffix: str) -> Path:
+    """`path` with `suffix` appended: ``n.h`` → ``n.h.json``, so that every format's files have own names."""
+    return path.with_name(path.name + suffix)
+
+
+def _outputs(output: Path, format: str) -> dict:
+    """Role → path of every file of the export, the main output first."""
+    if format == "web":
+        shader = output / _WEB_SHADER
+        page = {"page": output / _WEB_PAGE[0], "script": output / _WEB_PAGE[1], "shader": shader}
+        return {**page, "sidecar": _beside(shader, ".json"), "texture": _beside(shader, ".raw")}
+    if format == "glsl":
+        return {"shader": output, "sidecar": _beside(output, ".json"), "texture": _beside(output, ".raw")}
+    return {"data": output, "sidecar": _beside(output, ".json")}
+
+
+@contextlib.contextmanager
+def _web_folder(folder: Path):
+    """The output folder of a ``web`` export: created if missing, and removed again if the export fails."""
+    if folder.is_dir():
+        yield
+        return
+    if folder.exists():
+        raise InputError(f"output {str(folder)!r} is a file; format 'web' writes a folder")
+    if not folder.parent.is_dir():
+        raise InputError(f"output {str(folder)!r}: folder {str(folder.parent)!r} does not exist")
+    folder.mkdir()
+    try:
+        yield
+    except BaseException:
+        with contextlib.suppress(OSError):
+            folder.rmdir()
+        raise
+
+
+def _openexr():
+    try:
+        import OpenEXR
+    except ImportError as error:
+        raise InputError(
+            "format 'exr' needs the optional OpenEXR package; install it with pip install 'stabnoise[exr]'"
+        ) from error
+    return OpenEXR
 
 
 def _write_png(path: Path, table, bounds, sidecar_name: str) -> None:
@@ -529,16 +632,17 @@ def _write_png(path: Path, table, bounds, sidecar_name: str) -> None:
     }, sort_keys=True)})
 
 
-def _write_exr(path: Path, table, bounds) -> None:
-    try:
-        import OpenEXR
-    except ImportError as error:
-        raise InputError(
-            "format 'exr' needs the optional OpenEXR package; install it with pip install 'stabnoise[exr]'"
-        ) from error
+def _write_exr(path: Path, table) -> None:
+    OpenEXR = _openexr()
     atlas = np.ascontiguousarray(table_to_atlas(table), dtype=np.float32)
     header = {"compression": OpenEXR.ZIP_COMPRESSION, "type": OpenEXR.scanlineimage}
     OpenEXR.File(header, {"Y": atlas}).write(str(path))
+
+
+def _write_npy(path: Path, table) -> None:
+    # through a stream: np.save(path) appends ".npy" to a name that does not end in exactly ".npy"
+    with open(path, "wb") as stream:
+        np.save(stream, table, allow_pickle=False)
 
 
 def _write_text(path: Path, text: str) -> None:
@@ -551,30 +655,37 @@ def _write_raw(path: Path, table) -> None:
         stream.write(np.ascontiguousarray(table, dtype="<f4").tobytes())
 
 
+def _write_page_file(path: Path, file_name: str) -> None:
+    path.write_bytes((resources.files(__package__) / "templates" / "web" / file_name).read_bytes())
+
+
 def export_table(table, output, *, format: str | None = None, bounds=None, metadata: dict | None = None,
-                 dims: int | None = None, name: str = DEFAULT_EXPORT_NAME, overwrite: bool = False) -> list[Path]:
-    """Write `table` for use outside Python, with a JSON sidecar, atomically.
+                 dim: int | None = None, name: str = DEFAULT_EXPORT_NAME, overwrite: bool = False) -> list[Path]:
+    """Write `table` for use outside Python, with a JSON sidecar, all files together or none.
 
     Parameters
     ----------
     table : (n0[, n1[, n2]]) array_like or LoadedTable
         The table (1D to 3D, even sizes, finite values inside `bounds`). A
-        :class:`~stabnoise.tables.LoadedTable` brings its bounds and metadata along.
+        :class:`~stabnoise.io.tables.LoadedTable` or a :class:`~stabnoise.StabilizationResult` brings
+        its bounds and metadata along.
     output : str or Path
-        The main output file; its suffix must suit the format (see :data:`FORMAT_SUFFIXES`). The
-        sidecar is ``output`` with suffix ``.json``; ``glsl`` also writes its texture as ``.raw``.
-    format : {'npy', 'raw', 'png', 'exr', 'c', 'glsl'}, optional
+        The main output file; its suffix must suit the format (see :data:`FORMAT_SUFFIXES`, any case).
+        The sidecar is `output` with ``.json`` appended; ``glsl`` also writes its texture as `output`
+        with ``.raw`` appended. For ``web``, the folder to write (created if missing).
+    format : {'npy', 'raw', 'png', 'exr', 'c', 'glsl', 'web'}, optional
         Default: inferred from the output suffix.
     bounds : (float, float), optional
         Value bounds; default: those the table declares, else its min and max, as
         :class:`~stabnoise.TableNoise` takes them (so that exports and ``stabnoise render`` agree).
     metadata : dict, optional
-        The table's metadata (seed, method, ...), copied into the sidecar.
-    dims : int, optional
+        The table's metadata (seed, method, ...), copied into the sidecar; it must be JSON data.
+    dim : int, optional
         Number of table axes the caller expects (for example 2 for a shader using ``vec2``); a table
         with another number is refused instead of exported.
     name : str
-        Prefix of the names in the ``c`` and ``glsl`` exports.
+        Prefix of the names in the ``c``, ``glsl`` and ``web`` exports; a C or GLSL keyword or built-in
+        (``int``, ``sin``, ``vec2``, ``main``, ...) is refused.
     overwrite : bool
         Replace existing files; otherwise an existing output or sidecar is an error.
 
@@ -586,54 +697,64 @@ def export_table(table, output, *, format: str | None = None, bounds=None, metad
     Raises
     ------
     InputError
-        Unknown format, unsuitable suffix, wrong number of axes, values outside the bounds, an existing
-        file without `overwrite`, a missing or unwritable folder. Nothing is written then.
+        Unknown format, unsuitable suffix, wrong number of axes, values outside the bounds or beyond
+        float32 for a float32 format, a name the code cannot take, metadata that is not JSON data, an
+        existing file without `overwrite`, a missing or unwritable folder. Nothing is written then.
     """
-    if hasattr(table, "table") and hasattr(table, "bounds"):
+    stored_dtype = None
+    if hasattr(table, "table") and hasattr(table, "bounds"):  # a LoadedTable or a StabilizationResult
         bounds = bounds if bounds is not None else table.bounds
         metadata = metadata if metadata is not None else getattr(table, "metadata", None)
+        stored_dtype = getattr(table, "stored_dtype", None)
         table = table.table
+    own = table
     table = as_table(table)
+    own = np.asarray(own, dtype=stored_dtype)  # the table in its own dtype, which npy keeps
     bounds = _resolve_bounds(table, bounds)
-    output = Path(output)
+    if metadata is not None and not isinstance(metadata, dict):
+        raise InputError(f"metadata must be a dict; got {describe(metadata)}")
+    metadata = _plain_json(dict(metadata or {}), "metadata")
+    output = _output_path(output)
     format = _format_for(output, format)
-    if dims is not None and dims != table.ndim:
-        kind = f"{format} {dims}D" if format in ("c", "glsl") else f"{dims}D"
+    if dim is not None and dim != table.ndim:
+        kind = f"{format} {dim}D" if format in ("c", "glsl", "web") else f"{dim}D"
         raise InputError(
-            f"dims={describe(dims)}: cannot export a {table.ndim}D table (shape {table.shape}) as {kind}; "
-            f"export a {dims}D table or ask for dims={table.ndim}"
+            f"dim={describe(dim)}: cannot export a {table.ndim}D table (shape {table.shape}) as {kind}; "
+            f"export a {dim}D table or ask for dim={table.ndim}"
         )
-    if format in ("c", "glsl"):
+    if format == "web" and table.ndim == 1:
+        raise InputError(f"format 'web' shows 2D tables and slices of 3D ones; got a 1D table (shape {table.shape})")
+    code = format in ("c", "glsl", "web")
+    if code:
         name = _check_name(name)
-    _check_inside(table, bounds)
-    sidecar_path = output.with_suffix(".json")
-    if sidecar_path == output:
-        raise InputError(f"output {str(output)!r} must not end in .json: that name is kept for the sidecar")
-    texture_path = output.with_suffix(".raw")
-    files = {"data": output.name}
-    if format == "glsl":
-        files = {"shader": output.name, "texture": texture_path.name}
-    sidecar = export_metadata(table, bounds=bounds, format=format, files=files, metadata=metadata)
-
-    # output first (it is reported first); its writer depends on the format
-    writers = {output: None, sidecar_path: lambda p: _write_text(p, json.dumps(sidecar, indent=2, sort_keys=True) + "\n")}
+    check_within_bounds(table, bounds, hint="pass bounds (--bounds LO,HI) that contain them")
+    if format in _FLOAT32_FORMATS:
+        _check_float32(table, format, bounds if format in ("glsl", "web") else None)
+    if format == "exr":
+        _openexr()
+    paths = _outputs(output, format)
+    files = {role: path.name for role, path in paths.items() if role != "sidecar"}
+    sidecar = export_metadata(own if format == "npy" else table, bounds=bounds, format=format, files=files,
+                              metadata=metadata, name=name if code else None)
+    writers = {"sidecar": lambda p: _write_text(p, _json_text(sidecar)), "texture": lambda p: _write_raw(p, table)}
     if format == "npy":
-        writers[output] = lambda p: np.save(p, table)
+        writers["data"] = lambda p: _write_npy(p, own)
     elif format == "raw":
-        writers[output] = lambda p: _write_raw(p, table)
+        writers["data"] = lambda p: _write_raw(p, table)
     elif format == "png":
-        writers[output] = lambda p: _write_png(p, table, bounds, sidecar_path.name)
+        writers["data"] = lambda p: _write_png(p, table, bounds, paths["sidecar"].name)
     elif format == "exr":
-        writers[output] = lambda p: _write_exr(p, table, bounds)
+        writers["data"] = lambda p: _write_exr(p, table)
     elif format == "c":
-        writers[output] = lambda p: _write_text(p, c_header(table, bounds=bounds, name=name, metadata=metadata))
+        header = c_header(table, bounds=bounds, name=name, metadata=metadata)
+        writers["data"] = lambda p: _write_text(p, header)
     else:
-        writers[output] = lambda p: _write_text(
-            p, glsl_source(table, bounds=bounds, name=name, metadata=metadata, texture_file=texture_path.name))
-        writers[texture_path] = lambda p: _write_raw(p, table)
-    with contextlib.ExitStack() as stack:
-        # enter every file first, so that an existing one is refused before anything is written
-        temporaries = {path: stack.enter_context(atomic_write(path, overwrite=overwrite)) for path in writers}
-        for path, write in writers.items():
-            write(temporaries[path])
-    return list(writers)
+        shader = glsl_source(table, bounds=bounds, name=name, metadata=metadata, texture_file=paths["texture"].name)
+        writers["shader"] = lambda p: _write_text(p, shader)
+        writers["page"] = lambda p: _write_page_file(p, _WEB_PAGE[0])
+        writers["script"] = lambda p: _write_page_file(p, _WEB_PAGE[1])
+    with _web_folder(output) if format == "web" else contextlib.nullcontext():
+        with atomic_write_group(list(paths.values()), overwrite=overwrite) as temporaries:
+            for role, temporary in zip(paths, temporaries):
+                writers[role](temporary)
+    return list(paths.values())

@@ -1,19 +1,42 @@
-"""Writing files safely: output checks before long work, and atomic writes (temporary file + rename).
+"""Writing files safely: output checks before long work, and atomic writes of one file or of a group.
 
-Every file stabnoise writes goes through :func:`atomic_write`, so an interrupted run never leaves a
-half-written file and never loses one it had already saved.
+Every file stabnoise writes goes through :func:`atomic_write` or :func:`atomic_write_group`: the data
+goes to temporary files beside the outputs, which get their names only once all of them are complete.
+So an interrupted or failed run never leaves a half-written file or a part of a group (a table without
+its sidecar, 4 slices of 64), and never loses a file it had already saved.
+
+Notes
+-----
+Without `overwrite`, "refuse if it exists" is atomic: a finished temporary file is hard-linked to its
+name (``os.link`` fails if the name exists) and then unlinked, so of two writers racing for one name
+exactly one wins; the loser takes back the names it had already given. The names of a group are given
+under an exclusive lock of the output folder (``fcntl.flock`` of a lock file that lives only as long as
+the lock) and with SIGINT and SIGTERM held back until the group is complete, so two writers of one
+group with `overwrite` cannot interleave (the table of one run beside the sidecar of the other) and an
+interruption cannot split a group. Where ``fcntl`` or hard links are missing (Windows, some network and
+FAT file systems) the group is still all-or-nothing for one writer, but concurrent writers are not
+serialized.
 """
 
 from __future__ import annotations
 
 import contextlib
 import os
+import signal
 import tempfile
 from pathlib import Path
 
 from .._validation import InputError
 
-__all__ = ["atomic_write", "check_output"]
+try:
+    import fcntl
+except ImportError:  # Windows
+    fcntl = None
+
+__all__ = ["atomic_write", "atomic_write_group", "check_output"]
+
+#: Name of the lock file that serializes the renames of stabnoise writers in one folder.
+LOCK_NAME = ".stabnoise.lock"
 
 
 def check_output(path, *, overwrite: bool = False) -> Path:
@@ -25,7 +48,7 @@ def check_output(path, *, overwrite: bool = False) -> Path:
     if path.is_dir():
         raise InputError(f"output {str(path)!r} is a folder; give a file name")
     if path.exists() and not overwrite:
-        raise InputError(f"output {str(path)!r} exists; pass overwrite (--overwrite) to replace it")
+        raise _exists(path)
     folder = path.parent
     if not folder.is_dir():
         raise InputError(f"output {str(path)!r}: folder {str(folder)!r} does not exist")
@@ -38,20 +61,153 @@ def check_output(path, *, overwrite: bool = False) -> Path:
 def atomic_write(path, *, overwrite: bool = False, suffix: str = ""):
     """Yield a temporary path beside `path`; on success rename it onto `path`, on failure remove it.
 
-    Refuses an existing `path` unless `overwrite`, and a folder that does not exist.
+    Refuses an existing `path` unless `overwrite` (atomically, see the module notes), and a folder that
+    does not exist. `suffix` is the temporary file's suffix (default: that of `path`).
     """
-    path = check_output(path, overwrite=overwrite)
-    folder = path.parent
-    handle, temporary = tempfile.mkstemp(dir=folder, prefix=f".{path.name}.", suffix=suffix or path.suffix)
-    os.close(handle)
+    with _atomic_group([path], overwrite, suffixes=[suffix]) as (temporary,):
+        yield temporary
+
+
+@contextlib.contextmanager
+def atomic_write_group(paths, *, overwrite: bool = False):
+    """Write several files all-or-nothing: yield one temporary path per output, in the same order.
+
+    When the block ends normally, every temporary file gets its output name; when it raises or is
+    interrupted, none of the outputs appears (and existing ones are left as they were).
+
+    Parameters
+    ----------
+    paths : sequence of str or Path
+        The outputs, all distinct.
+    overwrite : bool
+        Replace existing outputs; otherwise an existing one is refused before the block runs, and also
+        if another writer creates it meanwhile.
+
+    Yields
+    ------
+    list of Path
+        Temporary files beside the outputs (each with its output's suffix), to be written by the caller.
+    """
+    with _atomic_group(paths, overwrite) as temporaries:
+        yield temporaries
+
+
+@contextlib.contextmanager
+def _atomic_group(paths, overwrite: bool, suffixes=None):
+    paths = [check_output(path, overwrite=True) for path in paths]
+    if len({path.resolve() for path in paths}) < len(paths):
+        raise InputError(f"outputs must be distinct files; got {[str(p) for p in paths]}")
+    existing = [path for path in paths if path.exists()]
+    if existing and not overwrite:
+        raise _exists(existing[0], len(existing) - 1)
+    temporaries = []
     try:
-        yield Path(temporary)
-        # mkstemp creates the file private (0600); the output gets the permissions of any new file
-        os.chmod(temporary, _new_file_mode())
+        for path, suffix in zip(paths, suffixes or [""] * len(paths)):
+            handle, temporary = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=suffix or path.suffix)
+            os.close(handle)
+            temporaries.append(Path(temporary))
+        yield list(temporaries)
+        mode = _new_file_mode()
+        for temporary in temporaries:
+            # mkstemp creates the file private (0600); an output gets the permissions of any new file
+            os.chmod(temporary, mode)
+        with contextlib.ExitStack() as locks:
+            for folder in sorted({path.parent.resolve() for path in paths}):
+                locks.enter_context(_folder_lock(folder))
+            with _signals_held():
+                _give_names(list(zip(temporaries, paths)), overwrite)
+    finally:
+        for temporary in temporaries:
+            with contextlib.suppress(FileNotFoundError):
+                os.unlink(temporary)
+
+
+def _give_names(pairs, overwrite: bool) -> None:
+    """Rename each temporary file onto its output; without `overwrite`, never onto an existing file."""
+    created = []
+    try:
+        for temporary, path in pairs:
+            if overwrite:
+                os.replace(temporary, path)
+            else:
+                _link_new(temporary, path)
+                created.append(path)
+    except BaseException:
+        for path in created:  # names this writer created a moment ago: the group appears whole or not at all
+            with contextlib.suppress(FileNotFoundError):
+                os.unlink(path)
+        raise
+
+
+def _link_new(temporary: Path, path: Path) -> None:
+    """Give `temporary` the name `path` only if no file has it, in one step (``os.link``)."""
+    try:
+        os.link(temporary, path)
+    except FileExistsError:
+        raise _exists(path) from None
+    except OSError:
+        # no hard links on this file system: exists-then-rename, atomic among writers holding the lock
+        if os.path.lexists(path):
+            raise _exists(path) from None
         os.replace(temporary, path)
+        return
+    os.unlink(temporary)
+
+
+@contextlib.contextmanager
+def _folder_lock(folder: Path):
+    """Hold the exclusive lock of `folder`, a lock file that exists only while it is held."""
+    if fcntl is None:
+        yield
+        return
+    path = folder / LOCK_NAME
+    descriptor = _lock(path)
+    try:
+        yield
     finally:
         with contextlib.suppress(FileNotFoundError):
-            os.unlink(temporary)
+            os.unlink(path)
+        if descriptor is not None:
+            os.close(descriptor)  # releases the lock
+
+
+def _lock(path: Path) -> int | None:
+    """A descriptor holding the exclusive ``flock`` of `path`, or None on a file system without locks."""
+    while True:
+        descriptor = os.open(path, os.O_RDWR | os.O_CREAT, 0o600)
+        try:
+            fcntl.flock(descriptor, fcntl.LOCK_EX)
+            # the previous holder removes the file before unlocking it: retry unless ours is still there
+            opened, current = os.fstat(descriptor), os.stat(path)
+            if (opened.st_dev, opened.st_ino) == (current.st_dev, current.st_ino):
+                return descriptor
+        except FileNotFoundError:
+            pass
+        except OSError:  # no locks here (some network mounts): the writer goes on unserialized
+            os.close(descriptor)
+            return None
+        except BaseException:
+            os.close(descriptor)
+            raise
+        os.close(descriptor)
+
+
+@contextlib.contextmanager
+def _signals_held():
+    """Hold back SIGINT and SIGTERM for the duration (they are delivered when it ends), where possible."""
+    if not hasattr(signal, "pthread_sigmask"):
+        yield
+        return
+    previous = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT, signal.SIGTERM})
+    try:
+        yield
+    finally:
+        signal.pthread_sigmask(signal.SIG_SETMASK, previous)
+
+
+def _exists(path: Path, more: int = 0) -> InputError:
+    also = f" (and {more} more of the outputs)" if more else ""
+    return InputError(f"output {str(path)!r} exists{also}; pass overwrite (--overwrite) to replace it")
 
 
 def _new_file_mode() -> int:

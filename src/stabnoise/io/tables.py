@@ -28,12 +28,16 @@ TABLE_SUFFIXES = (".npy", ".npz")
 
 @dataclasses.dataclass(frozen=True)
 class LoadedTable:
-    """A table read from a file, with the bounds and metadata it declares (``bounds`` may be None)."""
+    """A table read from a file, with the bounds and metadata it declares (``bounds`` may be None).
+
+    ``table`` is float32/float64; ``stored_dtype`` is the dtype the file holds it in.
+    """
 
     table: np.ndarray
     bounds: tuple[float, float] | None
     metadata: dict
     path: Path
+    stored_dtype: np.dtype | None = None
 
 
 def _json_default(value):
@@ -111,4 +115,5 @@ def load_table(path) -> LoadedTable:
         bounds=check_bounds(bounds, name=f"bounds in {str(path)!r}") if bounds is not None else None,
         metadata=metadata,
         path=path,
+        stored_dtype=array.dtype,
     )

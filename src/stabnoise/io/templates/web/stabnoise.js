@@ -1,6 +1,7 @@
-// Renders the exported stabnoise GLSL over an exported 2D table in WebGL2, then reads the pixels back
-// into #pixels (base64 of the red channel, row 0 at the top) so that a headless browser can be checked
-// against `stabnoise render`.
+// Renders the exported stabnoise GLSL over an exported 2D table (or a slice of a 3D one) in WebGL2, then
+// reads the pixels back into #pixels (base64 of the red channel, row 0 at the top) so that a headless
+// browser can be checked against `stabnoise render`. Written with index.html by
+// `stabnoise export TABLE --format web -o DIR`.
 
 const status = document.getElementById("status");
 
@@ -49,8 +50,9 @@ async function main() {
   if (mode !== "noise" && mode !== "fbm") throw new Error(`mode must be 'noise' or 'fbm'; got '${mode}'`);
 
   const glsl = await (await fetchOk(shaderUrl, "shader")).text();
-  const sidecarUrl = shaderUrl.replace(/\.glsl$/, ".json");
+  const sidecarUrl = `${shaderUrl}.json`;  // every export's sidecar is its file name + ".json"
   const sidecar = await (await fetchOk(sidecarUrl, "sidecar")).json();
+  const name = sidecar.name || "stabnoise";  // the prefix of the snippet's names (export --name)
   const dims = sidecar.shape.length;
   if (dims !== 2 && dims !== 3) throw new Error(`this page shows 2D tables (and slices of 3D ones); got shape ${sidecar.shape}`);
   const textureUrl = new URL(sidecar.files.texture, new URL(sidecarUrl, location.href)).href;
@@ -90,7 +92,7 @@ void main() {
     // canvas y grows upwards; image row 0 is the top row
     vec2 sample_index = vec2(height - 1.0 - floor(gl_FragCoord.y), floor(gl_FragCoord.x));
     ${dims === 3 ? "vec3 p = vec3(offset + sample_index * scale, depth);" : "vec2 p = offset + sample_index * scale;"}
-    float value = fbm == 1 ? stabnoise_fbm(p) : stabnoise(p);
+    float value = fbm == 1 ? ${name}_fbm(p) : ${name}(p);
     color = vec4(vec3((value - lo) / (hi - lo)), 1.0);
 }
 `;
@@ -116,7 +118,7 @@ void main() {
   gl.uniform1f(gl.getUniformLocation(program, "lo"), lo * amplitude);
   gl.uniform1f(gl.getUniformLocation(program, "hi"), hi * amplitude);
   gl.uniform1i(gl.getUniformLocation(program, "fbm"), mode === "fbm" ? 1 : 0);
-  gl.uniform1i(gl.getUniformLocation(program, "stabnoise_table"), 0);
+  gl.uniform1i(gl.getUniformLocation(program, `${name}_table`), 0);
 
   const corners = gl.createBuffer();
   gl.bindBuffer(gl.ARRAY_BUFFER, corners);

@@ -1,0 +1,101 @@
+// stabnoise ${version}: quadratic B-spline noise of a ${shape} table.
+// Values lie in [${lo}, ${hi}] (the noise's output range); seed: ${seed}.
+// Point component k indexes table axis k; table value i sits at lattice coordinate i; periodic.
+// Per axis: m = ceil(p - 1/2), t = m - (p - 1/2); weights t^2/2, 1 - t^2/2 - (1-t)^2/2, (1-t)^2/2
+// on cells m-1, m, m+1 (mod size); 2D/3D is the tensor product (Yoon & Lee 2007, Cook & DeRose 2005).
+//
+// GLSL ES 3.00 and GLSL 3.30: put `#version 300 es` or `#version 330` before this snippet.
+// Bind the table${texture_file}, little-endian float32 in C order, as an R32F ${sampler} of
+// ${texture_size} (the last table axis runs along the width); it is read with texelFetch only,
+// so no filtering or mipmaps are needed.
+
+#ifdef GL_ES
+precision highp float;
+precision highp int;
+precision highp ${sampler};
+#endif
+
+uniform highp ${sampler} ${name}_table;
+
+#define ${NAME}_LO ${lo}
+#define ${NAME}_HI ${hi}
+#define ${NAME}_FBM_OCTAVES ${octaves}
+#define ${NAME}_FBM_LACUNARITY ${lacunarity}
+#define ${NAME}_FBM_GAIN ${gain}
+#define ${NAME}_MAX_OCTAVES ${max_octaves}
+
+// Cells m-1, m, m+1 (wrapped into [0, n)) and their quadratic B-spline weights along one axis.
+void ${name}_axis(float p, int n, out ivec3 cells, out vec3 weights)
+{
+    float m = ceil(p - 0.5);
+    float t = m - (p - 0.5);
+    weights = vec3(0.5 * t * t, 1.0 - 0.5 * t * t - 0.5 * (1.0 - t) * (1.0 - t), 0.5 * (1.0 - t) * (1.0 - t));
+    float size = float(n);
+    // floor-based modulo: GLSL leaves % of negative integers undefined
+    int c = int(m - size * floor(m / size));
+    if (c >= n) c -= n;  // a rounding of the division can land one period off
+    if (c < 0) c += n;
+    cells = ivec3(c == 0 ? n - 1 : c - 1, c, c == n - 1 ? 0 : c + 1);
+}
+
+// The noise at p: component k indexes table axis k; the value lies in [${NAME}_LO, ${NAME}_HI].
+float ${name}(${point} p)
+{
+#if DIM == 1
+    ivec2 size = textureSize(${name}_table, 0);
+    ivec3 c0;
+    vec3 w0;
+    ${name}_axis(p, size.x, c0, w0);
+    float value = 0.0;
+    for (int i = 0; i < 3; ++i)
+        value += w0[i] * texelFetch(${name}_table, ivec2(c0[i], 0), 0).r;
+#elif DIM == 2
+    ivec2 size = textureSize(${name}_table, 0);
+    ivec3 c0, c1;
+    vec3 w0, w1;
+    ${name}_axis(p.x, size.y, c0, w0);
+    ${name}_axis(p.y, size.x, c1, w1);
+    float value = 0.0;
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j)
+            value += w0[i] * w1[j] * texelFetch(${name}_table, ivec2(c1[j], c0[i]), 0).r;
+#elif DIM == 3
+    ivec3 size = textureSize(${name}_table, 0);
+    ivec3 c0, c1, c2;
+    vec3 w0, w1, w2;
+    ${name}_axis(p.x, size.z, c0, w0);
+    ${name}_axis(p.y, size.y, c1, w1);
+    ${name}_axis(p.z, size.x, c2, w2);
+    float value = 0.0;
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j)
+            for (int k = 0; k < 3; ++k)
+                value += w0[i] * w1[j] * w2[k] * texelFetch(${name}_table, ivec3(c2[k], c1[j], c0[i]), 0).r;
+#endif
+    return value;
+}
+
+// Per-band offsets o_b (lattice units), so that the lattices of the bands do not line up.
+const ${point} ${name}_band_offsets[${max_octaves}] = ${point}[${max_octaves}](
+${band_offsets}
+);
+
+// Fractal sum of `octaves` bands (at most MAX_OCTAVES): sum of gain^b * noise(lacunarity^b * p + o_b),
+// as stabnoise.fbm with its default options; for gain > 0 the range is [LO, HI] times sum gain^b.
+float ${name}_fbm(${point} p, int octaves, float lacunarity, float gain)
+{
+    float value = 0.0;
+    float amplitude = 1.0;
+    float frequency = 1.0;
+    for (int b = 0; b < min(octaves, ${NAME}_MAX_OCTAVES); ++b) {
+        value += amplitude * ${name}(frequency * p + ${name}_band_offsets[b]);
+        frequency *= lacunarity;
+        amplitude *= gain;
+    }
+    return value;
+}
+
+float ${name}_fbm(${point} p)
+{
+    return ${name}_fbm(p, ${NAME}_FBM_OCTAVES, ${NAME}_FBM_LACUNARITY, ${NAME}_FBM_GAIN);
+}

@@ -1,5 +1,6 @@
-"""The exported GLSL in a real browser: web/index.html rendered by headless Chromium (WebGL2, software GL
-is fine) must match the library's rendering of the same region within 2/255 after 8-bit quantization.
+"""The exported GLSL in a real browser: the page ``stabnoise export --format web`` writes, rendered by
+headless Chromium (WebGL2, software GL is fine), must match the library's rendering of the same region
+within 2/255 after 8-bit quantization.
 
 The page evaluates the exported snippet on the exported 2D table, reads the pixels back with
 ``gl.readPixels`` and writes them (base64, row 0 at the top) into the DOM, which Chromium's
@@ -27,7 +28,6 @@ from PIL import Image
 from stabnoise import TableNoise
 from stabnoise.cli.main import main
 
-WEB = Path(__file__).resolve().parents[1] / "web"
 CHROMIUM = os.environ.get("STABNOISE_CHROMIUM") or shutil.which("chromium") or shutil.which("chromium-browser")
 pytestmark = pytest.mark.skipif(
     CHROMIUM is None,
@@ -47,15 +47,13 @@ class _QuietHandler(http.server.SimpleHTTPRequestHandler):
 
 @pytest.fixture
 def site(tmp_path, rng):
-    """A folder served over HTTP with the page, a 16x12 table exported as GLSL (non-square, so that
-    swapped axes cannot pass) and a 6x8x10 table exported as ``volume.glsl``."""
+    """A folder served over HTTP with two web exports: ``plane/``, a 16x12 table (non-square, so that
+    swapped axes cannot pass), and ``volume/``, a 6x8x10 table exported with another ``--name``."""
     tables = {"stabnoise": rng.uniform(-1, 1, (16, 12)), "volume": rng.uniform(-1, 1, (6, 8, 10))}
-    for name, table in tables.items():
+    for (name, table), folder, prefix in zip(tables.items(), ("plane", "volume"), ("stabnoise", "volume")):
         np.save(tmp_path / f"{name}.npy", table)
-        main(["export", str(tmp_path / f"{name}.npy"), "--format", "glsl", "--dims", str(table.ndim),
-              "--output", str(tmp_path / f"{name}.glsl")])
-    for name in ("index.html", "stabnoise.js"):
-        shutil.copy(WEB / name, tmp_path / name)
+        main(["export", str(tmp_path / f"{name}.npy"), "--format", "web", "--dim", str(table.ndim),
+              "--name", prefix, "--output", str(tmp_path / folder)])
     server = http.server.ThreadingHTTPServer(
         ("127.0.0.1", 0), functools.partial(_QuietHandler, directory=str(tmp_path))
     )
@@ -104,7 +102,7 @@ def test_webgl_noise_matches_library_render(site, tmp_path_factory):
     folder, tables, base = site
     rows, columns = SIZE
     browser = render_in_browser(
-        f"{base}/index.html?shader=stabnoise.glsl&size={rows}x{columns}&scale={SCALE}&offset=0,0",
+        f"{base}/plane/index.html?size={rows}x{columns}&scale={SCALE}&offset=0,0",
         tmp_path_factory.mktemp("profile"),
     )
     expected = to_8bit(rendered(folder, "--size", f"{rows}x{columns}", "--scale", str(SCALE)))
@@ -124,7 +122,7 @@ def test_webgl_fbm_at_negative_coordinates_matches_library(site, tmp_path_factor
     rows, columns = SIZE
     offset = -9.3
     browser = render_in_browser(
-        f"{base}/index.html?shader=stabnoise.glsl&size={rows}x{columns}&scale={SCALE}"
+        f"{base}/plane/index.html?shader=stabnoise.glsl&size={rows}x{columns}&scale={SCALE}"
         f"&offset={offset},{offset}&mode=fbm",
         tmp_path_factory.mktemp("profile"),
     )
@@ -136,13 +134,14 @@ def test_webgl_fbm_at_negative_coordinates_matches_library(site, tmp_path_factor
 
 
 def test_webgl_3d_noise_slice_matches_library(site, tmp_path_factory):
-    """A slice z = const of the 3D snippet (sampler3D, texelFetch(ivec3(x2, x1, x0)))."""
+    """A slice z = const of the 3D snippet (sampler3D, texelFetch(ivec3(x2, x1, x0))), whose names
+    have the prefix ``volume`` (``--name``), which the page takes from the sidecar."""
     folder, tables, base = site
     table = tables["volume"]
     height, width = SIZE
     z = -3.3
     browser = render_in_browser(
-        f"{base}/index.html?shader=volume.glsl&size={height}x{width}&scale={SCALE}&offset=0.2,1.7&z={z}",
+        f"{base}/volume/index.html?size={height}x{width}&scale={SCALE}&offset=0.2,1.7&z={z}",
         tmp_path_factory.mktemp("profile"),
     )
     rows, columns = np.meshgrid(np.arange(height), np.arange(width), indexing="ij")

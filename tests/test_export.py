@@ -3,13 +3,19 @@ the GLSL compile and (C) evaluate the library's noise, and bad input leaves noth
 
 from __future__ import annotations
 
+import contextlib
+import fnmatch
 import json
 import os
 import re
 import shutil
+import signal
 import stat
 import subprocess
 import sys
+import threading
+import time
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -29,7 +35,10 @@ from stabnoise.io.export import (
     table_from_atlas,
     table_to_atlas,
 )
+from stabnoise.io.files import atomic_write_group
 from stabnoise.io.tables import save_table
+import stabnoise.defaults
+import stabnoise.io.export
 
 from cli_helpers import run
 
@@ -181,6 +190,18 @@ int main(void)
 """
 
 
+def compile_c(folder, driver: str):
+    """Compile `driver` (which includes "table.h" from `folder`) strictly as C99; the program's path."""
+    (folder / "driver.c").write_text(driver)
+    program = folder / "driver"
+    done = subprocess.run(
+        [GCC, "-std=c99", "-O2", "-Wall", "-Wextra", "-Werror", "-pedantic", str(folder / "driver.c"),
+         "-o", str(program), "-lm"], capture_output=True, text=True,
+    )
+    assert done.returncode == 0, done.stderr
+    return program
+
+
 def points_for(shape, rng):
     """Points inside and far outside the table, on cell boundaries (half-integers) and on lattice
     points, in both signs, so that every branch of the wrap is taken."""
@@ -201,12 +222,7 @@ def test_c_header_compiles_and_its_function_matches_the_library(tmp_path, rng, s
     table = rng.uniform(-1, 1, shape)
     export_table(table, tmp_path / "table.h")
     arguments = ", ".join(f"p[{k}]" for k in range(len(shape)))
-    (tmp_path / "driver.c").write_text(_C_DRIVER.replace("%ARGS%", arguments))
-    program = tmp_path / "driver"
-    subprocess.run(
-        [GCC, "-std=c99", "-O2", "-Wall", "-Wextra", "-Werror", "-pedantic", str(tmp_path / "driver.c"),
-         "-o", str(program), "-lm"], check=True, capture_output=True, text=True,
-    )
+    program = compile_c(tmp_path, _C_DRIVER.replace("%ARGS%", arguments))
     points = points_for(shape, rng)
     done = subprocess.run(
         [str(program)], input="\n".join(" ".join(repr(float(v)) for v in p) for p in points),
@@ -234,12 +250,16 @@ def test_c_header_declares_the_table_sizes_and_bounds(rng):
 def test_glsl_compiles_as_es300_and_330(tmp_path, rng, shape, version):
     """The snippet is valid GLSL ES 3.00 and GLSL 3.30 behind either #version line, in 1D/2D/3D.
     (Its values are checked in a browser by tests/test_browser.py.)"""
-    point = {1: "0.3", 2: "vec2(0.3, -1.2)", 3: "vec3(0.3, -1.2, 7.5)"}[len(shape)]
-    source = glsl_source(rng.uniform(-1, 1, shape))
-    shader = tmp_path / "noise.frag"
+    check_glsl(tmp_path, glsl_source(rng.uniform(-1, 1, shape)), len(shape), version)
+
+
+def check_glsl(folder, source: str, dim: int, version: str, name: str = "stabnoise"):
+    """`source` behind `#version VERSION` in a fragment shader calling its functions passes glslangValidator."""
+    point = {1: "0.3", 2: "vec2(0.3, -1.2)", 3: "vec3(0.3, -1.2, 7.5)"}[dim]
+    shader = folder / "noise.frag"
     shader.write_text(
         f"#version {version}\n{source}\nout vec4 color;\n"
-        f"void main() {{ color = vec4(stabnoise({point}), stabnoise_fbm({point}), stabnoise_fbm({point}, 3, 2.0, 0.5), 1.0); }}\n"
+        f"void main() {{ color = vec4({name}({point}), {name}_fbm({point}), {name}_fbm({point}, 3, 2.0, 0.5), 1.0); }}\n"
     )
     done = subprocess.run([GLSLANG, str(shader)], capture_output=True, text=True)
     assert done.returncode == 0, done.stdout + done.stderr
@@ -256,6 +276,130 @@ def test_glsl_export_writes_its_texture_beside_it(tmp_path, rng):
     text = (tmp_path / "noise.glsl").read_text()
     assert "float stabnoise(vec2 p)" in text and "float stabnoise_fbm(vec2 p)" in text and "texelFetch" in text
     assert "float stabnoise(vec3 p)" in glsl_source(rng.uniform(-1, 1, (4, 4, 4)))
+
+
+# --- every float written reads back ----------------------------------------------------------------
+
+_TINY = float(np.finfo(np.float32).smallest_subnormal)  # 2**-149, the smallest positive float32
+#: Tables whose values C and GLSL literals have to get exactly right: integer values (a polished table
+#: reaches its bounds exactly, as ±1), signed zeros, both bounds, subnormal float32 and float32 extremes.
+EDGE_TABLES = {
+    "integer-valued at the bounds": ([-1.0, 1.0, 0.0, -0.0, 1.0, -1.0, 0.5, -0.5], (-1.0, 1.0)),
+    "integer-valued wide": ([-3.0, 2.0, 0.0, 1.0, -2.0, 3.0, 100000000.0, -1e9], (-1e9, 1e9)),
+    "tiny": ([1e-30, -1e-30, _TINY, -_TINY, 0.0, -0.0, 3 * _TINY, 1e-38], (-1e-30, 1e-30)),
+    "huge": ([3e38, -3e38, 1e38, 0.0, -0.0, 1.0, -2.5e38, float(np.finfo(np.float32).max)],
+             (-float(np.finfo(np.float32).max), float(np.finfo(np.float32).max))),
+}
+
+_C_VALUES_DRIVER = r"""
+#include <stdio.h>
+#include <string.h>
+#include "table.h"
+int main(void)
+{
+    for (int i = 0; i < (int)(sizeof stabnoise_table / sizeof stabnoise_table[0]); ++i) {
+        unsigned int bits;
+        memcpy(&bits, &stabnoise_table[i], sizeof bits);
+        printf("%u\n", bits);
+    }
+    printf("%a %a\n", (double)STABNOISE_LO, (double)STABNOISE_HI);
+    return stabnoise(0.5, 0.5) != stabnoise(0.5, 0.5);  /* uses the function, as a program would */
+}
+"""
+
+
+def edge_table(case):
+    values, bounds = EDGE_TABLES[case]
+    return np.array(values, dtype=np.float64).reshape(2, 4), bounds
+
+
+@pytest.mark.skipif(GCC is None, reason="gcc not found: cannot compile the exported C header")
+@pytest.mark.parametrize("case", EDGE_TABLES)
+def test_c_header_literals_compile_and_read_back_bit_for_bit(tmp_path, case):
+    """gcc -std=c99 -pedantic -Werror accepts every literal and reads each table value back as exactly
+    the float32 the table rounds to (the bits, so -0.0 too), and the bounds as exactly the doubles."""
+    table, bounds = edge_table(case)
+    export_table(table, tmp_path / "table.h", bounds=bounds)
+    program = compile_c(tmp_path, _C_VALUES_DRIVER)
+    *bits, last = subprocess.run([str(program)], check=True, capture_output=True, text=True).stdout.splitlines()
+    expected = table.astype(np.float32).ravel().view(np.uint32)
+    np.testing.assert_array_equal(np.array(bits, dtype=np.uint64), expected)
+    assert [float.fromhex(v) for v in last.split()] == list(bounds)
+
+
+@pytest.mark.skipif(GLSLANG is None, reason="glslangValidator not found (Debian package glslang-tools)")
+@pytest.mark.parametrize("case", EDGE_TABLES)
+def test_glsl_literals_compile_and_read_back(tmp_path, case):
+    """The GLSL snippet (whose literals are the bounds, the fBm constants and the band offsets) compiles
+    as ES 3.00 and 3.30; its bounds read back as the float32 of the bounds; the texture holds the
+    table's float32 values bit for bit."""
+    table, bounds = edge_table(case)
+    shader, _, texture = export_table(table, tmp_path / "t.glsl", bounds=bounds)
+    source = shader.read_text()
+    for version in ("300 es", "330"):
+        check_glsl(tmp_path, source, 2, version)
+    literals = dict(re.findall(r"#define STABNOISE_(LO|HI) (\S+)", source))
+    assert [np.float32(literals[k]) for k in ("LO", "HI")] == [np.float32(b) for b in bounds]
+    assert texture.read_bytes() == table.astype("<f4").tobytes()
+
+
+@pytest.mark.parametrize("case", EDGE_TABLES)
+def test_sidecars_are_strict_json_and_keep_the_bounds_exactly(tmp_path, case):
+    """Every sidecar is JSON as the standard defines it (no NaN or Infinity, which a measure of an
+    extreme table can produce: those are null) and holds the bounds exactly."""
+    table, bounds = edge_table(case)
+
+    def refuse(constant):
+        raise AssertionError(f"sidecar holds {constant}, which is not JSON")
+
+    for written in export_all(table, tmp_path, bounds=bounds).values():
+        sidecar = json.loads(written[1].read_text(), parse_constant=refuse)
+        assert sidecar["bounds"] == list(bounds)
+
+
+@pytest.mark.parametrize(
+    "seed",
+    ["a */ int broken; /* b", "line\nbreak", "trailing backslash \\", "\u00fcn\u00efcode \u2014 text", "*/\n#error x", "tab\there"],
+)
+def test_seed_text_cannot_break_the_code_comments(tmp_path, rng, seed):
+    """Metadata text goes into the header comments of the C and GLSL exports; whatever it holds, the
+    code compiles, and text that is not plain is written as a JSON string that reads back."""
+    table = rng.uniform(-1, 1, (4, 4))
+    export_table(table, tmp_path / "table.h", metadata={"seed": seed})
+    shader, _, _ = export_table(table, tmp_path / "t.glsl", metadata={"seed": seed})
+    header = (tmp_path / "table.h").read_text()
+    written = re.search(r"seed: (.*)\.$", header, re.M).group(1)
+    assert json.loads(written) == seed
+    if GCC is not None:
+        compile_c(tmp_path, '#include "table.h"\nint main(void) { return stabnoise(0.5, 0.5) > 2.0; }\n')
+    if GLSLANG is not None:
+        check_glsl(tmp_path, shader.read_text(), 2, "300 es")
+
+
+@pytest.mark.parametrize("name", ["int", "static", "sin", "vec2", "main", "texture", "value", "float", "ceil",
+                                  "texelFetch", "sampler2D", "gl_noise", "gl", "_noise", "my__noise", "NAN", "class"])
+def test_names_c_or_glsl_cannot_take_are_refused_in_one_line(tmp_path, table_file, capsys, name):
+    code, out, err = run(["export", str(table_file), "--format", "glsl", "--name", name, "-o", str(tmp_path / "n.glsl")], capsys)
+    assert code == 2 and out == "" and err.count("\n") == 1
+    assert f"name {name!r} is " in err and "would not compile" in err
+    assert not (tmp_path / "n.glsl").exists()
+
+
+@pytest.mark.parametrize("name", ["tile", "noise_int", "Stab2", "sin_table", "x"])
+def test_other_names_compile_in_c_and_glsl(tmp_path, rng, name):
+    table = rng.uniform(-1, 1, (4, 6))
+    export_table(table, tmp_path / "table.h", name=name)
+    shader, _, _ = export_table(table, tmp_path / "t.glsl", name=name)
+    if GCC is not None:
+        compile_c(tmp_path, f'#include "table.h"\nint main(void) {{ return {name}(0.5, 1.5) > 2.0; }}\n')
+    if GLSLANG is not None:
+        check_glsl(tmp_path, shader.read_text(), 2, "330", name=name)
+
+
+def test_exports_contain_only_their_dimension_and_no_template_fields(rng):
+    for shape in SHAPES:
+        for text in (c_header(rng.uniform(-1, 1, shape)), glsl_source(rng.uniform(-1, 1, shape))):
+            assert "DIM ==" not in text and "${" not in text
 
 
 # --- bad input ------------------------------------------------------------------------------------------
@@ -342,3 +486,246 @@ def test_api_checks(tmp_path, rng, kwargs, message):
         with pytest.raises(stabnoise.InputError, match=message):
             call()
         assert list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.parametrize(
+    "call, message",
+    [
+        (lambda t, d: export_table(t, None), r"output must be a file name \(a str or a path\); got None"),
+        (lambda t, d: export_table(t, 3.5), "output must be a file name"),
+        (lambda t, d: export_table(t, d / "t.raw", metadata={"when": object()}), r"metadata\['when'\] is <object"),
+        (lambda t, d: export_table(t, d / "t.raw", metadata={"tags": {1, 2}}), r"metadata\['tags'\] is \{1, 2\} \(set\)"),
+        (lambda t, d: export_table(t, d / "t.raw", metadata={"a": [1, {"b": b"x"}]}), r"metadata\['a'\]\[1\]\['b'\] is b'x' \(bytes\)"),
+        (lambda t, d: export_table(t, d / "t.raw", metadata={(1, 2): 3}), r"metadata has key \(1, 2\); keys must be text"),
+        (lambda t, d: export_table(t, d / "t.raw", metadata=[1, 2]), r"metadata must be a dict; got \[1, 2\]"),
+        (lambda t, d: export_table(t, d / "t.h", name="int"), "name 'int' is a C"),
+        (lambda t, d: export_table(t, d / "t.glsl", bounds=(-1e39, 1)), "bounds .* do not fit the float32"),
+        (lambda t, d: export_table(t * 1e39, d / "t.raw"), "table values reach 1e\\+39; format 'raw' stores float32"),
+        (lambda t, d: export_table(t, d / "site", format="web"), "format 'web' shows 2D tables"),
+    ],
+)
+def test_api_errors_are_one_line_input_errors_and_write_nothing(tmp_path, call, message):
+    table = np.linspace(-1, 1, 16) if "web" in message else np.linspace(-1, 1, 16).reshape(4, 4)
+    with pytest.raises(stabnoise.InputError, match=message) as error:
+        call(table, tmp_path)
+    assert "\n" not in str(error.value)
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_metadata_with_numpy_values_is_written_as_json(tmp_path, rng):
+    metadata = {"seed": np.int64(3), "weights": np.array([1.0, 0.5]), "gain": np.float32(0.25), "shape": (4, 4)}
+    _, sidecar = export_table(rng.uniform(-1, 1, (4, 4)), tmp_path / "t.raw", metadata=metadata)
+    source = json.loads(sidecar.read_text())["source"]
+    assert source == {"seed": 3, "weights": [1.0, 0.5], "gain": 0.25, "shape": [4, 4]}
+
+
+@pytest.mark.parametrize("dtype", ["float16", "float32", "float64", "int8", "int32", "uint16"])
+def test_npy_keeps_the_tables_own_dtype_from_an_array_and_from_a_file(tmp_path, capsys, dtype):
+    table = np.array([[-3, 1, 2, 0], [1, 2, 3, -1]] if not dtype.startswith("uint") else [[3, 1, 2, 0], [1, 2, 3, 5]], dtype=dtype)
+    written, sidecar = export_table(table, tmp_path / "a.npy")
+    np.save(tmp_path / "table.npy", table)
+    main(["export", str(tmp_path / "table.npy"), "-o", str(tmp_path / "b.npy")])
+    for path in (written, tmp_path / "b.npy"):
+        loaded = np.load(path)
+        assert loaded.dtype == np.dtype(dtype), path.name
+        np.testing.assert_array_equal(loaded, table)
+    assert json.loads(sidecar.read_text())["dtype"] == dtype
+
+
+@pytest.mark.parametrize("output", ["UP.NPY", "Up.Npy", "T.RAW", "T.H", "T.GLSL", "T.PNG", "t.F32"])
+def test_output_suffixes_in_any_case_hold_the_data(tmp_path, monkeypatch, capsys, output):
+    """`-o UP.NPY` used to exit 0 leaving UP.NPY empty: np.save appended .npy to the temporary file."""
+    monkeypatch.chdir(tmp_path)
+    main(["export", "default-2d", "-o", output])
+    table = stabnoise.defaults.open_table("default-2d").table
+    written = sorted(p.name for p in tmp_path.iterdir())
+    assert output in written and f"{output}.json" in written and not [n for n in written if n.startswith(".")]
+    if output.lower().endswith(".npy"):
+        np.testing.assert_array_equal(np.load(output), table)
+    elif output.lower().endswith((".raw", ".f32")):
+        np.testing.assert_array_equal(np.fromfile(output, "<f4").reshape(table.shape), table.astype(np.float32))
+    else:
+        assert (tmp_path / output).stat().st_size > 1000
+
+
+def test_every_format_of_one_table_sits_side_by_side(tmp_path, table_file, capsys):
+    """Exporting one stem in every format writes every file (`-o n.h`, then `-o n.glsl`, ... used to be
+    refused because n.json existed), each sidecar naming its own files."""
+    for format, suffixes in FORMAT_SUFFIXES.items():
+        if format != "exr" or _has_openexr():
+            main(["export", str(table_file), "-o", str(tmp_path / f"n{suffixes[0]}")])
+    for format, suffixes in FORMAT_SUFFIXES.items():
+        if format != "exr" or _has_openexr():
+            sidecar = json.loads((tmp_path / f"n{suffixes[0]}.json").read_text())
+            assert sidecar["format"] == format
+            assert all((tmp_path / name).is_file() for name in sidecar["files"].values())
+
+
+# --- the web page -------------------------------------------------------------------------------------
+
+
+def test_web_export_writes_the_page_and_the_glsl_it_renders(tmp_path, capsys):
+    main(["export", "default-3d", "--format", "web", "--name", "tile", "-o", str(tmp_path / "site")])
+    names = sorted(p.name for p in (tmp_path / "site").iterdir())
+    assert names == ["index.html", "stabnoise.glsl", "stabnoise.glsl.json", "stabnoise.glsl.raw", "stabnoise.js"]
+    sidecar = json.loads((tmp_path / "site" / "stabnoise.glsl.json").read_text())
+    assert sidecar["format"] == "web" and sidecar["name"] == "tile" and sidecar["shape"] == [64, 64, 64]
+    assert sidecar["files"]["texture"] == "stabnoise.glsl.raw" and sidecar["files"]["page"] == "index.html"
+    assert 'src="stabnoise.js"' in (tmp_path / "site" / "index.html").read_text()
+    assert "float tile(vec3 p)" in (tmp_path / "site" / "stabnoise.glsl").read_text()
+
+
+def test_a_failed_web_export_removes_the_folder_it_created(tmp_path, monkeypatch):
+    def broken(path, table):
+        raise OSError("disk full")
+
+    monkeypatch.setattr("stabnoise.io.export._write_raw", broken)
+    with pytest.raises(OSError, match="disk full"):
+        export_table(np.linspace(-1, 1, 16).reshape(4, 4), tmp_path / "site", format="web")
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_web_export_into_a_file_is_refused(tmp_path, table_file, capsys):
+    (tmp_path / "site").write_text("a file")
+    code, _, err = run(["export", str(table_file), "--format", "web", "-o", str(tmp_path / "site")], capsys)
+    assert code == 2 and "is a file; format 'web' writes a folder" in err
+
+
+# --- writing files: groups, interruptions, concurrent writers --------------------------------------
+
+
+def test_an_interrupted_group_leaves_none_of_its_files(tmp_path):
+    paths = [tmp_path / f"slice_{k}.png" for k in range(8)]
+    with pytest.raises(KeyboardInterrupt):
+        with atomic_write_group(paths) as temporaries:
+            for k, temporary in enumerate(temporaries):
+                if k == 4:
+                    raise KeyboardInterrupt
+                temporary.write_bytes(b"slice")
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_sigint_while_a_group_gets_its_names_comes_after_the_whole_group(tmp_path, monkeypatch):
+    """A SIGINT arriving between two renames of a group is held back until every file has its name."""
+    rename, renamed = os.replace, []
+
+    def interrupted(source, target):
+        if not renamed:
+            os.kill(os.getpid(), signal.SIGINT)
+        rename(source, target)
+        renamed.append(target)
+
+    monkeypatch.setattr(os, "replace", interrupted)
+    paths = [tmp_path / f"{k}.out" for k in range(3)]
+    with pytest.raises(KeyboardInterrupt):
+        with atomic_write_group(paths, overwrite=True) as temporaries:
+            for temporary in temporaries:
+                temporary.write_bytes(b"data")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["0.out", "1.out", "2.out"]
+
+
+def test_an_interrupted_3d_png_stack_render_leaves_no_slice_and_the_rerun_works(tmp_path, monkeypatch, capsys):
+    from stabnoise.cli import render
+
+    save = render.save_png16
+    calls = []
+
+    def interrupted(path, image, text):
+        calls.append(path)
+        if len(calls) == 5:
+            raise KeyboardInterrupt
+        save(path, image, text)
+
+    argv = ["render", "--kind", "value", "--seed", "1", "--period", "8", "--size", "8x8x16", "-o", str(tmp_path / "v.png")]
+    monkeypatch.setattr(render, "save_png16", interrupted)
+    code, _, _ = run(argv, capsys)
+    assert code == 130 and list(tmp_path.iterdir()) == []
+    monkeypatch.setattr(render, "save_png16", save)
+    main(argv)
+    assert sorted(p.name for p in tmp_path.iterdir()) == [f"v_{k:04d}.png" for k in range(16)]
+    code, _, err = run(argv, capsys)
+    assert code == 2 and "v_0000.png' exists (and 15 more of the outputs)" in err
+
+
+def _race(tmp_path, monkeypatch, tables, overwrite):
+    """Export each table (as thread A, B, ...) to one stem at the same time, all past their existence
+    checks before any commits; thread → the exception it raised (or None)."""
+    barrier = threading.Barrier(len(tables))
+    write_raw = stabnoise.io.export._write_raw
+
+    def write_after_all_checked(path, table):
+        barrier.wait(timeout=10)
+        write_raw(path, table)
+
+    monkeypatch.setattr("stabnoise.io.export._write_raw", write_after_all_checked)
+    outcome = {}
+
+    def export(label, table):
+        try:
+            export_table(table, tmp_path / "n.raw", overwrite=overwrite)
+            outcome[label] = None
+        except Exception as error:  # noqa: BLE001 - the test reports it
+            outcome[label] = error
+
+    threads = [threading.Thread(target=export, args=(label, table), name=label) for label, table in tables.items()]
+    for thread in threads:
+        thread.start()
+    for thread in threads:
+        thread.join(timeout=60)
+    return outcome
+
+
+def test_of_two_writers_refusing_to_overwrite_exactly_one_wins(tmp_path, monkeypatch):
+    """Both pass the existence check before either writes; the name is taken atomically (os.link),
+    so one export succeeds and the other is refused, and the files are the winner's."""
+    tables = {"A": np.linspace(-1, 1, 16).reshape(4, 4), "B": np.linspace(-1, 1, 36).reshape(6, 6)}
+    outcome = _race(tmp_path, monkeypatch, tables, overwrite=False)
+    winners = [label for label, error in outcome.items() if error is None]
+    assert len(winners) == 1, outcome
+    loser = ({"A", "B"} - set(winners)).pop()
+    assert isinstance(outcome[loser], stabnoise.InputError) and "exists" in str(outcome[loser])
+    shape = json.loads((tmp_path / "n.raw.json").read_text())["shape"]
+    assert shape == list(tables[winners[0]].shape) and (tmp_path / "n.raw").stat().st_size == 4 * np.prod(shape)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["n.raw", "n.raw.json"]
+
+
+def test_two_writers_with_overwrite_never_mix_their_files(tmp_path, monkeypatch):
+    """The renames are timed so that, unserialized, the table of A would end up beside the sidecar of
+    B: A renames its table last (B goes first), then B its sidecar last. The folder lock makes each
+    group's renames one step, so the table and the sidecar come from the same export."""
+    rename, ready = os.replace, threading.Barrier(2)
+
+    def staggered(source, target):
+        first = str(target).endswith(".raw")
+        me = threading.current_thread().name
+        if (me == "A") == first:
+            time.sleep(0.2)  # A's table and B's sidecar come second
+        rename(source, target)
+        if first:
+            with contextlib.suppress(threading.BrokenBarrierError):
+                ready.wait(timeout=0.5)  # both tables renamed before either sidecar (unless serialized)
+
+    monkeypatch.setattr(os, "replace", staggered)
+    tables = {"A": np.linspace(-1, 1, 16).reshape(4, 4), "B": np.linspace(-1, 1, 36).reshape(6, 6)}
+    outcome = _race(tmp_path, monkeypatch, tables, overwrite=True)
+    assert outcome == {"A": None, "B": None}
+    shape = json.loads((tmp_path / "n.raw.json").read_text())["shape"]
+    assert (tmp_path / "n.raw").stat().st_size == 4 * np.prod(shape), "table of one export, sidecar of the other"
+
+
+# --- packaging ----------------------------------------------------------------------------------------
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def test_every_template_file_is_package_data():
+    """The exports read their templates and the web page from the installed package: every file under
+    io/templates must match a package-data pattern of pyproject.toml, or a wheel would lack it.
+    (The sdist and wheel themselves are listed by `python -m build`; see the README.)"""
+    tomllib = pytest.importorskip("tomllib", reason="tomllib is in the standard library from Python 3.11")
+    patterns = tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"]["setuptools"]["package-data"]["stabnoise"]
+    package = ROOT / "src" / "stabnoise"
+    files = [p.relative_to(package).as_posix() for p in (package / "io" / "templates").rglob("*") if p.is_file()]
+    assert {"io/templates/noise.h", "io/templates/noise.glsl", "io/templates/web/index.html"} <= set(files)
+    missing = [f for f in files if not any(fnmatch.fnmatch(f, pattern) for pattern in patterns)]
+    assert missing == []

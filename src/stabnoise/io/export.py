@@ -409,13 +409,14 @@ def _c_float(value) -> str:
 def _comment_text(value) -> str:
     """`value` as text that can neither end nor break a C or GLSL comment.
 
-    Printable ASCII without ``*/`` or a backslash stays as it is; anything else (a newline, ``*/``,
-    non-ASCII) is written as a JSON string with ``/`` escaped, which any JSON parser reads back.
+    Printable ASCII without ``*/``, ``/*`` or a backslash stays as it is; anything else (a newline,
+    ``*/``, non-ASCII) is written as a JSON string with ``/`` escaped as ``\\u002f``, which any JSON
+    parser reads back.
     """
     text = str(value)
-    if text.isascii() and text.isprintable() and "*/" not in text and "\\" not in text:
+    if text.isascii() and text.isprintable() and not any(s in text for s in ("*/", "/*", "\\")):
         return text
-    return json.dumps(text).replace("/", "\\/")
+    return json.dumps(text).replace("/", "\\u002f")
 
 
 def _common_fields(table, bounds, name: str, metadata) -> dict:

@@ -24,6 +24,7 @@ import contextlib
 import os
 import signal
 import tempfile
+import threading
 from pathlib import Path
 
 from .._validation import InputError
@@ -194,15 +195,25 @@ def _lock(path: Path) -> int | None:
 
 @contextlib.contextmanager
 def _signals_held():
-    """Hold back SIGINT and SIGTERM for the duration (they are delivered when it ends), where possible."""
-    if not hasattr(signal, "pthread_sigmask"):
+    """Hold back SIGINT and SIGTERM until the block ends, then deliver them.
+
+    The handlers are swapped for a recorder rather than the signals blocked: Python runs its handlers
+    in the main thread even when another thread (a BLAS worker, say) receives the signal. Elsewhere
+    than in the main thread nothing is needed, since no handler interrupts it.
+    """
+    if threading.current_thread() is not threading.main_thread():
         yield
         return
-    previous = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT, signal.SIGTERM})
+    pending = []
+    held = [s for s in (signal.SIGINT, signal.SIGTERM) if signal.getsignal(s) is not None]
+    previous = {s: signal.signal(s, lambda number, frame: pending.append(number)) for s in held}
     try:
         yield
     finally:
-        signal.pthread_sigmask(signal.SIG_SETMASK, previous)
+        for number, handler in previous.items():
+            signal.signal(number, handler)
+        for number in pending:
+            signal.raise_signal(number)
 
 
 def _exists(path: Path, more: int = 0) -> InputError:

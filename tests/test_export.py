@@ -19,13 +19,15 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from cli_helpers import run
 from PIL import Image
 
 import stabnoise
+import stabnoise.defaults
+import stabnoise.io.export
 from stabnoise import TableNoise
 from stabnoise.cli.main import main
 from stabnoise.io.export import (
-    EXPORT_FORMATS,
     FORMAT_SUFFIXES,
     PNG_MAX,
     atlas_layout,
@@ -37,11 +39,6 @@ from stabnoise.io.export import (
 )
 from stabnoise.io.files import atomic_write_group
 from stabnoise.io.tables import save_table
-import stabnoise.defaults
-import stabnoise.io.export
-
-from cli_helpers import run
-
 
 SHAPES = [(16,), (8, 6), (4, 6, 8)]
 GCC = shutil.which("gcc")
@@ -196,7 +193,7 @@ def compile_c(folder, driver: str):
     program = folder / "driver"
     done = subprocess.run(
         [GCC, "-std=c99", "-O2", "-Wall", "-Wextra", "-Werror", "-pedantic", str(folder / "driver.c"),
-         "-o", str(program), "-lm"], capture_output=True, text=True,
+         "-o", str(program), "-lm"], capture_output=True, text=True, check=False,
     )
     assert done.returncode == 0, done.stderr
     return program
@@ -261,7 +258,7 @@ def check_glsl(folder, source: str, dim: int, version: str, name: str = "stabnoi
         f"#version {version}\n{source}\nout vec4 color;\n"
         f"void main() {{ color = vec4({name}({point}), {name}_fbm({point}), {name}_fbm({point}, 3, 2.0, 0.5), 1.0); }}\n"
     )
-    done = subprocess.run([GLSLANG, str(shader)], capture_output=True, text=True)
+    done = subprocess.run([GLSLANG, str(shader)], capture_output=True, text=True, check=False)
     assert done.returncode == 0, done.stdout + done.stderr
 
 
@@ -368,7 +365,7 @@ def test_seed_text_cannot_break_the_code_comments(tmp_path, rng, seed):
     export_table(table, tmp_path / "table.h", metadata={"seed": seed})
     shader, _, _ = export_table(table, tmp_path / "t.glsl", metadata={"seed": seed})
     header = (tmp_path / "table.h").read_text()
-    written = re.search(r"seed: (.*)\.$", header, re.M).group(1)
+    written = re.search(r"seed: (.*)\.$", header, re.MULTILINE).group(1)
     assert json.loads(written) == seed
     if GCC is not None:
         compile_c(tmp_path, '#include "table.h"\nint main(void) { return stabnoise(0.5, 0.5) > 2.0; }\n')
@@ -596,12 +593,11 @@ def test_web_export_into_a_file_is_refused(tmp_path, table_file, capsys):
 
 def test_an_interrupted_group_leaves_none_of_its_files(tmp_path):
     paths = [tmp_path / f"slice_{k}.png" for k in range(8)]
-    with pytest.raises(KeyboardInterrupt):
-        with atomic_write_group(paths) as temporaries:
-            for k, temporary in enumerate(temporaries):
-                if k == 4:
-                    raise KeyboardInterrupt
-                temporary.write_bytes(b"slice")
+    with pytest.raises(KeyboardInterrupt), atomic_write_group(paths) as temporaries:
+        for k, temporary in enumerate(temporaries):
+            if k == 4:
+                raise KeyboardInterrupt
+            temporary.write_bytes(b"slice")
     assert list(tmp_path.iterdir()) == []
 
 
@@ -617,10 +613,9 @@ def test_sigint_while_a_group_gets_its_names_comes_after_the_whole_group(tmp_pat
 
     monkeypatch.setattr(os, "replace", interrupted)
     paths = [tmp_path / f"{k}.out" for k in range(3)]
-    with pytest.raises(KeyboardInterrupt):
-        with atomic_write_group(paths, overwrite=True) as temporaries:
-            for temporary in temporaries:
-                temporary.write_bytes(b"data")
+    with pytest.raises(KeyboardInterrupt), atomic_write_group(paths, overwrite=True) as temporaries:
+        for temporary in temporaries:
+            temporary.write_bytes(b"data")
     assert sorted(p.name for p in tmp_path.iterdir()) == ["0.out", "1.out", "2.out"]
 
 

@@ -15,4 +15,4 @@ def test_readme_python_example_runs(tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)  # the example writes fig4.png and noise.* into the working folder
     for block in blocks:
         exec(compile(block, str(README), "exec"), {})
-    assert {"fig4.png", "noise.glsl", "noise.json", "noise.raw"} <= {p.name for p in tmp_path.iterdir()}
+    assert {"fig4.png", "noise.glsl", "noise.glsl.json", "noise.glsl.raw"} <= {p.name for p in tmp_path.iterdir()}

@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import click
 
-from ..io.export import DEFAULT_EXPORT_NAME, EXPORT_FORMATS, export_table
 from ..defaults import open_table
+from ..io.export import DEFAULT_EXPORT_NAME, EXPORT_FORMATS, export_table
 from .options import bounds_option
 
 

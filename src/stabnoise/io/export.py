@@ -74,10 +74,23 @@ from pathlib import Path
 
 import numpy as np
 
-from .._validation import InputError, as_table, check_bounds, check_choice, check_within_bounds, describe
+from .._validation import (
+    InputError,
+    as_table,
+    check_bounds,
+    check_choice,
+    check_within_bounds,
+    describe,
+)
 from .._version import __version__
 from ..measures import measure
-from ..noise.fractal import DEFAULT_GAIN, DEFAULT_LACUNARITY, DEFAULT_OCTAVES, MAX_OCTAVES, octave_offsets
+from ..noise.fractal import (
+    DEFAULT_GAIN,
+    DEFAULT_LACUNARITY,
+    DEFAULT_OCTAVES,
+    MAX_OCTAVES,
+    octave_offsets,
+)
 from ._identifiers import reserved_reason
 from .files import atomic_write_group
 from .images import PNG_MAX, save_png16, to_uint16
@@ -335,7 +348,7 @@ def _check_name(name) -> str:
 _DIM_BRANCH = re.compile(r"#(if|elif) DIM == ([123])")
 _CONDITIONAL = re.compile(r"#\s*(if|ifdef|ifndef|elif|else|endif)\b")
 _PLACEHOLDER = re.compile(r"\w*\$\{\w+\}\w*")  # with the name parts around it (NAME_LO)
-_COMMENT = re.compile(r"/\*.*?\*/|//[^\n]*", re.S)
+_COMMENT = re.compile(r"/\*.*?\*/|//[^\n]*", re.DOTALL)
 
 
 def _template(file_name: str) -> str:
@@ -754,8 +767,8 @@ def export_table(table, output, *, format: str | None = None, bounds=None, metad
         writers["shader"] = lambda p: _write_text(p, shader)
         writers["page"] = lambda p: _write_page_file(p, _WEB_PAGE[0])
         writers["script"] = lambda p: _write_page_file(p, _WEB_PAGE[1])
-    with _web_folder(output) if format == "web" else contextlib.nullcontext():
-        with atomic_write_group(list(paths.values()), overwrite=overwrite) as temporaries:
-            for role, temporary in zip(paths, temporaries):
-                writers[role](temporary)
+    folder = _web_folder(output) if format == "web" else contextlib.nullcontext()
+    with folder, atomic_write_group(list(paths.values()), overwrite=overwrite) as temporaries:
+        for role, temporary in zip(paths, temporaries):
+            writers[role](temporary)
     return list(paths.values())

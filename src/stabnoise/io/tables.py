@@ -44,6 +44,8 @@ class LoadedTable:
         inherits.
     band_limit : str or None
         The band limit it was made for (metadata ``band_limit``).
+    stored_dtype : numpy.dtype or None
+        The dtype the file holds the table in (``table`` itself is float32 or float64).
     """
 
     table: np.ndarray
@@ -52,6 +54,7 @@ class LoadedTable:
     path: Path
     periodic: bool | None = None
     band_limit: str | None = None
+    stored_dtype: np.dtype | None = None
 
 
 def _json_default(value):
@@ -126,6 +129,7 @@ def load_table(path) -> LoadedTable:
         path=path,
         periodic=_declared(metadata, "periodic", check_periodic, where),
         band_limit=_declared(metadata, "band_limit", check_band_limit, where),
+        stored_dtype=array.dtype,
     )
 
 

@@ -91,15 +91,19 @@ def bspline_weights(coords, order: int = 2, *, derivative: bool = False):
     return cell.astype(np.int64) - 1, weights
 
 
-def _bspline_sum(points, table, order, derivative_axis=None):
-    """Σ over the (order+1)^d neighbours of Π_k w_k · table, the plain-numpy reference."""
+def _bspline_sum(points, table, order, derivative_axis=None, dtype=np.float64):
+    """Σ over the (order+1)^d neighbours of Π_k w_k · table, the plain-numpy reference.
+
+    The weights are computed in float64 and the products and sums in `dtype` (float32 points).
+    """
     points = np.asarray(points, dtype=np.float64)
+    table = table.astype(dtype, copy=False)
     dim = table.ndim
     taps = []
     for k in range(dim):
         base, weights = bspline_weights(points[:, k], order, derivative=(k == derivative_axis))
-        taps.append((base, weights))
-    total = np.zeros(points.shape[0])
+        taps.append((base, weights.astype(dtype, copy=False)))
+    total = np.zeros(points.shape[0], dtype=dtype)
     for combination in np.ndindex(*(order + 1,) * dim):
         index = tuple((taps[k][0] + j) % table.shape[k] for k, j in enumerate(combination))
         weight = np.prod([taps[k][1][:, j] for k, j in enumerate(combination)], axis=0)
@@ -186,7 +190,7 @@ class TableNoise(Noise):
     A constant table is reproduced exactly. The noise is :math:`C^{order-1}`: values and first
     derivatives are continuous across cell boundaries for both orders.
 
-    Scattered points use a compiled kernel (numba) when available, the numpy reference
+    Scattered points use a compiled kernel (C) when available, the numpy reference
     :func:`bspline_value` otherwise. The arithmetic is in the points' dtype, as on grids: float32
     points are computed in float32 (on a float32 copy of the table) after the lattice index is split
     off in float64. :meth:`grid` is separable: per axis a list of
@@ -267,13 +271,12 @@ class TableNoise(Noise):
 
     def _evaluate(self, flat):
         lo, hi = self._range
-        if not _kernels.AVAILABLE:
-            return np.clip(bspline_value(flat, self._table, order=self._order), lo, hi)
-        out = np.empty(flat.shape[0], dtype=flat.dtype)
-        # Arithmetic in the output dtype, as on grids: float32 points read a float32 copy of the table,
+        # Arithmetic in the points' dtype, as on grids: float32 points read a float32 copy of the table,
         # half the bytes of a float64 one (scattered 3D points wait on memory, not on arithmetic).
-        padded = self._padded(flat.dtype)
-        _kernels.bspline_points(flat, padded, self._order, lo, hi, out)
+        if not _kernels.AVAILABLE:
+            return np.clip(_bspline_sum(flat, self._table, self._order, dtype=flat.dtype), lo, hi)
+        out = np.empty(flat.shape[0], dtype=flat.dtype)
+        _kernels.bspline_points(flat, self._padded(flat.dtype), self._order, lo, hi, out)
         return out
 
     def _gradient(self, flat):

@@ -1,6 +1,13 @@
 """B-spline table noise, value noise and wavelet noise: mathematics, interface and bad input."""
 
+import io
 import itertools
+import os
+import shutil
+import stat
+import subprocess
+import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -80,18 +87,49 @@ def test_spline_autocorrelation_constants_by_quadrature(order):
         assert value == pytest.approx(lags[half + k], abs=1e-9)
 
 
+# ------------------------------------------------------------------- compiled kernels and numpy reference
+@pytest.fixture(params=["compiled", "numpy"])
+def path(request, monkeypatch):
+    """Run a test on both of TableNoise's paths: the compiled kernels and the numpy reference."""
+    compiled = request.param == "compiled"
+    if compiled and not _kernels.BUILT:
+        pytest.skip("the C extension is not built: only the numpy path exists")
+    monkeypatch.setattr(_kernels, "AVAILABLE", compiled)
+    return request.param
+
+
+def _both_paths(monkeypatch, function):
+    """function() on the compiled kernels, then on the numpy reference."""
+    if not _kernels.BUILT:
+        pytest.skip("the C extension is not built: only the numpy path exists")
+    results = []
+    for compiled in (True, False):
+        monkeypatch.setattr(_kernels, "AVAILABLE", compiled)
+        results.append(function())
+    return results
+
+
+def test_extension_is_built():
+    """A build without the extension still works on the numpy path, so say loudly when it happened."""
+    if os.environ.get("STABNOISE_PURE_NUMPY", "").strip() not in ("", "0"):
+        pytest.skip("STABNOISE_PURE_NUMPY is set: the numpy path is what is tested")
+    assert _kernels.BUILT, "stabnoise.noise._ckernels was not built (no C compiler at install?)"
+    assert _kernels.AVAILABLE
+
+
 @pytest.mark.parametrize("order", ORDERS)
 @pytest.mark.parametrize("shape", SHAPES)
-def test_compiled_points_match_numpy_reference(shape, order, rng):
+@pytest.mark.parametrize("spread", [40.0, MAX_COORDINATE])
+def test_points_match_numpy_reference(shape, order, spread, path, rng):
     table = _table(rng, shape)
-    points = _points(rng, 3000, len(shape))
+    points = _points(rng, 3000, len(shape), spread)
     noise = stabnoise.TableNoise(table, order=order)
     np.testing.assert_allclose(noise(points), bspline_value(points, table, order=order), rtol=RTOL64, atol=1e-14)
 
 
 @pytest.mark.parametrize("order", ORDERS)
 @pytest.mark.parametrize("shape", SHAPES + [(32, 32, 32)])
-def test_compiled_float32_points_match_numpy_reference(shape, order, rng):
+def test_float32_points_match_numpy_reference(shape, order, path, rng):
     """float32 table and points are computed in float32; they agree with the float64 reference."""
     table = _table(rng, shape, np.float32)
     points = _points(rng, 5000, len(shape)).astype(np.float32)
@@ -102,38 +140,175 @@ def test_compiled_float32_points_match_numpy_reference(shape, order, rng):
 
 
 @pytest.mark.parametrize("order", ORDERS)
-def test_numpy_path_equals_compiled_path(order, rng, monkeypatch):
-    """Without numba the reference kernels run; points and (partial-period) grids agree with numba's."""
-    noise = stabnoise.TableNoise(_table(rng, (12, 10, 8)), order=order)
-    points = _points(rng, 500, 3)
-    compiled = noise(points), noise.grid((15, 7, 9), scale=0.4, offset=(-3.0, 2.5, 11.0))
-    monkeypatch.setattr(_kernels, "AVAILABLE", False)
-    reference = noise(points), noise.grid((15, 7, 9), scale=0.4, offset=(-3.0, 2.5, 11.0))
+@pytest.mark.parametrize("shape", SHAPES)
+@pytest.mark.parametrize("dtype", [np.float32, np.float64])
+@pytest.mark.parametrize("spread", [40.0, MAX_COORDINATE])
+def test_compiled_path_equals_numpy_path(shape, order, dtype, spread, rng, monkeypatch):
+    """TableNoise's two paths agree at points (near the origin and at the largest coordinates) and on
+    grids of a whole period and of part of one; float32 in float32 on both, so to a few float32 ulps."""
+    noise = stabnoise.TableNoise(_table(rng, shape), order=order)
+    points = _points(rng, 2000, len(shape), spread).astype(dtype)
+    offset = rng.uniform(-spread, spread, len(shape))
+    compiled, reference = _both_paths(
+        monkeypatch,
+        lambda: (
+            noise(points),
+            noise.grid(tuple(n + 5 for n in shape), dtype=dtype),
+            noise.grid((15, 7, 9)[: len(shape)], scale=0.4, offset=offset, dtype=dtype),
+        ),
+    )
     for fast, slow in zip(compiled, reference):
-        np.testing.assert_allclose(fast, slow, rtol=RTOL64, atol=1e-14)
-
-
-def test_same_bytes_for_any_thread_count(rng):
-    """Each output depends on its own point only: one and two threads give identical bytes."""
-    if not _kernels.AVAILABLE:
-        pytest.skip("numba is not installed: only the numpy path exists")
-    import numba
-
-    noise = stabnoise.TableNoise(_table(rng, (16, 16, 16), np.float32))
-    points = _points(rng, 100_000, 3).astype(np.float32)
-    before = numba.get_num_threads()
-    try:
-        results = []
-        for threads in (1, min(2, numba.config.NUMBA_NUM_THREADS)):
-            numba.set_num_threads(threads)
-            results.append((noise(points).tobytes(), noise.grid((40, 30, 20)).tobytes()))
-    finally:
-        numba.set_num_threads(before)
-    assert results[0] == results[1]
+        assert fast.dtype == slow.dtype == dtype
+        if dtype == np.float64:
+            np.testing.assert_allclose(fast, slow, rtol=RTOL64, atol=1e-14)
+        else:
+            np.testing.assert_allclose(fast, slow, rtol=0, atol=ATOL32)
 
 
 @pytest.mark.parametrize("order", ORDERS)
-def test_grid_of_part_of_a_period_equals_points(order, rng):
+@pytest.mark.parametrize("after", [5, 1])  # 1: the last axis, a case of its own in the kernel
+@pytest.mark.parametrize("dtype", [np.float32, np.float64])
+def test_compiled_contraction_matches_numpy_reference(order, after, dtype, rng):
+    if not _kernels.BUILT:
+        pytest.skip("the C extension is not built: only the numpy path exists")
+    inp = rng.standard_normal((3, 11, after)).astype(dtype)
+    _, index, weight = _grid_operator(np.sort(rng.uniform(-20, 20, 17)), order, 11, dtype)
+    out = np.empty((3, 17, after), dtype)
+    _kernels.contract_axis(inp, index, weight, out)
+    atol = 1e-14 if dtype == np.float64 else 4 * ATOL32
+    np.testing.assert_allclose(out, contract_axis_reference(inp, index, weight), rtol=0, atol=atol)
+    _kernels.contract_axis(inp, index, weight, out, -0.5, 0.25)
+    np.testing.assert_array_equal(out, np.clip(out, -0.5, 0.25))
+    assert out.min() == np.float32(-0.5) and out.max() == np.float32(0.25)
+
+
+@pytest.mark.parametrize(
+    ("call", "error", "match"),
+    [
+        (lambda t, p, o: _ckernels().points(p, t, 4, -1, 1, o, 0, 10), ValueError, "order must be 2 or 3"),
+        (lambda t, p, o: _ckernels().points(p.astype(np.float32), t, 2, -1, 1, o, 0, 10), TypeError, "points"),
+        (lambda t, p, o: _ckernels().points(p[:, :1].copy(), t, 2, -1, 1, o, 0, 10), ValueError, "disagree"),
+        (lambda t, p, o: _ckernels().points(p[::2], t, 2, -1, 1, o, 0, 5), ValueError, "not C-contiguous"),
+        (lambda t, p, o: _ckernels().points(p, t[:2], 2, -1, 1, o, 0, 10), ValueError, "more than 2 needed"),
+        (lambda t, p, o: _ckernels().points(p, t, 2, -1, 1, o, 5, 11), ValueError, "outside"),
+        (lambda t, p, o: _ckernels().points(p, t, 2, -1, 1, o.view(np.int64), 0, 10), TypeError, "out"),
+        (lambda t, p, o: _ckernels().points(p, t, 2, -1, 1, np.empty(10).tobytes(), 0, 10), BufferError, "not writable"),
+        (lambda t, p, o: _ckernels().contract(t[None], np.array([[0, 1, 9]]), np.ones((1, 3)), -1, 1,
+                                              np.empty((1, 1, 8)), 0, 1), ValueError, "index 9 outside"),
+        (lambda t, p, o: _ckernels().contract(t[None], np.array([[0, 1, 2]], np.int32), np.ones((1, 3)), -1, 1,
+                                              np.empty((1, 1, 8)), 0, 1), TypeError, "int64"),
+        (lambda t, p, o: _ckernels().contract(t[None], np.array([[0, 1]]), np.ones((1, 2)), -1, 1,
+                                              np.empty((1, 1, 8)), 0, 1), ValueError, "shapes disagree"),
+    ],
+)
+def test_extension_refuses_bad_arrays(call, error, match):
+    """The extension checks what it reads: wrong arrays raise instead of reading outside memory."""
+    table = np.zeros((6, 8))
+    with pytest.raises(error, match=match):
+        call(table, np.zeros((10, 2)), np.empty(10))
+
+
+def _ckernels():
+    if not _kernels.BUILT:
+        pytest.skip("the C extension is not built")
+    return _kernels._ckernels
+
+
+def test_same_bytes_for_any_thread_count(rng, monkeypatch):
+    """Each output depends on its own inputs only: any thread count (and split) gives identical bytes."""
+    if not _kernels.BUILT:
+        pytest.skip("the C extension is not built: only the numpy path exists")
+    monkeypatch.setattr(_kernels, "GRAIN", 777)  # many parts, boundaries inside the kernel's blocks
+    tables = [_table(rng, (16, 16, 16), np.float32), _table(rng, (24, 20))]
+    results = []
+    for threads in ("1", "2", "3", "7"):
+        monkeypatch.setenv("STABNOISE_NUM_THREADS", threads)
+        assert _kernels.num_threads() == int(threads)
+        outputs = []
+        for table in tables:
+            noise = stabnoise.TableNoise(table, order=3)
+            points = _points(np.random.default_rng(1), 20_000, table.ndim).astype(table.dtype)
+            outputs += [noise(points).tobytes(), noise.grid((40, 30, 20)[: table.ndim], scale=0.3).tobytes()]
+        results.append(outputs)
+    assert all(result == results[0] for result in results[1:])
+
+
+@pytest.mark.parametrize("value", ["0", "-1", "two", "1.5", "1e3"])
+def test_bad_thread_count_raises(value, monkeypatch, rng):
+    monkeypatch.setenv("STABNOISE_NUM_THREADS", value)
+    with pytest.raises(stabnoise.InputError, match=rf"^STABNOISE_NUM_THREADS must be a positive integer; got '{value}'$"):
+        _kernels.num_threads()
+
+
+_FIRST_CALLS = """
+import sys, time
+start = time.perf_counter()
+import numpy as np
+import stabnoise
+from stabnoise.noise import _kernels
+imported = time.perf_counter()
+points = np.random.default_rng(0).uniform(0, 64, (1000, 3))
+noise2, noise3 = stabnoise.TableNoise.default(2), stabnoise.TableNoise.default(3)
+values = [noise2(points[:, :2]), noise2(points[:, :2].astype(np.float32)), noise2.grid((64, 64)), noise3(points),
+          stabnoise.ValueNoise((16, 16), rng=0)(points[:, :2]), stabnoise.WaveletNoise((16, 16), rng=0)(points[:, :2]),
+          stabnoise.FractalNoise(noise2, octaves=3)(points[:, :2])]
+stabnoise.PerlinNoise()(points)  # timed only: its randomness is not the point here
+done = time.perf_counter()
+print(stabnoise.__file__, _kernels.AVAILABLE, imported - start, done - imported)
+np.save(sys.stdout.buffer, np.concatenate([v.ravel().astype(np.float64) for v in values]))
+"""
+
+
+def _first_calls(package_root, **env):
+    """Run _FIRST_CALLS in a fresh interpreter on the package under `package_root`."""
+    environment = {k: v for k, v in os.environ.items() if k not in ("HOME", "STABNOISE_PURE_NUMPY")}
+    environment.update(PYTHONPATH=str(package_root), PYTHONDONTWRITEBYTECODE="1", **env)
+    done = subprocess.run([sys.executable, "-c", _FIRST_CALLS], capture_output=True, env=environment, timeout=120)
+    assert done.returncode == 0, done.stderr.decode()
+    header, _, data = done.stdout.partition(b"\n")
+    where, available, imported, first = header.decode().split()
+    return Path(where), available == "True", float(imported), float(first), np.load(io.BytesIO(data))
+
+
+def _snapshot(root):
+    return sorted((str(p), p.stat().st_mtime_ns) for p in root.rglob("*"))
+
+
+def test_read_only_install_without_home_imports_and_evaluates(tmp_path):
+    """A read-only copy of the package (with its built extension) and no HOME: import, then the first
+    evaluation of every noise kind, fast (a loose bound: compiling at the first call took 14-30 s); the
+    same values as here, and nothing written into the package."""
+    package = Path(stabnoise.__file__).parent
+    copy = tmp_path / "site"
+    shutil.copytree(package, copy / "stabnoise", ignore=shutil.ignore_patterns("__pycache__"))
+    for path in [copy, *copy.rglob("*")]:
+        path.chmod(path.stat().st_mode & ~(stat.S_IWUSR | stat.S_IWGRP | stat.S_IWOTH))
+    before = _snapshot(copy)
+    try:
+        where, available, imported, first, values = _first_calls(copy)
+        assert _snapshot(copy) == before
+    finally:
+        for path in [copy, *copy.rglob("*")]:
+            path.chmod(path.stat().st_mode | stat.S_IWUSR)
+    assert where.is_relative_to(copy)
+    assert available == _kernels.BUILT
+    assert first < 5.0, f"first evaluations took {first:.1f} s"
+    _, _, _, _, here = _first_calls(package.parent)
+    np.testing.assert_array_equal(values, here)
+
+
+def test_pure_numpy_variable_selects_the_reference(tmp_path):
+    """STABNOISE_PURE_NUMPY=1 makes TableNoise run on the numpy reference; both paths agree."""
+    package_root = Path(stabnoise.__file__).parent.parent
+    _, available, _, _, reference = _first_calls(package_root, STABNOISE_PURE_NUMPY="1")
+    assert not available
+    _, available, _, _, compiled = _first_calls(package_root)
+    assert available == _kernels.BUILT
+    np.testing.assert_allclose(reference, compiled, rtol=0, atol=ATOL32)
+
+
+@pytest.mark.parametrize("order", ORDERS)
+def test_grid_of_part_of_a_period_equals_points(order, path, rng):
     """A grid covering a block of the table (cut out first), also across the wrap, equals the points."""
     noise = stabnoise.TableNoise(_table(rng, (32, 24, 16)), order=order)
     for offset in ([3.3, -5.1, 14.2], [-0.5, 0.5, 0.0]):
@@ -144,20 +319,8 @@ def test_grid_of_part_of_a_period_equals_points(order, rng):
 
 
 @pytest.mark.parametrize("order", ORDERS)
-@pytest.mark.parametrize("after", [5, 1])  # 1: the last axis, which has its own loop
-def test_compiled_contraction_matches_numpy_reference(order, after, rng):
-    if not _kernels.AVAILABLE:
-        pytest.skip("numba is not installed: only the numpy path exists")
-    inp = rng.standard_normal((3, 11, after))
-    _, index, weight = _grid_operator(np.sort(rng.uniform(-20, 20, 17)), order, 11, np.float64)
-    out = np.empty((3, 17, after))
-    _kernels.contract_axis(inp, index, weight, out)
-    np.testing.assert_allclose(out, contract_axis_reference(inp, index, weight), rtol=RTOL64, atol=1e-14)
-
-
-@pytest.mark.parametrize("order", ORDERS)
 @pytest.mark.parametrize("shape", SHAPES)
-def test_grid_equals_points(shape, order, rng):
+def test_grid_equals_points(shape, order, path, rng):
     noise = stabnoise.TableNoise(_table(rng, shape), order=order)
     grid_shape = tuple(n + 3 for n in shape)
     scale = rng.uniform(0.2, 1.5, len(shape))
@@ -200,7 +363,7 @@ def test_continuity_across_cell_boundaries(order, rng):
 
 
 @pytest.mark.parametrize("order", ORDERS)
-def test_constant_table_is_reproduced_exactly(order, rng):
+def test_constant_table_is_reproduced_exactly(order, path, rng):
     noise = stabnoise.TableNoise(np.full((6, 8), 0.375), order=order)
     assert np.all(noise(_points(rng, 1000, 2)) == 0.375)
     assert np.all(noise.grid((20, 30)) == 0.375)
@@ -208,7 +371,7 @@ def test_constant_table_is_reproduced_exactly(order, rng):
 
 
 @pytest.mark.parametrize("order", ORDERS)
-def test_output_never_leaves_table_bounds(order, rng):
+def test_output_never_leaves_table_bounds(order, path, rng):
     # A table pushed against its bounds: many values exactly at lo and hi.
     table = np.clip(rng.uniform(-1.5, 1.5, (16, 16)), -1, 1)
     noise = stabnoise.TableNoise(table, order=order, bounds=(-1, 1))
@@ -246,7 +409,7 @@ def test_dtype_kept_and_float32_agrees(dtype, rng):
     np.testing.assert_allclose(noise32.grid((64, 64)), noise64.grid((64, 64)), atol=ATOL32)
 
 
-def test_float32_points_on_a_float64_table_are_computed_in_float32(rng):
+def test_float32_points_on_a_float64_table_are_computed_in_float32(path, rng):
     """As on grids, the points' dtype sets the arithmetic: the same values as on a float32 copy."""
     table = _table(rng, (16, 16, 16))
     points = _points(rng, 3000, 3)
@@ -266,7 +429,7 @@ def test_shapes_are_kept(rng):
     assert noise.dim == 3 and noise.period == (8, 8, 8)
 
 
-def test_large_coordinates_keep_precision(rng):
+def test_large_coordinates_keep_precision(path, rng):
     """The lattice index is split off in float64: far from the origin the noise equals the noise near it."""
     table = _table(rng, (16, 16))
     noise = stabnoise.TableNoise(table)

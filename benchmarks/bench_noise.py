@@ -10,19 +10,20 @@ Goals: on grids at least the fastest peer, at scattered points at least pyfastno
 
 The peers are not project dependencies; a missing one is skipped and the table says so. To install them:
 ``pip install pyfastnoiselite wheel && pip install --no-build-isolation pyfastnoisesimd``.
+
+Our thread count is ``STABNOISE_NUM_THREADS``, set here per row (the kernels read it at every call).
 """
 
 from __future__ import annotations
+
+import os
+import sysconfig
 
 import numpy as np
 
 import stabnoise
 from _common import best_time, write_results
-
-try:
-    import numba
-except ImportError:  # the numpy fallback is then what is measured
-    numba = None
+from stabnoise.noise import _kernels
 
 np.product = getattr(np, "product", np.prod)  # pyfastnoisesimd 0.4.2 calls np.product, gone in numpy 2
 try:
@@ -91,8 +92,7 @@ def main():
     ]
     missing = []
     for threads in (1, 2):
-        if numba is not None:
-            numba.set_num_threads(threads)
+        os.environ["STABNOISE_NUM_THREADS"] = str(threads)
         rows = {
             "stabnoise TableNoise (B-spline)": {d: ours(d, rng) for d in (2, 3)},
             "stabnoise TableNoise.default()": {d: ours(d, rng, stabnoise.TableNoise.default(d)) for d in (2, 3)},
@@ -116,10 +116,11 @@ def main():
     lines.append("")
     if missing:
         lines.append(f"Skipped (not installed): {', '.join(missing)}.")
-    kernels = "none (numpy fallback)"
-    if numba is not None:
-        kernels = f"numba {numba.__version__}, threading layer {numba.threading_layer()}"
-    lines.append(f"Compiled kernels: {kernels}; threads set with numba.set_num_threads (ours) and numWorkers "
+    kernels = "none (the numpy reference)"
+    if _kernels.AVAILABLE:
+        compiler = sysconfig.get_config_var("CC") or "the platform's C compiler"
+        kernels = f"the C extension ({compiler.split()[0]}, flags of setup.py)"
+    lines.append(f"Compiled kernels: {kernels}; threads set with STABNOISE_NUM_THREADS (ours) and numWorkers "
                  f"(pyfastnoisesimd); pyfastnoiselite grid = its scattered call on the grid's points (it has no "
                  f"grid call). Timings depend on other load on the machine: the two-thread rows need both cores idle.")
     write_results("noise", "Noise evaluation speed (million points per second)", lines)

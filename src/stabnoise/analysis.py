@@ -27,7 +27,6 @@ import time
 import warnings
 
 import numpy as np
-import scipy.special
 
 from . import spectrum as _spectrum
 from ._validation import InputError, as_table, describe
@@ -172,6 +171,8 @@ class TableAnalysis:
     @property
     def expected_white_marks(self) -> float:
         """Marks expected for white noise by chance: the Gaussian tail beyond `sigmas` at every lag."""
+        import scipy.special  # a tenth of a second to import: only this tail needs it
+
         lags = int(np.count_nonzero(self.level > 0))
         return float(lags * scipy.special.erfc(self.sigmas / np.sqrt(2.0)))  # two-sided normal tail
 

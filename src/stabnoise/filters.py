@@ -23,7 +23,6 @@ from __future__ import annotations
 import functools
 
 import numpy as np
-import scipy.fft
 
 from ._validation import InputError
 
@@ -63,6 +62,7 @@ def _check_axis_length(x: np.ndarray, axis: int) -> int:
 @functools.lru_cache(maxsize=32)
 def _analysis_spectrum(n: int) -> np.ndarray:
     """rfft of the analysis taps wrapped onto a periodic axis of length n (taps fold when n < 32)."""
+    import scipy.fft  # on first use: most of the package's import time
     kernel = np.zeros(n)
     offsets = np.arange(ANALYSIS_COEFFS.size) - _ANALYSIS_RADIUS
     np.add.at(kernel, offsets % n, ANALYSIS_COEFFS)
@@ -95,6 +95,7 @@ def downsample(x, axis: int = -1) -> np.ndarray:
     ndarray
         Array of the same dtype with ``shape[axis]`` halved.
     """
+    import scipy.fft  # on first use: most of the package's import time
     x = np.asarray(x)
     n = _check_axis_length(x, axis)
     axis = axis % x.ndim
@@ -110,6 +111,7 @@ def downsample(x, axis: int = -1) -> np.ndarray:
 
 def downsample_adjoint(y, axis: int = -1) -> np.ndarray:
     """Transpose of :func:`downsample`: doubles the length of `axis`."""
+    import scipy.fft  # on first use: most of the package's import time
     y = np.asarray(y)
     axis = axis % y.ndim
     n = 2 * y.shape[axis]

@@ -28,8 +28,6 @@ from __future__ import annotations
 import dataclasses
 
 import numpy as np
-import scipy.fft
-import scipy.special
 
 from . import filters
 from ._validation import InputError, as_table, check_bounds, check_within_bounds
@@ -220,6 +218,8 @@ def chi_squared(table, *, bounds=None, buckets=None) -> tuple[float, float]:
     counts = np.bincount(np.minimum(u.astype(np.int64), k - 1), minlength=k)
     expected = x.size / k
     d2 = float(np.sum((counts - expected) ** 2) / expected)
+    import scipy.special  # a tenth of a second to import: only the p-value needs it
+
     p_value = float(scipy.special.chdtrc(k - 1, d2)) if k > 1 else 1.0
     return d2, p_value
 
@@ -247,6 +247,7 @@ def lag_products(centred: np.ndarray, periodic: bool):
     The lag grid is the table's shape (periodic) or twice it per axis (zero-padded, with the offsets
     ``n`` set to 0). Returns ``(lags, spectrum)``; ``spectrum`` is the rfftn of `centred` on that grid.
     """
+    import scipy.fft  # on first use: most of the package's import time
     if not np.any(centred):
         raise InputError("table is constant; its autocorrelation is undefined (eq. 4 divides by its variance)")
     shape = _lag_shape(centred.shape, periodic)
@@ -323,6 +324,7 @@ def autocorrelation_vjp(centred, spectrum, weights, r, energy) -> np.ndarray:
     ``2 Re(U) Y``, and ``autoc = R / R_0`` adds ``-2 y sum_k u_k r_k / R_0``. The mean removal makes
     the result sum to zero.
     """
+    import scipy.fft  # on first use: most of the package's import time
     shape = r.shape
     axes = tuple(range(centred.ndim))
     u_spectrum = scipy.fft.rfftn(weights, s=shape, axes=axes, workers=-1)
@@ -339,6 +341,7 @@ def autocorrelation_jvp(centred, spectrum, direction, r, energy, periodic: bool)
     ``dR_k = sum_i (v_i y_{i+k} + y_i v_{i+k})`` has the spectrum ``2 Re(conj(Y) V)``; offset 0 and the
     padding offsets are set to 0 to match the terms of AC.
     """
+    import scipy.fft  # on first use: most of the package's import time
     shape = r.shape
     axes = tuple(range(centred.ndim))
     v = direction - direction.mean()

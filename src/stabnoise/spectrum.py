@@ -24,7 +24,6 @@ import dataclasses
 import warnings
 
 import numpy as np
-import scipy.fft
 
 from ._validation import InputError, check_choice, describe
 
@@ -137,6 +136,7 @@ def power_spectrum(fields, *, spacing: float = 1.0, window: str = "hann") -> Pow
     of variance σ² every bin has expectation σ² and, averaged over T tiles, a relative standard error of
     about ``1/sqrt(T)``.
     """
+    import scipy.fft  # on first use: most of the package's import time
     window = check_choice(window, WINDOWS, name="window")
     if not (isinstance(spacing, (int, float, np.floating)) and np.isfinite(spacing) and spacing > 0):
         raise InputError(f"spacing must be a positive number of units per sample; got {describe(spacing)}")

@@ -48,10 +48,6 @@ import functools
 import time
 
 import numpy as np
-import scipy.fft
-import scipy.optimize
-import scipy.sparse
-import scipy.sparse.linalg
 
 from . import filters, measures
 from ._validation import InputError, as_table, check_bounds, check_choice, check_within_bounds, describe
@@ -342,6 +338,7 @@ def _target_amplitude(lag_shape, band_limited: bool) -> np.ndarray:
 
 def _impose_spectrum(spectrum, target, lag_shape, shape):
     """The table with the target amplitude spectrum (over-relaxed) and the phases of `spectrum`."""
+    import scipy.fft  # on first use: most of the package's import time
     magnitude = np.abs(spectrum)
     target = target * np.sqrt(np.sum(magnitude**2) / np.sum(target**2))
     with np.errstate(divide="ignore", invalid="ignore"):
@@ -399,6 +396,7 @@ def _spectral(x0, objective: Objective, tracker: _Tracker) -> tuple[str, bool]:
 
 def _polish(x, objective: Objective, tracker: _Tracker) -> tuple[str, bool]:
     """L-BFGS-B on the weighted objective within the bounds, in stages of decreasing AC smoothing."""
+    import scipy.optimize  # most of a second to import: only the optimizers need it
     shape = x.shape
     message = "converged"
     for smoothing in POLISH_SMOOTHING:
@@ -450,6 +448,8 @@ def least_squares_problem(objective: Objective, shape):
     residuals : callable ``flat -> (K + L + N,) ndarray``
     jacobian : callable ``flat -> LinearOperator``
     """
+    import scipy.sparse  # imported only when a stabilization runs (start-up time)
+    import scipy.sparse.linalg
     size = int(np.prod(shape))
     periodic, bounds, k = objective.periodic, objective.bounds, objective.buckets
     roots = np.sqrt(objective.factors)
@@ -523,6 +523,8 @@ def least_squares_problem(objective: Objective, shape):
 
 def _paper(x0, objective: Objective, tracker: _Tracker) -> tuple[str, bool]:
     """scipy's trust-region reflective least squares (Coleman & Li) on the three terms as residuals."""
+    import scipy.optimize  # most of a second to import: only the optimizers need it
+    import scipy.sparse.linalg
     shape = x0.shape
     residuals, jacobian = least_squares_problem(objective, shape)
     started = []

@@ -196,7 +196,8 @@ class TableNoise(Noise):
     off in float64. :meth:`grid` is separable: per axis a list of
     ``order + 1`` cell indices and weights per sample, contracted one axis at a time (``order + 1``
     multiply-adds per output and axis instead of ``(order + 1)^d`` gathers), on the block of the table
-    the grid covers. Results do not depend on the thread count.
+    the grid covers. The compiled kernels run on ``STABNOISE_NUM_THREADS`` threads (default: every
+    available CPU); results do not depend on the thread count.
 
     Examples
     --------

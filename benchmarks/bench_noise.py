@@ -81,6 +81,7 @@ def rate(function, samples) -> str:
 
 def main():
     rng = np.random.default_rng(0)
+    load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")  # other work on the machine
     lines = [
         "Million points per second (best of 5 after a warm-up), float32. Ours: quadratic B-spline "
         f"of a {TABLE}^d float32 table, and of the shipped stabilized tables (`TableNoise.default`: 128x128 "
@@ -122,7 +123,8 @@ def main():
         kernels = f"the C extension ({compiler.split()[0]}, flags of setup.py)"
     lines.append(f"Compiled kernels: {kernels}; threads set with STABNOISE_NUM_THREADS (ours) and numWorkers "
                  f"(pyfastnoisesimd); pyfastnoiselite grid = its scattered call on the grid's points (it has no "
-                 f"grid call). Timings depend on other load on the machine: the two-thread rows need both cores idle.")
+                 f"grid call). Timings depend on other load on the machine (load average {load:.1f} at the start): the "
+                 f"two-thread rows need both cores idle.")
     write_results("noise", "Noise evaluation speed (million points per second)", lines)
 
 

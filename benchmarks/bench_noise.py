@@ -20,9 +20,9 @@ import os
 import sysconfig
 
 import numpy as np
+from _common import best_time, write_results
 
 import stabnoise
-from _common import best_time, write_results
 from stabnoise.noise import _kernels
 
 np.product = getattr(np, "product", np.prod)  # pyfastnoisesimd 0.4.2 calls np.product, gone in numpy 2

@@ -263,7 +263,7 @@ def _first_calls(package_root, **env):
     """Run _FIRST_CALLS in a fresh interpreter on the package under `package_root`."""
     environment = {k: v for k, v in os.environ.items() if k not in ("HOME", "STABNOISE_PURE_NUMPY")}
     environment.update(PYTHONPATH=str(package_root), PYTHONDONTWRITEBYTECODE="1", **env)
-    done = subprocess.run([sys.executable, "-c", _FIRST_CALLS], capture_output=True, env=environment, timeout=120)
+    done = subprocess.run([sys.executable, "-c", _FIRST_CALLS], capture_output=True, env=environment, timeout=120, check=False)
     assert done.returncode == 0, done.stderr.decode()
     header, _, data = done.stdout.partition(b"\n")
     where, available, imported, first = header.decode().split()
@@ -285,7 +285,7 @@ def test_read_only_install_without_home_imports_and_evaluates(tmp_path):
         path.chmod(path.stat().st_mode & ~(stat.S_IWUSR | stat.S_IWGRP | stat.S_IWOTH))
     before = _snapshot(copy)
     try:
-        where, available, imported, first, values = _first_calls(copy)
+        where, available, _, first, values = _first_calls(copy)
         assert _snapshot(copy) == before
     finally:
         for path in [copy, *copy.rglob("*")]:

@@ -28,6 +28,7 @@ STABNOISE_PURE_NUMPY
 from __future__ import annotations
 
 import functools
+import itertools
 import os
 import threading
 
@@ -78,7 +79,8 @@ def _executor(workers: int):
     global _pool
     with _pool_lock:
         if _pool is None or _pool[0] != os.getpid() or _pool[1] < workers:
-            from concurrent.futures import ThreadPoolExecutor  # only once threads are used
+            # Imported only once threads are used (it imports logging: start-up time).
+            from concurrent.futures import ThreadPoolExecutor
 
             _pool = (os.getpid(), workers, ThreadPoolExecutor(workers, thread_name_prefix="stabnoise"))
         return _pool[2]
@@ -92,7 +94,7 @@ def _run(kernel, args, total: int, grain: int) -> None:
         return
     edges = [total * i // parts for i in range(parts + 1)]
     pool = _executor(parts - 1)
-    futures = [pool.submit(kernel, *args, a, b) for a, b in zip(edges[1:-1], edges[2:])]
+    futures = [pool.submit(kernel, *args, a, b) for a, b in itertools.pairwise(edges[1:])]
     try:
         kernel(*args, edges[0], edges[1])  # the calling thread takes the first part
     finally:

@@ -20,6 +20,15 @@
 #define RESTRICT __restrict__
 #endif
 
+/* On x86-64 Linux the kernels are also compiled for AVX2 and chosen at load time (GCC and clang
+ * function clones): wheels stay portable, the grid contraction gets twice the vector width. No FMA,
+ * so that every CPU computes the same bytes. */
+#if defined(__x86_64__) && defined(__linux__) && (defined(__clang__) || (defined(__GNUC__) && __GNUC__ >= 6))
+#define CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define CLONES
+#endif
+
 /* Points per block of the scattered-point kernel (its offsets and fractions stay in the L1 cache). */
 #define BLOCK 512
 

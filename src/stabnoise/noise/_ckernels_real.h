@@ -93,7 +93,7 @@ KERNEL void NAME(points_range)(const REAL *RESTRICT points, const REAL *RESTRICT
     }
 }
 
-static void NAME(points)(const REAL *points, const REAL *table, const Py_ssize_t *period,
+CLONES static void NAME(points)(const REAL *points, const REAL *table, const Py_ssize_t *period,
                          const Py_ssize_t *stride, const int dim, const int order, const double lo,
                          const double hi, REAL *out, const Py_ssize_t start, const Py_ssize_t stop)
 {
@@ -136,7 +136,7 @@ KERNEL void NAME(contract_range)(const REAL *RESTRICT inp, const int64_t *RESTRI
     }
 }
 
-static void NAME(contract)(const REAL *inp, const int64_t *index, const REAL *weight, const int taps,
+CLONES static void NAME(contract)(const REAL *inp, const int64_t *index, const REAL *weight, const int taps,
                            const Py_ssize_t nin, const Py_ssize_t nout, const Py_ssize_t nq, const double lo,
                            const double hi, REAL *out, const Py_ssize_t start, const Py_ssize_t stop)
 {

@@ -23,7 +23,8 @@
 /* On x86-64 Linux the kernels are also compiled for AVX2 and chosen at load time (GCC and clang
  * function clones): wheels stay portable, the grid contraction gets twice the vector width. No FMA,
  * so that every CPU computes the same bytes. */
-#if defined(__x86_64__) && defined(__linux__) && (defined(__clang__) || (defined(__GNUC__) && __GNUC__ >= 6))
+#if defined(__x86_64__) && defined(__linux__) && defined(__GLIBC__) /* ifunc: glibc, not musl */ \
+    && ((defined(__clang__) && __clang_major__ >= 14) || (!defined(__clang__) && __GNUC__ >= 6))
 #define CLONES __attribute__((target_clones("avx2", "default")))
 #else
 #define CLONES

@@ -1,6 +1,5 @@
 """``stabnoise stabilize``: outputs with metadata, reproducible bytes, Ctrl-C, one-line errors."""
 
-import json
 import os
 import signal
 import subprocess

@@ -23,7 +23,6 @@ from __future__ import annotations
 import functools
 
 import numpy as np
-import scipy.fft
 
 from ._validation import InputError
 
@@ -72,6 +71,8 @@ def _wrapped_taps(n: int) -> np.ndarray:
 @functools.lru_cache(maxsize=32)
 def _analysis_spectrum(n: int) -> np.ndarray:
     """rfft of the wrapped analysis taps on a periodic axis of length n."""
+    import scipy.fft  # on first use: most of the package's import time
+
     spectrum = scipy.fft.rfft(_wrapped_taps(n))
     spectrum.setflags(write=False)
     return spectrum
@@ -117,6 +118,7 @@ def downsample(x, axis: int = -1) -> np.ndarray:
     ndarray
         Array of the same dtype with ``shape[axis]`` halved.
     """
+    import scipy.fft  # on first use: most of the package's import time
     x = np.asarray(x)
     n = _check_axis_length(x, axis)
     axis = axis % x.ndim
@@ -132,6 +134,7 @@ def downsample(x, axis: int = -1) -> np.ndarray:
 
 def downsample_adjoint(y, axis: int = -1) -> np.ndarray:
     """Transpose of :func:`downsample`: doubles the length of `axis`."""
+    import scipy.fft  # on first use: most of the package's import time
     y = np.asarray(y)
     axis = axis % y.ndim
     n = 2 * y.shape[axis]

@@ -6,9 +6,9 @@ Goal (foundation issue): all three with gradients on a 128³ table in well under
 from __future__ import annotations
 
 import numpy as np
+from _common import best_time, write_results
 
 import stabnoise
-from _common import best_time, write_results
 
 SHAPES = [(128,), (128, 128), (64, 64, 64), (128, 128, 128)]
 

@@ -24,10 +24,10 @@ import sys
 import time
 
 import numpy as np
-
-import stabnoise
 from _common import RESULTS, machine, write_results
 from threadpoolctl import threadpool_info
+
+import stabnoise
 
 #: The stabilizer's module (``stabnoise.stabilize`` is also the name of the function).
 STABILIZER = sys.modules["stabnoise.stabilize"]

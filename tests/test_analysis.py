@@ -7,10 +7,10 @@ import scipy.stats
 import stabnoise
 from stabnoise import spectrum
 from stabnoise.analysis import (
+    Reproducibility,
     analyze_fields,
     analyze_noise,
     analyze_table,
-    Reproducibility,
     sample_tiles,
     white_noise_level,
 )
@@ -28,7 +28,8 @@ def gaussian_field(rng, tiles, n, *, width=0.08, stretch=1.0):
 
 def whitened_uniform(table):
     """A table made less periodic exactly: flat spectrum (circular autoc(k) = -1/(N-1) for all k != 0),
-    then the rank transform onto the uniform quantiles in (-1, 1)."""
+    then the rank transform onto the uniform quantiles in (-1, 1).
+    """
     spectrum_ = np.fft.fftn(table - table.mean())
     flat = np.real(np.fft.ifftn(spectrum_ / np.abs(spectrum_).clip(1e-300)))
     ranks = scipy.stats.rankdata(flat.ravel(), method="ordinal")

@@ -48,7 +48,8 @@ class _QuietHandler(http.server.SimpleHTTPRequestHandler):
 @pytest.fixture
 def site(tmp_path, rng):
     """A folder served over HTTP with two web exports: ``plane/``, a 16x12 table (non-square, so that
-    swapped axes cannot pass), and ``volume/``, a 6x8x10 table exported with another ``--name``."""
+    swapped axes cannot pass), and ``volume/``, a 6x8x10 table exported with another ``--name``.
+    """
     tables = {"stabnoise": rng.uniform(-1, 1, (16, 12)), "volume": rng.uniform(-1, 1, (6, 8, 10))}
     for (name, table), folder, prefix in zip(tables.items(), ("plane", "volume"), ("stabnoise", "volume")):
         np.save(tmp_path / f"{name}.npy", table)
@@ -117,7 +118,8 @@ def test_webgl_noise_matches_library_render(site, tmp_path_factory):
 def test_webgl_fbm_at_negative_coordinates_matches_library(site, tmp_path_factory):
     """The snippet's fBm helper equals ``stabnoise render --mode fbm`` (stabnoise.fbm with its defaults:
     6 octaves, lacunarity 2, gain 1/2, per-band offsets), here over a region with negative coordinates,
-    which exercises the shader's floor-based wrap."""
+    which exercises the shader's floor-based wrap.
+    """
     folder, tables, base = site
     rows, columns = SIZE
     offset = -9.3
@@ -135,7 +137,8 @@ def test_webgl_fbm_at_negative_coordinates_matches_library(site, tmp_path_factor
 
 def test_webgl_3d_noise_slice_matches_library(site, tmp_path_factory):
     """A slice z = const of the 3D snippet (sampler3D, texelFetch(ivec3(x2, x1, x0))), whose names
-    have the prefix ``volume`` (``--name``), which the page takes from the sidecar."""
+    have the prefix ``volume`` (``--name``), which the page takes from the sidecar.
+    """
     folder, tables, base = site
     table = tables["volume"]
     height, width = SIZE

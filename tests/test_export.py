@@ -1,5 +1,6 @@
 """Exports for shaders and engines: every format reads back to the table, the C reference function and
-the GLSL compile and (C) evaluate the library's noise, and bad input leaves nothing behind."""
+the GLSL compile and (C) evaluate the library's noise, and bad input leaves nothing behind.
+"""
 
 from __future__ import annotations
 
@@ -19,12 +20,12 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from cli_helpers import run
 from PIL import Image
 
 import stabnoise
 import stabnoise.defaults
 import stabnoise.io.export
+from cli_helpers import run
 from stabnoise import TableNoise
 from stabnoise.cli.main import main
 from stabnoise.io.export import (
@@ -201,7 +202,8 @@ def compile_c(folder, driver: str):
 
 def points_for(shape, rng):
     """Points inside and far outside the table, on cell boundaries (half-integers) and on lattice
-    points, in both signs, so that every branch of the wrap is taken."""
+    points, in both signs, so that every branch of the wrap is taken.
+    """
     count = 300
     points = rng.uniform(-3.0, 3.0, (count, len(shape))) * np.array(shape)
     points[:40] = np.round(points[:40])  # lattice points: weights 1/8, 3/4, 1/8
@@ -215,7 +217,8 @@ def points_for(shape, rng):
 @pytest.mark.parametrize("shape", SHAPES)
 def test_c_header_compiles_and_its_function_matches_the_library(tmp_path, rng, shape):
     """The header's reference function, compiled with gcc -std=c99 -Wall -Werror, evaluates the same
-    noise as the library on the float32 values it stores (double arithmetic, so to ~1e-15)."""
+    noise as the library on the float32 values it stores (double arithmetic, so to ~1e-15).
+    """
     table = rng.uniform(-1, 1, shape)
     export_table(table, tmp_path / "table.h")
     arguments = ", ".join(f"p[{k}]" for k in range(len(shape)))
@@ -246,7 +249,8 @@ def test_c_header_declares_the_table_sizes_and_bounds(rng):
 @pytest.mark.parametrize("version", ["300 es", "330"])
 def test_glsl_compiles_as_es300_and_330(tmp_path, rng, shape, version):
     """The snippet is valid GLSL ES 3.00 and GLSL 3.30 behind either #version line, in 1D/2D/3D.
-    (Its values are checked in a browser by tests/test_browser.py.)"""
+    (Its values are checked in a browser by tests/test_browser.py.)
+    """
     check_glsl(tmp_path, glsl_source(rng.uniform(-1, 1, shape)), len(shape), version)
 
 
@@ -313,8 +317,9 @@ def edge_table(case):
 @pytest.mark.skipif(GCC is None, reason="gcc not found: cannot compile the exported C header")
 @pytest.mark.parametrize("case", EDGE_TABLES)
 def test_c_header_literals_compile_and_read_back_bit_for_bit(tmp_path, case):
-    """gcc -std=c99 -pedantic -Werror accepts every literal and reads each table value back as exactly
-    the float32 the table rounds to (the bits, so -0.0 too), and the bounds as exactly the doubles."""
+    """Gcc -std=c99 -pedantic -Werror accepts every literal and reads each table value back as exactly
+    the float32 the table rounds to (the bits, so -0.0 too), and the bounds as exactly the doubles.
+    """
     table, bounds = edge_table(case)
     export_table(table, tmp_path / "table.h", bounds=bounds)
     program = compile_c(tmp_path, _C_VALUES_DRIVER)
@@ -329,7 +334,8 @@ def test_c_header_literals_compile_and_read_back_bit_for_bit(tmp_path, case):
 def test_glsl_literals_compile_and_read_back(tmp_path, case):
     """The GLSL snippet (whose literals are the bounds, the fBm constants and the band offsets) compiles
     as ES 3.00 and 3.30; its bounds read back as the float32 of the bounds; the texture holds the
-    table's float32 values bit for bit."""
+    table's float32 values bit for bit.
+    """
     table, bounds = edge_table(case)
     shader, _, texture = export_table(table, tmp_path / "t.glsl", bounds=bounds)
     source = shader.read_text()
@@ -343,7 +349,8 @@ def test_glsl_literals_compile_and_read_back(tmp_path, case):
 @pytest.mark.parametrize("case", EDGE_TABLES)
 def test_sidecars_are_strict_json_and_keep_the_bounds_exactly(tmp_path, case):
     """Every sidecar is JSON as the standard defines it (no NaN or Infinity, which a measure of an
-    extreme table can produce: those are null) and holds the bounds exactly."""
+    extreme table can produce: those are null) and holds the bounds exactly.
+    """
     table, bounds = edge_table(case)
 
     def refuse(constant):
@@ -360,7 +367,8 @@ def test_sidecars_are_strict_json_and_keep_the_bounds_exactly(tmp_path, case):
 )
 def test_seed_text_cannot_break_the_code_comments(tmp_path, rng, seed):
     """Metadata text goes into the header comments of the C and GLSL exports; whatever it holds, the
-    code compiles, and text that is not plain is written as a JSON string that reads back."""
+    code compiles, and text that is not plain is written as a JSON string that reads back.
+    """
     table = rng.uniform(-1, 1, (4, 4))
     export_table(table, tmp_path / "table.h", metadata={"seed": seed})
     shader, _, _ = export_table(table, tmp_path / "t.glsl", metadata={"seed": seed})
@@ -453,7 +461,8 @@ def test_existing_output_is_kept_unless_overwrite(tmp_path, table_file, capsys):
 
 def test_a_failure_while_writing_leaves_no_file_behind(tmp_path, rng, monkeypatch):
     """The texture of a glsl export fails after its shader and sidecar were written to temporaries:
-    nothing of the three files (and no temporary) may remain."""
+    nothing of the three files (and no temporary) may remain.
+    """
     def broken(path, table):
         path.write_bytes(b"half")
         raise OSError("disk full")
@@ -547,7 +556,8 @@ def test_output_suffixes_in_any_case_hold_the_data(tmp_path, monkeypatch, capsys
 
 def test_every_format_of_one_table_sits_side_by_side(tmp_path, table_file, capsys):
     """Exporting one stem in every format writes every file (`-o n.h`, then `-o n.glsl`, ... used to be
-    refused because n.json existed), each sidecar naming its own files."""
+    refused because n.json existed), each sidecar naming its own files.
+    """
     for format, suffixes in FORMAT_SUFFIXES.items():
         if format != "exr" or _has_openexr():
             main(["export", str(table_file), "-o", str(tmp_path / f"n{suffixes[0]}")])
@@ -644,7 +654,8 @@ def test_an_interrupted_3d_png_stack_render_leaves_no_slice_and_the_rerun_works(
 
 def _race(tmp_path, monkeypatch, tables, overwrite):
     """Export each table (as thread A, B, ...) to one stem at the same time, all past their existence
-    checks before any commits; thread → the exception it raised (or None)."""
+    checks before any commits; thread → the exception it raised (or None).
+    """
     barrier = threading.Barrier(len(tables))
     write_raw = stabnoise.io.export._write_raw
 
@@ -672,7 +683,8 @@ def _race(tmp_path, monkeypatch, tables, overwrite):
 
 def test_of_two_writers_refusing_to_overwrite_exactly_one_wins(tmp_path, monkeypatch):
     """Both pass the existence check before either writes; the name is taken atomically (os.link),
-    so one export succeeds and the other is refused, and the files are the winner's."""
+    so one export succeeds and the other is refused, and the files are the winner's.
+    """
     tables = {"A": np.linspace(-1, 1, 16).reshape(4, 4), "B": np.linspace(-1, 1, 36).reshape(6, 6)}
     outcome = _race(tmp_path, monkeypatch, tables, overwrite=False)
     winners = [label for label, error in outcome.items() if error is None]
@@ -687,7 +699,8 @@ def test_of_two_writers_refusing_to_overwrite_exactly_one_wins(tmp_path, monkeyp
 def test_two_writers_with_overwrite_never_mix_their_files(tmp_path, monkeypatch):
     """The renames are timed so that, unserialized, the table of A would end up beside the sidecar of
     B: A renames its table last (B goes first), then B its sidecar last. The folder lock makes each
-    group's renames one step, so the table and the sidecar come from the same export."""
+    group's renames one step, so the table and the sidecar come from the same export.
+    """
     rename, ready = os.replace, threading.Barrier(2)
 
     def staggered(source, target):
@@ -716,7 +729,8 @@ ROOT = Path(__file__).resolve().parents[1]
 def test_every_template_file_is_package_data():
     """The exports read their templates and the web page from the installed package: every file under
     io/templates must match a package-data pattern of pyproject.toml, or a wheel would lack it.
-    (The sdist and wheel themselves are listed by `python -m build`; see the README.)"""
+    (The sdist and wheel themselves are listed by `python -m build`; see the README.)
+    """
     tomllib = pytest.importorskip("tomllib", reason="tomllib is in the standard library from Python 3.11")
     patterns = tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"]["setuptools"]["package-data"]["stabnoise"]
     package = ROOT / "src" / "stabnoise"

@@ -9,7 +9,6 @@ Image = pytest.importorskip("PIL.Image")
 import stabnoise  # noqa: E402
 from stabnoise import figures  # noqa: E402
 from stabnoise.analysis import analyze_fields, analyze_table  # noqa: E402
-
 from test_analysis import whitened_uniform  # noqa: E402
 
 

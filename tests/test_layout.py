@@ -2,6 +2,7 @@
 
 import ast
 import importlib
+import inspect
 import pathlib
 
 import pytest
@@ -17,7 +18,9 @@ def _module_name(path: pathlib.Path) -> str:
 
 
 def _modules() -> dict:
-    return {_module_name(path): path for path in sorted(PACKAGE.rglob("*.py"))}
+    """Python modules of the package by dotted name (compiled extensions included, by their C source)."""
+    modules = {_module_name(path): path for path in sorted(PACKAGE.rglob("*.py"))}
+    return modules | {_module_name(path.with_suffix(".py")): path for path in PACKAGE.rglob("*.c")}
 
 
 def _imports(name: str, path: pathlib.Path, modules) -> set:
@@ -35,18 +38,23 @@ def _imports(name: str, path: pathlib.Path, modules) -> set:
                 found.add(f"{base}.{alias.name}" if f"{base}.{alias.name}" in modules else base)
         elif isinstance(node, ast.Import):
             found.update(alias.name for alias in node.names)
-    return {target for target in found if target in modules and target != name}
+    return {target for target in found if target in modules and target != name and target not in _extensions()}
+
+
+def _extensions() -> set:
+    """Compiled modules (their C sources are in the tree): leaves of the import graph."""
+    return {_module_name(path.with_suffix(".py")) for path in PACKAGE.rglob("*.c")}
 
 
 def test_no_import_cycle():
     """The modules form a directed acyclic graph: data flows one way."""
     modules = _modules()
-    graph = {name: _imports(name, path, modules) for name, path in modules.items()}
+    graph = {name: _imports(name, path, modules) for name, path in modules.items() if path.suffix == ".py"}
     state = {}
 
     def visit(node, trail):
         state[node] = "open"
-        for target in sorted(graph[node]):
+        for target in sorted(graph.get(node, ())):
             if state.get(target) == "open":
                 pytest.fail("import cycle: " + " -> ".join(trail + [node, target]))
             if target not in state:
@@ -62,6 +70,8 @@ def test_each_public_name_is_defined_in_one_module():
     """Every name a module lists in ``__all__`` is defined (not just imported) in exactly one module."""
     homes = {}
     for name, path in _modules().items():
+        if path.suffix != ".py":
+            continue
         tree = ast.parse(path.read_text(encoding="utf-8"))
         defined = set()
         for node in tree.body:
@@ -86,3 +96,13 @@ def test_top_level_exports_what_users_call():
     assert not plumbing & set(stabnoise.__all__)
     for name in stabnoise.__all__:
         assert hasattr(stabnoise, name)
+
+
+def test_top_level_names_survive_importing_every_module():
+    """A submodule import binds its name on the package; none may shadow a public function (stabilize)."""
+    for name, path in _modules().items():
+        if path.suffix == ".py":
+            importlib.import_module(name)
+    for name in stabnoise.__all__:
+        assert not inspect.ismodule(getattr(stabnoise, name)), name
+    assert callable(stabnoise.stabilize)

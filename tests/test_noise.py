@@ -13,6 +13,7 @@ import numpy as np
 import pytest
 
 import stabnoise
+from stabnoise.io.tables import LoadedTable
 from stabnoise.noise import _kernels
 from stabnoise.noise.base import MAX_COORDINATE, grid_coordinates
 from stabnoise.noise.bspline import (
@@ -23,7 +24,6 @@ from stabnoise.noise.bspline import (
     bspline_weights,
     contract_axis_reference,
 )
-from stabnoise.io.tables import LoadedTable
 from stabnoise.noise.wavelet import wavelet_tile
 
 # Tolerances: float64 paths agree to rounding; float32 outputs to a few float32 ulps of |values| <= 1.
@@ -149,7 +149,8 @@ def test_float32_points_match_numpy_reference(shape, order, path, rng):
 @pytest.mark.parametrize("spread", [40.0, MAX_COORDINATE])
 def test_compiled_path_equals_numpy_path(shape, order, dtype, spread, rng, monkeypatch):
     """TableNoise's two paths agree at points (near the origin and at the largest coordinates) and on
-    grids of a whole period and of part of one; float32 in float32 on both, so to a few float32 ulps."""
+    grids of a whole period and of part of one; float32 in float32 on both, so to a few float32 ulps.
+    """
     noise = stabnoise.TableNoise(_table(rng, shape), order=order)
     points = _points(rng, 2000, len(shape), spread).astype(dtype)
     offset = rng.uniform(-spread, spread, len(shape))
@@ -281,7 +282,8 @@ def _snapshot(root):
 def test_read_only_install_without_home_imports_and_evaluates(tmp_path):
     """A read-only copy of the package (with its built extension) and no HOME: import, then the first
     evaluation of every noise kind, fast (a loose bound: compiling at the first call took 14-30 s); the
-    same values as here, and nothing written into the package."""
+    same values as here, and nothing written into the package.
+    """
     package = Path(stabnoise.__file__).parent
     copy = tmp_path / "site"
     shutil.copytree(package, copy / "stabnoise", ignore=shutil.ignore_patterns("__pycache__"))

@@ -114,7 +114,8 @@ def test_gradients_agree_with_finite_differences(case, periodic, seed):
 @given(tables(dtypes=(np.float64,)), st.booleans(), st.floats(-1e3, 1e3, allow_nan=False))
 def test_shifting_the_table_and_its_bounds_changes_no_measure(case, periodic, shift):
     """CS and D² depend on positions within the bounds, AC on the centred table, BL on the table about
-    the centre of its bounds: all are invariant under a common shift (up to the shift's rounding)."""
+    the centre of its bounds: all are invariant under a common shift (up to the shift's rounding).
+    """
     table, (lo, hi) = case
     moved_bounds = (lo + shift, hi + shift)
     moved = np.clip(table + shift, *moved_bounds)
@@ -142,7 +143,8 @@ def test_scaling_by_a_power_of_two(case, periodic, exponent):
 def test_permuting_and_reversing_axes(case, data):
     """CS and D² see only the values; reversing an axis maps offset k to -k (AC unchanged, both kinds);
     a circular roll leaves the periodic AC unchanged; transposing axes keeps everything (the band limit is
-    separable with the same filter on every axis)."""
+    separable with the same filter on every axis).
+    """
     table, bounds = case
     reference = stabnoise.measure(table, bounds=bounds, periodic=True)
     order = data.draw(st.permutations(range(table.ndim)))
@@ -164,7 +166,8 @@ def test_permuting_and_reversing_axes(case, data):
 @given(tables(dtypes=(np.float64,)))
 def test_band_limited_part_has_no_bl(case):
     """The projection onto the band-limited tables (about the bounds' centre) leaves BL at rounding level:
-    that of the projection, and that of adding the centre back (eps·|x| per value)."""
+    that of the projection, and that of adding the centre back (eps·|x| per value).
+    """
     table, bounds = case
     centre = (bounds[0] + bounds[1]) / 2
     projected = centre + filters.band_limit_projection(table - centre)

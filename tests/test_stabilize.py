@@ -15,7 +15,7 @@ HALF = (-0.5, 0.5)
 
 
 def ratios(result):
-    """after / before of CS, AC and BL."""
+    """After / before of CS, AC and BL."""
     return np.array([result.after.cs / result.before.cs, result.after.ac / result.before.ac, result.after.bl / result.before.bl])
 
 
@@ -145,7 +145,8 @@ def test_normalized_default_scales_are_the_expected_terms():
 @pytest.mark.parametrize("shape, periodic", [((16,), False), ((8, 6), True), ((4, 4, 6), False)])
 def test_paper_jacobian_matches_finite_differences(shape, periodic, rng):
     """The LinearOperator Jacobian of the least-squares residuals against central differences, and its
-    transpose against the adjoint identity <J v, u> = <v, J^T u>."""
+    transpose against the adjoint identity <J v, u> = <v, J^T u>.
+    """
     bounds = (-1.0, 1.0)
     size = int(np.prod(shape))
     objective = Objective((0.3, 1.0, 2.0), (1.0, 1.0, 1.0), bounds, periodic, max(1, size // 5))
@@ -241,7 +242,8 @@ def test_float32_table_keeps_inside_bounds_that_float32_cannot_represent():
 @pytest.mark.parametrize("shape, preset", [((128,), "default"), ((128,), "paper"), ((32, 32), "default")])
 def test_shifted_bounds_stabilize_as_well_as_centred_ones(shape, preset):
     """The same run on [0, 1] and on [-0.5, 0.5]: the band limit does not depend on where the bounds sit,
-    so neither does the result (before BL was measured about the centre, [0, 1] was 27x worse in CS)."""
+    so neither does the result (before BL was measured about the centre, [0, 1] was 27x worse in CS).
+    """
     centred = stabnoise.stabilize(shape, rng=3, bounds=(-0.5, 0.5), preset=preset)
     shifted = stabnoise.stabilize(shape, rng=3, bounds=(0.0, 1.0), preset=preset)
     assert shifted.before.bl == pytest.approx(centred.before.bl, rel=1e-9)

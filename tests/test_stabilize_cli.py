@@ -11,14 +11,13 @@ import zipfile
 import numpy as np
 import pytest
 
+from cli_helpers import run
 from stabnoise.cli import options
 from stabnoise.cli import stabilize as stabilize_command
-from stabnoise.io.tables import save_table
-from stabnoise.measures import Measures
 from stabnoise.cli.main import main
 from stabnoise.defaults import open_table as load_table
-
-from cli_helpers import run
+from stabnoise.io.tables import save_table
+from stabnoise.measures import Measures
 
 
 def test_npz_carries_table_and_metadata(tmp_path, capsys):

@@ -10,6 +10,7 @@ Data flows one way: ``filters`` → ``measures`` → ``stabilize`` → ``noise``
 
 from ._validation import DEFAULT_BOUNDS, InputError
 from ._version import __version__
+from .stabilize import stabilize  # bound now: importing the module of the same name later must not shadow it
 
 # Where each public name lives. They are imported on first use (PEP 562), so ``import stabnoise`` costs
 # almost nothing and a command-line run loads only what it needs; ``__all__`` and ``dir()`` list them all.
@@ -23,7 +24,7 @@ _HOMES = {
               "WaveletNoise", "fbm", "make_noise", "turbulence"),
     "report": ("Comparison", "compare", "write_report"),
     "spectrum": ("PowerSpectrum", "power_spectrum", "radial_profile"),
-    "stabilize": ("PRESETS", "Iterate", "StabilizationResult", "stabilize"),
+    "stabilize": ("PRESETS", "Iterate", "StabilizationResult"),
 }
 _HOME_OF = {name: module for module, names in _HOMES.items() for name in names}
 _SUBPACKAGES = ("analysis", "cli", "defaults", "figures", "filters", "io", "measures", "noise", "report",

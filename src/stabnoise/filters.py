@@ -70,7 +70,7 @@ def _wrapped_taps(n: int) -> np.ndarray:
 
 @functools.lru_cache(maxsize=32)
 def _analysis_spectrum(n: int) -> np.ndarray:
-    """rfft of the wrapped analysis taps on a periodic axis of length n."""
+    """Rfft of the wrapped analysis taps on a periodic axis of length n."""
     import scipy.fft  # on first use: most of the package's import time
 
     spectrum = scipy.fft.rfft(_wrapped_taps(n))

@@ -22,8 +22,8 @@ import numpy as np
 from . import analysis
 from ._validation import InputError, as_table
 from ._version import __version__
-from .noise.registry import KINDS, make_noise, table_noise
 from .io.files import atomic_write
+from .noise.registry import KINDS, make_noise, table_noise
 
 __all__ = [
     "BASELINE_KINDS", "PROPERTIES", "Comparison", "compare", "noise_factory", "prepare_output_dir", "write_report",

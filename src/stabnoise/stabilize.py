@@ -293,7 +293,8 @@ class _Tracker:
 
     def record(self, table: np.ndarray, phase: str, terms=None) -> float:
         """Record `table` as the next iterate (its exact terms computed unless given); raise _Stop when
-        a limit is reached."""
+        a limit is reached.
+        """
         terms = self.objective.terms(table) if terms is None else terms
         value = self.objective.value(terms)
         self.nfev += 1
@@ -554,7 +555,7 @@ def least_squares_problem(objective: Objective, shape):
 
 
 def _paper(x0, objective: Objective, tracker: _Tracker) -> tuple[str, bool]:
-    """scipy's trust-region reflective least squares (Coleman & Li) on the three terms as residuals."""
+    """Scipy's trust-region reflective least squares (Coleman & Li) on the three terms as residuals."""
     import scipy.optimize  # most of a second to import: only the optimizers need it
     import scipy.sparse.linalg
     shape = x0.shape

@@ -7,8 +7,8 @@ import math
 
 import click
 
-from ..measures import measure
 from ..defaults import open_table
+from ..measures import measure
 from .options import bounds_option, json_option
 
 

@@ -8,10 +8,10 @@ import threading
 
 import click
 
-from ..stabilize import METHODS, PRESETS, stabilize
 from ..defaults import open_table
 from ..io.files import check_output
 from ..io.tables import save_table
+from ..stabilize import METHODS, PRESETS, stabilize
 from .options import ProgressBar, bounds_option, parse_numbers
 
 TERMS = (("CS", "cs"), ("AC", "ac"), ("BL", "bl"), ("D²", "d2"), ("p", "p_value"))

@@ -239,7 +239,7 @@ class TableNoise(Noise):
         self._period = self._table.shape
 
     @classmethod
-    def default(cls, dim: int = 2, *, order: int = 2) -> "TableNoise":
+    def default(cls, dim: int = 2, *, order: int = 2) -> TableNoise:
         """Noise on the shipped stabilized table of `dim` dimensions (see :mod:`stabnoise.defaults`)."""
         from ..defaults import default_table  # the shipped tables are read only when asked for
 

@@ -301,7 +301,7 @@ class TableGradientNoise(_GradientNoise):
         self._range = (-bound, bound)
 
     @classmethod
-    def from_angles(cls, table, *, bounds=None, fade: str = "quintic") -> "TableGradientNoise":
+    def from_angles(cls, table, *, bounds=None, fade: str = "quintic") -> TableGradientNoise:
         """2D gradient noise with unit gradients at angles ``2π (T - lo) / (hi - lo)`` from one 2D table.
 
         `table` is an array or a table with bounds (as :class:`TableNoise` takes); `bounds` default to

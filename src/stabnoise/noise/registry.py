@@ -13,7 +13,7 @@ A kind refuses the options it has no use for, so that no option is silently igno
 from __future__ import annotations
 
 import dataclasses
-from typing import Callable
+from collections.abc import Callable
 
 from .._validation import InputError, check_choice
 from .base import Noise

@@ -102,7 +102,9 @@ def check_bounds(bounds, *, name: str = "bounds") -> tuple[float, float]:
     """Return `bounds` as a pair of finite floats ``(lo, hi)`` with ``lo < hi``."""
     try:
         lo, hi = bounds
-        ok = all((isinstance(v, numbers.Real) or np.ndim(v) == 0) and not isinstance(v, (bool, np.bool_)) for v in (lo, hi))
+        ok = all(
+            (isinstance(v, numbers.Real) or np.ndim(v) == 0) and not isinstance(v, (bool, np.bool_)) for v in (lo, hi)
+        )
         lo, hi = float(lo), float(hi)
     except (TypeError, ValueError):
         ok = False
@@ -113,7 +115,9 @@ def check_bounds(bounds, *, name: str = "bounds") -> tuple[float, float]:
     return lo, hi
 
 
-def check_within_bounds(array: np.ndarray, bounds, *, name: str = "table", hint: str = "pass bounds that contain every value"):
+def check_within_bounds(
+    array: np.ndarray, bounds, *, name: str = "table", hint: str = "pass bounds that contain every value"
+):
     """Refuse an array with values outside ``bounds = (lo, hi)``: values are never clamped."""
     lo, hi = bounds
     low, high = float(np.min(array)), float(np.max(array))
@@ -150,7 +154,9 @@ def as_generator(rng, *, name: str = "rng") -> np.random.Generator:
     )
 
 
-def table_and_bounds(table, bounds=None, *, name: str = "table", even: bool = True) -> tuple[np.ndarray, tuple[float, float]]:
+def table_and_bounds(
+    table, bounds=None, *, name: str = "table", even: bool = True
+) -> tuple[np.ndarray, tuple[float, float]]:
     """Split a table-like input into its checked array and its bounds.
 
     `table` is an array or an object with ``.table`` and ``.bounds`` (a loaded table file, a

@@ -423,7 +423,9 @@ def root_seed(rng) -> int:
 def _offset(noise, rng: np.random.Generator) -> np.ndarray:
     """A random sampling origin: anywhere in the period, or far out in an aperiodic noise."""
     dim = noise.dim
-    span = np.asarray(noise.period, dtype=np.float64) if noise.period is not None else np.full(dim, APERIODIC_OFFSET_SPAN)
+    span = (
+        np.asarray(noise.period, dtype=np.float64) if noise.period is not None else np.full(dim, APERIODIC_OFFSET_SPAN)
+    )
     return rng.uniform(0.0, 1.0, dim) * np.broadcast_to(span, (dim,))
 
 

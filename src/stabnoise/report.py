@@ -157,9 +157,11 @@ class Comparison:
         for plain, stabilized, mechanism in STABILIZED_PAIRS:
             if plain in self.noises and stabilized in self.noises:
                 old, new = self.noises[plain], self.noises[stabilized]
-                for key, prop in PROPERTIES.items():
+                for prop in PROPERTIES.values():
                     verdict = _verdict(prop.number(old), prop.number(new))
-                    lines.append(f"{mechanism} {prop.label}: stabilized {prop.text(new)} vs table {prop.text(old)} — {verdict}.")
+                    lines.append(
+                        f"{mechanism} {prop.label}: stabilized {prop.text(new)} vs table {prop.text(old)} — {verdict}."
+                    )
         for key, prop in PROPERTIES.items():
             scores = {name: prop.number(result) for name, result in self.noises.items()}
             scores = {name: s for name, s in scores.items() if not math.isnan(s)}
@@ -169,6 +171,7 @@ class Comparison:
         return lines
 
     def as_dict(self) -> dict:
+        """The settings, the table's before and after, every noise's results and the findings, as plain JSON."""
         return {
             "stabnoise_version": __version__,
             "settings": self.settings,

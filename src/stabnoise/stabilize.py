@@ -292,8 +292,9 @@ class _Tracker:
         return time.perf_counter() - self.start
 
     def record(self, table: np.ndarray, phase: str, terms=None) -> float:
-        """Record `table` as the next iterate (its exact terms computed unless given); raise _Stop when
-        a limit is reached.
+        """Record `table` as the next iterate; raise _Stop when a limit is reached.
+
+        Its exact terms are computed unless given.
         """
         terms = self.objective.terms(table) if terms is None else terms
         value = self.objective.value(terms)
@@ -398,7 +399,9 @@ def _spectral(x0, objective: Objective, tracker: _Tracker) -> tuple[str, bool]:
         # One FFT serves both the exact AC of this iterate and the spectral step that follows.
         lags, spectrum = measures.lag_products(y - y.mean(), objective.periodic)
         ac = float(np.abs(lags).sum() / lags.flat[0]) - 1.0
-        cs = uniform_cs if uniform_cs is not None else measures.cs(y, bounds=objective.bounds, buckets=objective.buckets)
+        cs = (
+            uniform_cs if uniform_cs is not None else measures.cs(y, bounds=objective.bounds, buckets=objective.buckets)
+        )
         if phase == "projection" and w_cs > 0:
             uniform_cs = cs
         tracker.record(y, phase, (cs, ac, measures.bl(y, bounds=objective.bounds)))
@@ -546,7 +549,9 @@ def least_squares_problem(objective: Objective, shape):
             u_cs, u_ac, u_bl = u[:n_cs], u[n_cs : n_cs + n_ac], u[n_cs + n_ac :]
             weights = c["d_rho"] * u_ac.reshape(c["r"].shape)
             grad = roots[0] * (c["cs_jacobian"].T @ u_cs).reshape(shape)
-            grad = grad + roots[1] * measures.autocorrelation_vjp(c["centred"], c["spectrum"], weights, c["r"], c["energy"])
+            grad = grad + roots[1] * measures.autocorrelation_vjp(
+                c["centred"], c["spectrum"], weights, c["r"], c["energy"]
+            )
             return (grad + roots[2] * filters.down_up_adjoint(u_bl.reshape(shape))).ravel()
 
         return scipy.sparse.linalg.LinearOperator((n_cs + n_ac + size, size), matvec=matvec, rmatvec=rmatvec)

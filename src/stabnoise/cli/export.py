@@ -23,8 +23,13 @@ from .options import bounds_option
     help="Output file; its sidecar is the same name with .json appended (for --format web: a folder).",
 )
 @bounds_option
-@click.option("--dim", type=click.IntRange(1, 3), help="Refuse a table that does not have this many axes (e.g. 2 for vec2 GLSL).")
-@click.option("--name", default=DEFAULT_EXPORT_NAME, show_default=True, help="Prefix of the C/GLSL names (not a keyword or built-in).")
+@click.option(
+    "--dim", type=click.IntRange(1, 3), help="Refuse a table that does not have this many axes (e.g. 2 for vec2 GLSL)."
+)
+@click.option(
+    "--name", default=DEFAULT_EXPORT_NAME, show_default=True,
+    help="Prefix of the C/GLSL names (not a keyword or built-in).",
+)
 @click.option("--overwrite", is_flag=True, help="Replace existing output files.")
 def command(table, format_, output, bounds, dim, name, overwrite):
     """Write TABLE (.npy or .npz) for shaders and engines, with a JSON sidecar."""

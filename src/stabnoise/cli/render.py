@@ -251,4 +251,6 @@ def command(table, kind, seed, period, order, size, spacing, offset, mode, octav
     with atomic_write_group(paths, overwrite=overwrite) as temporaries:  # every slice or none
         for k, temporary in enumerate(temporaries):
             save_png16(temporary, pixels[:, :, k], {**text, "stabnoise:slice": f"axis 2 index {k} of {len(paths)}"})
-    click.echo(f"{paths[0]} .. {paths[-1].name}: {len(paths)} slices of {size[0]}x{size[1]}, 16-bit, {mode} of {description}")
+    click.echo(
+        f"{paths[0]} .. {paths[-1].name}: {len(paths)} slices of {size[0]}x{size[1]}, 16-bit, {mode} of {description}"
+    )

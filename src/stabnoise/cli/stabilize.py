@@ -74,19 +74,43 @@ class _Interrupts:
 @click.option("--shape", callback=_shape, metavar="N[,M[,L]]", help="Table shape, e.g. 128,128.")
 @click.option("--dim", type=click.IntRange(1, 3), help="Number of dimensions (with --size).")
 @click.option("--size", type=click.IntRange(min=1), help="Size of every axis (with --dim).")
-@click.option("--initial", type=click.Path(dir_okay=False), help="Start from this table (.npy/.npz, or default-1d/2d/3d) instead of a random one; it lends its declared bounds and kind of AC.")
-@click.option("--seed", type=click.IntRange(min=0), default=0, show_default=True, help="Seed of the random initial table.")
-@click.option("--preset", type=click.Choice(sorted(PRESETS)), default="default", show_default=True, help="default: normalized terms, [-1, 1], periodic AC; paper: the paper's Table 1 setting.")
-@click.option("--weights", callback=lambda c, p, v: parse_numbers(v, p, count=3, example="1,1,4"), metavar="W1,W2,W3", help="Weights of CS, AC, BL (default: the preset's).")
-@click.option("--method", type=click.Choice(METHODS), default="spectral", show_default=True, help="spectral: fast alternating projections + polish; paper: trust-region reflective least squares.")
+@click.option(
+    "--initial", type=click.Path(dir_okay=False),
+    help="Start from this table (.npy/.npz, or default-1d/2d/3d) instead of a random one; "
+    "it lends its declared bounds and kind of AC.",
+)
+@click.option(
+    "--seed", type=click.IntRange(min=0), default=0, show_default=True, help="Seed of the random initial table."
+)
+@click.option(
+    "--preset", type=click.Choice(sorted(PRESETS)), default="default", show_default=True,
+    help="default: normalized terms, [-1, 1], periodic AC; paper: the paper's Table 1 setting.",
+)
+@click.option(
+    "--weights", callback=lambda c, p, v: parse_numbers(v, p, count=3, example="1,1,4"), metavar="W1,W2,W3",
+    help="Weights of CS, AC, BL (default: the preset's).",
+)
+@click.option(
+    "--method", type=click.Choice(METHODS), default="spectral", show_default=True,
+    help="spectral: fast alternating projections + polish; paper: trust-region reflective least squares.",
+)
 @bounds_option
-@click.option("--autocorrelation", type=click.Choice(["periodic", "aperiodic"]), help="Kind of AC (default: the initial table's, else the preset's).")
+@click.option(
+    "--autocorrelation", type=click.Choice(["periodic", "aperiodic"]),
+    help="Kind of AC (default: the initial table's, else the preset's).",
+)
 @click.option("--max-time", type=click.FloatRange(min=0, min_open=True), help="Stop after this many seconds.")
 @click.option("--max-iter", type=click.IntRange(min=1), help="Stop after this many iterations.")
-@click.option("--output", "-o", required=True, type=click.Path(dir_okay=False), help="Output table: FILE.npy (bare) or FILE.npz (with metadata).")
+@click.option(
+    "--output", "-o", required=True, type=click.Path(dir_okay=False),
+    help="Output table: FILE.npy (bare) or FILE.npz (with metadata).",
+)
 @click.option("--overwrite", is_flag=True, help="Replace an existing output file.")
 @click.option("--quiet", "-q", is_flag=True, help="No progress bar and no table.")
-def command(shape, dim, size, initial, seed, preset, weights, method, bounds, autocorrelation, max_time, max_iter, output, overwrite, quiet):
+def command(
+    shape, dim, size, initial, seed, preset, weights, method, bounds, autocorrelation, max_time, max_iter, output,
+    overwrite, quiet,
+):
     """Stabilize a random-number table (minimize w1·CS + w2·AC + w3·BL within the bounds).
 
     Ctrl-C or SIGTERM stops the run, saves the best table so far and exits with status 130.

@@ -115,7 +115,9 @@ def _render(file_name: str, dim: int, fields: dict) -> str:
 
 
 #: Names the web page's own shader declares around the snippet (templates/web/stabnoise.js).
-_PAGE_SHADER_NAMES = frozenset({"corner", "scale", "offset", "height", "depth", "lo", "hi", "fbm", "color", "sample_index"})
+_PAGE_SHADER_NAMES = frozenset(
+    {"corner", "scale", "offset", "height", "depth", "lo", "hi", "fbm", "color", "sample_index"}
+)
 
 
 @functools.cache

@@ -87,7 +87,9 @@ def octave_rotations(octaves: int, dim: int) -> np.ndarray:
 
 def _check_source(source) -> Noise:
     if not isinstance(source, Noise):
-        raise TypeError(f"source must be a stabnoise noise (a Noise such as TableNoise or PerlinNoise); got {describe(source)}")
+        raise TypeError(
+            f"source must be a stabnoise noise (a Noise such as TableNoise or PerlinNoise); got {describe(source)}"
+        )
     return source
 
 
@@ -155,7 +157,9 @@ class FractalNoise(Noise):
         else:
             weights = np.asarray(weights, dtype=float) if np.ndim(weights) == 1 else None
             if weights is None or weights.size != self._octaves or not np.all(np.isfinite(weights)):
-                raise InputError(f"weights must be {self._octaves} finite numbers (one per octave); got {describe(weights)}")
+                raise InputError(
+                    f"weights must be {self._octaves} finite numbers (one per octave); got {describe(weights)}"
+                )
         self._dim = source.dim
         self._weights = _frozen(weights)
         self._frequencies = _frozen(self._lacunarity ** np.arange(self._octaves))
@@ -167,7 +171,10 @@ class FractalNoise(Noise):
             if variance is None:
                 variance = getattr(source, "variance", None)
                 if variance is None:
-                    raise InputError(f"normalize needs the single-band variance: pass variance= (the source {describe(source)} has none)")
+                    raise InputError(
+                        "normalize needs the single-band variance: "
+                        f"pass variance= (the source {describe(source)} has none)"
+                    )
             variance = _check_real(variance, name="variance", low=0.0)
             self._amplitude = 1.0 / math.sqrt(variance * float(np.sum(weights**2)))
         integer_lacunarity = float(self._lacunarity).is_integer()
@@ -201,10 +208,14 @@ class FractalNoise(Noise):
 
     @property
     def grid_dtype(self):
+        """Default grid dtype: the source's."""
         return self.source.grid_dtype
 
     def __repr__(self) -> str:
-        return f"FractalNoise({self.source!r}, mode={self.mode!r}, octaves={self.octaves}, lacunarity={self.lacunarity})"
+        return (
+            f"FractalNoise({self.source!r}, mode={self.mode!r}, octaves={self.octaves}, "
+            f"lacunarity={self.lacunarity})"
+        )
 
     def _band_points(self, flat, b):
         x = flat if self.rotations is None else flat @ self.rotations[b].T

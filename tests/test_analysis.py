@@ -27,8 +27,10 @@ def gaussian_field(rng, tiles, n, *, width=0.08, stretch=1.0):
 
 
 def whitened_uniform(table):
-    """A table made less periodic exactly: flat spectrum (circular autoc(k) = -1/(N-1) for all k != 0),
-    then the rank transform onto the uniform quantiles in (-1, 1).
+    """A table made less periodic exactly: a flat spectrum, then the rank transform onto uniform quantiles.
+
+    The flat spectrum makes the circular autoc(k) = -1/(N-1) for all k != 0; the ranks then place the values
+    on the uniform quantiles in (-1, 1).
     """
     spectrum_ = np.fft.fftn(table - table.mean())
     flat = np.real(np.fft.ifftn(spectrum_ / np.abs(spectrum_).clip(1e-300)))

@@ -1,6 +1,7 @@
-"""The exported GLSL in a real browser: the page ``stabnoise export --format web`` writes, rendered by
-headless Chromium (WebGL2, software GL is fine), must match the library's rendering of the same region
-within 2/255 after 8-bit quantization.
+"""The exported GLSL in a real browser matches the library's rendering of the same region.
+
+The page ``stabnoise export --format web`` writes, rendered by headless Chromium (WebGL2, software GL is
+fine), must match the library's rendering of the same region within 2/255 after 8-bit quantization.
 
 The page evaluates the exported snippet on the exported 2D table, reads the pixels back with
 ``gl.readPixels`` and writes them (base64, row 0 at the top) into the DOM, which Chromium's
@@ -47,8 +48,10 @@ class _QuietHandler(http.server.SimpleHTTPRequestHandler):
 
 @pytest.fixture
 def site(tmp_path, rng):
-    """A folder served over HTTP with two web exports: ``plane/``, a 16x12 table (non-square, so that
-    swapped axes cannot pass), and ``volume/``, a 6x8x10 table exported with another ``--name``.
+    """A folder served over HTTP with two web exports, ``plane/`` and ``volume/``.
+
+    ``plane/`` holds a 16x12 table (non-square, so that swapped axes cannot pass), ``volume/`` a 6x8x10
+    table exported with another ``--name``.
     """
     tables = {"stabnoise": rng.uniform(-1, 1, (16, 12)), "volume": rng.uniform(-1, 1, (6, 8, 10))}
     for (name, table), folder, prefix in zip(tables.items(), ("plane", "volume"), ("stabnoise", "volume")):
@@ -116,9 +119,10 @@ def test_webgl_noise_matches_library_render(site, tmp_path_factory):
 
 
 def test_webgl_fbm_at_negative_coordinates_matches_library(site, tmp_path_factory):
-    """The snippet's fBm helper equals ``stabnoise render --mode fbm`` (stabnoise.fbm with its defaults:
-    6 octaves, lacunarity 2, gain 1/2, per-band offsets), here over a region with negative coordinates,
-    which exercises the shader's floor-based wrap.
+    """The snippet's fBm helper equals ``stabnoise render --mode fbm``, here at negative coordinates.
+
+    That is stabnoise.fbm with its defaults (6 octaves, lacunarity 2, gain 1/2, per-band offsets); a region
+    with negative coordinates exercises the shader's floor-based wrap.
     """
     folder, tables, base = site
     rows, columns = SIZE
@@ -136,8 +140,10 @@ def test_webgl_fbm_at_negative_coordinates_matches_library(site, tmp_path_factor
 
 
 def test_webgl_3d_noise_slice_matches_library(site, tmp_path_factory):
-    """A slice z = const of the 3D snippet (sampler3D, texelFetch(ivec3(x2, x1, x0))), whose names
-    have the prefix ``volume`` (``--name``), which the page takes from the sidecar.
+    """A slice z = const of the 3D snippet, whose names have the prefix ``volume``.
+
+    The snippet reads a sampler3D with texelFetch(ivec3(x2, x1, x0)); its prefix is the one given with
+    ``--name``, which the page takes from the sidecar.
     """
     folder, tables, base = site
     table = tables["volume"]

@@ -1,5 +1,7 @@
-"""Exports for shaders and engines: every format reads back to the table, the C reference function and
-the GLSL compile and (C) evaluate the library's noise, and bad input leaves nothing behind.
+"""Exports for shaders and engines read back, compile, evaluate the library's noise and fail cleanly.
+
+Every format reads back to the table, the C reference function and the GLSL compile and (C) evaluate the
+library's noise, and bad input leaves nothing behind.
 """
 
 from __future__ import annotations
@@ -201,8 +203,9 @@ def compile_c(folder, driver: str):
 
 
 def points_for(shape, rng):
-    """Points inside and far outside the table, on cell boundaries (half-integers) and on lattice
-    points, in both signs, so that every branch of the wrap is taken.
+    """Points inside and far outside the table, so that every branch of the wrap is taken.
+
+    They lie on cell boundaries (half-integers) and on lattice points, in both signs.
     """
     count = 300
     points = rng.uniform(-3.0, 3.0, (count, len(shape))) * np.array(shape)
@@ -216,8 +219,10 @@ def points_for(shape, rng):
 @pytest.mark.skipif(GCC is None, reason="gcc not found: cannot compile the exported C header")
 @pytest.mark.parametrize("shape", SHAPES)
 def test_c_header_compiles_and_its_function_matches_the_library(tmp_path, rng, shape):
-    """The header's reference function, compiled with gcc -std=c99 -Wall -Werror, evaluates the same
-    noise as the library on the float32 values it stores (double arithmetic, so to ~1e-15).
+    """The header's reference function, compiled by gcc, evaluates the same noise as the library.
+
+    Compiled with gcc -std=c99 -Wall -Werror, it works on the float32 values it stores, in double
+    arithmetic, so it agrees to ~1e-15.
     """
     table = rng.uniform(-1, 1, shape)
     export_table(table, tmp_path / "table.h")
@@ -249,7 +254,8 @@ def test_c_header_declares_the_table_sizes_and_bounds(rng):
 @pytest.mark.parametrize("version", ["300 es", "330"])
 def test_glsl_compiles_as_es300_and_330(tmp_path, rng, shape, version):
     """The snippet is valid GLSL ES 3.00 and GLSL 3.30 behind either #version line, in 1D/2D/3D.
-    (Its values are checked in a browser by tests/test_browser.py.)
+
+    Its values are checked in a browser by tests/test_browser.py.
     """
     check_glsl(tmp_path, glsl_source(rng.uniform(-1, 1, shape)), len(shape), version)
 
@@ -260,7 +266,8 @@ def check_glsl(folder, source: str, dim: int, version: str, name: str = "stabnoi
     shader = folder / "noise.frag"
     shader.write_text(
         f"#version {version}\n{source}\nout vec4 color;\n"
-        f"void main() {{ color = vec4({name}({point}), {name}_fbm({point}), {name}_fbm({point}, 3, 2.0, 0.5), 1.0); }}\n"
+        f"void main() {{ color = vec4({name}({point}), {name}_fbm({point}), "
+        f"{name}_fbm({point}, 3, 2.0, 0.5), 1.0); }}\n"
     )
     done = subprocess.run([GLSLANG, str(shader)], capture_output=True, text=True, check=False)
     assert done.returncode == 0, done.stdout + done.stderr
@@ -273,7 +280,9 @@ def test_glsl_export_writes_its_texture_beside_it(tmp_path, rng):
     sidecar = json.loads((tmp_path / "noise.glsl.json").read_text())
     assert sidecar["files"] == {"shader": "noise.glsl", "texture": "noise.glsl.raw"}
     assert sidecar["texture"]["width"] == 6 and sidecar["texture"]["height"] == 8
-    np.testing.assert_array_equal(np.fromfile(tmp_path / "noise.glsl.raw", "<f4").reshape(8, 6), table.astype(np.float32))
+    np.testing.assert_array_equal(
+        np.fromfile(tmp_path / "noise.glsl.raw", "<f4").reshape(8, 6), table.astype(np.float32)
+    )
     text = (tmp_path / "noise.glsl").read_text()
     assert "float stabnoise(vec2 p)" in text and "float stabnoise_fbm(vec2 p)" in text and "texelFetch" in text
     assert "float stabnoise(vec3 p)" in glsl_source(rng.uniform(-1, 1, (4, 4, 4)))
@@ -317,8 +326,10 @@ def edge_table(case):
 @pytest.mark.skipif(GCC is None, reason="gcc not found: cannot compile the exported C header")
 @pytest.mark.parametrize("case", EDGE_TABLES)
 def test_c_header_literals_compile_and_read_back_bit_for_bit(tmp_path, case):
-    """Gcc -std=c99 -pedantic -Werror accepts every literal and reads each table value back as exactly
-    the float32 the table rounds to (the bits, so -0.0 too), and the bounds as exactly the doubles.
+    """Gcc -std=c99 -pedantic -Werror accepts every literal of the C header, and each reads back exactly.
+
+    Each table value reads back as exactly the float32 the table rounds to (the bits, so -0.0 too), and the
+    bounds as exactly the doubles.
     """
     table, bounds = edge_table(case)
     export_table(table, tmp_path / "table.h", bounds=bounds)
@@ -332,9 +343,10 @@ def test_c_header_literals_compile_and_read_back_bit_for_bit(tmp_path, case):
 @pytest.mark.skipif(GLSLANG is None, reason="glslangValidator not found (Debian package glslang-tools)")
 @pytest.mark.parametrize("case", EDGE_TABLES)
 def test_glsl_literals_compile_and_read_back(tmp_path, case):
-    """The GLSL snippet (whose literals are the bounds, the fBm constants and the band offsets) compiles
-    as ES 3.00 and 3.30; its bounds read back as the float32 of the bounds; the texture holds the
-    table's float32 values bit for bit.
+    """The GLSL snippet compiles as ES 3.00 and 3.30, and its literals and its texture read back.
+
+    Its literals are the bounds, the fBm constants and the band offsets; its bounds read back as the float32
+    of the bounds; the texture holds the table's float32 values bit for bit.
     """
     table, bounds = edge_table(case)
     shader, _, texture = export_table(table, tmp_path / "t.glsl", bounds=bounds)
@@ -348,8 +360,10 @@ def test_glsl_literals_compile_and_read_back(tmp_path, case):
 
 @pytest.mark.parametrize("case", EDGE_TABLES)
 def test_sidecars_are_strict_json_and_keep_the_bounds_exactly(tmp_path, case):
-    """Every sidecar is JSON as the standard defines it (no NaN or Infinity, which a measure of an
-    extreme table can produce: those are null) and holds the bounds exactly.
+    """Every sidecar is strict JSON and holds the bounds exactly.
+
+    Strict is JSON as the standard defines it: no NaN or Infinity, which a measure of an extreme table can
+    produce (those are null).
     """
     table, bounds = edge_table(case)
 
@@ -363,11 +377,16 @@ def test_sidecars_are_strict_json_and_keep_the_bounds_exactly(tmp_path, case):
 
 @pytest.mark.parametrize(
     "seed",
-    ["a */ int broken; /* b", "line\nbreak", "trailing backslash \\", "\u00fcn\u00efcode \u2014 text", "*/\n#error x", "tab\there"],
+    [
+        "a */ int broken; /* b", "line\nbreak", "trailing backslash \\", "\u00fcn\u00efcode \u2014 text",
+        "*/\n#error x", "tab\there",
+    ],
 )
 def test_seed_text_cannot_break_the_code_comments(tmp_path, rng, seed):
-    """Metadata text goes into the header comments of the C and GLSL exports; whatever it holds, the
-    code compiles, and text that is not plain is written as a JSON string that reads back.
+    """Metadata text cannot break the header comments of the C and GLSL exports.
+
+    Metadata text goes into those comments; whatever it holds, the code compiles, and text that is not plain
+    is written as a JSON string that reads back.
     """
     table = rng.uniform(-1, 1, (4, 4))
     export_table(table, tmp_path / "table.h", metadata={"seed": seed})
@@ -384,7 +403,9 @@ def test_seed_text_cannot_break_the_code_comments(tmp_path, rng, seed):
 @pytest.mark.parametrize("name", ["int", "static", "sin", "vec2", "main", "texture", "value", "float", "ceil",
                                   "texelFetch", "sampler2D", "gl_noise", "gl", "_noise", "my__noise", "NAN", "class"])
 def test_names_c_or_glsl_cannot_take_are_refused_in_one_line(tmp_path, table_file, capsys, name):
-    code, out, err = run(["export", str(table_file), "--format", "glsl", "--name", name, "-o", str(tmp_path / "n.glsl")], capsys)
+    code, out, err = run(
+        ["export", str(table_file), "--format", "glsl", "--name", name, "-o", str(tmp_path / "n.glsl")], capsys
+    )
     assert code == 2 and out == "" and err.count("\n") == 1
     assert f"name {name!r} is " in err and "would not compile" in err
     assert not (tmp_path / "n.glsl").exists()
@@ -460,8 +481,10 @@ def test_existing_output_is_kept_unless_overwrite(tmp_path, table_file, capsys):
 
 
 def test_a_failure_while_writing_leaves_no_file_behind(tmp_path, rng, monkeypatch):
-    """The texture of a glsl export fails after its shader and sidecar were written to temporaries:
-    nothing of the three files (and no temporary) may remain.
+    """A failure while writing a glsl export leaves none of its files behind, and no temporary.
+
+    The texture fails after the shader and the sidecar were written to temporaries: nothing of the three
+    files (and no temporary) may remain.
     """
     def broken(path, table):
         path.write_bytes(b"half")
@@ -500,13 +523,17 @@ def test_api_checks(tmp_path, rng, kwargs, message):
         (lambda t, d: export_table(t, None), r"output must be a file name \(a str or a path\); got None"),
         (lambda t, d: export_table(t, 3.5), "output must be a file name"),
         (lambda t, d: export_table(t, d / "t.raw", metadata={"when": object()}), r"metadata\['when'\] is <object"),
-        (lambda t, d: export_table(t, d / "t.raw", metadata={"tags": {1, 2}}), r"metadata\['tags'\] is \{1, 2\} \(set\)"),
-        (lambda t, d: export_table(t, d / "t.raw", metadata={"a": [1, {"b": b"x"}]}), r"metadata\['a'\]\[1\]\['b'\] is b'x' \(bytes\)"),
-        (lambda t, d: export_table(t, d / "t.raw", metadata={(1, 2): 3}), r"metadata has key \(1, 2\); keys must be text"),
+        (lambda t, d: export_table(t, d / "t.raw", metadata={"tags": {1, 2}}),
+         r"metadata\['tags'\] is \{1, 2\} \(set\)"),
+        (lambda t, d: export_table(t, d / "t.raw", metadata={"a": [1, {"b": b"x"}]}),
+         r"metadata\['a'\]\[1\]\['b'\] is b'x' \(bytes\)"),
+        (lambda t, d: export_table(t, d / "t.raw", metadata={(1, 2): 3}),
+         r"metadata has key \(1, 2\); keys must be text"),
         (lambda t, d: export_table(t, d / "t.raw", metadata=[1, 2]), r"metadata must be a dict; got \[1, 2\]"),
         (lambda t, d: export_table(t, d / "t.h", name="int"), "name 'int' is a C"),
         (lambda t, d: export_table(t, d / "t.glsl", bounds=(-1e39, 1)), "bounds .* do not fit the float32"),
-        (lambda t, d: export_table(t * 1e39, d / "t.raw", bounds=(-1e39, 1e39)), "table values reach 1e\\+39; format 'raw' stores float32"),
+        (lambda t, d: export_table(t * 1e39, d / "t.raw", bounds=(-1e39, 1e39)),
+         "table values reach 1e\\+39; format 'raw' stores float32"),
         (lambda t, d: export_table(t, d / "site", format="web"), "format 'web' shows 2D tables"),
     ],
 )
@@ -527,7 +554,9 @@ def test_metadata_with_numpy_values_is_written_as_json(tmp_path, rng):
 
 @pytest.mark.parametrize("dtype", ["float16", "float32", "float64", "int8", "int32", "uint16"])
 def test_npy_keeps_the_tables_own_dtype_from_an_array_and_from_a_file(tmp_path, capsys, dtype):
-    table = np.array([[-3, 1, 2, 0], [1, 2, 3, -1]] if not dtype.startswith("uint") else [[3, 1, 2, 0], [1, 2, 3, 5]], dtype=dtype)
+    table = np.array(
+        [[-3, 1, 2, 0], [1, 2, 3, -1]] if not dtype.startswith("uint") else [[3, 1, 2, 0], [1, 2, 3, 5]], dtype=dtype
+    )
     written, sidecar = export_table(table, tmp_path / "a.npy", bounds=(-3, 5))
     np.save(tmp_path / "table.npy", table)
     main(["export", str(tmp_path / "table.npy"), "--bounds=-3,5", "-o", str(tmp_path / "b.npy")])
@@ -555,8 +584,9 @@ def test_output_suffixes_in_any_case_hold_the_data(tmp_path, monkeypatch, capsys
 
 
 def test_every_format_of_one_table_sits_side_by_side(tmp_path, table_file, capsys):
-    """Exporting one stem in every format writes every file (`-o n.h`, then `-o n.glsl`, ... used to be
-    refused because n.json existed), each sidecar naming its own files.
+    """Exporting one stem in every format writes every file, each sidecar naming its own files.
+
+    `-o n.h`, then `-o n.glsl`, ... used to be refused because n.json existed.
     """
     for format, suffixes in FORMAT_SUFFIXES.items():
         if format != "exr" or _has_openexr():
@@ -641,7 +671,9 @@ def test_an_interrupted_3d_png_stack_render_leaves_no_slice_and_the_rerun_works(
             raise KeyboardInterrupt
         save(path, image, text)
 
-    argv = ["render", "--kind", "value", "--seed", "1", "--period", "8", "--size", "8x8x16", "-o", str(tmp_path / "v.png")]
+    argv = [
+        "render", "--kind", "value", "--seed", "1", "--period", "8", "--size", "8x8x16", "-o", str(tmp_path / "v.png")
+    ]
     monkeypatch.setattr(render, "save_png16", interrupted)
     code, _, _ = run(argv, capsys)
     assert code == 130 and list(tmp_path.iterdir()) == []
@@ -653,8 +685,9 @@ def test_an_interrupted_3d_png_stack_render_leaves_no_slice_and_the_rerun_works(
 
 
 def _race(tmp_path, monkeypatch, tables, overwrite):
-    """Export each table (as thread A, B, ...) to one stem at the same time, all past their existence
-    checks before any commits; thread → the exception it raised (or None).
+    """Export each table (as thread A, B, ...) to one stem at the same time.
+
+    All are past their existence checks before any commits; thread → the exception it raised (or None).
     """
     barrier = threading.Barrier(len(tables))
     write_raw = stabnoise.io.export._write_raw
@@ -682,8 +715,10 @@ def _race(tmp_path, monkeypatch, tables, overwrite):
 
 
 def test_of_two_writers_refusing_to_overwrite_exactly_one_wins(tmp_path, monkeypatch):
-    """Both pass the existence check before either writes; the name is taken atomically (os.link),
-    so one export succeeds and the other is refused, and the files are the winner's.
+    """Of two exports to one stem that refuse to overwrite, exactly one succeeds and the files are its.
+
+    Both pass the existence check before either writes; the name is taken atomically (os.link), so one
+    export succeeds and the other is refused.
     """
     tables = {"A": np.linspace(-1, 1, 16).reshape(4, 4), "B": np.linspace(-1, 1, 36).reshape(6, 6)}
     outcome = _race(tmp_path, monkeypatch, tables, overwrite=False)
@@ -697,9 +732,11 @@ def test_of_two_writers_refusing_to_overwrite_exactly_one_wins(tmp_path, monkeyp
 
 
 def test_two_writers_with_overwrite_never_mix_their_files(tmp_path, monkeypatch):
-    """The renames are timed so that, unserialized, the table of A would end up beside the sidecar of
-    B: A renames its table last (B goes first), then B its sidecar last. The folder lock makes each
-    group's renames one step, so the table and the sidecar come from the same export.
+    """Two exports to one stem with overwrite leave a table and a sidecar from the same export.
+
+    The renames are timed so that, unserialized, the table of A would end up beside the sidecar of B: A
+    renames its table last (B goes first), then B its sidecar last. The folder lock makes each group's
+    renames one step, so the table and the sidecar come from the same export.
     """
     rename, ready = os.replace, threading.Barrier(2)
 
@@ -727,9 +764,11 @@ ROOT = Path(__file__).resolve().parents[1]
 
 
 def test_every_template_file_is_package_data():
-    """The exports read their templates and the web page from the installed package: every file under
-    io/templates must match a package-data pattern of pyproject.toml, or a wheel would lack it.
-    (The sdist and wheel themselves are listed by `python -m build`; see the README.)
+    """Every file under io/templates matches a package-data pattern of pyproject.toml.
+
+    The exports read their templates and the web page from the installed package, so a file no pattern
+    matches would be missing from a wheel. (The sdist and wheel themselves are listed by `python -m build`;
+    see the README.)
     """
     tomllib = pytest.importorskip("tomllib", reason="tomllib is in the standard library from Python 3.11")
     patterns = tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"]["setuptools"]["package-data"]["stabnoise"]

@@ -56,8 +56,12 @@ def test_adjoints_are_transposes(rng, shape):
         half = list(shape)
         half[axis] //= 2
         y = rng.standard_normal(half)
-        assert np.vdot(filters.downsample(x, axis), y) == pytest.approx(np.vdot(x, filters.downsample_adjoint(y, axis)), abs=1e-12)
-        assert np.vdot(filters.upsample(y, axis), x) == pytest.approx(np.vdot(y, filters.upsample_adjoint(x, axis)), abs=1e-12)
+        assert np.vdot(filters.downsample(x, axis), y) == pytest.approx(
+            np.vdot(x, filters.downsample_adjoint(y, axis)), abs=1e-12
+        )
+        assert np.vdot(filters.upsample(y, axis), x) == pytest.approx(
+            np.vdot(y, filters.upsample_adjoint(x, axis)), abs=1e-12
+        )
     z = rng.standard_normal(shape)
     assert np.vdot(filters.down_up(x), z) == pytest.approx(np.vdot(x, filters.down_up_adjoint(z)), abs=1e-12)
 

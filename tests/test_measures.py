@@ -161,8 +161,9 @@ def test_cs_of_random_tables_matches_its_expectation():
 
 @pytest.mark.parametrize("buckets", [2, 7, 20])
 def test_cs_counts_every_value_once(rng, buckets):
-    """The smooth kernel is a partition of unity with its edge weight reflected: every value, wherever
-    it lies (bucket centres, edges, the bounds themselves), adds exactly 1 to the counts.
+    """Every value, wherever it lies (bucket centres, edges, the bounds themselves), adds exactly 1 to the counts.
+
+    The smooth kernel is a partition of unity with its edge weight reflected.
     """
     values = np.concatenate([rng.uniform(-1, 1, 94), [-1.0, 1.0, -1 + 1 / buckets, 0.0, 1 - 1e-12, 0.5]])
     for value in values:
@@ -171,8 +172,10 @@ def test_cs_counts_every_value_once(rng, buckets):
 
 
 def test_cs_bucket_kernel_is_the_rounded_boxcar():
-    """phi(t) = 1 - 2t² for |t| <= 1/2 and 2(1 - |t|)² beyond (cs docstring): a value at a bucket's
-    centre counts fully there, a quarter bucket off it counts 7/8, half a bucket off 1/2 in each.
+    """The bucket kernel is the rounded boxcar phi(t) = 1 - 2t² for |t| <= 1/2 and 2(1 - |t|)² beyond.
+
+    As in the cs docstring: a value at a bucket's centre counts fully there, a quarter bucket off it counts
+    7/8, half a bucket off 1/2 in each.
     """
     bounds, k = (0.0, 10.0), 10  # bucket j spans [j, j + 1], its centre at j + 0.5
     for position, expected in ((4.5, 1.0), (4.75, 0.875), (5.0, 0.5), (5.25, 0.125)):
@@ -330,8 +333,10 @@ def test_a_stabilization_result_is_measured_as_it_was_stabilized():
 
 @pytest.mark.parametrize("exponent", [-1000, -700, -200, 200, 700, 1000])
 def test_ac_is_exact_at_extreme_magnitudes(exponent, rng):
-    """AC is scale-invariant (eq. 4 divides by the variance), so a table times 2**e has the same AC and
-    its gradient scaled by 2**-e; near 1e-300 the squared sums alone would underflow to 0/0.
+    """AC is exact at extreme magnitudes: a table times 2**e has the same AC and its gradient scaled by 2**-e.
+
+    AC is scale-invariant (eq. 4 divides by the variance); near 1e-300 the squared sums alone would
+    underflow to 0/0.
     """
     x = rng.uniform(-1, 1, (8, 8))
     scaled = np.ldexp(x, exponent)
@@ -340,7 +345,9 @@ def test_ac_is_exact_at_extreme_magnitudes(exponent, rng):
         value, grad = stabnoise.ac(scaled, periodic=periodic, gradient=True)
         reference, reference_grad = stabnoise.ac(x, periodic=periodic, gradient=True)
         assert value == pytest.approx(reference, rel=1e-12)
-        np.testing.assert_allclose(np.ldexp(grad, exponent), reference_grad, rtol=1e-10, atol=1e-12 * np.abs(reference_grad).max())
+        np.testing.assert_allclose(
+            np.ldexp(grad, exponent), reference_grad, rtol=1e-10, atol=1e-12 * np.abs(reference_grad).max()
+        )
 
 
 def test_tiny_table_has_finite_measures(rng):
@@ -351,8 +358,9 @@ def test_tiny_table_has_finite_measures(rng):
 
 @pytest.mark.parametrize("shape", SHAPES)
 def test_measures_do_not_depend_on_where_the_bounds_sit(shape, rng):
-    """Shifting a table and its bounds together changes no measure: BL is measured about the centre of
-    the bounds, so a table in [0, 1] is not charged for its offset 0.5.
+    """Shifting a table and its bounds together changes no measure.
+
+    BL is measured about the centre of the bounds, so a table in [0, 1] is not charged for its offset 0.5.
     """
     x = rng.uniform(-0.5, 0.5, shape)
     centred, shifted = stabnoise.measure(x, bounds=HALF), stabnoise.measure(x + 0.5, bounds=(0.0, 1.0))

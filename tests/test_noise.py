@@ -148,8 +148,10 @@ def test_float32_points_match_numpy_reference(shape, order, path, rng):
 @pytest.mark.parametrize("dtype", [np.float32, np.float64])
 @pytest.mark.parametrize("spread", [40.0, MAX_COORDINATE])
 def test_compiled_path_equals_numpy_path(shape, order, dtype, spread, rng, monkeypatch):
-    """TableNoise's two paths agree at points (near the origin and at the largest coordinates) and on
-    grids of a whole period and of part of one; float32 in float32 on both, so to a few float32 ulps.
+    """TableNoise's compiled and numpy paths agree at points and on grids.
+
+    At points near the origin and at the largest coordinates, and on grids of a whole period and of part of
+    one; both compute float32 in float32, so they agree to a few float32 ulps.
     """
     noise = stabnoise.TableNoise(_table(rng, shape), order=order)
     points = _points(rng, 2000, len(shape), spread).astype(dtype)
@@ -197,7 +199,8 @@ def test_compiled_contraction_matches_numpy_reference(order, after, dtype, rng):
         (lambda t, p, o: _ckernels().points(p, t[:2], 2, -1, 1, o, 0, 10), ValueError, "more than 2 needed"),
         (lambda t, p, o: _ckernels().points(p, t, 2, -1, 1, o, 5, 11), ValueError, "outside"),
         (lambda t, p, o: _ckernels().points(p, t, 2, -1, 1, o.view(np.int64), 0, 10), TypeError, "out"),
-        (lambda t, p, o: _ckernels().points(p, t, 2, -1, 1, np.empty(10).tobytes(), 0, 10), BufferError, "not writable"),
+        (lambda t, p, o: _ckernels().points(p, t, 2, -1, 1, np.empty(10).tobytes(), 0, 10),
+         BufferError, "not writable"),
         (lambda t, p, o: _ckernels().contract(t[None], np.array([[0, 1, 9]]), np.ones((1, 3)), -1, 1,
                                               np.empty((1, 1, 8)), 0, 1), ValueError, "index 9 outside"),
         (lambda t, p, o: _ckernels().contract(t[None], np.array([[0, 1, 2]], np.int32), np.ones((1, 3)), -1, 1,
@@ -241,7 +244,9 @@ def test_same_bytes_for_any_thread_count(rng, monkeypatch):
 @pytest.mark.parametrize("value", ["0", "-1", "two", "1.5", "1e3"])
 def test_bad_thread_count_raises(value, monkeypatch, rng):
     monkeypatch.setenv("STABNOISE_NUM_THREADS", value)
-    with pytest.raises(stabnoise.InputError, match=rf"^STABNOISE_NUM_THREADS must be a positive integer; got '{value}'$"):
+    with pytest.raises(
+        stabnoise.InputError, match=rf"^STABNOISE_NUM_THREADS must be a positive integer; got '{value}'$"
+    ):
         _kernels.num_threads()
 
 
@@ -268,7 +273,9 @@ def _first_calls(package_root, **env):
     """Run _FIRST_CALLS in a fresh interpreter on the package under `package_root`."""
     environment = {k: v for k, v in os.environ.items() if k not in ("HOME", "STABNOISE_PURE_NUMPY")}
     environment.update(PYTHONPATH=str(package_root), PYTHONDONTWRITEBYTECODE="1", **env)
-    done = subprocess.run([sys.executable, "-c", _FIRST_CALLS], capture_output=True, env=environment, timeout=120, check=False)
+    done = subprocess.run(
+        [sys.executable, "-c", _FIRST_CALLS], capture_output=True, env=environment, timeout=120, check=False
+    )
     assert done.returncode == 0, done.stderr.decode()
     header, _, data = done.stdout.partition(b"\n")
     where, available, imported, first = header.decode().split()
@@ -280,9 +287,11 @@ def _snapshot(root):
 
 
 def test_read_only_install_without_home_imports_and_evaluates(tmp_path):
-    """A read-only copy of the package (with its built extension) and no HOME: import, then the first
-    evaluation of every noise kind, fast (a loose bound: compiling at the first call took 14-30 s); the
-    same values as here, and nothing written into the package.
+    """A read-only copy of the package and no HOME: it imports, and every noise kind evaluates fast.
+
+    The copy has its built extension. The first evaluation of every noise kind is fast (a loose bound:
+    compiling at the first call took 14-30 s), gives the same values as here, and writes nothing into the
+    package.
     """
     package = Path(stabnoise.__file__).parent
     copy = tmp_path / "site"
@@ -333,7 +342,9 @@ def test_grid_equals_points(shape, order, path, rng):
     offset = rng.uniform(-30, 30, len(shape))
     axes = grid_coordinates(grid_shape, len(shape), noise.period, spacing=scale, offset=offset)
     points = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1)
-    np.testing.assert_allclose(noise.grid(grid_shape, spacing=scale, offset=offset), noise(points), rtol=1e-12, atol=1e-14)
+    np.testing.assert_allclose(
+        noise.grid(grid_shape, spacing=scale, offset=offset), noise(points), rtol=1e-12, atol=1e-14
+    )
     # p_k = offset_k + i_k * scale_k, checked at one sample
     index = tuple(n - 1 for n in grid_shape)
     point = offset + np.array(index) * scale
@@ -539,7 +550,12 @@ def _projected_by_appendix_loops(table, point, normal):
         for i in range(3):
             t = (c[i] + normal[i] * dot / 2) - (point[i] - 1.5)
             t1, t2, t3 = t - 1, 2 - t, 3 - t
-            weight *= 0 if (t <= 0 or t >= 3) else t * t / 2 if t < 1 else 1 - (t1 * t1 + t2 * t2) / 2 if t < 2 else t3 * t3 / 2
+            weight *= (
+                0 if (t <= 0 or t >= 3)
+                else t * t / 2 if t < 1
+                else 1 - (t1 * t1 + t2 * t2) / 2 if t < 2
+                else t3 * t3 / 2
+            )
         result += weight * table[c[0] % n, c[1] % n, c[2] % n]
     return result
 
@@ -670,7 +686,8 @@ def test_bad_tables_raise(rng):
         (lambda: stabnoise.WaveletNoise((8, 7)), stabnoise.InputError, "even integers"),
         (lambda: stabnoise.WaveletNoise((8, 8), rng=True), stabnoise.InputError, "rng must be None"),
         (lambda: stabnoise.TableGradientNoise.from_angles(np.zeros((4, 4, 4))), stabnoise.InputError, "2 dimensions"),
-        (lambda: stabnoise.TableGradientNoise.from_angles(np.full((4, 4), 3.0)), stabnoise.InputError, "outside bounds"),
+        (lambda: stabnoise.TableGradientNoise.from_angles(np.full((4, 4), 3.0)),
+         stabnoise.InputError, "outside bounds"),
         (lambda: stabnoise.make_noise("simplex"), stabnoise.InputError, "kind must be one of"),
         (lambda: stabnoise.make_noise("perlin", order=3), stabnoise.InputError, "order does not apply to perlin"),
     ],

@@ -110,7 +110,9 @@ def test_table_gradient_noise(dim, fade, rng):
     lattice = rng.integers(-20, 20, (50, dim))
     np.testing.assert_allclose(noise(lattice.astype(float)), 0.0, atol=1e-15)
     index = tuple((lattice[:, k] % shape[k]) for k in range(dim))
-    np.testing.assert_allclose(noise.gradient(lattice.astype(float)), np.stack([t[index] for t in tables], -1), atol=1e-12)
+    np.testing.assert_allclose(
+        noise.gradient(lattice.astype(float)), np.stack([t[index] for t in tables], -1), atol=1e-12
+    )
     # Periodic with the tables' shape; range bound holds.
     np.testing.assert_allclose(noise(points + np.array(shape)), noise(points), atol=1e-10)
     values = noise(rng.uniform(0, 8, (50000, dim)))

@@ -22,7 +22,9 @@ DETERMINISTIC = settings(
 
 EVEN = st.sampled_from([2, 4, 6, 8, 10, 16])
 SHAPES = st.one_of(
-    st.tuples(st.sampled_from([4, 6, 8, 16, 32, 64])), st.tuples(EVEN, EVEN), st.tuples(EVEN, EVEN, st.sampled_from([2, 4]))
+    st.tuples(st.sampled_from([4, 6, 8, 16, 32, 64])),
+    st.tuples(EVEN, EVEN),
+    st.tuples(EVEN, EVEN, st.sampled_from([2, 4])),
 )
 BOUNDS = st.tuples(
     st.floats(-1e6, 1e6, allow_nan=False), st.floats(1e-3, 1e6, allow_nan=False)
@@ -98,7 +100,10 @@ def test_gradients_agree_with_finite_differences(case, periodic, seed):
     smoothing = 1e-2  # a wide ε: |r| of a random table is far from 0 compared with the probe's effect
     functions = (
         lambda t, g: stabnoise.cs(t, bounds=bounds, gradient=g),
-        lambda t, g: stabnoise.ac(t, periodic=periodic, gradient=g, smoothing=smoothing) if g else stabnoise.ac(t, periodic=periodic, gradient=True, smoothing=smoothing)[0],
+        lambda t, g: (
+            stabnoise.ac(t, periodic=periodic, gradient=g, smoothing=smoothing) if g
+            else stabnoise.ac(t, periodic=periodic, gradient=True, smoothing=smoothing)[0]
+        ),
         lambda t, g: stabnoise.bl(t, bounds=bounds, gradient=g),
     )
     for function in functions:
@@ -113,8 +118,10 @@ def test_gradients_agree_with_finite_differences(case, periodic, seed):
 @DETERMINISTIC
 @given(tables(dtypes=(np.float64,)), st.booleans(), st.floats(-1e3, 1e3, allow_nan=False))
 def test_shifting_the_table_and_its_bounds_changes_no_measure(case, periodic, shift):
-    """CS and D² depend on positions within the bounds, AC on the centred table, BL on the table about
-    the centre of its bounds: all are invariant under a common shift (up to the shift's rounding).
+    """Every measure is invariant under a common shift of the table and its bounds (up to its rounding).
+
+    CS and D² depend on positions within the bounds, AC on the centred table, BL on the table about the
+    centre of its bounds.
     """
     table, (lo, hi) = case
     moved_bounds = (lo + shift, hi + shift)
@@ -132,7 +139,9 @@ def test_scaling_by_a_power_of_two(case, periodic, exponent):
     """Scaling a table and its bounds by 2**e (exact): CS, D² and AC unchanged, BL times 4**e."""
     table, (lo, hi) = case
     a = stabnoise.measure(table, bounds=(lo, hi), periodic=periodic)
-    b = stabnoise.measure(np.ldexp(table, exponent), bounds=(np.ldexp(lo, exponent), np.ldexp(hi, exponent)), periodic=periodic)
+    b = stabnoise.measure(
+        np.ldexp(table, exponent), bounds=(np.ldexp(lo, exponent), np.ldexp(hi, exponent)), periodic=periodic
+    )
     assert (b.cs, b.d2) == (a.cs, a.d2)
     assert b.ac == pytest.approx(a.ac, rel=1e-12)
     assert b.bl == pytest.approx(np.ldexp(a.bl, 2 * exponent), rel=1e-12)
@@ -141,8 +150,10 @@ def test_scaling_by_a_power_of_two(case, periodic, exponent):
 @DETERMINISTIC
 @given(tables(dtypes=(np.float64,)), st.data())
 def test_permuting_and_reversing_axes(case, data):
-    """CS and D² see only the values; reversing an axis maps offset k to -k (AC unchanged, both kinds);
-    a circular roll leaves the periodic AC unchanged; transposing axes keeps everything (the band limit is
+    """The measures' symmetries under reversing, rolling and transposing the axes.
+
+    CS and D² see only the values; reversing an axis maps offset k to -k (AC unchanged, both kinds); a
+    circular roll leaves the periodic AC unchanged; transposing axes keeps everything (the band limit is
     separable with the same filter on every axis).
     """
     table, bounds = case
@@ -165,8 +176,9 @@ def test_permuting_and_reversing_axes(case, data):
 @DETERMINISTIC
 @given(tables(dtypes=(np.float64,)))
 def test_band_limited_part_has_no_bl(case):
-    """The projection onto the band-limited tables (about the bounds' centre) leaves BL at rounding level:
-    that of the projection, and that of adding the centre back (eps·|x| per value).
+    """The projection onto the band-limited tables (about the bounds' centre) leaves BL at rounding level.
+
+    That is the rounding of the projection, and that of adding the centre back (eps·|x| per value).
     """
     table, bounds = case
     centre = (bounds[0] + bounds[1]) / 2

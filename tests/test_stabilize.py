@@ -16,7 +16,9 @@ HALF = (-0.5, 0.5)
 
 def ratios(result):
     """After / before of CS, AC and BL."""
-    return np.array([result.after.cs / result.before.cs, result.after.ac / result.before.ac, result.after.bl / result.before.bl])
+    return np.array(
+        [result.after.cs / result.before.cs, result.after.ac / result.before.ac, result.after.bl / result.before.bl]
+    )
 
 
 @pytest.mark.parametrize("method", ["spectral", "paper"])
@@ -144,8 +146,9 @@ def test_normalized_default_scales_are_the_expected_terms():
 
 @pytest.mark.parametrize("shape, periodic", [((16,), False), ((8, 6), True), ((4, 4, 6), False)])
 def test_paper_jacobian_matches_finite_differences(shape, periodic, rng):
-    """The LinearOperator Jacobian of the least-squares residuals against central differences, and its
-    transpose against the adjoint identity <J v, u> = <v, J^T u>.
+    """The LinearOperator Jacobian of the least-squares residuals matches central differences.
+
+    Its transpose satisfies the adjoint identity <J v, u> = <v, J^T u>.
     """
     bounds = (-1.0, 1.0)
     size = int(np.prod(shape))
@@ -241,8 +244,10 @@ def test_float32_table_keeps_inside_bounds_that_float32_cannot_represent():
 
 @pytest.mark.parametrize("shape, preset", [((128,), "default"), ((128,), "paper"), ((32, 32), "default")])
 def test_shifted_bounds_stabilize_as_well_as_centred_ones(shape, preset):
-    """The same run on [0, 1] and on [-0.5, 0.5]: the band limit does not depend on where the bounds sit,
-    so neither does the result (before BL was measured about the centre, [0, 1] was 27x worse in CS).
+    """The same run on [0, 1] and on [-0.5, 0.5] does as well: where the bounds sit does not matter.
+
+    The band limit does not depend on where the bounds sit, so neither does the result (before BL was
+    measured about the centre, [0, 1] was 27x worse in CS).
     """
     centred = stabnoise.stabilize(shape, rng=3, bounds=(-0.5, 0.5), preset=preset)
     shifted = stabnoise.stabilize(shape, rng=3, bounds=(0.0, 1.0), preset=preset)
@@ -268,7 +273,9 @@ def test_blas_threads_are_limited_inside_the_optimizer_only():
     """L-BFGS-B runs on one BLAS thread; the caller's setting is back after the call."""
     before = blas_threads()
     seen = []
-    result = stabnoise.stabilize((16, 16), rng=1, callback=lambda it: it.phase.startswith("polish") and seen.append(blas_threads()))
+    result = stabnoise.stabilize(
+        (16, 16), rng=1, callback=lambda it: it.phase.startswith("polish") and seen.append(blas_threads())
+    )
     assert "polish" in result.history[-1].phase and seen
     assert all(threads == [1] * len(before) for threads in seen)
     assert blas_threads() == before

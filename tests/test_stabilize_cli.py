@@ -149,7 +149,9 @@ def test_initial_table_lends_its_declared_bounds(tmp_path, capsys):
     main(["stabilize", "--initial", str(initial), "--max-iter", "4", "-q", "-o", str(output)])
     loaded = load_table(output)
     assert loaded.bounds == (0.0, 1.0) and loaded.periodic is False
-    main(["stabilize", "--initial", str(initial), "--bounds=-1,1", "--max-iter", "4", "-q", "-o", str(tmp_path / "b.npz")])
+    main([
+        "stabilize", "--initial", str(initial), "--bounds=-1,1", "--max-iter", "4", "-q", "-o", str(tmp_path / "b.npz")
+    ])
     assert load_table(tmp_path / "b.npz").bounds == (-1.0, 1.0)  # --bounds wins
 
 
@@ -167,7 +169,8 @@ def _npz(path, members):
         (lambda p: np.save(open(p, "wb"), np.zeros((8, 8))), "bare .npy array, not an .npz archive"),
         (lambda p: _npz(p, {"table": np.zeros((8, 8)), "metadata": np.array("[1, 2]")}), "it must be a JSON object"),
         (lambda p: _npz(p, {"table": np.zeros((8, 8)), "metadata": np.array("{nope")}), "metadata that is not JSON"),
-        (lambda p: _npz(p, {"table": np.zeros((8, 8)), "metadata": np.array('{"bounds": [false, true]}')}), "two numbers"),
+        (lambda p: _npz(p, {"table": np.zeros((8, 8)), "metadata": np.array('{"bounds": [false, true]}')}),
+         "two numbers"),
         (lambda p: _npz(p, {"table": np.zeros((8, 8)), "metadata": np.array('{"periodic": "no"}')}), "periodic in"),
         (lambda p: _npz(p, {"table": np.zeros((8, 8)), "metadata": np.array('{"band_limit": 3}')}), "band_limit in"),
     ],

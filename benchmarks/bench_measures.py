@@ -5,6 +5,8 @@ Goal (foundation issue): all three with gradients on a 128³ table in well under
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 from _common import best_time, write_results
 
@@ -31,10 +33,10 @@ def main():
             for periodic in (True, False):
                 repeat = 3 if table.size > 1e6 else 10
                 times = [
-                    best_time(lambda: stabnoise.cs(table, gradient=True), repeat),
-                    best_time(lambda: stabnoise.ac(table, periodic=periodic, gradient=True), repeat),
-                    best_time(lambda: stabnoise.bl(table, gradient=True), repeat),
-                    best_time(lambda: all_three(table, periodic), repeat),
+                    best_time(functools.partial(stabnoise.cs, table, gradient=True), repeat),
+                    best_time(functools.partial(stabnoise.ac, table, periodic=periodic, gradient=True), repeat),
+                    best_time(functools.partial(stabnoise.bl, table, gradient=True), repeat),
+                    best_time(functools.partial(all_three, table, periodic), repeat),
                 ]
                 cells = " | ".join(f"{1e3 * t:.1f} ms" for t in times)
                 kind = "periodic" if periodic else "aperiodic"

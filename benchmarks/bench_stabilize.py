@@ -43,7 +43,9 @@ SEPARATE = {"CS": (1, 0, 0), "AC": (0, 1, 0), "BL": (0, 0, 1)}
 
 
 def ratios(result):
-    return np.array([result.after.cs / result.before.cs, result.after.ac / result.before.ac, result.after.bl / result.before.bl])
+    return np.array(
+        [result.after.cs / result.before.cs, result.after.ac / result.before.ac, result.after.bl / result.before.bl]
+    )
 
 
 def table1(seeds, method, max_time=None):
@@ -58,7 +60,11 @@ def table1(seeds, method, max_time=None):
             np.mean([[r.after.cs, r.after.ac, r.after.bl][index] for r in results]),
             np.mean([r.elapsed for r in results]),
         )
-    for label, extra in (("composite, paper weights", {}), ("composite, default weights", {"weights": (1, 1, 4), "preset": "default", "bounds": HALF, "periodic": False})):
+    composites = (
+        ("composite, paper weights", {}),
+        ("composite, default weights", {"weights": (1, 1, 4), "preset": "default", "bounds": HALF, "periodic": False}),
+    )
+    for label, extra in composites:
         merged = {**options, **extra}
         results = [stabnoise.stabilize((128,), rng=seed, **merged) for seed in seeds]
         rows[label] = (
@@ -71,7 +77,10 @@ def table1(seeds, method, max_time=None):
 
 
 def table1_lines(rows, method, count):
-    lines = [f"**method={method!r}**, mean of {count} seeds:", "", "| setting | CS | AC | BL | time |", "|---|---:|---:|---:|---:|"]
+    lines = [
+        f"**method={method!r}**, mean of {count} seeds:", "",
+        "| setting | CS | AC | BL | time |", "|---|---:|---:|---:|---:|",
+    ]
     for term in SEPARATE:
         before, after, seconds = rows[f"separate {term}"]
         cells = ["" for _ in range(3)]
@@ -190,14 +199,20 @@ def main():
     lines += table1_lines(spectral_rows, "spectral", args.seeds) + [""]
     paper_rows = table1(range(args.paper_seeds), "paper", max_time=args.paper_time)
     lines += table1_lines(paper_rows, "paper", args.paper_seeds)
-    lines += ["", f"(the paper's method is stopped after {args.paper_time:g} s per table where it has not converged)", ""]
+    lines += [
+        "", f"(the paper's method is stopped after {args.paper_time:g} s per table where it has not converged)", ""
+    ]
 
     goals = [
         ("1D paper weights", spectral_rows["composite, paper weights"][2], (0.24, 0.38, 0.05)),
         ("1D default weights", spectral_rows["composite, default weights"][2], (0.05, 0.30, 0.01)),
     ]
 
-    lines += ["## Table 2: time per table (default method and preset)", "", "| table | paper (2007 Core2) | stabnoise | speed-up | goal | CS | AC | BL |", "|---|---:|---:|---:|---:|---:|---:|---:|"]
+    lines += [
+        "## Table 2: time per table (default method and preset)", "",
+        "| table | paper (2007 Core2) | stabnoise | speed-up | goal | CS | AC | BL |",
+        "|---|---:|---:|---:|---:|---:|---:|---:|",
+    ]
     runs = [("1D 128", (128,), range(20), 0.1), ("2D 128x128", (128, 128), range(5), 2.4)]
     for label, shape, seeds, goal in runs:
         results, seconds = timing(shape, seeds)
@@ -205,36 +220,50 @@ def main():
         if shape == (128, 128):
             goals.append(("2D 128x128 default", quality, (0.001, 0.03, 1e-4)))
         lines.append(
-            f"| {label} (mean of {len(seeds)}) | {PAPER_TABLE2[label]:g} s | {seconds:.3f} s | {PAPER_TABLE2[label] / seconds:.0f}x | "
-            f"<= {goal:g} s | {quality[0]:.3g} | {quality[1]:.3g} | {quality[2]:.3g} |"
+            f"| {label} (mean of {len(seeds)}) | {PAPER_TABLE2[label]:g} s | {seconds:.3f} s | "
+            f"{PAPER_TABLE2[label] / seconds:.0f}x | <= {goal:g} s | "
+            f"{quality[0]:.3g} | {quality[1]:.3g} | {quality[2]:.3g} |"
         )
     if not args.skip_3d:
         run = run_3d_in_child()
         goals.append(("3D 128^3 default", np.array(run["ratios"]), (0.001, 0.03, 1e-4)))
         q = run["ratios"]
         lines.append(
-            f"| 3D 128x128x128 (one run, peak memory {run['peak_mib']:.0f} MiB, goal <= 2048) | {PAPER_TABLE2['3D 128x128x128']:g} s | "
-            f"{run['elapsed']:.1f} s | {PAPER_TABLE2['3D 128x128x128'] / run['elapsed']:.0f}x | <= 110 s | {q[0]:.3g} | {q[1]:.3g} | {q[2]:.3g} |"
+            f"| 3D 128x128x128 (one run, peak memory {run['peak_mib']:.0f} MiB, goal <= 2048) | "
+            f"{PAPER_TABLE2['3D 128x128x128']:g} s | {run['elapsed']:.1f} s | "
+            f"{PAPER_TABLE2['3D 128x128x128'] / run['elapsed']:.0f}x | <= 110 s | "
+            f"{q[0]:.3g} | {q[1]:.3g} | {q[2]:.3g} |"
         )
     lines += ["", "CS, AC, BL: after/before, mean over the runs.", ""]
 
-    lines += ["## Quality goals (after/before, mean over seeds)", "", "| setting | CS | AC | BL | goal CS / AC / BL | met |", "|---|---:|---:|---:|---|---|"]
+    lines += [
+        "## Quality goals (after/before, mean over seeds)", "",
+        "| setting | CS | AC | BL | goal CS / AC / BL | met |", "|---|---:|---:|---:|---|---|",
+    ]
     for label, values, goal in goals:
         met = all(v <= g for v, g in zip(values, goal))
-        lines.append(f"| {label} | {values[0]:.3g} | {values[1]:.3g} | {values[2]:.3g} | {' / '.join(f'{g:g}' for g in goal)} | {'yes' if met else 'NO'} |")
+        lines.append(
+            f"| {label} | {values[0]:.3g} | {values[1]:.3g} | {values[2]:.3g} | "
+            f"{' / '.join(f'{g:g}' for g in goal)} | {'yes' if met else 'NO'} |"
+        )
 
     lines += ["", "## Side by side: the default method against the paper's, same objective and seed", "",
               "The paper's method runs twice: with 50 times the default method's time, and with a long limit.", "",
-              "| table, preset | default: objective, time | paper's in 50x the time | paper's, long run | goal met (lower than the paper's in 50x the time) |",
+              "| table, preset | default: objective, time | paper's in 50x the time | paper's, long run "
+              "| goal met (lower than the paper's in 50x the time) |",
               "|---|---|---|---|---|"]
-    for label, shape, preset in (("1D 128", (128,), "paper"), ("1D 128", (128,), "default"), ("2D 128x128", (128, 128), "default")):
+    for label, shape, preset in (
+        ("1D 128", (128,), "paper"), ("1D 128", (128,), "default"), ("2D 128x128", (128, 128), "default")
+    ):
         fast, given, longer = side_by_side(shape, preset, args.paper_time * (5 if len(shape) > 1 else 2))
         lines.append(
-            f"| {label}, {preset} | {fast.objective_after:.5g}, {fast.elapsed:.3f} s | {given.objective_after:.5g}, {given.elapsed:.2f} s, {given.nit} it. | "
+            f"| {label}, {preset} | {fast.objective_after:.5g}, {fast.elapsed:.3f} s | "
+            f"{given.objective_after:.5g}, {given.elapsed:.2f} s, {given.nit} it. | "
             f"{longer.objective_after:.5g}, {longer.elapsed:.1f} s, {longer.nit} it. ({longer.message}) | "
             f"{'yes' if fast.objective_after < given.objective_after else 'NO'} |"
         )
-    lines += ["", f"Peak resident memory of this whole run: {resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024:.0f} MiB.", ""]
+    peak_mib = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+    lines += ["", f"Peak resident memory of this whole run: {peak_mib:.0f} MiB.", ""]
     lines += blas_lines(args.blas_runs)
     write_results("stabilize", "Stabilization against the paper's Tables 1 and 2", lines)
 

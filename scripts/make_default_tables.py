@@ -49,7 +49,10 @@ def main():
         ]
         for dim, r in rows:
             b, a = r.before, r.after
-            cells = [f"{getattr(b, k):.4g} → {getattr(a, k):.4g} ({getattr(a, k) / getattr(b, k):.2g})" for k in ("cs", "ac", "bl")]
+            cells = [
+                f"{getattr(b, k):.4g} → {getattr(a, k):.4g} ({getattr(a, k) / getattr(b, k):.2g})"
+                for k in ("cs", "ac", "bl")
+            ]
             lines.append(
                 f"| `default_{dim}d.npz` {'x'.join(map(str, r.table.shape))} | {DEFAULT_TABLE_SEEDS[dim]} | "
                 f"{' | '.join(cells)} | {a.d2:.4g} ({a.p_value:.3g}) |"

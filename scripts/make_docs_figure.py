@@ -38,7 +38,8 @@ def main():
     top = max(s.power.max() for s in spectra)
     figure = Figure(figsize=(10, 10), dpi=100)
     axes = figure.subplots(2, 2)
-    for column, (title, fields, spectrum) in enumerate((("plain table", plain, spectra[0]), ("stabilized table", stable, spectra[1]))):
+    panels = (("plain table", plain, spectra[0]), ("stabilized table", stable, spectra[1]))
+    for column, (title, fields, spectrum) in enumerate(panels):
         axes[0, column].imshow(fields[0][:128, :128], cmap="gray", vmin=-1, vmax=1, interpolation="nearest")
         axes[0, column].set_title(f"noise of a {title} (64x64 cells)")
         axes[0, column].axis("off")
@@ -49,7 +50,9 @@ def main():
         axes[1, column].set_title(f"power spectrum, mean of {TABLES} (log10)")
         axes[1, column].set_xlabel("cycles per lattice cell")
         for edge in (0.25, 0.5):
-            axes[1, column].add_patch(Rectangle((-edge, -edge), 2 * edge, 2 * edge, fill=False, color="cyan", linewidth=0.8))
+            axes[1, column].add_patch(
+                Rectangle((-edge, -edge), 2 * edge, 2 * edge, fill=False, color="cyan", linewidth=0.8)
+            )
     figure.colorbar(image, ax=axes[1, :], shrink=0.8)
     with atomic_write(OUTPUT, overwrite=True) as temporary:
         figure.savefig(temporary, format="png")

@@ -35,7 +35,8 @@ pytestmark = pytest.mark.skipif(
     reason="headless Chromium not found (install Debian's chromium package, or set STABNOISE_CHROMIUM)",
 )
 
-#: Largest allowed difference in 8-bit levels (the issue's acceptance bound).
+#: Largest allowed difference in 8-bit levels: one level for each side's rounding to 8 bits (the GPU in
+#: float32 and the library in float64 can round a value near a level boundary to neighbouring levels).
 MAX_LEVEL_DIFFERENCE = 2
 SIZE = (48, 64)  # rows (table axis 0) x columns (table axis 1), as `stabnoise render --size`
 SPACING = 0.37  # not a dyadic fraction, so samples fall at generic positions inside the cells

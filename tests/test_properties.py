@@ -8,7 +8,7 @@ definitions. The runs are derandomized, so every run (and CI) tries the same exa
 
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 from hypothesis.extra import numpy as hnp
 
@@ -42,6 +42,7 @@ def tables(draw, dtypes=(np.float64, np.float32)):
     table = np.clip(table, *_inside(lo, hi, dtype))  # float32 rounding must not leave the bounds
     if np.ptp(table) == 0:  # a constant table has no autocorrelation (eq. 4 divides by its variance)
         table.flat[0] = _inside(lo, hi, dtype)[0 if table.flat[1] > (lo + hi) / 2 else 1]
+    assume(np.ptp(table) > 0)  # bounds too narrow for the dtype to hold two values
     return table, (lo, hi)
 
 
@@ -81,11 +82,11 @@ def test_autocorrelations_at_nonzero_offsets_sum_to_minus_one(case, periodic):
 def test_gradients_agree_with_finite_differences(case, periodic, seed):
     """Directional derivatives of CS, smoothed AC and BL against central differences.
 
-    The step is a millionth of the bounds' width along a random direction; CS and the smoothed |r| are
-    C¹, so the error is O(step) where a value sits on a kernel knot and O(step²) elsewhere: the
-    tolerance is relative to the gradient's size along that direction. Far from 0 the probe itself is
-    rounded (table + step·d carries eps·|x| of error, amplified by 1/step in the quotient): that term is
-    added.
+    The step is a millionth of the bounds' width along a random direction. The tolerance has three
+    parts: relative to the gradient's size along that direction; the curvature term of a central
+    difference, |∇f(x + s·d) − ∇f(x − s·d)|·|d| (CS and the smoothed |r| are only C¹: at a kernel knot
+    the error is O(step) even where the gradient is 0); and rounding — the probe carries eps·|x| of error
+    and the values eps·|f|, both amplified by 1/step in the quotient.
     """
     table, bounds = case
     width = bounds[1] - bounds[0]
@@ -106,13 +107,20 @@ def test_gradients_agree_with_finite_differences(case, periodic, seed):
         ),
         lambda t, g: stabnoise.bl(t, bounds=bounds, gradient=g),
     )
+    eps = np.finfo(np.float64).eps
     for function in functions:
-        _, grad = function(table, True)
+        value, grad = function(table, True)
         analytic = float(np.vdot(grad, direction))
-        numeric = (function(table + step * direction, False) - function(table - step * direction, False)) / (2 * step)
-        scale = np.linalg.norm(grad) * np.linalg.norm(direction)
-        rounding = np.finfo(np.float64).eps * max(abs(bounds[0]), abs(bounds[1])) / step
-        assert abs(numeric - analytic) <= (1e-4 + 10 * rounding) * scale + 1e-12, (function, numeric, analytic)
+        above, below = function(table + step * direction, False), function(table - step * direction, False)
+        numeric = (above - below) / (2 * step)
+        length = np.linalg.norm(direction)
+        scale = np.linalg.norm(grad) * length
+        curvature = np.linalg.norm(function(table + step * direction, True)[1]
+                                   - function(table - step * direction, True)[1]) * length
+        rounding = eps * max(abs(bounds[0]), abs(bounds[1])) / step
+        values_rounding = 8 * eps * max(abs(value), abs(above), abs(below)) / step
+        tolerance = (1e-4 + 10 * rounding) * scale + curvature + values_rounding + 1e-12
+        assert abs(numeric - analytic) <= tolerance, (function, numeric, analytic)
 
 
 @DETERMINISTIC

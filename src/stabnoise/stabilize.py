@@ -105,10 +105,11 @@ MIN_SIZE = 4
 #: gradient with its inverse; inside this range both stay normal float64 numbers for any table size,
 #: and the optimizers' absolute tolerances keep their meaning.
 WIDTH_RANGE = (1e-100, 1e100)
-#: BLAS threads inside the optimizers' calls. L-BFGS-B and the trust-region solver do many small
-#: vector operations per iteration, where OpenBLAS threads cost more than they gain (a 2D 128² table
-#: stabilized 2-3x faster on one thread on two busy cores; benchmarks/results/stabilize.md). The
-#: limit holds only inside those calls; None leaves the threads as they are.
+#: BLAS threads inside a stabilization run. L-BFGS-B, the trust-region solver and the separable
+#: projections do many small vector and matrix operations per iteration, where OpenBLAS threads cost
+#: more than they gain (a 2D 128² table stabilized 2-3x faster on one thread on two busy cores;
+#: benchmarks/results/stabilize.md). The limit holds only during the run; None leaves the threads as
+#: they are.
 OPTIMIZER_BLAS_THREADS = 1
 #: Bytes per table value the stabilizer holds at its peak, besides the lag grid: the L-BFGS-B history
 #: (2 x 10 vectors) and about a dozen working tables, all float64.
@@ -422,7 +423,7 @@ def _shifted(y, by: float):
 
 
 def _blas_limited():
-    """Limit BLAS threads to :data:`OPTIMIZER_BLAS_THREADS` for one optimizer call (then restore them)."""
+    """Limit BLAS threads to :data:`OPTIMIZER_BLAS_THREADS` for one stabilization run (then restore them)."""
     if OPTIMIZER_BLAS_THREADS is None:
         return contextlib.nullcontext()
     return threadpool_limits(limits=OPTIMIZER_BLAS_THREADS, user_api="blas")
@@ -443,16 +444,15 @@ def _polish(x, objective: Objective, tracker: _Tracker) -> tuple[str, bool]:
             return value, grad.ravel()
 
         try:
-            with _blas_limited():
-                result = scipy.optimize.minimize(
-                    function,
-                    tracker.best_table.astype(np.float64).ravel(),
-                    jac=True,
-                    method="L-BFGS-B",
-                    bounds=scipy.optimize.Bounds(*objective.bounds),
-                    callback=lambda flat, phase=phase: _record_until_stalled(tracker, flat.reshape(shape), phase),
-                    options={"maxiter": 10**9, "maxcor": 10},
-                )
+            result = scipy.optimize.minimize(
+                function,
+                tracker.best_table.astype(np.float64).ravel(),
+                jac=True,
+                method="L-BFGS-B",
+                bounds=scipy.optimize.Bounds(*objective.bounds),
+                callback=lambda flat, phase=phase: _record_until_stalled(tracker, flat.reshape(shape), phase),
+                options={"maxiter": 10**9, "maxcor": 10},
+            )
             message = f"converged: {result.message}"
         except _Stalled as stalled:
             message = str(stalled)
@@ -590,10 +590,9 @@ def _paper(x0, objective: Objective, tracker: _Tracker) -> tuple[str, bool]:
     lo, hi = objective.bounds
     # trf needs a strictly feasible start; uniform tables can touch the bounds only by rounding
     start = np.clip(x0.ravel(), lo + 1e-12 * (hi - lo), hi - 1e-12 * (hi - lo))
-    with _blas_limited():
-        result = scipy.optimize.least_squares(
-            counted_residuals, start, jac=recorded_jacobian, bounds=(lo, hi), method="trf", tr_solver="lsmr"
-        )
+    result = scipy.optimize.least_squares(
+        counted_residuals, start, jac=recorded_jacobian, bounds=(lo, hi), method="trf", tr_solver="lsmr"
+    )
     return f"converged: {result.message}", True
 
 
@@ -783,7 +782,7 @@ def stabilize(
 
     Notes
     -----
-    Inside the optimizers' calls (the polish, the paper's method) BLAS runs on
+    During the run (projections, the polish, the paper's method) BLAS runs on
     :data:`OPTIMIZER_BLAS_THREADS` threads; `callback` runs there too. The caller's own limits apply
     everywhere else and are restored after each call.
     """
@@ -815,7 +814,8 @@ def stabilize(
     run = _spectral if method == "spectral" else _paper
     interrupted = False
     try:
-        message, success = run(initial.astype(np.float64), objective, tracker)
+        with _blas_limited():  # the whole run: its projections' small matrix products too
+            message, success = run(initial.astype(np.float64), objective, tracker)
     except _Stop as stop:
         message, success = str(stop), stop.success
     except KeyboardInterrupt:

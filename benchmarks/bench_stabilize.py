@@ -145,12 +145,12 @@ def blas_lines(runs: int):
     load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
     times, tables = blas_threads(runs)
     lines = [
-        f"## BLAS threads in the optimizers: 2D 128², default method and preset, seed 0 ({datetime.date.today()})",
+        f"## BLAS threads in a stabilization run: 2D 128², default method and preset, seed 0 ({datetime.date.today()})",
         "",
         f"{machine()}; BLAS threads by default {threads}; load average {load:.2f} at the start. {runs} runs of"
         " each, alternating, in one process (`python benchmarks/bench_stabilize.py --blas-only`).",
         "",
-        "| BLAS in L-BFGS-B | best | median | worst | iterations | objective after |",
+        "| BLAS during the run | best | median | worst | iterations | objective after |",
         "|---|---:|---:|---:|---:|---:|",
     ]
     for label, values in times.items():

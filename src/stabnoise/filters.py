@@ -8,6 +8,8 @@ projection, and the wavelet-noise baseline. Everything is periodic, so every axi
 - :func:`down_up` — the separable operator X↓↑ (downsample then upsample along every axis in turn) —
   and :func:`down_up_adjoint`.
 - :func:`band_limit_projection` — the orthogonal projection onto the tables with X↓↑ = 0.
+- :func:`half_band_response` along one axis, and :func:`radial_half_band_response`, the same response
+  evaluated at the radius of every frequency of a 1D, 2D or 3D grid (the radial band limit).
 
 Downsampling is a circular correlation with the 32 analysis taps followed by decimation; it is done with
 FFTs, so every operator here costs O(N log N) for a table of N values (the projection, a dense product
@@ -35,6 +37,8 @@ __all__ = [
     "downsample",
     "half_band_response",
     "downsample_adjoint",
+    "radial_half_band_response",
+    "radial_low_band",
     "upsample",
     "upsample_adjoint",
 ]
@@ -92,6 +96,62 @@ def half_band_response(n: int) -> np.ndarray:
     response = power / (power + np.roll(power, n // 2))
     response.setflags(write=False)
     return response
+
+
+#: Points of the 1D half-band response that :func:`radial_half_band_response` interpolates: fine enough
+#: that linear interpolation is exact to about 1e-6 (the response is smooth, with no tap folding).
+RADIAL_RESPONSE_POINTS = 4096
+
+
+@functools.lru_cache(maxsize=16)
+def radial_half_band_response(shape) -> np.ndarray:
+    """The half-band response at the radius of every frequency of a periodic grid: ``L(|f|)``.
+
+    Parameters
+    ----------
+    shape : tuple of int
+        Grid shape (1 to 3 even sizes); the frequencies are ``k_i / n_i`` cycles per sample.
+
+    Returns
+    -------
+    (n_1, ..., n_d // 2 + 1) ndarray
+        ``L(|f|)`` on the rfftn grid of `shape` (the last axis holds the frequencies 0 .. 1/2), read-only.
+
+    Notes
+    -----
+    ``L`` is :func:`half_band_response` along one axis, interpolated linearly at ``r = |f|`` from
+    :data:`RADIAL_RESPONSE_POINTS` points between 0 and 1/2. Beyond the Nyquist radius 1/2 (the corners
+    of the square of frequencies) it is 0: the 1D response falls to 0 at 1/2 (1e-12 with the printed
+    taps), so the radial one stays continuous and every frequency with ``|f| >= 1/2`` lies wholly in the
+    high band. Along an axis ``L(|f|)`` is the 1D response; in 1D it *is* the 1D response.
+    """
+    shape = tuple(int(n) for n in shape)
+    if not 1 <= len(shape) <= 3 or any(n < 2 or n % 2 for n in shape):
+        raise InputError(f"shape must have 1, 2 or 3 even sizes >= 2; got {shape!r}")
+    axes = [np.fft.fftfreq(n) for n in shape[:-1]] + [np.fft.rfftfreq(shape[-1])]
+    squared = sum(np.square(f).reshape([-1 if i == j else 1 for j in range(len(shape))]) for i, f in enumerate(axes))
+    points = RADIAL_RESPONSE_POINTS
+    profile = half_band_response(points)[: points // 2 + 1]
+    response = np.interp(np.sqrt(squared), np.arange(points // 2 + 1) / points, profile, right=0.0)
+    response.setflags(write=False)
+    return response
+
+
+def radial_low_band(x) -> np.ndarray:
+    """The radial low band of a periodic table: its spectrum weighted by ``sqrt(L(|f|))``.
+
+    The operator is symmetric (a real, even weight on the spectrum), and ``||radial_low_band(X)||²`` is
+    the radial band-limitation term: ``(1/N) sum_f L(|f|) |X̂(f)|²`` by Parseval. Float64 inside;
+    returns the input's dtype.
+    """
+    import scipy.fft  # on first use: most of the package's import time
+
+    x = np.asarray(x)
+    axes = tuple(range(x.ndim))
+    weight = np.sqrt(radial_half_band_response(x.shape))
+    spectrum = scipy.fft.rfftn(x.astype(np.float64, copy=False), axes=axes, workers=-1)
+    low = scipy.fft.irfftn(spectrum * weight, s=x.shape, axes=axes, workers=-1, overwrite_x=True)
+    return low.astype(x.dtype, copy=False)
 
 
 def _spectrum_along(n: int, axis: int, ndim: int) -> np.ndarray:

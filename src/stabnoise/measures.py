@@ -4,7 +4,8 @@
   value bounds, with the counts ``m_j`` taken with a smooth quadratic bucket kernel (eq. 2, Fig. 2b).
 - :func:`ac` — periodicity: the sum of ``|autoc(k)|`` over all non-zero offset vectors (eqs. 4-5),
   aperiodic (zero-padded, the paper's) or periodic (circular, for tiles that wrap).
-- :func:`bl` — band limitation: ``||X↓↑||²`` with the wavelet-noise filters (eq. 6).
+- :func:`bl` — band limitation: ``||X↓↑||²`` with the wavelet-noise filters (eq. 6), or the energy
+  under a radially symmetric low band (``band_limit="radial"``).
 - :func:`chi_squared` — the plain statistic D² of eq. (1) with hard buckets, and its p-value.
 - :func:`measure` — all of them at once, as a :class:`Measures`.
 
@@ -15,8 +16,8 @@ What a table declares
 ---------------------
 CS and D² bucket the values over ``bounds = (lo, hi)``, and BL measures the table about the centre of
 its bounds, its zero level: shifting a table and its bounds together changes no measure. A table may
-declare its bounds, its kind of AC (``periodic``) and its band limit (``band_limit``, today always
-``"separable"``): a stabilization result and a table read from a file do. Every measure takes them from
+declare its bounds, its kind of AC (``periodic``) and its band limit (``band_limit``, one of
+:data:`BAND_LIMITS`): a stabilization result and a table read from a file do. Every measure takes them from
 the table when the call does not give them (explicit arguments win), else :data:`DEFAULT_BOUNDS` (the
 value range of stabnoise's default tables) and the paper's aperiodic AC. Values outside the bounds are
 an error, never clamped.
@@ -67,8 +68,9 @@ DEFAULT_AC_SMOOTHING = 1e-6
 #: The paper's rule of thumb: at least five values per bucket, so K = N / 5.
 VALUES_PER_BUCKET = 5
 
-#: Band limits BL can measure: the separable down-up operator X↓↑ of Cook & DeRose (one filter per axis).
-BAND_LIMITS = ("separable",)
+#: Band limits BL can measure: the separable down-up operator X↓↑ of Cook & DeRose (one filter per axis,
+#: the paper's), and the same filter's half-band response made radially symmetric (see :func:`bl`).
+BAND_LIMITS = ("separable", "radial")
 
 #: Centred tables whose largest magnitude lies outside this range are rescaled by a power of two (exact)
 #: before their autocorrelation: its squared sums would underflow or overflow (AC is scale-invariant).
@@ -86,7 +88,7 @@ class Measures:
     ac : float
         Sum of absolute autocorrelations over all non-zero offsets (eq. 5); at least 1.
     bl : float
-        Energy of the down-up-sampled table ``||X↓↑||²`` (eq. 6); 0 when band-limited.
+        Energy of the table's low band (eq. 6) for :attr:`band_limit`; 0 when band-limited.
     d2 : float
         Plain chi-squared statistic with hard buckets (eq. 1).
     p_value : float
@@ -430,33 +432,61 @@ def autocorrelation_jvp(centred, spectrum, direction, r, energy, periodic: bool)
     return d_r
 
 
-def bl(table, *, bounds=None, gradient: bool = False):
-    """Band-limitation term BL (Yoon & Lee eq. 6): ``||X↓↑||²``, the energy the wavelet pyramid removes.
+def bl(table, *, bounds=None, band_limit=None, gradient: bool = False):
+    """Band-limitation term BL (Yoon & Lee eq. 6): the energy of the table's low band.
 
     Parameters
     ----------
     table : (n,) or (n, m) or (n, m, l) array_like
     bounds : (float, float), optional
-        BL is measured about their centre ``c``: ``||(X - c)↓↑||²``. The down-up operator passes a
-        constant (the mean) almost unchanged, so without it a table in [0, 1] would count its offset
-        0.5 as low band and BL would depend on where the bounds sit. Default: the table's declared
-        bounds, else :data:`DEFAULT_BOUNDS`; for bounds centred on 0 it is the paper's ``||X↓↑||²``.
+        BL is measured about their centre ``c``. The low band holds a constant (the mean) almost
+        unchanged, so without it a table in [0, 1] would count its offset 0.5 as low band and BL would
+        depend on where the bounds sit. Default: the table's declared bounds, else
+        :data:`DEFAULT_BOUNDS`; for bounds centred on 0 the separable BL is the paper's ``||X↓↑||²``.
+    band_limit : {"separable", "radial"}, optional
+        Default: the table's declared band limit, else ``"separable"``.
+
+        ``"separable"``: ``||(X - c)↓↑||²``, the energy the wavelet pyramid of Cook & DeRose removes
+        (its filters act along each axis in turn, so its low band is a square).
+
+        ``"radial"``: ``(1/N) sum_f L(|f|) |Y(f)|²`` with ``Y`` the DFT of ``X - c``, ``N`` the table
+        size and ``L(|f|)`` the half-band response of the same analysis filter evaluated at the radius
+        of every frequency (:func:`stabnoise.filters.radial_half_band_response`): the energy under a
+        round low band, ``||M(X - c)||²`` for the spectral weight ``M = sqrt(L(|f|))``. ``L`` is the
+        share of power at a frequency that downsampling keeps, so this is the energy a radially
+        symmetric downsampling would keep. A white table has the separable expected BL in 1D, about
+        4/5 of it in 2D and a little over half in 3D (:func:`expected_terms`). BL is 0 only for tables
+        whose energy lies wholly at ``|f| >= 1/2``: a filter, unlike X↓↑ (which discards half the
+        samples), has no large null space. In 1D both measure the same band, up to the definition (an
+        energy share against the down-up energy, and the filter's half-sample phase); both are accepted.
     gradient : bool
-        Also return the gradient ``2 MᵀM (X - c)`` for the down-up operator M.
+        Also return the gradient ``2 MᵀM (X - c)``, for the down-up operator M (separable) or the
+        spectral weight ``sqrt(L(|f|))`` (radial, :func:`stabnoise.filters.radial_low_band`).
 
     Returns
     -------
     value : float
-        0 exactly for ``X - c`` in the range of :func:`stabnoise.filters.band_limit_projection`.
+        Separable: 0 exactly for ``X - c`` in the range of
+        :func:`stabnoise.filters.band_limit_projection`.
     grad : ndarray, only if `gradient`
     """
-    x, bounds, _, _ = _resolve(table, bounds)
-    low = filters.down_up(_about_centre(x.astype(np.float64), bounds))
+    x, bounds, _, band_limit = _resolve(table, bounds, band_limit=band_limit)
+    centred = _about_centre(x.astype(np.float64), bounds)
+    low = filters.radial_low_band(centred) if band_limit == "radial" else filters.down_up(centred)
     with np.errstate(over="ignore"):  # beyond the float64 range BL is inf, as it should be
         value = float(np.sum(low * low))
     if not gradient:
         return value
-    return value, (2.0 * filters.down_up_adjoint(low)).astype(x.dtype, copy=False)
+    adjoint = filters.radial_low_band if band_limit == "radial" else filters.down_up_adjoint  # radial: symmetric
+    return value, (2.0 * adjoint(low)).astype(x.dtype, copy=False)
+
+
+def _rfft_multiplicity(shape) -> np.ndarray:
+    """How many frequencies of the full grid every rfftn entry stands for (1 or 2), last-axis shaped."""
+    n = shape[-1]
+    counts = np.full(n // 2 + 1, 2.0)
+    counts[0] = counts[-1] = 1.0  # frequency 0 and the Nyquist frequency n/2 (n even) have no mirror
+    return counts
 
 
 def _about_centre(x: np.ndarray, bounds) -> np.ndarray:
@@ -495,7 +525,7 @@ def measure(table, *, bounds=None, periodic=None, buckets=None, band_limit=None)
     return Measures(
         cs=cs(x, bounds=bounds, buckets=k),
         ac=ac(x, periodic=periodic),
-        bl=bl(x, bounds=bounds),
+        bl=bl(x, bounds=bounds, band_limit=band_limit),
         d2=d2,
         p_value=p_value,
         buckets=k,
@@ -505,7 +535,9 @@ def measure(table, *, bounds=None, periodic=None, buckets=None, band_limit=None)
     )
 
 
-def expected_terms(shape, *, bounds=DEFAULT_BOUNDS, periodic: bool = False, buckets=None) -> tuple[float, float, float]:
+def expected_terms(
+    shape, *, bounds=DEFAULT_BOUNDS, periodic: bool = False, buckets=None, band_limit: str = "separable"
+) -> tuple[float, float, float]:
     """Expected CS, AC and BL of a table of independent values uniform in `bounds`.
 
     These are the scales that make the terms comparable across sizes (a normalized term is 1 for a
@@ -520,7 +552,9 @@ def expected_terms(shape, *, bounds=DEFAULT_BOUNDS, periodic: bool = False, buck
     - CS: exactly ``N (1 - 1/K) 23/30`` for the smooth bucket kernel (see :func:`cs`).
     - BL: exactly ``σ² tr(MᵀM)`` with ``σ²`` the variance of the uniform distribution and ``M`` the
       down-up operator (a product over the axes); BL is measured about the centre of the bounds, which
-      is the distribution's mean, so the mean adds nothing.
+      is the distribution's mean, so the mean adds nothing. Radial: exactly ``σ² sum_f L(|f|)``, as
+      every DFT coefficient of independent values of variance ``σ²`` (frequency 0 included, the mean
+      being the centre) has ``E|Y(f)|² = N σ²``.
     - AC: the large-N value. The autocorrelation at an offset covering ``P_k`` pairs of values is close
       to normal with standard deviation ``sqrt(P_k) / N``, so ``E|autoc(k)| = sqrt(2/π) sqrt(P_k) / N``,
       summed over the offsets ``k != 0``; ``P_k = N`` for every circular offset, and
@@ -538,6 +572,9 @@ def expected_terms(shape, *, bounds=DEFAULT_BOUNDS, periodic: bool = False, buck
         pair_root_sum = float(np.prod([axis.sum() for axis in per_axis])) - np.sqrt(size)
     expected_ac = float(np.sqrt(2.0 / np.pi) * pair_root_sum / size)
     variance = (hi - lo) ** 2 / 12.0
+    if check_band_limit(band_limit) == "radial":
+        response = filters.radial_half_band_response(shape)
+        return expected_cs, expected_ac, variance * float(np.sum(_rfft_multiplicity(shape) * response))
     trace = 1.0
     for n in shape:
         matrix = filters.upsample(filters.downsample(np.eye(n), axis=0), axis=0)

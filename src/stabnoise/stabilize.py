@@ -10,10 +10,10 @@ the limits, the callback, Ctrl-C):
     quantiles of the bounds by rank (the uniform table nearest in the least-squares sense, CS ≈ 0),
     as in IAAFT surrogates [2]_. The target is the power spectrum of band-limited white noise,
     ``1 - prod_i L_i(ω_i)`` with ``L_i`` the half-band response of the wavelet filter: the flattest
-    spectrum BL allows. The amplitude step is over-relaxed, and the spectrum is taken on the zero-padded
-    grid for the paper's aperiodic AC. When the projections stop improving the objective, L-BFGS-B
-    polishes the exact weighted objective within the bounds, in stages of decreasing AC smoothing.
-    Terms with zero weight skip their step.
+    spectrum BL allows (``1 - L(|ω|)`` for the radial band limit, see Presets). The amplitude step is
+    over-relaxed, and the spectrum is taken on the zero-padded grid for the paper's aperiodic AC. When
+    the projections stop improving the objective, L-BFGS-B polishes the exact weighted objective within
+    the bounds, in stages of decreasing AC smoothing. Terms with zero weight skip their step.
 
 ``method="paper"``
     The paper's solver, faithfully: every table value a bounded variable, the weighted sum minimized
@@ -28,6 +28,14 @@ a uniform random table of the same shape (:func:`stabnoise.measures.expected_ter
 weight means the same at every size — values in [-1, 1], periodic (circular) AC for tiles that wrap.
 BL weighs four times the others because a band-limited table needs BL far below its random value
 (noise built on the table shows any low band left), while AC cannot fall below 1.
+
+``preset="separable"``: exactly ``"default"`` (today's default), by the name of its band limit.
+
+``preset="isotropic"``: as ``"separable"``, with the radial band limit (:func:`stabnoise.measures.bl`):
+the spectral target becomes ``1 - L(|ω|)``, a round hole in the spectrum instead of a square one,
+so the noise built on the table has no preferred directions from it. The radial BL has no exact
+projection (a spectral weight has no large null space); the target carries the band limit through the
+projections, and the polish weighs BL exactly.
 
 ``preset="paper"``: weights (0.1, 1, 2) on the raw terms, values in [-0.5, 0.5], aperiodic AC — the
 setting of the paper's Table 1.
@@ -69,17 +77,22 @@ METHODS = ("spectral", "paper")
 
 @dataclasses.dataclass(frozen=True)
 class Preset:
-    """Default weights, bounds, kind of AC and whether the terms are normalized."""
+    """Default weights, bounds, kind of AC, whether the terms are normalized, and the band limit."""
 
     weights: tuple[float, float, float]
     bounds: tuple[float, float]
     periodic: bool
     normalized: bool
+    band_limit: str = "separable"
 
 
 PRESETS = {
     "default": Preset(weights=(1.0, 1.0, 4.0), bounds=(-1.0, 1.0), periodic=True, normalized=True),
     "paper": Preset(weights=(0.1, 1.0, 2.0), bounds=(-0.5, 0.5), periodic=False, normalized=False),
+    "separable": Preset(weights=(1.0, 1.0, 4.0), bounds=(-1.0, 1.0), periodic=True, normalized=True),
+    "isotropic": Preset(
+        weights=(1.0, 1.0, 4.0), bounds=(-1.0, 1.0), periodic=True, normalized=True, band_limit="radial"
+    ),
 }
 
 #: Over-relaxation of the amplitude step: the imposed amplitude is ``A (A / |X|)^γ``.
@@ -131,6 +144,8 @@ class Objective:
     bounds : (float, float)
     periodic : bool
     buckets : int
+    band_limit : str
+        The band limit BL measures (one of :data:`stabnoise.measures.BAND_LIMITS`).
     """
 
     weights: tuple[float, float, float]
@@ -138,6 +153,7 @@ class Objective:
     bounds: tuple[float, float]
     periodic: bool
     buckets: int
+    band_limit: str = "separable"
 
     @property
     def factors(self) -> np.ndarray:
@@ -153,7 +169,7 @@ class Objective:
         return (
             measures.cs(table, bounds=self.bounds, buckets=self.buckets),
             measures.ac(table, periodic=self.periodic),
-            measures.bl(table, bounds=self.bounds),
+            measures.bl(table, bounds=self.bounds, band_limit=self.band_limit),
         )
 
     def value(self, terms) -> float:
@@ -165,7 +181,7 @@ class Objective:
         parts = (
             lambda t: measures.cs(t, bounds=self.bounds, buckets=self.buckets, gradient=True),
             lambda t: measures.ac(t, periodic=self.periodic, gradient=True, smoothing=smoothing),
-            lambda t: measures.bl(t, bounds=self.bounds, gradient=True),
+            lambda t: measures.bl(t, bounds=self.bounds, band_limit=self.band_limit, gradient=True),
         )
         for factor, part in zip(self.factors, parts):
             if factor:
@@ -338,11 +354,17 @@ class _Tracker:
 # --- the spectral method -------------------------------------------------------------------------
 
 
-def _target_amplitude(lag_shape, band_limited: bool) -> np.ndarray:
-    """Target amplitude spectrum on the rfft grid of `lag_shape`, zero at frequency 0."""
+def _target_amplitude(lag_shape, band_limit) -> np.ndarray:
+    """Target amplitude spectrum on the rfft grid of `lag_shape`, zero at frequency 0.
+
+    The power is ``1 - low``: the share of white power outside the low band, ``low = prod_i L(ω_i)``
+    (separable, a square hole) or ``L(|ω|)`` (radial, a round one); flat for `band_limit` None.
+    """
     rfft_shape = (*lag_shape[:-1], lag_shape[-1] // 2 + 1)
     low = np.ones(rfft_shape)
-    if band_limited:
+    if band_limit == "radial":
+        power = 1.0 - filters.radial_half_band_response(lag_shape)
+    elif band_limit is not None:
         for axis, m in enumerate(lag_shape):
             response = filters.half_band_response(m)[: rfft_shape[axis]]
             view = [1] * len(lag_shape)
@@ -391,7 +413,8 @@ def _spectral(x0, objective: Objective, tracker: _Tracker) -> tuple[str, bool]:
     w_cs, w_ac, w_bl = objective.weights
     shape = x0.shape
     lag_shape = shape if objective.periodic else tuple(2 * n for n in shape)
-    target = _target_amplitude(lag_shape, band_limited=w_bl > 0)
+    radial = objective.band_limit == "radial"
+    target = _target_amplitude(lag_shape, objective.band_limit if w_bl > 0 else None)
     uniform_cs = None  # every rank-mapped table has the same values, hence the same CS
     centre = (objective.bounds[0] + objective.bounds[1]) / 2.0
     y, phase = x0, "start"
@@ -408,9 +431,11 @@ def _spectral(x0, objective: Objective, tracker: _Tracker) -> tuple[str, bool]:
         if phase == "projection" and tracker.stalled(phase):
             break
         phase = "projection"
-        if w_ac > 0:
+        if w_ac > 0 or (radial and w_bl > 0):
             y = _impose_spectrum(spectrum, target, lag_shape, shape)
-        if w_bl > 0:  # BL measures the table about the centre of its bounds
+        # The radial BL is a spectral weight with no large null space to project onto: its step is the
+        # target above (the power the round low band leaves), and the polish weighs it exactly.
+        if w_bl > 0 and not radial:  # BL measures the table about the centre of its bounds
             y = _shifted(filters.band_limit_projection(_shifted(y, -centre)), centre)
         y = _uniform_by_rank(y, objective.bounds) if w_cs > 0 else _fit_into_bounds(y, objective.bounds)
     return _polish(tracker.best_table, objective, tracker)
@@ -475,8 +500,9 @@ def least_squares_problem(objective: Objective, shape):
 
     Residuals: ``sqrt(f1) (m_j - N/K)`` for the K soft bucket counts (CS), ``sqrt(f2) sqrt(s(r_k))``
     for every offset of the lag grid with ``s(r) = sqrt(r² + ε²) - ε`` (the smoothed AC), and
-    ``sqrt(f3) X↓↑`` (BL), where ``f_i`` are the objective's weight/scale factors. The Jacobian-vector
-    products use sparse bucket derivatives, FFTs and the filters' transposes: no dense matrix.
+    ``sqrt(f3) M(X - c)`` (BL, M the down-up operator or the radial low band), where ``f_i`` are the
+    objective's weight/scale factors. The Jacobian-vector products use sparse bucket derivatives, FFTs
+    and the filters' transposes: no dense matrix.
 
     Returns
     -------
@@ -490,6 +516,11 @@ def least_squares_problem(objective: Objective, shape):
     roots = np.sqrt(objective.factors)
     eps = AC_SMOOTHING
     centre = (bounds[0] + bounds[1]) / 2.0  # BL measures the table about it
+    # BL = ||M(X - c)||² for both band limits; the radial M is symmetric
+    radial = objective.band_limit == "radial"
+    low_band, low_band_adjoint = (
+        (filters.radial_low_band, filters.radial_low_band) if radial else (filters.down_up, filters.down_up_adjoint)
+    )
     cache = {}
 
     def linearize(flat):
@@ -519,7 +550,7 @@ def least_squares_problem(objective: Objective, shape):
         )
         cache["last"] = dict(
             x=flat.copy(), counts=counts, cs_jacobian=cs_jacobian, centred=centred, spectrum=spectrum,
-            energy=energy, r=r, rho=rho, d_rho=d_rho, low=filters.down_up(_shifted(x, -centre)),
+            energy=energy, r=r, rho=rho, d_rho=d_rho, low=low_band(_shifted(x, -centre)),
         )
         return cache["last"]
 
@@ -541,7 +572,7 @@ def least_squares_problem(objective: Objective, shape):
             return np.concatenate([
                 roots[0] * (c["cs_jacobian"] @ v.ravel()),
                 roots[1] * (c["d_rho"] * d_r).ravel(),
-                roots[2] * filters.down_up(v).ravel(),
+                roots[2] * low_band(v).ravel(),
             ])
 
         def rmatvec(u):
@@ -552,7 +583,7 @@ def least_squares_problem(objective: Objective, shape):
             grad = grad + roots[1] * measures.autocorrelation_vjp(
                 c["centred"], c["spectrum"], weights, c["r"], c["energy"]
             )
-            return (grad + roots[2] * filters.down_up_adjoint(u_bl.reshape(shape))).ravel()
+            return (grad + roots[2] * low_band_adjoint(u_bl.reshape(shape))).ravel()
 
         return scipy.sparse.linalg.LinearOperator((n_cs + n_ac + size, size), matvec=matvec, rmatvec=rmatvec)
 
@@ -729,6 +760,7 @@ def stabilize(
     weights=None,
     bounds=None,
     periodic=None,
+    band_limit=None,
     preset: str = "default",
     method: str = "spectral",
     rng=None,
@@ -753,8 +785,12 @@ def stabilize(
     periodic : bool, optional
         Circular (True) or zero-padded (False) autocorrelation in AC. Default: the table's declared
         kind, else the preset's.
-    preset : {"default", "paper"}
-        See the module notes: "default" normalizes the terms, "paper" uses them raw.
+    band_limit : {"separable", "radial"}, optional
+        The band limit of BL (:func:`stabnoise.measures.bl`) and of the spectral target: a square hole
+        in the spectrum, or a round one. Default: the table's declared band limit, else the preset's.
+    preset : {"default", "separable", "isotropic", "paper"}
+        See the module notes: "default" (today "separable") and "isotropic" normalize the terms,
+        "paper" uses them raw.
     method : {"spectral", "paper"}
         The fast default or the paper's trust-region reflective least squares.
     rng : None, int >= 0, numpy.random.SeedSequence or numpy.random.Generator
@@ -795,9 +831,11 @@ def stabilize(
         declared, initial_or_shape = initial_or_shape, initial_or_shape.table
         bounds = declared.bounds if bounds is None else bounds
         periodic = getattr(declared, "periodic", None) if periodic is None else periodic
+        band_limit = getattr(declared, "band_limit", None) if band_limit is None else band_limit
     weights = _check_weights(chosen.weights if weights is None else weights)
     bounds = _check_width(check_bounds(chosen.bounds if bounds is None else bounds))
     periodic = chosen.periodic if periodic is None else measures.check_periodic(periodic)
+    band_limit = measures.check_band_limit(chosen.band_limit if band_limit is None else band_limit)
     max_iter = _check_limit(max_iter, "max_iter", integer=True)
     max_time = _check_limit(max_time, "max_time", integer=False)
     if callback is not None and not callable(callback):
@@ -806,11 +844,13 @@ def stabilize(
     initial, seed = _initial_table(initial_or_shape, rng, bounds, periodic)
     k = _check_buckets(initial.size, buckets, weights[0])
     scales = (
-        measures.expected_terms(initial.shape, bounds=bounds, periodic=periodic, buckets=k)
+        measures.expected_terms(initial.shape, bounds=bounds, periodic=periodic, buckets=k, band_limit=band_limit)
         if chosen.normalized
         else (1.0, 1.0, 1.0)
     )
-    objective = Objective(weights=weights, scales=tuple(scales), bounds=bounds, periodic=periodic, buckets=k)
+    objective = Objective(
+        weights=weights, scales=tuple(scales), bounds=bounds, periodic=periodic, buckets=k, band_limit=band_limit
+    )
     tracker = _Tracker(objective, max_iter, max_time, callback, initial.dtype)
     run = _spectral if method == "spectral" else _paper
     interrupted = False
@@ -826,7 +866,7 @@ def stabilize(
         """The best table inside the bounds, and the measures of the initial and the best table."""
         best = initial if tracker.best_table is None else tracker.best_table  # None: interrupted at once
         table = _inside_bounds(best, bounds)  # rounding only: every iterate is inside the bounds
-        options = {"bounds": bounds, "periodic": periodic, "buckets": k}
+        options = {"bounds": bounds, "periodic": periodic, "buckets": k, "band_limit": band_limit}
         return table, measures.measure(initial, **options), measures.measure(table, **options)
 
     try:

@@ -8,7 +8,7 @@ import math
 import click
 
 from ..defaults import open_table
-from ..measures import measure
+from ..measures import BAND_LIMITS, measure
 from .options import bounds_option, json_option
 
 
@@ -34,17 +34,22 @@ def _json_number(value):
     help="Circular autocorrelation (for wrapping tiles) or the paper's zero-padded one "
     "(default: the kind the table declares, else aperiodic).",
 )
+@click.option(
+    "--band-limit", type=click.Choice(BAND_LIMITS),
+    help="Band limit of BL: separable (the paper's X↓↑) or radial (default: the table's declared one, "
+    "else separable).",
+)
 @bounds_option
 @click.option("--buckets", type=click.IntRange(min=1), help="Number of buckets K for CS and D² (default N/5).")
 @json_option
-def command(table, periodic, bounds, buckets, as_json):
+def command(table, periodic, band_limit, bounds, buckets, as_json):
     """Print the measures CS, AC, BL, D² and its p-value of TABLE (.npy or .npz, or default-1d/2d/3d).
 
-    Bounds and the kind of AC default to those the table file declares; every number is printed with
+    Bounds, the kind of AC and the band limit default to those the table file declares; every number is printed with
     its kind (``ac_kind``, ``band_limit`` in the JSON).
     """
     loaded = open_table(table)
-    result = measure(loaded, bounds=bounds, periodic=periodic, buckets=buckets)
+    result = measure(loaded, bounds=bounds, periodic=periodic, buckets=buckets, band_limit=band_limit)
     if as_json:
         click.echo(json.dumps({key: _json_number(value) for key, value in result.as_dict().items()}, allow_nan=False))
         return

@@ -11,6 +11,7 @@ import click
 from ..defaults import open_table
 from ..io.files import check_output
 from ..io.tables import save_table
+from ..measures import BAND_LIMITS
 from ..stabilize import METHODS, PRESETS, stabilize
 from .options import ProgressBar, bounds_option, parse_numbers
 
@@ -84,7 +85,8 @@ class _Interrupts:
 )
 @click.option(
     "--preset", type=click.Choice(sorted(PRESETS)), default="default", show_default=True,
-    help="default: normalized terms, [-1, 1], periodic AC; paper: the paper's Table 1 setting.",
+    help="default (= separable): normalized terms, [-1, 1], periodic AC, separable band limit; isotropic: "
+    "the same with the radial band limit; paper: the paper's Table 1 setting.",
 )
 @click.option(
     "--weights", callback=lambda c, p, v: parse_numbers(v, p, count=3, example="1,1,4"), metavar="W1,W2,W3",
@@ -99,6 +101,11 @@ class _Interrupts:
     "--autocorrelation", type=click.Choice(["periodic", "aperiodic"]),
     help="Kind of AC (default: the initial table's, else the preset's).",
 )
+@click.option(
+    "--band-limit", type=click.Choice(BAND_LIMITS),
+    help="Band limit of BL: separable (a square low band) or radial (a round one); "
+    "default: the initial table's, else the preset's.",
+)
 @click.option("--max-time", type=click.FloatRange(min=0, min_open=True), help="Stop after this many seconds.")
 @click.option("--max-iter", type=click.IntRange(min=1), help="Stop after this many iterations.")
 @click.option(
@@ -108,8 +115,8 @@ class _Interrupts:
 @click.option("--overwrite", is_flag=True, help="Replace an existing output file.")
 @click.option("--quiet", "-q", is_flag=True, help="No progress bar and no table.")
 def command(
-    shape, dim, size, initial, seed, preset, weights, method, bounds, autocorrelation, max_time, max_iter, output,
-    overwrite, quiet,
+    shape, dim, size, initial, seed, preset, weights, method, bounds, autocorrelation, band_limit, max_time, max_iter,
+    output, overwrite, quiet,
 ):
     """Stabilize a random-number table (minimize w1·CS + w2·AC + w3·BL within the bounds).
 
@@ -140,6 +147,7 @@ def command(
                 weights=weights,
                 bounds=bounds,
                 periodic=None if autocorrelation is None else autocorrelation == "periodic",
+                band_limit=band_limit,
                 preset=preset,
                 method=method,
                 rng=seed,
@@ -159,7 +167,8 @@ def command(
         shape_text = "x".join(map(str, result.table.shape))
         periodic = "periodic" if result.parameters["periodic"] else "aperiodic"
         click.echo(f"{shape_text} table, method {method}, preset {preset}, {periodic} AC, "
-                   f"{result.nit} iterations in {result.elapsed:.2f} s: {result.message}")
+                   f"{result.band_limit} band limit, {result.nit} iterations in {result.elapsed:.2f} s: "
+                   f"{result.message}")
         click.echo(results_table(result))
     if result.interrupted or interrupts.received:
         click.echo(f"Interrupted: saved the best table so far ({result.nit} iterations) to {output}", err=True)

@@ -105,3 +105,56 @@ def test_half_band_response_splits_the_power_of_the_analysis_filter(n):
 def test_half_band_response_needs_an_even_length(n):
     with pytest.raises(InputError, match="even length"):
         filters.half_band_response(n)
+
+
+# --- the radial half-band response ------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("shape", [(64,), (64, 64), (64, 32, 16)])
+def test_radial_response_along_an_axis_is_the_one_dimensional_one(shape):
+    """On every axis, |f| is the axis frequency: the radial response is the 1D half-band response there.
+
+    The 1D response of a 64-point axis has no folded taps, so the two agree to the interpolation error.
+    """
+    radial = filters.radial_half_band_response(shape)
+    for axis, n in enumerate(shape):
+        index = [0] * len(shape)
+        index[axis] = slice(0, n // 2 + 1)
+        assert radial[tuple(index)] == pytest.approx(filters.half_band_response(n)[: n // 2 + 1], abs=1e-5)
+
+
+def test_radial_response_depends_on_the_radius_only():
+    """Frequencies (3, 4) and (5, 0) (and (0, 5), (-4, 3)) of a 64² grid share the radius 5/64."""
+    radial = filters.radial_half_band_response((64, 64))
+    values = [radial[3, 4], radial[4, 3], radial[5, 0], radial[0, 5], radial[-4, 3], radial[-3, 4]]
+    assert np.ptp(values) <= 1e-12 and 0 < values[0] < 1
+    assert radial[32, 32] == 0.0 and radial[32, 20] == 0.0  # beyond the Nyquist radius 1/2
+    assert radial[0, 0] == pytest.approx(1.0)
+
+
+@pytest.mark.parametrize("shape", [(16,), (8, 6), (4, 6, 8)])
+def test_radial_low_band_is_symmetric_and_its_energy_is_the_weighted_spectrum(shape, rng):
+    x, y = rng.standard_normal(shape), rng.standard_normal(shape)
+    low = filters.radial_low_band(x)
+    assert np.vdot(low, y) == pytest.approx(np.vdot(x, filters.radial_low_band(y)), rel=1e-12)
+    freqs = np.meshgrid(*[np.fft.fftfreq(n) for n in shape], indexing="ij")
+    radius = np.sqrt(sum(f * f for f in freqs))
+    response = np.where(radius < 0.5, half_band_at(radius), 0.0)
+    direct = np.sum(response * np.abs(np.fft.fftn(x)) ** 2) / x.size  # Parseval, on the full grid
+    assert np.sum(low * low) == pytest.approx(direct, rel=1e-6)  # the interpolation of the response
+
+
+def half_band_at(frequency):
+    """``|a(f)|² / (|a(f)|² + |a(f + 1/2)|²)`` from the analysis taps at any frequency (cycles per sample)."""
+    offsets = np.arange(filters.ANALYSIS_COEFFS.size) - 16
+
+    def power(f):
+        return np.abs(np.exp(-2j * np.pi * np.multiply.outer(f, offsets)) @ filters.ANALYSIS_COEFFS) ** 2
+
+    return power(frequency) / (power(frequency) + power(frequency + 0.5))
+
+
+@pytest.mark.parametrize("shape", [(7,), (4, 5), (), (4, 4, 4, 4)])
+def test_radial_response_needs_one_to_three_even_sizes(shape):
+    with pytest.raises(InputError, match="1, 2 or 3 even sizes"):
+        filters.radial_half_band_response(shape)

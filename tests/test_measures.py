@@ -1,12 +1,14 @@
 """The measures CS, AC, BL and D² against mathematics and against the paper's Table 1."""
 
+import types
+
 import numpy as np
 import pytest
 import scipy.stats
 
 import stabnoise
 from stabnoise import InputError, filters
-from stabnoise.measures import DEFAULT_BOUNDS
+from stabnoise.measures import DEFAULT_BOUNDS, expected_terms
 
 SHAPES = [(128,), (16, 12), (8, 6, 4)]
 HALF = (-0.5, 0.5)
@@ -70,9 +72,10 @@ def test_ac_gradient(shape, kind, periodic, rng):
 
 @pytest.mark.parametrize("shape", SHAPES)
 @pytest.mark.parametrize("kind", ["random", "structured"])
-def test_bl_gradient(shape, kind, rng):
+@pytest.mark.parametrize("band_limit", ["separable", "radial"])
+def test_bl_gradient(shape, kind, band_limit, rng):
     x = tables(shape, rng)[kind]
-    assert_gradient(lambda t: stabnoise.bl(t, gradient=True), x, rng)
+    assert_gradient(lambda t: stabnoise.bl(t, band_limit=band_limit, gradient=True), x, rng)
 
 
 def test_smoothed_ac_is_close_to_exact(rng):
@@ -290,9 +293,11 @@ def test_periodic_must_be_a_bool(periodic, rng):
         stabnoise.measure(rng.uniform(-1, 1, 16), periodic=periodic)
 
 
-def test_unknown_band_limit_is_refused(rng):
-    with pytest.raises(InputError, match="band_limit must be one of 'separable'"):
-        stabnoise.measure(rng.uniform(-1, 1, 16), band_limit="radial")
+@pytest.mark.parametrize("function", [stabnoise.measure, stabnoise.bl])
+@pytest.mark.parametrize("band_limit", ["round", "", 3, ("radial",)])
+def test_unknown_band_limit_is_refused(function, band_limit, rng):
+    with pytest.raises(InputError, match="^band_limit must be one of 'separable', 'radial'; got"):
+        function(rng.uniform(-1, 1, 16), band_limit=band_limit)
 
 
 def test_masked_array_without_masked_values_is_a_table(rng):
@@ -375,3 +380,61 @@ def test_bl_on_bounds_centred_on_zero_is_the_papers():
     """For bounds centred on 0, BL is ||X↓↑||² itself (eq. 6), bit for bit."""
     x = structured_table((16, 8))
     assert stabnoise.bl(x, bounds=(-3.0, 3.0)) == float(np.sum(filters.down_up(x) ** 2))
+
+
+# --- the radial band limit ----------------------------------------------------------------------------
+
+
+def plane_wave(shape, frequency):
+    """``cos(2π k·i / n)`` for the integer frequency vector k: all its energy at ±k / n."""
+    grids = np.meshgrid(*[np.arange(n) / n for n in shape], indexing="ij")
+    return np.cos(2 * np.pi * sum(k * g for k, g in zip(frequency, grids)))
+
+
+def test_radial_bl_sees_the_radius_of_a_wave_only():
+    """Waves with frequencies (18, 24)/128 and (30, 0)/128 share the radius 0.23 and so their radial BL.
+
+    That is the wave's energy N/2 times the half-band response at the radius, in the transition band
+    (about 0.7). The separable BL tells the directions apart: its low band is a square, which holds
+    the diagonal wave (0.14, 0.19) almost wholly.
+    """
+    shape = (128, 128)
+    diagonal, axial = plane_wave(shape, (18, 24)), plane_wave(shape, (30, 0))
+    radial = [stabnoise.bl(x, band_limit="radial") for x in (diagonal, axial)]
+    assert radial[0] == pytest.approx(radial[1], rel=1e-12)
+    assert radial[0] == pytest.approx(diagonal.size / 2 * filters.half_band_response(128)[30], rel=1e-5)
+    separable = [stabnoise.bl(x) for x in (diagonal, axial)]
+    assert separable[0] > 1.2 * separable[1]
+
+
+def test_radial_bl_is_zero_beyond_the_nyquist_radius():
+    """A wave at frequency (1/2, 1/2) (radius 0.71, a corner of the spectrum) lies wholly in the high band."""
+    checker = plane_wave((16, 16), (8, 8))
+    assert stabnoise.bl(checker, band_limit="radial") == 0.0
+    assert stabnoise.bl(plane_wave((16, 16), (0, 8)), band_limit="radial") <= 1e-9  # L(1/2) = 1e-12
+
+
+@pytest.mark.parametrize("shape", [(16, 16), (8, 8, 8)])
+def test_expected_radial_bl_matches_random_tables(shape):
+    """Mean radial BL of 400 uniform tables against expected_terms (sampling error under 1%)."""
+    rng = np.random.default_rng(5)
+    mean = np.mean([stabnoise.bl(rng.uniform(-1, 1, shape), band_limit="radial") for _ in range(400)])
+    expected = expected_terms(shape, bounds=(-1, 1), band_limit="radial")[2]
+    assert mean == pytest.approx(expected, rel=0.03)
+
+
+def test_radial_and_separable_expected_bl_agree_in_one_dimension():
+    """In 1D both band limits measure the same band: their white-table expectations agree within 1%."""
+    separable, radial = (expected_terms((128,), band_limit=kind)[2] for kind in ("separable", "radial"))
+    assert radial == pytest.approx(separable, rel=0.01)
+
+
+def test_radial_band_limit_flows_through_the_measures(rng):
+    table = rng.uniform(-1, 1, (16, 16))
+    m = stabnoise.measure(table, band_limit="RADIAL")
+    assert m.band_limit == "radial" and m.as_dict()["band_limit"] == "radial"
+    assert m.bl == stabnoise.bl(table, band_limit="radial") != stabnoise.bl(table)
+    declared = types.SimpleNamespace(table=table, bounds=(-1.0, 1.0), band_limit="radial")
+    assert stabnoise.measure(declared).band_limit == "radial"
+    assert stabnoise.bl(declared) == m.bl  # bl takes the declared band limit too
+    assert stabnoise.measure(declared, band_limit="separable").bl == stabnoise.bl(table)  # the argument wins

@@ -14,6 +14,7 @@ from hypothesis.extra import numpy as hnp
 
 import stabnoise
 from stabnoise import filters
+from stabnoise.measures import BAND_LIMITS
 
 #: The same examples on every run and no example database: CI is reproducible.
 DETERMINISTIC = settings(
@@ -124,8 +125,8 @@ def test_gradients_agree_with_finite_differences(case, periodic, seed):
 
 
 @DETERMINISTIC
-@given(tables(dtypes=(np.float64,)), st.booleans(), st.floats(-1e3, 1e3, allow_nan=False))
-def test_shifting_the_table_and_its_bounds_changes_no_measure(case, periodic, shift):
+@given(tables(dtypes=(np.float64,)), st.booleans(), st.floats(-1e3, 1e3, allow_nan=False), st.sampled_from(BAND_LIMITS))
+def test_shifting_the_table_and_its_bounds_changes_no_measure(case, periodic, shift, band_limit):
     """Every measure is invariant under a common shift of the table and its bounds (up to its rounding).
 
     CS and D² depend on positions within the bounds, AC on the centred table, BL on the table about the
@@ -134,22 +135,21 @@ def test_shifting_the_table_and_its_bounds_changes_no_measure(case, periodic, sh
     table, (lo, hi) = case
     moved_bounds = (lo + shift, hi + shift)
     moved = np.clip(table + shift, *moved_bounds)
-    a = stabnoise.measure(table, bounds=(lo, hi), periodic=periodic)
-    b = stabnoise.measure(moved, bounds=moved_bounds, periodic=periodic)
+    a = stabnoise.measure(table, bounds=(lo, hi), periodic=periodic, band_limit=band_limit)
+    b = stabnoise.measure(moved, bounds=moved_bounds, periodic=periodic, band_limit=band_limit)
     rounding = 1e-9 * (abs(lo) + abs(hi) + abs(shift)) / (hi - lo)  # relative size of the shift's rounding
     assert b.ac == pytest.approx(a.ac, rel=1e-6 + 1e3 * rounding)
     assert b.bl == pytest.approx(a.bl, rel=1e-6 + 1e3 * rounding, abs=1e-9 * (hi - lo) ** 2 * table.size)
 
 
 @DETERMINISTIC
-@given(tables(dtypes=(np.float64,)), st.booleans(), st.integers(-60, 60))
-def test_scaling_by_a_power_of_two(case, periodic, exponent):
+@given(tables(dtypes=(np.float64,)), st.booleans(), st.integers(-60, 60), st.sampled_from(BAND_LIMITS))
+def test_scaling_by_a_power_of_two(case, periodic, exponent, band_limit):
     """Scaling a table and its bounds by 2**e (exact): CS, D² and AC unchanged, BL times 4**e."""
     table, (lo, hi) = case
-    a = stabnoise.measure(table, bounds=(lo, hi), periodic=periodic)
-    b = stabnoise.measure(
-        np.ldexp(table, exponent), bounds=(np.ldexp(lo, exponent), np.ldexp(hi, exponent)), periodic=periodic
-    )
+    options = {"periodic": periodic, "band_limit": band_limit}
+    a = stabnoise.measure(table, bounds=(lo, hi), **options)
+    b = stabnoise.measure(np.ldexp(table, exponent), bounds=(np.ldexp(lo, exponent), np.ldexp(hi, exponent)), **options)
     assert (b.cs, b.d2) == (a.cs, a.d2)
     assert b.ac == pytest.approx(a.ac, rel=1e-12)
     assert b.bl == pytest.approx(np.ldexp(a.bl, 2 * exponent), rel=1e-12)
@@ -193,3 +193,42 @@ def test_band_limited_part_has_no_bl(case):
     projected = centre + filters.band_limit_projection(table - centre)
     rounding = table.size * (8 * np.finfo(np.float64).eps * np.abs(projected).max()) ** 2
     assert stabnoise.bl(projected, bounds=bounds) <= 1e-20 * max(1.0, float(np.sum((table - centre) ** 2))) + rounding
+
+
+@DETERMINISTIC
+@given(tables(dtypes=(np.float64,)), st.data())
+def test_radial_bl_keeps_the_symmetries_of_the_square_lattice(case, data):
+    """The radial BL depends on |f| only: reversing, rolling and transposing axes keep it (to rounding)."""
+    table, bounds = case
+    reference = stabnoise.bl(table, bounds=bounds, band_limit="radial")
+    moved = np.transpose(table, data.draw(st.permutations(range(table.ndim))))
+    moved = np.flip(moved, axis=data.draw(st.integers(0, table.ndim - 1)))
+    moved = np.roll(moved, data.draw(st.integers(0, 7)), axis=data.draw(st.integers(0, table.ndim - 1)))
+    centre = (bounds[0] + bounds[1]) / 2
+    rounding = table.size * (64 * np.finfo(np.float64).eps * np.abs(table - centre).max()) ** 2
+    assert stabnoise.bl(moved, bounds=bounds, band_limit="radial") == pytest.approx(reference, rel=1e-9, abs=rounding)
+
+
+@settings(DETERMINISTIC, max_examples=25)
+@given(tables(dtypes=(np.float64,)), st.integers(0, 10**6))
+def test_radial_bl_gradient_agrees_with_finite_differences(case, seed):
+    """The radial BL is a quadratic form: its central difference is exact up to rounding.
+
+    The rounding is that of the probe (eps·|x| per value, amplified by 1/step) and of the values.
+    """
+    table, bounds = case
+    rng = np.random.default_rng(seed)
+    direction = rng.standard_normal(table.shape)
+    step = 1e-6 * (bounds[1] - bounds[0])
+
+    def radial(t, gradient=False):
+        return stabnoise.bl(t, bounds=bounds, band_limit="radial", gradient=gradient)
+
+    value, grad = radial(table, gradient=True)
+    above, below = radial(table + step * direction), radial(table - step * direction)
+    numeric = (above - below) / (2 * step)
+    eps = np.finfo(np.float64).eps
+    scale = np.linalg.norm(grad) * np.linalg.norm(direction)
+    rounding = eps * max(abs(bounds[0]), abs(bounds[1])) / step
+    tolerance = (1e-6 + 10 * rounding) * scale + 8 * eps * max(abs(value), abs(above), abs(below)) / step + 1e-12
+    assert abs(numeric - float(np.vdot(grad, direction))) <= tolerance

@@ -144,15 +144,16 @@ def test_normalized_default_scales_are_the_expected_terms():
     assert result.parameters["weights"] == [1.0, 1.0, 4.0] and result.parameters["periodic"]
 
 
+@pytest.mark.parametrize("band_limit", ["separable", "radial"])
 @pytest.mark.parametrize("shape, periodic", [((16,), False), ((8, 6), True), ((4, 4, 6), False)])
-def test_paper_jacobian_matches_finite_differences(shape, periodic, rng):
+def test_paper_jacobian_matches_finite_differences(shape, periodic, band_limit, rng):
     """The LinearOperator Jacobian of the least-squares residuals matches central differences.
 
     Its transpose satisfies the adjoint identity <J v, u> = <v, J^T u>.
     """
     bounds = (-1.0, 1.0)
     size = int(np.prod(shape))
-    objective = Objective((0.3, 1.0, 2.0), (1.0, 1.0, 1.0), bounds, periodic, max(1, size // 5))
+    objective = Objective((0.3, 1.0, 2.0), (1.0, 1.0, 1.0), bounds, periodic, max(1, size // 5), band_limit)
     residuals, jacobian = least_squares_problem(objective, shape)
     x = rng.uniform(-0.9, 0.9, size)
     operator = jacobian(x)
@@ -182,6 +183,12 @@ def test_paper_jacobian_matches_finite_differences(shape, periodic, rng):
         ({"initial_or_shape": np.linspace(-2, 2, 16)}, "outside bounds"),
         ({"initial_or_shape": (16,), "method": "newton"}, "method"),
         ({"initial_or_shape": (16,), "preset": "fast"}, "preset"),
+        (
+            {"initial_or_shape": (16,), "preset": "round"},
+            "^preset must be one of 'default', 'paper', 'separable', 'isotropic'; got 'round'$",
+        ),
+        ({"initial_or_shape": (16,), "band_limit": "round"}, "^band_limit must be one of 'separable', 'radial'; got"),
+        ({"initial_or_shape": (16,), "band_limit": True}, "^band_limit must be one of"),
         ({"initial_or_shape": (16,), "max_iter": 0}, "max_iter"),
         ({"initial_or_shape": (16,), "max_time": -1.0}, "max_time"),
         ({"initial_or_shape": (16,), "callback": 3}, "callback"),
@@ -303,3 +310,56 @@ def test_interrupt_while_measuring_the_result_keeps_the_table(monkeypatch):
     result = stabnoise.stabilize((16, 16), rng=1)
     assert result.interrupted and not result.success and "interrupted" in result.message
     assert result.after == real(result.table, bounds=result.bounds, periodic=True)
+
+
+# --- presets and band limits -----------------------------------------------------------------------
+
+
+def test_separable_preset_is_the_default_bit_for_bit():
+    default, separable = (stabnoise.stabilize((16, 16), rng=3, preset=name) for name in ("default", "separable"))
+    assert default.table.tobytes() == separable.table.tobytes()
+    assert {**default.parameters, "preset": "separable"} == separable.parameters
+    assert separable.band_limit == "separable"
+
+
+@pytest.mark.parametrize("shape", [(32, 32), (8, 8, 8)])
+def test_each_preset_wins_on_its_own_band_limit(shape):
+    """The isotropic preset takes the low band out of a round region, the separable one out of a square.
+
+    Each preset's table has the lower BL under its own band limit, and the isotropic table keeps CS and
+    AC far below a random table's (the stabilizer's aims are unchanged).
+    """
+    separable, isotropic = (stabnoise.stabilize(shape, rng=0, preset=name) for name in ("separable", "isotropic"))
+    assert isotropic.band_limit == isotropic.after.band_limit == isotropic.parameters["band_limit"] == "radial"
+
+    def bl(result, band_limit):
+        return stabnoise.bl(result.table, bounds=(-1, 1), band_limit=band_limit)
+
+    assert bl(isotropic, "radial") < 0.7 * bl(separable, "radial")
+    assert bl(separable, "separable") < 0.01 * bl(isotropic, "separable")
+    assert isotropic.after.cs < 1e-2 * isotropic.before.cs and isotropic.after.ac < 0.2 * isotropic.before.ac
+
+
+def test_isotropic_scales_are_the_radial_expected_terms():
+    result = stabnoise.stabilize((16, 16), rng=1, preset="isotropic", max_iter=2)
+    expected = expected_terms((16, 16), bounds=(-1, 1), periodic=True, band_limit="radial")
+    assert result.parameters["scales"] == pytest.approx(list(expected))
+    assert result.parameters["scales"][2] != pytest.approx(expected_terms((16, 16), bounds=(-1, 1), periodic=True)[2])
+
+
+def test_band_limit_argument_and_declared_band_limit():
+    """The argument beats the preset; a table that declares its band limit lends it, as it does its bounds."""
+    radial = stabnoise.stabilize((16, 16), rng=2, band_limit="radial", max_iter=3)
+    assert radial.band_limit == "radial" and radial.parameters["preset"] == "default"
+    assert stabnoise.stabilize(radial, max_iter=2).band_limit == "radial"
+    assert stabnoise.stabilize(radial, band_limit="separable", max_iter=2).band_limit == "separable"
+
+
+@pytest.mark.parametrize("method", ["spectral", "paper"])
+def test_radial_band_limit_with_bl_alone(method):
+    """BL alone under the radial band limit: the table keeps little of its low band, inside its bounds."""
+    result = stabnoise.stabilize(
+        (16, 16), rng=4, weights=(0, 0, 1), band_limit="radial", method=method, max_time=20
+    )
+    assert result.after.bl < 0.25 * result.before.bl
+    assert -1 <= result.table.min() and result.table.max() <= 1

@@ -1,5 +1,6 @@
 """``stabnoise stabilize``: outputs with metadata, reproducible bytes, Ctrl-C, one-line errors."""
 
+import json
 import os
 import signal
 import subprocess
@@ -11,6 +12,7 @@ import zipfile
 import numpy as np
 import pytest
 
+import stabnoise
 from cli_helpers import run
 from stabnoise.cli import options
 from stabnoise.cli import stabilize as stabilize_command
@@ -100,6 +102,8 @@ def test_existing_output_needs_overwrite(tmp_path, capsys):
         (["--shape", "16", "--weights", "1,1"], "3 comma-separated"),
         (["--shape", "16", "--bounds", "1,0"], "lo < hi"),
         (["--shape", "16", "--method", "newton"], "newton"),
+        (["--shape", "16", "--band-limit", "round"], "Invalid value for '--band-limit': 'round' is not one of"),
+        (["--shape", "16", "--preset", "round"], "Invalid value for '--preset': 'round' is not one of"),
         (["--shape", "8"], "CS needs at least 2 buckets"),
         (["--shape", "4"], "CS needs at least 2 buckets"),
         (["--shape", "6"], "CS needs at least 2 buckets"),
@@ -236,3 +240,31 @@ def test_a_signal_mid_run_saves_the_best_table_and_exits_130(tmp_path, number):
     meta = load_table(output).metadata
     assert meta["interrupted"] is True and meta["success"] is False
     assert meta["objective_after"] < meta["objective_before"]
+
+
+def test_isotropic_preset_and_band_limit_reach_the_file_and_measure(tmp_path, capsys):
+    """A table stabilized for the radial band limit says so, and ``measure`` measures it that way."""
+    output = tmp_path / "t.npz"
+    main(["stabilize", "--shape", "16,16", "--preset", "isotropic", "--max-iter", "5", "-o", str(output)])
+    assert "radial band limit" in capsys.readouterr().out
+    loaded = load_table(output)
+    assert loaded.band_limit == "radial" and loaded.metadata["preset"] == "isotropic"
+    assert loaded.metadata["after"]["band_limit"] == "radial"
+    code, out, _ = run(["measure", str(output), "--json"], capsys)
+    measured = json.loads(out)
+    assert code == 0 and measured["band_limit"] == "radial"
+    assert measured["bl"] == pytest.approx(stabnoise.bl(loaded.table, band_limit="radial"), rel=1e-12)
+    code, out, _ = run(["measure", str(output), "--json", "--band-limit", "separable"], capsys)
+    assert json.loads(out)["bl"] == pytest.approx(stabnoise.bl(loaded.table), rel=1e-12)
+    separable = tmp_path / "s.npz"
+    main(["stabilize", "--initial", str(output), "--band-limit", "separable", "--max-iter", "2", "-q", "-o",
+          str(separable)])
+    assert load_table(separable).band_limit == "separable"  # the option beats the initial table's
+
+
+def test_measure_refuses_an_unknown_band_limit(tmp_path, capsys):
+    path = tmp_path / "t.npy"
+    np.save(path, np.random.default_rng(0).uniform(-1, 1, (8, 8)))
+    code, out, err = run(["measure", str(path), "--band-limit", "round"], capsys)
+    assert code == 2 and out == "" and "'--band-limit': 'round' is not one of 'separable', 'radial'" in err
+    assert len(err.strip().splitlines()) == 1

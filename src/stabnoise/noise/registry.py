@@ -2,8 +2,9 @@
 
 Two families:
 
-- :data:`KINDS` — noises that need no table (value, wavelet, Perlin's): ``make_noise(name, dim=...,
-  rng=...)``, with the options each takes (table ``period``, B-spline ``order``);
+- :data:`KINDS` — noises that need no table (value, wavelet, Perlin's, and FastNoiseLite's OpenSimplex2
+  and Perlin from the optional ``peers`` extra): ``make_noise(name, dim=..., rng=...)``, with the options
+  each takes (table ``period``, B-spline ``order``);
 - :data:`TABLE_KINDS` — noises fed by a given table (B-spline table noise, gradient noise with angles
   from the table): ``table_noise(name, table)``.
 
@@ -18,6 +19,7 @@ from collections.abc import Callable
 from .._validation import InputError, check_choice
 from .base import Noise
 from .bspline import TableNoise, ValueNoise
+from .fastnoiselite import FastNoiseLiteNoise
 from .perlin import PerlinNoise, TableGradientNoise
 from .wavelet import WaveletNoise
 
@@ -49,6 +51,11 @@ def _perlin(kind):
     return lambda *, dim, rng: PerlinNoise(dim=dim, kind=kind, rng=rng)
 
 
+def _fastnoiselite(kind):
+    # pyfastnoiselite is imported when such a noise is made, and refused then if missing
+    return lambda *, dim, rng: FastNoiseLiteNoise(kind, dim=dim, rng=rng)
+
+
 #: Kinds that need no table, by name.
 KINDS = {
     kind.name: kind
@@ -58,6 +65,9 @@ KINDS = {
         NoiseKind("wavelet", "wavelet noise (Cook & DeRose 2005)", _wavelet, ("period", "order")),
         NoiseKind("perlin", "Perlin's improved noise (2002)", _perlin("improved")),
         NoiseKind("perlin-classic", "Perlin's classic noise (1985)", _perlin("classic")),
+        NoiseKind("opensimplex2", "FastNoiseLite's OpenSimplex2 (needs the peers extra)",
+                  _fastnoiselite("opensimplex2")),
+        NoiseKind("fnl-perlin", "FastNoiseLite's Perlin noise (needs the peers extra)", _fastnoiselite("fnl-perlin")),
     )
 }
 

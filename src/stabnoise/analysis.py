@@ -9,8 +9,12 @@ and isotropic; their Fig. 4 shows a table's autocorrelation and spectrum before 
   three measures.
 - :func:`analyze_fields` — tiles of samples (plain arrays): averaged power spectrum, band limitation,
   anisotropy, axis energy, amplitude distribution and stationarity.
-- :func:`analyze_noise` — a noise: samples tiles (through ``.grid``) and adds what needs the function
-  itself: periodicity over a large field, values at lattice points, reproducibility.
+- :func:`analyze_noise` — a noise: samples it (through ``.grid``; one whole period when it has one and
+  that is affordable, else averaged windowed tiles) and adds what needs the function itself:
+  periodicity beyond the correlation length, values at lattice points, reproducibility.
+- :func:`analyze_seeds` — :func:`analyze_noise` over independent seeds: every property as a mean and a
+  standard deviation (:class:`Estimate`), and :func:`separated` says when two differ beyond their
+  uncertainty.
 
 References
 ----------
@@ -38,21 +42,26 @@ __all__ = [
     "AnalysisSetup",
     "Anisotropy",
     "BandLimitation",
+    "DEFAULT_SEEDS",
     "DEFAULT_SIGMAS",
     "DEFAULT_SPACING",
     "DEFAULT_TILES",
     "DEFAULT_TILE_SIZE",
+    "Estimate",
     "LatticeArtefacts",
     "NoiseAnalysis",
     "Periodicity",
     "RadialSpectrum",
     "Reproducibility",
+    "SeededAnalysis",
     "Stationarity",
     "TableAnalysis",
     "analyze_fields",
     "analyze_noise",
+    "analyze_seeds",
     "analyze_table",
     "sample_tiles",
+    "separated",
     "white_noise_level",
 ]
 
@@ -65,11 +74,24 @@ DEFAULT_TILE_SIZE = 128
 #: Units between samples: four samples per lattice cell put the lattice Nyquist frequency (1/2) at a
 #: quarter of the sampling Nyquist frequency (2), so the first spectral images above the band show.
 DEFAULT_SPACING = 0.25
-#: Side of the field sampled at one point per cell to look for periods (lags up to half of it).
+#: Independent seeds of every property's mean and standard deviation (:func:`analyze_seeds`).
+DEFAULT_SEEDS = 8
+#: A periodic noise whose whole period (a 2D slice of it at the analysis spacing) has at most this many
+#: samples is measured exactly over it, as one tile without a window.
+EXACT_PERIOD_SAMPLES = 2**22
+#: Side of the field sampled at one point per cell to look for periods of an aperiodic noise (lags up
+#: to half of it); a periodic noise is searched over one whole period when it has at most
+#: ``EXACT_PERIODICITY_CELLS`` cells.
 DEFAULT_PERIODICITY_SIZE = 512
-#: Lags closer than this many cells (per axis) to the origin are the noise's own correlation, not a
-#: period: a quadratic B-spline spans 3 cells, so its autocorrelation vanishes from lag 3 on.
-CORRELATION_RADIUS = 3
+EXACT_PERIODICITY_CELLS = 2**20
+#: Smallest periodicity field: a correlation length and a few lags beyond it.
+MIN_PERIODICITY_SIZE = 16
+#: Chance that a noise without any period is flagged anyway: the level of :class:`Periodicity` is the
+#: Bonferroni bound for this false-alarm rate over all the lags searched.
+PERIODICITY_FALSE_ALARM = 0.01
+#: Lags within this many correlation lengths of the origin are the noise's own correlation (the
+#: ringing of band-limited noise), not a period.
+CORRELATION_EXCLUSION = 2
 #: Bins of the amplitude and table histograms.
 HISTOGRAM_BINS = 64
 #: Points sampled at the lattice and at random positions to compare their amplitudes.
@@ -276,7 +298,12 @@ class RadialSpectrum:
 
 @dataclasses.dataclass(frozen=True)
 class BandLimitation:
-    """Shares of the energy below, inside and above the octave ``[low, high]`` (cycles per unit)."""
+    """Shares of the energy below, inside and above the octave ``[low, high]`` (cycles per unit).
+
+    ``best_low`` and ``best_outside``: the octave ``[best_low, 2 best_low]`` of frequency magnitudes
+    holding the most energy, and the share outside it (:func:`stabnoise.spectrum.best_octave`) — the
+    scale-free figure, comparable between noises of any feature size.
+    """
 
     low: float
     high: float
@@ -284,6 +311,8 @@ class BandLimitation:
     inside: float
     above: float
     outside: float
+    best_low: float
+    best_outside: float
 
 
 @dataclasses.dataclass(frozen=True)
@@ -322,9 +351,33 @@ class Stationarity:
 
 @dataclasses.dataclass(frozen=True)
 class Periodicity:
-    """Autocorrelation peaks of a field sampled once per cell, away from the noise's own correlation."""
+    """Autocorrelation peaks of a field sampled once per cell, beyond the noise's own correlation length.
+
+    Attributes
+    ----------
+    field_samples : int
+        Side of the field in cells (one whole period when `exact`).
+    exact : bool
+        The field is one whole period and its autocorrelation circular (lags up to half the period).
+    correlation_length : int
+        Smallest lag distance ``d`` (cells) with no ``|r|`` above the level at any distance in ``[d, 2d)``.
+    sigmas : float
+        The level in Bartlett standard deviations: the Bonferroni bound for
+        :data:`PERIODICITY_FALSE_ALARM` over the lags searched.
+    peak, peak_lag, peak_over_level : float, list, float
+        The largest ``|r|`` beyond :data:`CORRELATION_EXCLUSION` correlation lengths, its lag, and its
+        ratio to the level (above 1: a period).
+    marked_fraction : float
+        Share of the searched lags above the level.
+    declared_period : list or None
+    period_peak : float or None
+        The correlation at one declared period (1 for a true period); None if not measured.
+    """
 
     field_samples: int
+    exact: bool
+    correlation_length: int
+    sigmas: float
     peak: float
     peak_lag: list
     peak_over_level: float
@@ -352,7 +405,12 @@ class Reproducibility:
 
 @dataclasses.dataclass(frozen=True)
 class AnalysisSetup:
-    """How a noise was sampled."""
+    """How a noise was sampled.
+
+    ``sampling`` is ``"period"`` when one whole period was sampled (``tiles == 1``, ``size`` its side in
+    samples, no window: the spectrum is exact) and ``"tiles"`` when `tiles` Hann-windowed tiles at random
+    places were averaged.
+    """
 
     dim: int
     tiles: int
@@ -360,6 +418,7 @@ class AnalysisSetup:
     spacing: float
     seed: int
     seconds: float
+    sampling: str
 
 
 @dataclasses.dataclass(frozen=True)
@@ -507,6 +566,13 @@ def _stationarity(fields: np.ndarray, blocks: int) -> Stationarity:
     )
 
 
+def _band_limitation(power: _spectrum.PowerSpectrum, band) -> BandLimitation:
+    fractions = _spectrum.band_fractions(power, band)
+    best_low, best_inside = _spectrum.best_octave(power)
+    return BandLimitation(low=float(band[0]), high=float(band[1]), **fractions, best_low=best_low,
+                          best_outside=1.0 - best_inside)
+
+
 def analyze_fields(fields, *, spacing: float = DEFAULT_SPACING, band=(0.25, 0.5), bounds=None,
                    name: str = "fields", blocks: int = 4, window: str = "hann") -> NoiseAnalysis:
     """Spectral and statistical properties of square tiles of samples.
@@ -549,7 +615,7 @@ def analyze_fields(fields, *, spacing: float = DEFAULT_SPACING, band=(0.25, 0.5)
         name=name, spectrum=power, sample=values[0],
         radial=RadialSpectrum(frequency=frequency.tolist(), power=radial.tolist(), tiles=power.tiles,
                               window=power.window),
-        band=BandLimitation(low=float(band[0]), high=float(band[1]), **_spectrum.band_fractions(power, band)),
+        band=_band_limitation(power, band),
         anisotropy=Anisotropy(value=_spectrum.anisotropy(power), wedges=_spectrum.wedge_power(power).tolist()),
         axis_energy_ratio=_spectrum.axis_energy_ratio(power),
         amplitude=_amplitude(values, bounds),
@@ -557,42 +623,95 @@ def analyze_fields(fields, *, spacing: float = DEFAULT_SPACING, band=(0.25, 0.5)
     )
 
 
-def _periodicity(noise, size: int, rng: np.random.Generator) -> Periodicity:
-    """Autocorrelation peaks of a field sampled once per cell, away from the noise's own correlation.
-
-    Lags at whole numbers of the declared period (the documented tiling) are reported apart, as
-    ``period_peak``; ``peak`` is the strongest correlation anywhere else: a hidden period.
-    """
-    field = _grid_slice(noise, size, 1.0, _offset(noise, rng) + rng.uniform(0.25, 0.75))
-    k0, k1 = np.meshgrid(*_lag_vectors(field.shape, False), indexing="ij")
-    pairs = (size - np.abs(k0)) * (size - np.abs(k1))
-    # The correlation over the overlap of the field with its shifted copy (1 at an exact period),
-    # not eq. (4)'s, which shrinks with the overlap.
-    r = _centred_lags(autocorrelation(field), periodic=False) * (size * size / pairs)
-    distance = np.maximum(np.abs(k0), np.abs(k1))
-    near = distance < CORRELATION_RADIUS
-    candidates = (~near) & (distance <= size // 2)
+def _whole_period(noise, limit: int, step: float = 1.0) -> int | None:
+    """Samples per side of one whole period of the first two axes at `step` units, if square and within `limit`."""
     period = noise.period
+    if period is None or float(period[0]) != float(period[1]):
+        return None
+    samples = float(period[0]) / step
+    side = int(round(samples))
+    if side < _spectrum.MIN_TILE_SIZE or abs(samples - side) > 1e-9 * samples or side * side > limit:
+        return None
+    return side
+
+
+def _bonferroni_sigmas(lags: int) -> float:
+    """Standard deviations one of `lags` independent normal values exceeds (two-sided) with the false-alarm chance."""
+    import scipy.special  # only this tail needs it
+
+    return float(np.sqrt(2.0) * scipy.special.erfcinv(PERIODICITY_FALSE_ALARM / max(lags, 1)))
+
+
+def _correlation_length(excess: np.ndarray, ring: np.ndarray, reach: int) -> int:
+    """Smallest ``d >= 1`` with no lag above the level (``excess >= 1``) at a distance in ``[d, 2d)``."""
+    above = np.zeros(reach + 1, dtype=bool)
+    np.logical_or.at(above, np.minimum(ring, reach), excess >= 1.0)
+    for d in range(1, reach + 1):
+        if not above[d : min(2 * d, reach + 1)].any():
+            return d
+    return reach
+
+
+def _periodicity(noise, size: int, rng: np.random.Generator) -> Periodicity:
+    """Autocorrelation peaks of a field sampled once per cell, beyond the noise's own correlation length.
+
+    A periodic noise is sampled over one whole period (circular lags, so the declared period itself is
+    lag 0 and every other lag is a candidate); otherwise a `size`² field, whose lags near whole numbers
+    of a declared period are reported apart as ``period_peak``. The level of every lag is Bartlett's
+    standard deviation of a sample autocorrelation, ``sqrt(sum_j rho_j² / M_k)`` with the sum over the
+    lags within the correlation length and ``M_k`` the pairs at lag ``k``, times the Bonferroni
+    sigmas. The correlation length and the level are found together (three fixed-point rounds, from
+    white noise).
+    """
+    offset = _offset(noise, rng) + rng.uniform(0.25, 0.75)
+    side = _whole_period(noise, EXACT_PERIODICITY_CELLS)
+    exact = side is not None
+    field = _grid_slice(noise, side if exact else size, 1.0, offset)
+    n = field.shape[0]
+    k0, k1 = np.meshgrid(*_lag_vectors(field.shape, exact), indexing="ij")
+    if exact:
+        pairs = np.full(k0.shape, float(n * n))
+        r = _centred_lags(autocorrelation(field, periodic=True), periodic=True)
+    else:
+        pairs = ((n - np.abs(k0)) * (n - np.abs(k1))).astype(np.float64)
+        # The correlation over the overlap of the field with its shifted copy (1 at an exact period),
+        # not eq. (4)'s, which shrinks with the overlap.
+        r = _centred_lags(autocorrelation(field), periodic=False) * (n * n / pairs)
+    distance = np.hypot(k0, k1)
+    ring = np.floor(distance).astype(np.int64)
+    reach = n // 2
+    searched = (distance > 0) & (distance <= reach)
     tiling = np.zeros(k0.shape, dtype=bool)
-    if period is not None:  # the documented tiling: lags near a whole number of periods on both axes
+    period = noise.period
+    if period is not None and not exact:  # the documented tiling: lags near whole periods on both axes
         tiling = np.ones(k0.shape, dtype=bool)
         for lag, p in zip((k0, k1), period[:2]):
-            tiling &= np.abs(lag - p * np.round(lag / p)) < CORRELATION_RADIUS
-        tiling &= ~near
-        candidates &= ~tiling
-    # Bartlett: var(r_k) ≈ sum_j rho_j² / M_k for a correlated field with M_k overlapping pairs.
-    level = DEFAULT_SIGMAS * np.sqrt(np.sum(r[near] ** 2) / pairs)
-    excess = np.where(candidates, np.abs(r) / level, 0.0)
+            tiling &= np.abs(lag - p * np.round(lag / p)) < 1.5
+        tiling &= searched & (np.maximum(np.abs(k0), np.abs(k1)) >= 1.5)
+    sigmas = _bonferroni_sigmas(int(np.count_nonzero(searched & ~tiling)) // 2)  # r(k) = r(-k)
+    length = 1
+    for _ in range(3):
+        near = distance < CORRELATION_EXCLUSION * length
+        level = sigmas * np.sqrt(np.sum(r[near] ** 2) / pairs)
+        excess = np.where(searched & ~tiling, np.abs(r) / level, 0.0)
+        length = _correlation_length(excess, ring, reach)
+    candidates = searched & ~tiling & (distance >= CORRELATION_EXCLUSION * length)
+    excess = np.where(candidates, excess, 0.0)
     at = np.unravel_index(int(np.argmax(excess)), excess.shape)
-    at_period = tiling & (distance <= size // 2)
+    if exact:  # the declared period, checked: the field against the field one period on
+        shifted = _grid_slice(noise, n, 1.0, offset + np.eye(noise.dim)[0] * float(period[0]))
+        period_peak = float(np.corrcoef(field.ravel(), shifted.ravel())[0, 1])
+    else:
+        period_peak = float(np.abs(r[tiling]).max()) if np.any(tiling) else None
+    count = int(np.count_nonzero(candidates))
     return Periodicity(
-        field_samples=size,
-        peak=float(np.abs(r[at])),
+        field_samples=n, exact=exact, correlation_length=int(length), sigmas=sigmas,
+        peak=float(np.abs(r[at])) if count else 0.0,
         peak_lag=[int(k0[at]), int(k1[at])],
         peak_over_level=float(excess[at]),
-        marked_fraction=float(np.count_nonzero(excess > 1.0)) / int(np.count_nonzero(candidates)),
+        marked_fraction=float(np.count_nonzero(excess > 1.0)) / count if count else 0.0,
         declared_period=None if period is None else [float(p) for p in period],
-        period_peak=float(np.abs(r[at_period]).max()) if np.any(at_period) else None,
+        period_peak=period_peak,
     )
 
 
@@ -611,11 +730,19 @@ def _lattice(noise, rng: np.random.Generator, spectrum: _spectrum.PowerSpectrum)
     )
 
 
+def _exact_tile(noise, spacing: float, rng: np.random.Generator) -> np.ndarray | None:
+    """One whole period of the first two axes at `spacing`, from a random origin; None when unaffordable."""
+    side = _whole_period(noise, EXACT_PERIOD_SAMPLES, spacing)
+    if side is None:
+        return None
+    return _grid_slice(noise, side, spacing, _offset(noise, rng))[None]
+
+
 def analyze_noise(make_noise, *, name: str = "noise", tiles: int = DEFAULT_TILES,
                   size: int = DEFAULT_TILE_SIZE, spacing: float = DEFAULT_SPACING, rng=0,
                   band=(0.25, 0.5), periodicity_size: int = DEFAULT_PERIODICITY_SIZE,
                   seeded: bool = True) -> NoiseAnalysis:
-    """Measure every property of section 1 of the paper on a noise.
+    """Measure every property of section 1 of the paper on a noise, for one seed.
 
     Parameters
     ----------
@@ -624,52 +751,185 @@ def analyze_noise(make_noise, *, name: str = "noise", tiles: int = DEFAULT_TILES
     name : str
         Label (the noise kind).
     tiles, size, spacing : int, int, float
-        Tiles averaged for the spectrum, their side in samples, and units between samples.
+        Tiles averaged for the spectrum, their side in samples, and units between samples. A periodic
+        noise whose whole (square) period is at most :data:`EXACT_PERIOD_SAMPLES` samples at `spacing`
+        is instead sampled exactly once over that period from a random origin, without a window
+        (``setup.sampling == "period"``); `tiles` and `size` then do not apply.
     rng : {int, None, numpy.random.Generator}
         Seed of every sample (default 0): same seed, same numbers.
     band : (float, float)
         The octave in cycles per unit; the default is that of one lattice cell per unit.
     periodicity_size : int
-        Side of the field sampled once per cell to look for periods (finds periods up to half of it).
+        Side of the field sampled once per cell to look for periods of a noise not searched over its
+        whole period (finds periods up to half of it).
     seeded : bool
         Whether the noise depends on the seed; if not, the "other seed differs" check is not applicable.
 
     Returns
     -------
     NoiseAnalysis
-        The properties of :func:`analyze_fields` plus ``periodicity`` (largest autocorrelation beyond the
-        correlation radius and away from multiples of the declared period, its lag in cells, its ratio
-        to the 3σ sampling level; the declared period and the correlation at it),
-        ``lattice`` (standard deviation at lattice points over that anywhere — 0 for noise that is
-        constant on the lattice, as Perlin noise is —
-        and the axis energy ratio), ``reproducibility`` (the same seed gives identical bytes; another seed
-        gives different ones) and ``setup``.
+        The properties of :func:`analyze_fields` plus ``periodicity`` (:class:`Periodicity`: the largest
+        autocorrelation beyond the correlation length over its level), ``lattice`` (standard deviation at
+        lattice points over that anywhere — 0 for noise that is constant on the lattice, as Perlin
+        noise is — and the axis energy ratio), ``reproducibility`` (the same seed gives identical bytes;
+        another seed gives different ones) and ``setup``.
     """
     start = time.perf_counter()
-    periodicity_size = check_count(periodicity_size, name="periodicity_size", minimum=4 * CORRELATION_RADIUS)
+    periodicity_size = check_count(periodicity_size, name="periodicity_size", minimum=MIN_PERIODICITY_SIZE)
     if periodicity_size % 2:
         raise InputError(f"periodicity_size must be even; got {periodicity_size}")
-    if tiles < _spectrum.MIN_TILES_WARNING:
-        warnings.warn(f"tiles={tiles} gives a noisy spectrum; use at least {_spectrum.MIN_TILES_WARNING}",
-                      stacklevel=2)
     seed = root_seed(rng)
-    fields = sample_tiles(make_noise, tiles=tiles, size=size, spacing=spacing, rng=seed)
     noise = make_noise(seed)
     dim = _noise_dim(noise)
+    fields = _exact_tile(noise, spacing, np.random.default_rng(np.random.SeedSequence([seed, 2])))
+    exact = fields is not None
+    if not exact:
+        if tiles < _spectrum.MIN_TILES_WARNING:
+            warnings.warn(f"tiles={tiles} gives a noisy spectrum; use at least {_spectrum.MIN_TILES_WARNING}",
+                          stacklevel=2)
+        fields = sample_tiles(make_noise, tiles=tiles, size=size, spacing=spacing, rng=seed)
     with warnings.catch_warnings():
-        warnings.simplefilter("ignore")  # the tile count was already warned about above
-        result = analyze_fields(fields, spacing=spacing, band=band, bounds=noise.range, name=name)
+        warnings.simplefilter("ignore")  # one exact period, or a tile count already warned about
+        result = analyze_fields(fields, spacing=spacing, band=band, bounds=noise.range, name=name,
+                                window="none" if exact else "hann")
     generator = np.random.default_rng(np.random.SeedSequence([seed, 1]))
-    again = sample_tiles(make_noise, tiles=1, size=size, spacing=spacing, rng=seed)
-    other = sample_tiles(make_noise, tiles=1, size=size, spacing=spacing, rng=seed + 1)
     return dataclasses.replace(
         result,
         periodicity=_periodicity(noise, periodicity_size, generator),
         lattice=_lattice(noise, generator, result.spectrum),
-        reproducibility=Reproducibility(
-            same_seed_identical=bool(again[0].tobytes() == fields[0].tobytes()),
-            other_seed_differs=bool(other[0].tobytes() != fields[0].tobytes()) if seeded else None,
-        ),
-        setup=AnalysisSetup(dim=dim, tiles=tiles, size=size, spacing=float(spacing), seed=seed,
-                            seconds=time.perf_counter() - start),
+        reproducibility=_reproducibility(make_noise, seed, spacing, seeded),
+        setup=AnalysisSetup(dim=dim, tiles=fields.shape[0], size=fields.shape[1], spacing=float(spacing),
+                            seed=seed, seconds=time.perf_counter() - start,
+                            sampling="period" if exact else "tiles"),
     )
+
+
+#: Side of the small grid compared between builds of a noise for reproducibility.
+REPRODUCIBILITY_SAMPLES = 64
+
+
+def _reproducibility(make_noise, seed: int, spacing: float, seeded: bool) -> Reproducibility:
+    """Two builds for `seed` give identical bytes; a build for another seed gives other values."""
+    origin = _offset(make_noise(seed), np.random.default_rng(np.random.SeedSequence([seed, 3])))
+
+    def grid(for_seed):
+        return _grid_slice(make_noise(for_seed), REPRODUCIBILITY_SAMPLES, spacing, origin).tobytes()
+
+    first = grid(seed)
+    return Reproducibility(same_seed_identical=grid(seed) == first,
+                           other_seed_differs=grid(seed + 1) != first if seeded else None)
+
+
+# ------------------------------------------------------------------------------------------ over seeds
+
+
+@dataclasses.dataclass(frozen=True)
+class Estimate:
+    """A property over independent seeds: its mean, its standard deviation and the value of every seed.
+
+    NaN values (a property that does not apply) make the estimate NaN.
+    """
+
+    mean: float
+    std: float
+    values: tuple
+
+    @classmethod
+    def of(cls, values) -> Estimate:
+        """The estimate of the values of a property over seeds (sample standard deviation, ddof = 1)."""
+        array = np.asarray([float(v) for v in values], dtype=np.float64)
+        if array.size == 0 or np.isnan(array).any():
+            return cls(mean=float("nan"), std=float("nan"), values=tuple(array.tolist()))
+        std = float(array.std(ddof=1)) if array.size > 1 else 0.0
+        return cls(mean=float(array.mean()), std=std, values=tuple(array.tolist()))
+
+    @property
+    def standard_error(self) -> float:
+        """The standard deviation of the mean, ``std / sqrt(seeds)``."""
+        return self.std / np.sqrt(len(self.values))
+
+    def as_dict(self) -> dict:
+        """Mean, standard deviation, standard error of the mean and the per-seed values."""
+        return {"mean": self.mean, "std": self.std, "standard_error": float(self.standard_error),
+                "values": list(self.values)}
+
+
+def separated(a: Estimate, b: Estimate, *, factor: float = 2.0) -> bool:
+    """Whether two means differ by more than `factor` times their combined uncertainty.
+
+    The combined uncertainty of ``mean_a - mean_b`` is ``sqrt(se_a² + se_b²)`` with ``se = std /
+    sqrt(seeds)`` the standard error of each mean (independent seeds: the variances add). With the
+    default factor 2 two estimates of the same property of the same process are separated by chance in
+    about 5% of comparisons (for means close to normal). NaN is never separated.
+    """
+    if np.isnan(a.mean) or np.isnan(b.mean):
+        return False
+    combined = float(np.hypot(a.standard_error, b.standard_error))
+    return abs(a.mean - b.mean) > factor * combined
+
+
+@dataclasses.dataclass(frozen=True)
+class SeededAnalysis:
+    """:func:`analyze_noise` for each of independent seeds (:func:`analyze_seeds`).
+
+    Attributes
+    ----------
+    name : str
+    runs : tuple of NoiseAnalysis
+        One per seed, in order; ``runs[0]`` is drawn in the figures.
+    seeded : bool
+        Whether the noise depends on the seed. If not (a noise on one fixed table), the seeds only
+        move the sampling: over a whole period (``setup.sampling == "period"``) they change its
+        sub-sample origin alone, so the standard deviation covers the sampling and nothing else — the
+        mean is that one table's property, not that of the process the table came from; with
+        windowed tiles it also covers which parts of the table were seen.
+    """
+
+    name: str
+    runs: tuple
+    seeded: bool
+
+    @property
+    def first(self) -> NoiseAnalysis:
+        """The analysis of the first seed."""
+        return self.runs[0]
+
+    @property
+    def seeds(self) -> list[int]:
+        """The seed of every run."""
+        return [run.setup.seed for run in self.runs]
+
+    def estimate(self, score) -> Estimate:
+        """Mean and standard deviation of ``score(run)`` (a NoiseAnalysis → float) over the runs."""
+        return Estimate.of(score(run) for run in self.runs)
+
+
+def seed_sequence(rng, seeds: int) -> list[int]:
+    """`seeds` independent integer seeds spawned from the root seed of `rng`."""
+    seeds = check_count(seeds, name="seeds")
+    children = np.random.SeedSequence(root_seed(rng)).spawn(seeds)
+    return [int(child.generate_state(1)[0]) for child in children]
+
+
+def analyze_seeds(make_noise, *, seeds: int = DEFAULT_SEEDS, name: str = "noise", rng=0, seeded: bool = True,
+                  **options) -> SeededAnalysis:
+    """:func:`analyze_noise` for `seeds` independent seeds spawned from `rng`.
+
+    Parameters
+    ----------
+    make_noise : callable ``seed -> Noise``
+    seeds : int
+        Number of independent seeds (at least 1; :data:`DEFAULT_SEEDS`). A seeded noise gets a new
+        table or permutation for each; every noise gets new sampling origins.
+    name, rng, seeded, **options
+        As for :func:`analyze_noise` (`rng` seeds the seeds).
+
+    Returns
+    -------
+    SeededAnalysis
+        Use :meth:`SeededAnalysis.estimate` for any property's mean ± standard deviation, and
+        :func:`separated` to compare two.
+    """
+    runs = tuple(analyze_noise(make_noise, name=name, rng=seed, seeded=seeded, **options)
+                 for seed in seed_sequence(rng, seeds))
+    return SeededAnalysis(name=name, runs=runs, seeded=bool(seeded))

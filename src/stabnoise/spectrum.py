@@ -3,6 +3,7 @@
 - :func:`power_spectrum` — Bartlett's estimate: the average of the periodograms of independent tiles.
 - :func:`radial_profile` — the spectrum averaged over rings of equal frequency magnitude.
 - :func:`band_fractions` — the fraction of energy below, inside and above a band (an octave).
+- :func:`best_octave` — the octave ``[f, 2f]`` holding the most energy, whatever the noise's scale.
 - :func:`wedge_power` / :func:`anisotropy` — angular power in wedges of a 2D spectrum and one number
   summarizing how uneven it is.
 - :func:`axis_energy_ratio` — energy on the frequency axes compared with the rest of its ring (the
@@ -34,6 +35,7 @@ __all__ = [
     "anisotropy",
     "axis_energy_ratio",
     "band_fractions",
+    "best_octave",
     "power_spectrum",
     "radial_profile",
     "wedge_power",
@@ -239,6 +241,36 @@ def band_fractions(spectrum: PowerSpectrum, band=(0.25, 0.5)) -> dict:
     below = float(spectrum.power[norm < low].sum()) / total
     above = float(spectrum.power[norm > high].sum()) / total
     return {"below": below, "inside": 1.0 - below - above, "above": above, "outside": below + above}
+
+
+def best_octave(spectrum: PowerSpectrum) -> tuple[float, float]:
+    """The octave ``[f, 2f]`` of frequency magnitudes that holds the largest share of the energy.
+
+    A scale-free band limitation: noise of any feature size can be compared by the share it leaves
+    outside its own best octave (``1 - inside``), where :func:`band_fractions` needs the octave given.
+
+    Returns
+    -------
+    low : float
+        ``f`` in cycles per unit, scanned over the ring frequencies of :func:`radial_profile`
+        (multiples of :attr:`PowerSpectrum.resolution`) with ``2 f`` at most the Nyquist frequency.
+    inside : float
+        Share of the whole spectrum's energy with ``f <= |k| < 2 f`` (Euclidean magnitude: a round annulus).
+    """
+    magnitude = spectrum.magnitude().ravel()
+    order = np.argsort(magnitude, kind="stable")
+    magnitude = magnitude[order]
+    cumulative = np.concatenate([[0.0], np.cumsum(spectrum.power.ravel()[order])])
+    total = float(cumulative[-1])
+    if total <= 0:
+        raise InputError("the spectrum has no energy (constant tiles); its best octave is undefined")
+    steps = int(np.floor(spectrum.nyquist / (2 * spectrum.resolution) + 1e-9))
+    if steps < 1:
+        raise InputError("the spectrum is too coarse for an octave below its Nyquist frequency")
+    lows = np.arange(1, steps + 1) * spectrum.resolution
+    inside = cumulative[np.searchsorted(magnitude, 2 * lows - 1e-12)] - cumulative[np.searchsorted(magnitude, lows - 1e-12)]
+    best = int(np.argmax(inside))
+    return float(lows[best]), float(inside[best]) / total
 
 
 def wedge_power(spectrum: PowerSpectrum, *, wedges: int = DEFAULT_WEDGES) -> np.ndarray:

@@ -13,7 +13,7 @@ from stabnoise.cli.main import main
 pytest.importorskip("matplotlib")
 needs_noise = pytest.mark.skipif(not hasattr(stabnoise, "TableNoise"), reason="needs the noise classes")
 
-FAST = ["--tiles", "4", "--size", "32"]
+FAST = ["--seeds", "2", "--tiles", "4", "--size", "32"]
 
 
 @pytest.fixture
@@ -44,7 +44,13 @@ def test_table_report(tmp_path, tables, capsys):
     for row in ("| table |", "| stabilized |", "| value |", "![Fig. 4"):
         assert row in markdown
     with np.load(out_dir / "spectra.npz") as spectra:
-        assert spectra["value"].shape == (32, 32)
+        assert spectra["value"].shape == (512, 512)  # value noise's whole period: 128 cells at 4 samples per cell
+    value = report["noises"]["value"]
+    assert len(value["seeds"]) == report["settings"]["seeds"] == 2 and value["sampling"] == "period"
+    isotropy = value["properties"]["isotropic"]
+    assert len(isotropy["values"]) == 2 and isotropy["mean"] == pytest.approx(np.mean(isotropy["values"]))
+    assert isotropy["std"] == pytest.approx(np.std(isotropy["values"], ddof=1))
+    assert " ± " in markdown and "one whole period (512² samples, no window)" in markdown
     code, _, err = run(["analyze", str(before), "--stabilized", str(after), "-o", str(out_dir), *FAST], capsys)
     assert code == 2 and "--overwrite" in err and len(err.strip().splitlines()) == 1
     main(["analyze", str(before), "--stabilized", str(after), "-o", str(out_dir), "--overwrite", *FAST])
@@ -58,7 +64,7 @@ def test_same_seed_same_report(tmp_path, tables, capsys):
     first, second = (json.loads((tmp_path / n / "report.json").read_text()) for n in ("a", "b"))
     for report in (first, second):
         for numbers in report["noises"].values():
-            numbers["setup"].pop("seconds")
+            numbers["first_seed"]["setup"].pop("seconds")
     assert first == second
 
 
@@ -79,11 +85,20 @@ def test_1d_table_report_without_noise(tmp_path, rng, capsys):
         (["--compare", ","], "none given"),
         (["--tiles", "0"], "tiles"),
         (["--size", "4"], "size"),
+        (["--seeds", "0"], "--seeds"),
+        (["--seeds", "x"], "--seeds"),
     ],
 )
 def test_bad_options_exit_2(tmp_path, capsys, argv, message):
     code, _, err = run(["analyze", "-o", str(tmp_path / "r"), *argv], capsys)
     assert code == 2 and message in err and len(err.strip().splitlines()) == 1
+
+
+def test_missing_fastnoiselite_is_refused_before_writing(tmp_path, capsys, monkeypatch):
+    monkeypatch.setitem(sys.modules, "pyfastnoiselite", None)  # import pyfastnoiselite now raises ImportError
+    code, _, err = run(["analyze", "--compare", "value,opensimplex2", "-o", str(tmp_path / "r"), *FAST], capsys)
+    assert code == 2 and err.count("\n") == 1 and 'pip install "stabnoise[peers]"' in err, err
+    assert not (tmp_path / "r").exists()
 
 
 def test_bad_tables_and_folders_exit_2(tmp_path, rng, capsys):

@@ -211,7 +211,11 @@ def _panels(count: int):
 
 
 def spectra_figure(analyses, path, *, overwrite: bool = False) -> Path:
-    """Averaged power spectra (log10, a shared colour scale) of each noise, the octave band outlined."""
+    """Power spectra (log10, a shared colour scale) of each noise, with its octaves outlined.
+
+    The fixed octave is a cyan square (the lattice's band); the noise's best octave ``[f, 2f]`` a
+    dashed white annulus.
+    """
     analyses = _check_analyses(analyses)
     figure, axes = _panels(len(analyses))
     logs = [np.log10(np.maximum(a.spectrum.power, 1e-300) / a.spectrum.power.max()) for a in analyses]
@@ -221,7 +225,11 @@ def spectra_figure(analyses, path, *, overwrite: bool = False) -> Path:
         low, high = analysis.band.low, analysis.band.high
         for edge in (low, high):
             ax.plot([-edge, edge, edge, -edge, -edge], [-edge, -edge, edge, edge, -edge], color="cyan", lw=0.6)
-        ax.set_title(f"{analysis.name}\noutside band {analysis.band.outside:.1%}", fontsize=9)
+        angle = np.linspace(0.0, 2.0 * np.pi, 181)
+        for radius in (analysis.band.best_low, 2.0 * analysis.band.best_low):
+            ax.plot(radius * np.cos(angle), radius * np.sin(angle), color="white", lw=0.6, ls="--")
+        ax.set_title(f"{analysis.name}\noutside band {analysis.band.outside:.1%}, "
+                     f"best octave {analysis.band.best_outside:.1%}", fontsize=9)
         ax.set_xlabel("cycles per unit", fontsize=8)
     return _save(figure, path, overwrite)
 

@@ -1,13 +1,16 @@
 """Comparison reports: analyse noise kinds side by side and write ``report.json``, ``report.md`` and figures.
 
 :func:`compare` measures a table (before and after stabilization) and any number of noise kinds with
-:mod:`stabnoise.analysis`; :func:`write_report` writes what it found into a folder:
+:mod:`stabnoise.analysis`, each over independent seeds (every property a mean ± standard deviation, and
+"better" or "worse" only beyond twice the combined uncertainty); :func:`write_report` writes what it
+found into a folder:
 
 - ``report.json`` — every number;
 - ``report.md`` — one row per noise kind, one column per property of the paper's section 1, what the
   numbers say (including where stabilized noise is *not* better), and the figures embedded;
 - ``figure4.png``, ``spectra.png``, ``radial.png``, ``histograms.png``, ``samples.png``;
-- ``spectra.npz`` — the averaged power spectra, one array per kind.
+- ``spectra.npz`` — the power spectrum of each kind's first seed, one array per kind (one whole period,
+  or the average of the tiles).
 """
 
 from __future__ import annotations
@@ -26,7 +29,8 @@ from .io.files import atomic_write
 from .noise.registry import KINDS, make_noise, table_noise
 
 __all__ = [
-    "BASELINE_KINDS", "PROPERTIES", "Comparison", "compare", "noise_factory", "prepare_output_dir", "write_report",
+    "BASELINE_KINDS", "PROPERTIES", "Comparison", "check_kinds", "compare", "noise_factory", "prepare_output_dir",
+    "write_report",
 ]
 
 #: Noise kinds that need no table (:data:`stabnoise.noise.KINDS`), with what they are.
@@ -55,52 +59,69 @@ BASELINE_TABLE_SIZE = 128
 
 @dataclasses.dataclass(frozen=True)
 class Property:
-    """One column of the comparison: where its number lives, how to print it and which way is better."""
+    """One column of the comparison: its score per seed (lower is better) and what to print beside it."""
 
     label: str
     ideal: str
-    number: object  # NoiseAnalysis -> float (the score compared; lower is better)
-    text: object  # NoiseAnalysis -> str
+    number: object  # NoiseAnalysis -> float: the score of one seed, averaged over the seeds
+    detail: object = None  # NoiseAnalysis -> str: more about the first seed, or None
+
+    def estimate(self, result: analysis.SeededAnalysis) -> analysis.Estimate:
+        """Mean and standard deviation of the score over the seeds of `result`."""
+        return result.estimate(self.number)
+
+    def text(self, result: analysis.SeededAnalysis) -> str:
+        """``mean ± std`` of the score, and the detail of the first seed in brackets."""
+        value = _mean_std(self.estimate(result))
+        return f"{value} ({self.detail(result.first)})" if self.detail else value
 
 
-def _periodicity_text(n):
+def _mean_std(estimate: analysis.Estimate) -> str:
+    if math.isnan(estimate.mean):
+        return "n/a"
+    return f"{estimate.mean:.3g} ± {estimate.std:.2g}"
+
+
+def _periodicity_detail(n):
     p = n.periodicity
-    return f"{p.peak:.3f} at {tuple(p.peak_lag)} ({p.peak_over_level:.1f}× 3σ)"
+    where = "over one period" if p.exact else f"over {p.field_samples}² cells"
+    return f"peak {p.peak:.3f} at {tuple(p.peak_lag)}, correlation length {p.correlation_length}, {where}"
+
+
+def _bounded_score(n):
+    return n.amplitude.outside_range_fraction if n.amplitude.range else math.nan
 
 
 #: The properties of the paper's section 1, each scored so that lower is better.
 PROPERTIES = {
     "reproducible": Property(
-        "reproducible", "same seed, same bytes",
+        "reproducible", "same seed, same bytes (score 0)",
         lambda n: 0.0 if n.reproducibility.same_seed_identical else 1.0,
-        lambda n: "yes" if n.reproducibility.same_seed_identical else "NO",
     ),
     "bounded": Property(
         "bounded", "no sample outside the documented range",
-        lambda n: n.amplitude.outside_range_fraction if n.amplitude.range else math.nan,
-        lambda n: (f"{n.amplitude.outside_range_fraction:.2%} out, uses {n.amplitude.range_used:.0%}"
-                   if n.amplitude.range else "no range declared"),
+        _bounded_score,
+        lambda n: f"uses {n.amplitude.range_used:.0%} of it" if n.amplitude.range else "no range declared",
     ),
     "band_limited": Property(
-        "band-limited", "no energy outside the octave [1/4, 1/2]",
-        lambda n: n.band.outside,
-        lambda n: f"{n.band.outside:.1%} outside ({n.band.below:.1%} below)",
+        "band-limited", "no energy outside the best octave [f, 2f]",
+        lambda n: n.band.best_outside,
+        lambda n: (f"f = {n.band.best_low:.3g}; {n.band.outside:.1%} outside [{n.band.low:g}, {n.band.high:g}]"),
     ),
     "non_periodic": Property(
-        "non-periodic", "no autocorrelation peak beyond the 3σ level",
-        lambda n: n.periodicity.peak_over_level, _periodicity_text,
+        "non-periodic", "no autocorrelation peak beyond the correlation length above the level (score < 1)",
+        lambda n: n.periodicity.peak_over_level, _periodicity_detail,
     ),
     "stationary": Property(
-        "stationary", "equal local variance everywhere",
+        "stationary", "equal local variance everywhere (CV of block variances)",
         lambda n: n.stationarity.local_variance_cv,
-        lambda n: f"CV {n.stationarity.local_variance_cv:.3f}",
     ),
     "isotropic": Property(
-        "isotropic", "equal power in every direction",
-        lambda n: n.anisotropy.value, lambda n: f"{n.anisotropy.value:.3f}",
+        "isotropic", "equal power in every direction (CV of wedge powers)",
+        lambda n: n.anisotropy.value,
     ),
     "lattice": Property(
-        "lattice-free", "lattice points like any other (std ratio 1, axis energy 1)",
+        "lattice-free", "lattice points like any other (|log std ratio| + |log axis energy|)",
         lambda n: abs(math.log(max(n.lattice.lattice_std_ratio, 1e-12)))
         + abs(math.log(max(n.lattice.axis_energy_ratio, 1e-12))),
         lambda n: f"std {n.lattice.lattice_std_ratio:.2f}, axes {n.lattice.axis_energy_ratio:.2f}",
@@ -134,17 +155,30 @@ def noise_factory(kind: str, *, table=None, bounds=None):
     return (lambda seed: fixed), False
 
 
+def check_kinds(kinds) -> None:
+    """Refuse, before any long work, unknown kinds and kinds whose optional package is missing."""
+    for kind in kinds:
+        if kind not in TABLE_ROWS:
+            make, _ = noise_factory(kind)
+            make(0)  # FastNoiseLite's kinds without pyfastnoiselite: a one-line error naming the extra
+
+
 @dataclasses.dataclass(frozen=True)
 class Comparison:
-    """What :func:`compare` measured: the table before/after (if any) and every noise kind."""
+    """What :func:`compare` measured: the table before/after (if any) and every noise kind over its seeds."""
 
     before: analysis.TableAnalysis | None
     after: analysis.TableAnalysis | None
-    noises: dict
+    noises: dict  # kind -> analysis.SeededAnalysis
     settings: dict
 
     def findings(self) -> list[str]:
-        """Plain sentences on what the numbers show, stabilized against unstabilized first."""
+        """Plain sentences on what the numbers show, stabilized against unstabilized first.
+
+        Two noises differ on a property only when their mean scores differ by more than twice the
+        combined standard error of the means (:func:`stabnoise.analysis.separated`); otherwise they are
+        the same within uncertainty.
+        """
         lines = []
         if self.before is not None and self.after is not None:
             b, a = self.before, self.after
@@ -153,61 +187,89 @@ class Comparison:
                 ("BL", b.measures.bl, a.measures.bl), ("marked periodic offsets", b.marked_count, a.marked_count),
                 ("energy below half Nyquist", b.low_frequency_fraction, a.low_frequency_fraction),
             ):
-                lines.append(f"Table {label}: {old:.4g} before, {new:.4g} after — {_verdict(old, new)}.")
+                lines.append(f"Table {label}: {old:.4g} before, {new:.4g} after — {_table_verdict(old, new)}.")
         for plain, stabilized, mechanism in STABILIZED_PAIRS:
             if plain in self.noises and stabilized in self.noises:
                 old, new = self.noises[plain], self.noises[stabilized]
                 for prop in PROPERTIES.values():
-                    verdict = _verdict(prop.number(old), prop.number(new))
+                    verdict = _verdict(prop.estimate(old), prop.estimate(new))
                     lines.append(
                         f"{mechanism} {prop.label}: stabilized {prop.text(new)} vs table {prop.text(old)} — {verdict}."
                     )
         for key, prop in PROPERTIES.items():
-            scores = {name: prop.number(result) for name, result in self.noises.items()}
-            scores = {name: s for name, s in scores.items() if not math.isnan(s)}
+            scores = {name: prop.estimate(result) for name, result in self.noises.items()}
+            scores = {name: s for name, s in scores.items() if not math.isnan(s.mean)}
             if len(scores) > 1 and key != "reproducible":
-                best = min(scores, key=scores.get)
-                lines.append(f"Best {prop.label} ({prop.ideal}): {best}.")
+                best = min(scores, key=lambda name: scores[name].mean)
+                tied = [name for name in scores if name != best and not analysis.separated(scores[best], scores[name])]
+                ties = f", tied within uncertainty with {', '.join(tied)}" if tied else ""
+                lines.append(f"Best {prop.label} ({prop.ideal}): {best} ({_mean_std(scores[best])}){ties}.")
         return lines
 
     def as_dict(self) -> dict:
-        """The settings, the table's before and after, every noise's results and the findings, as plain JSON."""
+        """The settings, the table's before and after, every noise's results and the findings, as plain JSON.
+
+        Each noise has ``properties`` (mean, std, standard error and per-seed values of every score of
+        :data:`PROPERTIES`), ``seeds``, and ``first_seed`` (every number of the first seed's analysis).
+        """
         return {
             "stabnoise_version": __version__,
             "settings": self.settings,
             "table": None if self.before is None else {
                 "before": self.before.as_dict(), "after": None if self.after is None else self.after.as_dict()},
-            "noises": {name: result.as_dict() for name, result in self.noises.items()},
+            "noises": {name: _noise_dict(result) for name, result in self.noises.items()},
             "findings": self.findings(),
         }
 
 
-def _verdict(old: float, new: float) -> str:
-    """'better' when the new score is lower, with a 5% band of 'about the same'."""
-    if math.isnan(old) or math.isnan(new):
-        return "not comparable"
+def _noise_dict(result: analysis.SeededAnalysis) -> dict:
+    return {
+        "seeds": result.seeds,
+        "seeded": result.seeded,
+        "sampling": result.first.setup.sampling,
+        "properties": {key: prop.estimate(result).as_dict() for key, prop in PROPERTIES.items()},
+        "first_seed": result.first.as_dict(),
+    }
+
+
+def _table_verdict(old: float, new: float) -> str:
+    """Measures of one table are exact: 'better' when the new one is lower, with a 5% band of 'about the same'."""
     scale = max(abs(old), abs(new))
     if scale == 0 or abs(new - old) <= 0.05 * scale:
         return "about the same"
     return "better after stabilization" if new < old else "WORSE after stabilization"
 
 
+def _verdict(old: analysis.Estimate, new: analysis.Estimate) -> str:
+    """'better'/'WORSE' only when the means are separated beyond twice their combined uncertainty."""
+    if math.isnan(old.mean) or math.isnan(new.mean):
+        return "not comparable"
+    if not analysis.separated(old, new):
+        return "same within uncertainty"
+    return "better after stabilization" if new.mean < old.mean else "WORSE after stabilization"
+
+
 def compare(kinds=(), *, table=None, stabilized=None, periodic: bool = True, bounds=None,
-            tiles: int = analysis.DEFAULT_TILES, size: int = analysis.DEFAULT_TILE_SIZE,
-            spacing: float = analysis.DEFAULT_SPACING, rng=0, progress=None) -> Comparison:
+            seeds: int = analysis.DEFAULT_SEEDS, tiles: int = analysis.DEFAULT_TILES,
+            size: int = analysis.DEFAULT_TILE_SIZE, spacing: float = analysis.DEFAULT_SPACING, rng=0,
+            progress=None) -> Comparison:
     """Analyse a table (before and after) and noise kinds with the same settings.
 
     Parameters
     ----------
     kinds : sequence of str
         Noise kinds (:data:`BASELINE_KINDS`, and ``"table"``/``"stabilized"`` when those tables are
-        given); each is analysed by :func:`stabnoise.analysis.analyze_noise`.
+        given); each is analysed by :func:`stabnoise.analysis.analyze_seeds`.
     table, stabilized : array_like, optional
         The table before and after stabilization (Fig. 4 and the ``table``/``stabilized`` rows).
     periodic : bool
         Circular (True, tiles that wrap) or zero-padded (False, the paper's) autocorrelation for the tables.
     bounds : (float, float), optional
         Value bounds of the tables.
+    seeds : int
+        Independent seeds of every property's mean ± standard deviation (at least 1). A seeded kind gets
+        a new table or permutation per seed; the table rows keep their one table, so for them the seeds
+        only move the sampling origin (see :class:`stabnoise.analysis.SeededAnalysis`).
     tiles, size, spacing, rng
         Sampling of every noise (see :func:`stabnoise.analysis.analyze_noise`).
     progress : callable ``str -> None``, optional
@@ -218,11 +280,10 @@ def compare(kinds=(), *, table=None, stabilized=None, periodic: bool = True, bou
     Comparison
     """
     kinds = list(dict.fromkeys(kinds))
-    for kind in kinds:  # fail before any long work: unknown kinds, or kinds this version lacks
-        if kind not in TABLE_ROWS:
-            noise_factory(kind)
+    check_kinds(kinds)
     if not kinds and table is None:
         raise InputError("nothing to analyse: give a table and/or noise kinds")
+    seed_list = analysis.seed_sequence(rng, seeds)  # checks seeds before any work
     seed = analysis.root_seed(rng)  # one seed for every kind, recorded in the settings
     tables = {"table": table, "stabilized": stabilized}
     before = after = None
@@ -245,10 +306,10 @@ def compare(kinds=(), *, table=None, stabilized=None, periodic: bool = True, bou
             if registry_kind == "table-gradient" and ndim != 2:
                 raise InputError(f"noise kind {kind!r} needs a 2D table; got {ndim} dimensions")
         make, seeded = noise_factory(registry_kind, table=source, bounds=bounds)
-        noises[kind] = analysis.analyze_noise(make, name=kind, tiles=tiles, size=size, spacing=spacing,
-                                              rng=seed, seeded=seeded)
-    settings = {"kinds": kinds, "periodic": bool(periodic), "tiles": tiles, "size": size, "spacing": spacing,
-                "seed": seed, "table_shape": None if table is None else list(np.shape(table))}
+        noises[kind] = analysis.analyze_seeds(make, seeds=seeds, name=kind, tiles=tiles, size=size,
+                                              spacing=spacing, rng=seed, seeded=seeded)
+    settings = {"kinds": kinds, "periodic": bool(periodic), "seeds": len(seed_list), "tiles": tiles, "size": size,
+                "spacing": spacing, "seed": seed, "table_shape": None if table is None else list(np.shape(table))}
     return Comparison(before=before, after=after, noises=noises, settings=settings)
 
 
@@ -269,12 +330,23 @@ def _markdown(comparison: Comparison, figures: dict) -> str:
                   + " | variance |", "|---" * (len(PROPERTIES) + 2) + "|"]
         for name, result in comparison.noises.items():
             cells = [prop.text(result) for prop in PROPERTIES.values()]
-            lines.append(f"| {name} | " + " | ".join(cells) + f" | {result.amplitude.variance:.4g} |")
-        lines += ["", "Ideal: " + "; ".join(f"{p.label}: {p.ideal}" for p in PROPERTIES.values()) + ".", ""]
+            variance = _mean_std(result.estimate(lambda n: n.amplitude.variance))
+            lines.append(f"| {name} | " + " | ".join(cells) + f" | {variance} |")
+        lines += ["", f"Every cell is the mean ± standard deviation over {comparison.settings['seeds']} seeds of a "
+                  "score where lower is better (in brackets: more about the first seed). Sampling: "
+                  + "; ".join(f"{name} {_sampling(result)}" for name, result in comparison.noises.items()) + ".",
+                  "", "Ideal: " + "; ".join(f"{p.label}: {p.ideal}" for p in PROPERTIES.values()) + ".", ""]
     lines += ["## What the numbers show", ""] + [f"- {line}" for line in comparison.findings()] + [""]
     for title, name in figures.items():
         lines += [f"## {title}", "", f"![{title}]({name})", ""]
     return "\n".join(lines)
+
+
+def _sampling(result: analysis.SeededAnalysis) -> str:
+    setup = result.first.setup
+    if setup.sampling == "period":
+        return f"one whole period ({setup.size}² samples, no window)"
+    return f"{setup.tiles} Hann-windowed tiles of {setup.size}²"
 
 
 def _write_text(path: Path, text: str, overwrite: bool) -> None:
@@ -322,7 +394,7 @@ def write_report(comparison: Comparison, output_dir, *, overwrite: bool = False,
         if existing:
             raise InputError(f"output-dir {str(folder)!r} already holds {', '.join(existing)}; pass --overwrite")
     written = {}
-    results = list(comparison.noises.values())
+    results = [result.first for result in comparison.noises.values()]
     for name in drawn.values():
         path = folder / name
         if name == "figure4.png":
@@ -336,7 +408,8 @@ def write_report(comparison: Comparison, output_dir, *, overwrite: bool = False,
         path = folder / "spectra.npz"
         with atomic_write(path, overwrite=overwrite) as temporary:
             with open(temporary, "wb") as stream:
-                np.savez(stream, **{name.replace("-", "_"): r.spectrum.power for name, r in comparison.noises.items()})
+                np.savez(stream, **{name.replace("-", "_"): r.first.spectrum.power
+                                    for name, r in comparison.noises.items()})
         written["spectra.npz"] = path
     _write_text(folder / "report.json", json.dumps(comparison.as_dict(), indent=1, allow_nan=True), overwrite)
     _write_text(folder / "report.md", _markdown(comparison, drawn), overwrite)

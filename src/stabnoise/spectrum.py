@@ -268,7 +268,8 @@ def best_octave(spectrum: PowerSpectrum) -> tuple[float, float]:
     if steps < 1:
         raise InputError("the spectrum is too coarse for an octave below its Nyquist frequency")
     lows = np.arange(1, steps + 1) * spectrum.resolution
-    inside = cumulative[np.searchsorted(magnitude, 2 * lows - 1e-12)] - cumulative[np.searchsorted(magnitude, lows - 1e-12)]
+    below = cumulative[np.searchsorted(magnitude, lows - 1e-12)]  # energy with |k| < f
+    inside = cumulative[np.searchsorted(magnitude, 2 * lows - 1e-12)] - below
     best = int(np.argmax(inside))
     return float(lows[best]), float(inside[best]) / total
 

@@ -20,7 +20,9 @@ import numpy as np
 from .._validation import InputError, as_generator, check_choice
 from .base import Noise
 
-__all__ = ["EXTRA", "FASTNOISELITE_KINDS", "MAX_FASTNOISELITE_COORDINATE", "FastNoiseLiteNoise"]
+__all__ = [
+    "EXTRA", "FASTNOISELITE_KINDS", "MAX_FASTNOISELITE_COORDINATE", "FastNoiseLiteNoise", "available",
+]
 
 #: The optional extra that installs ``pyfastnoiselite``.
 EXTRA = "peers"
@@ -28,6 +30,16 @@ EXTRA = "peers"
 FASTNOISELITE_KINDS = {"opensimplex2": "NoiseType_OpenSimplex2", "fnl-perlin": "NoiseType_Perlin"}
 #: FastNoiseLite takes float32 coordinates: beyond 2**24 a float32 no longer resolves one unit.
 MAX_FASTNOISELITE_COORDINATE = 2.0**24
+
+
+def available() -> bool:
+    """Whether ``pyfastnoiselite`` can be imported (without importing it)."""
+    import importlib.util
+
+    try:
+        return importlib.util.find_spec("pyfastnoiselite") is not None
+    except ValueError:  # a module hidden as None in sys.modules
+        return False
 
 
 def _module():

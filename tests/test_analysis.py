@@ -7,11 +7,14 @@ import scipy.stats
 import stabnoise
 from stabnoise import spectrum
 from stabnoise.analysis import (
+    Estimate,
     Reproducibility,
     analyze_fields,
     analyze_noise,
+    analyze_seeds,
     analyze_table,
     sample_tiles,
+    separated,
     white_noise_level,
 )
 from stabnoise.filters import down_up, upsample
@@ -257,22 +260,23 @@ def test_sample_tiles_is_deterministic_and_shaped():
     assert not np.array_equal(first, sample_tiles(make, tiles=3, size=16, rng=6))
 
 
+class UndeclaredPeriod(BilinearTableNoise):
+    """The same periodic noise with its period hidden: analysed as an aperiodic noise."""
+
+    def __init__(self, seed, period=64):
+        super().__init__(seed, period)
+        self._period = None
+
+
 def test_noise_analysis_finds_the_period_and_lattice_zeros():
-    short = analyze_noise(lambda seed: BilinearTableNoise(seed, period=64), tiles=4, size=32, periodicity_size=256)
-    long = analyze_noise(lambda seed: BilinearTableNoise(seed, period=512), tiles=4, size=32, periodicity_size=256)
-    numbers = short
+    numbers = analyze_noise(lambda seed: BilinearTableNoise(seed, period=64), tiles=4, size=32, periodicity_size=256)
+    # a declared period is measured exactly: one whole period, no window; its periodicity over it
+    assert numbers.setup.sampling == "period" and numbers.setup.tiles == 1 and numbers.setup.size == 256
+    assert numbers.radial.window == "none" and numbers.periodicity.exact
     assert numbers.periodicity.period_peak == pytest.approx(1.0, abs=1e-9)
-    assert long.periodicity.period_peak is None  # period 512: no whole period in 256 cells
-    # A random table with no whole period in the field shows no peak (the short one repeats its 64²
-    # values 16 times, so its sampling level is 4× too low and it is not compared here).
-    assert long.periodicity.peak_over_level < 2.0
-
-    class Undeclared(BilinearTableNoise):  # the same period, hidden: found as a peak at lag 64
-        def __init__(self, seed, period):
-            super().__init__(seed, period)
-            self._period = None
-
-    hidden = analyze_noise(lambda seed: Undeclared(seed, period=64), tiles=4, size=32, periodicity_size=256)
+    assert numbers.periodicity.peak_over_level < 1.0  # a random table has no period shorter than its own
+    hidden = analyze_noise(UndeclaredPeriod, tiles=4, size=32, periodicity_size=256)
+    assert hidden.setup.sampling == "tiles" and hidden.setup.tiles == 4 and hidden.radial.window == "hann"
     assert hidden.periodicity.peak == pytest.approx(1.0, abs=1e-9)
     assert max(abs(k) for k in hidden.periodicity.peak_lag) == 64
     assert hidden.periodicity.peak_over_level > 10
@@ -317,7 +321,9 @@ def test_noise_analysis_rejects_bad_input():
     with pytest.raises(stabnoise.InputError, match="square tiles"):
         analyze_fields(np.zeros((2, 8, 16)))
     with pytest.warns(UserWarning, match="tiles=1"):
-        analyze_noise(BilinearTableNoise, tiles=1, size=16, periodicity_size=64)
+        analyze_noise(UndeclaredPeriod, tiles=1, size=16, periodicity_size=64)
+    with pytest.raises(stabnoise.InputError, match="periodicity_size must be even"):
+        analyze_noise(UndeclaredPeriod, periodicity_size=65)
 
 
 def test_table_analysis_inherits_the_declared_kind_of_autocorrelation():
@@ -326,3 +332,130 @@ def test_table_analysis_inherits_the_declared_kind_of_autocorrelation():
     assert analyze_table(loaded).periodic is True
     assert analyze_table(loaded).measures.ac == pytest.approx(stabnoise.ac(loaded.table, periodic=True))
     assert analyze_table(loaded, periodic=False).periodic is False
+
+
+# ------------------------------------------------------------------------ scale-free band limitation
+
+
+def annulus_field(rng, tiles, n, low, high):
+    """Periodic fields whose whole spectrum lies in the round annulus low <= |f| < high (cycles per sample)."""
+    f = np.fft.fftfreq(n)
+    radius = np.hypot(*np.meshgrid(f, f, indexing="ij"))
+    keep = (radius >= low) & (radius < high)
+    return np.real(np.fft.ifft2(np.fft.fft2(rng.normal(size=(tiles, n, n))) * keep))
+
+
+@pytest.mark.parametrize("low", [1 / 16, 1 / 8])
+def test_best_octave_finds_the_octave_of_any_scale(rng, low):
+    """A field with all its energy in [f, 2f] has its best octave at f with nothing outside, whatever f."""
+    power = spectrum.power_spectrum(annulus_field(rng, 4, 64, low, 2 * low), window="none")
+    found, inside = spectrum.best_octave(power)
+    assert found == pytest.approx(low) and inside == pytest.approx(1.0, abs=1e-12)
+    result = analyze_fields(annulus_field(rng, 4, 64, low, 2 * low), spacing=1.0, window="none")
+    assert result.band.best_low == pytest.approx(low) and result.band.best_outside < 1e-12
+
+
+def test_best_octave_of_white_noise_holds_its_share_of_the_bins(rng):
+    """White noise spreads energy by bin count: the best octave is the outermost one below Nyquist, [1/4, 1/2]."""
+    power = spectrum.power_spectrum(rng.normal(size=(8, 64, 64)), window="none")
+    found, inside = spectrum.best_octave(power)
+    share = np.mean((power.magnitude() >= 0.25) & (power.magnitude() < 0.5))
+    assert found == pytest.approx(0.25) and inside == pytest.approx(share, rel=0.05)
+    with pytest.raises(stabnoise.InputError, match="no energy"):
+        spectrum.best_octave(spectrum.power_spectrum(np.ones((4, 8, 8))))
+
+
+# ------------------------------------------------------------------- periodicity beyond correlation
+
+
+def test_table_of_repeated_tiles_is_flagged_as_periodic(rng):
+    """A 128² table made of 2×2 copies of a 64² tile repeats every 64 cells, half its declared period."""
+    table = np.tile(rng.uniform(-1, 1, (64, 64)), (2, 2))
+    result = analyze_noise(lambda seed: stabnoise.TableNoise(table), rng=1, seeded=False)
+    assert result.periodicity.exact and result.periodicity.peak == pytest.approx(1.0, abs=1e-9)
+    assert sorted(abs(k) for k in result.periodicity.peak_lag) in ([0, 64], [64, 64])
+    assert result.periodicity.peak_over_level > 5  # measured 9.6 to 10.6 over seeds and tiles
+
+
+@pytest.mark.parametrize(
+    "make_table",
+    [
+        pytest.param(lambda: np.random.default_rng(5).uniform(-1, 1, (128, 128)), id="white table"),
+        pytest.param(lambda: stabnoise.default_table(2), id="stabilized default table"),
+    ],
+)
+def test_noise_without_a_period_is_not_flagged(make_table):
+    """Neither white-table noise nor band-limited stabilized noise (whose ringing is within its correlation) is flagged."""
+    table = make_table()
+    for seed in range(3):
+        result = analyze_noise(lambda _: stabnoise.TableNoise(table), rng=seed, seeded=False)
+        assert result.periodicity.peak_over_level < 1.0, (seed, result.periodicity)
+        assert 1 <= result.periodicity.correlation_length <= 8
+
+
+def test_ringing_of_stabilized_noise_sets_its_correlation_length():
+    """The band limit rings beyond the 3-cell support of the B-spline: the measured length exceeds white noise's."""
+    white = analyze_noise(lambda _: stabnoise.TableNoise(np.random.default_rng(5).uniform(-1, 1, (128, 128))))
+    stabilized = analyze_noise(lambda _: stabnoise.TableNoise.default(2))
+    assert stabilized.periodicity.correlation_length > white.periodicity.correlation_length
+
+
+# ------------------------------------------------------------------------------- estimates over seeds
+
+
+@pytest.mark.parametrize(
+    ("a", "b", "expected"),
+    [
+        ((1.0, 1.1, 0.9, 1.0), (1.0, 1.1, 0.9, 1.0), False),  # equal
+        ((1.0, 1.1, 0.9, 1.0), (2.0, 2.1, 1.9, 2.0), True),  # 1 apart, standard errors 0.04
+        ((1.0, 2.0, 0.0, 1.0), (1.5, 2.5, 0.5, 1.5), False),  # 0.5 apart, combined error 0.58
+        ((1.0, 1.0), (1.0 + 1e-12, 1.0 + 1e-12), True),  # no spread: any difference counts
+        ((float("nan"), 1.0), (5.0, 5.0), False),  # does not apply
+    ],
+)
+def test_separated_beyond_twice_the_combined_standard_error(a, b, expected):
+    assert separated(Estimate.of(a), Estimate.of(b)) is expected
+
+
+def test_estimate_is_mean_and_sample_std():
+    estimate = Estimate.of([1.0, 2.0, 3.0, 6.0])
+    assert estimate.mean == 3.0 and estimate.std == pytest.approx(np.std([1, 2, 3, 6], ddof=1))
+    assert estimate.standard_error == pytest.approx(estimate.std / 2)
+    assert Estimate.of([4.0]).std == 0.0
+
+
+@pytest.mark.parametrize(("seeds", "message"), [(0, "seeds must be"), (-3, "seeds must be"), (2.5, "whole number")])
+def test_bad_seed_counts_are_refused(seeds, message):
+    with pytest.raises(stabnoise.InputError, match=message):
+        analyze_seeds(BilinearTableNoise, seeds=seeds)
+
+
+def test_seeded_analysis_is_reproducible_and_independent():
+    first = analyze_seeds(BilinearTableNoise, seeds=3, rng=4, tiles=4, size=32, periodicity_size=64)
+    again = analyze_seeds(BilinearTableNoise, seeds=3, rng=4, tiles=4, size=32, periodicity_size=64)
+    assert first.seeds == again.seeds and len(set(first.seeds)) == 3
+    assert [r.sample.tobytes() for r in first.runs] == [r.sample.tobytes() for r in again.runs]
+    values = first.estimate(lambda n: n.anisotropy.value).values
+    assert len(set(values)) == 3  # a new table for every seed
+
+
+def _anisotropy_over_seeds(fields_of_seed, seeds=8):
+    return Estimate.of(analyze_fields(fields_of_seed(seed), window="none").anisotropy.value for seed in range(seeds))
+
+
+def test_isotropy_separates_a_field_stretched_by_a_fifth():
+    """An isotropic Gaussian spectrum and the same stretched 1.2× along one axis differ beyond the uncertainty."""
+    isotropic = _anisotropy_over_seeds(lambda s: gaussian_field(np.random.default_rng(s), 4, 128, width=0.15))
+    stretched = _anisotropy_over_seeds(
+        lambda s: gaussian_field(np.random.default_rng(100 + s), 4, 128, width=0.15, stretch=1.2))
+    assert stretched.mean > isotropic.mean
+    assert separated(isotropic, stretched, factor=4.0)  # clearly: beyond twice the factor the report uses
+
+
+def test_two_independent_white_tables_agree_within_the_uncertainty():
+    """Value noise (a white table per seed) from two root seeds: the same anisotropy within the reported uncertainty."""
+    runs = [analyze_seeds(lambda seed: stabnoise.make_noise("value", rng=seed), rng=root) for root in (1, 2)]
+    first, second = (run.estimate(lambda n: n.anisotropy.value) for run in runs)
+    assert first.std > 0 and second.std > 0
+    assert not separated(first, second)
+    assert all(run.first.setup.sampling == "period" for run in runs)

@@ -92,6 +92,8 @@ PERIODICITY_FALSE_ALARM = 0.01
 #: Lags within this many correlation lengths of the origin are the noise's own correlation (the
 #: ringing of band-limited noise), not a period.
 CORRELATION_EXCLUSION = 2
+#: Median of |x| times this is the standard deviation of a normal x (1 / Φ⁻¹(3/4)).
+MAD_TO_STD = 1.482602218505602
 #: Bins of the amplitude and table histograms.
 HISTOGRAM_BINS = 64
 #: Points sampled at the lattice and at random positions to compare their amplitudes.
@@ -657,11 +659,15 @@ def _periodicity(noise, size: int, rng: np.random.Generator) -> Periodicity:
 
     A periodic noise is sampled over one whole period (circular lags, so the declared period itself is
     lag 0 and every other lag is a candidate); otherwise a `size`² field, whose lags near whole numbers
-    of a declared period are reported apart as ``period_peak``. The level of every lag is Bartlett's
-    standard deviation of a sample autocorrelation, ``sqrt(sum_j rho_j² / M_k)`` with the sum over the
-    lags within the correlation length and ``M_k`` the pairs at lag ``k``, times the Bonferroni
-    sigmas. The correlation length and the level are found together (three fixed-point rounds, from
-    white noise).
+    of a declared period are reported apart as ``period_peak``.
+
+    Beyond the correlation length Bartlett's standard deviation of a sample autocorrelation is
+    ``sqrt(sum_j rho_j² / M_k)`` with ``M_k`` the pairs at lag ``k``: the same up to ``1 / sqrt(M_k)``
+    at every lag. So the spread is measured on those lags themselves, as the median of
+    ``|r_k| sqrt(M_k)`` (a robust estimate that a few period peaks do not move, and that stays right
+    when the field repeats itself and holds fewer independent values than samples), at least white
+    noise's 1, and the level of a lag is that spread over ``sqrt(M_k)`` times the Bonferroni sigmas. The correlation length and the
+    level are found together, in three fixed-point rounds.
     """
     offset = _offset(noise, rng) + rng.uniform(0.25, 0.75)
     side = _whole_period(noise, EXACT_PERIODICITY_CELLS)
@@ -689,10 +695,14 @@ def _periodicity(noise, size: int, rng: np.random.Generator) -> Periodicity:
             tiling &= np.abs(lag - p * np.round(lag / p)) < 1.5
         tiling &= searched & (np.maximum(np.abs(k0), np.abs(k1)) >= 1.5)
     sigmas = _bonferroni_sigmas(int(np.count_nonzero(searched & ~tiling)) // 2)  # r(k) = r(-k)
+    scaled = np.abs(r) * np.sqrt(pairs)  # Bartlett: the same spread at every lag beyond the correlation
     length = 1
     for _ in range(3):
-        near = distance < CORRELATION_EXCLUSION * length
-        level = sigmas * np.sqrt(np.sum(r[near] ** 2) / pairs)
+        beyond = searched & ~tiling & (distance >= CORRELATION_EXCLUSION * length)
+        # never below white noise's (Bartlett's sum holds rho_0² = 1): a stabilized table's correlations,
+        # made smaller than chance, are no reason to call its ringing a period
+        spread = max(MAD_TO_STD * float(np.median(scaled[beyond])), 1.0) if beyond.any() else float("inf")
+        level = sigmas * spread / np.sqrt(pairs)
         excess = np.where(searched & ~tiling, np.abs(r) / level, 0.0)
         length = _correlation_length(excess, ring, reach)
     candidates = searched & ~tiling & (distance >= CORRELATION_EXCLUSION * length)

@@ -385,7 +385,7 @@ def test_table_of_repeated_tiles_is_flagged_as_periodic(rng):
     ],
 )
 def test_noise_without_a_period_is_not_flagged(make_table):
-    """Neither white-table noise nor band-limited stabilized noise (whose ringing is within its correlation) is flagged."""
+    """Neither white-table noise nor band-limited stabilized noise (ringing within its correlation) is flagged."""
     table = make_table()
     for seed in range(3):
         result = analyze_noise(lambda _: stabnoise.TableNoise(table), rng=seed, seeded=False)

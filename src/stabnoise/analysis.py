@@ -666,8 +666,8 @@ def _periodicity(noise, size: int, rng: np.random.Generator) -> Periodicity:
     at every lag. So the spread is measured on those lags themselves, as the median of
     ``|r_k| sqrt(M_k)`` (a robust estimate that a few period peaks do not move, and that stays right
     when the field repeats itself and holds fewer independent values than samples), at least white
-    noise's 1, and the level of a lag is that spread over ``sqrt(M_k)`` times the Bonferroni sigmas. The correlation length and the
-    level are found together, in three fixed-point rounds.
+    noise's 1, and the level of a lag is that spread over ``sqrt(M_k)`` times the Bonferroni sigmas.
+    The correlation length and the level are found together, in three fixed-point rounds.
     """
     offset = _offset(noise, rng) + rng.uniform(0.25, 0.75)
     side = _whole_period(noise, EXACT_PERIODICITY_CELLS)

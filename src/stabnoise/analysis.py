@@ -92,6 +92,8 @@ PERIODICITY_FALSE_ALARM = 0.01
 #: Lags within this many correlation lengths of the origin are the noise's own correlation (the
 #: ringing of band-limited noise), not a period.
 CORRELATION_EXCLUSION = 2
+#: A ring of lags with more than this share above the level is still within the correlation length.
+CORRELATED_RING_SHARE = 0.1
 #: Median of |x| times this is the standard deviation of a normal x (1 / Φ⁻¹(3/4)).
 MAD_TO_STD = 1.482602218505602
 #: Bins of the amplitude and table histograms.
@@ -362,7 +364,8 @@ class Periodicity:
     exact : bool
         The field is one whole period and its autocorrelation circular (lags up to half the period).
     correlation_length : int
-        Smallest lag distance ``d`` (cells) with no ``|r|`` above the level at any distance in ``[d, 2d)``.
+        Smallest lag distance ``d`` (cells) from which no ring of lags in ``[d, 2d)`` has more than
+        :data:`CORRELATED_RING_SHARE` of its lags above the level.
     sigmas : float
         The level in Bartlett standard deviations: the Bonferroni bound for
         :data:`PERIODICITY_FALSE_ALARM` over the lags searched.
@@ -644,12 +647,19 @@ def _bonferroni_sigmas(lags: int) -> float:
     return float(np.sqrt(2.0) * scipy.special.erfcinv(PERIODICITY_FALSE_ALARM / max(lags, 1)))
 
 
-def _correlation_length(excess: np.ndarray, ring: np.ndarray, reach: int) -> int:
-    """Smallest ``d >= 1`` with no lag above the level (``excess >= 1``) at a distance in ``[d, 2d)``."""
-    above = np.zeros(reach + 1, dtype=bool)
-    np.logical_or.at(above, np.minimum(ring, reach), excess >= 1.0)
+def _correlation_length(excess: np.ndarray, ring: np.ndarray, searched: np.ndarray, reach: int) -> int:
+    """Smallest ``d >= 1`` from which the lags stay below their level over ``[d, 2d)``.
+
+    A ring of lags (integer distance) is above the level when more than :data:`CORRELATED_RING_SHARE`
+    of its lags are (``excess >= 1``): the noise's own correlation fills its rings near the origin, while
+    isolated peaks — a period, a hashing artefact — are what is searched for beyond.
+    """
+    rings = np.minimum(ring[searched], reach)
+    lags = np.bincount(rings, minlength=reach + 1)
+    above = np.bincount(rings, excess[searched] >= 1.0, minlength=reach + 1)
+    correlated = above > CORRELATED_RING_SHARE * np.maximum(lags, 1)
     for d in range(1, reach + 1):
-        if not above[d : min(2 * d, reach + 1)].any():
+        if not correlated[d : min(2 * d, reach + 1)].any():
             return d
     return reach
 
@@ -704,7 +714,7 @@ def _periodicity(noise, size: int, rng: np.random.Generator) -> Periodicity:
         spread = max(MAD_TO_STD * float(np.median(scaled[beyond])), 1.0) if beyond.any() else float("inf")
         level = sigmas * spread / np.sqrt(pairs)
         excess = np.where(searched & ~tiling, np.abs(r) / level, 0.0)
-        length = _correlation_length(excess, ring, reach)
+        length = _correlation_length(excess, ring, searched, reach)
     candidates = searched & ~tiling & (distance >= CORRELATION_EXCLUSION * length)
     excess = np.where(candidates, excess, 0.0)
     at = np.unravel_index(int(np.argmax(excess)), excess.shape)

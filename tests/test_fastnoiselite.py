@@ -25,6 +25,7 @@ def test_kind_follows_the_noise_interface(kind, dim):
     # same seed, same bytes; another seed, other values
     assert make_noise(kind, dim=dim, rng=7)(points).tobytes() == values.tobytes()
     assert not np.array_equal(make_noise(kind, dim=dim, rng=8)(points), values)
+    assert make_noise(kind, dim=dim).seed == 1337  # no rng: FastNoiseLite's own default seed, every time
 
 
 @pytest.mark.parametrize("kind", ["opensimplex2", "fnl-perlin"])

@@ -28,6 +28,7 @@ from ..noise import KINDS as NOISE_KINDS
 from ..noise import TableNoise, make_noise
 from ..noise.base import MAX_COORDINATE, NONPERIODIC_DEFAULT_SPACING, default_spacing, grid_coordinates
 from ..noise.fractal import DEFAULT_GAIN, DEFAULT_LACUNARITY, DEFAULT_OCTAVES, FractalNoise, octave_offsets
+from ..noise.perlin import PerlinNoise
 from .options import (
     FLOAT64_BYTES,
     POINTWISE_VALUES_PER_SAMPLE,
@@ -152,6 +153,9 @@ def build_source(table, kind, seed, period, order, dim):
         noise = make_noise(kind, dim=dim, rng=seed, period=period, order=order)
         return noise, f"{kind} noise, table {'x'.join(map(str, noise.period))}, seed {seed}"
     noise = make_noise(kind, dim=dim, rng=seed)
+    if not isinstance(noise, PerlinNoise):  # FastNoiseLite's kinds
+        seeded = f"seed {seed}" if seed is not None else "its default seed"
+        return noise, f"{NOISE_KINDS[kind].description}, {seeded}"
     return noise, f"{noise.kind} Perlin noise, " + (f"seed {seed}" if seed is not None else "Perlin's permutation")
 
 

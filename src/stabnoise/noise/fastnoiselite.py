@@ -21,13 +21,15 @@ from .._validation import InputError, as_generator, check_choice
 from .base import Noise
 
 __all__ = [
-    "EXTRA", "FASTNOISELITE_KINDS", "MAX_FASTNOISELITE_COORDINATE", "FastNoiseLiteNoise", "available",
+    "DEFAULT_SEED", "EXTRA", "FASTNOISELITE_KINDS", "MAX_FASTNOISELITE_COORDINATE", "FastNoiseLiteNoise", "available",
 ]
 
 #: The optional extra that installs ``pyfastnoiselite``.
 EXTRA = "peers"
 #: Our kind name → FastNoiseLite's noise type name.
 FASTNOISELITE_KINDS = {"opensimplex2": "NoiseType_OpenSimplex2", "fnl-perlin": "NoiseType_Perlin"}
+#: FastNoiseLite's own default seed, kept when no `rng` is given.
+DEFAULT_SEED = 1337
 #: FastNoiseLite takes float32 coordinates: beyond 2**24 a float32 no longer resolves one unit.
 MAX_FASTNOISELITE_COORDINATE = 2.0**24
 
@@ -61,7 +63,8 @@ class FastNoiseLiteNoise(Noise):
         The FastNoiseLite noise type.
     dim : {2, 3}
     rng : {None, int, numpy.random.Generator}
-        Draws FastNoiseLite's 32-bit seed (the same `rng` seed gives the same noise).
+        Draws FastNoiseLite's 32-bit seed (the same `rng` seed gives the same noise); None keeps
+        FastNoiseLite's own default seed, :data:`DEFAULT_SEED`, as Perlin's kinds keep Perlin's permutation.
 
     Notes
     -----
@@ -75,7 +78,7 @@ class FastNoiseLiteNoise(Noise):
         if isinstance(dim, bool) or dim not in (2, 3):
             raise InputError(f"dim must be 2 or 3 for FastNoiseLite noise; got {dim!r}")
         module = _module()
-        seed = int(as_generator(rng).integers(-(2**31), 2**31))
+        seed = DEFAULT_SEED if rng is None else int(as_generator(rng).integers(-(2**31), 2**31))
         generator = module.FastNoiseLite(seed)
         generator.noise_type = getattr(module.NoiseType, FASTNOISELITE_KINDS[kind])
         generator.frequency = 1.0

@@ -1,8 +1,9 @@
 """Draw docs/plain-vs-stabilized.png, the README's picture (run: python scripts/make_docs_figure.py).
 
 Top: quadratic B-spline noise of a plain uniform random 128x128 table and of the same table stabilized
-(default method). Bottom: their power spectra, averaged over 16 tables of each kind (log scale, the
-same color scale for both), with the octave band of the noise marked.
+with the default (separable) preset and with the isotropic preset. Bottom: their power spectra,
+averaged over 16 tables of each kind (log scale, one color scale for all), with the octave band of the
+noise marked: the separable band limit leaves a square hole, the radial one a round hole.
 """
 
 from __future__ import annotations
@@ -11,7 +12,7 @@ from pathlib import Path
 
 import numpy as np
 from matplotlib.figure import Figure
-from matplotlib.patches import Rectangle
+from matplotlib.patches import Circle, Rectangle
 
 import stabnoise
 from stabnoise.io.files import atomic_write
@@ -22,25 +23,27 @@ SHAPE = (128, 128)
 SAMPLES = (256, 256)  # two samples per lattice cell
 
 
-def noise_fields(stabilized: bool):
+def noise_fields(preset):
+    """Noise of TABLES plain tables, stabilized with `preset` unless it is None."""
     fields = []
     for seed in range(TABLES):
         table = np.random.default_rng(seed).uniform(-1, 1, SHAPE)
-        if stabilized:
-            table = stabnoise.stabilize(table).table
+        if preset is not None:
+            table = stabnoise.stabilize(table, preset=preset).table
         fields.append(stabnoise.TableNoise(table, bounds=(-1, 1)).grid(SAMPLES))
     return np.array(fields)
 
 
 def main():
-    plain, stable = noise_fields(False), noise_fields(True)
-    spectra = [stabnoise.power_spectrum(f, spacing=0.5, window="none") for f in (plain, stable)]
-    top = max(s.power.max() for s in spectra)
-    figure = Figure(figsize=(10, 10), dpi=100)
-    axes = figure.subplots(2, 2)
-    panels = (("plain table", plain, spectra[0]), ("stabilized table", stable, spectra[1]))
-    for column, (title, fields, spectrum) in enumerate(panels):
-        axes[0, column].imshow(fields[0][:128, :128], cmap="gray", vmin=-1, vmax=1, interpolation="nearest")
+    titles = {None: "plain table", "default": "stabilized table", "isotropic": "table stabilized isotropically"}
+    fields = {preset: noise_fields(preset) for preset in titles}
+    spectra = {preset: stabnoise.power_spectrum(f, spacing=0.5, window="none") for preset, f in fields.items()}
+    top = max(s.power.max() for s in spectra.values())
+    figure = Figure(figsize=(15, 10), dpi=100, layout="constrained")
+    axes = figure.subplots(2, 3)
+    panels = [(titles[preset], fields[preset], spectra[preset], preset) for preset in titles]
+    for column, (title, noise, spectrum, preset) in enumerate(panels):
+        axes[0, column].imshow(noise[0][:128, :128], cmap="gray", vmin=-1, vmax=1, interpolation="nearest")
         axes[0, column].set_title(f"noise of a {title} (64x64 cells)")
         axes[0, column].axis("off")
         f1, f2 = spectrum.frequencies
@@ -50,9 +53,9 @@ def main():
         axes[1, column].set_title(f"power spectrum, mean of {TABLES} (log10)")
         axes[1, column].set_xlabel("cycles per lattice cell")
         for edge in (0.25, 0.5):
-            axes[1, column].add_patch(
-                Rectangle((-edge, -edge), 2 * edge, 2 * edge, fill=False, color="cyan", linewidth=0.8)
-            )
+            mark = (Circle((0, 0), edge, fill=False, color="cyan", linewidth=0.8) if preset == "isotropic"
+                    else Rectangle((-edge, -edge), 2 * edge, 2 * edge, fill=False, color="cyan", linewidth=0.8))
+            axes[1, column].add_patch(mark)
     figure.colorbar(image, ax=axes[1, :], shrink=0.8)
     with atomic_write(OUTPUT, overwrite=True) as temporary:
         figure.savefig(temporary, format="png")

@@ -15,6 +15,7 @@ from stabnoise.analysis import (
     analyze_table,
     sample_tiles,
     separated,
+    volume_anisotropy,
     white_noise_level,
 )
 from stabnoise.filters import down_up, upsample
@@ -140,7 +141,7 @@ def test_spectrum_rejects_bad_input(rng):
         spectrum.power_spectrum(np.full((4, 8, 8), np.nan))
     with pytest.raises(stabnoise.InputError, match="tiles of shape"):
         spectrum.power_spectrum(np.zeros(16))
-    with pytest.raises(stabnoise.InputError, match="2D spectrum"):
+    with pytest.raises(stabnoise.InputError, match="2D or 3D spectrum"):
         spectrum.wedge_power(spectrum.power_spectrum(rng.normal(size=(4, 16))))
     with pytest.raises(stabnoise.InputError, match="band"):
         spectrum.band_fractions(spectrum.power_spectrum(rng.normal(size=(4, 16))), band=(0.5, 0.25))
@@ -459,3 +460,105 @@ def test_two_independent_white_tables_agree_within_the_uncertainty():
     assert first.std > 0 and second.std > 0
     assert not separated(first, second)
     assert all(run.first.setup.sampling == "period" for run in runs)
+
+
+# ------------------------------------------------------------------------------ full-dimensional isotropy
+
+
+def gaussian_volume(rng, n, *, width=0.15, stretch=1.0):
+    """A periodic 3D Gaussian random field with spectrum exp(-((stretch·fx)² + fy² + fz²) / (2 width²))."""
+    f = np.fft.fftfreq(n)
+    fx, fy, fz = np.meshgrid(f, f, f, indexing="ij")
+    amplitude = np.exp(-((stretch * fx) ** 2 + fy**2 + fz**2) / (4 * width**2))
+    return np.real(np.fft.ifftn(np.fft.fftn(rng.normal(size=(n, n, n))) * amplitude))
+
+
+class SampledField(stabnoise.Noise):
+    """A periodic field given by its samples every `step` units (nearest sample): exact on a grid of that step."""
+
+    def __init__(self, samples, step):
+        self._samples = samples
+        self._step = step
+        self._dim = samples.ndim
+        self._range = (float(samples.min()), float(samples.max()))
+        self._period = tuple(n * step for n in samples.shape)
+
+    def _evaluate(self, points):
+        index = np.rint(points / self._step).astype(np.int64) % np.array(self._samples.shape)
+        return self._samples[tuple(index.T)]
+
+
+def test_spectrum_cells_of_a_3d_spectrum_share_the_half_sphere_equally(rng):
+    """White noise in 3D: every cell holds power in proportion to its isotropic share, whatever the cell count."""
+    white = spectrum.power_spectrum(rng.normal(size=(4, 32, 32, 32)), window="none")  # independent bins
+    bins = 4 / 3 * np.pi * 16**3 / 2 * 4  # independent bins over the half ball and the tiles
+    for wedges in (2, 8, 18):
+        cells = spectrum.wedge_power(white, wedges=wedges)
+        assert cells.shape == (wedges,)
+        assert cells == pytest.approx(1.0, abs=4 / np.sqrt(bins / wedges))  # 4 standard errors
+    assert spectrum.anisotropy(white) < 2 / np.sqrt(bins / 18)
+
+
+def test_spectrum_cells_find_the_direction_of_a_stretched_volume(rng):
+    """Stretched along the third axis (the cells' pole): power leaves the polar band for the equator."""
+    fields = np.stack([np.moveaxis(gaussian_volume(rng, 24, stretch=2.0), 0, 2) for _ in range(4)])
+    cells = spectrum.wedge_power(spectrum.power_spectrum(fields, window="none")).reshape(3, 6)
+    assert cells[0].mean() > 1.5 * cells[2].mean()  # |cos θ| < 1/3: near the equator, where the field varies
+    assert np.ptp(cells[0]) < 0.3 * cells[0].mean()  # and evenly around the pole
+
+
+@pytest.mark.parametrize("wedges, message", [(17, "2 b² for b bands"), (1, "wedges must be a whole number from 2"),
+                                             (2.0, "wedges must be a whole number")])
+def test_3d_cells_refuse_bad_counts(rng, wedges, message):
+    white = spectrum.power_spectrum(rng.normal(size=(4, 8, 8, 8)))
+    with pytest.raises(stabnoise.InputError, match=message):
+        spectrum.wedge_power(white, wedges=wedges)
+
+
+def _volume_over_seeds(stretch, root):
+    return volume_anisotropy(lambda seed: SampledField(gaussian_volume(np.random.default_rng(seed), 32,
+                                                                      stretch=stretch), 0.25),
+                             seeds=6, rng=root)
+
+
+def test_volume_anisotropy_separates_a_3d_field_stretched_by_a_fifth():
+    """An isotropic 3D Gaussian spectrum and the same stretched 1.2× along one axis differ beyond the uncertainty."""
+    isotropic, stretched = _volume_over_seeds(1.0, 1), _volume_over_seeds(1.2, 2)
+    assert stretched.mean > isotropic.mean
+    assert separated(isotropic, stretched, factor=4.0)  # clearly: beyond twice the factor the report uses
+
+
+def test_volume_anisotropy_of_two_independent_white_tables_agrees_within_the_uncertainty():
+    """3D value noise on a new white 16³ table per seed, from two root seeds: the same within the uncertainty."""
+    def make(seed):
+        return stabnoise.make_noise("value", dim=3, rng=seed, period=16)
+
+    first, second = (volume_anisotropy(make, seeds=6, rng=root) for root in (1, 2))
+    assert first.std > 0 and second.std > 0
+    assert not separated(first, second)
+
+
+@pytest.mark.parametrize("options", [{}, {"tiles": 4, "size": 32}])
+def test_volume_anisotropy_of_2d_noise_is_that_of_its_2d_spectrum(options):
+    """2D noise: over one exact period, or on tiles (the period hidden), the anisotropy of analyze_noise's spectrum."""
+    make = BilinearTableNoise if not options else UndeclaredPeriod
+    volume = volume_anisotropy(make, seeds=3, rng=7, **options)
+    planar = analyze_seeds(make, seeds=3, rng=7, periodicity_size=64, **options)
+    assert volume.values == planar.estimate(lambda run: spectrum.anisotropy(run.spectrum)).values
+    assert {run.setup.sampling for run in planar.runs} == {"tiles" if options else "period"}
+
+
+@pytest.mark.parametrize("options, message", [
+    ({"spacing": 0}, "spacing must be a positive number"),
+    ({"spacing": "1"}, "spacing must be a positive number"),
+    ({"seeds": 0}, "seeds must be"),
+    ({"tiles": 0}, "tiles must be"),
+    ({"size": 4}, "size must be"),
+    ({"wedges": 5}, "2 b² for b bands"),
+])
+def test_volume_anisotropy_refuses_bad_input(options, message):
+    def make(seed):
+        return stabnoise.make_noise("value", dim=3, rng=seed, period=8)
+
+    with pytest.raises(stabnoise.InputError, match=message):
+        volume_anisotropy(make, **options)

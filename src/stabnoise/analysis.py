@@ -15,6 +15,9 @@ and isotropic; their Fig. 4 shows a table's autocorrelation and spectrum before 
 - :func:`analyze_seeds` — :func:`analyze_noise` over independent seeds: every property as a mean and a
   standard deviation (:class:`Estimate`), and :func:`separated` says when two differ beyond their
   uncertainty.
+- :func:`volume_anisotropy` — the anisotropy of a 2D or 3D noise from its full-dimensional spectrum
+  over independent seeds (:func:`analyze_noise` sees a 3D noise on 2D slices only, and a slice of an
+  isotropic 3D spectrum is not the spectrum of an isotropic 2D field).
 
 References
 ----------
@@ -62,6 +65,7 @@ __all__ = [
     "analyze_table",
     "sample_tiles",
     "separated",
+    "volume_anisotropy",
     "white_noise_level",
 ]
 
@@ -79,6 +83,13 @@ DEFAULT_SEEDS = 8
 #: A periodic noise whose whole period (a 2D slice of it at the analysis spacing) has at most this many
 #: samples is measured exactly over it, as one tile without a window.
 EXACT_PERIOD_SAMPLES = 2**22
+#: A periodic noise whose whole period (in all its dimensions, at the analysis spacing) has at most this
+#: many samples is measured exactly over it by :func:`volume_anisotropy` (a 64³ table at 4 samples per
+#: cell), as one volume without a window.
+EXACT_VOLUME_SAMPLES = 2**24
+#: Side in samples of the Hann-windowed cubes :func:`volume_anisotropy` averages for a 3D noise that is
+#: not sampled over its period (2D noise: :data:`DEFAULT_TILE_SIZE`).
+DEFAULT_VOLUME_SIZE = 64
 #: Side of the field sampled at one point per cell to look for periods of an aperiodic noise (lags up
 #: to half of it); a periodic noise is searched over one whole period when it has at most
 #: ``EXACT_PERIODICITY_CELLS`` cells.
@@ -953,3 +964,98 @@ def analyze_seeds(make_noise, *, seeds: int = DEFAULT_SEEDS, name: str = "noise"
     runs = tuple(analyze_noise(make_noise, name=name, rng=seed, seeded=seeded, **options)
                  for seed in seed_sequence(rng, seeds))
     return SeededAnalysis(name=name, runs=runs, seeded=bool(seeded))
+
+
+# -------------------------------------------------------------------------------- full-dimensional
+
+
+def _whole_volume(noise, limit: int, step: float) -> int | None:
+    """Samples per side of one whole period at `step` units, if it is a cube of at most `limit` samples."""
+    period = noise.period
+    if period is None or len({float(p) for p in period}) != 1:
+        return None
+    samples = float(period[0]) / step
+    side = int(round(samples))
+    if side < _spectrum.MIN_TILE_SIZE or abs(samples - side) > 1e-9 * samples or side**noise.dim > limit:
+        return None
+    return side
+
+
+def _grid_volume(noise, size: int, spacing: float, offset) -> np.ndarray:
+    """A cube (square in 2D) of ``size`` samples per side over every axis of the noise."""
+    values = noise.grid((size,) * noise.dim, spacing=(spacing,) * noise.dim,
+                        offset=tuple(float(o) for o in offset))
+    return np.asarray(values, dtype=np.float64)
+
+
+def _volume_spectrum(make_noise, seed: int, *, tiles: int, size: int | None,
+                     spacing: float) -> _spectrum.PowerSpectrum:
+    """The full-dimensional spectrum of the noise of one seed: over one whole period, else averaged tiles.
+
+    Origins and tile seeds are drawn as :func:`analyze_noise` and :func:`sample_tiles` draw them, so a 2D
+    noise gets the very samples (and spectrum) of :func:`analyze_noise`.
+    """
+    noise = make_noise(seed)
+    dim = _noise_dim(noise)
+    side = _whole_volume(noise, EXACT_VOLUME_SAMPLES, spacing)
+    if side is not None:
+        origin = _offset(noise, np.random.default_rng(np.random.SeedSequence([seed, 2])))
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")  # one whole period: exact, not a noisy average of one tile
+            return _spectrum.power_spectrum(_grid_volume(noise, side, spacing, origin)[None], spacing=spacing,
+                                            window="none")
+    if size is None:
+        size = DEFAULT_VOLUME_SIZE if dim == 3 else DEFAULT_TILE_SIZE
+    fields = []
+    for child in np.random.SeedSequence(seed).spawn(tiles):
+        tile_noise = make_noise(int(child.generate_state(1)[0]))
+        _noise_dim(tile_noise)
+        fields.append(_grid_volume(tile_noise, size, spacing, _offset(tile_noise, np.random.default_rng(child))))
+    return _spectrum.power_spectrum(np.stack(fields), spacing=spacing, window="hann")
+
+
+def volume_anisotropy(make_noise, *, seeds: int = DEFAULT_SEEDS, spacing: float = DEFAULT_SPACING, rng=0,
+                      tiles: int = DEFAULT_TILES, size: int | None = None, wedges: int | None = None) -> Estimate:
+    """Anisotropy of a noise from its spectrum over all its dimensions, over independent seeds.
+
+    :func:`analyze_noise` measures a 3D noise on 2D slices, whose spectrum is the 3D spectrum integrated
+    along the third axis: the separable lattice's preference for the axes is largely averaged away
+    there, and every kind scores alike. This measures :func:`stabnoise.spectrum.anisotropy` on the 3D
+    spectrum itself (cells of equal solid angle over the half sphere).
+
+    Parameters
+    ----------
+    make_noise : callable ``seed -> Noise``
+        Builds the 2D or 3D noise for a seed, as for :func:`analyze_noise`.
+    seeds : int
+        Independent seeds spawned from `rng` (as :func:`analyze_seeds` spawns them).
+    spacing : float
+        Units between samples.
+    rng : {int, None, numpy.random.Generator}
+        Seeds the seeds (default 0): same seed, same numbers.
+    tiles, size : int
+        A noise whose period is a cube of at most :data:`EXACT_VOLUME_SAMPLES` samples at `spacing` is
+        sampled once over that whole period from a random origin, without a window (its spectrum is
+        exact); any other is measured on `tiles` Hann-windowed cubes of `size` samples per side
+        (default :data:`DEFAULT_VOLUME_SIZE` in 3D, :data:`DEFAULT_TILE_SIZE` in 2D), each for its own
+        seed and origin.
+    wedges : int, optional
+        Direction cells, as for :func:`stabnoise.spectrum.wedge_power`.
+
+    Returns
+    -------
+    Estimate
+        The anisotropy of every seed, their mean and standard deviation; compare two with
+        :func:`separated`. For a 2D noise the values are those of ``analyze_seeds(...).estimate(lambda
+        run: run.anisotropy.value)`` whenever both sample the same way (one period of at most
+        :data:`EXACT_PERIOD_SAMPLES` samples, or the same tiles).
+    """
+    tiles = check_count(tiles, name="tiles")
+    if size is not None:
+        size = check_count(size, name="size", minimum=_spectrum.MIN_TILE_SIZE)
+    spacing = _spectrum.check_spacing(spacing)
+    return Estimate.of(
+        _spectrum.anisotropy(_volume_spectrum(make_noise, seed, tiles=tiles, size=size, spacing=spacing),
+                             wedges=wedges)
+        for seed in seed_sequence(rng, seeds)
+    )

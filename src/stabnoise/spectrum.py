@@ -4,8 +4,8 @@
 - :func:`radial_profile` — the spectrum averaged over rings of equal frequency magnitude.
 - :func:`band_fractions` — the fraction of energy below, inside and above a band (an octave).
 - :func:`best_octave` — the octave ``[f, 2f]`` holding the most energy, whatever the noise's scale.
-- :func:`wedge_power` / :func:`anisotropy` — angular power in wedges of a 2D spectrum and one number
-  summarizing how uneven it is.
+- :func:`wedge_power` / :func:`anisotropy` — angular power in wedges of a 2D spectrum (cells of equal
+  solid angle of a 3D one) and one number summarizing how uneven it is.
 - :func:`axis_energy_ratio` — energy on the frequency axes compared with the rest of its ring (the
   signature of axis-aligned lattice artefacts).
 
@@ -29,6 +29,7 @@ import numpy as np
 from ._validation import InputError, check_choice, check_count, describe
 
 __all__ = [
+    "DEFAULT_CELLS_3D",
     "DEFAULT_WEDGES",
     "MIN_TILE_SIZE",
     "PowerSpectrum",
@@ -43,6 +44,11 @@ __all__ = [
 
 #: Number of angular wedges over [0, π) (a real field's spectrum is point-symmetric).
 DEFAULT_WEDGES = 16
+
+#: Number of direction cells of equal solid angle over the half sphere of a 3D spectrum: 3 bands of equal
+#: height in cos θ times 6 sectors in φ (``2 b²`` cells for ``b`` bands keeps them about as wide as
+#: they are high), close to the 2D default.
+DEFAULT_CELLS_3D = 18
 
 #: Smallest tile side that still resolves a spectrum (fewer samples: an error).
 MIN_TILE_SIZE = 8
@@ -101,6 +107,15 @@ class PowerSpectrum:
         return np.max(np.abs(np.stack(self.grids())), axis=0)
 
 
+def check_spacing(spacing) -> float:
+    """`spacing` as a float of units per sample, positive and finite; anything else is refused."""
+    if isinstance(spacing, bool) or not (
+        isinstance(spacing, (int, float, np.integer, np.floating)) and np.isfinite(spacing) and spacing > 0
+    ):
+        raise InputError(f"spacing must be a positive number of units per sample; got {describe(spacing)}")
+    return float(spacing)
+
+
 def _window(shape, window: str) -> np.ndarray:
     if window == "none":
         return np.ones(shape)
@@ -140,8 +155,7 @@ def power_spectrum(fields, *, spacing: float = 1.0, window: str = "hann") -> Pow
     """
     import scipy.fft  # on first use: most of the package's import time
     window = check_choice(window, WINDOWS, name="window")
-    if not (isinstance(spacing, (int, float, np.floating)) and np.isfinite(spacing) and spacing > 0):
-        raise InputError(f"spacing must be a positive number of units per sample; got {describe(spacing)}")
+    spacing = check_spacing(spacing)
     array = np.asarray(fields)
     if array.dtype.kind not in "biuf" or array.ndim not in (2, 3, 4):
         raise InputError(
@@ -274,37 +288,76 @@ def best_octave(spectrum: PowerSpectrum) -> tuple[float, float]:
     return float(lows[best]), float(inside[best]) / total
 
 
-def wedge_power(spectrum: PowerSpectrum, *, wedges: int = DEFAULT_WEDGES) -> np.ndarray:
-    """Relative power in angular wedges of a 2D spectrum.
+def wedge_power(spectrum: PowerSpectrum, *, wedges: int | None = None) -> np.ndarray:
+    """Relative power per direction: in angular wedges of a 2D spectrum, cells of a 3D one.
 
-    The bins with ``0 < |f| <= Nyquist`` (the disc inscribed in the sampled square, so that no direction
-    sees more of the square than another) are split by angle into `wedges` equal wedges over [0, π).
-    The power of each wedge is divided by what an isotropic spectrum with the same radial profile would
-    put there, so an isotropic spectrum gives 1 in every wedge whatever its radial shape.
+    The bins with ``0 < |f| <= Nyquist`` (the disc or ball inscribed in the sampled square or cube, so
+    that no direction sees more of it than another) are split by direction into `wedges` cells. The
+    power of each cell is divided by what an isotropic spectrum with the same radial profile would put
+    there, so an isotropic spectrum gives 1 in every cell whatever its radial shape.
+
+    Parameters
+    ----------
+    spectrum : PowerSpectrum
+        A 2D or 3D spectrum.
+    wedges : int, optional
+        2D: equal wedges over [0, π), at least 2 (default :data:`DEFAULT_WEDGES`). 3D: ``2 b²`` cells
+        for ``b`` bands (2, 8, 18, 32, ...; default :data:`DEFAULT_CELLS_3D`).
 
     Returns
     -------
     (wedges,) ndarray
-        Ratio for wedges starting at angles ``0, π/wedges, ...`` from the first axis.
+        2D: the ratio for wedges starting at angles ``0, π/wedges, ...`` from the first axis.
+        3D: band-major — band ``i`` holds the directions with ``i/b <= |cos θ| < (i+1)/b`` (θ from the
+        third axis), sector ``j`` those with azimuth ``φ`` (from the first axis towards the second) in
+        ``[j, j+1) · 2π/(2b)``, a direction and its opposite counted as one (a real field's spectrum
+        is point-symmetric): every cell covers the same solid angle.
     """
-    if spectrum.power.ndim != 2:
-        raise InputError(f"wedge power needs a 2D spectrum; got one of shape {spectrum.power.shape}")
-    wedges = check_count(wedges, name="wedges", minimum=2, maximum=360)
-    f0, f1 = spectrum.grids()
-    radius = np.hypot(f0, f1)
-    inside = (radius > 0) & (radius <= spectrum.nyquist)
-    angle = np.mod(np.arctan2(f1, f0), np.pi)
-    index = np.minimum((angle / (np.pi / wedges)).astype(np.int64), wedges - 1)[inside]
+    dim = spectrum.power.ndim
+    if dim not in (2, 3):
+        raise InputError(f"wedge power needs a 2D or 3D spectrum; got one of shape {spectrum.power.shape}")
+    if dim == 2:
+        wedges = check_count(DEFAULT_WEDGES if wedges is None else wedges, name="wedges", minimum=2, maximum=360)
+        f0, f1 = spectrum.grids()
+        radius = np.hypot(f0, f1)
+        inside = (radius > 0) & (radius <= spectrum.nyquist)
+        angle = np.mod(np.arctan2(f1, f0), np.pi)
+        index = np.minimum((angle / (np.pi / wedges)).astype(np.int64), wedges - 1)[inside]
+    else:
+        wedges = check_count(DEFAULT_CELLS_3D if wedges is None else wedges, name="wedges", minimum=2,
+                             maximum=2 * 64**2)
+        bands = int(round(np.sqrt(wedges / 2)))
+        if 2 * bands * bands != wedges:
+            raise InputError(f"wedges of a 3D spectrum must be 2 b² for b bands (2, 8, 18, 32, ...); got {wedges}")
+        index, inside = _sphere_cells(spectrum, bands)
     observed = np.bincount(index, spectrum.power[inside], minlength=wedges)
     expected = np.bincount(index, _ring_power_at_bins(spectrum)[inside], minlength=wedges)
     return np.divide(observed, expected, out=np.ones(wedges), where=expected > 0)
 
 
-def anisotropy(spectrum: PowerSpectrum, *, wedges: int = DEFAULT_WEDGES) -> float:
-    """One number for how unevenly a 2D spectrum spreads over directions.
+def _sphere_cells(spectrum: PowerSpectrum, bands: int) -> tuple[np.ndarray, np.ndarray]:
+    """Cell of every bin inside the Nyquist ball, and the mask of those bins (see :func:`wedge_power`).
+
+    Archimedes: the zone of a sphere between two heights has an area proportional to its height, so
+    bands of equal height in ``|cos θ|`` cut into equal sectors of ``φ`` have equal solid angles.
+    """
+    f0, f1, f2 = spectrum.grids()
+    radius = np.sqrt(f0 * f0 + f1 * f1 + f2 * f2)
+    inside = (radius > 0) & (radius <= spectrum.nyquist)
+    f0, f1, f2, radius = f0[inside], f1[inside], f2[inside], radius[inside]
+    flip = np.where(f2 < 0, -1.0, 1.0)  # the opposite direction, on the upper half sphere
+    band = np.minimum((np.abs(f2) / radius * bands).astype(np.int64), bands - 1)
+    sectors = 2 * bands
+    azimuth = np.mod(np.arctan2(flip * f1, flip * f0), 2 * np.pi)
+    sector = np.minimum((azimuth / (2 * np.pi / sectors)).astype(np.int64), sectors - 1)
+    return band * sectors + sector, inside
+
+
+def anisotropy(spectrum: PowerSpectrum, *, wedges: int | None = None) -> float:
+    """One number for how unevenly a 2D or 3D spectrum spreads over directions.
 
     The coefficient of variation (standard deviation over mean) of :func:`wedge_power`: 0 for a
-    perfectly isotropic spectrum; of the order of the sampling error ``1/sqrt(bins per wedge · tiles)``
+    perfectly isotropic spectrum; of the order of the sampling error ``1/sqrt(bins per cell · tiles)``
     for an estimate of an isotropic field; large when power concentrates in some directions.
     """
     ratios = wedge_power(spectrum, wedges=wedges)

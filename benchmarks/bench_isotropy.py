@@ -6,18 +6,22 @@ Perlin's improved noise and, when ``pyfastnoiselite`` is installed, FastNoiseLit
 :func:`stabnoise.analysis.analyze_seeds` (periodic noises exactly over one period). Reports every
 property as mean ± standard deviation over the seeds, the stabilization time and the tables' CS and AC
 against a uniform random table of the same seed, then the same for 3D tables (noise analysed on 2D
-slices). Writes ``results/isotropy.md``.
+slices), where the anisotropy is also measured on the full 3D spectrum
+(:func:`stabnoise.analysis.volume_anisotropy`: a slice cannot show a 3D noise's isotropy). Writes
+``results/isotropy.md``.
 
-Usage: ``python3 benchmarks/bench_isotropy.py [--seeds 8] [--size 128] [--seeds-3d 3] [--size-3d 64]``.
+Usage: ``python3 benchmarks/bench_isotropy.py [--seeds 8] [--size 128] [--seeds-3d 3] [--size-3d 64]
+[--skip-2d]`` (``--skip-2d`` keeps the 2D section of the existing results file).
 """
 
 from __future__ import annotations
 
 import argparse
 import time
+from pathlib import Path
 
 import numpy as np
-from _common import write_results
+from _common import RESULTS, write_results
 
 import stabnoise
 from stabnoise import analysis
@@ -66,10 +70,12 @@ def run(dim: int, size: int, seeds: int) -> list[str]:
     records = {preset: {} for preset in PRESETS}
     kinds = {f"stabilized {preset}": stabilized_kind(preset, shape, records[preset]) for preset in PRESETS}
     kinds.update(peer_kinds(dim, size))
-    results = {}
+    results, volume = {}, {}
     for name, make in kinds.items():
         start = time.perf_counter()
         results[name] = analysis.analyze_seeds(make, seeds=seeds, name=name, rng=dim)
+        if dim == 3:
+            volume[name] = analysis.volume_anisotropy(make, seeds=seeds, rng=dim)
         print(f"{dim}D {name}: {time.perf_counter() - start:.1f} s", flush=True)
     lines = [f"## {dim}D, {'x'.join(map(str, shape))} tables, {seeds} seeds", "",
              "| kind | " + " | ".join(PROPERTIES[key].label for key in COMPARED) + " |",
@@ -87,6 +93,8 @@ def run(dim: int, size: int, seeds: int) -> list[str]:
                    else "better" if a.mean < b.mean else "worse")
         ratio = a.mean / b.mean if b.mean else float("nan")
         lines.append(f"- {PROPERTIES[key].label}: {a.mean:.4f} against {b.mean:.4f} ({ratio:.2f}x) — {verdict}")
+    if volume:
+        lines += volume_lines(volume)
     lines += ["", "| preset | stabilization time (median) | CS after/before (max) | AC after/before (max) |",
               "|---|---:|---:|---:|"]
     for preset, record in records.items():
@@ -95,19 +103,45 @@ def run(dim: int, size: int, seeds: int) -> list[str]:
     return lines + [""]
 
 
+def volume_lines(volume: dict) -> list[str]:
+    """The anisotropy on the full 3D spectrum per kind, and isotropic against separable."""
+    lines = ["", "Anisotropy on the full 3D spectrum (`stabnoise.analysis.volume_anisotropy`: 18 cells of equal "
+             "solid angle; periodic noises exactly over one period at 4 samples per cell, others from 16 "
+             "Hann-windowed 64³ cubes), mean ± standard deviation over the seeds:", "",
+             "| kind | 3D anisotropy |", "|---|---:|"]
+    lines += [f"| {name} | {estimate.mean:.4f} ± {estimate.std:.4f} |" for name, estimate in volume.items()]
+    iso, sep = volume["stabilized isotropic"], volume["stabilized separable"]
+    verdict = ("same within uncertainty" if not analysis.separated(iso, sep)
+               else "better" if iso.mean < sep.mean else "worse")
+    return lines + ["", f"Isotropic against separable: {iso.mean:.4f} against {sep.mean:.4f} "
+                        f"({iso.mean / sep.mean:.2f}x) — {verdict}"]
+
+
+def previous_section(dim: int) -> list[str]:
+    """The `dim`-D section of the existing results file, as it was measured."""
+    path = Path(RESULTS) / "isotropy.md"
+    lines = path.read_text().splitlines() if path.exists() else []
+    start = next((i for i, line in enumerate(lines) if line.startswith(f"## {dim}D")), None)
+    if start is None:
+        raise SystemExit(f"--skip-2d needs a {dim}D section in {path.name}; run without it first")
+    end = next((i for i in range(start + 1, len(lines)) if lines[i].startswith("## ")), len(lines))
+    return lines[start:end]
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seeds", type=int, default=8)
     parser.add_argument("--size", type=int, default=128)
     parser.add_argument("--seeds-3d", type=int, default=3)
     parser.add_argument("--size-3d", type=int, default=64)
+    parser.add_argument("--skip-2d", action="store_true", help="keep the 2D section of the existing results")
     args = parser.parse_args()
     lines = ["Anisotropy and the other noise properties of `stabnoise.report.PROPERTIES` (lower is better), "
              "mean ± standard deviation over independent seeds (`stabnoise.analysis.analyze_seeds`; "
              "periodic noises exactly over one period at 4 samples per cell, others from averaged tiles). "
              f"Command: `python3 benchmarks/bench_isotropy.py --seeds {args.seeds} --size {args.size} "
              f"--seeds-3d {args.seeds_3d} --size-3d {args.size_3d}`.", ""]
-    lines += run(2, args.size, args.seeds)
+    lines += previous_section(2) if args.skip_2d else run(2, args.size, args.seeds)
     if args.seeds_3d > 0:
         lines += run(3, args.size_3d, args.seeds_3d)
     write_results("isotropy", "Isotropic stabilization", lines)

@@ -410,7 +410,9 @@ def test_radial_bl_sees_the_radius_of_a_wave_only():
 def test_radial_bl_is_zero_beyond_the_nyquist_radius():
     """A wave at frequency (1/2, 1/2) (radius 0.71, a corner of the spectrum) lies wholly in the high band."""
     checker = plane_wave((16, 16), (8, 8))
-    assert stabnoise.bl(checker, band_limit="radial") == 0.0
+    # Zero weight on its one frequency; the FFT's rounding elsewhere (eps² times its energy of 256) is
+    # all that may remain — exactly 0 with some FFT builds, 1e-31 with others.
+    assert stabnoise.bl(checker, band_limit="radial") <= 256 * np.finfo(np.float64).eps ** 2
     assert stabnoise.bl(plane_wave((16, 16), (0, 8)), band_limit="radial") <= 1e-9  # L(1/2) = 1e-12
 
 

@@ -75,7 +75,7 @@ def run(dim: int, size: int, seeds: int) -> list[str]:
         start = time.perf_counter()
         results[name] = analysis.analyze_seeds(make, seeds=seeds, name=name, rng=dim)
         if dim == 3:
-            volume[name] = analysis.volume_anisotropy(make, seeds=seeds, rng=dim)
+            volume[name] = analysis.analyze_volume(make, seeds=seeds, rng=dim)
         print(f"{dim}D {name}: {time.perf_counter() - start:.1f} s", flush=True)
     lines = [f"## {dim}D, {'x'.join(map(str, shape))} tables, {seeds} seeds", "",
              "| kind | " + " | ".join(PROPERTIES[key].label for key in COMPARED) + " |",
@@ -104,17 +104,25 @@ def run(dim: int, size: int, seeds: int) -> list[str]:
 
 
 def volume_lines(volume: dict) -> list[str]:
-    """The anisotropy on the full 3D spectrum per kind, and isotropic against separable."""
-    lines = ["", "Anisotropy on the full 3D spectrum (`stabnoise.analysis.volume_anisotropy`: 18 cells of equal "
-             "solid angle; periodic noises exactly over one period at 4 samples per cell, others from 16 "
-             "Hann-windowed 64³ cubes), mean ± standard deviation over the seeds:", "",
-             "| kind | 3D anisotropy |", "|---|---:|"]
-    lines += [f"| {name} | {estimate.mean:.4f} ± {estimate.std:.4f} |" for name, estimate in volume.items()]
-    iso, sep = volume["stabilized isotropic"], volume["stabilized separable"]
-    verdict = ("same within uncertainty" if not analysis.separated(iso, sep)
-               else "better" if iso.mean < sep.mean else "worse")
-    return lines + ["", f"Isotropic against separable: {iso.mean:.4f} against {sep.mean:.4f} "
-                        f"({iso.mean / sep.mean:.2f}x) — {verdict}"]
+    """Anisotropy and band limitation on the full 3D spectrum per kind, and isotropic against separable."""
+    lines = ["", "On the full 3D spectrum (`stabnoise.analysis.analyze_volume`: anisotropy over 18 cells of equal "
+             "solid angle, and the share of energy outside the best octave [f, 2f]; periodic noises exactly "
+             "over one period at 4 samples per cell, others from 16 Hann-windowed 64³ cubes), mean ± standard "
+             "deviation over the seeds:", "",
+             "| kind | 3D anisotropy | 3D energy outside the best octave | its f (cycles per unit) |",
+             "|---|---:|---:|---:|"]
+    lines += [f"| {name} | {v.anisotropy.mean:.4f} ± {v.anisotropy.std:.4f} | "
+              f"{v.band_outside.mean:.4f} ± {v.band_outside.std:.4f} | {v.best_low.mean:.3f} |"
+              for name, v in volume.items()]
+    lines.append("")
+    for label, attribute in (("3D anisotropy", "anisotropy"), ("3D energy outside the best octave", "band_outside")):
+        iso = getattr(volume["stabilized isotropic"], attribute)
+        sep = getattr(volume["stabilized separable"], attribute)
+        verdict = ("same within uncertainty" if not analysis.separated(iso, sep)
+                   else "better" if iso.mean < sep.mean else "worse")
+        lines.append(f"- {label}, isotropic against separable: {iso.mean:.4f} against {sep.mean:.4f} "
+                     f"({iso.mean / sep.mean:.2f}x, {100 * (iso.mean - sep.mean):+.1f} points) — {verdict}")
+    return lines
 
 
 def previous_section(dim: int) -> list[str]:

@@ -562,3 +562,29 @@ def test_volume_anisotropy_refuses_bad_input(options, message):
 
     with pytest.raises(stabnoise.InputError, match=message):
         volume_anisotropy(make, **options)
+
+
+def test_volume_band_limitation_sees_what_slices_cannot():
+    """Wavelet noise is band-limited in 3D; its best octave holds more of the 3D energy than value noise's.
+
+    In 2D the volume measure is the slice measure itself (the same samples, the same best octave).
+    """
+    from stabnoise.analysis import analyze_volume
+
+    def wavelet(seed):
+        return stabnoise.WaveletNoise((16, 16, 16), rng=seed)
+
+    def value(seed):
+        return stabnoise.ValueNoise((16, 16, 16), rng=seed)
+
+    band_limited = analyze_volume(wavelet, seeds=3, rng=1).band_outside
+    plain = analyze_volume(value, seeds=3, rng=1).band_outside
+    assert stabnoise.analysis.separated(band_limited, plain) and band_limited.mean < plain.mean
+
+    def value_2d(seed):
+        return stabnoise.ValueNoise((32, 32), rng=seed)
+
+    volume = analyze_volume(value_2d, seeds=2, rng=4)
+    slices = analyze_seeds(value_2d, seeds=2, rng=4, periodicity_size=64)
+    np.testing.assert_allclose(volume.band_outside.values, slices.estimate(lambda run: run.band.best_outside).values)
+    np.testing.assert_allclose(volume.anisotropy.values, slices.estimate(lambda run: run.anisotropy.value).values)

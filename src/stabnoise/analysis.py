@@ -15,7 +15,8 @@ and isotropic; their Fig. 4 shows a table's autocorrelation and spectrum before 
 - :func:`analyze_seeds` — :func:`analyze_noise` over independent seeds: every property as a mean and a
   standard deviation (:class:`Estimate`), and :func:`separated` says when two differ beyond their
   uncertainty.
-- :func:`volume_anisotropy` — the anisotropy of a 2D or 3D noise from its full-dimensional spectrum
+- :func:`analyze_volume` / :func:`volume_anisotropy` — the anisotropy and band limitation of a 2D or 3D
+  noise from its full-dimensional spectrum
   over independent seeds (:func:`analyze_noise` sees a 3D noise on 2D slices only, and a slice of an
   isotropic 3D spectrum is not the spectrum of an isotropic 2D field).
 
@@ -59,10 +60,12 @@ __all__ = [
     "SeededAnalysis",
     "Stationarity",
     "TableAnalysis",
+    "VolumeAnalysis",
     "analyze_fields",
     "analyze_noise",
     "analyze_seeds",
     "analyze_table",
+    "analyze_volume",
     "sample_tiles",
     "separated",
     "volume_anisotropy",
@@ -1014,9 +1017,30 @@ def _volume_spectrum(make_noise, seed: int, *, tiles: int, size: int | None,
     return _spectrum.power_spectrum(np.stack(fields), spacing=spacing, window="hann")
 
 
-def volume_anisotropy(make_noise, *, seeds: int = DEFAULT_SEEDS, spacing: float = DEFAULT_SPACING, rng=0,
-                      tiles: int = DEFAULT_TILES, size: int | None = None, wedges: int | None = None) -> Estimate:
-    """Anisotropy of a noise from its spectrum over all its dimensions, over independent seeds.
+@dataclasses.dataclass(frozen=True)
+class VolumeAnalysis:
+    """What :func:`analyze_volume` measured on the spectrum of a noise over all its dimensions.
+
+    Attributes
+    ----------
+    anisotropy : Estimate
+        :func:`stabnoise.spectrum.anisotropy` of each seed's spectrum.
+    band_outside : Estimate
+        Share of the energy outside the best octave ``[f, 2f]`` of the whole spectrum
+        (:func:`stabnoise.spectrum.best_octave`): the band limitation of the noise itself, where a 2D
+        slice of a 3D noise is not band-limited even when the noise is (the Fourier slice theorem).
+    best_low : Estimate
+        That octave's ``f`` in cycles per unit.
+    """
+
+    anisotropy: Estimate
+    band_outside: Estimate
+    best_low: Estimate
+
+
+def analyze_volume(make_noise, *, seeds: int = DEFAULT_SEEDS, spacing: float = DEFAULT_SPACING, rng=0,
+                   tiles: int = DEFAULT_TILES, size: int | None = None, wedges: int | None = None) -> VolumeAnalysis:
+    """Anisotropy and band limitation of a noise from its spectrum over all its dimensions, over seeds.
 
     :func:`analyze_noise` measures a 3D noise on 2D slices, whose spectrum is the 3D spectrum integrated
     along the third axis: the separable lattice's preference for the axes is largely averaged away
@@ -1044,18 +1068,27 @@ def volume_anisotropy(make_noise, *, seeds: int = DEFAULT_SEEDS, spacing: float 
 
     Returns
     -------
-    Estimate
-        The anisotropy of every seed, their mean and standard deviation; compare two with
-        :func:`separated`. For a 2D noise the values are those of ``analyze_seeds(...).estimate(lambda
-        run: run.anisotropy.value)`` whenever both sample the same way (one period of at most
-        :data:`EXACT_PERIOD_SAMPLES` samples, or the same tiles).
+    VolumeAnalysis
+        Each property of every seed, their mean and standard deviation; compare two with
+        :func:`separated`. For a 2D noise the anisotropy values are those of
+        ``analyze_seeds(...).estimate(lambda run: run.anisotropy.value)`` whenever both sample the same
+        way (one period of at most :data:`EXACT_PERIOD_SAMPLES` samples, or the same tiles).
     """
     tiles = check_count(tiles, name="tiles")
     if size is not None:
         size = check_count(size, name="size", minimum=_spectrum.MIN_TILE_SIZE)
     spacing = _spectrum.check_spacing(spacing)
-    return Estimate.of(
-        _spectrum.anisotropy(_volume_spectrum(make_noise, seed, tiles=tiles, size=size, spacing=spacing),
-                             wedges=wedges)
-        for seed in seed_sequence(rng, seeds)
-    )
+    anisotropy, outside, lows = [], [], []
+    for seed in seed_sequence(rng, seeds):
+        spectrum = _volume_spectrum(make_noise, seed, tiles=tiles, size=size, spacing=spacing)
+        anisotropy.append(_spectrum.anisotropy(spectrum, wedges=wedges))
+        low, inside = _spectrum.best_octave(spectrum)
+        outside.append(1.0 - inside)
+        lows.append(low)
+    return VolumeAnalysis(anisotropy=Estimate.of(anisotropy), band_outside=Estimate.of(outside),
+                          best_low=Estimate.of(lows))
+
+
+def volume_anisotropy(make_noise, **options) -> Estimate:
+    """The anisotropy of :func:`analyze_volume` (options as there): the 3D isotropy of a 3D noise."""
+    return analyze_volume(make_noise, **options).anisotropy

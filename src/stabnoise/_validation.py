@@ -7,6 +7,7 @@ got and what is allowed, so that a user never sees a traceback from deep inside 
 from __future__ import annotations
 
 import numbers
+import os
 
 import numpy as np
 
@@ -14,6 +15,7 @@ __all__ = [
     "DEFAULT_BOUNDS",
     "InputError",
     "as_generator",
+    "available_memory",
     "as_table",
     "check_bounds",
     "check_choice",
@@ -208,3 +210,22 @@ def check_shape(shape, *, name: str = "shape", dims=SUPPORTED_DIMS, even: bool =
     if total > MAX_SIZE:
         raise InputError(f"{name} {sizes} has {total} values; at most {MAX_SIZE} are allowed")
     return sizes
+
+
+def available_memory() -> int | None:
+    """Bytes of memory the system can give this process now, or None where that cannot be read.
+
+    Linux's ``MemAvailable`` (free memory plus what the kernel can reclaim), else the free physical
+    pages that ``os.sysconf`` reports. Size checks compare their estimates with it before any work.
+    """
+    try:
+        with open("/proc/meminfo", encoding="ascii") as meminfo:
+            for line in meminfo:
+                if line.startswith("MemAvailable:"):
+                    return int(line.split()[1]) * 1024
+    except (OSError, ValueError, IndexError):
+        pass
+    try:
+        return os.sysconf("SC_AVPHYS_PAGES") * os.sysconf("SC_PAGE_SIZE")
+    except (AttributeError, ValueError, OSError):
+        return None

@@ -53,14 +53,22 @@ from __future__ import annotations
 
 import contextlib
 import dataclasses
-import os
 import time
 
 import numpy as np
 from threadpoolctl import threadpool_limits
 
 from . import filters, measures
-from ._validation import InputError, as_generator, as_table, check_bounds, check_choice, check_within_bounds, describe
+from ._validation import (
+    InputError,
+    as_generator,
+    as_table,
+    available_memory,
+    check_bounds,
+    check_choice,
+    check_within_bounds,
+    describe,
+)
 from ._version import __version__
 
 __all__ = [
@@ -690,20 +698,9 @@ def working_memory(shape, periodic: bool) -> int:
     return size * _BYTES_PER_VALUE + lag_values * _BYTES_PER_LAG
 
 
-def _available_memory():
-    """Bytes of memory available to this process (Linux MemAvailable, else physical), or None."""
-    with contextlib.suppress(OSError, ValueError, StopIteration):
-        with open("/proc/meminfo") as info:
-            line = next(line for line in info if line.startswith("MemAvailable:"))
-        return int(line.split()[1]) * 1024
-    with contextlib.suppress(AttributeError, ValueError, OSError):
-        return os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES")
-    return None
-
-
 def _check_memory(shape, periodic: bool) -> None:
     """Refuse, before allocating anything, a table whose stabilization would not fit in memory."""
-    needed, available = working_memory(shape, periodic), _available_memory()
+    needed, available = working_memory(shape, periodic), available_memory()
     if available is not None and needed > available:
         raise InputError(
             f"a table of shape {tuple(shape)} needs about {needed / 2**30:,.1f} GiB to stabilize; "

@@ -12,11 +12,10 @@
 from __future__ import annotations
 
 import importlib
-import os
 
 import click
 
-from .._validation import InputError, check_bounds
+from .._validation import InputError, available_memory, check_bounds
 
 #: Bytes of one float64 value, the unit of the commands' memory estimates.
 FLOAT64_BYTES = 8
@@ -86,25 +85,6 @@ def require_extra(module: str, *, extra: str, needed_for: str, instead: str) -> 
         raise InputError(
             f'{needed_for} needs {module}, which is not installed: pip install "stabnoise[{extra}]" (or {instead})'
         ) from None
-
-
-def available_memory() -> int | None:
-    """Bytes of memory the system can give this process now, or None where that cannot be read.
-
-    Linux's ``MemAvailable`` (free memory plus what the kernel can reclaim), else the free physical
-    pages that ``os.sysconf`` reports.
-    """
-    try:
-        with open("/proc/meminfo", encoding="ascii") as meminfo:
-            for line in meminfo:
-                if line.startswith("MemAvailable:"):
-                    return int(line.split()[1]) * 1024
-    except (OSError, ValueError, IndexError):
-        pass
-    try:
-        return os.sysconf("SC_AVPHYS_PAGES") * os.sysconf("SC_PAGE_SIZE")
-    except (AttributeError, ValueError, OSError):
-        return None
 
 
 def check_memory(needed: float, what: str) -> None:

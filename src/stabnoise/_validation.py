@@ -163,7 +163,8 @@ def table_and_bounds(
 
     `table` is an array or an object with ``.table`` and ``.bounds`` (a loaded table file, a
     stabilization result). `bounds` given wins; else the declared bounds; else :data:`DEFAULT_BOUNDS`.
-    The values must lie within the bounds (they are never clamped).
+    Whether the values lie within the bounds is for the caller to check (:func:`check_within_bounds`):
+    they are never clamped.
     """
     declared = None
     if hasattr(table, "table") and hasattr(table, "bounds"):

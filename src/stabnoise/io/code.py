@@ -24,7 +24,7 @@ from importlib import resources
 
 import numpy as np
 
-from .._validation import DEFAULT_BOUNDS, InputError, as_table, check_bounds, describe
+from .._validation import InputError, describe, table_and_bounds
 from .._version import __version__
 from ..noise.fractal import (
     DEFAULT_GAIN,
@@ -42,14 +42,6 @@ DEFAULT_EXPORT_NAME = "stabnoise"
 
 _IDENTIFIER = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
 _FLOAT32_MAX = float(np.finfo(np.float32).max)
-
-
-def _resolve_bounds(table, bounds) -> tuple[float, float]:
-    """`bounds` checked, or by default :data:`~stabnoise.DEFAULT_BOUNDS` (the one rule of ``bounds=None``).
-
-    The table's own declared bounds are taken by the callers before this (a loaded file, a result).
-    """
-    return DEFAULT_BOUNDS if bounds is None else check_bounds(bounds)
 
 
 def _check_name(name) -> str:
@@ -184,7 +176,7 @@ def c_header(table, *, bounds=None, name: str = DEFAULT_EXPORT_NAME, metadata: d
     table : (n0[, n1[, n2]]) array_like
         The table; stored as float32 literals of 9 significant digits, which read back exactly.
     bounds : (float, float), optional
-        Value bounds, written as ``NAME_LO``/``NAME_HI`` (default: the table's min and max).
+        Value bounds, written as ``NAME_LO``/``NAME_HI`` (default: declared, else (-1, 1)).
     name : str
         Prefix of every name: array ``NAME_table``, macros ``NAME_DIM``, ``NAME_SIZE0``..., function
         ``double NAME(double x0[, double x1[, double x2]])``.
@@ -197,8 +189,7 @@ def c_header(table, *, bounds=None, name: str = DEFAULT_EXPORT_NAME, metadata: d
         C99 source (from ``templates/noise.h``); include it in one translation unit and link with
         ``-lm``.
     """
-    table = as_table(table)
-    bounds = _resolve_bounds(table, bounds)
+    table, bounds = table_and_bounds(table, bounds)
     name = _check_name(name)
     _check_float32(table, "c")
     values = np.asarray(table, dtype=np.float32).ravel()
@@ -219,7 +210,7 @@ def glsl_source(table, *, bounds=None, name: str = DEFAULT_EXPORT_NAME, metadata
     table : (n0[, n1[, n2]]) array_like
         The table; only its shape goes into the source (the values come from the texture).
     bounds : (float, float), optional
-        Value bounds, written as ``NAME_LO``/``NAME_HI`` (default: the table's min and max).
+        Value bounds, written as ``NAME_LO``/``NAME_HI`` (default: declared, else (-1, 1)).
     name : str
         Function ``float NAME(vec2 p)`` (``float``/``vec3`` for 1D/3D tables), ``NAME_fbm`` and the
         sampler uniform ``NAME_table``.
@@ -248,8 +239,7 @@ def glsl_source(table, *, bounds=None, name: str = DEFAULT_EXPORT_NAME, metadata
     :data:`~stabnoise.fractal.DEFAULT_OCTAVES`, ``DEFAULT_LACUNARITY``, ``DEFAULT_GAIN``); its range is
     ``[lo, hi]`` times ``sum g^b`` for a positive gain.
     """
-    table = as_table(table)
-    bounds = _resolve_bounds(table, bounds)
+    table, bounds = table_and_bounds(table, bounds)
     name = _check_name(name)
     _check_float32(table, "glsl", bounds)
     dim, shape = table.ndim, table.shape

@@ -70,10 +70,10 @@ import numpy as np
 
 from .._validation import (
     InputError,
-    as_table,
     check_choice,
     check_within_bounds,
     describe,
+    table_and_bounds,
 )
 from .._version import __version__
 from ..measures import measure
@@ -81,7 +81,6 @@ from .code import (
     DEFAULT_EXPORT_NAME,
     _check_float32,
     _check_name,
-    _resolve_bounds,
     c_header,
     glsl_source,
 )
@@ -459,16 +458,12 @@ def export_table(table, output, *, format: str | None = None, bounds=None, metad
         float32 for a float32 format, a name the code cannot take, metadata that is not JSON data, an
         existing file without `overwrite`, a missing or unwritable folder. Nothing is written then.
     """
-    stored_dtype = None
-    if hasattr(table, "table") and hasattr(table, "bounds"):  # a LoadedTable or a StabilizationResult
-        bounds = bounds if bounds is not None else table.bounds
-        metadata = metadata if metadata is not None else getattr(table, "metadata", None)
-        stored_dtype = getattr(table, "stored_dtype", None)
-        table = table.table
-    own = table
-    table = as_table(table)
-    own = np.asarray(own, dtype=stored_dtype)  # the table in its own dtype, which npy keeps
-    bounds = _resolve_bounds(table, bounds)
+    source = table
+    table, bounds = table_and_bounds(source, bounds)
+    if metadata is None:  # a LoadedTable or a StabilizationResult brings its metadata along
+        metadata = getattr(source, "metadata", None)
+    # the table in its own dtype, which npy keeps (a loaded file says which it held)
+    own = np.asarray(getattr(source, "table", source), dtype=getattr(source, "stored_dtype", None))
     if metadata is not None and not isinstance(metadata, dict):
         raise InputError(f"metadata must be a dict; got {describe(metadata)}")
     metadata = _plain_json(dict(metadata or {}), "metadata")

@@ -204,11 +204,9 @@ class PerlinNoise(_GradientNoise):
         self._kind = check_choice(kind, ("improved", "classic"), name="kind")
         self._dim = check_count(dim, name="dim", minimum=1, maximum=3)
         self._seeded = rng is not None
-        generator = as_generator(rng)
-        if rng is None:
-            permutation = PERLIN_PERMUTATION
-        else:
-            permutation = generator.permutation(PERLIN_PERIOD)
+        # Without rng: Perlin's permutation, and classic gradients from their fixed seed.
+        generator = as_generator(CLASSIC_DEFAULT_GRADIENT_SEED if rng is None else rng)
+        permutation = generator.permutation(PERLIN_PERIOD) if self._seeded else PERLIN_PERMUTATION
         self._permutation = np.concatenate([permutation, permutation])  # P[k] = p[k mod 256]
         if self._kind == "improved":
             self._fade = "quintic"
@@ -216,8 +214,7 @@ class PerlinNoise(_GradientNoise):
             bound_source = self._table[:, : self.dim]
         else:
             self._fade = "cubic"
-            gradient_rng = as_generator(CLASSIC_DEFAULT_GRADIENT_SEED) if rng is None else generator
-            self._table = _classic_gradients(gradient_rng, self.dim)
+            self._table = _classic_gradients(generator, self.dim)
             bound_source = self._table
         bound = gradient_noise_bound(bound_source, self.dim)
         self._range = (-bound, bound)

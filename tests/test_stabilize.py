@@ -363,3 +363,59 @@ def test_radial_band_limit_with_bl_alone(method):
     )
     assert result.after.bl < 0.25 * result.before.bl
     assert -1 <= result.table.min() and result.table.max() <= 1
+
+
+# --- the radial target ------------------------------------------------------------------------------
+
+
+def _target_power(shape, band_limit):
+    from stabnoise.stabilize import _target_amplitude
+    return _target_amplitude(shape, band_limit) ** 2
+
+
+@pytest.mark.parametrize("shape", [(64, 64), (32, 32, 32)])
+def test_radial_target_hole_has_the_volume_of_the_separable_one(shape):
+    """The round hole (radius s/4, where L(|f| / s) is 1/2) holds as many frequencies as the square |f_i| < 1/4."""
+    from stabnoise.stabilize import _equal_volume_scale
+    assert [_equal_volume_scale(d) for d in (1, 2, 3)] == pytest.approx([1.0, 2 / np.sqrt(np.pi), 1.2407], abs=1e-4)
+    scale = _equal_volume_scale(len(shape))
+    grids = np.meshgrid(*[np.fft.fftfreq(n) for n in shape], indexing="ij")
+    radius = np.sqrt(sum(g * g for g in grids))
+    square = np.prod(shape) / 2 ** len(shape)  # the frequencies of the cube |f_i| < 1/4
+    assert np.count_nonzero(radius < scale / 4) == pytest.approx(square, rel=0.02)
+    low = stabnoise.filters.radial_half_band_response((4096,), scale)
+    assert low[round(4096 * scale / 4)] == pytest.approx(0.5, abs=3e-3)  # within one bin of 1/4096
+
+
+@pytest.mark.parametrize(("shape", "same_radius"), [
+    ((64, 64), [(3, 4), (4, 3), (5, 0), (0, 5), (-4, 3)]),
+    ((32, 32, 32), [(2, 3, 6), (6, 2, 3), (-3, 6, 2), (7, 0, 0), (0, 0, 7)]),
+])
+def test_radial_target_makes_the_interpolated_noise_spectrum_round(shape, same_radius):
+    """Target power times the B-spline's transfer prod sinc⁶(f_i) depends on |f| only: a round noise spectrum.
+
+    The weight is 1 on the axes (there the target is 1 - L(|f| / s) itself) and below 1 off them.
+    """
+    from stabnoise.stabilize import _equal_volume_scale, _round_after_interpolation
+    power = _target_power(shape, "radial")
+    weight = _round_after_interpolation(shape)
+    noise = [power[index] * np.prod([np.sinc(k / n) ** 6 for k, n in zip(index, shape)]) for index in same_radius]
+    assert noise == pytest.approx([noise[0]] * len(noise), rel=1e-9)
+    axis = tuple([5] + [0] * (len(shape) - 1))
+    low = stabnoise.filters.radial_half_band_response(shape, _equal_volume_scale(len(shape)))
+    assert weight[axis] == 1.0 and power[axis] == pytest.approx(1 - low[axis])
+    assert weight.max() <= 1.0 and weight[tuple(n // 2 for n in shape)] < 0.5  # the Nyquist corner
+    assert _target_power((16,), "radial") == pytest.approx(_target_power((16,), "separable"))  # 1D: the same
+
+
+@pytest.mark.filterwarnings("ignore:averaging only 1 tile")  # one exact period: nothing to average
+def test_isotropic_preset_noise_is_rounder_than_the_separable_one():
+    """Over one exact period, the isotropic table's noise has a small fraction of the separable anisotropy."""
+    from stabnoise import spectrum
+
+    def anisotropy(preset):
+        noise = stabnoise.TableNoise(stabnoise.stabilize((32, 32), rng=5, preset=preset))
+        period = noise.grid((128, 128), spacing=0.25)[None]
+        return spectrum.anisotropy(spectrum.power_spectrum(period, spacing=0.25, window="none"))
+
+    assert anisotropy("isotropic") < 0.25 * anisotropy("separable")

@@ -104,13 +104,16 @@ RADIAL_RESPONSE_POINTS = 4096
 
 
 @functools.lru_cache(maxsize=16)
-def radial_half_band_response(shape) -> np.ndarray:
+def radial_half_band_response(shape, radius_scale: float = 1.0) -> np.ndarray:
     """The half-band response at the radius of every frequency of a periodic grid: ``L(|f|)``.
 
     Parameters
     ----------
     shape : tuple of int
         Grid shape (1 to 3 even sizes); the frequencies are ``k_i / n_i`` cycles per sample.
+    radius_scale : float
+        The response at ``|f| / radius_scale`` instead: a round low band `radius_scale` times as wide
+        (the stabilizer's target widens it to the separable band's volume). Default 1, the measure's.
 
     Returns
     -------
@@ -132,7 +135,8 @@ def radial_half_band_response(shape) -> np.ndarray:
     squared = sum(np.square(f).reshape([-1 if i == j else 1 for j in range(len(shape))]) for i, f in enumerate(axes))
     points = RADIAL_RESPONSE_POINTS
     profile = half_band_response(points)[: points // 2 + 1]
-    response = np.interp(np.sqrt(squared), np.arange(points // 2 + 1) / points, profile, right=0.0)
+    radius = np.sqrt(squared) / radius_scale
+    response = np.interp(radius, np.arange(points // 2 + 1) / points, profile, right=0.0)
     response.setflags(write=False)
     return response
 

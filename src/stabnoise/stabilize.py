@@ -10,7 +10,7 @@ the limits, the callback, Ctrl-C):
     quantiles of the bounds by rank (the uniform table nearest in the least-squares sense, CS ≈ 0),
     as in IAAFT surrogates [2]_. The target is the power spectrum of band-limited white noise,
     ``1 - prod_i L_i(ω_i)`` with ``L_i`` the half-band response of the wavelet filter: the flattest
-    spectrum BL allows (``1 - L(|ω|)`` for the radial band limit, see Presets). The amplitude step is
+    spectrum BL allows (a round hole for the radial band limit, see Presets). The amplitude step is
     over-relaxed, and the spectrum is taken on the zero-padded grid for the paper's aperiodic AC. When
     the projections stop improving the objective, L-BFGS-B polishes the exact weighted objective within
     the bounds, in stages of decreasing AC smoothing. Terms with zero weight skip their step.
@@ -32,10 +32,12 @@ BL weighs four times the others because a band-limited table needs BL far below 
 ``preset="separable"``: exactly ``"default"`` (today's default), by the name of its band limit.
 
 ``preset="isotropic"``: as ``"separable"``, with the radial band limit (:func:`stabnoise.measures.bl`):
-the spectral target becomes ``1 - L(|ω|)``, a round hole in the spectrum instead of a square one,
-so the noise built on the table has no preferred directions from it. The radial BL has no exact
-projection (a spectral weight has no large null space); the target carries the band limit through the
-projections, and the polish weighs BL exactly.
+the spectral target becomes a round hole in the spectrum instead of a square one, ``1 - L(|ω| / s_d)``
+with the square hole's volume (``s_d`` = 1.128 in 2D, 1.241 in 3D), weighted so that the noise's
+spectrum after the quadratic B-spline, whose transfer function is separable, is round too. The noise
+built on the table then has no preferred directions from it, and its band is narrower than the
+separable table's. The radial BL has no exact projection (a spectral weight has no large null space);
+the target carries the band limit through the projections, and the polish weighs BL exactly.
 
 ``preset="paper"``: weights (0.1, 1, 2) on the raw terms, values in [-0.5, 0.5], aperiodic AC — the
 setting of the paper's Table 1.
@@ -53,6 +55,7 @@ from __future__ import annotations
 
 import contextlib
 import dataclasses
+import math
 import time
 
 import numpy as np
@@ -366,13 +369,16 @@ class _Tracker:
 def _target_amplitude(lag_shape, band_limit) -> np.ndarray:
     """Target amplitude spectrum on the rfft grid of `lag_shape`, zero at frequency 0.
 
-    The power is ``1 - low``: the share of white power outside the low band, ``low = prod_i L(ω_i)``
-    (separable, a square hole) or ``L(|ω|)`` (radial, a round one); flat for `band_limit` None.
+    Separable: the power is ``1 - prod_i L(ω_i)``, the share of white power outside the square low band.
+    Radial: ``1 - L(|ω| / s_d)``, a round hole of the square one's volume (:func:`_equal_volume_scale`),
+    times :func:`_round_after_interpolation`, so that the *noise* built on the table, not only the
+    table, has a round spectrum. Flat for `band_limit` None.
     """
     rfft_shape = (*lag_shape[:-1], lag_shape[-1] // 2 + 1)
     low = np.ones(rfft_shape)
     if band_limit == "radial":
-        power = 1.0 - filters.radial_half_band_response(lag_shape)
+        low = filters.radial_half_band_response(lag_shape, _equal_volume_scale(len(lag_shape)))
+        power = (1.0 - low) * _round_after_interpolation(lag_shape)
     elif band_limit is not None:
         for axis, m in enumerate(lag_shape):
             response = filters.half_band_response(m)[: rfft_shape[axis]]
@@ -384,6 +390,40 @@ def _target_amplitude(lag_shape, band_limit) -> np.ndarray:
         power = low
     power.flat[0] = 0.0
     return np.sqrt(power)
+
+
+def _equal_volume_scale(dim: int) -> float:
+    """How much wider than ``L(|ω|)`` the radial target's low band is: to the separable band's volume.
+
+    The separable low band is about the cube ``|ω_i| < 1/4`` (a ``2^-d`` share of the frequencies);
+    ``L(|ω|)`` is about the ball inscribed in it, which holds 79% of the cube's volume in 2D and 52% in
+    3D: a hole that small leaves low-band power in the noise, widening its band. The ball of the cube's
+    volume has radius ``(1/4) s_d`` with ``s_d = 2 / V_d^(1/d)``, ``V_d`` the unit ball's volume:
+    1 in 1D, 1.128 in 2D, 1.241 in 3D.
+    """
+    ball = math.pi ** (dim / 2) / math.gamma(dim / 2 + 1)
+    return 2.0 / ball ** (1.0 / dim)
+
+
+def _round_after_interpolation(lag_shape) -> np.ndarray:
+    """``sinc⁶(|ω|) / prod_i sinc⁶(ω_i)`` on the rfft grid: the weight that rounds the noise's spectrum.
+
+    Noise interpolated with the quadratic B-spline has the table's power spectrum times the spline's
+    squared transfer function ``prod_i sinc⁶(ω_i)`` (sinc³ per axis), which at one ``|ω|`` passes more
+    power along the diagonals than along the axes: a round table spectrum gives a square-ish noise
+    spectrum. This ratio (1 on the axes, below 1 off them) cancels that in the table's band, so the
+    noise's spectrum there is the round ``(1 - L) sinc⁶(|ω|)``.
+    """
+    rfft_shape = (*lag_shape[:-1], lag_shape[-1] // 2 + 1)
+    spline = np.ones(rfft_shape)
+    squared = np.zeros(rfft_shape)
+    for axis, m in enumerate(lag_shape):
+        frequency = (np.fft.rfftfreq(m) if axis == len(lag_shape) - 1 else np.fft.fftfreq(m))
+        view = [1] * len(lag_shape)
+        view[axis] = rfft_shape[axis]
+        spline = spline * np.sinc(frequency).reshape(view) ** 6
+        squared = squared + np.square(frequency).reshape(view)
+    return np.minimum(np.sinc(np.sqrt(squared)) ** 6 / spline, 1.0)
 
 
 def _impose_spectrum(spectrum, target, lag_shape, shape):

@@ -2,7 +2,8 @@
 
 Reproduces the paper's Table 1 (1D tables of 128 values in [-0.5, 0.5], aperiodic AC; separate and
 composite optimization, both methods) and Table 2 (time per table in 1D, 2D and 3D, with the peak
-memory of the 3D run), and runs the default method and the paper's side by side on one objective.
+memory of the 3D run, for the default and the separable preset), and runs the default method and the
+paper's side by side on one objective.
 Writes benchmarks/results/stabilize.md.
 
 Options: ``--seeds N`` (Table 1 seeds for the default method, 100), ``--paper-seeds N`` (for the
@@ -40,6 +41,11 @@ PAPER_TABLE1 = {  # Yoon & Lee 2007, Table 1 (mean of 100 tables)
 }
 PAPER_TABLE2 = {"1D 128": 12.0, "2D 128x128": 243.0, "3D 128x128x128": 183 * 60.0}  # seconds, Core2 2.13 GHz
 SEPARATE = {"CS": (1, 0, 0), "AC": (0, 1, 0), "BL": (0, 0, 1)}
+#: Table 2 runs both shipped presets: the default (isotropic) and the separable one.
+TABLE2_PRESETS = ("default", "separable")
+#: After/before goals of CS, AC, BL per preset: the separable preset's BL has an exact projection
+#: (goal 1e-4); the isotropic one keeps CS <= 1e-3 and AC <= 0.04 of a random table's, with no BL goal.
+QUALITY_GOALS = {"separable": (0.001, 0.03, 1e-4), "default": (0.001, 0.04, float("inf"))}
 
 
 def ratios(result):
@@ -62,7 +68,9 @@ def table1(seeds, method, max_time=None):
         )
     composites = (
         ("composite, paper weights", {}),
-        ("composite, default weights", {"weights": (1, 1, 4), "preset": "default", "bounds": HALF, "periodic": False}),
+        # the paper's band limit, so that BL compares with its Table 1
+        ("composite, default weights",
+         {"weights": (1, 1, 4), "preset": "separable", "bounds": HALF, "periodic": False}),
     )
     for label, extra in composites:
         merged = {**options, **extra}
@@ -98,11 +106,11 @@ def timing(shape, seeds, **options):
     return results, float(np.mean([r.elapsed for r in results]))
 
 
-def run_3d_in_child():
+def run_3d_in_child(preset: str):
     """3D 128³ in a fresh process, so that its peak resident memory is its own."""
     code = (
         "import json, resource, stabnoise\n"
-        "r = stabnoise.stabilize((128, 128, 128), rng=0)\n"
+        f"r = stabnoise.stabilize((128, 128, 128), rng=0, preset={preset!r})\n"
         "print(json.dumps({'elapsed': r.elapsed, 'nit': r.nit, 'message': r.message,"
         " 'ratios': [r.after.cs / r.before.cs, r.after.ac / r.before.ac, r.after.bl / r.before.bl],"
         " 'peak_mib': resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024}))\n"
@@ -209,32 +217,42 @@ def main():
     ]
 
     lines += [
-        "## Table 2: time per table (default method and preset)", "",
-        "| table | paper (2007 Core2) | stabnoise | speed-up | goal | CS | AC | BL |",
-        "|---|---:|---:|---:|---:|---:|---:|---:|",
+        "## Table 2: time per table (default method; the default preset and the separable one)", "",
+        "| table | preset | paper (2007 Core2) | stabnoise | speed-up | goal | CS | AC | BL |",
+        "|---|---|---:|---:|---:|---:|---:|---:|---:|",
     ]
     runs = [("1D 128", (128,), range(20), 0.1), ("2D 128x128", (128, 128), range(5), 2.4)]
-    for label, shape, seeds, goal in runs:
-        results, seconds = timing(shape, seeds)
-        quality = np.mean([ratios(r) for r in results], axis=0)
-        if shape == (128, 128):
-            goals.append(("2D 128x128 default", quality, (0.001, 0.03, 1e-4)))
-        lines.append(
-            f"| {label} (mean of {len(seeds)}) | {PAPER_TABLE2[label]:g} s | {seconds:.3f} s | "
-            f"{PAPER_TABLE2[label] / seconds:.0f}x | <= {goal:g} s | "
-            f"{quality[0]:.3g} | {quality[1]:.3g} | {quality[2]:.3g} |"
-        )
-    if not args.skip_3d:
-        run = run_3d_in_child()
-        goals.append(("3D 128^3 default", np.array(run["ratios"]), (0.001, 0.03, 1e-4)))
-        q = run["ratios"]
-        lines.append(
-            f"| 3D 128x128x128 (one run, peak memory {run['peak_mib']:.0f} MiB, goal <= 2048) | "
-            f"{PAPER_TABLE2['3D 128x128x128']:g} s | {run['elapsed']:.1f} s | "
-            f"{PAPER_TABLE2['3D 128x128x128'] / run['elapsed']:.0f}x | <= 110 s | "
-            f"{q[0]:.3g} | {q[1]:.3g} | {q[2]:.3g} |"
-        )
-    lines += ["", "CS, AC, BL: after/before, mean over the runs.", ""]
+    seconds_of = {}
+    for preset in TABLE2_PRESETS:
+        for label, shape, seeds, goal in runs:
+            results, seconds = timing(shape, seeds, preset=preset)
+            quality = np.mean([ratios(r) for r in results], axis=0)
+            seconds_of[label, preset] = seconds
+            if shape == (128, 128):
+                goals.append((f"2D 128x128 {preset}", quality, QUALITY_GOALS[preset]))
+            lines.append(
+                f"| {label} (mean of {len(seeds)}) | {preset} | {PAPER_TABLE2[label]:g} s | {seconds:.3f} s | "
+                f"{PAPER_TABLE2[label] / seconds:.0f}x | <= {goal:g} s | "
+                f"{quality[0]:.3g} | {quality[1]:.3g} | {quality[2]:.3g} |"
+            )
+        if not args.skip_3d:
+            run = run_3d_in_child(preset)
+            seconds_of["3D 128x128x128", preset] = run["elapsed"]
+            goals.append((f"3D 128^3 {preset}", np.array(run["ratios"]), QUALITY_GOALS[preset]))
+            q = run["ratios"]
+            lines.append(
+                f"| 3D 128x128x128 (one run, peak memory {run['peak_mib']:.0f} MiB, goal <= 2048) | {preset} | "
+                f"{PAPER_TABLE2['3D 128x128x128']:g} s | {run['elapsed']:.1f} s | "
+                f"{PAPER_TABLE2['3D 128x128x128'] / run['elapsed']:.0f}x | <= 110 s | "
+                f"{q[0]:.3g} | {q[1]:.3g} | {q[2]:.3g} |"
+            )
+    lines += ["", "CS, AC, BL: after/before, mean over the runs; BL under each preset's own band limit (the "
+              "radial one cannot fall near 0: a spectrum that fills the band keeps energy where the round "
+              "low band's response is between 0 and 1).", ""]
+    lines += ["Time of the default (isotropic) preset against the separable one, same seeds (goal <= 1.5x):", ""]
+    lines += [f"- {label}: {seconds_of[label, 'default'] / seconds_of[label, 'separable']:.2f}x"
+              for label in PAPER_TABLE2 if (label, "separable") in seconds_of]
+    lines.append("")
 
     lines += [
         "## Quality goals (after/before, mean over seeds)", "",

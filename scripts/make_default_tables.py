@@ -1,8 +1,8 @@
-"""Regenerate the shipped default tables and their README (run: python scripts/make_default_tables.py).
+"""Regenerate the shipped tables and their README (run: python scripts/make_default_tables.py).
 
-Each table is stabilized with the default method and preset from its fixed seed
-(stabnoise.defaults.DEFAULT_TABLE_SEEDS), saved with its metadata as src/stabnoise/data/default_<d>d.npz,
-and its measures are listed in src/stabnoise/data/README.md.
+Each table is stabilized with the default method from its fixed seed (stabnoise.defaults.DEFAULT_TABLE_SEEDS),
+once with each preset of stabnoise.defaults.SHIPPED_PRESETS, saved with its metadata as
+src/stabnoise/data/<preset>_<d>d.npz, and its measures are listed in src/stabnoise/data/README.md.
 """
 
 from __future__ import annotations
@@ -13,7 +13,7 @@ from pathlib import Path
 import numpy as np
 import scipy
 
-from stabnoise.defaults import DEFAULT_TABLE_SEEDS, generate_default_table
+from stabnoise.defaults import DEFAULT_TABLE_SEEDS, SHIPPED_PRESETS, default_table_path, generate_default_table
 from stabnoise.io.files import atomic_write
 from stabnoise.io.tables import save_table
 
@@ -25,36 +25,41 @@ def main():
     parser.add_argument("--dims", default="1,2,3", help="which tables to regenerate (default 1,2,3)")
     args = parser.parse_args()
     rows = []
-    for dim in (int(d) for d in args.dims.split(",")):
-        result = generate_default_table(dim)
-        metadata = {
-            **result.metadata,
-            # the optimizer's path depends on the last bits of FFTs and BLAS: the versions it ran with
-            "numpy_version": np.__version__,
-            "scipy_version": scipy.__version__,
-        }
-        save_table(DATA / f"default_{dim}d.npz", result.table, metadata, overwrite=True)
-        rows.append((dim, result))
-        print(f"{dim}D {result.table.shape}: {result.nit} iterations, {result.elapsed:.1f} s, {result.message}")
+    for preset in SHIPPED_PRESETS:
+        for dim in (int(d) for d in args.dims.split(",")):
+            result = generate_default_table(dim, preset)
+            metadata = {
+                **result.metadata,
+                # the optimizer's path depends on the last bits of FFTs and BLAS: the versions it ran with
+                "numpy_version": np.__version__,
+                "scipy_version": scipy.__version__,
+            }
+            path = default_table_path(dim, preset)
+            save_table(DATA / path.name, result.table, metadata, overwrite=True)
+            rows.append((path.name, dim, result))
+            print(f"{path.name}: {result.nit} iterations, {result.elapsed:.1f} s, {result.message}")
     if args.dims == "1,2,3":
         lines = [
-            "# Shipped default tables",
+            "# Shipped tables",
             "",
-            "Stabilized with the default method and preset (normalized weights (1, 1, 4), values in [-1, 1],",
-            "periodic AC) from the seeds in `stabnoise.defaults.DEFAULT_TABLE_SEEDS`, by",
-            "`python scripts/make_default_tables.py`. Measures before → after (after/before):",
+            "Stabilized with the default method from the seeds in `stabnoise.defaults.DEFAULT_TABLE_SEEDS`, by",
+            "`python scripts/make_default_tables.py`: `default_<d>d.npz` with the default preset (the radial band",
+            "limit, named `default-<d>d`), `separable_<d>d.npz` with the separable one (`separable-<d>d`); both",
+            "normalized weights (1, 1, 4), values in [-1, 1], periodic AC. BL is each table's own band limit",
+            "(1D tables keep the separable one under every preset: a line has no directions).",
+            "Measures before → after (after/before):",
             "",
-            "| table | seed | CS | AC | BL | D² (p) |",
-            "|---|---:|---|---|---|---|",
+            "| table | seed | band limit | CS | AC | BL | D² (p) |",
+            "|---|---:|---|---|---|---|---|",
         ]
-        for dim, r in rows:
+        for name, dim, r in rows:
             b, a = r.before, r.after
             cells = [
                 f"{getattr(b, k):.4g} → {getattr(a, k):.4g} ({getattr(a, k) / getattr(b, k):.2g})"
                 for k in ("cs", "ac", "bl")
             ]
             lines.append(
-                f"| `default_{dim}d.npz` {'x'.join(map(str, r.table.shape))} | {DEFAULT_TABLE_SEEDS[dim]} | "
+                f"| `{name}` {'x'.join(map(str, r.table.shape))} | {DEFAULT_TABLE_SEEDS[dim]} | {r.band_limit} | "
                 f"{' | '.join(cells)} | {a.d2:.4g} ({a.p_value:.3g}) |"
             )
         with atomic_write(DATA / "README.md", overwrite=True) as temporary:

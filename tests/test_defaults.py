@@ -1,4 +1,4 @@
-"""Shipped default tables: present, stabilized, reproducible from their seeds, loadable by name."""
+"""Shipped tables: present, stabilized, reproducible from their seeds, loadable by name."""
 
 import json
 
@@ -7,18 +7,21 @@ import pytest
 import scipy
 
 import stabnoise
-from stabnoise.defaults import DEFAULT_TABLE_SEEDS, DEFAULT_TABLE_SHAPES, generate_default_table
+from stabnoise.defaults import DEFAULT_TABLE_SEEDS, DEFAULT_TABLE_SHAPES, SHIPPED_PRESETS, generate_default_table
 from stabnoise.defaults import open_table as load_table
 from stabnoise.io.export import export_table
 
+BAND_LIMITS = {"default": "radial", "separable": "separable"}
 
+
+@pytest.mark.parametrize("preset", SHIPPED_PRESETS)
 @pytest.mark.parametrize("dim", [1, 2, 3])
-def test_shipped_table_is_stabilized(dim):
-    loaded = stabnoise.default_table(dim)
+def test_shipped_table_is_stabilized(dim, preset):
+    loaded = stabnoise.default_table(dim, preset)
     assert loaded.table.shape == DEFAULT_TABLE_SHAPES[dim] and loaded.bounds == (-1.0, 1.0)
     meta = loaded.metadata
-    assert meta["seed"] == DEFAULT_TABLE_SEEDS[dim] and meta["method"] == "spectral"
-    assert loaded.periodic is True and loaded.band_limit == "separable"
+    assert meta["seed"] == DEFAULT_TABLE_SEEDS[dim] and meta["method"] == "spectral" and meta["preset"] == preset
+    assert loaded.periodic is True and loaded.band_limit == (BAND_LIMITS[preset] if dim > 1 else "separable")
     measured = stabnoise.measure(loaded)  # the table's declared kind: periodic AC, as it was stabilized
     assert measured.periodic and meta["after"]["ac_kind"] == "periodic"
     assert measured.cs == pytest.approx(meta["after"]["cs"]) and measured.ac == pytest.approx(meta["after"]["ac"])
@@ -26,8 +29,9 @@ def test_shipped_table_is_stabilized(dim):
         assert meta["after"][key] < 0.25 * meta["before"][key]
 
 
+@pytest.mark.parametrize("preset", SHIPPED_PRESETS)
 @pytest.mark.parametrize("dim", [1, 2])
-def test_regenerating_gives_the_shipped_table(dim):
+def test_regenerating_gives_the_shipped_table(dim, preset):
     """The shipped 1D and 2D tables are what the default method makes from their seeds.
 
     With the numpy and scipy the tables were made with, the regenerated table is identical (on any
@@ -36,8 +40,8 @@ def test_regenerating_gives_the_shipped_table(dim):
     of the optimizer down another path: then the regenerated table must reach the same measures
     (within 5%, or within 1e-4 of the random table's value for terms driven to about zero).
     """
-    shipped = stabnoise.default_table(dim)
-    regenerated = generate_default_table(dim)
+    shipped = stabnoise.default_table(dim, preset)
+    regenerated = generate_default_table(dim, preset)
     meta = shipped.metadata
     if (meta["numpy_version"], meta["scipy_version"]) == (np.__version__, scipy.__version__):
         np.testing.assert_array_equal(regenerated.table, shipped.table)
@@ -50,11 +54,17 @@ def test_table_noise_default_and_names():
     noise = stabnoise.TableNoise.default(dim=2)
     assert noise.period == (128, 128) and noise.range == (-1.0, 1.0)
     assert np.array_equal(load_table("default-3d").table, stabnoise.default_table(3).table)
+    separable = load_table("separable-2d")
+    assert separable.band_limit == "separable"
+    assert np.array_equal(separable.table, stabnoise.default_table(2, preset="separable").table)
+    assert not np.array_equal(separable.table, stabnoise.default_table(2).table)
 
 
-def test_bad_dimension():
+def test_bad_dimension_or_preset():
     with pytest.raises(stabnoise.InputError, match="dim must be 1, 2 or 3"):
         stabnoise.default_table(4)
+    with pytest.raises(stabnoise.InputError, match="^preset must be one of 'default', 'separable'; got 'paper'$"):
+        stabnoise.default_table(2, preset="paper")
 
 
 def test_export_sidecar_measures_the_table_as_it_was_stabilized(tmp_path):
@@ -62,5 +72,5 @@ def test_export_sidecar_measures_the_table_as_it_was_stabilized(tmp_path):
     loaded = stabnoise.default_table(2)
     _, sidecar_path = export_table(loaded, tmp_path / "t.raw")
     sidecar = json.loads(sidecar_path.read_text())
-    assert sidecar["measures"]["ac_kind"] == "periodic" and sidecar["measures"]["band_limit"] == "separable"
+    assert sidecar["measures"]["ac_kind"] == "periodic" and sidecar["measures"]["band_limit"] == loaded.band_limit
     assert sidecar["measures"]["ac"] == pytest.approx(sidecar["source"]["after"]["ac"])

@@ -328,7 +328,7 @@ def test_measure_inherits_the_declared_kind_of_ac(periodic, rng):
 def test_a_stabilization_result_is_measured_as_it_was_stabilized():
     """measure(result) gives result.after: the same bounds, kind of AC and buckets."""
     result = stabnoise.stabilize((32, 32), rng=0, max_iter=10)
-    assert result.periodic is True and result.band_limit == "separable"
+    assert result.periodic is True and result.band_limit == "radial"  # the default preset's
     assert stabnoise.measure(result, buckets=result.after.buckets) == result.after
     assert result.metadata["after"]["ac_kind"] == "periodic"
 

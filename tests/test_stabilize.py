@@ -43,7 +43,7 @@ def test_ac_alone_reaches_about_one(shape, periodic):
 
 
 def test_bl_alone_reaches_zero():
-    result = stabnoise.stabilize((16, 16), rng=4, weights=(0, 0, 1))
+    result = stabnoise.stabilize((16, 16), rng=4, weights=(0, 0, 1), preset="separable")  # an exact projection
     assert result.after.bl < 1e-12 * result.before.bl
 
 
@@ -140,7 +140,8 @@ def test_initial_table_is_used_and_declared_bounds_follow():
 
 def test_normalized_default_scales_are_the_expected_terms():
     result = stabnoise.stabilize((32, 32), rng=1, max_iter=2)
-    assert result.parameters["scales"] == pytest.approx(list(expected_terms((32, 32), bounds=(-1, 1), periodic=True)))
+    expected = expected_terms((32, 32), bounds=(-1, 1), periodic=True, band_limit="radial")  # the default preset's
+    assert result.parameters["scales"] == pytest.approx(list(expected))
     assert result.parameters["weights"] == [1.0, 1.0, 4.0] and result.parameters["periodic"]
 
 
@@ -185,7 +186,7 @@ def test_paper_jacobian_matches_finite_differences(shape, periodic, band_limit, 
         ({"initial_or_shape": (16,), "preset": "fast"}, "preset"),
         (
             {"initial_or_shape": (16,), "preset": "round"},
-            "^preset must be one of 'default', 'paper', 'separable', 'isotropic'; got 'round'$",
+            "^preset must be one of 'default', 'separable', 'isotropic', 'paper'; got 'round'$",
         ),
         ({"initial_or_shape": (16,), "band_limit": "round"}, "^band_limit must be one of 'separable', 'radial'; got"),
         ({"initial_or_shape": (16,), "band_limit": True}, "^band_limit must be one of"),
@@ -309,17 +310,25 @@ def test_interrupt_while_measuring_the_result_keeps_the_table(monkeypatch):
     monkeypatch.setattr(stabnoise.measures, "measure", interrupted_once)
     result = stabnoise.stabilize((16, 16), rng=1)
     assert result.interrupted and not result.success and "interrupted" in result.message
-    assert result.after == real(result.table, bounds=result.bounds, periodic=True)
+    assert result.after == real(result.table, bounds=result.bounds, periodic=True, band_limit=result.band_limit)
 
 
 # --- presets and band limits -----------------------------------------------------------------------
 
 
-def test_separable_preset_is_the_default_bit_for_bit():
-    default, separable = (stabnoise.stabilize((16, 16), rng=3, preset=name) for name in ("default", "separable"))
-    assert default.table.tobytes() == separable.table.tobytes()
-    assert {**default.parameters, "preset": "separable"} == separable.parameters
-    assert separable.band_limit == "separable"
+def test_isotropic_preset_is_the_default_bit_for_bit():
+    default, isotropic = (stabnoise.stabilize((16, 16), rng=3, preset=name) for name in ("default", "isotropic"))
+    assert default.table.tobytes() == isotropic.table.tobytes()
+    assert {**default.parameters, "preset": "isotropic"} == isotropic.parameters
+    assert default.band_limit == "radial"
+    assert stabnoise.stabilize((16, 16), rng=3, preset="separable").band_limit == "separable"
+
+
+def test_a_1d_table_keeps_the_separable_band_limit_unless_asked():
+    """A line has no directions: the isotropic presets stabilize 1D tables with the paper's band limit."""
+    default, separable = (stabnoise.stabilize((32,), rng=1, preset=name) for name in ("default", "separable"))
+    assert default.band_limit == "separable" and default.table.tobytes() == separable.table.tobytes()
+    assert stabnoise.stabilize((32,), rng=1, band_limit="radial", max_iter=3).band_limit == "radial"
 
 
 @pytest.mark.parametrize("shape", [(32, 32), (8, 8, 8)])

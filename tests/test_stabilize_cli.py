@@ -33,7 +33,7 @@ def test_npz_carries_table_and_metadata(tmp_path, capsys):
     assert meta["shape"] == [16, 16] and meta["seed"] == 4 and meta["method"] == "spectral"
     assert meta["weights"] == [1.0, 1.0, 4.0] and meta["periodic"] is True
     assert set(meta["before"]) == set(meta["after"]) == {"cs", "ac", "ac_kind", "bl", "band_limit", "d2", "p_value"}
-    assert meta["after"]["ac_kind"] == "periodic" and meta["band_limit"] == "separable"
+    assert meta["after"]["ac_kind"] == "periodic" and meta["band_limit"] == "radial"  # the default preset's
     assert meta["after"]["ac"] < meta["before"]["ac"] and meta["stabnoise_version"]
 
 

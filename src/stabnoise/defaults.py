@@ -1,12 +1,15 @@
-"""Shipped default tables: stabilized 1D, 2D and 3D tables, ready without running the optimizer.
+"""Shipped tables: stabilized 1D, 2D and 3D tables, ready without running the optimizer.
 
-They are made by ``scripts/make_default_tables.py`` with the default method and preset from the fixed
-seeds below, and stored with their metadata (seed, weights, measures before and after) in
-``stabnoise/data/``; ``stabnoise/data/README.md`` lists their measures. A test regenerates the 1D and
-2D tables and checks that they match the shipped ones.
+Two families, from the same fixed seeds (below) and the default method: ``default`` with the default
+preset (``"isotropic"``: the radial band limit) and ``separable`` with the separable preset (the
+paper's band limit, the default until version 0.1). ``scripts/make_default_tables.py`` makes them and
+stores them with their metadata (seed, weights, measures before and after) in ``stabnoise/data/``;
+``stabnoise/data/README.md`` lists their measures. A test regenerates the 1D and 2D tables and checks
+that they match the shipped ones.
 
 In the command line they are loadable by name wherever a table file is taken: ``default-1d``,
-``default-2d``, ``default-3d`` (for example ``stabnoise render default-2d -o noise.png``).
+``default-2d``, ``default-3d``, ``separable-1d``, ``separable-2d``, ``separable-3d`` (for example
+``stabnoise render default-2d -o noise.png``).
 """
 
 from __future__ import annotations
@@ -14,12 +17,13 @@ from __future__ import annotations
 from importlib import resources
 from pathlib import Path
 
-from ._validation import InputError
+from ._validation import InputError, check_choice
 from .io.tables import LoadedTable, load_table
 
 __all__ = [
     "DEFAULT_TABLE_SEEDS",
     "DEFAULT_TABLE_SHAPES",
+    "SHIPPED_PRESETS",
     "default_table",
     "default_table_path",
     "generate_default_table",
@@ -31,7 +35,9 @@ __all__ = [
 DEFAULT_TABLE_SHAPES = {1: (128,), 2: (128, 128), 3: (64, 64, 64)}
 #: Seeds of their random initial tables.
 DEFAULT_TABLE_SEEDS = {1: 1, 2: 2, 3: 3}
-NAMES = {f"default-{dim}d": dim for dim in DEFAULT_TABLE_SHAPES}
+#: Presets of the shipped families; each family's files are ``data/<preset>_<d>d.npz``.
+SHIPPED_PRESETS = ("default", "separable")
+NAMES = {f"{preset}-{dim}d": (preset, dim) for preset in SHIPPED_PRESETS for dim in DEFAULT_TABLE_SHAPES}
 
 
 def _check_dim(dim) -> int:
@@ -40,40 +46,54 @@ def _check_dim(dim) -> int:
     return int(dim)
 
 
-def default_table_path(dim: int) -> Path:
-    """File of the shipped table of `dim` dimensions."""
-    return Path(str(resources.files("stabnoise") / "data" / f"default_{_check_dim(dim)}d.npz"))
+def _check_preset(preset) -> str:
+    return check_choice(preset, SHIPPED_PRESETS, name="preset")
 
 
-def default_table(dim: int = 2) -> LoadedTable:
+def default_table_path(dim: int, preset: str = "default") -> Path:
+    """File of the shipped table of `dim` dimensions stabilized with `preset` ('default' or 'separable')."""
+    name = f"{_check_preset(preset)}_{_check_dim(dim)}d.npz"
+    return Path(str(resources.files("stabnoise") / "data" / name))
+
+
+def default_table(dim: int = 2, preset: str = "default") -> LoadedTable:
     """The shipped stabilized table of `dim` dimensions, with its bounds and metadata.
+
+    Parameters
+    ----------
+    dim : {1, 2, 3}
+    preset : {'default', 'separable'}
+        The default preset's table (the radial band limit) or the separable preset's, from one seed.
 
     Examples
     --------
     >>> import stabnoise
     >>> stabnoise.default_table(2).table.shape
     (128, 128)
+    >>> stabnoise.default_table(2, preset="separable").band_limit
+    'separable'
     """
-    return load_table(default_table_path(dim))
+    return load_table(default_table_path(dim, preset))
 
 
-def generate_default_table(dim: int):
-    """Stabilize the default table of `dim` dimensions from its fixed seed (what the shipped file holds)."""
+def generate_default_table(dim: int, preset: str = "default"):
+    """Stabilize a shipped table from its fixed seed with the default method (what the file holds)."""
     from .stabilize import stabilize  # the optimizer is needed only to regenerate
 
-    dim = _check_dim(dim)
-    return stabilize(DEFAULT_TABLE_SHAPES[dim], rng=DEFAULT_TABLE_SEEDS[dim])
+    dim, preset = _check_dim(dim), _check_preset(preset)
+    return stabilize(DEFAULT_TABLE_SHAPES[dim], rng=DEFAULT_TABLE_SEEDS[dim], preset=preset)
 
 
 def open_table(source) -> LoadedTable:
-    """A table file (``.npy``/``.npz``), or a shipped table by name (``default-1d``, ``-2d``, ``-3d``).
+    """A table file (``.npy``/``.npz``), or a shipped table by name (``default-2d``, ``separable-3d``, ...).
 
     A name is taken as a shipped table only when no file of that name exists.
     """
     path = Path(source)
     if path.suffix == "" and not path.exists():
         if str(path) in NAMES:
-            return default_table(NAMES[str(path)])
+            preset, dim = NAMES[str(path)]
+            return default_table(dim, preset)
         raise InputError(
             f"TABLE {str(path)!r} must be a .npy or .npz file, or one of {', '.join(NAMES)}; got no suffix"
         )

@@ -23,13 +23,12 @@ the limits, the callback, Ctrl-C):
 
 Presets
 -------
-``preset="default"``: weights (1, 1, 4) on *normalized* terms — each divided by its expected value for
-a uniform random table of the same shape (:func:`stabnoise.measures.expected_terms`), so that a
-weight means the same at every size — values in [-1, 1], periodic (circular) AC for tiles that wrap.
-BL weighs four times the others because a band-limited table needs BL far below its random value
-(noise built on the table shows any low band left), while AC cannot fall below 1.
-
-``preset="separable"``: exactly ``"default"`` (today's default), by the name of its band limit.
+``preset="separable"``: weights (1, 1, 4) on *normalized* terms — each divided by its expected value
+for a uniform random table of the same shape (:func:`stabnoise.measures.expected_terms`), so that a
+weight means the same at every size — values in [-1, 1], periodic (circular) AC for tiles that wrap,
+and the paper's separable band limit. BL weighs four times the others because a band-limited table
+needs BL far below its random value (noise built on the table shows any low band left), while AC
+cannot fall below 1.
 
 ``preset="isotropic"``: as ``"separable"``, with the radial band limit (:func:`stabnoise.measures.bl`):
 the spectral target becomes a round hole in the spectrum instead of a square one, ``1 - L(|ω| / s_d)``
@@ -38,6 +37,14 @@ spectrum after the quadratic B-spline, whose transfer function is separable, is 
 built on the table then has no preferred directions from it, and its band is narrower than the
 separable table's. The radial BL has no exact projection (a spectral weight has no large null space);
 the target carries the band limit through the projections, and the polish weighs BL exactly.
+
+A 1D table has no directions: there every preset keeps the separable band limit unless the call
+asks for ``band_limit="radial"``.
+
+``preset="default"``: exactly ``"isotropic"``. Its noise is at least as good as the separable preset's
+on every property `stabnoise.analysis` measures, within the uncertainty, and far better on isotropy
+and band limitation (``benchmarks/results/isotropy.md``); its tables keep AC a little higher (0.035
+against 0.029 of a random 128² table's).
 
 ``preset="paper"``: weights (0.1, 1, 2) on the raw terms, values in [-0.5, 0.5], aperiodic AC — the
 setting of the paper's Table 1.
@@ -98,13 +105,13 @@ class Preset:
 
 
 PRESETS = {
-    "default": Preset(weights=(1.0, 1.0, 4.0), bounds=(-1.0, 1.0), periodic=True, normalized=True),
-    "paper": Preset(weights=(0.1, 1.0, 2.0), bounds=(-0.5, 0.5), periodic=False, normalized=False),
     "separable": Preset(weights=(1.0, 1.0, 4.0), bounds=(-1.0, 1.0), periodic=True, normalized=True),
     "isotropic": Preset(
         weights=(1.0, 1.0, 4.0), bounds=(-1.0, 1.0), periodic=True, normalized=True, band_limit="radial"
     ),
+    "paper": Preset(weights=(0.1, 1.0, 2.0), bounds=(-0.5, 0.5), periodic=False, normalized=False),
 }
+PRESETS = {"default": PRESETS["isotropic"], **PRESETS}
 
 #: Over-relaxation of the amplitude step: the imposed amplitude is ``A (A / |X|)^γ``.
 SPECTRAL_RELAXATION = 0.5
@@ -476,7 +483,7 @@ def _spectral(x0, objective: Objective, tracker: _Tracker) -> tuple[str, bool]:
         )
         if phase == "projection" and w_cs > 0:
             uniform_cs = cs
-        tracker.record(y, phase, (cs, ac, measures.bl(y, bounds=objective.bounds)))
+        tracker.record(y, phase, (cs, ac, measures.bl(y, bounds=objective.bounds, band_limit=objective.band_limit)))
         if phase == "projection" and tracker.stalled(phase):
             break
         phase = "projection"
@@ -823,10 +830,12 @@ def stabilize(
         kind, else the preset's.
     band_limit : {"separable", "radial"}, optional
         The band limit of BL (:func:`stabnoise.measures.bl`) and of the spectral target: a square hole
-        in the spectrum, or a round one. Default: the table's declared band limit, else the preset's.
+        in the spectrum, or a round one. Default: the table's declared band limit, else the preset's
+        (for a 1D table always "separable": it has no directions to be isotropic in, and the paper's
+        band limit reaches a lower BL there).
     preset : {"default", "separable", "isotropic", "paper"}
-        See the module notes: "default" (today "separable") and "isotropic" normalize the terms,
-        "paper" uses them raw.
+        See the module notes: "default" (= "isotropic", the radial band limit) and "separable" normalize
+        the terms, "paper" uses them raw.
     method : {"spectral", "paper"}
         The fast default or the paper's trust-region reflective least squares.
     rng : None, int >= 0, numpy.random.SeedSequence or numpy.random.Generator
@@ -871,6 +880,7 @@ def stabilize(
     weights = _check_weights(chosen.weights if weights is None else weights)
     bounds = _check_width(check_bounds(chosen.bounds if bounds is None else bounds))
     periodic = chosen.periodic if periodic is None else measures.check_periodic(periodic)
+    preset_band_limit = band_limit is None
     band_limit = measures.check_band_limit(chosen.band_limit if band_limit is None else band_limit)
     max_iter = _check_limit(max_iter, "max_iter", integer=True)
     max_time = _check_limit(max_time, "max_time", integer=False)
@@ -878,6 +888,10 @@ def stabilize(
         raise InputError(f"callback must be callable or None; got {describe(callback)}")
 
     initial, seed = _initial_table(initial_or_shape, rng, bounds, periodic)
+    if preset_band_limit and initial.ndim == 1:
+        # a 1D table has no directions: the isotropic presets keep the paper's band limit there, whose
+        # exact projection reaches a far lower BL (an explicit band_limit="radial" is honoured)
+        band_limit = "separable"
     k = _check_buckets(initial.size, buckets, weights[0])
     scales = (
         measures.expected_terms(initial.shape, bounds=bounds, periodic=periodic, buckets=k, band_limit=band_limit)

@@ -43,7 +43,7 @@ def _json_number(value):
 @click.option("--buckets", type=click.IntRange(min=1), help="Number of buckets K for CS and D² (default N/5).")
 @json_option
 def command(table, periodic, band_limit, bounds, buckets, as_json):
-    """Print the measures CS, AC, BL, D² and its p-value of TABLE (.npy or .npz, or default-1d/2d/3d).
+    """Print the measures CS, AC, BL, D² and its p-value of TABLE (.npy or .npz, or a shipped table such as default-2d).
 
     Bounds, the kind of AC and the band limit default to those the table file declares; every number is printed with
     its kind (``ac_kind``, ``band_limit`` in the JSON).

@@ -77,7 +77,7 @@ class _Interrupts:
 @click.option("--size", type=click.IntRange(min=1), help="Size of every axis (with --dim).")
 @click.option(
     "--initial", type=click.Path(dir_okay=False),
-    help="Start from this table (.npy/.npz, or default-1d/2d/3d) instead of a random one; "
+    help="Start from this table (.npy/.npz, or a shipped table such as default-2d) instead of a random one; "
     "it lends its declared bounds and kind of AC.",
 )
 @click.option(
@@ -85,8 +85,8 @@ class _Interrupts:
 )
 @click.option(
     "--preset", type=click.Choice(sorted(PRESETS)), default="default", show_default=True,
-    help="default (= separable): normalized terms, [-1, 1], periodic AC, separable band limit; isotropic: "
-    "the same with the radial band limit; paper: the paper's Table 1 setting.",
+    help="default (= isotropic): normalized terms, [-1, 1], periodic AC, radial band limit; separable: "
+    "the same with the paper's separable band limit; paper: the paper's Table 1 setting.",
 )
 @click.option(
     "--weights", callback=lambda c, p, v: parse_numbers(v, p, count=3, example="1,1,4"), metavar="W1,W2,W3",

@@ -243,7 +243,9 @@ def test_c_header_declares_the_table_sizes_and_bounds(rng):
     assert "static const float tile_table[TILE_SIZE0 * TILE_SIZE1] = {" in text
     assert "#define TILE_SIZE0 8" in text and "#define TILE_SIZE1 6" in text
     assert "#define TILE_LO 0.0" in text and "#define TILE_HI 1.0" in text
-    assert "static double tile(double x0, double x1)" in text
+    assert "static inline double tile(double x0, double x1)" in text
+    assert "static inline void tile_gradient(double x0, double x1, double gradient[2])" in text
+    assert "static inline double tile_fbm(double x0, double x1, int octaves, double lacunarity, double gain)" in text
 
 
 # --- the GLSL snippet ---------------------------------------------------------------------------------
@@ -446,7 +448,7 @@ def table_file(tmp_path, rng):
         (["--format", "png", "--output", "out.raw"], "must end in .png for format 'png'"),
         (["--format", "glsl", "--dim", "2", "--output", "out.glsl"], "cannot export a 3D table .* as glsl 2D"),
         (["--output", "out.json"], "not one of"),
-        (["--format", "c", "--name", "2bad", "--output", "out.h"], "name must be a C/GLSL identifier"),
+        (["--format", "c", "--name", "2bad", "--output", "out.h"], "name must be a C/GLSL/HLSL/WGSL identifier"),
         (["--bounds", "-0.5,0.5", "--output", "out.raw"], r"outside bounds \[-0.5, 0.5\]"),
         (["--output", "missing/out.raw"], "folder .*missing' does not exist"),
     ],
@@ -586,16 +588,20 @@ def test_output_suffixes_in_any_case_hold_the_data(tmp_path, monkeypatch, capsys
 def test_every_format_of_one_table_sits_side_by_side(tmp_path, table_file, capsys):
     """Exporting one stem in every format writes every file, each sidecar naming its own files.
 
-    `-o n.h`, then `-o n.glsl`, ... used to be refused because n.json existed.
+    `-o n.h`, then `-o n.glsl`, ... used to be refused because n.json existed. (glsl-vulkan, whose suffix
+    .glsl is glsl's too, goes beside them under another stem.)
     """
+    outputs, used = {}, set()
     for format, suffixes in FORMAT_SUFFIXES.items():
         if format != "exr" or _has_openexr():
-            main(["export", str(table_file), "-o", str(tmp_path / f"n{suffixes[0]}")])
-    for format, suffixes in FORMAT_SUFFIXES.items():
-        if format != "exr" or _has_openexr():
-            sidecar = json.loads((tmp_path / f"n{suffixes[0]}.json").read_text())
-            assert sidecar["format"] == format
-            assert all((tmp_path / name).is_file() for name in sidecar["files"].values())
+            stem = "n" if suffixes[0] not in used else "m"
+            used.add(suffixes[0])
+            outputs[format] = tmp_path / f"{stem}{suffixes[0]}"
+            main(["export", str(table_file), "--format", format, "-o", str(outputs[format])])
+    for format, output in outputs.items():
+        sidecar = json.loads(output.with_name(output.name + ".json").read_text())
+        assert sidecar["format"] == format
+        assert all((tmp_path / name).is_file() for name in sidecar["files"].values())
 
 
 # --- the web page -------------------------------------------------------------------------------------

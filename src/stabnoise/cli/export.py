@@ -1,4 +1,4 @@
-"""``stabnoise export``: a stored table as .npy, raw float32, 16-bit PNG, EXR, a C header, GLSL or a web page."""
+"""``stabnoise export``: a stored table as .npy, raw float32, 16-bit PNG, EXR, C, GLSL, HLSL, WGSL or a web page."""
 
 from __future__ import annotations
 
@@ -14,9 +14,11 @@ from .options import bounds_option
 @click.option(
     "--format", "format_", metavar="|".join(EXPORT_FORMATS),
     help="npy: the table in its own dtype; raw: little-endian float32, C order; png: 16-bit grayscale (3D as "
-    'an atlas of slices); exr: the same image as float32 (pip install "stabnoise[exr]"); c: a C header with a '
-    "reference function; glsl: a GLSL ES 3.00/3.30 snippet and its .raw texture; web: a folder with a WebGL2 "
-    "page that renders the GLSL export (default: from the output's suffix: .npy .raw .png .exr .h .glsl).",
+    'an atlas of slices); exr: the same image as float32 (pip install "stabnoise[exr]"); c: a C/C++ header '
+    "with reference functions (noise, gradient, fBm); glsl: a GLSL ES 3.00/3.30 snippet and its .raw texture; "
+    "glsl-vulkan: the snippet for Vulkan (#version 450, layout(set, binding)); hlsl: an HLSL include for Unity "
+    "and Unreal; wgsl: a WGSL module for WebGPU; web: a folder with a WebGL2 page that renders the GLSL export "
+    "(default: from the output's suffix: .npy .raw .png .exr .h .glsl .hlsl .wgsl).",
 )
 @click.option(
     "--output", "-o", required=True, type=click.Path(),
@@ -28,14 +30,19 @@ from .options import bounds_option
 )
 @click.option(
     "--name", default=DEFAULT_EXPORT_NAME, show_default=True,
-    help="Prefix of the C/GLSL names (not a keyword or built-in).",
+    help="Prefix of the names in the code (not a keyword or built-in of C, GLSL, HLSL or WGSL).",
 )
+@click.option(
+    "--group", type=int, help="wgsl: @group of the table texture; glsl-vulkan: its descriptor set (0-3, default 0).",
+)
+@click.option("--binding", type=int, help="wgsl, glsl-vulkan: binding of the table texture (0-999, default 0).")
 @click.option("--overwrite", is_flag=True, help="Replace existing output files.")
-def command(table, format_, output, bounds, dim, name, overwrite):
+def command(table, format_, output, bounds, dim, name, group, binding, overwrite):
     """Write TABLE (.npy or .npz) for shaders and engines, with a JSON sidecar."""
     loaded = open_table(table)
     written = export_table(
-        loaded, output, format=format_, bounds=bounds, dim=dim, name=name, overwrite=overwrite
+        loaded, output, format=format_, bounds=bounds, dim=dim, name=name, group=group, binding=binding,
+        overwrite=overwrite,
     )
     for path in written:
         click.echo(str(path))

@@ -1,12 +1,17 @@
-"""C and GLSL source of a table's noise, made from the template files ``templates/noise.h`` and ``noise.glsl``.
+"""C, GLSL, HLSL and WGSL source of a table's noise, made from the template files in ``templates/``.
 
-A template is the exported code as it stands, with two additions the exporter resolves: blocks
-``#if DIM == k`` / ``#elif DIM == k`` / ``#endif``, of which the branch for the table's dimension is
-kept, and ``${fields}`` (name, sizes, bounds, values; :class:`string.Template`). Every float is written
-as a literal that reads back exactly (``-1.0f``, not ``-1f``), metadata text (the seed) as text that
-cannot end a comment, and the name must be one C and GLSL can take.
+One template per language: ``noise.h`` (C), ``noise.glsl`` (GLSL ES 3.00 / 3.30 and, with a
+``layout(set, binding)``, Vulkan GLSL), ``noise.hlsl`` and ``noise.wgsl``. A template is the exported
+code as it stands, with two additions the exporter resolves: blocks ``#if DIM == k`` /
+``#elif DIM == k`` / ``#endif``, of which the branch for the table's dimension is kept, and ``${fields}``
+(name, sizes, bounds, values; :class:`string.Template`). Every float is written as a literal that reads
+back exactly (``-1.0f``, not ``-1f``), metadata text (the seed) as text that cannot end a comment, and
+the name must be one every language can take.
 
-Both evaluate the noise the library defines, as the Notes of :mod:`stabnoise.io.export` state it.
+Each defines ``NAME(p)``, its analytic gradient ``NAME_gradient(p)`` and the fBm
+``NAME_fbm(p, octaves, lacunarity, gain)``, evaluating the noise the library defines, as the Notes of
+:mod:`stabnoise.io.export` state it. The shaders read the table from a texture with integer texel loads
+(``texelFetch``, ``Load``, ``textureLoad``), so no filtering or mipmap setting changes the values.
 
 References
 ----------
@@ -16,6 +21,7 @@ References
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 import json
 import re
@@ -24,7 +30,7 @@ from importlib import resources
 
 import numpy as np
 
-from .._validation import InputError, describe, table_and_bounds
+from .._validation import InputError, check_count, describe, table_and_bounds
 from .._version import __version__
 from ..noise.fractal import (
     DEFAULT_GAIN,
@@ -35,7 +41,16 @@ from ..noise.fractal import (
 )
 from ._identifiers import reserved_reason
 
-__all__ = ["DEFAULT_EXPORT_NAME", "c_header", "glsl_source"]
+__all__ = [
+    "DEFAULT_EXPORT_NAME",
+    "TEXTURE_LIMITS",
+    "c_header",
+    "check_binding",
+    "check_texture_size",
+    "glsl_source",
+    "hlsl_source",
+    "wgsl_source",
+]
 
 #: Default prefix of the names in the C and GLSL exports (functions ``stabnoise``, ``stabnoise_fbm``).
 DEFAULT_EXPORT_NAME = "stabnoise"
@@ -48,7 +63,7 @@ def _check_name(name) -> str:
     """`name` if every name the code exports derives from it validly in C and GLSL."""
     if not isinstance(name, str) or not _IDENTIFIER.match(name):
         raise InputError(
-            "name must be a C/GLSL identifier (letters, digits and '_', not starting with a digit); "
+            "name must be a C/GLSL/HLSL/WGSL identifier (letters, digits and '_', not starting with a digit); "
             f"got {describe(name)}"
         )
     reason = reserved_reason(name, _template_names())
@@ -106,6 +121,9 @@ def _render(file_name: str, dim: int, fields: dict) -> str:
     return string.Template(_select_dim(_template(file_name), dim)).substitute(fields)
 
 
+#: The template files, one per language.
+_TEMPLATES = ("noise.h", "noise.glsl", "noise.hlsl", "noise.wgsl")
+
 #: Names the web page's own shader declares around the snippet (templates/web/stabnoise.js).
 _PAGE_SHADER_NAMES = frozenset(
     {"corner", "scale", "offset", "height", "depth", "lo", "hi", "fbm", "color", "sample_index"}
@@ -116,7 +134,7 @@ _PAGE_SHADER_NAMES = frozenset(
 def _template_names() -> frozenset[str]:
     """Identifiers the exported code declares or calls (outside comments, directives and ``.member``)."""
     names = set(_PAGE_SHADER_NAMES)
-    for file_name in ("noise.h", "noise.glsl"):
+    for file_name in _TEMPLATES:
         code = _COMMENT.sub(" ", _PLACEHOLDER.sub(" ", _template(file_name)))
         code = "\n".join(line for line in code.splitlines() if not line.lstrip().startswith("#"))
         names |= set(re.findall(r"(?<![.\w])[A-Za-z_]\w*", code))
@@ -168,8 +186,26 @@ def _common_fields(table, bounds, name: str, metadata) -> dict:
     return fields
 
 
+def _fbm_fields(dim: int, vector: str | None, separator: str = ", ") -> dict:
+    """The fBm defaults and the per-band offsets, each written as `vector` (``vec2`` → ``vec2(a, b)``).
+
+    Without `vector`, each offset is a C initializer ``{a, b}``; in 1D a shader offset is the number alone.
+    """
+    rows = []
+    for row in octave_offsets(MAX_OCTAVES, dim):
+        items = separator.join(_float_literal(v) for v in row)
+        rows.append("{" + items + "}" if vector is None else items if dim == 1 else f"{vector}({items})")
+    return {
+        "octaves": DEFAULT_OCTAVES,
+        "lacunarity": _float_literal(DEFAULT_LACUNARITY),
+        "gain": _float_literal(DEFAULT_GAIN),
+        "max_octaves": MAX_OCTAVES,
+        "band_offsets": ",\n".join(f"    {item}" for item in rows),
+    }
+
+
 def c_header(table, *, bounds=None, name: str = DEFAULT_EXPORT_NAME, metadata: dict | None = None) -> str:
-    """C header holding `table` and a reference function evaluating its quadratic B-spline noise.
+    """C header holding `table` and reference functions evaluating its noise, gradient and fBm.
 
     Parameters
     ----------
@@ -178,16 +214,19 @@ def c_header(table, *, bounds=None, name: str = DEFAULT_EXPORT_NAME, metadata: d
     bounds : (float, float), optional
         Value bounds, written as ``NAME_LO``/``NAME_HI`` (default: declared, else (-1, 1)).
     name : str
-        Prefix of every name: array ``NAME_table``, macros ``NAME_DIM``, ``NAME_SIZE0``..., function
-        ``double NAME(double x0[, double x1[, double x2]])``.
+        Prefix of every name: array ``NAME_table``, macros ``NAME_DIM``, ``NAME_SIZE0``...,
+        ``NAME_FBM_OCTAVES``, ``NAME_FBM_LACUNARITY``, ``NAME_FBM_GAIN``, and the functions
+        ``double NAME(double x0[, double x1[, double x2]])``, ``NAME_gradient(x0, ..., double g[d])``
+        (1D: ``double NAME_gradient(double x0)``) and
+        ``double NAME_fbm(x0, ..., int octaves, double lacunarity, double gain)``.
     metadata : dict, optional
         The table's metadata (its ``seed`` goes into the header comment).
 
     Returns
     -------
     str
-        C99 source (from ``templates/noise.h``); include it in one translation unit and link with
-        ``-lm``.
+        C99 source (from ``templates/noise.h``), also valid C++; include it and link with ``-lm``. The
+        functions are ``static inline``, so unused ones cost nothing and raise no warning.
     """
     table, bounds = table_and_bounds(table, bounds)
     name = _check_name(name)
@@ -197,13 +236,90 @@ def c_header(table, *, bounds=None, name: str = DEFAULT_EXPORT_NAME, metadata: d
         "    " + " ".join(f"{_c_float(v)}," for v in values[start : start + 8])
         for start in range(0, values.size, 8)
     ]
-    fields = {**_common_fields(table, bounds, name, metadata), "values": "\n".join(rows)}
+    fields = {
+        **_common_fields(table, bounds, name, metadata),
+        **_fbm_fields(table.ndim, None),
+        "values": "\n".join(rows),
+    }
     return _render("noise.h", table.ndim, fields)
 
 
+@dataclasses.dataclass(frozen=True)
+class _Shader:
+    """What a shader language calls the exported code's types."""
+
+    template: str
+    points: tuple[str, str, str]  # the point (and gradient) type of a 1D, 2D, 3D table
+    textures: tuple[str, str]  # the texture of a 1D or 2D table, and of a 3D one
+
+
+_SHADERS = {
+    "glsl": _Shader("noise.glsl", ("float", "vec2", "vec3"), ("sampler2D", "sampler3D")),
+    "hlsl": _Shader("noise.hlsl", ("float", "float2", "float3"), ("Texture2D<float>", "Texture3D<float>")),
+    "wgsl": _Shader("noise.wgsl", ("f32", "vec2<f32>", "vec3<f32>"), ("texture_2d<f32>", "texture_3d<f32>")),
+}
+
+#: Largest texture side each shader format accepts, for tables stored as 2D textures (1D and 2D tables)
+#: and as 3D textures, with where the limit comes from: the size every device of the target supports.
+TEXTURE_LIMITS = {
+    "glsl-vulkan": (4096, 256, "Vulkan's guaranteed maxImageDimension2D / maxImageDimension3D"),
+    "hlsl": (16384, 2048, "Direct3D 11's texture limits (D3D11_REQ_TEXTURE2D_U_OR_V_DIMENSION / TEXTURE3D)"),
+    "wgsl": (8192, 2048, "WebGPU's default maxTextureDimension2D / maxTextureDimension3D"),
+}
+
+#: WebGPU's default maxBindGroups (Vulkan guarantees as many descriptor sets) and maxBindingsPerBindGroup.
+MAX_BIND_GROUPS = 4
+MAX_BINDINGS = 1000
+
+
+def check_texture_size(shape, format: str) -> None:
+    """Refuse a table whose texture is larger than the texture limits of `format` (:data:`TEXTURE_LIMITS`)."""
+    if format not in TEXTURE_LIMITS:
+        return
+    flat_limit, volume_limit, source = TEXTURE_LIMITS[format]
+    limit = volume_limit if len(shape) == 3 else flat_limit
+    if max(shape) > limit:
+        kind = "3D" if len(shape) == 3 else "2D"
+        raise InputError(
+            f"a table of shape {tuple(shape)} needs a {kind} texture side of {max(shape)}; format {format!r} "
+            f"allows at most {limit} ({source})"
+        )
+
+
+def check_binding(group, binding) -> tuple[int, int]:
+    """`group` (WGSL ``@group``, Vulkan ``set``) and `binding` as whole numbers within WebGPU's limits."""
+    group = check_count(group, name="group", minimum=0, maximum=MAX_BIND_GROUPS - 1)
+    binding = check_count(binding, name="binding", minimum=0, maximum=MAX_BINDINGS - 1)
+    return group, binding
+
+
+def _shader_source(table, language: str, *, bounds, name, metadata, texture_file, format: str, **extra) -> str:
+    """The `language` template for `table`: the fields every shader shares, plus `extra`."""
+    table, bounds = table_and_bounds(table, bounds)
+    name = _check_name(name)
+    _check_float32(table, format, bounds)
+    check_texture_size(table.shape, format)
+    dim, shape, shader = table.ndim, table.shape, _SHADERS[language]
+    point = shader.points[dim - 1]
+    fields = {
+        **_common_fields(table, bounds, name, metadata),
+        **_fbm_fields(dim, point),
+        "point": point,
+        "sampler": shader.textures[dim == 3],
+        "texture": shader.textures[dim == 3],
+        "texture_file": f" ({_comment_text(texture_file)})" if texture_file else "",
+        "texture_size": (
+            f"width {shape[-1]}, height {shape[0] if dim == 2 else 1}" if dim < 3
+            else f"width {shape[2]}, height {shape[1]}, depth {shape[0]}"
+        ),
+        **extra,
+    }
+    return _render(shader.template, dim, fields)
+
+
 def glsl_source(table, *, bounds=None, name: str = DEFAULT_EXPORT_NAME, metadata: dict | None = None,
-                texture_file: str | None = None) -> str:
-    """Self-contained GLSL ES 3.00 / GLSL 3.30 snippet evaluating the noise of `table` on the GPU.
+                texture_file: str | None = None, vulkan: bool = False, group: int = 0, binding: int = 0) -> str:
+    """Self-contained GLSL snippet evaluating the noise of `table` on the GPU (GLSL ES 3.00 / 3.30, or Vulkan).
 
     Parameters
     ----------
@@ -212,24 +328,31 @@ def glsl_source(table, *, bounds=None, name: str = DEFAULT_EXPORT_NAME, metadata
     bounds : (float, float), optional
         Value bounds, written as ``NAME_LO``/``NAME_HI`` (default: declared, else (-1, 1)).
     name : str
-        Function ``float NAME(vec2 p)`` (``float``/``vec3`` for 1D/3D tables), ``NAME_fbm`` and the
-        sampler uniform ``NAME_table``.
+        Functions ``float NAME(vec2 p)`` (``float``/``vec3`` for 1D/3D tables), ``vec2 NAME_gradient(vec2 p)``,
+        ``float NAME_fbm(vec2 p[, int octaves, float lacunarity, float gain])`` and the sampler uniform
+        ``NAME_table``.
     metadata : dict, optional
         The table's metadata (its ``seed`` goes into the header comment).
     texture_file : str, optional
         Name of the texture data file, mentioned in the header comment.
+    vulkan : bool
+        Declare the sampler ``layout(set = group, binding = binding)``, as Vulkan GLSL (``glslangValidator
+        -V``) requires, instead of a plain uniform; put ``#version 450`` before it.
+    group, binding : int
+        The Vulkan descriptor set and binding of the sampler (0 to 3, 0 to 999).
 
     Returns
     -------
     str
         GLSL (from ``templates/noise.glsl``) without a ``#version`` line: put ``#version 300 es`` or
-        ``#version 330`` before it.
+        ``#version 330`` (Vulkan: ``#version 450``) before it.
 
     Notes
     -----
     The sampler is a ``sampler2D`` (1D, 2D tables) or ``sampler3D`` (3D tables) holding an R32F texture
-    whose width runs along the last table axis. The fBm helper is :func:`stabnoise.fbm` of the table
-    noise with its default options (band offsets, no rotation, no normalization):
+    whose width runs along the last table axis, read with ``texelFetch``. ``NAME_gradient`` is the analytic
+    gradient, as :meth:`stabnoise.TableNoise.gradient`. The fBm is :func:`stabnoise.fbm` of the table noise
+    with its default options (band offsets, no rotation, no normalization):
 
     .. math:: f(p) = \\sum_{b=0}^{B-1} g^b\\, n(\\lambda^b p + o_b),
 
@@ -239,31 +362,90 @@ def glsl_source(table, *, bounds=None, name: str = DEFAULT_EXPORT_NAME, metadata
     :data:`~stabnoise.fractal.DEFAULT_OCTAVES`, ``DEFAULT_LACUNARITY``, ``DEFAULT_GAIN``); its range is
     ``[lo, hi]`` times ``sum g^b`` for a positive gain.
     """
-    table, bounds = table_and_bounds(table, bounds)
-    name = _check_name(name)
-    _check_float32(table, "glsl", bounds)
-    dim, shape = table.ndim, table.shape
-    point = {1: "float", 2: "vec2", 3: "vec3"}[dim]
-    offsets = [
-        _float_literal(row[0]) if dim == 1 else f"{point}({', '.join(_float_literal(v) for v in row)})"
-        for row in octave_offsets(MAX_OCTAVES, dim)
-    ]
-    fields = {
-        **_common_fields(table, bounds, name, metadata),
-        "point": point,
-        "sampler": "sampler3D" if dim == 3 else "sampler2D",
-        "texture_file": f" ({_comment_text(texture_file)})" if texture_file else "",
-        "texture_size": (
-            f"width {shape[-1]}, height {shape[0] if dim == 2 else 1}" if dim < 3
-            else f"width {shape[2]}, height {shape[1]}, depth {shape[0]}"
-        ),
-        "octaves": DEFAULT_OCTAVES,
-        "lacunarity": _float_literal(DEFAULT_LACUNARITY),
-        "gain": _float_literal(DEFAULT_GAIN),
-        "max_octaves": MAX_OCTAVES,
-        "band_offsets": ",\n".join(f"    {item}" for item in offsets),
-    }
-    return _render("noise.glsl", dim, fields)
+    sampler = "sampler3D" if np.ndim(table) == 3 else "sampler2D"
+    if vulkan:
+        group, binding = check_binding(group, binding)
+        layout = f"layout(set = {group}, binding = {binding}) uniform"
+        upper = name.upper() if isinstance(name, str) else ""
+        # A sampled image read with texelFetch needs no sampler (and binds where WebGPU-based runtimes,
+        # which have no combined image samplers, can bind it); NAME_COMBINED_SAMPLER picks the sampler.
+        declaration = (
+            "#extension GL_EXT_samplerless_texture_functions : require\n"
+            f"#ifdef {upper}_COMBINED_SAMPLER\n{layout} highp {sampler} {name}_table;\n"
+            f"#else\n{layout} highp {sampler.replace('sampler', 'texture')} {name}_table;\n#endif"
+        )
+        note = (
+            "Vulkan GLSL: put `#version 450` before this snippet (glslangValidator -V compiles it). The table is\n"
+            f"// a sampled image (descriptor type SAMPLED_IMAGE); #define {upper}_COMBINED_SAMPLER before it for a\n"
+            "// combined image sampler (COMBINED_IMAGE_SAMPLER) instead."
+        )
+        texture = f"{sampler.replace('sampler', 'texture')} (or {sampler})"
+    else:
+        texture = sampler
+        declaration = f"uniform highp {sampler} {name}_table;"
+        note = "GLSL ES 3.00 and GLSL 3.30: put `#version 300 es` or `#version 330` before this snippet."
+    return _shader_source(
+        table, "glsl", bounds=bounds, name=name, metadata=metadata, texture_file=texture_file,
+        format="glsl-vulkan" if vulkan else "glsl", table_declaration=declaration, version_note=note, texture=texture,
+    )
+
+
+def hlsl_source(table, *, bounds=None, name: str = DEFAULT_EXPORT_NAME, metadata: dict | None = None,
+                texture_file: str | None = None) -> str:
+    """HLSL include (Shader Model 5.0 and later: Unity, Unreal) evaluating the noise of `table`.
+
+    Parameters
+    ----------
+    table, bounds, name, metadata, texture_file
+        As :func:`glsl_source`.
+
+    Returns
+    -------
+    str
+        HLSL (from ``templates/noise.hlsl``) with no entry point: ``float NAME(Texture2D<float> table,
+        float2 p)`` (``float``/``float3`` and ``Texture3D<float>`` for 1D/3D tables),
+        ``float2 NAME_gradient(table, p)`` and ``float NAME_fbm(table, p, octaves = NAME_FBM_OCTAVES,
+        lacunarity = NAME_FBM_LACUNARITY, gain = NAME_FBM_GAIN)``. With ``#define NAME_TABLE your_texture``
+        before the ``#include``, the same functions without the texture argument read that global.
+
+    Notes
+    -----
+    The texture holds the table as ``R32_FLOAT``, its width along the last table axis, and is read with
+    ``Load``, so no sampler state applies. Values, gradient and fBm as :func:`glsl_source` states them.
+    """
+    return _shader_source(table, "hlsl", bounds=bounds, name=name, metadata=metadata, texture_file=texture_file,
+                          format="hlsl")
+
+
+def wgsl_source(table, *, bounds=None, name: str = DEFAULT_EXPORT_NAME, metadata: dict | None = None,
+                texture_file: str | None = None, group: int = 0, binding: int = 0) -> str:
+    """WGSL module (WebGPU, wgpu, Bevy) evaluating the noise of `table`.
+
+    Parameters
+    ----------
+    table, bounds, name, metadata, texture_file
+        As :func:`glsl_source`.
+    group, binding : int
+        Where the table texture is bound: ``@group(group) @binding(binding)`` (0 to 3, 0 to 999: WebGPU's
+        default ``maxBindGroups`` and ``maxBindingsPerBindGroup``).
+
+    Returns
+    -------
+    str
+        WGSL (from ``templates/noise.wgsl``) with no entry point: ``fn NAME(p: vec2<f32>) -> f32``
+        (``f32``/``vec3<f32>`` for 1D/3D tables), ``fn NAME_gradient(p) -> vec2<f32>`` and
+        ``fn NAME_fbm(p, octaves: i32, lacunarity: f32, gain: f32) -> f32`` (WGSL has no default
+        arguments: the constants ``NAME_FBM_OCTAVES``, ``NAME_FBM_LACUNARITY``, ``NAME_FBM_GAIN`` hold
+        the library's), and the texture ``var NAME_table: texture_2d<f32>`` (``texture_3d`` in 3D).
+
+    Notes
+    -----
+    The texture is ``r32float`` (sample type ``unfilterable-float``), its width along the last table axis,
+    read with ``textureLoad``. Values, gradient and fBm as :func:`glsl_source` states them.
+    """
+    group, binding = check_binding(group, binding)
+    return _shader_source(table, "wgsl", bounds=bounds, name=name, metadata=metadata, texture_file=texture_file,
+                          format="wgsl", group=group, binding=binding)
 
 
 def _check_float32(table, format: str, bounds=None) -> None:

@@ -1,4 +1,4 @@
-"""Exports of a table for shaders and engines: ``.npy``, raw float32, 16-bit PNG, float EXR, C, GLSL, a web page.
+"""Exports of a table for shaders and engines: .npy, raw float32, 16-bit PNG, float EXR, C, GLSL, HLSL, WGSL, web.
 
 Every export writes its data file(s) and a JSON sidecar beside them, named after the output with
 ``.json`` appended (``noise.h`` → ``noise.h.json``, so that several formats of one table sit side by
@@ -21,23 +21,38 @@ Formats
     The same image (or atlas) as one float32 channel ``Y``, lossless; needs the optional ``OpenEXR``
     package (``pip install 'stabnoise[exr]'``).
 ``c``
-    A C header: the table as a ``static const float`` array, its sizes and bounds as macros, and a
-    reference function evaluating the quadratic B-spline noise exactly as the library does.
+    A C header (also valid C++): the table as a ``static const float`` array, its sizes and bounds as
+    macros, and reference functions evaluating the quadratic B-spline noise, its analytic gradient and
+    its fBm exactly as the library does.
 ``glsl``
     A self-contained GLSL ES 3.00 / GLSL 3.30 snippet with ``float stabnoise(vec2 p)`` (or ``float``/
-    ``vec3`` for 1D/3D tables) and an fBm helper, reading the table with ``texelFetch``; the texture data
-    is written beside it as ``<output>.raw`` (float32, see ``raw``).
+    ``vec3`` for 1D/3D tables), ``stabnoise_gradient`` and ``stabnoise_fbm``, reading the table with
+    ``texelFetch``; the texture data is written beside it as ``<output>.raw`` (float32, see ``raw``).
+``glsl-vulkan``
+    The same snippet for Vulkan (``#version 450``): the table declared with
+    ``layout(set = GROUP, binding = BINDING)`` as a sampled image (or, with ``NAME_COMBINED_SAMPLER``
+    defined, a combined image sampler); ``.raw`` texture beside it.
+``hlsl``
+    An HLSL include for Unity and Unreal (Shader Model 5.0 and later, no entry point):
+    ``stabnoise(table, p)``, ``stabnoise_gradient(table, p)``, ``stabnoise_fbm(table, p, ...)`` taking the
+    ``Texture2D<float>``/``Texture3D<float>``, or without it reading the global named by ``STABNOISE_TABLE``;
+    read with ``Load``; ``.raw`` texture beside it.
+``wgsl``
+    A WGSL module for WebGPU, wgpu and Bevy (no entry point) with the table texture at
+    ``@group(GROUP) @binding(BINDING)`` and the same three functions, read with ``textureLoad``;
+    ``.raw`` texture beside it.
 ``web``
     A folder (the output) with a WebGL2 page, ``index.html`` and ``stabnoise.js``, that renders the
     ``glsl`` export written beside them (``stabnoise.glsl`` and its texture): serve the folder over HTTP
     and open the page. 2D tables and slices of 3D tables.
 
-The C and GLSL code comes from the template files ``templates/noise.h`` and ``templates/noise.glsl``
-(:mod:`stabnoise.io.code`).
+The code comes from one template file per language, ``templates/noise.h``, ``noise.glsl``, ``noise.hlsl``
+and ``noise.wgsl`` (:mod:`stabnoise.io.code`). The shader formats refuse a table larger than their
+target's texture limits (:data:`~stabnoise.io.code.TEXTURE_LIMITS`).
 
 Notes
 -----
-Both code exports evaluate the noise the library defines: value ``table[i]`` sits at lattice
+Every code export evaluates the noise the library defines: value ``table[i]`` sits at lattice
 coordinate ``i``, the table wraps periodically, and along each axis
 
 .. math::
@@ -82,7 +97,11 @@ from .code import (
     _check_float32,
     _check_name,
     c_header,
+    check_binding,
+    check_texture_size,
     glsl_source,
+    hlsl_source,
+    wgsl_source,
 )
 from .files import atomic_write_group
 from .images import PNG_MAX, save_png16, to_uint16
@@ -97,12 +116,14 @@ __all__ = [
     "export_metadata",
     "export_table",
     "glsl_source",
+    "hlsl_source",
     "table_from_atlas",
     "table_to_atlas",
+    "wgsl_source",
 ]
 
 #: Formats :func:`export_table` writes.
-EXPORT_FORMATS = ("npy", "raw", "png", "exr", "c", "glsl", "web")
+EXPORT_FORMATS = ("npy", "raw", "png", "exr", "c", "glsl", "glsl-vulkan", "hlsl", "wgsl", "web")
 #: File suffixes each file format accepts for its output (the first is the usual one); ``web`` writes a
 #: folder, whatever its name.
 FORMAT_SUFFIXES = {
@@ -112,14 +133,21 @@ FORMAT_SUFFIXES = {
     "exr": (".exr",),
     "c": (".h",),
     "glsl": (".glsl",),
+    "glsl-vulkan": (".glsl",),
+    "hlsl": (".hlsl", ".hlsli", ".ush"),
+    "wgsl": (".wgsl",),
 }
+#: Formats that read the table from a texture written beside the code (``<output>.raw``).
+_SHADER_FORMATS = ("glsl", "glsl-vulkan", "hlsl", "wgsl")
+#: Formats whose texture is bound at a group (Vulkan: set) and binding the caller chooses.
+_BOUND_FORMATS = ("glsl-vulkan", "wgsl")
 
 _AXIS_ORDER = (
     "C order: the last axis varies fastest; point component k indexes table axis k; "
     "table value i sits at lattice coordinate i and the table wraps periodically"
 )
 #: Formats that store the values as float32 (the others keep them as they are or map them to levels).
-_FLOAT32_FORMATS = ("raw", "exr", "c", "glsl", "web")
+_FLOAT32_FORMATS = ("raw", "exr", "c", *_SHADER_FORMATS, "web")
 #: The web page's files (copied from templates/web) and the name of the GLSL export it renders.
 _WEB_PAGE = ("index.html", "stabnoise.js")
 _WEB_SHADER = "stabnoise.glsl"
@@ -199,7 +227,7 @@ def table_from_atlas(image, shape) -> np.ndarray:
 
 
 def export_metadata(table, *, bounds, format: str, files: dict, metadata: dict | None = None,
-                    name: str | None = None) -> dict:
+                    name: str | None = None, binding: tuple[int, int] | None = None) -> dict:
     """The JSON sidecar of an export.
 
     Parameters
@@ -216,14 +244,17 @@ def export_metadata(table, *, bounds, format: str, files: dict, metadata: dict |
     metadata : dict, optional
         Metadata the table file declared; its ``seed`` is copied and the whole dict kept as ``source``.
     name : str, optional
-        The prefix of the names in the code (``c``, ``glsl``, ``web``).
+        The prefix of the names in the code (``c``, the shader formats, ``web``).
+    binding : (int, int), optional
+        Group (Vulkan: set) and binding of the texture (``wgsl``, ``glsl-vulkan``).
 
     Returns
     -------
     dict
         ``format, files, shape, dtype, byte_order, axis_order, bounds, seed, measures, evaluation,
         stabnoise_version, source``; for ``png``/``exr`` also ``atlas`` and ``encoding``, for the code
-        formats ``name``, for ``glsl``/``web`` ``texture``.
+        formats ``name``, for the shader formats and ``web`` ``texture`` (with its group or set and binding
+        for ``wgsl`` and ``glsl-vulkan``).
     """
     metadata = dict(metadata or {})
     lo, hi = bounds
@@ -252,23 +283,37 @@ def export_metadata(table, *, bounds, format: str, files: dict, metadata: dict |
         sidecar["encoding"] = "one float32 channel 'Y' holding the table values"
     if name is not None:
         sidecar["name"] = name
-    if format in ("glsl", "web"):
-        sidecar["texture"] = _texture_description(table.shape)
+    if format in (*_SHADER_FORMATS, "web"):
+        sidecar["texture"] = _texture_description(table.shape, format, binding)
     return sidecar
 
 
-def _texture_description(shape) -> dict:
-    """How the GLSL snippet expects the ``.raw`` texture data to be uploaded."""
+#: Per shader format: the texture type of 2D and 3D textures, the texel format, how it is read.
+_TEXTURES = {
+    "glsl": ("TEXTURE_2D (sampler2D)", "TEXTURE_3D (sampler3D)", "R32F (format RED, type FLOAT)", "texelFetch"),
+    "glsl-vulkan": ("VK_IMAGE_TYPE_2D (texture2D)", "VK_IMAGE_TYPE_3D (texture3D)", "VK_FORMAT_R32_SFLOAT",
+                    "texelFetch"),
+    "hlsl": ("Texture2D<float>", "Texture3D<float>", "R32_FLOAT (DXGI_FORMAT_R32_FLOAT)", "Load"),
+    "wgsl": ("texture_2d<f32>", "texture_3d<f32>", "r32float (sample type unfilterable-float)", "textureLoad"),
+}
+
+
+def _texture_description(shape, format: str, binding=None) -> dict:
+    """How the shader export expects the ``.raw`` texture data to be uploaded (and, if bound, where)."""
+    flat, volume, texel, read = _TEXTURES["glsl" if format == "web" else format]
     if len(shape) == 3:
-        target, size = "TEXTURE_3D (sampler3D)", {"width": shape[2], "height": shape[1], "depth": shape[0]}
+        target, size = volume, {"width": shape[2], "height": shape[1], "depth": shape[0]}
     else:
-        target, size = "TEXTURE_2D (sampler2D)", {"width": shape[-1], "height": shape[0] if len(shape) == 2 else 1}
-    return {
+        target, size = flat, {"width": shape[-1], "height": shape[0] if len(shape) == 2 else 1}
+    description = {
         "target": target,
-        "internal_format": "R32F (format RED, type FLOAT)",
+        "internal_format": texel,
         **size,
-        "note": "the last table axis runs along the texture width; read with texelFetch, no filtering",
+        "note": f"the last table axis runs along the texture width; read with {read}, no filtering or mipmaps",
     }
+    if binding is not None:
+        description["group" if format == "wgsl" else "set"], description["binding"] = binding
+    return description
 
 
 def _json_text(document, *, name: str = "metadata") -> str:
@@ -346,7 +391,7 @@ def _outputs(output: Path, format: str) -> dict:
         shader = output / _WEB_SHADER
         page = {"page": output / _WEB_PAGE[0], "script": output / _WEB_PAGE[1], "shader": shader}
         return {**page, "sidecar": _beside(shader, ".json"), "texture": _beside(shader, ".raw")}
-    if format == "glsl":
+    if format in _SHADER_FORMATS:
         return {"shader": output, "sidecar": _beside(output, ".json"), "texture": _beside(output, ".raw")}
     return {"data": output, "sidecar": _beside(output, ".json")}
 
@@ -417,7 +462,8 @@ def _write_page_file(path: Path, file_name: str) -> None:
 
 
 def export_table(table, output, *, format: str | None = None, bounds=None, metadata: dict | None = None,
-                 dim: int | None = None, name: str = DEFAULT_EXPORT_NAME, overwrite: bool = False) -> list[Path]:
+                 dim: int | None = None, name: str = DEFAULT_EXPORT_NAME, group: int | None = None,
+                 binding: int | None = None, overwrite: bool = False) -> list[Path]:
     """Write `table` for use outside Python, with a JSON sidecar, all files together or none.
 
     Parameters
@@ -428,10 +474,11 @@ def export_table(table, output, *, format: str | None = None, bounds=None, metad
         its bounds and metadata along.
     output : str or Path
         The main output file; its suffix must suit the format (see :data:`FORMAT_SUFFIXES`, any case).
-        The sidecar is `output` with ``.json`` appended; ``glsl`` also writes its texture as `output`
-        with ``.raw`` appended. For ``web``, the folder to write (created if missing).
-    format : {'npy', 'raw', 'png', 'exr', 'c', 'glsl', 'web'}, optional
-        Default: inferred from the output suffix.
+        The sidecar is `output` with ``.json`` appended; the shader formats (``glsl``, ``glsl-vulkan``,
+        ``hlsl``, ``wgsl``) also write their texture as `output` with ``.raw`` appended. For ``web``, the
+        folder to write (created if missing).
+    format : {'npy', 'raw', 'png', 'exr', 'c', 'glsl', 'glsl-vulkan', 'hlsl', 'wgsl', 'web'}, optional
+        Default: inferred from the output suffix (``.glsl`` is ``glsl``).
     bounds : (float, float), optional
         Value bounds; default: those the table declares, else (-1, 1), as
         :class:`~stabnoise.TableNoise` takes them (so that exports and ``stabnoise render`` agree).
@@ -441,8 +488,12 @@ def export_table(table, output, *, format: str | None = None, bounds=None, metad
         Number of table axes the caller expects (for example 2 for a shader using ``vec2``); a table
         with another number is refused instead of exported.
     name : str
-        Prefix of the names in the ``c``, ``glsl`` and ``web`` exports; a C or GLSL keyword or built-in
-        (``int``, ``sin``, ``vec2``, ``main``, ...) is refused.
+        Prefix of the names in the code exports; a keyword, reserved word or built-in of C, GLSL, HLSL
+        or WGSL (``int``, ``sin``, ``vec2``, ``float2``, ``fn``, ``main``, ...) is refused, so that one name
+        serves every language.
+    group, binding : int, optional
+        Where ``wgsl`` binds the table texture (``@group``, ``@binding``) and ``glsl-vulkan`` its
+        descriptor (``set``, ``binding``): 0 to 3 and 0 to 999 (default 0, 0); other formats refuse them.
     overwrite : bool
         Replace existing files; otherwise an existing output or sidecar is an error.
 
@@ -455,7 +506,8 @@ def export_table(table, output, *, format: str | None = None, bounds=None, metad
     ------
     InputError
         Unknown format, unsuitable suffix, wrong number of axes, values outside the bounds or beyond
-        float32 for a float32 format, a name the code cannot take, metadata that is not JSON data, an
+        float32 for a float32 format, a table larger than the format's texture limits, a name the code
+        cannot take, a group or binding out of range or for a format without one, metadata that is not JSON data, an
         existing file without `overwrite`, a missing or unwritable folder. Nothing is written then.
     """
     source = table
@@ -470,25 +522,35 @@ def export_table(table, output, *, format: str | None = None, bounds=None, metad
     output = _output_path(output)
     format = _format_for(output, format)
     if dim is not None and dim != table.ndim:
-        kind = f"{format} {dim}D" if format in ("c", "glsl", "web") else f"{dim}D"
+        kind = f"{format} {dim}D" if format in ("c", *_SHADER_FORMATS, "web") else f"{dim}D"
         raise InputError(
             f"dim={describe(dim)}: cannot export a {table.ndim}D table (shape {table.shape}) as {kind}; "
             f"export a {dim}D table or ask for dim={table.ndim}"
         )
     if format == "web" and table.ndim == 1:
         raise InputError(f"format 'web' shows 2D tables and slices of 3D ones; got a 1D table (shape {table.shape})")
-    code = format in ("c", "glsl", "web")
+    code = format in ("c", *_SHADER_FORMATS, "web")
     if code:
         name = _check_name(name)
+    if format in _BOUND_FORMATS:
+        group, binding = check_binding(0 if group is None else group, 0 if binding is None else binding)
+    elif group is not None or binding is not None:
+        given = "group" if group is not None else "binding"
+        raise InputError(
+            f"{given} is for formats {' and '.join(map(repr, _BOUND_FORMATS))}, whose code declares where the texture "
+            f"is bound; got {given}={describe(group if given == 'group' else binding)} with format {format!r}"
+        )
     check_within_bounds(table, bounds, hint="pass bounds (--bounds LO,HI) that contain them")
     if format in _FLOAT32_FORMATS:
-        _check_float32(table, format, bounds if format in ("glsl", "web") else None)
+        _check_float32(table, format, bounds if format in (*_SHADER_FORMATS, "web") else None)
+    check_texture_size(table.shape, format)
     if format == "exr":
         _openexr()
     paths = _outputs(output, format)
     files = {role: path.name for role, path in paths.items() if role != "sidecar"}
     sidecar = export_metadata(own if format == "npy" else table, bounds=bounds, format=format, files=files,
-                              metadata=metadata, name=name if code else None)
+                              metadata=metadata, name=name if code else None,
+                              binding=(group, binding) if format in _BOUND_FORMATS else None)
     writers = {"sidecar": lambda p: _write_text(p, _json_text(sidecar)), "texture": lambda p: _write_raw(p, table)}
     if format == "npy":
         writers["data"] = lambda p: _write_npy(p, own)
@@ -502,10 +564,19 @@ def export_table(table, output, *, format: str | None = None, bounds=None, metad
         header = c_header(table, bounds=bounds, name=name, metadata=metadata)
         writers["data"] = lambda p: _write_text(p, header)
     else:
-        shader = glsl_source(table, bounds=bounds, name=name, metadata=metadata, texture_file=paths["texture"].name)
+        options = {"bounds": bounds, "name": name, "metadata": metadata, "texture_file": paths["texture"].name}
+        if format == "hlsl":
+            shader = hlsl_source(table, **options)
+        elif format == "wgsl":
+            shader = wgsl_source(table, group=group, binding=binding, **options)
+        elif format == "glsl-vulkan":
+            shader = glsl_source(table, vulkan=True, group=group, binding=binding, **options)
+        else:
+            shader = glsl_source(table, **options)
         writers["shader"] = lambda p: _write_text(p, shader)
-        writers["page"] = lambda p: _write_page_file(p, _WEB_PAGE[0])
-        writers["script"] = lambda p: _write_page_file(p, _WEB_PAGE[1])
+        if format == "web":
+            writers["page"] = lambda p: _write_page_file(p, _WEB_PAGE[0])
+            writers["script"] = lambda p: _write_page_file(p, _WEB_PAGE[1])
     folder = _web_folder(output) if format == "web" else contextlib.nullcontext()
     with folder, atomic_write_group(list(paths.values()), overwrite=overwrite) as temporaries:
         for role, temporary in zip(paths, temporaries):

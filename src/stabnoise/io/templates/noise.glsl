@@ -4,8 +4,8 @@
 // Per axis: m = ceil(p - 1/2), t = m - (p - 1/2); weights t^2/2, 1 - t^2/2 - (1-t)^2/2, (1-t)^2/2
 // on cells m-1, m, m+1 (mod size); 2D/3D is the tensor product (Yoon & Lee 2007, Cook & DeRose 2005).
 //
-// GLSL ES 3.00 and GLSL 3.30: put `#version 300 es` or `#version 330` before this snippet.
-// Bind the table${texture_file}, little-endian float32 in C order, as an R32F ${sampler} of
+// ${version_note}
+// Bind the table${texture_file}, little-endian float32 in C order, as an R32F ${texture} of
 // ${texture_size} (the last table axis runs along the width); it is read with texelFetch only,
 // so no filtering or mipmaps are needed.
 
@@ -15,7 +15,7 @@ precision highp int;
 precision highp ${sampler};
 #endif
 
-uniform highp ${sampler} ${name}_table;
+${table_declaration}
 
 #define ${NAME}_LO ${lo}
 #define ${NAME}_HI ${hi}
@@ -24,12 +24,14 @@ uniform highp ${sampler} ${name}_table;
 #define ${NAME}_FBM_GAIN ${gain}
 #define ${NAME}_MAX_OCTAVES ${max_octaves}
 
-// Cells m-1, m, m+1 (wrapped into [0, n)) and their quadratic B-spline weights along one axis.
-void ${name}_axis(float p, int n, out ivec3 cells, out vec3 weights)
+// Cells m-1, m, m+1 (wrapped into [0, n)), their quadratic B-spline weights along one axis and the
+// weights' derivatives d/dp (-t, 2t - 1, 1 - t).
+void ${name}_axis(float p, int n, out ivec3 cells, out vec3 weights, out vec3 slopes)
 {
     float m = ceil(p - 0.5);
     float t = m - (p - 0.5);
     weights = vec3(0.5 * t * t, 1.0 - 0.5 * t * t - 0.5 * (1.0 - t) * (1.0 - t), 0.5 * (1.0 - t) * (1.0 - t));
+    slopes = vec3(-t, 2.0 * t - 1.0, 1.0 - t);
     float size = float(n);
     // floor-based modulo: GLSL leaves % of negative integers undefined
     int c = int(m - size * floor(m / size));
@@ -44,17 +46,17 @@ float ${name}(${point} p)
 #if DIM == 1
     ivec2 size = textureSize(${name}_table, 0);
     ivec3 c0;
-    vec3 w0;
-    ${name}_axis(p, size.x, c0, w0);
+    vec3 w0, d0;
+    ${name}_axis(p, size.x, c0, w0, d0);
     float value = 0.0;
     for (int i = 0; i < 3; ++i)
         value += w0[i] * texelFetch(${name}_table, ivec2(c0[i], 0), 0).r;
 #elif DIM == 2
     ivec2 size = textureSize(${name}_table, 0);
     ivec3 c0, c1;
-    vec3 w0, w1;
-    ${name}_axis(p.x, size.y, c0, w0);
-    ${name}_axis(p.y, size.x, c1, w1);
+    vec3 w0, w1, d0, d1;
+    ${name}_axis(p.x, size.y, c0, w0, d0);
+    ${name}_axis(p.y, size.x, c1, w1, d1);
     float value = 0.0;
     for (int i = 0; i < 3; ++i)
         for (int j = 0; j < 3; ++j)
@@ -62,10 +64,10 @@ float ${name}(${point} p)
 #elif DIM == 3
     ivec3 size = textureSize(${name}_table, 0);
     ivec3 c0, c1, c2;
-    vec3 w0, w1, w2;
-    ${name}_axis(p.x, size.z, c0, w0);
-    ${name}_axis(p.y, size.y, c1, w1);
-    ${name}_axis(p.z, size.x, c2, w2);
+    vec3 w0, w1, w2, d0, d1, d2;
+    ${name}_axis(p.x, size.z, c0, w0, d0);
+    ${name}_axis(p.y, size.y, c1, w1, d1);
+    ${name}_axis(p.z, size.x, c2, w2, d2);
     float value = 0.0;
     for (int i = 0; i < 3; ++i)
         for (int j = 0; j < 3; ++j)
@@ -73,6 +75,44 @@ float ${name}(${point} p)
                 value += w0[i] * w1[j] * w2[k] * texelFetch(${name}_table, ivec3(c2[k], c1[j], c0[i]), 0).r;
 #endif
     return value;
+}
+
+// The analytic gradient of the noise at p (d/dp_k along table axis k), as TableNoise.gradient.
+${point} ${name}_gradient(${point} p)
+{
+#if DIM == 1
+    ivec2 size = textureSize(${name}_table, 0);
+    ivec3 c0;
+    vec3 w0, d0;
+    ${name}_axis(p, size.x, c0, w0, d0);
+    float gradient = 0.0;
+    for (int i = 0; i < 3; ++i)
+        gradient += d0[i] * texelFetch(${name}_table, ivec2(c0[i], 0), 0).r;
+#elif DIM == 2
+    ivec2 size = textureSize(${name}_table, 0);
+    ivec3 c0, c1;
+    vec3 w0, w1, d0, d1;
+    ${name}_axis(p.x, size.y, c0, w0, d0);
+    ${name}_axis(p.y, size.x, c1, w1, d1);
+    vec2 gradient = vec2(0.0);
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j)
+            gradient += vec2(d0[i] * w1[j], w0[i] * d1[j]) * texelFetch(${name}_table, ivec2(c1[j], c0[i]), 0).r;
+#elif DIM == 3
+    ivec3 size = textureSize(${name}_table, 0);
+    ivec3 c0, c1, c2;
+    vec3 w0, w1, w2, d0, d1, d2;
+    ${name}_axis(p.x, size.z, c0, w0, d0);
+    ${name}_axis(p.y, size.y, c1, w1, d1);
+    ${name}_axis(p.z, size.x, c2, w2, d2);
+    vec3 gradient = vec3(0.0);
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j)
+            for (int k = 0; k < 3; ++k)
+                gradient += vec3(d0[i] * w1[j] * w2[k], w0[i] * d1[j] * w2[k], w0[i] * w1[j] * d2[k])
+                    * texelFetch(${name}_table, ivec3(c2[k], c1[j], c0[i]), 0).r;
+#endif
+    return gradient;
 }
 
 // Per-band offsets o_b (lattice units), so that the lattices of the bands do not line up.

@@ -23,6 +23,10 @@
 #endif
 #define ${NAME}_LO ${lo}
 #define ${NAME}_HI ${hi}
+#define ${NAME}_FBM_OCTAVES ${octaves}
+#define ${NAME}_FBM_LACUNARITY ${lacunarity}
+#define ${NAME}_FBM_GAIN ${gain}
+#define ${NAME}_MAX_OCTAVES ${max_octaves}
 
 /* The table in C order (the last axis varies fastest). */
 #if DIM == 1
@@ -35,8 +39,9 @@ static const float ${name}_table[${NAME}_SIZE0 * ${NAME}_SIZE1 * ${NAME}_SIZE2] 
 ${values}
 };
 
-/* Cells m-1, m, m+1 (wrapped into [0, n)) and their quadratic B-spline weights along one axis. */
-static void ${name}_axis(double p, long n, long cells[3], double weights[3])
+/* Cells m-1, m, m+1 (wrapped into [0, n)), their quadratic B-spline weights along one axis and the
+   weights' derivatives d/dp (-t, 2t - 1, 1 - t). */
+static inline void ${name}_axis(double p, long n, long cells[3], double weights[3], double slopes[3])
 {
     double m = ceil(p - 0.5);
     double t = m - (p - 0.5);
@@ -45,44 +50,74 @@ static void ${name}_axis(double p, long n, long cells[3], double weights[3])
     weights[0] = 0.5 * t * t;
     weights[1] = 1.0 - 0.5 * t * t - 0.5 * (1.0 - t) * (1.0 - t);
     weights[2] = 0.5 * (1.0 - t) * (1.0 - t);
+    slopes[0] = -t;
+    slopes[1] = 2.0 * t - 1.0;
+    slopes[2] = 1.0 - t;
     cells[0] = c == 0 ? n - 1 : c - 1;
     cells[1] = c;
     cells[2] = c == n - 1 ? 0 : c + 1;
 }
 
-/* The noise at point (x0, ...): x_k indexes table axis k; the value lies in [${NAME}_LO, ${NAME}_HI]. */
+/* The noise at point (x0, ...): x_k indexes table axis k; the value lies in [${NAME}_LO, ${NAME}_HI].
+   ${name}_gradient gives its analytic gradient (d/dx_k along table axis k), as TableNoise.gradient. */
 #if DIM == 1
-static double ${name}(double x0)
+static inline double ${name}(double x0)
 {
     long c0[3];
-    double w0[3];
-    ${name}_axis(x0, ${NAME}_SIZE0, c0, w0);
+    double w0[3], d0[3];
+    ${name}_axis(x0, ${NAME}_SIZE0, c0, w0, d0);
     double value = 0.0;
     for (int i = 0; i < 3; ++i)
         value += w0[i] * ${name}_table[c0[i]];
     return value;
 }
+
+static inline double ${name}_gradient(double x0)
+{
+    long c0[3];
+    double w0[3], d0[3];
+    ${name}_axis(x0, ${NAME}_SIZE0, c0, w0, d0);
+    double gradient = 0.0;
+    for (int i = 0; i < 3; ++i)
+        gradient += d0[i] * ${name}_table[c0[i]];
+    return gradient;
+}
 #elif DIM == 2
-static double ${name}(double x0, double x1)
+static inline double ${name}(double x0, double x1)
 {
     long c0[3], c1[3];
-    double w0[3], w1[3];
-    ${name}_axis(x0, ${NAME}_SIZE0, c0, w0);
-    ${name}_axis(x1, ${NAME}_SIZE1, c1, w1);
+    double w0[3], w1[3], d0[3], d1[3];
+    ${name}_axis(x0, ${NAME}_SIZE0, c0, w0, d0);
+    ${name}_axis(x1, ${NAME}_SIZE1, c1, w1, d1);
     double value = 0.0;
     for (int i = 0; i < 3; ++i)
         for (int j = 0; j < 3; ++j)
             value += w0[i] * w1[j] * ${name}_table[(c0[i] * ${NAME}_SIZE1 + c1[j])];
     return value;
 }
+
+static inline void ${name}_gradient(double x0, double x1, double gradient[2])
+{
+    long c0[3], c1[3];
+    double w0[3], w1[3], d0[3], d1[3];
+    ${name}_axis(x0, ${NAME}_SIZE0, c0, w0, d0);
+    ${name}_axis(x1, ${NAME}_SIZE1, c1, w1, d1);
+    gradient[0] = gradient[1] = 0.0;
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) {
+            double v = ${name}_table[(c0[i] * ${NAME}_SIZE1 + c1[j])];
+            gradient[0] += d0[i] * w1[j] * v;
+            gradient[1] += w0[i] * d1[j] * v;
+        }
+}
 #elif DIM == 3
-static double ${name}(double x0, double x1, double x2)
+static inline double ${name}(double x0, double x1, double x2)
 {
     long c0[3], c1[3], c2[3];
-    double w0[3], w1[3], w2[3];
-    ${name}_axis(x0, ${NAME}_SIZE0, c0, w0);
-    ${name}_axis(x1, ${NAME}_SIZE1, c1, w1);
-    ${name}_axis(x2, ${NAME}_SIZE2, c2, w2);
+    double w0[3], w1[3], w2[3], d0[3], d1[3], d2[3];
+    ${name}_axis(x0, ${NAME}_SIZE0, c0, w0, d0);
+    ${name}_axis(x1, ${NAME}_SIZE1, c1, w1, d1);
+    ${name}_axis(x2, ${NAME}_SIZE2, c2, w2, d2);
     double value = 0.0;
     for (int i = 0; i < 3; ++i)
         for (int j = 0; j < 3; ++j)
@@ -90,6 +125,56 @@ static double ${name}(double x0, double x1, double x2)
                 value += w0[i] * w1[j] * w2[k] * ${name}_table[((c0[i] * ${NAME}_SIZE1 + c1[j]) * ${NAME}_SIZE2 + c2[k])];
     return value;
 }
+
+static inline void ${name}_gradient(double x0, double x1, double x2, double gradient[3])
+{
+    long c0[3], c1[3], c2[3];
+    double w0[3], w1[3], w2[3], d0[3], d1[3], d2[3];
+    ${name}_axis(x0, ${NAME}_SIZE0, c0, w0, d0);
+    ${name}_axis(x1, ${NAME}_SIZE1, c1, w1, d1);
+    ${name}_axis(x2, ${NAME}_SIZE2, c2, w2, d2);
+    gradient[0] = gradient[1] = gradient[2] = 0.0;
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j)
+            for (int k = 0; k < 3; ++k) {
+                double v = ${name}_table[((c0[i] * ${NAME}_SIZE1 + c1[j]) * ${NAME}_SIZE2 + c2[k])];
+                gradient[0] += d0[i] * w1[j] * w2[k] * v;
+                gradient[1] += w0[i] * d1[j] * w2[k] * v;
+                gradient[2] += w0[i] * w1[j] * d2[k] * v;
+            }
+}
 #endif
+
+/* Per-band offsets o_b (lattice units), so that the lattices of the bands do not line up. */
+static const double ${name}_band_offsets[${NAME}_MAX_OCTAVES][${NAME}_DIM] = {
+${band_offsets}
+};
+
+/* Fractal sum of `octaves` bands (at most MAX_OCTAVES): sum of gain^b * noise(lacunarity^b * x + o_b), as
+   stabnoise.fbm with its default options (pass NAME_FBM_OCTAVES, NAME_FBM_LACUNARITY, NAME_FBM_GAIN for
+   its defaults); for gain > 0 the range is [LO, HI] times sum gain^b. */
+#if DIM == 1
+static inline double ${name}_fbm(double x0, int octaves, double lacunarity, double gain)
+#elif DIM == 2
+static inline double ${name}_fbm(double x0, double x1, int octaves, double lacunarity, double gain)
+#elif DIM == 3
+static inline double ${name}_fbm(double x0, double x1, double x2, int octaves, double lacunarity, double gain)
+#endif
+{
+    double value = 0.0, amplitude = 1.0, frequency = 1.0;
+    for (int b = 0; b < octaves && b < ${NAME}_MAX_OCTAVES; ++b) {
+        const double *o = ${name}_band_offsets[b];
+#if DIM == 1
+        value += amplitude * ${name}(frequency * x0 + o[0]);
+#elif DIM == 2
+        value += amplitude * ${name}(frequency * x0 + o[0], frequency * x1 + o[1]);
+#elif DIM == 3
+        value += amplitude * ${name}(frequency * x0 + o[0], frequency * x1 + o[1], frequency * x2 + o[2]);
+#endif
+        frequency *= lacunarity;
+        amplitude *= gain;
+    }
+    return value;
+}
 
 #endif /* ${NAME}_H */

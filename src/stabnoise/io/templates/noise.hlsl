@@ -1,0 +1,154 @@
+// stabnoise ${version}: quadratic B-spline noise of a ${shape} table.
+// Values lie in [${lo}, ${hi}] (the noise's output range); seed: ${seed}.
+// Point component k indexes table axis k; table value i sits at lattice coordinate i; periodic.
+// Per axis: m = ceil(p - 1/2), t = m - (p - 1/2); weights t^2/2, 1 - t^2/2 - (1-t)^2/2, (1-t)^2/2
+// on cells m-1, m, m+1 (mod size); 2D/3D is the tensor product (Yoon & Lee 2007, Cook & DeRose 2005).
+//
+// HLSL include (Shader Model 5.0 and later; Unity, Unreal), no entry point. Load the table${texture_file},
+// little-endian float32 in C order, as an R32_FLOAT ${texture} of ${texture_size}
+// (the last table axis runs along the width) and pass it to the functions:
+//     ${name}(table, p), ${name}_gradient(table, p), ${name}_fbm(table, p[, octaves, lacunarity, gain]).
+// Or #define ${NAME}_TABLE as the name of your global ${texture} before the #include and
+// call ${name}(p), ${name}_gradient(p), ${name}_fbm(p, ...) without it.
+// The table is read with Load only, so no sampler, filtering or mipmaps are needed.
+
+#ifndef ${NAME}_HLSL
+#define ${NAME}_HLSL
+
+#define ${NAME}_LO ${lo}
+#define ${NAME}_HI ${hi}
+#define ${NAME}_FBM_OCTAVES ${octaves}
+#define ${NAME}_FBM_LACUNARITY ${lacunarity}
+#define ${NAME}_FBM_GAIN ${gain}
+#define ${NAME}_MAX_OCTAVES ${max_octaves}
+
+// Cells m-1, m, m+1 (wrapped into [0, n)), their quadratic B-spline weights along one axis and the
+// weights' derivatives d/dp (-t, 2t - 1, 1 - t).
+void ${name}_axis(float p, int n, out int3 cells, out float3 weights, out float3 slopes)
+{
+    float m = ceil(p - 0.5);
+    float t = m - (p - 0.5);
+    weights = float3(0.5 * t * t, 1.0 - 0.5 * t * t - 0.5 * (1.0 - t) * (1.0 - t), 0.5 * (1.0 - t) * (1.0 - t));
+    slopes = float3(-t, 2.0 * t - 1.0, 1.0 - t);
+    float size = (float)n;
+    // floor-based modulo: % and fmod keep the sign of negative coordinates
+    int c = (int)(m - size * floor(m / size));
+    if (c >= n) c -= n;  // a rounding of the division can land one period off
+    if (c < 0) c += n;
+    cells = int3(c == 0 ? n - 1 : c - 1, c, c == n - 1 ? 0 : c + 1);
+}
+
+// The noise at p: component k indexes table axis k; the value lies in [${NAME}_LO, ${NAME}_HI].
+float ${name}(${texture} table, ${point} p)
+{
+#if DIM == 1
+    uint width, height;
+    table.GetDimensions(width, height);
+    int3 c0;
+    float3 w0, d0;
+    ${name}_axis(p, (int)width, c0, w0, d0);
+    float value = 0.0;
+    [unroll] for (int i = 0; i < 3; ++i)
+        value += w0[i] * table.Load(int3(c0[i], 0, 0));
+#elif DIM == 2
+    uint width, height;
+    table.GetDimensions(width, height);
+    int3 c0, c1;
+    float3 w0, w1, d0, d1;
+    ${name}_axis(p.x, (int)height, c0, w0, d0);
+    ${name}_axis(p.y, (int)width, c1, w1, d1);
+    float value = 0.0;
+    [unroll] for (int i = 0; i < 3; ++i)
+        [unroll] for (int j = 0; j < 3; ++j)
+            value += w0[i] * w1[j] * table.Load(int3(c1[j], c0[i], 0));
+#elif DIM == 3
+    uint width, height, depth;
+    table.GetDimensions(width, height, depth);
+    int3 c0, c1, c2;
+    float3 w0, w1, w2, d0, d1, d2;
+    ${name}_axis(p.x, (int)depth, c0, w0, d0);
+    ${name}_axis(p.y, (int)height, c1, w1, d1);
+    ${name}_axis(p.z, (int)width, c2, w2, d2);
+    float value = 0.0;
+    [unroll] for (int i = 0; i < 3; ++i)
+        [unroll] for (int j = 0; j < 3; ++j)
+            [unroll] for (int k = 0; k < 3; ++k)
+                value += w0[i] * w1[j] * w2[k] * table.Load(int4(c2[k], c1[j], c0[i], 0));
+#endif
+    return value;
+}
+
+// The analytic gradient of the noise at p (d/dp_k along table axis k), as TableNoise.gradient.
+${point} ${name}_gradient(${texture} table, ${point} p)
+{
+#if DIM == 1
+    uint width, height;
+    table.GetDimensions(width, height);
+    int3 c0;
+    float3 w0, d0;
+    ${name}_axis(p, (int)width, c0, w0, d0);
+    float gradient = 0.0;
+    [unroll] for (int i = 0; i < 3; ++i)
+        gradient += d0[i] * table.Load(int3(c0[i], 0, 0));
+#elif DIM == 2
+    uint width, height;
+    table.GetDimensions(width, height);
+    int3 c0, c1;
+    float3 w0, w1, d0, d1;
+    ${name}_axis(p.x, (int)height, c0, w0, d0);
+    ${name}_axis(p.y, (int)width, c1, w1, d1);
+    float2 gradient = float2(0.0, 0.0);
+    [unroll] for (int i = 0; i < 3; ++i)
+        [unroll] for (int j = 0; j < 3; ++j)
+            gradient += float2(d0[i] * w1[j], w0[i] * d1[j]) * table.Load(int3(c1[j], c0[i], 0));
+#elif DIM == 3
+    uint width, height, depth;
+    table.GetDimensions(width, height, depth);
+    int3 c0, c1, c2;
+    float3 w0, w1, w2, d0, d1, d2;
+    ${name}_axis(p.x, (int)depth, c0, w0, d0);
+    ${name}_axis(p.y, (int)height, c1, w1, d1);
+    ${name}_axis(p.z, (int)width, c2, w2, d2);
+    float3 gradient = float3(0.0, 0.0, 0.0);
+    [unroll] for (int i = 0; i < 3; ++i)
+        [unroll] for (int j = 0; j < 3; ++j)
+            [unroll] for (int k = 0; k < 3; ++k)
+                gradient += float3(d0[i] * w1[j] * w2[k], w0[i] * d1[j] * w2[k], w0[i] * w1[j] * d2[k])
+                    * table.Load(int4(c2[k], c1[j], c0[i], 0));
+#endif
+    return gradient;
+}
+
+// Per-band offsets o_b (lattice units), so that the lattices of the bands do not line up.
+static const ${point} ${name}_band_offsets[${max_octaves}] = {
+${band_offsets}
+};
+
+// Fractal sum of `octaves` bands (at most MAX_OCTAVES): sum of gain^b * noise(lacunarity^b * p + o_b),
+// as stabnoise.fbm with its default options; for gain > 0 the range is [LO, HI] times sum gain^b.
+float ${name}_fbm(${texture} table, ${point} p, int octaves = ${NAME}_FBM_OCTAVES,
+                  float lacunarity = ${NAME}_FBM_LACUNARITY, float gain = ${NAME}_FBM_GAIN)
+{
+    float value = 0.0;
+    float amplitude = 1.0;
+    float frequency = 1.0;
+    int bands = min(octaves, ${NAME}_MAX_OCTAVES);
+    for (int b = 0; b < bands; ++b) {
+        value += amplitude * ${name}(table, frequency * p + ${name}_band_offsets[b]);
+        frequency *= lacunarity;
+        amplitude *= gain;
+    }
+    return value;
+}
+
+#ifdef ${NAME}_TABLE
+float ${name}(${point} p) { return ${name}(${NAME}_TABLE, p); }
+${point} ${name}_gradient(${point} p) { return ${name}_gradient(${NAME}_TABLE, p); }
+float ${name}_fbm(${point} p, int octaves = ${NAME}_FBM_OCTAVES, float lacunarity = ${NAME}_FBM_LACUNARITY,
+                  float gain = ${NAME}_FBM_GAIN)
+{
+    return ${name}_fbm(${NAME}_TABLE, p, octaves, lacunarity, gain);
+}
+#endif
+
+#endif // ${NAME}_HLSL

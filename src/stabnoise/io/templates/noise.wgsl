@@ -1,0 +1,140 @@
+// stabnoise ${version}: quadratic B-spline noise of a ${shape} table.
+// Values lie in [${lo}, ${hi}] (the noise's output range); seed: ${seed}.
+// Point component k indexes table axis k; table value i sits at lattice coordinate i; periodic.
+// Per axis: m = ceil(p - 1/2), t = m - (p - 1/2); weights t^2/2, 1 - t^2/2 - (1-t)^2/2, (1-t)^2/2
+// on cells m-1, m, m+1 (mod size); 2D/3D is the tensor product (Yoon & Lee 2007, Cook & DeRose 2005).
+//
+// WGSL module (WebGPU, wgpu, Bevy), no entry point: add it to your shader source and call
+//     ${name}(p), ${name}_gradient(p), ${name}_fbm(p, octaves, lacunarity, gain)
+// (defaults ${NAME}_FBM_OCTAVES, ${NAME}_FBM_LACUNARITY, ${NAME}_FBM_GAIN). Bind the table${texture_file},
+// little-endian float32 in C order, as an r32float ${texture} of ${texture_size}
+// (the last table axis runs along the width) at @group(${group}) @binding(${binding}), sample type
+// unfilterable-float; it is read with textureLoad only, so no sampler, filtering or mipmaps are needed.
+
+@group(${group}) @binding(${binding}) var ${name}_table: ${texture};
+
+const ${NAME}_LO: f32 = ${lo};
+const ${NAME}_HI: f32 = ${hi};
+const ${NAME}_FBM_OCTAVES: i32 = ${octaves};
+const ${NAME}_FBM_LACUNARITY: f32 = ${lacunarity};
+const ${NAME}_FBM_GAIN: f32 = ${gain};
+const ${NAME}_MAX_OCTAVES: i32 = ${max_octaves};
+
+// Cells m-1, m, m+1 (wrapped into [0, n)), their quadratic B-spline weights along one axis and the
+// weights' derivatives d/dp (-t, 2t - 1, 1 - t).
+struct ${name}_taps {
+    cells: vec3<i32>,
+    weights: vec3<f32>,
+    slopes: vec3<f32>,
+}
+
+fn ${name}_axis(p: f32, n: i32) -> ${name}_taps {
+    let m = ceil(p - 0.5);
+    let t = m - (p - 0.5);
+    let weights = vec3<f32>(0.5 * t * t, 1.0 - 0.5 * t * t - 0.5 * (1.0 - t) * (1.0 - t), 0.5 * (1.0 - t) * (1.0 - t));
+    let slopes = vec3<f32>(-t, 2.0 * t - 1.0, 1.0 - t);
+    let size = f32(n);
+    // floor-based modulo: % keeps the sign of negative coordinates
+    var c = i32(m - size * floor(m / size));
+    if (c >= n) { c -= n; }  // a rounding of the division can land one period off
+    if (c < 0) { c += n; }
+    let cells = vec3<i32>(select(c - 1, n - 1, c == 0), c, select(c + 1, 0, c == n - 1));
+    return ${name}_taps(cells, weights, slopes);
+}
+
+// The noise at p: component k indexes table axis k; the value lies in [${NAME}_LO, ${NAME}_HI].
+fn ${name}(p: ${point}) -> f32 {
+#if DIM == 1
+    let size = vec2<i32>(textureDimensions(${name}_table));
+    let a0 = ${name}_axis(p, size.x);
+    var value = 0.0;
+    for (var i = 0; i < 3; i++) {
+        value += a0.weights[i] * textureLoad(${name}_table, vec2<i32>(a0.cells[i], 0), 0).r;
+    }
+#elif DIM == 2
+    let size = vec2<i32>(textureDimensions(${name}_table));
+    let a0 = ${name}_axis(p.x, size.y);
+    let a1 = ${name}_axis(p.y, size.x);
+    var value = 0.0;
+    for (var i = 0; i < 3; i++) {
+        for (var j = 0; j < 3; j++) {
+            value += a0.weights[i] * a1.weights[j]
+                * textureLoad(${name}_table, vec2<i32>(a1.cells[j], a0.cells[i]), 0).r;
+        }
+    }
+#elif DIM == 3
+    let size = vec3<i32>(textureDimensions(${name}_table));
+    let a0 = ${name}_axis(p.x, size.z);
+    let a1 = ${name}_axis(p.y, size.y);
+    let a2 = ${name}_axis(p.z, size.x);
+    var value = 0.0;
+    for (var i = 0; i < 3; i++) {
+        for (var j = 0; j < 3; j++) {
+            for (var k = 0; k < 3; k++) {
+                value += a0.weights[i] * a1.weights[j] * a2.weights[k]
+                    * textureLoad(${name}_table, vec3<i32>(a2.cells[k], a1.cells[j], a0.cells[i]), 0).r;
+            }
+        }
+    }
+#endif
+    return value;
+}
+
+// The analytic gradient of the noise at p (d/dp_k along table axis k), as TableNoise.gradient.
+fn ${name}_gradient(p: ${point}) -> ${point} {
+#if DIM == 1
+    let size = vec2<i32>(textureDimensions(${name}_table));
+    let a0 = ${name}_axis(p, size.x);
+    var gradient = 0.0;
+    for (var i = 0; i < 3; i++) {
+        gradient += a0.slopes[i] * textureLoad(${name}_table, vec2<i32>(a0.cells[i], 0), 0).r;
+    }
+#elif DIM == 2
+    let size = vec2<i32>(textureDimensions(${name}_table));
+    let a0 = ${name}_axis(p.x, size.y);
+    let a1 = ${name}_axis(p.y, size.x);
+    var gradient = vec2<f32>(0.0);
+    for (var i = 0; i < 3; i++) {
+        for (var j = 0; j < 3; j++) {
+            gradient += vec2<f32>(a0.slopes[i] * a1.weights[j], a0.weights[i] * a1.slopes[j])
+                * textureLoad(${name}_table, vec2<i32>(a1.cells[j], a0.cells[i]), 0).r;
+        }
+    }
+#elif DIM == 3
+    let size = vec3<i32>(textureDimensions(${name}_table));
+    let a0 = ${name}_axis(p.x, size.z);
+    let a1 = ${name}_axis(p.y, size.y);
+    let a2 = ${name}_axis(p.z, size.x);
+    var gradient = vec3<f32>(0.0);
+    for (var i = 0; i < 3; i++) {
+        for (var j = 0; j < 3; j++) {
+            for (var k = 0; k < 3; k++) {
+                gradient += vec3<f32>(a0.slopes[i] * a1.weights[j] * a2.weights[k],
+                                      a0.weights[i] * a1.slopes[j] * a2.weights[k],
+                                      a0.weights[i] * a1.weights[j] * a2.slopes[k])
+                    * textureLoad(${name}_table, vec3<i32>(a2.cells[k], a1.cells[j], a0.cells[i]), 0).r;
+            }
+        }
+    }
+#endif
+    return gradient;
+}
+
+// Per-band offsets o_b (lattice units), so that the lattices of the bands do not line up.
+const ${name}_band_offsets = array<${point}, ${max_octaves}>(
+${band_offsets}
+);
+
+// Fractal sum of `octaves` bands (at most MAX_OCTAVES): sum of gain^b * noise(lacunarity^b * p + o_b),
+// as stabnoise.fbm with its default options; for gain > 0 the range is [LO, HI] times sum gain^b.
+fn ${name}_fbm(p: ${point}, octaves: i32, lacunarity: f32, gain: f32) -> f32 {
+    var value = 0.0;
+    var amplitude = 1.0;
+    var frequency = 1.0;
+    for (var b = 0; b < min(octaves, ${NAME}_MAX_OCTAVES); b++) {
+        value += amplitude * ${name}(frequency * p + ${name}_band_offsets[b]);
+        frequency *= lacunarity;
+        amplitude *= gain;
+    }
+    return value;
+}

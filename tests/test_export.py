@@ -37,8 +37,10 @@ from stabnoise.io.export import (
     c_header,
     export_table,
     glsl_source,
+    hlsl_source,
     table_from_atlas,
     table_to_atlas,
+    wgsl_source,
 )
 from stabnoise.io.files import atomic_write_group
 from stabnoise.io.tables import save_table
@@ -269,7 +271,7 @@ def check_glsl(folder, source: str, dim: int, version: str, name: str = "stabnoi
     shader.write_text(
         f"#version {version}\n{source}\nout vec4 color;\n"
         f"void main() {{ color = vec4({name}({point}), {name}_fbm({point}), "
-        f"{name}_fbm({point}, 3, 2.0, 0.5), 1.0); }}\n"
+        f"{name}_fbm({point}, 3, 2.0, 0.5), length({name}_gradient({point}))); }}\n"
     )
     done = subprocess.run([GLSLANG, str(shader)], capture_output=True, text=True, check=False)
     assert done.returncode == 0, done.stdout + done.stderr
@@ -426,7 +428,9 @@ def test_other_names_compile_in_c_and_glsl(tmp_path, rng, name):
 
 def test_exports_contain_only_their_dimension_and_no_template_fields(rng):
     for shape in SHAPES:
-        for text in (c_header(rng.uniform(-1, 1, shape)), glsl_source(rng.uniform(-1, 1, shape))):
+        table = rng.uniform(-1, 1, shape)
+        for text in (c_header(table), glsl_source(table), glsl_source(table, vulkan=True), hlsl_source(table),
+                     wgsl_source(table)):
             assert "DIM ==" not in text and "${" not in text
 
 

@@ -8,10 +8,11 @@ code as it stands, with two additions the exporter resolves: blocks ``#if DIM ==
 back exactly (``-1.0f``, not ``-1f``), metadata text (the seed) as text that cannot end a comment, and
 the name must be one every language can take.
 
-Each defines ``NAME(p)``, its analytic gradient ``NAME_gradient(p)`` and the fBm
-``NAME_fbm(p, octaves, lacunarity, gain)``, evaluating the noise the library defines, as the Notes of
-:mod:`stabnoise.io.export` state it. The shaders read the table from a texture with integer texel loads
-(``texelFetch``, ``Load``, ``textureLoad``), so no filtering or mipmap setting changes the values.
+Each defines ``NAME(p)``, its analytic gradient ``NAME_gradient(p)``, both in one pass
+``NAME_value_gradient(p)`` and the fBm ``NAME_fbm(p, octaves, lacunarity, gain)``, evaluating the noise
+the library defines, as the Notes of :mod:`stabnoise.io.export` state it. The shaders read the table
+from a texture with integer texel loads (``texelFetch``, ``Load``, ``textureLoad``), so no filtering or
+mipmap setting changes the values.
 
 References
 ----------
@@ -217,8 +218,8 @@ def c_header(table, *, bounds=None, name: str = DEFAULT_EXPORT_NAME, metadata: d
         Prefix of every name: array ``NAME_table``, macros ``NAME_DIM``, ``NAME_SIZE0``...,
         ``NAME_FBM_OCTAVES``, ``NAME_FBM_LACUNARITY``, ``NAME_FBM_GAIN``, and the functions
         ``double NAME(double x0[, double x1[, double x2]])``, ``NAME_gradient(x0, ..., double g[d])``
-        (1D: ``double NAME_gradient(double x0)``) and
-        ``double NAME_fbm(x0, ..., int octaves, double lacunarity, double gain)``.
+        (1D: ``double NAME_gradient(double x0)``), ``NAME_value_gradient(x0, ..., double r[1 + d])``
+        (value, then gradient) and ``double NAME_fbm(x0, ..., int octaves, double lacunarity, double gain)``.
     metadata : dict, optional
         The table's metadata (its ``seed`` goes into the header comment).
 
@@ -251,12 +252,15 @@ class _Shader:
     template: str
     points: tuple[str, str, str]  # the point (and gradient) type of a 1D, 2D, 3D table
     textures: tuple[str, str]  # the texture of a 1D or 2D table, and of a 3D one
+    vectors: tuple[str, str, str]  # vectors of 2, 3, 4 floats: (value, gradient) of a 1D, 2D, 3D table
 
 
 _SHADERS = {
-    "glsl": _Shader("noise.glsl", ("float", "vec2", "vec3"), ("sampler2D", "sampler3D")),
-    "hlsl": _Shader("noise.hlsl", ("float", "float2", "float3"), ("Texture2D<float>", "Texture3D<float>")),
-    "wgsl": _Shader("noise.wgsl", ("f32", "vec2<f32>", "vec3<f32>"), ("texture_2d<f32>", "texture_3d<f32>")),
+    "glsl": _Shader("noise.glsl", ("float", "vec2", "vec3"), ("sampler2D", "sampler3D"), ("vec2", "vec3", "vec4")),
+    "hlsl": _Shader("noise.hlsl", ("float", "float2", "float3"), ("Texture2D<float>", "Texture3D<float>"),
+                    ("float2", "float3", "float4")),
+    "wgsl": _Shader("noise.wgsl", ("f32", "vec2<f32>", "vec3<f32>"), ("texture_2d<f32>", "texture_3d<f32>"),
+                    ("vec2<f32>", "vec3<f32>", "vec4<f32>")),
 }
 
 #: Largest texture side each shader format accepts, for tables stored as 2D textures (1D and 2D tables)
@@ -305,6 +309,8 @@ def _shader_source(table, language: str, *, bounds, name, metadata, texture_file
         **_common_fields(table, bounds, name, metadata),
         **_fbm_fields(dim, point),
         "point": point,
+        "value_gradient": shader.vectors[dim - 1],
+        "gradient_part": "yzw"[:dim],
         "sampler": shader.textures[dim == 3],
         "texture": shader.textures[dim == 3],
         "texture_file": f" ({_comment_text(texture_file)})" if texture_file else "",
@@ -329,8 +335,8 @@ def glsl_source(table, *, bounds=None, name: str = DEFAULT_EXPORT_NAME, metadata
         Value bounds, written as ``NAME_LO``/``NAME_HI`` (default: declared, else (-1, 1)).
     name : str
         Functions ``float NAME(vec2 p)`` (``float``/``vec3`` for 1D/3D tables), ``vec2 NAME_gradient(vec2 p)``,
-        ``float NAME_fbm(vec2 p[, int octaves, float lacunarity, float gain])`` and the sampler uniform
-        ``NAME_table``.
+        ``vec3 NAME_value_gradient(vec2 p)`` (value, gradient), ``float NAME_fbm(vec2 p[, int octaves,
+        float lacunarity, float gain])`` and the sampler uniform ``NAME_table``.
     metadata : dict, optional
         The table's metadata (its ``seed`` goes into the header comment).
     texture_file : str, optional
@@ -404,8 +410,9 @@ def hlsl_source(table, *, bounds=None, name: str = DEFAULT_EXPORT_NAME, metadata
     str
         HLSL (from ``templates/noise.hlsl``) with no entry point: ``float NAME(Texture2D<float> table,
         float2 p)`` (``float``/``float3`` and ``Texture3D<float>`` for 1D/3D tables),
-        ``float2 NAME_gradient(table, p)`` and ``float NAME_fbm(table, p, octaves = NAME_FBM_OCTAVES,
-        lacunarity = NAME_FBM_LACUNARITY, gain = NAME_FBM_GAIN)``. With ``#define NAME_TABLE your_texture``
+        ``float2 NAME_gradient(table, p)``, ``float3 NAME_value_gradient(table, p)`` (value, gradient) and
+        ``float NAME_fbm(table, p, octaves = NAME_FBM_OCTAVES, lacunarity = NAME_FBM_LACUNARITY,
+        gain = NAME_FBM_GAIN)``. With ``#define NAME_TABLE your_texture``
         before the ``#include``, the same functions without the texture argument read that global.
 
     Notes
@@ -433,7 +440,8 @@ def wgsl_source(table, *, bounds=None, name: str = DEFAULT_EXPORT_NAME, metadata
     -------
     str
         WGSL (from ``templates/noise.wgsl``) with no entry point: ``fn NAME(p: vec2<f32>) -> f32``
-        (``f32``/``vec3<f32>`` for 1D/3D tables), ``fn NAME_gradient(p) -> vec2<f32>`` and
+        (``f32``/``vec3<f32>`` for 1D/3D tables), ``fn NAME_gradient(p) -> vec2<f32>``,
+        ``fn NAME_value_gradient(p) -> vec3<f32>`` (value, gradient) and
         ``fn NAME_fbm(p, octaves: i32, lacunarity: f32, gain: f32) -> f32`` (WGSL has no default
         arguments: the constants ``NAME_FBM_OCTAVES``, ``NAME_FBM_LACUNARITY``, ``NAME_FBM_GAIN`` hold
         the library's), and the texture ``var NAME_table: texture_2d<f32>`` (``texture_3d`` in 3D).

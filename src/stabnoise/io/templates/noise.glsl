@@ -40,27 +40,29 @@ void ${name}_axis(float p, int n, out ivec3 cells, out vec3 weights, out vec3 sl
     cells = ivec3(c == 0 ? n - 1 : c - 1, c, c == n - 1 ? 0 : c + 1);
 }
 
-// The noise at p: component k indexes table axis k; the value lies in [${NAME}_LO, ${NAME}_HI].
-float ${name}(${point} p)
+// The noise at p and its analytic gradient (d/dp_k along table axis k, as TableNoise.gradient) in one
+// pass over the 3^d texels: (value, gradient). Component k of p indexes table axis k.
+${value_gradient} ${name}_value_gradient(${point} p)
 {
 #if DIM == 1
     ivec2 size = textureSize(${name}_table, 0);
     ivec3 c0;
     vec3 w0, d0;
     ${name}_axis(p, size.x, c0, w0, d0);
-    float value = 0.0;
+    vec2 result = vec2(0.0);
     for (int i = 0; i < 3; ++i)
-        value += w0[i] * texelFetch(${name}_table, ivec2(c0[i], 0), 0).r;
+        result += vec2(w0[i], d0[i]) * texelFetch(${name}_table, ivec2(c0[i], 0), 0).r;
 #elif DIM == 2
     ivec2 size = textureSize(${name}_table, 0);
     ivec3 c0, c1;
     vec3 w0, w1, d0, d1;
     ${name}_axis(p.x, size.y, c0, w0, d0);
     ${name}_axis(p.y, size.x, c1, w1, d1);
-    float value = 0.0;
+    vec3 result = vec3(0.0);
     for (int i = 0; i < 3; ++i)
         for (int j = 0; j < 3; ++j)
-            value += w0[i] * w1[j] * texelFetch(${name}_table, ivec2(c1[j], c0[i]), 0).r;
+            result += vec3(w0[i] * w1[j], d0[i] * w1[j], w0[i] * d1[j])
+                * texelFetch(${name}_table, ivec2(c1[j], c0[i]), 0).r;
 #elif DIM == 3
     ivec3 size = textureSize(${name}_table, 0);
     ivec3 c0, c1, c2;
@@ -68,51 +70,27 @@ float ${name}(${point} p)
     ${name}_axis(p.x, size.z, c0, w0, d0);
     ${name}_axis(p.y, size.y, c1, w1, d1);
     ${name}_axis(p.z, size.x, c2, w2, d2);
-    float value = 0.0;
+    vec4 result = vec4(0.0);
     for (int i = 0; i < 3; ++i)
         for (int j = 0; j < 3; ++j)
             for (int k = 0; k < 3; ++k)
-                value += w0[i] * w1[j] * w2[k] * texelFetch(${name}_table, ivec3(c2[k], c1[j], c0[i]), 0).r;
-#endif
-    return value;
-}
-
-// The analytic gradient of the noise at p (d/dp_k along table axis k), as TableNoise.gradient.
-${point} ${name}_gradient(${point} p)
-{
-#if DIM == 1
-    ivec2 size = textureSize(${name}_table, 0);
-    ivec3 c0;
-    vec3 w0, d0;
-    ${name}_axis(p, size.x, c0, w0, d0);
-    float gradient = 0.0;
-    for (int i = 0; i < 3; ++i)
-        gradient += d0[i] * texelFetch(${name}_table, ivec2(c0[i], 0), 0).r;
-#elif DIM == 2
-    ivec2 size = textureSize(${name}_table, 0);
-    ivec3 c0, c1;
-    vec3 w0, w1, d0, d1;
-    ${name}_axis(p.x, size.y, c0, w0, d0);
-    ${name}_axis(p.y, size.x, c1, w1, d1);
-    vec2 gradient = vec2(0.0);
-    for (int i = 0; i < 3; ++i)
-        for (int j = 0; j < 3; ++j)
-            gradient += vec2(d0[i] * w1[j], w0[i] * d1[j]) * texelFetch(${name}_table, ivec2(c1[j], c0[i]), 0).r;
-#elif DIM == 3
-    ivec3 size = textureSize(${name}_table, 0);
-    ivec3 c0, c1, c2;
-    vec3 w0, w1, w2, d0, d1, d2;
-    ${name}_axis(p.x, size.z, c0, w0, d0);
-    ${name}_axis(p.y, size.y, c1, w1, d1);
-    ${name}_axis(p.z, size.x, c2, w2, d2);
-    vec3 gradient = vec3(0.0);
-    for (int i = 0; i < 3; ++i)
-        for (int j = 0; j < 3; ++j)
-            for (int k = 0; k < 3; ++k)
-                gradient += vec3(d0[i] * w1[j] * w2[k], w0[i] * d1[j] * w2[k], w0[i] * w1[j] * d2[k])
+                result += vec4(w0[i] * w1[j] * w2[k], d0[i] * w1[j] * w2[k], w0[i] * d1[j] * w2[k],
+                               w0[i] * w1[j] * d2[k])
                     * texelFetch(${name}_table, ivec3(c2[k], c1[j], c0[i]), 0).r;
 #endif
-    return gradient;
+    return result;
+}
+
+// The noise at p; the value lies in [${NAME}_LO, ${NAME}_HI] (a compiler drops the unused gradient).
+float ${name}(${point} p)
+{
+    return ${name}_value_gradient(p).x;
+}
+
+// The analytic gradient of the noise at p.
+${point} ${name}_gradient(${point} p)
+{
+    return ${name}_value_gradient(p).${gradient_part};
 }
 
 // Per-band offsets o_b (lattice units), so that the lattices of the bands do not line up.

@@ -58,90 +58,104 @@ static inline void ${name}_axis(double p, long n, long cells[3], double weights[
     cells[2] = c == n - 1 ? 0 : c + 1;
 }
 
-/* The noise at point (x0, ...): x_k indexes table axis k; the value lies in [${NAME}_LO, ${NAME}_HI].
-   ${name}_gradient gives its analytic gradient (d/dx_k along table axis k), as TableNoise.gradient. */
+/* The noise at point (x0, ...) and its analytic gradient (d/dx_k along table axis k, as TableNoise.gradient)
+   in one pass over the 3^d table values: result = {value, gradient...}. */
 #if DIM == 1
-static inline double ${name}(double x0)
+static inline void ${name}_value_gradient(double x0, double result[2])
 {
     long c0[3];
     double w0[3], d0[3];
     ${name}_axis(x0, ${NAME}_SIZE0, c0, w0, d0);
-    double value = 0.0;
-    for (int i = 0; i < 3; ++i)
-        value += w0[i] * ${name}_table[c0[i]];
-    return value;
-}
-
-static inline double ${name}_gradient(double x0)
-{
-    long c0[3];
-    double w0[3], d0[3];
-    ${name}_axis(x0, ${NAME}_SIZE0, c0, w0, d0);
-    double gradient = 0.0;
-    for (int i = 0; i < 3; ++i)
-        gradient += d0[i] * ${name}_table[c0[i]];
-    return gradient;
+    result[0] = result[1] = 0.0;
+    for (int i = 0; i < 3; ++i) {
+        double v = ${name}_table[c0[i]];
+        result[0] += w0[i] * v;
+        result[1] += d0[i] * v;
+    }
 }
 #elif DIM == 2
-static inline double ${name}(double x0, double x1)
+static inline void ${name}_value_gradient(double x0, double x1, double result[3])
 {
     long c0[3], c1[3];
     double w0[3], w1[3], d0[3], d1[3];
     ${name}_axis(x0, ${NAME}_SIZE0, c0, w0, d0);
     ${name}_axis(x1, ${NAME}_SIZE1, c1, w1, d1);
-    double value = 0.0;
-    for (int i = 0; i < 3; ++i)
-        for (int j = 0; j < 3; ++j)
-            value += w0[i] * w1[j] * ${name}_table[(c0[i] * ${NAME}_SIZE1 + c1[j])];
-    return value;
-}
-
-static inline void ${name}_gradient(double x0, double x1, double gradient[2])
-{
-    long c0[3], c1[3];
-    double w0[3], w1[3], d0[3], d1[3];
-    ${name}_axis(x0, ${NAME}_SIZE0, c0, w0, d0);
-    ${name}_axis(x1, ${NAME}_SIZE1, c1, w1, d1);
-    gradient[0] = gradient[1] = 0.0;
+    result[0] = result[1] = result[2] = 0.0;
     for (int i = 0; i < 3; ++i)
         for (int j = 0; j < 3; ++j) {
             double v = ${name}_table[(c0[i] * ${NAME}_SIZE1 + c1[j])];
-            gradient[0] += d0[i] * w1[j] * v;
-            gradient[1] += w0[i] * d1[j] * v;
+            result[0] += w0[i] * w1[j] * v;
+            result[1] += d0[i] * w1[j] * v;
+            result[2] += w0[i] * d1[j] * v;
         }
 }
 #elif DIM == 3
-static inline double ${name}(double x0, double x1, double x2)
+static inline void ${name}_value_gradient(double x0, double x1, double x2, double result[4])
 {
     long c0[3], c1[3], c2[3];
     double w0[3], w1[3], w2[3], d0[3], d1[3], d2[3];
     ${name}_axis(x0, ${NAME}_SIZE0, c0, w0, d0);
     ${name}_axis(x1, ${NAME}_SIZE1, c1, w1, d1);
     ${name}_axis(x2, ${NAME}_SIZE2, c2, w2, d2);
-    double value = 0.0;
-    for (int i = 0; i < 3; ++i)
-        for (int j = 0; j < 3; ++j)
-            for (int k = 0; k < 3; ++k)
-                value += w0[i] * w1[j] * w2[k] * ${name}_table[((c0[i] * ${NAME}_SIZE1 + c1[j]) * ${NAME}_SIZE2 + c2[k])];
-    return value;
-}
-
-static inline void ${name}_gradient(double x0, double x1, double x2, double gradient[3])
-{
-    long c0[3], c1[3], c2[3];
-    double w0[3], w1[3], w2[3], d0[3], d1[3], d2[3];
-    ${name}_axis(x0, ${NAME}_SIZE0, c0, w0, d0);
-    ${name}_axis(x1, ${NAME}_SIZE1, c1, w1, d1);
-    ${name}_axis(x2, ${NAME}_SIZE2, c2, w2, d2);
-    gradient[0] = gradient[1] = gradient[2] = 0.0;
+    result[0] = result[1] = result[2] = result[3] = 0.0;
     for (int i = 0; i < 3; ++i)
         for (int j = 0; j < 3; ++j)
             for (int k = 0; k < 3; ++k) {
                 double v = ${name}_table[((c0[i] * ${NAME}_SIZE1 + c1[j]) * ${NAME}_SIZE2 + c2[k])];
-                gradient[0] += d0[i] * w1[j] * w2[k] * v;
-                gradient[1] += w0[i] * d1[j] * w2[k] * v;
-                gradient[2] += w0[i] * w1[j] * d2[k] * v;
+                result[0] += w0[i] * w1[j] * w2[k] * v;
+                result[1] += d0[i] * w1[j] * w2[k] * v;
+                result[2] += w0[i] * d1[j] * w2[k] * v;
+                result[3] += w0[i] * w1[j] * d2[k] * v;
             }
+}
+#endif
+
+/* The noise at point (x0, ...): x_k indexes table axis k; the value lies in [${NAME}_LO, ${NAME}_HI].
+   ${name}_gradient gives its analytic gradient (1D: returns it; 2D, 3D: writes gradient[k]). */
+#if DIM == 1
+static inline double ${name}(double x0)
+{
+    double result[2];
+    ${name}_value_gradient(x0, result);
+    return result[0];
+}
+
+static inline double ${name}_gradient(double x0)
+{
+    double result[2];
+    ${name}_value_gradient(x0, result);
+    return result[1];
+}
+#elif DIM == 2
+static inline double ${name}(double x0, double x1)
+{
+    double result[3];
+    ${name}_value_gradient(x0, x1, result);
+    return result[0];
+}
+
+static inline void ${name}_gradient(double x0, double x1, double gradient[2])
+{
+    double result[3];
+    ${name}_value_gradient(x0, x1, result);
+    gradient[0] = result[1];
+    gradient[1] = result[2];
+}
+#elif DIM == 3
+static inline double ${name}(double x0, double x1, double x2)
+{
+    double result[4];
+    ${name}_value_gradient(x0, x1, x2, result);
+    return result[0];
+}
+
+static inline void ${name}_gradient(double x0, double x1, double x2, double gradient[3])
+{
+    double result[4];
+    ${name}_value_gradient(x0, x1, x2, result);
+    gradient[0] = result[1];
+    gradient[1] = result[2];
+    gradient[2] = result[3];
 }
 #endif
 

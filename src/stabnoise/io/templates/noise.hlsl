@@ -38,8 +38,9 @@ void ${name}_axis(float p, int n, out int3 cells, out float3 weights, out float3
     cells = int3(c == 0 ? n - 1 : c - 1, c, c == n - 1 ? 0 : c + 1);
 }
 
-// The noise at p: component k indexes table axis k; the value lies in [${NAME}_LO, ${NAME}_HI].
-float ${name}(${texture} table, ${point} p)
+// The noise at p and its analytic gradient (d/dp_k along table axis k, as TableNoise.gradient) in one
+// pass over the 3^d texels: (value, gradient). Component k of p indexes table axis k.
+${value_gradient} ${name}_value_gradient(${texture} table, ${point} p)
 {
 #if DIM == 1
     uint width, height;
@@ -47,9 +48,9 @@ float ${name}(${texture} table, ${point} p)
     int3 c0;
     float3 w0, d0;
     ${name}_axis(p, (int)width, c0, w0, d0);
-    float value = 0.0;
+    float2 result = float2(0.0, 0.0);
     [unroll] for (int i = 0; i < 3; ++i)
-        value += w0[i] * table.Load(int3(c0[i], 0, 0));
+        result += float2(w0[i], d0[i]) * table.Load(int3(c0[i], 0, 0));
 #elif DIM == 2
     uint width, height;
     table.GetDimensions(width, height);
@@ -57,10 +58,10 @@ float ${name}(${texture} table, ${point} p)
     float3 w0, w1, d0, d1;
     ${name}_axis(p.x, (int)height, c0, w0, d0);
     ${name}_axis(p.y, (int)width, c1, w1, d1);
-    float value = 0.0;
+    float3 result = float3(0.0, 0.0, 0.0);
     [unroll] for (int i = 0; i < 3; ++i)
         [unroll] for (int j = 0; j < 3; ++j)
-            value += w0[i] * w1[j] * table.Load(int3(c1[j], c0[i], 0));
+            result += float3(w0[i] * w1[j], d0[i] * w1[j], w0[i] * d1[j]) * table.Load(int3(c1[j], c0[i], 0));
 #elif DIM == 3
     uint width, height, depth;
     table.GetDimensions(width, height, depth);
@@ -69,54 +70,27 @@ float ${name}(${texture} table, ${point} p)
     ${name}_axis(p.x, (int)depth, c0, w0, d0);
     ${name}_axis(p.y, (int)height, c1, w1, d1);
     ${name}_axis(p.z, (int)width, c2, w2, d2);
-    float value = 0.0;
+    float4 result = float4(0.0, 0.0, 0.0, 0.0);
     [unroll] for (int i = 0; i < 3; ++i)
         [unroll] for (int j = 0; j < 3; ++j)
             [unroll] for (int k = 0; k < 3; ++k)
-                value += w0[i] * w1[j] * w2[k] * table.Load(int4(c2[k], c1[j], c0[i], 0));
-#endif
-    return value;
-}
-
-// The analytic gradient of the noise at p (d/dp_k along table axis k), as TableNoise.gradient.
-${point} ${name}_gradient(${texture} table, ${point} p)
-{
-#if DIM == 1
-    uint width, height;
-    table.GetDimensions(width, height);
-    int3 c0;
-    float3 w0, d0;
-    ${name}_axis(p, (int)width, c0, w0, d0);
-    float gradient = 0.0;
-    [unroll] for (int i = 0; i < 3; ++i)
-        gradient += d0[i] * table.Load(int3(c0[i], 0, 0));
-#elif DIM == 2
-    uint width, height;
-    table.GetDimensions(width, height);
-    int3 c0, c1;
-    float3 w0, w1, d0, d1;
-    ${name}_axis(p.x, (int)height, c0, w0, d0);
-    ${name}_axis(p.y, (int)width, c1, w1, d1);
-    float2 gradient = float2(0.0, 0.0);
-    [unroll] for (int i = 0; i < 3; ++i)
-        [unroll] for (int j = 0; j < 3; ++j)
-            gradient += float2(d0[i] * w1[j], w0[i] * d1[j]) * table.Load(int3(c1[j], c0[i], 0));
-#elif DIM == 3
-    uint width, height, depth;
-    table.GetDimensions(width, height, depth);
-    int3 c0, c1, c2;
-    float3 w0, w1, w2, d0, d1, d2;
-    ${name}_axis(p.x, (int)depth, c0, w0, d0);
-    ${name}_axis(p.y, (int)height, c1, w1, d1);
-    ${name}_axis(p.z, (int)width, c2, w2, d2);
-    float3 gradient = float3(0.0, 0.0, 0.0);
-    [unroll] for (int i = 0; i < 3; ++i)
-        [unroll] for (int j = 0; j < 3; ++j)
-            [unroll] for (int k = 0; k < 3; ++k)
-                gradient += float3(d0[i] * w1[j] * w2[k], w0[i] * d1[j] * w2[k], w0[i] * w1[j] * d2[k])
+                result += float4(w0[i] * w1[j] * w2[k], d0[i] * w1[j] * w2[k], w0[i] * d1[j] * w2[k],
+                                 w0[i] * w1[j] * d2[k])
                     * table.Load(int4(c2[k], c1[j], c0[i], 0));
 #endif
-    return gradient;
+    return result;
+}
+
+// The noise at p; the value lies in [${NAME}_LO, ${NAME}_HI] (a compiler drops the unused gradient).
+float ${name}(${texture} table, ${point} p)
+{
+    return ${name}_value_gradient(table, p).x;
+}
+
+// The analytic gradient of the noise at p.
+${point} ${name}_gradient(${texture} table, ${point} p)
+{
+    return ${name}_value_gradient(table, p).${gradient_part};
 }
 
 // Per-band offsets o_b (lattice units), so that the lattices of the bands do not line up.
@@ -142,6 +116,7 @@ float ${name}_fbm(${texture} table, ${point} p, int octaves = ${NAME}_FBM_OCTAVE
 }
 
 #ifdef ${NAME}_TABLE
+${value_gradient} ${name}_value_gradient(${point} p) { return ${name}_value_gradient(${NAME}_TABLE, p); }
 float ${name}(${point} p) { return ${name}(${NAME}_TABLE, p); }
 ${point} ${name}_gradient(${point} p) { return ${name}_gradient(${NAME}_TABLE, p); }
 float ${name}_fbm(${point} p, int octaves = ${NAME}_FBM_OCTAVES, float lacunarity = ${NAME}_FBM_LACUNARITY,

@@ -42,23 +42,25 @@ fn ${name}_axis(p: f32, n: i32) -> ${name}_taps {
     return ${name}_taps(cells, weights, slopes);
 }
 
-// The noise at p: component k indexes table axis k; the value lies in [${NAME}_LO, ${NAME}_HI].
-fn ${name}(p: ${point}) -> f32 {
+// The noise at p and its analytic gradient (d/dp_k along table axis k, as TableNoise.gradient) in one
+// pass over the 3^d texels: (value, gradient). Component k of p indexes table axis k.
+fn ${name}_value_gradient(p: ${point}) -> ${value_gradient} {
 #if DIM == 1
     let size = vec2<i32>(textureDimensions(${name}_table));
     let a0 = ${name}_axis(p, size.x);
-    var value = 0.0;
+    var result = vec2<f32>(0.0);
     for (var i = 0; i < 3; i++) {
-        value += a0.weights[i] * textureLoad(${name}_table, vec2<i32>(a0.cells[i], 0), 0).r;
+        result += vec2<f32>(a0.weights[i], a0.slopes[i]) * textureLoad(${name}_table, vec2<i32>(a0.cells[i], 0), 0).r;
     }
 #elif DIM == 2
     let size = vec2<i32>(textureDimensions(${name}_table));
     let a0 = ${name}_axis(p.x, size.y);
     let a1 = ${name}_axis(p.y, size.x);
-    var value = 0.0;
+    var result = vec3<f32>(0.0);
     for (var i = 0; i < 3; i++) {
         for (var j = 0; j < 3; j++) {
-            value += a0.weights[i] * a1.weights[j]
+            result += vec3<f32>(a0.weights[i] * a1.weights[j], a0.slopes[i] * a1.weights[j],
+                                a0.weights[i] * a1.slopes[j])
                 * textureLoad(${name}_table, vec2<i32>(a1.cells[j], a0.cells[i]), 0).r;
         }
     }
@@ -67,57 +69,30 @@ fn ${name}(p: ${point}) -> f32 {
     let a0 = ${name}_axis(p.x, size.z);
     let a1 = ${name}_axis(p.y, size.y);
     let a2 = ${name}_axis(p.z, size.x);
-    var value = 0.0;
+    var result = vec4<f32>(0.0);
     for (var i = 0; i < 3; i++) {
         for (var j = 0; j < 3; j++) {
             for (var k = 0; k < 3; k++) {
-                value += a0.weights[i] * a1.weights[j] * a2.weights[k]
+                result += vec4<f32>(a0.weights[i] * a1.weights[j] * a2.weights[k],
+                                    a0.slopes[i] * a1.weights[j] * a2.weights[k],
+                                    a0.weights[i] * a1.slopes[j] * a2.weights[k],
+                                    a0.weights[i] * a1.weights[j] * a2.slopes[k])
                     * textureLoad(${name}_table, vec3<i32>(a2.cells[k], a1.cells[j], a0.cells[i]), 0).r;
             }
         }
     }
 #endif
-    return value;
+    return result;
 }
 
-// The analytic gradient of the noise at p (d/dp_k along table axis k), as TableNoise.gradient.
+// The noise at p; the value lies in [${NAME}_LO, ${NAME}_HI] (a compiler drops the unused gradient).
+fn ${name}(p: ${point}) -> f32 {
+    return ${name}_value_gradient(p).x;
+}
+
+// The analytic gradient of the noise at p.
 fn ${name}_gradient(p: ${point}) -> ${point} {
-#if DIM == 1
-    let size = vec2<i32>(textureDimensions(${name}_table));
-    let a0 = ${name}_axis(p, size.x);
-    var gradient = 0.0;
-    for (var i = 0; i < 3; i++) {
-        gradient += a0.slopes[i] * textureLoad(${name}_table, vec2<i32>(a0.cells[i], 0), 0).r;
-    }
-#elif DIM == 2
-    let size = vec2<i32>(textureDimensions(${name}_table));
-    let a0 = ${name}_axis(p.x, size.y);
-    let a1 = ${name}_axis(p.y, size.x);
-    var gradient = vec2<f32>(0.0);
-    for (var i = 0; i < 3; i++) {
-        for (var j = 0; j < 3; j++) {
-            gradient += vec2<f32>(a0.slopes[i] * a1.weights[j], a0.weights[i] * a1.slopes[j])
-                * textureLoad(${name}_table, vec2<i32>(a1.cells[j], a0.cells[i]), 0).r;
-        }
-    }
-#elif DIM == 3
-    let size = vec3<i32>(textureDimensions(${name}_table));
-    let a0 = ${name}_axis(p.x, size.z);
-    let a1 = ${name}_axis(p.y, size.y);
-    let a2 = ${name}_axis(p.z, size.x);
-    var gradient = vec3<f32>(0.0);
-    for (var i = 0; i < 3; i++) {
-        for (var j = 0; j < 3; j++) {
-            for (var k = 0; k < 3; k++) {
-                gradient += vec3<f32>(a0.slopes[i] * a1.weights[j] * a2.weights[k],
-                                      a0.weights[i] * a1.slopes[j] * a2.weights[k],
-                                      a0.weights[i] * a1.weights[j] * a2.slopes[k])
-                    * textureLoad(${name}_table, vec3<i32>(a2.cells[k], a1.cells[j], a0.cells[i]), 0).r;
-            }
-        }
-    }
-#endif
-    return gradient;
+    return ${name}_value_gradient(p).${gradient_part};
 }
 
 // Per-band offsets o_b (lattice units), so that the lattices of the bands do not line up.

@@ -1,9 +1,10 @@
 """Draw docs/plain-vs-stabilized.png, the README's picture (run: python scripts/make_docs_figure.py).
 
 Top: quadratic B-spline noise of a plain uniform random 128x128 table and of the same table stabilized
-with the default (separable) preset and with the isotropic preset. Bottom: their power spectra,
-averaged over 16 tables of each kind (log scale, one color scale for all), with the octave band of the
-noise marked: the separable band limit leaves a square hole, the radial one a round hole.
+with the separable preset (the paper's band limit) and with the default, isotropic preset. Bottom:
+their power spectra, averaged over 16 tables of each kind (log scale, one color scale for all), with the
+octave band of the noise marked: the separable band limit leaves a square hole, the radial one a round
+hole.
 """
 
 from __future__ import annotations
@@ -35,7 +36,7 @@ def noise_fields(preset):
 
 
 def main():
-    titles = {None: "plain table", "default": "stabilized table", "isotropic": "table stabilized isotropically"}
+    titles = {None: "plain table", "separable": "separable-stabilized table", "default": "stabilized table (default)"}
     fields = {preset: noise_fields(preset) for preset in titles}
     spectra = {preset: stabnoise.power_spectrum(f, spacing=0.5, window="none") for preset, f in fields.items()}
     top = max(s.power.max() for s in spectra.values())
@@ -53,7 +54,7 @@ def main():
         axes[1, column].set_title(f"power spectrum, mean of {TABLES} (log10)")
         axes[1, column].set_xlabel("cycles per lattice cell")
         for edge in (0.25, 0.5):
-            mark = (Circle((0, 0), edge, fill=False, color="cyan", linewidth=0.8) if preset == "isotropic"
+            mark = (Circle((0, 0), edge, fill=False, color="cyan", linewidth=0.8) if preset == "default"
                     else Rectangle((-edge, -edge), 2 * edge, 2 * edge, fill=False, color="cyan", linewidth=0.8))
             axes[1, column].add_patch(mark)
     figure.colorbar(image, ax=axes[1, :], shrink=0.8)

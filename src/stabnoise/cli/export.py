@@ -1,4 +1,4 @@
-"""``stabnoise export``: a stored table as .npy, raw float32, 16-bit PNG, EXR, a C header, GLSL or a web page."""
+"""``stabnoise export``: a stored table as .npy, raw float32, PNG, EXR, DDS, a C header, GLSL, OSL or a web page."""
 
 from __future__ import annotations
 
@@ -16,7 +16,8 @@ from .options import bounds_option
     help="npy: the table in its own dtype; raw: little-endian float32, C order; png: 16-bit grayscale (3D as "
     'an atlas of slices); exr: the same image as float32 (pip install "stabnoise[exr]"); c: a C header with a '
     "reference function; glsl: a GLSL ES 3.00/3.30 snippet and its .raw texture; web: a folder with a WebGL2 "
-    "page that renders the GLSL export (default: from the output's suffix: .npy .raw .png .exr .h .glsl).",
+    "page that renders the GLSL export; dds: an R32F 1D/2D/3D DDS texture; osl: an OSL shader and function file "
+    "and its float32 .tif texture (default: from the output's suffix: .npy .raw .png .exr .h .glsl .dds .osl).",
 )
 @click.option(
     "--output", "-o", required=True, type=click.Path(),
@@ -28,7 +29,7 @@ from .options import bounds_option
 )
 @click.option(
     "--name", default=DEFAULT_EXPORT_NAME, show_default=True,
-    help="Prefix of the C/GLSL names (not a keyword or built-in).",
+    help="Prefix of the C/GLSL/OSL names (not a keyword or built-in).",
 )
 @click.option("--overwrite", is_flag=True, help="Replace existing output files.")
 def command(table, format_, output, bounds, dim, name, overwrite):

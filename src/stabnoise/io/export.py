@@ -1,4 +1,4 @@
-"""Exports of a table for shaders and engines: ``.npy``, raw float32, 16-bit PNG, float EXR, C, GLSL, a web page.
+"""Exports of a table for shaders and engines: ``.npy``, raw float32, PNG, EXR, DDS, C, GLSL, OSL, a web page.
 
 Every export writes its data file(s) and a JSON sidecar beside them, named after the output with
 ``.json`` appended (``noise.h`` → ``noise.h.json``, so that several formats of one table sit side by
@@ -12,7 +12,10 @@ Formats
 ``npy``
     The table as a NumPy ``.npy`` array, in its own dtype (the dtype a table file stores it in).
 ``raw``
-    Little-endian float32 values in C order (the last axis varies fastest), no header.
+    Little-endian float32 values in C order (the last axis varies fastest), no header: the texels of a
+    1D, 2D or 3D texture whose width runs along the last table axis; the sidecar's ``texture`` gives
+    width, height, depth, the byte offset of each texel and the import settings engines need
+    (:mod:`stabnoise.io.textures`).
 ``png``
     16-bit grayscale; value ``v`` is stored as ``round((v - lo) / (hi - lo) * 65535)``. 1D tables are a
     single image row, 2D tables an image with row ↔ axis 0 and column ↔ axis 1, 3D tables a tiled atlas
@@ -31,13 +34,22 @@ Formats
     A folder (the output) with a WebGL2 page, ``index.html`` and ``stabnoise.js``, that renders the
     ``glsl`` export written beside them (``stabnoise.glsl`` and its texture): serve the folder over HTTP
     and open the page. 2D tables and slices of 3D tables.
+``dds``
+    The ``raw`` texels behind a DirectDraw Surface header with the DX10 extension: an uncompressed
+    ``DXGI_FORMAT_R32_FLOAT`` 1D, 2D or 3D texture (a real volume texture for 3D tables), one MIP level;
+    the sidecar's ``texture`` says how to import it.
+``osl``
+    An Open Shading Language file that is both a shader (``NAME_shader``: a Blender, Arnold or RenderMan
+    script node) and a function library (``NAME``, ``NAME_gradient``, ``NAME_fbm``), reading the table
+    from a one-channel float32 TIFF written beside it as ``<output>.tif`` (3D tables as the ``png``
+    atlas of slices) with closest-texel lookups at texel centres (:mod:`stabnoise.io.osl`).
 
-The C and GLSL code comes from the template files ``templates/noise.h`` and ``templates/noise.glsl``
-(:mod:`stabnoise.io.code`).
+The C, GLSL and OSL code comes from the template files ``templates/noise.h``, ``templates/noise.glsl``
+and ``templates/noise.osl`` (:mod:`stabnoise.io.code`, :mod:`stabnoise.io.osl`).
 
 Notes
 -----
-Both code exports evaluate the noise the library defines: value ``table[i]`` sits at lattice
+The code exports (C, GLSL, OSL) evaluate the noise the library defines: value ``table[i]`` sits at lattice
 coordinate ``i``, the table wraps periodically, and along each axis
 
 .. math::
@@ -86,7 +98,9 @@ from .code import (
     glsl_source,
 )
 from .files import atomic_write_group
-from .images import PNG_MAX, save_png16, to_uint16
+from .images import PNG_MAX, save_float_tiff, save_png16, to_uint16
+from .osl import check_osl_name, osl_source, osl_texture_description
+from .textures import IMPORT_SETTINGS, dds_bytes, texture_layout
 
 __all__ = [
     "DEFAULT_EXPORT_NAME",
@@ -103,7 +117,7 @@ __all__ = [
 ]
 
 #: Formats :func:`export_table` writes.
-EXPORT_FORMATS = ("npy", "raw", "png", "exr", "c", "glsl", "web")
+EXPORT_FORMATS = ("npy", "raw", "png", "exr", "c", "glsl", "web", "dds", "osl")
 #: File suffixes each file format accepts for its output (the first is the usual one); ``web`` writes a
 #: folder, whatever its name.
 FORMAT_SUFFIXES = {
@@ -113,6 +127,8 @@ FORMAT_SUFFIXES = {
     "exr": (".exr",),
     "c": (".h",),
     "glsl": (".glsl",),
+    "dds": (".dds",),
+    "osl": (".osl",),
 }
 
 _AXIS_ORDER = (
@@ -120,7 +136,9 @@ _AXIS_ORDER = (
     "table value i sits at lattice coordinate i and the table wraps periodically"
 )
 #: Formats that store the values as float32 (the others keep them as they are or map them to levels).
-_FLOAT32_FORMATS = ("raw", "exr", "c", "glsl", "web")
+_FLOAT32_FORMATS = ("raw", "exr", "c", "glsl", "web", "dds", "osl")
+#: Formats whose code takes a name, and the check of that name.
+_CODE_FORMATS = {"c": _check_name, "glsl": _check_name, "web": _check_name, "osl": check_osl_name}
 #: The web page's files (copied from templates/web) and the name of the GLSL export it renders.
 _WEB_PAGE = ("index.html", "stabnoise.js")
 _WEB_SHADER = "stabnoise.glsl"
@@ -154,7 +172,8 @@ def export_metadata(table, *, bounds, format: str, files: dict, metadata: dict |
     dict
         ``format, files, shape, dtype, byte_order, axis_order, bounds, seed, measures, evaluation,
         stabnoise_version, source``; for ``png``/``exr`` also ``atlas`` and ``encoding``, for the code
-        formats ``name``, for ``glsl``/``web`` ``texture``.
+        formats ``name``, for ``glsl``/``web``/``raw``/``dds``/``osl`` ``texture`` (the texture's size,
+        layout and import settings).
     """
     metadata = dict(metadata or {})
     lo, hi = bounds
@@ -185,6 +204,10 @@ def export_metadata(table, *, bounds, format: str, files: dict, metadata: dict |
         sidecar["name"] = name
     if format in ("glsl", "web"):
         sidecar["texture"] = _texture_description(table.shape)
+    elif format in ("raw", "dds"):
+        sidecar["texture"] = {**texture_layout(table.shape), "import_settings": IMPORT_SETTINGS}
+    elif format == "osl":
+        sidecar["texture"] = osl_texture_description(table.shape)
     return sidecar
 
 
@@ -277,8 +300,9 @@ def _outputs(output: Path, format: str) -> dict:
         shader = output / _WEB_SHADER
         page = {"page": output / _WEB_PAGE[0], "script": output / _WEB_PAGE[1], "shader": shader}
         return {**page, "sidecar": _beside(shader, ".json"), "texture": _beside(shader, ".raw")}
-    if format == "glsl":
-        return {"shader": output, "sidecar": _beside(output, ".json"), "texture": _beside(output, ".raw")}
+    if format in ("glsl", "osl"):
+        texture = _beside(output, ".raw" if format == "glsl" else ".tif")
+        return {"shader": output, "sidecar": _beside(output, ".json"), "texture": texture}
     return {"data": output, "sidecar": _beside(output, ".json")}
 
 
@@ -360,8 +384,9 @@ def export_table(table, output, *, format: str | None = None, bounds=None, metad
     output : str or Path
         The main output file; its suffix must suit the format (see :data:`FORMAT_SUFFIXES`, any case).
         The sidecar is `output` with ``.json`` appended; ``glsl`` also writes its texture as `output`
-        with ``.raw`` appended. For ``web``, the folder to write (created if missing).
-    format : {'npy', 'raw', 'png', 'exr', 'c', 'glsl', 'web'}, optional
+        with ``.raw`` appended, ``osl`` as `output` with ``.tif`` appended. For ``web``, the folder to
+        write (created if missing).
+    format : {'npy', 'raw', 'png', 'exr', 'c', 'glsl', 'web', 'dds', 'osl'}, optional
         Default: inferred from the output suffix.
     bounds : (float, float), optional
         Value bounds; default: those the table declares, else (-1, 1), as
@@ -372,8 +397,8 @@ def export_table(table, output, *, format: str | None = None, bounds=None, metad
         Number of table axes the caller expects (for example 2 for a shader using ``vec2``); a table
         with another number is refused instead of exported.
     name : str
-        Prefix of the names in the ``c``, ``glsl`` and ``web`` exports; a C or GLSL keyword or built-in
-        (``int``, ``sin``, ``vec2``, ``main``, ...) is refused.
+        Prefix of the names in the ``c``, ``glsl``, ``web`` and ``osl`` exports; a keyword or built-in of
+        the language (``int``, ``sin``, ``vec2``, ``main``; for OSL ``color``, ``noise``, ...) is refused.
     overwrite : bool
         Replace existing files; otherwise an existing output or sidecar is an error.
 
@@ -401,19 +426,19 @@ def export_table(table, output, *, format: str | None = None, bounds=None, metad
     output = _output_path(output)
     format = _format_for(output, format)
     if dim is not None and dim != table.ndim:
-        kind = f"{format} {dim}D" if format in ("c", "glsl", "web") else f"{dim}D"
+        kind = f"{format} {dim}D" if format in _CODE_FORMATS else f"{dim}D"
         raise InputError(
             f"dim={describe(dim)}: cannot export a {table.ndim}D table (shape {table.shape}) as {kind}; "
             f"export a {dim}D table or ask for dim={table.ndim}"
         )
     if format == "web" and table.ndim == 1:
         raise InputError(f"format 'web' shows 2D tables and slices of 3D ones; got a 1D table (shape {table.shape})")
-    code = format in ("c", "glsl", "web")
+    code = format in _CODE_FORMATS
     if code:
-        name = _check_name(name)
+        name = _CODE_FORMATS[format](name)
     check_within_bounds(table, bounds, hint="pass bounds (--bounds LO,HI) that contain them")
     if format in _FLOAT32_FORMATS:
-        _check_float32(table, format, bounds if format in ("glsl", "web") else None)
+        _check_float32(table, format, bounds if format in ("glsl", "web", "osl") else None)
     if format == "exr":
         _openexr()
     paths = _outputs(output, format)
@@ -432,6 +457,12 @@ def export_table(table, output, *, format: str | None = None, bounds=None, metad
     elif format == "c":
         header = c_header(table, bounds=bounds, name=name, metadata=metadata)
         writers["data"] = lambda p: _write_text(p, header)
+    elif format == "dds":
+        writers["data"] = lambda p: p.write_bytes(dds_bytes(table))
+    elif format == "osl":
+        shader = osl_source(table, bounds=bounds, name=name, metadata=metadata, texture_file=paths["texture"].name)
+        writers["shader"] = lambda p: _write_text(p, shader)
+        writers["texture"] = lambda p: save_float_tiff(p, table_to_atlas(np.asarray(table, dtype=np.float32)))
     else:
         shader = glsl_source(table, bounds=bounds, name=name, metadata=metadata, texture_file=paths["texture"].name)
         writers["shader"] = lambda p: _write_text(p, shader)

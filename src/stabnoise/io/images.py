@@ -1,4 +1,4 @@
-"""16-bit grayscale PNG images of noise and tables, with their value mapping in the text chunk."""
+"""Images of noise and tables: 16-bit grayscale PNG with the value mapping in its text chunk, float32 TIFF."""
 
 from __future__ import annotations
 
@@ -8,7 +8,7 @@ import numpy as np
 
 from .files import atomic_write
 
-__all__ = ["PNG_MAX", "save_png16", "to_uint16", "write_png16"]
+__all__ = ["PNG_MAX", "save_float_tiff", "save_png16", "to_uint16", "write_png16"]
 
 #: Largest 16-bit pixel value: the upper bound of the value range maps to it.
 PNG_MAX = 65535
@@ -38,3 +38,11 @@ def write_png16(path: Path, image: np.ndarray, text: dict, *, overwrite: bool) -
     """:func:`save_png16` through a temporary file renamed into place."""
     with atomic_write(path, overwrite=overwrite) as temporary:
         save_png16(temporary, image, text)
+
+
+def save_float_tiff(path: Path, image: np.ndarray) -> None:
+    """Save a 2D array as a one-channel 32-bit float TIFF, uncompressed, little-endian (not atomic)."""
+    from PIL import Image
+
+    # a float32 array becomes mode "F", which Pillow writes as 32-bit IEEE float samples (SampleFormat 3)
+    Image.fromarray(np.ascontiguousarray(image, dtype=np.float32)).save(path, format="TIFF")

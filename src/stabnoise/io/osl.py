@@ -38,7 +38,7 @@ from .code import (
     _template,
 )
 
-__all__ = ["OSL_TEMPLATE", "check_osl_name", "osl_source"]
+__all__ = ["OSL_TEMPLATE", "check_osl_name", "osl_source", "osl_texture_description"]
 
 #: The template file of the OSL export (in ``templates/``).
 OSL_TEMPLATE = "noise.osl"
@@ -94,6 +94,24 @@ def check_osl_name(name) -> str:
         return name
     raise InputError(f"name {name!r} is {reason}, so the exported shader would not compile; choose another, "
                      f"for example {'_'.join(['noise', *re.findall('[A-Za-z0-9]+', name)])!r}")
+
+
+def osl_texture_description(shape) -> dict:
+    """The OSL export's texture file: its format, layout, how the shader reads it, what a renderer must keep."""
+    layout = atlas_layout(shape)
+    (height, width), columns = layout["image_shape"], layout["tiles"][1]
+    return {
+        "file_format": "TIFF, one channel, 32-bit IEEE float (SampleFormat 3), uncompressed, little-endian",
+        "width": width,
+        "height": height,
+        "layout": layout["description"] + "; row 0 is the file's first row (OSL's t = 0)",
+        "atlas_columns": columns if len(shape) == 3 else None,
+        "lookup": 'texture(file, (column + 0.5) / width, (row + 0.5) / height, 0, 0, 0, 0, "interp", '
+        '"closest", "wrap", "periodic"): one texel, no filtering, MIP level 0',
+        "renderer_settings": "keep the texture as 32-bit float data: no colour space conversion (Blender: "
+        "the file is float, read as it is; if an image node asks, Non-Color), no resizing or "
+        "compression when converting it to a renderer's tiled format (maketx/txmake)",
+    }
 
 
 def osl_source(table, *, bounds=None, name: str = DEFAULT_EXPORT_NAME, metadata: dict | None = None,

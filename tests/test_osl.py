@@ -1,0 +1,185 @@
+"""The OSL export: its files, its names, and its shader compiled by oslc and rendered by Blender's Cycles.
+
+The renders (``blender_osl``) evaluate the exported shader, as a script node and as functions included
+in a user's shader, at a grid of points and compare value, gradient and fBm with :class:`TableNoise`,
+:meth:`TableNoise.gradient` and :func:`stabnoise.fbm`.
+"""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+from PIL import Image
+
+import blender_osl
+import stabnoise
+from cli_helpers import run
+from stabnoise import TableNoise
+from stabnoise.io.export import export_table, table_to_atlas
+from stabnoise.io.osl import osl_source
+from stabnoise.io.tables import save_table
+from stabnoise.noise.fractal import MAX_OCTAVES, octave_offsets
+
+needs_blender = pytest.mark.skipif(blender_osl.blender_python() is None, reason=blender_osl.MISSING)
+
+#: Grids of points per dimension (origin, column step, row step): dyadic steps, so that the shader's
+#: float32 arithmetic Origin + Column * ColumnStep + Row * RowStep gives the points exactly; they cover
+#: negative coordinates and more than one period of the tables below.
+GRIDS = {
+    1: ((-20.0, 0.0, 0.0), (0.03125, 0.0, 0.0), (1.25, 0.0, 0.0)),
+    2: ((-6.0, -5.0, 0.0), (0.375, 0.0, 0.0), (0.0, 0.375, 0.0)),
+    3: ((-3.0, -2.0, -4.0), (0.375, 0.0, 0.125), (0.0, 0.375, 0.25)),
+}
+SHAPES = {1: (16,), 2: (16, 12), 3: (8, 6, 10)}
+
+
+def _points(dim, columns, rows):
+    origin, column_step, row_step = (np.array(v) for v in GRIDS[dim])
+    return (origin + columns[:, None] * column_step + rows[:, None] * row_step)[:, :dim]
+
+
+def _table(dim):
+    return np.random.default_rng(20070901 + dim).uniform(-1, 1, SHAPES[dim]).astype(np.float32)
+
+
+# --- the files ---------------------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("shape", [(16,), (8, 6), (6, 4, 8)])
+def test_osl_export_writes_shader_float_tiff_and_sidecar(tmp_path, rng, shape):
+    table = rng.uniform(-1, 1, shape)
+    written = export_table(table, tmp_path / "noise.osl")
+    assert [p.name for p in written] == ["noise.osl", "noise.osl.json", "noise.osl.tif"]
+    with Image.open(tmp_path / "noise.osl.tif") as image:  # one float32 channel, the atlas exactly
+        assert image.mode == "F" and image.tag_v2[339] == (3,) and image.tag_v2[258] == (32,)
+        np.testing.assert_array_equal(np.asarray(image), table_to_atlas(table.astype(np.float32)))
+    sidecar = json.loads((tmp_path / "noise.osl.json").read_text())
+    assert sidecar["files"] == {"shader": "noise.osl", "texture": "noise.osl.tif"} and sidecar["name"] == "stabnoise"
+    texture = sidecar["texture"]
+    assert [texture["height"], texture["width"]] == list(table_to_atlas(table).shape)
+    assert '"interp", "closest"' in texture["lookup"]
+    text = (tmp_path / "noise.osl").read_text()
+    assert '#define STABNOISE_TABLE "noise.osl.tif"' in text and "shader stabnoise_shader(" in text
+
+
+def test_osl_source_holds_only_its_dimension_and_no_template_fields(rng):
+    for shape, point in (((16,), "float"), ((8, 6), "point"), ((6, 4, 8), "point")):
+        text = osl_source(rng.uniform(-1, 1, shape))
+        assert "${" not in text and "DIM ==" not in text
+        assert f"float stabnoise({point} p)" in text and f"float stabnoise_fbm({point} p)" in text
+        assert ("ATLAS_COLUMNS" in text) == (len(shape) == 3)
+
+
+def test_osl_band_offsets_are_the_librarys(rng):
+    text = osl_source(rng.uniform(-1, 1, (8, 6)))
+    offsets = octave_offsets(MAX_OCTAVES, 2)
+    for row in offsets[:4]:
+        assert f"point({float(row[0])!r}, {float(row[1])!r}, 0.0)" in text
+
+
+def test_osl_export_gives_the_same_bytes_twice(tmp_path, rng):
+    table = rng.uniform(-1, 1, (6, 4, 8))
+    (tmp_path / "a").mkdir(), (tmp_path / "b").mkdir()
+    first = [p.read_bytes() for p in export_table(table, tmp_path / "a" / "n.osl", metadata={"seed": 3})]
+    second = [p.read_bytes() for p in export_table(table, tmp_path / "b" / "n.osl", metadata={"seed": 3})]
+    assert len(first) == 3 and first == second
+
+
+@pytest.fixture
+def table_file(tmp_path, rng):
+    return save_table(tmp_path / "t.npy", rng.uniform(-1, 1, (8, 6)))
+
+
+@pytest.mark.parametrize("name", ["color", "noise", "texture", "P", "shader", "point", "output", "value",
+                                  "gradient", "_noise", "my__noise", "9lives", "mod"])
+def test_names_osl_cannot_take_are_refused_in_one_line(tmp_path, table_file, capsys, name):
+    code, out, err = run(
+        ["export", str(table_file), "--format", "osl", "--name", name, "-o", str(tmp_path / "n.osl")], capsys
+    )
+    assert code == 2 and out == "" and err.count("\n") == 1 and "name" in err
+    assert not list(tmp_path.glob("n.osl*"))
+
+
+def test_osl_refuses_bounds_beyond_float32(tmp_path, table_file, capsys):
+    code, _, err = run(["export", str(table_file), "--bounds=-1e39,1", "-o", str(tmp_path / "n.osl")], capsys)
+    assert code == 2 and "float32" in err and not list(tmp_path.glob("n.osl*"))
+
+
+# --- compiled by oslc and rendered by Cycles --------------------------------------------------------
+
+
+def _tolerance(noise, gain=None, octaves=None):
+    """The issue's bound for float32 targets: 1e-5 of the output range (of fBm's range for fBm).
+
+    What float32 costs here: the value is a sum of at most 27 products of values <= 1 (about 2e-6);
+    the grid points are exact (dyadic steps); fBm rounds its band coordinates lacunarity^b p + o_b
+    (below 256 here: half an ulp is 1.5e-5 cells, times a slope <= max |table difference| = 2, times
+    gain^b), which sums to about 1.5e-5 over the bands, below 1e-5 of fBm's range (2 * sum gain^b).
+    """
+    lo, hi = noise.range
+    return 1e-5 * (hi - lo) * (1.0 if gain is None else sum(gain**b for b in range(octaves)))
+
+
+@needs_blender
+@pytest.mark.parametrize("dim", [1, 2, 3])
+def test_osl_shader_rendered_by_cycles_matches_the_library(tmp_path, dim):
+    table = _table(dim)
+    name = "rock_noise" if dim == 3 else "stabnoise"
+    shader, _, texture = export_table(table, tmp_path / "noise.osl", name=name)
+    octaves, lacunarity, gain = 5, 1.875, 0.6
+    components = [f"Gradient.{k}" for k in range(dim)]
+    columns, rows, out = blender_osl.render(
+        tmp_path, shader, inputs={"Table": str(texture), "Octaves": octaves, "Lacunarity": lacunarity, "Gain": gain},
+        outputs=["Value", *components, "Fbm"], origin=GRIDS[dim][0], column_step=GRIDS[dim][1],
+        row_step=GRIDS[dim][2],
+    )
+    points = _points(dim, columns, rows)
+    noise = TableNoise(table)
+    errors = {
+        "value": np.abs(out["Value"] - noise(points)).max(),
+        "gradient": max(np.abs(out[c] - noise.gradient(points)[:, k]).max() for k, c in enumerate(components)),
+        "fbm": np.abs(out["Fbm"] - stabnoise.fbm(noise, points, octaves=octaves, lacunarity=lacunarity,
+                                                 gain=gain)).max(),
+    }
+    print(f"OSL {dim}D in Cycles, largest differences: {errors}")
+    assert errors["value"] <= _tolerance(noise) and errors["gradient"] <= _tolerance(noise)
+    assert errors["fbm"] <= _tolerance(noise, gain, octaves)
+
+
+USER_SHADER = """\
+#define STABNOISE_FUNCTIONS_ONLY
+#define STABNOISE_TABLE "{texture}"
+#include "noise.osl"
+
+shader user_noise(point Vector = P, output float Value = 0.0, output vector Gradient = vector(0.0),
+                  output float Fbm = 0.0, output float Twice = 0.0)
+{{
+    Value = stabnoise(Vector);
+    float value;
+    Gradient = stabnoise_gradient(Vector, value);
+    Twice = value - Value;  // the gradient's value output is the noise
+    Fbm = stabnoise_fbm(Vector);
+}}
+"""
+
+
+@needs_blender
+def test_osl_functions_included_in_a_users_shader_match_the_library(tmp_path):
+    """The function file included by a user's shader, with the fBm defaults (6 octaves, 2, 0.5)."""
+    table = _table(2)
+    _, _, texture = export_table(table, tmp_path / "noise.osl")
+    user = tmp_path / "user.osl"
+    user.write_text(USER_SHADER.format(texture=texture))
+    columns, rows, out = blender_osl.render(
+        tmp_path, user, inputs={}, outputs=["Value", "Gradient.0", "Gradient.1", "Twice", "Fbm"],
+        origin=GRIDS[2][0], column_step=GRIDS[2][1], row_step=GRIDS[2][2],
+    )
+    points = _points(2, columns, rows)
+    noise = TableNoise(table)
+    gradient = noise.gradient(points)
+    assert np.abs(out["Value"] - noise(points)).max() <= _tolerance(noise)
+    assert np.array_equal(out["Twice"], np.zeros_like(out["Twice"]))
+    assert max(np.abs(out[f"Gradient.{k}"] - gradient[:, k]).max() for k in range(2)) <= _tolerance(noise)
+    assert np.abs(out["Fbm"] - stabnoise.fbm(noise, points)).max() <= _tolerance(noise, 0.5, 6)

@@ -49,7 +49,7 @@ and ``templates/noise.osl`` (:mod:`stabnoise.io.code`, :mod:`stabnoise.io.osl`).
 
 Notes
 -----
-The code exports (C, GLSL, OSL) evaluate the noise the library defines: value ``table[i]`` sits at lattice
+Every code export evaluates the noise the library defines: value ``table[i]`` sits at lattice
 coordinate ``i``, the table wraps periodically, and along each axis
 
 .. math::

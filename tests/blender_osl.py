@@ -97,6 +97,15 @@ def render(folder: Path, shader: Path, *, inputs: dict, outputs: list[str], orig
     return columns.astype(int), rows.astype(int), {name: pixels[k, :, 2] for k, name in enumerate(outputs)}
 
 
+def compile_osl(folder: Path, shaders: list[Path]) -> None:
+    """Compile each of `shaders` with Blender's OSL compiler; an AssertionError with oslc's messages if one fails."""
+    (folder / "compile.json").write_text(json.dumps({"compile": [str(path) for path in shaders]}))
+    result = subprocess.run([blender_python(), __file__, str(folder / "compile.json")], capture_output=True,
+                            text=True, timeout=600)
+    if result.returncode != 0:
+        raise AssertionError(f"oslc failed ({result.returncode}):\n{result.stdout[-4000:]}\n{result.stderr[-4000:]}")
+
+
 # --- the part that runs inside Blender --------------------------------------------------------------
 
 
@@ -121,6 +130,11 @@ def _blender_main(job_file: str) -> None:
     import numpy as np
 
     job = json.loads(Path(job_file).read_text())
+    if "compile" in job:
+        import _cycles
+
+        failed = [path for path in job["compile"] if not _cycles.osl_compile(path, path[: -len(".osl")] + ".oso")]
+        raise SystemExit(f"oslc failed on {failed}" if failed else 0)
     folder, n = Path(job["folder"]), job["resolution"]
 
     def report(kind, message):

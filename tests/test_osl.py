@@ -148,6 +148,19 @@ def test_osl_shader_rendered_by_cycles_matches_the_library(tmp_path, dim):
     assert errors["fbm"] <= _tolerance(noise, gain, octaves)
 
 
+@needs_blender
+def test_osl_compiles_with_any_accepted_name_and_any_seed_text(tmp_path, rng):
+    """Names next to reserved ones and seed text that would end a comment or a string still compile."""
+    table = rng.uniform(-1, 1, (4, 6))
+    shaders = [export_table(table, tmp_path / f"{name}.osl", name=name)[0]
+               for name in ("tile", "noise_int", "Stab2", "color_noise", "x")]
+    for k, seed in enumerate(["a\n// b", "*/ \\ \"q\"", "émile"]):
+        shaders.append(export_table(table, tmp_path / f"seed{k}.osl", metadata={"seed": seed})[0])
+    for shape in ((16,), (6, 4, 8)):
+        shaders.append(export_table(rng.uniform(-1, 1, shape), tmp_path / f"d{len(shape)}.osl", name="rock")[0])
+    blender_osl.compile_osl(tmp_path, shaders)
+
+
 USER_SHADER = """\
 #define STABNOISE_FUNCTIONS_ONLY
 #define STABNOISE_TABLE "{texture}"

@@ -100,7 +100,7 @@ from .code import (
 from .files import atomic_write_group
 from .images import PNG_MAX, save_float_tiff, save_png16, to_uint16
 from .osl import check_osl_name, osl_source, osl_texture_description
-from .textures import IMPORT_SETTINGS, dds_bytes, texture_layout
+from .textures import IMPORT_SETTINGS, check_dds_size, dds_bytes, texture_layout
 
 __all__ = [
     "DEFAULT_EXPORT_NAME",
@@ -441,6 +441,8 @@ def export_table(table, output, *, format: str | None = None, bounds=None, metad
         _check_float32(table, format, bounds if format in ("glsl", "web", "osl") else None)
     if format == "exr":
         _openexr()
+    if format == "dds":
+        check_dds_size(table.shape)
     paths = _outputs(output, format)
     files = {role: path.name for role, path in paths.items() if role != "sidecar"}
     sidecar = export_metadata(own if format == "npy" else table, bounds=bounds, format=format, files=files,

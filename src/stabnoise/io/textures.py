@@ -22,7 +22,9 @@ import struct
 
 import numpy as np
 
-__all__ = ["DDS_HEADER_BYTES", "IMPORT_SETTINGS", "dds_bytes", "texture_layout"]
+from .._validation import InputError
+
+__all__ = ["DDS_HEADER_BYTES", "DDS_SIZE_LIMITS", "IMPORT_SETTINGS", "check_dds_size", "dds_bytes", "texture_layout"]
 
 #: Import settings every engine needs for a table texture: the code reads single texels as data.
 IMPORT_SETTINGS = {
@@ -48,6 +50,11 @@ IMPORT_SETTINGS = {
 
 #: Size of a DDS file's header: magic, DDS_HEADER and DDS_HEADER_DXT10.
 DDS_HEADER_BYTES = 4 + 124 + 20
+
+#: Largest size along any axis of a 1D, 2D and 3D texture that Direct3D 11 (feature level 11_0, what
+#: DDS targets) guarantees: D3D11_REQ_TEXTURE1D_U_DIMENSION, ..._TEXTURE2D_U_OR_V_DIMENSION,
+#: ..._TEXTURE3D_U_V_OR_W_DIMENSION.
+DDS_SIZE_LIMITS = {1: 16384, 2: 16384, 3: 2048}
 
 _DDSD_CAPS, _DDSD_HEIGHT, _DDSD_WIDTH, _DDSD_PITCH = 0x1, 0x2, 0x4, 0x8
 _DDSD_PIXELFORMAT, _DDSD_MIPMAPCOUNT, _DDSD_DEPTH = 0x1000, 0x20000, 0x800000
@@ -79,6 +86,16 @@ def texture_layout(shape) -> dict:
         "byte_offset": f"4 * (x + {width} * (y + {height} * z)) (x fastest, then y, then z: the table in C order)",
         "texel_format": "float32, little-endian, no padding between rows or slices",
     }
+
+
+def check_dds_size(shape) -> None:
+    """Refuse a table whose texture exceeds the Direct3D 11 size limit of its dimension (:data:`DDS_SIZE_LIMITS`)."""
+    limit = DDS_SIZE_LIMITS[len(shape)]
+    if max(shape) > limit:
+        raise InputError(
+            f"table of shape {tuple(shape)} is too large for format 'dds': a {len(shape)}D texture may have at "
+            f"most {limit} texels along each axis (Direct3D 11); export it as raw instead"
+        )
 
 
 def dds_bytes(table) -> bytes:

@@ -192,7 +192,12 @@ def test_osl_functions_included_in_a_users_shader_match_the_library(tmp_path):
     points = _points(2, columns, rows)
     noise = TableNoise(table)
     gradient = noise.gradient(points)
-    assert np.abs(out["Value"] - noise(points)).max() <= _tolerance(noise)
+    errors = {
+        "value": np.abs(out["Value"] - noise(points)).max(),
+        "gradient": max(np.abs(out[f"Gradient.{k}"] - gradient[:, k]).max() for k in range(2)),
+        "fbm": np.abs(out["Fbm"] - stabnoise.fbm(noise, points)).max(),
+    }
+    print(f"OSL functions in a user's shader in Cycles, largest differences: {errors}")
     assert np.array_equal(out["Twice"], np.zeros_like(out["Twice"]))
-    assert max(np.abs(out[f"Gradient.{k}"] - gradient[:, k]).max() for k in range(2)) <= _tolerance(noise)
-    assert np.abs(out["Fbm"] - stabnoise.fbm(noise, points)).max() <= _tolerance(noise, 0.5, 6)
+    assert errors["value"] <= _tolerance(noise) and errors["gradient"] <= _tolerance(noise)
+    assert errors["fbm"] <= _tolerance(noise, 0.5, 6)

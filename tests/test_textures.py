@@ -79,8 +79,8 @@ def test_dds_reads_back_in_a_dds_reader_as_an_r32_float_texture(tmp_path, rng, d
     np.testing.assert_array_equal(bits.view(np.float32), table.astype(np.float32).ravel())
 
 
-def test_dds_refuses_a_table_beyond_the_direct3d_limit_and_writes_nothing(tmp_path, capsys):
-    table_file = save_table(tmp_path / "t.npy", np.zeros((2050, 2, 2), dtype=np.float32))
+def test_dds_refuses_a_table_beyond_the_direct3d_limit_and_writes_nothing(tmp_path, rng, capsys):
+    table_file = save_table(tmp_path / "t.npy", rng.uniform(-1, 1, (2050, 2, 2)))
     code, out, err = run(["export", str(table_file), "-o", str(tmp_path / "t.dds")], capsys)
     assert code == 2 and out == "" and err.count("\n") == 1 and "at most 2048 texels" in err
     assert not list(tmp_path.glob("t.dds*"))

@@ -121,9 +121,10 @@ def osl_source(table, *, bounds=None, name: str = DEFAULT_EXPORT_NAME, metadata:
     Parameters
     ----------
     table : (n0[, n1[, n2]]) array_like
-        The table; only its shape goes into the source (the values come from the texture).
+        The table (1D to 3D): its shape goes into the source, its values into the texture.
     bounds : (float, float), optional
-        Value bounds, written as ``NAME_LO``/``NAME_HI`` (default: declared, else (-1, 1)).
+        The output range, macros ``NAME_LO`` and ``NAME_HI``; default: the bounds the table declares,
+        else (-1, 1).
     name : str
         Prefix of every name: functions ``NAME``, ``NAME_gradient``, ``NAME_fbm``, shader ``NAME_shader``,
         macros ``NAME_TABLE``, ``NAME_LO``, ``NAME_FUNCTIONS_ONLY``...; an OSL keyword or standard

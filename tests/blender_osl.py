@@ -59,7 +59,7 @@ MISSING = (
 
 
 def render(folder: Path, shader: Path, *, inputs: dict, outputs: list[str], origin, column_step, row_step,
-           resolution: int = 32):
+           resolution: int = 32, cwd: Path | None = None):
     """Render `shader` (an OSL file with its point input ``Vector``) once per output; the pixels back.
 
     Parameters
@@ -67,6 +67,8 @@ def render(folder: Path, shader: Path, *, inputs: dict, outputs: list[str], orig
     outputs : list of str
         Output socket names of the shader, with ``.0``/``.1``/``.2`` for a vector component
         (``"Gradient.1"``).
+    cwd : Path, optional
+        Blender's working directory (where relative texture names are looked up).
 
     Returns
     -------
@@ -84,7 +86,7 @@ def render(folder: Path, shader: Path, *, inputs: dict, outputs: list[str], orig
     (folder / "grid_point.osl").write_text(GRID_POINT_OSL)
     (folder / "job.json").write_text(json.dumps(job))
     result = subprocess.run(
-        [blender_python(), __file__, str(folder / "job.json")], capture_output=True, text=True, timeout=600
+        [blender_python(), __file__, str(folder / "job.json")], capture_output=True, text=True, timeout=600, cwd=cwd
     )
     if result.returncode != 0:
         raise AssertionError(f"Blender failed ({result.returncode}):\n{result.stdout[-4000:]}\n{result.stderr[-4000:]}")

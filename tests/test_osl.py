@@ -149,6 +149,18 @@ def test_osl_shader_rendered_by_cycles_matches_the_library(tmp_path, dim):
 
 
 @needs_blender
+def test_osl_shader_finds_its_texture_by_the_default_relative_name(tmp_path):
+    """Dropped in as it is (Table left at its default file name), it finds the texture in the working directory."""
+    table = _table(2)
+    shader, _, _ = export_table(table, tmp_path / "noise.osl")
+    columns, rows, out = blender_osl.render(tmp_path, shader, inputs={}, outputs=["Value"], origin=GRIDS[2][0],
+                                            column_step=GRIDS[2][1], row_step=GRIDS[2][2], resolution=8,
+                                            cwd=tmp_path)
+    noise = TableNoise(table)
+    assert np.abs(out["Value"] - noise(_points(2, columns, rows))).max() <= _tolerance(noise)
+
+
+@needs_blender
 def test_osl_compiles_with_any_accepted_name_and_any_seed_text(tmp_path, rng):
     """Names next to reserved ones and seed text that would end a comment or a string still compile."""
     table = rng.uniform(-1, 1, (4, 6))

@@ -411,8 +411,10 @@ def export_table(table, output, *, format: str | None = None, bounds=None, metad
     ------
     InputError
         Unknown format, unsuitable suffix, wrong number of axes, values outside the bounds or beyond
-        float32 for a float32 format, a name the code cannot take, metadata that is not JSON data, an
-        existing file without `overwrite`, a missing or unwritable folder. Nothing is written then.
+        float32 for a float32 format, a table beyond the texture size limits of ``dds``
+        (:data:`~stabnoise.io.textures.DDS_SIZE_LIMITS`), a name the code cannot take, metadata that is
+        not JSON data, an existing file without `overwrite`, a missing or unwritable folder. Nothing is
+        written then.
     """
     source = table
     table, bounds = table_and_bounds(source, bounds)

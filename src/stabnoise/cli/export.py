@@ -1,4 +1,4 @@
-"""``stabnoise export``: a stored table as .npy, raw float32, 16-bit PNG, EXR, C, GLSL, HLSL, WGSL or a web page."""
+"""``stabnoise export``: a stored table as .npy, raw float32, PNG, EXR, DDS, C, GLSL, HLSL, WGSL, OSL or a web page."""
 
 from __future__ import annotations
 
@@ -17,8 +17,9 @@ from .options import bounds_option
     'an atlas of slices); exr: the same image as float32 (pip install "stabnoise[exr]"); c: a C/C++ header '
     "with reference functions (noise, gradient, fBm); glsl: a GLSL ES 3.00/3.30 snippet and its .raw texture; "
     "glsl-vulkan: the snippet for Vulkan (#version 450, layout(set, binding)); hlsl: an HLSL include for Unity "
-    "and Unreal; wgsl: a WGSL module for WebGPU; web: a folder with a WebGL2 page that renders the GLSL export "
-    "(default: from the output's suffix: .npy .raw .png .exr .h .glsl .hlsl .wgsl).",
+    "and Unreal; wgsl: a WGSL module for WebGPU; osl: an OSL shader and function file and its float32 .tif "
+    "texture; dds: an R32F 1D/2D/3D DDS texture; web: a folder with a WebGL2 page that renders the GLSL export "
+    "(default: from the output's suffix: .npy .raw .png .exr .h .glsl .hlsl .wgsl .osl .dds).",
 )
 @click.option(
     "--output", "-o", required=True, type=click.Path(),
@@ -30,7 +31,7 @@ from .options import bounds_option
 )
 @click.option(
     "--name", default=DEFAULT_EXPORT_NAME, show_default=True,
-    help="Prefix of the names in the code (not a keyword or built-in of C, GLSL, HLSL or WGSL).",
+    help="Prefix of the names in the code (not a keyword or built-in of C, GLSL, HLSL, WGSL or OSL).",
 )
 @click.option(
     "--group", type=int, help="wgsl: @group of the table texture; glsl-vulkan: its descriptor set (0-3, default 0).",

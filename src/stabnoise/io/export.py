@@ -1,4 +1,4 @@
-"""Exports of a table for shaders and engines: .npy, raw float32, 16-bit PNG, float EXR, C, GLSL, HLSL, WGSL, web.
+"""Exports of a table for shaders and engines: .npy, raw float32, PNG, EXR, DDS, C, GLSL, HLSL, WGSL, OSL, web.
 
 Every export writes its data file(s) and a JSON sidecar beside them, named after the output with
 ``.json`` appended (``noise.h`` → ``noise.h.json``, so that several formats of one table sit side by
@@ -12,7 +12,10 @@ Formats
 ``npy``
     The table as a NumPy ``.npy`` array, in its own dtype (the dtype a table file stores it in).
 ``raw``
-    Little-endian float32 values in C order (the last axis varies fastest), no header.
+    Little-endian float32 values in C order (the last axis varies fastest), no header: the texels of a
+    1D, 2D or 3D texture whose width runs along the last table axis; the sidecar's ``texture`` gives
+    width, height, depth, the byte offset of each texel and the import settings engines need
+    (:mod:`stabnoise.io.textures`).
 ``png``
     16-bit grayscale; value ``v`` is stored as ``round((v - lo) / (hi - lo) * 65535)``. 1D tables are a
     single image row, 2D tables an image with row ↔ axis 0 and column ↔ axis 1, 3D tables a tiled atlas
@@ -45,10 +48,19 @@ Formats
     A folder (the output) with a WebGL2 page, ``index.html`` and ``stabnoise.js``, that renders the
     ``glsl`` export written beside them (``stabnoise.glsl`` and its texture): serve the folder over HTTP
     and open the page. 2D tables and slices of 3D tables.
+``dds``
+    The ``raw`` texels behind a DirectDraw Surface header with the DX10 extension: an uncompressed
+    ``DXGI_FORMAT_R32_FLOAT`` 1D, 2D or 3D texture (a real volume texture for 3D tables), one MIP level;
+    the sidecar's ``texture`` says how to import it.
+``osl``
+    An Open Shading Language file that is both a shader (``NAME_shader``: a Blender, Arnold or RenderMan
+    script node) and a function library (``NAME``, ``NAME_gradient``, ``NAME_fbm``), reading the table
+    from a one-channel float32 TIFF written beside it as ``<output>.tif`` (3D tables as the ``png``
+    atlas of slices) with closest-texel lookups at texel centres (:mod:`stabnoise.io.osl`).
 
-The code comes from one template file per language, ``templates/noise.h``, ``noise.glsl``, ``noise.hlsl``
-and ``noise.wgsl`` (:mod:`stabnoise.io.code`). The shader formats refuse a table larger than their
-target's texture limits (:data:`~stabnoise.io.code.TEXTURE_LIMITS`).
+The code comes from one template file per language, ``templates/noise.h``, ``noise.glsl``, ``noise.hlsl``,
+``noise.wgsl`` and ``noise.osl`` (:mod:`stabnoise.io.code`, :mod:`stabnoise.io.osl`). The shader formats
+refuse a table larger than their target's texture limits (:data:`~stabnoise.io.code.TEXTURE_LIMITS`).
 
 Notes
 -----
@@ -92,6 +104,7 @@ from .._validation import (
 )
 from .._version import __version__
 from ..measures import measure
+from .atlas import atlas_layout, table_from_atlas, table_to_atlas
 from .code import (
     DEFAULT_EXPORT_NAME,
     _check_float32,
@@ -104,7 +117,9 @@ from .code import (
     wgsl_source,
 )
 from .files import atomic_write_group
-from .images import PNG_MAX, save_png16, to_uint16
+from .images import PNG_MAX, save_float_tiff, save_png16, to_uint16
+from .osl import check_osl_name, osl_source, osl_texture_description
+from .textures import IMPORT_SETTINGS, check_dds_size, dds_bytes, texture_layout
 
 __all__ = [
     "DEFAULT_EXPORT_NAME",
@@ -123,7 +138,7 @@ __all__ = [
 ]
 
 #: Formats :func:`export_table` writes.
-EXPORT_FORMATS = ("npy", "raw", "png", "exr", "c", "glsl", "glsl-vulkan", "hlsl", "wgsl", "web")
+EXPORT_FORMATS = ("npy", "raw", "png", "exr", "c", "glsl", "glsl-vulkan", "hlsl", "wgsl", "osl", "dds", "web")
 #: File suffixes each file format accepts for its output (the first is the usual one); ``web`` writes a
 #: folder, whatever its name.
 FORMAT_SUFFIXES = {
@@ -136,6 +151,8 @@ FORMAT_SUFFIXES = {
     "glsl-vulkan": (".glsl",),
     "hlsl": (".hlsl", ".hlsli", ".ush"),
     "wgsl": (".wgsl",),
+    "osl": (".osl",),
+    "dds": (".dds",),
 }
 #: Formats that read the table from a texture written beside the code (``<output>.raw``).
 _SHADER_FORMATS = ("glsl", "glsl-vulkan", "hlsl", "wgsl")
@@ -147,83 +164,17 @@ _AXIS_ORDER = (
     "table value i sits at lattice coordinate i and the table wraps periodically"
 )
 #: Formats that store the values as float32 (the others keep them as they are or map them to levels).
-_FLOAT32_FORMATS = ("raw", "exr", "c", *_SHADER_FORMATS, "web")
+_FLOAT32_FORMATS = ("raw", "exr", "c", *_SHADER_FORMATS, "osl", "dds", "web")
+#: Formats whose code takes a name, and the check of that name (one name serves C and the shader
+#: languages; OSL has reserved words of its own).
+_CODE_FORMATS = {"c": _check_name, **dict.fromkeys(_SHADER_FORMATS, _check_name), "web": _check_name,
+                 "osl": check_osl_name}
 #: The web page's files (copied from templates/web) and the name of the GLSL export it renders.
 _WEB_PAGE = ("index.html", "stabnoise.js")
 _WEB_SHADER = "stabnoise.glsl"
 
 
 # --- pure helpers: layout and metadata -------------------------------------------------------------
-
-
-def atlas_layout(shape) -> dict:
-    """Where each table value sits in the 2D image of the ``png`` and ``exr`` exports.
-
-    Parameters
-    ----------
-    shape : tuple of int
-        Table shape (1 to 3 axes).
-
-    Returns
-    -------
-    dict
-        ``image_shape`` (rows, columns), ``tile_shape``, ``tiles`` (tile rows, tile columns) and a
-        description. A 1D table is one image row; a 2D table is the image itself (row ↔ axis 0, column ↔
-        axis 1); a 3D table of shape (n0, n1, n2) is a grid of ``ceil(sqrt(n0))`` tile columns, slice
-        ``k`` (``table[k]``, n1 rows by n2 columns) at tile row ``k // columns`` and tile column
-        ``k % columns``; tiles past the last slice are 0.
-    """
-    shape = tuple(int(n) for n in shape)
-    if len(shape) == 1:
-        tile, tiles = (1, shape[0]), (1, 1)
-        text = "one image row: column i is table[i]"
-    elif len(shape) == 2:
-        tile, tiles = shape, (1, 1)
-        text = "pixel (row r, column c) is table[r, c]"
-    elif len(shape) == 3:
-        columns = math.ceil(math.sqrt(shape[0]))
-        tile, tiles = shape[1:], (math.ceil(shape[0] / columns), columns)
-        text = (
-            f"slices along axis 0 tiled row by row, {columns} per tile row: pixel "
-            f"(R*{shape[1]} + r, C*{shape[2]} + c) is table[R*{columns} + C, r, c]; unused tiles are 0"
-        )
-    else:
-        raise InputError(f"shape {describe(shape)} must have 1, 2 or 3 axes")
-    return {
-        "image_shape": [tile[0] * tiles[0], tile[1] * tiles[1]],
-        "tile_shape": list(tile),
-        "tiles": list(tiles),
-        "slice_axis": 0 if len(shape) == 3 else None,
-        "description": text,
-    }
-
-
-def table_to_atlas(table) -> np.ndarray:
-    """Lay a 1D/2D/3D table out as the 2D image described by :func:`atlas_layout` (same dtype)."""
-    table = np.asarray(table)
-    layout = atlas_layout(table.shape)
-    if table.ndim < 3:
-        return table.reshape(layout["image_shape"])
-    (rows, columns), (h, w) = layout["tiles"], layout["tile_shape"]
-    padded = np.zeros((rows * columns, h, w), dtype=table.dtype)
-    padded[: table.shape[0]] = table
-    # (tile row, tile column, r, c) -> (tile row, r, tile column, c) is the row-major image
-    return padded.reshape(rows, columns, h, w).transpose(0, 2, 1, 3).reshape(rows * h, columns * w)
-
-
-def table_from_atlas(image, shape) -> np.ndarray:
-    """Inverse of :func:`table_to_atlas`: the table of `shape` stored in the 2D `image`."""
-    image = np.asarray(image)
-    layout = atlas_layout(shape)
-    if list(image.shape) != layout["image_shape"]:
-        raise InputError(
-            f"image has shape {image.shape}; a table of shape {tuple(shape)} needs {tuple(layout['image_shape'])}"
-        )
-    if len(shape) < 3:
-        return image.reshape(shape)
-    (rows, columns), (h, w) = layout["tiles"], layout["tile_shape"]
-    tiles = image.reshape(rows, h, columns, w).transpose(0, 2, 1, 3).reshape(rows * columns, h, w)
-    return tiles[: shape[0]]
 
 
 def export_metadata(table, *, bounds, format: str, files: dict, metadata: dict | None = None,
@@ -253,8 +204,9 @@ def export_metadata(table, *, bounds, format: str, files: dict, metadata: dict |
     dict
         ``format, files, shape, dtype, byte_order, axis_order, bounds, seed, measures, evaluation,
         stabnoise_version, source``; for ``png``/``exr`` also ``atlas`` and ``encoding``, for the code
-        formats ``name``, for the shader formats and ``web`` ``texture`` (with its group or set and binding
-        for ``wgsl`` and ``glsl-vulkan``).
+        formats ``name``; ``texture`` for the shader formats and ``web`` (with its group or set and
+        binding for ``wgsl`` and ``glsl-vulkan``), and for ``raw``/``dds``/``osl`` (the texture's size,
+        layout and import settings).
     """
     metadata = dict(metadata or {})
     lo, hi = bounds
@@ -285,6 +237,10 @@ def export_metadata(table, *, bounds, format: str, files: dict, metadata: dict |
         sidecar["name"] = name
     if format in (*_SHADER_FORMATS, "web"):
         sidecar["texture"] = _texture_description(table.shape, format, binding)
+    elif format in ("raw", "dds"):
+        sidecar["texture"] = {**texture_layout(table.shape), "import_settings": IMPORT_SETTINGS}
+    elif format == "osl":
+        sidecar["texture"] = osl_texture_description(table.shape)
     return sidecar
 
 
@@ -393,6 +349,8 @@ def _outputs(output: Path, format: str) -> dict:
         return {**page, "sidecar": _beside(shader, ".json"), "texture": _beside(shader, ".raw")}
     if format in _SHADER_FORMATS:
         return {"shader": output, "sidecar": _beside(output, ".json"), "texture": _beside(output, ".raw")}
+    if format == "osl":
+        return {"shader": output, "sidecar": _beside(output, ".json"), "texture": _beside(output, ".tif")}
     return {"data": output, "sidecar": _beside(output, ".json")}
 
 
@@ -475,9 +433,9 @@ def export_table(table, output, *, format: str | None = None, bounds=None, metad
     output : str or Path
         The main output file; its suffix must suit the format (see :data:`FORMAT_SUFFIXES`, any case).
         The sidecar is `output` with ``.json`` appended; the shader formats (``glsl``, ``glsl-vulkan``,
-        ``hlsl``, ``wgsl``) also write their texture as `output` with ``.raw`` appended. For ``web``, the
-        folder to write (created if missing).
-    format : {'npy', 'raw', 'png', 'exr', 'c', 'glsl', 'glsl-vulkan', 'hlsl', 'wgsl', 'web'}, optional
+        ``hlsl``, ``wgsl``) also write their texture as `output` with ``.raw`` appended, ``osl`` as
+        `output` with ``.tif`` appended. For ``web``, the folder to write (created if missing).
+    format : {'npy', 'raw', 'png', 'exr', 'c', 'glsl', 'glsl-vulkan', 'hlsl', 'wgsl', 'osl', 'dds', 'web'}, optional
         Default: inferred from the output suffix (``.glsl`` is ``glsl``).
     bounds : (float, float), optional
         Value bounds; default: those the table declares, else (-1, 1), as
@@ -490,7 +448,7 @@ def export_table(table, output, *, format: str | None = None, bounds=None, metad
     name : str
         Prefix of the names in the code exports; a keyword, reserved word or built-in of C, GLSL, HLSL
         or WGSL (``int``, ``sin``, ``vec2``, ``float2``, ``fn``, ``main``, ...) is refused, so that one name
-        serves every language.
+        serves every language; for ``osl`` also OSL's own (``color``, ``noise``, ...).
     group, binding : int, optional
         Where ``wgsl`` binds the table texture (``@group``, ``@binding``) and ``glsl-vulkan`` its
         descriptor (``set``, ``binding``): 0 to 3 and 0 to 999 (default 0, 0); other formats refuse them.
@@ -506,9 +464,10 @@ def export_table(table, output, *, format: str | None = None, bounds=None, metad
     ------
     InputError
         Unknown format, unsuitable suffix, wrong number of axes, values outside the bounds or beyond
-        float32 for a float32 format, a table larger than the format's texture limits, a name the code
-        cannot take, a group or binding out of range or for a format without one, metadata that is not JSON data, an
-        existing file without `overwrite`, a missing or unwritable folder. Nothing is written then.
+        float32 for a float32 format, a table larger than the format's texture limits (for ``dds``
+        :data:`~stabnoise.io.textures.DDS_SIZE_LIMITS`), a name the code cannot take, a group or binding
+        out of range or for a format without one, metadata that is not JSON data, an existing file
+        without `overwrite`, a missing or unwritable folder. Nothing is written then.
     """
     source = table
     table, bounds = table_and_bounds(source, bounds)
@@ -522,16 +481,16 @@ def export_table(table, output, *, format: str | None = None, bounds=None, metad
     output = _output_path(output)
     format = _format_for(output, format)
     if dim is not None and dim != table.ndim:
-        kind = f"{format} {dim}D" if format in ("c", *_SHADER_FORMATS, "web") else f"{dim}D"
+        kind = f"{format} {dim}D" if format in _CODE_FORMATS else f"{dim}D"
         raise InputError(
             f"dim={describe(dim)}: cannot export a {table.ndim}D table (shape {table.shape}) as {kind}; "
             f"export a {dim}D table or ask for dim={table.ndim}"
         )
     if format == "web" and table.ndim == 1:
         raise InputError(f"format 'web' shows 2D tables and slices of 3D ones; got a 1D table (shape {table.shape})")
-    code = format in ("c", *_SHADER_FORMATS, "web")
+    code = format in _CODE_FORMATS
     if code:
-        name = _check_name(name)
+        name = _CODE_FORMATS[format](name)
     if format in _BOUND_FORMATS:
         group, binding = check_binding(0 if group is None else group, 0 if binding is None else binding)
     elif group is not None or binding is not None:
@@ -542,10 +501,12 @@ def export_table(table, output, *, format: str | None = None, bounds=None, metad
         )
     check_within_bounds(table, bounds, hint="pass bounds (--bounds LO,HI) that contain them")
     if format in _FLOAT32_FORMATS:
-        _check_float32(table, format, bounds if format in (*_SHADER_FORMATS, "web") else None)
+        _check_float32(table, format, bounds if format in (*_SHADER_FORMATS, "web", "osl") else None)
     check_texture_size(table.shape, format)
     if format == "exr":
         _openexr()
+    if format == "dds":
+        check_dds_size(table.shape)
     paths = _outputs(output, format)
     files = {role: path.name for role, path in paths.items() if role != "sidecar"}
     sidecar = export_metadata(own if format == "npy" else table, bounds=bounds, format=format, files=files,
@@ -563,6 +524,12 @@ def export_table(table, output, *, format: str | None = None, bounds=None, metad
     elif format == "c":
         header = c_header(table, bounds=bounds, name=name, metadata=metadata)
         writers["data"] = lambda p: _write_text(p, header)
+    elif format == "dds":
+        writers["data"] = lambda p: p.write_bytes(dds_bytes(table))
+    elif format == "osl":
+        shader = osl_source(table, bounds=bounds, name=name, metadata=metadata, texture_file=paths["texture"].name)
+        writers["shader"] = lambda p: _write_text(p, shader)
+        writers["texture"] = lambda p: save_float_tiff(p, table_to_atlas(np.asarray(table, dtype=np.float32)))
     else:
         options = {"bounds": bounds, "name": name, "metadata": metadata, "texture_file": paths["texture"].name}
         if format == "hlsl":

@@ -588,3 +588,21 @@ def test_volume_band_limitation_sees_what_slices_cannot():
     slices = analyze_seeds(value_2d, seeds=2, rng=4, periodicity_size=64)
     np.testing.assert_allclose(volume.band_outside.values, slices.estimate(lambda run: run.band.best_outside).values)
     np.testing.assert_allclose(volume.anisotropy.values, slices.estimate(lambda run: run.anisotropy.value).values)
+
+
+@pytest.mark.filterwarnings("ignore:averaging only 1 tile")  # one exact period: nothing to average
+def test_stationarity_blocks_follow_the_noise_scale_not_the_tile():
+    """Blocks are STATIONARITY_WAVELENGTHS wavelengths wide, whatever the tile.
+
+    One period of a noise and the same period tiled 2×2 (the same noise, a tile twice as wide) get the
+    same blocks and score.
+    """
+    from stabnoise.analysis import STATIONARITY_WAVELENGTHS
+    period = stabnoise.TableNoise.default(dim=2).grid((512, 512), spacing=0.25)
+    one, tiled = (analyze_fields(f[None], spacing=0.25, window="none") for f in (period, np.tile(period, (2, 2))))
+    assert one.stationarity.block_samples == tiled.stationarity.block_samples
+    wavelength = 1 / (one.band.best_low * 0.25)
+    assert one.stationarity.block_samples == pytest.approx(STATIONARITY_WAVELENGTHS * wavelength, abs=1)
+    assert tiled.stationarity.local_variance_cv == pytest.approx(one.stationarity.local_variance_cv, rel=0.3)
+    with pytest.raises(stabnoise.InputError, match="^block_wavelengths must be a positive number; got 0"):
+        analyze_fields(period[None], block_wavelengths=0)

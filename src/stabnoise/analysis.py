@@ -81,6 +81,10 @@ DEFAULT_TILE_SIZE = 128
 #: Units between samples: four samples per lattice cell put the lattice Nyquist frequency (1/2) at a
 #: quarter of the sampling Nyquist frequency (2), so the first spectral images above the band show.
 DEFAULT_SPACING = 0.25
+#: Side of the stationarity score's blocks in wavelengths ``1/f`` of the noise's best octave [f, 2f]:
+#: blocks then hold as many features whatever a noise's scale or the size of its tiles (a fixed number
+#: of blocks per tile gave a noise measured over a longer period bigger blocks, hence a lower score).
+STATIONARITY_WAVELENGTHS = 8.0
 #: Independent seeds of every property's mean and standard deviation (:func:`analyze_seeds`).
 DEFAULT_SEEDS = 8
 #: A periodic noise whose whole period (a 2D slice of it at the analysis spacing) has at most this many
@@ -360,7 +364,7 @@ class Amplitude:
 
 @dataclasses.dataclass(frozen=True)
 class Stationarity:
-    """Local statistics over blocks of each tile."""
+    """Local statistics over square blocks of the tiles, :data:`STATIONARITY_WAVELENGTHS` wavelengths wide."""
 
     block_samples: int
     local_variance_cv: float  # coefficient of variation of the block variances
@@ -571,9 +575,15 @@ def _amplitude(values: np.ndarray, bounds) -> Amplitude:
     )
 
 
-def _stationarity(fields: np.ndarray, blocks: int) -> Stationarity:
+def _block_side(size: int, tiles: int, wavelength_samples: float, wavelengths: float) -> int:
+    """Samples per block side: `wavelengths` wavelengths, within the tile, with at least two blocks in all."""
+    side = int(np.clip(round(wavelengths * wavelength_samples), 2, size))
+    return side if tiles * (size // side) ** 2 >= 2 else max(2, size // 2)
+
+
+def _stationarity(fields: np.ndarray, side: int) -> Stationarity:
     tiles, size = fields.shape[0], fields.shape[1]
-    side = size // blocks
+    blocks = size // side
     cut = fields[:, : side * blocks, : side * blocks].reshape(tiles, blocks, side, blocks, side)
     local_mean = cut.mean(axis=(2, 4))
     local_variance = cut.var(axis=(2, 4))
@@ -593,7 +603,8 @@ def _band_limitation(power: _spectrum.PowerSpectrum, band) -> BandLimitation:
 
 
 def analyze_fields(fields, *, spacing: float = DEFAULT_SPACING, band=(0.25, 0.5), bounds=None,
-                   name: str = "fields", blocks: int = 4, window: str = "hann") -> NoiseAnalysis:
+                   name: str = "fields", block_wavelengths: float = STATIONARITY_WAVELENGTHS,
+                   window: str = "hann") -> NoiseAnalysis:
     """Spectral and statistical properties of square tiles of samples.
 
     Parameters
@@ -608,8 +619,9 @@ def analyze_fields(fields, *, spacing: float = DEFAULT_SPACING, band=(0.25, 0.5)
         Declared output range; adds the fraction of samples outside it.
     name : str
         Label of the result.
-    blocks : int
-        Each tile is cut into blocks × blocks squares for the local statistics.
+    block_wavelengths : float
+        Side of the square blocks of the local statistics, in wavelengths ``1/f`` of the best octave
+        [f, 2f] of the tiles' spectrum (at least 2 samples, at most a tile, and two blocks in all).
     window : {'hann', 'none'}
         Taper for the periodograms ('none' only for tiles that wrap).
 
@@ -624,21 +636,23 @@ def analyze_fields(fields, *, spacing: float = DEFAULT_SPACING, band=(0.25, 0.5)
     array = np.asarray(fields)
     if array.ndim != 3 or array.shape[1] != array.shape[2]:
         raise InputError(f"fields must be square tiles of shape (tiles, n, n); got {describe(array)}")
-    blocks = check_count(blocks, name="blocks", minimum=2)
-    if array.shape[1] // blocks < 2:
-        raise InputError(f"blocks={blocks} leaves fewer than 2 samples per block in tiles of side {array.shape[1]}")
+    if not (isinstance(block_wavelengths, (int, float)) and np.isfinite(block_wavelengths) and block_wavelengths > 0):
+        raise InputError(f"block_wavelengths must be a positive number; got {describe(block_wavelengths)}")
     power = _spectrum.power_spectrum(array, spacing=spacing, window=window)
+    band_limitation = _band_limitation(power, band)
+    side = _block_side(array.shape[1], array.shape[0], 1.0 / (band_limitation.best_low * power.spacing),
+                       float(block_wavelengths))
     frequency, radial, _ = _spectrum.radial_profile(power)
     values = np.asarray(array, dtype=np.float64)
     return NoiseAnalysis(
         name=name, spectrum=power, sample=values[0],
         radial=RadialSpectrum(frequency=frequency.tolist(), power=radial.tolist(), tiles=power.tiles,
                               window=power.window),
-        band=_band_limitation(power, band),
+        band=band_limitation,
         anisotropy=Anisotropy(value=_spectrum.anisotropy(power), wedges=_spectrum.wedge_power(power).tolist()),
         axis_energy_ratio=_spectrum.axis_energy_ratio(power),
         amplitude=_amplitude(values, bounds),
-        stationarity=_stationarity(values, blocks),
+        stationarity=_stationarity(values, side),
     )
 
 

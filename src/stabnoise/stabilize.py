@@ -70,6 +70,7 @@ from ._validation import (
     describe,
 )
 from ._version import __version__
+from .constraints import Constraints, constraint_report
 
 __all__ = [
     "METHODS",
@@ -239,7 +240,13 @@ class StabilizationResult:
     message : str
     parameters : dict
         Every parameter used: shape, seed, weights, scales, bounds, periodic, buckets, method, preset,
-        max_iter, max_time, stabnoise version.
+        max_iter, max_time, stabnoise version, and with constraints ``constraints`` (their
+        ``Constraints.as_dict()``).
+    constraint_report : dict or None
+        With constraints, how well they hold and what they cost
+        (:func:`stabnoise.constraints.constraint_report`): the largest residual of every point
+        constraint and pinned value, the largest over all (also relative to the bounds' width), and the
+        measures and time of the unconstrained run from the same initial table (None when not run).
     """
 
     table: np.ndarray
@@ -255,6 +262,7 @@ class StabilizationResult:
     interrupted: bool
     message: str
     parameters: dict
+    constraint_report: dict | None = None
 
     @property
     def bounds(self) -> tuple[float, float]:
@@ -287,7 +295,14 @@ class StabilizationResult:
             "success": self.success,
             "interrupted": self.interrupted,
             "message": self.message,
+            **({"constraint_report": self.constraint_report} if self.constraint_report is not None else {}),
         }
+
+    @property
+    def constraints(self) -> Constraints | None:
+        """The constraints the table was stabilized under (so a later run on it keeps them), or None."""
+        spec = self.parameters.get("constraints")
+        return None if spec is None else Constraints.from_dict(spec)
 
 
 class _Stop(Exception):
@@ -400,10 +415,19 @@ def _impose_spectrum(spectrum, target, lag_shape, shape):
     return out[tuple(slice(0, n) for n in shape)]
 
 
-def _uniform_by_rank(y, bounds):
-    """The table with exactly uniform values (the quantiles of the bounds) in the order of `y`."""
+def _uniform_by_rank(y, bounds, system=None):
+    """The table with exactly uniform values (the quantiles of the bounds) in the order of `y`.
+
+    With constraints (a :class:`~stabnoise.constraints.ConstraintSystem`) the pinned values stay, and
+    the others take, in their order, the quantiles the pins leave.
+    """
     lo, hi = bounds
     quantiles = lo + (np.arange(y.size) + 0.5) * ((hi - lo) / y.size)
+    if system is not None and system.pinned.size:
+        out = y.ravel().copy()
+        out[system.free[np.argsort(out[system.free])]] = system.free_quantiles(quantiles)
+        out[system.pinned] = system.pinned_values
+        return out.reshape(y.shape)
     out = np.empty(y.size)
     out[np.argsort(y, axis=None)] = quantiles  # deterministic; ties have probability zero
     return out.reshape(y.shape)
@@ -418,7 +442,7 @@ def _fit_into_bounds(y, bounds):
     return middle + centred * (min(1.0, half / extent) if extent > 0 else 0.0)
 
 
-def _spectral(x0, objective: Objective, tracker: _Tracker) -> tuple[str, bool]:
+def _spectral(x0, objective: Objective, tracker: _Tracker, system=None) -> tuple[str, bool]:
     w_cs, w_ac, w_bl = objective.weights
     shape = x0.shape
     lag_shape = shape if objective.periodic else tuple(2 * n for n in shape)
@@ -426,6 +450,7 @@ def _spectral(x0, objective: Objective, tracker: _Tracker) -> tuple[str, bool]:
     target = _target_amplitude(lag_shape, objective.band_limit if w_bl > 0 else None)
     uniform_cs = None  # every rank-mapped table has the same values, hence the same CS
     centre = (objective.bounds[0] + objective.bounds[1]) / 2.0
+    equations = system is not None and system.has_equations
     y, phase = x0, "start"
     while True:
         # One FFT serves both the exact AC of this iterate and the spectral step that follows.
@@ -434,8 +459,8 @@ def _spectral(x0, objective: Objective, tracker: _Tracker) -> tuple[str, bool]:
         cs = (
             uniform_cs if uniform_cs is not None else measures.cs(y, bounds=objective.bounds, buckets=objective.buckets)
         )
-        if phase == "projection" and w_cs > 0:
-            uniform_cs = cs
+        if phase == "projection" and w_cs > 0 and not equations:
+            uniform_cs = cs  # (a projection onto point constraints moves values off the quantiles)
         tracker.record(y, phase, (cs, ac, measures.bl(y, bounds=objective.bounds)))
         if phase == "projection" and tracker.stalled(phase):
             break
@@ -446,8 +471,10 @@ def _spectral(x0, objective: Objective, tracker: _Tracker) -> tuple[str, bool]:
         # target above (the power the round low band leaves), and the polish weighs it exactly.
         if w_bl > 0 and not radial:  # BL measures the table about the centre of its bounds
             y = _shifted(filters.band_limit_projection(_shifted(y, -centre)), centre)
-        y = _uniform_by_rank(y, objective.bounds) if w_cs > 0 else _fit_into_bounds(y, objective.bounds)
-    return _polish(tracker.best_table, objective, tracker)
+        y = _uniform_by_rank(y, objective.bounds, system) if w_cs > 0 else _fit_into_bounds(y, objective.bounds)
+        if equations:  # the least-norm correction onto the constraints, within the bounds
+            y = system.project(y, high_pass=w_bl > 0 and not radial)
+    return _polish(tracker.best_table, objective, tracker, system)
 
 
 def _shifted(y, by: float):
@@ -462,10 +489,15 @@ def _blas_limited():
     return threadpool_limits(limits=OPTIMIZER_BLAS_THREADS, user_api="blas")
 
 
-def _polish(x, objective: Objective, tracker: _Tracker) -> tuple[str, bool]:
-    """L-BFGS-B on the weighted objective within the bounds, in stages of decreasing AC smoothing."""
+def _polish(x, objective: Objective, tracker: _Tracker, system=None) -> tuple[str, bool]:
+    """L-BFGS-B on the weighted objective within the bounds, in stages of decreasing AC smoothing.
+
+    With constraints the variables are the free values (pinned ones are fixed), the objective carries
+    the constraints' penalty, and every recorded iterate is projected exactly onto the constraints.
+    """
     import scipy.optimize  # most of a second to import: only the optimizers need it
     shape = x.shape
+    table, variables, recorded = _constrained_views(system, shape)
     message = "converged"
     for smoothing in POLISH_SMOOTHING:
         start = tracker.best_value
@@ -473,17 +505,20 @@ def _polish(x, objective: Objective, tracker: _Tracker) -> tuple[str, bool]:
 
         def function(flat, smoothing=smoothing):
             tracker.evaluation()
-            value, grad = objective.value_and_gradient(flat.reshape(shape), smoothing)
-            return value, grad.ravel()
+            value, grad = objective.value_and_gradient(table(flat), smoothing)
+            if system is not None:
+                penalty, penalty_grad = system.penalty(table(flat))
+                value, grad = value + penalty, grad + penalty_grad
+            return value, variables(grad)
 
         try:
             result = scipy.optimize.minimize(
                 function,
-                tracker.best_table.astype(np.float64).ravel(),
+                variables(tracker.best_table.astype(np.float64)),
                 jac=True,
                 method="L-BFGS-B",
                 bounds=scipy.optimize.Bounds(*objective.bounds),
-                callback=lambda flat, phase=phase: _record_until_stalled(tracker, flat.reshape(shape), phase),
+                callback=lambda flat, phase=phase: _record_until_stalled(tracker, recorded(flat), phase),
                 options={"maxiter": 10**9, "maxcor": 10},
             )
             message = f"converged: {result.message}"
@@ -492,6 +527,18 @@ def _polish(x, objective: Objective, tracker: _Tracker) -> tuple[str, bool]:
         if tracker.best_value > start * (1.0 - STAGE_GAIN):
             break
     return message, True
+
+
+def _constrained_views(system, shape):
+    """Maps between a table and an optimizer's variables: ``(table, variables, recorded)``.
+
+    Without constraints the variables are the flat table. With them they are the free values:
+    ``table(flat)`` embeds them beside the pinned values, ``variables(array)`` takes the free part of
+    a table or a gradient, and ``recorded(flat)`` is the exactly projected table an iterate records.
+    """
+    if system is None:
+        return (lambda flat: flat.reshape(shape)), (lambda array: array.ravel()), (lambda flat: flat.reshape(shape))
+    return system.embed, (lambda array: array.ravel()[system.free]), (lambda flat: system.project(system.embed(flat)))
 
 
 def _record_until_stalled(tracker: _Tracker, table, phase: str) -> None:
@@ -598,12 +645,20 @@ def least_squares_problem(objective: Objective, shape):
     return residuals, jacobian
 
 
-def _paper(x0, objective: Objective, tracker: _Tracker) -> tuple[str, bool]:
-    """Scipy's trust-region reflective least squares (Coleman & Li) on the three terms as residuals."""
+def _paper(x0, objective: Objective, tracker: _Tracker, system=None) -> tuple[str, bool]:
+    """Scipy's trust-region reflective least squares (Coleman & Li) on the three terms as residuals.
+
+    With constraints the variables are the free values (pinned ones fixed), the constraints' equations
+    join the residuals (:meth:`~stabnoise.constraints.ConstraintSystem.penalty_residuals`), and every
+    recorded iterate is projected exactly onto the constraints.
+    """
     import scipy.optimize  # most of a second to import: only the optimizers need it
     import scipy.sparse.linalg
     shape = x0.shape
     residuals, jacobian = least_squares_problem(objective, shape)
+    if system is not None:
+        residuals, jacobian = _with_equations(residuals, jacobian, system)
+    _, variables, recorded = _constrained_views(system, shape)
     started = []
 
     def counted_residuals(flat):
@@ -613,7 +668,7 @@ def _paper(x0, objective: Objective, tracker: _Tracker) -> tuple[str, bool]:
     def recorded_jacobian(flat):
         # trf evaluates the Jacobian once per accepted step: that is where an iteration ends.
         if started:
-            tracker.record(flat.reshape(shape), "trf")
+            tracker.record(recorded(flat), "trf")
         started.append(True)
         operator = jacobian(flat)
 
@@ -628,11 +683,40 @@ def _paper(x0, objective: Objective, tracker: _Tracker) -> tuple[str, bool]:
     tracker.record(x0, "start")
     lo, hi = objective.bounds
     # trf needs a strictly feasible start; uniform tables can touch the bounds only by rounding
-    start = np.clip(x0.ravel(), lo + 1e-12 * (hi - lo), hi - 1e-12 * (hi - lo))
+    start = np.clip(variables(x0), lo + 1e-12 * (hi - lo), hi - 1e-12 * (hi - lo))
     result = scipy.optimize.least_squares(
         counted_residuals, start, jac=recorded_jacobian, bounds=(lo, hi), method="trf", tr_solver="lsmr"
     )
     return f"converged: {result.message}", True
+
+
+def _with_equations(residuals, jacobian, system):
+    """The paper's residuals and Jacobian over the free values, with the constraints' equations appended."""
+    import scipy.sparse.linalg
+
+    equations = system.penalty_jacobian()
+
+    def constrained_residuals(free):
+        table = system.embed(free)
+        return np.concatenate([residuals(table.ravel()), system.penalty_residuals(table)])
+
+    def constrained_jacobian(free):
+        operator = jacobian(system.embed(free).ravel())
+
+        def matvec(v):
+            full = np.zeros(system.size)
+            full[system.free] = np.asarray(v).ravel()
+            return np.concatenate([operator.matvec(full), equations @ np.asarray(v).ravel()])
+
+        def rmatvec(u):
+            u = np.asarray(u).ravel()
+            head = u[: operator.shape[0]]
+            return operator.rmatvec(head)[system.free] + equations.T @ u[operator.shape[0]:]
+
+        rows = operator.shape[0] + equations.shape[0]
+        return scipy.sparse.linalg.LinearOperator((rows, system.free.size), matvec=matvec, rmatvec=rmatvec)
+
+    return constrained_residuals, constrained_jacobian
 
 
 # --- the front door --------------------------------------------------------------------------------
@@ -764,6 +848,8 @@ def stabilize(
     max_iter=None,
     max_time=None,
     callback=None,
+    constraints=None,
+    compare_unconstrained: bool = True,
 ) -> StabilizationResult:
     """Stabilize a random-number table (Yoon & Lee 2007, eq. 7).
 
@@ -799,6 +885,19 @@ def stabilize(
         Stop after this many seconds (checked between function evaluations).
     callback : callable, optional
         ``callback(iterate)`` after every iteration with an :class:`Iterate`; return True to stop.
+    constraints : Constraints or dict, optional
+        Values the table must hold (:class:`stabnoise.constraints.Constraints`, or its ``as_dict()``):
+        pinned lattice values, kept exactly, and values and gradients of the table's quadratic B-spline
+        noise at points, kept to rounding. Both methods keep them: the spectral one projects every
+        iterate onto them (its rank map leaves pinned values alone), the polish and the paper's
+        method fix the pinned values, add the equations as residuals and record each iterate's
+        exact projection. They are checked before the run (values the bounds cannot reach, two
+        values for one lattice point, more equations than values, contradictions, NaN). Default: the
+        constraints the table declares (a loaded file, an earlier result), else none; pass
+        ``Constraints()`` to drop declared ones.
+    compare_unconstrained : bool
+        With constraints, also stabilize the same initial table without them and report its measures
+        and time beside (``constraint_report``): what the constraints cost.
 
     Returns
     -------
@@ -828,6 +927,7 @@ def stabilize(
         bounds = declared.bounds if bounds is None else bounds
         periodic = getattr(declared, "periodic", None) if periodic is None else periodic
         band_limit = getattr(declared, "band_limit", None) if band_limit is None else band_limit
+        constraints = getattr(declared, "constraints", None) if constraints is None else constraints
     weights = _check_weights(chosen.weights if weights is None else weights)
     bounds = _check_width(check_bounds(chosen.bounds if bounds is None else bounds))
     periodic = chosen.periodic if periodic is None else measures.check_periodic(periodic)
@@ -837,7 +937,10 @@ def stabilize(
     if callback is not None and not callable(callback):
         raise InputError(f"callback must be callable or None; got {describe(callback)}")
 
+    constraints = _check_constraints(constraints)
     initial, seed = _initial_table(initial_or_shape, rng, bounds, periodic)
+    system = None if constraints is None else constraints.system(initial.shape, bounds)
+    start = initial.astype(np.float64) if system is None else system.project(initial)  # refuses infeasible ones
     k = _check_buckets(initial.size, buckets, weights[0])
     scales = (
         measures.expected_terms(initial.shape, bounds=bounds, periodic=periodic, buckets=k, band_limit=band_limit)
@@ -852,7 +955,7 @@ def stabilize(
     interrupted = False
     try:
         with _blas_limited():  # the whole run: its projections' small matrix products too
-            message, success = run(initial.astype(np.float64), objective, tracker)
+            message, success = run(start, objective, tracker, system)
     except _Stop as stop:
         message, success = str(stop), stop.success
     except KeyboardInterrupt:
@@ -889,6 +992,16 @@ def stabilize(
         "max_time": max_time,
         "stabnoise_version": __version__,
     }
+    report = None
+    if system is not None:
+        parameters["constraints"] = constraints.as_dict()
+        reference = None
+        if compare_unconstrained and not interrupted:
+            options = dict(weights=weights, bounds=bounds, periodic=periodic, band_limit=band_limit, preset=preset_name,
+                           method=method, buckets=k, max_iter=max_iter, max_time=max_time)
+            reference = stabilize(initial, constraints=Constraints(), compare_unconstrained=False, **options)
+        beside = (reference.after, reference.elapsed) if reference else (None, None)
+        report = constraint_report(system, table, *beside)
     return StabilizationResult(
         table=table,
         before=before,
@@ -903,4 +1016,17 @@ def stabilize(
         interrupted=interrupted,
         message=message,
         parameters=parameters,
+        constraint_report=report,
     )
+
+
+def _check_constraints(constraints) -> Constraints | None:
+    """`constraints` as Constraints, or None when there are none."""
+    if isinstance(constraints, dict):
+        constraints = Constraints.from_dict(constraints)
+    if constraints is not None and not isinstance(constraints, Constraints):
+        raise InputError(
+            f"constraints must be a stabnoise.constraints.Constraints, its as_dict(), or None; "
+            f"got {describe(constraints)}"
+        )
+    return constraints if constraints is not None and len(constraints) else None

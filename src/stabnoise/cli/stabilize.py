@@ -9,6 +9,7 @@ import threading
 import click
 
 from ..defaults import open_table
+from ..io.constraint_files import load_constraints
 from ..io.files import check_output
 from ..io.tables import save_table
 from ..measures import BAND_LIMITS
@@ -33,6 +34,35 @@ def results_table(result) -> str:
     for label, before, after, has_ratio in rows:
         ratio = f"{after / before:>14.4g}" if has_ratio and before else f"{'':>14}"  # no ratio to a 0
         lines.append(f"{label:<10}{before:>14.6g}{after:>14.6g}{ratio}")
+    return "\n".join(lines)
+
+
+#: Up to this many constraints the summary lists each one's residual.
+LISTED_CONSTRAINTS = 20
+
+
+def constraints_summary(result, constraints) -> str:
+    """How well the constraints hold and what they cost beside the unconstrained run."""
+    report = result.constraint_report
+    points, pins = report["point_residuals"], report["pin_residuals"]
+    lines = [
+        f"constraints: {report['points']} points ({report['gradients']} with gradients), {report['pins']} pinned "
+        f"values; largest residual {report['largest_residual']:.3g} ({report['largest_relative']:.3g} of the range)"
+    ]
+    if len(points) + len(pins) <= LISTED_CONSTRAINTS:
+        lines += [f"  {constraints.point_name(j)}: residual {r:.3g}" for j, r in enumerate(points)]
+        lines += [f"  {constraints.pin_name(j)}: residual {r:.3g}" for j, r in enumerate(pins)]
+    unconstrained = report["unconstrained"]
+    if unconstrained is None:
+        lines.append("no unconstrained run to compare with")
+        return "\n".join(lines)
+    lines.append("cost: beside the unconstrained run from the same initial table")
+    lines.append(f"{'':<10}{'constrained':>14}{'unconstrained':>14}{'ratio':>14}")
+    rows = [(label, getattr(result.after, key), unconstrained[key]) for label, key in TERMS[:3]]
+    rows.append(("seconds", result.elapsed, report["unconstrained_elapsed"]))
+    for label, mine, theirs in rows:
+        ratio = f"{mine / theirs:>14.4g}" if theirs else f"{'':>14}"
+        lines.append(f"{label:<10}{mine:>14.6g}{theirs:>14.6g}{ratio}")
     return "\n".join(lines)
 
 
@@ -109,6 +139,15 @@ class _Interrupts:
 @click.option("--max-time", type=click.FloatRange(min=0, min_open=True), help="Stop after this many seconds.")
 @click.option("--max-iter", type=click.IntRange(min=1), help="Stop after this many iterations.")
 @click.option(
+    "--constraints", "constraints_file", type=click.Path(dir_okay=False), metavar="FILE.csv",
+    help="Values the table must hold: a CSV file with a header (kind,x[,y[,z]],value[,gx..]): noise values "
+    "and gradients at points, and pinned table values (kind pin). Default: the initial table's.",
+)
+@click.option(
+    "--no-compare", is_flag=True,
+    help="With constraints, skip the unconstrained run from the same table that the summary compares with.",
+)
+@click.option(
     "--output", "-o", required=True, type=click.Path(dir_okay=False),
     help="Output table: FILE.npy (bare) or FILE.npz (with metadata).",
 )
@@ -116,9 +155,12 @@ class _Interrupts:
 @click.option("--quiet", "-q", is_flag=True, help="No progress bar and no table.")
 def command(
     shape, dim, size, initial, seed, preset, weights, method, bounds, autocorrelation, band_limit, max_time, max_iter,
-    output, overwrite, quiet,
+    constraints_file, no_compare, output, overwrite, quiet,
 ):
     """Stabilize a random-number table (minimize w1·CS + w2·AC + w3·BL within the bounds).
+
+    With --constraints the table's noise passes through the values set there (checked before the run);
+    the summary gives every constraint's residual and the measures of the same run without them.
 
     Ctrl-C or SIGTERM stops the run, saves the best table so far and exits with status 130.
     """
@@ -132,6 +174,7 @@ def command(
         raise click.BadParameter(f"must end in .npy or .npz; got {output!r}", param_hint="--output")
     check_output(output, overwrite=overwrite)  # before the run, not after it
     start = open_table(initial) if initial else shape
+    constraints = load_constraints(constraints_file) if constraints_file else None
     with _Interrupts() as interrupts:
         progress = ProgressBar(enabled=not quiet, total=max_iter)
 
@@ -154,6 +197,8 @@ def command(
                 max_iter=max_iter,
                 max_time=max_time,
                 callback=callback,
+                constraints=constraints,
+                compare_unconstrained=not no_compare,
             )
         except KeyboardInterrupt:  # before the first iteration: there is no table yet
             click.echo("Interrupted before the first iteration; nothing saved.", err=True)
@@ -170,6 +215,8 @@ def command(
                    f"{result.band_limit} band limit, {result.nit} iterations in {result.elapsed:.2f} s: "
                    f"{result.message}")
         click.echo(results_table(result))
+        if result.constraint_report is not None:
+            click.echo(constraints_summary(result, constraints or result.constraints))
     if result.interrupted or interrupts.received:
         click.echo(f"Interrupted: saved the best table so far ({result.nit} iterations) to {output}", err=True)
         sys.exit(130)

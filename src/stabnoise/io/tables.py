@@ -16,6 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from .._validation import InputError, as_table, check_bounds, describe
+from ..constraints import Constraints
 from ..measures import check_band_limit, check_periodic
 from .files import atomic_write
 
@@ -46,6 +47,10 @@ class LoadedTable:
         The band limit it was made for (metadata ``band_limit``).
     stored_dtype : numpy.dtype or None
         The dtype the file holds the table in (``table`` itself is float32 or float64).
+    constraints : Constraints or None
+        The constraints it was stabilized under (metadata ``constraints``, as
+        :meth:`~stabnoise.constraints.Constraints.as_dict` wrote them), which a later stabilization of
+        the table keeps.
     """
 
     table: np.ndarray
@@ -55,6 +60,7 @@ class LoadedTable:
     periodic: bool | None = None
     band_limit: str | None = None
     stored_dtype: np.dtype | None = None
+    constraints: Constraints | None = None
 
 
 def _json_default(value):
@@ -130,6 +136,7 @@ def load_table(path) -> LoadedTable:
         periodic=_declared(metadata, "periodic", check_periodic, where),
         band_limit=_declared(metadata, "band_limit", check_band_limit, where),
         stored_dtype=array.dtype,
+        constraints=_declared(metadata, "constraints", Constraints.from_dict, where),
     )
 
 

@@ -182,11 +182,11 @@ class Constraints:
             if not np.isfinite(point).all():
                 raise InputError(f"{where} has coordinates {self._coords(point)}; coordinates must be finite")
             if not np.isfinite(self.values[j]):
-                raise InputError(f"{where} has value {self.values[j]!r}; values must be finite numbers")
+                raise InputError(f"{where} has value {float(self.values[j])}; values must be finite numbers")
             if self.has_gradient[j] and not np.isfinite(self.gradients[j]).all():
                 raise InputError(f"{where} has gradient {self.gradients[j].tolist()}; gradients must be finite")
         for j in np.flatnonzero(~np.isfinite(self.pin_values)):
-            raise InputError(f"{self.pin_name(j)} has value {self.pin_values[j]!r}; values must be finite numbers")
+            raise InputError(f"{self.pin_name(j)} has value {float(self.pin_values[j])}; values must be finite numbers")
 
     @staticmethod
     def _coords(point) -> str:

@@ -32,10 +32,10 @@ from .._validation import InputError
 from ..constraints import AXES, Constraints
 from .files import atomic_write
 
-__all__ = ["KINDS", "load_constraints", "save_constraints"]
+__all__ = ["ROW_KINDS", "load_constraints", "save_constraints"]
 
 #: The kinds of rows a constraint file holds.
-KINDS = ("point", "pin")
+ROW_KINDS = ("point", "pin")
 _GRADIENTS = tuple(f"g{axis}" for axis in AXES)
 
 
@@ -93,8 +93,8 @@ def load_constraints(path) -> Constraints:
             raise InputError(f"{where}: {len(row)} cells; the header names {len(columns)} columns")
         cell = {name: row[index].strip() for name, index in columns.items()}
         kind = cell.get("kind", "point").lower() or "point"
-        if kind not in KINDS:
-            raise InputError(f"{where}: kind {cell['kind']!r} must be one of {', '.join(KINDS)}")
+        if kind not in ROW_KINDS:
+            raise InputError(f"{where}: kind {cell['kind']!r} must be one of {', '.join(ROW_KINDS)}")
         coords = [_number(cell[axis], axis, where) for axis in AXES[:dim]]
         value = _number(cell["value"], "value", where)
         given = [cell[name] for name in _GRADIENTS[:dim]] if with_gradients else []

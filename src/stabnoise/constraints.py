@@ -483,7 +483,8 @@ class ConstraintSystem:
             x = np.clip(x + band_limit_projection(spread.reshape(self.shape)).ravel(), lo, hi)
             x[self.pinned] = self.pinned_values
         start = np.clip(x[self.support], lo, hi)
-        values = self._hold_at_bounds(start)
+        # values already on a bound (clipped above) would mostly be pushed out again: held from the start
+        values = self._hold_at_bounds(start, held=(start <= lo) | (start >= hi) if solver is not None else None)
         if self._misses(values).max() > self.tolerance:
             values = self._hold_at_bounds(self._dykstra(start))
         misses = self._misses(values)
@@ -517,14 +518,14 @@ class ConstraintSystem:
                 break
         return values
 
-    def _hold_at_bounds(self, values) -> np.ndarray:
+    def _hold_at_bounds(self, values, held=None) -> np.ndarray:
         """Least-norm corrections that hold the values leaving the bounds at the bound, until none does.
 
         The held set only grows, so the loop ends; it leaves a residual only when the values not held
         cannot meet the equations. Returns values within the bounds.
         """
         lo, hi = self.bounds
-        held = np.zeros(values.size, dtype=bool)
+        held = np.zeros(values.size, dtype=bool) if held is None else held
         for _ in range(PROJECTION_ROUNDS):
             residual = self._local_rhs - self._local @ values
             values = values + self._solver.solve(residual, held if held.any() else None)
@@ -535,20 +536,14 @@ class ConstraintSystem:
             held |= outside
         return np.clip(values, lo, hi)  # rounding only, once the loop has ended inside
 
-    @property
-    def touched(self) -> np.ndarray:
-        """Flat indices, sorted, of the values the constraints set or move: pinned, or in an equation."""
-        return np.union1d(self.pinned, self.support)
-
-    def free_quantiles(self, quantiles, taken=None) -> np.ndarray:
-        """The sorted `quantiles` without the nearest free one to each pinned (or `taken`) value.
+    def free_quantiles(self, quantiles) -> np.ndarray:
+        """The sorted `quantiles` without the nearest free one to each pinned value, for the rank map.
 
         A rank-mapped table then holds the pinned values and the remaining quantiles: its histogram is
-        as uniform as the pins allow. After a projection, `taken` (the values at :attr:`touched`) keeps
-        the histogram uniform around what the projection moved as well.
+        as uniform as the pins allow.
         """
         quantiles = np.asarray(quantiles)
-        pins = np.sort(self.pinned_values if taken is None else taken)
+        pins = np.sort(self.pinned_values)
         count = quantiles.size
         if not pins.size:
             return quantiles
@@ -613,15 +608,15 @@ class _LeastNorm:
     def __init__(self, matrix):
         import scipy.sparse.linalg
 
-        self.matrix, self.transposed, self.columns = matrix, matrix.T.tocsr(), matrix.tocsc()
+        self.matrix, self.transposed = matrix, matrix.T.tocsr()
         gram = (matrix @ matrix.T).tocsc()
-        self.gram = gram
+        self.gram, self.lu, self.dense = gram, None, None
         if gram.shape[0] <= DENSE_EQUATIONS:
-            self.dense = gram.toarray()
-            eigenvalues, vectors = np.linalg.eigh(self.dense)
+            self.dense = matrix.toarray()  # m x (values the equations touch): small, and fast to slice
+            self.dense_gram = gram.toarray()
+            eigenvalues, vectors = np.linalg.eigh(self.dense_gram)
             keep = eigenvalues > eigenvalues.max(initial=0.0) * 1e-12
             self.vectors, self.inverse = vectors[:, keep], 1.0 / eigenvalues[keep]
-            self.lu = None
         else:
             try:
                 self.lu = scipy.sparse.linalg.splu(gram)
@@ -636,24 +631,24 @@ class _LeastNorm:
         if held is not None:
             return self._solve_held(residual, held)
         if self.lu is not None:
-            y = self.lu.solve(residual)
-        else:
-            y = self.vectors @ (self.inverse * (self.vectors.T @ residual))
-        return self.transposed @ y
+            return self.transposed @ self.lu.solve(residual)
+        return self.dense.T @ (self.vectors @ (self.inverse * (self.vectors.T @ residual)))
 
     def _solve_held(self, residual, held):
         import scipy.sparse.linalg
 
-        removed = self.columns[:, np.flatnonzero(held)]
-        gram = self.gram - (removed @ removed.T)
-        if self.lu is None:
+        if self.dense is not None:
+            removed = self.dense[:, held]
+            gram = self.dense_gram - removed @ removed.T
             try:
-                y = np.linalg.solve(gram.toarray(), residual)
+                y = np.linalg.solve(gram, residual)
             except np.linalg.LinAlgError:  # an equation whose values are all held: least squares
-                y = np.linalg.lstsq(gram.toarray(), residual, rcond=None)[0]
+                y = np.linalg.lstsq(gram, residual, rcond=None)[0]
+            correction = self.dense.T @ y
         else:
-            y = scipy.sparse.linalg.spsolve(gram.tocsc(), residual)
-        correction = self.transposed @ y
+            removed = self.matrix.tocsc()[:, np.flatnonzero(held)]
+            y = scipy.sparse.linalg.spsolve((self.gram - removed @ removed.T).tocsc(), residual)
+            correction = self.transposed @ y
         correction[held] = 0.0
         return correction
 

@@ -362,14 +362,21 @@ class _Tracker:
         if self.max_time is not None and self.elapsed() >= self.max_time:
             raise _Stop(f"reached max_time={self.max_time:g} s after {self.nit} iterations")
 
-    def stalled(self, phase: str) -> bool:
-        """Whether the last PATIENCE iterates of `phase` gained too little (see STALL_TOLERANCE)."""
-        values = [it.objective for it in self.history if it.phase == phase]
+    def stalled(self, phase: str, without_cs: bool = False) -> bool:
+        """Whether the last PATIENCE iterates of `phase` gained too little (see STALL_TOLERANCE).
+
+        `without_cs` judges the objective without its CS term (the projections onto point constraints
+        lower CS slowly; the polish settles it in a few iterations).
+        """
+        def judged(it):
+            return it.objective - self.objective.factors[0] * it.cs if without_cs else it.objective
+
+        values = [judged(it) for it in self.history if it.phase == phase]
         if len(values) <= PATIENCE:
             return False
         earlier = min(values[:-PATIENCE])
         gain = earlier - min(values[-PATIENCE:])
-        gained_so_far = self.history[0].objective - earlier
+        gained_so_far = judged(self.history[0]) - earlier
         tolerance = STALL_TOLERANCE[phase.split()[0]]  # "polish 1e-05" is a stage of the polish
         # "not greater": no gain at all stalls too (an objective that is 0 or NaN throughout)
         return not gain > max(tolerance * earlier, PROGRESS_TOLERANCE * gained_so_far)
@@ -462,7 +469,7 @@ def _spectral(x0, objective: Objective, tracker: _Tracker, system=None) -> tuple
         if phase == "projection" and w_cs > 0 and not equations:
             uniform_cs = cs  # (a projection onto point constraints moves values off the quantiles)
         tracker.record(y, phase, (cs, ac, measures.bl(y, bounds=objective.bounds)))
-        if phase == "projection" and tracker.stalled(phase):
+        if phase == "projection" and tracker.stalled(phase, without_cs=equations):
             break
         phase = "projection"
         if w_ac > 0 or (radial and w_bl > 0):
@@ -939,8 +946,9 @@ def stabilize(
 
     constraints = _check_constraints(constraints)
     initial, seed = _initial_table(initial_or_shape, rng, bounds, periodic)
-    system = None if constraints is None else constraints.system(initial.shape, bounds)
-    start = initial.astype(np.float64) if system is None else system.project(initial)  # refuses infeasible ones
+    with _blas_limited():  # the constraints' small dense factorizations, too
+        system = None if constraints is None else constraints.system(initial.shape, bounds)
+        start = initial.astype(np.float64) if system is None else system.project(initial)  # refuses infeasible ones
     k = _check_buckets(initial.size, buckets, weights[0])
     scales = (
         measures.expected_terms(initial.shape, bounds=bounds, periodic=periodic, buckets=k, band_limit=band_limit)

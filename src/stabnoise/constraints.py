@@ -44,9 +44,6 @@ DYKSTRA_ITERATIONS = 2000
 #: Dykstra stops at this residual (per width): the last least-norm correction is then too small to move
 #: more than a few values out of the bounds (about 50 iterations for 160 points on a 128² table).
 DYKSTRA_TOLERANCE = 1e-6
-#: Most table values times equations for which the band-limited correction is prepared (one
-#: band-limit projection of the table per equation: about 1 s for 160 equations on a 128² table...
-HIGH_PASS_WORK = 2 * 10**8
 #: Weight of the squared residuals (per width²) the optimizers add to the objective: it keeps their
 #: iterates near the constraints, whose exact projection is what the run records.
 PENALTY = 1e4
@@ -434,31 +431,37 @@ class ConstraintSystem:
         return out.reshape(self.shape)
 
     def _high_pass_solver(self):
-        """Least-norm corrections within the band-limited tables (BL = 0): ``c = H Aᵀ (A H Aᵀ)⁺ r``.
+        """Least-norm corrections with little low-band energy, local: ``c = K Aᵀ (A K Aᵀ)⁺ r``.
 
-        H is the orthogonal projection onto those tables (:func:`stabnoise.filters.band_limit_projection`);
-        ``A H Aᵀ`` takes one application of H per equation, done once. None (no such correction) when
-        that would cost more than :data:`HIGH_PASS_WORK` table values.
+        ``K = I - S``, ``S`` the separable binomial smoothing ``[1, 4, 6, 4, 1] / 16`` along every axis
+        (periodic): a compact high-pass filter whose response is 0 at frequency 0 and rises to 1 at the
+        Nyquist frequency. The correction stays within two cells of the values the equations touch
+        (it does not leak into the rest of the table) and adds far less to BL than the plain one.
         """
         if "_high_pass" not in self.__dict__:
-            rows = self.matrix[self._active]
-            self._high_pass = None
-            if rows.shape[0] * self.size <= HIGH_PASS_WORK:
-                from .filters import band_limit_projection
+            import scipy.sparse
 
-                gram = np.stack([rows @ band_limit_projection(row.reshape(self.shape)).ravel()
-                                 for row in rows.toarray()], axis=1)
-                eigenvalues, vectors = np.linalg.eigh((gram + gram.T) / 2.0)
-                keep = eigenvalues > eigenvalues.max(initial=0.0) * 1e-12
-                self._high_pass = (rows.T.tocsr(), vectors[:, keep], 1.0 / eigenvalues[keep], band_limit_projection)
+            smoothing = scipy.sparse.identity(1, format="csr")
+            for n in self.shape:
+                taps = np.array([1.0, 4.0, 6.0, 4.0, 1.0]) / 16.0
+                rows = np.repeat(np.arange(n), taps.size)
+                columns = (rows + np.tile(np.arange(-2, 3), n)) % n
+                axis = scipy.sparse.csr_matrix((np.tile(taps, n), (rows, columns)), shape=(n, n))
+                smoothing = scipy.sparse.kron(smoothing, axis, format="csr")
+            rows = self.matrix[self._active]
+            spread = (rows.T - smoothing @ rows.T).tocsr()  # K Aᵀ: N x m, sparse
+            gram = (rows @ spread).toarray()
+            eigenvalues, vectors = np.linalg.eigh((gram + gram.T) / 2.0)
+            keep = eigenvalues > eigenvalues.max(initial=0.0) * 1e-12
+            self._high_pass = (spread, vectors[:, keep], 1.0 / eigenvalues[keep])
         return self._high_pass
 
     def project(self, table, *, high_pass: bool = False) -> np.ndarray:
         """A table near `table` (float64) that satisfies every constraint within the bounds.
 
-        Pinned values are set. With `high_pass`, a first least-norm correction within the band-limited
-        tables (:meth:`_high_pass_solver`) spreads the change without adding low-band energy (BL), and
-        the table is clipped to the bounds. Then the free values the equations touch get the local
+        Pinned values are set. With `high_pass`, a first least-norm correction through a compact
+        high-pass filter (:meth:`_high_pass_solver`) makes the change with little low-band energy (BL),
+        and the table is clipped to the bounds. Then the free values the equations touch get the local
         least-norm correction onto the equations; values it moves out of the bounds are held at the
         bound and the others corrected again, until every value is inside (an active-set loop that
         ends: the held set only grows). Should that leave a residual, Dykstra's alternating
@@ -477,10 +480,9 @@ class ConstraintSystem:
         lo, hi = self.bounds
         solver = self._high_pass_solver() if high_pass else None
         if solver is not None:  # first a correction with no low band, spread over the whole table
-            transposed, vectors, inverse, band_limit_projection = solver
+            spread, vectors, inverse = solver
             residual = self._local_rhs - self._local @ x[self.support]
-            spread = transposed @ (vectors @ (inverse * (vectors.T @ residual)))
-            x = np.clip(x + band_limit_projection(spread.reshape(self.shape)).ravel(), lo, hi)
+            x = np.clip(x + spread @ (vectors @ (inverse * (vectors.T @ residual))), lo, hi)
             x[self.pinned] = self.pinned_values
         start = np.clip(x[self.support], lo, hi)
         # values already on a bound (clipped above) would mostly be pushed out again: held from the start

@@ -21,6 +21,18 @@ the limits, the callback, Ctrl-C):
     ``least_squares(method="trf")``. CS and BL are sums of squares already; AC's terms are written as
     squares of ``sqrt(sqrt(r² + ε²) - ε)``; the Jacobian is a LinearOperator built from FFTs.
 
+Constraints
+-----------
+``constraints=`` (:mod:`stabnoise.constraints`) pins table values and sets values and gradients of the
+table's quadratic B-spline noise at points. The spectral method's rank map leaves pinned values alone
+(the other values take the quantiles they leave), and every iterate is projected onto the point
+constraints: a least-norm correction through a compact high-pass filter (little low-band energy, no
+reach beyond a few cells), then the plain local one, holding values at the bounds. Its projection phase
+ends when AC and BL stop improving; the polish, and the paper's method, fix the pinned values, add the
+equations as residuals (a penalty) and record every iterate's exact projection, so the table returned
+always satisfies the constraints. With ``compare_unconstrained`` the same initial table is also
+stabilized without them, for the cost in ``constraint_report``.
+
 Presets
 -------
 ``preset="default"``: weights (1, 1, 4) on *normalized* terms — each divided by its expected value for
@@ -480,7 +492,7 @@ def _spectral(x0, objective: Objective, tracker: _Tracker, system=None) -> tuple
             y = _shifted(filters.band_limit_projection(_shifted(y, -centre)), centre)
         y = _uniform_by_rank(y, objective.bounds, system) if w_cs > 0 else _fit_into_bounds(y, objective.bounds)
         if equations:  # the least-norm correction onto the constraints, within the bounds
-            y = system.project(y, high_pass=w_bl > 0 and not radial)
+            y = system.project(y, high_pass=w_bl > 0)
     return _polish(tracker.best_table, objective, tracker, system)
 
 

@@ -1,0 +1,67 @@
+"""Draw docs/controllable.png, the README's picture of constraints (run: python scripts/make_controllable_figure.py).
+
+A 2D 128x128 table stabilized from seed 3 without constraints and with four set by hand — three peaks
+(noise value 0.8, gradient 0) and a valley (-0.8, gradient 0) — as height fields of its quadratic
+B-spline noise over the whole period, with the measures of both tables under them. Prints the
+numbers it draws.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+from matplotlib.figure import Figure
+
+import stabnoise
+from stabnoise.constraints import Constraints
+from stabnoise.io.files import atomic_write
+
+OUTPUT = Path(__file__).resolve().parent.parent / "docs" / "controllable.png"
+SHAPE = (128, 128)
+SEED = 3
+#: (row, column) in lattice units, and the height set there
+PEAKS = [((28.0, 30.0), 0.8), ((40.0, 96.0), 0.8), ((98.0, 54.0), 0.8)]
+VALLEY = ((86.0, 104.0), -0.8)
+SAMPLES = 4  # per lattice cell
+
+
+def constraints() -> Constraints:
+    marks = [*PEAKS, VALLEY]
+    return Constraints([p for p, _ in marks], [v for _, v in marks], np.zeros((len(marks), 2)))
+
+
+def numbers(result) -> str:
+    m = result.after
+    return f"CS {m.cs:.3g}   AC {m.ac:.4g}   BL {m.bl:.3g}"
+
+
+def main():
+    marks = constraints()
+    constrained = stabnoise.stabilize(SHAPE, rng=SEED, constraints=marks)
+    plain = stabnoise.stabilize(SHAPE, rng=SEED)
+    report = constrained.constraint_report
+    assert report["unconstrained"] == plain.after.as_dict()  # the same seed, without the constraints
+    size = (SHAPE[0] * SAMPLES, SHAPE[1] * SAMPLES)
+    figure = Figure(figsize=(13, 6.8), dpi=100, layout="constrained")
+    axes = figure.subplots(1, 2)
+    panels = [(plain, "unconstrained, seed 3"), (constrained, "three peaks and a valley set, seed 3")]
+    for axis, (result, title) in zip(axes, panels):
+        field = stabnoise.TableNoise(result).grid(size)
+        image = axis.imshow(field, cmap="terrain", vmin=-1, vmax=1, extent=(0, SHAPE[1], SHAPE[0], 0))
+        axis.set_title(f"{title}\n{numbers(result)}")
+        axis.set_xlabel("lattice cells (one period)")
+    for (row, column), value in [*PEAKS, VALLEY]:
+        axes[1].plot(column, row, marker="^" if value > 0 else "v", color="red", markersize=9, fillstyle="none")
+    figure.colorbar(image, ax=axes, shrink=0.8, label="noise value")
+    figure.suptitle(f"Point constraints n(p) = v, ∇n(p) = 0 hold to {report['largest_relative']:.1g} of the range; "
+                    f"{constrained.elapsed:.1f} s against {report['unconstrained_elapsed']:.1f} s unconstrained")
+    with atomic_write(OUTPUT, overwrite=True) as temporary:
+        figure.savefig(temporary, format="png")
+    print(f"unconstrained: {numbers(plain)}")
+    print(f"constrained:   {numbers(constrained)}; largest residual {report['largest_relative']:.2g} of the range")
+    print(f"wrote {OUTPUT}")
+
+
+if __name__ == "__main__":
+    main()

@@ -15,7 +15,9 @@ the two runs of a seed side by side in one process, alternating which goes first
    Per seed, D = V_constrained - V_unconstrained in each ring; over the seeds the mean of D is
    compared with its standard error (``z = mean / (std / sqrt(seeds))``): the constraints leak when
    |z| >= 3 in a ring outside 4 cells. The rings inside 4 cells show the statistic's power: there the
-   constraints change the noise.
+   constraints change the noise. Beside it, the sampling error of one field's ring variance (the
+   standard deviation over the seeds of the unconstrained ring variances) and the mean difference in
+   units of it: the paired z detects changes far below what one field can show.
 
 Options: ``--seeds N`` (goal 2 and 3 seeds, default 6), ``--paper-time S`` (time limit of the paper's
 method in goal 1, default 60 s). Writes benchmarks/results/controllable.md.
@@ -121,7 +123,7 @@ def main():
     lines += ["", "## 2. 160 random point constraints on 2D 128² (goal: CS, AC, BL within 2x; time within 1.5x)",
               "", "| seed | CS constrained / unconstrained | AC | BL | time (s) | largest residual / range |",
               "|---|---|---|---|---|---|"]
-    ratios, leak, residuals = [], [], []
+    ratios, leak, residuals, plain_rings = [], [], [], []
     for seed in seeds:
         runs = {}
         order = ("plain", "points", "cluster") if seed % 2 == 0 else ("cluster", "points", "plain")
@@ -139,7 +141,8 @@ def main():
             f"{plain.after.bl:.3g} → {constrained.after.bl:.3g} ({ratio[2]:.2f}x) | "
             f"{plain_time:.2f} → {constrained_time:.2f} ({ratio[3]:.2f}x) | {residuals[-1]:.2g} |"
         )
-        leak.append(ring_variances(runs["cluster"][0].table, distance) - ring_variances(plain.table, distance))
+        plain_rings.append(ring_variances(plain.table, distance))
+        leak.append(ring_variances(runs["cluster"][0].table, distance) - plain_rings[-1])
         residuals.append(runs["cluster"][0].constraint_report["largest_relative"])
         print(lines[-1], flush=True)
     ratios = np.array(ratios)
@@ -153,18 +156,20 @@ def main():
 
     leak = np.array(leak)
     mean, error = leak.mean(axis=0), leak.std(axis=0, ddof=1) / np.sqrt(len(seeds))
+    spread = np.array(plain_rings).std(axis=0, ddof=1)
     title = f"## 3. 20 constraints within 1.5 cells of one point: local variance by ring ({len(seeds)} seeds)"
     title += " (ring: distance to the nearest constraint)"
     lines += ["", title, "",
               "Ring variance of the constrained minus the unconstrained noise of the same seed; z = mean / standard "
               "error. Goal: |z| < 3 in every ring outside 4 cells.", "",
-              "| ring (cells) | mean difference | standard error | z | outside 4 cells | within sampling error |",
-              "|---|---|---|---|---|---|"]
-    for (a, b), m, e in zip(RINGS, mean, error):
+              "| ring (cells) | unconstrained variance | mean difference | standard error | z | outside 4 cells "
+              "| abs(z) < 3 | one field's sampling error | difference / it |",
+              "|---|---|---|---|---|---|---|---|---|"]
+    plain_mean = np.array(plain_rings).mean(axis=0)
+    for (a, b), v, m, e, one in zip(RINGS, plain_mean, mean, error, spread):
         z = m / e if e > 0 else np.inf
-        outside = a >= 4
-        lines.append(f"| {a}–{b} | {m:+.3g} | {e:.2g} | {z:+.2f} | {'yes' if outside else 'no'} | "
-                     f"{'yes' if abs(z) < 3 else 'no'} |")
+        lines.append(f"| {a}–{b} | {v:.4f} | {m:+.3g} | {e:.2g} | {z:+.2f} | {'yes' if a >= 4 else 'no'} | "
+                     f"{'yes' if abs(z) < 3 else 'no'} | {one:.2g} | {m / one:+.2f} |")
     write_results("controllable", "Controllable noise: constraints and what they cost", lines)
 
 

@@ -2,8 +2,8 @@
 
 A 2D 128x128 table stabilized from seed 3 without constraints and with four set by hand — three peaks
 (noise value 0.8, gradient 0) and a valley (-0.8, gradient 0) — as height fields of its quadratic
-B-spline noise over the whole period, with the measures of both tables under them. Prints the
-numbers it draws.
+B-spline noise over the 48x48 cells around them (8 samples per cell), with the measures of both whole
+tables above them. Prints the numbers it draws.
 """
 
 from __future__ import annotations
@@ -21,9 +21,10 @@ OUTPUT = Path(__file__).resolve().parent.parent / "docs" / "controllable.png"
 SHAPE = (128, 128)
 SEED = 3
 #: (row, column) in lattice units, and the height set there
-PEAKS = [((28.0, 30.0), 0.8), ((40.0, 96.0), 0.8), ((98.0, 54.0), 0.8)]
-VALLEY = ((86.0, 104.0), -0.8)
-SAMPLES = 4  # per lattice cell
+PEAKS = [((10.0, 12.0), 0.8), ((13.5, 34.0), 0.8), ((35.0, 15.5), 0.8)]
+VALLEY = ((31.0, 36.5), -0.8)
+WINDOW = 48  # cells shown per axis, from the origin
+SAMPLES = 8  # per lattice cell
 
 
 def constraints() -> Constraints:
@@ -42,15 +43,15 @@ def main():
     plain = stabnoise.stabilize(SHAPE, rng=SEED)
     report = constrained.constraint_report
     assert report["unconstrained"] == plain.after.as_dict()  # the same seed, without the constraints
-    size = (SHAPE[0] * SAMPLES, SHAPE[1] * SAMPLES)
+    size = (WINDOW * SAMPLES, WINDOW * SAMPLES)
     figure = Figure(figsize=(13, 6.8), dpi=100, layout="constrained")
     axes = figure.subplots(1, 2)
     panels = [(plain, "unconstrained, seed 3"), (constrained, "three peaks and a valley set, seed 3")]
     for axis, (result, title) in zip(axes, panels):
-        field = stabnoise.TableNoise(result).grid(size)
-        image = axis.imshow(field, cmap="terrain", vmin=-1, vmax=1, extent=(0, SHAPE[1], SHAPE[0], 0))
+        field = stabnoise.TableNoise(result).grid(size, spacing=1 / SAMPLES)
+        image = axis.imshow(field, cmap="terrain", vmin=-1, vmax=1, extent=(0, WINDOW, WINDOW, 0))
         axis.set_title(f"{title}\n{numbers(result)}")
-        axis.set_xlabel("lattice cells (one period)")
+        axis.set_xlabel(f"lattice cells ({WINDOW} of the {SHAPE[1]} of one period)")
     for (row, column), value in [*PEAKS, VALLEY]:
         axes[1].plot(column, row, marker="^" if value > 0 else "v", color="red", markersize=9, fillstyle="none")
     figure.colorbar(image, ax=axes, shrink=0.8, label="noise value")

@@ -16,6 +16,7 @@ from .stabilize import stabilize  # bound now: importing the module of the same 
 # almost nothing and a command-line run loads only what it needs; ``__all__`` and ``dir()`` list them all.
 _HOMES = {
     "analysis": ("NoiseAnalysis", "TableAnalysis", "analyze_fields", "analyze_noise", "analyze_table"),
+    "constraints": ("Constraints",),
     "defaults": ("default_table",),
     "filters": ("band_limit_projection", "down_up", "downsample", "upsample"),
     "io.export": ("EXPORT_FORMATS", "export_table"),
@@ -27,7 +28,7 @@ _HOMES = {
     "stabilize": ("PRESETS", "Iterate", "StabilizationResult"),
 }
 _HOME_OF = {name: module for module, names in _HOMES.items() for name in names}
-_SUBPACKAGES = ("analysis", "cli", "defaults", "figures", "filters", "io", "measures", "noise", "report",
+_SUBPACKAGES = ("analysis", "cli", "constraints", "defaults", "figures", "filters", "io", "measures", "noise", "report",
                 "spectrum", "stabilize")
 
 
@@ -49,6 +50,7 @@ def __dir__():
 
 __all__ = [
     "Comparison",
+    "Constraints",
     "DEFAULT_BOUNDS",
     "EXPORT_FORMATS",
     "FractalNoise",

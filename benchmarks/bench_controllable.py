@@ -27,6 +27,7 @@ from __future__ import annotations
 
 import argparse
 import datetime
+import os
 import time
 
 import numpy as np
@@ -109,8 +110,10 @@ def main():
     seeds = list(range(args.seeds))
     stabnoise.stabilize((16, 16), rng=0, constraints=Constraints([[1.0, 1.0]], [0.0]))  # imports, first calls
 
+    load = os.getloadavg()[0]  # the machine may be shared: the times below are side by side, not alone
     lines = [f"Run {datetime.date.today().isoformat()}: `python benchmarks/bench_controllable.py --seeds "
-             f"{args.seeds} --paper-time {args.paper_time:g}` ({machine()}).", ""]
+             f"{args.seeds} --paper-time {args.paper_time:g}` ({machine()}; load average {load:.1f} at the start).",
+             ""]
 
     lines += ["## 1. Residuals (goal: <= 1e-9 of the range; pinned values exact)", "",
               "| run | largest residual / range | largest point residual | pins exact | iterations | message |",
@@ -170,6 +173,7 @@ def main():
         z = m / e if e > 0 else np.inf
         lines.append(f"| {a}–{b} | {v:.4f} | {m:+.3g} | {e:.2g} | {z:+.2f} | {'yes' if a >= 4 else 'no'} | "
                      f"{'yes' if abs(z) < 3 else 'no'} | {one:.2g} | {m / one:+.2f} |")
+    lines += ["", f"Load average at the end: {os.getloadavg()[0]:.1f}."]
     write_results("controllable", "Controllable noise: constraints and what they cost", lines)
 
 

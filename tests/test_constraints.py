@@ -128,6 +128,9 @@ def test_pins_alone_with_either_method():
         result = stabnoise.stabilize((16, 16), rng=1, method=method, constraints=constraints, max_iter=8,
                                      compare_unconstrained=False)
         assert result.table[2, 3] == 0.75 and result.table[9, 9] == -1.0
+    without_cs = stabnoise.stabilize((16, 16), rng=1, weights=(0, 1, 1), constraints=constraints, max_iter=8,
+                                     compare_unconstrained=False)  # no rank map: the pins are set again
+    assert without_cs.table[2, 3] == 0.75 and without_cs.table[9, 9] == -1.0
 
 
 def test_same_seed_same_bytes_and_empty_constraints_change_nothing():

@@ -491,7 +491,7 @@ def _spectral(x0, objective: Objective, tracker: _Tracker, system=None) -> tuple
         if w_bl > 0 and not radial:  # BL measures the table about the centre of its bounds
             y = _shifted(filters.band_limit_projection(_shifted(y, -centre)), centre)
         y = _uniform_by_rank(y, objective.bounds, system) if w_cs > 0 else _fit_into_bounds(y, objective.bounds)
-        if equations:  # the least-norm correction onto the constraints, within the bounds
+        if system is not None:  # pins set again, the least-norm correction onto the equations
             y = system.project(y, high_pass=w_bl > 0)
     return _polish(tracker.best_table, objective, tracker, system)
 

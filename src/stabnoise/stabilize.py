@@ -380,8 +380,10 @@ class _Tracker:
         `without_cs` judges the objective without its CS term (the projections onto point constraints
         lower CS slowly; the polish settles it in a few iterations).
         """
+        cs_factor = self.objective.factors[0]
+
         def judged(it):
-            return it.objective - self.objective.factors[0] * it.cs if without_cs else it.objective
+            return it.objective - cs_factor * it.cs if without_cs else it.objective
 
         values = [judged(it) for it in self.history if it.phase == phase]
         if len(values) <= PATIENCE:

@@ -8,17 +8,40 @@ Every noise object in :mod:`stabnoise.noise` follows one small interface (:class
 - ``noise.grid(shape, *, spacing=None, offset=None, dtype=None)`` samples a regular grid: sample
   ``(i_0, ..., i_{d-1})`` is the point ``p_k = offset_k + i_k * spacing_k``; the default spacing puts
   one whole period on the grid (so the result tiles) and the default offset is 0;
+- ``noise.grid_blocks(shape, *, chunks, ...)`` and ``noise.to_dask(shape, *, chunks, ...)``: the same
+  grid block by block (in memory one block at a time, or as a lazy ``dask.array``);
 - ``noise.dim``, ``noise.range`` (documented bounds ``(lo, hi)`` the output never leaves) and
   ``noise.period`` (the lattice periods, or None).
+
+Blocks of a grid
+----------------
+A block is computed as :func:`grid_block`: the noise's own grid evaluation on the *slices* of the whole
+grid's coordinate vectors (not on coordinates recomputed from the block's corner, which would round
+differently). Every kind computes each grid sample from its own coordinates only, so blocks assemble
+into the one-shot :meth:`Noise.grid` bit for bit, whatever the chunks: block borders are seamless.
 """
 
 from __future__ import annotations
+
+import numbers
 
 import numpy as np
 
 from .._validation import InputError, check_shape, describe, float_dtype
 
-__all__ = ["MAX_COORDINATE", "NONPERIODIC_DEFAULT_SPACING", "Noise", "as_points", "default_spacing", "grid_coordinates"]
+__all__ = [
+    "DEFAULT_CHUNK_SAMPLES",
+    "MAX_COORDINATE",
+    "NONPERIODIC_DEFAULT_SPACING",
+    "Noise",
+    "as_points",
+    "block_regions",
+    "check_chunks",
+    "check_reach",
+    "default_spacing",
+    "grid_block",
+    "grid_coordinates",
+]
 
 #: Largest accepted coordinate magnitude. The lattice index is split off in float64, so the fraction is
 #: exact for any float; beyond 2**50 a float64 has less than 1/4 lattice unit of resolution left and the
@@ -27,6 +50,11 @@ MAX_COORDINATE = 2.0**50
 
 #: Grid spacing (lattice units per sample) used when a noise has no period to fill.
 NONPERIODIC_DEFAULT_SPACING = 0.125
+
+#: Samples per block when no chunks are given (16 MiB of float32): large enough that a block's
+#: per-task overhead is negligible, small enough that a few blocks in flight per core stay far below a
+#: GiB. Per axis: the largest power of two whose d-th power does not exceed it (2D 2048², 3D 128³).
+DEFAULT_CHUNK_SAMPLES = 2**22
 
 
 # ----------------------------------------------------------------------------------------------- checks
@@ -113,13 +141,90 @@ def grid_coordinates(shape, dim: int, period, *, spacing=None, offset=None) -> l
     spacing = _per_axis(spacing, dim, name="spacing", positive=True)
     offset = _per_axis(0.0 if offset is None else offset, dim, name="offset", positive=False)
     axes = [offset[k] + np.arange(sizes[k]) * spacing[k] for k in range(dim)]
+    check_reach(axes, f"offset {describe(offset.tolist())}, spacing {describe(spacing.tolist())}")
+    return axes
+
+
+def check_reach(axes, context: str) -> None:
+    """Refuse grid coordinate vectors that go beyond :data:`MAX_COORDINATE`; `context` says how they were made."""
     extreme = max(float(np.max(np.abs(axis))) for axis in axes)
     if extreme > MAX_COORDINATE:
+        raise InputError(f"grid reaches coordinate {extreme:.3g} ({context}); at most {MAX_COORDINATE:.3g} is allowed")
+
+
+def _default_chunk(dim: int) -> int:
+    edge = 1
+    while (2 * edge) ** dim <= DEFAULT_CHUNK_SAMPLES:
+        edge *= 2
+    return edge
+
+
+def check_chunks(chunks, shape, *, name: str = "chunks") -> tuple[tuple[int, ...], ...]:
+    """Block sizes per axis of a grid of `shape`, from `chunks` in any of the forms :meth:`Noise.to_dask` takes.
+
+    `chunks` is None (:data:`DEFAULT_CHUNK_SAMPLES` per block, cut to the grid), one int for every axis,
+    one int per axis (the last block of an axis may be smaller), or one sequence of block sizes per
+    axis summing to that axis's size (uneven blocks, as ``dask.array`` writes them). A size must be from
+    1 to the grid's size on its axis.
+    """
+    shape = tuple(int(n) for n in shape)
+    dim = len(shape)
+    if chunks is None:
+        chunks = tuple(min(n, _default_chunk(dim)) for n in shape)
+    elif isinstance(chunks, numbers.Integral) and not isinstance(chunks, bool):
+        chunks = (chunks,) * dim
+    try:
+        per_axis = list(chunks)
+    except TypeError:
         raise InputError(
-            f"grid reaches coordinate {extreme:.3g} (offset {describe(offset.tolist())}, spacing "
-            f"{describe(spacing.tolist())}); at most {MAX_COORDINATE:.3g} is allowed"
+            f"{name} must be an int, {dim} ints (one per axis) or {dim} sequences of block sizes; "
+            f"got {describe(chunks)}"
+        ) from None
+    if len(per_axis) != dim:
+        raise InputError(
+            f"{name} must give {dim} axes (the grid is {'x'.join(map(str, shape))}); got {describe(chunks)}"
         )
-    return axes
+    blocks = []
+    for k, (size, chunk) in enumerate(zip(shape, per_axis)):
+        if isinstance(chunk, numbers.Integral) and not isinstance(chunk, bool):
+            if not 1 <= chunk <= size:
+                raise InputError(
+                    f"{name} {int(chunk)} on axis {k} must be from 1 to {size} (the grid's size on that axis)"
+                )
+            chunk = int(chunk)
+            blocks.append((chunk,) * (size // chunk) + ((size % chunk,) if size % chunk else ()))
+            continue
+        try:
+            sizes = tuple(chunk)
+        except TypeError:
+            sizes = None
+        if (not sizes or not all(isinstance(c, numbers.Integral) and not isinstance(c, bool) and c >= 1 for c in sizes)
+                or sum(sizes) != size):
+            raise InputError(
+                f"{name} on axis {k} must be a block size from 1 to {size} or positive block sizes summing to "
+                f"{size}; got {describe(chunk)}"
+            )
+        blocks.append(tuple(int(c) for c in sizes))
+    return tuple(blocks)
+
+
+def block_regions(blocks) -> list[tuple[tuple[int, ...], tuple[slice, ...]]]:
+    """Every block's index and its region of the grid (one slice per axis), in C order."""
+    starts = [np.concatenate([[0], np.cumsum(sizes)]).astype(int) for sizes in blocks]
+    return [
+        (index, tuple(slice(int(s[i]), int(s[i + 1])) for s, i in zip(starts, index)))
+        for index in np.ndindex(*(len(sizes) for sizes in blocks))
+    ]
+
+
+def grid_block(noise, dtype, *axes) -> np.ndarray:
+    """One block of a grid: `noise` at the coordinate vectors `axes`, slices of the whole grid's.
+
+    The one rule of every blocked grid (:meth:`Noise.grid_blocks`, :meth:`Noise.to_dask` and the
+    writers of big fields); a module-level function so that a task of a process pool or a cluster
+    refers to it by name.
+    """
+    return noise._grid(list(axes), np.dtype(dtype))
 
 
 def _check_dtype(dtype, default) -> np.dtype:
@@ -187,6 +292,44 @@ class Noise:
         """
         axes = grid_coordinates(shape, self.dim, self.period, spacing=spacing, offset=offset)
         return self._grid(axes, _check_dtype(dtype, self.grid_dtype))
+
+    def grid_blocks(self, shape, *, chunks=None, spacing=None, offset=None, dtype=None):
+        """The grid of :meth:`grid`, one block at a time: yields ``(region, values)`` in C order.
+
+        `region` is a tuple of slices of the whole grid; ``grid(...)[region]`` equals `values` bit for
+        bit. Only one block is in memory at a time, so a writer can fill a file or a smaller array
+        (16-bit pixels) of a grid too large to hold in floats. `chunks` as in :meth:`to_dask`.
+        """
+        axes = grid_coordinates(shape, self.dim, self.period, spacing=spacing, offset=offset)
+        dtype = _check_dtype(dtype, self.grid_dtype)
+        for _, region in block_regions(check_chunks(chunks, shape)):
+            yield region, grid_block(self, dtype, *(a[r] for a, r in zip(axes, region)))
+
+    def to_dask(self, shape, *, chunks=None, spacing=None, offset=None, dtype=None):
+        """The grid of :meth:`grid` as a lazy ``dask.array``, one task per block (``pip install "stabnoise[big]"``).
+
+        Parameters
+        ----------
+        shape, spacing, offset, dtype
+            As in :meth:`grid`.
+        chunks : int, sequence of int or sequence of sequences of int, optional
+            Block shape: one size for every axis, one per axis, or each axis's block sizes (uneven
+            blocks, summing to the axis's size); every size from 1 to the grid's size on its axis.
+            Default: about :data:`DEFAULT_CHUNK_SAMPLES` samples per block (2048² in 2D, 128³ in 3D).
+
+        Returns
+        -------
+        dask.array.Array
+            Blocks computed by :func:`grid_block`, each costing in memory what a grid of its shape
+            costs; assembled, the array equals ``grid(shape, spacing=..., offset=..., dtype=...)`` bit
+            for bit. The noise travels once per worker, as a dependency of every block.
+        """
+        axes = grid_coordinates(shape, self.dim, self.period, spacing=spacing, offset=offset)
+        dtype = _check_dtype(dtype, self.grid_dtype)
+        blocks = check_chunks(chunks, shape)
+        from .dask_grid import dask_grid  # dask is an optional dependency
+
+        return dask_grid(grid_block, self, axes, dtype, blocks)
 
     def _grid(self, axes, dtype) -> np.ndarray:
         mesh = np.meshgrid(*axes, indexing="ij")

@@ -24,7 +24,7 @@ import numbers
 import numpy as np
 
 from .._validation import InputError, check_choice, check_count, describe
-from .base import Noise
+from .base import Noise, check_reach
 
 __all__ = [
     "DEFAULT_GAIN",
@@ -247,10 +247,11 @@ class FractalNoise(Noise):
             return super()._grid(axes, dtype)
         total = None
         for b in range(self.octaves):
-            f = self.frequencies[b]
-            spacing = [f * (a[1] - a[0]) if a.size > 1 else 1.0 for a in axes]
-            offset = [f * a[0] + o for a, o in zip(axes, self.offsets[b])]
-            band = self.source.grid(tuple(a.size for a in axes), spacing=spacing, offset=offset, dtype=dtype)
+            # Each band's coordinate vectors from the grid's, sample by sample as at points (x*L^b + o_b):
+            # a block of the grid then gets exactly the band coordinates of the same samples of the whole.
+            band_axes = [a * self.frequencies[b] + o for a, o in zip(axes, self.offsets[b])]
+            check_reach(band_axes, f"band {b} at frequency {self.frequencies[b]:g}")
+            band = self.source._grid(band_axes, dtype)
             if self.mode == "turbulence":
                 np.abs(band, out=band)
             band *= dtype.type(self.weights[b] * self._amplitude)

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import json
 import math
+import os
 import sys
 from pathlib import Path
 
@@ -23,10 +24,20 @@ from .._validation import InputError
 from .._version import __version__
 from ..defaults import open_table
 from ..io.files import atomic_write, atomic_write_group, check_output
-from ..io.images import save_png16, to_uint16, write_png16
+from ..io.images import PNG_MAX_PIXELS, save_png16, to_uint16, write_png16
+from ..io.schedulers import LOCAL_SCHEDULERS, check_scheduler, open_scheduler
+from ..io.tiff import check_tile, write_tiff
+from ..io.zarr_store import check_zarr_output, write_zarr
 from ..noise import KINDS as NOISE_KINDS
 from ..noise import TableNoise, make_noise
-from ..noise.base import MAX_COORDINATE, NONPERIODIC_DEFAULT_SPACING, default_spacing, grid_coordinates
+from ..noise.base import (
+    DEFAULT_CHUNK_SAMPLES,
+    MAX_COORDINATE,
+    NONPERIODIC_DEFAULT_SPACING,
+    check_chunks,
+    default_spacing,
+    grid_coordinates,
+)
 from ..noise.fractal import DEFAULT_GAIN, DEFAULT_LACUNARITY, DEFAULT_OCTAVES, FractalNoise, octave_offsets
 from ..noise.perlin import PerlinNoise
 from .options import (
@@ -35,6 +46,7 @@ from .options import (
     SEPARABLE_VALUES_PER_SAMPLE,
     check_memory,
     parse_numbers,
+    require_extra,
 )
 
 KINDS = tuple(NOISE_KINDS)
@@ -51,11 +63,21 @@ DEFAULT_TABLE_SEED = 0
 DEFAULT_PERIOD = 128
 #: B-spline order of table noise when --order is not given.
 DEFAULT_ORDER = 2
-OUTPUT_SUFFIXES = (".png", ".npy")
+#: Output formats by suffix; .zarr and .tif need the ``big`` extra.
+FORMATS = {".png": "png", ".npy": "npy", ".zarr": "zarr", ".tif": "tif", ".tiff": "tif"}
+BIG_FORMATS = ("zarr", "tif")
+#: --dtype choices, and the default of each format (.npy: the noise's own grid dtype).
+DTYPES = ("float32", "float64", "uint16")
+DEFAULT_DTYPES = {"png": "uint16", "npy": None, "zarr": "float32", "tif": "float32"}
+#: TIFF tile size per axis when --chunks is not given (GDAL's and most GIS tools' usual tiles are 256-512).
+DEFAULT_TILE = 512
 
-# fbm/turbulence add their running sum; a PNG adds the 16-bit pixels and their float64 scaling.
+# fbm/turbulence add their running sum. A PNG keeps its 16-bit pixels and Pillow's copy of them while it
+# is saved (2 + 2 bytes per pixel) beside one block in floats. Zarr and TIFF hold blocks only: about two
+# per worker (one computing, one being compressed or waiting to be written).
 FRACTAL_VALUES_PER_SAMPLE = 1
-PNG_VALUES_PER_SAMPLE = 1.25
+PNG_BYTES_PER_PIXEL = 4
+BLOCKS_IN_FLIGHT = 2
 # Building a --kind table, in float64 values per entry (measured the same way on 256^3 tables):
 # value noise keeps the random table and its padded copy; the wavelet tile about four copies.
 TABLE_VALUES_PER_ENTRY = {"value": 2, "wavelet": 5}
@@ -78,6 +100,17 @@ def parse_spacing(ctx, param, value):
     if spacing is not None and not all(0 < s < math.inf for s in spacing):
         raise click.BadParameter(f"must be finite numbers > 0 (lattice units per sample); got {value!r}", param=param)
     return spacing
+
+
+def parse_chunks(ctx, param, value):
+    """``N`` or ``N0xN1[xN2]`` → tuple of ints, or None (the sizes are checked against --size later)."""
+    if value is None:
+        return None
+    try:
+        sizes = tuple(int(part) for part in value.lower().split("x"))
+    except ValueError:
+        raise click.BadParameter(f"expected sizes like 1024 or 512x512; got {value!r}", param=param) from None
+    return sizes
 
 
 def check_combination(table, kind, seed, period, order, mode, octaves, lacunarity, gain):
@@ -128,35 +161,40 @@ def check_fractal(octaves, lacunarity, gain, source_range, extent, dim):
         )
 
 
-def estimate_memory(kind, is_table, size, period, fractal, png) -> float:
-    """Peak bytes a render of `size` samples is expected to need (see the constants above)."""
+def estimate_memory(kind, is_table, samples, period, fractal) -> float:
+    """Peak bytes a grid of `samples` samples is expected to need (see the constants above)."""
     separable = is_table or kind in TABLE_VALUES_PER_ENTRY
     per_sample = SEPARABLE_VALUES_PER_SAMPLE if separable else POINTWISE_VALUES_PER_SAMPLE
-    per_sample += FRACTAL_VALUES_PER_SAMPLE * fractal + PNG_VALUES_PER_SAMPLE * png
-    needed = per_sample * math.prod(size)
-    if kind in TABLE_VALUES_PER_ENTRY:
-        needed += TABLE_VALUES_PER_ENTRY[kind] * period ** len(size)
-    return needed * FLOAT64_BYTES
+    per_sample += FRACTAL_VALUES_PER_SAMPLE * fractal
+    return per_sample * samples * FLOAT64_BYTES
+
+
+def table_memory(kind, period, dim) -> float:
+    """Bytes of building the table of a --kind (none for a TABLE or Perlin's kinds)."""
+    return TABLE_VALUES_PER_ENTRY.get(kind, 0) * period**dim * FLOAT64_BYTES
 
 
 def build_source(table, kind, seed, period, order, dim):
-    """Return the single-band noise named by the options (a table file or a kind) and its description."""
+    """The single-band noise named by the options, its description, and what its table is (for metadata)."""
     if table is not None:
         loaded = open_table(table)
         if loaded.table.ndim != dim:
             raise InputError(
                 f"--size has {dim} axes but TABLE {table!r} has {loaded.table.ndim} (shape {loaded.table.shape})"
             )
-        return TableNoise(loaded.table, order=order, bounds=loaded.bounds), f"table {Path(table).name}"
+        name = Path(table).name
+        return TableNoise(loaded.table, order=order, bounds=loaded.bounds), f"table {name}", name
     if "period" in NOISE_KINDS[kind].options:
         seed = DEFAULT_TABLE_SEED if seed is None else seed
         noise = make_noise(kind, dim=dim, rng=seed, period=period, order=order)
-        return noise, f"{kind} noise, table {'x'.join(map(str, noise.period))}, seed {seed}"
+        shape = "x".join(map(str, noise.period))
+        return noise, f"{kind} noise, table {shape}, seed {seed}", f"{shape}, seed {seed}"
     noise = make_noise(kind, dim=dim, rng=seed)
     if not isinstance(noise, PerlinNoise):  # FastNoiseLite's kinds
         seeded = f"seed {seed}" if seed is not None else "its default seed"
-        return noise, f"{NOISE_KINDS[kind].description}, {seeded}"
-    return noise, f"{noise.kind} Perlin noise, " + (f"seed {seed}" if seed is not None else "Perlin's permutation")
+        return noise, f"{NOISE_KINDS[kind].description}, {seeded}", seeded
+    seeded = f"seed {seed}" if seed is not None else "Perlin's permutation"
+    return noise, f"{noise.kind} Perlin noise, " + seeded, seeded
 
 
 def _mode_help() -> str:
@@ -189,37 +227,61 @@ def _mode_help() -> str:
 @click.option("--lacunarity", type=click.FloatRange(min=0, min_open=True),
               help=f"Frequency ratio of successive bands (default {DEFAULT_LACUNARITY:g}).")
 @click.option("--gain", type=float, help=f"Amplitude ratio of successive bands (default {DEFAULT_GAIN:g}).")
-@click.option("--output", "-o", required=True, type=click.Path(dir_okay=False),
-              help="image.png (16-bit) or volume.npy.")
+@click.option("--dtype", type=click.Choice(DTYPES, case_sensitive=False),
+              help="Sample type: uint16 maps the noise's range to 0..65535 (PNG: the only one); float32 or float64 "
+                   "keep the values. Default: float32 for .zarr and .tif, the noise's own for .npy.")
+@click.option("--chunks", callback=parse_chunks, metavar="N[xN...]",
+              help="Block shape, one size for all axes or one per axis (sizes from 1 to --size): the Zarr chunks, "
+                   f"the TIFF tiles (multiples of 16; default {DEFAULT_TILE}x{DEFAULT_TILE}) or the blocks a PNG is "
+                   "computed in. Default: about 4 million samples (2048x2048, 128x128x128).")
+@click.option("--scheduler", metavar="threads|processes|ADDRESS",
+              help="Where .zarr and .tif blocks are computed: threads (default), processes, or the address of a "
+                   "running dask.distributed scheduler (tcp://host:8786).")
+@click.option("--output", "-o", required=True, type=click.Path(),
+              help="image.png (16-bit), volume.npy, field.zarr (Zarr v3, chunked) or field.tif (tiled BigTIFF, 2D).")
 @click.option("--overwrite", is_flag=True, help="Replace existing output files.")
-def command(table, kind, seed, period, order, size, spacing, offset, mode, octaves, lacunarity, gain, output,
-            overwrite):
-    """Render noise from TABLE or --kind to a 16-bit PNG (a stack of PNGs for 3D) or .npy."""
+def command(table, kind, seed, period, order, size, spacing, offset, mode, octaves, lacunarity, gain, dtype, chunks,
+            scheduler, output, overwrite):
+    """Render noise from TABLE or --kind to a 16-bit PNG (a stack for 3D), .npy, Zarr or tiled BigTIFF."""
     output = Path(output)
-    if output.suffix.lower() not in OUTPUT_SUFFIXES:
-        raise InputError(f"--output {str(output)!r} must end in .png or .npy; got suffix {output.suffix!r}")
-    if output.suffix.lower() == ".png" and len(size) == 1:
-        raise InputError(f"--size {size[0]} is 1D; a PNG needs 2 or 3 axes (write .npy instead)")
-    if output.suffix.lower() == ".npy" or len(size) == 2:  # (a stack checks its slices itself)
+    form = FORMATS.get(output.suffix.lower())
+    if form is None:
+        raise InputError(
+            f"--output {str(output)!r} must end in {', '.join(FORMATS)}; got suffix {output.suffix!r}"
+        )
+    dim = len(size)
+    dtype = check_output_options(form, dim, dtype and dtype.lower(), chunks, scheduler)
+    if form == "zarr":
+        check_zarr_output(output, overwrite=overwrite)
+    elif form != "png" or dim == 2:  # (a stack checks its slices itself)
         check_output(output, overwrite=overwrite)
     mode, kind = mode.lower(), kind and kind.lower()
     check_combination(table, kind, seed, period, order, mode, octaves, lacunarity, gain)
-    dim = len(size)
     for name, values in (("--spacing", spacing), ("--offset", offset)):
         if values is not None and len(values) not in (1, dim):
             raise InputError(
                 f"{name} has {len(values)} values; give one for all axes or {dim} (one per axis of --size)"
             )
+    if chunks is not None and len(chunks) not in (1, dim):
+        raise InputError(f"--chunks has {len(chunks)} sizes; give one for all axes or {dim} (one per axis of --size)")
+    blocks = block_sizes(form, size, chunks)
+    if form in BIG_FORMATS:
+        require_big(form, scheduler)
+    if form == "png" and size[0] * size[1] > PNG_MAX_PIXELS:
+        raise InputError(
+            f"--size {'x'.join(map(str, size))}: a PNG of {size[0] * size[1]:,} pixels is beyond the "
+            f"{PNG_MAX_PIXELS:,} a PNG reader opens by default (Pillow's decompression-bomb limit, "
+            "MAX_IMAGE_PIXELS); write field.tif (tiled BigTIFF) or field.zarr instead "
+            '(pip install "stabnoise[big]"), or .npy'
+        )
     period = DEFAULT_PERIOD if period is None else period
     order = DEFAULT_ORDER if order is None else int(order)
     octaves = DEFAULT_OCTAVES if octaves is None else octaves
     lacunarity = DEFAULT_LACUNARITY if lacunarity is None else lacunarity
     gain = DEFAULT_GAIN if gain is None else gain
-    needed = estimate_memory(kind, table is not None, size, period, mode != "noise", output.suffix.lower() == ".png")
-    with_table = f" with --period {period}" if kind in TABLE_VALUES_PER_ENTRY else ""
-    check_memory(needed, f"--size {'x'.join(map(str, size))}{with_table}")
+    check_render_memory(form, kind, table is not None, size, blocks, period, mode != "noise", scheduler)
 
-    source, description = build_source(table, kind, seed, period, order, dim)
+    source, description, table_text = build_source(table, kind, seed, period, order, dim)
     spacing = None if spacing is None else (spacing * dim if len(spacing) == 1 else spacing)
     offset = offset * dim if len(offset) == 1 else offset
     axes = grid_coordinates(size, dim, source.period, spacing=spacing, offset=offset)  # checks them before any work
@@ -227,26 +289,168 @@ def command(table, kind, seed, period, order, size, spacing, offset, mode, octav
     if mode != "noise":
         check_fractal(octaves, lacunarity, gain, source.range, max(float(np.max(np.abs(a))) for a in axes), dim)
         noise = FractalNoise(source, mode=mode, octaves=octaves, lacunarity=lacunarity, gain=gain)
-    values = noise.grid(size, spacing=spacing, offset=offset)
     spacing_used = default_spacing(noise.period, size) if spacing is None else list(spacing)
-    if output.suffix.lower() == ".npy":
+    grid = {"spacing": spacing, "offset": offset}
+    shape_text = "x".join(map(str, size))
+    if form == "npy":
+        values = noise.grid(size, **grid, dtype=None if dtype == "uint16" else dtype)
+        if dtype == "uint16":
+            values = to_uint16(values, noise.range)
         with atomic_write(output, overwrite=overwrite) as temporary:
             with open(temporary, "wb") as stream:
                 np.save(stream, values)
-        click.echo(f"{output}: {'x'.join(map(str, size))} {values.dtype} {mode} of {description}")
+        click.echo(f"{output}: {shape_text} {values.dtype} {mode} of {description}")
         return
+    metadata = {
+        "software": f"stabnoise {__version__}",
+        "version": __version__,
+        "kind": kind or "table",
+        "table": table_text,
+        "description": description,
+        "mode": mode,
+        **({"octaves": octaves, "lacunarity": lacunarity, "gain": gain} if mode != "noise" else {}),
+        "range": [float(v) for v in noise.range],
+        "spacing": [float(v) for v in spacing_used],
+        "offset": [float(v) for v in offset],
+        "dtype": dtype,
+        "mapping": "value = lo + (hi - lo) * sample / 65535" if dtype == "uint16" else "sample = value",
+        "axes": "index (i_0, i_1, ...) is the point (offset_0 + i_0*spacing_0, offset_1 + i_1*spacing_1, ...)",
+    }
+    if form == "png":
+        write_png(output, noise, size, grid, blocks, metadata, description, mode, overwrite)
+        return
+    field = noise.to_dask(size, chunks=blocks, **grid, dtype=None if dtype == "uint16" else dtype)
+    if dtype == "uint16":
+        field = field.map_blocks(to_uint16, noise.range, dtype=np.uint16)
+    bar = chunk_bar(output, math.prod(len(b) for b in blocks))
+    done = [0]
+
+    def progress(count):
+        done[0] += count
+        bar.update(count)
+
+    try:
+        with open_scheduler(scheduler or "threads") as where:
+            if form == "zarr":
+                write_zarr(field, output, attributes=metadata, scheduler=where, overwrite=overwrite, progress=progress)
+            else:
+                write_tiff(field, output, tile=tiff_tile(chunks, size), metadata=metadata, scheduler=where,
+                           overwrite=overwrite, progress=progress, software=metadata["software"])
+    except KeyboardInterrupt:
+        bar.close()
+        if form != "zarr" or not (output / "zarr.json").is_file():
+            raise
+        click.echo(
+            f"{output}: interrupted after {done[0]} of {bar.total} chunks; the store is marked incomplete "
+            f"(attribute complete: false)", err=True,
+        )
+        return
+    bar.close()
+    click.echo(f"{output}: {shape_text} {dtype} in {bar.total} chunks, {mode} of {description}")
+
+
+def check_output_options(form, dim, dtype, chunks, scheduler):
+    """Refuse --dtype, --chunks and --scheduler where the output format cannot use them; return the dtype."""
+    if form == "png":
+        if dim == 1:
+            raise InputError(f"--size {dim}D: a PNG needs 2 or 3 axes (write .npy or .zarr instead)")
+        if dtype not in (None, "uint16"):
+            raise InputError(f"--dtype {dtype} does not apply to a PNG: it holds 16-bit pixels (write .tif or .zarr)")
+    if form == "tif":
+        if dim != 2:
+            raise InputError(f"--size has {dim} axes; a TIFF holds a 2D field (write .zarr for {dim}D)")
+    if form == "npy" and chunks is not None:
+        raise InputError("--chunks does not apply to .npy: it is written in one piece (write .zarr for chunks)")
+    if form in ("png", "npy") and scheduler is not None:
+        raise InputError(f"--scheduler does not apply to .{form}: it is computed here (write .zarr or .tif)")
+    if scheduler is not None:
+        check_scheduler(scheduler)
+    return dtype or DEFAULT_DTYPES[form]
+
+
+def require_big(form, scheduler):
+    """Refuse a Zarr or TIFF render, before any work, when the ``big`` extra is not installed."""
+    what = {"zarr": "Zarr output", "tif": "TIFF output"}[form]
+    require_extra("dask.array", extra="big", needed_for=what, instead="write .npy or .png")
+    require_extra({"zarr": "zarr", "tif": "tifffile"}[form], extra="big", needed_for=what,
+                  instead="write .npy or .png")
+    if scheduler is not None and check_scheduler(scheduler) not in LOCAL_SCHEDULERS:
+        require_extra("distributed", extra="big", needed_for=f"--scheduler {scheduler}",
+                      instead="use --scheduler threads or processes")
+
+
+def block_sizes(form, size, chunks):
+    """The blocks (sizes per axis) a render of `form` computes: --chunks checked against --size, or the default."""
+    dim = len(size)
+    if chunks is not None and len(chunks) == 1:
+        chunks = chunks * dim
+    if form == "tif":
+        rows, cols = tiff_tile(chunks, size)
+        # one task: a run of whole tiles of one tile row, about DEFAULT_CHUNK_SAMPLES samples
+        run = cols * max(1, min(math.ceil(size[1] / cols), DEFAULT_CHUNK_SAMPLES // (rows * cols)))
+        return check_chunks((min(rows, size[0]), min(run, size[1])), size)
+    return check_chunks(chunks, size, name="--chunks")
+
+
+def tiff_tile(chunks, size):
+    """The TIFF tile shape: --chunks (one size or two, multiples of 16, within --size) or the default."""
+    if chunks is None:
+        return (DEFAULT_TILE, DEFAULT_TILE)
+    chunks = chunks * 2 if len(chunks) == 1 else chunks
+    check_chunks(chunks, size, name="--chunks")
+    return check_tile(chunks, size)
+
+
+def check_render_memory(form, kind, is_table, size, blocks, period, fractal, scheduler):
+    """Refuse, before any work, a render whose estimated memory exceeds what is available."""
+    samples = math.prod(size)
+    block = math.prod(b[0] for b in blocks)
+    if form == "npy":
+        needed = estimate_memory(kind, is_table, samples, period, fractal)
+    elif form == "png":  # the 16-bit image, Pillow's copy of it, and one block in floats
+        needed = PNG_BYTES_PER_PIXEL * samples + estimate_memory(kind, is_table, block, period, fractal)
+    else:  # blocks in flight on this machine (a cluster's workers have their own memory)
+        local = scheduler is None or check_scheduler(scheduler) in LOCAL_SCHEDULERS
+        needed = BLOCKS_IN_FLIGHT * (_cpus() if local else 0) * estimate_memory(kind, is_table, block, period, fractal)
+    needed += table_memory(kind, period, len(size))
+    with_table = f" with --period {period}" if kind in TABLE_VALUES_PER_ENTRY else ""
+    check_memory(needed, f"--size {'x'.join(map(str, size))}{with_table}")
+
+
+def _cpus() -> int:
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:  # not on Linux
+        return os.cpu_count() or 1
+
+
+def chunk_bar(output, total):
+    """The progress bar over a render's chunks (on a terminal, once a render passes half a second)."""
+    from tqdm import tqdm
+
+    return tqdm(total=total, unit="chunk", desc=output.name, delay=0.5, disable=None, leave=False)
+
+
+def write_png(output, noise, size, grid, blocks, metadata, description, mode, overwrite):
+    """Compute the grid block by block into 16-bit pixels and write them as a PNG (or a stack for 3D)."""
     text = {
-        "Software": f"stabnoise {__version__}",
+        "Software": metadata["software"],
         "stabnoise:kind": description,
         "stabnoise:mode": mode if mode == "noise"
-        else f"{mode}, {noise.octaves} octaves, lacunarity {lacunarity}, gain {gain}",
-        "stabnoise:range": json.dumps(list(noise.range)),
+        else f"{mode}, {noise.octaves} octaves, lacunarity {metadata['lacunarity']}, gain {metadata['gain']}",
+        "stabnoise:range": json.dumps(metadata["range"]),
         "stabnoise:mapping": "value = lo + (hi - lo) * pixel / 65535",
-        "stabnoise:spacing": json.dumps(spacing_used),
-        "stabnoise:offset": json.dumps(list(offset)),
+        "stabnoise:spacing": json.dumps(metadata["spacing"]),
+        "stabnoise:offset": json.dumps(metadata["offset"]),
         "stabnoise:axes": "row r = axis 0, column c = axis 1: point (offset_0 + r*spacing_0, offset_1 + c*spacing_1)",
     }
-    pixels = to_uint16(values, noise.range)
+    # only the 16-bit pixels are kept: each block of floats becomes pixels before the next is computed
+    pixels = np.empty(size, dtype=np.uint16)
+    bar = chunk_bar(output, math.prod(len(b) for b in blocks))
+    for region, values in noise.grid_blocks(size, chunks=blocks, **grid):
+        to_uint16(values, noise.range, out=pixels[region])
+        bar.update(1)
+    bar.close()
     if pixels.ndim == 2:
         write_png16(output, pixels, text, overwrite=overwrite)
         click.echo(f"{output}: {size[0]} rows x {size[1]} columns, 16-bit, {mode} of {description}")

@@ -8,20 +8,51 @@ import numpy as np
 
 from .files import atomic_write
 
-__all__ = ["PNG_MAX", "save_png16", "to_uint16", "write_png16"]
+__all__ = ["PIECE", "PNG_MAX", "PNG_MAX_PIXELS", "save_png16", "to_uint16", "write_png16"]
 
 #: Largest 16-bit pixel value: the upper bound of the value range maps to it.
 PNG_MAX = 65535
 
 
-def to_uint16(values: np.ndarray, value_range) -> np.ndarray:
-    """Map `values` linearly from ``value_range`` (lo → 0, hi → 65535), rounding to nearest."""
+#: Values converted at a time by :func:`to_uint16`: its float64 scratch stays at 2 MiB for any image size.
+PIECE = 2**18
+
+#: Pixels of the largest image Pillow opens by default (``PIL.Image.MAX_IMAGE_PIXELS``, its
+#: decompression-bomb limit: beyond it Pillow warns, beyond twice it refuses); the PNGs stabnoise writes
+#: stay within it so that they open anywhere.
+PNG_MAX_PIXELS = 89_478_485
+
+
+def to_uint16(values: np.ndarray, value_range, *, out: np.ndarray | None = None) -> np.ndarray:
+    """Map `values` linearly from ``value_range`` (lo → 0, hi → 65535), rounding to nearest.
+
+    The arithmetic is float64 on pieces of :data:`PIECE` values, so the memory beyond the input and the
+    16-bit result is a few MiB whatever the size; `out` (uint16, the shape of `values`) receives the
+    pixels if given (a region of a larger image, say).
+    """
+    values = np.asarray(values)
+    if out is None:
+        out = np.empty(values.shape, dtype=np.uint16)
     lo, hi = value_range
     if not hi > lo:
-        return np.zeros(values.shape, dtype=np.uint16)
-    scaled = np.rint((values.astype(np.float64) - lo) * (PNG_MAX / (hi - lo)))
-    # Values are within the range by construction; clipping only absorbs the last rounding error.
-    return np.clip(scaled, 0, PNG_MAX).astype(np.uint16)
+        out[...] = 0
+        return out
+    scale = PNG_MAX / (hi - lo)
+    source = values.reshape(-1) if values.flags.c_contiguous else np.ascontiguousarray(values).reshape(-1)
+    target = out.reshape(-1) if out.flags.c_contiguous else None
+    pixels = target if target is not None else np.empty(source.size, dtype=np.uint16)
+    scratch = np.empty(min(PIECE, source.size))
+    for start in range(0, source.size, PIECE):
+        piece = scratch[: min(PIECE, source.size - start)]
+        np.subtract(source[start : start + piece.size], lo, out=piece, dtype=np.float64)
+        piece *= scale
+        np.rint(piece, out=piece)
+        # Values are within the range by construction; clipping only absorbs the last rounding error.
+        np.clip(piece, 0, PNG_MAX, out=piece)
+        pixels[start : start + piece.size] = piece
+    if target is None:
+        out[...] = pixels.reshape(values.shape)
+    return out
 
 
 def save_png16(path: Path, image: np.ndarray, text: dict) -> None:

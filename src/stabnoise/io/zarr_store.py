@@ -1,0 +1,127 @@
+"""Big fields into a Zarr v3 store, block by block, on any :mod:`~stabnoise.io.schedulers` scheduler.
+
+The store's chunks are the blocks of the dask array (one task computes a block and writes its chunk),
+compressed with Blosc (zstd level 1 over byte-shuffled values: noise barely compresses, so a fast codec
+keeps the writer as fast as the noise; the shuffle still takes the redundant exponent bytes). The
+render's metadata is in the array's attributes.
+
+The store says whether it is whole: it is created with the attribute ``complete: false`` before any
+chunk is written and gets ``complete: true`` only after every chunk has been written. An interrupted
+render therefore leaves the chunks that were finished and a store marked incomplete (unwritten chunks
+read as the fill value: NaN for floats, 0 for 16-bit), never one that looks complete. Replacing an
+existing store (`overwrite`) first removes its ``zarr.json``, so an interruption while the old chunks
+are deleted leaves no store rather than an old one with holes.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import os
+import shutil
+from pathlib import Path
+
+import numpy as np
+
+from .._validation import InputError
+from .schedulers import block_tasks
+
+__all__ = ["COMPLETE", "MISSING_ZARR", "check_zarr_output", "import_zarr", "store_block", "write_zarr"]
+
+#: The attribute that says every chunk has been written.
+COMPLETE = "complete"
+#: The one-line message of a missing zarr.
+MISSING_ZARR = 'Zarr output needs zarr (3.0 or later), which is not installed: pip install "stabnoise[big]"'
+#: Zarr's metadata document of a v3 store (present in every store this writer makes).
+METADATA = "zarr.json"
+
+
+def import_zarr():
+    """The ``zarr`` package (version 3), or an ImportError naming the extra that installs it."""
+    try:
+        import zarr
+    except ImportError:
+        raise ImportError(MISSING_ZARR) from None
+    if int(zarr.__version__.split(".")[0]) < 3:
+        raise ImportError(MISSING_ZARR.replace("is not installed", f"and zarr {zarr.__version__} is installed"))
+    return zarr
+
+
+def check_zarr_output(path, *, overwrite: bool) -> Path:
+    """Refuse an existing output without `overwrite`, a folder that is not a Zarr store, or a missing folder."""
+    path = Path(path)
+    if path.exists() or path.is_symlink():
+        if not overwrite:
+            raise InputError(f"output {str(path)!r} exists; pass overwrite (--overwrite) to replace it")
+        if path.is_dir() and not (path / METADATA).is_file():
+            raise InputError(f"output {str(path)!r} is a folder that is not a Zarr store; it is not replaced")
+    folder = path.parent
+    if not folder.is_dir():
+        raise InputError(f"output {str(path)!r}: folder {str(folder)!r} does not exist")
+    if not os.access(folder, os.W_OK):
+        raise InputError(f"output {str(path)!r}: folder {str(folder)!r} is not writable")
+    return path
+
+
+def _remove(path: Path) -> None:
+    if path.is_dir() and not path.is_symlink():
+        with contextlib.suppress(FileNotFoundError):
+            os.unlink(path / METADATA)  # first: from here on it is no store at all
+        shutil.rmtree(path)
+    else:
+        os.unlink(path)
+
+
+def store_block(block, region, path: str) -> None:
+    """Write one block into its region of the Zarr array at `path` (a task, run where the block was made)."""
+    zarr = import_zarr()
+    zarr.open_array(path, mode="r+")[region] = block
+
+
+def write_zarr(array, path, *, attributes: dict, scheduler, overwrite: bool = False, progress=None):
+    """Compute the dask `array` block by block into a new Zarr v3 store at `path`.
+
+    Parameters
+    ----------
+    array : dask.array.Array
+        The field; its blocks (regular, the last per axis may be smaller) become the store's chunks.
+    path : str or Path
+        The store (a folder), on a file system every worker of `scheduler` can write.
+    attributes : dict
+        JSON-compatible metadata for the array's attributes; :data:`COMPLETE` is added.
+    scheduler : Scheduler
+        Where the blocks are computed (:func:`stabnoise.io.schedulers.open_scheduler`).
+    overwrite : bool
+        Replace an existing store.
+    progress : callable, optional
+        Called with the number of chunks just finished.
+
+    Returns
+    -------
+    zarr.Array
+        The store's array, marked complete.
+    """
+    zarr = import_zarr()
+    from zarr.codecs import BloscCodec
+
+    path = check_zarr_output(path, overwrite=overwrite)
+    chunks = tuple(sizes[0] for sizes in array.chunks)
+    if any(any(s != c for s in sizes[:-1]) or sizes[-1] > c for sizes, c in zip(array.chunks, chunks)):
+        raise InputError(f"a Zarr store needs regular chunks (the last per axis may be smaller); got {array.chunks}")
+    if path.exists() or path.is_symlink():
+        _remove(path)
+    dtype = np.dtype(array.dtype)
+    target = zarr.create_array(
+        store=str(path),
+        shape=array.shape,
+        chunks=chunks,
+        dtype=dtype,
+        compressors=BloscCodec(cname="zstd", clevel=1, shuffle="shuffle", typesize=dtype.itemsize),
+        fill_value=np.nan if dtype.kind == "f" else 0,
+        attributes={**attributes, COMPLETE: False},
+        dimension_names=[f"axis_{k}" for k in range(array.ndim)],
+    )
+    graph, keys = block_tasks(array, f"stabnoise-zarr-{array.name}", store_block, str(path))
+    for _ in scheduler.results(graph, keys, progress=progress):
+        pass
+    target.update_attributes({COMPLETE: True})
+    return target

@@ -87,6 +87,10 @@ def case_png(size: int, folder: str) -> dict:
     return {"seconds": time.perf_counter() - start, "samples": size * size}
 
 
+def _seconds(results) -> str:
+    return ", ".join(f"{result['seconds']:.1f}" for result in results)
+
+
 def run_case(*arguments) -> dict:
     """Run one case in a fresh interpreter; its result with ``peak`` (bytes of maximum resident set)."""
     with tempfile.TemporaryDirectory(dir=os.environ.get("BENCH_TMP")) as folder:
@@ -104,6 +108,7 @@ def run_case(*arguments) -> dict:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="smaller sizes (a check, not the goals)")
+    parser.add_argument("--repeat", type=int, default=2, help="runs of each cluster case, best kept (default 2)")
     parser.add_argument("--case", help=argparse.SUPPRESS)
     args = parser.parse_args()
     if args.case:
@@ -120,8 +125,12 @@ def main() -> None:
     grid = run_case("grid", grid2d)
     zarr2d = run_case("zarr", [big2d, big2d], "fbm")
     zarr3d = run_case("zarr", [volume] * 3, "noise")
-    one = run_case("cluster", cluster2d, 1)
-    two = run_case("cluster", cluster2d, 2)
+    # 1 and 2 workers alternately, best of --repeat each: other work on the machine comes and goes
+    ones, twos = [], []
+    for _ in range(args.repeat):
+        ones.append(run_case("cluster", cluster2d, 1))
+        twos.append(run_case("cluster", cluster2d, 2))
+    one, two = (min(runs, key=lambda r: r["seconds"]) for runs in (ones, twos))
     image = run_case("png", png)
 
     def rate(result):
@@ -157,7 +166,8 @@ def main() -> None:
         f"{zarr3d['bytes'] / (4 * zarr3d['samples']):.1%} of the raw float32 bytes. Peak memory: the maximum "
         "resident set of the case's own process (imports included; a LocalCluster's workers are other "
         "processes and not counted). Cluster rows: `STABNOISE_NUM_THREADS=1` and one thread per worker, so "
-        "1 worker uses one core and 2 use two.",
+        "1 worker uses one core and 2 use two; best of "
+        f"{args.repeat} alternating runs each ({_seconds(ones)} s against {_seconds(twos)} s).",
         "",
         "Run: `python benchmarks/bench_big.py`" + (" --quick" if args.quick else "") + ".",
     ]

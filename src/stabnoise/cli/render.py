@@ -1,9 +1,15 @@
-"""``stabnoise render``: noise from a table file or a built-in kind, as a 16-bit PNG (or stack) or ``.npy``.
+"""``stabnoise render``: noise from a table or a built-in kind, as 16-bit PNG, ``.npy``, Zarr or tiled TIFF.
 
 Image row ``r``, column ``c`` is grid sample ``(r, c)``: the point ``(offset_0 + r*spacing_0,
 offset_1 + c*spacing_1)``, so rows follow axis 0 and columns axis 1; a 3D volume is written as one PNG
 per index along axis 2 (``NAME_0000.png``, ...). PNG values map the noise's documented range linearly,
 ``lo → 0`` and ``hi → 65535``, and the PNG's text chunk states the range, kind, spacing, offset and mode.
+A PNG is computed block by block straight into its 16-bit pixels (no float copy of the image).
+
+``.zarr`` and ``.tif`` (the ``big`` extra) hold fields bigger than memory: the grid's blocks
+(:meth:`~stabnoise.noise.Noise.to_dask`) are computed on ``--scheduler`` and written chunk by chunk
+(:mod:`stabnoise.io.zarr_store`, :mod:`stabnoise.io.tiff`), with the same metadata in the store's
+attributes or the TIFF's description.
 
 Every check runs before any noise is computed: options that would be ignored, fractal settings whose
 range overflows, and sizes whose estimated memory exceeds what the machine has available.

@@ -97,7 +97,7 @@ def test_turbulence_mode_and_scale(tmp_path):
     ("argv", "message"),
     [
         (["--size", "8x8", "-o", "x.png"], "give a TABLE"),
-        (["--kind", "perlin", "--size", "8x8", "-o", "x.jpg"], "must end in .png or .npy"),
+        (["--kind", "perlin", "--size", "8x8", "-o", "x.jpg"], "must end in .png, .npy, .zarr, .tif"),
         (["--kind", "perlin", "--size", "8", "-o", "x.png"], "1D"),
         (["--kind", "perlin", "--size", "8xA", "-o", "x.png"], "expected sizes"),
         (["--kind", "perlin", "--size", "8x8", "--octaves", "3", "-o", "x.png"], "--octaves 3 does not apply"),

@@ -78,11 +78,11 @@ DEFAULT_DTYPES = {"png": "uint16", "npy": None, "zarr": "float32", "tif": "float
 #: TIFF tile size per axis when --chunks is not given (GDAL's and most GIS tools' usual tiles are 256-512).
 DEFAULT_TILE = 512
 
-# fbm/turbulence add their running sum. A PNG keeps its 16-bit pixels and Pillow's copy of them while it
-# is saved (2 + 2 bytes per pixel) beside one block in floats. Zarr and TIFF hold blocks only: about two
+# fbm/turbulence add their running sum. A PNG keeps its 16-bit pixels (Pillow saves them from the same
+# memory) beside one block in floats. Zarr and TIFF hold blocks only: about two
 # per worker (one computing, one being compressed or waiting to be written).
 FRACTAL_VALUES_PER_SAMPLE = 1
-PNG_BYTES_PER_PIXEL = 4
+PNG_BYTES_PER_PIXEL = 2
 BLOCKS_IN_FLIGHT = 2
 # Building a --kind table, in float64 values per entry (measured the same way on 256^3 tables):
 # value noise keeps the random table and its padded copy; the wavelet tile about four copies.
@@ -413,7 +413,7 @@ def check_render_memory(form, kind, is_table, size, blocks, period, fractal, sch
     block = math.prod(b[0] for b in blocks)
     if form == "npy":
         needed = estimate_memory(kind, is_table, samples, period, fractal)
-    elif form == "png":  # the 16-bit image, Pillow's copy of it, and one block in floats
+    elif form == "png":  # the 16-bit image and one block in floats
         needed = PNG_BYTES_PER_PIXEL * samples + estimate_memory(kind, is_table, block, period, fractal)
     else:  # blocks in flight on this machine (a cluster's workers have their own memory)
         local = scheduler is None or check_scheduler(scheduler) in LOCAL_SCHEDULERS

@@ -62,7 +62,10 @@ def save_png16(path: Path, image: np.ndarray, text: dict) -> None:
     info = PngImagePlugin.PngInfo()
     for key, value in text.items():
         info.add_text(key, str(value))
-    Image.fromarray(np.ascontiguousarray(image, dtype=np.uint16)).save(path, format="PNG", pnginfo=info)
+    # Pillow maps its 16-bit mode onto the array's own memory (no copy of a large image); "I;16" is little-endian
+    pixels = np.ascontiguousarray(image, dtype="<u2")
+    picture = Image.frombuffer("I;16", (pixels.shape[1], pixels.shape[0]), pixels, "raw", "I;16", 0, 1)
+    picture.save(path, format="PNG", pnginfo=info)
 
 
 def write_png16(path: Path, image: np.ndarray, text: dict, *, overwrite: bool) -> None:

@@ -19,7 +19,6 @@ from __future__ import annotations
 
 import json
 import math
-import os
 import sys
 from pathlib import Path
 
@@ -31,7 +30,7 @@ from .._version import __version__
 from ..defaults import open_table
 from ..io.files import atomic_write, atomic_write_group, check_output
 from ..io.images import PNG_MAX_PIXELS, save_png16, to_uint16, write_png16
-from ..io.schedulers import LOCAL_SCHEDULERS, check_scheduler, open_scheduler
+from ..io.schedulers import LOCAL_SCHEDULERS, check_scheduler, local_workers, open_scheduler
 from ..io.tiff import check_tile, write_tiff
 from ..io.zarr_store import check_zarr_output, write_zarr
 from ..noise import KINDS as NOISE_KINDS
@@ -417,17 +416,11 @@ def check_render_memory(form, kind, is_table, size, blocks, period, fractal, sch
         needed = PNG_BYTES_PER_PIXEL * samples + estimate_memory(kind, is_table, block, period, fractal)
     else:  # blocks in flight on this machine (a cluster's workers have their own memory)
         local = scheduler is None or check_scheduler(scheduler) in LOCAL_SCHEDULERS
-        needed = BLOCKS_IN_FLIGHT * (_cpus() if local else 0) * estimate_memory(kind, is_table, block, period, fractal)
+        workers = local_workers() if local else 0
+        needed = BLOCKS_IN_FLIGHT * workers * estimate_memory(kind, is_table, block, period, fractal)
     needed += table_memory(kind, period, len(size))
     with_table = f" with --period {period}" if kind in TABLE_VALUES_PER_ENTRY else ""
     check_memory(needed, f"--size {'x'.join(map(str, size))}{with_table}")
-
-
-def _cpus() -> int:
-    try:
-        return len(os.sched_getaffinity(0))
-    except AttributeError:  # not on Linux
-        return os.cpu_count() or 1
 
 
 def chunk_bar(output, total):

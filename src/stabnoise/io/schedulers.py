@@ -21,7 +21,8 @@ import re
 
 from .._validation import InputError
 
-__all__ = ["CONNECT_TIMEOUT", "LOCAL_SCHEDULERS", "Scheduler", "block_tasks", "check_scheduler", "open_scheduler"]
+__all__ = ["CONNECT_TIMEOUT", "LOCAL_SCHEDULERS", "Scheduler", "block_tasks", "check_scheduler", "local_workers",
+           "open_scheduler"]
 
 #: dask's local schedulers by name.
 LOCAL_SCHEDULERS = ("threads", "processes")
@@ -64,7 +65,8 @@ def block_tasks(array, name: str, function, *args):
     return graph, list(layer)
 
 
-def _cpus() -> int:
+def local_workers() -> int:
+    """Tasks the local schedulers run at once: the CPUs this process may run on."""
     try:
         return len(os.sched_getaffinity(0))
     except AttributeError:  # not on Linux
@@ -181,14 +183,14 @@ def open_scheduler(spec: str, *, timeout: float = CONNECT_TIMEOUT):
     if spec == "threads":
         from concurrent.futures import ThreadPoolExecutor
 
-        workers = _cpus()
+        workers = local_workers()
         with ThreadPoolExecutor(workers) as pool:
             yield Scheduler(spec, workers, _local_get(spec, pool, workers))
         return
     if spec == "processes":
         from concurrent.futures import ProcessPoolExecutor
 
-        workers = _cpus()
+        workers = local_workers()
         # spawn: a fresh interpreter per worker, never a fork of a process holding threads and locks
         pool = ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("spawn"))
         try:

@@ -67,12 +67,27 @@ def case_zarr(shape, mode: str, folder: str, scheduler: str = "threads") -> dict
     return {"seconds": seconds, "samples": field.size, "bytes": size, "chunks": field.numblocks}
 
 
+def _cpu_seconds() -> float:
+    import resource
+
+    usage = resource.getrusage(resource.RUSAGE_SELF)
+    return usage.ru_utime + usage.ru_stime
+
+
 def case_cluster(size: int, workers: int, folder: str) -> dict:
     os.environ["STABNOISE_NUM_THREADS"] = "1"  # inherited by the workers: one core each
-    from distributed import LocalCluster
+    from distributed import Client, LocalCluster
 
     with LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
-        return case_zarr((size, size), "fbm", folder, scheduler=cluster.scheduler_address)
+        with Client(cluster) as client:
+            os.makedirs(f"{folder}/warm")
+            case_zarr((256, 256), "fbm", f"{folder}/warm", scheduler=cluster.scheduler_address)  # imports
+            before = client.run(_cpu_seconds)
+            result = case_zarr((size, size), "fbm", folder, scheduler=cluster.scheduler_address)
+            after = client.run(_cpu_seconds)
+    # CPU seconds of each worker process over the render: what the machine's other load does not change
+    result["worker_cpu"] = sorted(after[w] - before[w] for w in after)
+    return result
 
 
 def case_png(size: int, folder: str) -> dict:
@@ -139,6 +154,8 @@ def main() -> None:
     gib = 2**30
     ratio = rate(zarr2d) / rate(grid)
     speedup = one["seconds"] / two["seconds"]
+    # on two idle cores the 2-worker render takes as long as its busiest worker's CPU time
+    cpu_speedup = sum(one["worker_cpu"]) / max(two["worker_cpu"])
     rows = [
         ("in-memory `FractalNoise.grid`, fBm 6 octaves, float32", f"{grid2d}²", grid, "-", "(reference)"),
         ("Zarr, fBm 6 octaves, float32, threads", f"{big2d}²", zarr2d, "≤ 1.5 GB, ≥ 70% of the grid's rate",
@@ -167,7 +184,11 @@ def main() -> None:
         "resident set of the case's own process (imports included; a LocalCluster's workers are other "
         "processes and not counted). Cluster rows: `STABNOISE_NUM_THREADS=1` and one thread per worker, so "
         "1 worker uses one core and 2 use two; best of "
-        f"{args.repeat} alternating runs each ({_seconds(ones)} s against {_seconds(twos)} s).",
+        f"{args.repeat} alternating runs each ({_seconds(ones)} s against {_seconds(twos)} s). Wall time moves with "
+        "the machine's other load; the workers' own CPU time does not: 1 worker used "
+        f"{sum(one['worker_cpu']):.1f} CPU s, the 2 workers {', '.join(f'{c:.1f}' for c in two['worker_cpu'])} "
+        f"CPU s, so on two idle cores the 2-worker render would take its busiest worker's time: "
+        f"{cpu_speedup:.2f}x of 1 worker.",
         "",
         "Run: `python benchmarks/bench_big.py`" + (" --quick" if args.quick else "") + ".",
     ]

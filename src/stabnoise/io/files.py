@@ -34,7 +34,7 @@ try:
 except ImportError:  # Windows
     fcntl = None
 
-__all__ = ["atomic_write", "atomic_write_group", "check_output"]
+__all__ = ["atomic_write", "atomic_write_group", "check_folder", "check_output"]
 
 #: Name of the lock file that serializes the renames of stabnoise writers in one folder.
 LOCK_NAME = ".stabnoise.lock"
@@ -50,6 +50,11 @@ def check_output(path, *, overwrite: bool = False) -> Path:
         raise InputError(f"output {str(path)!r} is a folder; give a file name")
     if path.exists() and not overwrite:
         raise _exists(path)
+    return check_folder(path)
+
+
+def check_folder(path: Path) -> Path:
+    """`path` if its folder exists and is writable (the one rule of every output, file or store)."""
     folder = path.parent
     if not folder.is_dir():
         raise InputError(f"output {str(path)!r}: folder {str(folder)!r} does not exist")

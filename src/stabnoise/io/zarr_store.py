@@ -23,6 +23,7 @@ from pathlib import Path
 import numpy as np
 
 from .._validation import InputError
+from .files import check_folder
 from .schedulers import block_tasks
 
 __all__ = ["COMPLETE", "MISSING_ZARR", "check_zarr_output", "import_zarr", "store_block", "write_zarr"]
@@ -54,12 +55,7 @@ def check_zarr_output(path, *, overwrite: bool) -> Path:
             raise InputError(f"output {str(path)!r} exists; pass overwrite (--overwrite) to replace it")
         if path.is_dir() and not (path / METADATA).is_file():
             raise InputError(f"output {str(path)!r} is a folder that is not a Zarr store; it is not replaced")
-    folder = path.parent
-    if not folder.is_dir():
-        raise InputError(f"output {str(path)!r}: folder {str(folder)!r} does not exist")
-    if not os.access(folder, os.W_OK):
-        raise InputError(f"output {str(path)!r}: folder {str(folder)!r} is not writable")
-    return path
+    return check_folder(path)
 
 
 def _remove(path: Path) -> None:

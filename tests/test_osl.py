@@ -22,7 +22,12 @@ from stabnoise.io.osl import osl_source
 from stabnoise.io.tables import save_table
 from stabnoise.noise.fractal import MAX_OCTAVES, octave_offsets
 
-needs_blender = pytest.mark.skipif(blender_osl.blender_python() is None, reason=blender_osl.MISSING)
+#: Blender renders are heavy (seconds each): behind the `blender` marker, which CI runs on purpose.
+_skip_without_blender = pytest.mark.skipif(blender_osl.blender_python() is None, reason=blender_osl.MISSING)
+
+
+def needs_blender(test):
+    return pytest.mark.blender(_skip_without_blender(test))
 
 #: Grids of points per dimension (origin, column step, row step): dyadic steps, so that the shader's
 #: float32 arithmetic Origin + Column * ColumnStep + Row * RowStep gives the points exactly; they cover

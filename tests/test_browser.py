@@ -162,3 +162,30 @@ def test_webgl_3d_noise_slice_matches_library(site, tmp_path_factory):
     difference = np.abs(browser.astype(np.int64) - expected)
     assert difference.max() <= MAX_LEVEL_DIFFERENCE, f"largest difference {difference.max()} levels"
     print(f"largest difference {difference.max()} of 255, mean {difference.mean():.4f}")
+
+
+@pytest.mark.parametrize("axis", [0, 1])
+def test_webgl_gradient_matches_the_librarys_analytic_gradient(site, tmp_path_factory, axis):
+    """The snippet's ``stabnoise_gradient`` equals ``TableNoise.gradient``, one component per render.
+
+    The page maps a component from ±(hi - lo), its bound for the quadratic B-spline.
+    """
+    folder, tables, base = site
+    rows, columns = SIZE
+    offset = (-2.6, 5.1)
+    browser = render_in_browser(
+        f"{base}/plane/index.html?size={rows}x{columns}&spacing={SPACING}&offset={offset[0]},{offset[1]}"
+        f"&mode=gradient&axis={axis}",
+        tmp_path_factory.mktemp("profile"),
+    )
+    r, c = np.meshgrid(np.arange(rows), np.arange(columns), indexing="ij")
+    points = np.stack([offset[0] + r * SPACING, offset[1] + c * SPACING], axis=-1)
+    noise = TableNoise(tables["stabnoise"])
+    lo, hi = noise.range
+    gradient = noise.gradient(points)[..., axis]
+    assert np.abs(gradient).max() <= hi - lo
+    expected = np.rint((gradient + (hi - lo)) / (2 * (hi - lo)) * 255).astype(np.int64)
+    difference = np.abs(browser.astype(np.int64) - expected)
+    assert difference.max() <= MAX_LEVEL_DIFFERENCE, f"largest difference {difference.max()} levels"
+    print(f"largest difference {difference.max()} of 255, mean {difference.mean():.4f}")
+    assert browser.std() > 10

@@ -47,7 +47,8 @@ async function main() {
   const mode = query.get("mode") || "noise";
   const depth = Number(query.get("z") || "0");  // the third coordinate, for 3D tables
   if (!Number.isFinite(depth)) throw new Error(`z must be a number; got '${query.get("z")}'`);
-  if (mode !== "noise" && mode !== "fbm") throw new Error(`mode must be 'noise' or 'fbm'; got '${mode}'`);
+  if (!["noise", "fbm", "gradient"].includes(mode)) throw new Error(`mode must be 'noise', 'fbm' or 'gradient'; got '${mode}'`);
+  const axis = Number(query.get("axis") || "0");  // the gradient component shown, for mode=gradient
 
   const glsl = await (await fetchOk(shaderUrl, "shader")).text();
   const sidecarUrl = `${shaderUrl}.json`;  // every export's sidecar is its file name + ".json"
@@ -55,6 +56,7 @@ async function main() {
   const name = sidecar.name || "stabnoise";  // the prefix of the snippet's names (export --name)
   const dims = sidecar.shape.length;
   if (dims !== 2 && dims !== 3) throw new Error(`this page shows 2D tables (and slices of 3D ones); got shape ${sidecar.shape}`);
+  if (!(Number.isInteger(axis) && axis >= 0 && axis < dims)) throw new Error(`axis must be 0 to ${dims - 1}; got '${query.get("axis")}'`);
   const textureUrl = new URL(sidecar.files.texture, new URL(sidecarUrl, location.href)).href;
   const values = littleEndianFloats(await (await fetchOk(textureUrl, "texture")).arrayBuffer());
   const count = sidecar.shape.reduce((a, b) => a * b, 1);
@@ -87,12 +89,13 @@ uniform float depth;
 uniform float lo;
 uniform float hi;
 uniform int fbm;
+uniform int axis;
 out vec4 color;
 void main() {
     // canvas y grows upwards; image row 0 is the top row
     vec2 sample_index = vec2(height - 1.0 - floor(gl_FragCoord.y), floor(gl_FragCoord.x));
     ${dims === 3 ? "vec3 p = vec3(offset + sample_index * spacing, depth);" : "vec2 p = offset + sample_index * spacing;"}
-    float value = fbm == 1 ? ${name}_fbm(p) : ${name}(p);
+    float value = fbm == 1 ? ${name}_fbm(p) : fbm == 2 ? ${name}_gradient(p)[axis] : ${name}(p);
     color = vec4(vec3((value - lo) / (hi - lo)), 1.0);
 }
 `;
@@ -115,9 +118,13 @@ void main() {
   gl.uniform2f(gl.getUniformLocation(program, "offset"), offset[0], offset[1]);
   gl.uniform1f(gl.getUniformLocation(program, "height"), height);
   gl.uniform1f(gl.getUniformLocation(program, "depth"), depth);
-  gl.uniform1f(gl.getUniformLocation(program, "lo"), lo * amplitude);
-  gl.uniform1f(gl.getUniformLocation(program, "hi"), hi * amplitude);
-  gl.uniform1i(gl.getUniformLocation(program, "fbm"), mode === "fbm" ? 1 : 0);
+  // a gradient component lies within ±(hi - lo): the spline's weight derivatives sum to 0 along one
+  // axis, their positive part to at most 1, and the other axes' weights to 1
+  const [shownLo, shownHi] = mode === "gradient" ? [lo - hi, hi - lo] : [lo * amplitude, hi * amplitude];
+  gl.uniform1f(gl.getUniformLocation(program, "lo"), shownLo);
+  gl.uniform1f(gl.getUniformLocation(program, "hi"), shownHi);
+  gl.uniform1i(gl.getUniformLocation(program, "fbm"), { noise: 0, fbm: 1, gradient: 2 }[mode]);
+  gl.uniform1i(gl.getUniformLocation(program, "axis"), axis);
   gl.uniform1i(gl.getUniformLocation(program, `${name}_table`), 0);
 
   const corners = gl.createBuffer();

@@ -190,7 +190,8 @@ def main() -> None:
         f"CPU s, so on two idle cores the 2-worker render would take its busiest worker's time: "
         f"{cpu_speedup:.2f}x of 1 worker.",
         "",
-        "Run: `python benchmarks/bench_big.py`" + (" --quick" if args.quick else "") + ".",
+        "Run: `python benchmarks/bench_big.py" + (" --quick" if args.quick else "")
+        + (f" --repeat {args.repeat}" if args.repeat != 2 else "") + "`.",
     ]
     write_results("big", "Big fields: chunked rendering into Zarr and PNG", lines)
 

@@ -2,10 +2,10 @@
 
 Two families, from the same fixed seeds (below) and the default method: ``default`` with the default
 preset (``"isotropic"``: the radial band limit) and ``separable`` with the separable preset (the
-paper's band limit, the default until version 0.1). ``scripts/make_default_tables.py`` makes them and
-stores them with their metadata (seed, weights, measures before and after) in ``stabnoise/data/``;
-``stabnoise/data/README.md`` lists their measures. A test regenerates the 1D and 2D tables and checks
-that they match the shipped ones.
+paper's band limit; these were the shipped defaults before the default preset became isotropic).
+``scripts/make_default_tables.py`` makes them and stores them with their metadata (seed, weights,
+measures before and after) in ``stabnoise/data/``; ``stabnoise/data/README.md`` lists their measures. A
+test regenerates the 1D and 2D tables and checks that they match the shipped ones.
 
 In the command line they are loadable by name wherever a table file is taken: ``default-1d``,
 ``default-2d``, ``default-3d``, ``separable-1d``, ``separable-2d``, ``separable-3d`` (for example

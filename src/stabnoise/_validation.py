@@ -6,6 +6,7 @@ got and what is allowed, so that a user never sees a traceback from deep inside 
 
 from __future__ import annotations
 
+import importlib
 import numbers
 import os
 
@@ -230,3 +231,14 @@ def available_memory() -> int | None:
         return os.sysconf("SC_AVPHYS_PAGES") * os.sysconf("SC_PAGE_SIZE")
     except (AttributeError, ValueError, OSError):
         return None
+
+
+def import_optional(module: str, message: str, *, error: type[Exception] = ImportError):
+    """`module` imported, or `error` with `message`, one line naming the extra that installs it."""
+    try:
+        # the top-level package first, as the import statement does: a submodule already loaded must not
+        # hide that its package cannot be imported
+        importlib.import_module(module.partition(".")[0])
+        return importlib.import_module(module)
+    except ImportError:
+        raise error(message) from None

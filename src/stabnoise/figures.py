@@ -21,7 +21,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ._validation import InputError
+from ._validation import InputError, import_optional
 from .analysis import TableAnalysis, analyze_table
 from .io.files import atomic_write
 
@@ -48,10 +48,7 @@ PANELS_PER_ROW = 4
 
 
 def _figure(pixels):
-    try:
-        from matplotlib.figure import Figure
-    except ImportError as error:  # pragma: no cover - depends on the installation
-        raise ImportError("figures need matplotlib: pip install 'stabnoise[plot]'") from error
+    Figure = import_optional("matplotlib.figure", "figures need matplotlib: pip install 'stabnoise[plot]'").Figure
     return Figure(figsize=(pixels[0] / DPI, pixels[1] / DPI), dpi=DPI, layout="constrained")
 
 

@@ -11,11 +11,9 @@
 
 from __future__ import annotations
 
-import importlib
-
 import click
 
-from .._validation import InputError, available_memory, check_bounds
+from .._validation import InputError, available_memory, check_bounds, import_optional
 
 #: Bytes of one float64 value, the unit of the commands' memory estimates.
 FLOAT64_BYTES = 8
@@ -79,12 +77,10 @@ def require_extra(module: str, *, extra: str, needed_for: str, instead: str) -> 
     instead : str
         How to run the command without it (``"pass --no-figures"``).
     """
-    try:
-        importlib.import_module(module)
-    except ImportError:
-        raise InputError(
-            f'{needed_for} needs {module}, which is not installed: pip install "stabnoise[{extra}]" (or {instead})'
-        ) from None
+    import_optional(
+        module, f'{needed_for} needs {module}, which is not installed: pip install "stabnoise[{extra}]" (or {instead})',
+        error=InputError,
+    )
 
 
 def check_memory(needed: float, what: str) -> None:

@@ -100,6 +100,7 @@ from .._validation import (
     check_choice,
     check_within_bounds,
     describe,
+    import_optional,
     table_and_bounds,
 )
 from .._version import __version__
@@ -374,13 +375,10 @@ def _web_folder(folder: Path):
 
 
 def _openexr():
-    try:
-        import OpenEXR
-    except ImportError as error:
-        raise InputError(
-            "format 'exr' needs the optional OpenEXR package; install it with pip install 'stabnoise[exr]'"
-        ) from error
-    return OpenEXR
+    return import_optional(
+        "OpenEXR", "format 'exr' needs the optional OpenEXR package; install it with pip install 'stabnoise[exr]'",
+        error=InputError,
+    )
 
 
 def _write_png(path: Path, table, bounds, sidecar_name: str) -> None:

@@ -19,7 +19,7 @@ import multiprocessing
 import os
 import re
 
-from .._validation import InputError
+from .._validation import InputError, import_optional
 
 __all__ = ["CONNECT_TIMEOUT", "LOCAL_SCHEDULERS", "Scheduler", "block_tasks", "check_scheduler", "local_workers",
            "open_scheduler"]
@@ -198,12 +198,11 @@ def open_scheduler(spec: str, *, timeout: float = CONNECT_TIMEOUT):
         finally:
             pool.shutdown(wait=True, cancel_futures=True)
         return
-    try:
-        from distributed import Client
-    except ImportError:
-        raise InputError(
-            f'--scheduler {spec} needs dask.distributed, which is not installed: pip install "stabnoise[big]"'
-        ) from None
+    Client = import_optional(
+        "distributed",
+        f'--scheduler {spec} needs dask.distributed, which is not installed: pip install "stabnoise[big]"',
+        error=InputError,
+    ).Client
     try:
         _probe(spec, timeout)
         client = Client(spec, timeout=f"{timeout}s", set_as_default=False)

@@ -23,6 +23,7 @@ import struct
 import numpy as np
 
 from .._validation import InputError
+from .code import TEXTURE_LIMITS
 
 __all__ = ["DDS_HEADER_BYTES", "DDS_SIZE_LIMITS", "IMPORT_SETTINGS", "check_dds_size", "dds_bytes", "texture_layout"]
 
@@ -52,9 +53,10 @@ IMPORT_SETTINGS = {
 DDS_HEADER_BYTES = 4 + 124 + 20
 
 #: Largest size along any axis of a 1D, 2D and 3D texture that Direct3D 11 (feature level 11_0, what
-#: DDS targets) guarantees: D3D11_REQ_TEXTURE1D_U_DIMENSION, ..._TEXTURE2D_U_OR_V_DIMENSION,
-#: ..._TEXTURE3D_U_V_OR_W_DIMENSION.
-DDS_SIZE_LIMITS = {1: 16384, 2: 16384, 3: 2048}
+#: DDS targets) guarantees: the limits of the HLSL export (D3D11_REQ_TEXTURE1D_U_DIMENSION and
+#: ..._TEXTURE2D_U_OR_V_DIMENSION are both 16384, ..._TEXTURE3D_U_V_OR_W_DIMENSION 2048).
+_D3D11_FLAT, _D3D11_VOLUME, _ = TEXTURE_LIMITS["hlsl"]
+DDS_SIZE_LIMITS = {1: _D3D11_FLAT, 2: _D3D11_FLAT, 3: _D3D11_VOLUME}
 
 _DDSD_CAPS, _DDSD_HEIGHT, _DDSD_WIDTH, _DDSD_PITCH = 0x1, 0x2, 0x4, 0x8
 _DDSD_PIXELFORMAT, _DDSD_MIPMAPCOUNT, _DDSD_DEPTH = 0x1000, 0x20000, 0x800000

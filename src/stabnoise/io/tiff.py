@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .._validation import InputError
+from .._validation import InputError, import_optional
 from .files import atomic_write
 from .schedulers import block_tasks
 
@@ -30,11 +30,7 @@ TILE_MULTIPLE = 16
 
 def import_tifffile():
     """The ``tifffile`` package, or an ImportError naming the extra that installs it."""
-    try:
-        import tifffile
-    except ImportError:
-        raise ImportError(MISSING_TIFFFILE) from None
-    return tifffile
+    return import_optional("tifffile", MISSING_TIFFFILE)
 
 
 def check_tile(tile, shape, *, name: str = "--chunks") -> tuple[int, int]:

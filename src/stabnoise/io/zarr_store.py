@@ -22,7 +22,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .._validation import InputError
+from .._validation import InputError, import_optional
 from .files import check_folder
 from .schedulers import block_tasks
 
@@ -38,10 +38,7 @@ METADATA = "zarr.json"
 
 def import_zarr():
     """The ``zarr`` package (version 3), or an ImportError naming the extra that installs it."""
-    try:
-        import zarr
-    except ImportError:
-        raise ImportError(MISSING_ZARR) from None
+    zarr = import_optional("zarr", MISSING_ZARR)
     if int(zarr.__version__.split(".")[0]) < 3:
         raise ImportError(MISSING_ZARR.replace("is not installed", f"and zarr {zarr.__version__} is installed"))
     return zarr

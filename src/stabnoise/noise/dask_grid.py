@@ -12,6 +12,8 @@ import uuid
 
 import numpy as np
 
+from .._validation import import_optional
+
 __all__ = ["MISSING_DASK", "dask_grid", "import_dask_array"]
 
 #: The one-line message of a missing optional dependency of big fields.
@@ -20,11 +22,7 @@ MISSING_DASK = 'chunked grids need dask, which is not installed: pip install "st
 
 def import_dask_array():
     """``dask.array``, or an ImportError naming the extra that installs it."""
-    try:
-        import dask.array
-    except ImportError:
-        raise ImportError(MISSING_DASK) from None
-    return dask.array
+    return import_optional("dask.array", MISSING_DASK)
 
 
 def dask_grid(block, noise, axes, dtype, blocks):

@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .._validation import InputError, as_generator, check_choice
+from .._validation import InputError, as_generator, check_choice, import_optional
 from .base import Noise
 
 __all__ = [
@@ -45,13 +45,11 @@ def available() -> bool:
 
 
 def _module():
-    try:
-        from pyfastnoiselite import pyfastnoiselite
-    except ImportError:
-        raise InputError(
-            f'FastNoiseLite noise needs the optional package pyfastnoiselite: pip install "stabnoise[{EXTRA}]"'
-        ) from None
-    return pyfastnoiselite
+    return import_optional(
+        "pyfastnoiselite.pyfastnoiselite",
+        f'FastNoiseLite noise needs the optional package pyfastnoiselite: pip install "stabnoise[{EXTRA}]"',
+        error=InputError,
+    )
 
 
 class FastNoiseLiteNoise(Noise):

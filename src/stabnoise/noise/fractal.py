@@ -217,6 +217,10 @@ class FractalNoise(Noise):
             f"lacunarity={self.lacunarity})"
         )
 
+    def _band_source(self, b):
+        """The single-band noise of band `b` (every band reads the one source)."""
+        return self._source
+
     def _band_points(self, flat, b):
         x = flat if self.rotations is None else flat @ self.rotations[b].T
         return x * self.frequencies[b] + self.offsets[b]
@@ -225,7 +229,7 @@ class FractalNoise(Noise):
         flat = flat.astype(np.float64)
         total = np.zeros(flat.shape[0])
         for b in range(self.octaves):
-            band = self.source(self._band_points(flat, b)).astype(np.float64)
+            band = self._band_source(b)(self._band_points(flat, b)).astype(np.float64)
             total += self.weights[b] * (np.abs(band) if self.mode == "turbulence" else band)
         return self._amplitude * total
 
@@ -234,11 +238,12 @@ class FractalNoise(Noise):
         total = np.zeros_like(flat)
         for b in range(self.octaves):
             x = self._band_points(flat, b)
-            g = self.source.gradient(x).astype(np.float64) * self.frequencies[b]
+            source = self._band_source(b)
+            g = source.gradient(x).astype(np.float64) * self.frequencies[b]
             if self.rotations is not None:
                 g = g @ self.rotations[b]  # chain rule: d/dx N(R x) = R^T ∇N
             if self.mode == "turbulence":
-                g *= np.sign(self.source(x).astype(np.float64))[:, None]
+                g *= np.sign(source(x).astype(np.float64))[:, None]
             total += self.weights[b] * g
         return self._amplitude * total
 
@@ -251,7 +256,7 @@ class FractalNoise(Noise):
             # a block of the grid then gets exactly the band coordinates of the same samples of the whole.
             band_axes = [a * self.frequencies[b] + o for a, o in zip(axes, self.offsets[b])]
             check_reach(band_axes, f"band {b} at frequency {self.frequencies[b]:g}")
-            band = self.source._grid(band_axes, dtype)
+            band = self._band_source(b)._grid(band_axes, dtype)
             if self.mode == "turbulence":
                 np.abs(band, out=band)
             band *= dtype.type(self.weights[b] * self._amplitude)

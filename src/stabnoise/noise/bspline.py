@@ -16,6 +16,7 @@ from __future__ import annotations
 import functools
 import math
 import numbers
+import types
 
 import numpy as np
 
@@ -32,6 +33,7 @@ from .._validation import (
 from ..splines import bspline_weights  # the one weight rule, shared with the constraints
 from . import _kernels
 from .base import Noise
+from .variants import Variant, declared_measures, variant_group
 
 __all__ = [
     "ORDERS",
@@ -152,6 +154,13 @@ class TableNoise(Noise):
     bounds : (float, float), optional
         Bounds of the table values, the noise's :attr:`range`. Default: the bounds the table declares,
         else (-1, 1). The table must lie within them.
+    rng : {None, int, numpy.random.Generator}
+        A seed that costs nothing: use one of the table's variants that keep its measures (axis
+        permutations, reflections, cyclic shifts; :mod:`stabnoise.noise.variants`), chosen by the seed
+        (:attr:`variant`). None (default): the table as given. Which variants a table offers depends on the
+        kind of AC and band limit it declares (a stabilization result or a loaded table file declares
+        them; a plain array has the measures' defaults, zero-padded AC and the separable band limit,
+        so it offers only its permutations).
 
     Notes
     -----
@@ -181,28 +190,53 @@ class TableNoise(Noise):
     (256, 256)
     """
 
-    def __init__(self, table, *, order: int = 2, bounds=None):
+    def __init__(self, table, *, order: int = 2, bounds=None, rng=None):
         self._order = _check_order(order)
+        self._declared = declared_measures(table)
         table, self._range = table_and_bounds(table, bounds, even=False)
         check_within_bounds(table, self._range)
-        self._table = np.ascontiguousarray(table)
+        self._variant = None if rng is None else self.variants_of(table).choose(rng)
+        self._table = np.ascontiguousarray(table) if self._variant is None else self._variant.apply(table)
         self._table.setflags(write=False)
         self._dim = self._table.ndim
         self._period = self._table.shape
 
     @classmethod
-    def default(cls, dim: int = 2, *, order: int = 2) -> TableNoise:
-        """Noise on the shipped stabilized table of `dim` dimensions (see :mod:`stabnoise.defaults`)."""
+    def default(cls, dim: int = 2, *, order: int = 2, rng=None) -> TableNoise:
+        """Noise on the shipped stabilized table of `dim` dimensions (see :mod:`stabnoise.defaults`).
+
+        `rng` picks one of its variants, as in :class:`TableNoise`.
+        """
         from ..defaults import default_table  # the shipped tables are read only when asked for
 
-        return cls(default_table(dim), order=order)
+        return cls(default_table(dim), order=order, rng=rng)
 
     table = property(lambda self: self._table, doc="The table (read-only).")
     order = property(lambda self: self._order, doc="B-spline order (2 or 3).")
     grid_dtype = property(lambda self: self._table.dtype, doc="Default grid dtype: the table's.")
+    variant = property(lambda self: self._variant,
+                       doc="The :class:`~stabnoise.noise.variants.Variant` of the table that `rng` chose, or None.")
+
+    def variants_of(self, table=None):
+        """The :class:`~stabnoise.noise.variants.VariantGroup` of this noise's table (or of `table`'s shape)."""
+        shape = self._table.shape if table is None else np.shape(table)
+        periodic, band_limit = self._declared
+        return variant_group(shape, periodic=periodic, band_limit=band_limit)
+
+    def with_variant(self, variant: Variant) -> TableNoise:
+        """The same noise on `variant` of this noise's table (same order, bounds and declared measures)."""
+        if variant not in self.variants_of():
+            raise InputError(f"variant {variant} is not one of this table's variants that keep its measures")
+        periodic, band_limit = self._declared
+        declared = types.SimpleNamespace(table=variant.apply(self._table), bounds=self._range, periodic=periodic,
+                                         band_limit=band_limit)
+        other = TableNoise(declared, order=self._order)
+        other._variant = variant
+        return other
 
     def __repr__(self) -> str:
-        return f"{type(self).__name__}(table of shape {self._table.shape}, order={self._order})"
+        chosen = "" if self._variant is None else f", variant {self._variant}"
+        return f"{type(self).__name__}(table of shape {self._table.shape}, order={self._order}{chosen})"
 
     @functools.cached_property
     def variance(self) -> float:

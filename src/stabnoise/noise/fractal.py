@@ -107,6 +107,22 @@ def _check_real(value, *, name: str, low=None, low_open=True) -> float:
     return float(value)
 
 
+def _band_variant_sources(source, octaves, band_variants):
+    """One table-noise variant per band (band 0 the source itself), or None without `band_variants`."""
+    if not isinstance(band_variants, (bool, np.bool_)):
+        raise InputError(f"band_variants must be True or False; got {describe(band_variants)}")
+    if not band_variants:
+        return None
+    if not hasattr(source, "with_variant"):
+        raise InputError(
+            f"band_variants needs table noise (a TableNoise source, whose table has variants); got {describe(source)}"
+        )
+    from .variants import spread_variants  # (table noise only)
+
+    chosen = spread_variants(source.variants_of(), octaves)
+    return (source,) + tuple(source.with_variant(variant) for variant in chosen[1:])
+
+
 class FractalNoise(Noise):
     """fBm or turbulence of a noise `source`, itself a noise object (callable, ``.grid``, ``.gradient``).
 
@@ -133,6 +149,12 @@ class FractalNoise(Noise):
         Scale by ``1 / sqrt(σ² Σ w_b²)`` (unit variance for uncorrelated bands).
     variance : float, optional
         Single-band variance ``σ²`` for `normalize`; default ``source.variance`` (table noise has it).
+    band_variants : bool
+        Band ``b > 0`` reads its own variant of the source's table (:meth:`TableNoise.with_variant`,
+        chosen by :func:`stabnoise.noise.variants.spread_variants`; the offsets still apply), for table
+        noise sources only. Default False: measured, the bands of offsets alone are as uncorrelated as
+        those of per-band variants (``benchmarks/results/seeds.md``), and the shader exports evaluate
+        offsets. Each band keeps a copy of the table.
 
     Notes
     -----
@@ -145,7 +167,7 @@ class FractalNoise(Noise):
 
     def __init__(self, source, *, mode="fbm", octaves=DEFAULT_OCTAVES, lacunarity=DEFAULT_LACUNARITY,
                  gain=DEFAULT_GAIN, weights=None, offset_octaves=True, rotate=False, normalize=False,
-                 variance=None):
+                 variance=None, band_variants=False):
         self._source = _check_source(source)
         self._mode = check_choice(mode, MODES, name="mode")
         self._octaves = check_count(octaves, name="octaves", minimum=1, maximum=MAX_OCTAVES)
@@ -161,6 +183,7 @@ class FractalNoise(Noise):
                     f"weights must be {self._octaves} finite numbers (one per octave); got {describe(weights)}"
                 )
         self._dim = source.dim
+        self._band_sources = _band_variant_sources(source, self._octaves, band_variants)
         self._weights = _frozen(weights)
         self._frequencies = _frozen(self._lacunarity ** np.arange(self._octaves))
         offsets = octave_offsets(self._octaves, self._dim) if offset_octaves else np.zeros((self._octaves, self._dim))
@@ -214,12 +237,20 @@ class FractalNoise(Noise):
     def __repr__(self) -> str:
         return (
             f"FractalNoise({self.source!r}, mode={self.mode!r}, octaves={self.octaves}, "
-            f"lacunarity={self.lacunarity})"
+            f"lacunarity={self.lacunarity}{', band_variants=True' if self.band_variants else ''})"
         )
 
+    band_variants = property(lambda self: self._band_sources is not None,
+                             doc="Whether band b > 0 reads its own variant of the table (:attr:`band_sources`).")
+
+    @property
+    def band_sources(self) -> tuple:
+        """The single-band noise of every band (each the source unless :attr:`band_variants`)."""
+        return self._band_sources or (self._source,) * self._octaves
+
     def _band_source(self, b):
-        """The single-band noise of band `b` (every band reads the one source)."""
-        return self._source
+        """The single-band noise of band `b`: the source, or its band's variant of the table."""
+        return self._source if self._band_sources is None else self._band_sources[b]
 
     def _band_points(self, flat, b):
         x = flat if self.rotations is None else flat @ self.rotations[b].T

@@ -1,0 +1,239 @@
+"""Variants of a table that keep its measures: seeds that cost no stabilization.
+
+A variant rearranges the table's entries: it permutes axes of equal size, reflects axes and shifts the
+table cyclically. Rearranging keeps the histogram (CS); the question is which rearrangements keep AC and
+the band limit BL as well. Measured on stabilized tables of both presets (``tests/test_variants.py``
+measures every variant and every rejected candidate):
+
+- **axis permutations** among axes of equal size keep every measure (each is symmetric in the axes);
+- **reflections** ``i -> n-1-i`` keep CS, both kinds of AC (the autocorrelation at ``-k`` is the one at
+  ``k``) and the radial BL (the response depends on ``|f|`` only), but *not* the separable BL: the
+  analysis filter of Cook & DeRose is not exactly symmetric as printed (``0.003545`` against
+  ``0.003546``), which moves BL by 6e-6 to 1e-4 of its value, far beyond rounding;
+- **cyclic shifts** keep the circular AC and the radial BL (the spectrum's magnitude), but change the
+  zero-padded AC (which sees where the table's edges are), and the separable BL only for even shifts
+  (down-sampling by two is equivariant only under shifts by two): a table with the paper's aperiodic AC
+  has no shifts; a periodic one the even shifts;
+- the **sign flip** ``x -> lo + hi - x`` keeps every measure when the bounds are symmetric, but its noise
+  is the original's mirror image ``lo + hi - N``: correlation -1, so it is not offered.
+
+Why shifts are coarse: the noise of a table shifted by ``s`` cells is the noise shifted by ``s``, and
+two such noises correlate as the noise's autocorrelation at lag ``s``. Band-limited noise rings: at lag
+2 its autocorrelation is still about -0.2 (2D); at lags of :data:`SHIFT_STEP` = 8 cells and more it is
+within the sampling error of independent fields (see ``benchmarks/results/seeds.md``). So the offered
+shifts are multiples of at least 8 cells. The noise of a variant is that of the table at transformed
+points (:meth:`Variant.source_points`), a signed permutation and a shift of the lattice, so every
+variant has the table's period.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import itertools
+import math
+
+import numpy as np
+
+from .._validation import InputError, as_generator
+from ..measures import BAND_LIMITS, check_band_limit, check_periodic
+
+__all__ = [
+    "SHIFT_STEP",
+    "Variant",
+    "VariantGroup",
+    "declared_measures",
+    "spread_variants",
+    "variant_group",
+]
+
+#: Smallest cyclic shift, in cells, between two variants: at such lags the noise's autocorrelation is
+#: within the sampling error of independent fields (measured; see the module notes). Even, so that the
+#: shifts keep the separable band limit.
+SHIFT_STEP = 8
+
+
+@dataclasses.dataclass(frozen=True)
+class Variant:
+    """One rearrangement of a table: ``np.transpose(axes)``, then reflect ``flips``, then roll by ``shift``.
+
+    Attributes
+    ----------
+    axes : tuple of int
+        Variant axis ``k`` is table axis ``axes[k]``.
+    flips : tuple of bool
+        Reflect variant axis ``k`` (``i -> n-1-i``).
+    shift : tuple of int
+        Cyclic shift of variant axis ``k``, in cells (``numpy.roll``).
+    """
+
+    axes: tuple
+    flips: tuple
+    shift: tuple
+
+    @classmethod
+    def identity(cls, dim: int) -> Variant:
+        """The variant that leaves a table of `dim` axes as it is."""
+        return cls(tuple(range(dim)), (False,) * dim, (0,) * dim)
+
+    @property
+    def is_identity(self) -> bool:
+        """Whether the variant leaves the table as it is."""
+        return self == Variant.identity(len(self.axes))
+
+    def apply(self, table: np.ndarray) -> np.ndarray:
+        """The rearranged table (a new C-contiguous array of the table's dtype)."""
+        out = np.transpose(np.asarray(table), self.axes)
+        flipped = tuple(k for k, flip in enumerate(self.flips) if flip)
+        if flipped:
+            out = np.flip(out, axis=flipped)
+        if any(self.shift):
+            out = np.roll(out, self.shift, axis=tuple(range(out.ndim)))
+        return np.ascontiguousarray(out)
+
+    def source_points(self, points, shape) -> np.ndarray:
+        """Where the original table's noise takes the values the variant's noise has at `points`.
+
+        For a B-spline noise ``N`` of the table (a symmetric kernel on the lattice) and ``N'`` of the
+        variant, ``N'(p) = N(q)``: with ``p'`` the point before the roll (``p - shift``), the reflected
+        coordinates ``n - 1 - p'_k``, and component ``axes[k]`` of ``q`` the variant's component ``k``.
+        `shape` is the variant's (equal to the table's for the permutations offered).
+        """
+        p = np.asarray(points, dtype=np.float64) - np.asarray(self.shift, dtype=np.float64)
+        n = np.asarray(shape, dtype=np.float64)
+        p = np.where(np.asarray(self.flips), n - 1.0 - p, p)
+        q = np.empty_like(p)
+        q[..., list(self.axes)] = p
+        return q
+
+    def __str__(self) -> str:
+        parts = []
+        if self.axes != tuple(range(len(self.axes))):
+            parts.append(f"axes {self.axes}")
+        flipped = tuple(k for k, flip in enumerate(self.flips) if flip)
+        if flipped:
+            parts.append(f"reflected axes {flipped}")
+        if any(self.shift):
+            parts.append(f"shift {self.shift}")
+        return ", ".join(parts) or "identity"
+
+
+def _shift_positions(n: int, periodic: bool) -> tuple:
+    """Cyclic shifts offered along an axis of `n` cells: even, and at least :data:`SHIFT_STEP` apart."""
+    if not periodic:
+        return (0,)
+    count = max(1, n // SHIFT_STEP)
+    spacing = (n // count) // 2 * 2  # >= SHIFT_STEP (even); the wrap-around gap is at least as large
+    return tuple(j * spacing for j in range(count))
+
+
+@dataclasses.dataclass(frozen=True)
+class VariantGroup:
+    """The variants a table of `shape` offers that keep its measures (see the module notes).
+
+    Variant 0 is the identity. Indexing is mixed-radix over the axis permutations, the reflections and
+    the shifts of every axis, so a large group (196608 variants for a periodic radial 128³ table) is
+    never listed.
+
+    Attributes
+    ----------
+    shape : tuple of int
+    periodic : bool
+        The table's kind of AC: circular (shifts allowed) or zero-padded (none).
+    band_limit : str
+        The table's band limit: ``"radial"`` allows reflections, ``"separable"`` does not.
+    """
+
+    shape: tuple
+    periodic: bool
+    band_limit: str
+
+    @property
+    def permutations(self) -> tuple:
+        """Axis orders that map every axis to one of the same size (identity first)."""
+        dim = len(self.shape)
+        return tuple(p for p in itertools.permutations(range(dim)) if all(self.shape[a] == self.shape[k]
+                                                                           for k, a in enumerate(p)))
+
+    @property
+    def reflections(self) -> tuple:
+        """Reflection patterns offered (all False first): every subset of axes for the radial band limit."""
+        dim = len(self.shape)
+        if self.band_limit != "radial":
+            return ((False,) * dim,)
+        return tuple(tuple(bool(bit) for bit in bits) for bits in itertools.product((0, 1), repeat=dim))
+
+    @property
+    def shifts(self) -> tuple:
+        """The shifts offered along each axis."""
+        return tuple(_shift_positions(n, self.periodic) for n in self.shape)
+
+    def __len__(self) -> int:
+        return len(self.permutations) * len(self.reflections) * math.prod(len(s) for s in self.shifts)
+
+    def __getitem__(self, index) -> Variant:
+        size = len(self)
+        if isinstance(index, bool) or not isinstance(index, (int, np.integer)) or not -size <= index < size:
+            raise IndexError(f"variant index must be an integer from 0 to {size - 1}; got {index!r}")
+        index = int(index) % size
+        shift = []
+        for positions in reversed(self.shifts):
+            index, j = divmod(index, len(positions))
+            shift.append(positions[j])
+        index, r = divmod(index, len(self.reflections))
+        return Variant(self.permutations[index], self.reflections[r], tuple(reversed(shift)))
+
+    def __contains__(self, variant) -> bool:
+        return (isinstance(variant, Variant) and variant.axes in self.permutations
+                and variant.flips in self.reflections
+                and len(variant.shift) == len(self.shape)
+                and all(s in positions for s, positions in zip(variant.shift, self.shifts)))
+
+    def __iter__(self):
+        return (self[i] for i in range(len(self)))
+
+    def choose(self, rng, *, name: str = "rng") -> Variant:
+        """The variant a seed or Generator picks (uniformly; the same seed, the same variant).
+
+        A group with only the identity refuses: a seed would change nothing.
+        """
+        generator = as_generator(rng, name=name)
+        if len(self) == 1:
+            raise InputError(
+                f"{name}: a table of shape {self.shape} with {'circular' if self.periodic else 'zero-padded'} AC "
+                f"and the {self.band_limit} band limit has no variant besides itself that keeps its measures "
+                "(shifts need a periodic table, reflections the radial band limit, permutations equal sizes); "
+                "stabilize a new table for another seed"
+            )
+        return self[int(generator.integers(len(self)))]
+
+
+def declared_measures(table) -> tuple[bool, str]:
+    """The kind of AC and the band limit a table declares (``.periodic``, ``.band_limit``), else the defaults.
+
+    The defaults are the measures' own (:func:`stabnoise.measures.measure`): zero-padded AC and the
+    separable band limit, for a plain array.
+    """
+    periodic = getattr(table, "periodic", None)
+    band_limit = getattr(table, "band_limit", None)
+    return (False if periodic is None else check_periodic(periodic),
+            BAND_LIMITS[0] if band_limit is None else check_band_limit(band_limit))
+
+
+def variant_group(shape, *, periodic: bool, band_limit: str) -> VariantGroup:
+    """The :class:`VariantGroup` of a table of `shape` with the given kind of AC and band limit."""
+    return VariantGroup(tuple(int(n) for n in shape), check_periodic(periodic), check_band_limit(band_limit))
+
+
+def spread_variants(group: VariantGroup, count: int) -> list:
+    """`count` variants of `group` for the bands of a fractal: the identity first, then ones spread evenly.
+
+    Variant ``b`` is number ``floor(frac(b / φ) · len(group))`` (φ the golden ratio, the additive
+    recurrence of :func:`stabnoise.noise.fractal.octave_offsets`), with the identity replaced by variant 1
+    after band 0; bands repeat variants only when there are more bands than variants.
+    """
+    golden = (math.sqrt(5.0) - 1.0) / 2.0
+    chosen = [group[0]]
+    for b in range(1, count):
+        index = int(math.floor(math.fmod(b * golden, 1.0) * len(group))) if len(group) > 1 else 0
+        chosen.append(group[index or min(1, len(group) - 1)])
+    return chosen

@@ -133,7 +133,6 @@ def test_table_dimension_must_match_size(tmp_path, capsys, rng):
     ("argv", "message"),
     [
         # options the chosen source or mode would silently ignore
-        (["default-2d", "--seed", "3"], "--seed 3 does not apply to a TABLE"),
         (["default-2d", "--period", "16"], "--period 16 does not apply to a TABLE"),
         (["--kind", "perlin", "--order", "3"], "--order 3 does not apply to --kind perlin"),
         (["--kind", "perlin-classic", "--period", "64"], "--period 64 does not apply to --kind perlin-classic"),

@@ -126,8 +126,7 @@ def check_combination(table, kind, seed, period, order, mode, octaves, lacunarit
         raise InputError(f"give a TABLE (.npy or .npz, or default-1d/2d/3d) or --kind (one of: {', '.join(KINDS)})")
     ignored = []  # (option, its value, what it does not apply to, why)
     if table is not None:
-        ignored += [("--seed", seed, "a TABLE", "the table is fixed (stabnoise stabilize --seed makes a new one)"),
-                    ("--period", period, "a TABLE", "the period of a table is its shape")]
+        ignored += [("--period", period, "a TABLE", "the period of a table is its shape")]
     elif "period" not in NOISE_KINDS[kind].options:  # Perlin's kinds
         ignored += [("--period", period, f"--kind {kind}", "Perlin noise has period 256"),
                     ("--order", order, f"--kind {kind}", "Perlin noise is gradient noise, not a B-spline of a table")]
@@ -188,7 +187,11 @@ def build_source(table, kind, seed, period, order, dim):
                 f"--size has {dim} axes but TABLE {table!r} has {loaded.table.ndim} (shape {loaded.table.shape})"
             )
         name = Path(table).name
-        return TableNoise(loaded.table, order=order, bounds=loaded.bounds), f"table {name}", name
+        noise = TableNoise(loaded, order=order)
+        if seed is not None:  # a seed picks one of the table's variants that keep its measures
+            noise = noise.with_variant(noise.variants_of().choose(seed, name="--seed"))
+            name = f"{name}, seed {seed} ({noise.variant})"
+        return noise, f"table {name}", name
     if "period" in NOISE_KINDS[kind].options:
         seed = DEFAULT_TABLE_SEED if seed is None else seed
         noise = make_noise(kind, dim=dim, rng=seed, period=period, order=order)
@@ -213,7 +216,8 @@ def _mode_help() -> str:
                    "perlin (Perlin's improved noise, 2002), perlin-classic (his 1985 gradients).")
 @click.option("--seed", type=click.IntRange(min=0),
               help=f"Seed of --kind (value/wavelet default {DEFAULT_TABLE_SEED}; "
-                   "perlin default: Perlin's permutation).")
+                   "perlin default: Perlin's permutation), or of a TABLE: one of the table's variants that keep its "
+                   "measures (axis permutations, reflections, cyclic shifts; default: the table as it is).")
 @click.option("--period", type=click.IntRange(min=2, max=4096),
               help=f"Table size per axis of --kind value and wavelet (even for wavelet; default {DEFAULT_PERIOD}).")
 @click.option("--order", type=click.Choice(["2", "3"]),

@@ -217,15 +217,19 @@ class TableNoise(Noise):
     variant = property(lambda self: self._variant,
                        doc="The :class:`~stabnoise.noise.variants.Variant` of the table that `rng` chose, or None.")
 
-    def variants_of(self, table=None):
-        """The :class:`~stabnoise.noise.variants.VariantGroup` of this noise's table (or of `table`'s shape)."""
+    def variants_of(self, table=None, *, proper: bool = True):
+        """The :class:`~stabnoise.noise.variants.VariantGroup` of this noise's table (or of `table`'s shape).
+
+        `proper`: the variants seeds choose from (rotations of the lattice and shifts, whose noises are
+        mutually uncorrelated); False: every variant that keeps the measures.
+        """
         shape = self._table.shape if table is None else np.shape(table)
         periodic, band_limit = self._declared
-        return variant_group(shape, periodic=periodic, band_limit=band_limit)
+        return variant_group(shape, periodic=periodic, band_limit=band_limit, proper=proper)
 
     def with_variant(self, variant: Variant) -> TableNoise:
         """The same noise on `variant` of this noise's table (same order, bounds and declared measures)."""
-        if variant not in self.variants_of():
+        if variant not in self.variants_of(proper=False):
             raise InputError(f"variant {variant} is not one of this table's variants that keep its measures")
         periodic, band_limit = self._declared
         declared = types.SimpleNamespace(table=variant.apply(self._table), bounds=self._range, periodic=periodic,

@@ -34,7 +34,7 @@ import math
 
 import numpy as np
 
-from .._validation import InputError, as_generator
+from .._validation import InputError, as_generator, describe
 from ..measures import BAND_LIMITS, check_band_limit, check_periodic
 
 __all__ = [
@@ -117,6 +117,26 @@ class Variant:
         return ", ".join(parts) or "identity"
 
 
+def _determinant(axes, flips) -> int:
+    """Determinant (+1 or -1) of the signed permutation matrix of an axis order and reflections."""
+    inversions = sum(1 for i, j in itertools.combinations(range(len(axes)), 2) if axes[i] > axes[j])
+    return (-1) ** (inversions + sum(flips))
+
+
+def _offered(axes, flips) -> bool:
+    """Whether seeds choose this orientation: rotations whose noise is uncorrelated with the others' (measured).
+
+    1D: none but the identity (a reflection fixes two points of a 1D period). 2D: the rotations
+    (determinant +1; a reflection or the transpose fixes a line). 3D and more: the cyclic rotations of
+    the axis order (``k -> k + j``), without reflections: the other rotations include half-turns about an
+    axis, whose fixed lines leave a correlation of 0.013 (5σ) on a 64³ table.
+    """
+    dim = len(axes)
+    if dim <= 2:
+        return _determinant(axes, flips) > 0
+    return not any(flips) and any(axes == tuple((k + j) % dim for k in range(dim)) for j in range(dim))
+
+
 def _shift_positions(n: int, periodic: bool) -> tuple:
     """Cyclic shifts offered along an axis of `n` cells: even, and at least :data:`SHIFT_STEP` apart."""
     if not periodic:
@@ -141,11 +161,21 @@ class VariantGroup:
         The table's kind of AC: circular (shifts allowed) or zero-padded (none).
     band_limit : str
         The table's band limit: ``"radial"`` allows reflections, ``"separable"`` does not.
+    proper : bool
+        Only the variants seeds choose from (default): shifts, and the rotations of the lattice whose
+        noises are mutually uncorrelated (see :func:`_offered`); False: every variant that keeps the
+        measures. Where a map of the torus has fixed points, its noise and the original coincide: an
+        orientation-reversing map (one reflection, one swap of two axes) fixes a whole hyperplane, which
+        leaves a correlation of 0.02 to 0.04 (up to 8 times the sampling error of independent fields of
+        that size, measured in 2D and 3D); in 3D even a half-turn's fixed lines leave 5 times it. Between
+        the rotations offered the fixed points are isolated (2D) or lines along a diagonal (3D), and the
+        correlation is within sampling error.
     """
 
     shape: tuple
     periodic: bool
     band_limit: str
+    proper: bool = True
 
     @property
     def permutations(self) -> tuple:
@@ -163,12 +193,18 @@ class VariantGroup:
         return tuple(tuple(bool(bit) for bit in bits) for bits in itertools.product((0, 1), repeat=dim))
 
     @property
+    def orientations(self) -> tuple:
+        """The ``(axes, flips)`` pairs offered: every combination, or with :attr:`proper` the rotations only."""
+        pairs = itertools.product(self.permutations, self.reflections)
+        return tuple((axes, flips) for axes, flips in pairs if not self.proper or _offered(axes, flips))
+
+    @property
     def shifts(self) -> tuple:
         """The shifts offered along each axis."""
         return tuple(_shift_positions(n, self.periodic) for n in self.shape)
 
     def __len__(self) -> int:
-        return len(self.permutations) * len(self.reflections) * math.prod(len(s) for s in self.shifts)
+        return len(self.orientations) * math.prod(len(s) for s in self.shifts)
 
     def __getitem__(self, index) -> Variant:
         size = len(self)
@@ -179,12 +215,11 @@ class VariantGroup:
         for positions in reversed(self.shifts):
             index, j = divmod(index, len(positions))
             shift.append(positions[j])
-        index, r = divmod(index, len(self.reflections))
-        return Variant(self.permutations[index], self.reflections[r], tuple(reversed(shift)))
+        axes, flips = self.orientations[index]
+        return Variant(axes, flips, tuple(reversed(shift)))
 
     def __contains__(self, variant) -> bool:
-        return (isinstance(variant, Variant) and variant.axes in self.permutations
-                and variant.flips in self.reflections
+        return (isinstance(variant, Variant) and (variant.axes, variant.flips) in self.orientations
                 and len(variant.shift) == len(self.shape)
                 and all(s in positions for s, positions in zip(variant.shift, self.shifts)))
 
@@ -199,10 +234,10 @@ class VariantGroup:
         generator = as_generator(rng, name=name)
         if len(self) == 1:
             raise InputError(
-                f"{name}: a table of shape {self.shape} with {'circular' if self.periodic else 'zero-padded'} AC "
-                f"and the {self.band_limit} band limit has no variant besides itself that keeps its measures "
-                "(shifts need a periodic table, reflections the radial band limit, permutations equal sizes); "
-                "stabilize a new table for another seed"
+                f"{name} {describe(rng)}: a table of shape {self.shape} with {'circular' if self.periodic else 'zero-padded'} "
+                f"AC and the {self.band_limit} band limit has no variant besides itself that keeps its measures and "
+                "gives an uncorrelated noise (shifts need a table that declares a circular AC, as stabilized tables "
+                "and table files do); stabilize a new table for another seed"
             )
         return self[int(generator.integers(len(self)))]
 
@@ -219,9 +254,10 @@ def declared_measures(table) -> tuple[bool, str]:
             BAND_LIMITS[0] if band_limit is None else check_band_limit(band_limit))
 
 
-def variant_group(shape, *, periodic: bool, band_limit: str) -> VariantGroup:
+def variant_group(shape, *, periodic: bool, band_limit: str, proper: bool = True) -> VariantGroup:
     """The :class:`VariantGroup` of a table of `shape` with the given kind of AC and band limit."""
-    return VariantGroup(tuple(int(n) for n in shape), check_periodic(periodic), check_band_limit(band_limit))
+    return VariantGroup(tuple(int(n) for n in shape), check_periodic(periodic), check_band_limit(band_limit),
+                        bool(proper))
 
 
 def spread_variants(group: VariantGroup, count: int) -> list:

@@ -95,8 +95,10 @@ def test_the_group_is_the_one_described(small_tables, shape):
 @pytest.mark.parametrize("preset", PRESETS)
 @pytest.mark.parametrize("shape", SHAPES[:3], ids=lambda s: "x".join(map(str, s)))
 def test_the_rearrangements_left_out_change_a_measure(small_tables, shape, preset):
-    """Odd shifts and (separable) reflections change BL; shifts change the zero-padded AC; the sign flip
-    keeps every measure but negates the noise."""
+    """Rearrangements left out: each changes a measure, or (the sign flip) negates the noise.
+
+    Odd shifts and (separable) reflections change BL; shifts change the zero-padded AC.
+    """
     result = small_tables[shape, preset]
     x = result.table
     lo, hi = result.bounds
@@ -285,7 +287,7 @@ def test_seeds_that_are_not_integers_or_generators_are_refused(bad):
 
 def test_variants_of_a_group_are_indexed_and_checked():
     group = VariantGroup((16, 16), True, "radial")
-    assert len(group) == 2 * 4 * 4 and group[-1] == group[len(group) - 1]
+    assert len(group) == 4 * 2 * 2 and group[-1] == group[len(group) - 1]
     for bad in (len(group), 1.0, True):
         with pytest.raises(IndexError, match="variant index"):
             group[bad]

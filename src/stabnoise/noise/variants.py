@@ -233,8 +233,9 @@ class VariantGroup:
         """
         generator = as_generator(rng, name=name)
         if len(self) == 1:
+            kind = "circular" if self.periodic else "zero-padded"
             raise InputError(
-                f"{name} {describe(rng)}: a table of shape {self.shape} with {'circular' if self.periodic else 'zero-padded'} "
+                f"{name} {describe(rng)}: a table of shape {self.shape} with {kind} "
                 f"AC and the {self.band_limit} band limit has no variant besides itself that keeps its measures and "
                 "gives an uncorrelated noise (shifts need a table that declares a circular AC, as stabilized tables "
                 "and table files do); stabilize a new table for another seed"

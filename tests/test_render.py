@@ -216,3 +216,25 @@ def test_png_range_is_finite_for_a_large_finite_gain(tmp_path):
           "--gain", "1e100", "-o", str(out)])
     _, text = read_png(out)
     assert all(np.isfinite(json.loads(text["stabnoise:range"])))
+
+
+def test_seed_picks_a_variant_of_a_table(tmp_path):
+    """--seed with a TABLE: one of its variants that keep its measures; same seed, same bytes."""
+    paths = [tmp_path / f"{name}.npy" for name in ("a", "b", "c")]
+    for path, seed in zip(paths, (4, 4, 5)):
+        main(["render", "default-2d", "--seed", str(seed), "--size", "64x64", "--mode", "fbm", "-o", str(path)])
+    a, b, c = (path.read_bytes() for path in paths)
+    assert a == b and a != c
+    noise = stabnoise.TableNoise(stabnoise.default_table(2), rng=4)
+    expected = stabnoise.FractalNoise(noise).grid((64, 64))
+    np.testing.assert_array_equal(np.load(paths[0]), expected)
+
+
+@pytest.mark.parametrize(("seed", "message"), [("x", "'--seed'"), ("-1", "'--seed'"),
+                                               ("3", "--seed 3: a table of shape (16,)")])
+def test_seed_a_table_cannot_use_is_refused(seed, message, tmp_path, capsys, rng):
+    np.save(tmp_path / "t.npy", rng.uniform(-1, 1, 16))  # a plain 1D array: no variant keeps its measures
+    code, _, err = run(["render", str(tmp_path / "t.npy"), "--seed", seed, "--size", "16", "-o",
+                        str(tmp_path / "x.npy")], capsys)
+    assert code == 2 and message in err and err.count("\n") == 1, err
+    assert not (tmp_path / "x.npy").exists()

@@ -14,16 +14,21 @@ measures every variant and every rejected candidate):
   zero-padded AC (which sees where the table's edges are), and the separable BL only for even shifts
   (down-sampling by two is equivariant only under shifts by two): a table with the paper's aperiodic AC
   has no shifts; a periodic one the even shifts;
-- the **sign flip** ``x -> lo + hi - x`` keeps every measure when the bounds are symmetric, but its noise
-  is the original's mirror image ``lo + hi - N``: correlation -1, so it is not offered.
+- the **sign flip** ``x -> lo + hi - x`` keeps every measure (it maps the bounds onto themselves), but
+  its noise is the original's mirror image ``lo + hi - N``: correlation -1, so it is not offered.
 
 Why shifts are coarse: the noise of a table shifted by ``s`` cells is the noise shifted by ``s``, and
 two such noises correlate as the noise's autocorrelation at lag ``s``. Band-limited noise rings: at lag
-2 its autocorrelation is still about -0.2 (2D); at lags of :data:`SHIFT_STEP` = 8 cells and more it is
-within the sampling error of independent fields (see ``benchmarks/results/seeds.md``). So the offered
-shifts are multiples of at least 8 cells. The noise of a variant is that of the table at transformed
-points (:meth:`Variant.source_points`), a signed permutation and a shift of the lattice, so every
-variant has the table's period.
+2 its autocorrelation is still about -0.2 (2D, 18 times the sampling error of independent fields); at
+lags that are multiples of :data:`SHIFT_STEP` = 8 cells it is within 0.2 (1D), 1.1 (2D) and 2.4 (3D)
+times that error on the shipped tables. So the offered shifts are multiples of at least 8 cells.
+
+Why not every orientation: seeds choose among the rotations of the lattice whose noises are mutually
+uncorrelated (:attr:`VariantGroup.proper`); a reflection or a swap of two axes fixes a hyperplane of the
+torus, where the two noises coincide.
+
+The noise of a variant is that of the table at transformed points (:meth:`Variant.source_points`), a
+signed permutation and a shift of the lattice, so every variant has the table's period and range.
 """
 
 from __future__ import annotations

@@ -65,6 +65,16 @@ def test_every_variant_keeps_the_measures_to_rounding(small_tables, shape, prese
     assert len(seen) == len(group)  # every variant is a different table
 
 
+@pytest.mark.slow
+@pytest.mark.parametrize("preset", PRESETS)
+@pytest.mark.parametrize("dim", [1, 2])
+def test_every_variant_of_the_shipped_tables_keeps_the_measures(dim, preset):
+    table = stabnoise.default_table(dim, preset=preset)
+    expected = declared_terms(table.table, table)
+    for variant in stabnoise.TableNoise(table).variants_of(proper=False):
+        assert_same_to_rounding(declared_terms(variant.apply(table.table), table), expected, f"variant {variant}")
+
+
 @pytest.mark.parametrize("shape", SHAPES, ids=lambda s: "x".join(map(str, s)))
 def test_the_group_is_the_one_described(small_tables, shape):
     radial = stabnoise.TableNoise(small_tables[shape, "default"]).variants_of(proper=False)

@@ -217,7 +217,7 @@ def _mode_help() -> str:
 @click.option("--seed", type=click.IntRange(min=0),
               help=f"Seed of --kind (value/wavelet default {DEFAULT_TABLE_SEED}; "
                    "perlin default: Perlin's permutation), or of a TABLE: one of the table's variants that keep its "
-                   "measures (axis permutations, reflections, cyclic shifts; default: the table as it is).")
+                   "measures (cyclic shifts and rotations of the lattice; default: the table as it is).")
 @click.option("--period", type=click.IntRange(min=2, max=4096),
               help=f"Table size per axis of --kind value and wavelet (even for wavelet; default {DEFAULT_PERIOD}).")
 @click.option("--order", type=click.Choice(["2", "3"]),

@@ -155,12 +155,13 @@ class TableNoise(Noise):
         Bounds of the table values, the noise's :attr:`range`. Default: the bounds the table declares,
         else (-1, 1). The table must lie within them.
     rng : {None, int, numpy.random.Generator}
-        A seed that costs nothing: use one of the table's variants that keep its measures (axis
-        permutations, reflections, cyclic shifts; :mod:`stabnoise.noise.variants`), chosen by the seed
-        (:attr:`variant`). None (default): the table as given. Which variants a table offers depends on the
-        kind of AC and band limit it declares (a stabilization result or a loaded table file declares
-        them; a plain array has the measures' defaults, zero-padded AC and the separable band limit,
-        so it offers only its permutations).
+        A seed that costs nothing: use one of the table's variants that keep its measures and give
+        mutually uncorrelated noises (cyclic shifts and rotations of the lattice;
+        :mod:`stabnoise.noise.variants`), chosen by the seed (:attr:`variant`). None (default): the table
+        as given. Which variants a table offers depends on the kind of AC and the band limit it declares
+        (a stabilization result or a loaded ``.npz`` declares them). A plain array has the measures'
+        defaults, zero-padded AC and the separable band limit, hence no shifts: a 3D one offers its
+        cyclic axis orders, a 1D or 2D one nothing, and `rng` is then refused.
 
     Notes
     -----
@@ -228,7 +229,11 @@ class TableNoise(Noise):
         return variant_group(shape, periodic=periodic, band_limit=band_limit, proper=proper)
 
     def with_variant(self, variant: Variant) -> TableNoise:
-        """The same noise on `variant` of this noise's table (same order, bounds and declared measures)."""
+        """The same noise on `variant` of this noise's table (same order, bounds and declared measures).
+
+        Any variant that keeps the measures is accepted (``variants_of(proper=False)``), not only those
+        seeds choose from.
+        """
         if variant not in self.variants_of(proper=False):
             raise InputError(f"variant {variant} is not one of this table's variants that keep its measures")
         periodic, band_limit = self._declared

@@ -9,7 +9,8 @@ measures every variant and every rejected candidate):
 - **reflections** ``i -> n-1-i`` keep CS, both kinds of AC (the autocorrelation at ``-k`` is the one at
   ``k``) and the radial BL (the response depends on ``|f|`` only), but *not* the separable BL: the
   analysis filter of Cook & DeRose is not exactly symmetric as printed (``0.003545`` against
-  ``0.003546``), which moves BL by 6e-6 to 1e-4 of its value, far beyond rounding;
+  ``0.003546``), which moves BL by 6e-6 to 1e-4 of its value, far beyond rounding (with the two taps
+  averaged the change on the shipped 128² table falls from 1.3e-4 to 5e-14);
 - **cyclic shifts** keep the circular AC and the radial BL (the spectrum's magnitude), but change the
   zero-padded AC (which sees where the table's edges are), and the separable BL only for even shifts
   (down-sampling by two is equivariant only under shifts by two): a table with the paper's aperiodic AC

@@ -77,6 +77,59 @@ def test_free_quantiles_leave_one_per_pin():
     np.testing.assert_array_equal(left, quantiles[1:13])
 
 
+def test_even_histogram_moves_only_values_no_constraint_touches():
+    """Evening the histogram keeps every constrained value bit for bit and brings CS near 0.
+
+    The projection leaves CS uneven (values held on the bound among them); the moves are a few
+    quantile spacings.
+    """
+    rng = np.random.default_rng(11)
+    shape, bounds = (64, 64), (-1.0, 1.0)
+    size = 64 * 64
+    buckets = size // 5
+    quantiles = -1 + (np.arange(size) + 0.5) * (2.0 / size)
+    # a smooth field with the exact quantiles (CS near 0), as the spectral method's tables are
+    frequency = np.hypot(*np.meshgrid(np.fft.fftfreq(64), np.fft.rfftfreq(64), indexing="ij"))
+    smooth = np.fft.irfft2(np.fft.rfft2(rng.normal(size=shape)) * np.exp(-12 * frequency), s=shape)
+    uniform = np.empty(size)
+    uniform[np.argsort(smooth, axis=None)] = quantiles
+    uniform = uniform.reshape(shape)
+    points = rng.uniform(0, 64, (40, 2))
+    values = np.clip(stabnoise.TableNoise(uniform)(points) + rng.normal(0, 0.15, 40), -0.9, 0.9)
+    values[np.argmax(values)] = 0.97  # the projection holds values on the bound there
+    constraints = Constraints(points, values, pinned=[[0, 0], [7, 9]], pinned_values=[1.0, -1.0])
+    system = constraints.system(shape, bounds)
+    projected = system.project(uniform)
+    assert (projected == 1.0).sum() >= 3  # the case a rank map of the other values alone leaves uneven
+    before = stabnoise.measures.cs(projected, bounds=bounds, buckets=buckets)
+    evened = system.even_histogram(projected, buckets)
+    after = stabnoise.measures.cs(evened, bounds=bounds, buckets=buckets)
+    assert before > 100 and after < 0.05
+    held = np.zeros(size, dtype=bool)
+    held[system.support] = True
+    held[system.pinned] = True
+    np.testing.assert_array_equal(evened.ravel()[held], projected.ravel()[held])  # bit for bit
+    np.testing.assert_array_equal(system.matrix @ evened.ravel(), system.matrix @ projected.ravel())
+    assert evened.min() >= -1 and evened.max() <= 1
+    assert np.abs(evened - projected).max() < 30 * 2.0 / size  # a few quantile spacings
+
+
+def test_constrained_stabilization_keeps_cs_near_the_unconstrained_runs():
+    """With 1% of the values constrained, CS, AC and BL stay within 2x of the unconstrained run's.
+
+    The result's histogram is evened (a last "histogram" iterate); goal 2 of the constraints' benchmark.
+    """
+    rng = np.random.default_rng(100)
+    constraints = Constraints(rng.uniform(0, 32, (10, 2)), rng.uniform(-0.5, 0.5, 10))  # 1% of the values
+    result = stabnoise.stabilize((32, 32), rng=4, constraints=constraints)
+    _check_holds(result, constraints)
+    plain = result.constraint_report["unconstrained"]
+    assert result.history[-1].phase == "histogram"
+    assert result.after.cs <= 2 * plain["cs"] + 1e-9
+    assert result.after.ac <= 2 * plain["ac"] and result.after.bl <= 2 * plain["bl"]
+    assert result.objective_after == result.history[-1].objective
+
+
 def _check_holds(result, constraints, atol=1e-9):
     noise = stabnoise.TableNoise(result)
     lo, hi = result.bounds

@@ -23,6 +23,7 @@ import numbers
 
 import numpy as np
 
+from . import measures
 from ._validation import InputError, check_bounds, describe
 from .splines import bspline_weights
 
@@ -44,6 +45,15 @@ DYKSTRA_ITERATIONS = 2000
 #: Dykstra stops at this residual (per width): the last least-norm correction is then too small to move
 #: more than a few values out of the bounds (about 50 iterations for 160 points on a 128² table).
 DYKSTRA_TOLERANCE = 1e-6
+#: Most Gauss-Newton rounds of :meth:`ConstraintSystem.even_histogram` (each a tridiagonal solve); it
+#: stops earlier once a round no longer lowers CS.
+HISTOGRAM_ROUNDS = 20
+#: Halvings of a Gauss-Newton step that does not lower CS before the rounds give up.
+HISTOGRAM_HALVINGS = 10
+#: The rounds stop when one gains less than this share of the CS left.
+HISTOGRAM_GAIN = 1e-3
+#: The least slope of a CS bucket weight the Gauss-Newton rounds assume, as a share of the largest.
+SLOPE_FLOOR = 0.5
 #: Weight of the squared residuals (per width²) the optimizers add to the objective: it keeps their
 #: iterates near the constraints, whose exact projection is what the run records.
 PENALTY = 1e4
@@ -538,6 +548,90 @@ class ConstraintSystem:
             held |= outside
         return np.clip(values, lo, hi)  # rounding only, once the loop has ended inside
 
+    def even_histogram(self, table, buckets: int) -> np.ndarray:
+        """`table` with an even histogram again (CS near 0), moving only values no constraint touches.
+
+        The projection onto the point constraints moves the values around them off the uniform
+        quantiles (and holds some at a bound), which leaves some CS buckets a value or two too full
+        and others too empty; the optimizers weigh CS too little to undo that. The values neither
+        pinned nor in an equation (not in :attr:`support`) can move without changing any constraint's
+        residual, by one bit even. Two steps move them:
+
+        1. A rank map with the others held: every held value takes the quantile slot nearest to it,
+           and the movable values, in their order, the quantiles left (the counts are then right to
+           within the held values' offsets from their slots, a fraction of a bucket each).
+        2. Gauss-Newton rounds on CS over the movable values. Moving value ``i`` by ``d_i`` moves
+           ``s_i d_i`` of its weight between the two buckets it lies in (``s_i`` the slope of
+           :func:`stabnoise.measures.cs`'s kernel there), so the least-norm moves that cancel the
+           buckets' excess ``r`` solve a weighted path Laplacian ``J Jᵀ y = -r``, tridiagonal (one
+           solve carries an excess across any number of buckets), with ``d = Jᵀ y``; a step that does
+           not lower CS is halved.
+
+        The moves are a few quantile spacings at most: AC and BL change by about 0.1%.
+
+        Returns the table (float64, the shape of `table`) with the lower CS of the two steps' result
+        and `table` itself.
+        """
+        x = np.array(table, dtype=np.float64).reshape(-1)
+        movable = np.ones(self.size, dtype=bool)
+        movable[self.pinned] = False
+        if self.has_equations:
+            movable[self.support] = False
+        if not movable.any() or buckets < 2:
+            return x.reshape(self.shape)
+        lo, hi = self.bounds
+        spacing = self.width / self.size
+        quantiles = lo + (np.arange(self.size) + 0.5) * spacing
+        held = np.sort(x[~movable])
+        nearest = np.clip(np.rint((held - lo) / spacing - 0.5).astype(np.int64), 0, self.size - 1)
+        ranked = x.copy()
+        indices = np.flatnonzero(movable)
+        ranked[indices[np.argsort(x[indices], kind="stable")]] = quantiles[_slots_left(self.size, nearest)]
+        ranked = self._gauss_newton_cs(ranked, movable, buckets)
+        before, after = (measures.cs(t, bounds=self.bounds, buckets=buckets) for t in (x, ranked))
+        return (ranked if after < before else x).reshape(self.shape)
+
+    def _gauss_newton_cs(self, x, movable, buckets) -> np.ndarray:
+        """Gauss-Newton rounds on CS over the `movable` values (see :meth:`even_histogram`)."""
+        from scipy.linalg import solveh_banded  # imported only when constraints are used (start-up time)
+
+        target = self.size / buckets
+        best = measures.cs(x, bounds=self.bounds, buckets=buckets)
+        # Past the outer bucket centres the kernel is reflected and a value has no slope: one moved
+        # there could never move back. Values inside stay inside (those already there do not move).
+        lo, hi = self.bounds
+        half = 0.5 * self.width / buckets
+        inner = (lo + half, hi - half)
+        limits = np.where(x < inner[0], x, inner[0]), np.where(x > inner[1], x, inner[1])
+        for _ in range(HISTOGRAM_ROUNDS):
+            counts, left, right, slope = measures.soft_bucket_counts(x, self.bounds, buckets)
+            left, right, slope = left[movable], right[movable], slope[movable]
+            # The kernel's slope is 0 at a bucket's centre, so a value there looks unmovable to the
+            # linear model; a floor (the mean slope over a bucket, SLOPE_FLOOR of the largest) lets it
+            # move, and the halving below keeps only steps that lower CS. A value past an outer
+            # bucket centre has no slope at all (the kernel is reflected there).
+            slope = np.maximum(slope, SLOPE_FLOOR * 2.0 * buckets / self.width)
+            weight = np.where(left != right, slope * slope, 0.0)
+            diagonal = np.bincount(left, weight, buckets) + np.bincount(right, weight, buckets)
+            coupling = -np.bincount(left, weight, buckets)[:-1]  # (j, j + 1): the values between them
+            # J Jᵀ is singular along the constant vector, which the excess (summing to 0) leaves alone
+            ridge = 1e-12 * diagonal.max(initial=0.0) + np.finfo(float).tiny
+            y = solveh_banded(np.stack([np.concatenate([[0.0], coupling]), diagonal + ridge]), target - counts)
+            step = np.zeros(self.size)
+            step[movable] = np.where(left != right, slope * (y[right] - y[left]), 0.0)
+            for _halving in range(HISTOGRAM_HALVINGS):
+                candidate = np.clip(x + step, *limits)
+                value = measures.cs(candidate, bounds=self.bounds, buckets=buckets)
+                if value < best:
+                    break
+                step *= 0.5
+            else:
+                break
+            gain, x, best = best - value, candidate, value
+            if gain <= HISTOGRAM_GAIN * best:
+                break
+        return x
+
     def free_quantiles(self, quantiles) -> np.ndarray:
         """The sorted `quantiles` without the nearest free one to each pinned value, for the rank map.
 
@@ -546,17 +640,9 @@ class ConstraintSystem:
         """
         quantiles = np.asarray(quantiles)
         pins = np.sort(self.pinned_values)
-        count = quantiles.size
         if not pins.size:
             return quantiles
-        wanted = np.clip(np.searchsorted(quantiles, pins), 0, count - 1)
-        # distinct positions, increasing: push collisions up, then back down from the top end
-        steps = np.arange(pins.size)
-        taken_at = np.maximum.accumulate(wanted - steps) + steps
-        taken_at = np.minimum(taken_at, count - pins.size + steps)
-        keep = np.ones(count, dtype=bool)
-        keep[taken_at] = False
-        return quantiles[keep]
+        return quantiles[_slots_left(quantiles.size, np.searchsorted(quantiles, pins))]
 
     def residuals(self, table) -> tuple[np.ndarray, np.ndarray]:
         """Largest |residual| of every point constraint (over its value and gradient), and of every pin.
@@ -591,6 +677,20 @@ class ConstraintSystem:
     def penalty_jacobian(self):
         """The Jacobian of :meth:`penalty_residuals` over the free values (sparse)."""
         return (np.sqrt(PENALTY) / self.width) * self.matrix[:, self.free]
+
+
+def _slots_left(count: int, wanted) -> np.ndarray:
+    """Mask of the `count` slots left free when sorted held values take the slots `wanted` (increasing).
+
+    Each held value takes a distinct slot: collisions are pushed up, then back down from the top end.
+    """
+    wanted = np.clip(np.asarray(wanted, dtype=np.int64), 0, count - 1)
+    steps = np.arange(wanted.size)
+    taken_at = np.maximum.accumulate(wanted - steps) + steps if wanted.size else wanted
+    taken_at = np.minimum(taken_at, count - wanted.size + steps)
+    keep = np.ones(count, dtype=bool)
+    keep[taken_at] = False
+    return keep
 
 
 def _diagonal(values):

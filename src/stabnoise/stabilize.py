@@ -353,20 +353,26 @@ class _Tracker:
     def elapsed(self) -> float:
         return time.perf_counter() - self.start
 
-    def record(self, table: np.ndarray, phase: str, terms=None) -> float:
+    def record(self, table: np.ndarray, phase: str, terms=None, last: bool = False) -> float:
         """Record `table` as the next iterate; raise _Stop when a limit is reached.
 
-        Its exact terms are computed unless given.
+        Its exact terms are computed unless given. The `last` iterate of a run, a final step after its
+        method has ended, becomes the run's result whatever its objective, and only goes to the
+        callback: there is nothing left to stop.
         """
         terms = self.objective.terms(table) if terms is None else terms
         value = self.objective.value(terms)
         self.nfev += 1
-        if value < self.best_value:
+        if value < self.best_value or last:
             self.best_table, self.best_value = np.array(table, dtype=self.dtype), value
         iterate = Iterate(len(self.history), phase, value, *terms, self.elapsed())
         self.history.append(iterate)
         if len(self.history) > 1:
             self.nit += 1
+        if last:
+            if self.callback is not None:
+                self.callback(iterate)
+            return value
         if self.callback is not None and self.callback(iterate):
             raise _Stop(f"stopped by the callback after {self.nit} iterations")
         if self.max_iter is not None and self.nit >= self.max_iter:
@@ -1031,9 +1037,16 @@ def stabilize(
     interrupted = False
     try:
         with _blas_limited():  # the whole run: its projections' small matrix products too
-            message, success = run(start, objective, tracker, system)
-    except _Stop as stop:
-        message, success = str(stop), stop.success
+            try:
+                message, success = run(start, objective, tracker, system)
+            except _Stop as stop:
+                message, success = str(stop), stop.success
+            if system is not None and k >= 2 and weights[0] > 0 and tracker.best_table is not None:
+                # The projections leave the histogram uneven near the constraints, and CS weighs too
+                # little in the objective for the methods to even it: the values no constraint touches
+                # even it (AC and BL change by about 0.1%, so this table is the result even when its
+                # objective is a little higher than the best iterate's).
+                tracker.record(system.even_histogram(tracker.best_table, k), "histogram", last=True)
     except KeyboardInterrupt:
         message, success = f"interrupted after {tracker.nit} iterations; returning the best table so far", False
         interrupted = True

@@ -20,7 +20,9 @@ the two runs of a seed side by side in one process, alternating which goes first
    units of it: the paired z detects changes far below what one field can show.
 
 Options: ``--seeds N`` (goal 2 and 3 seeds, default 6), ``--paper-time S`` (time limit of the paper's
-method in goal 1, default 60 s). Writes benchmarks/results/controllable.md.
+method in goal 1, default 60 s), ``--repeat R`` (goal 2's times are the least of R runs of each, the
+rounds in the same alternating order: on a shared machine one run's time varies by more than the
+constraints cost; default 2). Writes benchmarks/results/controllable.md.
 """
 
 from __future__ import annotations
@@ -106,13 +108,15 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seeds", type=int, default=6)
     parser.add_argument("--paper-time", type=float, default=60.0)
+    parser.add_argument("--repeat", type=int, default=2, help="goal 2's times: the least of this many runs")
     args = parser.parse_args()
     seeds = list(range(args.seeds))
     stabnoise.stabilize((16, 16), rng=0, constraints=Constraints([[1.0, 1.0]], [0.0]))  # imports, first calls
 
     load = os.getloadavg()[0]  # the machine may be shared: the times below are side by side, not alone
     lines = [f"Run {datetime.date.today().isoformat()}: `python benchmarks/bench_controllable.py --seeds "
-             f"{args.seeds} --paper-time {args.paper_time:g}` ({machine()}; load average {load:.1f} at the start).",
+             f"{args.seeds} --paper-time {args.paper_time:g} --repeat {args.repeat}` ({machine()}; load average "
+             f"{load:.1f} at the start).",
              ""]
 
     lines += ["## 1. Residuals (goal: <= 1e-9 of the range; pinned values exact)", "",
@@ -130,9 +134,11 @@ def main():
     for seed in seeds:
         runs = {}
         order = ("plain", "points", "cluster") if seed % 2 == 0 else ("cluster", "points", "plain")
-        for kind in order:
-            constraints = {"plain": None, "points": points, "cluster": clustered}[kind]
-            runs[kind] = timed(rng=seed, constraints=constraints)
+        for repeat in range(args.repeat):  # the same seed gives the same table: the least time is kept
+            for kind in order if repeat == 0 else [kind for kind in order if kind != "cluster"]:
+                constraints = {"plain": None, "points": points, "cluster": clustered}[kind]
+                result, seconds = timed(rng=seed, constraints=constraints)
+                runs[kind] = (result, min(seconds, runs[kind][1]) if kind in runs else seconds)
         (plain, plain_time), (constrained, constrained_time) = runs["plain"], runs["points"]
         ratio = [constrained.after.cs / plain.after.cs, constrained.after.ac / plain.after.ac,
                  constrained.after.bl / plain.after.bl, constrained_time / plain_time]

@@ -100,7 +100,9 @@ def test_even_histogram_moves_only_values_no_constraint_touches():
     constraints = Constraints(points, values, pinned=[[0, 0], [7, 9]], pinned_values=[1.0, -1.0])
     system = constraints.system(shape, bounds)
     projected = system.project(uniform)
-    assert (projected == 1.0).sum() >= 3  # the case a rank map of the other values alone leaves uneven
+    # the projection holds values that leave the bounds one quantile spacing apart inside them
+    on_top = np.sort(projected.ravel()[system.support])[::-1][:3]
+    np.testing.assert_allclose(on_top, 1 - np.array([0.5, 1.5, 2.5]) * 2.0 / size, rtol=0, atol=1e-15)
     before = stabnoise.measures.cs(projected, bounds=bounds, buckets=buckets)
     evened = system.even_histogram(projected, buckets)
     after = stabnoise.measures.cs(evened, bounds=bounds, buckets=buckets)

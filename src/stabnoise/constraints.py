@@ -489,14 +489,19 @@ class ConstraintSystem:
             return x.reshape(self.shape)
         lo, hi = self.bounds
         solver = self._high_pass_solver() if high_pass else None
+        held = None
         if solver is not None:  # first a correction with no low band, spread over the whole table
             spread, vectors, inverse = solver
             residual = self._local_rhs - self._local @ x[self.support]
-            x = np.clip(x + spread @ (vectors @ (inverse * (vectors.T @ residual))), lo, hi)
+            x = x + spread @ (vectors @ (inverse * (vectors.T @ residual)))
             x[self.pinned] = self.pinned_values
-        start = np.clip(x[self.support], lo, hi)
-        # values already on a bound (clipped above) would mostly be pushed out again: held from the start
-        values = self._hold_at_bounds(start, held=(start <= lo) | (start >= hi) if solver is not None else None)
+            # values it takes out of the bounds would mostly be pushed out again: held from the start
+            held = (x[self.support] <= lo) | (x[self.support] >= hi)
+            start = self._apart_at_bounds(x[self.support], held, np.zeros_like(held))
+            x = np.clip(x, lo, hi)
+        else:
+            start = np.clip(x[self.support], lo, hi)
+        values = self._hold_at_bounds(start, held=held)
         if self._misses(values).max() > self.tolerance:
             values = self._hold_at_bounds(self._dykstra(start))
         misses = self._misses(values)
@@ -544,9 +549,29 @@ class ConstraintSystem:
             outside = ((values < lo) | (values > hi)) & ~held
             if not outside.any():
                 break
-            values = np.clip(values, lo, hi)
+            values = self._apart_at_bounds(values, outside, held)
             held |= outside
         return np.clip(values, lo, hi)  # rounding only, once the loop has ended inside
+
+    def _apart_at_bounds(self, values, fresh, held) -> np.ndarray:
+        """`values` with the `fresh` ones (on or past a bound) held apart inside it, the others clipped.
+
+        Values held all on the bound would fill the outermost CS bucket beyond its share, which no
+        move of the other values can undo; held one quantile spacing apart (``hi - (j + 1/2) w / N``
+        for the j-th held at the upper bound, below those `held` there already) they take the
+        outermost quantiles instead, and :meth:`even_histogram` can fill in around them.
+        """
+        lo, hi = self.bounds
+        spacing = self.width / self.size
+        out = np.clip(values, lo, hi)
+        for bound, side, past in ((hi, -1.0, values >= hi), (lo, 1.0, values <= lo)):
+            new = np.flatnonzero(fresh & past)
+            if not new.size:
+                continue
+            taken = int(np.sum(held & (side * (bound - values) > -self.width / 2)))  # held near this bound
+            farthest_first = new[np.argsort(side * values[new], kind="stable")]
+            out[farthest_first] = bound + side * (taken + np.arange(new.size) + 0.5) * spacing
+        return out
 
     def even_histogram(self, table, buckets: int) -> np.ndarray:
         """`table` with an even histogram again (CS near 0), moving only values no constraint touches.

@@ -37,6 +37,8 @@ HOLD_TOLERANCE = 1e-10
 #: Up to this many equations the projection factors their Gram matrix densely (an eigendecomposition,
 #: which also solves consistent systems with redundant equations); beyond it, a sparse LU.
 DENSE_EQUATIONS = 2048
+#: The binomial smoothing S of the projection's high-pass filter K = I - S, per axis.
+HIGH_PASS_TAPS = (1 / 16, 4 / 16, 6 / 16, 4 / 16, 1 / 16)
 #: Rounds of the projection that hold values which left the bounds at the bound and correct again.
 PROJECTION_ROUNDS = 50
 #: Most Dykstra iterations of the projection onto the equations within the bounds (when the plain
@@ -452,10 +454,11 @@ class ConstraintSystem:
             import scipy.sparse
 
             smoothing = scipy.sparse.identity(1, format="csr")
+            taps = np.asarray(HIGH_PASS_TAPS, dtype=np.float64)
+            reach = taps.size // 2
             for n in self.shape:
-                taps = np.array([1.0, 4.0, 6.0, 4.0, 1.0]) / 16.0
                 rows = np.repeat(np.arange(n), taps.size)
-                columns = (rows + np.tile(np.arange(-2, 3), n)) % n
+                columns = (rows + np.tile(np.arange(-reach, reach + 1), n)) % n
                 axis = scipy.sparse.csr_matrix((np.tile(taps, n), (rows, columns)), shape=(n, n))
                 smoothing = scipy.sparse.kron(smoothing, axis, format="csr")
             rows = self.matrix[self._active]

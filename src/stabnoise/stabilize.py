@@ -30,8 +30,11 @@ constraints: a least-norm correction through a compact high-pass filter (little 
 reach beyond a few cells), then the plain local one, holding values at the bounds. Its projection phase
 ends when AC and BL stop improving; the polish, and the paper's method, fix the pinned values, add the
 equations as residuals (a penalty) and record every iterate's exact projection, so the table returned
-always satisfies the constraints. With ``compare_unconstrained`` the same initial table is also
-stabilized without them, for the cost in ``constraint_report``.
+always satisfies the constraints. The projections leave the histogram uneven around the constraints
+(CS weighs too little in the objective for the methods to even it), so a last step evens it with the
+values no constraint touches (:meth:`~stabnoise.constraints.ConstraintSystem.even_histogram`); its
+table is the result. With ``compare_unconstrained`` the same initial table is also stabilized without
+them, for the cost in ``constraint_report``.
 
 Presets
 -------
@@ -243,7 +246,8 @@ class StabilizationResult:
     Attributes
     ----------
     table : ndarray
-        The best table found (lowest objective), inside the bounds.
+        The best table found (lowest objective), inside the bounds; with constraints, that table with its
+        histogram evened (the last iterate of the history, phase "histogram").
     before, after : Measures
         Measures of the initial and the returned table.
     objective_before, objective_after : float
@@ -967,7 +971,8 @@ def stabilize(
         noise at points, kept to rounding. Both methods keep them: the spectral one projects every
         iterate onto them (its rank map leaves pinned values alone), the polish and the paper's
         method fix the pinned values, add the equations as residuals and record each iterate's
-        exact projection. They are checked before the run (values the bounds cannot reach, two
+        exact projection; the values no constraint touches then even the histogram (CS). They are
+        checked before the run (values the bounds cannot reach, two
         values for one lattice point, more equations than values, contradictions, NaN). Default: the
         constraints the table declares (a loaded file, an earlier result), else none; pass
         ``Constraints()`` to drop declared ones.

@@ -59,9 +59,10 @@ def cluster(count=20, seed=200):
 
 
 def timed(**options):
-    start = time.perf_counter()
+    """The result, its wall time and the process's CPU time (all threads): the latter varies less with load."""
+    start, cpu = time.perf_counter(), time.process_time()
     result = stabnoise.stabilize(SHAPE, compare_unconstrained=False, **options)
-    return result, time.perf_counter() - start
+    return result, np.array([time.perf_counter() - start, time.process_time() - cpu])
 
 
 def _distance_to_points(points):
@@ -133,8 +134,11 @@ def main():
     points, clustered = random_points(), cluster()
     distance = _distance_to_points(clustered.points)
     lines += ["", "## 2. 160 random point constraints on 2D 128² (goal: CS, AC, BL within 2x; time within 1.5x)",
-              "", "| seed | CS constrained / unconstrained | AC | BL | time (s) | largest residual / range |",
-              "|---|---|---|---|---|---|"]
+              "", "Times: wall seconds, the least of the --repeat runs; beside them the process's CPU "
+              "seconds (all threads) of the same runs, which a shared machine's load inflates less.", "",
+              "| seed | CS unconstrained → constrained | AC | BL | time (s) | CPU time (s) "
+              "| largest residual / range |",
+              "|---|---|---|---|---|---|---|"]
     ratios, leak, residuals, plain_rings = [], [], [], []
     for seed in seeds:
         runs = {}
@@ -143,17 +147,19 @@ def main():
             for kind in order if repeat == 0 else [kind for kind in order if kind != "cluster"]:
                 constraints = {"plain": None, "points": points, "cluster": clustered}[kind]
                 result, seconds = timed(rng=seed, constraints=constraints)
-                runs[kind] = (result, min(seconds, runs[kind][1]) if kind in runs else seconds)
+                runs[kind] = (result, np.minimum(seconds, runs[kind][1]) if kind in runs else seconds)
         (plain, plain_time), (constrained, constrained_time) = runs["plain"], runs["points"]
         ratio = [constrained.after.cs / plain.after.cs, constrained.after.ac / plain.after.ac,
-                 constrained.after.bl / plain.after.bl, constrained_time / plain_time]
+                 constrained.after.bl / plain.after.bl, constrained_time[0] / plain_time[0],
+                 constrained_time[1] / plain_time[1]]
         ratios.append(ratio)
         residuals.append(constrained.constraint_report["largest_relative"])
         lines.append(
             f"| {seed} | {plain.after.cs:.3g} → {constrained.after.cs:.3g} ({ratio[0]:.2f}x) | "
             f"{plain.after.ac:.4g} → {constrained.after.ac:.4g} ({ratio[1]:.2f}x) | "
             f"{plain.after.bl:.3g} → {constrained.after.bl:.3g} ({ratio[2]:.2f}x) | "
-            f"{plain_time:.2f} → {constrained_time:.2f} ({ratio[3]:.2f}x) | {residuals[-1]:.2g} |"
+            f"{plain_time[0]:.2f} → {constrained_time[0]:.2f} ({ratio[3]:.2f}x) | "
+            f"{plain_time[1]:.2f} → {constrained_time[1]:.2f} ({ratio[4]:.2f}x) | {residuals[-1]:.2g} |"
         )
         plain_rings.append(ring_variances(plain.table, distance))
         leak.append(ring_variances(runs["cluster"][0].table, distance) - plain_rings[-1])
@@ -161,12 +167,10 @@ def main():
         print(lines[-1], flush=True)
     ratios = np.array(ratios)
     median, worst = np.median(ratios, axis=0), ratios.max(axis=0)
-    met = [bool((ratios[:, k] <= limit).all()) for k, limit in enumerate((2, 2, 2, 1.5))]
-    lines += [f"| median | {median[0]:.2f}x | {median[1]:.2f}x | {median[2]:.2f}x | {median[3]:.2f}x | |",
-              f"| worst | {worst[0]:.2f}x | {worst[1]:.2f}x | {worst[2]:.2f}x | {worst[3]:.2f}x | "
-              f"{max(residuals):.2g} |",
-              f"| goal met on every seed | {'yes' if met[0] else 'no'} | {'yes' if met[1] else 'no'} | "
-              f"{'yes' if met[2] else 'no'} | {'yes' if met[3] else 'no'} | |"]
+    met = ["yes" if (ratios[:, k] <= limit).all() else "no" for k, limit in enumerate((2, 2, 2, 1.5, 1.5))]
+    lines += ["| median | " + " | ".join(f"{m:.2f}x" for m in median) + " | |",
+              "| worst | " + " | ".join(f"{w:.2f}x" for w in worst) + f" | {max(residuals):.2g} |",
+              "| goal met on every seed | " + " | ".join(met) + " | |"]
 
     leak, plain_rings = np.array(leak), np.array(plain_rings)
     mean, error = leak.mean(axis=0), leak.std(axis=0, ddof=1) / np.sqrt(len(seeds))

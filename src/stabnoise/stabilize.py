@@ -27,14 +27,15 @@ Constraints
 table's quadratic B-spline noise at points. The spectral method's rank map leaves pinned values alone
 (the other values take the quantiles they leave), and every iterate is projected onto the point
 constraints: a least-norm correction through a compact high-pass filter (little low-band energy, no
-reach beyond a few cells), then the plain local one, holding values at the bounds. Its projection phase
-ends when AC and BL stop improving; the polish, and the paper's method, fix the pinned values, add the
-equations as residuals (a penalty) and record every iterate's exact projection, so the table returned
-always satisfies the constraints. The projections leave the histogram uneven around the constraints
-(CS weighs too little in the objective for the methods to even it), so a last step evens it with the
-values no constraint touches (:meth:`~stabnoise.constraints.ConstraintSystem.even_histogram`); its
-table is the result. With ``compare_unconstrained`` the same initial table is also stabilized without
-them, for the cost in ``constraint_report``.
+reach beyond a few cells), then the plain local one, holding values that would leave the bounds just
+inside them. Its projection phase ends when AC and BL stop improving; the polish, and the paper's
+method, fix the pinned values, add the equations as residuals (a penalty) and record every iterate's
+exact projection, so the table returned always satisfies the constraints. The projections leave the
+histogram uneven around the constraints (CS weighs too little in the objective for the methods to
+even it), so a last step evens it with the values no constraint touches
+(:meth:`~stabnoise.constraints.ConstraintSystem.even_histogram`); its table is the result. With
+``compare_unconstrained`` the same initial table is also stabilized without them, for the cost in
+``constraint_report``.
 
 Presets
 -------
@@ -972,8 +973,8 @@ def stabilize(
         iterate onto them (its rank map leaves pinned values alone), the polish and the paper's
         method fix the pinned values, add the equations as residuals and record each iterate's
         exact projection; the values no constraint touches then even the histogram (CS). They are
-        checked before the run (values the bounds cannot reach, two
-        values for one lattice point, more equations than values, contradictions, NaN). Default: the
+        checked before the run (values the bounds cannot reach, two values for one lattice point,
+        more equations than values, contradictions, NaN). Default: the
         constraints the table declares (a loaded file, an earlier result), else none; pass
         ``Constraints()`` to drop declared ones.
     compare_unconstrained : bool

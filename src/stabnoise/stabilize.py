@@ -27,11 +27,15 @@ Constraints
 table's quadratic B-spline noise at points. The spectral method's rank map leaves pinned values alone
 (the other values take the quantiles they leave), and every iterate is projected onto the point
 constraints: a least-norm correction through a compact high-pass filter (little low-band energy, no
-reach beyond a few cells), then the plain local one, holding values at the bounds. Its projection phase
-ends when AC and BL stop improving; the polish, and the paper's method, fix the pinned values, add the
-equations as residuals (a penalty) and record every iterate's exact projection, so the table returned
-always satisfies the constraints. With ``compare_unconstrained`` the same initial table is also
-stabilized without them, for the cost in ``constraint_report``.
+reach beyond a few cells), then the plain local one, holding values that would leave the bounds just
+inside them. Its projection phase ends when AC and BL stop improving; the polish, and the paper's
+method, fix the pinned values, add the equations as residuals (a penalty) and record every iterate's
+exact projection, so the table returned always satisfies the constraints. The projections leave the
+histogram uneven around the constraints (CS weighs too little in the objective for the methods to
+even it), so a last step evens it with the values no constraint touches
+(:meth:`~stabnoise.constraints.ConstraintSystem.even_histogram`); its table is the result. With
+``compare_unconstrained`` the same initial table is also stabilized without them, for the cost in
+``constraint_report``.
 
 Presets
 -------
@@ -243,7 +247,8 @@ class StabilizationResult:
     Attributes
     ----------
     table : ndarray
-        The best table found (lowest objective), inside the bounds.
+        The best table found (lowest objective), inside the bounds; with constraints, that table with its
+        histogram evened (the last iterate of the history, phase "histogram").
     before, after : Measures
         Measures of the initial and the returned table.
     objective_before, objective_after : float
@@ -353,20 +358,26 @@ class _Tracker:
     def elapsed(self) -> float:
         return time.perf_counter() - self.start
 
-    def record(self, table: np.ndarray, phase: str, terms=None) -> float:
+    def record(self, table: np.ndarray, phase: str, terms=None, last: bool = False) -> float:
         """Record `table` as the next iterate; raise _Stop when a limit is reached.
 
-        Its exact terms are computed unless given.
+        Its exact terms are computed unless given. The `last` iterate of a run, a final step after its
+        method has ended, becomes the run's result whatever its objective, and only goes to the
+        callback: there is nothing left to stop.
         """
         terms = self.objective.terms(table) if terms is None else terms
         value = self.objective.value(terms)
         self.nfev += 1
-        if value < self.best_value:
+        if value < self.best_value or last:
             self.best_table, self.best_value = np.array(table, dtype=self.dtype), value
         iterate = Iterate(len(self.history), phase, value, *terms, self.elapsed())
         self.history.append(iterate)
         if len(self.history) > 1:
             self.nit += 1
+        if last:
+            if self.callback is not None:
+                self.callback(iterate)
+            return value
         if self.callback is not None and self.callback(iterate):
             raise _Stop(f"stopped by the callback after {self.nit} iterations")
         if self.max_iter is not None and self.nit >= self.max_iter:
@@ -961,8 +972,9 @@ def stabilize(
         noise at points, kept to rounding. Both methods keep them: the spectral one projects every
         iterate onto them (its rank map leaves pinned values alone), the polish and the paper's
         method fix the pinned values, add the equations as residuals and record each iterate's
-        exact projection. They are checked before the run (values the bounds cannot reach, two
-        values for one lattice point, more equations than values, contradictions, NaN). Default: the
+        exact projection; the values no constraint touches then even the histogram (CS). They are
+        checked before the run (values the bounds cannot reach, two values for one lattice point,
+        more equations than values, contradictions, NaN). Default: the
         constraints the table declares (a loaded file, an earlier result), else none; pass
         ``Constraints()`` to drop declared ones.
     compare_unconstrained : bool
@@ -1031,9 +1043,16 @@ def stabilize(
     interrupted = False
     try:
         with _blas_limited():  # the whole run: its projections' small matrix products too
-            message, success = run(start, objective, tracker, system)
-    except _Stop as stop:
-        message, success = str(stop), stop.success
+            try:
+                message, success = run(start, objective, tracker, system)
+            except _Stop as stop:
+                message, success = str(stop), stop.success
+            if system is not None and k >= 2 and weights[0] > 0 and tracker.best_table is not None:
+                # The projections leave the histogram uneven near the constraints, and CS weighs too
+                # little in the objective for the methods to even it: the values no constraint touches
+                # even it (AC and BL change by about 0.1%, so this table is the result even when its
+                # objective is a little higher than the best iterate's).
+                tracker.record(system.even_histogram(tracker.best_table, k), "histogram", last=True)
     except KeyboardInterrupt:
         message, success = f"interrupted after {tracker.nit} iterations; returning the best table so far", False
         interrupted = True

@@ -34,7 +34,7 @@ from ..io.schedulers import LOCAL_SCHEDULERS, check_scheduler, local_workers, op
 from ..io.tiff import check_tile, write_tiff
 from ..io.zarr_store import check_zarr_output, write_zarr
 from ..noise import KINDS as NOISE_KINDS
-from ..noise import TableNoise, make_noise
+from ..noise import TableNoise, fractal_noise, make_noise
 from ..noise.base import (
     DEFAULT_CHUNK_SAMPLES,
     MAX_COORDINATE,
@@ -43,8 +43,15 @@ from ..noise.base import (
     default_spacing,
     grid_coordinates,
 )
-from ..noise.fractal import DEFAULT_GAIN, DEFAULT_LACUNARITY, DEFAULT_OCTAVES, FractalNoise, octave_offsets
+from ..noise.fractal import DEFAULT_GAIN, DEFAULT_LACUNARITY, DEFAULT_OCTAVES, octave_offsets
+from ..noise.multifractal import (
+    DEFAULT_HYBRID_OFFSET,
+    DEFAULT_PINGPONG_STRENGTH,
+    DEFAULT_RIDGE_GAIN,
+    DEFAULT_RIDGED_OFFSET,
+)
 from ..noise.perlin import PerlinNoise
+from ..noise.warp import DEFAULT_WARP_AMPLITUDE
 from .options import (
     FLOAT64_BYTES,
     POINTWISE_VALUES_PER_SAMPLE,
@@ -61,7 +68,17 @@ MODES = {
     "fbm": "fractional Brownian motion, the sum of --octaves bands, band b at frequency lacunarity**b "
            "with amplitude gain**b",
     "turbulence": "the same sum of the bands' absolute values (Perlin's turbulence)",
+    "ridged": "Musgrave's ridged multifractal of the bands ((offset - |n|)^2, each band weighted by the one "
+              "before through --ridge-gain)",
+    "billow": "the sum of the bands' 2|n| - 1 (billowy clouds)",
+    "hybrid": "Musgrave's hybrid multifractal (smooth valleys, rough peaks; --signal-offset)",
+    "pingpong": "the sum of the bands folded by a triangle wave (FastNoiseLite's ping-pong; --pingpong-strength)",
+    "warp": "the single band at points displaced by --warp-amplitude times an fBm of the same noise "
+            "(--octaves, --lacunarity and --gain set that fBm)",
 }
+#: The options of the combinators beyond the bands', and the modes that take each.
+MODE_OPTIONS = {"--signal-offset": ("ridged", "hybrid"), "--ridge-gain": ("ridged",),
+                "--pingpong-strength": ("pingpong",), "--warp-amplitude": ("warp",)}
 #: Seed of --kind value and wavelet when --seed is not given (Perlin then uses his own permutation).
 DEFAULT_TABLE_SEED = 0
 #: Table size per axis of --kind value and wavelet when --period is not given.
@@ -77,10 +94,13 @@ DEFAULT_DTYPES = {"png": "uint16", "npy": None, "zarr": "float32", "tif": "float
 #: TIFF tile size per axis when --chunks is not given (GDAL's and most GIS tools' usual tiles are 256-512).
 DEFAULT_TILE = 512
 
-# fbm/turbulence add their running sum. A PNG keeps its 16-bit pixels (Pillow saves them from the same
+# fbm/turbulence add their running sum; a warp evaluates its source point by point at displaced
+# points (the points and the displacement, d values each, and one component's fBm at a time).
+# A PNG keeps its 16-bit pixels (Pillow saves them from the same
 # memory) beside one block in floats. Zarr and TIFF hold blocks only: about two
 # per worker (one computing, one being compressed or waiting to be written).
 FRACTAL_VALUES_PER_SAMPLE = 1
+WARP_VALUES_PER_SAMPLE = POINTWISE_VALUES_PER_SAMPLE + 12
 PNG_BYTES_PER_PIXEL = 2
 BLOCKS_IN_FLIGHT = 2
 # Building a --kind table, in float64 values per entry (measured the same way on 256^3 tables):
@@ -139,6 +159,17 @@ def check_combination(table, kind, seed, period, order, mode, octaves, lacunarit
             raise InputError(f"{name} {value} does not apply to {target}: {reason}")
 
 
+def check_mode_options(mode, given):
+    """Refuse the combinators' own options (`given`: option -> value or None) that `mode` does not use."""
+    for name, value in given.items():
+        if value is not None and mode not in MODE_OPTIONS[name]:
+            raise InputError(f"{name} {value} does not apply to --mode {mode}: it is an option of --mode "
+                             f"{' and '.join(MODE_OPTIONS[name])}")
+    amplitude = given.get("--warp-amplitude")
+    if amplitude is not None and not math.isfinite(amplitude):
+        raise InputError(f"--warp-amplitude must be a finite number (lattice units); got {amplitude}")
+
+
 def check_fractal(octaves, lacunarity, gain, source_range, extent, dim):
     """Refuse fBm/turbulence settings whose range or band coordinates overflow, before building them.
 
@@ -166,11 +197,30 @@ def check_fractal(octaves, lacunarity, gain, source_range, extent, dim):
         )
 
 
+def mode_settings(noise, mode) -> dict:
+    """The combinator's own settings as used (ridged/hybrid offset, ridge gain, ping-pong strength, warp amplitude)."""
+    if mode in ("noise", "fbm", "turbulence"):
+        return {}
+    names = ({"warp_amplitude": "amplitude"} if mode == "warp"
+             else {"signal_offset": "offset", "ridge_gain": "ridge_gain", "pingpong_strength": "strength"})
+    return {key: float(getattr(noise, name)) for key, name in names.items() if getattr(noise, name) is not None}
+
+
+def check_warp_reach(noise, extent):
+    """Refuse a warp whose displaced points can leave the coordinates a float64 resolves."""
+    reach = extent + abs(noise.amplitude) * max(abs(v) for v in noise.field.range)
+    if reach > MAX_COORDINATE:
+        raise InputError(
+            f"--warp-amplitude {noise.amplitude:g} displaces points up to coordinate {reach:.3g}, beyond "
+            f"{MAX_COORDINATE:.3g}, where a float64 cannot resolve a lattice cell; choose a smaller --warp-amplitude"
+        )
+
+
 def estimate_memory(kind, is_table, samples, period, fractal) -> float:
     """Peak bytes a grid of `samples` samples is expected to need (see the constants above)."""
     separable = is_table or kind in TABLE_VALUES_PER_ENTRY
     per_sample = SEPARABLE_VALUES_PER_SAMPLE if separable else POINTWISE_VALUES_PER_SAMPLE
-    per_sample += FRACTAL_VALUES_PER_SAMPLE * fractal
+    per_sample += fractal  # values per sample the combinator adds
     return per_sample * samples * FLOAT64_BYTES
 
 
@@ -232,6 +282,16 @@ def _mode_help() -> str:
 @click.option("--lacunarity", type=click.FloatRange(min=0, min_open=True),
               help=f"Frequency ratio of successive bands (default {DEFAULT_LACUNARITY:g}).")
 @click.option("--gain", type=float, help=f"Amplitude ratio of successive bands (default {DEFAULT_GAIN:g}).")
+@click.option("--signal-offset", type=float,
+              help=f"Offset c of --mode ridged ((c - |n|)^2, default {DEFAULT_RIDGED_OFFSET:g}) and hybrid (n + c, "
+                   f"default {DEFAULT_HYBRID_OFFSET:g}).")
+@click.option("--ridge-gain", type=click.FloatRange(min=0),
+              help=f"Musgrave's gain of --mode ridged: band b is weighted by clamp(gain * band b-1, 0, 1) "
+                   f"(default {DEFAULT_RIDGE_GAIN:g}).")
+@click.option("--pingpong-strength", type=click.FloatRange(min=0, min_open=True),
+              help=f"Strength k of --mode pingpong: bands folded at k (n + 1) (default {DEFAULT_PINGPONG_STRENGTH:g}).")
+@click.option("--warp-amplitude", type=float,
+              help=f"Displacement of --mode warp in lattice units (default {DEFAULT_WARP_AMPLITUDE:g}).")
 @click.option("--dtype", type=click.Choice(DTYPES, case_sensitive=False),
               help="Sample type: uint16 maps the noise's range to 0..65535 (PNG: the only one); float32 or float64 "
                    "keep the values. Default: float32 for .zarr and .tif, the noise's own for .npy.")
@@ -245,8 +305,8 @@ def _mode_help() -> str:
 @click.option("--output", "-o", required=True, type=click.Path(),
               help="image.png (16-bit), volume.npy, field.zarr (Zarr v3, chunked) or field.tif (tiled BigTIFF, 2D).")
 @click.option("--overwrite", is_flag=True, help="Replace existing output files.")
-def command(table, kind, seed, period, order, size, spacing, offset, mode, octaves, lacunarity, gain, dtype, chunks,
-            scheduler, output, overwrite):
+def command(table, kind, seed, period, order, size, spacing, offset, mode, octaves, lacunarity, gain, signal_offset,
+            ridge_gain, pingpong_strength, warp_amplitude, dtype, chunks, scheduler, output, overwrite):
     """Render noise from TABLE or --kind to a 16-bit PNG (a stack for 3D), .npy, Zarr or tiled BigTIFF."""
     output = Path(output)
     form = FORMATS.get(output.suffix.lower())
@@ -262,6 +322,9 @@ def command(table, kind, seed, period, order, size, spacing, offset, mode, octav
         check_output(output, overwrite=overwrite)
     mode, kind = mode.lower(), kind and kind.lower()
     check_combination(table, kind, seed, period, order, mode, octaves, lacunarity, gain)
+    mode_options = {"--signal-offset": signal_offset, "--ridge-gain": ridge_gain,
+                    "--pingpong-strength": pingpong_strength, "--warp-amplitude": warp_amplitude}
+    check_mode_options(mode, mode_options)
     for name, values in (("--spacing", spacing), ("--offset", offset)):
         if values is not None and len(values) not in (1, dim):
             raise InputError(
@@ -284,7 +347,8 @@ def command(table, kind, seed, period, order, size, spacing, offset, mode, octav
     octaves = DEFAULT_OCTAVES if octaves is None else octaves
     lacunarity = DEFAULT_LACUNARITY if lacunarity is None else lacunarity
     gain = DEFAULT_GAIN if gain is None else gain
-    check_render_memory(form, kind, table is not None, size, blocks, period, mode != "noise", scheduler)
+    fractal = 0 if mode == "noise" else WARP_VALUES_PER_SAMPLE if mode == "warp" else FRACTAL_VALUES_PER_SAMPLE
+    check_render_memory(form, kind, table is not None, size, blocks, period, fractal, scheduler)
 
     source, description, table_text = build_source(table, kind, seed, period, order, dim)
     spacing = None if spacing is None else (spacing * dim if len(spacing) == 1 else spacing)
@@ -292,8 +356,12 @@ def command(table, kind, seed, period, order, size, spacing, offset, mode, octav
     axes = grid_coordinates(size, dim, source.period, spacing=spacing, offset=offset)  # checks them before any work
     noise = source
     if mode != "noise":
-        check_fractal(octaves, lacunarity, gain, source.range, max(float(np.max(np.abs(a))) for a in axes), dim)
-        noise = FractalNoise(source, mode=mode, octaves=octaves, lacunarity=lacunarity, gain=gain)
+        extent = max(float(np.max(np.abs(a))) for a in axes)
+        check_fractal(octaves, lacunarity, gain, source.range, extent, dim)
+        noise = fractal_noise(mode, source, octaves=octaves, lacunarity=lacunarity, gain=gain, offset=signal_offset,
+                              ridge_gain=ridge_gain, strength=pingpong_strength, amplitude=warp_amplitude)
+        if mode == "warp":
+            check_warp_reach(noise, extent)
     spacing_used = default_spacing(noise.period, size) if spacing is None else list(spacing)
     grid = {"spacing": spacing, "offset": offset}
     shape_text = "x".join(map(str, size))
@@ -314,6 +382,7 @@ def command(table, kind, seed, period, order, size, spacing, offset, mode, octav
         "description": description,
         "mode": mode,
         **({"octaves": octaves, "lacunarity": lacunarity, "gain": gain} if mode != "noise" else {}),
+        **mode_settings(noise, mode),
         "range": [float(v) for v in noise.range],
         "spacing": [float(v) for v in spacing_used],
         "offset": [float(v) for v in offset],
@@ -436,7 +505,8 @@ def write_png(output, noise, size, grid, blocks, metadata, description, mode, ov
         "Software": metadata["software"],
         "stabnoise:kind": description,
         "stabnoise:mode": mode if mode == "noise"
-        else f"{mode}, {noise.octaves} octaves, lacunarity {metadata['lacunarity']}, gain {metadata['gain']}",
+        else f"{mode}, {metadata['octaves']} octaves, lacunarity {metadata['lacunarity']}, gain {metadata['gain']}"
+        + "".join(f", {name.replace('_', ' ')} {metadata[name]:g}" for name in mode_settings(noise, mode)),
         "stabnoise:range": json.dumps(metadata["range"]),
         "stabnoise:mapping": "value = lo + (hi - lo) * pixel / 65535",
         "stabnoise:spacing": json.dumps(metadata["spacing"]),

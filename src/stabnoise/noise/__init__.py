@@ -6,28 +6,41 @@
 - :mod:`~stabnoise.noise.wavelet` — Cook & DeRose's wavelet noise;
 - :mod:`~stabnoise.noise.perlin` — Perlin's gradient noise and gradient noise fed by tables;
 - :mod:`~stabnoise.noise.fractal` — fBm and turbulence over any of them;
+- :mod:`~stabnoise.noise.multifractal` — ridged and hybrid multifractals, billow and ping-pong;
+- :mod:`~stabnoise.noise.warp` — domain warp, a noise displaced by a vector noise;
 - :mod:`~stabnoise.noise.registry` — the kinds by name, for the command line and comparisons.
 """
 
 from .base import Noise
 from .bspline import TableNoise, ValueNoise
 from .fractal import FractalNoise, fbm, turbulence
+from .multifractal import MultifractalNoise, billow, hybrid_multifractal, pingpong, ridged_multifractal
 from .perlin import PerlinNoise, TableGradientNoise
-from .registry import KINDS, TABLE_KINDS, make_noise, table_noise
+from .registry import FRACTAL_MODES, KINDS, TABLE_KINDS, fractal_noise, make_noise, table_noise
+from .warp import DomainWarpNoise, domain_warp
 from .wavelet import WaveletNoise
 
 __all__ = [
+    "FRACTAL_MODES",
     "KINDS",
     "TABLE_KINDS",
+    "DomainWarpNoise",
     "FractalNoise",
+    "MultifractalNoise",
     "Noise",
     "PerlinNoise",
     "TableGradientNoise",
     "TableNoise",
     "ValueNoise",
     "WaveletNoise",
+    "billow",
+    "domain_warp",
     "fbm",
+    "fractal_noise",
+    "hybrid_multifractal",
     "make_noise",
+    "pingpong",
+    "ridged_multifractal",
     "table_noise",
     "turbulence",
 ]

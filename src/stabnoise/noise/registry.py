@@ -9,6 +9,9 @@ Two families:
   from the table): ``table_noise(name, table)``.
 
 A kind refuses the options it has no use for, so that no option is silently ignored.
+
+Over any of them, :data:`FRACTAL_MODES` names the combinators (fBm, turbulence, the multifractals and
+domain warp): ``fractal_noise(mode, source, **options)``.
 """
 
 from __future__ import annotations
@@ -20,10 +23,15 @@ from .._validation import InputError, check_choice
 from .base import Noise
 from .bspline import TableNoise, ValueNoise
 from .fastnoiselite import FastNoiseLiteNoise
+from .fractal import MODES as SUM_MODES
+from .fractal import FractalNoise
+from .multifractal import MULTIFRACTAL_MODES, MultifractalNoise
 from .perlin import PerlinNoise, TableGradientNoise
+from .warp import DomainWarpNoise
 from .wavelet import WaveletNoise
 
-__all__ = ["DEFAULT_PERIOD", "KINDS", "TABLE_KINDS", "NoiseKind", "make_noise", "table_noise"]
+__all__ = ["DEFAULT_PERIOD", "FRACTAL_MODES", "KINDS", "TABLE_KINDS", "NoiseKind", "fractal_noise", "make_noise",
+           "table_noise"]
 
 #: Table side of the seeded table kinds (value, wavelet) when no period is given.
 DEFAULT_PERIOD = 128
@@ -117,3 +125,25 @@ def table_noise(name: str, table, **options) -> Noise:
     """The table-fed kind `name` of :data:`TABLE_KINDS` on `table` (an array or a table with bounds)."""
     kind = TABLE_KINDS[check_choice(name, tuple(TABLE_KINDS), name="kind")]
     return kind.build(table, **_options(kind, options))
+
+
+#: Combinators over a source, by name: the sums of :class:`FractalNoise`, the rules of
+#: :class:`MultifractalNoise` and the domain warp :class:`DomainWarpNoise`.
+FRACTAL_MODES = (*SUM_MODES, *MULTIFRACTAL_MODES, "warp")
+
+
+def fractal_noise(mode: str, source: Noise, **options) -> Noise:
+    """The combinator `mode` of :data:`FRACTAL_MODES` over `source`; options as its class, None meaning the default.
+
+    ``fbm``/``turbulence``: :class:`FractalNoise`; ``ridged``/``billow``/``hybrid``/``pingpong``:
+    :class:`MultifractalNoise`; ``warp``: :class:`DomainWarpNoise` (the source warped by an fBm of itself,
+    ``octaves``/``lacunarity``/``gain`` setting the warp field). An option the combinator does not take
+    is refused.
+    """
+    mode = check_choice(mode, FRACTAL_MODES, name="mode")
+    options = {name: value for name, value in options.items() if value is not None}
+    if mode == "warp":
+        return DomainWarpNoise(source, **options)
+    if mode in SUM_MODES:
+        return FractalNoise(source, mode=mode, **options)
+    return MultifractalNoise(source, mode=mode, **options)

@@ -26,11 +26,11 @@ from . import analysis
 from ._validation import InputError, as_table
 from ._version import __version__
 from .io.files import atomic_write
-from .noise.registry import KINDS, make_noise, table_noise
+from .noise.registry import FRACTAL_MODES, KINDS, fractal_noise, make_noise, table_noise
 
 __all__ = [
     "BASELINE_KINDS", "PROPERTIES", "Comparison", "check_kinds", "compare", "noise_factory", "prepare_output_dir",
-    "write_report",
+    "split_kind", "write_report",
 ]
 
 #: Noise kinds that need no table (:data:`stabnoise.noise.KINDS`), with what they are.
@@ -52,6 +52,11 @@ TABLE_KINDS = {
 }
 #: Pairs compared in the findings: before and after stabilization, for each mechanism.
 STABILIZED_PAIRS = (("table", "stabilized", "Noise"), ("table-gradient", "stabilized-gradient", "Gradient noise"))
+
+#: A kind ``KIND+MODE`` is the combinator MODE of :data:`stabnoise.noise.FRACTAL_MODES` (ridged, warp, ...)
+#: with its default settings over the noise KIND (a baseline or a table row): ``value+ridged``,
+#: ``stabilized+warp``.
+MODE_SEPARATOR = "+"
 
 #: Table side of the seeded baselines.
 BASELINE_TABLE_SIZE = 128
@@ -129,6 +134,12 @@ PROPERTIES = {
 }
 
 
+def split_kind(kind: str) -> tuple[str, str | None]:
+    """``"KIND+MODE"`` → ``("KIND", "MODE")``; a plain kind → ``(kind, None)`` (neither part is checked here)."""
+    base, _, mode = kind.partition(MODE_SEPARATOR)
+    return base, (mode if mode else None) if MODE_SEPARATOR in kind else None
+
+
 def noise_factory(kind: str, *, table=None, bounds=None):
     """A ``seed -> noise`` builder for a kind, and whether the noise depends on the seed.
 
@@ -136,7 +147,8 @@ def noise_factory(kind: str, *, table=None, bounds=None):
     ----------
     kind : str
         One of :data:`BASELINE_KINDS` (2D, a 128 x 128 table for the table-based ones), or a table
-        kind of :data:`stabnoise.noise.TABLE_KINDS` with `table` given.
+        kind of :data:`stabnoise.noise.TABLE_KINDS` with `table` given; either may be followed by
+        ``+MODE``, a combinator of :data:`stabnoise.noise.FRACTAL_MODES` with its defaults.
     table : ndarray, optional
         The table of a table kind.
     bounds : (float, float), optional
@@ -146,19 +158,29 @@ def noise_factory(kind: str, *, table=None, bounds=None):
     -------
     (callable, bool)
     """
-    if kind in KINDS:
-        return (lambda seed: make_noise(kind, dim=2, rng=seed)), True
+    base, mode = split_kind(kind)
+    if mode is not None and mode not in FRACTAL_MODES:
+        raise InputError(f"unknown mode {mode!r} in noise kind {kind!r}; choose from {', '.join(FRACTAL_MODES)}")
+
+    def combined(noise):
+        return noise if mode is None else fractal_noise(mode, noise)
+
+    if base in KINDS:
+        return (lambda seed: combined(make_noise(base, dim=2, rng=seed))), True
     if table is None:
         choices = ", ".join(map(repr, [*BASELINE_KINDS, *TABLE_KINDS]))
-        raise InputError(f"unknown noise kind {kind!r}; choose from {choices}")
-    fixed = table_noise(kind, table, bounds=bounds)
+        raise InputError(f"unknown noise kind {kind!r}; choose from {choices} (each optionally +MODE)")
+    fixed = combined(table_noise(base, table, bounds=bounds))
     return (lambda seed: fixed), False
 
 
 def check_kinds(kinds) -> None:
     """Refuse, before any long work, unknown kinds and kinds whose optional package is missing."""
     for kind in kinds:
-        if kind not in TABLE_ROWS:
+        base, mode = split_kind(kind)
+        if mode is not None and mode not in FRACTAL_MODES:
+            raise InputError(f"unknown mode {mode!r} in noise kind {kind!r}; choose from {', '.join(FRACTAL_MODES)}")
+        if base not in TABLE_ROWS:
             make, _ = noise_factory(kind)
             make(0)  # FastNoiseLite's kinds without pyfastnoiselite: a one-line error naming the extra
 
@@ -259,7 +281,8 @@ def compare(kinds=(), *, table=None, stabilized=None, periodic: bool = True, bou
     ----------
     kinds : sequence of str
         Noise kinds (:data:`BASELINE_KINDS`, and ``"table"``/``"stabilized"`` when those tables are
-        given); each is analysed by :func:`stabnoise.analysis.analyze_seeds`.
+        given), each optionally ``KIND+MODE`` (a combinator over it, :func:`split_kind`); each is
+        analysed by :func:`stabnoise.analysis.analyze_seeds`.
     table, stabilized : array_like, optional
         The table before and after stabilization (Fig. 4 and the ``table``/``stabilized`` rows).
     periodic : bool
@@ -295,7 +318,8 @@ def compare(kinds=(), *, table=None, stabilized=None, periodic: bool = True, bou
     for kind in kinds:
         if progress:
             progress(kind)
-        registry_kind, role = TABLE_ROWS.get(kind, (kind, None))
+        base, mode = split_kind(kind)
+        registry_kind, role = TABLE_ROWS.get(base, (base, None))
         source = tables.get(role)
         if role is not None and source is None:
             raise InputError(f"noise kind {kind!r} needs {'a TABLE' if role == 'table' else 'a stabilized table'}")
@@ -305,7 +329,8 @@ def compare(kinds=(), *, table=None, stabilized=None, periodic: bool = True, bou
                 raise InputError(f"noise kind {kind!r}: a 1D table makes 1D noise; noise analysis needs 2D or 3D")
             if registry_kind == "table-gradient" and ndim != 2:
                 raise InputError(f"noise kind {kind!r} needs a 2D table; got {ndim} dimensions")
-        make, seeded = noise_factory(registry_kind, table=source, bounds=bounds)
+        combined = registry_kind if mode is None else f"{registry_kind}{MODE_SEPARATOR}{mode}"
+        make, seeded = noise_factory(combined, table=source, bounds=bounds)
         noises[kind] = analysis.analyze_seeds(make, seeds=seeds, name=kind, tiles=tiles, size=size,
                                               spacing=spacing, rng=seed, seeded=seeded)
     settings = {"kinds": kinds, "periodic": bool(periodic), "seeds": len(seed_list), "tiles": tiles, "size": size,

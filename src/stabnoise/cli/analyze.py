@@ -11,7 +11,8 @@ import click
 from .. import analysis
 from ..defaults import open_table
 from ..noise import fastnoiselite
-from ..report import BASELINE_KINDS, TABLE_KINDS, check_kinds, compare, prepare_output_dir, write_report
+from ..noise.registry import FRACTAL_MODES
+from ..report import BASELINE_KINDS, TABLE_KINDS, check_kinds, compare, prepare_output_dir, split_kind, write_report
 from .options import FLOAT64_BYTES, POINTWISE_VALUES_PER_SAMPLE, bounds_option, check_memory, require_extra
 
 #: Float64 values held per sample of all tiles at once (measured as the growth of peak RSS with 16
@@ -20,15 +21,22 @@ SPECTRUM_VALUES_PER_SAMPLE = 5
 
 
 def parse_kinds(ctx, param, value):
-    """``value,wavelet,...`` → a list of known kind names (case-insensitive)."""
+    """``value,wavelet,perlin+ridged,...`` → a list of known kind names, each optionally +MODE (case-insensitive)."""
     if value is None:
         return None
     kinds = [part.strip().lower() for part in value.split(",") if part.strip()]
     known = [*BASELINE_KINDS, *TABLE_KINDS]
-    unknown = [kind for kind in kinds if kind not in known]
+    unknown = [kind for kind in kinds if split_kind(kind)[0] not in known]
     if unknown or not kinds:
         raise click.BadParameter(
-            f"unknown noise kind(s) {', '.join(map(repr, unknown)) or 'none given'}; choose from {', '.join(known)}",
+            f"unknown noise kind(s) {', '.join(map(repr, unknown)) or 'none given'}; choose from {', '.join(known)}"
+            " (each optionally +MODE)",
+            param=param,
+        )
+    modes = [kind for kind in kinds if split_kind(kind)[1] not in (None, *FRACTAL_MODES)]
+    if modes:
+        raise click.BadParameter(
+            f"unknown mode in {', '.join(map(repr, modes))}; KIND+MODE takes a MODE from {', '.join(FRACTAL_MODES)}",
             param=param,
         )
     return kinds
@@ -60,7 +68,8 @@ def _stabilized(table, stabilized_path, periodic, bounds, seed, echo):
 @click.argument("table", required=False, type=click.Path(dir_okay=False))
 @click.option("--compare", "kinds", callback=parse_kinds, metavar="KINDS",
               help=f"Comma-separated noise kinds to compare: {', '.join(BASELINE_KINDS)}"
-                   " (default: all of them when no TABLE is given).")
+                   " (default: all of them when no TABLE is given); KIND+MODE compares a combinator over it with its "
+                   f"default settings, MODE one of {', '.join(FRACTAL_MODES)} (e.g. value+ridged, table+warp).")
 @click.option("--stabilized", "stabilized_path", type=click.Path(dir_okay=False),
               help="The stabilized version of TABLE (default: stabilize TABLE now).")
 @click.option("--output-dir", "-o", required=True, type=click.Path(file_okay=False),

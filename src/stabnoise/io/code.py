@@ -40,6 +40,13 @@ from ..noise.fractal import (
     MAX_OCTAVES,
     octave_offsets,
 )
+from ..noise.multifractal import (
+    DEFAULT_HYBRID_OFFSET,
+    DEFAULT_PINGPONG_STRENGTH,
+    DEFAULT_RIDGE_GAIN,
+    DEFAULT_RIDGED_OFFSET,
+)
+from ..noise.warp import DEFAULT_WARP_AMPLITUDE, warp_shifts
 from ._identifiers import reserved_reason
 
 __all__ = [
@@ -187,21 +194,39 @@ def _common_fields(table, bounds, name: str, metadata) -> dict:
     return fields
 
 
+def _vector_rows(rows, vector: str | None, separator: str) -> str:
+    """Rows of vectors as initializer lines: ``{a, b}`` (C, `vector` None), ``vec2(a, b)``, or ``a`` in 1D."""
+    items = [separator.join(_float_literal(v) for v in row) for row in rows]
+    lines = ["{" + item + "}" if vector is None else item if len(row) == 1 else f"{vector}({item})"
+             for item, row in zip(items, rows)]
+    return ",\n".join(f"    {line}" for line in lines)
+
+
 def _fbm_fields(dim: int, vector: str | None, separator: str = ", ") -> dict:
     """The fBm defaults and the per-band offsets, each written as `vector` (``vec2`` → ``vec2(a, b)``).
 
     Without `vector`, each offset is a C initializer ``{a, b}``; in 1D a shader offset is the number alone.
     """
-    rows = []
-    for row in octave_offsets(MAX_OCTAVES, dim):
-        items = separator.join(_float_literal(v) for v in row)
-        rows.append("{" + items + "}" if vector is None else items if dim == 1 else f"{vector}({items})")
     return {
         "octaves": DEFAULT_OCTAVES,
         "lacunarity": _float_literal(DEFAULT_LACUNARITY),
         "gain": _float_literal(DEFAULT_GAIN),
         "max_octaves": MAX_OCTAVES,
-        "band_offsets": ",\n".join(f"    {item}" for item in rows),
+        "band_offsets": _vector_rows(octave_offsets(MAX_OCTAVES, dim), vector, separator),
+    }
+
+
+def _combinator_fields(dim: int, vector: str | None, separator: str = ", ") -> dict:
+    """The combinators' defaults and the warp's shifts ``c_k`` (as :func:`_fbm_fields` writes offsets)."""
+    return {
+        "ridged_offset": _float_literal(DEFAULT_RIDGED_OFFSET),
+        "ridge_gain": _float_literal(DEFAULT_RIDGE_GAIN),
+        "hybrid_offset": _float_literal(DEFAULT_HYBRID_OFFSET),
+        "pingpong_strength": _float_literal(DEFAULT_PINGPONG_STRENGTH),
+        "warp_amplitude": _float_literal(DEFAULT_WARP_AMPLITUDE),
+        "warp_shifts": _vector_rows(warp_shifts(dim), vector, separator),
+        "c_params": ", ".join(f"double x{k}" for k in range(dim)),
+        "c_point": "{" + ", ".join(f"x{k}" for k in range(dim)) + "}",
     }
 
 
@@ -240,6 +265,7 @@ def c_header(table, *, bounds=None, name: str = DEFAULT_EXPORT_NAME, metadata: d
     fields = {
         **_common_fields(table, bounds, name, metadata),
         **_fbm_fields(table.ndim, None),
+        **_combinator_fields(table.ndim, None),
         "values": "\n".join(rows),
     }
     return _render("noise.h", table.ndim, fields)
@@ -308,6 +334,7 @@ def _shader_source(table, language: str, *, bounds, name, metadata, texture_file
     fields = {
         **_common_fields(table, bounds, name, metadata),
         **_fbm_fields(dim, point),
+        **_combinator_fields(dim, point),
         "point": point,
         "value_gradient": shader.vectors[dim - 1],
         "gradient_part": "yzw"[:dim],

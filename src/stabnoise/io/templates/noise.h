@@ -191,4 +191,120 @@ static inline double ${name}_fbm(double x0, double x1, double x2, int octaves, d
     return value;
 }
 
+/* ===== Combinators over the noise: ridged and hybrid multifractal, billow, ping-pong, domain warp =====
+   As stabnoise.MultifractalNoise and stabnoise.DomainWarpNoise with their default band options (band b at
+   frequency lacunarity^b, weight gain^b, offset o_b); each function's range is the library's .range. */
+#define ${NAME}_RIDGED_OFFSET ${ridged_offset}
+#define ${NAME}_RIDGE_GAIN ${ridge_gain}
+#define ${NAME}_HYBRID_OFFSET ${hybrid_offset}
+#define ${NAME}_PINGPONG_STRENGTH ${pingpong_strength}
+#define ${NAME}_WARP_AMPLITUDE ${warp_amplitude}
+
+/* Shifts c_k of the warp's components: component k is the fBm at x + c_k. */
+static const double ${name}_warp_shifts[${NAME}_DIM][${NAME}_DIM] = {
+${warp_shifts}
+};
+
+/* Band b of the point p[DIM]: the noise at frequency * p + o_b. */
+static inline double ${name}_band(const double *p, int b, double frequency)
+{
+    const double *o = ${name}_band_offsets[b];
+#if DIM == 1
+    return ${name}(frequency * p[0] + o[0]);
+#elif DIM == 2
+    return ${name}(frequency * p[0] + o[0], frequency * p[1] + o[1]);
+#elif DIM == 3
+    return ${name}(frequency * p[0] + o[0], frequency * p[1] + o[1], frequency * p[2] + o[2]);
+#endif
+}
+
+/* Ridged multifractal (Musgrave): s_0 = (offset - |n_0|)^2, s_b = clamp(ridge_gain * s_{b-1}, 0, 1) *
+   (offset - |n_b|)^2, value = sum of gain^b * s_b. */
+static inline double ${name}_ridged(${c_params}, int octaves, double lacunarity, double gain, double offset,
+                                    double ridge_gain)
+{
+    const double p[${NAME}_DIM] = ${c_point};
+    double value = 0.0, amplitude = 1.0, frequency = 1.0, s = 0.0;
+    for (int b = 0; b < octaves && b < ${NAME}_MAX_OCTAVES; ++b) {
+        double ridge = offset - fabs(${name}_band(p, b, frequency));
+        double weight = b == 0 ? 1.0 : fmin(fmax(ridge_gain * s, 0.0), 1.0);
+        s = weight * ridge * ridge;
+        value += amplitude * s;
+        frequency *= lacunarity;
+        amplitude *= gain;
+    }
+    return value;
+}
+
+/* Billow: sum of gain^b * (2 |n_b| - 1). */
+static inline double ${name}_billow(${c_params}, int octaves, double lacunarity, double gain)
+{
+    const double p[${NAME}_DIM] = ${c_point};
+    double value = 0.0, amplitude = 1.0, frequency = 1.0;
+    for (int b = 0; b < octaves && b < ${NAME}_MAX_OCTAVES; ++b) {
+        value += amplitude * (2.0 * fabs(${name}_band(p, b, frequency)) - 1.0);
+        frequency *= lacunarity;
+        amplitude *= gain;
+    }
+    return value;
+}
+
+/* Hybrid multifractal (Musgrave): P_0 = n_0 + offset, P_b = min(P_{b-1}, 1) * gain^b * (n_b + offset),
+   value = sum of P_b. */
+static inline double ${name}_hybrid(${c_params}, int octaves, double lacunarity, double gain, double offset)
+{
+    const double p[${NAME}_DIM] = ${c_point};
+    double value = 0.0, amplitude = 1.0, frequency = 1.0, term = 0.0;
+    for (int b = 0; b < octaves && b < ${NAME}_MAX_OCTAVES; ++b) {
+        double signal = amplitude * (${name}_band(p, b, frequency) + offset);
+        term = b == 0 ? signal : fmin(term, 1.0) * signal;
+        value += term;
+        frequency *= lacunarity;
+        amplitude *= gain;
+    }
+    return value;
+}
+
+/* Ping-pong (FastNoiseLite's): sum of gain^b * (2 T(strength * (n_b + 1)) - 1), T(t) = 1 - |t mod 2 - 1|. */
+static inline double ${name}_pingpong(${c_params}, int octaves, double lacunarity, double gain, double strength)
+{
+    const double p[${NAME}_DIM] = ${c_point};
+    double value = 0.0, amplitude = 1.0, frequency = 1.0;
+    for (int b = 0; b < octaves && b < ${NAME}_MAX_OCTAVES; ++b) {
+        double t = strength * (${name}_band(p, b, frequency) + 1.0);
+        double folded = 1.0 - fabs(t - 2.0 * floor(0.5 * t) - 1.0);
+        value += amplitude * (2.0 * folded - 1.0);
+        frequency *= lacunarity;
+        amplitude *= gain;
+    }
+    return value;
+}
+
+/* Domain warp: the noise at x + amplitude * w(x), w_k(x) = fBm(x + c_k) with the given fBm settings. */
+static inline double ${name}_warp(${c_params}, double amplitude, int octaves, double lacunarity, double gain)
+{
+    const double p[${NAME}_DIM] = ${c_point};
+    double moved[${NAME}_DIM];
+    for (int k = 0; k < ${NAME}_DIM; ++k) {
+        double shifted[${NAME}_DIM];
+        double w = 0.0, weight = 1.0, frequency = 1.0;
+        for (int j = 0; j < ${NAME}_DIM; ++j)
+            shifted[j] = p[j] + ${name}_warp_shifts[k][j];
+        for (int b = 0; b < octaves && b < ${NAME}_MAX_OCTAVES; ++b) {
+            w += weight * ${name}_band(shifted, b, frequency);
+            frequency *= lacunarity;
+            weight *= gain;
+        }
+        moved[k] = p[k] + amplitude * w;
+    }
+#if DIM == 1
+    return ${name}(moved[0]);
+#elif DIM == 2
+    return ${name}(moved[0], moved[1]);
+#elif DIM == 3
+    return ${name}(moved[0], moved[1], moved[2]);
+#endif
+}
+/* ===== end of the combinators ===== */
+
 #endif /* ${NAME}_H */

@@ -142,10 +142,11 @@ def spirv(source: str, folder: Path, *, hlsl: bool) -> bytes:
     return output.read_bytes()
 
 
-def run_compute(shader, table, points, *, group: int, binding: int) -> tuple[np.ndarray, np.ndarray]:
+def run_compute(shader, table, points, *, group: int, binding: int, raw: bool = False):
     """Run a driver (WGSL text or SPIR-V bytes) on `points` with `table` bound; (value, fbm, fbm_other), gradient.
 
-    Returns the (N, 3) values and fBms and the (N, dim) gradients the shader wrote.
+    Returns the (N, 3) values and fBms and the (N, dim) gradients the shader wrote; with `raw`, all the
+    (N, 8) floats it wrote (two vec4 per point) instead.
     """
     import wgpu
 
@@ -186,4 +187,6 @@ def run_compute(shader, table, points, *, group: int, binding: int) -> tuple[np.
     compute.end()
     gpu.queue.submit([encoder.finish()])
     out = np.frombuffer(gpu.queue.read_buffer(results), dtype="<f4").reshape(len(points), 2, 4)
+    if raw:
+        return out.reshape(len(points), 8).astype(np.float64)
     return out[:, 0, :3].astype(np.float64), out[:, 1, :dim].astype(np.float64)

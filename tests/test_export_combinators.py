@@ -12,6 +12,7 @@ import subprocess
 import numpy as np
 import pytest
 
+import shader_runtime
 import stabnoise
 from stabnoise import TableNoise
 from stabnoise.io.export import export_table
@@ -94,3 +95,112 @@ def test_c_header_declares_the_combinators(rng):
         "#define TILE_PINGPONG_STRENGTH 2.0", "#define TILE_WARP_AMPLITUDE 1.0",
     ):
         assert declaration in text, declaration
+
+
+# --- the shaders, as compute shaders on a Vulkan device ----------------------------------------------------
+
+#: Largest difference of a float32 shader from the library, as a fraction of the case's output range.
+#: The shaders compute in float32: the band coordinates carry the rounding the fBm's do (within 1e-5 of
+#: the range, tests/test_shader_exports.py), which ping-pong's folds multiply by 2·strength per band and
+#: the warp's displacement by the source's slope times the amplitude; measured on lavapipe at most 8.5e-6
+#: (the warp with amplitude -4.5), so twice 1e-5.
+SHADER_TOLERANCE = 2e-5
+
+
+def _calls(language: str, name: str = "stabnoise") -> list[str]:
+    """The driver's expressions, one per case of :data:`CASES` (HLSL passes the texture first)."""
+    table = "noise_texture, " if language == "hlsl" else ""
+    return [f"{name}_{function}({table}p, {arguments})" for function, arguments, _, _ in CASES]
+
+
+def _driver(language: str, source: str, dim: int) -> str:
+    """A compute shader writing the 8 cases of :data:`CASES` per point as two vec4."""
+    calls = _calls(language)
+    swizzle = shader_runtime._swizzle(dim)
+    if language == "wgsl":
+        return source + f"""
+@group(0) @binding(0) var<storage, read> points: array<vec4<f32>>;
+@group(0) @binding(1) var<storage, read_write> results: array<vec4<f32>>;
+
+@compute @workgroup_size({shader_runtime.WORKGROUP})
+fn main(@builtin(global_invocation_id) id: vec3<u32>) {{
+    let i = id.x;
+    if (i >= arrayLength(&points)) {{ return; }}
+    let p = points[i].{swizzle};
+    results[2u * i] = vec4<f32>({", ".join(calls[:4])});
+    results[2u * i + 1u] = vec4<f32>({", ".join(calls[4:])});
+}}
+"""
+    if language == "glsl-vulkan":
+        return f"""#version 450
+{source}
+layout(local_size_x = {shader_runtime.WORKGROUP}) in;
+layout(std430, set = 0, binding = 0) readonly buffer Points {{ vec4 points[]; }};
+layout(std430, set = 0, binding = 1) buffer Results {{ vec4 results[]; }};
+
+void main()
+{{
+    uint i = gl_GlobalInvocationID.x;
+    if (i >= uint(points.length())) return;
+    {("float", "vec2", "vec3")[dim - 1]} p = points[i].{swizzle};
+    results[2u * i] = vec4({", ".join(calls[:4])});
+    results[2u * i + 1u] = vec4({", ".join(calls[4:])});
+}}
+"""
+    texture = "Texture3D<float>" if dim == 3 else "Texture2D<float>"
+    return f"""[[vk::binding(3, 1)]] {texture} noise_texture;
+{source}
+[[vk::binding(0, 0)]] StructuredBuffer<float4> points;
+[[vk::binding(1, 0)]] RWStructuredBuffer<float4> results;
+
+[numthreads({shader_runtime.WORKGROUP}, 1, 1)]
+void main(uint3 id : SV_DispatchThreadID)
+{{
+    uint count, stride;
+    points.GetDimensions(count, stride);
+    uint i = id.x;
+    if (i >= count) return;
+    {("float", "float2", "float3")[dim - 1]} p = points[i].{swizzle};
+    results[2 * i] = float4({", ".join(calls[:4])});
+    results[2 * i + 1] = float4({", ".join(calls[4:])});
+}}
+"""
+
+
+def shader_values(language: str, table, points, folder) -> np.ndarray:
+    """The (N, 8) values of :data:`CASES` the `language` export computes on the Vulkan device."""
+    from stabnoise.io.code import glsl_source, hlsl_source, wgsl_source
+
+    reason = shader_runtime.device()
+    if isinstance(reason, str):
+        pytest.skip(reason)
+    dim = table.ndim
+    if language == "wgsl":
+        return shader_runtime.run_compute(_driver("wgsl", wgsl_source(table, group=1, binding=2), dim), table,
+                                          points, group=1, binding=2, raw=True)
+    if shader_runtime.GLSLANG is None:
+        pytest.skip("glslangValidator not found (Debian package glslang-tools): cannot make the SPIR-V")
+    if language == "glsl-vulkan":
+        source, group, binding = glsl_source(table, vulkan=True, group=2, binding=0), 2, 0
+    else:
+        source, group, binding = hlsl_source(table), 1, 3
+    module = shader_runtime.spirv(_driver(language, source, dim), folder, hlsl=language == "hlsl")
+    return shader_runtime.run_compute(module, table, points, group=group, binding=binding, raw=True)
+
+
+@pytest.mark.vulkan
+@pytest.mark.parametrize("shape", SHAPES)
+@pytest.mark.parametrize("language", ["glsl-vulkan", "hlsl", "wgsl"])
+def test_shader_combinators_run_on_vulkan_and_match_the_library(tmp_path, rng, shape, language):
+    table = rng.uniform(-1, 1, shape).astype(np.float32)
+    points = (rng.uniform(-2.0, 2.0, (1000, len(shape))) * np.array(shape)).astype(np.float32)
+    values = shader_values(language, table, points, tmp_path)
+    largest = {}
+    for column, case in enumerate(CASES):
+        source = TableNoise(table.astype(np.float64))
+        noise = stabnoise.fractal_noise(case[2], source, **case[3])
+        width = np.ptp(noise.range)
+        largest[f"{case[0]}({case[1]})"] = np.abs(values[:, column] - noise(points.astype(np.float64))).max() / width
+    print(f"{language} {len(shape)}D largest differences / range: "
+          + ", ".join(f"{k} {v:.2e}" for k, v in largest.items()))
+    assert max(largest.values()) <= SHADER_TOLERANCE, largest

@@ -117,3 +117,128 @@ float ${name}_fbm(${point} p)
 {
     return ${name}_fbm(p, ${NAME}_FBM_OCTAVES, ${NAME}_FBM_LACUNARITY, ${NAME}_FBM_GAIN);
 }
+
+// ===== Combinators over the noise: ridged and hybrid multifractal, billow, ping-pong, domain warp =====
+// As stabnoise.MultifractalNoise and stabnoise.DomainWarpNoise with their default band options (band b at
+// frequency lacunarity^b, weight gain^b, offset o_b); each function's range is the library's .range.
+// Each has an overload with only p that uses the defaults below and the fBm's.
+#define ${NAME}_RIDGED_OFFSET ${ridged_offset}
+#define ${NAME}_RIDGE_GAIN ${ridge_gain}
+#define ${NAME}_HYBRID_OFFSET ${hybrid_offset}
+#define ${NAME}_PINGPONG_STRENGTH ${pingpong_strength}
+#define ${NAME}_WARP_AMPLITUDE ${warp_amplitude}
+
+// Shifts c_k of the warp's components: component k is the fBm at p + c_k.
+const ${point} ${name}_warp_shifts[${dim}] = ${point}[${dim}](
+${warp_shifts}
+);
+
+// Ridged multifractal (Musgrave): s_0 = (offset - |n_0|)^2, s_b = clamp(ridge_gain * s_{b-1}, 0, 1) *
+// (offset - |n_b|)^2, value = sum of gain^b * s_b.
+float ${name}_ridged(${point} p, int octaves, float lacunarity, float gain, float offset, float ridge_gain)
+{
+    float value = 0.0;
+    float amplitude = 1.0;
+    float frequency = 1.0;
+    float s = 0.0;
+    for (int b = 0; b < min(octaves, ${NAME}_MAX_OCTAVES); ++b) {
+        float ridge = offset - abs(${name}(frequency * p + ${name}_band_offsets[b]));
+        float weight = b == 0 ? 1.0 : clamp(ridge_gain * s, 0.0, 1.0);
+        s = weight * ridge * ridge;
+        value += amplitude * s;
+        frequency *= lacunarity;
+        amplitude *= gain;
+    }
+    return value;
+}
+
+// Billow: sum of gain^b * (2 |n_b| - 1).
+float ${name}_billow(${point} p, int octaves, float lacunarity, float gain)
+{
+    float value = 0.0;
+    float amplitude = 1.0;
+    float frequency = 1.0;
+    for (int b = 0; b < min(octaves, ${NAME}_MAX_OCTAVES); ++b) {
+        value += amplitude * (2.0 * abs(${name}(frequency * p + ${name}_band_offsets[b])) - 1.0);
+        frequency *= lacunarity;
+        amplitude *= gain;
+    }
+    return value;
+}
+
+// Hybrid multifractal (Musgrave): P_0 = n_0 + offset, P_b = min(P_{b-1}, 1) * gain^b * (n_b + offset),
+// value = sum of P_b.
+float ${name}_hybrid(${point} p, int octaves, float lacunarity, float gain, float offset)
+{
+    float value = 0.0;
+    float amplitude = 1.0;
+    float frequency = 1.0;
+    float term = 0.0;
+    for (int b = 0; b < min(octaves, ${NAME}_MAX_OCTAVES); ++b) {
+        float signal = amplitude * (${name}(frequency * p + ${name}_band_offsets[b]) + offset);
+        term = b == 0 ? signal : min(term, 1.0) * signal;
+        value += term;
+        frequency *= lacunarity;
+        amplitude *= gain;
+    }
+    return value;
+}
+
+// Ping-pong (FastNoiseLite's): sum of gain^b * (2 T(strength * (n_b + 1)) - 1), T(t) = 1 - |t mod 2 - 1|.
+float ${name}_pingpong(${point} p, int octaves, float lacunarity, float gain, float strength)
+{
+    float value = 0.0;
+    float amplitude = 1.0;
+    float frequency = 1.0;
+    for (int b = 0; b < min(octaves, ${NAME}_MAX_OCTAVES); ++b) {
+        float t = strength * (${name}(frequency * p + ${name}_band_offsets[b]) + 1.0);
+        value += amplitude * (1.0 - 2.0 * abs(mod(t, 2.0) - 1.0));
+        frequency *= lacunarity;
+        amplitude *= gain;
+    }
+    return value;
+}
+
+// Domain warp: the noise at p + amplitude * w(p), w_k(p) = fbm(p + c_k, octaves, lacunarity, gain).
+float ${name}_warp(${point} p, float amplitude, int octaves, float lacunarity, float gain)
+{
+#if DIM == 1
+    float w = ${name}_fbm(p + ${name}_warp_shifts[0], octaves, lacunarity, gain);
+#elif DIM == 2
+    vec2 w = vec2(${name}_fbm(p + ${name}_warp_shifts[0], octaves, lacunarity, gain),
+                  ${name}_fbm(p + ${name}_warp_shifts[1], octaves, lacunarity, gain));
+#elif DIM == 3
+    vec3 w = vec3(${name}_fbm(p + ${name}_warp_shifts[0], octaves, lacunarity, gain),
+                  ${name}_fbm(p + ${name}_warp_shifts[1], octaves, lacunarity, gain),
+                  ${name}_fbm(p + ${name}_warp_shifts[2], octaves, lacunarity, gain));
+#endif
+    return ${name}(p + amplitude * w);
+}
+
+float ${name}_ridged(${point} p)
+{
+    return ${name}_ridged(p, ${NAME}_FBM_OCTAVES, ${NAME}_FBM_LACUNARITY, ${NAME}_FBM_GAIN, ${NAME}_RIDGED_OFFSET,
+                          ${NAME}_RIDGE_GAIN);
+}
+
+float ${name}_billow(${point} p)
+{
+    return ${name}_billow(p, ${NAME}_FBM_OCTAVES, ${NAME}_FBM_LACUNARITY, ${NAME}_FBM_GAIN);
+}
+
+float ${name}_hybrid(${point} p)
+{
+    return ${name}_hybrid(p, ${NAME}_FBM_OCTAVES, ${NAME}_FBM_LACUNARITY, ${NAME}_FBM_GAIN, ${NAME}_HYBRID_OFFSET);
+}
+
+float ${name}_pingpong(${point} p)
+{
+    return ${name}_pingpong(p, ${NAME}_FBM_OCTAVES, ${NAME}_FBM_LACUNARITY, ${NAME}_FBM_GAIN,
+                            ${NAME}_PINGPONG_STRENGTH);
+}
+
+float ${name}_warp(${point} p)
+{
+    return ${name}_warp(p, ${NAME}_WARP_AMPLITUDE, ${NAME}_FBM_OCTAVES, ${NAME}_FBM_LACUNARITY, ${NAME}_FBM_GAIN);
+}
+// ===== end of the combinators =====

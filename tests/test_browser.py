@@ -26,7 +26,7 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from stabnoise import TableNoise
+from stabnoise import TableNoise, fractal_noise
 from stabnoise.cli.main import main
 
 CHROMIUM = os.environ.get("STABNOISE_CHROMIUM") or shutil.which("chromium") or shutil.which("chromium-browser")
@@ -189,3 +189,27 @@ def test_webgl_gradient_matches_the_librarys_analytic_gradient(site, tmp_path_fa
     assert difference.max() <= MAX_LEVEL_DIFFERENCE, f"largest difference {difference.max()} levels"
     print(f"largest difference {difference.max()} of 255, mean {difference.mean():.4f}")
     assert browser.std() > 10
+
+
+@pytest.mark.parametrize("mode", ["ridged", "billow", "hybrid", "pingpong", "warp"])
+def test_webgl_combinators_match_library_render(site, tmp_path_factory, mode):
+    """The snippet's ridged, billow, hybrid, ping-pong and warp with their defaults equal ``stabnoise render --mode``.
+
+    The page maps the value from the library's range (``range=LO,HI``), as the PNG does.
+    """
+    folder, tables, base = site
+    rows, columns = SIZE
+    offset = (-4.1, 2.3)
+    noise = fractal_noise(mode, TableNoise(tables["stabnoise"].astype(np.float32).astype(np.float64)))
+    lo, hi = noise.range
+    browser = render_in_browser(
+        f"{base}/plane/index.html?size={rows}x{columns}&spacing={SPACING}&offset={offset[0]},{offset[1]}"
+        f"&mode={mode}&range={lo!r},{hi!r}",
+        tmp_path_factory.mktemp("profile"),
+    )
+    expected = to_8bit(rendered(folder, "--size", f"{rows}x{columns}", "--spacing", str(SPACING),
+                                "--offset", f"{offset[0]},{offset[1]}", "--mode", mode))
+    difference = np.abs(browser.astype(np.int64) - expected)
+    assert difference.max() <= MAX_LEVEL_DIFFERENCE, f"largest difference {difference.max()} levels"
+    print(f"{mode}: largest difference {difference.max()} of 255, mean {difference.mean():.4f}")
+    assert browser.std() > 3

@@ -10,7 +10,13 @@ the name must be one every language can take.
 
 Each defines ``NAME(p)``, its analytic gradient ``NAME_gradient(p)``, both in one pass
 ``NAME_value_gradient(p)`` and the fBm ``NAME_fbm(p, octaves, lacunarity, gain)``, evaluating the noise
-the library defines, as the Notes of :mod:`stabnoise.io.export` state it. The shaders read the table
+the library defines, as the Notes of :mod:`stabnoise.io.export` state it. A section of its own holds the
+combinators over the noise, as :class:`~stabnoise.noise.multifractal.MultifractalNoise` and
+:class:`~stabnoise.noise.warp.DomainWarpNoise` define them: ``NAME_ridged(p, octaves, lacunarity, gain,
+offset, ridge_gain)``, ``NAME_billow(p, octaves, lacunarity, gain)``, ``NAME_hybrid(p, ..., offset)``,
+``NAME_pingpong(p, ..., strength)`` and ``NAME_warp(p, amplitude, octaves, lacunarity, gain)``, with
+their defaults as ``NAME_RIDGED_OFFSET``, ``NAME_RIDGE_GAIN``, ``NAME_HYBRID_OFFSET``,
+``NAME_PINGPONG_STRENGTH`` and ``NAME_WARP_AMPLITUDE``. The shaders read the table
 from a texture with integer texel loads (``texelFetch``, ``Load``, ``textureLoad``), so no filtering or
 mipmap setting changes the values.
 

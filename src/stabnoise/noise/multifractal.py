@@ -171,7 +171,7 @@ class MultifractalNoise(FractalNoise):
                 signal = _product((w, w), (lo + self._offset, hi + self._offset))
                 term = signal if previous is None else _product((min(previous[0], 1.0), min(previous[1], 1.0)), signal)
                 total, previous = (total[0] + term[0], total[1] + term[1]), term
-            return total
+            return (float(total[0]), float(total[1]))
         if mode == "billow":
             m, top = _magnitudes(lo, hi)
             intervals = [(2 * m - 1, 2 * top - 1)] * self.octaves
@@ -188,7 +188,7 @@ class MultifractalNoise(FractalNoise):
                 intervals.append((0.0, reach))
         low = sum(min(w * a, w * b) for w, (a, b) in zip(self.weights, intervals))
         high = sum(max(w * a, w * b) for w, (a, b) in zip(self.weights, intervals))
-        return (low, high)
+        return (float(low), float(high))
 
     # ------------------------------------------------------------------------------------ combination
     def _combine(self, bands, gradients=None):

@@ -47,7 +47,12 @@ async function main() {
   const mode = query.get("mode") || "noise";
   const depth = Number(query.get("z") || "0");  // the third coordinate, for 3D tables
   if (!Number.isFinite(depth)) throw new Error(`z must be a number; got '${query.get("z")}'`);
-  if (!["noise", "fbm", "gradient"].includes(mode)) throw new Error(`mode must be 'noise', 'fbm' or 'gradient'; got '${mode}'`);
+  // the combinators of the snippet's own section (ridged ... warp), each with its defaults
+  const combinators = ["ridged", "billow", "hybrid", "pingpong", "warp"];
+  const modes = ["noise", "fbm", "gradient", ...combinators];
+  if (!modes.includes(mode)) throw new Error(`mode must be one of ${modes.join(", ")}; got '${mode}'`);
+  // the values mapped to black and white for a combinator (its .range in the library, as `stabnoise render`)
+  const range = query.get("range") ? pair(query.get("range"), "range") : null;
   const axis = Number(query.get("axis") || "0");  // the gradient component shown, for mode=gradient
 
   const glsl = await (await fetchOk(shaderUrl, "shader")).text();
@@ -95,7 +100,9 @@ void main() {
     // canvas y grows upwards; image row 0 is the top row
     vec2 sample_index = vec2(height - 1.0 - floor(gl_FragCoord.y), floor(gl_FragCoord.x));
     ${dims === 3 ? "vec3 p = vec3(offset + sample_index * spacing, depth);" : "vec2 p = offset + sample_index * spacing;"}
-    float value = fbm == 1 ? ${name}_fbm(p) : fbm == 2 ? ${name}_gradient(p)[axis] : ${name}(p);
+    float value = fbm == 1 ? ${name}_fbm(p) : fbm == 2 ? ${name}_gradient(p)[axis]
+        : fbm == 3 ? ${name}_ridged(p) : fbm == 4 ? ${name}_billow(p) : fbm == 5 ? ${name}_hybrid(p)
+        : fbm == 6 ? ${name}_pingpong(p) : fbm == 7 ? ${name}_warp(p) : ${name}(p);
     color = vec4(vec3((value - lo) / (hi - lo)), 1.0);
 }
 `;
@@ -106,9 +113,10 @@ void main() {
   if (!gl.getProgramParameter(program, gl.LINK_STATUS)) throw new Error(`link failed: ${gl.getProgramInfoLog(program)}`);
   gl.useProgram(program);
 
-  // the fBm range is the table's bounds times the sum of the octave amplitudes
+  // the fBm range is the table's bounds times the sum of the octave amplitudes (also the default span of
+  // the multifractals, whose own ranges range= gives exactly)
   let amplitude = 1.0;
-  if (mode === "fbm") {
+  if (mode === "fbm" || (combinators.includes(mode) && mode !== "warp")) {
     const octaves = Number(glsl.match(/_FBM_OCTAVES (\d+)/)[1]);
     const gain = Number(glsl.match(/_FBM_GAIN ([-\d.e]+)/)[1]);
     amplitude = 0;
@@ -120,10 +128,10 @@ void main() {
   gl.uniform1f(gl.getUniformLocation(program, "depth"), depth);
   // a gradient component lies within ±(hi - lo): the spline's weight derivatives sum to 0 along one
   // axis, their positive part to at most 1, and the other axes' weights to 1
-  const [shownLo, shownHi] = mode === "gradient" ? [lo - hi, hi - lo] : [lo * amplitude, hi * amplitude];
+  const [shownLo, shownHi] = range || (mode === "gradient" ? [lo - hi, hi - lo] : [lo * amplitude, hi * amplitude]);
   gl.uniform1f(gl.getUniformLocation(program, "lo"), shownLo);
   gl.uniform1f(gl.getUniformLocation(program, "hi"), shownHi);
-  gl.uniform1i(gl.getUniformLocation(program, "fbm"), { noise: 0, fbm: 1, gradient: 2 }[mode]);
+  gl.uniform1i(gl.getUniformLocation(program, "fbm"), modes.indexOf(mode));
   gl.uniform1i(gl.getUniformLocation(program, "axis"), axis);
   gl.uniform1i(gl.getUniformLocation(program, `${name}_table`), 0);
 

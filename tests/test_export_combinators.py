@@ -108,9 +108,12 @@ SHADER_TOLERANCE = 2e-5
 
 
 def _calls(language: str, name: str = "stabnoise") -> list[str]:
-    """The driver's expressions, one per case of :data:`CASES` (HLSL passes the texture first)."""
-    table = "noise_texture, " if language == "hlsl" else ""
-    return [f"{name}_{function}({table}p, {arguments})" for function, arguments, _, _ in CASES]
+    """The driver's expressions, one per case of :data:`CASES`.
+
+    HLSL passes the texture first in every other case, and the others read it through ``NAME_TABLE``.
+    """
+    return [f"{name}_{function}({'noise_texture, ' if language == 'hlsl' and i % 2 == 0 else ''}p, {arguments})"
+            for i, (function, arguments, _, _) in enumerate(CASES)]
 
 
 def _driver(language: str, source: str, dim: int) -> str:
@@ -149,6 +152,7 @@ void main()
 """
     texture = "Texture3D<float>" if dim == 3 else "Texture2D<float>"
     return f"""[[vk::binding(3, 1)]] {texture} noise_texture;
+#define STABNOISE_TABLE noise_texture
 {source}
 [[vk::binding(0, 0)]] StructuredBuffer<float4> points;
 [[vk::binding(1, 0)]] RWStructuredBuffer<float4> results;

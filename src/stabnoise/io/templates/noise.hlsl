@@ -126,4 +126,144 @@ float ${name}_fbm(${point} p, int octaves = ${NAME}_FBM_OCTAVES, float lacunarit
 }
 #endif
 
+// ===== Combinators over the noise: ridged and hybrid multifractal, billow, ping-pong, domain warp =====
+// As stabnoise.MultifractalNoise and stabnoise.DomainWarpNoise with their default band options (band b at
+// frequency lacunarity^b, weight gain^b, offset o_b); each function's range is the library's .range.
+#define ${NAME}_RIDGED_OFFSET ${ridged_offset}
+#define ${NAME}_RIDGE_GAIN ${ridge_gain}
+#define ${NAME}_HYBRID_OFFSET ${hybrid_offset}
+#define ${NAME}_PINGPONG_STRENGTH ${pingpong_strength}
+#define ${NAME}_WARP_AMPLITUDE ${warp_amplitude}
+
+// Shifts c_k of the warp's components: component k is the fBm at p + c_k.
+static const ${point} ${name}_warp_shifts[${dim}] = {
+${warp_shifts}
+};
+
+// Ridged multifractal (Musgrave): s_0 = (offset - |n_0|)^2, s_b = clamp(ridge_gain * s_{b-1}, 0, 1) *
+// (offset - |n_b|)^2, value = sum of gain^b * s_b.
+float ${name}_ridged(${texture} table, ${point} p, int octaves = ${NAME}_FBM_OCTAVES,
+                     float lacunarity = ${NAME}_FBM_LACUNARITY, float gain = ${NAME}_FBM_GAIN,
+                     float offset = ${NAME}_RIDGED_OFFSET, float ridge_gain = ${NAME}_RIDGE_GAIN)
+{
+    float value = 0.0;
+    float amplitude = 1.0;
+    float frequency = 1.0;
+    float s = 0.0;
+    int bands = min(octaves, ${NAME}_MAX_OCTAVES);
+    for (int b = 0; b < bands; ++b) {
+        float ridge = offset - abs(${name}(table, frequency * p + ${name}_band_offsets[b]));
+        float weight = b == 0 ? 1.0 : saturate(ridge_gain * s);
+        s = weight * ridge * ridge;
+        value += amplitude * s;
+        frequency *= lacunarity;
+        amplitude *= gain;
+    }
+    return value;
+}
+
+// Billow: sum of gain^b * (2 |n_b| - 1).
+float ${name}_billow(${texture} table, ${point} p, int octaves = ${NAME}_FBM_OCTAVES,
+                     float lacunarity = ${NAME}_FBM_LACUNARITY, float gain = ${NAME}_FBM_GAIN)
+{
+    float value = 0.0;
+    float amplitude = 1.0;
+    float frequency = 1.0;
+    int bands = min(octaves, ${NAME}_MAX_OCTAVES);
+    for (int b = 0; b < bands; ++b) {
+        value += amplitude * (2.0 * abs(${name}(table, frequency * p + ${name}_band_offsets[b])) - 1.0);
+        frequency *= lacunarity;
+        amplitude *= gain;
+    }
+    return value;
+}
+
+// Hybrid multifractal (Musgrave): P_0 = n_0 + offset, P_b = min(P_{b-1}, 1) * gain^b * (n_b + offset),
+// value = sum of P_b.
+float ${name}_hybrid(${texture} table, ${point} p, int octaves = ${NAME}_FBM_OCTAVES,
+                     float lacunarity = ${NAME}_FBM_LACUNARITY, float gain = ${NAME}_FBM_GAIN,
+                     float offset = ${NAME}_HYBRID_OFFSET)
+{
+    float value = 0.0;
+    float amplitude = 1.0;
+    float frequency = 1.0;
+    float term = 0.0;
+    int bands = min(octaves, ${NAME}_MAX_OCTAVES);
+    for (int b = 0; b < bands; ++b) {
+        float signal = amplitude * (${name}(table, frequency * p + ${name}_band_offsets[b]) + offset);
+        term = b == 0 ? signal : min(term, 1.0) * signal;
+        value += term;
+        frequency *= lacunarity;
+        amplitude *= gain;
+    }
+    return value;
+}
+
+// Ping-pong (FastNoiseLite's): sum of gain^b * (2 T(strength * (n_b + 1)) - 1), T(t) = 1 - |t mod 2 - 1|
+// (a floor-based mod: HLSL's fmod keeps the sign of t).
+float ${name}_pingpong(${texture} table, ${point} p, int octaves = ${NAME}_FBM_OCTAVES,
+                       float lacunarity = ${NAME}_FBM_LACUNARITY, float gain = ${NAME}_FBM_GAIN,
+                       float strength = ${NAME}_PINGPONG_STRENGTH)
+{
+    float value = 0.0;
+    float amplitude = 1.0;
+    float frequency = 1.0;
+    int bands = min(octaves, ${NAME}_MAX_OCTAVES);
+    for (int b = 0; b < bands; ++b) {
+        float t = strength * (${name}(table, frequency * p + ${name}_band_offsets[b]) + 1.0);
+        value += amplitude * (1.0 - 2.0 * abs(t - 2.0 * floor(0.5 * t) - 1.0));
+        frequency *= lacunarity;
+        amplitude *= gain;
+    }
+    return value;
+}
+
+// Domain warp: the noise at p + amplitude * w(p), w_k(p) = fbm(p + c_k, octaves, lacunarity, gain).
+float ${name}_warp(${texture} table, ${point} p, float amplitude = ${NAME}_WARP_AMPLITUDE,
+                   int octaves = ${NAME}_FBM_OCTAVES, float lacunarity = ${NAME}_FBM_LACUNARITY,
+                   float gain = ${NAME}_FBM_GAIN)
+{
+#if DIM == 1
+    float w = ${name}_fbm(table, p + ${name}_warp_shifts[0], octaves, lacunarity, gain);
+#elif DIM == 2
+    float2 w = float2(${name}_fbm(table, p + ${name}_warp_shifts[0], octaves, lacunarity, gain),
+                      ${name}_fbm(table, p + ${name}_warp_shifts[1], octaves, lacunarity, gain));
+#elif DIM == 3
+    float3 w = float3(${name}_fbm(table, p + ${name}_warp_shifts[0], octaves, lacunarity, gain),
+                      ${name}_fbm(table, p + ${name}_warp_shifts[1], octaves, lacunarity, gain),
+                      ${name}_fbm(table, p + ${name}_warp_shifts[2], octaves, lacunarity, gain));
+#endif
+    return ${name}(table, p + amplitude * w);
+}
+
+#ifdef ${NAME}_TABLE
+float ${name}_ridged(${point} p, int octaves = ${NAME}_FBM_OCTAVES, float lacunarity = ${NAME}_FBM_LACUNARITY,
+                     float gain = ${NAME}_FBM_GAIN, float offset = ${NAME}_RIDGED_OFFSET,
+                     float ridge_gain = ${NAME}_RIDGE_GAIN)
+{
+    return ${name}_ridged(${NAME}_TABLE, p, octaves, lacunarity, gain, offset, ridge_gain);
+}
+float ${name}_billow(${point} p, int octaves = ${NAME}_FBM_OCTAVES, float lacunarity = ${NAME}_FBM_LACUNARITY,
+                     float gain = ${NAME}_FBM_GAIN)
+{
+    return ${name}_billow(${NAME}_TABLE, p, octaves, lacunarity, gain);
+}
+float ${name}_hybrid(${point} p, int octaves = ${NAME}_FBM_OCTAVES, float lacunarity = ${NAME}_FBM_LACUNARITY,
+                     float gain = ${NAME}_FBM_GAIN, float offset = ${NAME}_HYBRID_OFFSET)
+{
+    return ${name}_hybrid(${NAME}_TABLE, p, octaves, lacunarity, gain, offset);
+}
+float ${name}_pingpong(${point} p, int octaves = ${NAME}_FBM_OCTAVES, float lacunarity = ${NAME}_FBM_LACUNARITY,
+                       float gain = ${NAME}_FBM_GAIN, float strength = ${NAME}_PINGPONG_STRENGTH)
+{
+    return ${name}_pingpong(${NAME}_TABLE, p, octaves, lacunarity, gain, strength);
+}
+float ${name}_warp(${point} p, float amplitude = ${NAME}_WARP_AMPLITUDE, int octaves = ${NAME}_FBM_OCTAVES,
+                   float lacunarity = ${NAME}_FBM_LACUNARITY, float gain = ${NAME}_FBM_GAIN)
+{
+    return ${name}_warp(${NAME}_TABLE, p, amplitude, octaves, lacunarity, gain);
+}
+#endif
+// ===== end of the combinators =====
+
 #endif // ${NAME}_HLSL

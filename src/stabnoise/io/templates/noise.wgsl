@@ -113,3 +113,97 @@ fn ${name}_fbm(p: ${point}, octaves: i32, lacunarity: f32, gain: f32) -> f32 {
     }
     return value;
 }
+
+// ===== Combinators over the noise: ridged and hybrid multifractal, billow, ping-pong, domain warp =====
+// As stabnoise.MultifractalNoise and stabnoise.DomainWarpNoise with their default band options (band b at
+// frequency lacunarity^b, weight gain^b, offset o_b); each function's range is the library's .range.
+// Their defaults beyond the fBm's:
+const ${NAME}_RIDGED_OFFSET: f32 = ${ridged_offset};
+const ${NAME}_RIDGE_GAIN: f32 = ${ridge_gain};
+const ${NAME}_HYBRID_OFFSET: f32 = ${hybrid_offset};
+const ${NAME}_PINGPONG_STRENGTH: f32 = ${pingpong_strength};
+const ${NAME}_WARP_AMPLITUDE: f32 = ${warp_amplitude};
+
+// Shifts c_k of the warp's components: component k is the fBm at p + c_k.
+const ${name}_warp_shifts = array<${point}, ${dim}>(
+${warp_shifts}
+);
+
+// Ridged multifractal (Musgrave): s_0 = (offset - |n_0|)^2, s_b = clamp(ridge_gain * s_{b-1}, 0, 1) *
+// (offset - |n_b|)^2, value = sum of gain^b * s_b.
+fn ${name}_ridged(p: ${point}, octaves: i32, lacunarity: f32, gain: f32, offset: f32, ridge_gain: f32) -> f32 {
+    var value = 0.0;
+    var amplitude = 1.0;
+    var frequency = 1.0;
+    var s = 0.0;
+    for (var b = 0; b < min(octaves, ${NAME}_MAX_OCTAVES); b++) {
+        let ridge = offset - abs(${name}(frequency * p + ${name}_band_offsets[b]));
+        let weight = select(clamp(ridge_gain * s, 0.0, 1.0), 1.0, b == 0);
+        s = weight * ridge * ridge;
+        value += amplitude * s;
+        frequency *= lacunarity;
+        amplitude *= gain;
+    }
+    return value;
+}
+
+// Billow: sum of gain^b * (2 |n_b| - 1).
+fn ${name}_billow(p: ${point}, octaves: i32, lacunarity: f32, gain: f32) -> f32 {
+    var value = 0.0;
+    var amplitude = 1.0;
+    var frequency = 1.0;
+    for (var b = 0; b < min(octaves, ${NAME}_MAX_OCTAVES); b++) {
+        value += amplitude * (2.0 * abs(${name}(frequency * p + ${name}_band_offsets[b])) - 1.0);
+        frequency *= lacunarity;
+        amplitude *= gain;
+    }
+    return value;
+}
+
+// Hybrid multifractal (Musgrave): P_0 = n_0 + offset, P_b = min(P_{b-1}, 1) * gain^b * (n_b + offset),
+// value = sum of P_b.
+fn ${name}_hybrid(p: ${point}, octaves: i32, lacunarity: f32, gain: f32, offset: f32) -> f32 {
+    var value = 0.0;
+    var amplitude = 1.0;
+    var frequency = 1.0;
+    var term = 0.0;
+    for (var b = 0; b < min(octaves, ${NAME}_MAX_OCTAVES); b++) {
+        let signal = amplitude * (${name}(frequency * p + ${name}_band_offsets[b]) + offset);
+        term = select(min(term, 1.0) * signal, signal, b == 0);
+        value += term;
+        frequency *= lacunarity;
+        amplitude *= gain;
+    }
+    return value;
+}
+
+// Ping-pong (FastNoiseLite's): sum of gain^b * (2 T(strength * (n_b + 1)) - 1), T(t) = 1 - |t mod 2 - 1|
+// (a floor-based mod: WGSL's % keeps the sign of t).
+fn ${name}_pingpong(p: ${point}, octaves: i32, lacunarity: f32, gain: f32, strength: f32) -> f32 {
+    var value = 0.0;
+    var amplitude = 1.0;
+    var frequency = 1.0;
+    for (var b = 0; b < min(octaves, ${NAME}_MAX_OCTAVES); b++) {
+        let t = strength * (${name}(frequency * p + ${name}_band_offsets[b]) + 1.0);
+        value += amplitude * (1.0 - 2.0 * abs(t - 2.0 * floor(0.5 * t) - 1.0));
+        frequency *= lacunarity;
+        amplitude *= gain;
+    }
+    return value;
+}
+
+// Domain warp: the noise at p + amplitude * w(p), w_k(p) = fbm(p + c_k, octaves, lacunarity, gain).
+fn ${name}_warp(p: ${point}, amplitude: f32, octaves: i32, lacunarity: f32, gain: f32) -> f32 {
+#if DIM == 1
+    let w = ${name}_fbm(p + ${name}_warp_shifts[0], octaves, lacunarity, gain);
+#elif DIM == 2
+    let w = vec2<f32>(${name}_fbm(p + ${name}_warp_shifts[0], octaves, lacunarity, gain),
+                      ${name}_fbm(p + ${name}_warp_shifts[1], octaves, lacunarity, gain));
+#elif DIM == 3
+    let w = vec3<f32>(${name}_fbm(p + ${name}_warp_shifts[0], octaves, lacunarity, gain),
+                      ${name}_fbm(p + ${name}_warp_shifts[1], octaves, lacunarity, gain),
+                      ${name}_fbm(p + ${name}_warp_shifts[2], octaves, lacunarity, gain));
+#endif
+    return ${name}(p + amplitude * w);
+}
+// ===== end of the combinators =====

@@ -12,6 +12,7 @@ import subprocess
 import numpy as np
 import pytest
 
+import blender_osl
 import shader_runtime
 import stabnoise
 from stabnoise import TableNoise
@@ -206,5 +207,50 @@ def test_shader_combinators_run_on_vulkan_and_match_the_library(tmp_path, rng, s
         width = np.ptp(noise.range)
         largest[f"{case[0]}({case[1]})"] = np.abs(values[:, column] - noise(points.astype(np.float64))).max() / width
     print(f"{language} {len(shape)}D largest differences / range: "
+          + ", ".join(f"{k} {v:.2e}" for k, v in largest.items()))
+    assert max(largest.values()) <= SHADER_TOLERANCE, largest
+
+
+# --- OSL, in a user's shader rendered by Blender's Cycles ----------------------------------------------------
+
+#: A user's shader including the OSL export's functions; one output per case of :data:`CASES`.
+_OSL_USER = """\
+#define STABNOISE_FUNCTIONS_ONLY
+#define STABNOISE_TABLE "{texture}"
+#include "noise.osl"
+
+shader user_combinators(point Vector = P, {outputs})
+{{
+{point}
+{assignments}
+}}
+"""
+
+
+@pytest.mark.blender
+@pytest.mark.skipif(blender_osl.blender_python() is None, reason=blender_osl.MISSING)
+@pytest.mark.parametrize("dim", [1, 2, 3])
+def test_osl_combinators_rendered_by_cycles_match_the_library(tmp_path, dim):
+    from test_osl import GRIDS, _points, _table
+
+    table = _table(dim)
+    _, _, texture = export_table(table, tmp_path / "noise.osl")
+    names = [f"Case{k}" for k in range(len(CASES))]
+    user = tmp_path / "user.osl"
+    user.write_text(_OSL_USER.format(
+        texture=texture,
+        outputs=", ".join(f"output float {name} = 0.0" for name in names),
+        point="    float p = Vector[0];" if dim == 1 else "    point p = Vector;",
+        assignments="\n".join(f"    {name} = stabnoise_{function}(p, {arguments});"
+                              for name, (function, arguments, _, _) in zip(names, CASES)),
+    ))
+    columns, rows, out = blender_osl.render(tmp_path, user, inputs={}, outputs=names, origin=GRIDS[dim][0],
+                                            column_step=GRIDS[dim][1], row_step=GRIDS[dim][2])
+    points = _points(dim, columns, rows)
+    largest = {}
+    for name, case in zip(names, CASES):
+        noise = stabnoise.fractal_noise(case[2], TableNoise(table.astype(np.float64)), **case[3])
+        largest[f"{case[0]}({case[1]})"] = np.abs(out[name] - noise(points)).max() / np.ptp(noise.range)
+    print(f"OSL {dim}D combinators in Cycles, largest differences / range: "
           + ", ".join(f"{k} {v:.2e}" for k, v in largest.items()))
     assert max(largest.values()) <= SHADER_TOLERANCE, largest

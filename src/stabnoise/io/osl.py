@@ -24,6 +24,7 @@ import re
 
 from .._validation import InputError, describe, table_and_bounds
 from ..noise.fractal import DEFAULT_GAIN, DEFAULT_LACUNARITY, DEFAULT_OCTAVES, MAX_OCTAVES, octave_offsets
+from ..noise.warp import warp_shifts
 from .atlas import atlas_layout
 from .code import (
     _COMMENT,
@@ -31,6 +32,7 @@ from .code import (
     _PLACEHOLDER,
     DEFAULT_EXPORT_NAME,
     _check_float32,
+    _combinator_fields,
     _comment_text,
     _common_fields,
     _float_literal,
@@ -160,11 +162,11 @@ def osl_source(table, *, bounds=None, name: str = DEFAULT_EXPORT_NAME, metadata:
     dim = table.ndim
     point = "float" if dim == 1 else "point"
     rows = octave_offsets(MAX_OCTAVES, dim)
-    offsets = [
+    offsets, shifts = ([
         _float_literal(row[0]) if dim == 1
         else f"point({', '.join(_float_literal(v) for v in (*row, 0.0)[:3])})"
-        for row in rows
-    ]
+        for row in vectors
+    ] for vectors in (rows, warp_shifts(dim)))
     layout = atlas_layout(table.shape)
     (height, width), columns = layout["image_shape"], layout["tiles"][1]
     fields = {
@@ -182,5 +184,7 @@ def osl_source(table, *, bounds=None, name: str = DEFAULT_EXPORT_NAME, metadata:
         "gain": _float_literal(DEFAULT_GAIN),
         "max_octaves": MAX_OCTAVES,
         "band_offsets": ",\n".join(f"        {item}" for item in offsets),
+        **_combinator_fields(dim, None),
+        "warp_shifts": ",\n".join(f"        {item}" for item in shifts),
     }
     return _render(OSL_TEMPLATE, dim, fields)

@@ -269,7 +269,8 @@ def test_warp_components_are_decorrelated():
         (lambda s: DomainWarpNoise(s, amplitude="2"), "amplitude must be a finite number"),
         (lambda s: DomainWarpNoise(s, SOURCES["table-3d"]), "warp must have the dimension of the source (2)"),
         (lambda s: stabnoise.fractal_noise("wibble", s), "mode"),
-        (lambda s: stabnoise.fractal_noise("warp", s, offset=1.0), "offset"),
+        (lambda s: stabnoise.fractal_noise("warp", s, offset=1.0), "offset does not apply to warp (it takes amplitude"),
+        (lambda s: stabnoise.fractal_noise("fbm", s, strength=2.0), "strength does not apply to fbm"),
     ],
 )
 def test_bad_input_is_refused_naming_the_parameter(make, message):

@@ -194,59 +194,77 @@ class MultifractalNoise(FractalNoise):
     def _combine(self, bands, gradients=None):
         """The rule applied to the bands, one at a time: value (and gradient if band gradients are given).
 
-        `bands` yields the band values ``n_b`` (any shape); `gradients` the matching ``∇n_b`` (shape + (d,)).
+        `bands` yields the band values ``n_b`` (any shape; they are overwritten); `gradients` the matching
+        ``∇n_b`` (shape + (d,)). Values are combined in place, in the bands' dtype, as a grid needs.
         """
         mode = self._combination
-        total = total_gradient = state = state_gradient = None
+        total = total_gradient = state = state_gradient = term_gradient = None
         for b, n in enumerate(bands):
             g = None if gradients is None else next(gradients)
-            w = self.weights[b]
-            if mode in ("billow", "pingpong"):
-                if mode == "billow":
-                    term = 2 * np.abs(n) - 1
-                    slope = 2 * np.sign(n)
-                else:
-                    t = self._strength * (n + 1)
-                    term = 2 * _triangle(t) - 1
-                    slope = np.where(np.mod(t, 2.0) < 1.0, 2.0, -2.0) * self._strength
-                term = w * term
-                term_gradient = None if g is None else (w * slope)[..., None] * g
-            elif mode == "ridged":
-                ridge = self._offset - np.abs(n)
-                q = ridge * ridge
-                q_gradient = None if g is None else (-2 * ridge * np.sign(n))[..., None] * g
+            w = float(self.weights[b])
+            if mode == "billow":  # w (2|n| - 1)
+                slope = None if g is None else 2 * w * np.sign(n)
+                term = np.abs(n, out=n)
+                term *= 2 * w
+                term -= w
+            elif mode == "pingpong":  # w (2 T(t) - 1) = w (1 - 2 |t mod 2 - 1|), t = k (n + 1)
+                n += 1
+                n *= self._strength
+                halves = np.floor(0.5 * n)  # t mod 2 as t - 2 floor(t/2), as the exports write it
+                halves *= 2
+                folded = np.subtract(n, halves, out=n)
+                slope = None if g is None else np.where(folded < 1.0, 2 * w, -2 * w) * self._strength
+                folded -= 1
+                term = np.abs(folded, out=folded)
+                term *= -2 * w
+                term += w
+            elif mode == "ridged":  # s_b = clamp(g s_{b-1}, 0, 1) (c - |n|)^2
+                ridge_slope = None if g is None else np.sign(n)
+                ridge = np.abs(n, out=n)
+                np.subtract(self._offset, ridge, out=ridge)
+                if g is not None:
+                    q_gradient = (-2 * ridge * ridge_slope)[..., None] * g
+                q = np.square(ridge, out=ridge)
                 if state is None:
-                    s, s_gradient = q, q_gradient
+                    s, s_gradient = q, (None if g is None else q_gradient)
                 else:
                     scaled = self._ridge_gain * state
-                    clamp = np.clip(scaled, 0.0, 1.0)
-                    s = clamp * q
                     if g is not None:
                         inside = ((scaled > 0.0) & (scaled < 1.0)) * self._ridge_gain
-                        s_gradient = (inside * q)[..., None] * state_gradient + clamp[..., None] * q_gradient
+                        s_gradient = (inside * q)[..., None] * state_gradient
+                    clamp = np.clip(scaled, 0.0, 1.0, out=scaled)
+                    if g is not None:
+                        s_gradient += clamp[..., None] * q_gradient
+                    s = np.multiply(clamp, q, out=q)
                 state, state_gradient = s, (None if g is None else s_gradient)
-                term, term_gradient = w * s, (None if g is None else w * s_gradient)
-            else:  # hybrid
-                signal = w * (n + self._offset)
-                signal_gradient = None if g is None else w * g
+                term = w * s
+                term_gradient = None if g is None else w * s_gradient
+            else:  # hybrid: P_b = min(P_{b-1}, 1) w (n + c)
+                signal = n
+                signal += self._offset
+                signal *= w
                 if state is None:
-                    term, term_gradient = signal, signal_gradient
+                    term, term_gradient = signal, (None if g is None else w * g)
                 else:
                     weight = np.minimum(state, 1.0)
-                    term = weight * signal
                     if g is not None:
-                        below = (state < 1.0).astype(float)
-                        term_gradient = ((below * signal)[..., None] * state_gradient
-                                         + weight[..., None] * signal_gradient)
+                        term_gradient = (((state < 1.0) * signal)[..., None] * state_gradient
+                                         + (weight * w)[..., None] * g)
+                    term = np.multiply(weight, signal, out=signal)
                 state, state_gradient = term, term_gradient
-            total = term if total is None else total + term
+            if mode in ("billow", "pingpong") and g is not None:
+                term_gradient = slope[..., None] * g
+            if total is None:
+                total = term.copy() if mode == "hybrid" else term  # a hybrid term is also the next state
+            else:
+                total += term
             if g is not None:
                 total_gradient = term_gradient if total_gradient is None else total_gradient + term_gradient
         return total if gradients is None else (total, total_gradient)
 
     def _band_values(self, flat):
         for b in range(self.octaves):
-            yield self._band_source(b)(self._band_points(flat, b)).astype(np.float64)
+            yield self._band_source(b)(self._band_points(flat, b)).astype(np.float64, copy=False)
 
     def _band_gradients(self, flat):
         for b in range(self.octaves):
@@ -270,7 +288,7 @@ class MultifractalNoise(FractalNoise):
                 # band coordinates sample by sample as at points (x*L^b + o_b), so blocks match the whole
                 band_axes = [a * self.frequencies[b] + o for a, o in zip(axes, self.offsets[b])]
                 check_reach(band_axes, f"band {b} at frequency {self.frequencies[b]:g}")
-                yield self._band_source(b)._grid(band_axes, dtype).astype(np.float64, copy=False)
+                yield self._band_source(b)._grid(band_axes, dtype)
 
         total = self._combine(bands())
         return np.clip(total, *self.range, out=total).astype(dtype, copy=False)

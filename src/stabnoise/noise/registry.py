@@ -17,6 +17,7 @@ domain warp): ``fractal_noise(mode, source, **options)``.
 from __future__ import annotations
 
 import dataclasses
+import inspect
 from collections.abc import Callable
 
 from .._validation import InputError, check_choice
@@ -142,8 +143,9 @@ def fractal_noise(mode: str, source: Noise, **options) -> Noise:
     """
     mode = check_choice(mode, FRACTAL_MODES, name="mode")
     options = {name: value for name, value in options.items() if value is not None}
-    if mode == "warp":
-        return DomainWarpNoise(source, **options)
-    if mode in SUM_MODES:
-        return FractalNoise(source, mode=mode, **options)
-    return MultifractalNoise(source, mode=mode, **options)
+    kind = DomainWarpNoise if mode == "warp" else FractalNoise if mode in SUM_MODES else MultifractalNoise
+    takes = [name for name in inspect.signature(kind).parameters if name not in ("source", "warp", "mode")]
+    unused = [name for name in options if name not in takes]
+    if unused:
+        raise InputError(f"{unused[0]} does not apply to {mode} (it takes {', '.join(takes)})")
+    return kind(source, **options) if mode == "warp" else kind(source, mode=mode, **options)

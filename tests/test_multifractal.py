@@ -5,6 +5,7 @@ import pytest
 
 import stabnoise
 from stabnoise import InputError
+from stabnoise._validation import SUPPORTED_DIMS
 from stabnoise.noise.fractal import FractalNoise
 from stabnoise.noise.multifractal import MULTIFRACTAL_MODES, MultifractalNoise, _triangle, _triangle_bounds
 from stabnoise.noise.warp import DomainWarpNoise, warp_shifts
@@ -242,7 +243,7 @@ def test_warp_is_the_source_at_displaced_points(rng):
 
 def test_warp_components_are_decorrelated():
     """The displacement's d components and the field at the point itself are uncorrelated (10^5 points)."""
-    for dim in (1, 2, 3):
+    for dim in SUPPORTED_DIMS:
         source = stabnoise.TableNoise(stabnoise.default_table(dim).table)
         noise = DomainWarpNoise(source, octaves=3)
         points = np.random.default_rng(dim).uniform(-1000, 1000, (10**5, dim))

@@ -33,8 +33,8 @@ from ..io.images import PNG_MAX_PIXELS, save_png16, to_uint16, write_png16
 from ..io.schedulers import LOCAL_SCHEDULERS, check_scheduler, local_workers, open_scheduler
 from ..io.tiff import check_tile, write_tiff
 from ..io.zarr_store import check_zarr_output, write_zarr
+from ..noise import FRACTAL_MODES, TableNoise, fractal_noise, make_noise
 from ..noise import KINDS as NOISE_KINDS
-from ..noise import TableNoise, fractal_noise, make_noise
 from ..noise.base import (
     DEFAULT_CHUNK_SAMPLES,
     MAX_COORDINATE,
@@ -152,7 +152,7 @@ def check_combination(table, kind, seed, period, order, mode, octaves, lacunarit
         ignored += [("--period", period, f"--kind {kind}", "Perlin noise has period 256"),
                     ("--order", order, f"--kind {kind}", "Perlin noise is gradient noise, not a B-spline of a table")]
     if mode == "noise":
-        ignored += [(name, value, "--mode noise", "it needs --mode fbm or turbulence")
+        ignored += [(name, value, "--mode noise", f"it needs --mode {' or '.join(FRACTAL_MODES)}")
                     for name, value in (("--octaves", octaves), ("--lacunarity", lacunarity), ("--gain", gain))]
     for name, value, target, reason in ignored:
         if value is not None:

@@ -77,6 +77,11 @@ with indices taken modulo the table size; 2D and 3D noise is the tensor product.
 ``k`` indexes table axis ``k``. In a texture the last table axis runs along the width (texel ``x``), so
 table value ``[i0, i1]`` is ``texelFetch(tex, ivec2(i1, i0), 0)``.
 
+Every code export (and the web page) also holds, in a section of its own, the combinators over that
+noise: ``NAME_ridged``, ``NAME_billow``, ``NAME_hybrid``, ``NAME_pingpong`` and ``NAME_warp``, the rules
+of :class:`stabnoise.MultifractalNoise` and :class:`stabnoise.DomainWarpNoise` with the fBm's band
+offsets (see :mod:`stabnoise.io.code`).
+
 References
 ----------
 .. [1] J.-C. Yoon and I.-K. Lee, "Stabilized Noise", Eurographics 2007 (short papers).

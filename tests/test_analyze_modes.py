@@ -38,7 +38,7 @@ def test_report_rows_for_combinators_stay_within_their_ranges(tmp_path, rng, cap
     table = rng.uniform(-1, 1, (32, 32))
     np.save(tmp_path / "t.npy", table)
     out_dir = tmp_path / "report"
-    kinds = "table+ridged,table+pingpong,table+billow,stabilized+warp,table+hybrid"  # one period of 32² cells each
+    kinds = "table+ridged,stabilized+ridged,table+pingpong,stabilized+warp,table+hybrid"  # one period of 32² each
     main(["analyze", str(tmp_path / "t.npy"), "--stabilized", str(tmp_path / "t.npy"), "--compare", kinds,
           "--no-figures", "-o", str(out_dir), "--seeds", "1", "--tiles", "2", "--size", "32"])
     report = json.loads((out_dir / "report.json").read_text())
@@ -46,6 +46,8 @@ def test_report_rows_for_combinators_stay_within_their_ranges(tmp_path, rng, cap
         bounded = report["noises"][kind]["properties"]["bounded"]
         assert bounded["mean"] == 0.0, (kind, bounded)  # no sample outside the documented range
     assert "| table+ridged |" in (out_dir / "report.md").read_text()
+    # before and after stabilization, for a combinator too
+    assert any(line.startswith("Noise (ridged) band-limited: stabilized ") for line in report["findings"])
 
 
 @pytest.mark.parametrize(

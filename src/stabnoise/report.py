@@ -210,7 +210,9 @@ class Comparison:
                 ("energy below half Nyquist", b.low_frequency_fraction, a.low_frequency_fraction),
             ):
                 lines.append(f"Table {label}: {old:.4g} before, {new:.4g} after — {_table_verdict(old, new)}.")
-        for plain, stabilized, mechanism in STABILIZED_PAIRS:
+        combined = [(f"{plain}{MODE_SEPARATOR}{mode}", f"{stabilized}{MODE_SEPARATOR}{mode}", f"{mechanism} ({mode})")
+                    for plain, stabilized, mechanism in STABILIZED_PAIRS for mode in FRACTAL_MODES]
+        for plain, stabilized, mechanism in (*STABILIZED_PAIRS, *combined):  # before and after, also KIND+MODE
             if plain in self.noises and stabilized in self.noises:
                 old, new = self.noises[plain], self.noises[stabilized]
                 for prop in PROPERTIES.values():

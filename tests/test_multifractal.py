@@ -11,6 +11,8 @@ from stabnoise.noise.multifractal import MULTIFRACTAL_MODES, MultifractalNoise, 
 from stabnoise.noise.warp import DomainWarpNoise, warp_shifts
 
 MODES = (*MULTIFRACTAL_MODES, "warp")
+#: Every combinator by name, fBm and turbulence included, for the range and gradient checks.
+ALL_MODES = stabnoise.noise.FRACTAL_MODES
 
 
 def _combinator(mode, source, **options):
@@ -31,6 +33,8 @@ SOURCES = _sources()
 #: Settings beyond the defaults that move the proofs' cases: offsets inside and outside [m, M], a small
 #: ridge gain (the tighter S_b), a weak and a strong ping-pong, negative weights.
 SETTINGS = {
+    "fbm": [{}, {"weights": [1, -0.5, 0.25, 0.1]}],
+    "turbulence": [{}, {"weights": [1, -0.5, 0.25, 0.1], "rotate": True}],
     "ridged": [{}, {"offset": 0.4, "ridge_gain": 0.6}, {"offset": -0.5, "weights": [1, -0.6, 0.3, 0.2]}],
     "billow": [{}, {"weights": [1, -0.5, 0.25, -0.125]}],
     "hybrid": [{}, {"offset": -0.2, "gain": 0.8}, {"offset": 1.5, "weights": [0.5, 1.0, -0.7, 0.4]}],
@@ -57,20 +61,20 @@ def _check_range(mode, source_name, count, settings_list):
         assert values.max() - values.min() > 0.2 * (hi - lo), (settings, noise.range, values.min(), values.max())
 
 
-@pytest.mark.parametrize("mode", MODES)
+@pytest.mark.parametrize("mode", ALL_MODES)
 def test_documented_range_holds_on_a_million_points(mode):
     _check_range(mode, "default-2d", 10**6, SETTINGS[mode][:1])
 
 
 @pytest.mark.parametrize("source_name", list(SOURCES))
-@pytest.mark.parametrize("mode", MODES)
+@pytest.mark.parametrize("mode", ALL_MODES)
 def test_documented_range_holds_for_every_source_and_setting(mode, source_name):
     _check_range(mode, source_name, 2 * 10**4, SETTINGS[mode])
 
 
 @pytest.mark.slow
 @pytest.mark.parametrize("source_name", list(SOURCES))
-@pytest.mark.parametrize("mode", MODES)
+@pytest.mark.parametrize("mode", ALL_MODES)
 def test_documented_range_holds_on_a_million_points_for_every_source_and_setting(mode, source_name):
     _check_range(mode, source_name, 10**6, SETTINGS[mode])
 
@@ -143,7 +147,7 @@ def _one_sided(noise, points, h):
 
 
 @pytest.mark.parametrize("source_name", ["default-2d", "perlin", "table-3d"])
-@pytest.mark.parametrize("mode", MODES)
+@pytest.mark.parametrize("mode", ALL_MODES)
 def test_gradient_matches_finite_differences_away_from_kinks(mode, source_name, rng):
     source = SOURCES[source_name]
     points = rng.uniform(-60, 60, (400, source.dim))

@@ -53,7 +53,7 @@ DEFAULT_RIDGED_OFFSET = 1.0
 DEFAULT_RIDGE_GAIN = 2.0
 #: Musgrave's offset of the hybrid multifractal (``P_b`` uses ``n_b + offset``).
 DEFAULT_HYBRID_OFFSET = 0.7
-#: FastNoiseLite's ping-pong strength (the number of folds over the source's [-1, 1] is about 2·strength/2).
+#: FastNoiseLite's ping-pong strength k: for n in [-1, 1], t = k (n + 1) crosses 2k folds of the triangle wave.
 DEFAULT_PINGPONG_STRENGTH = 2.0
 
 #: Which of the parameters each mode takes (the others are refused rather than ignored).

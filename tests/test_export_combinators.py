@@ -1,0 +1,256 @@
+"""The exports' combinators (ridged, billow, hybrid, ping-pong, warp), compiled, executed and compared with the library.
+
+C here (gcc); the shaders in tests/test_shader_exports.py (Vulkan), tests/test_browser.py (WebGL2) and
+tests/test_osl.py (Blender), through :data:`CASES` and :func:`library_values`.
+"""
+
+from __future__ import annotations
+
+import shutil
+import subprocess
+
+import numpy as np
+import pytest
+
+import blender_osl
+import shader_runtime
+import stabnoise
+from stabnoise import TableNoise
+from stabnoise.io.export import export_table
+
+GCC = shutil.which("gcc")
+SHAPES = [(16,), (8, 6), (4, 6, 8)]
+
+#: Each exported combinator call, as (function, its arguments after the point, the library's noise options).
+CASES = [
+    ("ridged", "4, 2.0, 0.5, 1.0, 2.0", "ridged", {"octaves": 4}),
+    ("ridged", "3, 1.7, 0.8, 0.6, 1.3", "ridged", {"octaves": 3, "lacunarity": 1.7, "gain": 0.8, "offset": 0.6,
+                                                   "ridge_gain": 1.3}),
+    ("billow", "5, 2.0, 0.5", "billow", {"octaves": 5}),
+    ("hybrid", "4, 2.0, 0.6, 0.7", "hybrid", {"octaves": 4, "gain": 0.6}),
+    ("pingpong", "4, 2.0, 0.5, 2.0", "pingpong", {"octaves": 4}),
+    ("pingpong", "2, 3.0, 0.5, 0.75", "pingpong", {"octaves": 2, "lacunarity": 3.0, "strength": 0.75}),
+    ("warp", "1.0, 3, 2.0, 0.5", "warp", {"amplitude": 1.0, "octaves": 3}),
+    ("warp", "-4.5, 1, 2.0, 0.5", "warp", {"amplitude": -4.5, "octaves": 1}),
+]
+
+
+def library_values(table, points, case) -> np.ndarray:
+    """The library's value of a case of :data:`CASES` at `points`, for the float32 table the exports hold."""
+    source = TableNoise(np.asarray(table, dtype=np.float32).astype(np.float64))
+    return stabnoise.fractal_noise(case[2], source, **case[3])(points)
+
+
+_DRIVER = r"""
+#include <stdio.h>
+#include "table.h"
+
+int main(void)
+{
+    double p[3];
+    while (1) {
+        for (int k = 0; k < STABNOISE_DIM; ++k)
+            if (scanf("%lf", &p[k]) != 1) return 0;
+%CALLS%
+    }
+}
+"""
+
+
+@pytest.mark.skipif(GCC is None, reason="gcc not found: cannot compile the exported C header")
+@pytest.mark.parametrize("shape", SHAPES)
+def test_c_combinators_compile_and_match_the_library(tmp_path, rng, shape):
+    table = rng.uniform(-1, 1, shape)
+    export_table(table, tmp_path / "table.h")
+    point = ", ".join(f"p[{k}]" for k in range(len(shape)))
+    calls = "\n".join(f'        printf("%.17g\\n", stabnoise_{function}({point}, {arguments}));'
+                      for function, arguments, _, _ in CASES)
+    (tmp_path / "driver.c").write_text(_DRIVER.replace("%CALLS%", calls))
+    program = tmp_path / "driver"
+    done = subprocess.run([GCC, "-std=c99", "-O2", "-Wall", "-Wextra", "-Werror", "-pedantic",
+                           str(tmp_path / "driver.c"), "-o", str(program), "-lm"], capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr
+    points = rng.uniform(-3.0, 3.0, (200, len(shape))) * np.array(shape)
+    points[:20] = np.round(points[:20])  # lattice points
+    done = subprocess.run([str(program)], input="\n".join(" ".join(repr(float(v)) for v in p) for p in points),
+                          check=True, capture_output=True, text=True)
+    from_c = np.array(done.stdout.split(), dtype=np.float64).reshape(len(points), len(CASES))
+    for column, case in enumerate(CASES):
+        np.testing.assert_allclose(from_c[:, column], library_values(table, points, case), rtol=0, atol=1e-11,
+                                   err_msg=f"{case[0]}({case[1]})")
+
+
+def test_c_header_declares_the_combinators(rng):
+    text = stabnoise.io.code.c_header(rng.uniform(-1, 1, (8, 6)), name="tile")
+    for declaration in (
+        "static inline double tile_ridged(double x0, double x1, int octaves, double lacunarity, double gain, "
+        "double offset,",
+        "static inline double tile_billow(double x0, double x1, int octaves, double lacunarity, double gain)",
+        "static inline double tile_hybrid(double x0, double x1, int octaves, double lacunarity, double gain, "
+        "double offset)",
+        "static inline double tile_pingpong(double x0, double x1, int octaves, double lacunarity, double gain, "
+        "double strength)",
+        "static inline double tile_warp(double x0, double x1, double amplitude, int octaves, double lacunarity, "
+        "double gain)",
+        "#define TILE_RIDGED_OFFSET 1.0", "#define TILE_RIDGE_GAIN 2.0", "#define TILE_HYBRID_OFFSET 0.7",
+        "#define TILE_PINGPONG_STRENGTH 2.0", "#define TILE_WARP_AMPLITUDE 1.0",
+    ):
+        assert declaration in text, declaration
+
+
+# --- the shaders, as compute shaders on a Vulkan device ----------------------------------------------------
+
+#: Largest difference of a float32 shader from the library, as a fraction of the case's output range.
+#: The shaders compute in float32: the band coordinates carry the rounding the fBm's do (within 1e-5 of
+#: the range, tests/test_shader_exports.py), which ping-pong's folds multiply by 2·strength per band and
+#: the warp's displacement by the source's slope times the amplitude; measured on lavapipe at most 8.5e-6
+#: (the warp with amplitude -4.5), so twice 1e-5.
+SHADER_TOLERANCE = 2e-5
+
+
+def _calls(language: str, name: str = "stabnoise") -> list[str]:
+    """The driver's expressions, one per case of :data:`CASES`.
+
+    HLSL passes the texture first in every other case, and the others read it through ``NAME_TABLE``.
+    """
+    return [f"{name}_{function}({'noise_texture, ' if language == 'hlsl' and i % 2 == 0 else ''}p, {arguments})"
+            for i, (function, arguments, _, _) in enumerate(CASES)]
+
+
+def _driver(language: str, source: str, dim: int) -> str:
+    """A compute shader writing the 8 cases of :data:`CASES` per point as two vec4."""
+    calls = _calls(language)
+    swizzle = shader_runtime._swizzle(dim)
+    if language == "wgsl":
+        return source + f"""
+@group(0) @binding(0) var<storage, read> points: array<vec4<f32>>;
+@group(0) @binding(1) var<storage, read_write> results: array<vec4<f32>>;
+
+@compute @workgroup_size({shader_runtime.WORKGROUP})
+fn main(@builtin(global_invocation_id) id: vec3<u32>) {{
+    let i = id.x;
+    if (i >= arrayLength(&points)) {{ return; }}
+    let p = points[i].{swizzle};
+    results[2u * i] = vec4<f32>({", ".join(calls[:4])});
+    results[2u * i + 1u] = vec4<f32>({", ".join(calls[4:])});
+}}
+"""
+    if language == "glsl-vulkan":
+        return f"""#version 450
+{source}
+layout(local_size_x = {shader_runtime.WORKGROUP}) in;
+layout(std430, set = 0, binding = 0) readonly buffer Points {{ vec4 points[]; }};
+layout(std430, set = 0, binding = 1) buffer Results {{ vec4 results[]; }};
+
+void main()
+{{
+    uint i = gl_GlobalInvocationID.x;
+    if (i >= uint(points.length())) return;
+    {("float", "vec2", "vec3")[dim - 1]} p = points[i].{swizzle};
+    results[2u * i] = vec4({", ".join(calls[:4])});
+    results[2u * i + 1u] = vec4({", ".join(calls[4:])});
+}}
+"""
+    texture = "Texture3D<float>" if dim == 3 else "Texture2D<float>"
+    return f"""[[vk::binding(3, 1)]] {texture} noise_texture;
+#define STABNOISE_TABLE noise_texture
+{source}
+[[vk::binding(0, 0)]] StructuredBuffer<float4> points;
+[[vk::binding(1, 0)]] RWStructuredBuffer<float4> results;
+
+[numthreads({shader_runtime.WORKGROUP}, 1, 1)]
+void main(uint3 id : SV_DispatchThreadID)
+{{
+    uint count, stride;
+    points.GetDimensions(count, stride);
+    uint i = id.x;
+    if (i >= count) return;
+    {("float", "float2", "float3")[dim - 1]} p = points[i].{swizzle};
+    results[2 * i] = float4({", ".join(calls[:4])});
+    results[2 * i + 1] = float4({", ".join(calls[4:])});
+}}
+"""
+
+
+def shader_values(language: str, table, points, folder) -> np.ndarray:
+    """The (N, 8) values of :data:`CASES` the `language` export computes on the Vulkan device."""
+    from stabnoise.io.code import glsl_source, hlsl_source, wgsl_source
+
+    reason = shader_runtime.device()
+    if isinstance(reason, str):
+        pytest.skip(reason)
+    dim = table.ndim
+    if language == "wgsl":
+        return shader_runtime.run_compute(_driver("wgsl", wgsl_source(table, group=1, binding=2), dim), table,
+                                          points, group=1, binding=2, raw=True)
+    if shader_runtime.GLSLANG is None:
+        pytest.skip("glslangValidator not found (Debian package glslang-tools): cannot make the SPIR-V")
+    if language == "glsl-vulkan":
+        source, group, binding = glsl_source(table, vulkan=True, group=2, binding=0), 2, 0
+    else:
+        source, group, binding = hlsl_source(table), 1, 3
+    module = shader_runtime.spirv(_driver(language, source, dim), folder, hlsl=language == "hlsl")
+    return shader_runtime.run_compute(module, table, points, group=group, binding=binding, raw=True)
+
+
+@pytest.mark.vulkan
+@pytest.mark.parametrize("shape", SHAPES)
+@pytest.mark.parametrize("language", ["glsl-vulkan", "hlsl", "wgsl"])
+def test_shader_combinators_run_on_vulkan_and_match_the_library(tmp_path, rng, shape, language):
+    table = rng.uniform(-1, 1, shape).astype(np.float32)
+    points = (rng.uniform(-2.0, 2.0, (1000, len(shape))) * np.array(shape)).astype(np.float32)
+    values = shader_values(language, table, points, tmp_path)
+    largest = {}
+    for column, case in enumerate(CASES):
+        source = TableNoise(table.astype(np.float64))
+        noise = stabnoise.fractal_noise(case[2], source, **case[3])
+        width = np.ptp(noise.range)
+        largest[f"{case[0]}({case[1]})"] = np.abs(values[:, column] - noise(points.astype(np.float64))).max() / width
+    print(f"{language} {len(shape)}D largest differences / range: "
+          + ", ".join(f"{k} {v:.2e}" for k, v in largest.items()))
+    assert max(largest.values()) <= SHADER_TOLERANCE, largest
+
+
+# --- OSL, in a user's shader rendered by Blender's Cycles ----------------------------------------------------
+
+#: A user's shader including the OSL export's functions; one output per case of :data:`CASES`.
+_OSL_USER = """\
+#define STABNOISE_FUNCTIONS_ONLY
+#define STABNOISE_TABLE "{texture}"
+#include "noise.osl"
+
+shader user_combinators(point Vector = P, {outputs})
+{{
+{point}
+{assignments}
+}}
+"""
+
+
+@pytest.mark.blender
+@pytest.mark.skipif(blender_osl.blender_python() is None, reason=blender_osl.MISSING)
+@pytest.mark.parametrize("dim", [1, 2, 3])
+def test_osl_combinators_rendered_by_cycles_match_the_library(tmp_path, dim):
+    from test_osl import GRIDS, _points, _table
+
+    table = _table(dim)
+    _, _, texture = export_table(table, tmp_path / "noise.osl")
+    names = [f"Case{k}" for k in range(len(CASES))]
+    user = tmp_path / "user.osl"
+    user.write_text(_OSL_USER.format(
+        texture=texture,
+        outputs=", ".join(f"output float {name} = 0.0" for name in names),
+        point="    float p = Vector[0];" if dim == 1 else "    point p = Vector;",
+        assignments="\n".join(f"    {name} = stabnoise_{function}(p, {arguments});"
+                              for name, (function, arguments, _, _) in zip(names, CASES)),
+    ))
+    columns, rows, out = blender_osl.render(tmp_path, user, inputs={}, outputs=names, origin=GRIDS[dim][0],
+                                            column_step=GRIDS[dim][1], row_step=GRIDS[dim][2])
+    points = _points(dim, columns, rows)
+    largest = {}
+    for name, case in zip(names, CASES):
+        noise = stabnoise.fractal_noise(case[2], TableNoise(table.astype(np.float64)), **case[3])
+        largest[f"{case[0]}({case[1]})"] = np.abs(out[name] - noise(points)).max() / np.ptp(noise.range)
+    print(f"OSL {dim}D combinators in Cycles, largest differences / range: "
+          + ", ".join(f"{k} {v:.2e}" for k, v in largest.items()))
+    assert max(largest.values()) <= SHADER_TOLERANCE, largest

@@ -13,18 +13,25 @@ from pathlib import Path
 import numpy as np
 import scipy
 
-from stabnoise.defaults import DEFAULT_TABLE_SEEDS, SHIPPED_PRESETS, default_table_path, generate_default_table
+from stabnoise.defaults import (
+    DEFAULT_TABLE_SEEDS,
+    DEFAULT_TABLE_SHAPES,
+    FLOAT32_DIMS,
+    SHIPPED_PRESETS,
+    default_table_path,
+    generate_default_table,
+)
 from stabnoise.io.files import atomic_write
-from stabnoise.io.tables import save_table
+from stabnoise.io.tables import load_table, save_table
 
 DATA = Path(__file__).resolve().parent.parent / "src" / "stabnoise" / "data"
 
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__)
-    parser.add_argument("--dims", default="1,2,3", help="which tables to regenerate (default 1,2,3)")
+    dims = ",".join(map(str, DEFAULT_TABLE_SHAPES))
+    parser.add_argument("--dims", default=dims, help=f"which tables to regenerate (default {dims})")
     args = parser.parse_args()
-    rows = []
     for preset in SHIPPED_PRESETS:
         for dim in (int(d) for d in args.dims.split(",")):
             result = generate_default_table(dim, preset)
@@ -35,35 +42,41 @@ def main():
                 "scipy_version": scipy.__version__,
             }
             path = default_table_path(dim, preset)
-            save_table(DATA / path.name, result.table, metadata, overwrite=True)
-            rows.append((path.name, dim, result))
+            values = result.table.astype(np.float32) if dim in FLOAT32_DIMS else result.table
+            save_table(DATA / path.name, values, metadata, overwrite=True)
             print(f"{path.name}: {result.nit} iterations, {result.elapsed:.1f} s, {result.message}")
-    if args.dims == "1,2,3":
-        lines = [
-            "# Shipped tables",
-            "",
-            "Stabilized with the default method from the seeds in `stabnoise.defaults.DEFAULT_TABLE_SEEDS`, by",
-            "`python scripts/make_default_tables.py`: `default_<d>d.npz` with the default preset (the radial band",
-            "limit, named `default-<d>d`), `separable_<d>d.npz` with the separable one (`separable-<d>d`); both",
-            "normalized weights (1, 1, 4), values in [-1, 1], periodic AC. BL is each table's own band limit",
-            "(1D tables keep the separable one under every preset: a line has no directions).",
-            "Measures before → after (after/before):",
-            "",
-            "| table | seed | band limit | CS | AC | BL | D² (p) |",
-            "|---|---:|---|---|---|---|---|",
-        ]
-        for name, dim, r in rows:
-            b, a = r.before, r.after
-            cells = [
-                f"{getattr(b, k):.4g} → {getattr(a, k):.4g} ({getattr(a, k) / getattr(b, k):.2g})"
-                for k in ("cs", "ac", "bl")
-            ]
+    write_readme()
+
+
+def write_readme():
+    """List every shipped table's measures (from the metadata in its file) in data/README.md."""
+    lines = [
+        "# Shipped tables",
+        "",
+        "Stabilized with the default method from the seeds in `stabnoise.defaults.DEFAULT_TABLE_SEEDS`, by",
+        "`python scripts/make_default_tables.py`: `default_<d>d.npz` with the default preset (the radial band",
+        "limit, named `default-<d>d`), `separable_<d>d.npz` with the separable one (`separable-<d>d`); both",
+        "normalized weights (1, 1, 4), values in [-1, 1], periodic AC. BL is each table's own band limit",
+        "(1D tables keep the separable one under every preset: a line has no directions). The 4D files hold",
+        "float32 values (4 MiB each instead of 8) and load as float64; their measures are the stabilizer's,",
+        "before the rounding to float32.",
+        "Measures before → after (after/before):",
+        "",
+        "| table | seed | band limit | CS | AC | BL | D² (p) |",
+        "|---|---:|---|---|---|---|---|",
+    ]
+    for preset in SHIPPED_PRESETS:
+        for dim in DEFAULT_TABLE_SHAPES:
+            path = default_table_path(dim, preset)
+            loaded = load_table(path)
+            b, a = loaded.metadata["before"], loaded.metadata["after"]
+            cells = [f"{b[k]:.4g} → {a[k]:.4g} ({a[k] / b[k]:.2g})" for k in ("cs", "ac", "bl")]
             lines.append(
-                f"| `{name}` {'x'.join(map(str, r.table.shape))} | {DEFAULT_TABLE_SEEDS[dim]} | {r.band_limit} | "
-                f"{' | '.join(cells)} | {a.d2:.4g} ({a.p_value:.3g}) |"
+                f"| `{path.name}` {'x'.join(map(str, loaded.table.shape))} | {DEFAULT_TABLE_SEEDS[dim]} | "
+                f"{loaded.band_limit} | {' | '.join(cells)} | {a['d2']:.4g} ({a['p_value']:.3g}) |"
             )
-        with atomic_write(DATA / "README.md", overwrite=True) as temporary:
-            temporary.write_text("\n".join(lines) + "\n")
+    with atomic_write(DATA / "README.md", overwrite=True) as temporary:
+        temporary.write_text("\n".join(lines) + "\n")
 
 
 if __name__ == "__main__":

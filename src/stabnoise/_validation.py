@@ -28,7 +28,7 @@ __all__ = [
 ]
 
 #: Table dimensions the measures, the optimizer and the noise support.
-SUPPORTED_DIMS = (1, 2, 3)
+SUPPORTED_DIMS = (1, 2, 3, 4)
 
 #: Value bounds used when neither the call nor the table declares any: the range of stabnoise's
 #: default tables. This is the one meaning of ``bounds=None`` everywhere (measures, stabilizer, noise,

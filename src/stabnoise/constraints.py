@@ -23,10 +23,12 @@ import numbers
 
 import numpy as np
 
-from ._validation import InputError, check_bounds, describe
+from ._validation import SUPPORTED_DIMS, InputError, check_bounds, describe
 from .splines import bspline_weights
 
 __all__ = ["Constraints", "ConstraintSystem", "constraint_report"]
+
+_DIMS = f"{min(SUPPORTED_DIMS)} to {max(SUPPORTED_DIMS)}"  # for the messages
 
 #: The B-spline order of the noise the point constraints hold for (TableNoise's default, the paper's).
 NOISE_ORDER = 2
@@ -122,7 +124,7 @@ class Constraints:
         index = np.asarray(pinned)
         if index.ndim == 1:
             index = index[:, None]
-        if index.ndim != 2 or not 1 <= index.shape[1] <= 3 or (index.size and index.dtype.kind not in "iuf"):
+        if index.ndim != 2 or index.shape[1] not in SUPPORTED_DIMS or (index.size and index.dtype.kind not in "iuf"):
             raise InputError(
                 f"pinned must be a (P, d) array of lattice indices or a masked array; got {describe(pinned)}"
             )
@@ -148,8 +150,8 @@ class Constraints:
         coords = np.asarray(points, dtype=np.float64)
         if coords.ndim == 1:
             coords = coords[:, None]
-        if coords.ndim != 2 or not 1 <= coords.shape[1] <= 3:
-            raise InputError(f"points must be an (M, d) array with d = 1, 2 or 3; got {describe(points)}")
+        if coords.ndim != 2 or coords.shape[1] not in SUPPORTED_DIMS:
+            raise InputError(f"points must be an (M, d) array with d = {_DIMS}; got {describe(points)}")
         if values is None:
             raise InputError("points need values (the noise value at each point)")
         vals = np.asarray(values, dtype=np.float64).reshape(-1)
@@ -223,8 +225,10 @@ class Constraints:
         if not isinstance(data, dict) or not set(data) <= keys:
             raise InputError(f"{name} must be an object with the keys {sorted(keys)}; got {describe(data)}")
         dim = data.get("dim")
-        if dim is not None and (isinstance(dim, bool) or not isinstance(dim, numbers.Integral) or not 1 <= dim <= 3):
-            raise InputError(f"{name}: dim must be 1, 2 or 3; got {describe(dim)}")
+        if dim is not None and (
+            isinstance(dim, bool) or not isinstance(dim, numbers.Integral) or dim not in SUPPORTED_DIMS
+        ):
+            raise InputError(f"{name}: dim must be {_DIMS}; got {describe(dim)}")
         try:
             points = np.asarray(data.get("points") or np.zeros((0, dim or 1)), dtype=np.float64)
             pins = np.asarray(data.get("pinned") or np.zeros((0, dim or 1)), dtype=np.float64)

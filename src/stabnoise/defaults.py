@@ -1,4 +1,4 @@
-"""Shipped tables: stabilized 1D, 2D and 3D tables, ready without running the optimizer.
+"""Shipped tables: stabilized 1D, 2D, 3D and 4D tables, ready without running the optimizer.
 
 Two families, from the same fixed seeds (below) and the default method: ``default`` with the default
 preset (``"isotropic"``: the radial band limit) and ``separable`` with the separable preset (the
@@ -8,14 +8,17 @@ measures before and after) in ``stabnoise/data/``; ``stabnoise/data/README.md`` 
 test regenerates the 1D and 2D tables and checks that they match the shipped ones.
 
 In the command line they are loadable by name wherever a table file is taken: ``default-1d``,
-``default-2d``, ``default-3d``, ``separable-1d``, ``separable-2d``, ``separable-3d`` (for example
+``default-2d``, ``default-3d``, ``default-4d``, ``separable-1d``, ... ``separable-4d`` (for example
 ``stabnoise render default-2d -o noise.png``).
 """
 
 from __future__ import annotations
 
+import dataclasses
 from importlib import resources
 from pathlib import Path
+
+import numpy as np
 
 from ._validation import InputError, check_choice
 from .io.tables import LoadedTable, load_table
@@ -23,6 +26,7 @@ from .io.tables import LoadedTable, load_table
 __all__ = [
     "DEFAULT_TABLE_SEEDS",
     "DEFAULT_TABLE_SHAPES",
+    "FLOAT32_DIMS",
     "SHIPPED_PRESETS",
     "default_table",
     "default_table_path",
@@ -30,11 +34,14 @@ __all__ = [
     "open_table",
 ]
 
-#: Shapes of the shipped tables: 128 per axis in 1D and 2D; 64³ in 3D keeps the package small
-#: (a 128³ table is 16 MiB; make one with ``stabnoise stabilize --dim 3 --size 128``).
-DEFAULT_TABLE_SHAPES = {1: (128,), 2: (128, 128), 3: (64, 64, 64)}
+#: Shapes of the shipped tables: 128 per axis in 1D and 2D; 64³ in 3D and 32⁴ in 4D keep the package
+#: small (a 128³ table is 16 MiB; make one with ``stabnoise stabilize --dim 3 --size 128``).
+DEFAULT_TABLE_SHAPES = {1: (128,), 2: (128, 128), 3: (64, 64, 64), 4: (32, 32, 32, 32)}
 #: Seeds of their random initial tables.
-DEFAULT_TABLE_SEEDS = {1: 1, 2: 2, 3: 3}
+DEFAULT_TABLE_SEEDS = {1: 1, 2: 2, 3: 3, 4: 4}
+#: Dimensions whose files hold float32 values (4 MiB for 32⁴ instead of 8); they load as float64, as
+#: the others do, so that noise from every shipped table is computed alike.
+FLOAT32_DIMS = (4,)
 #: Presets of the shipped families; each family's files are ``data/<preset>_<d>d.npz``.
 SHIPPED_PRESETS = ("default", "separable")
 NAMES = {f"{preset}-{dim}d": (preset, dim) for preset in SHIPPED_PRESETS for dim in DEFAULT_TABLE_SHAPES}
@@ -42,7 +49,7 @@ NAMES = {f"{preset}-{dim}d": (preset, dim) for preset in SHIPPED_PRESETS for dim
 
 def _check_dim(dim) -> int:
     if dim not in DEFAULT_TABLE_SHAPES or isinstance(dim, bool):
-        raise InputError(f"dim must be 1, 2 or 3 (the shipped default tables); got {dim!r}")
+        raise InputError(f"dim must be 1, 2, 3 or 4 (the shipped default tables); got {dim!r}")
     return int(dim)
 
 
@@ -61,7 +68,7 @@ def default_table(dim: int = 2, preset: str = "default") -> LoadedTable:
 
     Parameters
     ----------
-    dim : {1, 2, 3}
+    dim : {1, 2, 3, 4}
     preset : {'default', 'separable'}
         The default preset's table (the radial band limit) or the separable preset's, from one seed.
 
@@ -73,7 +80,8 @@ def default_table(dim: int = 2, preset: str = "default") -> LoadedTable:
     >>> stabnoise.default_table(2, preset="separable").band_limit
     'separable'
     """
-    return load_table(default_table_path(dim, preset))
+    loaded = load_table(default_table_path(dim, preset))
+    return dataclasses.replace(loaded, table=loaded.table.astype(np.float64, copy=False))
 
 
 def generate_default_table(dim: int, preset: str = "default"):

@@ -9,7 +9,7 @@ projection, and the wavelet-noise baseline. Everything is periodic, so every axi
   and :func:`down_up_adjoint`.
 - :func:`band_limit_projection` — the orthogonal projection onto the tables with X↓↑ = 0.
 - :func:`half_band_response` along one axis, and :func:`radial_half_band_response`, the same response
-  evaluated at the radius of every frequency of a 1D, 2D or 3D grid (the radial band limit).
+  evaluated at the radius of every frequency of a 1D to 4D grid (the radial band limit).
 
 Downsampling is a circular correlation with the 32 analysis taps followed by decimation; it is done with
 FFTs, so every operator here costs O(N log N) for a table of N values (the projection, a dense product
@@ -26,7 +26,7 @@ import functools
 
 import numpy as np
 
-from ._validation import InputError
+from ._validation import SUPPORTED_DIMS, InputError
 
 __all__ = [
     "ANALYSIS_COEFFS",
@@ -110,7 +110,7 @@ def radial_half_band_response(shape, radius_scale: float = 1.0) -> np.ndarray:
     Parameters
     ----------
     shape : tuple of int
-        Grid shape (1 to 3 even sizes); the frequencies are ``k_i / n_i`` cycles per sample.
+        Grid shape (1 to 4 even sizes); the frequencies are ``k_i / n_i`` cycles per sample.
     radius_scale : float
         The response at ``|f| / radius_scale`` instead: a round low band `radius_scale` times as wide
         (the stabilizer's target widens it to the separable band's volume). Default 1, the measure's.
@@ -129,8 +129,9 @@ def radial_half_band_response(shape, radius_scale: float = 1.0) -> np.ndarray:
     high band. Along an axis ``L(|f|)`` is the 1D response; in 1D it *is* the 1D response.
     """
     shape = tuple(int(n) for n in shape)
-    if not 1 <= len(shape) <= 3 or any(n < 2 or n % 2 for n in shape):
-        raise InputError(f"shape must have 1, 2 or 3 even sizes >= 2; got {shape!r}")
+    if len(shape) not in SUPPORTED_DIMS or any(n < 2 or n % 2 for n in shape):
+        dims = f"{min(SUPPORTED_DIMS)} to {max(SUPPORTED_DIMS)}"
+        raise InputError(f"shape must have {dims} even sizes >= 2; got {shape!r}")
     axes = [np.fft.fftfreq(n) for n in shape[:-1]] + [np.fft.rfftfreq(shape[-1])]
     squared = sum(np.square(f).reshape([-1 if i == j else 1 for j in range(len(shape))]) for i, f in enumerate(axes))
     points = RADIAL_RESPONSE_POINTS

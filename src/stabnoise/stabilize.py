@@ -44,7 +44,7 @@ cannot fall below 1.
 
 ``preset="isotropic"``: as ``"separable"``, with the radial band limit (:func:`stabnoise.measures.bl`):
 the spectral target becomes a round hole in the spectrum instead of a square one, ``1 - L(|ω| / s_d)``
-with the square hole's volume (``s_d`` = 1.128 in 2D, 1.241 in 3D), weighted so that the noise's
+with the square hole's volume (``s_d`` = 1.128 in 2D, 1.241 in 3D, 1.342 in 4D), weighted so that the noise's
 spectrum after the quadratic B-spline, whose transfer function is separable, is round too. The noise
 built on the table then has no preferred directions from it, and its band is narrower than the
 separable table's. The radial BL has no exact projection (a spectral weight has no large null space);
@@ -82,6 +82,7 @@ from threadpoolctl import threadpool_limits
 
 from . import filters, measures
 from ._validation import (
+    SUPPORTED_DIMS,
     InputError,
     as_generator,
     as_table,
@@ -439,10 +440,10 @@ def _equal_volume_scale(dim: int) -> float:
     """How much wider than ``L(|ω|)`` the radial target's low band is: to the separable band's volume.
 
     The separable low band is about the cube ``|ω_i| < 1/4`` (a ``2^-d`` share of the frequencies);
-    ``L(|ω|)`` is about the ball inscribed in it, which holds 79% of the cube's volume in 2D and 52% in
-    3D: a hole that small leaves low-band power in the noise, widening its band. The ball of the cube's
-    volume has radius ``(1/4) s_d`` with ``s_d = 2 / V_d^(1/d)``, ``V_d`` the unit ball's volume:
-    1 in 1D, 1.128 in 2D, 1.241 in 3D.
+    ``L(|ω|)`` is about the ball inscribed in it, which holds 79% of the cube's volume in 2D, 52% in 3D
+    and 31% in 4D (``V_4 = π²/2``): a hole that small leaves low-band power in the noise, widening its
+    band. The ball of the cube's volume has radius ``(1/4) s_d`` with ``s_d = 2 / V_d^(1/d)``, ``V_d``
+    the unit ball's volume: 1 in 1D, 1.128 in 2D, 1.241 in 3D, 1.342 in 4D.
     """
     ball = math.pi ** (dim / 2) / math.gamma(dim / 2 + 1)
     return 2.0 / ball ** (1.0 / dim)
@@ -836,8 +837,8 @@ def _is_shape(value) -> bool:
 
 def _check_shape(shape) -> tuple[int, ...]:
     shape = tuple(int(n) for n in shape)
-    if not 1 <= len(shape) <= 3:
-        raise InputError(f"shape must have 1, 2 or 3 sizes; got {shape}")
+    if len(shape) not in SUPPORTED_DIMS:
+        raise InputError(f"shape must have {min(SUPPORTED_DIMS)} to {max(SUPPORTED_DIMS)} sizes; got {shape}")
     if any(n < MIN_SIZE or n % 2 for n in shape):
         raise InputError(f"shape sizes must be even and at least {MIN_SIZE}; got {shape}")
     return shape
@@ -924,7 +925,7 @@ def stabilize(
     Parameters
     ----------
     initial_or_shape : tuple of int, array_like, or object with ``.table`` and ``.bounds``
-        A shape (1 to 3 even sizes, each at least 4) to start from a uniform random table, or the
+        A shape (1 to 4 even sizes, each at least 4) to start from a uniform random table, or the
         initial table itself (inside the bounds). A table that declares its bounds and ``periodic``
         (a :class:`~stabnoise.io.tables.LoadedTable`, an earlier result) lends them as defaults.
     weights : (float, float, float), optional

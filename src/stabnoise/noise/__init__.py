@@ -6,12 +6,14 @@
 - :mod:`~stabnoise.noise.wavelet` — Cook & DeRose's wavelet noise;
 - :mod:`~stabnoise.noise.perlin` — Perlin's gradient noise and gradient noise fed by tables;
 - :mod:`~stabnoise.noise.fractal` — fBm and turbulence over any of them;
+- :mod:`~stabnoise.noise.loop` — looping animation: time on a closed circle through a noise's last two axes;
 - :mod:`~stabnoise.noise.registry` — the kinds by name, for the command line and comparisons.
 """
 
 from .base import Noise
 from .bspline import TableNoise, ValueNoise
 from .fractal import FractalNoise, fbm, turbulence
+from .loop import LoopNoise
 from .perlin import PerlinNoise, TableGradientNoise
 from .registry import KINDS, TABLE_KINDS, make_noise, table_noise
 from .wavelet import WaveletNoise
@@ -20,6 +22,7 @@ __all__ = [
     "KINDS",
     "TABLE_KINDS",
     "FractalNoise",
+    "LoopNoise",
     "Noise",
     "PerlinNoise",
     "TableGradientNoise",

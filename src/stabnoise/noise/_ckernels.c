@@ -32,6 +32,8 @@
 
 /* Points per block of the scattered-point kernel (its offsets and fractions stay in the L1 cache). */
 #define BLOCK 512
+/* Most axes a table has (stabnoise's SUPPORTED_DIMS). */
+#define MAX_DIM 4
 
 /* i mod n in [0, n); power-of-two periods (the usual 128) wrap with a mask instead of a division. */
 KERNEL Py_ssize_t wrap(Py_ssize_t i, Py_ssize_t n)
@@ -73,7 +75,7 @@ static char element(const Py_buffer *view)
     return 0;
 }
 
-/* Get a C-contiguous buffer of `ndim` dimensions (0: 1 to 3) holding `kind` elements (0: float32 or
+/* Get a C-contiguous buffer of `ndim` dimensions (0: 1 to MAX_DIM) holding `kind` elements (0: float32 or
  * float64; the caller reads the kind from view->format with element()). */
 static int get(PyObject *object, Py_buffer *view, int ndim, char kind, int writable, const char *name)
 {
@@ -81,12 +83,12 @@ static int get(PyObject *object, Py_buffer *view, int ndim, char kind, int writa
     if (PyObject_GetBuffer(object, view, flags) < 0)
         return -1;
     const char found = element(view);
-    const int shape_ok = ndim ? view->ndim == ndim : view->ndim >= 1 && view->ndim <= 3;
+    const int shape_ok = ndim ? view->ndim == ndim : view->ndim >= 1 && view->ndim <= MAX_DIM;
     const int kind_ok = kind ? found == kind : found == 'f' || found == 'd';
     if (!shape_ok || !kind_ok) {
         PyErr_Format(PyExc_TypeError, "%s: expected a C-contiguous array of %s with %s dimensions; got %d of '%s'",
                      name, kind == 'q' ? "int64" : kind == 'f' ? "float32" : kind == 'd' ? "float64" : "floats",
-                     ndim == 3 ? "3" : ndim == 2 ? "2" : ndim == 1 ? "1" : "1 to 3", view->ndim,
+                     ndim == 3 ? "3" : ndim == 2 ? "2" : ndim == 1 ? "1" : "1 to 4", view->ndim,
                      view->format ? view->format : "B");
         PyBuffer_Release(view);
         return -1;
@@ -116,7 +118,7 @@ static PyObject *points(PyObject *self, PyObject *args)
     PyObject *points_object, *table_object, *out_object;
     int order;
     double lo, hi;
-    Py_ssize_t start, stop, period[3], stride[3];
+    Py_ssize_t start, stop, period[MAX_DIM], stride[MAX_DIM];
     Py_buffer pts, table, out;
     if (!PyArg_ParseTuple(args, "OOiddOnn", &points_object, &table_object, &order, &lo, &hi, &out_object,
                           &start, &stop))

@@ -2,7 +2,7 @@
  *
  * Before inclusion: REAL is the type (float or double) and NAME(x) gives x a suffix for it. Every
  * kernel takes `order` and `dim` as arguments but is inlined into call sites where they are
- * constants, so the compiler specializes (and unrolls) each of the 1D/2D/3D, quadratic/cubic cases.
+ * constants, so the compiler specializes (and unrolls) each of the 1D to 4D, quadratic/cubic cases.
  */
 
 /* The 4 weights of fraction f; w[3] = 0 for the quadratic. Quadratic on the cells
@@ -42,11 +42,12 @@ KERNEL REAL NAME(clip)(REAL value, REAL lo, REAL hi)
     return value > hi ? hi : value;
 }
 
-/* The B-spline value at table + offset, fractions fraction[k][m] (1 to 3 axes). */
+/* The B-spline value at table + offset, fractions fraction[k][m] (1 to 4 axes): the last axis's taps
+ * first, then each earlier axis combines the order + 1 values of the axis after it. */
 KERNEL REAL NAME(combine)(const REAL *table, const Py_ssize_t *stride, const int dim, const int order,
                           REAL (*fraction)[BLOCK], const int m)
 {
-    REAL w[3][4], v[4], u[4];
+    REAL w[MAX_DIM][4], v[4], u[4], t[4];
     for (int k = 0; k < dim; k++)
         NAME(weights)(fraction[k][m], order, w[k]);
     if (dim == 1)
@@ -55,9 +56,17 @@ KERNEL REAL NAME(combine)(const REAL *table, const Py_ssize_t *stride, const int
         const REAL *plane = table + i * stride[0];
         if (dim == 2) {
             v[i] = NAME(taps)(plane, 1, order, w[1]);
-        } else {
+        } else if (dim == 3) {
             for (int j = 0; j <= order; j++)
                 u[j] = NAME(taps)(plane + j * stride[1], 1, order, w[2]);
+            v[i] = NAME(taps)(u, 1, order, w[1]);
+        } else {
+            for (int j = 0; j <= order; j++) {
+                const REAL *row = plane + j * stride[1];
+                for (int l = 0; l <= order; l++)
+                    t[l] = NAME(taps)(row + l * stride[2], 1, order, w[3]);
+                u[j] = NAME(taps)(t, 1, order, w[2]);
+            }
             v[i] = NAME(taps)(u, 1, order, w[1]);
         }
     }
@@ -73,7 +82,7 @@ KERNEL void NAME(points_range)(const REAL *RESTRICT points, const REAL *RESTRICT
                                const Py_ssize_t start, const Py_ssize_t stop)
 {
     Py_ssize_t offset[BLOCK];
-    REAL fraction[3][BLOCK];
+    REAL fraction[MAX_DIM][BLOCK];
     for (Py_ssize_t first = start; first < stop; first += BLOCK) {
         const int count = (int)(stop - first < BLOCK ? stop - first : BLOCK);
         for (int m = 0; m < count; m++)
@@ -103,7 +112,7 @@ CLONES static void NAME(points)(const REAL *points, const REAL *table, const Py_
         NAME(points_range)(points, table, period, stride, d, o, (REAL)lo, (REAL)hi, out, start, stop); \
         break;
     switch (4 * dim + order) {
-        CASE(1, 2) CASE(1, 3) CASE(2, 2) CASE(2, 3) CASE(3, 2) CASE(3, 3)
+        CASE(1, 2) CASE(1, 3) CASE(2, 2) CASE(2, 3) CASE(3, 2) CASE(3, 3) CASE(4, 2) CASE(4, 3)
     }
 #undef CASE
 }

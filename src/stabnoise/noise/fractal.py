@@ -51,7 +51,8 @@ MODES = ("fbm", "turbulence")
 
 # Additive recurrence with the generalized golden ratio (Roberts' R_d sequence): per-band offsets
 # whose fractional parts are evenly spread, so no two bands share their lattice alignment.
-_PLASTIC = {1: 1.6180339887498949, 2: 1.3247179572447460, 3: 1.2207440846057596}
+# (φ_d is the positive root of x^(d+1) = x + 1.)
+_PLASTIC = {1: 1.6180339887498949, 2: 1.3247179572447460, 3: 1.2207440846057596, 4: 1.1673039782614187}
 
 
 def octave_offsets(octaves: int, dim: int) -> np.ndarray:
@@ -69,7 +70,10 @@ def octave_rotations(octaves: int, dim: int) -> np.ndarray:
     """Per-band rotation matrices ``R_b``, shape (octaves, dim, dim); band 0 is the identity.
 
     2D: rotation by ``b`` times the golden angle. 3D: ``b`` times a fixed rotation about the axis
-    (1, 2, 3)/sqrt(14) by the golden angle. 1D: identity (there is nothing to rotate).
+    (1, 2, 3)/sqrt(14) by the golden angle. 4D: ``b`` times a fixed double rotation, by the golden angle
+    in one plane and by ``φ_4`` times it in the orthogonal plane, the planes spanned by the columns of
+    the Householder reflection ``H = I - 2vvᵀ``, ``v = (1, 2, 3, 4)/sqrt(30)`` (so no plane is a
+    coordinate plane). 1D: identity (there is nothing to rotate).
     """
     golden_angle = math.pi * (3.0 - math.sqrt(5.0))
     out = np.tile(np.eye(dim), (octaves, 1, 1))
@@ -82,6 +86,12 @@ def octave_rotations(octaves: int, dim: int) -> np.ndarray:
             axis = np.array([1.0, 2.0, 3.0]) / math.sqrt(14.0)
             cross = np.array([[0, -axis[2], axis[1]], [axis[2], 0, -axis[0]], [-axis[1], axis[0], 0]])
             out[b] = c * np.eye(3) + s * cross + (1 - c) * np.outer(axis, axis)  # Rodrigues
+        elif dim == 4:
+            v = np.arange(1.0, 5.0) / math.sqrt(30.0)
+            basis = np.eye(4) - 2.0 * np.outer(v, v)
+            c2, s2 = math.cos(angle * _PLASTIC[4]), math.sin(angle * _PLASTIC[4])
+            planes = np.array([[c, -s, 0, 0], [s, c, 0, 0], [0, 0, c2, -s2], [0, 0, s2, c2]])
+            out[b] = basis @ planes @ basis.T
     return out
 
 

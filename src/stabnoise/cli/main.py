@@ -22,7 +22,7 @@ import click
 
 #: Every command (listed in this order by ``--help``, each in the module of its name): the summary the
 #: command list shows (short enough not to be cut) and the example ending its ``--help``. The shipped
-#: tables default-1d/2d/3d and separable-1d/2d/3d stand for a table file wherever a command takes TABLE.
+#: tables default-1d/2d/3d/4d and separable-1d/2d/3d/4d stand for a table file wherever a command takes TABLE.
 COMMANDS = {
     "stabilize": ("Optimize a random-number table and save it.",
                   "stabnoise stabilize --shape 128,128 --seed 1 -o table.npz"),
@@ -38,7 +38,7 @@ COMMANDS = {
              "stabnoise demo --output-dir demo"),
 }
 
-TABLE_HELP = "TABLE is a .npy or .npz file, or a shipped table: default-1d/2d/3d or separable-1d/2d/3d."
+TABLE_HELP = "TABLE is a .npy or .npz file, or a shipped table: default-1d/2d/3d/4d or separable-1d/2d/3d/4d."
 
 #: Exit status of a run stopped by SIGINT or SIGTERM (128 + SIGINT, the shell's convention for Ctrl-C).
 INTERRUPTED_STATUS = 130
@@ -77,7 +77,7 @@ def _version() -> str:
     cls=_Commands,
     invoke_without_command=True,
     context_settings={"help_option_names": ["-h", "--help"]},
-    epilog="Shipped tables: default-1d/2d/3d (the default, isotropic preset) and separable-1d/2d/3d "
+    epilog="Shipped tables: default-1d/2d/3d/4d (the default, isotropic preset) and separable-1d/2d/3d/4d "
     "stand for a table file wherever a command takes TABLE. Run stabnoise COMMAND --help for a command's "
     "options and an example.",
 )

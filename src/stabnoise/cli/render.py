@@ -11,6 +11,13 @@ A PNG is computed block by block straight into its 16-bit pixels (no float copy 
 (:mod:`stabnoise.io.zarr_store`, :mod:`stabnoise.io.tiff`), with the same metadata in the store's
 attributes or the TIFF's description.
 
+Looping animation: a TABLE with one axis more than --size renders a :class:`~stabnoise.noise.LoopNoise`:
+the last axis of --size is time, running once around a closed circle through the table's last two axes,
+and the others tile (``default-4d --size 256x256x64``: 64 frames of a 256x256 texture that tiles and
+loops; a PNG then is a sequence of frames). A table of as many axes as --size tiles along every axis,
+its last one included: with a 3D table ``--size 256x256x64`` is a looping 2D animation as well, along
+the table's third axis.
+
 Every check runs before any noise is computed: options that would be ignored, fractal settings whose
 range overflows, and sizes whose estimated memory exceeds what the machine has available.
 """
@@ -25,7 +32,7 @@ from pathlib import Path
 import click
 import numpy as np
 
-from .._validation import InputError
+from .._validation import SUPPORTED_DIMS, InputError
 from .._version import __version__
 from ..defaults import open_table
 from ..io.files import atomic_write, atomic_write_group, check_output
@@ -34,7 +41,7 @@ from ..io.schedulers import LOCAL_SCHEDULERS, check_scheduler, local_workers, op
 from ..io.tiff import check_tile, write_tiff
 from ..io.zarr_store import check_zarr_output, write_zarr
 from ..noise import KINDS as NOISE_KINDS
-from ..noise import TableNoise, make_noise
+from ..noise import LoopNoise, TableNoise, make_noise
 from ..noise.base import (
     DEFAULT_CHUNK_SAMPLES,
     MAX_COORDINATE,
@@ -89,13 +96,16 @@ TABLE_VALUES_PER_ENTRY = {"value": 2, "wavelet": 5}
 
 
 def parse_size(ctx, param, value):
-    """``N0xN1[xN2]`` → tuple of ints (sizes in axis order: rows first)."""
+    """``N0xN1[xN2[xN3]]`` → tuple of ints (sizes in axis order: rows first)."""
     try:
         sizes = tuple(int(part) for part in value.lower().split("x"))
     except ValueError:
         sizes = ()
-    if not 1 <= len(sizes) <= 3 or min(sizes) < 1:
-        raise click.BadParameter(f"expected sizes like 1024x1024 or 128x128x64; got {value!r}", param=param)
+    if len(sizes) not in SUPPORTED_DIMS or min(sizes) < 1:
+        raise click.BadParameter(
+            f"expected 1 to {max(SUPPORTED_DIMS)} sizes like 1024x1024, 128x128x64 or 32x32x32x16; got {value!r}",
+            param=param,
+        )
     return sizes
 
 
@@ -123,7 +133,7 @@ def check_combination(table, kind, seed, period, order, mode, octaves, lacunarit
     if table is not None and kind is not None:
         raise InputError("give either TABLE or --kind, not both")
     if table is None and kind is None:
-        raise InputError(f"give a TABLE (.npy or .npz, or default-1d/2d/3d) or --kind (one of: {', '.join(KINDS)})")
+        raise InputError(f"give a TABLE (.npy or .npz, or default-1d/2d/3d/4d) or --kind (one of: {', '.join(KINDS)})")
     ignored = []  # (option, its value, what it does not apply to, why)
     if table is not None:
         ignored += [("--seed", seed, "a TABLE", "the table is fixed (stabnoise stabilize --seed makes a new one)"),
@@ -180,12 +190,16 @@ def table_memory(kind, period, dim) -> float:
 
 
 def build_source(table, kind, seed, period, order, dim):
-    """The single-band noise named by the options, its description, and what its table is (for metadata)."""
+    """The single-band noise named by the options, its description, and what its table is (for metadata).
+
+    A TABLE may have one axis more than --size: the render is then a looping animation (:class:`LoopNoise`).
+    """
     if table is not None:
         loaded = open_table(table)
-        if loaded.table.ndim != dim:
+        if loaded.table.ndim not in (dim, dim + 1):
             raise InputError(
-                f"--size has {dim} axes but TABLE {table!r} has {loaded.table.ndim} (shape {loaded.table.shape})"
+                f"--size has {dim} axes but TABLE {table!r} has {loaded.table.ndim} (shape {loaded.table.shape}); "
+                f"give {loaded.table.ndim} sizes, or {loaded.table.ndim - 1} for a looping animation"
             )
         name = Path(table).name
         return TableNoise(loaded.table, order=order, bounds=loaded.bounds), f"table {name}", name
@@ -219,7 +233,10 @@ def _mode_help() -> str:
 @click.option("--order", type=click.Choice(["2", "3"]),
               help=f"B-spline order of table noise: 2 quadratic (the paper's), 3 cubic (default {DEFAULT_ORDER}).")
 @click.option("--size", default="1024x1024", show_default=True, callback=parse_size,
-              help="Samples per axis, axis 0 first: ROWSxCOLS or ROWSxCOLSxSLICES.")
+              help="Samples per axis, axis 0 first: ROWSxCOLS, ROWSxCOLSxSLICES or four sizes (4D). With one "
+                   "axis fewer than TABLE, a looping animation: the last size is frames, time running once "
+                   "around a circle through the table's last two axes, the others tiling (default-4d --size "
+                   "256x256x64: 64 frames of a 256x256 texture that tiles and loops).")
 @click.option("--spacing", callback=parse_spacing, metavar="S[,S...]",
               help="Lattice units per sample, one for all axes or one per axis (default: one whole period over the "
                    f"image, so it tiles; {NONPERIODIC_DEFAULT_SPACING} for noise without a period).")
@@ -289,11 +306,19 @@ def command(table, kind, seed, period, order, size, spacing, offset, mode, octav
     source, description, table_text = build_source(table, kind, seed, period, order, dim)
     spacing = None if spacing is None else (spacing * dim if len(spacing) == 1 else spacing)
     offset = offset * dim if len(offset) == 1 else offset
-    axes = grid_coordinates(size, dim, source.period, spacing=spacing, offset=offset)  # checks them before any work
+    looping = source.dim == dim + 1
+    period = LoopNoise(source).period if looping else source.period
+    axes = grid_coordinates(size, dim, period, spacing=spacing, offset=offset)  # checks them before any work
     noise = source
     if mode != "noise":
-        check_fractal(octaves, lacunarity, gain, source.range, max(float(np.max(np.abs(a))) for a in axes), dim)
+        extent = max(float(np.max(np.abs(a))) for a in axes[: dim - looping])
+        if looping:  # the circle through the last two table axes
+            extent = max(extent, LoopNoise(source).radius + 1.0)
+        check_fractal(octaves, lacunarity, gain, source.range, extent, source.dim)
         noise = FractalNoise(source, mode=mode, octaves=octaves, lacunarity=lacunarity, gain=gain)
+    if looping:
+        noise = LoopNoise(noise, length=LoopNoise(source).length)
+        description = f"a loop through the last two axes of {description}"
     spacing_used = default_spacing(noise.period, size) if spacing is None else list(spacing)
     grid = {"spacing": spacing, "offset": offset}
     shape_text = "x".join(map(str, size))
@@ -357,8 +382,8 @@ def command(table, kind, seed, period, order, size, spacing, offset, mode, octav
 def check_output_options(form, dim, dtype, chunks, scheduler):
     """Refuse --dtype, --chunks and --scheduler where the output format cannot use them; return the dtype."""
     if form == "png":
-        if dim == 1:
-            raise InputError(f"--size {dim}D: a PNG needs 2 or 3 axes (write .npy or .zarr instead)")
+        if dim not in (2, 3):
+            raise InputError(f"--size has {dim} axes: a PNG needs 2 or 3 (write .npy or .zarr instead)")
         if dtype not in (None, "uint16"):
             raise InputError(f"--dtype {dtype} does not apply to a PNG: it holds 16-bit pixels (write .tif or .zarr)")
     if form == "tif":
@@ -436,7 +461,7 @@ def write_png(output, noise, size, grid, blocks, metadata, description, mode, ov
         "Software": metadata["software"],
         "stabnoise:kind": description,
         "stabnoise:mode": mode if mode == "noise"
-        else f"{mode}, {noise.octaves} octaves, lacunarity {metadata['lacunarity']}, gain {metadata['gain']}",
+        else f"{mode}, {metadata['octaves']} octaves, lacunarity {metadata['lacunarity']}, gain {metadata['gain']}",
         "stabnoise:range": json.dumps(metadata["range"]),
         "stabnoise:mapping": "value = lo + (hi - lo) * pixel / 65535",
         "stabnoise:spacing": json.dumps(metadata["spacing"]),

@@ -8,6 +8,7 @@ import threading
 
 import click
 
+from .._validation import SUPPORTED_DIMS
 from ..defaults import open_table
 from ..io.constraint_files import load_constraints
 from ..io.files import check_output
@@ -102,8 +103,9 @@ class _Interrupts:
 
 
 @click.command("stabilize")
-@click.option("--shape", callback=_shape, metavar="N[,M[,L]]", help="Table shape, e.g. 128,128.")
-@click.option("--dim", type=click.IntRange(1, 3), help="Number of dimensions (with --size).")
+@click.option("--shape", callback=_shape, metavar="N[,M[,L[,K]]]", help="Table shape, e.g. 128,128.")
+@click.option("--dim", type=click.IntRange(min(SUPPORTED_DIMS), max(SUPPORTED_DIMS)),
+              help="Number of dimensions (with --size).")
 @click.option("--size", type=click.IntRange(min=1), help="Size of every axis (with --dim).")
 @click.option(
     "--initial", type=click.Path(dir_okay=False),

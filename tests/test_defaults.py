@@ -7,7 +7,13 @@ import pytest
 import scipy
 
 import stabnoise
-from stabnoise.defaults import DEFAULT_TABLE_SEEDS, DEFAULT_TABLE_SHAPES, SHIPPED_PRESETS, generate_default_table
+from stabnoise.defaults import (
+    DEFAULT_TABLE_SEEDS,
+    DEFAULT_TABLE_SHAPES,
+    FLOAT32_DIMS,
+    SHIPPED_PRESETS,
+    generate_default_table,
+)
 from stabnoise.defaults import open_table as load_table
 from stabnoise.io.export import export_table
 
@@ -15,7 +21,7 @@ BAND_LIMITS = {"default": "radial", "separable": "separable"}
 
 
 @pytest.mark.parametrize("preset", SHIPPED_PRESETS)
-@pytest.mark.parametrize("dim", [1, 2, 3])
+@pytest.mark.parametrize("dim", [1, 2, 3, 4])
 def test_shipped_table_is_stabilized(dim, preset):
     loaded = stabnoise.default_table(dim, preset)
     assert loaded.table.shape == DEFAULT_TABLE_SHAPES[dim] and loaded.bounds == (-1.0, 1.0)
@@ -24,7 +30,11 @@ def test_shipped_table_is_stabilized(dim, preset):
     assert loaded.periodic is True and loaded.band_limit == (BAND_LIMITS[preset] if dim > 1 else "separable")
     measured = stabnoise.measure(loaded)  # the table's declared kind: periodic AC, as it was stabilized
     assert measured.periodic and meta["after"]["ac_kind"] == "periodic"
-    assert measured.cs == pytest.approx(meta["after"]["cs"]) and measured.ac == pytest.approx(meta["after"]["ac"])
+    # the 4D files hold float32 values: rounding them moves CS (about 0 after stabilization) by a little
+    cs_tolerance = 1e-8 * meta["before"]["cs"] if dim in FLOAT32_DIMS else None
+    assert measured.cs == pytest.approx(meta["after"]["cs"], abs=cs_tolerance)
+    assert measured.ac == pytest.approx(meta["after"]["ac"])
+    assert loaded.table.dtype == np.float64
     for key in ("cs", "ac", "bl"):
         assert meta["after"][key] < 0.25 * meta["before"][key]
 
@@ -61,8 +71,8 @@ def test_table_noise_default_and_names():
 
 
 def test_bad_dimension_or_preset():
-    with pytest.raises(stabnoise.InputError, match="dim must be 1, 2 or 3"):
-        stabnoise.default_table(4)
+    with pytest.raises(stabnoise.InputError, match="dim must be 1, 2, 3 or 4"):
+        stabnoise.default_table(5)
     with pytest.raises(stabnoise.InputError, match="^preset must be one of 'default', 'separable'; got 'paper'$"):
         stabnoise.default_table(2, preset="paper")
 

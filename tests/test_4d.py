@@ -387,10 +387,10 @@ def test_render_measure_stabilize_in_4d(tmp_path, capsys):
 @pytest.mark.parametrize(
     "argv, message",
     [
-        (["render", "default-4d", "--size", "4x4x4x4x4"], "--size': expected 1 to 4 sizes"),
+        (["render", "default-4d", "--size", "4x4x4x4x4"], "(1 to 4 axes); got '4x4x4x4x4'"),
         (["render", "default-4d", "--size", "16x16"], "--size has 2 axes but TABLE 'default-4d' has 4"),
         (["render", "default-3d", "--size", "4x4x4x4"], "--size has 4 axes but TABLE 'default-3d' has 3"),
-        (["render", "default-4d", "--size", "4x4x4x4", "-o", "x.png"], "--size has 4 axes: a PNG needs 2 or 3"),
+        (["render", "default-4d", "--size", "4x4x4x4", "-o", "x.png"], "--size 4D: a PNG needs 2 or 3 axes"),
         (["stabilize", "--dim", "5", "--size", "8"], "--dim': 5 is not in the range 1<=x<=4"),
         (["stabilize", "--shape", "8,8,8,8,8"], "shape must have 1 to 4 sizes"),
         (["stabilize", "--shape", "8,8,8,7"], "shape sizes must be even"),
@@ -409,3 +409,12 @@ def test_measure_refuses_a_five_dimensional_file(tmp_path, capsys):
     np.save(tmp_path / "t5.npy", np.random.default_rng(0).uniform(-1, 1, (2, 2, 2, 2, 2)))
     code, out, err = run(["measure", str(tmp_path / "t5.npy")], capsys)
     assert code == 2 and "has 5 dimensions" in err and len(err.strip().splitlines()) == 1
+
+
+def test_export_keeps_4d_tables_to_npy(tmp_path, capsys):
+    code, out, err = run(["export", "default-4d", "--format", "glsl", "-o", str(tmp_path / "n.glsl")], capsys)
+    assert code == 2 and "format 'glsl' holds 1D to 3D tables; got a 4D table" in err
+    assert list(tmp_path.iterdir()) == []
+    code, out, err = run(["export", "default-4d", "-o", str(tmp_path / "t.npy")], capsys)
+    assert code == 0, err
+    np.testing.assert_array_equal(np.load(tmp_path / "t.npy"), stabnoise.default_table(4).table)

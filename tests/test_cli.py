@@ -104,7 +104,7 @@ def test_unknown_command_is_one_line(capsys):
 
 def test_command_list_shows_whole_summaries(capsys):
     code, out, _ = run(["--help"], capsys)
-    shipped = "default-1d/2d/3d (the default, isotropic preset) and separable-1d/2d/3d"
+    shipped = "default-1d/2d/3d/4d (the default, isotropic preset) and separable-1d/2d/3d/4d"
     assert code == 0 and shipped in " ".join(out.split())
     for name, (summary, _) in COMMANDS.items():
         assert f"  {name}  " in out and summary in out, name  # not cut with "..."
@@ -118,7 +118,7 @@ def test_every_help_ends_with_an_example_that_parses(name, capsys):
     command = cli.get_command(None, name)
     command.make_context(name, shlex.split(example)[2:])  # raises if an option or value is wrong
     if any(param.name == "table" for param in command.params):
-        assert "default-1d/2d/3d or separable-1d/2d/3d" in " ".join(out.split())
+        assert "default-1d/2d/3d/4d or separable-1d/2d/3d/4d" in " ".join(out.split())
 
 
 def test_render_modes_and_export_formats_are_described(capsys):

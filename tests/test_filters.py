@@ -154,7 +154,7 @@ def half_band_at(frequency):
     return power(frequency) / (power(frequency) + power(frequency + 0.5))
 
 
-@pytest.mark.parametrize("shape", [(7,), (4, 5), (), (4, 4, 4, 4)])
-def test_radial_response_needs_one_to_three_even_sizes(shape):
-    with pytest.raises(InputError, match="1, 2 or 3 even sizes"):
+@pytest.mark.parametrize("shape", [(7,), (4, 5), (), (4, 4, 4, 4, 4)])
+def test_radial_response_needs_one_to_four_even_sizes(shape):
+    with pytest.raises(InputError, match="1 to 4 even sizes"):
         filters.radial_half_band_response(shape)

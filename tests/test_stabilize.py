@@ -175,7 +175,7 @@ def test_paper_jacobian_matches_finite_differences(shape, periodic, band_limit, 
     [
         ({"initial_or_shape": (7,)}, "even"),
         ({"initial_or_shape": (2, 2)}, "at least 4"),
-        ({"initial_or_shape": (4, 4, 4, 4)}, "1, 2 or 3"),
+        ({"initial_or_shape": (4, 4, 4, 4, 4)}, "1 to 4 sizes"),
         ({"initial_or_shape": (16,), "weights": (1, -1, 1)}, "negative"),
         ({"initial_or_shape": (16,), "weights": (0, 0, 0)}, "all be zero"),
         ({"initial_or_shape": (16,), "weights": (1, 1)}, "three finite"),

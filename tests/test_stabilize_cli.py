@@ -94,7 +94,7 @@ def test_existing_output_needs_overwrite(tmp_path, capsys):
     [
         (["--shape", "15"], "even"),
         (["--shape", "2,2"], "at least 4"),
-        (["--shape", "4,4,4,4"], "1, 2 or 3"),
+        (["--shape", "4,4,4,4,4"], "1 to 4 sizes"),
         (["--shape", "a,b"], "numbers"),
         (["--dim", "2"], "go together"),
         (["--shape", "16", "--weights", "1,-1,1"], "negative"),

@@ -103,7 +103,8 @@ def parse_size(ctx, param, value):
         sizes = ()
     if len(sizes) not in SUPPORTED_DIMS or min(sizes) < 1:
         raise click.BadParameter(
-            f"expected 1 to {max(SUPPORTED_DIMS)} sizes like 1024x1024, 128x128x64 or 32x32x32x16; got {value!r}",
+            f"expected sizes like 1024x1024, 128x128x64 or 32x32x32x16 (1 to {max(SUPPORTED_DIMS)} axes); "
+            f"got {value!r}",
             param=param,
         )
     return sizes
@@ -383,7 +384,7 @@ def check_output_options(form, dim, dtype, chunks, scheduler):
     """Refuse --dtype, --chunks and --scheduler where the output format cannot use them; return the dtype."""
     if form == "png":
         if dim not in (2, 3):
-            raise InputError(f"--size has {dim} axes: a PNG needs 2 or 3 (write .npy or .zarr instead)")
+            raise InputError(f"--size {dim}D: a PNG needs 2 or 3 axes (write .npy or .zarr instead)")
         if dtype not in (None, "uint16"):
             raise InputError(f"--dtype {dtype} does not apply to a PNG: it holds 16-bit pixels (write .tif or .zarr)")
     if form == "tif":

@@ -484,6 +484,11 @@ def export_table(table, output, *, format: str | None = None, bounds=None, metad
             f"dim={describe(dim)}: cannot export a {table.ndim}D table (shape {table.shape}) as {kind}; "
             f"export a {dim}D table or ask for dim={table.ndim}"
         )
+    if table.ndim > 3 and format != "npy":  # textures and shader languages have 1 to 3 axes
+        raise InputError(
+            f"format {format!r} holds 1D to 3D tables; got a {table.ndim}D table (shape {table.shape}): export it as "
+            "npy, or render its noise (stabnoise render)"
+        )
     if format == "web" and table.ndim == 1:
         raise InputError(f"format 'web' shows 2D tables and slices of 3D ones; got a 1D table (shape {table.shape})")
     code = format in _CODE_FORMATS

@@ -8,8 +8,12 @@ table (``TableNoise``; a stabilized table costs the same) and of the shipped tab
 that fits a core's cache), the grid through the separable ``.grid``.
 Goals: on grids at least the fastest peer, at scattered points at least pyfastnoiselite.
 
+4D (issue 15): the shipped 32^4 table (``TableNoise.default(4)``) on a 64^4 grid beside
+``opensimplex.noise4array`` on the same grid (opensimplex's 4D noise, compiled by numba when numba is
+installed, as its documentation advises); goal at least 10x its speed. 1M scattered 4D points too.
+
 The peers are not project dependencies; a missing one is skipped and the table says so. To install them:
-``pip install pyfastnoiselite wheel && pip install --no-build-isolation pyfastnoisesimd``.
+``pip install pyfastnoiselite wheel opensimplex numba && pip install --no-build-isolation pyfastnoisesimd``.
 
 Our thread count is ``STABNOISE_NUM_THREADS``, set here per row (the kernels read it at every call).
 """
@@ -34,6 +38,10 @@ try:
     from pyfastnoiselite.pyfastnoiselite import FastNoiseLite, NoiseType
 except ImportError:
     FastNoiseLite = None
+try:
+    import opensimplex
+except ImportError:
+    opensimplex = None
 
 POINTS = 1_000_000
 GRIDS = {2: (1024, 1024), 3: (128, 128, 64)}
@@ -73,6 +81,43 @@ def lite(dim, rng, noise_type):
     axes = [np.arange(n, dtype=np.float32) for n in GRIDS[dim]]
     grid = np.ascontiguousarray(np.stack([m.ravel() for m in np.meshgrid(*axes, indexing="ij")]))
     return {"grid": lambda: gen.gen_from_coords(grid), "points": lambda: gen.gen_from_coords(coords)}
+
+
+GRID_4D = (64, 64, 64, 64)
+SPACING_4D = 0.125
+
+
+def four_d_section(rng) -> list[str]:
+    """The 4D rows: ours on a 64^4 grid and at 1M points, opensimplex.noise4array on the same grid."""
+    samples = int(np.prod(GRID_4D))
+    noise = stabnoise.TableNoise.default(4)
+    points = rng.uniform(0, 4 * noise.period[0], (POINTS, 4)).astype(np.float32)
+    lines = [
+        "",
+        f"4D: million points per second on a {'x'.join(map(str, GRID_4D))} grid (spacing {SPACING_4D} lattice "
+        "units) and at 1M uniform points, float32 (ours) and float64 (opensimplex, its only type); ours best of 5, "
+        "opensimplex best of 3, after a warm-up (its numba compilation).",
+        "",
+        "| noise | threads | 4D grid | 4D points | grid speed-up over opensimplex |",
+        "|---|---:|---:|---:|---:|",
+    ]
+    peer = None
+    if opensimplex is not None:
+        opensimplex.seed(1)
+        axis = np.arange(GRID_4D[0], dtype=np.float64) * SPACING_4D
+        peer = best_time(lambda: opensimplex.noise4array(axis, axis, axis, axis), 3)
+    for threads in (1, 2):
+        os.environ["STABNOISE_NUM_THREADS"] = str(threads)
+        grid = best_time(lambda: noise.grid(GRID_4D, spacing=SPACING_4D, dtype=np.float32), 5)
+        scattered = best_time(lambda: noise(points), 5)
+        ratio = f"{peer / grid:.0f}x" if peer is not None else "(opensimplex not installed)"
+        lines.append(f"| stabnoise TableNoise.default(4) (32^4) | {threads} | {samples / grid / 1e6:.0f} | "
+                     f"{POINTS / scattered / 1e6:.0f} | {ratio} |")
+    if peer is not None:
+        compiled = "numba" if opensimplex.internals.njit.__module__.startswith("numba") else "pure Python"
+        lines.append(f"| opensimplex {opensimplex.__version__ if hasattr(opensimplex, '__version__') else ''} "
+                     f"noise4array ({compiled}) | 1 | {samples / peer / 1e6:.2f} | | 1x |")
+    return lines
 
 
 def rate(function, samples) -> str:
@@ -125,6 +170,7 @@ def main():
                  f"(pyfastnoisesimd); pyfastnoiselite grid = its scattered call on the grid's points (it has no "
                  f"grid call). Timings depend on other load on the machine (load average {load:.1f} at the start): the "
                  f"two-thread rows need both cores idle.")
+    lines += four_d_section(rng)
     write_results("noise", "Noise evaluation speed (million points per second)", lines)
 
 

@@ -9,7 +9,7 @@
 - :func:`chi_squared` — the plain statistic D² of eq. (1) with hard buckets, and its p-value.
 - :func:`measure` — all of them at once, as a :class:`Measures`.
 
-Every measure works on 1D, 2D and 3D tables of even sizes in float32 or float64; values are computed in
+Every measure works on 1D to 4D tables of even sizes in float32 or float64; values are computed in
 float64 and gradients returned in the table's dtype. Each costs O(N log N) for N values.
 
 What a table declares
@@ -191,7 +191,7 @@ def cs(table, *, bounds=None, buckets=None, gradient: bool = False):
 
     Parameters
     ----------
-    table : (n,) or (n, m) or (n, m, l) array_like
+    table : array_like of 1 to 4 dimensions
         Table of values inside `bounds`.
     bounds : (float, float), optional
         Value range the K equal buckets span; see the module notes for the default.
@@ -351,7 +351,7 @@ def ac(table, *, periodic=None, gradient: bool = False, smoothing: float = DEFAU
 
     Parameters
     ----------
-    table : (n,) or (n, m) or (n, m, l) array_like
+    table : array_like of 1 to 4 dimensions
         A table that is not constant.
     periodic : bool, optional
         False (the paper's): zero-padded, offsets ``-(n-1) .. n-1`` per axis. True: circular offsets,
@@ -437,7 +437,7 @@ def bl(table, *, bounds=None, band_limit=None, gradient: bool = False):
 
     Parameters
     ----------
-    table : (n,) or (n, m) or (n, m, l) array_like
+    table : array_like of 1 to 4 dimensions
     bounds : (float, float), optional
         BL is measured about their centre ``c``. The low band holds a constant (the mean) almost
         unchanged, so without it a table in [0, 1] would count its offset 0.5 as low band and BL would
@@ -501,7 +501,7 @@ def measure(table, *, bounds=None, periodic=None, buckets=None, band_limit=None)
     Parameters
     ----------
     table : array_like or object with ``.table`` and ``.bounds``
-        The table (1D, 2D or 3D, even sizes, finite values inside the bounds), or an object declaring
+        The table (1D to 4D, even sizes, finite values inside the bounds), or an object declaring
         its bounds and optionally ``periodic`` and ``band_limit`` (a stabilization result, a table read
         from a file).
     bounds : (float, float), optional

@@ -71,8 +71,10 @@ MODES = {
 }
 #: Seed of --kind value and wavelet when --seed is not given (Perlin then uses his own permutation).
 DEFAULT_TABLE_SEED = 0
-#: Table size per axis of --kind value and wavelet when --period is not given.
+#: Table size per axis of --kind value and wavelet when --period is not given (4D: 32, as default-4d;
+#: 128⁴ would be 2 GiB).
 DEFAULT_PERIOD = 128
+DEFAULT_PERIOD_4D = 32
 #: B-spline order of table noise when --order is not given.
 DEFAULT_ORDER = 2
 #: Output formats by suffix; .zarr and .tif need the ``big`` extra.
@@ -230,7 +232,8 @@ def _mode_help() -> str:
               help=f"Seed of --kind (value/wavelet default {DEFAULT_TABLE_SEED}; "
                    "perlin default: Perlin's permutation).")
 @click.option("--period", type=click.IntRange(min=2, max=4096),
-              help=f"Table size per axis of --kind value and wavelet (even for wavelet; default {DEFAULT_PERIOD}).")
+              help=f"Table size per axis of --kind value and wavelet (even for wavelet; default {DEFAULT_PERIOD}, "
+                   f"{DEFAULT_PERIOD_4D} in 4D).")
 @click.option("--order", type=click.Choice(["2", "3"]),
               help=f"B-spline order of table noise: 2 quadratic (the paper's), 3 cubic (default {DEFAULT_ORDER}).")
 @click.option("--size", default="1024x1024", show_default=True, callback=parse_size,
@@ -297,7 +300,7 @@ def command(table, kind, seed, period, order, size, spacing, offset, mode, octav
             "MAX_IMAGE_PIXELS); write field.tif (tiled BigTIFF) or field.zarr instead "
             '(pip install "stabnoise[big]"), or .npy'
         )
-    period = DEFAULT_PERIOD if period is None else period
+    period = (DEFAULT_PERIOD if dim < 4 else DEFAULT_PERIOD_4D) if period is None else period
     order = DEFAULT_ORDER if order is None else int(order)
     octaves = DEFAULT_OCTAVES if octaves is None else octaves
     lacunarity = DEFAULT_LACUNARITY if lacunarity is None else lacunarity

@@ -106,7 +106,7 @@ def save_table(path, table, metadata: dict | None = None, *, overwrite: bool = F
 
 
 def load_table(path) -> LoadedTable:
-    """Read a table from ``.npy`` or ``.npz`` and check it (finite values, 1-3 dimensions, even sizes).
+    """Read a table from ``.npy`` or ``.npz`` and check it (finite values, 1 to 4 dimensions, even sizes).
 
     :func:`stabnoise.defaults.open_table` also accepts the names of the shipped tables.
     """

@@ -138,11 +138,11 @@ def contract_axis_reference(inp, index, weight) -> np.ndarray:
 
 # ---------------------------------------------------------------------------------------- table noise
 class TableNoise(Noise):
-    """Periodic B-spline noise from any 1D, 2D or 3D table (the paper's noise, Fig. 1).
+    """Periodic B-spline noise from any 1D to 4D table (the paper's noise, Fig. 1).
 
     Parameters
     ----------
-    table : array_like with 1 to 3 dimensions, or a table with bounds
+    table : array_like with 1 to 4 dimensions, or a table with bounds
         Random-number table: an array, or an object with ``.table`` and ``.bounds`` (a stabilization
         result, a loaded table file). Point component ``k`` indexes axis ``k``; value ``i`` sits at
         lattice coordinate ``i``; the table wraps, so :attr:`period` is ``table.shape``. float32 tables
@@ -282,7 +282,7 @@ class ValueNoise(TableNoise):
     Parameters
     ----------
     shape : int or sequence of int
-        Table shape (1 to 3 axes); an int means a 1D table. Default 128 x 128.
+        Table shape (1 to 4 axes); an int means a 1D table. Default 128 x 128.
     rng : {None, int, numpy.random.Generator}
         Source of the table values.
     bounds : (float, float), optional

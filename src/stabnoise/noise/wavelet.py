@@ -26,7 +26,7 @@ def wavelet_tile(shape, *, rng=None) -> np.ndarray:
     Parameters
     ----------
     shape : int or sequence of int
-        Tile shape, 1 to 3 axes, each even (>= 2).
+        Tile shape, 1 to 4 axes, each even (>= 2).
     rng : {None, int, numpy.random.Generator}
 
     Returns
@@ -107,7 +107,7 @@ class WaveletNoise(TableNoise):
     Parameters
     ----------
     shape : int or sequence of int
-        Tile shape (1 to 3 even sizes); default 128 x 128.
+        Tile shape (1 to 4 even sizes); default 128 x 128.
     rng : {None, int, numpy.random.Generator}
     order : {2, 3}
         2 (quadratic, as published) or 3.

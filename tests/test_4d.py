@@ -418,3 +418,27 @@ def test_export_keeps_4d_tables_to_npy(tmp_path, capsys):
     code, out, err = run(["export", "default-4d", "-o", str(tmp_path / "t.npy")], capsys)
     assert code == 0, err
     np.testing.assert_array_equal(np.load(tmp_path / "t.npy"), stabnoise.default_table(4).table)
+
+
+# --- constraints ------------------------------------------------------------------------------------
+
+
+def test_constraint_rows_are_the_4d_noise_and_its_gradient(rng):
+    table = _table(rng)
+    points = rng.uniform(-20, 30, (6, 4))
+    system = stabnoise.Constraints(points, np.zeros(6), np.zeros((6, 4))).system(SHAPE, (-1, 1))
+    rows = system.matrix @ table.ravel()
+    noise = stabnoise.TableNoise(table)
+    np.testing.assert_allclose(rows[:6], noise(points), atol=1e-13)
+    np.testing.assert_allclose(rows[6:].reshape(4, 6).T, noise.gradient(points), atol=1e-13)
+
+
+def test_stabilization_keeps_4d_constraints():
+    point, gradient = [1.5, 2.25, 3.0, 0.5], [0.1, 0.0, -0.1, 0.05]
+    constraints = stabnoise.Constraints([point], [0.3], [gradient], pinned=[[0, 0, 0, 0]], pinned_values=[0.7])
+    result = stabnoise.stabilize((8, 8, 8, 8), rng=0, constraints=constraints)
+    noise = stabnoise.TableNoise(result.table, bounds=result.bounds)
+    assert result.table[0, 0, 0, 0] == 0.7
+    assert float(noise([point])[0]) == pytest.approx(0.3, abs=1e-12)
+    np.testing.assert_allclose(noise.gradient([point])[0], gradient, atol=1e-12)
+    assert result.after.ac < result.before.ac

@@ -310,18 +310,18 @@ def command(table, kind, seed, period, order, size, spacing, offset, mode, octav
     source, description, table_text = build_source(table, kind, seed, period, order, dim)
     spacing = None if spacing is None else (spacing * dim if len(spacing) == 1 else spacing)
     offset = offset * dim if len(offset) == 1 else offset
-    looping = source.dim == dim + 1
-    period = LoopNoise(source).period if looping else source.period
+    loop = LoopNoise(source) if source.dim == dim + 1 else None  # a looping animation: time is the last axis
+    period = source.period if loop is None else loop.period
     axes = grid_coordinates(size, dim, period, spacing=spacing, offset=offset)  # checks them before any work
     noise = source
     if mode != "noise":
-        extent = max(float(np.max(np.abs(a))) for a in axes[: dim - looping])
-        if looping:  # the circle through the last two table axes
-            extent = max(extent, LoopNoise(source).radius + 1.0)
-        check_fractal(octaves, lacunarity, gain, source.range, extent, source.dim)
+        space = axes if loop is None else axes[:-1]
+        # a loop's time axis reaches no further than its circle (centre 0.5, radius r) in the table's axes
+        reach = [float(np.max(np.abs(a))) for a in space] + ([] if loop is None else [loop.radius + 1.0])
+        check_fractal(octaves, lacunarity, gain, source.range, max(reach), source.dim)
         noise = FractalNoise(source, mode=mode, octaves=octaves, lacunarity=lacunarity, gain=gain)
-    if looping:
-        noise = LoopNoise(noise, length=LoopNoise(source).length)
+    if loop is not None:
+        noise = LoopNoise(noise, length=loop.length)
         description = f"a loop through the last two axes of {description}"
     spacing_used = default_spacing(noise.period, size) if spacing is None else list(spacing)
     grid = {"spacing": spacing, "offset": offset}

@@ -8,9 +8,10 @@ Writes benchmarks/results/stabilize.md.
 
 Options: ``--seeds N`` (Table 1 seeds for the default method, 100), ``--paper-seeds N`` (for the
 paper's method, 5), ``--paper-time S`` (time limit of one run of the paper's method, 60 s),
-``--skip-3d``; ``--blas-only [--blas-runs N]`` runs only the BLAS-threads comparison (2D 128², default
-method, with and without the optimizers' one-thread limit, alternating, N runs each) and appends it
-to the results.
+``--skip-3d``, ``--skip-4d``; ``--4d-only [--4d-runs N]`` runs only the 4D 32⁴ rows (both presets, N
+runs each, goal <= 30 s for the default preset) and appends them to the results; ``--blas-only
+[--blas-runs N]`` runs only the BLAS-threads comparison (2D 128², default method, with and without
+the optimizers' one-thread limit, alternating, N runs each) and appends it to the results.
 """
 
 from __future__ import annotations
@@ -40,6 +41,9 @@ PAPER_TABLE1 = {  # Yoon & Lee 2007, Table 1 (mean of 100 tables)
     "composite": (25.0466, 4.6672, 0.0),
 }
 PAPER_TABLE2 = {"1D 128": 12.0, "2D 128x128": 243.0, "3D 128x128x128": 183 * 60.0}  # seconds, Core2 2.13 GHz
+#: The 4D table (issue 15; the paper has no 4D): the shipped size, and its goal for the default preset.
+SHAPE_4D = (32, 32, 32, 32)
+GOAL_4D = 30.0
 SEPARATE = {"CS": (1, 0, 0), "AC": (0, 1, 0), "BL": (0, 0, 1)}
 #: Table 2 runs both shipped presets: the default (isotropic) and the separable one.
 TABLE2_PRESETS = ("default", "separable")
@@ -106,14 +110,15 @@ def timing(shape, seeds, **options):
     return results, float(np.mean([r.elapsed for r in results]))
 
 
-def run_3d_in_child(preset: str):
-    """3D 128³ in a fresh process, so that its peak resident memory is its own."""
+def run_in_child(preset: str, shape=(128, 128, 128), seed: int = 0):
+    """One stabilization (3D 128³ unless told) in a fresh process, so that its peak resident memory is its own."""
     code = (
         "import json, resource, stabnoise\n"
-        f"r = stabnoise.stabilize((128, 128, 128), rng=0, preset={preset!r})\n"
+        "usage = lambda: resource.getrusage(resource.RUSAGE_SELF)\n"
+        f"r = stabnoise.stabilize({tuple(shape)!r}, rng={seed}, preset={preset!r})\n"
         "print(json.dumps({'elapsed': r.elapsed, 'nit': r.nit, 'message': r.message,"
         " 'ratios': [r.after.cs / r.before.cs, r.after.ac / r.before.ac, r.after.bl / r.before.bl],"
-        " 'peak_mib': resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024}))\n"
+        " 'peak_mib': usage().ru_maxrss / 1024, 'cpu': usage().ru_utime + usage().ru_stime}))\n"
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
     return json.loads(out.strip().splitlines()[-1])
@@ -182,15 +187,50 @@ def append_section(name: str, lines: list[str]) -> None:
     print("\n".join(lines))
 
 
+def four_d_rows(preset: str, runs: int) -> list[str]:
+    """Table 2 rows of the 4D 32⁴ table: `runs` runs in child processes (seeds 0, 1, ...), mean and slowest."""
+    done = [run_in_child(preset, SHAPE_4D, seed) for seed in range(runs)]
+    seconds = [run["elapsed"] for run in done]
+    q = np.mean([run["ratios"] for run in done], axis=0)
+    goal = f"<= {GOAL_4D:g} s" if preset == "default" else ""
+    peak = max(run["peak_mib"] for run in done)
+    cpu = np.mean([run["cpu"] for run in done])  # the process's own CPU time, imports included: moves less with load
+    return [
+        f"| 4D 32x32x32x32 (mean of {runs}, slowest {max(seconds):.1f} s, CPU {cpu:.1f} s, peak memory {peak:.0f} "
+        f"MiB) | {preset} | - | {np.mean(seconds):.1f} s | - | {goal} | {q[0]:.3g} | {q[1]:.3g} | {q[2]:.3g} |"
+    ]
+
+
+def four_d_lines(runs: int) -> list[str]:
+    load = os.getloadavg()[0]
+    lines = [
+        "## 4D 32x32x32x32 (default method, both presets)", "",
+        f"`python benchmarks/bench_stabilize.py --4d-only --4d-runs {runs}`, each run in a fresh process; "
+        f"load average {load:.1f} at the start (the machine is shared: other work slows the runs).", "",
+        "| table | preset | paper (2007 Core2) | stabnoise | speed-up | goal | CS | AC | BL |",
+        "|---|---|---:|---:|---:|---:|---:|---:|---:|",
+    ]
+    for preset in TABLE2_PRESETS:
+        lines += four_d_rows(preset, runs)
+    lines += ["", f"Load average at the end: {os.getloadavg()[0]:.1f}.", ""]
+    return lines
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--seeds", type=int, default=100)
     parser.add_argument("--paper-seeds", type=int, default=5)
     parser.add_argument("--paper-time", type=float, default=60.0)
     parser.add_argument("--skip-3d", action="store_true")
+    parser.add_argument("--skip-4d", action="store_true")
+    parser.add_argument("--4d-only", dest="four_d_only", action="store_true", help="only the 4D rows, appended")
+    parser.add_argument("--4d-runs", dest="four_d_runs", type=int, default=3)
     parser.add_argument("--blas-only", action="store_true", help="only the BLAS-threads comparison, appended")
     parser.add_argument("--blas-runs", type=int, default=5)
     args = parser.parse_args()
+    if args.four_d_only:
+        append_section("stabilize", four_d_lines(args.four_d_runs))
+        return
     if args.blas_only:
         append_section("stabilize", blas_lines(args.blas_runs))
         return
@@ -236,7 +276,7 @@ def main():
                 f"{quality[0]:.3g} | {quality[1]:.3g} | {quality[2]:.3g} |"
             )
         if not args.skip_3d:
-            run = run_3d_in_child(preset)
+            run = run_in_child(preset)
             seconds_of["3D 128x128x128", preset] = run["elapsed"]
             goals.append((f"3D 128^3 {preset}", np.array(run["ratios"]), QUALITY_GOALS[preset]))
             q = run["ratios"]
@@ -246,6 +286,8 @@ def main():
                 f"{PAPER_TABLE2['3D 128x128x128'] / run['elapsed']:.0f}x | <= 110 s | "
                 f"{q[0]:.3g} | {q[1]:.3g} | {q[2]:.3g} |"
             )
+        if not args.skip_4d:
+            lines += four_d_rows(preset, 1)
     lines += ["", "CS, AC, BL: after/before, mean over the runs; BL under each preset's own band limit (the "
               "radial one cannot fall near 0: a spectrum that fills the band keeps energy where the round "
               "low band's response is between 0 and 1).", ""]

@@ -218,7 +218,7 @@ def test_table_analysis_rejects_bad_tables():
     with pytest.raises(stabnoise.InputError, match="even"):
         analyze_table(np.ones((7, 8)))
     with pytest.raises(stabnoise.InputError, match="dimensions"):
-        analyze_table(np.ones((2, 2, 2, 2)))
+        analyze_table(np.ones((2, 2, 2, 2, 2)))
     with pytest.raises(stabnoise.InputError, match="sigmas"):
         analyze_table(np.arange(8.0) / 8, sigmas=-1)
 

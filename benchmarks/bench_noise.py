@@ -29,7 +29,8 @@ from _common import best_time, write_results
 import stabnoise
 from stabnoise.noise import _kernels
 
-np.prod = getattr(np, "product", np.prod)  # pyfastnoisesimd 0.4.2 calls np.product, gone in numpy 2
+if not hasattr(np, "product"):  # pyfastnoisesimd 0.4.2 calls np.product, gone in numpy 2
+    vars(np)["product"] = np.prod
 try:
     import pyfastnoisesimd as fns
 except ImportError:
@@ -112,7 +113,7 @@ def four_d_section(rng) -> list[str]:
         scattered = best_time(lambda: noise(points), 5)
         ratio = f"{peer / grid:.0f}x" if peer is not None else "(opensimplex not installed)"
         lines.append(f"| stabnoise TableNoise.default(4) (32^4) | {threads} | {samples / grid / 1e6:.0f} | "
-                     f"{POINTS / scattered / 1e6:.0f} | {ratio} |")
+                     f"{POINTS / scattered / 1e6:.1f} | {ratio} |")
     if peer is not None:
         compiled = "numba" if opensimplex.internals.njit.__module__.startswith("numba") else "pure Python"
         lines.append(f"| opensimplex {opensimplex.__version__ if hasattr(opensimplex, '__version__') else ''} "

@@ -246,7 +246,7 @@ def test_measure_uses_declared_bounds(rng):
         (np.zeros(7), "even"),
         (np.zeros((4, 3)), "even"),
         (np.zeros(0), "empty"),
-        (np.zeros((2, 2, 2, 2)), "dimensions"),
+        (np.zeros((2, 2, 2, 2, 2)), "dimensions"),
         (np.array(["a", "b"]), "real numbers"),
         (np.zeros(4, dtype=complex), "real numbers"),
         ([[1.0, 2.0], [3.0]], "numeric array"),

@@ -666,7 +666,7 @@ def test_bad_tables_raise(rng):
     with pytest.raises(stabnoise.InputError, match="outside bounds"):
         stabnoise.TableNoise(_table(rng, (4, 4)), bounds=(0, 0.5))
     with pytest.raises(stabnoise.InputError, match="dimensions"):
-        stabnoise.TableNoise(np.zeros((2, 2, 2, 2)))
+        stabnoise.TableNoise(np.zeros((2, 2, 2, 2, 2)))
     with pytest.raises(stabnoise.InputError, match="even"):
         stabnoise.WaveletNoise((9, 8))
     with pytest.raises(stabnoise.InputError, match="shape must be"):
@@ -681,7 +681,7 @@ def test_bad_tables_raise(rng):
         (lambda: stabnoise.PerlinNoise(3), TypeError, "positional"),
         (lambda: stabnoise.PerlinNoise(dim=True), stabnoise.InputError, "dim must be a whole number"),
         (lambda: stabnoise.ValueNoise((8, 8), rng=1.5), stabnoise.InputError, "rng must be None"),
-        (lambda: stabnoise.ValueNoise((8, 8, 8, 8)), stabnoise.InputError, "shape must be 1 to 3"),
+        (lambda: stabnoise.ValueNoise((4, 4, 4, 4, 4)), stabnoise.InputError, "shape must be 1 to 4"),
         (lambda: stabnoise.ValueNoise((8, 8), bounds=(1, 0)), stabnoise.InputError, "lo < hi"),
         (lambda: stabnoise.WaveletNoise((8, 7)), stabnoise.InputError, "even integers"),
         (lambda: stabnoise.WaveletNoise((8, 8), rng=True), stabnoise.InputError, "rng must be None"),

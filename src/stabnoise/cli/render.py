@@ -11,6 +11,13 @@ A PNG is computed block by block straight into its 16-bit pixels (no float copy 
 (:mod:`stabnoise.io.zarr_store`, :mod:`stabnoise.io.tiff`), with the same metadata in the store's
 attributes or the TIFF's description.
 
+Looping animation: a TABLE with one axis more than --size renders a :class:`~stabnoise.noise.LoopNoise`:
+the last axis of --size is time, running once around a closed circle through the table's last two axes,
+and the others tile (``default-4d --size 256x256x64``: 64 frames of a 256x256 texture that tiles and
+loops; a PNG then is a sequence of frames). A table of as many axes as --size tiles along every axis,
+its last one included: with a 3D table ``--size 256x256x64`` is a looping 2D animation as well, along
+the table's third axis.
+
 Every check runs before any noise is computed: options that would be ignored, fractal settings whose
 range overflows, and sizes whose estimated memory exceeds what the machine has available.
 """
@@ -25,7 +32,7 @@ from pathlib import Path
 import click
 import numpy as np
 
-from .._validation import InputError
+from .._validation import SUPPORTED_DIMS, InputError
 from .._version import __version__
 from ..defaults import open_table
 from ..io.files import atomic_write, atomic_write_group, check_output
@@ -33,7 +40,7 @@ from ..io.images import PNG_MAX_PIXELS, save_png16, to_uint16, write_png16
 from ..io.schedulers import LOCAL_SCHEDULERS, check_scheduler, local_workers, open_scheduler
 from ..io.tiff import check_tile, write_tiff
 from ..io.zarr_store import check_zarr_output, write_zarr
-from ..noise import FRACTAL_MODES, TableNoise, fractal_noise, make_noise
+from ..noise import FRACTAL_MODES, LoopNoise, TableNoise, fractal_noise, make_noise
 from ..noise import KINDS as NOISE_KINDS
 from ..noise.base import (
     DEFAULT_CHUNK_SAMPLES,
@@ -81,8 +88,10 @@ MODE_OPTIONS = {"--signal-offset": ("ridged", "hybrid"), "--ridge-gain": ("ridge
                 "--pingpong-strength": ("pingpong",), "--warp-amplitude": ("warp",)}
 #: Seed of --kind value and wavelet when --seed is not given (Perlin then uses his own permutation).
 DEFAULT_TABLE_SEED = 0
-#: Table size per axis of --kind value and wavelet when --period is not given.
+#: Table size per axis of --kind value and wavelet when --period is not given (4D: 32, as default-4d;
+#: 128⁴ would be 2 GiB).
 DEFAULT_PERIOD = 128
+DEFAULT_PERIOD_4D = 32
 #: B-spline order of table noise when --order is not given.
 DEFAULT_ORDER = 2
 #: Output formats by suffix; .zarr and .tif need the ``big`` extra.
@@ -109,13 +118,17 @@ TABLE_VALUES_PER_ENTRY = {"value": 2, "wavelet": 5}
 
 
 def parse_size(ctx, param, value):
-    """``N0xN1[xN2]`` → tuple of ints (sizes in axis order: rows first)."""
+    """``N0xN1[xN2[xN3]]`` → tuple of ints (sizes in axis order: rows first)."""
     try:
         sizes = tuple(int(part) for part in value.lower().split("x"))
     except ValueError:
         sizes = ()
-    if not 1 <= len(sizes) <= 3 or min(sizes) < 1:
-        raise click.BadParameter(f"expected sizes like 1024x1024 or 128x128x64; got {value!r}", param=param)
+    if len(sizes) not in SUPPORTED_DIMS or min(sizes) < 1:
+        raise click.BadParameter(
+            f"expected sizes like 1024x1024, 128x128x64 or 32x32x32x16 (1 to {max(SUPPORTED_DIMS)} axes); "
+            f"got {value!r}",
+            param=param,
+        )
     return sizes
 
 
@@ -143,7 +156,7 @@ def check_combination(table, kind, seed, period, order, mode, octaves, lacunarit
     if table is not None and kind is not None:
         raise InputError("give either TABLE or --kind, not both")
     if table is None and kind is None:
-        raise InputError(f"give a TABLE (.npy or .npz, or default-1d/2d/3d) or --kind (one of: {', '.join(KINDS)})")
+        raise InputError(f"give a TABLE (.npy or .npz, or default-1d/2d/3d/4d) or --kind (one of: {', '.join(KINDS)})")
     ignored = []  # (option, its value, what it does not apply to, why)
     if table is not None:
         ignored += [("--period", period, "a TABLE", "the period of a table is its shape")]
@@ -229,12 +242,16 @@ def table_memory(kind, period, dim) -> float:
 
 
 def build_source(table, kind, seed, period, order, dim):
-    """The single-band noise named by the options, its description, and what its table is (for metadata)."""
+    """The single-band noise named by the options, its description, and what its table is (for metadata).
+
+    A TABLE may have one axis more than --size: the render is then a looping animation (:class:`LoopNoise`).
+    """
     if table is not None:
         loaded = open_table(table)
-        if loaded.table.ndim != dim:
+        if loaded.table.ndim not in (dim, dim + 1):
             raise InputError(
-                f"--size has {dim} axes but TABLE {table!r} has {loaded.table.ndim} (shape {loaded.table.shape})"
+                f"--size has {dim} axes but TABLE {table!r} has {loaded.table.ndim} (shape {loaded.table.shape}); "
+                f"give {loaded.table.ndim} sizes, or {loaded.table.ndim - 1} for a looping animation"
             )
         name = Path(table).name
         noise = TableNoise(loaded, order=order)
@@ -269,11 +286,15 @@ def _mode_help() -> str:
                    "perlin default: Perlin's permutation), or of a TABLE: one of the table's variants that keep its "
                    "measures (cyclic shifts and rotations of the lattice; default: the table as it is).")
 @click.option("--period", type=click.IntRange(min=2, max=4096),
-              help=f"Table size per axis of --kind value and wavelet (even for wavelet; default {DEFAULT_PERIOD}).")
+              help=f"Table size per axis of --kind value and wavelet (even for wavelet; default {DEFAULT_PERIOD}, "
+                   f"{DEFAULT_PERIOD_4D} in 4D).")
 @click.option("--order", type=click.Choice(["2", "3"]),
               help=f"B-spline order of table noise: 2 quadratic (the paper's), 3 cubic (default {DEFAULT_ORDER}).")
 @click.option("--size", default="1024x1024", show_default=True, callback=parse_size,
-              help="Samples per axis, axis 0 first: ROWSxCOLS or ROWSxCOLSxSLICES.")
+              help="Samples per axis, axis 0 first: ROWSxCOLS, ROWSxCOLSxSLICES or four sizes (4D). With one "
+                   "axis fewer than TABLE, a looping animation: the last size is frames, time running once "
+                   "around a circle through the table's last two axes, the others tiling (default-4d --size "
+                   "256x256x64: 64 frames of a 256x256 texture that tiles and loops).")
 @click.option("--spacing", callback=parse_spacing, metavar="S[,S...]",
               help="Lattice units per sample, one for all axes or one per axis (default: one whole period over the "
                    f"image, so it tiles; {NONPERIODIC_DEFAULT_SPACING} for noise without a period).")
@@ -346,7 +367,7 @@ def command(table, kind, seed, period, order, size, spacing, offset, mode, octav
             "MAX_IMAGE_PIXELS); write field.tif (tiled BigTIFF) or field.zarr instead "
             '(pip install "stabnoise[big]"), or .npy'
         )
-    period = DEFAULT_PERIOD if period is None else period
+    period = (DEFAULT_PERIOD if dim < 4 else DEFAULT_PERIOD_4D) if period is None else period
     order = DEFAULT_ORDER if order is None else int(order)
     octaves = DEFAULT_OCTAVES if octaves is None else octaves
     lacunarity = DEFAULT_LACUNARITY if lacunarity is None else lacunarity
@@ -357,15 +378,23 @@ def command(table, kind, seed, period, order, size, spacing, offset, mode, octav
     source, description, table_text = build_source(table, kind, seed, period, order, dim)
     spacing = None if spacing is None else (spacing * dim if len(spacing) == 1 else spacing)
     offset = offset * dim if len(offset) == 1 else offset
-    axes = grid_coordinates(size, dim, source.period, spacing=spacing, offset=offset)  # checks them before any work
+    loop = LoopNoise(source) if source.dim == dim + 1 else None  # a looping animation: time is the last axis
+    period = source.period if loop is None else loop.period
+    axes = grid_coordinates(size, dim, period, spacing=spacing, offset=offset)  # checks them before any work
     noise = source
     if mode != "noise":
-        extent = max(float(np.max(np.abs(a))) for a in axes)
-        check_fractal(octaves, lacunarity, gain, source.range, extent, dim)
+        space = axes if loop is None else axes[:-1]
+        # a loop's time axis reaches no further than its circle (centre 0.5, radius r) in the table's axes
+        reach = [float(np.max(np.abs(a))) for a in space] + ([] if loop is None else [loop.radius + 1.0])
+        extent = max(reach)
+        check_fractal(octaves, lacunarity, gain, source.range, extent, source.dim)
         noise = fractal_noise(mode, source, octaves=octaves, lacunarity=lacunarity, gain=gain, offset=signal_offset,
                               ridge_gain=ridge_gain, strength=pingpong_strength, amplitude=warp_amplitude)
         if mode == "warp":
             check_warp_reach(noise, extent)
+    if loop is not None:
+        noise = LoopNoise(noise, length=loop.length)
+        description = f"a loop through the last two axes of {description}"
     spacing_used = default_spacing(noise.period, size) if spacing is None else list(spacing)
     grid = {"spacing": spacing, "offset": offset}
     shape_text = "x".join(map(str, size))
@@ -430,7 +459,7 @@ def command(table, kind, seed, period, order, size, spacing, offset, mode, octav
 def check_output_options(form, dim, dtype, chunks, scheduler):
     """Refuse --dtype, --chunks and --scheduler where the output format cannot use them; return the dtype."""
     if form == "png":
-        if dim == 1:
+        if dim not in (2, 3):
             raise InputError(f"--size {dim}D: a PNG needs 2 or 3 axes (write .npy or .zarr instead)")
         if dtype not in (None, "uint16"):
             raise InputError(f"--dtype {dtype} does not apply to a PNG: it holds 16-bit pixels (write .tif or .zarr)")

@@ -8,12 +8,14 @@
 - :mod:`~stabnoise.noise.fractal` — fBm and turbulence over any of them;
 - :mod:`~stabnoise.noise.multifractal` — ridged and hybrid multifractals, billow and ping-pong;
 - :mod:`~stabnoise.noise.warp` — domain warp, a noise displaced by a vector noise;
+- :mod:`~stabnoise.noise.loop` — looping animation: time on a closed circle through a noise's last two axes;
 - :mod:`~stabnoise.noise.registry` — the kinds by name, for the command line and comparisons.
 """
 
 from .base import Noise
 from .bspline import TableNoise, ValueNoise
 from .fractal import FractalNoise, fbm, turbulence
+from .loop import LoopNoise
 from .multifractal import MultifractalNoise, billow, hybrid_multifractal, pingpong, ridged_multifractal
 from .perlin import PerlinNoise, TableGradientNoise
 from .registry import FRACTAL_MODES, KINDS, TABLE_KINDS, fractal_noise, make_noise, table_noise
@@ -26,6 +28,7 @@ __all__ = [
     "TABLE_KINDS",
     "DomainWarpNoise",
     "FractalNoise",
+    "LoopNoise",
     "MultifractalNoise",
     "Noise",
     "PerlinNoise",

@@ -6,6 +6,7 @@ and looping renders for tiling in space and closing in time.
 """
 
 import itertools
+import json
 import math
 
 import numpy as np
@@ -383,6 +384,17 @@ def test_render_measure_stabilize_in_4d(tmp_path, capsys):
     expected = stabnoise.TableNoise(saved.table, bounds=saved.bounds).grid((4, 4, 4, 4), spacing=2)
     np.testing.assert_array_equal(np.load(volume), expected)
 
+
+
+def test_analyze_a_4d_table_on_2d_slices(tmp_path, capsys):
+    # 4D noise is analysed on 2D slices, as 3D noise is: the table's measures and its noise's properties
+    out_dir = tmp_path / "report"
+    code, out, err = run(["analyze", "default-4d", "--stabilized", "default-4d", "--seeds", "2", "--no-figures",
+                          "-o", str(out_dir)], capsys)
+    assert code == 0, err
+    report = json.loads((out_dir / "report.json").read_text())
+    assert set(report["noises"]) == {"table", "stabilized"}
+    assert report["noises"]["stabilized"]["first_seed"]["setup"]["dim"] == 4
 
 @pytest.mark.parametrize(
     "argv, message",

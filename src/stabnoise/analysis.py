@@ -17,7 +17,7 @@ and isotropic; their Fig. 4 shows a table's autocorrelation and spectrum before 
   uncertainty.
 - :func:`analyze_volume` / :func:`volume_anisotropy` — the anisotropy and band limitation of a 2D or 3D
   noise from its full-dimensional spectrum
-  over independent seeds (:func:`analyze_noise` sees a 3D noise on 2D slices only, and a slice of an
+  over independent seeds (:func:`analyze_noise` sees a 3D or 4D noise on 2D slices only, and a slice of an
   isotropic 3D spectrum is not the spectrum of an isotropic 2D field).
 
 References
@@ -488,9 +488,10 @@ class NoiseAnalysis:
 def _noise_dim(noise) -> int:
     if not isinstance(noise, Noise):
         raise TypeError(f"noise analysis needs a stabnoise noise (a Noise); got {describe(noise)}")
-    if noise.dim not in (2, 3):
+    if noise.dim not in (2, 3, 4):
         raise InputError(
-            f"noise analysis needs a 2D or 3D noise (3D noise is analysed on 2D slices); got dim={noise.dim!r}"
+            f"noise analysis needs a 2D, 3D or 4D noise (3D and 4D noise are analysed on 2D slices); "
+            f"got dim={noise.dim!r}"
         )
     return noise.dim
 

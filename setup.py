@@ -14,4 +14,12 @@ kernels = Extension(
     optional=True,
 )
 
-setup(ext_modules=[kernels])
+# cellular noise's kernel: a module of its own, optional in the same way (numpy reference otherwise)
+cellular = Extension(
+    "stabnoise.noise._ccellular",
+    sources=["src/stabnoise/noise/_ccellular.c"],
+    extra_compile_args=[] if sys.platform == "win32" else ["-O3"],
+    optional=True,
+)
+
+setup(ext_modules=[kernels, cellular])

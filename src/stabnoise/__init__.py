@@ -21,7 +21,7 @@ _HOMES = {
     "filters": ("band_limit_projection", "down_up", "downsample", "upsample"),
     "io.export": ("EXPORT_FORMATS", "export_table"),
     "measures": ("Measures", "ac", "autocorrelation", "bl", "chi_squared", "cs", "measure"),
-    "noise": ("FractalNoise", "Noise", "PerlinNoise", "TableGradientNoise", "TableNoise", "ValueNoise",
+    "noise": ("CellularNoise", "FractalNoise", "Noise", "PerlinNoise", "TableGradientNoise", "TableNoise", "ValueNoise",
               "WaveletNoise", "fbm", "make_noise", "turbulence"),
     "report": ("Comparison", "compare", "write_report"),
     "spectrum": ("PowerSpectrum", "power_spectrum", "radial_profile"),
@@ -49,6 +49,7 @@ def __dir__():
 
 
 __all__ = [
+    "CellularNoise",
     "Comparison",
     "Constraints",
     "DEFAULT_BOUNDS",

@@ -43,6 +43,7 @@ from ..noise.base import (
     default_spacing,
     grid_coordinates,
 )
+from ..noise.cellular import CELL_RETURNS, DEFAULT_JITTER, DISTANCES, CellularNoise
 from ..noise.fractal import DEFAULT_GAIN, DEFAULT_LACUNARITY, DEFAULT_OCTAVES, FractalNoise, octave_offsets
 from ..noise.perlin import PerlinNoise
 from .options import (
@@ -61,6 +62,8 @@ MODES = {
     "fbm": "fractional Brownian motion, the sum of --octaves bands, band b at frequency lacunarity**b "
            "with amplitude gain**b",
     "turbulence": "the same sum of the bands' absolute values (Perlin's turbulence)",
+    "cellular": "cellular (Worley) noise whose feature points and cell values come from TABLE (--cell-return, "
+                "--distance, --jitter)",
 }
 #: Seed of --kind value and wavelet when --seed is not given (Perlin then uses his own permutation).
 DEFAULT_TABLE_SEED = 0
@@ -166,6 +169,29 @@ def check_fractal(octaves, lacunarity, gain, source_range, extent, dim):
         )
 
 
+def check_cellular(table, kind, mode, period, order, octaves, lacunarity, gain, cellular):
+    """Refuse the cellular options where no cellular noise is drawn, and what cellular noise does not use."""
+    drawn = mode == "cellular" or kind == "cellular"
+    given = {name: value for name, value in cellular.items() if value is not None}
+    if not drawn and given:
+        name, value = next(iter(given.items()))
+        raise InputError(f"--{name.replace('_', '-')} {value} does not apply to this noise: it needs --mode cellular "
+                         "(with a TABLE) or --kind cellular")
+    if mode == "cellular" and table is None:
+        raise InputError("--mode cellular reads its feature points from a TABLE (e.g. default-2d); "
+                         + ("--kind cellular is cellular noise already (use it with --mode noise, fbm or turbulence)"
+                            if kind == "cellular" else f"--kind {kind} has none"))
+    unused = [("--order", order, "it is not a B-spline")]
+    if kind == "cellular":
+        unused.append(("--period", period, "it reads the shipped stabilized table, whose shape is its period"))
+    if mode == "cellular":
+        unused += [(name, value, "it needs --mode fbm or turbulence")
+                   for name, value in (("--octaves", octaves), ("--lacunarity", lacunarity), ("--gain", gain))]
+    for name, value, reason in unused:
+        if drawn and value is not None:
+            raise InputError(f"{name} {value} does not apply to cellular noise: {reason}")
+
+
 def estimate_memory(kind, is_table, samples, period, fractal) -> float:
     """Peak bytes a grid of `samples` samples is expected to need (see the constants above)."""
     separable = is_table or kind in TABLE_VALUES_PER_ENTRY
@@ -179,7 +205,7 @@ def table_memory(kind, period, dim) -> float:
     return TABLE_VALUES_PER_ENTRY.get(kind, 0) * period**dim * FLOAT64_BYTES
 
 
-def build_source(table, kind, seed, period, order, dim):
+def build_source(table, kind, seed, period, order, dim, cellular=None):
     """The single-band noise named by the options, its description, and what its table is (for metadata)."""
     if table is not None:
         loaded = open_table(table)
@@ -194,12 +220,21 @@ def build_source(table, kind, seed, period, order, dim):
         noise = make_noise(kind, dim=dim, rng=seed, period=period, order=order)
         shape = "x".join(map(str, noise.period))
         return noise, f"{kind} noise, table {shape}, seed {seed}", f"{shape}, seed {seed}"
+    if kind == "cellular":
+        noise = make_noise(kind, dim=dim, rng=seed, **(cellular or {}))
+        seeded = f"seed {seed}" if seed is not None else "the default shifts"
+        return noise, f"{cellular_text(noise)} of the shipped {dim}D table, {seeded}", seeded
     noise = make_noise(kind, dim=dim, rng=seed)
     if not isinstance(noise, PerlinNoise):  # FastNoiseLite's kinds
         seeded = f"seed {seed}" if seed is not None else "its default seed"
         return noise, f"{NOISE_KINDS[kind].description}, {seeded}", seeded
     seeded = f"seed {seed}" if seed is not None else "Perlin's permutation"
     return noise, f"{noise.kind} Perlin noise, " + seeded, seeded
+
+
+def cellular_text(noise) -> str:
+    """What a cellular noise draws, for the output's description."""
+    return f"cellular noise ({noise.cell_return}, {noise.distance}, jitter {noise.jitter:g})"
 
 
 def _mode_help() -> str:
@@ -232,6 +267,14 @@ def _mode_help() -> str:
 @click.option("--lacunarity", type=click.FloatRange(min=0, min_open=True),
               help=f"Frequency ratio of successive bands (default {DEFAULT_LACUNARITY:g}).")
 @click.option("--gain", type=float, help=f"Amplitude ratio of successive bands (default {DEFAULT_GAIN:g}).")
+@click.option("--cell-return", type=click.Choice(CELL_RETURNS, case_sensitive=False),
+              help="What cellular noise returns: f1 (distance to the nearest feature point, default), f2 (the second "
+                   "nearest), f2-f1, or value (the nearest point's cell value from the table).")
+@click.option("--distance", type=click.Choice(DISTANCES, case_sensitive=False),
+              help="Distance metric of cellular noise (default euclidean).")
+@click.option("--jitter", type=click.FloatRange(0, 1),
+              help="How far cellular feature points stray from their cell centres, 0 to 1 "
+                   f"(default {DEFAULT_JITTER:g}: anywhere in the cell).")
 @click.option("--dtype", type=click.Choice(DTYPES, case_sensitive=False),
               help="Sample type: uint16 maps the noise's range to 0..65535 (PNG: the only one); float32 or float64 "
                    "keep the values. Default: float32 for .zarr and .tif, the noise's own for .npy.")
@@ -245,8 +288,8 @@ def _mode_help() -> str:
 @click.option("--output", "-o", required=True, type=click.Path(),
               help="image.png (16-bit), volume.npy, field.zarr (Zarr v3, chunked) or field.tif (tiled BigTIFF, 2D).")
 @click.option("--overwrite", is_flag=True, help="Replace existing output files.")
-def command(table, kind, seed, period, order, size, spacing, offset, mode, octaves, lacunarity, gain, dtype, chunks,
-            scheduler, output, overwrite):
+def command(table, kind, seed, period, order, size, spacing, offset, mode, octaves, lacunarity, gain, cell_return,
+            distance, jitter, dtype, chunks, scheduler, output, overwrite):
     """Render noise from TABLE or --kind to a 16-bit PNG (a stack for 3D), .npy, Zarr or tiled BigTIFF."""
     output = Path(output)
     form = FORMATS.get(output.suffix.lower())
@@ -261,6 +304,9 @@ def command(table, kind, seed, period, order, size, spacing, offset, mode, octav
     elif form != "png" or dim == 2:  # (a stack checks its slices itself)
         check_output(output, overwrite=overwrite)
     mode, kind = mode.lower(), kind and kind.lower()
+    cellular = {"cell_return": cell_return and cell_return.lower(), "distance": distance and distance.lower(),
+                "jitter": jitter}
+    check_cellular(table, kind, mode, period, order, octaves, lacunarity, gain, cellular)
     check_combination(table, kind, seed, period, order, mode, octaves, lacunarity, gain)
     for name, values in (("--spacing", spacing), ("--offset", offset)):
         if values is not None and len(values) not in (1, dim):
@@ -284,14 +330,19 @@ def command(table, kind, seed, period, order, size, spacing, offset, mode, octav
     octaves = DEFAULT_OCTAVES if octaves is None else octaves
     lacunarity = DEFAULT_LACUNARITY if lacunarity is None else lacunarity
     gain = DEFAULT_GAIN if gain is None else gain
-    check_render_memory(form, kind, table is not None, size, blocks, period, mode != "noise", scheduler)
+    fractal = mode not in ("noise", "cellular")
+    check_render_memory(form, kind, table is not None, size, blocks, period, fractal, scheduler)
 
-    source, description, table_text = build_source(table, kind, seed, period, order, dim)
+    cellular = {name: value for name, value in cellular.items() if value is not None}
+    source, description, table_text = build_source(table, kind, seed, period, order, dim, cellular)
     spacing = None if spacing is None else (spacing * dim if len(spacing) == 1 else spacing)
     offset = offset * dim if len(offset) == 1 else offset
     axes = grid_coordinates(size, dim, source.period, spacing=spacing, offset=offset)  # checks them before any work
     noise = source
-    if mode != "noise":
+    if mode == "cellular":
+        noise = CellularNoise(source.table, bounds=source.range, **cellular)
+        description = f"{cellular_text(noise)} of {description}"
+    elif mode != "noise":
         check_fractal(octaves, lacunarity, gain, source.range, max(float(np.max(np.abs(a))) for a in axes), dim)
         noise = FractalNoise(source, mode=mode, octaves=octaves, lacunarity=lacunarity, gain=gain)
     spacing_used = default_spacing(noise.period, size) if spacing is None else list(spacing)
@@ -313,7 +364,7 @@ def command(table, kind, seed, period, order, size, spacing, offset, mode, octav
         "table": table_text,
         "description": description,
         "mode": mode,
-        **({"octaves": octaves, "lacunarity": lacunarity, "gain": gain} if mode != "noise" else {}),
+        **({"octaves": octaves, "lacunarity": lacunarity, "gain": gain} if isinstance(noise, FractalNoise) else {}),
         "range": [float(v) for v in noise.range],
         "spacing": [float(v) for v in spacing_used],
         "offset": [float(v) for v in offset],
@@ -435,7 +486,7 @@ def write_png(output, noise, size, grid, blocks, metadata, description, mode, ov
     text = {
         "Software": metadata["software"],
         "stabnoise:kind": description,
-        "stabnoise:mode": mode if mode == "noise"
+        "stabnoise:mode": mode if not isinstance(noise, FractalNoise)
         else f"{mode}, {noise.octaves} octaves, lacunarity {metadata['lacunarity']}, gain {metadata['gain']}",
         "stabnoise:range": json.dumps(metadata["range"]),
         "stabnoise:mapping": "value = lo + (hi - lo) * pixel / 65535",

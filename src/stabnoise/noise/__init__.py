@@ -5,12 +5,15 @@
   plain-numpy reference kernels; :mod:`~stabnoise.noise._kernels` holds the compiled fast paths;
 - :mod:`~stabnoise.noise.wavelet` — Cook & DeRose's wavelet noise;
 - :mod:`~stabnoise.noise.perlin` — Perlin's gradient noise and gradient noise fed by tables;
+- :mod:`~stabnoise.noise.cellular` — cellular (Worley) noise with feature points placed by a table,
+  with its numpy reference kernel (the compiled one is ``_ccellular.c``);
 - :mod:`~stabnoise.noise.fractal` — fBm and turbulence over any of them;
 - :mod:`~stabnoise.noise.registry` — the kinds by name, for the command line and comparisons.
 """
 
 from .base import Noise
 from .bspline import TableNoise, ValueNoise
+from .cellular import CellularNoise
 from .fractal import FractalNoise, fbm, turbulence
 from .perlin import PerlinNoise, TableGradientNoise
 from .registry import KINDS, TABLE_KINDS, make_noise, table_noise
@@ -19,6 +22,7 @@ from .wavelet import WaveletNoise
 __all__ = [
     "KINDS",
     "TABLE_KINDS",
+    "CellularNoise",
     "FractalNoise",
     "Noise",
     "PerlinNoise",

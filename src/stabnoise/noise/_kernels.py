@@ -41,13 +41,16 @@ try:
 except ImportError:  # built without a C compiler (the extension is optional): the numpy path remains
     _ckernels = None
 
-__all__ = ["AVAILABLE", "BUILT", "bspline_points", "contract_axis", "num_threads", "pad_table"]
+__all__ = ["AVAILABLE", "BUILT", "PURE_NUMPY", "bspline_points", "contract_axis", "num_threads", "pad_table"]
 
 #: True when the C extension was built and imports.
 BUILT = _ckernels is not None
 
+#: True when STABNOISE_PURE_NUMPY asks for the numpy reference kernels of every noise (read at import).
+PURE_NUMPY = os.environ.get("STABNOISE_PURE_NUMPY", "").strip() not in ("", "0")
+
 #: True when TableNoise uses the compiled kernels: built, and STABNOISE_PURE_NUMPY not set.
-AVAILABLE = BUILT and os.environ.get("STABNOISE_PURE_NUMPY", "").strip() in ("", "0")
+AVAILABLE = BUILT and not PURE_NUMPY
 
 #: Fewest outputs per thread: below it a thread costs more to start than it saves.
 GRAIN = 32768

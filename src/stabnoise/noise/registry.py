@@ -6,7 +6,12 @@ Two families:
   and Perlin from the optional ``peers`` extra): ``make_noise(name, dim=..., rng=...)``, with the options
   each takes (table ``period``, B-spline ``order``);
 - :data:`TABLE_KINDS` — noises fed by a given table (B-spline table noise, gradient noise with angles
-  from the table): ``table_noise(name, table)``.
+  from the table, cellular noise with its feature points from the table): ``table_noise(name, table)``.
+
+``cellular`` is in both: over a given table, or (``make_noise``) over the shipped stabilized table of
+the dimension (:func:`stabnoise.default_table`), whose evenly filled cells are the point of it, with
+``rng`` drawing the table shifts of the point components (:class:`~stabnoise.noise.CellularNoise`): a
+new pattern from the same stabilized table, at no cost.
 
 A kind refuses the options it has no use for, so that no option is silently ignored.
 """
@@ -19,11 +24,12 @@ from collections.abc import Callable
 from .._validation import InputError, check_choice
 from .base import Noise
 from .bspline import TableNoise, ValueNoise
+from .cellular import CellularNoise
 from .fastnoiselite import FastNoiseLiteNoise
 from .perlin import PerlinNoise, TableGradientNoise
 from .wavelet import WaveletNoise
 
-__all__ = ["DEFAULT_PERIOD", "KINDS", "TABLE_KINDS", "NoiseKind", "make_noise", "table_noise"]
+__all__ = ["CELLULAR_OPTIONS", "DEFAULT_PERIOD", "KINDS", "TABLE_KINDS", "NoiseKind", "make_noise", "table_noise"]
 
 #: Table side of the seeded table kinds (value, wavelet) when no period is given.
 DEFAULT_PERIOD = 128
@@ -47,6 +53,12 @@ def _wavelet(*, dim, rng, period=DEFAULT_PERIOD, order=2):
     return WaveletNoise((period,) * dim, rng=rng, order=order)
 
 
+def _cellular(*, dim, rng, cell_return="f1", distance="euclidean", jitter=1.0):
+    from ..defaults import default_table  # the shipped tables are read only when asked for
+
+    return CellularNoise(default_table(dim), cell_return=cell_return, distance=distance, jitter=jitter, rng=rng)
+
+
 def _perlin(kind):
     return lambda *, dim, rng: PerlinNoise(dim=dim, kind=kind, rng=rng)
 
@@ -55,6 +67,9 @@ def _fastnoiselite(kind):
     # pyfastnoiselite is imported when such a noise is made, and refused then if missing
     return lambda *, dim, rng: FastNoiseLiteNoise(kind, dim=dim, rng=rng)
 
+
+#: Options of the cellular kinds (what it returns, the metric, how far points stray from the centres).
+CELLULAR_OPTIONS = ("cell_return", "distance", "jitter")
 
 #: Kinds that need no table, by name.
 KINDS = {
@@ -68,6 +83,8 @@ KINDS = {
         NoiseKind("opensimplex2", "FastNoiseLite's OpenSimplex2 (needs the peers extra)",
                   _fastnoiselite("opensimplex2")),
         NoiseKind("fnl-perlin", "FastNoiseLite's Perlin noise (needs the peers extra)", _fastnoiselite("fnl-perlin")),
+        NoiseKind("cellular", "cellular (Worley) noise, feature points from the shipped stabilized table",
+                  _cellular, CELLULAR_OPTIONS),
     )
 }
 
@@ -81,6 +98,9 @@ TABLE_KINDS = {
         NoiseKind("table-gradient", "gradient noise with lattice gradient angles from the 2D table",
                   lambda table, *, bounds=None: TableGradientNoise.from_angles(table, bounds=bounds),
                   ("bounds",)),
+        NoiseKind("cellular", "cellular (Worley) noise with feature points and cell values from the table",
+                  lambda table, *, bounds=None, **options: CellularNoise(table, bounds=bounds, **options),
+                  ("bounds", *CELLULAR_OPTIONS)),
     )
 }
 
@@ -106,8 +126,9 @@ def make_noise(name: str, *, dim: int = 2, rng=None, **options) -> Noise:
     rng : {None, int, numpy.random.Generator}
         Table values or permutation (Perlin's kinds with None use Perlin's own permutation).
     **options
-        ``period`` (table side) and ``order`` (B-spline order) for the table-based kinds; None means
-        the default. An option the kind does not take is refused.
+        ``period`` (table side) and ``order`` (B-spline order) for the table-based kinds;
+        ``cell_return``, ``distance`` and ``jitter`` for ``cellular``; None means the default. An
+        option the kind does not take is refused.
     """
     kind = KINDS[check_choice(name, tuple(KINDS), name="kind")]
     return kind.build(dim=dim, rng=rng, **_options(kind, options))

@@ -1,0 +1,499 @@
+/* Compiled kernel of cellular (Worley) noise: scattered points and regular grids.
+ *
+ * Built at install as the extension module stabnoise.noise._ccellular; stabnoise/noise/cellular.py
+ * checks and prepares the arrays (the feature table: per cell the point's position in the cell and the
+ * cell value), splits the work over threads and keeps the plain-numpy reference (cellular_reference),
+ * which this kernel matches: the same cells in the same order (shells max|o| = r around the point's
+ * cell, offsets in lexicographic order inside a shell), the same arithmetic in float64 and the same
+ * strict comparisons, so ties resolve alike. Arrays arrive through the buffer protocol (no numpy
+ * headers needed), and each call computes one range [start, stop) of the outputs with the GIL
+ * released.
+ */
+#define PY_SSIZE_T_CLEAN
+#include <Python.h>
+#include <math.h>
+#include <stdint.h>
+
+#define MAXDIM 4
+
+#if defined(_MSC_VER)
+#define ALWAYS static __forceinline
+#else
+#define ALWAYS static inline __attribute__((always_inline))
+#endif
+
+enum { EUCLIDEAN, MANHATTAN, CHEBYSHEV };
+
+/* A position code's unit: 2^-16 of a cell (exact in binary, as in the numpy reference). */
+#define UNIT (1.0 / 65536.0)
+enum { F1, F2, F2_MINUS_F1, VALUE };
+
+typedef struct {
+    const uint16_t *positions; /* (cells, dim): each cell's point within the cell, in 1/65536 of a cell */
+    const double *values;   /* (cells,): the cell values */
+    Py_ssize_t period[MAXDIM], stride[MAXDIM];
+    int dim, metric, ret;
+    double qmin, qmax; /* extreme point positions in a cell: the search's stopping bound */
+} Lattice;
+
+/* The 3^d cells of the first shell in lexicographic order (last axis fastest) of their digits per axis:
+ * 0 the point's own cell, 1 the neighbour on the side of the cell's centre the point lies on (nearer),
+ * 2 the one on the other side. */
+static signed char cube[MAXDIM + 1][81][MAXDIM];
+
+static void fill_cubes(void)
+{
+    for (int d = 1; d <= MAXDIM; d++) {
+        int count = 1;
+        for (int a = 0; a < d; a++)
+            count *= 3;
+        for (int t = 0; t < count; t++) {
+            int rest = t;
+            for (int a = d - 1; a >= 0; a--) {
+                cube[d][t][a] = (signed char)(rest % 3);
+                rest /= 3;
+            }
+        }
+    }
+}
+
+ALWAYS Py_ssize_t wrap(Py_ssize_t i, Py_ssize_t n)
+{
+    if ((n & (n - 1)) == 0)
+        return i & (n - 1);
+    i %= n;
+    return i < 0 ? i + n : i;
+}
+
+/* One axis's difference folded into the distance measure (squared for euclidean). */
+ALWAYS double fold(double acc, double delta, const int metric)
+{
+    if (metric == EUCLIDEAN)
+        return acc + delta * delta;
+    const double size = fabs(delta);
+    if (metric == MANHATTAN)
+        return acc + size;
+    return size > acc ? size : acc;
+}
+
+/* Keep the two smallest measures, the first of equals (strict comparisons, as the numpy reference). */
+#define KEEP(m, index)                                        \
+    do {                                                      \
+        const double m_ = (m);                                \
+        const double high_ = m_ > b1 ? m_ : b1;               \
+        b2 = high_ < b2 ? high_ : b2;                         \
+        i1 = m_ < b1 ? (index) : i1;                          \
+        b1 = m_ < b1 ? m_ : b1;                               \
+    } while (0)
+
+/* The three cells of one row along the last axis (the first axes' choices fixed: `row` their index sum,
+ * `step` their offsets minus f), merged into the two smallest measures so far. The row's own minimum
+ * (first of equals) and median are found apart from b1 and b2, so the merge is short: the same result
+ * as visiting the three cells one by one with KEEP. */
+ALWAYS void row3(const Lattice *L, Py_ssize_t row, const double *step, const Py_ssize_t *last_rows,
+                 const double *last_step, const int d, const int metric, double *b1, double *b2, Py_ssize_t *i1)
+{
+    double m[3];
+    Py_ssize_t index[3];
+    for (int k = 0; k < 3; k++) {
+        index[k] = row + last_rows[k];
+        const uint16_t *q = L->positions + index[k] * d;
+        double measure = 0.0;
+        for (int a = 0; a < d - 1; a++)
+            measure = fold(measure, UNIT * (double)q[a] + step[a], metric);
+        m[k] = fold(measure, UNIT * (double)q[d - 1] + last_step[k], metric);
+    }
+    int j = m[1] < m[0];
+    j = m[2] < m[j] ? 2 : j;
+    const double low = m[0] < m[1] ? m[0] : m[1], high = m[0] < m[1] ? m[1] : m[0];
+    const double median_high = high < m[2] ? high : m[2];
+    const double s0 = m[j], s1 = low > median_high ? low : median_high;
+    const double top = *b1 > s0 ? *b1 : s0, next = *b2 < s1 ? *b2 : s1;
+    *b2 = top < next ? top : next;
+    *i1 = s0 < *b1 ? index[j] : *i1;
+    *b1 = s0 < *b1 ? s0 : *b1;
+}
+
+/* The noise at one point; `d` and `metric` are constants where it is inlined (one loop per pair). */
+ALWAYS double search(const Lattice *L, const double *p, const int d, const int metric)
+{
+    Py_ssize_t cell[MAXDIM], rows[MAXDIM][3];
+    double f[MAXDIM], step[MAXDIM][3], gap[MAXDIM][3]; /* step: offset - f */
+    for (int a = 0; a < d; a++) {
+        /* floor without a libm call (baseline x86-64 has no rounding instruction); exact, |p| <= 2^50 */
+        Py_ssize_t c = (Py_ssize_t)p[a];
+        c -= p[a] < (double)c;
+        cell[a] = c;
+        f[a] = p[a] - (double)c;
+        const int side = f[a] >= 0.5 ? 1 : -1; /* own cell, then the nearer neighbour, then the other */
+        const int o[3] = {0, side, -side};
+        const Py_ssize_t n = L->period[a], w = wrap(c, n), up = w == n - 1 ? 0 : w + 1, down = w == 0 ? n - 1 : w - 1;
+        rows[a][0] = w * L->stride[a];
+        rows[a][1] = (side > 0 ? up : down) * L->stride[a];
+        rows[a][2] = (side > 0 ? down : up) * L->stride[a];
+        for (int k = 0; k < 3; k++) {
+            step[a][k] = (double)o[k] - f[a];
+            gap[a][k] = o[k] > 0 ? ((double)o[k] + L->qmin) - f[a] : o[k] < 0 ? f[a] - ((double)o[k] + L->qmax) : 0.0;
+        }
+    }
+    double b1 = INFINITY, b2 = INFINITY;
+    Py_ssize_t i1 = 0;
+    /* Shell 1: the 3^d block around the point's cell, in the order of cube[d]. A cell (or a row of
+     * cells along the last axis) whose nearest possible point is no nearer than F2 so far is skipped. */
+#define MEASURE(index, k0, k1, k2, k3)                                                               \
+    do {                                                                                            \
+        const uint16_t *q = L->positions + (index) * d;                                                \
+        double m = fold(0.0, UNIT * (double)q[0] + step[0][k0], metric);                          \
+        if (d > 1)                                                                                  \
+            m = fold(m, UNIT * (double)q[1] + step[1][k1], metric);                               \
+        if (d > 2)                                                                                  \
+            m = fold(m, UNIT * (double)q[2] + step[2][k2], metric);                               \
+        if (d > 3)                                                                                  \
+            m = fold(m, UNIT * (double)q[3] + step[3][k3], metric);                               \
+        KEEP(m, index);                                                                             \
+    } while (0)
+    if (d == 2) { /* 3 rows: testing them costs more than visiting them */
+        for (int k0 = 0; k0 < 3; k0++)
+            row3(L, rows[0][k0], &step[0][k0], rows[1], step[1], d, metric, &b1, &b2, &i1);
+    } else if (d == 3) {
+        for (int k0 = 0; k0 < 3; k0++) {
+            const double g0 = fold(0.0, gap[0][k0], metric);
+            for (int k1 = 0; k1 < 3; k1++) {
+                if (!(fold(g0, gap[1][k1], metric) < b2)) /* the row's nearest possible point */
+                    continue;
+                const double first[2] = {step[0][k0], step[1][k1]};
+                row3(L, rows[0][k0] + rows[1][k1], first, rows[2], step[2], d, metric, &b1, &b2, &i1);
+            }
+        }
+    } else {
+        const int count = d == 1 ? 3 : 81;
+        for (int t = 0; t < count; t++) {
+            const signed char *k = cube[d][t];
+            double lower = 0.0;
+            for (int a = 0; a < d; a++)
+                lower = fold(lower, gap[a][k[a]], metric);
+            if (!(lower < b2))
+                continue;
+            Py_ssize_t index = 0;
+            for (int a = 0; a < d; a++)
+                index += rows[a][k[a]];
+            MEASURE(index, k[0], d > 1 ? k[1] : 0, d > 2 ? k[2] : 0, d > 3 ? k[3] : 0);
+        }
+    }
+#undef MEASURE
+    for (int r = 2;; r++) { /* further shells, while one of their cells can still be nearer than F2 */
+        double gap = INFINITY;
+        for (int a = 0; a < d; a++) {
+            const double up = ((double)r + L->qmin) - f[a], down = f[a] - (L->qmax - (double)r);
+            const double g = up < down ? up : down;
+            gap = g < gap ? g : gap;
+        }
+        if (!(fold(0.0, gap, metric) < b2))
+            break;
+        int o[MAXDIM];
+        for (int a = 0; a < d; a++)
+            o[a] = -r;
+        for (;;) {
+            int edge = 0;
+            for (int a = 0; a < d; a++)
+                edge |= o[a] == r || o[a] == -r;
+            double lower = 0.0; /* this cell's nearest possible point: a cell that cannot count is skipped */
+            for (int a = 0; a < d; a++) {
+                double g = 0.0;
+                if (o[a] > 0)
+                    g = ((double)o[a] + L->qmin) - f[a];
+                else if (o[a] < 0)
+                    g = f[a] - ((double)o[a] + L->qmax);
+                lower = fold(lower, g, metric);
+            }
+            if (edge && lower < b2) {
+                Py_ssize_t index = 0;
+                for (int a = 0; a < d; a++)
+                    index += wrap(cell[a] + o[a], L->period[a]) * L->stride[a];
+                const uint16_t *q = L->positions + index * d;
+                double m = 0.0;
+                for (int a = 0; a < d; a++)
+                    m = fold(m, UNIT * (double)q[a] + ((double)o[a] - f[a]), metric);
+                KEEP(m, index);
+            }
+            int a = d - 1; /* next offset, last axis fastest */
+            while (a >= 0 && o[a] == r)
+                o[a--] = -r;
+            if (a < 0)
+                break;
+            o[a]++;
+        }
+    }
+    if (L->ret == VALUE)
+        return L->values[i1];
+    if (metric == EUCLIDEAN) {
+        b1 = sqrt(b1);
+        b2 = sqrt(b2);
+    }
+    return L->ret == F1 ? b1 : L->ret == F2 ? b2 : b2 - b1;
+}
+
+/* Outputs start .. stop - 1 at scattered points (coordinates == NULL: points (N, d)) or on a grid
+ * (axis a's coordinates from first[a] in `coordinates`, sizes[a] of them). */
+ALWAYS void evaluate(const Lattice *L, const double *points, const double *coordinates, const Py_ssize_t *first,
+                     const Py_ssize_t *sizes, double *out, Py_ssize_t start, Py_ssize_t stop, const int d,
+                     const int metric)
+{
+    for (Py_ssize_t m = start; m < stop; m++) {
+        double p[MAXDIM];
+        if (coordinates == NULL) {
+            for (int a = 0; a < d; a++)
+                p[a] = points[m * d + a];
+        } else {
+            Py_ssize_t rest = m;
+            for (int a = d - 1; a >= 0; a--) {
+                p[a] = coordinates[first[a] + rest % sizes[a]];
+                rest /= sizes[a];
+            }
+        }
+        out[m] = search(L, p, d, metric);
+    }
+}
+
+#define CASE(d, metric)                                                                           \
+    case (d) * 3 + (metric):                                                                      \
+        evaluate(L, points, coordinates, first, sizes, out, start, stop, (d), (metric));          \
+        break;
+
+static void run(const Lattice *L, const double *points, const double *coordinates, const Py_ssize_t *first,
+                const Py_ssize_t *sizes, double *out, Py_ssize_t start, Py_ssize_t stop)
+{
+    switch (L->dim * 3 + L->metric) {
+        CASE(1, EUCLIDEAN) CASE(1, MANHATTAN) CASE(1, CHEBYSHEV)
+        CASE(2, EUCLIDEAN) CASE(2, MANHATTAN) CASE(2, CHEBYSHEV)
+        CASE(3, EUCLIDEAN) CASE(3, MANHATTAN) CASE(3, CHEBYSHEV)
+        CASE(4, EUCLIDEAN) CASE(4, MANHATTAN) CASE(4, CHEBYSHEV)
+    }
+}
+
+/* ---------------------------------------------------------------------------------- argument checks */
+
+/* Get a C-contiguous buffer of `ndim` dimensions holding `kind` elements: 'H' uint16, 'd' float64,
+ * 'q' int64. */
+static int get(PyObject *object, Py_buffer *view, int ndim, char kind, int writable, const char *name)
+{
+    int flags = PyBUF_C_CONTIGUOUS | PyBUF_FORMAT | (writable ? PyBUF_WRITABLE : 0);
+    if (PyObject_GetBuffer(object, view, flags) < 0)
+        return -1;
+    const char *format = view->format ? view->format : "B";
+    if (*format == '@' || *format == '=')
+        format++;
+    int ok = view->ndim == ndim && format[0] != 0 && format[1] == 0;
+    if (kind == 'q')
+        ok = ok && (format[0] == 'l' || format[0] == 'q') && view->itemsize == 8;
+    else if (kind == 'H')
+        ok = ok && format[0] == 'H' && view->itemsize == 2;
+    else
+        ok = ok && format[0] == kind && view->itemsize == 8;
+    if (!ok) {
+        PyErr_Format(PyExc_TypeError, "%s: expected a C-contiguous %s array with %d dimension(s); got %d of '%s'",
+                     name, kind == 'd' ? "float64" : kind == 'H' ? "uint16" : "int64", ndim, view->ndim,
+                     view->format ? view->format : "B");
+        PyBuffer_Release(view);
+        return -1;
+    }
+    return 0;
+}
+
+/* The arguments every call shares: the cells' points and values, the period, the search bound, the
+ * metric and the return type. */
+typedef struct {
+    Py_buffer positions, values, period;
+} Shared;
+
+static void release(Shared *shared)
+{
+    PyBuffer_Release(&shared->period);
+    PyBuffer_Release(&shared->values);
+    PyBuffer_Release(&shared->positions);
+}
+
+/* Fill the lattice from the shared arguments; Python error and -1 when they disagree. */
+static int lattice(Lattice *L, Shared *shared, PyObject *positions, PyObject *values, PyObject *period, double qmin,
+                   double qmax, int metric, int ret)
+{
+    if (get(positions, &shared->positions, 2, 'H', 0, "positions") < 0)
+        return -1;
+    if (get(values, &shared->values, 1, 'd', 0, "values") < 0) {
+        PyBuffer_Release(&shared->positions);
+        return -1;
+    }
+    if (get(period, &shared->period, 1, 'q', 0, "period") < 0) {
+        PyBuffer_Release(&shared->values);
+        PyBuffer_Release(&shared->positions);
+        return -1;
+    }
+    const Py_ssize_t d = shared->period.shape[0], rows = shared->positions.shape[0];
+    if (d < 1 || d > MAXDIM || shared->positions.shape[1] != d || shared->values.shape[0] != rows
+        || metric < EUCLIDEAN || metric > CHEBYSHEV || ret < F1 || ret > VALUE) {
+        PyErr_Format(PyExc_ValueError, "positions (%zd, %zd), values (%zd), period (%zd), metric %d, return %d disagree",
+                     rows, shared->positions.shape[1], shared->values.shape[0], d, metric, ret);
+        release(shared);
+        return -1;
+    }
+    const int64_t *n = shared->period.buf;
+    Py_ssize_t cells = 1;
+    for (Py_ssize_t a = d - 1; a >= 0; a--) {
+        if (n[a] < 1) {
+            PyErr_Format(PyExc_ValueError, "period %lld on axis %zd must be positive", (long long)n[a], a);
+            release(shared);
+            return -1;
+        }
+        L->period[a] = (Py_ssize_t)n[a];
+        L->stride[a] = cells;
+        cells *= (Py_ssize_t)n[a];
+    }
+    if (cells != rows) {
+        PyErr_Format(PyExc_ValueError, "positions has %zd rows; the period has %zd cells", rows, cells);
+        release(shared);
+        return -1;
+    }
+    L->positions = shared->positions.buf;
+    L->values = shared->values.buf;
+    L->dim = (int)d;
+    L->metric = metric;
+    L->ret = ret;
+    L->qmin = qmin;
+    L->qmax = qmax;
+    return 0;
+}
+
+static int check_range(Py_ssize_t start, Py_ssize_t stop, Py_ssize_t total)
+{
+    if (start < 0 || start > stop || stop > total) {
+        PyErr_Format(PyExc_ValueError, "range [%zd, %zd) outside [0, %zd)", start, stop, total);
+        return -1;
+    }
+    return 0;
+}
+
+/* ---------------------------------------------------------------------------------------- functions */
+
+PyDoc_STRVAR(points_doc,
+             "points(points, positions, values, period, qmin, qmax, metric, ret, out, start, stop)\n\n"
+             "out[m] = cellular noise at points[m] (N, d) float64 for m in start .. stop - 1: metric 0/1/2\n"
+             "(euclidean, manhattan, chebyshev), ret 0/1/2/3 (F1, F2, F2 - F1, cell value); positions\n"
+             "(cells, d) uint16 (units of 2^-16 of a cell) and values (cells,) float64 per cell in C order, period (d,) int64,\n"
+             "qmin/qmax the extreme positions in a cell.");
+
+static PyObject *points(PyObject *self, PyObject *args)
+{
+    PyObject *points_object, *positions, *values, *period, *out_object;
+    double qmin, qmax;
+    int metric, ret;
+    Py_ssize_t start, stop;
+    Py_buffer pts, out;
+    Shared shared;
+    Lattice L;
+    PyObject *result = NULL;
+    (void)self;
+    if (!PyArg_ParseTuple(args, "OOOOddiiOnn", &points_object, &positions, &values, &period, &qmin, &qmax, &metric,
+                          &ret, &out_object, &start, &stop))
+        return NULL;
+    if (lattice(&L, &shared, positions, values, period, qmin, qmax, metric, ret) < 0)
+        return NULL;
+    if (get(points_object, &pts, 2, 'd', 0, "points") < 0)
+        goto release_shared;
+    if (get(out_object, &out, 1, 'd', 1, "out") < 0)
+        goto release_points;
+    const Py_ssize_t total = pts.shape[0];
+    if (pts.shape[1] != L.dim || out.shape[0] != total) {
+        PyErr_Format(PyExc_ValueError, "points (%zd, %zd), period (%d) and out (%zd) disagree", total, pts.shape[1],
+                     L.dim, out.shape[0]);
+        goto done;
+    }
+    if (check_range(start, stop, total) < 0)
+        goto done;
+    Py_BEGIN_ALLOW_THREADS
+    run(&L, pts.buf, NULL, NULL, NULL, out.buf, start, stop);
+    Py_END_ALLOW_THREADS
+    result = Py_NewRef(Py_None);
+done:
+    PyBuffer_Release(&out);
+release_points:
+    PyBuffer_Release(&pts);
+release_shared:
+    release(&shared);
+    return result;
+}
+
+PyDoc_STRVAR(grid_doc,
+             "grid(coordinates, sizes, positions, values, period, qmin, qmax, metric, ret, out, start, stop)\n\n"
+             "As points() on the regular grid whose axis k has the sizes[k] coordinates that follow those\n"
+             "of the axes before it in `coordinates` (float64); out holds the grid in C order.");
+
+static PyObject *grid(PyObject *self, PyObject *args)
+{
+    PyObject *coordinates_object, *sizes_object, *positions, *values, *period, *out_object;
+    double qmin, qmax;
+    int metric, ret;
+    Py_ssize_t start, stop;
+    Py_buffer coordinates, sizes, out;
+    Shared shared;
+    Lattice L;
+    PyObject *result = NULL;
+    (void)self;
+    if (!PyArg_ParseTuple(args, "OOOOOddiiOnn", &coordinates_object, &sizes_object, &positions, &values, &period,
+                          &qmin, &qmax, &metric, &ret, &out_object, &start, &stop))
+        return NULL;
+    if (lattice(&L, &shared, positions, values, period, qmin, qmax, metric, ret) < 0)
+        return NULL;
+    if (get(coordinates_object, &coordinates, 1, 'd', 0, "coordinates") < 0)
+        goto release_shared;
+    if (get(sizes_object, &sizes, 1, 'q', 0, "sizes") < 0)
+        goto release_coordinates;
+    if (get(out_object, &out, 1, 'd', 1, "out") < 0)
+        goto release_sizes;
+    const int64_t *n = sizes.buf;
+    Py_ssize_t first[MAXDIM], size[MAXDIM], total = 1, used = 0;
+    int ok = sizes.shape[0] == L.dim;
+    for (int a = 0; ok && a < L.dim; a++) {
+        ok = n[a] >= 1;
+        first[a] = used;
+        size[a] = (Py_ssize_t)n[a];
+        used += size[a];
+        total *= size[a];
+    }
+    if (!ok || used != coordinates.shape[0] || total != out.shape[0]) {
+        PyErr_Format(PyExc_ValueError, "sizes (%zd), coordinates (%zd), period (%d) and out (%zd) disagree",
+                     sizes.shape[0], coordinates.shape[0], L.dim, out.shape[0]);
+        goto done;
+    }
+    if (check_range(start, stop, total) < 0)
+        goto done;
+    Py_BEGIN_ALLOW_THREADS
+    run(&L, NULL, coordinates.buf, first, size, out.buf, start, stop);
+    Py_END_ALLOW_THREADS
+    result = Py_NewRef(Py_None);
+done:
+    PyBuffer_Release(&out);
+release_sizes:
+    PyBuffer_Release(&sizes);
+release_coordinates:
+    PyBuffer_Release(&coordinates);
+release_shared:
+    release(&shared);
+    return result;
+}
+
+static PyMethodDef methods[] = {
+    {"points", points, METH_VARARGS, points_doc},
+    {"grid", grid, METH_VARARGS, grid_doc},
+    {NULL, NULL, 0, NULL},
+};
+
+static struct PyModuleDef module = {
+    PyModuleDef_HEAD_INIT, "_ccellular", "Compiled kernel of cellular noise (see stabnoise.noise.cellular).", -1,
+    methods, NULL, NULL, NULL, NULL,
+};
+
+PyMODINIT_FUNC PyInit__ccellular(void)
+{
+    fill_cubes();
+    return PyModule_Create(&module);
+}

@@ -37,7 +37,8 @@ def test_table_report(tmp_path, tables, capsys):
     assert names <= {p.name for p in out_dir.iterdir()}
     report = json.loads((out_dir / "report.json").read_text())
     # a 2D table also feeds gradient noise, before and after stabilization
-    assert list(report["noises"]) == ["table", "stabilized", "table-gradient", "stabilized-gradient", "value"]
+    assert list(report["noises"]) == ["table", "stabilized", "table-gradient", "stabilized-gradient", "table-cellular",
+                                      "stabilized-cellular", "value"]
     assert any(line.startswith("Gradient noise band-limited") for line in report["findings"])
     assert report["table"]["before"]["measures"]["ac"] == pytest.approx(stabnoise.ac(np.load(before), periodic=True))
     markdown = (out_dir / "report.md").read_text()

@@ -42,6 +42,8 @@ TABLE_ROWS = {
     "stabilized": ("table", "stabilized"),
     "table-gradient": ("table-gradient", "table"),
     "stabilized-gradient": ("table-gradient", "stabilized"),
+    "table-cellular": ("cellular", "table"),
+    "stabilized-cellular": ("cellular", "stabilized"),
 }
 #: What each table row is.
 TABLE_KINDS = {
@@ -49,9 +51,12 @@ TABLE_KINDS = {
     "stabilized": "the given table, stabilized",
     "table-gradient": "gradient noise with lattice gradient angles from the given 2D table",
     "stabilized-gradient": "gradient noise with lattice gradient angles from the stabilized table",
+    "table-cellular": "cellular (Worley) noise, F1, with feature points from the given table",
+    "stabilized-cellular": "cellular (Worley) noise, F1, with feature points from the stabilized table",
 }
 #: Pairs compared in the findings: before and after stabilization, for each mechanism.
-STABILIZED_PAIRS = (("table", "stabilized", "Noise"), ("table-gradient", "stabilized-gradient", "Gradient noise"))
+STABILIZED_PAIRS = (("table", "stabilized", "Noise"), ("table-gradient", "stabilized-gradient", "Gradient noise"),
+                    ("table-cellular", "stabilized-cellular", "Cellular noise"))
 
 #: Table side of the seeded baselines.
 BASELINE_TABLE_SIZE = 128

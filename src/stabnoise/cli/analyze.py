@@ -105,8 +105,10 @@ def command(table, kinds, stabilized_path, output_dir, seeds, tiles, size, seed,
     after = _stabilized(loaded, stabilized_path, periodic, bounds, seed, echo) if loaded is not None else None
     if loaded is not None and loaded.table.ndim > 1:
         own = ["table"] + (["stabilized"] if after is not None else [])
+        tables = list(own)
         if loaded.table.ndim == 2:  # gradient noise fed by the same tables
-            own += [f"{kind}-gradient" for kind in own]
+            own += [f"{kind}-gradient" for kind in tables]
+        own += [f"{kind}-cellular" for kind in tables]  # and cellular noise
         kinds = own + [k for k in kinds if k not in TABLE_KINDS]
     comparison = compare(
         kinds, table=None if loaded is None else loaded.table, stabilized=after, periodic=periodic,

@@ -20,14 +20,15 @@ The *jitter* ``j`` in [0, 1] scales how far a point may stray from its cell's ce
 every point at the centre (a regular lattice), ``j = 1`` lets it lie anywhere in its cell. The
 default shifts ``s_k`` are ``k * n_a // (d + 1)`` along every axis ``a``: d + 1 positions of the table
 far apart on its diagonal, where a stabilized table (low autocorrelation) has uncorrelated values, so
-the components are independent of one another and each one takes the table's histogram (uniform for
-a stabilized table, exactly: the points fill their cells evenly, where a random table's histogram
-has clumps and gaps). The sign ``(-1)^{c_k}`` alternates along axis ``k``: a stabilized table is
-band-limited to high frequencies, so neighbouring values tend to lie on opposite sides of the middle,
-which without the sign would push the points of neighbouring cells towards each other (pairs and
-clusters); with it neighbours are displaced alike and keep their distance (mean nearest-neighbour
-distance of the shipped 2D table's points 0.67 cells against 0.63 for random tables and 0.60 without
-the sign; ``tests/test_cellular.py``). For an odd ``n_k`` two neighbours across the wrap share a sign.
+the components are independent of one another. The sign ``(-1)^{c_k}`` alternates along axis ``k``:
+a stabilized table is band-limited to high frequencies, so neighbouring values tend to lie on
+opposite sides of the middle, which without the sign would push the points of neighbouring cells
+towards each other (pairs and clusters); with it neighbours are displaced alike and keep their
+distance. Measured (``tests/test_cellular.py``): the mean nearest-neighbour distance of the feature
+points is 0.672 cells with the shipped 2D table against 0.633 with uniform random tables (0.604
+without the sign), 0.644 against 0.635 in 3D; the price is that the positions' histogram is that of
+two halves of the table (one mirrored), not exactly the table's flat one. For an odd ``n_k`` two
+neighbours across the wrap share a sign.
 ``rng`` draws the shifts at random instead: a new pattern at no cost, each component still the whole
 table.
 

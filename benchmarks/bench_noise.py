@@ -6,7 +6,8 @@ Cases (issue 4): 2D on a 1024x1024 grid and at 1M scattered points, 3D on a 128x
 scattered points, float32, one and two threads. Ours: quadratic B-spline table noise of a 128^d float32
 table (``TableNoise``; a stabilized table costs the same) and of the shipped tables (64^3 in 3D: a table
 that fits a core's cache), the grid through the separable ``.grid``.
-Goals: on grids at least the fastest peer, at scattered points at least pyfastnoiselite.
+Goals: on grids at least the fastest peer, at scattered points at least pyfastnoiselite. A section of
+its own times cellular noise against pyfastnoiselite's cellular noise (same settings, same run).
 
 The peers are not project dependencies; a missing one is skipped and the table says so. To install them:
 ``pip install pyfastnoiselite wheel && pip install --no-build-isolation pyfastnoisesimd``.
@@ -125,7 +126,54 @@ def main():
                  f"(pyfastnoisesimd); pyfastnoiselite grid = its scattered call on the grid's points (it has no "
                  f"grid call). Timings depend on other load on the machine (load average {load:.1f} at the start): the "
                  f"two-thread rows need both cores idle.")
+    lines += cellular_section(rng)
     write_results("noise", "Noise evaluation speed (million points per second)", lines)
+
+
+# ------------------------------------------------------------------------------------ cellular noise
+def cellular_ours(dim, rng):
+    """Cellular F1, euclidean, jitter 1 on the shipped stabilized table: 1M float32 points."""
+    noise = stabnoise.CellularNoise(stabnoise.default_table(dim))
+    points = rng.uniform(0, 4 * noise.period[0], (POINTS, dim)).astype(np.float32)
+    return lambda: noise(points)
+
+
+def cellular_lite(dim, rng):
+    """FastNoiseLite's cellular noise with the same settings: unit cells, euclidean F1 (its "Distance")."""
+    from pyfastnoiselite.pyfastnoiselite import CellularDistanceFunction, CellularReturnType
+
+    gen = FastNoiseLite(1)
+    gen.noise_type = NoiseType.NoiseType_Cellular
+    gen.frequency = 1.0  # one feature point per unit cell, as ours
+    gen.cellular_distance_function = CellularDistanceFunction.CellularDistanceFunction_Euclidean
+    gen.cellular_return_type = CellularReturnType.CellularReturnType_Distance  # F1 (minus 1), square-rooted
+    gen.cellular_jitter = 1.0
+    coords = np.ascontiguousarray(rng.uniform(0, 4 * TABLE, (dim, POINTS)).astype(np.float32))
+    return lambda: gen.gen_from_coords(coords)
+
+
+def cellular_section(rng) -> list[str]:
+    """Cellular noise against pyfastnoiselite's, same run (issue 15's goal: at least its speed)."""
+    lines = ["", "## Cellular noise", "",
+             "F1 with the euclidean distance (the square root taken, as FastNoiseLite's Distance return, which is "
+             "F1 - 1), feature points with jitter 1, unit cells, 1M uniform float32 points, best of 5. Ours: "
+             "`CellularNoise` on the shipped stabilized tables (128x128, 64x64x64), exact search (every cell that "
+             "can hold F1 or F2); FastNoiseLite searches the 3^d block of cells around the point.", "",
+             "| noise | threads | 2D points | 3D points | ratio 2D | ratio 3D |", "|---|---:|---:|---:|---:|---:|"]
+    lite_rates = None
+    if FastNoiseLite is not None:  # it holds the GIL: one thread only
+        lite_rates = {d: POINTS / best_time(cellular_lite(d, rng), 5) / 1e6 for d in (2, 3)}
+        lines.append(f"| pyfastnoiselite cellular | 1 | {lite_rates[2]:.1f} | {lite_rates[3]:.1f} | 1 | 1 |")
+    for threads in (1, 2):
+        os.environ["STABNOISE_NUM_THREADS"] = str(threads)
+        ours = {d: POINTS / best_time(cellular_ours(d, rng), 5) / 1e6 for d in (2, 3)}
+        ratios = [f"{ours[d] / lite_rates[d]:.2f}" if lite_rates else "-" for d in (2, 3)]
+        lines.append(f"| stabnoise CellularNoise | {threads} | {ours[2]:.1f} | {ours[3]:.1f} | " + " | ".join(ratios)
+                     + " |")
+    if lite_rates is None:
+        lines.append("pyfastnoiselite is not installed (`pip install \"stabnoise[peers]\"`): no ratio.")
+    lines += ["", "Ratio: our rate / pyfastnoiselite's in this run. Command: `python benchmarks/bench_noise.py`."]
+    return lines
 
 
 if __name__ == "__main__":

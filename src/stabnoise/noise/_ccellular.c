@@ -155,14 +155,18 @@ ALWAYS double search(const Lattice *L, const double *p, const int d, const int m
     if (d == 2) { /* 3 rows: testing them costs more than visiting them */
         for (int k0 = 0; k0 < 3; k0++)
             row3(L, rows[0][k0], &step[0][k0], rows[1], step[1], d, metric, &b1, &b2, &i1);
-    } else if (d == 3) {
+    } else if (d == 3) { /* rows and then cells that cannot count are skipped: each saves a cache miss */
         for (int k0 = 0; k0 < 3; k0++) {
             const double g0 = fold(0.0, gap[0][k0], metric);
             for (int k1 = 0; k1 < 3; k1++) {
-                if (!(fold(g0, gap[1][k1], metric) < b2)) /* the row's nearest possible point */
+                const double g01 = fold(g0, gap[1][k1], metric);
+                if (!(g01 < b2))
                     continue;
-                const double first[2] = {step[0][k0], step[1][k1]};
-                row3(L, rows[0][k0] + rows[1][k1], first, rows[2], step[2], d, metric, &b1, &b2, &i1);
+                const Py_ssize_t row = rows[0][k0] + rows[1][k1];
+                for (int k2 = 0; k2 < 3; k2++) {
+                    if (fold(g01, gap[2][k2], metric) < b2)
+                        MEASURE(row + rows[2][k2], k0, k1, k2, 0);
+                }
             }
         }
     } else {
@@ -255,12 +259,21 @@ ALWAYS void evaluate(const Lattice *L, const double *points, const double *coord
     }
 }
 
+/* On x86-64 Linux also compiled for AVX2 and chosen at load time, as the table-noise kernels are (no
+ * FMA, so every CPU computes the same bytes as the numpy reference). */
+#if defined(__x86_64__) && defined(__linux__) && defined(__GLIBC__) \
+    && ((defined(__clang__) && __clang_major__ >= 14) || (!defined(__clang__) && __GNUC__ >= 6))
+#define CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define CLONES
+#endif
+
 #define CASE(d, metric)                                                                           \
     case (d) * 3 + (metric):                                                                      \
         evaluate(L, points, coordinates, first, sizes, out, start, stop, (d), (metric));          \
         break;
 
-static void run(const Lattice *L, const double *points, const double *coordinates, const Py_ssize_t *first,
+CLONES static void run(const Lattice *L, const double *points, const double *coordinates, const Py_ssize_t *first,
                 const Py_ssize_t *sizes, double *out, Py_ssize_t start, Py_ssize_t stop)
 {
     switch (L->dim * 3 + L->metric) {

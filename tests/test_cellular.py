@@ -267,7 +267,7 @@ def test_jitter_zero_is_the_regular_lattice():
 
 
 def test_feature_points_follow_the_documented_mapping(rng):
-    """q_k = 1/2 + jitter (-1)^c_k ((T[c + s_k] - lo)/(hi - lo) - 1/2), to the 2^-16 resolution; value T[c + s_d]."""
+    """q_k = 1/2 + jitter (-1)^c_k ((T[c + s_k] - lo)/(hi - lo) - 1/2), to the 2^-8 resolution; value T[c + s_d]."""
     table = rng.uniform(-2, 3, (6, 4))
     noise = CellularNoise(table, bounds=(-2, 3), jitter=0.8)
     s = noise.shifts
@@ -275,7 +275,7 @@ def test_feature_points_follow_the_documented_mapping(rng):
         row = c[0] * 4 + c[1]
         for k in range(2):
             u = (table[(c[0] + s[k][0]) % 6, (c[1] + s[k][1]) % 4] + 2) / 5
-            assert noise.positions[row, k] == pytest.approx(0.5 + 0.8 * (-1) ** c[k] * (u - 0.5), abs=2**-17)
+            assert noise.positions[row, k] == pytest.approx(0.5 + 0.8 * (-1) ** c[k] * (u - 0.5), abs=2**-9)
         assert noise.values[row] == table[(c[0] + s[2][0]) % 6, (c[1] + s[2][1]) % 4]
     assert noise.positions.min() >= 0.1 and noise.positions.max() <= 0.9  # within [(1 - j)/2, (1 + j)/2]
 

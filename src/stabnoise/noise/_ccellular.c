@@ -24,12 +24,12 @@
 
 enum { EUCLIDEAN, MANHATTAN, CHEBYSHEV };
 
-/* A position code's unit: 2^-16 of a cell (exact in binary, as in the numpy reference). */
-#define UNIT (1.0 / 65536.0)
+/* A position code's unit: 2^-8 of a cell (exact in binary, as in the numpy reference). */
+#define UNIT (1.0 / 256.0)
 enum { F1, F2, F2_MINUS_F1, VALUE };
 
 typedef struct {
-    const uint16_t *positions; /* (cells, dim): each cell's point within the cell, in 1/65536 of a cell */
+    const uint8_t *positions; /* (cells, dim): each cell's point within the cell, in 1/256 of a cell */
     const double *values;   /* (cells,): the cell values */
     Py_ssize_t period[MAXDIM], stride[MAXDIM];
     int dim, metric, ret;
@@ -97,7 +97,7 @@ ALWAYS void row3(const Lattice *L, Py_ssize_t row, const double *step, const Py_
     Py_ssize_t index[3];
     for (int k = 0; k < 3; k++) {
         index[k] = row + last_rows[k];
-        const uint16_t *q = L->positions + index[k] * d;
+        const uint8_t *q = L->positions + index[k] * d;
         double measure = 0.0;
         for (int a = 0; a < d - 1; a++)
             measure = fold(measure, UNIT * (double)q[a] + step[a], metric);
@@ -142,7 +142,7 @@ ALWAYS double search(const Lattice *L, const double *p, const int d, const int m
      * cells along the last axis) whose nearest possible point is no nearer than F2 so far is skipped. */
 #define MEASURE(index, k0, k1, k2, k3)                                                               \
     do {                                                                                            \
-        const uint16_t *q = L->positions + (index) * d;                                                \
+        const uint8_t *q = L->positions + (index) * d;                                                \
         double m = fold(0.0, UNIT * (double)q[0] + step[0][k0], metric);                          \
         if (d > 1)                                                                                  \
             m = fold(m, UNIT * (double)q[1] + step[1][k1], metric);                               \
@@ -214,7 +214,7 @@ ALWAYS double search(const Lattice *L, const double *p, const int d, const int m
                 Py_ssize_t index = 0;
                 for (int a = 0; a < d; a++)
                     index += wrap(cell[a] + o[a], L->period[a]) * L->stride[a];
-                const uint16_t *q = L->positions + index * d;
+                const uint8_t *q = L->positions + index * d;
                 double m = 0.0;
                 for (int a = 0; a < d; a++)
                     m = fold(m, UNIT * (double)q[a] + ((double)o[a] - f[a]), metric);
@@ -286,7 +286,7 @@ CLONES static void run(const Lattice *L, const double *points, const double *coo
 
 /* ---------------------------------------------------------------------------------- argument checks */
 
-/* Get a C-contiguous buffer of `ndim` dimensions holding `kind` elements: 'H' uint16, 'd' float64,
+/* Get a C-contiguous buffer of `ndim` dimensions holding `kind` elements: 'B' uint8, 'd' float64,
  * 'q' int64. */
 static int get(PyObject *object, Py_buffer *view, int ndim, char kind, int writable, const char *name)
 {
@@ -299,13 +299,13 @@ static int get(PyObject *object, Py_buffer *view, int ndim, char kind, int writa
     int ok = view->ndim == ndim && format[0] != 0 && format[1] == 0;
     if (kind == 'q')
         ok = ok && (format[0] == 'l' || format[0] == 'q') && view->itemsize == 8;
-    else if (kind == 'H')
-        ok = ok && format[0] == 'H' && view->itemsize == 2;
+    else if (kind == 'B')
+        ok = ok && format[0] == 'B' && view->itemsize == 1;
     else
         ok = ok && format[0] == kind && view->itemsize == 8;
     if (!ok) {
         PyErr_Format(PyExc_TypeError, "%s: expected a C-contiguous %s array with %d dimension(s); got %d of '%s'",
-                     name, kind == 'd' ? "float64" : kind == 'H' ? "uint16" : "int64", ndim, view->ndim,
+                     name, kind == 'd' ? "float64" : kind == 'B' ? "uint8" : "int64", ndim, view->ndim,
                      view->format ? view->format : "B");
         PyBuffer_Release(view);
         return -1;
@@ -330,7 +330,7 @@ static void release(Shared *shared)
 static int lattice(Lattice *L, Shared *shared, PyObject *positions, PyObject *values, PyObject *period, double qmin,
                    double qmax, int metric, int ret)
 {
-    if (get(positions, &shared->positions, 2, 'H', 0, "positions") < 0)
+    if (get(positions, &shared->positions, 2, 'B', 0, "positions") < 0)
         return -1;
     if (get(values, &shared->values, 1, 'd', 0, "values") < 0) {
         PyBuffer_Release(&shared->positions);
@@ -391,7 +391,7 @@ PyDoc_STRVAR(points_doc,
              "points(points, positions, values, period, qmin, qmax, metric, ret, out, start, stop)\n\n"
              "out[m] = cellular noise at points[m] (N, d) float64 for m in start .. stop - 1: metric 0/1/2\n"
              "(euclidean, manhattan, chebyshev), ret 0/1/2/3 (F1, F2, F2 - F1, cell value); positions\n"
-             "(cells, d) uint16 (units of 2^-16 of a cell) and values (cells,) float64 per cell in C order, period (d,) int64,\n"
+             "(cells, d) uint8 (units of 2^-8 of a cell) and values (cells,) float64 per cell in C order, period (d,) int64,\n"
              "qmin/qmax the extreme positions in a cell.");
 
 static PyObject *points(PyObject *self, PyObject *args)

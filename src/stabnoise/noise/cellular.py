@@ -158,18 +158,20 @@ def _check_shifts(shifts, shape) -> np.ndarray:
     return np.mod(array.astype(np.int64), np.array(shape, dtype=np.int64))
 
 
-#: Resolution of the feature points: positions in a cell are whole multiples of 2^-16 (exact in binary).
-POSITION_STEPS = 2**16
+#: Resolution of the feature points: positions in a cell are whole multiples of 2^-8 (exact in binary).
+POSITION_STEPS = 2**8
 
 
 def feature_table(table, bounds, jitter, shifts) -> tuple[np.ndarray, np.ndarray]:
-    """Each cell's feature point within the cell and its cell value: (cells, d) uint16 and (cells,) float64.
+    """Each cell's feature point within the cell and its cell value: (cells, d) uint8 and (cells,) float64.
 
     Row ``i`` is the cell of flat (C-order) index ``i`` of the table's lattice. Column ``k`` of the
-    first array is ``q_k = 1/2 + jitter * (-1)^c_k * (u_k - 1/2)`` (module notes) in units of 2^-16 of a cell,
+    first array is ``q_k = 1/2 + jitter * (-1)^c_k * (u_k - 1/2)`` (module notes) in units of 2^-8 of a cell,
     rounded to the nearest unit within ``[(1 - jitter)/2, (1 + jitter)/2]`` (so the proved bounds hold
-    as they are) and at most ``1 - 2^-16``; the second array holds the cell values. 16-bit positions
-    keep a 64^3 lattice's points in 1.5 MiB, in a core's cache; the one rule of where the points are,
+    as they are) and at most ``1 - 2^-8``; the second array holds the cell values. 8-bit positions keep
+    a 64^3 lattice's points in 768 KiB, in a core's cache (scattered 3D points ran about 1.5x faster than
+    with 16-bit ones, which spill into the shared cache); 1/256 of a cell is far below what a rendering
+    resolves. The one rule of where the points are,
     read by both kernels and the exports.
     """
     lo, hi = bounds
@@ -182,7 +184,7 @@ def feature_table(table, bounds, jitter, shifts) -> tuple[np.ndarray, np.ndarray
         sign = np.where(np.arange(table.shape[k]) % 2, -1.0, 1.0).reshape([-1 if a == k else 1 for a in range(dim)])
         q = 0.5 + jitter * sign * ((column.astype(np.float64) - lo) / (hi - lo) - 0.5)
         codes.append(np.clip(np.rint(q * POSITION_STEPS), low, high).ravel())
-    positions = np.ascontiguousarray(np.stack(codes, axis=-1).astype(np.uint16))
+    positions = np.ascontiguousarray(np.stack(codes, axis=-1).astype(np.uint8))
     values = np.ascontiguousarray(shifted[dim].ravel(), dtype=np.float64)
     return positions, values
 
@@ -233,7 +235,7 @@ def cellular_reference(points, positions, values, period, distance, *, vectors: 
     points : (N, d) array_like
         Points (computed in float64).
     positions : (cells, d) array_like
-        Each cell's point within the cell, in cell units (:func:`feature_table`'s codes / 2^16).
+        Each cell's point within the cell, in cell units (:func:`feature_table`'s codes / 2^8).
     values : (cells,) ndarray
         The cell values.
     period : tuple of int
@@ -395,7 +397,7 @@ class CellularNoise(Noise):
     positions = property(lambda self: self._positions,
                          doc="Per cell (C order): its feature point's position within the cell, (cells, d), in cells.")
     position_codes = property(lambda self: self._codes,
-                              doc="The same positions in units of 2^-16 of a cell, (cells, d) uint16 (the kernels').")
+                              doc="The same positions in units of 2^-8 of a cell, (cells, d) uint8 (the kernels').")
     values = property(lambda self: self._values, doc="Per cell (C order): its cell value, (cells,) float64.")
 
     def __repr__(self) -> str:

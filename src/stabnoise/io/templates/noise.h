@@ -191,4 +191,150 @@ static inline double ${name}_fbm(double x0, double x1, double x2, int octaves, d
     return value;
 }
 
+/* ---- cellular noise ------------------------------------------------------------------------------ */
+/* Cellular (Worley) noise on this table, as stabnoise.CellularNoise(table) with its default shifts: one
+   feature point per lattice cell c (wrapped into the table), component k at
+   c_k + q_k, q_k = 1/2 + jitter * (-1)^c_k * ((T[c + s_k] - LO) / (HI - LO) - 1/2) rounded to 2^-8 within
+   [(1 - jitter)/2, (1 + jitter)/2], where s_k = k * size_a / (DIM + 1) along every axis a; the cell value is
+   T[c + s_DIM]. ${name}_cellular returns F1, F2, F2 - F1 (distances to the nearest and second-nearest
+   feature points, square-rooted for euclidean) or the nearest point's cell value; the search is exact. */
+#define ${NAME}_CELLULAR_F1 0
+#define ${NAME}_CELLULAR_F2 1
+#define ${NAME}_CELLULAR_F2_MINUS_F1 2
+#define ${NAME}_CELLULAR_VALUE 3
+#define ${NAME}_CELLULAR_EUCLIDEAN 0
+#define ${NAME}_CELLULAR_MANHATTAN 1
+#define ${NAME}_CELLULAR_CHEBYSHEV 2
+
+#if DIM == 1
+static const long ${name}_cellular_sizes[1] = {${NAME}_SIZE0};
+#elif DIM == 2
+static const long ${name}_cellular_sizes[2] = {${NAME}_SIZE0, ${NAME}_SIZE1};
+#elif DIM == 3
+static const long ${name}_cellular_sizes[3] = {${NAME}_SIZE0, ${NAME}_SIZE1, ${NAME}_SIZE2};
+#endif
+
+static inline long ${name}_cellular_wrap(long i, long n)
+{
+    i %= n;
+    return i < 0 ? i + n : i;
+}
+
+/* Position (k < DIM) of the feature point in cell c (wrapped), within the cell. */
+static inline double ${name}_cellular_position(const long *c, int k, double jitter)
+{
+    long index = 0;
+    for (int a = 0; a < ${NAME}_DIM; ++a) {
+        long n = ${name}_cellular_sizes[a];
+        index = index * n + ${name}_cellular_wrap(c[a] + k * n / (${NAME}_DIM + 1), n);
+    }
+    if (k == ${NAME}_DIM)
+        return ${name}_table[index];
+    double u = ((double)${name}_table[index] - ${NAME}_LO) / (${NAME}_HI - ${NAME}_LO);
+    double sign = c[k] % 2 ? -1.0 : 1.0;
+    double q = 0.5 + jitter * sign * (u - 0.5);
+    double low = ceil((1.0 - jitter) / 2.0 * 256.0), high = floor((1.0 + jitter) / 2.0 * 256.0);
+    double code = nearbyint(q * 256.0);
+    high = high > 255.0 ? 255.0 : high;
+    code = code < low ? low : code > high ? high : code;
+    return code / 256.0;
+}
+
+static inline double ${name}_cellular_fold(double measure, double delta, int distance)
+{
+    double size = fabs(delta);
+    if (distance == ${NAME}_CELLULAR_EUCLIDEAN)
+        return measure + delta * delta;
+    if (distance == ${NAME}_CELLULAR_MANHATTAN)
+        return measure + size;
+    return size > measure ? size : measure;
+}
+
+/* result = {F1, F2, cell value} at point p: the cells of shells max|o| = r around p's cell, r = 1, 2, ...,
+   until no cell of the next shell can be nearer than F2 (which makes it exact for any jitter). */
+static inline void ${name}_cellular_search(const double *p, int distance, double jitter, double result[3])
+{
+    long cell[${NAME}_DIM], nearest[${NAME}_DIM];
+    double f[${NAME}_DIM], b1 = HUGE_VAL, b2 = HUGE_VAL;
+    double qmin = ceil((1.0 - jitter) / 2.0 * 256.0) / 256.0, qmax = floor((1.0 + jitter) / 2.0 * 256.0) / 256.0;
+    for (int a = 0; a < ${NAME}_DIM; ++a) {
+        double fl = floor(p[a]);
+        cell[a] = (long)fmod(fl, (double)${name}_cellular_sizes[a]);
+        f[a] = p[a] - fl;
+        nearest[a] = 0;
+    }
+    for (int r = 1;; ++r) {
+        if (r > 1) {
+            double gap = HUGE_VAL;
+            for (int a = 0; a < ${NAME}_DIM; ++a) {
+                double up = ((double)r + qmin) - f[a], down = f[a] - (qmax - (double)r);
+                double g = up < down ? up : down;
+                gap = g < gap ? g : gap;
+            }
+            if (!(${name}_cellular_fold(0.0, gap, distance) < b2))
+                break;
+        }
+        int o[${NAME}_DIM];
+        for (int a = 0; a < ${NAME}_DIM; ++a)
+            o[a] = -r;
+        for (;;) {
+            int edge = r == 1;
+            for (int a = 0; a < ${NAME}_DIM; ++a)
+                edge |= o[a] == r || o[a] == -r;
+            if (edge) {
+                long c[${NAME}_DIM];
+                double m = 0.0;
+                for (int a = 0; a < ${NAME}_DIM; ++a)
+                    c[a] = ${name}_cellular_wrap(cell[a] + o[a], ${name}_cellular_sizes[a]);
+                for (int a = 0; a < ${NAME}_DIM; ++a)
+                    m = ${name}_cellular_fold(m, ${name}_cellular_position(c, a, jitter) + ((double)o[a] - f[a]),
+                                              distance);
+                if (m < b1) {
+                    b2 = b1;
+                    b1 = m;
+                    for (int a = 0; a < ${NAME}_DIM; ++a)
+                        nearest[a] = c[a];
+                } else if (m < b2) {
+                    b2 = m;
+                }
+            }
+            int a = ${NAME}_DIM - 1;
+            while (a >= 0 && o[a] == r)
+                o[a--] = -r;
+            if (a < 0)
+                break;
+            o[a]++;
+        }
+    }
+    if (distance == ${NAME}_CELLULAR_EUCLIDEAN) {
+        b1 = sqrt(b1);
+        b2 = sqrt(b2);
+    }
+    result[0] = b1;
+    result[1] = b2;
+    result[2] = ${name}_cellular_position(nearest, ${NAME}_DIM, jitter);
+}
+
+/* Cellular noise at (x0, ...): cell_return NAME_CELLULAR_F1/F2/F2_MINUS_F1/VALUE, distance
+   NAME_CELLULAR_EUCLIDEAN/MANHATTAN/CHEBYSHEV, jitter in [0, 1] (stabnoise's default: 1). */
+#if DIM == 1
+static inline double ${name}_cellular(double x0, int cell_return, int distance, double jitter)
+{
+    double p[1] = {x0}, result[3];
+#elif DIM == 2
+static inline double ${name}_cellular(double x0, double x1, int cell_return, int distance, double jitter)
+{
+    double p[2] = {x0, x1}, result[3];
+#elif DIM == 3
+static inline double ${name}_cellular(double x0, double x1, double x2, int cell_return, int distance, double jitter)
+{
+    double p[3] = {x0, x1, x2}, result[3];
+#endif
+    ${name}_cellular_search(p, distance, jitter, result);
+    if (cell_return == ${NAME}_CELLULAR_F2_MINUS_F1)
+        return result[1] - result[0];
+    return result[cell_return == ${NAME}_CELLULAR_F1 ? 0 : cell_return == ${NAME}_CELLULAR_F2 ? 1 : 2];
+}
+/* ---- end of cellular noise ------------------------------------------------------------------------ */
+
 #endif /* ${NAME}_H */

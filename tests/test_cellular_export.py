@@ -4,11 +4,11 @@ import subprocess
 
 import numpy as np
 import pytest
-from test_export import GCC, SHAPES, compile_c
 
 from stabnoise import export_table
 from stabnoise.noise import CellularNoise
 from stabnoise.noise.cellular import CELL_RETURNS, DISTANCES
+from test_export import GCC, SHAPES, compile_c
 
 _C_CELLULAR_DRIVER = r"""
 #include <stdio.h>

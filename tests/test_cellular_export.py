@@ -53,3 +53,69 @@ def test_c_header_cellular_matches_the_library(tmp_path, rng, shape):
     for row, (r, d, j) in zip(from_c, cases):
         noise = CellularNoise(table.astype(np.float64), cell_return=CELL_RETURNS[r], distance=DISTANCES[d], jitter=j)
         np.testing.assert_allclose(row, noise(points), rtol=0, atol=1e-12, err_msg=f"{noise!r}")
+
+
+# --- GLSL (Vulkan), run as a compute shader on lavapipe ----------------------------------------------------
+#: What the driver writes per point: three values, then one per axis (the runtime's layout).
+_GLSL_CASES = [("f1", "euclidean"), ("f2", "manhattan"), ("f2-f1", "chebyshev"),
+               ("value", "euclidean"), ("f1", "chebyshev"), ("f2", "euclidean")]
+
+
+def _glsl_cellular_driver(snippet, dim, jitter):
+    call = [f"stabnoise_cellular(p, {CELL_RETURNS.index(r)}, {DISTANCES.index(d)}, {jitter!r})" for r, d in _GLSL_CASES]
+    second = ", ".join(call[3:3 + dim] + ["0.0"] * (4 - dim))
+    return f"""#version 450
+{snippet}
+layout(local_size_x = 64) in;
+layout(std430, set = 0, binding = 0) readonly buffer Points {{ vec4 points[]; }};
+layout(std430, set = 0, binding = 1) buffer Results {{ vec4 results[]; }};
+
+void main()
+{{
+    uint i = gl_GlobalInvocationID.x;
+    if (i >= uint(points.length())) return;
+    {("float", "vec2", "vec3")[dim - 1]} p = points[i].{"xyz"[:dim]};
+    results[2u * i] = vec4({call[0]}, {call[1]}, {call[2]}, 0.0);
+    results[2u * i + 1u] = vec4({second});
+}}
+"""
+
+
+def _quarter_step_table(shape, rng):
+    """A float32 table whose feature positions (jitter 1 and 1/2) keep away from the 2^-8 grid's rounding edges.
+
+    Every position lies a quarter step or more from a boundary, so float32 and float64 round it alike.
+    """
+    steps = rng.integers(0, 256, shape)
+    return (-1.0 + 2.0 * (steps + 0.25) / 256).astype(np.float32)
+
+
+@pytest.mark.vulkan
+@pytest.mark.parametrize("shape", SHAPES)
+@pytest.mark.parametrize("jitter", [1.0, 0.5])
+def test_glsl_cellular_runs_on_vulkan_and_matches_the_library(tmp_path, rng, shape, jitter):
+    """Six return/metric pairs at 700 points (some 1000 periods away) within 1e-5 of the range, in float32."""
+    import shader_runtime
+    from stabnoise.io.code import glsl_source
+    from test_shader_exports import GLSLANG
+
+    reason = shader_runtime.device()
+    if isinstance(reason, str):
+        pytest.skip(reason)
+    if GLSLANG is None:
+        pytest.skip("glslangValidator not found (Debian package glslang-tools): cannot make the SPIR-V")
+    dim = len(shape)
+    table = _quarter_step_table(shape, rng)
+    near = rng.uniform(-2.0, 2.0, (600, dim)) * np.array(shape)
+    far = np.round(rng.uniform(-3.0, 3.0, (100, dim)) * np.array(shape)) + 0.25 + 1000.0 * np.array(shape)
+    points = np.concatenate([near, far]).astype(np.float32)
+    source = _glsl_cellular_driver(glsl_source(table, vulkan=True, group=2, binding=0), dim, jitter)
+    first, second = shader_runtime.run_compute(shader_runtime.spirv(source, tmp_path, hlsl=False), table, points,
+                                               group=2, binding=0)
+    got = np.concatenate([first, second], axis=1)
+    for column, (cell_return, distance) in enumerate(_GLSL_CASES[:3 + dim]):
+        noise = CellularNoise(table.astype(np.float64), cell_return=cell_return, distance=distance, jitter=jitter)
+        expected = noise(points.astype(np.float64))
+        width = noise.range[1] - noise.range[0]
+        largest = np.abs(got[:, column] - expected).max() / width
+        assert largest <= 1e-5, (cell_return, distance, largest)

@@ -55,7 +55,7 @@ def test_c_header_cellular_matches_the_library(tmp_path, rng, shape):
         np.testing.assert_allclose(row, noise(points), rtol=0, atol=1e-12, err_msg=f"{noise!r}")
 
 
-# --- GLSL (Vulkan), run as a compute shader on lavapipe ----------------------------------------------------
+# --- GLSL (Vulkan) and WGSL, run as compute shaders on lavapipe ----------------------------------------------------
 #: What the driver writes per point: three values, then one per axis (the runtime's layout).
 _GLSL_CASES = [("f1", "euclidean"), ("f2", "manhattan"), ("f2-f1", "chebyshev"),
                ("value", "euclidean"), ("f1", "chebyshev"), ("f2", "euclidean")]
@@ -90,32 +90,57 @@ def _quarter_step_table(shape, rng):
     return (-1.0 + 2.0 * (steps + 0.25) / 256).astype(np.float32)
 
 
+def _wgsl_cellular_driver(module, dim, jitter):
+    call = [f"stabnoise_cellular(p, {CELL_RETURNS.index(r)}, {DISTANCES.index(d)}, {jitter!r})" for r, d in _GLSL_CASES]
+    second = ", ".join(call[3:3 + dim] + ["0.0"] * (4 - dim))
+    return module + f"""
+@group(0) @binding(0) var<storage, read> points: array<vec4<f32>>;
+@group(0) @binding(1) var<storage, read_write> results: array<vec4<f32>>;
+
+@compute @workgroup_size(64)
+fn main(@builtin(global_invocation_id) id: vec3<u32>) {{
+    let i = id.x;
+    if (i >= arrayLength(&points)) {{ return; }}
+    let p = points[i].{"xyz"[:dim]};
+    results[2u * i] = vec4<f32>({call[0]}, {call[1]}, {call[2]}, 0.0);
+    results[2u * i + 1u] = vec4<f32>({second});
+}}
+"""
+
+
 @pytest.mark.vulkan
 @pytest.mark.parametrize("shape", SHAPES)
 @pytest.mark.parametrize("jitter", [1.0, 0.5])
-def test_glsl_cellular_runs_on_vulkan_and_matches_the_library(tmp_path, rng, shape, jitter):
-    """Six return/metric pairs at 700 points (some 1000 periods away) within 1e-5 of the range, in float32."""
+@pytest.mark.parametrize("language", ["glsl-vulkan", "wgsl"])
+def test_shader_cellular_runs_on_vulkan_and_matches_the_library(tmp_path, rng, shape, jitter, language):
+    """Six return/metric pairs at 700 points (some 1000 periods away) within 1e-5 of the range, in float32.
+
+    Vulkan GLSL goes to wgpu as the SPIR-V glslangValidator makes of it, WGSL as text.
+    """
     import shader_runtime
-    from stabnoise.io.code import glsl_source
+    from stabnoise.io.code import glsl_source, wgsl_source
     from test_shader_exports import GLSLANG
 
     reason = shader_runtime.device()
     if isinstance(reason, str):
         pytest.skip(reason)
-    if GLSLANG is None:
-        pytest.skip("glslangValidator not found (Debian package glslang-tools): cannot make the SPIR-V")
     dim = len(shape)
     table = _quarter_step_table(shape, rng)
     near = rng.uniform(-2.0, 2.0, (600, dim)) * np.array(shape)
     far = np.round(rng.uniform(-3.0, 3.0, (100, dim)) * np.array(shape)) + 0.25 + 1000.0 * np.array(shape)
     points = np.concatenate([near, far]).astype(np.float32)
-    source = _glsl_cellular_driver(glsl_source(table, vulkan=True, group=2, binding=0), dim, jitter)
-    first, second = shader_runtime.run_compute(shader_runtime.spirv(source, tmp_path, hlsl=False), table, points,
-                                               group=2, binding=0)
+    if language == "wgsl":
+        shader, group, binding = _wgsl_cellular_driver(wgsl_source(table, group=1, binding=2), dim, jitter), 1, 2
+    else:
+        if GLSLANG is None:
+            pytest.skip("glslangValidator not found (Debian package glslang-tools): cannot make the SPIR-V")
+        source = _glsl_cellular_driver(glsl_source(table, vulkan=True, group=2, binding=0), dim, jitter)
+        shader, group, binding = shader_runtime.spirv(source, tmp_path, hlsl=False), 2, 0
+    first, second = shader_runtime.run_compute(shader, table, points, group=group, binding=binding)
     got = np.concatenate([first, second], axis=1)
     for column, (cell_return, distance) in enumerate(_GLSL_CASES[:3 + dim]):
         noise = CellularNoise(table.astype(np.float64), cell_return=cell_return, distance=distance, jitter=jitter)
         expected = noise(points.astype(np.float64))
         width = noise.range[1] - noise.range[0]
         largest = np.abs(got[:, column] - expected).max() / width
-        assert largest <= 1e-5, (cell_return, distance, largest)
+        assert largest <= 1e-5, (language, cell_return, distance, largest)

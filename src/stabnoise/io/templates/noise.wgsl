@@ -113,3 +113,145 @@ fn ${name}_fbm(p: ${point}, octaves: i32, lacunarity: f32, gain: f32) -> f32 {
     }
     return value;
 }
+
+// ---- cellular noise -------------------------------------------------------------------------------
+// Cellular (Worley) noise on this table, as stabnoise.CellularNoise(table) with its default shifts: one
+// feature point per lattice cell c (wrapped into the table), component k at c_k + q_k,
+// q_k = 1/2 + jitter * (-1)^c_k * ((T[c + s_k] - LO) / (HI - LO) - 1/2) rounded to 2^-8 within
+// [(1 - jitter)/2, (1 + jitter)/2], s_k = k * size_a / (DIM + 1) along every axis a; the cell value is
+// T[c + s_DIM]. ${name}_cellular returns F1, F2, F2 - F1 (distances to the nearest and second-nearest
+// feature points, square-rooted for euclidean) or the nearest point's cell value; the search is exact.
+// Computed in float32, so positions exactly halfway between two 2^-8 steps may round to the other one.
+const ${NAME}_CELLULAR_F1: i32 = 0;
+const ${NAME}_CELLULAR_F2: i32 = 1;
+const ${NAME}_CELLULAR_F2_MINUS_F1: i32 = 2;
+const ${NAME}_CELLULAR_VALUE: i32 = 3;
+const ${NAME}_CELLULAR_EUCLIDEAN: i32 = 0;
+const ${NAME}_CELLULAR_MANHATTAN: i32 = 1;
+const ${NAME}_CELLULAR_CHEBYSHEV: i32 = 2;
+
+// The table's sizes in table axis order (unused axes 1).
+fn ${name}_cellular_sizes() -> vec3<i32> {
+#if DIM == 1
+    return vec3<i32>(i32(textureDimensions(${name}_table).x), 1, 1);
+#elif DIM == 2
+    let size = vec2<i32>(textureDimensions(${name}_table));
+    return vec3<i32>(size.y, size.x, 1);
+#elif DIM == 3
+    let size = vec3<i32>(textureDimensions(${name}_table));
+    return vec3<i32>(size.z, size.y, size.x);
+#endif
+}
+
+fn ${name}_cellular_wrap(i: i32, n: i32) -> i32 {
+    var j = i;
+    while (j < 0) { j += n; }
+    while (j >= n) { j -= n; }
+    return j;
+}
+
+// Position (k < DIM) of the feature point in cell c (wrapped, table axis order) within the cell; k = DIM:
+// the cell value.
+fn ${name}_cellular_position(c: vec3<i32>, k: i32, jitter: f32) -> f32 {
+    let n = ${name}_cellular_sizes();
+    let at = vec3<i32>(${name}_cellular_wrap(c.x + k * n.x / (${dim} + 1), n.x),
+                       ${name}_cellular_wrap(c.y + k * n.y / (${dim} + 1), n.y),
+                       ${name}_cellular_wrap(c.z + k * n.z / (${dim} + 1), n.z));
+#if DIM == 1
+    let t = textureLoad(${name}_table, vec2<i32>(at.x, 0), 0).r;
+#elif DIM == 2
+    let t = textureLoad(${name}_table, vec2<i32>(at.y, at.x), 0).r;
+#elif DIM == 3
+    let t = textureLoad(${name}_table, vec3<i32>(at.z, at.y, at.x), 0).r;
+#endif
+    if (k == ${dim}) { return t; }
+    let u = (t - ${NAME}_LO) / (${NAME}_HI - ${NAME}_LO);
+    let sign = select(1.0, -1.0, c[k] % 2 == 1);
+    let q = 0.5 + jitter * sign * (u - 0.5);
+    let low = ceil((1.0 - jitter) / 2.0 * 256.0);
+    let high = min(floor((1.0 + jitter) / 2.0 * 256.0), 255.0);
+    return clamp(round(q * 256.0), low, high) / 256.0;  // round: ties to even, as numpy's rint
+}
+
+fn ${name}_cellular_fold(measure: f32, delta: f32, distance: i32) -> f32 {
+    if (distance == ${NAME}_CELLULAR_EUCLIDEAN) { return measure + delta * delta; }
+    if (distance == ${NAME}_CELLULAR_MANHATTAN) { return measure + abs(delta); }
+    return max(measure, abs(delta));
+}
+
+// (F1, F2, cell value) at p: the cells of shells max|o| = r around p's cell, r = 1, 2, ..., until no cell
+// of the next shell can be nearer than F2.
+fn ${name}_cellular_search(p: ${point}, distance: i32, jitter: f32) -> vec3<f32> {
+    let n = ${name}_cellular_sizes();
+    var point3 = vec3<f32>(0.0);
+#if DIM == 1
+    point3.x = p;
+#elif DIM == 2
+    point3 = vec3<f32>(p, 0.0);
+#elif DIM == 3
+    point3 = p;
+#endif
+    let fl = floor(point3);
+    let f = point3 - fl;
+    var cell = vec3<i32>(fl - vec3<f32>(n) * floor(fl / vec3<f32>(n)));  // floor-based modulo, then exact
+    cell = vec3<i32>(${name}_cellular_wrap(cell.x, n.x), ${name}_cellular_wrap(cell.y, n.y),
+                     ${name}_cellular_wrap(cell.z, n.z));
+    let qmin = ceil((1.0 - jitter) / 2.0 * 256.0) / 256.0;
+    let qmax = floor((1.0 + jitter) / 2.0 * 256.0) / 256.0;
+    var b1 = 3.0e38;
+    var b2 = 3.0e38;
+    var nearest = cell;
+    for (var r = 1; r < 16; r++) {
+        if (r > 1) {
+            var gap = 3.0e38;
+            for (var a = 0; a < ${dim}; a++) {
+                gap = min(gap, min((f32(r) + qmin) - f[a], f[a] - (qmax - f32(r))));
+            }
+            if (!(${name}_cellular_fold(0.0, gap, distance) < b2)) { break; }
+        }
+        var o = vec3<i32>(0);
+        for (var a = 0; a < ${dim}; a++) { o[a] = -r; }
+        loop {
+            var edge = r == 1;
+            for (var a = 0; a < ${dim}; a++) { edge = edge || o[a] == r || o[a] == -r; }
+            if (edge) {
+                let c = vec3<i32>(${name}_cellular_wrap(cell.x + o.x, n.x), ${name}_cellular_wrap(cell.y + o.y, n.y),
+                                  ${name}_cellular_wrap(cell.z + o.z, n.z));
+                var m = 0.0;
+                for (var a = 0; a < ${dim}; a++) {
+                    m = ${name}_cellular_fold(m, ${name}_cellular_position(c, a, jitter) + (f32(o[a]) - f[a]), distance);
+                }
+                if (m < b1) {
+                    b2 = b1;
+                    b1 = m;
+                    nearest = c;
+                } else if (m < b2) {
+                    b2 = m;
+                }
+            }
+            var a = ${dim} - 1;  // next offset, last axis fastest
+            while (a >= 0 && o[a] == r) {
+                o[a] = -r;
+                a -= 1;
+            }
+            if (a < 0) { break; }
+            o[a] += 1;
+        }
+    }
+    if (distance == ${NAME}_CELLULAR_EUCLIDEAN) {
+        b1 = sqrt(b1);
+        b2 = sqrt(b2);
+    }
+    return vec3<f32>(b1, b2, ${name}_cellular_position(nearest, ${dim}, jitter));
+}
+
+// Cellular noise at p: cell_return NAME_CELLULAR_F1/F2/F2_MINUS_F1/VALUE, distance
+// NAME_CELLULAR_EUCLIDEAN/MANHATTAN/CHEBYSHEV, jitter in [0, 1] (stabnoise's default: 1).
+fn ${name}_cellular(p: ${point}, cell_return: i32, distance: i32, jitter: f32) -> f32 {
+    let result = ${name}_cellular_search(p, distance, jitter);
+    if (cell_return == ${NAME}_CELLULAR_F2_MINUS_F1) { return result.y - result.x; }
+    if (cell_return == ${NAME}_CELLULAR_F1) { return result.x; }
+    if (cell_return == ${NAME}_CELLULAR_F2) { return result.y; }
+    return result.z;
+}
+// ---- end of cellular noise ------------------------------------------------------------------------

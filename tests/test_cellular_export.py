@@ -108,17 +108,43 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {{
 """
 
 
+def _hlsl_cellular_driver(include, dim, jitter, group, binding):
+    call = [f"stabnoise_cellular(noise_texture, p, {CELL_RETURNS.index(r)}, {DISTANCES.index(d)}, {jitter!r})"
+            for r, d in _GLSL_CASES]
+    call[0] = call[0].replace("noise_texture, ", "")  # one call through STABNOISE_TABLE
+    second = ", ".join(call[3:3 + dim] + ["0.0"] * (4 - dim))
+    texture = "Texture3D<float>" if dim == 3 else "Texture2D<float>"
+    return f"""[[vk::binding({binding}, {group})]] {texture} noise_texture;
+#define STABNOISE_TABLE noise_texture
+{include}
+[[vk::binding(0, 0)]] StructuredBuffer<float4> points;
+[[vk::binding(1, 0)]] RWStructuredBuffer<float4> results;
+
+[numthreads(64, 1, 1)]
+void main(uint3 id : SV_DispatchThreadID)
+{{
+    uint count, stride;
+    points.GetDimensions(count, stride);
+    uint i = id.x;
+    if (i >= count) return;
+    {("float", "float2", "float3")[dim - 1]} p = points[i].{"xyz"[:dim]};
+    results[2 * i] = float4({call[0]}, {call[1]}, {call[2]}, 0.0);
+    results[2 * i + 1] = float4({second});
+}}
+"""
+
+
 @pytest.mark.vulkan
 @pytest.mark.parametrize("shape", SHAPES)
 @pytest.mark.parametrize("jitter", [1.0, 0.5])
-@pytest.mark.parametrize("language", ["glsl-vulkan", "wgsl"])
+@pytest.mark.parametrize("language", ["glsl-vulkan", "wgsl", "hlsl"])
 def test_shader_cellular_runs_on_vulkan_and_matches_the_library(tmp_path, rng, shape, jitter, language):
     """Six return/metric pairs at 700 points (some 1000 periods away) within 1e-5 of the range, in float32.
 
-    Vulkan GLSL goes to wgpu as the SPIR-V glslangValidator makes of it, WGSL as text.
+    Vulkan GLSL and HLSL go to wgpu as the SPIR-V glslangValidator makes of them, WGSL as text.
     """
     import shader_runtime
-    from stabnoise.io.code import glsl_source, wgsl_source
+    from stabnoise.io.code import glsl_source, hlsl_source, wgsl_source
     from test_shader_exports import GLSLANG
 
     reason = shader_runtime.device()
@@ -134,8 +160,13 @@ def test_shader_cellular_runs_on_vulkan_and_matches_the_library(tmp_path, rng, s
     else:
         if GLSLANG is None:
             pytest.skip("glslangValidator not found (Debian package glslang-tools): cannot make the SPIR-V")
-        source = _glsl_cellular_driver(glsl_source(table, vulkan=True, group=2, binding=0), dim, jitter)
-        shader, group, binding = shader_runtime.spirv(source, tmp_path, hlsl=False), 2, 0
+        if language == "hlsl":
+            group, binding = 1, 3
+            source = _hlsl_cellular_driver(hlsl_source(table), dim, jitter, group, binding)
+        else:
+            group, binding = 2, 0
+            source = _glsl_cellular_driver(glsl_source(table, vulkan=True, group=2, binding=0), dim, jitter)
+        shader = shader_runtime.spirv(source, tmp_path, hlsl=language == "hlsl")
     first, second = shader_runtime.run_compute(shader, table, points, group=group, binding=binding)
     got = np.concatenate([first, second], axis=1)
     for column, (cell_return, distance) in enumerate(_GLSL_CASES[:3 + dim]):

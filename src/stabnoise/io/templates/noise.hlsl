@@ -126,4 +126,159 @@ float ${name}_fbm(${point} p, int octaves = ${NAME}_FBM_OCTAVES, float lacunarit
 }
 #endif
 
+// ---- cellular noise -------------------------------------------------------------------------------
+// Cellular (Worley) noise on this table, as stabnoise.CellularNoise(table) with its default shifts: one
+// feature point per lattice cell c (wrapped into the table), component k at c_k + q_k,
+// q_k = 1/2 + jitter * (-1)^c_k * ((T[c + s_k] - LO) / (HI - LO) - 1/2) rounded to 2^-8 within
+// [(1 - jitter)/2, (1 + jitter)/2], s_k = k * size_a / (DIM + 1) along every axis a; the cell value is
+// T[c + s_DIM]. ${name}_cellular(table, p, cell_return, distance, jitter) returns F1, F2, F2 - F1
+// (distances to the nearest and second-nearest feature points, square-rooted for euclidean) or the
+// nearest point's cell value; the search is exact. Computed in float32, so positions exactly halfway
+// between two 2^-8 steps may round to the other one.
+#define ${NAME}_CELLULAR_F1 0
+#define ${NAME}_CELLULAR_F2 1
+#define ${NAME}_CELLULAR_F2_MINUS_F1 2
+#define ${NAME}_CELLULAR_VALUE 3
+#define ${NAME}_CELLULAR_EUCLIDEAN 0
+#define ${NAME}_CELLULAR_MANHATTAN 1
+#define ${NAME}_CELLULAR_CHEBYSHEV 2
+
+// The table's sizes in table axis order (unused axes 1).
+int3 ${name}_cellular_sizes(${texture} table)
+{
+#if DIM == 1
+    uint width, height;
+    table.GetDimensions(width, height);
+    return int3((int)width, 1, 1);
+#elif DIM == 2
+    uint width, height;
+    table.GetDimensions(width, height);
+    return int3((int)height, (int)width, 1);
+#elif DIM == 3
+    uint width, height, depth;
+    table.GetDimensions(width, height, depth);
+    return int3((int)depth, (int)height, (int)width);
+#endif
+}
+
+int ${name}_cellular_wrap(int i, int n)
+{
+    while (i < 0) i += n;
+    while (i >= n) i -= n;
+    return i;
+}
+
+// Position (k < DIM) of the feature point in cell c (wrapped, table axis order) within the cell; k = DIM:
+// the cell value.
+float ${name}_cellular_position(${texture} table, int3 n, int3 c, int k, float jitter)
+{
+    int3 at = int3(${name}_cellular_wrap(c.x + k * n.x / (${dim} + 1), n.x),
+                   ${name}_cellular_wrap(c.y + k * n.y / (${dim} + 1), n.y),
+                   ${name}_cellular_wrap(c.z + k * n.z / (${dim} + 1), n.z));
+#if DIM == 1
+    float t = table.Load(int3(at.x, 0, 0));
+#elif DIM == 2
+    float t = table.Load(int3(at.y, at.x, 0));
+#elif DIM == 3
+    float t = table.Load(int4(at.z, at.y, at.x, 0));
+#endif
+    if (k == ${dim}) return t;
+    float u = (t - ${NAME}_LO) / (${NAME}_HI - ${NAME}_LO);
+    float sign = (c[k] - 2 * (c[k] / 2)) == 1 ? -1.0 : 1.0;
+    float q = 0.5 + jitter * sign * (u - 0.5);
+    float low = ceil((1.0 - jitter) / 2.0 * 256.0);
+    float high = min(floor((1.0 + jitter) / 2.0 * 256.0), 255.0);
+    return clamp(round(q * 256.0), low, high) / 256.0;
+}
+
+float ${name}_cellular_fold(float measure, float delta, int distance)
+{
+    if (distance == ${NAME}_CELLULAR_EUCLIDEAN) return measure + delta * delta;
+    if (distance == ${NAME}_CELLULAR_MANHATTAN) return measure + abs(delta);
+    return max(measure, abs(delta));
+}
+
+// (F1, F2, cell value) at p: the cells of shells max|o| = r around p's cell, r = 1, 2, ..., until no cell
+// of the next shell can be nearer than F2.
+float3 ${name}_cellular_search(${texture} table, ${point} p, int distance, float jitter)
+{
+    int3 n = ${name}_cellular_sizes(table);
+    float3 point3 = float3(0.0, 0.0, 0.0);
+#if DIM == 1
+    point3.x = p;
+#elif DIM == 2
+    point3.xy = p;
+#elif DIM == 3
+    point3 = p;
+#endif
+    float3 fl = floor(point3);
+    float3 f = point3 - fl;
+    int3 cell = int3(fl - float3(n) * floor(fl / float3(n)));  // floor-based modulo, then wrapped exactly
+    cell = int3(${name}_cellular_wrap(cell.x, n.x), ${name}_cellular_wrap(cell.y, n.y), ${name}_cellular_wrap(cell.z, n.z));
+    float qmin = ceil((1.0 - jitter) / 2.0 * 256.0) / 256.0;
+    float qmax = floor((1.0 + jitter) / 2.0 * 256.0) / 256.0;
+    float b1 = 3.0e38, b2 = 3.0e38;
+    int3 nearest = cell;
+    for (int r = 1; r < 16; ++r) {
+        if (r > 1) {
+            float gap = 3.0e38;
+            for (int a = 0; a < ${dim}; ++a)
+                gap = min(gap, min(((float)r + qmin) - f[a], f[a] - (qmax - (float)r)));
+            if (!(${name}_cellular_fold(0.0, gap, distance) < b2)) break;
+        }
+        int3 o = int3(0, 0, 0);
+        for (int a = 0; a < ${dim}; ++a) o[a] = -r;
+        for (int step = 0; step < 100000; ++step) {
+            bool edge = r == 1;
+            for (int a = 0; a < ${dim}; ++a) edge = edge || o[a] == r || o[a] == -r;
+            if (edge) {
+                int3 c = int3(${name}_cellular_wrap(cell.x + o.x, n.x), ${name}_cellular_wrap(cell.y + o.y, n.y),
+                              ${name}_cellular_wrap(cell.z + o.z, n.z));
+                float m = 0.0;
+                for (int a = 0; a < ${dim}; ++a)
+                    m = ${name}_cellular_fold(m, ${name}_cellular_position(table, n, c, a, jitter) + ((float)o[a] - f[a]),
+                                              distance);
+                if (m < b1) {
+                    b2 = b1;
+                    b1 = m;
+                    nearest = c;
+                } else if (m < b2) {
+                    b2 = m;
+                }
+            }
+            int next = ${dim} - 1;  // next offset, last axis fastest
+            while (next >= 0 && o[next] == r) {
+                o[next] = -r;
+                --next;
+            }
+            if (next < 0) break;
+            o[next] += 1;
+        }
+    }
+    if (distance == ${NAME}_CELLULAR_EUCLIDEAN) {
+        b1 = sqrt(b1);
+        b2 = sqrt(b2);
+    }
+    return float3(b1, b2, ${name}_cellular_position(table, n, nearest, ${dim}, jitter));
+}
+
+// Cellular noise at p: cell_return NAME_CELLULAR_F1/F2/F2_MINUS_F1/VALUE, distance
+// NAME_CELLULAR_EUCLIDEAN/MANHATTAN/CHEBYSHEV, jitter in [0, 1] (stabnoise's default: 1).
+float ${name}_cellular(${texture} table, ${point} p, int cell_return, int distance, float jitter)
+{
+    float3 result = ${name}_cellular_search(table, p, distance, jitter);
+    if (cell_return == ${NAME}_CELLULAR_F2_MINUS_F1) return result.y - result.x;
+    if (cell_return == ${NAME}_CELLULAR_F1) return result.x;
+    if (cell_return == ${NAME}_CELLULAR_F2) return result.y;
+    return result.z;
+}
+
+#ifdef ${NAME}_TABLE
+float ${name}_cellular(${point} p, int cell_return, int distance, float jitter)
+{
+    return ${name}_cellular(${NAME}_TABLE, p, cell_return, distance, jitter);
+}
+#endif
+// ---- end of cellular noise ------------------------------------------------------------------------
+
 #endif // ${NAME}_HLSL

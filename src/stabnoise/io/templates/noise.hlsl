@@ -183,7 +183,8 @@ float ${name}_cellular_position(${texture} table, int3 n, int3 c, int k, float j
     float t = table.Load(int4(at.z, at.y, at.x, 0));
 #endif
     if (k == ${dim}) return t;
-    float u = (t - ${NAME}_LO) / (${NAME}_HI - ${NAME}_LO);
+    // halves first: HI - LO of float32 bounds may overflow (halving is exact, the ratio the same)
+    float u = (0.5 * t - 0.5 * ${NAME}_LO) / (0.5 * ${NAME}_HI - 0.5 * ${NAME}_LO);
     float sign = (c[k] - 2 * (c[k] / 2)) == 1 ? -1.0 : 1.0;
     float q = 0.5 + jitter * sign * (u - 0.5);
     float low = ceil((1.0 - jitter) / 2.0 * 256.0);

@@ -165,7 +165,8 @@ fn ${name}_cellular_position(c: vec3<i32>, k: i32, jitter: f32) -> f32 {
     let t = textureLoad(${name}_table, vec3<i32>(at.z, at.y, at.x), 0).r;
 #endif
     if (k == ${dim}) { return t; }
-    let u = (t - ${NAME}_LO) / (${NAME}_HI - ${NAME}_LO);
+    // halves first: HI - LO of float32 bounds may overflow (halving is exact, the ratio the same)
+    let u = (0.5 * t - 0.5 * ${NAME}_LO) / (0.5 * ${NAME}_HI - 0.5 * ${NAME}_LO);
     let sign = select(1.0, -1.0, c[k] % 2 == 1);
     let q = 0.5 + jitter * sign * (u - 0.5);
     let low = ceil((1.0 - jitter) / 2.0 * 256.0);

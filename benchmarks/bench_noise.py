@@ -26,7 +26,7 @@ from _common import best_time, write_results
 import stabnoise
 from stabnoise.noise import _kernels
 
-np.product = getattr(np, "product", np.prod)  # pyfastnoisesimd 0.4.2 calls np.product, gone in numpy 2
+vars(np).setdefault("product", np.prod)  # pyfastnoisesimd 0.4.2 calls np.product, gone in numpy 2
 try:
     import pyfastnoisesimd as fns
 except ImportError:

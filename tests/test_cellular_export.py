@@ -175,3 +175,43 @@ def test_shader_cellular_runs_on_vulkan_and_matches_the_library(tmp_path, rng, s
         width = noise.range[1] - noise.range[0]
         largest = np.abs(got[:, column] - expected).max() / width
         assert largest <= 1e-5, (language, cell_return, distance, largest)
+
+
+# --- OSL, compiled by Blender's oslc and rendered by Cycles ----------------------------------------------
+_OSL_USER_SHADER = """\
+#define STABNOISE_FUNCTIONS_ONLY
+#define STABNOISE_TABLE "{texture}"
+#include "noise.osl"
+
+shader user_cells(point Vector = P, {outputs})
+{{
+{body}
+}}
+"""
+
+
+@pytest.mark.blender
+@pytest.mark.parametrize("dim", [1, 2, 3])
+def test_osl_cellular_rendered_by_cycles_matches_the_library(tmp_path, dim):
+    """Six return/metric pairs at jitter 1 on the render's grid of points within 1e-5 of the range."""
+    import blender_osl
+    from test_osl import GRIDS, SHAPES, _points
+
+    if blender_osl.blender_python() is None:
+        pytest.skip(blender_osl.MISSING)
+    table = _quarter_step_table(SHAPES[dim], np.random.default_rng(dim))
+    _, _, texture = export_table(table, tmp_path / "noise.osl")
+    point = "Vector[0]" if dim == 1 else "Vector"
+    names = [f"C{k}" for k in range(len(_GLSL_CASES))]
+    outputs = ", ".join(f"output float {n} = 0.0" for n in names)
+    body = "\n".join(f"    {n} = stabnoise_cellular({point}, {CELL_RETURNS.index(r)}, {DISTANCES.index(d)}, 1.0);"
+                     for n, (r, d) in zip(names, _GLSL_CASES))
+    user = tmp_path / "user.osl"
+    user.write_text(_OSL_USER_SHADER.format(texture=texture, outputs=outputs, body=body))
+    columns, rows, out = blender_osl.render(tmp_path, user, inputs={}, outputs=names, origin=GRIDS[dim][0],
+                                            column_step=GRIDS[dim][1], row_step=GRIDS[dim][2])
+    points = _points(dim, columns, rows)
+    for n, (cell_return, distance) in zip(names, _GLSL_CASES):
+        noise = CellularNoise(table.astype(np.float64), cell_return=cell_return, distance=distance)
+        largest = np.abs(out[n] - noise(points)).max() / (noise.range[1] - noise.range[0])
+        assert largest <= 1e-5, (cell_return, distance, largest)

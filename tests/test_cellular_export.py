@@ -215,3 +215,42 @@ def test_osl_cellular_rendered_by_cycles_matches_the_library(tmp_path, dim):
         noise = CellularNoise(table.astype(np.float64), cell_return=cell_return, distance=distance)
         largest = np.abs(out[n] - noise(points)).max() / (noise.range[1] - noise.range[0])
         assert largest <= 1e-5, (cell_return, distance, largest)
+
+
+# --- WebGL2 in headless Chromium: the web export's page in mode=cellular ------------------------------------
+def test_webgl_cellular_matches_library_render(tmp_path, tmp_path_factory):
+    """The page's cellular mode (F1, euclidean, jitter 1) against `stabnoise render --mode cellular`, to 2/255."""
+    import functools
+    import http.server
+    import threading
+
+    from stabnoise.cli.main import main
+    from test_browser import CHROMIUM, MAX_LEVEL_DIFFERENCE, SIZE, SPACING, _QuietHandler, render_in_browser, to_8bit
+
+    if CHROMIUM is None:
+        pytest.skip("headless Chromium not found (install Debian's chromium package, or set STABNOISE_CHROMIUM)")
+    table = np.random.default_rng(3).uniform(-1, 1, (16, 12))
+    np.save(tmp_path / "t.npy", table)
+    main(["export", str(tmp_path / "t.npy"), "--format", "web", "--output", str(tmp_path / "plane")])
+    handler = functools.partial(_QuietHandler, directory=str(tmp_path))
+    server = http.server.ThreadingHTTPServer(("127.0.0.1", 0), handler)
+    thread = threading.Thread(target=server.serve_forever, daemon=True)
+    thread.start()
+    try:
+        rows, columns = SIZE
+        url = (f"http://127.0.0.1:{server.server_address[1]}/plane/index.html?size={rows}x{columns}"
+               f"&spacing={SPACING}&offset=-3,2&mode=cellular")
+        browser = render_in_browser(url, tmp_path_factory.mktemp("profile"))
+    finally:
+        server.shutdown()
+        server.server_close()
+        thread.join()
+    main(["render", str(tmp_path / "t.npy"), "--mode", "cellular", "--size", f"{rows}x{columns}", "--spacing",
+          str(SPACING), "--offset", "-3,2", "-o", str(tmp_path / "c.png")])
+    from PIL import Image
+
+    with Image.open(tmp_path / "c.png") as image:
+        expected = to_8bit(np.asarray(image, dtype=np.int64))
+    difference = np.abs(browser.astype(np.int64) - expected)
+    assert difference.max() <= MAX_LEVEL_DIFFERENCE, difference.max()
+    assert browser.std() > 10  # a real image

@@ -47,7 +47,9 @@ async function main() {
   const mode = query.get("mode") || "noise";
   const depth = Number(query.get("z") || "0");  // the third coordinate, for 3D tables
   if (!Number.isFinite(depth)) throw new Error(`z must be a number; got '${query.get("z")}'`);
-  if (!["noise", "fbm", "gradient"].includes(mode)) throw new Error(`mode must be 'noise', 'fbm' or 'gradient'; got '${mode}'`);
+  if (!["noise", "fbm", "gradient", "cellular"].includes(mode)) {
+    throw new Error(`mode must be 'noise', 'fbm', 'gradient' or 'cellular'; got '${mode}'`);
+  }
   const axis = Number(query.get("axis") || "0");  // the gradient component shown, for mode=gradient
 
   const glsl = await (await fetchOk(shaderUrl, "shader")).text();
@@ -95,7 +97,8 @@ void main() {
     // canvas y grows upwards; image row 0 is the top row
     vec2 sample_index = vec2(height - 1.0 - floor(gl_FragCoord.y), floor(gl_FragCoord.x));
     ${dims === 3 ? "vec3 p = vec3(offset + sample_index * spacing, depth);" : "vec2 p = offset + sample_index * spacing;"}
-    float value = fbm == 1 ? ${name}_fbm(p) : fbm == 2 ? ${name}_gradient(p)[axis] : ${name}(p);
+    float value = fbm == 1 ? ${name}_fbm(p) : fbm == 2 ? ${name}_gradient(p)[axis]
+        : fbm == 3 ? ${name}_cellular(p, 0, 0, 1.0) : ${name}(p);  // 3: cellular F1, euclidean, jitter 1
     color = vec4(vec3((value - lo) / (hi - lo)), 1.0);
 }
 `;
@@ -120,10 +123,12 @@ void main() {
   gl.uniform1f(gl.getUniformLocation(program, "depth"), depth);
   // a gradient component lies within ±(hi - lo): the spline's weight derivatives sum to 0 along one
   // axis, their positive part to at most 1, and the other axes' weights to 1
-  const [shownLo, shownHi] = mode === "gradient" ? [lo - hi, hi - lo] : [lo * amplitude, hi * amplitude];
+  // cellular F1 (euclidean, jitter 1) lies within [0, sqrt(d)]: its proved bound (stabnoise.noise.cellular)
+  const [shownLo, shownHi] = mode === "gradient" ? [lo - hi, hi - lo]
+    : mode === "cellular" ? [0, Math.sqrt(dims)] : [lo * amplitude, hi * amplitude];
   gl.uniform1f(gl.getUniformLocation(program, "lo"), shownLo);
   gl.uniform1f(gl.getUniformLocation(program, "hi"), shownHi);
-  gl.uniform1i(gl.getUniformLocation(program, "fbm"), { noise: 0, fbm: 1, gradient: 2 }[mode]);
+  gl.uniform1i(gl.getUniformLocation(program, "fbm"), { noise: 0, fbm: 1, gradient: 2, cellular: 3 }[mode]);
   gl.uniform1i(gl.getUniformLocation(program, "axis"), axis);
   gl.uniform1i(gl.getUniformLocation(program, `${name}_table`), 0);
 

@@ -82,7 +82,8 @@ ALWAYS double fold(double acc, double delta, const int metric)
         const double m_ = (m);                                \
         const double high_ = m_ > b1 ? m_ : b1;               \
         b2 = high_ < b2 ? high_ : b2;                         \
-        i1 = m_ < b1 ? (index) : i1;                          \
+        if (track)                                            \
+            i1 = m_ < b1 ? (index) : i1;                      \
         b1 = m_ < b1 ? m_ : b1;                               \
     } while (0)
 
@@ -91,7 +92,8 @@ ALWAYS double fold(double acc, double delta, const int metric)
  * (first of equals) and median are found apart from b1 and b2, so the merge is short: the same result
  * as visiting the three cells one by one with KEEP. */
 ALWAYS void row3(const Lattice *L, Py_ssize_t row, const double *step, const Py_ssize_t *last_rows,
-                 const double *last_step, const int d, const int metric, double *b1, double *b2, Py_ssize_t *i1)
+                 const double *last_step, const int d, const int metric, const int track, double *b1, double *b2,
+                 Py_ssize_t *i1)
 {
     double m[3];
     Py_ssize_t index[3];
@@ -110,12 +112,14 @@ ALWAYS void row3(const Lattice *L, Py_ssize_t row, const double *step, const Py_
     const double s0 = m[j], s1 = low > median_high ? low : median_high;
     const double top = *b1 > s0 ? *b1 : s0, next = *b2 < s1 ? *b2 : s1;
     *b2 = top < next ? top : next;
-    *i1 = s0 < *b1 ? index[j] : *i1;
+    if (track)
+        *i1 = s0 < *b1 ? index[j] : *i1;
     *b1 = s0 < *b1 ? s0 : *b1;
 }
 
-/* The noise at one point; `d` and `metric` are constants where it is inlined (one loop per pair). */
-ALWAYS double search(const Lattice *L, const double *p, const int d, const int metric)
+/* The noise at one point; `d`, `metric` and `track` (keep the nearest cell: for the cell value) are
+ * constants where it is inlined (one loop per combination). */
+ALWAYS double search(const Lattice *L, const double *p, const int d, const int metric, const int track)
 {
     Py_ssize_t cell[MAXDIM], rows[MAXDIM][3];
     double f[MAXDIM], step[MAXDIM][3], gap[MAXDIM][3]; /* step: offset - f */
@@ -154,7 +158,7 @@ ALWAYS double search(const Lattice *L, const double *p, const int d, const int m
     } while (0)
     if (d == 2) { /* 3 rows: testing them costs more than visiting them */
         for (int k0 = 0; k0 < 3; k0++)
-            row3(L, rows[0][k0], &step[0][k0], rows[1], step[1], d, metric, &b1, &b2, &i1);
+            row3(L, rows[0][k0], &step[0][k0], rows[1], step[1], d, metric, track, &b1, &b2, &i1);
     } else if (d == 3) { /* rows and then cells that cannot count are skipped: each saves a cache miss */
         for (int k0 = 0; k0 < 3; k0++) {
             const double g0 = fold(0.0, gap[0][k0], metric);
@@ -228,12 +232,10 @@ ALWAYS double search(const Lattice *L, const double *p, const int d, const int m
             o[a]++;
         }
     }
-    if (L->ret == VALUE)
+    if (track)
         return L->values[i1];
-    if (metric == EUCLIDEAN) {
-        b1 = sqrt(b1);
-        b2 = sqrt(b2);
-    }
+    if (metric == EUCLIDEAN)
+        return L->ret == F1 ? sqrt(b1) : L->ret == F2 ? sqrt(b2) : sqrt(b2) - sqrt(b1);
     return L->ret == F1 ? b1 : L->ret == F2 ? b2 : b2 - b1;
 }
 
@@ -241,7 +243,7 @@ ALWAYS double search(const Lattice *L, const double *p, const int d, const int m
  * (axis a's coordinates from first[a] in `coordinates`, sizes[a] of them). */
 ALWAYS void evaluate(const Lattice *L, const double *points, const double *coordinates, const Py_ssize_t *first,
                      const Py_ssize_t *sizes, double *out, Py_ssize_t start, Py_ssize_t stop, const int d,
-                     const int metric)
+                     const int metric, const int track)
 {
     for (Py_ssize_t m = start; m < stop; m++) {
         double p[MAXDIM];
@@ -255,7 +257,7 @@ ALWAYS void evaluate(const Lattice *L, const double *points, const double *coord
                 rest /= sizes[a];
             }
         }
-        out[m] = search(L, p, d, metric);
+        out[m] = search(L, p, d, metric, track);
     }
 }
 
@@ -268,19 +270,20 @@ ALWAYS void evaluate(const Lattice *L, const double *points, const double *coord
 #define CLONES
 #endif
 
-#define CASE(d, metric)                                                                           \
-    case (d) * 3 + (metric):                                                                      \
-        evaluate(L, points, coordinates, first, sizes, out, start, stop, (d), (metric));          \
+#define CASE(d, metric, track)                                                                    \
+    case ((d) * 3 + (metric)) * 2 + (track):                                                         \
+        evaluate(L, points, coordinates, first, sizes, out, start, stop, (d), (metric), (track));     \
         break;
+#define CASES(d, metric) CASE(d, metric, 0) CASE(d, metric, 1)
 
 CLONES static void run(const Lattice *L, const double *points, const double *coordinates, const Py_ssize_t *first,
-                const Py_ssize_t *sizes, double *out, Py_ssize_t start, Py_ssize_t stop)
+                       const Py_ssize_t *sizes, double *out, Py_ssize_t start, Py_ssize_t stop)
 {
-    switch (L->dim * 3 + L->metric) {
-        CASE(1, EUCLIDEAN) CASE(1, MANHATTAN) CASE(1, CHEBYSHEV)
-        CASE(2, EUCLIDEAN) CASE(2, MANHATTAN) CASE(2, CHEBYSHEV)
-        CASE(3, EUCLIDEAN) CASE(3, MANHATTAN) CASE(3, CHEBYSHEV)
-        CASE(4, EUCLIDEAN) CASE(4, MANHATTAN) CASE(4, CHEBYSHEV)
+    switch ((L->dim * 3 + L->metric) * 2 + (L->ret == VALUE)) {
+        CASES(1, EUCLIDEAN) CASES(1, MANHATTAN) CASES(1, CHEBYSHEV)
+        CASES(2, EUCLIDEAN) CASES(2, MANHATTAN) CASES(2, CHEBYSHEV)
+        CASES(3, EUCLIDEAN) CASES(3, MANHATTAN) CASES(3, CHEBYSHEV)
+        CASES(4, EUCLIDEAN) CASES(4, MANHATTAN) CASES(4, CHEBYSHEV)
     }
 }
 

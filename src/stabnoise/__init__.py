@@ -21,7 +21,7 @@ _HOMES = {
     "filters": ("band_limit_projection", "down_up", "downsample", "upsample"),
     "io.export": ("EXPORT_FORMATS", "export_table"),
     "measures": ("Measures", "ac", "autocorrelation", "bl", "chi_squared", "cs", "measure"),
-    "noise": ("FractalNoise", "LoopNoise", "Noise", "PerlinNoise", "TableGradientNoise", "TableNoise", "ValueNoise",
+    "noise": ("CellularNoise", "FractalNoise", "LoopNoise", "Noise", "PerlinNoise", "TableGradientNoise", "TableNoise", "ValueNoise",
               "WaveletNoise", "fbm", "make_noise", "turbulence"),
     "noise.multifractal": ("MultifractalNoise", "billow", "hybrid_multifractal", "pingpong", "ridged_multifractal"),
     "noise.warp": ("DomainWarpNoise", "domain_warp"),
@@ -52,6 +52,7 @@ def __dir__():
 
 
 __all__ = [
+    "CellularNoise",
     "Comparison",
     "Constraints",
     "DEFAULT_BOUNDS",

@@ -57,6 +57,7 @@ from ..noise.multifractal import (
     DEFAULT_RIDGE_GAIN,
     DEFAULT_RIDGED_OFFSET,
 )
+from ..noise.cellular import CELL_RETURNS, DEFAULT_JITTER, DISTANCES, CellularNoise
 from ..noise.perlin import PerlinNoise
 from ..noise.warp import DEFAULT_WARP_AMPLITUDE
 from .options import (
@@ -82,6 +83,8 @@ MODES = {
     "pingpong": "the sum of the bands folded by a triangle wave (FastNoiseLite's ping-pong; --pingpong-strength)",
     "warp": "the single band at points displaced by --warp-amplitude times an fBm of the same noise "
             "(--octaves, --lacunarity and --gain set that fBm)",
+    "cellular": "cellular (Worley) noise whose feature points and cell values come from TABLE (--cell-return, "
+                "--distance, --jitter)",
 }
 #: The options of the combinators beyond the bands', and the modes that take each.
 MODE_OPTIONS = {"--signal-offset": ("ridged", "hybrid"), "--ridge-gain": ("ridged",),
@@ -211,7 +214,7 @@ def check_fractal(octaves, lacunarity, gain, source_range, extent, dim):
 
 def mode_settings(noise, mode) -> dict:
     """The combinator's own settings as used (ridged/hybrid offset, ridge gain, ping-pong strength, warp amplitude)."""
-    if mode in ("noise", "fbm", "turbulence"):
+    if mode in ("noise", "fbm", "turbulence", "cellular"):
         return {}
     names = ({"warp_amplitude": "amplitude"} if mode == "warp"
              else {"signal_offset": "offset", "ridge_gain": "ridge_gain", "pingpong_strength": "strength"})
@@ -228,6 +231,29 @@ def check_warp_reach(noise, extent):
         )
 
 
+def check_cellular(table, kind, mode, period, order, octaves, lacunarity, gain, cellular):
+    """Refuse the cellular options where no cellular noise is drawn, and what cellular noise does not use."""
+    drawn = mode == "cellular" or kind == "cellular"
+    given = {name: value for name, value in cellular.items() if value is not None}
+    if not drawn and given:
+        name, value = next(iter(given.items()))
+        raise InputError(f"--{name.replace('_', '-')} {value} does not apply to this noise: it needs --mode cellular "
+                         "(with a TABLE) or --kind cellular")
+    if mode == "cellular" and table is None:
+        raise InputError("--mode cellular reads its feature points from a TABLE (e.g. default-2d); "
+                         + ("--kind cellular is cellular noise already (use it with --mode noise, fbm or turbulence)"
+                            if kind == "cellular" else f"--kind {kind} has none"))
+    unused = [("--order", order, "it is not a B-spline")]
+    if kind == "cellular":
+        unused.append(("--period", period, "it reads the shipped stabilized table, whose shape is its period"))
+    if mode == "cellular":
+        unused += [(name, value, "it needs --mode fbm or turbulence")
+                   for name, value in (("--octaves", octaves), ("--lacunarity", lacunarity), ("--gain", gain))]
+    for name, value, reason in unused:
+        if drawn and value is not None:
+            raise InputError(f"{name} {value} does not apply to cellular noise: {reason}")
+
+
 def estimate_memory(kind, is_table, samples, period, fractal) -> float:
     """Peak bytes a grid of `samples` samples is expected to need (see the constants above)."""
     separable = is_table or kind in TABLE_VALUES_PER_ENTRY
@@ -241,7 +267,7 @@ def table_memory(kind, period, dim) -> float:
     return TABLE_VALUES_PER_ENTRY.get(kind, 0) * period**dim * FLOAT64_BYTES
 
 
-def build_source(table, kind, seed, period, order, dim):
+def build_source(table, kind, seed, period, order, dim, cellular=None):
     """The single-band noise named by the options, its description, and what its table is (for metadata).
 
     A TABLE may have one axis more than --size: the render is then a looping animation (:class:`LoopNoise`).
@@ -264,12 +290,21 @@ def build_source(table, kind, seed, period, order, dim):
         noise = make_noise(kind, dim=dim, rng=seed, period=period, order=order)
         shape = "x".join(map(str, noise.period))
         return noise, f"{kind} noise, table {shape}, seed {seed}", f"{shape}, seed {seed}"
+    if kind == "cellular":
+        noise = make_noise(kind, dim=dim, rng=seed, **(cellular or {}))
+        seeded = f"seed {seed}" if seed is not None else "the default shifts"
+        return noise, f"{cellular_text(noise)} of the shipped {dim}D table, {seeded}", seeded
     noise = make_noise(kind, dim=dim, rng=seed)
     if not isinstance(noise, PerlinNoise):  # FastNoiseLite's kinds
         seeded = f"seed {seed}" if seed is not None else "its default seed"
         return noise, f"{NOISE_KINDS[kind].description}, {seeded}", seeded
     seeded = f"seed {seed}" if seed is not None else "Perlin's permutation"
     return noise, f"{noise.kind} Perlin noise, " + seeded, seeded
+
+
+def cellular_text(noise) -> str:
+    """What a cellular noise draws, for the output's description."""
+    return f"cellular noise ({noise.cell_return}, {noise.distance}, jitter {noise.jitter:g})"
 
 
 def _mode_help() -> str:
@@ -317,6 +352,14 @@ def _mode_help() -> str:
               help=f"Strength k of --mode pingpong: bands folded at k (n + 1) (default {DEFAULT_PINGPONG_STRENGTH:g}).")
 @click.option("--warp-amplitude", type=float,
               help=f"Displacement of --mode warp in lattice units (default {DEFAULT_WARP_AMPLITUDE:g}).")
+@click.option("--cell-return", type=click.Choice(CELL_RETURNS, case_sensitive=False),
+              help="What cellular noise returns: f1 (distance to the nearest feature point, default), f2 (the second "
+                   "nearest), f2-f1, or value (the nearest point's cell value from the table).")
+@click.option("--distance", type=click.Choice(DISTANCES, case_sensitive=False),
+              help="Distance metric of cellular noise (default euclidean).")
+@click.option("--jitter", type=click.FloatRange(0, 1),
+              help="How far cellular feature points stray from their cell centres, 0 to 1 "
+                   f"(default {DEFAULT_JITTER:g}: anywhere in the cell).")
 @click.option("--dtype", type=click.Choice(DTYPES, case_sensitive=False),
               help="Sample type: uint16 maps the noise's range to 0..65535 (PNG: the only one); float32 or float64 "
                    "keep the values. Default: float32 for .zarr and .tif, the noise's own for .npy.")
@@ -331,7 +374,8 @@ def _mode_help() -> str:
               help="image.png (16-bit), volume.npy, field.zarr (Zarr v3, chunked) or field.tif (tiled BigTIFF, 2D).")
 @click.option("--overwrite", is_flag=True, help="Replace existing output files.")
 def command(table, kind, seed, period, order, size, spacing, offset, mode, octaves, lacunarity, gain, signal_offset,
-            ridge_gain, pingpong_strength, warp_amplitude, dtype, chunks, scheduler, output, overwrite):
+            ridge_gain, pingpong_strength, warp_amplitude, cell_return, distance, jitter, dtype, chunks, scheduler, output,
+            overwrite):
     """Render noise from TABLE or --kind to a 16-bit PNG (a stack for 3D), .npy, Zarr or tiled BigTIFF."""
     output = Path(output)
     form = FORMATS.get(output.suffix.lower())
@@ -346,6 +390,9 @@ def command(table, kind, seed, period, order, size, spacing, offset, mode, octav
     elif form != "png" or dim == 2:  # (a stack checks its slices itself)
         check_output(output, overwrite=overwrite)
     mode, kind = mode.lower(), kind and kind.lower()
+    cellular = {"cell_return": cell_return and cell_return.lower(), "distance": distance and distance.lower(),
+                "jitter": jitter}
+    check_cellular(table, kind, mode, period, order, octaves, lacunarity, gain, cellular)
     check_combination(table, kind, seed, period, order, mode, octaves, lacunarity, gain)
     mode_options = {"--signal-offset": signal_offset, "--ridge-gain": ridge_gain,
                     "--pingpong-strength": pingpong_strength, "--warp-amplitude": warp_amplitude}
@@ -372,17 +419,22 @@ def command(table, kind, seed, period, order, size, spacing, offset, mode, octav
     octaves = DEFAULT_OCTAVES if octaves is None else octaves
     lacunarity = DEFAULT_LACUNARITY if lacunarity is None else lacunarity
     gain = DEFAULT_GAIN if gain is None else gain
-    fractal = 0 if mode == "noise" else WARP_VALUES_PER_SAMPLE if mode == "warp" else FRACTAL_VALUES_PER_SAMPLE
+    fractal = (0 if mode in ("noise", "cellular") else WARP_VALUES_PER_SAMPLE if mode == "warp"
+               else FRACTAL_VALUES_PER_SAMPLE)
     check_render_memory(form, kind, table is not None, size, blocks, period, fractal, scheduler)
 
-    source, description, table_text = build_source(table, kind, seed, period, order, dim)
+    cellular = {name: value for name, value in cellular.items() if value is not None}
+    source, description, table_text = build_source(table, kind, seed, period, order, dim, cellular)
     spacing = None if spacing is None else (spacing * dim if len(spacing) == 1 else spacing)
     offset = offset * dim if len(offset) == 1 else offset
     loop = LoopNoise(source) if source.dim == dim + 1 else None  # a looping animation: time is the last axis
     period = source.period if loop is None else loop.period
     axes = grid_coordinates(size, dim, period, spacing=spacing, offset=offset)  # checks them before any work
     noise = source
-    if mode != "noise":
+    if mode == "cellular":
+        noise = CellularNoise(source.table, bounds=source.range, **cellular)
+        description = f"{cellular_text(noise)} of {description}"
+    elif mode != "noise":
         space = axes if loop is None else axes[:-1]
         # a loop's time axis reaches no further than its circle (centre 0.5, radius r) in the table's axes
         reach = [float(np.max(np.abs(a))) for a in space] + ([] if loop is None else [loop.radius + 1.0])
@@ -414,7 +466,7 @@ def command(table, kind, seed, period, order, size, spacing, offset, mode, octav
         "table": table_text,
         "description": description,
         "mode": mode,
-        **({"octaves": octaves, "lacunarity": lacunarity, "gain": gain} if mode != "noise" else {}),
+        **({"octaves": octaves, "lacunarity": lacunarity, "gain": gain} if mode in FRACTAL_MODES else {}),
         **mode_settings(noise, mode),
         "range": [float(v) for v in noise.range],
         "spacing": [float(v) for v in spacing_used],
@@ -537,7 +589,7 @@ def write_png(output, noise, size, grid, blocks, metadata, description, mode, ov
     text = {
         "Software": metadata["software"],
         "stabnoise:kind": description,
-        "stabnoise:mode": mode if mode == "noise"
+        "stabnoise:mode": mode if mode not in FRACTAL_MODES
         else f"{mode}, {metadata['octaves']} octaves, lacunarity {metadata['lacunarity']}, gain {metadata['gain']}"
         + "".join(f", {name.replace('_', ' ')} {metadata[name]:g}" for name in mode_settings(noise, mode)),
         "stabnoise:range": json.dumps(metadata["range"]),

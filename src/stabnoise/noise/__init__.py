@@ -5,6 +5,8 @@
   plain-numpy reference kernels; :mod:`~stabnoise.noise._kernels` holds the compiled fast paths;
 - :mod:`~stabnoise.noise.wavelet` — Cook & DeRose's wavelet noise;
 - :mod:`~stabnoise.noise.perlin` — Perlin's gradient noise and gradient noise fed by tables;
+- :mod:`~stabnoise.noise.cellular` — cellular (Worley) noise with feature points placed by a table,
+  with its numpy reference kernel (the compiled one is ``_ccellular.c``);
 - :mod:`~stabnoise.noise.fractal` — fBm and turbulence over any of them;
 - :mod:`~stabnoise.noise.multifractal` — ridged and hybrid multifractals, billow and ping-pong;
 - :mod:`~stabnoise.noise.warp` — domain warp, a noise displaced by a vector noise;
@@ -14,6 +16,7 @@
 
 from .base import Noise
 from .bspline import TableNoise, ValueNoise
+from .cellular import CellularNoise
 from .fractal import FractalNoise, fbm, turbulence
 from .loop import LoopNoise
 from .multifractal import MultifractalNoise, billow, hybrid_multifractal, pingpong, ridged_multifractal
@@ -26,6 +29,7 @@ __all__ = [
     "FRACTAL_MODES",
     "KINDS",
     "TABLE_KINDS",
+    "CellularNoise",
     "DomainWarpNoise",
     "FractalNoise",
     "LoopNoise",

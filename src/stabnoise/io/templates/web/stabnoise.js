@@ -49,7 +49,7 @@ async function main() {
   if (!Number.isFinite(depth)) throw new Error(`z must be a number; got '${query.get("z")}'`);
   // the combinators of the snippet's own section (ridged ... warp), each with its defaults
   const combinators = ["ridged", "billow", "hybrid", "pingpong", "warp"];
-  const modes = ["noise", "fbm", "gradient", ...combinators];
+  const modes = ["noise", "fbm", "gradient", ...combinators, "cellular"];
   if (!modes.includes(mode)) throw new Error(`mode must be one of ${modes.join(", ")}; got '${mode}'`);
   // the values mapped to black and white for a combinator (its .range in the library, as `stabnoise render`)
   const range = query.get("range") ? pair(query.get("range"), "range") : null;
@@ -102,7 +102,8 @@ void main() {
     ${dims === 3 ? "vec3 p = vec3(offset + sample_index * spacing, depth);" : "vec2 p = offset + sample_index * spacing;"}
     float value = fbm == 1 ? ${name}_fbm(p) : fbm == 2 ? ${name}_gradient(p)[axis]
         : fbm == 3 ? ${name}_ridged(p) : fbm == 4 ? ${name}_billow(p) : fbm == 5 ? ${name}_hybrid(p)
-        : fbm == 6 ? ${name}_pingpong(p) : fbm == 7 ? ${name}_warp(p) : ${name}(p);
+        : fbm == 6 ? ${name}_pingpong(p) : fbm == 7 ? ${name}_warp(p)
+        : fbm == 8 ? ${name}_cellular(p, 0, 0, 1.0) : ${name}(p);  // 8: cellular F1, euclidean, jitter 1
     color = vec4(vec3((value - lo) / (hi - lo)), 1.0);
 }
 `;
@@ -128,7 +129,9 @@ void main() {
   gl.uniform1f(gl.getUniformLocation(program, "depth"), depth);
   // a gradient component lies within ±(hi - lo): the spline's weight derivatives sum to 0 along one
   // axis, their positive part to at most 1, and the other axes' weights to 1
-  const [shownLo, shownHi] = range || (mode === "gradient" ? [lo - hi, hi - lo] : [lo * amplitude, hi * amplitude]);
+  // cellular F1 (euclidean, jitter 1) lies within [0, sqrt(d)]: its proved bound (stabnoise.noise.cellular)
+  const [shownLo, shownHi] = range || (mode === "gradient" ? [lo - hi, hi - lo]
+    : mode === "cellular" ? [0, Math.sqrt(dims)] : [lo * amplitude, hi * amplitude]);
   gl.uniform1f(gl.getUniformLocation(program, "lo"), shownLo);
   gl.uniform1f(gl.getUniformLocation(program, "hi"), shownHi);
   gl.uniform1i(gl.getUniformLocation(program, "fbm"), modes.indexOf(mode));

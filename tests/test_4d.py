@@ -393,7 +393,7 @@ def test_analyze_a_4d_table_on_2d_slices(tmp_path, capsys):
                           "-o", str(out_dir)], capsys)
     assert code == 0, err
     report = json.loads((out_dir / "report.json").read_text())
-    assert set(report["noises"]) == {"table", "stabilized"}
+    assert set(report["noises"]) == {"table", "stabilized", "table-cellular", "stabilized-cellular"}
     assert report["noises"]["stabilized"]["first_seed"]["setup"]["dim"] == 4
 
 @pytest.mark.parametrize(

@@ -50,6 +50,7 @@ from ..noise.base import (
     default_spacing,
     grid_coordinates,
 )
+from ..noise.cellular import CELL_RETURNS, DEFAULT_JITTER, DISTANCES, CellularNoise
 from ..noise.fractal import DEFAULT_GAIN, DEFAULT_LACUNARITY, DEFAULT_OCTAVES, octave_offsets
 from ..noise.multifractal import (
     DEFAULT_HYBRID_OFFSET,
@@ -57,7 +58,6 @@ from ..noise.multifractal import (
     DEFAULT_RIDGE_GAIN,
     DEFAULT_RIDGED_OFFSET,
 )
-from ..noise.cellular import CELL_RETURNS, DEFAULT_JITTER, DISTANCES, CellularNoise
 from ..noise.perlin import PerlinNoise
 from ..noise.warp import DEFAULT_WARP_AMPLITUDE
 from .options import (
@@ -374,8 +374,8 @@ def _mode_help() -> str:
               help="image.png (16-bit), volume.npy, field.zarr (Zarr v3, chunked) or field.tif (tiled BigTIFF, 2D).")
 @click.option("--overwrite", is_flag=True, help="Replace existing output files.")
 def command(table, kind, seed, period, order, size, spacing, offset, mode, octaves, lacunarity, gain, signal_offset,
-            ridge_gain, pingpong_strength, warp_amplitude, cell_return, distance, jitter, dtype, chunks, scheduler, output,
-            overwrite):
+            ridge_gain, pingpong_strength, warp_amplitude, cell_return, distance, jitter, dtype, chunks, scheduler,
+            output, overwrite):
     """Render noise from TABLE or --kind to a 16-bit PNG (a stack for 3D), .npy, Zarr or tiled BigTIFF."""
     output = Path(output)
     form = FORMATS.get(output.suffix.lower())

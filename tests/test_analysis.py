@@ -317,7 +317,7 @@ def test_noise_analysis_rejects_bad_input():
             super().__init__(seed)
             self._dim = 1
 
-    with pytest.raises(stabnoise.InputError, match="2D or 3D"):
+    with pytest.raises(stabnoise.InputError, match="2D, 3D or 4D"):
         sample_tiles(OneD, tiles=1, size=16)
     with pytest.raises(stabnoise.InputError, match="square tiles"):
         analyze_fields(np.zeros((2, 8, 16)))

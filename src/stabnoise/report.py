@@ -333,7 +333,7 @@ def compare(kinds=(), *, table=None, stabilized=None, periodic: bool = True, bou
         if source is not None:
             ndim = as_table(getattr(source, "table", source)).ndim
             if ndim == 1:
-                raise InputError(f"noise kind {kind!r}: a 1D table makes 1D noise; noise analysis needs 2D or 3D")
+                raise InputError(f"noise kind {kind!r}: a 1D table makes 1D noise; noise analysis needs 2D, 3D or 4D")
             if registry_kind == "table-gradient" and ndim != 2:
                 raise InputError(f"noise kind {kind!r} needs a 2D table; got {ndim} dimensions")
         combined = registry_kind if mode is None else f"{registry_kind}{MODE_SEPARATOR}{mode}"

@@ -117,9 +117,12 @@ ALWAYS void row3(const Lattice *L, Py_ssize_t row, const double *step, const Py_
     *b1 = s0 < *b1 ? s0 : *b1;
 }
 
-/* The noise at one point; `d`, `metric` and `track` (keep the nearest cell: for the cell value) are
- * constants where it is inlined (one loop per combination). */
-ALWAYS double search(const Lattice *L, const double *p, const int d, const int metric, const int track)
+/* The noise at one point; `d`, `metric`, `track` (keep the nearest cell: for the cell value) and `need2`
+ * (F2 is returned) are constants where it is inlined (one loop per combination). Without F2 a cell only
+ * counts if it can be nearer than F1 so far, so far fewer cells are visited; F1 and the nearest cell
+ * come out the same (a skipped cell could not have beaten them under the strict comparisons). */
+ALWAYS double search(const Lattice *L, const double *p, const int d, const int metric, const int track,
+                     const int need2)
 {
     Py_ssize_t cell[MAXDIM], rows[MAXDIM][3];
     double f[MAXDIM], step[MAXDIM][3], gap[MAXDIM][3]; /* step: offset - f */
@@ -156,19 +159,30 @@ ALWAYS double search(const Lattice *L, const double *p, const int d, const int m
             m = fold(m, UNIT * (double)q[3] + step[3][k3], metric);                               \
         KEEP(m, index);                                                                             \
     } while (0)
-    if (d == 2) { /* 3 rows: testing them costs more than visiting them */
+#define BOUND (need2 ? b2 : b1)
+    if (d == 2 && need2) { /* 3 rows: testing them against F2 costs more than visiting them */
         for (int k0 = 0; k0 < 3; k0++)
             row3(L, rows[0][k0], &step[0][k0], rows[1], step[1], d, metric, track, &b1, &b2, &i1);
+    } else if (d == 2) { /* against F1 each cell's test pays: most of the block cannot hold the nearest point */
+        for (int k0 = 0; k0 < 3; k0++) {
+            const double g0 = fold(0.0, gap[0][k0], metric);
+            if (!(g0 < b1))
+                continue;
+            for (int k1 = 0; k1 < 3; k1++) {
+                if (fold(g0, gap[1][k1], metric) < b1)
+                    MEASURE(rows[0][k0] + rows[1][k1], k0, k1, 0, 0);
+            }
+        }
     } else if (d == 3) { /* rows and then cells that cannot count are skipped: each saves a cache miss */
         for (int k0 = 0; k0 < 3; k0++) {
             const double g0 = fold(0.0, gap[0][k0], metric);
             for (int k1 = 0; k1 < 3; k1++) {
                 const double g01 = fold(g0, gap[1][k1], metric);
-                if (!(g01 < b2))
+                if (!(g01 < BOUND))
                     continue;
                 const Py_ssize_t row = rows[0][k0] + rows[1][k1];
                 for (int k2 = 0; k2 < 3; k2++) {
-                    if (fold(g01, gap[2][k2], metric) < b2)
+                    if (fold(g01, gap[2][k2], metric) < BOUND)
                         MEASURE(row + rows[2][k2], k0, k1, k2, 0);
                 }
             }
@@ -180,7 +194,7 @@ ALWAYS double search(const Lattice *L, const double *p, const int d, const int m
             double lower = 0.0;
             for (int a = 0; a < d; a++)
                 lower = fold(lower, gap[a][k[a]], metric);
-            if (!(lower < b2))
+            if (!(lower < BOUND))
                 continue;
             Py_ssize_t index = 0;
             for (int a = 0; a < d; a++)
@@ -196,7 +210,7 @@ ALWAYS double search(const Lattice *L, const double *p, const int d, const int m
             const double g = up < down ? up : down;
             gap = g < gap ? g : gap;
         }
-        if (!(fold(0.0, gap, metric) < b2))
+        if (!(fold(0.0, gap, metric) < BOUND))
             break;
         int o[MAXDIM];
         for (int a = 0; a < d; a++)
@@ -214,7 +228,7 @@ ALWAYS double search(const Lattice *L, const double *p, const int d, const int m
                     g = f[a] - ((double)o[a] + L->qmax);
                 lower = fold(lower, g, metric);
             }
-            if (edge && lower < b2) {
+            if (edge && lower < BOUND) {
                 Py_ssize_t index = 0;
                 for (int a = 0; a < d; a++)
                     index += wrap(cell[a] + o[a], L->period[a]) * L->stride[a];
@@ -232,6 +246,7 @@ ALWAYS double search(const Lattice *L, const double *p, const int d, const int m
             o[a]++;
         }
     }
+#undef BOUND
     if (track)
         return L->values[i1];
     if (metric == EUCLIDEAN)
@@ -243,7 +258,7 @@ ALWAYS double search(const Lattice *L, const double *p, const int d, const int m
  * (axis a's coordinates from first[a] in `coordinates`, sizes[a] of them). */
 ALWAYS void evaluate(const Lattice *L, const double *points, const double *coordinates, const Py_ssize_t *first,
                      const Py_ssize_t *sizes, double *out, Py_ssize_t start, Py_ssize_t stop, const int d,
-                     const int metric, const int track)
+                     const int metric, const int track, const int need2)
 {
     for (Py_ssize_t m = start; m < stop; m++) {
         double p[MAXDIM];
@@ -257,7 +272,7 @@ ALWAYS void evaluate(const Lattice *L, const double *points, const double *coord
                 rest /= sizes[a];
             }
         }
-        out[m] = search(L, p, d, metric, track);
+        out[m] = search(L, p, d, metric, track, need2);
     }
 }
 
@@ -270,16 +285,18 @@ ALWAYS void evaluate(const Lattice *L, const double *points, const double *coord
 #define CLONES
 #endif
 
-#define CASE(d, metric, track)                                                                    \
-    case ((d) * 3 + (metric)) * 2 + (track):                                                         \
-        evaluate(L, points, coordinates, first, sizes, out, start, stop, (d), (metric), (track));     \
+/* kind 0: F1, 1: F2 or F2 - F1, 2: the cell value */
+#define CASE(d, metric, kind)                                                                     \
+    case ((d) * 3 + (metric)) * 3 + (kind):                                                          \
+        evaluate(L, points, coordinates, first, sizes, out, start, stop, (d), (metric), (kind) == 2,  \
+                 (kind) == 1);                                                                       \
         break;
-#define CASES(d, metric) CASE(d, metric, 0) CASE(d, metric, 1)
+#define CASES(d, metric) CASE(d, metric, 0) CASE(d, metric, 1) CASE(d, metric, 2)
 
 CLONES static void run(const Lattice *L, const double *points, const double *coordinates, const Py_ssize_t *first,
                        const Py_ssize_t *sizes, double *out, Py_ssize_t start, Py_ssize_t stop)
 {
-    switch ((L->dim * 3 + L->metric) * 2 + (L->ret == VALUE)) {
+    switch ((L->dim * 3 + L->metric) * 3 + (L->ret == VALUE ? 2 : L->ret == F1 ? 0 : 1)) {
         CASES(1, EUCLIDEAN) CASES(1, MANHATTAN) CASES(1, CHEBYSHEV)
         CASES(2, EUCLIDEAN) CASES(2, MANHATTAN) CASES(2, CHEBYSHEV)
         CASES(3, EUCLIDEAN) CASES(3, MANHATTAN) CASES(3, CHEBYSHEV)

@@ -25,6 +25,7 @@ def tables(tmp_path, rng):
     return tmp_path / "before.npy", tmp_path / "after.npy"
 
 
+@pytest.mark.slow  # the whole default report of a table (about 20 s); test_same_seed_same_report runs one
 @needs_noise
 def test_table_report(tmp_path, tables, capsys):
     before, after = tables

@@ -287,7 +287,7 @@ def test_cell_value_is_the_nearest_points_table_value(rng):
     assert set(np.unique(noise(rng.uniform(0, 8, (500, 2))))) <= set(table.ravel())
 
 
-@pytest.mark.parametrize("dim, margin", [(2, 0.02), (3, 0.004)])
+@pytest.mark.parametrize("dim, margin", [(2, 0.02), pytest.param(3, 0.004, marks=pytest.mark.slow)])
 def test_stabilized_table_fills_cells_evenly(dim, margin):
     """Measured: the shipped stabilized table's feature points keep their distance better than random tables'.
 

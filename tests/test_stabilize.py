@@ -21,8 +21,15 @@ def ratios(result):
     )
 
 
-@pytest.mark.parametrize("method", ["spectral", "paper"])
-@pytest.mark.parametrize("shape, bounds", [((32,), HALF), ((16, 16), (-1, 1)), ((8, 8, 8), (0, 1))])
+@pytest.mark.parametrize(
+    "method, shape, bounds",
+    [
+        # the paper's method in 2D and 3D takes 10 s each: run with -m slow
+        pytest.param(method, shape, bounds, marks=[pytest.mark.slow] if method == "paper" and len(shape) > 1 else [])
+        for method in ("spectral", "paper")
+        for shape, bounds in (((32,), HALF), ((16, 16), (-1, 1)), ((8, 8, 8), (0, 1)))
+    ],
+)
 def test_result_stays_inside_bounds(method, shape, bounds):
     result = stabnoise.stabilize(shape, rng=1, bounds=bounds, method=method, max_iter=30)
     assert result.table.shape == shape
@@ -80,7 +87,7 @@ def test_table1_hundred_seeds():
     check_table1(range(100))
 
 
-@pytest.mark.parametrize("method", ["spectral", "paper"])
+@pytest.mark.parametrize("method", ["spectral", pytest.param("paper", marks=pytest.mark.slow)])
 def test_same_seed_same_bytes(method):
     first = stabnoise.stabilize((16, 16), rng=11, method=method, max_iter=20)
     second = stabnoise.stabilize((16, 16), rng=11, method=method, max_iter=20)
@@ -250,7 +257,9 @@ def test_float32_table_keeps_inside_bounds_that_float32_cannot_represent():
     assert result.after.cs < 0.5 * result.before.cs
 
 
-@pytest.mark.parametrize("shape, preset", [((128,), "default"), ((128,), "paper"), ((32, 32), "default")])
+@pytest.mark.parametrize(
+    "shape, preset", [((128,), "default"), ((128,), "paper"), pytest.param((32, 32), "default", marks=pytest.mark.slow)]
+)
 def test_shifted_bounds_stabilize_as_well_as_centred_ones(shape, preset):
     """The same run on [0, 1] and on [-0.5, 0.5] does as well: where the bounds sit does not matter.
 

@@ -41,8 +41,13 @@ typedef struct {
  * 2 the one on the other side. */
 static signed char cube[MAXDIM + 1][81][MAXDIM];
 
-static void fill_cubes(void)
+/* UNIT * q for every position code q (exact): a load in place of a conversion and a product. */
+static double unit_positions[256];
+
+static void fill_tables(void)
 {
+    for (int q = 0; q < 256; q++)
+        unit_positions[q] = UNIT * (double)q;
     for (int d = 1; d <= MAXDIM; d++) {
         int count = 1;
         for (int a = 0; a < d; a++)
@@ -102,8 +107,8 @@ ALWAYS void row3(const Lattice *L, Py_ssize_t row, const double *step, const Py_
         const uint8_t *q = L->positions + index[k] * d;
         double measure = 0.0;
         for (int a = 0; a < d - 1; a++)
-            measure = fold(measure, UNIT * (double)q[a] + step[a], metric);
-        m[k] = fold(measure, UNIT * (double)q[d - 1] + last_step[k], metric);
+            measure = fold(measure, unit_positions[q[a]] + step[a], metric);
+        m[k] = fold(measure, unit_positions[q[d - 1]] + last_step[k], metric);
     }
     int j = m[1] < m[0];
     j = m[2] < m[j] ? 2 : j;
@@ -115,6 +120,43 @@ ALWAYS void row3(const Lattice *L, Py_ssize_t row, const double *step, const Py_
     if (track)
         *i1 = s0 < *b1 ? index[j] : *i1;
     *b1 = s0 < *b1 ? s0 : *b1;
+}
+
+/* F1 in 2D, the most used case, with every value in registers: the 3x3 block without tests (F1 is the
+ * least of the nine, in any order), then a check that no cell further out can be nearer; if one could,
+ * the general search below answers (rare: the nearest point is then more than one cell away). The
+ * arithmetic is the general search's, so the result is the same to the bit. Returns -1 for "ask it". */
+ALWAYS double nearest_2d(const Lattice *L, const double *p, const int metric)
+{
+    Py_ssize_t c0 = (Py_ssize_t)p[0], c1 = (Py_ssize_t)p[1];
+    c0 -= p[0] < (double)c0;
+    c1 -= p[1] < (double)c1;
+    const double f0 = p[0] - (double)c0, f1 = p[1] - (double)c1;
+    const Py_ssize_t n0 = L->period[0], n1 = L->period[1], w0 = wrap(c0, n0), w1 = wrap(c1, n1);
+    const Py_ssize_t rows[3] = {(w0 == 0 ? n0 - 1 : w0 - 1) * L->stride[0], w0 * L->stride[0],
+                                (w0 == n0 - 1 ? 0 : w0 + 1) * L->stride[0]};
+    const Py_ssize_t cols[3] = {(w1 == 0 ? n1 - 1 : w1 - 1) * L->stride[1], w1 * L->stride[1],
+                                (w1 == n1 - 1 ? 0 : w1 + 1) * L->stride[1]};
+    const double s0[3] = {-1.0 - f0, 0.0 - f0, 1.0 - f0}, s1[3] = {-1.0 - f1, 0.0 - f1, 1.0 - f1};
+    double best = INFINITY;
+    for (int i = 0; i < 3; i++) {
+        for (int j = 0; j < 3; j++) {
+            const uint8_t *q = L->positions + (rows[i] + cols[j]) * 2;
+            const double m = fold(fold(0.0, unit_positions[q[0]] + s0[i], metric), unit_positions[q[1]] + s1[j],
+                                  metric);
+            best = m < best ? m : best;
+        }
+    }
+    double gap = INFINITY; /* the nearest a point two cells away can be, as the general search's shell 2 */
+    for (int a = 0; a < 2; a++) {
+        const double f = a ? f1 : f0;
+        const double up = (2.0 + L->qmin) - f, down = f - (L->qmax - 2.0);
+        const double g = up < down ? up : down;
+        gap = g < gap ? g : gap;
+    }
+    if (fold(0.0, gap, metric) < best)
+        return -1.0;
+    return metric == EUCLIDEAN ? sqrt(best) : best;
 }
 
 /* The noise at one point; `d`, `metric`, `track` (keep the nearest cell: for the cell value) and `need2`
@@ -147,16 +189,16 @@ ALWAYS double search(const Lattice *L, const double *p, const int d, const int m
     Py_ssize_t i1 = 0;
     /* Shell 1: the 3^d block around the point's cell, in the order of cube[d]. A cell (or a row of
      * cells along the last axis) whose nearest possible point is no nearer than F2 so far is skipped. */
-#define MEASURE(index, k0, k1, k2, k3)                                                               \
+#define MEASURE(index, k0, k1, k2, k3)                                                              \
     do {                                                                                            \
-        const uint8_t *q = L->positions + (index) * d;                                                \
-        double m = fold(0.0, UNIT * (double)q[0] + step[0][k0], metric);                          \
+        const uint8_t *q = L->positions + (index) * d;                                              \
+        double m = fold(0.0, unit_positions[q[0]] + step[0][k0], metric);                           \
         if (d > 1)                                                                                  \
-            m = fold(m, UNIT * (double)q[1] + step[1][k1], metric);                               \
+            m = fold(m, unit_positions[q[1]] + step[1][k1], metric);                                \
         if (d > 2)                                                                                  \
-            m = fold(m, UNIT * (double)q[2] + step[2][k2], metric);                               \
+            m = fold(m, unit_positions[q[2]] + step[2][k2], metric);                                \
         if (d > 3)                                                                                  \
-            m = fold(m, UNIT * (double)q[3] + step[3][k3], metric);                               \
+            m = fold(m, unit_positions[q[3]] + step[3][k3], metric);                                \
         KEEP(m, index);                                                                             \
     } while (0)
 #define BOUND (need2 ? b2 : b1)
@@ -235,7 +277,7 @@ ALWAYS double search(const Lattice *L, const double *p, const int d, const int m
                 const uint8_t *q = L->positions + index * d;
                 double m = 0.0;
                 for (int a = 0; a < d; a++)
-                    m = fold(m, UNIT * (double)q[a] + ((double)o[a] - f[a]), metric);
+                    m = fold(m, unit_positions[q[a]] + ((double)o[a] - f[a]), metric);
                 KEEP(m, index);
             }
             int a = d - 1; /* next offset, last axis fastest */
@@ -272,7 +314,12 @@ ALWAYS void evaluate(const Lattice *L, const double *points, const double *coord
                 rest /= sizes[a];
             }
         }
-        out[m] = search(L, p, d, metric, track, need2);
+        if (d == 2 && !need2 && !track) { /* F1 in 2D: the short path, the general search if it asks */
+            const double value = nearest_2d(L, p, metric);
+            out[m] = value >= 0.0 ? value : search(L, p, d, metric, track, need2);
+        } else {
+            out[m] = search(L, p, d, metric, track, need2);
+        }
     }
 }
 
@@ -527,6 +574,6 @@ static struct PyModuleDef module = {
 
 PyMODINIT_FUNC PyInit__ccellular(void)
 {
-    fill_cubes();
+    fill_tables();
     return PyModule_Create(&module);
 }

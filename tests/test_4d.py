@@ -169,6 +169,7 @@ def test_separable_stabilization_reaches_the_band_limit():
     assert result.after.bl < 1e-4 * result.before.bl and result.after.ac < 0.25 * result.before.ac
 
 
+@pytest.mark.slow  # the paper's method in 4D (about 5 s); CI runs it
 def test_paper_method_improves_the_objective():
     result = stabnoise.stabilize((4, 4, 4, 4), rng=3, method="paper", max_iter=4)
     assert result.objective_after < 0.8 * result.objective_before
@@ -445,6 +446,7 @@ def test_constraint_rows_are_the_4d_noise_and_its_gradient(rng):
     np.testing.assert_allclose(rows[6:].reshape(4, 6).T, noise.gradient(points), atol=1e-13)
 
 
+@pytest.mark.slow  # a constrained 4D stabilization (about 6 s); CI runs it
 def test_stabilization_keeps_4d_constraints():
     point, gradient = [1.5, 2.25, 3.0, 0.5], [0.1, 0.0, -0.1, 0.05]
     constraints = stabnoise.Constraints([point], [0.3], [gradient], pinned=[[0, 0, 0, 0]], pinned_values=[0.7])

@@ -222,7 +222,7 @@ def test_3d_tiff_is_refused_for_zarr(tmp_path, capsys):
     assert code == 2 and "a TIFF holds a 2D field (write .zarr for 3D)" in err
 
 
-@pytest.mark.parametrize("listening", [False, True])
+@pytest.mark.parametrize("listening", [False, pytest.param(True, marks=pytest.mark.slow)])
 def test_unreachable_scheduler_is_a_clear_error_within_seconds(listening, tmp_path, capsys):
     """A port nobody listens on, and one held by a socket that accepts and never answers (no hang)."""
     import socket

@@ -191,7 +191,10 @@ def test_webgl_gradient_matches_the_librarys_analytic_gradient(site, tmp_path_fa
     assert browser.std() > 10
 
 
-@pytest.mark.parametrize("mode", ["ridged", "billow", "hybrid", "pingpong", "warp"])
+SLOW_COMBINATORS = ("billow", "hybrid", "pingpong", "warp")  # about 3 s each in Chromium; CI runs them
+
+
+@pytest.mark.parametrize("mode", ["ridged", *(pytest.param(mode, marks=pytest.mark.slow) for mode in SLOW_COMBINATORS)])
 def test_webgl_combinators_match_library_render(site, tmp_path_factory, mode):
     """The snippet's ridged, billow, hybrid, ping-pong and warp with their defaults equal ``stabnoise render --mode``.
 

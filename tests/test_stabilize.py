@@ -78,6 +78,7 @@ def check_table1(seeds):
     assert np.all(default <= [0.05, 0.30, 0.01]), default
 
 
+@pytest.mark.slow  # the paper's Table 1 over 10 seeds (about 11 s); CI runs it
 def test_table1_ten_seeds():
     check_table1(range(10))
 
@@ -325,6 +326,7 @@ def test_interrupt_while_measuring_the_result_keeps_the_table(monkeypatch):
 # --- presets and band limits -----------------------------------------------------------------------
 
 
+@pytest.mark.slow  # two full stabilizations compared (about 7 s); CI runs it
 def test_isotropic_preset_is_the_default_bit_for_bit():
     default, isotropic = (stabnoise.stabilize((16, 16), rng=3, preset=name) for name in ("default", "isotropic"))
     assert default.table.tobytes() == isotropic.table.tobytes()

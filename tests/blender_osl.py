@@ -53,7 +53,7 @@ def blender_python() -> str | None:
 
 #: Why the Blender tests skip when there is no such Python.
 MISSING = (
-    "no Python with bpy (Blender as a module): pip install bpy (Python 3.11) and set STABNOISE_BLENDER_PYTHON "
+    "a Python with bpy (Blender as a module) not found: pip install bpy (Python 3.11) and set STABNOISE_BLENDER_PYTHON "
     "to that Python (.ci/run does)"
 )
 

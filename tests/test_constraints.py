@@ -161,7 +161,7 @@ def test_spectral_method_keeps_the_constraints_and_reports_the_cost():
     report = result.constraint_report
     unconstrained = stabnoise.stabilize((16, 16), rng=3)
     assert report["unconstrained"] == unconstrained.after.as_dict()  # the same seed, without constraints
-    assert result.metadata["constraint_report"] == report
+    assert result.metadata["constraint_report"] == {k: v for k, v in report.items() if k != "unconstrained_elapsed"}
     assert Constraints.from_dict(result.metadata["constraints"]).as_dict() == constraints.as_dict()
     assert result.after.ac < result.before.ac and result.after.bl < result.before.bl
 

@@ -222,7 +222,9 @@ def cs(table, *, bounds=None, buckets=None, gradient: bool = False):
     k = bucket_count(x.size, buckets)
     counts, left, right, slope = soft_bucket_counts(x, bounds, k)
     excess = counts - x.size / k
-    value = float(excess @ excess)
+    # numpy's own sum, not a BLAS dot product: its order of summation does not depend on the number
+    # of BLAS threads (OpenBLAS splits long dot products between threads), so neither does CS
+    value = float(np.sum(excess * excess))
     if not gradient:
         return value
     grad = 2.0 * (excess[right] - excess[left]) * slope

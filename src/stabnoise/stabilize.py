@@ -311,8 +311,13 @@ class StabilizationResult:
     def metadata(self) -> dict:
         """What a table file stores beside the table: every parameter, the measures and the outcome.
 
-        An attribute, as on :class:`~stabnoise.tables.LoadedTable`, so exports take either.
+        An attribute, as on :class:`~stabnoise.tables.LoadedTable`, so exports take either. It holds no
+        wall time, so that the same run writes the same bytes: the times are :attr:`elapsed`, the
+        history's and ``constraint_report["unconstrained_elapsed"]``.
         """
+        report = self.constraint_report
+        if report is not None:
+            report = {key: value for key, value in report.items() if key != "unconstrained_elapsed"}
         return {
             **self.parameters,
             "before": self.before.as_dict(),
@@ -323,7 +328,7 @@ class StabilizationResult:
             "success": self.success,
             "interrupted": self.interrupted,
             "message": self.message,
-            **({"constraint_report": self.constraint_report} if self.constraint_report is not None else {}),
+            **({"constraint_report": report} if report is not None else {}),
         }
 
     @property

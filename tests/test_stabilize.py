@@ -1,5 +1,9 @@
 """The stabilizer: bounds, each term's optimum, the composite, Table 1, determinism, limits, bad input."""
 
+import json
+import os
+import subprocess
+import sys
 import time
 
 import numpy as np
@@ -297,6 +301,45 @@ def test_blas_threads_are_limited_inside_the_optimizer_only():
     assert "polish" in result.history[-1].phase and seen
     assert all(threads == [1] * len(before) for threads in seen)
     assert blas_threads() == before
+
+
+#: A first stabilization in a fresh process: the BLAS threads of every library at the start, at every
+#: iterate of the optimizer's own phase (from the callback, inside it) and after the run.
+FRESH_PROCESS_RUN = """
+import json, sys
+from threadpoolctl import threadpool_info
+import stabnoise
+
+def threads():
+    return [info["num_threads"] for info in threadpool_info() if info["user_api"] == "blas"]
+
+method, phase, max_iter = sys.argv[1:]
+start, during = threads(), []
+stabnoise.stabilize((16, 16), rng=1, method=method, max_iter=int(max_iter),
+                    callback=lambda it: it.phase.startswith(phase) and during.append(threads()))
+print(json.dumps({"start": start, "during": during, "after": threads()}))
+"""
+
+
+@pytest.mark.parametrize("method, phase, max_iter", [("spectral", "polish", 40), ("paper", "trf", 4)])
+def test_blas_threads_are_limited_in_a_fresh_processs_first_run(method, phase, max_iter):
+    """The limit reaches scipy's BLAS too, which the optimizers' first import loads, and is undone after.
+
+    Each run is a fresh process (a test in this one would find every library loaded already), started
+    with two BLAS threads by default so that the limit to one can be seen.
+    """
+    environment = {**os.environ, **{name: "2" for name in ("OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS",
+                                                            "BLIS_NUM_THREADS", "OMP_NUM_THREADS")}}
+    done = subprocess.run([sys.executable, "-c", FRESH_PROCESS_RUN, method, phase, str(max_iter)], env=environment,
+                          capture_output=True, text=True, check=True)
+    seen = json.loads(done.stdout)
+    default = seen["start"][0]
+    if default < 2:
+        pytest.skip(f"BLAS starts with {default} thread here (one core): a limit to one cannot be told apart")
+    assert seen["during"], f"no iterate of the {phase} phase"
+    loaded = len(seen["after"])  # numpy's BLAS and scipy's (one library when they share it)
+    assert all(threads == [1] * loaded for threads in seen["during"]), seen
+    assert seen["after"] == [default] * loaded, seen
 
 
 def test_a_callers_blas_limit_is_respected():

@@ -85,6 +85,7 @@ import numpy as np
 from threadpoolctl import threadpool_limits
 
 from . import filters, measures
+from ._kernels import kernel_identity, load_optimizer_libraries
 from ._validation import (
     SUPPORTED_DIMS,
     InputError,
@@ -158,7 +159,8 @@ WIDTH_RANGE = (1e-100, 1e100)
 #: projections do many small vector and matrix operations per iteration, where OpenBLAS threads cost
 #: more than they gain (a 2D 128² table stabilized 2-3x faster on one thread on two busy cores;
 #: benchmarks/results/stabilize.md). The limit holds only during the run; None leaves the threads as
-#: they are.
+#: they are. Every BLAS the optimizers use is loaded before the limit starts, so that it reaches them all
+#: in a fresh process's first run too.
 OPTIMIZER_BLAS_THREADS = 1
 #: Bytes per table value the stabilizer holds at its peak, besides the lag grid: the L-BFGS-B history
 #: (2 x 10 vectors) and about a dozen working tables, all float64.
@@ -268,7 +270,9 @@ class StabilizationResult:
     message : str
     parameters : dict
         Every parameter used: shape, seed, weights, scales, bounds, periodic, buckets, method, preset,
-        max_iter, max_time, stabnoise version, and with constraints ``constraints`` (their
+        max_iter, max_time, stabnoise version, ``kernels`` (what identifies the numerical kernels the
+        run used, :func:`stabnoise._kernels.kernel_identity`: the same seed and parameters give the same
+        table bit for bit where it is the same), and with constraints ``constraints`` (their
         ``Constraints.as_dict()``).
     constraint_report : dict or None
         With constraints, how well they hold and what they cost
@@ -571,6 +575,7 @@ def _blas_limited():
     """Limit BLAS threads to :data:`OPTIMIZER_BLAS_THREADS` for one stabilization run (then restore them)."""
     if OPTIMIZER_BLAS_THREADS is None:
         return contextlib.nullcontext()
+    load_optimizer_libraries()  # a limit reaches only the libraries loaded when it starts
     return threadpool_limits(limits=OPTIMIZER_BLAS_THREADS, user_api="blas")
 
 
@@ -1092,6 +1097,7 @@ def stabilize(
         "max_iter": max_iter,
         "max_time": max_time,
         "stabnoise_version": __version__,
+        "kernels": kernel_identity(),
     }
     report = None
     if system is not None:

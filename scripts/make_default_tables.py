@@ -3,6 +3,11 @@
 Each table is stabilized with the default method from its fixed seed (stabnoise.defaults.DEFAULT_TABLE_SEEDS),
 once with each preset of stabnoise.defaults.SHIPPED_PRESETS, saved with its metadata as
 src/stabnoise/data/<preset>_<d>d.npz, and its measures are listed in src/stabnoise/data/README.md.
+
+A table made with other kernels than this machine's (another processor, other numpy or scipy versions:
+stabnoise.defaults.kernels_differ) is kept when the regenerated one reaches its measures, since the
+difference is only rounding; it is replaced when the regenerated values are the same bytes (the file then
+records this machine's kernels), when the measures differ, or with --force.
 """
 
 from __future__ import annotations
@@ -11,7 +16,6 @@ import argparse
 from pathlib import Path
 
 import numpy as np
-import scipy
 
 from stabnoise.defaults import (
     DEFAULT_TABLE_SEEDS,
@@ -20,6 +24,8 @@ from stabnoise.defaults import (
     SHIPPED_PRESETS,
     default_table_path,
     generate_default_table,
+    kernels_differ,
+    measures_differ,
 )
 from stabnoise.io.files import atomic_write
 from stabnoise.io.tables import load_table, save_table
@@ -28,24 +34,36 @@ DATA = Path(__file__).resolve().parent.parent / "src" / "stabnoise" / "data"
 
 
 def main():
-    parser = argparse.ArgumentParser(description=__doc__)
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     dims = ",".join(map(str, DEFAULT_TABLE_SHAPES))
     parser.add_argument("--dims", default=dims, help=f"which tables to regenerate (default {dims})")
+    parser.add_argument("--force", action="store_true", help="replace tables made with other kernels too")
     args = parser.parse_args()
     for preset in SHIPPED_PRESETS:
         for dim in (int(d) for d in args.dims.split(",")):
             result = generate_default_table(dim, preset)
-            metadata = {
-                **result.metadata,
-                # the optimizer's path depends on the last bits of FFTs and BLAS: the versions it ran with
-                "numpy_version": np.__version__,
-                "scipy_version": scipy.__version__,
-            }
-            path = default_table_path(dim, preset)
+            path = DATA / default_table_path(dim, preset).name
             values = result.table.astype(np.float32) if dim in FLOAT32_DIMS else result.table
-            save_table(DATA / path.name, values, metadata, overwrite=True)
-            print(f"{path.name}: {result.nit} iterations, {result.elapsed:.1f} s, {result.message}")
+            print(f"{path.name}: {result.nit} iterations, {result.elapsed:.1f} s, {result.message}", flush=True)
+            if not args.force and path.exists() and not _replace(path, values, result):
+                continue
+            save_table(path, values, result.metadata, overwrite=True)
+            print(f"  written {path.name}", flush=True)
     write_readme()
+
+
+def _replace(path: Path, values: np.ndarray, result) -> bool:
+    """Whether the regenerated table replaces the shipped one at `path` (which it may only round off)."""
+    shipped = load_table(path)
+    reason = kernels_differ(shipped.metadata)
+    if reason is None or np.array_equal(values, shipped.table):
+        return True
+    missed = measures_differ(shipped.metadata, result)
+    if missed:
+        print(f"  replacing it: {reason}, and the measures differ ({', '.join(missed)})")
+        return True
+    print(f"  kept {path.name}: {reason}; the regenerated table reaches its measures (--force replaces it)")
+    return False
 
 
 def write_readme():

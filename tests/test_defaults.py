@@ -1,18 +1,21 @@
 """Shipped tables: present, stabilized, reproducible from their seeds, loadable by name."""
 
+import functools
 import json
 
 import numpy as np
 import pytest
-import scipy
 
 import stabnoise
+from stabnoise._kernels import kernel_identity
 from stabnoise.defaults import (
     DEFAULT_TABLE_SEEDS,
     DEFAULT_TABLE_SHAPES,
     FLOAT32_DIMS,
     SHIPPED_PRESETS,
     generate_default_table,
+    kernels_differ,
+    measures_differ,
 )
 from stabnoise.defaults import open_table as load_table
 from stabnoise.io.export import export_table
@@ -39,25 +42,57 @@ def test_shipped_table_is_stabilized(dim, preset):
         assert meta["after"][key] < 0.25 * meta["before"][key]
 
 
+@functools.cache
+def regenerated(dim, preset):
+    """The shipped table of `dim` and `preset` made again from its seed (once per test session)."""
+    return generate_default_table(dim, preset)
+
+
+@pytest.mark.parametrize("preset", SHIPPED_PRESETS)
+@pytest.mark.parametrize("dim", [1, 2])
+def test_regenerated_table_reaches_the_shipped_measures(dim, preset):
+    """On any machine the default method makes, from the seed, a table of the shipped measures.
+
+    Other processors, and other numpy and scipy versions, round FFTs and BLAS products differently in the
+    last bit, which sends the rank steps of the optimizer down another path: the table differs, its
+    measures do not (within 5%, or within 1e-4 of the random table's value for terms driven to about zero).
+    """
+    shipped = stabnoise.default_table(dim, preset)
+    assert measures_differ(shipped.metadata, regenerated(dim, preset)) == []
+
+
 @pytest.mark.parametrize("preset", SHIPPED_PRESETS)
 @pytest.mark.parametrize("dim", [1, 2])
 def test_regenerating_gives_the_shipped_table(dim, preset):
-    """The shipped 1D and 2D tables are what the default method makes from their seeds.
+    """Where the kernels the table records are this machine's, the regenerated table is the shipped one.
 
-    With the numpy and scipy the tables were made with, the regenerated table is identical (on any
-    number of cores: the optimizers run BLAS on one thread, whose sums do not depend on it). Other
-    versions may round FFTs and BLAS products differently in the last bit, which sends the rank steps
-    of the optimizer down another path: then the regenerated table must reach the same measures
-    (within 5%, or within 1e-4 of the random table's value for terms driven to about zero).
+    On any number of cores: the optimizers run BLAS on one thread, and the measures sum in an order that
+    does not depend on it. Elsewhere the bytes are not compared, and the skip says why.
     """
     shipped = stabnoise.default_table(dim, preset)
-    regenerated = generate_default_table(dim, preset)
-    meta = shipped.metadata
-    if (meta["numpy_version"], meta["scipy_version"]) == (np.__version__, scipy.__version__):
-        np.testing.assert_array_equal(regenerated.table, shipped.table)
-    for key in ("cs", "ac", "bl"):
-        floor = 1e-4 * meta["before"][key]
-        assert getattr(regenerated.after, key) == pytest.approx(meta["after"][key], rel=0.05, abs=floor)
+    reason = kernels_differ(shipped.metadata)
+    if reason is not None:
+        pytest.skip(f"bytes not compared (the measures are): {reason}")
+    np.testing.assert_array_equal(regenerated(dim, preset).table, shipped.table)
+
+
+def test_measures_differ_names_the_terms_a_regeneration_misses():
+    meta = stabnoise.default_table(1).metadata
+    doubled = {**meta, "after": {**meta["after"], "ac": 2 * meta["after"]["ac"]}}
+    assert [text.split()[0] for text in measures_differ(doubled, regenerated(1, "default"))] == ["AC"]
+
+
+def test_kernels_of_a_result_are_this_machines():
+    """A stabilization records the kernels it ran on; they are compared key by key."""
+    result = stabnoise.stabilize((16,), rng=0, max_iter=2)
+    assert kernels_differ(result.metadata) is None
+    identity = result.metadata["kernels"]
+    assert identity == kernel_identity() and identity["numpy"] == np.__version__
+    assert identity["blas"] and all(set(core) == {"internal_api", "version", "architecture"}
+                                    for core in identity["blas"])
+    assert "no kernel identity" in kernels_differ({})
+    other = {**identity, "numpy_simd": {"baseline": [], "dispatched": []}}
+    assert kernels_differ({"kernels": other}).startswith("the table was made with other kernels: numpy_simd ")
 
 
 def test_table_noise_default_and_names():

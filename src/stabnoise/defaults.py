@@ -5,7 +5,9 @@ preset (``"isotropic"``: the radial band limit) and ``separable`` with the separ
 paper's band limit; these were the shipped defaults before the default preset became isotropic).
 ``scripts/make_default_tables.py`` makes them and stores them with their metadata (seed, weights,
 measures before and after) in ``stabnoise/data/``; ``stabnoise/data/README.md`` lists their measures. A
-test regenerates the 1D and 2D tables and checks that they match the shipped ones.
+test regenerates the 1D and 2D tables and checks that they reach the shipped measures, and that they are
+the shipped bytes where the kernels the table records (:func:`stabnoise._kernels.kernel_identity`) are
+this machine's: other processors round FFTs and BLAS products differently in the last bits.
 
 In the command line they are loadable by name wherever a table file is taken: ``default-1d``,
 ``default-2d``, ``default-3d``, ``default-4d``, ``separable-1d``, ... ``separable-4d`` (for example
@@ -31,6 +33,8 @@ __all__ = [
     "default_table",
     "default_table_path",
     "generate_default_table",
+    "kernels_differ",
+    "measures_differ",
     "open_table",
 ]
 
@@ -45,6 +49,10 @@ FLOAT32_DIMS = (4,)
 #: Presets of the shipped families; each family's files are ``data/<preset>_<d>d.npz``.
 SHIPPED_PRESETS = ("default", "separable")
 NAMES = {f"{preset}-{dim}d": (preset, dim) for preset in SHIPPED_PRESETS for dim in DEFAULT_TABLE_SHAPES}
+#: A table regenerated with other kernels reaches the shipped measures within this share of them, or within
+#: `MEASURE_FLOOR` of the random table's value for terms driven to about zero.
+MEASURE_TOLERANCE = 0.05
+MEASURE_FLOOR = 1e-4
 
 
 def _check_dim(dim) -> int:
@@ -90,6 +98,38 @@ def generate_default_table(dim: int, preset: str = "default"):
 
     dim, preset = _check_dim(dim), _check_preset(preset)
     return stabilize(DEFAULT_TABLE_SHAPES[dim], rng=DEFAULT_TABLE_SEEDS[dim], preset=preset)
+
+
+def kernels_differ(metadata: dict) -> str | None:
+    """Why a table made with `metadata` is not expected here bit for bit; None when it is.
+
+    It is when the kernels it records (``metadata["kernels"]``) are those of this machine
+    (:func:`stabnoise._kernels.kernel_identity`): the same versions, instruction sets and BLAS cores.
+    """
+    from ._kernels import kernel_identity  # loads scipy's optimizers: only a regeneration needs it
+
+    recorded, current = metadata.get("kernels"), kernel_identity()
+    if recorded is None:
+        return "the table records no kernel identity (it was made before tables recorded one)"
+    changed = [f"{key} {recorded.get(key)} here {value}" for key, value in current.items()
+               if recorded.get(key) != value]
+    return f"the table was made with other kernels: {'; '.join(changed)}" if changed else None
+
+
+def measures_differ(metadata: dict, result) -> list[str]:
+    """The terms (CS, AC, BL) in which `result` misses the measures a table's `metadata` records.
+
+    A term matches within :data:`MEASURE_TOLERANCE` of the recorded value, or within :data:`MEASURE_FLOOR`
+    of the random table's value for terms driven to about zero. Empty when all match: what a
+    regeneration with other kernels must reach.
+    """
+    missed = []
+    for key in ("cs", "ac", "bl"):
+        recorded, reached = metadata["after"][key], getattr(result.after, key)
+        allowed = max(MEASURE_TOLERANCE * abs(recorded), MEASURE_FLOOR * metadata["before"][key])
+        if not abs(reached - recorded) <= allowed:
+            missed.append(f"{key.upper()} {reached:.6g} against {recorded:.6g}")
+    return missed
 
 
 def open_table(source) -> LoadedTable:

@@ -4,7 +4,8 @@ Reproduces the paper's Table 1 (1D tables of 128 values in [-0.5, 0.5], aperiodi
 composite optimization, both methods) and Table 2 (time per table in 1D, 2D and 3D, with the peak
 memory of the 3D run, for the default and the separable preset), and runs the default method and the
 paper's side by side on one objective.
-Writes benchmarks/results/stabilize.md.
+Writes benchmarks/results/stabilize.md; a line on stderr as each row is done (the whole run takes about
+20 minutes).
 
 Options: ``--seeds N`` (Table 1 seeds for the default method, 100), ``--paper-seeds N`` (for the
 paper's method, 5), ``--paper-time S`` (time limit of one run of the paper's method, 60 s),
@@ -50,6 +51,12 @@ TABLE2_PRESETS = ("default", "separable")
 #: After/before goals of CS, AC, BL per preset: the separable preset's BL has an exact projection
 #: (goal 1e-4); the isotropic one keeps CS <= 1e-3 and AC <= 0.04 of a random table's, with no BL goal.
 QUALITY_GOALS = {"separable": (0.001, 0.03, 1e-4), "default": (0.001, 0.04, float("inf"))}
+_START = time.perf_counter()
+
+
+def progress(row: str) -> None:
+    """Say on stderr that `row` is done, with the minutes since the start."""
+    print(f"[{(time.perf_counter() - _START) / 60:5.1f} min] {row}", file=sys.stderr, flush=True)
 
 
 def ratios(result):
@@ -64,6 +71,7 @@ def table1(seeds, method, max_time=None):
     options = {"preset": "paper", "method": method, "max_time": max_time}
     for term, weights in SEPARATE.items():
         results = [stabnoise.stabilize((128,), rng=seed, weights=weights, **options) for seed in seeds]
+        progress(f"Table 1, method {method}: {term} alone, {len(results)} seeds")
         index = "CS AC BL".split().index(term)
         rows[f"separate {term}"] = (
             np.mean([[r.before.cs, r.before.ac, r.before.bl][index] for r in results]),
@@ -79,6 +87,7 @@ def table1(seeds, method, max_time=None):
     for label, extra in composites:
         merged = {**options, **extra}
         results = [stabnoise.stabilize((128,), rng=seed, **merged) for seed in seeds]
+        progress(f"Table 1, method {method}: {label}, {len(results)} seeds")
         rows[label] = (
             np.mean([[r.before.cs, r.before.ac, r.before.bl] for r in results], axis=0),
             np.mean([[r.after.cs, r.after.ac, r.after.bl] for r in results], axis=0),
@@ -121,6 +130,7 @@ def run_in_child(preset: str, shape=(128, 128, 128), seed: int = 0):
         " 'peak_mib': usage().ru_maxrss / 1024, 'cpu': usage().ru_utime + usage().ru_stime}))\n"
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    progress(f"{'x'.join(map(str, shape))} {preset}, seed {seed}, in a fresh process")
     return json.loads(out.strip().splitlines()[-1])
 
 
@@ -148,6 +158,7 @@ def blas_threads(runs: int):
                 result = stabnoise.stabilize((128, 128), rng=0)
                 times[label].append(time.perf_counter() - start)
                 tables[label] = result
+                progress(f"BLAS threads: {label}, run {len(times[label])} of {runs}")
     finally:
         STABILIZER.OPTIMIZER_BLAS_THREADS = limit
     return times, tables
@@ -266,6 +277,7 @@ def main():
     for preset in TABLE2_PRESETS:
         for label, shape, seeds, goal in runs:
             results, seconds = timing(shape, seeds, preset=preset)
+            progress(f"Table 2: {label} {preset}, {len(seeds)} seeds")
             quality = np.mean([ratios(r) for r in results], axis=0)
             seconds_of[label, preset] = seconds
             if shape == (128, 128):
@@ -316,6 +328,7 @@ def main():
         ("1D 128", (128,), "paper"), ("1D 128", (128,), "default"), ("2D 128x128", (128, 128), "default")
     ):
         fast, given, longer = side_by_side(shape, preset, args.paper_time * (5 if len(shape) > 1 else 2))
+        progress(f"side by side: {label}, {preset}")
         lines.append(
             f"| {label}, {preset} | {fast.objective_after:.5g}, {fast.elapsed:.3f} s | "
             f"{given.objective_after:.5g}, {given.elapsed:.2f} s, {given.nit} it. | "

@@ -62,18 +62,20 @@ def test_regenerated_table_reaches_the_shipped_measures(dim, preset):
 
 
 @pytest.mark.parametrize("preset", SHIPPED_PRESETS)
-@pytest.mark.parametrize("dim", [1, 2])
+@pytest.mark.parametrize("dim", [1, 2, *(pytest.param(dim, marks=pytest.mark.slow) for dim in (3, 4))])
 def test_regenerating_gives_the_shipped_table(dim, preset):
     """Where the kernels the table records are this machine's, the regenerated table is the shipped one.
 
     On any number of cores: the optimizers run BLAS on one thread, and the measures sum in an order that
-    does not depend on it. Elsewhere the bytes are not compared, and the skip says why.
+    does not depend on it. Elsewhere the bytes are not compared (the 1D and 2D measures are, above), and
+    the skip says why; the 3D and 4D tables (half a minute to a minute each) are made only to compare.
     """
     shipped = stabnoise.default_table(dim, preset)
     reason = kernels_differ(shipped.metadata)
     if reason is not None:
-        pytest.skip(f"bytes not compared (the measures are): {reason}")
-    np.testing.assert_array_equal(regenerated(dim, preset).table, shipped.table)
+        pytest.skip(f"bytes not compared: {reason}")
+    values = regenerated(dim, preset).table
+    np.testing.assert_array_equal(values.astype(np.float32) if dim in FLOAT32_DIMS else values, shipped.table)
 
 
 def test_measures_differ_names_the_terms_a_regeneration_misses():

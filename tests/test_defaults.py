@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 import stabnoise
-from stabnoise._kernels import kernel_identity
+from stabnoise._platform import kernel_identity
 from stabnoise.defaults import (
     DEFAULT_TABLE_SEEDS,
     DEFAULT_TABLE_SHAPES,

@@ -6,7 +6,7 @@ paper's band limit; these were the shipped defaults before the default preset be
 ``scripts/make_default_tables.py`` makes them and stores them with their metadata (seed, weights,
 measures before and after) in ``stabnoise/data/``; ``stabnoise/data/README.md`` lists their measures. A
 test regenerates the 1D and 2D tables and checks that they reach the shipped measures, and that they are
-the shipped bytes where the kernels the table records (:func:`stabnoise._kernels.kernel_identity`) are
+the shipped bytes where the kernels the table records (:func:`stabnoise._platform.kernel_identity`) are
 this machine's: other processors round FFTs and BLAS products differently in the last bits.
 
 In the command line they are loadable by name wherever a table file is taken: ``default-1d``,
@@ -104,9 +104,9 @@ def kernels_differ(metadata: dict) -> str | None:
     """Why a table made with `metadata` is not expected here bit for bit; None when it is.
 
     It is when the kernels it records (``metadata["kernels"]``) are those of this machine
-    (:func:`stabnoise._kernels.kernel_identity`): the same versions, instruction sets and BLAS cores.
+    (:func:`stabnoise._platform.kernel_identity`): the same versions, instruction sets and BLAS cores.
     """
-    from ._kernels import kernel_identity  # loads scipy's optimizers: only a regeneration needs it
+    from ._platform import kernel_identity  # loads scipy's optimizers: only a regeneration needs it
 
     recorded, current = metadata.get("kernels"), kernel_identity()
     if recorded is None:

@@ -85,7 +85,7 @@ import numpy as np
 from threadpoolctl import threadpool_limits
 
 from . import filters, measures
-from ._kernels import kernel_identity, load_optimizer_libraries
+from ._platform import kernel_identity, load_optimizer_libraries
 from ._validation import (
     SUPPORTED_DIMS,
     InputError,
@@ -271,7 +271,7 @@ class StabilizationResult:
     parameters : dict
         Every parameter used: shape, seed, weights, scales, bounds, periodic, buckets, method, preset,
         max_iter, max_time, stabnoise version, ``kernels`` (what identifies the numerical kernels the
-        run used, :func:`stabnoise._kernels.kernel_identity`: the same seed and parameters give the same
+        run used, :func:`stabnoise._platform.kernel_identity`: the same seed and parameters give the same
         table bit for bit where it is the same), and with constraints ``constraints`` (their
         ``Constraints.as_dict()``).
     constraint_report : dict or None

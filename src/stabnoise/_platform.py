@@ -1,4 +1,4 @@
-"""The numerical kernels a stabilization runs on: loading them, and what identifies them.
+"""What the numerical code runs on: loading the libraries the stabilizer uses, and what identifies them.
 
 A stabilized table depends on the last bits of FFTs, sums and BLAS products, and those depend on more
 than the numpy and scipy versions: numpy dispatches its loops to the instruction sets of the processor

@@ -333,9 +333,10 @@ def test_blas_threads_are_limited_in_a_fresh_processs_first_run(method, phase, m
     done = subprocess.run([sys.executable, "-c", FRESH_PROCESS_RUN, method, phase, str(max_iter)], env=environment,
                           capture_output=True, text=True, check=True)
     seen = json.loads(done.stdout)
-    default = seen["start"][0]
+    default = max(seen["start"], default=0)  # numpy's BLAS, which importing numpy loads
     if default < 2:
-        pytest.skip(f"BLAS starts with {default} thread here (one core): a limit to one cannot be told apart")
+        pytest.skip(f"BLAS starts with {default} threads here (one core, or none threadpoolctl sees): a limit to "
+                    "one thread cannot be told apart")
     assert seen["during"], f"no iterate of the {phase} phase"
     loaded = len(seen["after"])  # numpy's BLAS and scipy's (one library when they share it)
     assert all(threads == [1] * loaded for threads in seen["during"]), seen

@@ -38,6 +38,7 @@ from ..defaults import open_table
 from ..io.files import atomic_write, atomic_write_group, check_output
 from ..io.images import PNG_MAX_PIXELS, save_png16, to_uint16, write_png16
 from ..io.schedulers import LOCAL_SCHEDULERS, check_scheduler, local_workers, open_scheduler
+from ..io.schedulers import scheduler_security as load_security
 from ..io.tiff import check_tile, write_tiff
 from ..io.zarr_store import check_zarr_output, write_zarr
 from ..noise import FRACTAL_MODES, LoopNoise, TableNoise, fractal_noise, make_noise
@@ -369,13 +370,18 @@ def _mode_help() -> str:
                    "computed in. Default: about 4 million samples (2048x2048, 128x128x128).")
 @click.option("--scheduler", metavar="threads|processes|ADDRESS",
               help="Where .zarr and .tif blocks are computed: threads (default), processes, or the address of a "
-                   "running dask.distributed scheduler (tcp://host:8786).")
+                   "running dask.distributed scheduler (tcp://host:8786, tls://host:8786), which is trusted: a "
+                   "scheduler runs code on its clients.")
+@click.option("--scheduler-security", type=click.Path(dir_okay=False), metavar="FILE",
+              help="Certificates of a tls:// --scheduler: a YAML or JSON file naming tls_ca_file, tls_client_cert "
+                   "and tls_client_key (paths from the file's folder). Default: Dask's config "
+                   "(distributed.comm.tls.*).")
 @click.option("--output", "-o", required=True, type=click.Path(),
               help="image.png (16-bit), volume.npy, field.zarr (Zarr v3, chunked) or field.tif (tiled BigTIFF, 2D).")
 @click.option("--overwrite", is_flag=True, help="Replace existing output files.")
 def command(table, kind, seed, period, order, size, spacing, offset, mode, octaves, lacunarity, gain, signal_offset,
             ridge_gain, pingpong_strength, warp_amplitude, cell_return, distance, jitter, dtype, chunks, scheduler,
-            output, overwrite):
+            scheduler_security, output, overwrite):
     """Render noise from TABLE or --kind to a 16-bit PNG (a stack for 3D), .npy, Zarr or tiled BigTIFF."""
     output = Path(output)
     form = FORMATS.get(output.suffix.lower())
@@ -407,6 +413,8 @@ def command(table, kind, seed, period, order, size, spacing, offset, mode, octav
     blocks = block_sizes(form, size, chunks)
     if form in BIG_FORMATS:
         require_big(form, scheduler)
+    if scheduler_security is not None:
+        scheduler_security = load_security(scheduler or "threads", scheduler_security)
     if form == "png" and size[0] * size[1] > PNG_MAX_PIXELS:
         raise InputError(
             f"--size {'x'.join(map(str, size))}: a PNG of {size[0] * size[1]:,} pixels is beyond the "
@@ -489,7 +497,7 @@ def command(table, kind, seed, period, order, size, spacing, offset, mode, octav
         bar.update(count)
 
     try:
-        with open_scheduler(scheduler or "threads") as where:
+        with open_scheduler(scheduler or "threads", security=scheduler_security) as where:
             if form == "zarr":
                 write_zarr(field, output, attributes=metadata, scheduler=where, overwrite=overwrite, progress=progress)
             else:

@@ -3,34 +3,64 @@
 A :class:`Scheduler` runs the tasks of a dask graph and hands their results back in the order asked
 for, counting finished tasks for a progress bar. ``"threads"`` and ``"processes"`` are dask's local
 schedulers (a thread pool, or a pool of worker processes that each import stabnoise once); any other
-name is the address of a running ``dask.distributed`` scheduler (``tcp://host:8786``), reached with a
-connect timeout so that an address where nothing answers fails in seconds instead of hanging.
+name is the address of a running ``dask.distributed`` scheduler (``tcp://host:8786``, or ``tls://`` with
+certificates), reached with a connect timeout so that an address where nothing answers fails in seconds
+instead of hanging.
 
-Interrupting a run (Ctrl-C) stops handing out tasks: local pools finish the tasks already running and
-drop the rest, a cluster cancels what it has not finished. The writers decide what the tasks that did
-finish leave behind.
+A scheduler address is trusted code: dask.distributed's scheduler sends its clients pickled results and
+functions, which the client runs. Before a client is made, the address is asked who it is
+(:func:`probe_scheduler`) over a plain socket, reading the reply as raw frames of msgpack with no pickle
+and no extension types, so that whatever answers at a wrong address is refused without running
+anything it sends. Only a reply that says it is a Dask scheduler leads to a client.
+
+A ``tls://`` scheduler needs certificates: a file naming them (:func:`scheduler_security`, YAML or JSON
+with ``tls_ca_file``, ``tls_client_cert`` and ``tls_client_key``) or Dask's config
+(``distributed.comm.tls.ca-file``, ``distributed.comm.tls.client.cert``, ``distributed.comm.tls.client.key``),
+made into a ``distributed.security.Security``.
+
+Interrupting a run (Ctrl-C) or a task that fails stops handing out tasks: local pools drop the tasks
+not started, a cluster cancels what it has not finished, and in both the tasks already running are
+waited for, so that when :meth:`Scheduler.results` raises no task of its graph runs any more. The
+writers decide what the tasks that did finish leave behind.
 """
 
 from __future__ import annotations
 
 import asyncio
+import concurrent.futures
 import contextlib
 import multiprocessing
 import os
+import pickle
 import re
+import ssl
+import struct
+import sys
+import threading
+import time
+from pathlib import Path
 
 from .._validation import InputError, import_optional
 
-__all__ = ["CONNECT_TIMEOUT", "LOCAL_SCHEDULERS", "Scheduler", "block_tasks", "check_scheduler", "local_workers",
-           "open_scheduler"]
+__all__ = ["CONNECT_TIMEOUT", "LOCAL_SCHEDULERS", "SECURITY_KEYS", "Scheduler", "block_tasks", "check_scheduler",
+           "local_workers", "open_scheduler", "probe_scheduler", "scheduler_security"]
 
 #: dask's local schedulers by name.
 LOCAL_SCHEDULERS = ("threads", "processes")
 #: Seconds to wait for a distributed scheduler to answer before giving up.
 CONNECT_TIMEOUT = 5.0
 
-# protocol://anything (tcp, tls, ws, wss, inproc, ucx) or host:port
-_ADDRESS = re.compile(r"^[a-z][a-z0-9+.-]*://\S+$|^[\w.-]+:\d+$")
+#: Bytes of a reply the address probe reads at most (a scheduler's identity without its workers is small).
+PROBE_LIMIT = 1 << 20
+#: What a --scheduler-security file names: the client's settings of ``distributed.security.Security``.
+SECURITY_KEYS = ("tls_ca_file", "tls_client_cert", "tls_client_key")
+#: Seconds a failed run waits at most for a cluster's running tasks of its graph to end.
+SETTLE_TIMEOUT = 120.0
+
+# tcp:// or tls:// and a host:port (an IPv6 host in brackets), or host:port (tcp)
+_ADDRESS = re.compile(r"^(?:(?:tcp|tls)://)?(?:\[[0-9a-fA-F:.]+\]|[\w.-]+):\d+$")
+_CONFIG_TLS = {"tls_ca_file": "distributed.comm.tls.ca-file", "tls_client_cert": "distributed.comm.tls.client.cert",
+               "tls_client_key": "distributed.comm.tls.client.key"}
 
 
 def check_scheduler(spec: str) -> str:
@@ -43,7 +73,7 @@ def check_scheduler(spec: str) -> str:
     if not _ADDRESS.match(spec):
         raise InputError(
             f"--scheduler must be threads, processes or the address of a dask.distributed scheduler "
-            f"(such as tcp://127.0.0.1:8786); got {spec!r}"
+            f"(tcp://host:port or tls://host:port, such as tcp://127.0.0.1:8786); got {spec!r}"
         )
     return spec
 
@@ -84,22 +114,28 @@ class Scheduler:
         Tasks that run at once (threads, processes or the cluster's worker threads).
     """
 
-    def __init__(self, name, workers, get, client=None):
-        self.name, self.workers, self._get, self._client = name, workers, get, client
+    def __init__(self, name, workers, get, client=None, pool=None):
+        self.name, self.workers, self._get, self._client, self._pool = name, workers, get, client, pool
 
     def results(self, graph, keys, *, window=None, progress=None):
         """Yield the results of the tasks `keys` of `graph`, in the order of `keys`.
 
         At most `window` results are computed ahead of the one being consumed (default: all of them
         at once, for tasks whose results are small). `progress(n)` is called as ``n`` more tasks finish.
+        When a task fails or the run is interrupted, the tasks not started are dropped and those
+        running are waited for before the error is raised.
         """
         keys = list(keys)
         window = len(keys) if window is None else max(1, int(window))
-        if self._client is not None:
-            yield from self._cluster_results(graph, keys, window, progress)
-            return
-        for start in range(0, len(keys), window):
-            yield from self._get(graph, keys[start : start + window], progress)
+        try:
+            if self._client is not None:
+                yield from self._cluster_results(graph, keys, window, progress)
+                return
+            for start in range(0, len(keys), window):
+                yield from self._get(graph, keys[start : start + window], progress)
+        except BaseException:
+            self._settle({key[0] if isinstance(key, tuple) else key for key in keys})
+            raise
 
     def _cluster_results(self, graph, keys, window, progress):
         pending = []  # futures in the order of keys
@@ -122,6 +158,61 @@ class Scheduler:
             with contextlib.suppress(Exception):
                 self._client.cancel(pending)
             raise
+
+    def _settle(self, names) -> None:
+        """Wait for the tasks of the graphs `names` that are still running (local pools: every task started)."""
+        if self._pool is not None:
+            self._pool.wait_started()
+        elif self._client is not None:
+            with contextlib.suppress(Exception):  # the cluster may be gone: nothing more to wait for
+                self._client.run(_wait_for_tasks, sorted(map(str, names)), SETTLE_TIMEOUT)
+
+
+def _wait_for_tasks(names, timeout, dask_worker=None):
+    """On a worker: wait (at most `timeout` s) until no task of the graphs `names` occupies a thread."""
+    deadline = time.monotonic() + timeout
+
+    def running():
+        return any(str(task.key[0] if isinstance(task.key, tuple) else task.key) in names
+                   for task in dask_worker.state.all_running_tasks)
+
+    while running() and time.monotonic() < deadline:
+        time.sleep(0.02)
+
+
+class _Started:
+    """An executor that keeps its unfinished futures, so that a failed run can wait for those that started."""
+
+    def submit(self, *args, **kwargs):
+        future = super().submit(*args, **kwargs)
+        with self._lock:
+            self._unfinished.add(future)
+        future.add_done_callback(self._finished)
+        return future
+
+    def _finished(self, future):
+        with self._lock:
+            self._unfinished.discard(future)
+
+    def wait_started(self) -> None:
+        """Drop the tasks not started and wait for those running."""
+        with self._lock:
+            unfinished = list(self._unfinished)
+        for future in unfinished:
+            future.cancel()  # only a task not started can be cancelled
+        concurrent.futures.wait(unfinished)
+
+
+class _ThreadPool(_Started, concurrent.futures.ThreadPoolExecutor):
+    def __init__(self, *args, **kwargs):
+        super().__init__(*args, **kwargs)
+        self._lock, self._unfinished = threading.Lock(), set()
+
+
+class _ProcessPool(_Started, concurrent.futures.ProcessPoolExecutor):
+    def __init__(self, *args, **kwargs):
+        super().__init__(*args, **kwargs)
+        self._lock, self._unfinished = threading.Lock(), set()
 
 
 def _local_get(scheduler: str, pool, workers: int):
@@ -147,21 +238,132 @@ def _local_get(scheduler: str, pool, workers: int):
     return run
 
 
-def _probe(address: str, timeout: float) -> None:
-    """Ask `address` who it is, all within `timeout` seconds; OSError unless a dask scheduler answers.
+def scheduler_security(spec: str, security=None):
+    """The ``distributed.security.Security`` to reach the scheduler `spec` with, or None for a ``tcp://`` one.
 
-    ``distributed.Client`` bounds the connection but not the handshake after it, so a port held by
-    something else (or a stuck process) would hang it; this bounds the whole exchange.
+    Parameters
+    ----------
+    spec : str
+        The scheduler (see :func:`check_scheduler`).
+    security : str, Path or distributed.security.Security, optional
+        A ``Security``, or a YAML or JSON file that names the client's certificates by the keys of
+        :data:`SECURITY_KEYS` (``tls_client_key`` may be left out when the certificate file holds the
+        key; relative paths are taken from the file's folder). Without it, a ``tls://`` scheduler is
+        reached with Dask's config (``distributed.comm.tls.*``).
+
+    Raises
+    ------
+    InputError
+        `security` for a scheduler that is not ``tls://``, a file that cannot be read or names other
+        keys or missing files, or a ``tls://`` scheduler without certificates.
     """
-    from distributed.comm import connect
+    address = check_scheduler(spec)
+    tls = address.startswith("tls://")
+    if security is not None and not tls:
+        raise InputError(f"--scheduler-security applies to a tls:// --scheduler address; got --scheduler {spec}")
+    if not tls:
+        return None
+    distributed = _import_distributed(spec)
+    if isinstance(security, distributed.security.Security):
+        return security
+    settings = None if security is None else _security_file(Path(security))
+    if settings is None:
+        import dask
+
+        settings = {key: dask.config.get(name, None) for key, name in _CONFIG_TLS.items()}
+        if not (settings["tls_ca_file"] and settings["tls_client_cert"]):
+            raise InputError(
+                f"--scheduler {spec} needs certificates: give --scheduler-security FILE (naming "
+                f"{', '.join(SECURITY_KEYS)}) or set Dask's config {', '.join(_CONFIG_TLS.values())}"
+            )
+    try:
+        return distributed.security.Security(require_encryption=True, **settings)
+    except Exception as error:  # a TLS version or cipher of Dask's config that this ssl refuses
+        raise InputError(f"--scheduler {spec}: {_one_line(error)}") from None
+
+
+def _security_file(path: Path) -> dict:
+    """The certificate files named by the --scheduler-security file `path`, checked."""
+    import yaml
+
+    name = f"--scheduler-security {str(path)!r}"
+    try:
+        settings = yaml.safe_load(path.read_text(encoding="utf-8"))
+    except (OSError, UnicodeDecodeError, yaml.YAMLError) as error:
+        raise InputError(f"{name} cannot be read as YAML or JSON ({_one_line(error)})") from None
+    if not isinstance(settings, dict) or not {"tls_ca_file", "tls_client_cert"} <= set(settings):
+        got = list(settings) if isinstance(settings, dict) else type(settings).__name__
+        raise InputError(f"{name} must be a mapping naming tls_ca_file and tls_client_cert (and tls_client_key); "
+                         f"got {got}")
+    unknown = sorted(map(str, set(settings) - set(SECURITY_KEYS)))
+    if unknown:
+        raise InputError(f"{name} names {', '.join(unknown)}; it may name only {', '.join(SECURITY_KEYS)}")
+    files = {}
+    for key, value in settings.items():
+        file = path.parent / str(value) if isinstance(value, str) and value else None
+        if file is None or not file.is_file():
+            raise InputError(f"{name}: {key} {value!r} is not a file")
+        files[key] = str(file)
+    return files
+
+
+def probe_scheduler(address: str, timeout: float = CONNECT_TIMEOUT, *, security=None) -> dict:
+    """Ask `address` who it is, all within `timeout` seconds, deserializing nothing it sends.
+
+    The exchange is dask.distributed's handshake and an ``identity`` request, written and read as its
+    frames on a plain socket (TLS for ``tls://``); only the first frame of each reply is decoded, as
+    msgpack without extension types or object hooks, so no pickle and no code from the other end runs.
+    ``distributed.Client`` would also unpickle what answers, and bounds the connection but not the
+    handshake after it (a port held by something else or a stuck process would hang it).
+
+    Parameters
+    ----------
+    address : str
+        A ``tcp://`` or ``tls://`` address (see :func:`check_scheduler`).
+    timeout : float
+        Seconds for the whole exchange.
+    security : distributed.security.Security, optional
+        The certificates of a ``tls://`` address (see :func:`scheduler_security`).
+
+    Returns
+    -------
+    dict
+        The scheduler's identity (its ``type`` is ``"Scheduler"``).
+
+    Raises
+    ------
+    TimeoutError
+        Nothing answered within `timeout`.
+    ssl.SSLError
+        The TLS handshake failed (a certificate the other end or this one does not accept).
+    ConnectionError
+        What answers is not a Dask scheduler (the message says why), or the connection was refused.
+    """
+    from distributed.comm.addressing import parse_address, parse_host_port
+
+    scheme, location = parse_address(check_scheduler(address))
+    host, port = parse_host_port(location)
+    context = None
+    if scheme == "tls":
+        context = (security or scheduler_security(address)).get_connection_args("client")["ssl_context"]
 
     async def identify():
-        comm = await connect(address, timeout=timeout)
+        reader, writer = await asyncio.open_connection(host, port, ssl=context,
+                                                       server_hostname=host if context else None)
         try:
-            await comm.write({"op": "identity", "reply": True})
-            return await comm.read()
+            writer.write(_frames({"compression": None, "python": list(sys.version_info[:3]),
+                                  "pickle-protocol": pickle.HIGHEST_PROTOCOL}))
+            writer.write(_frames({"op": "identity", "n_workers": 0, "reply": True}))
+            await writer.drain()
+            handshake = await _read_message(reader)
+            if not isinstance(handshake, dict) or "pickle-protocol" not in handshake:
+                raise ConnectionError("its first reply is not dask's handshake")
+            return await _read_message(reader)
+        except (asyncio.IncompleteReadError, ConnectionResetError, BrokenPipeError):
+            hint = "" if context else "; a TLS scheduler needs a tls:// address"
+            raise ConnectionError(f"it closed the connection without answering as a scheduler{hint}") from None
         finally:
-            comm.abort()
+            writer.transport.abort()
 
     try:
         reply = asyncio.run(asyncio.wait_for(identify(), timeout))
@@ -169,48 +371,94 @@ def _probe(address: str, timeout: float) -> None:
         raise TimeoutError(f"no answer after {timeout:g} s") from None
     kind = reply.get("type") if isinstance(reply, dict) else None
     if kind != "Scheduler":
-        raise OSError(f"it answered as {kind or 'something else'}, not as a dask scheduler")
+        raise ConnectionError(f"it answered as {kind if isinstance(kind, str) else 'something else'}")
+    return reply
 
 
-@contextlib.contextmanager
-def open_scheduler(spec: str, *, timeout: float = CONNECT_TIMEOUT):
-    """Yield a :class:`Scheduler` for `spec` (see :func:`check_scheduler`); its pool or client is closed after.
+def _frames(message) -> bytes:
+    """`message` as one dask.distributed message on the wire: its size, its frame count and size, its msgpack."""
+    import msgpack
 
-    A distributed address needs ``dask.distributed`` (the ``big`` extra). An address where no scheduler
-    answers within `timeout` seconds raises :class:`~stabnoise.InputError`.
-    """
-    spec = check_scheduler(spec)
-    if spec == "threads":
-        from concurrent.futures import ThreadPoolExecutor
+    body = msgpack.dumps(message, use_bin_type=True)
+    prelude = struct.pack("QQ", 1, len(body))
+    return struct.pack("Q", len(prelude) + len(body)) + prelude + body
 
-        workers = local_workers()
-        with ThreadPoolExecutor(workers) as pool:
-            yield Scheduler(spec, workers, _local_get(spec, pool, workers))
-        return
-    if spec == "processes":
-        from concurrent.futures import ProcessPoolExecutor
 
-        workers = local_workers()
-        # spawn: a fresh interpreter per worker, never a fork of a process holding threads and locks
-        pool = ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("spawn"))
-        try:
-            yield Scheduler(spec, workers, _local_get(spec, pool, workers))
-        finally:
-            pool.shutdown(wait=True, cancel_futures=True)
-        return
-    Client = import_optional(
+async def _read_message(reader):
+    """The first frame of the next dask.distributed message from `reader`, decoded as plain msgpack."""
+    import msgpack
+
+    (size,) = struct.unpack("Q", await reader.readexactly(8))
+    if not 16 <= size <= PROBE_LIMIT:
+        raise ConnectionError("its reply is not a dask message")
+    data = await reader.readexactly(size)
+    (count,) = struct.unpack_from("Q", data)
+    if not 1 <= count <= size // 8 - 1:
+        raise ConnectionError("its reply is not a dask message")
+    first = struct.unpack_from("Q", data, 8)[0]
+    start = 8 * (1 + count)
+    if start + first > size:
+        raise ConnectionError("its reply is not a dask message")
+    try:  # no object_hook and no ext_hook: dask's pickled and serialized objects stay inert data
+        return msgpack.loads(data[start : start + first], raw=False, strict_map_key=False)
+    except Exception:
+        raise ConnectionError("its reply is not msgpack") from None
+
+
+def _import_distributed(spec):
+    return import_optional(
         "distributed",
         f'--scheduler {spec} needs dask.distributed, which is not installed: pip install "stabnoise[big]"',
         error=InputError,
-    ).Client
+    )
+
+
+def _one_line(error) -> str:
+    return f"{type(error).__name__}: {' '.join(str(error).split())[:160]}"
+
+
+@contextlib.contextmanager
+def open_scheduler(spec: str, *, timeout: float = CONNECT_TIMEOUT, security=None):
+    """Yield a :class:`Scheduler` for `spec` (see :func:`check_scheduler`); its pool or client is closed after.
+
+    A distributed address needs ``dask.distributed`` (the ``big`` extra) and is trusted code: a
+    scheduler runs code on its clients. It is first asked who it is without deserializing anything
+    (:func:`probe_scheduler`); an address where no scheduler answers within `timeout` seconds, or where
+    something else answers, raises :class:`~stabnoise.InputError`. `security` is that of
+    :func:`scheduler_security` (for ``tls://``).
+    """
+    spec = check_scheduler(spec)
+    security = scheduler_security(spec, security)
+    if spec in LOCAL_SCHEDULERS:
+        workers = local_workers()
+        if spec == "threads":
+            pool = _ThreadPool(workers)
+        else:  # spawn: a fresh interpreter per worker, never a fork of a process holding threads and locks
+            pool = _ProcessPool(workers, mp_context=multiprocessing.get_context("spawn"))
+        try:
+            yield Scheduler(spec, workers, _local_get(spec, pool, workers), pool=pool)
+        finally:
+            pool.shutdown(wait=True, cancel_futures=True)
+        return
+    Client = _import_distributed(spec).Client
     try:
-        _probe(spec, timeout)
-        client = Client(spec, timeout=f"{timeout}s", set_as_default=False)
-    except Exception as error:  # refused, timed out, or something that is not a dask scheduler answered
+        probe_scheduler(spec, timeout, security=security)
+    except ssl.SSLError as error:
         raise InputError(
-            f"--scheduler {spec}: no dask scheduler answered within {timeout:g} s ({type(error).__name__}: "
-            f"{' '.join(str(error).split())[:160]}); start one (dask scheduler) or use threads or processes"
+            f"--scheduler {spec}: the TLS handshake failed ({_one_line(error)}); check the certificates "
+            f"(--scheduler-security or Dask's config distributed.comm.tls.*)"
         ) from None
+    except ConnectionRefusedError as error:
+        raise _no_answer(spec, timeout, error) from None
+    except ConnectionError as error:
+        raise InputError(f"--scheduler {spec}: what answers there is not a Dask scheduler ({error}); "
+                         f"give the address of a dask scheduler, or use threads or processes") from None
+    except OSError as error:  # unreachable, timed out
+        raise _no_answer(spec, timeout, error) from None
+    try:
+        client = Client(spec, timeout=f"{timeout}s", set_as_default=False, security=security)
+    except Exception as error:  # it stopped answering between the probe and the client
+        raise _no_answer(spec, timeout, error) from None
     try:
         workers = sum(client.nthreads().values())
         if workers == 0:
@@ -218,3 +466,10 @@ def open_scheduler(spec: str, *, timeout: float = CONNECT_TIMEOUT):
         yield Scheduler(spec, workers, None, client)
     finally:
         client.close()
+
+
+def _no_answer(spec, timeout, error) -> InputError:
+    return InputError(
+        f"--scheduler {spec}: no dask scheduler answered within {timeout:g} s ({_one_line(error)}); "
+        f"start one (dask scheduler) or use threads or processes"
+    )

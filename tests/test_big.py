@@ -296,3 +296,78 @@ def test_to_uint16_works_in_pieces_and_into_a_region():
     expected = np.clip(np.rint((single - -2.0) * (65535 / 4.0)), 0, 65535).astype(np.uint16)
     np.testing.assert_array_equal(image[:, ::2], expected)
     assert not image[:, 1::2].any()
+
+
+# ------------------------------------------------------------------------------- locks and failed writes
+@pytest.mark.parametrize(("output", "lock"), [("f.npy", ".stabnoise.lock"), ("f.zarr", ".f.zarr.lock")])
+def test_a_symlink_planted_at_the_lock_name_is_refused_and_not_followed(output, lock, tmp_path, capsys):
+    target = tmp_path / "elsewhere" / "created"
+    target.parent.mkdir()
+    (tmp_path / lock).symlink_to(target)
+    code, _, err = run(["render", "default-2d", "--size", "32x32", "-o", str(tmp_path / output)], capsys)
+    assert code == 2 and err.count("\n") == 1, err
+    assert f"lock file {str(tmp_path / lock)!r} is a symbolic link, which is not followed; remove it" in err
+    assert not target.exists() and not list(target.parent.iterdir())
+    assert sorted(p.name for p in tmp_path.iterdir()) == sorted(["elsewhere", lock])
+
+
+def test_a_store_being_written_by_another_render_is_refused_and_left_alone(tmp_path, capsys):
+    from stabnoise.io.files import held_lock
+
+    out = tmp_path / "field.zarr"
+    argv = ["render", "default-2d", "--size", "40x40", "-o", str(out), "--overwrite"]
+    assert run(argv, capsys)[0] == 0
+    before = zarr.open_array(str(out), mode="r")[...].tobytes()
+    with held_lock(tmp_path / ".field.zarr.lock"):  # as another render holds it while it writes
+        code, _, err = run([*argv, "--offset", "7"], capsys)
+    assert code == 2 and err.count("\n") == 1, err
+    assert f"output {str(out)!r} is being written by another render; try again when it has finished" in err
+    array = zarr.open_array(str(out), mode="r")
+    assert array[...].tobytes() == before and array.attrs["complete"] is True and array.attrs["offset"] == [0.0, 0.0]
+    assert [p.name for p in tmp_path.iterdir()] == ["field.zarr"]
+
+
+def _full_disk_after(monkeypatch, chunks):
+    """Make the Zarr writer's file writes fail with ENOSPC once `chunks` chunks have been written."""
+    import errno
+
+    from zarr.storage import _local
+
+    put, written = _local._put, []
+
+    def put_until_full(path, value, exclusive=False):
+        if "c" in path.parts:
+            if len(written) >= chunks:
+                raise OSError(errno.ENOSPC, "No space left on device", str(path))
+            written.append(path)
+        return put(path, value, exclusive=exclusive)
+
+    monkeypatch.setattr(_local, "_put", put_until_full)
+    return written
+
+
+@pytest.fixture
+def scheduler(request):
+    """``threads``, or the address of a cluster of one worker with 2 threads in this process."""
+    if request.param == "threads":
+        yield "threads"
+        return
+    distributed = pytest.importorskip("distributed", reason="dask.distributed (the big extra) is not installed")
+    with distributed.LocalCluster(n_workers=1, threads_per_worker=2, processes=False, protocol="tcp://",
+                                  host="127.0.0.1", dashboard_address=":0") as cluster:
+        yield cluster.scheduler_address
+
+
+@pytest.mark.parametrize(("existing", "scheduler"), [(False, "threads"), (True, "threads"), (False, "cluster")],
+                         indirect=["scheduler"])
+def test_a_full_disk_during_chunk_writes_leaves_no_store(existing, scheduler, tmp_path, capsys, monkeypatch):
+    out = tmp_path / "field.zarr"
+    argv = ["render", "default-2d", "--size", "64x64", "--chunks", "16", "--scheduler", scheduler, "-o", str(out),
+            "--overwrite"]
+    if existing:
+        assert run(argv, capsys)[0] == 0
+    written = _full_disk_after(monkeypatch, 3)
+    code, _, err = run(argv, capsys)
+    assert code == 2 and err.count("\n") == 1 and "No space left on device" in err, err
+    assert len(written) >= 3
+    assert not list(tmp_path.iterdir()), "a store that could not complete is removed (no lock file left either)"

@@ -102,3 +102,23 @@ def test_interrupted_tiff_render_leaves_nothing(tmp_path):
     _, err = process.communicate(timeout=120)
     assert process.returncode == 130 and "Interrupted (SIGINT)." in err, err
     assert not list(tmp_path.iterdir())
+
+
+@pytest.mark.slow
+def test_concurrent_writers_of_one_store_leave_it_complete_with_exactly_one_render(tmp_path):
+    """Pairs of processes replace one store at once: one writes it, the other is refused or goes after it."""
+    store = tmp_path / "field.zarr"
+    offsets = (0, 100)
+    noise = stabnoise.TableNoise.default(dim=2)
+    renders = {offset: noise.grid((256, 256), offset=offset, dtype="float32").tobytes() for offset in offsets}
+    for _ in range(3):
+        writers = [_start_render(["default-2d", "--size", "256x256", "--chunks", "32", "--offset", str(offset),
+                                  "--overwrite", "-o", str(store)], tmp_path) for offset in offsets]
+        for writer in writers:
+            _, err = writer.communicate(timeout=120)
+            assert writer.returncode == 0 or (writer.returncode == 2 and err.count("\n") == 1
+                                              and "is being written by another render" in err), err
+        array = zarr.open_array(str(store), mode="r")
+        assert array.attrs["complete"] is True
+        assert array[...].tobytes() == renders[array.attrs["offset"][0]]
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["field.zarr"]

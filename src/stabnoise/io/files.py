@@ -23,6 +23,7 @@ from __future__ import annotations
 import contextlib
 import os
 import signal
+import stat
 import tempfile
 import threading
 from pathlib import Path
@@ -163,11 +164,33 @@ def _link_new(temporary: Path, path: Path) -> None:
 @contextlib.contextmanager
 def _folder_lock(folder: Path):
     """Hold the exclusive lock of `folder`, a lock file that exists only while it is held."""
-    if fcntl is None:
+    with held_lock(folder / LOCK_NAME):
+        yield
+
+
+@contextlib.contextmanager
+def held_lock(path, *, busy: str | None = None):
+    """Hold the exclusive lock file `path`, which exists only while it is held; a symbolic link there is refused.
+
+    The lock is an ``fcntl.flock`` of the file, so a holder that dies (even by SIGKILL) releases it; the
+    file is created if missing and removed before it is unlocked. It is opened with ``O_NOFOLLOW``, so
+    that a link planted at its name (pointing anywhere, existing or not) is refused rather than followed,
+    and it must be a regular file. It need not be new: another writer may hold it, or a killed one may
+    have left it, which is why "new" (``O_EXCL``) is not asked for and the lock, not the file, decides.
+
+    Parameters
+    ----------
+    path : str or Path
+        The lock file.
+    busy : str, optional
+        Refuse with this message (an InputError) if another process holds the lock; by default the
+        lock is waited for.
+    """
+    if fcntl is None:  # Windows: one writer at a time is not enforced
         yield
         return
-    path = folder / LOCK_NAME
-    descriptor = _lock(path)
+    path = Path(path)
+    descriptor = _lock(path, busy)
     try:
         yield
     finally:
@@ -177,18 +200,33 @@ def _folder_lock(folder: Path):
             os.close(descriptor)  # releases the lock
 
 
-def _lock(path: Path) -> int | None:
+#: Flags of a lock file: never through a symbolic link, not inherited by child processes.
+_LOCK_FLAGS = os.O_RDWR | os.O_CREAT | getattr(os, "O_NOFOLLOW", 0) | getattr(os, "O_CLOEXEC", 0)
+
+
+def _lock(path: Path, busy: str | None) -> int | None:
     """A descriptor holding the exclusive ``flock`` of `path`, or None on a file system without locks."""
     while True:
-        descriptor = os.open(path, os.O_RDWR | os.O_CREAT, 0o600)
         try:
-            fcntl.flock(descriptor, fcntl.LOCK_EX)
+            descriptor = os.open(path, _LOCK_FLAGS, 0o600)
+        except OSError:
+            if not os.path.islink(path):
+                raise
+            # ELOOP (EMLINK on some systems) from O_NOFOLLOW
+            raise InputError(f"lock file {str(path)!r} is a symbolic link, which is not followed; remove it") from None
+        try:
+            if not stat.S_ISREG(os.fstat(descriptor).st_mode):
+                raise InputError(f"lock file {str(path)!r} is not a regular file, which is not used; remove it")
+            fcntl.flock(descriptor, fcntl.LOCK_EX | (fcntl.LOCK_NB if busy else 0))
             # the previous holder removes the file before unlocking it: retry unless ours is still there
-            opened, current = os.fstat(descriptor), os.stat(path)
+            opened, current = os.fstat(descriptor), os.lstat(path)
             if (opened.st_dev, opened.st_ino) == (current.st_dev, current.st_ino):
                 return descriptor
         except FileNotFoundError:
             pass
+        except BlockingIOError:
+            os.close(descriptor)
+            raise InputError(busy) from None
         except OSError:  # no locks here (some network mounts): the writer goes on unserialized
             os.close(descriptor)
             return None

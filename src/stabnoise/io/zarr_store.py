@@ -7,10 +7,18 @@ render's metadata is in the array's attributes.
 
 The store says whether it is whole: it is created with the attribute ``complete: false`` before any
 chunk is written and gets ``complete: true`` only after every chunk has been written. An interrupted
-render therefore leaves the chunks that were finished and a store marked incomplete (unwritten chunks
-read as the fill value: NaN for floats, 0 for 16-bit), never one that looks complete. Replacing an
-existing store (`overwrite`) first removes its ``zarr.json``, so an interruption while the old chunks
-are deleted leaves no store rather than an old one with holes.
+render (Ctrl-C, SIGTERM) therefore leaves the chunks that were finished and a store marked incomplete
+(unwritten chunks read as the fill value: NaN for floats, 0 for 16-bit), never one that looks complete.
+A render that fails (a full disk, a task that raises) removes the store instead, once the tasks that
+were running have ended: there is nothing to keep of it. Replacing an existing store (`overwrite`)
+first removes its ``zarr.json``, so an interruption while the old chunks are deleted leaves no store
+rather than an old one with holes.
+
+One writer at a time: a render holds the lock file ``.NAME.lock`` beside the store ``NAME`` (see
+:func:`stabnoise.io.files.held_lock`) from before it replaces an existing store until the store is
+complete, and a second writer of the same store is refused at once, so every finished store holds
+exactly one render. The lock serializes writers that see the same lock (one machine, or a file
+system with working ``flock``).
 """
 
 from __future__ import annotations
@@ -23,7 +31,7 @@ from pathlib import Path
 import numpy as np
 
 from .._validation import InputError, import_optional
-from .files import check_folder
+from .files import check_folder, held_lock
 from .schedulers import block_tasks
 
 __all__ = ["COMPLETE", "MISSING_ZARR", "check_zarr_output", "import_zarr", "store_block", "write_zarr"]
@@ -45,14 +53,29 @@ def import_zarr():
 
 
 def check_zarr_output(path, *, overwrite: bool) -> Path:
-    """Refuse an existing output without `overwrite`, a folder that is not a Zarr store, or a missing folder."""
-    path = Path(path)
+    """Refuse an existing output without `overwrite`, a folder that is not a Zarr store, or a missing folder.
+
+    Also refuses a store that another render is writing (whose lock is held), where a store half
+    replaced is no reason to refuse it as "not a Zarr store".
+    """
+    path = check_folder(Path(path))
+    with _store_lock(path):
+        return _check_store(path, overwrite)
+
+
+def _check_store(path: Path, overwrite: bool) -> Path:
     if path.exists() or path.is_symlink():
         if not overwrite:
             raise InputError(f"output {str(path)!r} exists; pass overwrite (--overwrite) to replace it")
         if path.is_dir() and not (path / METADATA).is_file():
             raise InputError(f"output {str(path)!r} is a folder that is not a Zarr store; it is not replaced")
-    return check_folder(path)
+    return path
+
+
+def _store_lock(path: Path):
+    """The lock of the store `path` (``.NAME.lock`` beside it), refused at once if another render holds it."""
+    busy = f"output {str(path)!r} is being written by another render; try again when it has finished"
+    return held_lock(path.with_name(f".{path.name}.lock"), busy=busy)
 
 
 def _remove(path: Path) -> None:
@@ -92,29 +115,49 @@ def write_zarr(array, path, *, attributes: dict, scheduler, overwrite: bool = Fa
     -------
     zarr.Array
         The store's array, marked complete.
+
+    Raises
+    ------
+    InputError
+        Another render is writing the store, or the store exists and `overwrite` is not given.
+    OSError
+        A chunk could not be written (a full disk): the store has been removed.
+
+    Notes
+    -----
+    Interrupted (KeyboardInterrupt), the store is kept with the chunks that were finished and the
+    attribute :data:`COMPLETE` false; failed, it is removed. See the module notes.
     """
     zarr = import_zarr()
     from zarr.codecs import BloscCodec
 
-    path = check_zarr_output(path, overwrite=overwrite)
+    path = check_folder(Path(path))
     chunks = tuple(sizes[0] for sizes in array.chunks)
     if any(any(s != c for s in sizes[:-1]) or sizes[-1] > c for sizes, c in zip(array.chunks, chunks)):
         raise InputError(f"a Zarr store needs regular chunks (the last per axis may be smaller); got {array.chunks}")
-    if path.exists() or path.is_symlink():
-        _remove(path)
     dtype = np.dtype(array.dtype)
-    target = zarr.create_array(
-        store=str(path),
-        shape=array.shape,
-        chunks=chunks,
-        dtype=dtype,
-        compressors=BloscCodec(cname="zstd", clevel=1, shuffle="shuffle", typesize=dtype.itemsize),
-        fill_value=np.nan if dtype.kind == "f" else 0,
-        attributes={**attributes, COMPLETE: False},
-        dimension_names=[f"axis_{k}" for k in range(array.ndim)],
-    )
-    graph, keys = block_tasks(array, f"stabnoise-zarr-{array.name}", store_block, str(path))
-    for _ in scheduler.results(graph, keys, progress=progress):
-        pass
-    target.update_attributes({COMPLETE: True})
+    with _store_lock(path):
+        _check_store(path, overwrite)
+        if path.exists() or path.is_symlink():
+            _remove(path)
+        try:
+            target = zarr.create_array(
+                store=str(path),
+                shape=array.shape,
+                chunks=chunks,
+                dtype=dtype,
+                compressors=BloscCodec(cname="zstd", clevel=1, shuffle="shuffle", typesize=dtype.itemsize),
+                fill_value=np.nan if dtype.kind == "f" else 0,
+                attributes={**attributes, COMPLETE: False},
+                dimension_names=[f"axis_{k}" for k in range(array.ndim)],
+            )
+            graph, keys = block_tasks(array, f"stabnoise-zarr-{array.name}", store_block, str(path))
+            for _ in scheduler.results(graph, keys, progress=progress):
+                pass
+            target.update_attributes({COMPLETE: True})
+        except Exception:  # a full disk, a failed task: the tasks have ended, nothing is kept
+            if path.exists() or path.is_symlink():
+                with contextlib.suppress(OSError):
+                    _remove(path)
+            raise
     return target

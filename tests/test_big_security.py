@@ -93,7 +93,7 @@ def test_the_probe_reads_a_real_schedulers_identity():
     from stabnoise.io.schedulers import probe_scheduler
 
     with distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=False, protocol="tcp://",
-                                  host="127.0.0.1", dashboard_address=None) as cluster:
+                                  host="127.0.0.1", dashboard_address=":0") as cluster:
         identity = probe_scheduler(cluster.scheduler_address)
     assert identity["type"] == "Scheduler" and identity["address"] == cluster.scheduler_address
 
@@ -116,7 +116,7 @@ def tls_cluster(tmp_path_factory):
     names = _write_certificates(security, folder)
     (folder / "security.yaml").write_text("".join(f"{key}: {name}\n" for key, name in names.items()))
     with distributed.LocalCluster(n_workers=1, threads_per_worker=2, processes=False, protocol="tls://",
-                                  security=security, host="127.0.0.1", dashboard_address=None) as cluster:
+                                  security=security, host="127.0.0.1", dashboard_address=":0") as cluster:
         yield cluster.scheduler_address, folder
 
 

@@ -205,6 +205,8 @@ def test_existing_tiff_is_not_overwritten(tmp_path, capsys):
         (["--chunks", "a", "-o", "f.zarr"], "expected sizes like 1024 or 512x512"),
         (["--chunks", "16", "-o", "f.npy"], "--chunks does not apply to .npy"),
         (["--scheduler", "fast", "-o", "f.zarr"], "--scheduler must be threads, processes or the address"),
+        (["--scheduler", "ws://127.0.0.1:8786", "-o", "f.zarr"], "(tcp://host:port or tls://host:port"),
+        (["--scheduler-security", "s.yaml", "-o", "f.zarr"], "--scheduler-security applies to a tls:// --scheduler"),
         (["--scheduler", "threads", "-o", "f.png"], "--scheduler does not apply to .png"),
         (["--dtype", "float32", "-o", "f.png"], "--dtype float32 does not apply to a PNG"),
         (["-o", "f.exr"], "must end in .png, .npy, .zarr, .tif, .tiff"),

@@ -160,7 +160,7 @@ class Scheduler:
             raise
 
     def _settle(self, names) -> None:
-        """Wait for the tasks of the graphs `names` that are still running (local pools: every task started)."""
+        """Wait for the tasks of the graphs `names` that are still running (local pools: every task handed out)."""
         if self._pool is not None:
             self._pool.wait_started()
         elif self._client is not None:
@@ -181,7 +181,7 @@ def _wait_for_tasks(names, timeout, dask_worker=None):
 
 
 class _Started:
-    """An executor that keeps its unfinished futures, so that a failed run can wait for those that started."""
+    """An executor that keeps its unfinished futures, so that a failed run can wait for them."""
 
     def submit(self, *args, **kwargs):
         future = super().submit(*args, **kwargs)
@@ -195,11 +195,9 @@ class _Started:
             self._unfinished.discard(future)
 
     def wait_started(self) -> None:
-        """Drop the tasks not started and wait for those running."""
+        """Wait for the tasks handed to the pool (dask hands it no more than it has workers, all running)."""
         with self._lock:
             unfinished = list(self._unfinished)
-        for future in unfinished:
-            future.cancel()  # only a task not started can be cancelled
         concurrent.futures.wait(unfinished)
 
 

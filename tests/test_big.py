@@ -371,5 +371,6 @@ def test_a_full_disk_during_chunk_writes_leaves_no_store(existing, scheduler, tm
     written = _full_disk_after(monkeypatch, 3)
     code, _, err = run(argv, capsys)
     assert code == 2 and err.count("\n") == 1 and "No space left on device" in err, err
+    assert f"the store {str(out)!r} could not be completed and was removed" in err
     assert len(written) >= 3
     assert not list(tmp_path.iterdir()), "a store that could not complete is removed (no lock file left either)"

@@ -121,7 +121,7 @@ def write_zarr(array, path, *, attributes: dict, scheduler, overwrite: bool = Fa
     InputError
         Another render is writing the store, or the store exists and `overwrite` is not given.
     OSError
-        A chunk could not be written (a full disk): the store has been removed.
+        A chunk could not be written (a full disk): the store has been removed (the message says so).
 
     Notes
     -----
@@ -155,9 +155,13 @@ def write_zarr(array, path, *, attributes: dict, scheduler, overwrite: bool = Fa
             for _ in scheduler.results(graph, keys, progress=progress):
                 pass
             target.update_attributes({COMPLETE: True})
-        except Exception:  # a full disk, a failed task: the tasks have ended, nothing is kept
-            if path.exists() or path.is_symlink():
-                with contextlib.suppress(OSError):
+        except Exception as error:  # a full disk, a failed task: the tasks have ended, nothing is kept
+            with contextlib.suppress(OSError):
+                if path.exists() or path.is_symlink():
                     _remove(path)
+            if isinstance(error, OSError) and error.errno is not None:
+                left = "could not be removed" if path.exists() or path.is_symlink() else "was removed"
+                raise OSError(error.errno, f"{error.strerror} ({error.filename or path}); the store {str(path)!r} "
+                                           f"could not be completed and {left}") from error
             raise
     return target

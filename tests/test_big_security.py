@@ -186,7 +186,7 @@ def test_tls_with_a_wrong_certificate_is_a_one_line_error(wrong, tls_cluster, tm
     settings.write_text("".join(f"{key}: {value}\n" for key, value in files.items()))
     code, _, err = _render(capsys, tmp_path / "f.zarr", "--scheduler", address, "--scheduler-security", str(settings))
     assert code == 2 and err.count("\n") == 1, err
-    assert f"--scheduler {address}:" in err and ("TLS handshake failed" in err or "not a Dask scheduler" in err), err
+    assert f"--scheduler {address}: the TLS handshake failed" in err and "check the certificates" in err, err
     assert not (tmp_path / "f.zarr").exists()
 
 
@@ -221,3 +221,12 @@ def test_a_missing_security_file_is_a_one_line_error(tmp_path, capsys):
                         "--scheduler-security", str(tmp_path / "none.yaml"), "-o", str(tmp_path / "f.zarr")], capsys)
     assert code == 2 and "none.yaml' cannot be read as YAML or JSON (FileNotFoundError" in err, err
     assert err.count("\n") == 1
+
+
+def test_a_tls_scheduler_at_a_tcp_address_is_named(tls_cluster, tmp_path, capsys):
+    address, _ = tls_cluster
+    plain = address.replace("tls://", "tcp://")
+    code, _, err = _render(capsys, tmp_path / "f.zarr", "--scheduler", plain)
+    assert code == 2 and err.count("\n") == 1, err
+    assert f"--scheduler {plain}: what answers there is not a Dask scheduler" in err
+    assert "a TLS scheduler needs a tls:// address" in err

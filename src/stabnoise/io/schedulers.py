@@ -358,8 +358,11 @@ def probe_scheduler(address: str, timeout: float = CONNECT_TIMEOUT, *, security=
                 raise ConnectionError("its first reply is not dask's handshake")
             return await _read_message(reader)
         except (asyncio.IncompleteReadError, ConnectionResetError, BrokenPipeError):
-            hint = "" if context else "; a TLS scheduler needs a tls:// address"
-            raise ConnectionError(f"it closed the connection without answering as a scheduler{hint}") from None
+            if context:  # a TLS 1.3 server checks the client's certificate after the client's handshake ends
+                raise ssl.SSLError("the other end closed the connection after the handshake: it does not accept "
+                                   "this client's certificate, or it is not a Dask scheduler") from None
+            raise ConnectionError("it closed the connection without answering as a scheduler; a TLS scheduler "
+                                  "needs a tls:// address") from None
         finally:
             writer.transport.abort()
 

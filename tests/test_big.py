@@ -374,3 +374,30 @@ def test_a_full_disk_during_chunk_writes_leaves_no_store(existing, scheduler, tm
     assert f"the store {str(out)!r} could not be completed and was removed" in err
     assert len(written) >= 3
     assert not list(tmp_path.iterdir()), "a store that could not complete is removed (no lock file left either)"
+
+
+def _finish_late(folder):
+    (folder / "started").touch()
+    time.sleep(0.5)
+    (folder / "finished").touch()
+
+
+def _fail_once_started(folder):
+    while not (folder / "started").exists():
+        time.sleep(0.01)
+    raise OSError(28, "No space left on device")
+
+
+@pytest.mark.parametrize("scheduler", ["threads", "cluster"], indirect=True)
+def test_a_failed_run_raises_only_once_its_running_tasks_have_ended(scheduler, tmp_path):
+    """What a writer cleans up after a failure cannot be written again by a task of the same run."""
+    from stabnoise.io.schedulers import open_scheduler
+
+    # the failing task first: its error comes back while the other one is still running
+    graph = {("run", 0): (_fail_once_started, tmp_path), ("run", 1): (_finish_late, tmp_path)}
+    with open_scheduler(scheduler) as where:
+        if where.workers < 2:
+            pytest.skip("two tasks must run at once")
+        with pytest.raises(OSError, match="No space left on device"):
+            list(where.results(graph, list(graph)))
+        assert (tmp_path / "finished").exists()

@@ -168,8 +168,8 @@ class Scheduler:
                 self._client.run(_wait_for_tasks, sorted(map(str, names)), SETTLE_TIMEOUT)
 
 
-def _wait_for_tasks(names, timeout, dask_worker=None):
-    """On a worker: wait (at most `timeout` s) until no task of the graphs `names` occupies a thread."""
+async def _wait_for_tasks(names, timeout, dask_worker=None):
+    """On a worker, in its event loop: wait (at most `timeout` s) until no task of the graphs `names` runs."""
     deadline = time.monotonic() + timeout
 
     def running():
@@ -177,7 +177,7 @@ def _wait_for_tasks(names, timeout, dask_worker=None):
                    for task in dask_worker.state.all_running_tasks)
 
     while running() and time.monotonic() < deadline:
-        time.sleep(0.02)
+        await asyncio.sleep(0.02)  # the loop must run for the worker to see its tasks end
 
 
 class _Started:

@@ -413,8 +413,7 @@ def command(table, kind, seed, period, order, size, spacing, offset, mode, octav
     blocks = block_sizes(form, size, chunks)
     if form in BIG_FORMATS:
         require_big(form, scheduler)
-    if scheduler_security is not None:
-        scheduler_security = load_security(scheduler or "threads", scheduler_security)
+    security = load_security(scheduler or "threads", scheduler_security)  # checked before any work
     if form == "png" and size[0] * size[1] > PNG_MAX_PIXELS:
         raise InputError(
             f"--size {'x'.join(map(str, size))}: a PNG of {size[0] * size[1]:,} pixels is beyond the "
@@ -497,7 +496,7 @@ def command(table, kind, seed, period, order, size, spacing, offset, mode, octav
         bar.update(count)
 
     try:
-        with open_scheduler(scheduler or "threads", security=scheduler_security) as where:
+        with open_scheduler(scheduler or "threads", security=security) as where:
             if form == "zarr":
                 write_zarr(field, output, attributes=metadata, scheduler=where, overwrite=overwrite, progress=progress)
             else:

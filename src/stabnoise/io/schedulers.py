@@ -349,6 +349,7 @@ def probe_scheduler(address: str, timeout: float = CONNECT_TIMEOUT, *, security=
         reader, writer = await asyncio.open_connection(host, port, ssl=context,
                                                        server_hostname=host if context else None)
         try:
+            # the handshake a client sends (the pickle protocol is a number it offers; nothing is unpickled)
             writer.write(_frames({"compression": None, "python": list(sys.version_info[:3]),
                                   "pickle-protocol": pickle.HIGHEST_PROTOCOL}))
             writer.write(_frames({"op": "identity", "n_workers": 0, "reply": True}))

@@ -187,6 +187,31 @@ def test_vulkan_glsl_compiles_with_glslang_v(tmp_path, rng, shape, combined):
     assert " ImageFetch " in disassembly and " ImageSample" not in disassembly  # integer texel loads only
 
 
+@needs_glslang
+@pytest.mark.parametrize("shape", SHAPES)
+@pytest.mark.parametrize("combined", [False, True], ids=["sampled-image", "combined-sampler"])
+@pytest.mark.parametrize("stage", ["frag", "comp"])
+def test_vulkan_glsl_compiles_without_a_warning(tmp_path, rng, shape, combined, stage):
+    """`glslangValidator -V` prints nothing but the file name for the snippet, in a fragment and in a compute shader.
+
+    (A ``highp`` on the table's declaration made it warn "all default precisions are highp" at every
+    fragment-shader compile.)
+    """
+    snippet = glsl_source(table_for(shape, rng), vulkan=True, group=0, binding=3)
+    if stage == "comp":
+        shader = shader_runtime.glsl_driver(snippet, len(shape))
+    else:
+        point = {1: "0.3", 2: "vec2(0.3, -1.2)", 3: "vec3(0.3, -1.2, 7.5)"}[len(shape)]
+        shader = (f"#version 450\n{snippet}\nlayout(location = 0) out vec4 color;\n"
+                  f"void main() {{ color = vec4(stabnoise({point}), stabnoise_fbm({point}), 0.0, 1.0); }}\n")
+    if combined:
+        shader = shader.replace("#version 450\n", "#version 450\n#define STABNOISE_COMBINED_SAMPLER\n", 1)
+    path = tmp_path / f"driver.{stage}"
+    path.write_text(shader)
+    done = compile_or_fail([GLSLANG, "-V", "-o", str(tmp_path / "driver.spv"), str(path)])
+    assert (done.stdout + done.stderr).strip() == str(path), done.stdout + done.stderr
+
+
 _HLSL_POINT = {1: "0.3", 2: "float2(0.3, -1.2)", 3: "float3(0.3, -1.2, 7.5)"}
 
 

@@ -408,10 +408,12 @@ def glsl_source(table, *, bounds=None, name: str = DEFAULT_EXPORT_NAME, metadata
         upper = name.upper() if isinstance(name, str) else ""
         # A sampled image read with texelFetch needs no sampler (and binds where WebGPU-based runtimes,
         # which have no combined image samplers, can bind it); NAME_COMBINED_SAMPLER picks the sampler.
+        # No precision qualifier: Vulkan GLSL is highp throughout, and glslang warns at every compile of
+        # a `highp` that no precision statement asked for.
         declaration = (
             "#extension GL_EXT_samplerless_texture_functions : require\n"
-            f"#ifdef {upper}_COMBINED_SAMPLER\n{layout} highp {sampler} {name}_table;\n"
-            f"#else\n{layout} highp {sampler.replace('sampler', 'texture')} {name}_table;\n#endif"
+            f"#ifdef {upper}_COMBINED_SAMPLER\n{layout} {sampler} {name}_table;\n"
+            f"#else\n{layout} {sampler.replace('sampler', 'texture')} {name}_table;\n#endif"
         )
         note = (
             "Vulkan GLSL: put `#version 450` before this snippet (glslangValidator -V compiles it). The table is\n"

@@ -32,6 +32,7 @@ from cli_helpers import run
 from stabnoise import FractalNoise, TableNoise
 from stabnoise.io.code import TEXTURE_LIMITS, c_header, glsl_source, hlsl_source, wgsl_source
 from stabnoise.io.export import export_table
+from stabnoise.noise.fractal import DEFAULT_GAIN, DEFAULT_OCTAVES
 from test_export import EDGE_TABLES, edge_table
 
 SHAPES = [(32,), (16, 24), (8, 12, 16)]
@@ -130,13 +131,22 @@ int main(void)
 def test_c_gradient_and_fbm_compile_strictly_and_match_the_library(tmp_path, rng, shape, compiler):
     """Compiled as C99 and C++11 with -Wall -Wextra -Werror -pedantic, value, gradient and fBm agree.
 
-    To 1e-12: the header computes in double on the float32 table it stores, with the same band offsets.
+    With the library's noise of the float32-rounded table to 1e-12: the header computes in double on the
+    float32 table it stores, with the same band offsets. With the noise of the float64 table itself within
+    what its header comment states: the rounding moves each table value by at most 2^-24 of the largest
+    |value|, the B-spline weights are non-negative and sum to one (value, every fBm band) and the
+    derivative weights' absolute values sum to at most 2 (gradient).
     """
     path = shutil.which(compiler)
     if path is None:
         pytest.skip(f"{compiler} not found: cannot compile the exported C header")
-    table = table_for(shape, rng)
-    (tmp_path / "table.h").write_text(c_header(table))
+    table = rng.uniform(-1.0, 1.0, shape)  # float64, as a stabilized table is
+    header = c_header(table)
+    (tmp_path / "table.h").write_text(header)
+    # the tolerances the header's comment states: against the float32-rounded table, and the rounding
+    comment = " ".join(header[: header.index("*/")].replace("*", " ").split())
+    float32_tolerance = float(re.search(r"float32-rounded table \(.*?\) to (\d+e-\d+)", comment)[1])
+    rounding = 2.0 ** -float(re.search(r"at most 2\^-(\d+) \(\S+\) of the table's largest \|value\|", comment)[1])
     other = ", ".join(map(str, shader_runtime.OTHER_FBM))
     (tmp_path / "driver.c").write_text(_C_DRIVER.replace("%OTHER%", other))
     language = ["-x", "c", "-std=c99"] if compiler == "gcc" else ["-x", "c++", "-std=c++11"]
@@ -147,9 +157,16 @@ def test_c_gradient_and_fbm_compile_strictly_and_match_the_library(tmp_path, rng
     lines = "\n".join(" ".join(repr(float(v)) for v in p) for p in points)
     done = subprocess.run([str(tmp_path / "driver")], input=lines, capture_output=True, text=True, check=True)
     out = np.array(done.stdout.split(), dtype=np.float64).reshape(len(points), 6)
+    values, gradient, _ = reference(table.astype(np.float32), points)
+    np.testing.assert_allclose(out[:, :3], values, rtol=0, atol=float32_tolerance)
+    np.testing.assert_allclose(out[:, 3 : 3 + len(shape)], gradient, rtol=0, atol=float32_tolerance)
+    rounding *= np.abs(table).max()
+    fbm_options = ((DEFAULT_OCTAVES, DEFAULT_GAIN), shader_runtime.OTHER_FBM[::2])
+    gains = [sum(gain**b for b in range(octaves)) for octaves, gain in fbm_options]
     values, gradient, _ = reference(table, points)
-    np.testing.assert_allclose(out[:, :3], values, rtol=0, atol=1e-12)
-    np.testing.assert_allclose(out[:, 3 : 3 + len(shape)], gradient, rtol=0, atol=1e-12)
+    assert np.all(np.abs(out[:, :3] - values) <= rounding * np.array([1.0, *gains]) + float32_tolerance)
+    assert np.all(np.abs(out[:, 3 : 3 + len(shape)] - gradient) <= 2.0 * rounding + float32_tolerance)
+    assert np.abs(out[:, 0] - values[:, 0]).max() > 1e-10  # so the header comment has to say which table
 
 
 # --- compiled by the languages' compilers ------------------------------------------------------------

@@ -242,7 +242,10 @@ def c_header(table, *, bounds=None, name: str = DEFAULT_EXPORT_NAME, metadata: d
     Parameters
     ----------
     table : (n0[, n1[, n2]]) array_like
-        The table; stored as float32 literals of 9 significant digits, which read back exactly.
+        The table; stored as float32 literals of 9 significant digits, which read back exactly. The
+        functions compute in double on these float32 values: they match the library's noise of
+        ``table.astype(numpy.float32)`` to 1e-12, and that of a float64 `table` within the rounding
+        (value: ``2**-24 * max|table|``; fBm: that times the sum of the band gains; gradient: twice it).
     bounds : (float, float), optional
         Value bounds, written as ``NAME_LO``/``NAME_HI`` (default: declared, else (-1, 1)).
     name : str

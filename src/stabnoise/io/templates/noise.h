@@ -4,6 +4,12 @@
  * Point component k indexes table axis k; table value i sits at lattice coordinate i; periodic.
  * Per axis: m = ceil(p - 1/2), t = m - (p - 1/2); weights t^2/2, 1 - t^2/2 - (1-t)^2/2, (1-t)^2/2
  * on cells m-1, m, m+1 (mod size); 2D/3D is the tensor product (Yoon & Lee 2007, Cook & DeRose 2005).
+ * ${name}_table holds the table's values rounded to float32 (each literal reads back as exactly that
+ * float32), and the functions compute in double on them: they give the library's noise of the
+ * float32-rounded table (TableNoise(table.astype(numpy.float32))) to 1e-12. The noise of the table
+ * itself, if it is float64, differs by the rounding: the value and the fBm's every band by at most
+ * 2^-24 (6e-8) of the table's largest |value| (the fBm: times the sum of the band gains), the gradient
+ * by at most twice that.
  */
 #ifndef ${NAME}_H
 #define ${NAME}_H

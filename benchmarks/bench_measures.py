@@ -5,6 +5,7 @@ Goal (foundation issue): all three with gradients on a 128³ table in well under
 
 from __future__ import annotations
 
+import argparse
 import functools
 
 import numpy as np
@@ -22,6 +23,7 @@ def all_three(table, periodic):
 
 
 def main():
+    argparse.ArgumentParser(description=__doc__.splitlines()[0]).parse_args()  # --help; no options
     rng = np.random.default_rng(0)
     lines = [
         "| shape | dtype | AC kind | CS | AC | BL | all three |",

@@ -21,6 +21,7 @@ Our thread count is ``STABNOISE_NUM_THREADS``, set here per row (the kernels rea
 
 from __future__ import annotations
 
+import argparse
 import os
 import sysconfig
 
@@ -126,6 +127,7 @@ def rate(function, samples) -> str:
 
 
 def main():
+    argparse.ArgumentParser(description=__doc__.splitlines()[0]).parse_args()  # --help; no options
     rng = np.random.default_rng(0)
     load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")  # other work on the machine
     lines = [

@@ -8,6 +8,7 @@ tables above them. Prints the numbers it draws.
 
 from __future__ import annotations
 
+import argparse
 from pathlib import Path
 
 import numpy as np
@@ -38,6 +39,7 @@ def numbers(result) -> str:
 
 
 def main():
+    argparse.ArgumentParser(description=__doc__.splitlines()[0]).parse_args()  # --help; no options
     marks = constraints()
     constrained = stabnoise.stabilize(SHAPE, rng=SEED, constraints=marks)
     plain = stabnoise.stabilize(SHAPE, rng=SEED)

@@ -9,6 +9,7 @@ hole.
 
 from __future__ import annotations
 
+import argparse
 from pathlib import Path
 
 import numpy as np
@@ -36,6 +37,7 @@ def noise_fields(preset):
 
 
 def main():
+    argparse.ArgumentParser(description=__doc__.splitlines()[0]).parse_args()  # --help; no options
     titles = {None: "plain table", "separable": "separable-stabilized table", "default": "stabilized table (default)"}
     fields = {preset: noise_fields(preset) for preset in titles}
     spectra = {preset: stabnoise.power_spectrum(f, spacing=0.5, window="none") for preset, f in fields.items()}

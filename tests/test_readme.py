@@ -1,15 +1,244 @@
-"""The README's Python example runs as printed (slow: it stabilizes, draws Fig. 4 and compares noises)."""
+"""The README runs as printed: its Python examples and every command it gives, read from the README itself.
 
+The commands are those of its shell blocks (fenced blocks without a language, or ``sh``) and the inline
+code spans that give a whole command to run (``stabnoise COMMAND ...`` with no placeholder such as
+``TABLE`` or ``[--seed S]``, ``python benchmarks/...``). They run in the order the README gives them, all
+in one temporary folder, so that a command may use what an earlier one made:
+
+- ``stabnoise ...``: the command line's entry point, in this process; it must exit 0;
+- ``python benchmarks/X.py``, ``python scripts/X.py`` (too long to run): the file exists and ``--help``
+  works;
+- a line ending in ``&`` (a service such as a dask scheduler) starts in the background, and a line
+  writing a file from a here-document (``cat > marks.csv <<'EOF'``) runs in ``bash``;
+- ``pip install ...`` and ``python3 -m ...`` (the test runner, a web server, the packager) are not run.
+
+A command of another kind fails the test, so that a new one is run deliberately. Commands that take
+seconds (stabilizations, analyses, the demo, renders beyond ``QUICK_SAMPLES`` samples) run only in the
+slow test; the default test runs the others, except those that read a file only a slow command makes.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import glob
+import math
+import os
 import re
+import shlex
+import signal
+import subprocess
+import sys
 from pathlib import Path
 
 import pytest
 
-README = Path(__file__).resolve().parents[1] / "README.md"
+from cli_helpers import run
+
+ROOT = Path(__file__).resolve().parents[1]
+README = ROOT / "README.md"
+#: Fence languages of the blocks that hold shell commands.
+SHELL_FENCES = ("", "sh")
+#: The subcommands, as the README gives them.
+SUBCOMMANDS = ("stabilize", "measure", "render", "export", "analyze", "demo")
+#: Subcommands that take seconds whatever their options.
+SLOW_SUBCOMMANDS = ("stabilize", "analyze", "demo")
+#: A render of at most this many samples (``--size``, default 1024x1024) is quick.
+QUICK_SAMPLES = 2**20
+_ASSIGNMENT = re.compile(r"\w+=")  # an environment variable set for one command
+_FENCE = re.compile(r"^( *)```(\w*)\n(.*?)^\1```", re.S | re.M)
+_PLACEHOLDER = re.compile(r"\[|\||…|(?<![\w-])[A-Z][A-Z0-9_]*(\.\w+)?(?![\w-])")
+_INLINE_COMMAND = re.compile(rf"(stabnoise ({'|'.join(SUBCOMMANDS)}) \S.*|python3? (benchmarks|scripts)/\S+\.py.*)")
+
+
+@dataclasses.dataclass(frozen=True)
+class Command:
+    """One command of the README: its text as printed (``line`` is its README line) and how to run it."""
+
+    text: str
+    line: int
+    kind: str  # "stabnoise", "script", "background", "bash" or "skip"
+
+    @property
+    def words(self) -> list[str]:
+        """The words, as the shell splits them (without a trailing comment)."""
+        return shlex.split(self.text, comments=True)
+
+    @property
+    def environment(self) -> dict[str, str]:
+        """The ``NAME=value`` words before the program."""
+        return dict(word.split("=", 1) for word in self.words[: self._program_index()])
+
+    @property
+    def argv(self) -> list[str]:
+        """The program's arguments (without the program)."""
+        return self.words[self._program_index() + 1 :]
+
+    def _program_index(self) -> int:
+        return next(k for k, word in enumerate(self.words) if not _ASSIGNMENT.match(word))
+
+    def outputs(self) -> list[str]:
+        """The files and folders a ``stabnoise`` command writes (``-o``, ``--output-dir``; the demo: demo)."""
+        argv = self.argv
+        named = [argv[k + 1] for k, word in enumerate(argv[:-1]) if word in ("-o", "--output", "--output-dir")]
+        return named or (["demo"] if argv[:1] == ["demo"] else [])
+
+    def is_slow(self) -> bool:
+        """Whether the command takes seconds (see the module docstring)."""
+        if self.kind != "stabnoise":
+            return self.kind in ("script", "background")  # a Python start each, and services with what they serve
+        argv = self.argv
+        if argv[0] in SLOW_SUBCOMMANDS:
+            return True
+        size = argv[argv.index("--size") + 1] if "--size" in argv else "1024x1024"
+        return argv[0] == "render" and math.prod(map(int, size.split("x"))) > QUICK_SAMPLES
+
+
+def _kind(text: str) -> str:
+    words = shlex.split(text, comments=True)
+    program = [word for word in words if not _ASSIGNMENT.match(word)]
+    if text.rstrip().endswith("&"):
+        return "background"
+    if "<<" in text:
+        return "bash"
+    if program[0] == "stabnoise":
+        return "stabnoise"
+    if program[0] in ("python", "python3") and re.match(r"(benchmarks|scripts)/", program[1]):
+        return "script"
+    if program[0] == "pip" or program[:2] in (["python", "-m"], ["python3", "-m"]):
+        return "skip"
+    raise AssertionError(f"README: no rule to run {text!r}; add one to {Path(__file__).name}")
+
+
+def _block_commands(block: str, first_line: int) -> list[Command]:
+    """The commands of a shell block: lines (joined at a trailing backslash, here-documents whole), split at &&."""
+    commands, lines, k = [], block.splitlines(), 0
+    while k < len(lines):
+        start, text = k, lines[k]
+        while text.endswith("\\") and k + 1 < len(lines):
+            k += 1
+            text = text[:-1] + " " + lines[k].strip()
+        heredoc = re.search(r"<<\s*'?(\w+)'?", text)
+        if heredoc:
+            end = lines.index(heredoc[1], k + 1)
+            text, k = "\n".join([text, *lines[k + 1 : end + 1]]), end
+        k += 1
+        if not text.strip() or text.lstrip().startswith("#"):
+            continue
+        text = text if heredoc else re.sub(r"\s+#\s.*", "", text)  # a trailing comment
+        parts = [text] if heredoc else [part.strip() for part in re.split(r"\s&&\s", text)]
+        commands += [Command(part, first_line + start, _kind(part)) for part in parts]
+    return commands
+
+
+def readme_commands(text: str | None = None) -> list[Command]:
+    """Every command the README gives, in its order: those of its shell blocks and of its inline code."""
+    text = README.read_text() if text is None else text
+    found = []
+    for fence in _FENCE.finditer(text):
+        if fence[2] in SHELL_FENCES:
+            found += [(fence.start(), c) for c in _block_commands(fence[3], text.count("\n", 0, fence.start(3)) + 1)]
+    prose = _FENCE.sub(lambda fence: " " * len(fence[0]), text)
+    for span in re.finditer(r"`([^`\n]+(?:\n[^`\n]+)?)`", prose):
+        command = " ".join(span[1].split())
+        if _INLINE_COMMAND.fullmatch(command) and not _PLACEHOLDER.search(command):
+            found.append((span.start(), Command(command, text.count("\n", 0, span.start()) + 1, _kind(command))))
+    return [command for _, command in sorted(found, key=lambda item: item[0])]
+
+
+def _script_paths(command: Command) -> list[Path]:
+    pattern = command.argv[0]
+    paths = [Path(p) for p in sorted(glob.glob(str(ROOT / pattern)))]
+    assert paths, f"README line {command.line}: {pattern} does not exist"
+    return paths
+
+
+def _run_commands(commands, folder, capsys, monkeypatch):
+    """Run `commands` in `folder` in order; the failures, one line each (README line, command, why)."""
+    monkeypatch.chdir(folder)
+    failures, services, checked = [], [], set()
+    try:
+        for command in commands:
+            if command.kind == "stabnoise":
+                with monkeypatch.context() as patch:
+                    for name, value in command.environment.items():
+                        patch.setenv(name, value)
+                    code, out, err = run(command.argv, capsys)
+                if code != 0:
+                    failures.append(f"line {command.line}: {command.text!r} exited {code}: {err.strip()[-500:]}")
+            elif command.kind == "script":
+                for path in set(_script_paths(command)) - checked:
+                    checked.add(path)
+                    done = subprocess.run([sys.executable, str(path), "--help"], capture_output=True, text=True,
+                                          timeout=300, check=False)
+                    if done.returncode != 0 or not done.stdout.startswith("usage:"):
+                        failures.append(f"line {command.line}: {path.name} --help exited {done.returncode}: "
+                                        f"{(done.stdout + done.stderr).strip()[-500:]}")
+            elif command.kind == "background":
+                services.append(subprocess.Popen(["bash", "-c", command.text.rstrip().rstrip("&")],
+                                                 stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                                                 start_new_session=True))
+            elif command.kind == "bash":
+                done = subprocess.run(["bash", "-c", command.text], capture_output=True, text=True, check=False)
+                if done.returncode != 0:
+                    failures.append(f"line {command.line}: {command.text.splitlines()[0]!r}: {done.stderr.strip()}")
+    finally:
+        for service in services:
+            os.killpg(service.pid, signal.SIGTERM)
+            service.wait(timeout=30)
+    return failures
+
+
+def quick_commands(commands: list[Command]) -> list[Command]:
+    """The commands that are not slow and read nothing only a slow command makes."""
+    made_slowly = {name for c in commands if c.kind == "stabnoise" and c.is_slow() for name in c.outputs()}
+    return [c for c in commands if not c.is_slow() and not (made_slowly & set(c.words))]
+
+
+def test_readme_commands_are_found_with_their_kinds():
+    """The parser sees the README's blocks and inline commands, and none of the synopses in its tables."""
+    commands = readme_commands()
+    texts = [command.text for command in commands]
+    assert "stabnoise export default-2d --format glsl -o noise.glsl" in texts  # a block, after its comment
+    assert "stabnoise demo" in texts and 'pip install ".[plot]"' in texts  # a block's && chain
+    assert any(text.startswith("stabnoise render default-2d --mode cellular") for text in texts)  # inline, 2 lines
+    assert not any("TABLE" in c.text or "[" in c.text for c in commands if c.kind == "stabnoise")  # nor synopses
+    kinds = {command.kind for command in commands}
+    assert {"stabnoise", "script", "skip"} <= kinds
+    assert quick_commands(commands), "no quick command to run in the default test"
+
+
+def test_synthetic_readme_is_parsed_into_its_commands():
+    text = "\n".join([
+        "Run `stabnoise measure default-2d --json`, not `stabnoise render TABLE -o x.png`.", "",
+        "```sh", "# a comment", "stabnoise render default-2d \\", "  --size 8x8 -o a.png   # the same",
+        "cat > marks.csv <<'EOF'", "x,value", "EOF", "dask scheduler --port 1 &",
+        "pip install x && stabnoise export a.npy -o b.h", "```", "",
+        "```python", "stabnoise render x -o python.png", "```",
+    ])
+    commands = readme_commands(text)
+    assert [(c.kind, c.line) for c in commands] == [
+        ("stabnoise", 1), ("stabnoise", 5), ("bash", 7), ("background", 10), ("skip", 11), ("stabnoise", 11)]
+    assert commands[1].argv == ["render", "default-2d", "--size", "8x8", "-o", "a.png"]
+    assert commands[2].text == "cat > marks.csv <<'EOF'\nx,value\nEOF"
+    with pytest.raises(AssertionError, match="no rule to run 'cargo build'"):
+        readme_commands("```\ncargo build\n```\n")
+
+
+def test_readme_quick_commands_run_as_printed(tmp_path, capsys, monkeypatch):
+    failures = _run_commands(quick_commands(readme_commands()), tmp_path, capsys, monkeypatch)
+    assert not failures, "\n".join(failures)
+
+
+@pytest.mark.slow
+def test_readme_commands_all_run_as_printed(tmp_path, capsys, monkeypatch):
+    """Every command, in the README's order (minutes: stabilizations, a 3D one among them, and big fields)."""
+    failures = _run_commands(readme_commands(), tmp_path, capsys, monkeypatch)
+    assert not failures, "\n".join(failures)
 
 
 @pytest.mark.slow
 def test_readme_python_example_runs(tmp_path, monkeypatch):
+    """The README's Python blocks run as printed (they stabilize, draw Fig. 4 and compare noises)."""
     blocks = re.findall(r"```python\n(.*?)```", README.read_text(), flags=re.S)
     assert blocks, "the README has no Python example"
     monkeypatch.chdir(tmp_path)  # the example writes fig4.png and noise.* into the working folder

@@ -25,6 +25,7 @@ import math
 import os
 import re
 import shlex
+import shutil
 import signal
 import subprocess
 import sys
@@ -232,7 +233,10 @@ def test_readme_quick_commands_run_as_printed(tmp_path, capsys, monkeypatch):
 @pytest.mark.slow
 def test_readme_commands_all_run_as_printed(tmp_path, capsys, monkeypatch):
     """Every command, in the README's order (minutes: stabilizations, a 3D one among them, and big fields)."""
-    failures = _run_commands(readme_commands(), tmp_path, capsys, monkeypatch)
+    try:
+        failures = _run_commands(readme_commands(), tmp_path, capsys, monkeypatch)
+    finally:
+        shutil.rmtree(tmp_path, ignore_errors=True)  # gigabytes of big fields, which pytest would keep
     assert not failures, "\n".join(failures)
 
 
@@ -245,3 +249,35 @@ def test_readme_python_example_runs(tmp_path, monkeypatch):
     for block in blocks:
         exec(compile(block, str(README), "exec"), {})
     assert {"fig4.png", "noise.glsl", "noise.glsl.json", "noise.glsl.raw"} <= {p.name for p in tmp_path.iterdir()}
+
+
+GLSLANG = shutil.which("glslangValidator")
+
+
+@pytest.mark.skipif(GLSLANG is None, reason="glslangValidator not found (Debian package glslang-tools)")
+def test_readme_hlsl_snippet_compiles_with_the_file_its_command_writes(tmp_path, capsys, monkeypatch):
+    """Each ``hlsl`` block compiles as a pixel shader (glslang's HLSL front end) with the include it names.
+
+    The include is made by the README command that writes it; the block's declarations stay global and
+    its statements go into the entry point, at a point ``p`` of the texture's dimension.
+    """
+    blocks = re.findall(r"^```hlsl\n(.*?)^```", README.read_text(), flags=re.S | re.M)
+    assert blocks, "the README has no HLSL example"
+    commands = readme_commands()
+    for block in blocks:
+        included = re.findall(r'#include "(.+?)"', block)
+        makers = [c for c in commands if c.kind == "stabnoise" and set(included) & set(c.outputs())]
+        assert makers, f"no README command writes {included}"
+        assert not _run_commands(makers, tmp_path, capsys, monkeypatch)
+        lines = block.splitlines()
+        declarations = [line for line in lines if line.startswith("#") or re.fullmatch(r"[\w<>]+ \w+;", line)]
+        statements = [line for line in lines if line not in declarations]
+        point = "float3" if "Texture3D" in block else "float2"
+        (tmp_path / "shader.hlsl").write_text("\n".join([
+            *declarations, "float4 main(float4 position : SV_Position) : SV_Target", "{",
+            f"    {point} p = position.{'xyz' if point == 'float3' else 'xy'};", *statements,
+            "    return float4(0.0, 0.0, 0.0, 1.0);", "}", ""]))
+        done = subprocess.run([GLSLANG, "-D", "-V", "-S", "frag", "-e", "main", "--auto-map-bindings", "-o",
+                               str(tmp_path / "shader.spv"), str(tmp_path / "shader.hlsl")],
+                              capture_output=True, text=True, check=False)
+        assert done.returncode == 0, done.stdout + done.stderr

@@ -34,13 +34,14 @@ from pathlib import Path
 import pytest
 
 from cli_helpers import run
+from stabnoise.cli.main import COMMANDS
 
 ROOT = Path(__file__).resolve().parents[1]
 README = ROOT / "README.md"
 #: Fence languages of the blocks that hold shell commands.
 SHELL_FENCES = ("", "sh")
 #: The subcommands, as the README gives them.
-SUBCOMMANDS = ("stabilize", "measure", "render", "export", "analyze", "demo")
+SUBCOMMANDS = tuple(COMMANDS)
 #: Subcommands that take seconds whatever their options.
 SLOW_SUBCOMMANDS = ("stabilize", "analyze", "demo")
 #: A render of at most this many samples (``--size``, default 1024x1024) is quick.

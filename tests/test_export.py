@@ -265,7 +265,7 @@ def test_glsl_compiles_as_es300_and_330(tmp_path, rng, shape, version):
 
 
 def check_glsl(folder, source: str, dim: int, version: str, name: str = "stabnoise"):
-    """`source` behind `#version VERSION` in a fragment shader calling its functions passes glslangValidator."""
+    """`source` behind `#version VERSION` in a fragment shader calling its functions: glslangValidator, no warning."""
     point = {1: "0.3", 2: "vec2(0.3, -1.2)", 3: "vec3(0.3, -1.2, 7.5)"}[dim]
     shader = folder / "noise.frag"
     shader.write_text(
@@ -275,6 +275,7 @@ def check_glsl(folder, source: str, dim: int, version: str, name: str = "stabnoi
     )
     done = subprocess.run([GLSLANG, str(shader)], capture_output=True, text=True, check=False)
     assert done.returncode == 0, done.stdout + done.stderr
+    assert "WARNING" not in done.stdout + done.stderr, done.stdout + done.stderr
 
 
 def test_glsl_export_writes_its_texture_beside_it(tmp_path, rng):

@@ -8,8 +8,8 @@ in one temporary folder, so that a command may use what an earlier one made:
 - ``stabnoise ...``: the command line's entry point, in this process; it must exit 0;
 - ``python benchmarks/X.py``, ``python scripts/X.py`` (too long to run): the file exists and ``--help``
   works;
-- a line ending in ``&`` (a service such as a dask scheduler) starts in the background, and a line
-  writing a file from a here-document (``cat > marks.csv <<'EOF'``) runs in ``bash``;
+- a ``dask`` line ending in ``&`` (a scheduler, workers) starts in the background until the last
+  command has run, and a file written from a here-document (``cat > marks.csv <<'EOF'``) in ``bash``;
 - ``pip install ...`` and ``python3 -m ...`` (the test runner, a web server, the packager) are not run.
 
 A command of another kind fails the test, so that a new one is run deliberately. Commands that take
@@ -19,6 +19,7 @@ slow test; the default test runs the others, except those that read a file only 
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import glob
 import math
@@ -98,9 +99,9 @@ class Command:
 def _kind(text: str) -> str:
     words = shlex.split(text, comments=True)
     program = [word for word in words if not _ASSIGNMENT.match(word)]
-    if text.rstrip().endswith("&"):
+    if text.rstrip().endswith("&") and program[0] == "dask":
         return "background"
-    if "<<" in text:
+    if re.match(r"cat > [\w.-]+ <<\s*'?\w+'?\n", text):
         return "bash"
     if program[0] == "stabnoise":
         return "stabnoise"
@@ -185,8 +186,13 @@ def _run_commands(commands, folder, capsys, monkeypatch):
                     failures.append(f"line {command.line}: {command.text.splitlines()[0]!r}: {done.stderr.strip()}")
     finally:
         for service in services:
-            os.killpg(service.pid, signal.SIGTERM)
-            service.wait(timeout=30)
+            with contextlib.suppress(ProcessLookupError):
+                os.killpg(service.pid, signal.SIGTERM)
+            try:
+                service.wait(timeout=30)
+            except subprocess.TimeoutExpired:
+                os.killpg(service.pid, signal.SIGKILL)
+                service.wait()
     return failures
 
 

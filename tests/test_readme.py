@@ -8,8 +8,9 @@ in one temporary folder, so that a command may use what an earlier one made:
 - ``stabnoise ...``: the command line's entry point, in this process; it must exit 0;
 - ``python benchmarks/X.py``, ``python scripts/X.py`` (too long to run): the file exists and ``--help``
   works;
-- a ``dask`` line ending in ``&`` (a scheduler, workers) starts in the background until the last
-  command has run, and a file written from a here-document (``cat > marks.csv <<'EOF'``) in ``bash``;
+- a ``dask`` line ending in ``&`` (a scheduler, workers) starts in the background and is waited for
+  until it says it is ready (it runs until the last command has); a file written from a here-document
+  (``cat > marks.csv <<'EOF'``) runs in ``bash``;
 - ``pip install ...`` and ``python3 -m ...`` (the test runner, a web server, the packager) are not run.
 
 A command of another kind fails the test, so that a new one is run deliberately. Commands that take
@@ -30,6 +31,8 @@ import shutil
 import signal
 import subprocess
 import sys
+import tempfile
+import time
 from pathlib import Path
 
 import pytest
@@ -177,9 +180,7 @@ def _run_commands(commands, folder, capsys, monkeypatch):
                         failures.append(f"line {command.line}: {path.name} --help exited {done.returncode}: "
                                         f"{(done.stdout + done.stderr).strip()[-500:]}")
             elif command.kind == "background":
-                services.append(subprocess.Popen(["bash", "-c", command.text.rstrip().rstrip("&")],
-                                                 stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-                                                 start_new_session=True))
+                services.append(_start_service(command))
             elif command.kind == "bash":
                 done = subprocess.run(["bash", "-c", command.text], capture_output=True, text=True, check=False)
                 if done.returncode != 0:
@@ -194,6 +195,27 @@ def _run_commands(commands, folder, capsys, monkeypatch):
                 os.killpg(service.pid, signal.SIGKILL)
                 service.wait()
     return failures
+
+
+def _start_service(command: Command, timeout: float = 120.0) -> subprocess.Popen:
+    """Start a ``dask`` service in the background and wait until it says it is ready, as its user would.
+
+    A scheduler is ready when it prints where it listens, workers when each has registered with it.
+    """
+    log = tempfile.TemporaryFile()
+    service = subprocess.Popen(["bash", "-c", command.text.rstrip().rstrip("&")], stdout=log, stderr=log,
+                               start_new_session=True)
+    argv = command.argv
+    ready, count = ("Scheduler at:", 1) if argv[0] == "scheduler" else (
+        "Registered to:", int(argv[argv.index("--nworkers") + 1]) if "--nworkers" in argv else 1)
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline and service.poll() is None:
+        log.seek(0)
+        if log.read().decode(errors="replace").count(ready) >= count:
+            return service
+        time.sleep(0.2)
+    log.seek(0)
+    raise AssertionError(f"README line {command.line}: {command.text!r} did not get ready: {log.read()[-500:]!r}")
 
 
 def quick_commands(commands: list[Command]) -> list[Command]:

@@ -242,7 +242,10 @@ def c_header(table, *, bounds=None, name: str = DEFAULT_EXPORT_NAME, metadata: d
     Parameters
     ----------
     table : (n0[, n1[, n2]]) array_like
-        The table; stored as float32 literals of 9 significant digits, which read back exactly.
+        The table; stored as float32 literals of 9 significant digits, which read back exactly. The
+        functions compute in double on these float32 values: they match the library's noise of
+        ``table.astype(numpy.float32)`` to 1e-12, and that of a float64 `table` within the rounding
+        (value: ``2**-24 * max|table|``; fBm: that times the sum of the band gains; gradient: twice it).
     bounds : (float, float), optional
         Value bounds, written as ``NAME_LO``/``NAME_HI`` (default: declared, else (-1, 1)).
     name : str
@@ -408,10 +411,12 @@ def glsl_source(table, *, bounds=None, name: str = DEFAULT_EXPORT_NAME, metadata
         upper = name.upper() if isinstance(name, str) else ""
         # A sampled image read with texelFetch needs no sampler (and binds where WebGPU-based runtimes,
         # which have no combined image samplers, can bind it); NAME_COMBINED_SAMPLER picks the sampler.
+        # No precision qualifier: Vulkan GLSL is highp throughout, and glslang warns at every compile of
+        # a `highp` that no precision statement asked for.
         declaration = (
             "#extension GL_EXT_samplerless_texture_functions : require\n"
-            f"#ifdef {upper}_COMBINED_SAMPLER\n{layout} highp {sampler} {name}_table;\n"
-            f"#else\n{layout} highp {sampler.replace('sampler', 'texture')} {name}_table;\n#endif"
+            f"#ifdef {upper}_COMBINED_SAMPLER\n{layout} {sampler} {name}_table;\n"
+            f"#else\n{layout} {sampler.replace('sampler', 'texture')} {name}_table;\n#endif"
         )
         note = (
             "Vulkan GLSL: put `#version 450` before this snippet (glslangValidator -V compiles it). The table is\n"

@@ -7,6 +7,7 @@ got and what is allowed, so that a user never sees a traceback from deep inside 
 from __future__ import annotations
 
 import importlib
+import math
 import numbers
 import os
 
@@ -21,6 +22,7 @@ __all__ = [
     "check_bounds",
     "check_choice",
     "check_count",
+    "check_real",
     "check_shape",
     "check_within_bounds",
     "describe",
@@ -38,16 +40,34 @@ DEFAULT_BOUNDS = (-1.0, 1.0)
 #: Largest number of values a table or a grid may hold (2**31, an 8 GiB float32 array).
 MAX_SIZE = 2**31
 
+#: Largest magnitude of a bound, a table value or a noise's documented range. The measures sum squares of
+#: up to :data:`MAX_SIZE` values within the bounds (BL, the variance of AC) and the noise sums weighted
+#: bands: at 1e100 those sums stay below 1e210, far inside float64 (whose largest value is 1.8e308).
+MAX_VALUE = 1e100
+
+#: Largest accepted coordinate magnitude (points of a noise, of a constraint, lattice indices). The lattice
+#: index is split off in float64, so the fraction is exact for any float; beyond 2**50 a float64 has less
+#: than 1/4 lattice unit of resolution left and the noise would be meaningless, so such points are refused.
+MAX_COORDINATE = 2.0**50
+
+#: Largest magnitude of a quantity computed from noise values, in units of what it must resolve: a
+#: displacement (lattice cells), an offset added to the values (the width of the noise's range), the
+#: argument of a periodic fold (its half-period). A float64 of magnitude 2**42 is spaced 2**-10 units
+#: apart, so the noise values' own rounding (a few units in their last place) moves such a quantity by a
+#: few thousandths of a cell or of the range; beyond, by visible fractions, and from 2**52 on one step of
+#: the float is a whole unit: the results no longer depend on the noise in any meaningful way.
+MAX_RESOLVED = 2.0**42
+
 
 class InputError(ValueError):
     """A parameter has a value that is not allowed; the message says which and what is."""
 
 
 def describe(value, limit: int = 60) -> str:
-    """Short printable form of a value for an error message."""
+    """Short printable form of a value for an error message, on one line."""
     if isinstance(value, np.ndarray):
         return f"array of shape {value.shape} and dtype {value.dtype}"
-    text = repr(value)
+    text = " ".join(repr(value).split())  # a sequence holding arrays prints over several lines
     return text if len(text) <= limit else text[: limit - 3] + "..."
 
 
@@ -77,7 +97,7 @@ def as_table(table, *, name: str = "table", dims=SUPPORTED_DIMS, even: bool = Tr
         array = np.asarray(table)
     except Exception as error:  # ragged lists and other objects numpy cannot hold
         raise InputError(f"{name} must be a numeric array; got {describe(table)} ({error})") from error
-    if array.dtype.kind not in "biuf":
+    if array.dtype.kind not in "iuf":  # booleans too: a mask is not a table of values
         raise InputError(
             f"{name} must hold real numbers; got dtype {array.dtype} (allowed: integer or float arrays)"
         )
@@ -106,13 +126,20 @@ def check_bounds(bounds, *, name: str = "bounds") -> tuple[float, float]:
     try:
         lo, hi = bounds
         ok = all(
-            (isinstance(v, numbers.Real) or np.ndim(v) == 0) and not isinstance(v, (bool, np.bool_)) for v in (lo, hi)
+            (isinstance(v, numbers.Real) or (isinstance(v, np.ndarray) and v.ndim == 0 and v.dtype.kind in "iuf"))
+            and not isinstance(v, (bool, np.bool_))
+            for v in (lo, hi)
         )
         lo, hi = float(lo), float(hi)
-    except (TypeError, ValueError):
+    except (TypeError, ValueError, OverflowError):
         ok = False
     if not ok or not (np.isfinite(lo) and np.isfinite(hi)):
         raise InputError(f"{name} must be a pair of finite numbers (lo, hi); got {describe(bounds)}")
+    if max(abs(lo), abs(hi)) > MAX_VALUE:
+        raise InputError(
+            f"{name} ({lo:g}, {hi:g}) must lie within ±{MAX_VALUE:g} (the measures and the noise sum squares and "
+            f"multiples of the values)"
+        )
     if not lo < hi:
         raise InputError(f"{name} must satisfy lo < hi; got lo={lo!r}, hi={hi!r}")
     return lo, hi
@@ -177,6 +204,22 @@ def table_and_bounds(
     return array, checked
 
 
+def check_real(value, *, name: str, low=None, low_open: bool = True, high=None, why: str = "") -> float:
+    """`value` as a finite float, above `low` (or at it unless `low_open`) and at most `high` when given.
+
+    Booleans, text, arrays and complex numbers are refused, as are NaN and infinities; `why` (a clause)
+    tells in a refusal where the limits come from.
+    """
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Real) or not math.isfinite(value):
+        raise InputError(f"{name} must be a finite number; got {describe(value)}")
+    reason = f" ({why})" if why else ""
+    if low is not None and (value <= low if low_open else value < low):
+        raise InputError(f"{name} must be {'>' if low_open else '>='} {low:.6g}{reason}; got {value!r}")
+    if high is not None and value > high:
+        raise InputError(f"{name} must be at most {high:.6g}{reason}; got {value!r}")
+    return float(value)
+
+
 def check_count(value, *, name: str, minimum: int = 1, maximum: int | None = None) -> int:
     """`value` as an int in ``[minimum, maximum]``; booleans and non-integers are refused."""
     if isinstance(value, bool) or not isinstance(value, numbers.Integral):
@@ -196,9 +239,9 @@ def check_shape(shape, *, name: str = "shape", dims=SUPPORTED_DIMS, even: bool =
     if isinstance(shape, numbers.Integral) and not isinstance(shape, bool):
         shape = (shape,)
     try:
-        sizes = tuple(int(n) for n in shape)
-        ok = all(isinstance(n, numbers.Integral) and not isinstance(n, bool) for n in shape)
-    except (TypeError, ValueError):
+        ok = all(isinstance(n, numbers.Integral) and not isinstance(n, (bool, np.bool_)) for n in shape)
+        sizes = tuple(int(n) for n in shape) if ok else ()
+    except TypeError:
         ok = False
     if ok:
         ok = len(sizes) in dims and min(sizes) >= (2 if even else 1) and not (even and any(n % 2 for n in sizes))

@@ -39,6 +39,7 @@ from ._validation import (
     InputError,
     check_bounds,
     check_choice,
+    check_real,
     check_within_bounds,
     describe,
     table_and_bounds,
@@ -64,6 +65,8 @@ __all__ = [
 #: Default ε of the smoothed absolute value ``sqrt(r² + ε²) - ε`` used by ``ac(..., gradient=True)``.
 #: Each |autocorrelation| moves by at most ε, and a lag with ``|r| >> ε`` keeps its exact slope ±1.
 DEFAULT_AC_SMOOTHING = 1e-6
+#: Smallest and largest ε accepted (see :func:`ac`).
+AC_SMOOTHING_RANGE = (1e-150, 1.0)
 
 #: The paper's rule of thumb: at least five values per bucket, so K = N / 5.
 VALUES_PER_BUCKET = 5
@@ -169,7 +172,7 @@ def bucket_count(table_size: int, buckets=None) -> int:
     if buckets is None:
         return max(1, table_size // VALUES_PER_BUCKET)
     if isinstance(buckets, bool) or not isinstance(buckets, (int, np.integer)):
-        raise InputError(f"buckets must be a whole number from 1 to the table size; got {buckets!r}")
+        raise InputError(f"buckets must be a whole number from 1 to the table size; got {describe(buckets)}")
     if not 1 <= buckets <= table_size:
         raise InputError(f"buckets must be from 1 to the table size {table_size}; got {buckets}")
     return int(buckets)
@@ -359,7 +362,10 @@ def ac(table, *, periodic=None, gradient: bool = False, smoothing: float = DEFAU
     gradient : bool
         Return the value and gradient of the smoothed term instead of the exact value.
     smoothing : float
-        ε of the smoothed absolute value ``sqrt(r² + ε²) - ε`` used when `gradient` is True.
+        ε of the smoothed absolute value ``sqrt(r² + ε²) - ε`` used when `gradient` is True, from
+        :data:`AC_SMOOTHING_RANGE` ``[1e-150, 1]``: ε² must be a normal float64 (its slope ``r / sqrt(r² + ε²)``
+        is 0/0 at ``r = 0`` otherwise), and the autocorrelations ``r`` lie in [-1, 1], so a larger ε
+        would smooth the whole term away.
 
     Returns
     -------
@@ -375,8 +381,8 @@ def ac(table, *, periodic=None, gradient: bool = False, smoothing: float = DEFAU
     ``w_k = s'(r_k) / R_0`` and ``c = sum_k s'(r_k) r_k / R_0``: two more FFTs.
     """
     x, _, periodic, _ = _resolve(table, periodic=periodic)
-    if gradient and not (np.isfinite(smoothing) and smoothing > 0):
-        raise InputError(f"smoothing must be a positive number; got {smoothing!r}")
+    if gradient:
+        check_real(smoothing, name="smoothing", low=AC_SMOOTHING_RANGE[0], low_open=False, high=AC_SMOOTHING_RANGE[1])
     centred, exponent = _centred(x)
     lags, spectrum = lag_products(centred, periodic)
     energy = lags.flat[0]

@@ -154,6 +154,11 @@ MIN_SIZE = 4
 #: gradient with its inverse; inside this range both stay normal float64 numbers for any table size,
 #: and the optimizers' absolute tolerances keep their meaning.
 WIDTH_RANGE = (1e-100, 1e100)
+#: Range of the largest of the three weights (the others may be anything from 0 to it). The objective
+#: is a weighted sum of terms that, for bounds within :data:`WIDTH_RANGE`, stay within float64's range
+#: by far; weights beyond this range would overflow its products and sums (or make the objective and its
+#: gradient denormal), and scaling all three together changes nothing else.
+WEIGHT_RANGE = (1e-100, 1e100)
 #: BLAS threads inside a stabilization run. L-BFGS-B, the trust-region solver and the separable
 #: projections do many small vector and matrix operations per iteration, where OpenBLAS threads cost
 #: more than they gain (a 2D 128² table stabilized 2-3x faster on one thread on two busy cores;
@@ -815,6 +820,12 @@ def _check_weights(weights):
         raise InputError(f"weights must not be negative; got {values}")
     if not any(values):
         raise InputError(f"weights must not all be zero; got {values}")
+    low, high = WEIGHT_RANGE
+    if not low <= max(values) <= high:
+        raise InputError(
+            f"weights {values}: the largest must be from {low:g} to {high:g} (beyond, the objective's products and "
+            f"sums leave float64's range); scale the three together, only their ratios matter"
+        )
     return values
 
 
@@ -834,7 +845,7 @@ def _check_limit(value, name, integer):
     if value is None:
         return None
     kinds = (int, np.integer) if integer else (int, float, np.integer, np.floating)
-    if isinstance(value, bool) or not isinstance(value, kinds) or not value > 0 or not np.isfinite(value):
+    if isinstance(value, bool) or not isinstance(value, kinds) or not value > 0 or not np.isfinite(float(value)):
         kind = "a whole number" if integer else "a number of seconds"
         raise InputError(f"{name} must be {kind} greater than 0, or None; got {describe(value)}")
     return int(value) if integer else float(value)

@@ -27,7 +27,7 @@ import numbers
 
 import numpy as np
 
-from .._validation import InputError, check_shape, describe, float_dtype
+from .._validation import MAX_COORDINATE, InputError, check_shape, describe, float_dtype
 
 __all__ = [
     "DEFAULT_CHUNK_SAMPLES",
@@ -43,10 +43,8 @@ __all__ = [
     "grid_coordinates",
 ]
 
-#: Largest accepted coordinate magnitude. The lattice index is split off in float64, so the fraction is
-#: exact for any float; beyond 2**50 a float64 has less than 1/4 lattice unit of resolution left and the
-#: noise would be meaningless, so such points are refused.
-MAX_COORDINATE = 2.0**50
+#: Largest finite float32: a noise whose range goes beyond is evaluated in float64 only.
+FLOAT32_MAX = float(np.finfo(np.float32).max)
 
 #: Grid spacing (lattice units per sample) used when a noise has no period to fill.
 NONPERIODIC_DEFAULT_SPACING = 0.125
@@ -140,8 +138,13 @@ def grid_coordinates(shape, dim: int, period, *, spacing=None, offset=None) -> l
         spacing = default_spacing(period, sizes)
     spacing = _per_axis(spacing, dim, name="spacing", positive=True)
     offset = _per_axis(0.0 if offset is None else offset, dim, name="offset", positive=False)
+    context = f"offset {describe(offset.tolist())}, spacing {describe(spacing.tolist())}"
+    # the furthest sample from the parameters alone (Python floats reach inf without a warning), before any array
+    reach = max(abs(float(o)) + (n - 1) * float(h) for o, n, h in zip(offset, sizes, spacing))
+    if reach > MAX_COORDINATE:
+        raise InputError(f"grid reaches coordinate {reach:.3g} ({context}); at most {MAX_COORDINATE:.3g} is allowed")
     axes = [offset[k] + np.arange(sizes[k]) * spacing[k] for k in range(dim)]
-    check_reach(axes, f"offset {describe(offset.tolist())}, spacing {describe(spacing.tolist())}")
+    check_reach(axes, context)
     return axes
 
 
@@ -227,15 +230,21 @@ def grid_block(noise, dtype, *axes) -> np.ndarray:
     return noise._grid(list(axes), np.dtype(dtype))
 
 
-def _check_dtype(dtype, default) -> np.dtype:
+def _check_dtype(dtype, default, noise=None) -> np.dtype:
+    """`dtype` (None: `default`) as float32 or float64; float32 only if it can hold `noise`'s range."""
     if dtype is None:
-        return np.dtype(default)
+        dtype = default
     try:
         dtype = np.dtype(dtype)
     except TypeError as error:
         raise InputError(f"dtype must be float32 or float64; got {describe(dtype)}") from error
     if dtype not in (np.float32, np.float64):
         raise InputError(f"dtype must be float32 or float64; got {dtype}")
+    if dtype == np.float32 and noise is not None and max(map(abs, noise.range)) > FLOAT32_MAX:
+        raise InputError(
+            f"dtype float32 cannot hold this noise's range {noise.range} (float32 reaches ±{FLOAT32_MAX:.4g}); "
+            f"use float64 points or grids"
+        )
     return dtype
 
 
@@ -263,11 +272,13 @@ class Noise:
     def __call__(self, points) -> np.ndarray:
         """Noise values at `points` of shape ``(..., dim)``; returns shape ``(...)`` in the points' dtype."""
         flat, lead = as_points(points, self.dim)
+        _check_dtype(flat.dtype, None, self)
         return self._evaluate(flat).astype(flat.dtype, copy=False).reshape(lead)
 
     def gradient(self, points) -> np.ndarray:
         """Analytic gradient at `points` of shape ``(..., dim)``; returns shape ``(..., dim)``."""
         flat, lead = as_points(points, self.dim)
+        _check_dtype(flat.dtype, None, self)
         return self._gradient(flat).astype(flat.dtype, copy=False).reshape(lead + (self.dim,))
 
     def grid(self, shape, *, spacing=None, offset=None, dtype=None) -> np.ndarray:
@@ -291,7 +302,7 @@ class Noise:
         ndarray of `shape`
         """
         axes = grid_coordinates(shape, self.dim, self.period, spacing=spacing, offset=offset)
-        return self._grid(axes, _check_dtype(dtype, self.grid_dtype))
+        return self._grid(axes, _check_dtype(dtype, self.grid_dtype, self))
 
     def grid_blocks(self, shape, *, chunks=None, spacing=None, offset=None, dtype=None):
         """The grid of :meth:`grid`, one block at a time: yields ``(region, values)`` in C order.
@@ -301,7 +312,7 @@ class Noise:
         (16-bit pixels) of a grid too large to hold in floats. `chunks` as in :meth:`to_dask`.
         """
         axes = grid_coordinates(shape, self.dim, self.period, spacing=spacing, offset=offset)
-        dtype = _check_dtype(dtype, self.grid_dtype)
+        dtype = _check_dtype(dtype, self.grid_dtype, self)
         for _, region in block_regions(check_chunks(chunks, shape)):
             yield region, grid_block(self, dtype, *(a[r] for a, r in zip(axes, region)))
 
@@ -325,7 +336,7 @@ class Noise:
             for bit. The noise travels once per worker, as a dependency of every block.
         """
         axes = grid_coordinates(shape, self.dim, self.period, spacing=spacing, offset=offset)
-        dtype = _check_dtype(dtype, self.grid_dtype)
+        dtype = _check_dtype(dtype, self.grid_dtype, self)
         blocks = check_chunks(chunks, shape)
         from .dask_grid import dask_grid  # dask is an optional dependency
 

@@ -19,11 +19,10 @@ References
 from __future__ import annotations
 
 import math
-import numbers
 
 import numpy as np
 
-from .._validation import InputError, check_choice, check_count, describe
+from .._validation import MAX_COORDINATE, MAX_VALUE, InputError, check_choice, check_count, check_real, describe
 from .base import Noise, check_reach
 
 __all__ = [
@@ -95,10 +94,10 @@ def octave_rotations(octaves: int, dim: int) -> np.ndarray:
     return out
 
 
-def _check_source(source) -> Noise:
+def _check_source(source, name: str = "source") -> Noise:
     if not isinstance(source, Noise):
         raise TypeError(
-            f"source must be a stabnoise noise (a Noise such as TableNoise or PerlinNoise); got {describe(source)}"
+            f"{name} must be a stabnoise noise (a Noise such as TableNoise or PerlinNoise); got {describe(source)}"
         )
     return source
 
@@ -107,14 +106,6 @@ def _frozen(array: np.ndarray) -> np.ndarray:
     array = np.array(array, dtype=np.float64)
     array.setflags(write=False)
     return array
-
-
-def _check_real(value, *, name: str, low=None, low_open=True) -> float:
-    if isinstance(value, bool) or not isinstance(value, numbers.Real) or not math.isfinite(value):
-        raise InputError(f"{name} must be a finite number; got {describe(value)}")
-    if low is not None and (value <= low if low_open else value < low):
-        raise InputError(f"{name} must be {'>' if low_open else '>='} {low}; got {value!r}")
-    return float(value)
 
 
 def _band_variant_sources(source, octaves, band_variants):
@@ -181,13 +172,23 @@ class FractalNoise(Noise):
         self._source = _check_source(source)
         self._mode = check_choice(mode, MODES, name="mode")
         self._octaves = check_count(octaves, name="octaves", minimum=1, maximum=MAX_OCTAVES)
-        self._lacunarity = _check_real(lacunarity, name="lacunarity", low=0.0)
+        self._lacunarity = check_real(lacunarity, name="lacunarity", low=0.0)
+        if (self._octaves - 1) * math.log(self._lacunarity) > math.log(MAX_COORDINATE):
+            top = MAX_COORDINATE ** (1 / (self._octaves - 1))
+            raise InputError(
+                f"lacunarity {self._lacunarity!r} scales band {self._octaves - 1}'s coordinates by lacunarity**"
+                f"{self._octaves - 1}, beyond {MAX_COORDINATE:.3g} (where a float64 cannot resolve a lattice cell); "
+                f"with {self._octaves} octaves it must be at most {top:.6g}"
+            )
         if weights is None:
-            gain = _check_real(gain, name="gain")
+            gain = check_real(gain, name="gain")
             with np.errstate(over="ignore"):  # an overflowing weight is refused below, by the range check
                 weights = gain ** np.arange(self._octaves)
         else:
-            weights = np.asarray(weights, dtype=float) if np.ndim(weights) == 1 else None
+            try:
+                weights = np.asarray(weights, dtype=float) if np.ndim(weights) == 1 else None
+            except (TypeError, ValueError):  # text, complex numbers, objects
+                weights = None
             if weights is None or weights.size != self._octaves or not np.all(np.isfinite(weights)):
                 raise InputError(
                     f"weights must be {self._octaves} finite numbers (one per octave); got {describe(weights)}"
@@ -199,7 +200,7 @@ class FractalNoise(Noise):
         offsets = octave_offsets(self._octaves, self._dim) if offset_octaves else np.zeros((self._octaves, self._dim))
         self._offsets = _frozen(offsets)
         self._rotations = _frozen(octave_rotations(self._octaves, self._dim)) if rotate else None
-        self._amplitude = 1.0
+        self._amplitude, self._variance = 1.0, None
         if normalize:
             if variance is None:
                 variance = getattr(source, "variance", None)
@@ -208,17 +209,29 @@ class FractalNoise(Noise):
                         "normalize needs the single-band variance: "
                         f"pass variance= (the source {describe(source)} has none)"
                     )
-            variance = _check_real(variance, name="variance", low=0.0)
-            self._amplitude = 1.0 / math.sqrt(variance * float(np.sum(weights**2)))
+            variance = check_real(variance, name="variance", low=0.0)
+            self._variance = variance
+            energy = variance * sum(float(w) * float(w) for w in weights)  # Python floats: inf, never a warning
+            if energy == 0.0:
+                raise InputError(
+                    f"variance {variance!r} times the weights' squares rounds to 0; normalize divides by it"
+                )
+            self._amplitude = 1.0 / math.sqrt(energy)
         integer_lacunarity = float(self._lacunarity).is_integer()
         self._period = source.period if (integer_lacunarity and not rotate) else None
         with np.errstate(over="ignore", invalid="ignore"):
             self._range = self._bounds(source.range)
-        if not all(math.isfinite(end) for end in self._range):
+        if not all(abs(end) <= MAX_VALUE for end in self._range):
+            finite = "goes beyond" if all(math.isfinite(end) for end in self._range) else "is not finite, beyond"
             raise InputError(
-                f"the output range {self._range} is not finite for gain/weights {describe(weights.tolist())} over "
-                f"{self._octaves} octaves; use smaller weights"
+                f"the output range {self._range} {finite} ±{MAX_VALUE:g} for {self._parameters()} over "
+                f"{self._octaves} octaves; use smaller gain or weights"
             )
+
+    def _parameters(self) -> str:
+        """The settings the output range follows from, for a refusal."""
+        scale = "" if self._variance is None else f" and amplitude {self._amplitude:g} (variance {self._variance:g})"
+        return f"the weights {describe(self._weights.tolist())}{scale}"
 
     source = property(lambda self: self._source, doc="The single-band noise.")
     mode = property(lambda self: self._mode, doc="'fbm' or 'turbulence'.")

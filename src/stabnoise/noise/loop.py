@@ -22,14 +22,17 @@ import math
 
 import numpy as np
 
-from .._validation import InputError, describe
+from .._validation import MAX_COORDINATE, InputError, check_real, describe
 from .base import Noise
 
-__all__ = ["LOOP_CENTRE", "LoopNoise"]
+__all__ = ["LOOP_CENTRE", "LoopNoise", "MAX_LENGTH"]
 
 #: Centre ``c`` of the circle, in lattice units along each of the source's last two axes: off the
 #: lattice points, so no frame sits on a row of lattice values.
 LOOP_CENTRE = 0.5
+#: Longest loop: its circle, of radius ``L / (2π)`` about :data:`LOOP_CENTRE`, stays within the source's
+#: coordinate limit :data:`~stabnoise._validation.MAX_COORDINATE`.
+MAX_LENGTH = 2.0 * math.pi * (MAX_COORDINATE - LOOP_CENTRE)
 
 
 class LoopNoise(Noise):
@@ -41,15 +44,17 @@ class LoopNoise(Noise):
         A noise of at least 2 dimensions (a :class:`~stabnoise.TableNoise`, a
         :class:`~stabnoise.FractalNoise` of one, ...).
     length : float, optional
-        Loop length ``L`` in lattice units: the time period. Default: the source's period along its last
-        axis (as many lattice cells per loop as one period of a straight time axis), or 32 for a
-        source without a period.
+        Loop length ``L`` in lattice units: the time period, from 0 (excluded) to :data:`MAX_LENGTH`.
+        Default: the source's period along its last axis (as many lattice cells per loop as one period
+        of a straight time axis), or 32 for a source without a period.
 
     Notes
     -----
     :attr:`range` is the source's (every value is a value of the source). :attr:`period` is the source's
-    periods along its first ``d - 2`` axes followed by ``L``; without a source period, None. The
-    gradient follows by the chain rule: ``∂/∂τ = (∂N/∂z)(-sin θ) + (∂N/∂w)(cos θ)``.
+    periods along its first ``d - 2`` axes followed by ``L``; without a source period, None. The time is
+    reduced modulo ``L`` (exactly, with ``fmod``) before the angle is formed, so the loop repeats at any
+    time coordinate up to the coordinate limit, not only near 0. The gradient follows by the chain rule:
+    ``∂/∂τ = (∂N/∂z)(-sin θ) + (∂N/∂w)(cos θ)``.
     """
 
     def __init__(self, source, *, length=None):
@@ -59,10 +64,10 @@ class LoopNoise(Noise):
             raise InputError(f"a loop needs a source of at least 2 dimensions; got a {source.dim}D {describe(source)}")
         if length is None:
             length = float(source.period[-1]) if source.period is not None else 32.0
-        if isinstance(length, bool) or not isinstance(length, (int, float, np.number)) or not 0 < length < math.inf:
-            raise InputError(f"length must be a finite number > 0 (lattice units per loop); got {describe(length)}")
+        self._length = check_real(length, name="length", low=0.0, high=MAX_LENGTH,
+                                  why="lattice units per loop; the circle of radius length / (2 pi) must stay within "
+                                      "the coordinate limit 2**50")
         self._source = source
-        self._length = float(length)
         self._dim = source.dim - 1
         self._range = source.range
         self._period = None if source.period is None else (*source.period[:-2], self._length)
@@ -80,7 +85,10 @@ class LoopNoise(Noise):
         return f"LoopNoise({self._source!r}, length={self._length:g})"
 
     def _angles(self, time):
-        return (2.0 * math.pi / self._length) * np.asarray(time, dtype=np.float64)
+        # the time reduced modulo the loop length first, exactly (fmod rounds nothing), so that a large
+        # time keeps its phase: 2π τ / L rounded at τ = 1e15 would be off by hundredths of a radian
+        phase = np.fmod(np.asarray(time, dtype=np.float64), self._length)
+        return (2.0 * math.pi) * (phase / self._length)
 
     def _source_points(self, flat):
         theta = self._angles(flat[:, -1])

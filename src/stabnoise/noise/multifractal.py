@@ -28,9 +28,9 @@ import math
 
 import numpy as np
 
-from .._validation import InputError, check_choice
+from .._validation import MAX_RESOLVED, InputError, check_choice, check_real
 from .base import check_reach
-from .fractal import DEFAULT_GAIN, DEFAULT_LACUNARITY, DEFAULT_OCTAVES, FractalNoise, _check_real
+from .fractal import DEFAULT_GAIN, DEFAULT_LACUNARITY, DEFAULT_OCTAVES, FractalNoise, _check_source
 
 __all__ = [
     "DEFAULT_HYBRID_OFFSET",
@@ -101,11 +101,21 @@ class MultifractalNoise(FractalNoise):
         gain 0.5).
     offset : float, optional
         ``c`` of ridged (default :data:`DEFAULT_RIDGED_OFFSET`) and hybrid (default
-        :data:`DEFAULT_HYBRID_OFFSET`); refused by the other modes.
+        :data:`DEFAULT_HYBRID_OFFSET`); refused by the other modes. At most
+        :data:`~stabnoise._validation.MAX_RESOLVED` (2**42) times the source's range width ``hi - lo`` in
+        magnitude: beyond, ``|n| - c`` and ``n + c`` are rounded to steps larger than a thousandth of the
+        noise's range, and from 2**52 on the noise is lost in the offset altogether.
     ridge_gain : float, optional
-        ``g >= 0`` of ridged (default :data:`DEFAULT_RIDGE_GAIN`); refused by the other modes.
+        ``g >= 0`` of ridged (default :data:`DEFAULT_RIDGE_GAIN`); refused by the other modes. At most
+        2**42 / Q (``Q`` the largest ``(c - |n|)^2``, see the notes): a larger gain only turns the band
+        weights ``clamp(g s, 0, 1)`` into a step at ``s = 0`` that this one already is to 2**-42 of ``Q``,
+        and could overflow ``g s``.
     strength : float, optional
         ``k > 0`` of ping-pong (default :data:`DEFAULT_PINGPONG_STRENGTH`); refused by the other modes.
+        ``t = k (n + 1)`` must stay within 2**42 (``k <= 2**42 / max(|lo + 1|, |hi + 1|)``, about 2.2e12
+        for a source in [-1, 1]): beyond, the noise's rounding moves ``t`` by visible fractions of a fold
+        of the triangle wave (period 2), and from 2**52 on by whole folds, so the values are no longer a
+        function of the noise.
 
     Notes
     -----
@@ -144,13 +154,32 @@ class MultifractalNoise(FractalNoise):
         values = {**_DEFAULTS[mode], **{k: v for k, v in given.items() if v is not None}}
         # set before FractalNoise.__init__, which computes the range through _bounds
         self._combination = mode
-        self._offset = _check_real(values["offset"], name="offset") if "offset" in values else None
-        self._ridge_gain = (_check_real(values["ridge_gain"], name="ridge_gain", low=0.0, low_open=False)
-                            if "ridge_gain" in values else None)
-        self._strength = _check_real(values["strength"], name="strength", low=0.0) if "strength" in values else None
+        self._offset = self._ridge_gain = self._strength = None
+        lo, hi = _check_source(source).range
+        if "offset" in values:
+            width = hi - lo
+            self._offset = check_real(values["offset"], name="offset", low=-MAX_RESOLVED * width, low_open=False,
+                                      high=MAX_RESOLVED * width,
+                                      why=f"in magnitude 2**42 times the source's range width {width:g}, beyond "
+                                          f"which n + c no longer resolves the noise")
+        if "ridge_gain" in values:
+            m, top = _magnitudes(lo, hi)
+            q_hi = max((self._offset - m) * (self._offset - m), (self._offset - top) * (self._offset - top))
+            self._ridge_gain = check_real(values["ridge_gain"], name="ridge_gain", low=0.0, low_open=False,
+                                          high=MAX_RESOLVED / q_hi if q_hi else None,
+                                          why=f"2**42 over the largest ridge (c - |n|)^2 = {q_hi:g}")
+        if "strength" in values:
+            reach = max(abs(lo + 1), abs(hi + 1))
+            self._strength = check_real(values["strength"], name="strength", low=0.0, high=MAX_RESOLVED / reach,
+                                        why="t = k (n + 1) must stay within 2**42 over the source's range; "
+                                            "beyond, the folds are not resolved")
         super().__init__(source, octaves=octaves, lacunarity=lacunarity, gain=gain, weights=weights,
                          offset_octaves=offset_octaves, rotate=rotate)
         self._mode = mode
+
+    def _parameters(self) -> str:
+        given = "".join(f", {name} {getattr(self, '_' + name)!r}" for name in _PARAMETERS[self._combination])
+        return f"{super()._parameters()}{given}"
 
     offset = property(lambda self: self._offset, doc="Offset c of ridged and hybrid (None for the others).")
     ridge_gain = property(lambda self: self._ridge_gain, doc="Ridge gain g of ridged (None for the others).")
@@ -180,7 +209,7 @@ class MultifractalNoise(FractalNoise):
             intervals = [(2 * t_lo - 1, 2 * t_hi - 1)] * self.octaves
         else:  # ridged
             m, top = _magnitudes(lo, hi)
-            ends = ((self._offset - m) ** 2, (self._offset - top) ** 2)
+            ends = ((self._offset - m) * (self._offset - m), (self._offset - top) * (self._offset - top))
             q_lo, q_hi = (0.0 if m <= self._offset <= top else min(ends)), max(ends)
             intervals, reach = [(q_lo, q_hi)], q_hi
             for _ in range(1, self.octaves):

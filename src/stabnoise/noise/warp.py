@@ -22,14 +22,13 @@ import math
 
 import numpy as np
 
-from .._validation import InputError
+from .._validation import MAX_RESOLVED, InputError, check_real
 from .base import Noise, as_points
 from .fractal import (
     DEFAULT_GAIN,
     DEFAULT_LACUNARITY,
     DEFAULT_OCTAVES,
     FractalNoise,
-    _check_real,
     _check_source,
     octave_offsets,
 )
@@ -69,8 +68,12 @@ class DomainWarpNoise(Noise):
         itself). For other band settings (rotations, weights) pass a ready
         :class:`~stabnoise.noise.fractal.FractalNoise` as `warp` and ``octaves=1``.
     amplitude : float
-        Displacement scale ``a`` in lattice units (finite; default :data:`DEFAULT_WARP_AMPLITUDE`; 0
-        gives `source`).
+        Displacement scale ``a`` in lattice units (default :data:`DEFAULT_WARP_AMPLITUDE`; 0 gives
+        `source`). The displacement ``a W`` may reach at most :data:`~stabnoise._validation.MAX_RESOLVED`
+        (2**42) lattice units, ``|a| <= 2**42 / max|W|`` (about 2.2e12 for the default fBm of a source in
+        [-1, 1]): a float64 displacement that large is spaced 2**-10 cells apart, so the warp field's
+        rounding already moves the point by thousandths of a cell; beyond, by visible fractions, and the
+        warped noise is no longer a function of the field.
     octaves, lacunarity, gain
         The warp field's fBm (default 6, 2, 0.5).
 
@@ -90,11 +93,15 @@ class DomainWarpNoise(Noise):
     def __init__(self, source, warp=None, *, amplitude=DEFAULT_WARP_AMPLITUDE, octaves=DEFAULT_OCTAVES,
                  lacunarity=DEFAULT_LACUNARITY, gain=DEFAULT_GAIN):
         self._source = _check_source(source)
-        warp = self._source if warp is None else _check_source(warp)
+        warp = self._source if warp is None else _check_source(warp, "warp")
         if warp.dim != source.dim:
             raise InputError(f"warp must have the dimension of the source ({source.dim}); got a {warp.dim}D {warp!r}")
-        self._amplitude = _check_real(amplitude, name="amplitude")
         self._field = FractalNoise(warp, octaves=octaves, lacunarity=lacunarity, gain=gain)
+        reach = max(abs(end) for end in self._field.range)
+        limit = MAX_RESOLVED / reach if reach else None
+        self._amplitude = check_real(amplitude, name="amplitude", low=None if limit is None else -limit, low_open=False,
+                                     high=limit,
+                                     why=f"in magnitude 2**42 lattice units over the warp field's reach {reach:g}")
         self._dim = source.dim
         self._shifts = warp_shifts(self._dim)
         self._shifts.setflags(write=False)

@@ -37,7 +37,7 @@ import warnings
 import numpy as np
 
 from . import spectrum as _spectrum
-from ._validation import InputError, as_generator, as_table, check_count, describe
+from ._validation import InputError, as_generator, as_table, check_count, check_real, describe
 from .measures import Measures, autocorrelation, measure
 from .noise.base import Noise
 
@@ -148,8 +148,7 @@ def white_noise_level(shape, *, periodic: bool = False, sigmas: float = DEFAULT_
     their own negative (every component 0 or n_i/2) count each pair twice, doubling the variance.
     The offset 0 gets level 0 (it is not a lag).
     """
-    if not (np.isfinite(sigmas) and sigmas > 0):
-        raise InputError(f"sigmas must be a positive number; got {describe(sigmas)}")
+    sigmas = check_real(sigmas, name="sigmas", low=0.0)
     shape = tuple(int(n) for n in shape)
     size = float(np.prod(shape))
     lags = np.meshgrid(*_lag_vectors(shape, periodic), indexing="ij")
@@ -163,7 +162,7 @@ def white_noise_level(shape, *, periodic: bool = False, sigmas: float = DEFAULT_
         pairs = np.ones(lags[0].shape)
         for lag, n in zip(lags, shape):
             pairs = pairs * (n - np.abs(lag))
-    level = sigmas * np.sqrt(pairs) / size
+    level = np.sqrt(pairs) / size * sigmas  # sqrt(M_k) / N <= sqrt(2), so finite for any finite sigmas
     level[_origin(lags)] = 0.0
     return level
 

@@ -23,10 +23,11 @@ References
 from __future__ import annotations
 
 import functools
+import numbers
 
 import numpy as np
 
-from ._validation import SUPPORTED_DIMS, InputError
+from ._validation import SUPPORTED_DIMS, InputError, as_table, describe
 
 __all__ = [
     "ANALYSIS_COEFFS",
@@ -62,6 +63,27 @@ def _check_axis_length(x: np.ndarray, axis: int) -> int:
     if n < 2 or n % 2:
         raise InputError(f"axis {axis} has length {n}; the wavelet filters need an even length >= 2")
     return n
+
+
+def _checked(x, *, even: bool = False) -> np.ndarray:
+    """The check of every public filter's input.
+
+    A finite real array of 1 to 4 dimensions (float32 kept, other dtypes as float64), of even sizes on
+    every axis with `even`.
+    """
+    return as_table(x, name="x", even=even)
+
+
+def _along(x, axis, *, even: bool = True) -> tuple[np.ndarray, int]:
+    """`x` checked and `axis` as one of its axes (a non-negative int), of even length with `even`."""
+    x = _checked(x)
+    if isinstance(axis, (bool, np.bool_)) or not isinstance(axis, numbers.Integral) or not -x.ndim <= axis < x.ndim:
+        raise InputError(f"axis must be a whole number from {-x.ndim} to {x.ndim - 1} (x has {x.ndim} "
+                         f"dimensions); got {describe(axis)}")
+    axis = int(axis) % x.ndim
+    if even:
+        _check_axis_length(x, axis)
+    return x, axis
 
 
 def _wrapped_taps(n: int) -> np.ndarray:
@@ -151,7 +173,7 @@ def radial_low_band(x) -> np.ndarray:
     """
     import scipy.fft  # on first use: most of the package's import time
 
-    x = np.asarray(x)
+    x = _checked(x, even=True)
     axes = tuple(range(x.ndim))
     weight = np.sqrt(radial_half_band_response(x.shape))
     spectrum = scipy.fft.rfftn(x.astype(np.float64, copy=False), axes=axes, workers=-1)
@@ -183,10 +205,12 @@ def downsample(x, axis: int = -1) -> np.ndarray:
     ndarray
         Array of the same dtype with ``shape[axis]`` halved.
     """
+    return _downsample(*_along(x, axis))
+
+
+def _downsample(x, axis):
     import scipy.fft  # on first use: most of the package's import time
-    x = np.asarray(x)
-    n = _check_axis_length(x, axis)
-    axis = axis % x.ndim
+    n = x.shape[axis]
     # c[k] = sum_d a[d] x[k + d] is a circular correlation: conj of the kernel spectrum.
     spectrum = scipy.fft.rfft(x, axis=axis, workers=-1) * np.conj(_spectrum_along(n, axis, x.ndim))
     # Keeping every other sample folds the spectrum: Y[k] = (C[k] + C[k + n/2]) / 2, and for a real
@@ -199,9 +223,11 @@ def downsample(x, axis: int = -1) -> np.ndarray:
 
 def downsample_adjoint(y, axis: int = -1) -> np.ndarray:
     """Transpose of :func:`downsample`: doubles the length of `axis`."""
+    return _downsample_adjoint(*_along(y, axis, even=False))
+
+
+def _downsample_adjoint(y, axis):
     import scipy.fft  # on first use: most of the package's import time
-    y = np.asarray(y)
-    axis = axis % y.ndim
     n = 2 * y.shape[axis]
     shape = list(y.shape)
     shape[axis] = n
@@ -220,8 +246,10 @@ def upsample(x, axis: int = -1) -> np.ndarray:
     ``to[2m] = 3/4 from[m] + 1/4 from[m+1]`` and ``to[2m+1] = 1/4 from[m] + 3/4 from[m+1]``,
     indices modulo the input length.
     """
-    x = np.asarray(x)
-    axis = axis % x.ndim
+    return _upsample(*_along(x, axis, even=False))
+
+
+def _upsample(x, axis):
     following = np.roll(x, -1, axis=axis)
     shape = list(x.shape)
     shape[axis] *= 2
@@ -236,8 +264,10 @@ def upsample(x, axis: int = -1) -> np.ndarray:
 
 def upsample_adjoint(y, axis: int = -1) -> np.ndarray:
     """Transpose of :func:`upsample`: halves the length of `axis` (which must be even)."""
-    y = np.asarray(y)
-    _check_axis_length(y, axis)
+    return _upsample_adjoint(*_along(y, axis))
+
+
+def _upsample_adjoint(y, axis):
     y = np.moveaxis(y, axis, -1)
     even, odd = y[..., 0::2], y[..., 1::2]
     # from[m] feeds to[2m], to[2m+1] (weights 3/4, 1/4) and to[2m-2], to[2m-1] (weights 1/4, 3/4).
@@ -252,21 +282,21 @@ def down_up(x) -> np.ndarray:
     The operator is the Kronecker product of the per-axis ``U_i D_i``, which equals ``(⊗U_i)(⊗D_i)``:
     downsampling every axis first keeps each following FFT on a halved array.
     """
-    out = np.asarray(x)
+    out = _checked(x, even=True)
     for axis in range(out.ndim):
-        out = downsample(out, axis)
+        out = _downsample(out, axis)
     for axis in range(out.ndim):
-        out = upsample(out, axis)
+        out = _upsample(out, axis)
     return out
 
 
 def down_up_adjoint(x) -> np.ndarray:
     """Transpose of :func:`down_up`: ``(⊗D_i^T)(⊗U_i^T)``."""
-    out = np.asarray(x)
+    out = _checked(x, even=True)
     for axis in range(out.ndim):
-        out = upsample_adjoint(out, axis)
+        out = _upsample_adjoint(out, axis)
     for axis in range(out.ndim):
-        out = downsample_adjoint(out, axis)
+        out = _downsample_adjoint(out, axis)
     return out
 
 
@@ -276,7 +306,7 @@ def _row_space_basis(n: int) -> np.ndarray:
 
     The upsampling matrix has full column rank, so the down-up matrix U·D has the row space of D.
     """
-    down = downsample(np.eye(n), axis=0)  # (n/2, n): the downsampling matrix
+    down = _downsample(np.eye(n), 0)  # (n/2, n): the downsampling matrix
     basis, _ = np.linalg.qr(down.T)
     basis.setflags(write=False)
     return basis
@@ -291,9 +321,7 @@ def band_limit_projection(x) -> np.ndarray:
     As with :func:`down_up`, ``⊗(Q_i Q_iᵀ) = (⊗Q_i)(⊗Q_iᵀ)``: every axis is first reduced to its n/2
     coefficients, then expanded back. Exact up to rounding.
     """
-    x = np.asarray(x)
-    for axis in range(x.ndim):
-        _check_axis_length(x, axis)
+    x = _checked(x, even=True)
     low = x.astype(np.float64)
     for axis in range(x.ndim):  # coefficients in the row-space bases, every axis halved
         low = np.moveaxis(np.tensordot(_row_space_basis(x.shape[axis]).T, low, axes=([1], [axis])), 0, axis)

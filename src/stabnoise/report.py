@@ -23,7 +23,7 @@ from pathlib import Path
 import numpy as np
 
 from . import analysis
-from ._validation import InputError, as_table
+from ._validation import InputError, as_table, describe
 from ._version import __version__
 from .io.files import atomic_write
 from .noise.registry import FRACTAL_MODES, KINDS, fractal_noise, make_noise, table_noise
@@ -407,6 +407,8 @@ def write_report(comparison: Comparison, output_dir, *, overwrite: bool = False,
     The folder is created if needed. Existing outputs are refused unless `overwrite`; every file is
     written atomically. Returns the paths written, by name.
     """
+    if not isinstance(comparison, Comparison):
+        raise TypeError(f"comparison must be a Comparison (as compare returns); got {describe(comparison)}")
     folder = prepare_output_dir(output_dir, overwrite=overwrite)
     names = ["report.json", "report.md"]
     drawn = {}

@@ -110,10 +110,17 @@ class PowerSpectrum:
 def check_spacing(spacing) -> float:
     """`spacing` as a float of units per sample, positive and finite; anything else is refused."""
     if isinstance(spacing, bool) or not (
-        isinstance(spacing, (int, float, np.integer, np.floating)) and np.isfinite(spacing) and spacing > 0
+        isinstance(spacing, (int, float, np.integer, np.floating)) and np.isfinite(float(spacing)) and spacing > 0
     ):
         raise InputError(f"spacing must be a positive number of units per sample; got {describe(spacing)}")
     return float(spacing)
+
+
+def _check_spectrum(spectrum) -> PowerSpectrum:
+    """The check of the functions that read a spectrum: a :class:`PowerSpectrum`, nothing else."""
+    if not isinstance(spectrum, PowerSpectrum):
+        raise TypeError(f"spectrum must be a PowerSpectrum (as power_spectrum returns); got {describe(spectrum)}")
+    return spectrum
 
 
 def _window(shape, window: str) -> np.ndarray:
@@ -203,6 +210,7 @@ def radial_profile(spectrum: PowerSpectrum):
     count : ndarray of int
         Number of bins in each ring.
     """
+    spectrum = _check_spectrum(spectrum)
     ring = _ring_index(spectrum).ravel()
     count = np.bincount(ring)
     total = np.bincount(ring, spectrum.power.ravel())
@@ -242,6 +250,7 @@ def band_fractions(spectrum: PowerSpectrum, band=(0.25, 0.5)) -> dict:
     noise (wavelet noise removes the tiles' content where *every* axis is below half Nyquist) is a
     square annulus, not a round one.
     """
+    spectrum = _check_spectrum(spectrum)
     try:
         low, high = (float(b) for b in band)
     except (TypeError, ValueError):
@@ -271,6 +280,7 @@ def best_octave(spectrum: PowerSpectrum) -> tuple[float, float]:
     inside : float
         Share of the whole spectrum's energy with ``f <= |k| < 2 f`` (Euclidean magnitude: a round annulus).
     """
+    spectrum = _check_spectrum(spectrum)
     magnitude = spectrum.magnitude().ravel()
     order = np.argsort(magnitude, kind="stable")
     magnitude = magnitude[order]
@@ -313,6 +323,7 @@ def wedge_power(spectrum: PowerSpectrum, *, wedges: int | None = None) -> np.nda
         ``[j, j+1) · 2π/(2b)``, a direction and its opposite counted as one (a real field's spectrum
         is point-symmetric): every cell covers the same solid angle.
     """
+    spectrum = _check_spectrum(spectrum)
     dim = spectrum.power.ndim
     if dim not in (2, 3):
         raise InputError(f"wedge power needs a 2D or 3D spectrum; got one of shape {spectrum.power.shape}")
@@ -360,6 +371,7 @@ def anisotropy(spectrum: PowerSpectrum, *, wedges: int | None = None) -> float:
     perfectly isotropic spectrum; of the order of the sampling error ``1/sqrt(bins per cell · tiles)``
     for an estimate of an isotropic field; large when power concentrates in some directions.
     """
+    spectrum = _check_spectrum(spectrum)
     ratios = wedge_power(spectrum, wedges=wedges)
     return float(np.std(ratios) / np.mean(ratios))
 
@@ -371,6 +383,7 @@ def axis_energy_ratio(spectrum: PowerSpectrum) -> float:
     ring-averaged power at the same bins. About 1 for an isotropic field; above 1 when the lattice puts
     axis-aligned streaks in the noise.
     """
+    spectrum = _check_spectrum(spectrum)
     grids = spectrum.grids()
     on_axis = np.zeros(spectrum.power.shape, dtype=bool)
     for grid in grids:

@@ -337,3 +337,34 @@ def test_cli_refuses_bad_constraints_with_one_line_and_writes_nothing(tmp_path, 
     code, _, err = run(["stabilize", "--shape", "16,16", "--constraints", str(tmp_path / "no.csv"), "-o",
                         str(output)], capsys)
     assert code == 2 and "does not exist" in err and not output.exists()
+
+
+def test_csv_with_a_byte_order_mark(tmp_path):
+    """A CSV file as spreadsheet programs write it (UTF-8 with a byte-order mark) reads as without one."""
+    plain, marked = tmp_path / "plain.csv", tmp_path / "marked.csv"
+    plain.write_text(CSV, encoding="utf-8")
+    marked.write_text(CSV, encoding="utf-8-sig")
+    assert marked.read_bytes().startswith(b"\xef\xbb\xbf")
+    assert load_constraints(marked).as_dict() == load_constraints(plain).as_dict()
+
+
+@pytest.mark.parametrize("coordinate", [2.0**50 + 2**3, 1e300, -2.0**60])
+def test_points_beyond_the_coordinate_limit_are_refused(coordinate):
+    """A point beyond 2**50 (where its B-spline cell index overflowed int64 and the constraint looked held)."""
+    with pytest.raises(InputError, match=r"point constraint 0 at .* beyond the coordinate limit 1.13e\+15"):
+        Constraints([[1.5, coordinate]], [0.25])
+
+
+@pytest.mark.parametrize("index", [2.0**63, 1e300, 2**64 - 1])
+def test_pinned_indices_beyond_the_coordinate_limit_are_refused(index):
+    """A pinned index too large for int64 is refused before the cast, which would wrap it into the table."""
+    with pytest.raises(InputError, match=r"pinned value 0: index .* beyond the coordinate limit"):
+        Constraints(pinned=np.array([[1, index]], dtype=np.uint64 if isinstance(index, int) else float),
+                    pinned_values=[0.25])
+
+
+@pytest.mark.parametrize("points, values", [([["a", 1.0]], [0.1]), ([[1.5, 2.5]], ["high"]), ([[1.5, 1j]], [0.1]),
+                                            ([[1.5, [2.0]]], [0.1]), ([[True, False]], [0.1])])
+def test_points_and_values_that_are_not_numbers(points, values):
+    with pytest.raises(InputError, match=r"(points|values) must hold real numbers"):
+        Constraints(points, values)

@@ -24,7 +24,7 @@ import numbers
 import numpy as np
 
 from . import measures
-from ._validation import SUPPORTED_DIMS, InputError, check_bounds, describe
+from ._validation import MAX_COORDINATE, SUPPORTED_DIMS, InputError, check_bounds, describe
 from .splines import bspline_weights
 
 __all__ = ["Constraints", "ConstraintSystem", "constraint_report"]
@@ -63,6 +63,17 @@ SLOPE_FLOOR = 0.5
 PENALTY = 1e4
 
 AXES = ("x", "y", "z")
+
+
+def _real_array(value, name: str) -> np.ndarray:
+    """`value` as a float64 array, or a refusal naming `name` (text, objects, complex, booleans, ragged lists)."""
+    try:
+        array = np.asarray(value)
+    except (TypeError, ValueError):  # ragged nested lists
+        array = None
+    if array is None or (array.size and array.dtype.kind not in "iuf"):
+        raise InputError(f"{name} must hold real numbers (integers or floats); got {describe(value)}")
+    return array.astype(np.float64)
 
 
 def _label(labels, j, default):
@@ -133,24 +144,28 @@ class Constraints:
             if pinned_values is not None:
                 raise InputError("pinned_values were given without pinned (the lattice indices they belong to)")
             return np.zeros((0, 1), dtype=np.int64), np.zeros(0)
-        index = np.asarray(pinned)
+        index = _real_array(pinned, "pinned")
         if index.ndim == 1:
             index = index[:, None]
-        if index.ndim != 2 or index.shape[1] not in SUPPORTED_DIMS or (index.size and index.dtype.kind not in "iuf"):
+        if index.ndim != 2 or index.shape[1] not in SUPPORTED_DIMS:
             raise InputError(
                 f"pinned must be a (P, d) array of lattice indices or a masked array; got {describe(pinned)}"
             )
         if pinned_values is None:
             raise InputError("pinned needs pinned_values (one value per pinned index), or pass a masked array")
-        values = np.asarray(pinned_values, dtype=np.float64).reshape(-1)
+        values = _real_array(pinned_values, "pinned_values").reshape(-1)
         if values.size != index.shape[0]:
             raise InputError(f"pinned has {index.shape[0]} indices but pinned_values has {values.size} values")
-        if index.dtype.kind == "f":
-            bad = ~np.isfinite(index).all(axis=1) | (index != np.round(index)).any(axis=1)
-            if bad.any():
-                j = int(np.flatnonzero(bad)[0])
-                raise InputError(f"pinned value {j}: index {tuple(index[j].tolist())} is not a lattice point "
-                                 f"(pins need whole-number indices)")
+        bad = ~np.isfinite(index).all(axis=1) | (index != np.round(index)).any(axis=1)
+        if bad.any():
+            j = int(np.flatnonzero(bad)[0])
+            raise InputError(f"pinned value {j}: index {tuple(index[j].tolist())} is not a lattice point "
+                             f"(pins need whole-number indices)")
+        far = (np.abs(index) > MAX_COORDINATE).any(axis=1)
+        if far.any():  # before the cast to int64, which would wrap them
+            j = int(np.flatnonzero(far)[0])
+            raise InputError(f"pinned value {j}: index {tuple(index[j].tolist())} is beyond the coordinate limit "
+                             f"{MAX_COORDINATE:.3g} (2**50)")
         return index.astype(np.int64), values
 
     @staticmethod
@@ -159,21 +174,21 @@ class Constraints:
             if values is not None or gradients is not None:
                 raise InputError("values or gradients were given without points")
             return np.zeros((0, 1)), np.zeros(0), np.zeros((0, 1)), np.zeros(0, dtype=bool)
-        coords = np.asarray(points, dtype=np.float64)
+        coords = _real_array(points, "points")
         if coords.ndim == 1:
             coords = coords[:, None]
         if coords.ndim != 2 or coords.shape[1] not in SUPPORTED_DIMS:
             raise InputError(f"points must be an (M, d) array with d = {_DIMS}; got {describe(points)}")
         if values is None:
             raise InputError("points need values (the noise value at each point)")
-        vals = np.asarray(values, dtype=np.float64).reshape(-1)
+        vals = _real_array(values, "values").reshape(-1)
         if vals.size != coords.shape[0]:
             raise InputError(f"points has {coords.shape[0]} points but values has {vals.size} values")
         has = np.zeros(coords.shape[0], dtype=bool)
         grads = np.zeros(coords.shape)
         if gradients is not None:
             mask = np.ma.getmaskarray(gradients) if np.ma.isMaskedArray(gradients) else None
-            data = np.asarray(np.ma.getdata(gradients), dtype=np.float64)
+            data = _real_array(gradients.data if mask is not None else gradients, "gradients")
             if data.ndim == 1 and coords.shape[1] == 1:
                 data = data[:, None]
                 mask = None if mask is None else mask[:, None]
@@ -192,6 +207,9 @@ class Constraints:
             where = f"{self.point_name(j)}"
             if not np.isfinite(point).all():
                 raise InputError(f"{where} has coordinates {self._coords(point)}; coordinates must be finite")
+            if np.abs(point).max() > MAX_COORDINATE:
+                raise InputError(f"{where} is beyond the coordinate limit {MAX_COORDINATE:.3g} (2**50), where a "
+                                 f"float64 no longer resolves a lattice cell")
             if not np.isfinite(self.values[j]):
                 raise InputError(f"{where} has value {float(self.values[j])}; values must be finite numbers")
             if self.has_gradient[j] and not np.isfinite(self.gradients[j]).all():

@@ -76,7 +76,8 @@ def load_constraints(path) -> Constraints:
     if not path.is_file():
         raise InputError(f"constraints file {str(path)!r} does not exist or is not a file")
     try:
-        with open(path, newline="", encoding="utf-8") as stream:
+        # utf-8-sig: a byte-order mark (what spreadsheet programs write) is read past, as it should be
+        with open(path, newline="", encoding="utf-8-sig") as stream:
             lines = [(number, row) for number, row in enumerate(csv.reader(stream), start=1)
                      if row and any(cell.strip() for cell in row) and not row[0].lstrip().startswith("#")]
     except (OSError, UnicodeDecodeError, csv.Error) as error:

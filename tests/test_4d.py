@@ -341,10 +341,30 @@ def test_loop_follows_a_circle_through_the_last_two_axes(rng):
     np.testing.assert_allclose(noise(points), expected, rtol=1e-13)
 
 
-@pytest.mark.parametrize("length", [0, -1.0, math.inf, math.nan, "8"])
+@pytest.mark.parametrize("length", [0, -1.0, math.inf, math.nan, "8", 1e300])
 def test_loop_bad_length(length, rng):
-    with pytest.raises(InputError, match="^length must be a finite number > 0"):
+    with pytest.raises(InputError, match=r"^length must be (a finite number|> 0|at most 7.07424e\+15)"):
         LoopNoise(stabnoise.TableNoise(_table(rng)), length=length)
+
+
+@pytest.mark.parametrize("length", [10.0, 32.0, 8.0 / 3.0])
+@pytest.mark.parametrize("time", [0.0, 1.75, 5.5])
+def test_loop_repeats_at_large_times(rng, length, time):
+    """At a time near 2**49 the loop gives the value of the same phase near 0.
+
+    The angle is formed from the time modulo the loop length; formed first, its rounding moved the point
+    by up to a tenth of a cell.
+    """
+    noise = LoopNoise(stabnoise.TableNoise(_table(rng)), length=length)
+    turns = np.floor(2.0**49 / length)
+    late = time + turns * length  # a float; its exact phase is what fmod recovers
+    early = math.fmod(late, length)
+    points = np.array([[1.3, -2.2, early], [1.3, -2.2, late]])
+    values = noise(points)
+    assert values[0] == pytest.approx(values[1], abs=1e-12)
+    np.testing.assert_allclose(noise.gradient(points)[0], noise.gradient(points)[1], atol=1e-12)
+    grid = noise.grid((1, 1, 2), offset=(1.3, -2.2, early), spacing=(1.0, 1.0, late - early))
+    assert grid[0, 0, 0] == pytest.approx(grid[0, 0, 1], abs=1e-12)
 
 
 # --- the command line -------------------------------------------------------------------------------

@@ -15,12 +15,13 @@ In the command line they are loadable by name wherever a table file is taken: ``
 from __future__ import annotations
 
 import dataclasses
+import numbers
 from importlib import resources
 from pathlib import Path
 
 import numpy as np
 
-from ._validation import InputError, check_choice
+from ._validation import InputError, check_choice, describe
 from .io.tables import LoadedTable, load_table
 
 __all__ = [
@@ -48,8 +49,8 @@ NAMES = {f"{preset}-{dim}d": (preset, dim) for preset in SHIPPED_PRESETS for dim
 
 
 def _check_dim(dim) -> int:
-    if dim not in DEFAULT_TABLE_SHAPES or isinstance(dim, bool):
-        raise InputError(f"dim must be 1, 2, 3 or 4 (the shipped default tables); got {dim!r}")
+    if isinstance(dim, bool) or not isinstance(dim, numbers.Integral) or dim not in DEFAULT_TABLE_SHAPES:
+        raise InputError(f"dim must be 1, 2, 3 or 4 (the shipped default tables); got {describe(dim)}")
     return int(dim)
 
 

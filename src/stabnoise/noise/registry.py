@@ -25,7 +25,7 @@ import dataclasses
 import inspect
 from collections.abc import Callable
 
-from .._validation import InputError, check_choice
+from .._validation import SUPPORTED_DIMS, InputError, check_choice, check_count
 from .base import Noise
 from .bspline import TableNoise, ValueNoise
 from .cellular import CellularNoise
@@ -55,11 +55,11 @@ class NoiseKind:
 
 
 def _value(*, dim, rng, period=DEFAULT_PERIOD, order=2):
-    return ValueNoise((period,) * dim, rng=rng, order=order)
+    return ValueNoise((check_count(period, name="period"),) * dim, rng=rng, order=order)
 
 
 def _wavelet(*, dim, rng, period=DEFAULT_PERIOD, order=2):
-    return WaveletNoise((period,) * dim, rng=rng, order=order)
+    return WaveletNoise((check_count(period, name="period"),) * dim, rng=rng, order=order)
 
 
 def _cellular(*, dim, rng, cell_return="f1", distance="euclidean", jitter=1.0):
@@ -140,6 +140,7 @@ def make_noise(name: str, *, dim: int = 2, rng=None, **options) -> Noise:
         option the kind does not take is refused.
     """
     kind = KINDS[check_choice(name, tuple(KINDS), name="kind")]
+    dim = check_count(dim, name="dim", minimum=min(SUPPORTED_DIMS), maximum=max(SUPPORTED_DIMS))
     return kind.build(dim=dim, rng=rng, **_options(kind, options))
 
 

@@ -1,0 +1,359 @@
+"""Every public function and class under hostile input: a clean result or a clean refusal, never a crash.
+
+Each case passes one hostile value (wrong types, None, NaN and infinities, huge and tiny numbers, negative
+and zero, empty, 0-d and 5D arrays, boolean and object arrays, integers beyond 64 bits) in one parameter
+of one public call, every other argument valid. The call must either return a result (finite, of the
+documented dtype and shape, inside the noise's documented range) or raise :class:`stabnoise.InputError`
+or ``TypeError`` with a message naming the parameter; any other exception, and any warning (the cases run
+with warnings as errors), fails. Every case is tiny, so none can hang.
+"""
+
+import dataclasses
+import math
+import warnings
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+from hypothesis.extra import numpy as hnp
+
+import stabnoise
+from stabnoise import InputError, filters, spectrum
+
+#: The hostile values, by name. Arrays are built fresh for every case (a call must not see another's).
+HOSTILE = {
+    "none": lambda: None,
+    "text": lambda: "seven",
+    "object": lambda: object(),
+    "nan": lambda: math.nan,
+    "inf": lambda: math.inf,
+    "-inf": lambda: -math.inf,
+    "huge": lambda: 1e308,
+    "-huge": lambda: -1e308,
+    "tiny": lambda: 1e-308,
+    "negative": lambda: -3.0,
+    "zero": lambda: 0,
+    "zero-float": lambda: 0.0,
+    "true": lambda: True,
+    "big-int": lambda: 2**64,
+    "complex": lambda: 1 + 2j,
+    "empty": lambda: np.array([]),
+    "0d": lambda: np.array(2.5),
+    "5d": lambda: np.zeros((2, 2, 2, 2, 2)),
+    "bool-array": lambda: np.ones((4, 4), dtype=bool),
+    "object-array": lambda: np.array([1.0, None], dtype=object),
+    "nan-array": lambda: np.full((4, 4), np.nan),
+}
+
+TABLE_2D = np.random.default_rng(1).uniform(-1, 1, (8, 8))
+POINTS_2D = np.random.default_rng(2).uniform(-20, 20, (5, 2))
+FIELD_2D = np.random.default_rng(3).standard_normal((8, 8))
+
+
+def _source():
+    return stabnoise.TableNoise(TABLE_2D)
+
+
+def _noise_kinds():
+    """Small noises of every kind, for their methods."""
+    source = _source()
+    return {
+        "table": source,
+        "table-3d": stabnoise.TableNoise(np.random.default_rng(4).uniform(-1, 1, (4, 4, 4))),
+        "value": stabnoise.ValueNoise((8, 8), rng=0),
+        "wavelet": stabnoise.WaveletNoise((8, 8), rng=0),
+        "perlin": stabnoise.PerlinNoise(dim=2),
+        "cellular": stabnoise.CellularNoise(TABLE_2D),
+        "gradient": stabnoise.TableGradientNoise([TABLE_2D, TABLE_2D[::-1]]),
+        "fbm": stabnoise.FractalNoise(source, octaves=2),
+        "ridged": stabnoise.MultifractalNoise(source, octaves=2),
+        "pingpong": stabnoise.MultifractalNoise(source, mode="pingpong", octaves=2),
+        "warp": stabnoise.DomainWarpNoise(source, octaves=1),
+        "loop": stabnoise.LoopNoise(stabnoise.TableNoise(np.random.default_rng(5).uniform(-1, 1, (4, 4, 4)))),
+    }
+
+
+NOISES = _noise_kinds()
+
+
+def _check_noise(noise):
+    """A noise a constructor accepted: its values at points and on a grid are finite and inside its range."""
+    lo, hi = noise.range
+    assert math.isfinite(lo) and math.isfinite(hi) and lo <= hi, noise.range
+    points = np.random.default_rng(6).uniform(-10, 10, (16, noise.dim))
+    for values in (noise(points), noise.grid((4,) * noise.dim), noise.gradient(points)):
+        assert np.all(np.isfinite(values))
+    values = noise(points)
+    assert values.dtype == np.float64 and values.shape == (16,)
+    assert lo <= values.min() and values.max() <= hi, (noise.range, values.min(), values.max())
+
+
+def _finite(value, depth=0):
+    """Every number in a result (arrays, floats, dataclasses, dicts, sequences) is finite."""
+    if depth > 6:
+        return
+    if isinstance(value, stabnoise.noise.Noise):
+        _check_noise(value)
+    elif isinstance(value, np.ndarray):
+        if value.dtype.kind in "fc":
+            assert np.all(np.isfinite(value)), "result holds NaN or infinite values"
+    elif isinstance(value, float):
+        assert math.isfinite(value), f"result {value!r} is not finite"
+    elif dataclasses.is_dataclass(value) and not isinstance(value, type):
+        for field in dataclasses.fields(value):
+            _finite(getattr(value, field.name), depth + 1)
+    elif isinstance(value, dict):
+        for item in value.values():
+            _finite(item, depth + 1)
+    elif isinstance(value, (list, tuple)):
+        for item in value:
+            _finite(item, depth + 1)
+
+
+def _in_range(noise):
+    """The check of a noise's evaluation: finite, float32/float64, inside the documented range."""
+
+    def check(values):
+        assert isinstance(values, np.ndarray) and values.dtype in (np.float32, np.float64)
+        assert np.all(np.isfinite(values))
+        if values.size:
+            lo, hi = noise.range
+            assert lo <= values.min() and values.max() <= hi
+
+    return check
+
+
+def _finite_gradient(values):
+    assert isinstance(values, np.ndarray) and values.dtype in (np.float32, np.float64)
+    assert np.all(np.isfinite(values))
+
+
+# ----------------------------------------------------------------------------------------- the slots
+# A slot is (label, parameter name the refusal must mention, call of one hostile value, check of a result).
+def _slots(tmp):
+    T, P, S = TABLE_2D, POINTS_2D, _source()
+    slots = [
+        # noise constructors
+        ("TableNoise.table", "table", lambda v: stabnoise.TableNoise(v), _finite),
+        ("TableNoise.order", "order", lambda v: stabnoise.TableNoise(T, order=v), _finite),
+        ("TableNoise.bounds", "bounds", lambda v: stabnoise.TableNoise(T, bounds=v), _finite),
+        ("TableNoise.bounds-pair", "bounds", lambda v: stabnoise.TableNoise(T, bounds=(-1.0, v)), _finite),
+        ("TableNoise.rng", "rng", lambda v: stabnoise.TableNoise(T, rng=v), _finite),
+        ("ValueNoise.shape", "shape", lambda v: stabnoise.ValueNoise(v), _finite),
+        ("ValueNoise.bounds", "bounds", lambda v: stabnoise.ValueNoise((8, 8), bounds=(v, 1.0)), _finite),
+        ("ValueNoise.rng", "rng", lambda v: stabnoise.ValueNoise((8, 8), rng=v), _finite),
+        ("WaveletNoise.shape", "shape", lambda v: stabnoise.WaveletNoise(v), _finite),
+        ("WaveletNoise.order", "order", lambda v: stabnoise.WaveletNoise((8, 8), order=v), _finite),
+        ("PerlinNoise.dim", "dim", lambda v: stabnoise.PerlinNoise(dim=v), _finite),
+        ("PerlinNoise.kind", "kind", lambda v: stabnoise.PerlinNoise(kind=v), _finite),
+        ("CellularNoise.table", "table", lambda v: stabnoise.CellularNoise(v), _finite),
+        ("CellularNoise.jitter", "jitter", lambda v: stabnoise.CellularNoise(T, jitter=v), _finite),
+        ("CellularNoise.cell_return", "cell_return", lambda v: stabnoise.CellularNoise(T, cell_return=v), _finite),
+        ("CellularNoise.distance", "distance", lambda v: stabnoise.CellularNoise(T, distance=v), _finite),
+        ("TableGradientNoise.tables", "table", lambda v: stabnoise.TableGradientNoise([TABLE_2D, v]), _finite),
+        ("FractalNoise.source", "source", lambda v: stabnoise.FractalNoise(v), _finite),
+        ("FractalNoise.octaves", "octaves", lambda v: stabnoise.FractalNoise(S, octaves=v), _finite),
+        ("FractalNoise.lacunarity", "lacunarity", lambda v: stabnoise.FractalNoise(S, octaves=3, lacunarity=v),
+         _finite),
+        ("FractalNoise.gain", "gain", lambda v: stabnoise.FractalNoise(S, octaves=3, gain=v), _finite),
+        ("FractalNoise.weights", "weights", lambda v: stabnoise.FractalNoise(S, octaves=2, weights=[1.0, v]),
+         _finite),
+        ("FractalNoise.weights-array", "weights", lambda v: stabnoise.FractalNoise(S, octaves=2, weights=v), _finite),
+        ("FractalNoise.variance", "variance",
+         lambda v: stabnoise.FractalNoise(S, octaves=2, normalize=True, variance=v), _finite),
+        ("FractalNoise.mode", "mode", lambda v: stabnoise.FractalNoise(S, mode=v), _finite),
+        ("ridged.offset", "offset", lambda v: stabnoise.MultifractalNoise(S, octaves=3, offset=v), _finite),
+        ("ridged.ridge_gain", "ridge_gain", lambda v: stabnoise.MultifractalNoise(S, octaves=3, ridge_gain=v),
+         _finite),
+        ("hybrid.offset", "offset", lambda v: stabnoise.MultifractalNoise(S, mode="hybrid", octaves=3, offset=v),
+         _finite),
+        ("pingpong.strength", "strength",
+         lambda v: stabnoise.MultifractalNoise(S, mode="pingpong", octaves=3, strength=v), _finite),
+        ("billow.gain", "gain", lambda v: stabnoise.MultifractalNoise(S, mode="billow", octaves=3, gain=v), _finite),
+        ("DomainWarpNoise.amplitude", "amplitude", lambda v: stabnoise.DomainWarpNoise(S, octaves=2, amplitude=v),
+         _finite),
+        ("DomainWarpNoise.warp", "warp", lambda v: stabnoise.DomainWarpNoise(S, v if v is not None else 1),
+         _finite),
+        ("LoopNoise.source", "source", lambda v: stabnoise.LoopNoise(v), _finite),
+        ("LoopNoise.length", "length", lambda v: stabnoise.LoopNoise(NOISES["table-3d"], length=v), _finite),
+        # functional forms and the registry
+        ("fbm.points", "points", lambda v: stabnoise.fbm(S, v, octaves=2), _in_range(NOISES["fbm"])),
+        ("turbulence.octaves", "octaves", lambda v: stabnoise.turbulence(S, P, octaves=v), _finite),
+        ("ridged_multifractal.points", "points", lambda v: stabnoise.ridged_multifractal(S, v, octaves=2),
+         _in_range(NOISES["ridged"])),
+        ("billow.points", "points", lambda v: stabnoise.billow(S, v, octaves=2), _finite),
+        ("hybrid_multifractal.offset", "offset", lambda v: stabnoise.hybrid_multifractal(S, P, octaves=2, offset=v),
+         _finite),
+        ("pingpong.points", "points", lambda v: stabnoise.pingpong(S, v, octaves=2), _in_range(NOISES["pingpong"])),
+        ("domain_warp.amplitude", "amplitude", lambda v: stabnoise.domain_warp(S, P, octaves=1, amplitude=v),
+         _finite),
+        ("make_noise.name", "name", lambda v: stabnoise.make_noise(v), _finite),
+        ("make_noise.dim", "dim", lambda v: stabnoise.make_noise("value", dim=v, period=8), _finite),
+        ("make_noise.period", "period", lambda v: stabnoise.make_noise("value", period=v), _finite),
+        ("make_noise.rng", "rng", lambda v: stabnoise.make_noise("value", period=8, rng=v), _finite),
+        ("fractal_noise.mode", "mode", lambda v: stabnoise.fractal_noise(v, S), _finite),
+        ("fractal_noise.source", "source", lambda v: stabnoise.fractal_noise("fbm", v), _finite),
+        ("table_noise.table", "table", lambda v: stabnoise.noise.table_noise("table", v), _finite),
+        ("default_table.dim", "dim", lambda v: stabnoise.default_table(v), _finite),
+        ("default_table.preset", "preset", lambda v: stabnoise.default_table(2, preset=v), _finite),
+        # measures
+        ("measure.table", "table", lambda v: stabnoise.measure(v), _finite),
+        ("measure.bounds", "bounds", lambda v: stabnoise.measure(T, bounds=(-1.0, v)), _finite),
+        ("measure.buckets", "buckets", lambda v: stabnoise.measure(T, buckets=v), _finite),
+        ("measure.periodic", "periodic", lambda v: stabnoise.measure(T, periodic=v), _finite),
+        ("measure.band_limit", "band_limit", lambda v: stabnoise.measure(T, band_limit=v), _finite),
+        ("cs.table", "table", lambda v: stabnoise.cs(v), _finite),
+        ("ac.table", "table", lambda v: stabnoise.ac(v), _finite),
+        ("ac.smoothing", "smoothing", lambda v: stabnoise.ac(T, gradient=True, smoothing=v), _finite),
+        ("bl.table", "table", lambda v: stabnoise.bl(v), _finite),
+        ("chi_squared.table", "table", lambda v: stabnoise.chi_squared(v), _finite),
+        ("autocorrelation.table", "table", lambda v: stabnoise.autocorrelation(v), _finite),
+        ("analyze_table.table", "table", lambda v: stabnoise.analyze_table(v), _finite),
+        ("analyze_table.sigmas", "sigmas", lambda v: stabnoise.analyze_table(T, sigmas=v), _finite),
+        # the stabilizer, on tiny tables with few iterations
+        ("stabilize.initial", "initial", lambda v: stabnoise.stabilize(v, max_iter=2, rng=0), _finite),
+        ("stabilize.shape", "initial", lambda v: stabnoise.stabilize((16, v), max_iter=2, rng=0), _finite),
+        ("stabilize.weights", "weights", lambda v: stabnoise.stabilize((16,), weights=(1.0, 1.0, v), max_iter=2,
+                                                                         rng=0), _finite),
+        ("stabilize.weights-all", "weights", lambda v: stabnoise.stabilize((16,), weights=(v, v, v), max_iter=2,
+                                                                             rng=0), _finite),
+        ("stabilize.bounds", "bounds", lambda v: stabnoise.stabilize((16,), bounds=(-1.0, v), max_iter=2, rng=0),
+         _finite),
+        ("stabilize.max_iter", "max_iter", lambda v: stabnoise.stabilize((16,), max_iter=v, rng=0), _finite),
+        ("stabilize.rng", "rng", lambda v: stabnoise.stabilize((16,), max_iter=2, rng=v), _finite),
+        ("stabilize.buckets", "buckets", lambda v: stabnoise.stabilize((16,), max_iter=2, rng=0, buckets=v),
+         _finite),
+        ("stabilize.method", "method", lambda v: stabnoise.stabilize((16,), max_iter=2, rng=0, method=v), _finite),
+        ("stabilize.preset", "preset", lambda v: stabnoise.stabilize((16,), max_iter=2, rng=0, preset=v), _finite),
+        # filters and spectra
+        ("downsample.x", "x", lambda v: stabnoise.downsample(v), _finite),
+        ("downsample.axis", "axis", lambda v: stabnoise.downsample(FIELD_2D, axis=v), _finite),
+        ("upsample.x", "x", lambda v: stabnoise.upsample(v), _finite),
+        ("upsample.axis", "axis", lambda v: stabnoise.upsample(FIELD_2D, axis=v), _finite),
+        ("down_up.x", "x", lambda v: stabnoise.down_up(v), _finite),
+        ("band_limit_projection.x", "x", lambda v: stabnoise.band_limit_projection(v), _finite),
+        ("filters.downsample_axis", "x", lambda v: filters.downsample(v, axis=0), _finite),
+        ("power_spectrum.fields", "fields", lambda v: stabnoise.power_spectrum(v), _finite),
+        ("power_spectrum.spacing", "spacing", lambda v: stabnoise.power_spectrum(FIELD_2D, spacing=v), _finite),
+        ("power_spectrum.window", "window", lambda v: stabnoise.power_spectrum(FIELD_2D, window=v), _finite),
+        ("radial_profile.spectrum", "spectrum", lambda v: stabnoise.radial_profile(v), _finite),
+        ("spectrum.radial_profile", "spectrum", lambda v: spectrum.radial_profile(v), _finite),
+        # constraints
+        ("Constraints.points", "points", lambda v: stabnoise.Constraints(v, [0.1]), _finite),
+        ("Constraints.point-coordinate", "point", lambda v: stabnoise.Constraints([[1.5, v]], [0.1]), _finite),
+        ("Constraints.values", "value", lambda v: stabnoise.Constraints([[1.5, 2.5]], v), _finite),
+        ("Constraints.gradients", "gradient", lambda v: stabnoise.Constraints([[1.5, 2.5]], [0.1], [[0.0, v]]),
+         _finite),
+        ("Constraints.pinned", "pinned", lambda v: stabnoise.Constraints(pinned=v, pinned_values=[0.1]), _finite),
+        ("Constraints.pinned-index", "pinned", lambda v: stabnoise.Constraints(pinned=[[1, v]], pinned_values=[0.1]),
+         _finite),
+        ("Constraints.system", "constraints",
+         lambda v: stabnoise.Constraints([[1.5, v]], [0.1]).system((8, 8), (-1.0, 1.0)), lambda result: None),
+        ("Constraints.from_dict", "constraints", lambda v: stabnoise.Constraints.from_dict(v), _finite),
+        # exports and reports
+        ("export_table.table", "table", lambda v: stabnoise.export_table(v, tmp / "t.npy", overwrite=True),
+         lambda result: None),
+        ("export_table.format", "format",
+         lambda v: stabnoise.export_table(T, tmp / "t.npy", format=v, overwrite=True), lambda result: None),
+        ("export_table.bounds", "bounds",
+         lambda v: stabnoise.export_table(T, tmp / "t.npy", bounds=(-1.0, v), overwrite=True), lambda result: None),
+        ("write_report.comparison", "comparison", lambda v: stabnoise.write_report(v, tmp / "report"),
+         lambda result: None),
+    ]
+    # the methods of every kind of noise
+    for kind, noise in NOISES.items():
+        slots += [
+            (f"{kind}.__call__", "points", lambda v, n=noise: n(v), _in_range(noise)),
+            (f"{kind}.gradient", "points", lambda v, n=noise: n.gradient(v), _finite_gradient),
+            (f"{kind}.grid.shape", "shape", lambda v, n=noise: n.grid(v), _in_range(noise)),
+            (f"{kind}.grid.spacing", "spacing", lambda v, n=noise: n.grid((3,) * n.dim, spacing=v), _in_range(noise)),
+            (f"{kind}.grid.offset", "offset", lambda v, n=noise: n.grid((3,) * n.dim, offset=v), _in_range(noise)),
+            (f"{kind}.grid.dtype", "dtype", lambda v, n=noise: n.grid((3,) * n.dim, dtype=v), _in_range(noise)),
+        ]
+    return slots
+
+
+#: Parameters a refusal may name instead of the slot's parameter (the same input under another name).
+ALIASES = {
+    "initial": ("initial", "shape", "table"),
+    "point": ("point", "points", "coordinate"),
+    "pinned": ("pinned", "index"),
+    "value": ("value", "values"),
+    "gradient": ("gradient", "gradients"),
+    "warp": ("warp",),
+    "spectrum": ("spectrum",),
+    "constraints": ("constraint", "points"),
+    "name": ("name", "kind"),
+    "period": ("period", "shape"),
+}
+
+SLOT_NAMES = [slot[0] for slot in _slots(None)]
+
+
+@pytest.fixture(scope="module")
+def slots(tmp_path_factory):
+    return {slot[0]: slot for slot in _slots(tmp_path_factory.mktemp("hostile"))}
+
+
+def _run_case(slot, value):
+    label, parameter, call, check = slot
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # a warning is a failure: it reaches the user
+        try:
+            result = call(value)
+        except (InputError, TypeError) as error:
+            message = str(error)
+            assert "\n" not in message.strip(), f"{label}: a refusal must be one line: {message!r}"
+            names = ALIASES.get(parameter, (parameter,))
+            assert any(name in message.lower() for name in names), (
+                f"{label}: the refusal does not name {parameter!r}: {message!r}"
+            )
+            return
+        check(result)
+
+
+@pytest.mark.parametrize("value_name", list(HOSTILE))
+@pytest.mark.parametrize("label", SLOT_NAMES)
+def test_hostile_value(slots, label, value_name):
+    _run_case(slots[label], HOSTILE[value_name]())
+
+
+# ------------------------------------------------------------------------------------------ hypothesis
+_PROPERTY = settings(max_examples=60, deadline=None, derandomize=True, database=None,
+                     suppress_health_check=[HealthCheck.too_slow])
+
+
+@_PROPERTY
+@given(
+    points=st.sampled_from([np.float32, np.float64, np.int64, np.uint64]).flatmap(
+        lambda dtype: hnp.arrays(dtype, hnp.array_shapes(min_dims=1, max_dims=3, min_side=0, max_side=3).map(
+            lambda shape: (*shape, 2)))
+    ),
+    kind=st.sampled_from(sorted(k for k, n in NOISES.items() if n.dim == 2)),
+)
+def test_noise_at_any_points(points, kind):
+    """Any array of points of the right width: values of the points' shape in range, or a refusal."""
+    noise = NOISES[kind]
+    _run_case((kind, "points", noise, _in_range(noise)), points)
+
+
+@_PROPERTY
+@given(
+    mode=st.sampled_from(["ridged", "hybrid", "pingpong"]),
+    value=st.floats(allow_nan=True, allow_infinity=True),
+)
+def test_multifractal_parameters(mode, value):
+    """Any float for a multifractal's offset or strength: a noise whose values stay in range, or a refusal."""
+    parameter = "strength" if mode == "pingpong" else "offset"
+    slot = (mode, parameter,
+            lambda v: stabnoise.MultifractalNoise(_source(), mode=mode, octaves=3, **{parameter: v}), _finite)
+    _run_case(slot, value)
+
+
+@_PROPERTY
+@given(value=st.floats(allow_nan=True, allow_infinity=True))
+def test_warp_amplitude(value):
+    """Any float amplitude: a warp whose values stay in the source's range, or a refusal."""
+    _run_case(("warp", "amplitude", lambda v: stabnoise.DomainWarpNoise(_source(), octaves=1, amplitude=v), _finite),
+              value)

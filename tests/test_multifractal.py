@@ -1,5 +1,7 @@
 """Ridged and hybrid multifractals, billow, ping-pong and domain warp over any noise source."""
 
+import warnings
+
 import numpy as np
 import pytest
 
@@ -305,3 +307,48 @@ def test_functions_and_names(rng):
     assert noise.mode == "ridged" and noise.offset == 1.0 and noise.ridge_gain == 2.0 and noise.strength is None
     with pytest.raises(AttributeError, match="immutable"):
         noise.offset = 3
+
+
+@pytest.mark.parametrize(
+    ("make", "message"),
+    [
+        # Python's float power raised OverflowError for these (the range's (c - |n|)^2)
+        (lambda s: MultifractalNoise(s, offset=1e308), r"offset must be at most 8.79609e\+12 \(in magnitude 2\*\*42"),
+        (lambda s: MultifractalNoise(s, offset=1e155), r"offset must be at most"),
+        (lambda s: MultifractalNoise(s, offset=-1e155), r"offset must be >= -8.79609e\+12"),
+        # math.ceil of an infinite fold count: "cannot convert float infinity to integer"
+        (lambda s: MultifractalNoise(s, mode="pingpong", strength=1e308), r"strength must be at most 2.19902e\+12"),
+        # accepted before, and every value was the same meaningless number
+        (lambda s: MultifractalNoise(s, mode="pingpong", strength=1e300), r"strength must be at most"),
+        (lambda s: MultifractalNoise(s, mode="hybrid", offset=1e200), r"offset must be at most"),
+        (lambda s: DomainWarpNoise(s, amplitude=1e14), r"amplitude must be at most 2.2\d+e\+12 \(in magnitude 2\*\*42"),
+        (lambda s: DomainWarpNoise(s, amplitude=-1e14), r"amplitude must be >= -2.2"),
+        (lambda s: MultifractalNoise(s, ridge_gain=1e308), r"ridge_gain must be at most 1e\+100"),
+    ],
+)
+def test_parameters_beyond_where_float64_resolves_them(make, message):
+    """Offsets, strengths, gains and amplitudes beyond 2**42 resolved units are refused with their limit."""
+    with pytest.raises(InputError, match=message):
+        make(SOURCES["default-2d"])
+
+
+@pytest.mark.parametrize(
+    "make",
+    [
+        lambda s: MultifractalNoise(s, offset=8e12),
+        lambda s: MultifractalNoise(s, mode="hybrid", offset=-8e12),
+        lambda s: MultifractalNoise(s, mode="pingpong", strength=2e12),
+        lambda s: MultifractalNoise(s, ridge_gain=1e99),
+        lambda s: MultifractalNoise(s, offset=-8e12, ridge_gain=1e70),
+        lambda s: DomainWarpNoise(s, amplitude=2e12, octaves=2),
+    ],
+)
+def test_parameters_just_inside_their_range_give_finite_values_in_range(make, rng):
+    noise = make(SOURCES["default-2d"])
+    points = rng.uniform(-50, 50, (200, 2))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        values, gradients = noise(points), noise.gradient(points)
+    assert np.all(np.isfinite(values)) and np.all(np.isfinite(gradients))
+    lo, hi = noise.range
+    assert lo <= values.min() and values.max() <= hi

@@ -28,7 +28,7 @@ import math
 
 import numpy as np
 
-from .._validation import MAX_RESOLVED, InputError, check_choice, check_real
+from .._validation import MAX_RESOLVED, MAX_VALUE, InputError, check_choice, check_real
 from .base import check_reach
 from .fractal import DEFAULT_GAIN, DEFAULT_LACUNARITY, DEFAULT_OCTAVES, FractalNoise, _check_source
 
@@ -107,9 +107,9 @@ class MultifractalNoise(FractalNoise):
         noise's range, and from 2**52 on the noise is lost in the offset altogether.
     ridge_gain : float, optional
         ``g >= 0`` of ridged (default :data:`DEFAULT_RIDGE_GAIN`); refused by the other modes. At most
-        2**42 / Q (``Q`` the largest ``(c - |n|)^2``, see the notes): a larger gain only turns the band
-        weights ``clamp(g s, 0, 1)`` into a step at ``s = 0`` that this one already is to 2**-42 of ``Q``,
-        and could overflow ``g s``.
+        ``1e100 / Q`` (:data:`~stabnoise._validation.MAX_VALUE`, ``Q`` the largest ``(c - |n|)^2``, see
+        the notes), so that ``g s`` stays finite; the band weights ``clamp(g s, 0, 1)`` are long a step
+        at ``s = 0`` by then.
     strength : float, optional
         ``k > 0`` of ping-pong (default :data:`DEFAULT_PINGPONG_STRENGTH`); refused by the other modes.
         ``t = k (n + 1)`` must stay within 2**42 (``k <= 2**42 / max(|lo + 1|, |hi + 1|)``, about 2.2e12
@@ -166,8 +166,9 @@ class MultifractalNoise(FractalNoise):
             m, top = _magnitudes(lo, hi)
             q_hi = max((self._offset - m) * (self._offset - m), (self._offset - top) * (self._offset - top))
             self._ridge_gain = check_real(values["ridge_gain"], name="ridge_gain", low=0.0, low_open=False,
-                                          high=MAX_RESOLVED / q_hi if q_hi else None,
-                                          why=f"2**42 over the largest ridge (c - |n|)^2 = {q_hi:g}")
+                                          high=MAX_VALUE / q_hi if q_hi else None,
+                                          why=f"g (c - |n|)^2 must stay within {MAX_VALUE:g}; the largest ridge "
+                                              f"(c - |n|)^2 is {q_hi:g}")
         if "strength" in values:
             reach = max(abs(lo + 1), abs(hi + 1))
             self._strength = check_real(values["strength"], name="strength", low=0.0, high=MAX_RESOLVED / reach,

@@ -158,3 +158,35 @@ def half_band_at(frequency):
 def test_radial_response_needs_one_to_four_even_sizes(shape):
     with pytest.raises(InputError, match="1 to 4 even sizes"):
         filters.radial_half_band_response(shape)
+
+
+@pytest.mark.parametrize("operator", [filters.downsample, filters.upsample, filters.down_up, filters.down_up_adjoint,
+                                      filters.band_limit_projection, filters.radial_low_band,
+                                      filters.downsample_adjoint, filters.upsample_adjoint])
+@pytest.mark.parametrize("x, message", [
+    (np.full((4, 4), np.nan), "x contains 16 NaN or infinite value"),
+    (None, "x must hold real numbers"),
+    ("text", "x must hold real numbers"),
+    (np.ones((4, 4), dtype=bool), "x must hold real numbers; got dtype bool"),
+    (np.ones((4, 4), dtype=complex), "x must hold real numbers; got dtype complex128"),
+    (np.array(2.0), "x has 0 dimensions"),
+    (np.zeros((2,) * 5), "x has 5 dimensions"),
+    (np.array([]), "x is empty"),
+])
+def test_filters_refuse_what_is_not_a_finite_real_table(operator, x, message):
+    """NaN passed through, None and text raised raw numpy errors; every public filter checks its input alike."""
+    with pytest.raises(InputError, match=message):
+        operator(x)
+
+
+@pytest.mark.parametrize("axis", [None, 2, -3, 1.0, True, 2**64])
+def test_filters_refuse_bad_axes(axis):
+    with pytest.raises(InputError, match=r"axis must be a whole number from -2 to 1 \(x has 2 dimensions\)"):
+        filters.downsample(np.ones((4, 4)), axis=axis)
+
+
+def test_integer_tables_are_filtered_as_floats():
+    """An integer table is filtered in float64 (the result was cast back to integers, truncating it)."""
+    x = np.arange(16).reshape(4, 4)
+    np.testing.assert_allclose(filters.down_up(x), filters.down_up(x.astype(float)), atol=0)
+    assert filters.downsample(x).dtype == np.float64

@@ -440,3 +440,29 @@ def test_radial_band_limit_flows_through_the_measures(rng):
     assert stabnoise.measure(declared).band_limit == "radial"
     assert stabnoise.bl(declared) == m.bl  # bl takes the declared band limit too
     assert stabnoise.measure(declared, band_limit="separable").bl == stabnoise.bl(table)  # the argument wins
+
+
+@pytest.mark.parametrize("measure", [stabnoise.measure, stabnoise.cs, stabnoise.ac, stabnoise.bl, stabnoise.chi_squared,
+                                     stabnoise.TableNoise])
+def test_boolean_tables_are_refused(measure):
+    """A boolean array is a mask, not a table of values (it was measured as 0.0 and 1.0)."""
+    table = np.random.default_rng(0).uniform(size=(8, 8)) > 0.5
+    with pytest.raises(InputError, match=r"table must hold real numbers; got dtype bool \(allowed: integer or float"):
+        measure(table)
+
+
+@pytest.mark.parametrize("smoothing, message", [(1e-308, "smoothing must be >= 1e-150"), (1e308, "at most 1"),
+                                                (2.0, "at most 1"), (np.ones(2), "a finite number"),
+                                                ("small", "a finite number"), (2**64, "at most 1")])
+def test_ac_smoothing_range(smoothing, message):
+    """ε below 1e-150 gave 0/0 (a RuntimeWarning and NaN), above 1e154 an overflow; both are refused."""
+    table = np.random.default_rng(1).uniform(-1, 1, (8, 8))
+    with pytest.raises(InputError, match=message):
+        stabnoise.ac(table, gradient=True, smoothing=smoothing)
+
+
+@pytest.mark.parametrize("bounds", [(-1.0, 1e308), (-1e101, 1.0)])
+def test_bounds_beyond_the_value_limit_are_refused(bounds):
+    """Bounds of 1e308 overflowed the BL normalization (a RuntimeWarning and NaN); beyond ±1e100 they are refused."""
+    with pytest.raises(InputError, match=r"bounds .* must lie within ±1e\+100"):
+        stabnoise.measure(np.zeros((8, 8)) + np.arange(8), bounds=bounds)

@@ -723,3 +723,27 @@ def test_registry_builds_each_kind_and_refuses_unused_options():
     assert stabnoise.make_noise("value", rng=0, period=16).period == (16, 16)
     assert stabnoise.make_noise("value", rng=0, period=None).period == (128, 128)  # None: the default
     assert np.array_equal(stabnoise.make_noise("value", rng=4).table, stabnoise.ValueNoise((128, 128), rng=4).table)
+
+
+@pytest.mark.parametrize("call", [lambda n, p: n(p), lambda n, p: n.gradient(p),
+                                  lambda n, p: n.grid((2, 2), dtype=np.float32)])
+def test_float32_is_refused_for_a_range_float32_cannot_hold(call):
+    """A table of values beyond float32's largest: float32 points or grids overflowed to inf and NaN."""
+    table = np.random.default_rng(0).uniform(-1, 1, (8, 8)) * 1e39
+    noise = stabnoise.TableNoise(table, bounds=(-1e39, 1e39))
+    points = np.random.default_rng(1).uniform(0, 8, (4, 2))
+    with pytest.raises(stabnoise.InputError, match=r"dtype float32 cannot hold this noise's range"):
+        call(noise, points.astype(np.float32))
+    assert np.all(np.isfinite(noise(points)))  # float64 holds it
+
+
+@pytest.mark.parametrize("spacing, offset", [(1e308, 0.0), (1.0, 1e300), (2.0**49, 2.0**49)])
+def test_grids_beyond_the_coordinate_limit_are_refused_before_any_overflow(spacing, offset):
+    """A huge spacing overflowed in offset + i * spacing (a RuntimeWarning) before the reach was checked."""
+    import warnings
+
+    noise = stabnoise.TableNoise(np.random.default_rng(0).uniform(-1, 1, (8, 8)))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        with pytest.raises(stabnoise.InputError, match=r"grid reaches coordinate .*; at most 1.13e\+15"):
+            noise.grid((4, 4), spacing=spacing, offset=offset)

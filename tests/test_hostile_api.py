@@ -357,3 +357,34 @@ def test_warp_amplitude(value):
     """Any float amplitude: a warp whose values stay in the source's range, or a refusal."""
     _run_case(("warp", "amplitude", lambda v: stabnoise.DomainWarpNoise(_source(), octaves=1, amplitude=v), _finite),
               value)
+
+
+# ------------------------------------------------------------------------------------ named regressions
+@pytest.mark.parametrize("format, name", [("npy", "t.npy"), ("raw", "t.raw"), ("png", "t.png"), ("c", "t.h"),
+                                          ("glsl", "t.glsl"), ("hlsl", "t.hlsl"), ("wgsl", "t.wgsl"),
+                                          ("osl", "t.osl"), ("dds", "t.dds"), ("web", "web")])
+def test_constant_tables_can_be_exported(tmp_path, format, name):
+    """A constant table is a table (a flat noise); its sidecar has no measures, as its AC is undefined (0/0)."""
+    import json
+
+    written = stabnoise.export_table(np.full((8, 8), 0.25), tmp_path / name, format=format)
+    sidecar = next(path for path in written if path.name.endswith(".json"))
+    assert json.loads(sidecar.read_text())["measures"] is None
+
+
+@pytest.mark.parametrize("weights", [(1e308, 1e308, 1e308), (1e101, 0.0, 0.0), (1e-101, 1e-200, 0.0)])
+def test_stabilizer_weights_beyond_their_range_are_refused(weights):
+    """Weights of 1e308 made the objective infinite and wrote Infinity (not JSON) into the table's metadata."""
+    with pytest.raises(InputError, match=r"weights .*: the largest must be from 1e-100 to 1e\+100"):
+        stabnoise.stabilize((16,), weights=weights, max_iter=2, rng=0)
+
+
+@pytest.mark.parametrize("weights", [(1e100, 1e100, 1e100), (1e-100, 0.0, 1e-100)])
+def test_stabilizer_weights_at_their_limits_give_strict_json(weights):
+    import json
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        result = stabnoise.stabilize((16,), weights=weights, max_iter=2, rng=0)
+    json.dumps({"parameters": result.parameters, "objective": [result.objective_before, result.objective_after]},
+               allow_nan=False)

@@ -208,11 +208,11 @@ def export_metadata(table, *, bounds, format: str, files: dict, metadata: dict |
     Returns
     -------
     dict
-        ``format, files, shape, dtype, byte_order, axis_order, bounds, seed, measures, evaluation,
-        stabnoise_version, source``; for ``png``/``exr`` also ``atlas`` and ``encoding``, for the code
-        formats ``name``; ``texture`` for the shader formats and ``web`` (with its group or set and
-        binding for ``wgsl`` and ``glsl-vulkan``), and for ``raw``/``dds``/``osl`` (the texture's size,
-        layout and import settings).
+        ``format, files, shape, dtype, byte_order, axis_order, bounds, seed, measures (None for a constant
+        table, whose AC is undefined), evaluation, stabnoise_version, source``; for ``png``/``exr`` also
+        ``atlas`` and ``encoding``, for the code formats ``name``; ``texture`` for the shader formats and
+        ``web`` (with its group or set and binding for ``wgsl`` and ``glsl-vulkan``), and for
+        ``raw``/``dds``/``osl`` (the texture's size, layout and import settings).
     """
     metadata = dict(metadata or {})
     lo, hi = bounds
@@ -225,7 +225,8 @@ def export_metadata(table, *, bounds, format: str, files: dict, metadata: dict |
         "axis_order": _AXIS_ORDER,
         "bounds": [lo, hi],
         "seed": metadata.get("seed"),
-        "measures": measure(
+        # a constant table has no measures (AC divides by its variance, 0) but is a table all the same
+        "measures": None if np.ptp(table) == 0 else measure(
             table, bounds=bounds, periodic=metadata.get("periodic"), band_limit=metadata.get("band_limit")
         ).as_dict(),
         "evaluation": "quadratic B-spline: per axis m = ceil(p - 1/2), t = m - (p - 1/2), weights "

@@ -20,6 +20,7 @@ from hypothesis.extra import numpy as hnp
 
 import stabnoise
 from stabnoise import InputError, filters, spectrum
+from stabnoise.io import constraint_files
 
 #: The hostile values, by name. Arrays are built fresh for every case (a call must not see another's).
 HOSTILE = {
@@ -49,6 +50,7 @@ HOSTILE = {
 TABLE_2D = np.random.default_rng(1).uniform(-1, 1, (8, 8))
 POINTS_2D = np.random.default_rng(2).uniform(-20, 20, (5, 2))
 FIELD_2D = np.random.default_rng(3).standard_normal((8, 8))
+FIELDS = np.random.default_rng(7).standard_normal((4, 16, 16))
 
 
 def _source():
@@ -260,6 +262,23 @@ def _slots(tmp):
          lambda v: stabnoise.export_table(T, tmp / "t.npy", bounds=(-1.0, v), overwrite=True), lambda result: None),
         ("write_report.comparison", "comparison", lambda v: stabnoise.write_report(v, tmp / "report"),
          lambda result: None),
+        ("export_table.name", "name", lambda v: stabnoise.export_table(T, tmp / "t.glsl", name=v, overwrite=True),
+         lambda result: None),
+        ("export_table.binding", "binding",
+         lambda v: stabnoise.export_table(T, tmp / "t.wgsl", binding=v, overwrite=True), lambda result: None),
+        ("export_table.output", "output", lambda v: stabnoise.export_table(T, v, format="npy", overwrite=True),
+         lambda result: None),
+        ("load_constraints.path", "constraints", lambda v: constraint_files.load_constraints(v), _finite),
+        # analyses, on tiny fields
+        ("analyze_fields.fields", "fields", lambda v: stabnoise.analyze_fields(v), _finite),
+        ("analyze_fields.spacing", "spacing", lambda v: stabnoise.analyze_fields(FIELDS, spacing=v), _finite),
+        ("analyze_fields.band", "band", lambda v: stabnoise.analyze_fields(FIELDS, band=(0.1, v)), _finite),
+        ("analyze_fields.bounds", "bounds", lambda v: stabnoise.analyze_fields(FIELDS, bounds=(-5.0, v)), _finite),
+        ("Constraints.system-shape", "shape",
+         lambda v: stabnoise.Constraints([[1.5, 2.5]], [0.1]).system((8, v), (-1.0, 1.0)), lambda result: None),
+        ("Constraints.system-bounds", "bounds",
+         lambda v: stabnoise.Constraints([[1.5, 2.5]], [0.1]).system((8, 8), (-1.0, v)), lambda result: None),
+        ("TableNoise.with_variant", "variant", lambda v: S.with_variant(v), _finite),
     ]
     # the methods of every kind of noise
     for kind, noise in NOISES.items():
@@ -270,6 +289,9 @@ def _slots(tmp):
             (f"{kind}.grid.spacing", "spacing", lambda v, n=noise: n.grid((3,) * n.dim, spacing=v), _in_range(noise)),
             (f"{kind}.grid.offset", "offset", lambda v, n=noise: n.grid((3,) * n.dim, offset=v), _in_range(noise)),
             (f"{kind}.grid.dtype", "dtype", lambda v, n=noise: n.grid((3,) * n.dim, dtype=v), _in_range(noise)),
+            (f"{kind}.grid_blocks.chunks", "chunks",
+             lambda v, n=noise: np.concatenate([b.ravel() for _, b in n.grid_blocks((3,) * n.dim, chunks=v)]),
+             _in_range(noise)),
         ]
     return slots
 

@@ -107,12 +107,23 @@ class PowerSpectrum:
         return np.max(np.abs(np.stack(self.grids())), axis=0)
 
 
+#: Sample spacings :func:`power_spectrum` accepts (units per sample): within it, the frequencies
+#: ``k / (n spacing)``, their squares and the power's scale stay normal float64 numbers.
+SPACING_RANGE = (1e-100, 1e100)
+
+
 def check_spacing(spacing) -> float:
     """`spacing` as a float of units per sample, positive and finite; anything else is refused."""
     if isinstance(spacing, bool) or not (
         isinstance(spacing, (int, float, np.integer, np.floating)) and np.isfinite(float(spacing)) and spacing > 0
     ):
         raise InputError(f"spacing must be a positive number of units per sample; got {describe(spacing)}")
+    low, high = SPACING_RANGE
+    if not low <= spacing <= high:
+        raise InputError(
+            f"spacing must be from {low:g} to {high:g} units per sample (the frequencies k / (n spacing) and their "
+            f"squares stay normal float64 numbers); got {spacing!r}"
+        )
     return float(spacing)
 
 

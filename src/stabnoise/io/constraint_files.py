@@ -24,11 +24,12 @@ from __future__ import annotations
 
 import csv
 import math
+import os
 from pathlib import Path
 
 import numpy as np
 
-from .._validation import InputError
+from .._validation import InputError, describe
 from ..constraints import AXES, Constraints
 from .files import atomic_write
 
@@ -72,6 +73,8 @@ def _number(text, column, where):
 
 def load_constraints(path) -> Constraints:
     """Read a constraint CSV file (format in the module notes) as :class:`~stabnoise.constraints.Constraints`."""
+    if not isinstance(path, (str, os.PathLike)):
+        raise TypeError(f"constraints file must be a path (str or os.PathLike); got {describe(path)}")
     path = Path(path)
     if not path.is_file():
         raise InputError(f"constraints file {str(path)!r} does not exist or is not a file")

@@ -235,7 +235,7 @@ class TableNoise(Noise):
         seeds choose from.
         """
         if variant not in self.variants_of(proper=False):
-            raise InputError(f"variant {variant} is not one of this table's variants that keep its measures")
+            raise InputError(f"variant {describe(variant)} is not one of this table's variants that keep its measures")
         periodic, band_limit = self._declared
         declared = types.SimpleNamespace(table=variant.apply(self._table), bounds=self._range, periodic=periodic,
                                          band_limit=band_limit)

@@ -394,14 +394,14 @@ def test_constant_tables_can_be_exported(tmp_path, format, name):
     assert json.loads(sidecar.read_text())["measures"] is None
 
 
-@pytest.mark.parametrize("weights", [(1e308, 1e308, 1e308), (1e101, 0.0, 0.0), (1e-101, 1e-200, 0.0)])
+@pytest.mark.parametrize("weights", [(1e308, 1e308, 1e308), (1e101, 0.0, 0.0), (1.0, 1.0, 2e100)])
 def test_stabilizer_weights_beyond_their_range_are_refused(weights):
     """Weights of 1e308 made the objective infinite and wrote Infinity (not JSON) into the table's metadata."""
-    with pytest.raises(InputError, match=r"weights .*: the largest must be from 1e-100 to 1e\+100"):
+    with pytest.raises(InputError, match=r"weights .*: each must be at most 1e\+100"):
         stabnoise.stabilize((16,), weights=weights, max_iter=2, rng=0)
 
 
-@pytest.mark.parametrize("weights", [(1e100, 1e100, 1e100), (1e-100, 0.0, 1e-100)])
+@pytest.mark.parametrize("weights", [(1e100, 1e100, 1e100), (1e-100, 0.0, 1e-100), (1e-320, 0.0, 0.0)])
 def test_stabilizer_weights_at_their_limits_give_strict_json(weights):
     import json
 

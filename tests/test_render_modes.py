@@ -51,7 +51,7 @@ def test_png_states_the_mode_its_settings_and_range(tmp_path):
         (["--mode", "warp", "--warp-amplitude", "inf"],
          "--warp-amplitude must be a finite number (lattice units); got inf"),
         (["--mode", "warp", "--warp-amplitude", "-inf"], "--warp-amplitude must be a finite number"),
-        (["--mode", "warp", "--warp-amplitude", "1e300"], "--warp-amplitude 1e+300 displaces points"),
+        (["--mode", "warp", "--warp-amplitude", "1e300"], "amplitude must be at most 2.23393e+12"),
         (["--mode", "billow", "--warp-amplitude", "2"], "--warp-amplitude 2.0 does not apply to --mode billow"),
         (["--mode", "billow", "--signal-offset", "2"], "--signal-offset 2.0 does not apply to --mode billow"),
         (["--mode", "hybrid", "--ridge-gain", "2"], "--ridge-gain 2.0 does not apply to --mode hybrid"),

@@ -40,9 +40,9 @@ DEFAULT_BOUNDS = (-1.0, 1.0)
 #: Largest number of values a table or a grid may hold (2**31, an 8 GiB float32 array).
 MAX_SIZE = 2**31
 
-#: Largest magnitude of a bound, a table value or a noise's documented range. The measures sum squares of
-#: up to :data:`MAX_SIZE` values within the bounds (BL, the variance of AC) and the noise sums weighted
-#: bands: at 1e100 those sums stay below 1e210, far inside float64 (whose largest value is 1.8e308).
+#: Largest magnitude of the bounds of a table that is measured or read as noise (``check_bounds(...,
+#: within=MAX_VALUE)``). The measures sum squares of up to :data:`MAX_SIZE` values within the bounds (BL,
+#: the variance of AC): at 1e100 those sums stay below 1e210, far inside float64 (largest value 1.8e308).
 MAX_VALUE = 1e100
 
 #: Largest accepted coordinate magnitude (points of a noise, of a constraint, lattice indices). The lattice
@@ -121,8 +121,8 @@ def as_table(table, *, name: str = "table", dims=SUPPORTED_DIMS, even: bool = Tr
     return array
 
 
-def check_bounds(bounds, *, name: str = "bounds") -> tuple[float, float]:
-    """Return `bounds` as a pair of finite floats ``(lo, hi)`` with ``lo < hi``."""
+def check_bounds(bounds, *, name: str = "bounds", within: float | None = None) -> tuple[float, float]:
+    """Return `bounds` as a pair of finite floats ``(lo, hi)`` with ``lo < hi`` (and within ``±within``)."""
     try:
         lo, hi = bounds
         ok = all(
@@ -135,9 +135,9 @@ def check_bounds(bounds, *, name: str = "bounds") -> tuple[float, float]:
         ok = False
     if not ok or not (np.isfinite(lo) and np.isfinite(hi)):
         raise InputError(f"{name} must be a pair of finite numbers (lo, hi); got {describe(bounds)}")
-    if max(abs(lo), abs(hi)) > MAX_VALUE:
+    if within is not None and max(abs(lo), abs(hi)) > within:
         raise InputError(
-            f"{name} ({lo:g}, {hi:g}) must lie within ±{MAX_VALUE:g} (the measures and the noise sum squares and "
+            f"{name} ({lo:g}, {hi:g}) must lie within ±{within:g} (the measures and the noise sum squares and "
             f"multiples of the values)"
         )
     if not lo < hi:
@@ -200,7 +200,7 @@ def table_and_bounds(
     if bounds is None:
         bounds = declared if declared is not None else DEFAULT_BOUNDS
     array = as_table(table, name=name, even=even)
-    checked = check_bounds(bounds)
+    checked = check_bounds(bounds, within=MAX_VALUE)
     return array, checked
 
 

@@ -37,7 +37,7 @@ import warnings
 import numpy as np
 
 from . import spectrum as _spectrum
-from ._validation import InputError, as_generator, as_table, check_bounds, check_count, check_real, describe
+from ._validation import MAX_VALUE, InputError, as_generator, as_table, check_bounds, check_count, check_real, describe
 from .measures import Measures, autocorrelation, measure
 from .noise.base import Noise
 
@@ -638,7 +638,7 @@ def analyze_fields(fields, *, spacing: float = DEFAULT_SPACING, band=(0.25, 0.5)
         raise InputError(f"fields must be square tiles of shape (tiles, n, n); got {describe(array)}")
     if not (isinstance(block_wavelengths, (int, float)) and np.isfinite(block_wavelengths) and block_wavelengths > 0):
         raise InputError(f"block_wavelengths must be a positive number; got {describe(block_wavelengths)}")
-    bounds = None if bounds is None else check_bounds(bounds)
+    bounds = None if bounds is None else check_bounds(bounds, within=MAX_VALUE)
     power = _spectrum.power_spectrum(array, spacing=spacing, window=window)
     band_limitation = _band_limitation(power, band)
     side = _block_side(array.shape[1], array.shape[0], 1.0 / (band_limitation.best_low * power.spacing),

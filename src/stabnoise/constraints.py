@@ -24,7 +24,7 @@ import numbers
 import numpy as np
 
 from . import measures
-from ._validation import MAX_COORDINATE, SUPPORTED_DIMS, InputError, check_bounds, check_shape, describe
+from ._validation import MAX_COORDINATE, MAX_VALUE, SUPPORTED_DIMS, InputError, check_bounds, check_shape, describe
 from .splines import bspline_weights
 
 __all__ = ["Constraints", "ConstraintSystem", "constraint_report"]
@@ -277,7 +277,7 @@ class Constraints:
 
     def system(self, shape, bounds) -> ConstraintSystem:
         """Check the constraints against a table of `shape` within `bounds` and build their equations."""
-        return ConstraintSystem(self, check_shape(shape), check_bounds(bounds))
+        return ConstraintSystem(self, check_shape(shape), check_bounds(bounds, within=MAX_VALUE))
 
 
 def _point_matrix(points, shape, derivative_axis=None):

@@ -36,6 +36,7 @@ import numpy as np
 from . import filters
 from ._validation import (
     DEFAULT_BOUNDS,
+    MAX_VALUE,
     InputError,
     check_bounds,
     check_choice,
@@ -567,7 +568,7 @@ def expected_terms(
       ``prod_i (n_i - |k_i|)`` without wrapping. Within 2% of Monte Carlo means from 1D 128 to 3D 16³.
     """
     shape = tuple(int(n) for n in shape)
-    lo, hi = check_bounds(bounds)
+    lo, hi = check_bounds(bounds, within=MAX_VALUE)
     size = int(np.prod(shape))
     k = bucket_count(size, buckets)
     expected_cs = size * (1.0 - 1.0 / k) * 23.0 / 30.0

@@ -154,11 +154,10 @@ MIN_SIZE = 4
 #: gradient with its inverse; inside this range both stay normal float64 numbers for any table size,
 #: and the optimizers' absolute tolerances keep their meaning.
 WIDTH_RANGE = (1e-100, 1e100)
-#: Range of the largest of the three weights (the others may be anything from 0 to it). The objective
-#: is a weighted sum of terms that, for bounds within :data:`WIDTH_RANGE`, stay within float64's range
-#: by far; weights beyond this range would overflow its products and sums (or make the objective and its
-#: gradient denormal), and scaling all three together changes nothing else.
-WEIGHT_RANGE = (1e-100, 1e100)
+#: Largest weight. The objective is a weighted sum of terms that, for bounds within :data:`WIDTH_RANGE`,
+#: stay within float64's range by far; larger weights would overflow its products and sums (1e308 made it
+#: infinite), and scaling all three together changes nothing else.
+MAX_WEIGHT = 1e100
 #: BLAS threads inside a stabilization run. L-BFGS-B, the trust-region solver and the separable
 #: projections do many small vector and matrix operations per iteration, where OpenBLAS threads cost
 #: more than they gain (a 2D 128² table stabilized 2-3x faster on one thread on two busy cores;
@@ -820,11 +819,10 @@ def _check_weights(weights):
         raise InputError(f"weights must not be negative; got {values}")
     if not any(values):
         raise InputError(f"weights must not all be zero; got {values}")
-    low, high = WEIGHT_RANGE
-    if not low <= max(values) <= high:
+    if max(values) > MAX_WEIGHT:
         raise InputError(
-            f"weights {values}: the largest must be from {low:g} to {high:g} (beyond, the objective's products and "
-            f"sums leave float64's range); scale the three together, only their ratios matter"
+            f"weights {values}: each must be at most {MAX_WEIGHT:g} (beyond, the objective's products and sums "
+            f"leave float64's range); scale the three together, only their ratios matter"
         )
     return values
 
@@ -951,7 +949,7 @@ def stabilize(
         initial table itself (inside the bounds). A table that declares its bounds and ``periodic``
         (a :class:`~stabnoise.io.tables.LoadedTable`, an earlier result) lends them as defaults.
     weights : (float, float, float), optional
-        w1, w2, w3 of CS, AC and BL; not negative, not all zero. Default: the preset's.
+        w1, w2, w3 of CS, AC and BL; from 0 to :data:`MAX_WEIGHT`, not all zero. Default: the preset's.
     bounds : (float, float), optional
         Value bounds of the table (box constraints), of a width within :data:`WIDTH_RANGE`. Default:
         the table's declared bounds, else the preset's.

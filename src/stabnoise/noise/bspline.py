@@ -22,6 +22,7 @@ import numpy as np
 
 from .._validation import (
     DEFAULT_BOUNDS,
+    MAX_VALUE,
     InputError,
     as_generator,
     check_bounds,
@@ -335,7 +336,7 @@ class ValueNoise(TableNoise):
     """
 
     def __init__(self, shape=(128, 128), *, rng=None, bounds=None, order: int = 2):
-        lo, hi = check_bounds(DEFAULT_BOUNDS if bounds is None else bounds, name="bounds")
+        lo, hi = check_bounds(DEFAULT_BOUNDS if bounds is None else bounds, name="bounds", within=MAX_VALUE)
         table = as_generator(rng).uniform(lo, hi, check_shape(shape))
         super().__init__(table, order=order, bounds=(lo, hi))
 

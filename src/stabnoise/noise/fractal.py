@@ -22,13 +22,14 @@ import math
 
 import numpy as np
 
-from .._validation import MAX_COORDINATE, MAX_VALUE, InputError, check_choice, check_count, check_real, describe
+from .._validation import MAX_COORDINATE, InputError, check_choice, check_count, check_real, describe
 from .base import Noise, check_reach
 
 __all__ = [
     "DEFAULT_GAIN",
     "DEFAULT_LACUNARITY",
     "DEFAULT_OCTAVES",
+    "MAX_GRADIENT_SCALE",
     "MAX_OCTAVES",
     "FractalNoise",
     "fbm",
@@ -41,6 +42,9 @@ __all__ = [
 DEFAULT_OCTAVES = 6
 #: Most bands accepted: with lacunarity 2, band 31 already scales coordinates by 2**31.
 MAX_OCTAVES = 32
+#: Largest scale ``s Σ_b |w_b| L^b max(|lo|, |hi|)`` of the gradient: float64 reaches 1.8e308, and the
+#: source's own gradient is a few times its range per lattice unit.
+MAX_GRADIENT_SCALE = 1e300
 #: Default frequency ratio of successive bands.
 DEFAULT_LACUNARITY = 2.0
 #: Default amplitude ratio of successive bands (``w_b = gain**b``).
@@ -221,11 +225,19 @@ class FractalNoise(Noise):
         self._period = source.period if (integer_lacunarity and not rotate) else None
         with np.errstate(over="ignore", invalid="ignore"):
             self._range = self._bounds(source.range)
-        if not all(abs(end) <= MAX_VALUE for end in self._range):
-            finite = "goes beyond" if all(math.isfinite(end) for end in self._range) else "is not finite, beyond"
+        if not all(math.isfinite(end) for end in self._range):
             raise InputError(
-                f"the output range {self._range} {finite} ±{MAX_VALUE:g} for {self._parameters()} over "
-                f"{self._octaves} octaves; use smaller gain or weights"
+                f"the output range {self._range} is not finite for {self._parameters()} over {self._octaves} "
+                f"octaves; use smaller gain or weights"
+            )
+        # the gradient sums w_b L^b ∇N_b: its scale (Python floats, inf rather than a warning) must leave
+        # room for the source's own gradient, a few times its range per lattice unit
+        reach = max(abs(end) for end in source.range)
+        scale = self._amplitude * sum(abs(float(w)) * float(f) * reach for w, f in zip(weights, self._frequencies))
+        if not scale <= MAX_GRADIENT_SCALE:
+            raise InputError(
+                f"the gradient's scale sum |w_b| lacunarity**b max|n| = {scale:.3g} is beyond {MAX_GRADIENT_SCALE:g} "
+                f"for {self._parameters()} over {self._octaves} octaves; use smaller gain or weights"
             )
 
     def _parameters(self) -> str:

@@ -3,7 +3,9 @@
 Every noise object in :mod:`stabnoise.noise` follows one small interface (:class:`Noise`):
 
 - ``noise(points)`` evaluates at points of shape ``(..., d)`` (float32 or float64, the dtype is kept)
-  and returns shape ``(...)``;
+  and returns shape ``(...)``; float32 points (and grids) are refused for a noise whose :attr:`range`
+  float32 cannot hold (beyond ±3.4e38: the values would overflow to inf and NaN), rather than computed
+  in float64 behind the caller's back;
 - ``noise.gradient(points)`` returns the analytic gradient, shape ``(..., d)``;
 - ``noise.grid(shape, *, spacing=None, offset=None, dtype=None)`` samples a regular grid: sample
   ``(i_0, ..., i_{d-1})`` is the point ``p_k = offset_k + i_k * spacing_k``; the default spacing puts

@@ -306,8 +306,6 @@ ALIASES = {
     "pinned": ("pinned", "index"),
     "value": ("value", "values"),
     "gradient": ("gradient", "gradients"),
-    "warp": ("warp",),
-    "spectrum": ("spectrum",),
     "constraints": ("constraint", "points"),
     "name": ("name", "kind"),
     "period": ("period", "shape"),

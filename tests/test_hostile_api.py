@@ -411,3 +411,14 @@ def test_stabilizer_weights_at_their_limits_give_strict_json(weights):
         result = stabnoise.stabilize((16,), weights=weights, max_iter=2, rng=0)
     json.dumps({"parameters": result.parameters, "objective": [result.objective_before, result.objective_after]},
                allow_nan=False)
+
+
+@_PROPERTY
+@given(
+    x=hnp.arrays(np.float64, hnp.array_shapes(min_dims=0, max_dims=5, min_side=0, max_side=6),
+                 elements=st.floats(allow_nan=True, allow_infinity=True) | st.sampled_from([1e308, -1e308, 1e-308])),
+    operator=st.sampled_from(["down_up", "band_limit_projection", "downsample", "upsample", "radial_low_band"]),
+)
+def test_filters_on_any_array(x, operator):
+    """Any float64 array, NaN and infinities included: a finite result of the input's dtype, or a refusal."""
+    _run_case((operator, "x", getattr(filters, operator), _finite_gradient), x)

@@ -27,7 +27,7 @@ import numbers
 
 import numpy as np
 
-from ._validation import SUPPORTED_DIMS, InputError, as_table, describe
+from ._validation import MAX_VALUE, SUPPORTED_DIMS, InputError, as_table, describe
 
 __all__ = [
     "ANALYSIS_COEFFS",
@@ -69,9 +69,15 @@ def _checked(x, *, even: bool = False) -> np.ndarray:
     """The check of every public filter's input.
 
     A finite real array of 1 to 4 dimensions (float32 kept, other dtypes as float64), of even sizes on
-    every axis with `even`.
+    every axis with `even`, with values within ±:data:`~stabnoise._validation.MAX_VALUE` (1e100), so
+    that the FFTs' sums of up to 2**31 of them stay finite.
     """
-    return as_table(x, name="x", even=even)
+    x = as_table(x, name="x", even=even)
+    top = max(-float(x.min()), float(x.max()))
+    if top > MAX_VALUE:
+        raise InputError(f"x holds a value of magnitude {top:.3g}; at most {MAX_VALUE:g} is allowed (the filters "
+                         f"sum up to 2**31 values)")
+    return x
 
 
 def _along(x, axis, *, even: bool = True) -> tuple[np.ndarray, int]:

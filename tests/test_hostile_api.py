@@ -422,3 +422,12 @@ def test_stabilizer_weights_at_their_limits_give_strict_json(weights):
 def test_filters_on_any_array(x, operator):
     """Any float64 array, NaN and infinities included: a finite result of the input's dtype, or a refusal."""
     _run_case((operator, "x", getattr(filters, operator), _finite_gradient), x)
+
+
+@_PROPERTY
+@given(fields=hnp.arrays(np.float64, st.tuples(st.integers(4, 5), st.integers(7, 9), st.integers(7, 9)),
+                         elements=st.floats(allow_nan=True, allow_infinity=True)
+                         | st.sampled_from([1e308, -1e308, 1e-308])))
+def test_power_spectrum_of_any_fields(fields):
+    """Any float64 tiles (at least 4, so that no warning about the average is due): finite power, or a refusal."""
+    _run_case(("power_spectrum", "fields", stabnoise.power_spectrum, _finite), fields)

@@ -26,7 +26,7 @@ import warnings
 
 import numpy as np
 
-from ._validation import InputError, check_choice, check_count, describe
+from ._validation import MAX_VALUE, InputError, check_choice, check_count, describe
 
 __all__ = [
     "DEFAULT_CELLS_3D",
@@ -186,6 +186,10 @@ def power_spectrum(fields, *, spacing: float = 1.0, window: str = "hann") -> Pow
         )
     if not np.all(np.isfinite(array)):
         raise InputError("fields contain NaN or infinite values; every sample must be finite")
+    top = max(-float(array.min()), float(array.max()))
+    if top > MAX_VALUE:  # the power squares the samples' sums
+        raise InputError(f"fields hold a sample of magnitude {top:.3g}; at most {MAX_VALUE:g} is allowed (the power "
+                         f"squares sums of the samples)")
     if array.shape[0] < MIN_TILES_WARNING:
         warnings.warn(
             f"averaging only {array.shape[0]} tile(s): each spectrum bin has a relative error of about "

@@ -466,3 +466,15 @@ def test_bounds_beyond_the_value_limit_are_refused(bounds):
     """Bounds of 1e308 overflowed the BL normalization (a RuntimeWarning and NaN); beyond ±1e100 they are refused."""
     with pytest.raises(InputError, match=r"bounds .* must lie within ±1e\+100"):
         stabnoise.measure(np.zeros((8, 8)) + np.arange(8), bounds=bounds)
+
+
+@pytest.mark.parametrize("scale", [1.7e308, -1e308])
+def test_ac_of_values_near_the_float64_limit(scale):
+    """AC is scale-invariant; the mean of values near 1.7e308 overflowed (a RuntimeWarning) before the rescale."""
+    import warnings
+
+    table = np.random.default_rng(0).uniform(-1, 1, (8, 8))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        assert stabnoise.ac(table * scale) == pytest.approx(stabnoise.ac(table), rel=1e-12)
+        assert np.all(np.isfinite(stabnoise.autocorrelation(table * scale)))

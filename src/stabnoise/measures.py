@@ -294,13 +294,14 @@ def _centred(x: np.ndarray) -> tuple[np.ndarray, int]:
     autocorrelation would underflow or overflow (tables around 1e-200 would give 0/0): then they are
     rescaled by a power of two, which is exact and leaves every autocorrelation unchanged.
     """
-    centred = x.astype(np.float64) - x.mean(dtype=np.float64)
-    peak = float(np.max(np.abs(centred)))
-    low, high = _SAFE_MAGNITUDE
-    if peak == 0.0 or low <= peak <= high:
-        return centred, 0
-    # Rescale before centring too: the mean of values near the float64 limit can overflow.
     values = x.astype(np.float64)
+    low, high = _SAFE_MAGNITUDE
+    if float(np.max(np.abs(values))) <= high:  # (else the mean itself can overflow: rescaled first, below)
+        centred = values - x.mean(dtype=np.float64)
+        peak = float(np.max(np.abs(centred)))
+        if peak == 0.0 or low <= peak <= high:
+            return centred, 0
+    # Rescale before centring too: the mean of values near the float64 limit can overflow.
     first = -int(np.frexp(np.max(np.abs(values)))[1])
     values = np.ldexp(values, first)
     centred = values - values.mean()

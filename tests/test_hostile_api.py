@@ -431,3 +431,26 @@ def test_filters_on_any_array(x, operator):
 def test_power_spectrum_of_any_fields(fields):
     """Any float64 tiles (at least 4, so that no warning about the average is due): finite power, or a refusal."""
     _run_case(("power_spectrum", "fields", stabnoise.power_spectrum, _finite), fields)
+
+
+@_PROPERTY
+@given(
+    table=hnp.arrays(st.sampled_from([np.float32, np.float64]),
+                     hnp.array_shapes(min_dims=0, max_dims=5, min_side=0, max_side=6)),
+    term=st.sampled_from(["ac", "ac-gradient", "autocorrelation", "measure-own-bounds"]),
+)
+def test_measures_of_any_table(table, term):
+    """Any float table (NaN, infinities, float32's extremes, constant, empty): finite measures, or a refusal."""
+
+    def call(t):
+        if term == "ac":
+            return stabnoise.ac(t)
+        if term == "ac-gradient":
+            return stabnoise.ac(t, gradient=True)
+        if term == "autocorrelation":
+            return stabnoise.autocorrelation(t)
+        finite = np.asarray(t, dtype=np.float64)
+        lo, hi = (float(finite.min()) - 1.0, float(finite.max()) + 1.0) if finite.size else (-1.0, 1.0)
+        return stabnoise.measure(t, bounds=(lo, hi))
+
+    _run_case((term, "table", call, _finite), table)

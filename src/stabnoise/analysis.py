@@ -37,7 +37,7 @@ import warnings
 import numpy as np
 
 from . import spectrum as _spectrum
-from ._validation import InputError, as_generator, as_table, check_count, describe
+from ._validation import MAX_VALUE, InputError, as_generator, as_table, check_bounds, check_count, check_real, describe
 from .measures import Measures, autocorrelation, measure
 from .noise.base import Noise
 
@@ -148,8 +148,7 @@ def white_noise_level(shape, *, periodic: bool = False, sigmas: float = DEFAULT_
     their own negative (every component 0 or n_i/2) count each pair twice, doubling the variance.
     The offset 0 gets level 0 (it is not a lag).
     """
-    if not (np.isfinite(sigmas) and sigmas > 0):
-        raise InputError(f"sigmas must be a positive number; got {describe(sigmas)}")
+    sigmas = check_real(sigmas, name="sigmas", low=0.0)
     shape = tuple(int(n) for n in shape)
     size = float(np.prod(shape))
     lags = np.meshgrid(*_lag_vectors(shape, periodic), indexing="ij")
@@ -163,7 +162,7 @@ def white_noise_level(shape, *, periodic: bool = False, sigmas: float = DEFAULT_
         pairs = np.ones(lags[0].shape)
         for lag, n in zip(lags, shape):
             pairs = pairs * (n - np.abs(lag))
-    level = sigmas * np.sqrt(pairs) / size
+    level = np.sqrt(pairs) / size * sigmas  # sqrt(M_k) / N <= sqrt(2), so finite for any finite sigmas
     level[_origin(lags)] = 0.0
     return level
 
@@ -639,6 +638,7 @@ def analyze_fields(fields, *, spacing: float = DEFAULT_SPACING, band=(0.25, 0.5)
         raise InputError(f"fields must be square tiles of shape (tiles, n, n); got {describe(array)}")
     if not (isinstance(block_wavelengths, (int, float)) and np.isfinite(block_wavelengths) and block_wavelengths > 0):
         raise InputError(f"block_wavelengths must be a positive number; got {describe(block_wavelengths)}")
+    bounds = None if bounds is None else check_bounds(bounds, within=MAX_VALUE)
     power = _spectrum.power_spectrum(array, spacing=spacing, window=window)
     band_limitation = _band_limitation(power, band)
     side = _block_side(array.shape[1], array.shape[0], 1.0 / (band_limitation.best_low * power.spacing),

@@ -36,9 +36,11 @@ import numpy as np
 from . import filters
 from ._validation import (
     DEFAULT_BOUNDS,
+    MAX_VALUE,
     InputError,
     check_bounds,
     check_choice,
+    check_real,
     check_within_bounds,
     describe,
     table_and_bounds,
@@ -64,6 +66,8 @@ __all__ = [
 #: Default ε of the smoothed absolute value ``sqrt(r² + ε²) - ε`` used by ``ac(..., gradient=True)``.
 #: Each |autocorrelation| moves by at most ε, and a lag with ``|r| >> ε`` keeps its exact slope ±1.
 DEFAULT_AC_SMOOTHING = 1e-6
+#: Smallest and largest ε accepted (see :func:`ac`).
+AC_SMOOTHING_RANGE = (1e-150, 1.0)
 
 #: The paper's rule of thumb: at least five values per bucket, so K = N / 5.
 VALUES_PER_BUCKET = 5
@@ -169,7 +173,7 @@ def bucket_count(table_size: int, buckets=None) -> int:
     if buckets is None:
         return max(1, table_size // VALUES_PER_BUCKET)
     if isinstance(buckets, bool) or not isinstance(buckets, (int, np.integer)):
-        raise InputError(f"buckets must be a whole number from 1 to the table size; got {buckets!r}")
+        raise InputError(f"buckets must be a whole number from 1 to the table size; got {describe(buckets)}")
     if not 1 <= buckets <= table_size:
         raise InputError(f"buckets must be from 1 to the table size {table_size}; got {buckets}")
     return int(buckets)
@@ -292,13 +296,14 @@ def _centred(x: np.ndarray) -> tuple[np.ndarray, int]:
     autocorrelation would underflow or overflow (tables around 1e-200 would give 0/0): then they are
     rescaled by a power of two, which is exact and leaves every autocorrelation unchanged.
     """
-    centred = x.astype(np.float64) - x.mean(dtype=np.float64)
-    peak = float(np.max(np.abs(centred)))
-    low, high = _SAFE_MAGNITUDE
-    if peak == 0.0 or low <= peak <= high:
-        return centred, 0
-    # Rescale before centring too: the mean of values near the float64 limit can overflow.
     values = x.astype(np.float64)
+    low, high = _SAFE_MAGNITUDE
+    if float(np.max(np.abs(values))) <= high:  # (else the mean itself can overflow: rescaled first, below)
+        centred = values - x.mean(dtype=np.float64)
+        peak = float(np.max(np.abs(centred)))
+        if peak == 0.0 or low <= peak <= high:
+            return centred, 0
+    # Rescale before centring too: the mean of values near the float64 limit can overflow.
     first = -int(np.frexp(np.max(np.abs(values)))[1])
     values = np.ldexp(values, first)
     centred = values - values.mean()
@@ -361,7 +366,10 @@ def ac(table, *, periodic=None, gradient: bool = False, smoothing: float = DEFAU
     gradient : bool
         Return the value and gradient of the smoothed term instead of the exact value.
     smoothing : float
-        ε of the smoothed absolute value ``sqrt(r² + ε²) - ε`` used when `gradient` is True.
+        ε of the smoothed absolute value ``sqrt(r² + ε²) - ε`` used when `gradient` is True, from
+        :data:`AC_SMOOTHING_RANGE` ``[1e-150, 1]``: ε² must be a normal float64 (its slope ``r / sqrt(r² + ε²)``
+        is 0/0 at ``r = 0`` otherwise), and the autocorrelations ``r`` lie in [-1, 1], so a larger ε
+        would smooth the whole term away.
 
     Returns
     -------
@@ -377,8 +385,8 @@ def ac(table, *, periodic=None, gradient: bool = False, smoothing: float = DEFAU
     ``w_k = s'(r_k) / R_0`` and ``c = sum_k s'(r_k) r_k / R_0``: two more FFTs.
     """
     x, _, periodic, _ = _resolve(table, periodic=periodic)
-    if gradient and not (np.isfinite(smoothing) and smoothing > 0):
-        raise InputError(f"smoothing must be a positive number; got {smoothing!r}")
+    if gradient:
+        check_real(smoothing, name="smoothing", low=AC_SMOOTHING_RANGE[0], low_open=False, high=AC_SMOOTHING_RANGE[1])
     centred, exponent = _centred(x)
     lags, spectrum = lag_products(centred, periodic)
     energy = lags.flat[0]
@@ -563,7 +571,7 @@ def expected_terms(
       ``prod_i (n_i - |k_i|)`` without wrapping. Within 2% of Monte Carlo means from 1D 128 to 3D 16³.
     """
     shape = tuple(int(n) for n in shape)
-    lo, hi = check_bounds(bounds)
+    lo, hi = check_bounds(bounds, within=MAX_VALUE)
     size = int(np.prod(shape))
     k = bucket_count(size, buckets)
     expected_cs = size * (1.0 - 1.0 / k) * 23.0 / 30.0

@@ -26,7 +26,7 @@ import warnings
 
 import numpy as np
 
-from ._validation import InputError, check_choice, check_count, describe
+from ._validation import MAX_VALUE, InputError, check_choice, check_count, describe
 
 __all__ = [
     "DEFAULT_CELLS_3D",
@@ -107,13 +107,31 @@ class PowerSpectrum:
         return np.max(np.abs(np.stack(self.grids())), axis=0)
 
 
+#: Sample spacings :func:`power_spectrum` accepts (units per sample): within it, the frequencies
+#: ``k / (n spacing)``, their squares and the power's scale stay normal float64 numbers.
+SPACING_RANGE = (1e-100, 1e100)
+
+
 def check_spacing(spacing) -> float:
     """`spacing` as a float of units per sample, positive and finite; anything else is refused."""
     if isinstance(spacing, bool) or not (
-        isinstance(spacing, (int, float, np.integer, np.floating)) and np.isfinite(spacing) and spacing > 0
+        isinstance(spacing, (int, float, np.integer, np.floating)) and np.isfinite(float(spacing)) and spacing > 0
     ):
         raise InputError(f"spacing must be a positive number of units per sample; got {describe(spacing)}")
+    low, high = SPACING_RANGE
+    if not low <= spacing <= high:
+        raise InputError(
+            f"spacing must be from {low:g} to {high:g} units per sample (the frequencies k / (n spacing) and their "
+            f"squares stay normal float64 numbers); got {spacing!r}"
+        )
     return float(spacing)
+
+
+def _check_spectrum(spectrum) -> PowerSpectrum:
+    """The check of the functions that read a spectrum: a :class:`PowerSpectrum`, nothing else."""
+    if not isinstance(spectrum, PowerSpectrum):
+        raise TypeError(f"spectrum must be a PowerSpectrum (as power_spectrum returns); got {describe(spectrum)}")
+    return spectrum
 
 
 def _window(shape, window: str) -> np.ndarray:
@@ -168,6 +186,10 @@ def power_spectrum(fields, *, spacing: float = 1.0, window: str = "hann") -> Pow
         )
     if not np.all(np.isfinite(array)):
         raise InputError("fields contain NaN or infinite values; every sample must be finite")
+    top = max(-float(array.min()), float(array.max()))
+    if top > MAX_VALUE:  # the power squares the samples' sums
+        raise InputError(f"fields hold a sample of magnitude {top:.3g}; at most {MAX_VALUE:g} is allowed (the power "
+                         f"squares sums of the samples)")
     if array.shape[0] < MIN_TILES_WARNING:
         warnings.warn(
             f"averaging only {array.shape[0]} tile(s): each spectrum bin has a relative error of about "
@@ -203,6 +225,7 @@ def radial_profile(spectrum: PowerSpectrum):
     count : ndarray of int
         Number of bins in each ring.
     """
+    spectrum = _check_spectrum(spectrum)
     ring = _ring_index(spectrum).ravel()
     count = np.bincount(ring)
     total = np.bincount(ring, spectrum.power.ravel())
@@ -242,6 +265,7 @@ def band_fractions(spectrum: PowerSpectrum, band=(0.25, 0.5)) -> dict:
     noise (wavelet noise removes the tiles' content where *every* axis is below half Nyquist) is a
     square annulus, not a round one.
     """
+    spectrum = _check_spectrum(spectrum)
     try:
         low, high = (float(b) for b in band)
     except (TypeError, ValueError):
@@ -271,6 +295,7 @@ def best_octave(spectrum: PowerSpectrum) -> tuple[float, float]:
     inside : float
         Share of the whole spectrum's energy with ``f <= |k| < 2 f`` (Euclidean magnitude: a round annulus).
     """
+    spectrum = _check_spectrum(spectrum)
     magnitude = spectrum.magnitude().ravel()
     order = np.argsort(magnitude, kind="stable")
     magnitude = magnitude[order]
@@ -313,6 +338,7 @@ def wedge_power(spectrum: PowerSpectrum, *, wedges: int | None = None) -> np.nda
         ``[j, j+1) · 2π/(2b)``, a direction and its opposite counted as one (a real field's spectrum
         is point-symmetric): every cell covers the same solid angle.
     """
+    spectrum = _check_spectrum(spectrum)
     dim = spectrum.power.ndim
     if dim not in (2, 3):
         raise InputError(f"wedge power needs a 2D or 3D spectrum; got one of shape {spectrum.power.shape}")
@@ -360,6 +386,7 @@ def anisotropy(spectrum: PowerSpectrum, *, wedges: int | None = None) -> float:
     perfectly isotropic spectrum; of the order of the sampling error ``1/sqrt(bins per cell · tiles)``
     for an estimate of an isotropic field; large when power concentrates in some directions.
     """
+    spectrum = _check_spectrum(spectrum)
     ratios = wedge_power(spectrum, wedges=wedges)
     return float(np.std(ratios) / np.mean(ratios))
 
@@ -371,6 +398,7 @@ def axis_energy_ratio(spectrum: PowerSpectrum) -> float:
     ring-averaged power at the same bins. About 1 for an isotropic field; above 1 when the lattice puts
     axis-aligned streaks in the noise.
     """
+    spectrum = _check_spectrum(spectrum)
     grids = spectrum.grids()
     on_axis = np.zeros(spectrum.power.shape, dtype=bool)
     for grid in grids:

@@ -155,6 +155,10 @@ MIN_SIZE = 4
 #: gradient with its inverse; inside this range both stay normal float64 numbers for any table size,
 #: and the optimizers' absolute tolerances keep their meaning.
 WIDTH_RANGE = (1e-100, 1e100)
+#: Largest weight. The objective is a weighted sum of terms that, for bounds within :data:`WIDTH_RANGE`,
+#: stay within float64's range by far; larger weights would overflow its products and sums (1e308 made it
+#: infinite), and scaling all three together changes nothing else.
+MAX_WEIGHT = 1e100
 #: BLAS threads inside a stabilization run. L-BFGS-B, the trust-region solver and the separable
 #: projections do many small vector and matrix operations per iteration, where OpenBLAS threads cost
 #: more than they gain (a 2D 128² table stabilized 2-3x faster on one thread on two busy cores;
@@ -825,6 +829,11 @@ def _check_weights(weights):
         raise InputError(f"weights must not be negative; got {values}")
     if not any(values):
         raise InputError(f"weights must not all be zero; got {values}")
+    if max(values) > MAX_WEIGHT:
+        raise InputError(
+            f"weights {values}: each must be at most {MAX_WEIGHT:g} (beyond, the objective's products and sums "
+            f"leave float64's range); scale the three together, only their ratios matter"
+        )
     return values
 
 
@@ -844,7 +853,7 @@ def _check_limit(value, name, integer):
     if value is None:
         return None
     kinds = (int, np.integer) if integer else (int, float, np.integer, np.floating)
-    if isinstance(value, bool) or not isinstance(value, kinds) or not value > 0 or not np.isfinite(value):
+    if isinstance(value, bool) or not isinstance(value, kinds) or not value > 0 or not np.isfinite(float(value)):
         kind = "a whole number" if integer else "a number of seconds"
         raise InputError(f"{name} must be {kind} greater than 0, or None; got {describe(value)}")
     return int(value) if integer else float(value)
@@ -950,7 +959,7 @@ def stabilize(
         initial table itself (inside the bounds). A table that declares its bounds and ``periodic``
         (a :class:`~stabnoise.io.tables.LoadedTable`, an earlier result) lends them as defaults.
     weights : (float, float, float), optional
-        w1, w2, w3 of CS, AC and BL; not negative, not all zero. Default: the preset's.
+        w1, w2, w3 of CS, AC and BL; from 0 to :data:`MAX_WEIGHT`, not all zero. Default: the preset's.
     bounds : (float, float), optional
         Value bounds of the table (box constraints), of a width within :data:`WIDTH_RANGE`. Default:
         the table's declared bounds, else the preset's.

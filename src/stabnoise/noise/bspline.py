@@ -22,6 +22,7 @@ import numpy as np
 
 from .._validation import (
     DEFAULT_BOUNDS,
+    MAX_VALUE,
     InputError,
     as_generator,
     check_bounds,
@@ -235,7 +236,7 @@ class TableNoise(Noise):
         seeds choose from.
         """
         if variant not in self.variants_of(proper=False):
-            raise InputError(f"variant {variant} is not one of this table's variants that keep its measures")
+            raise InputError(f"variant {describe(variant)} is not one of this table's variants that keep its measures")
         periodic, band_limit = self._declared
         declared = types.SimpleNamespace(table=variant.apply(self._table), bounds=self._range, periodic=periodic,
                                          band_limit=band_limit)
@@ -335,7 +336,7 @@ class ValueNoise(TableNoise):
     """
 
     def __init__(self, shape=(128, 128), *, rng=None, bounds=None, order: int = 2):
-        lo, hi = check_bounds(DEFAULT_BOUNDS if bounds is None else bounds, name="bounds")
+        lo, hi = check_bounds(DEFAULT_BOUNDS if bounds is None else bounds, name="bounds", within=MAX_VALUE)
         table = as_generator(rng).uniform(lo, hi, check_shape(shape))
         super().__init__(table, order=order, bounds=(lo, hi))
 

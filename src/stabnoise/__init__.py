@@ -8,13 +8,15 @@ Data flows one way: ``filters`` → ``measures`` → ``stabilize`` → ``noise``
 ``report``/``figures`` and ``io`` (files and exports); ``defaults`` serves the shipped tables.
 """
 
-from ._validation import DEFAULT_BOUNDS, InputError
+import sys
+import types
+
 from ._version import __version__
-from .stabilize import stabilize  # bound now: importing the module of the same name later must not shadow it
 
 # Where each public name lives. They are imported on first use (PEP 562), so ``import stabnoise`` costs
 # almost nothing and a command-line run loads only what it needs; ``__all__`` and ``dir()`` list them all.
 _HOMES = {
+    "_validation": ("DEFAULT_BOUNDS", "InputError"),
     "analysis": ("NoiseAnalysis", "TableAnalysis", "analyze_fields", "analyze_noise", "analyze_table"),
     "constraints": ("Constraints",),
     "defaults": ("default_table",),
@@ -45,6 +47,28 @@ def __getattr__(name):
     if name in _SUBPACKAGES:
         return importlib.import_module(f".{name}", __name__)
     raise AttributeError(f"module 'stabnoise' has no attribute {name!r}")
+
+
+class _Package(types.ModuleType):
+    """The package: ``stabnoise.stabilize`` is the function, also once its module of the same name is imported.
+
+    Importing that module binds its name on the package; the setter keeps the function there instead,
+    and the function is imported on first use like every other name (the command line's entry point
+    loads nothing heavy before it installs its signal handlers).
+    """
+
+    @property
+    def stabilize(self):
+        from .stabilize import stabilize
+
+        return stabilize
+
+    @stabilize.setter
+    def stabilize(self, value):
+        pass
+
+
+sys.modules[__name__].__class__ = _Package
 
 
 def __dir__():

@@ -15,6 +15,7 @@ from ..io.files import check_output
 from ..io.tables import save_table
 from ..measures import BAND_LIMITS
 from ..stabilize import METHODS, PRESETS, stabilize
+from . import _interrupts
 from .options import ProgressBar, bounds_option, parse_numbers
 
 TERMS = (("CS", "cs"), ("AC", "ac"), ("BL", "bl"), ("D²", "d2"), ("p", "p_value"))
@@ -93,6 +94,7 @@ class _Interrupts:
 
     def _handle(self, number, frame):
         self.received.append(number)
+        _interrupts.record(number)
         if self.armed:
             self.armed = False
             raise KeyboardInterrupt
@@ -203,7 +205,8 @@ def command(
                 compare_unconstrained=not no_compare,
             )
         except KeyboardInterrupt:  # before the first iteration: there is no table yet
-            click.echo("Interrupted before the first iteration; nothing saved.", err=True)
+            click.echo(f"Interrupted ({_interrupts.received() or 'SIGINT'}) before the first iteration; nothing saved.",
+                       err=True)
             sys.exit(130)
         finally:
             interrupts.disarm()

@@ -47,3 +47,43 @@ def test_without_matplotlib_demo_refuses_before_writing(tmp_path, capsys, monkey
     monkeypatch.setattr(demo, "stabilize", stop)
     code, _, err = run(["demo", "--output-dir", str(folder), "--no-figures"], capsys)
     assert code == 2 and "reached the stabilization" in err
+
+
+@pytest.fixture
+def quick_demo(monkeypatch):
+    """The demo with a two-iteration stabilization and no Table 1 runs (its files are the same set)."""
+    from stabnoise.cli import demo
+
+    real = demo.stabilize
+    monkeypatch.setattr(demo, "stabilize", lambda table, **options: real(table, max_iter=2, **options))
+    monkeypatch.setattr(demo, "_table1_lines", lambda: [])
+    return demo
+
+
+def test_a_full_disk_leaves_none_of_the_demo_files(tmp_path, capsys, monkeypatch, quick_demo):
+    """ENOSPC while the third image is written: no file under a final name, no temporary, one line."""
+    import errno
+
+    written = []
+
+    def full_disk(path, image, text):
+        written.append(path)
+        if len(written) == 3:
+            raise OSError(errno.ENOSPC, "No space left on device", str(path))
+
+    monkeypatch.setattr(quick_demo, "save_png16", full_disk)
+    folder = tmp_path / "demo"
+    code, _, err = run(["demo", "--output-dir", str(folder), "--no-figures"], capsys)
+    lines = err.strip().splitlines()
+    assert code == 2 and len(lines) == 1, err
+    assert "disk is full" in lines[0] and "noise-stabilized.png" in lines[0]
+    assert "temporary files were removed" in lines[0]
+    assert "Traceback" not in err and "Errno" not in err
+    assert list(folder.iterdir()) == []
+
+
+def test_the_demo_files_appear_together(tmp_path, capsys, quick_demo):
+    folder = tmp_path / "demo"
+    code, _, _ = run(["demo", "--output-dir", str(folder), "--no-figures"], capsys)
+    expected = {name for name in FILES if name != "figure4.png"} | {"README.md"}
+    assert code == 0 and {p.name for p in folder.iterdir()} == expected

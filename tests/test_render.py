@@ -1,6 +1,7 @@
 """``stabnoise render``: PNG and .npy output, tiling, metadata, determinism and one-line errors."""
 
 import json
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -238,3 +239,68 @@ def test_seed_a_table_cannot_use_is_refused(seed, message, tmp_path, capsys, rng
                         str(tmp_path / "x.npy")], capsys)
     assert code == 2 and message in err and err.count("\n") == 1, err
     assert not (tmp_path / "x.npy").exists()
+
+
+@pytest.mark.parametrize("output", ["r.npy/", "r.png/", "r.tif/"])
+def test_an_output_ending_in_a_slash_is_refused(output, tmp_path, capsys, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    code, _, err = run(["render", "--kind", "perlin", "--size", "8x8", "-o", output], capsys)
+    assert code == 2 and "ends in a slash, which names a folder" in err and err.count("\n") == 1
+    assert not list(tmp_path.iterdir())
+
+
+def test_a_full_disk_leaves_no_slice_of_a_png_stack(tmp_path, capsys, monkeypatch):
+    """ENOSPC on the fifth of eight slices: no slice under its name, no temporary, one line saying so."""
+    import errno
+
+    from stabnoise.cli import render
+
+    saved = []
+
+    def full_disk(path, image, text):
+        saved.append(path)
+        if len(saved) == 5:
+            raise OSError(errno.ENOSPC, "No space left on device", str(path))
+        path.write_bytes(b"partial")
+
+    monkeypatch.setattr(render, "save_png16", full_disk)
+    code, _, err = run(["render", "--kind", "perlin", "--size", "8x8x8", "-o", str(tmp_path / "v.png")], capsys)
+    assert code == 2 and err.count("\n") == 1 and "disk is full" in err and "v_0004.png" in err, err
+    assert "none of the 8 outputs" in err and "temporary files were removed" in err
+    assert not list(tmp_path.iterdir())
+
+
+def test_a_later_write_removes_the_temporaries_of_a_killed_writer(tmp_path, capsys):
+    """A process SIGKILLed while it writes a 3D PNG stack leaves its temporary slices; the next write cleans up."""
+    import os
+    import signal
+    import subprocess
+    import sys
+
+    from stabnoise.io.files import _HOST, TEMPORARY_PREFIX
+
+    script = (
+        "import os, signal, sys\n"
+        "from stabnoise.cli import render\n"
+        "def killed(path, image, text):\n"
+        "    path.write_bytes(b'slice')\n"
+        "    if path.name.startswith('" + TEMPORARY_PREFIX + "') and '_0005' in path.name:\n"
+        "        os.kill(os.getpid(), signal.SIGKILL)\n"
+        "render.save_png16 = killed\n"
+        "from stabnoise.cli.main import main\n"
+        "main(['render', '--kind', 'perlin', '--size', '8x8x8', '-o', sys.argv[1]])\n"
+    )
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(Path(stabnoise.__file__).parents[1]),
+                                                        os.environ.get("PYTHONPATH", "")])}
+    killed = subprocess.Popen([sys.executable, "-c", script, str(tmp_path / "v.png")], env=env)
+    assert killed.wait(timeout=120) == -signal.SIGKILL
+    left = sorted(p.name for p in tmp_path.iterdir())
+    assert len(left) == 8 and all(name.startswith(f"{TEMPORARY_PREFIX}{killed.pid}-{_HOST}-v_") for name in left)
+    # a temporary of a running writer (this process) and one of the dead pid on another host stay
+    running = tmp_path / f"{TEMPORARY_PREFIX}{os.getpid()}-{_HOST}-w.npy.1.npy"
+    elsewhere = tmp_path / f"{TEMPORARY_PREFIX}{killed.pid}-another_host-w.npy.2.npy"
+    for path in (running, elsewhere):
+        path.write_bytes(b"")
+    code, _, _ = run(["render", "--kind", "perlin", "--size", "8x8", "-o", str(tmp_path / "n.png")], capsys)
+    assert code == 0
+    assert sorted(p.name for p in tmp_path.iterdir()) == sorted(["n.png", running.name, elsewhere.name])

@@ -16,8 +16,8 @@ import click
 import numpy as np
 
 from .._validation import InputError
-from ..io.files import atomic_write
-from ..io.images import to_uint16, write_png16
+from ..io.files import atomic_write_group
+from ..io.images import save_png16, to_uint16
 from ..io.tables import save_table
 from ..noise import FractalNoise, TableNoise
 from ..stabilize import stabilize
@@ -60,13 +60,14 @@ def _table1_lines() -> list[str]:
     return lines
 
 
-def _render(table, bounds, folder: Path, name: str, overwrite: bool) -> None:
+def _render(table, bounds, name: str, into: dict) -> None:
+    """Write the noise and fBm images of `table` to their temporary files in `into` (output name → path)."""
     noise = TableNoise(table, bounds=bounds)
     fractal = FractalNoise(noise, mode="fbm")
     for kind, source in (("noise", noise), ("fbm", fractal)):
         values = source.grid(IMAGE_SIZE)
         text = {"stabnoise": f"{kind} of the {name} table", "range": f"{source.range[0]:.6g},{source.range[1]:.6g}"}
-        write_png16(folder / f"{kind}-{name}.png", to_uint16(values, source.range), text, overwrite=overwrite)
+        save_png16(into[f"{kind}-{name}.png"], to_uint16(values, source.range), text)
 
 
 @click.command("demo")
@@ -102,20 +103,6 @@ def command(output_dir, no_figures, overwrite):
     for line in _table1_lines():
         click.echo(line)
 
-    save_table(folder / "plain.npy", plain, overwrite=overwrite)
-    save_table(
-        folder / "stabilized.npz",
-        result.table,
-        {**result.metadata, "seed": DEMO_SEED},
-        overwrite=overwrite,
-    )
-    _render(plain, (-1.0, 1.0), folder, "plain", overwrite)
-    _render(result.table, (-1.0, 1.0), folder, "stabilized", overwrite)
-    if not no_figures:
-        from .. import figures
-
-        figures.figure4(plain, result.table, folder / "figure4.png", periodic=True, bounds=(-1.0, 1.0),
-                        overwrite=overwrite)
     written = [name for name in FILES if name != "figure4.png" or not no_figures]
     readme = [
         "# stabnoise demo",
@@ -136,6 +123,18 @@ def command(output_dir, no_figures, overwrite):
         *(f"- [`{name}`]({name}): {FILES[name]}" for name in written),
         "",
     ]
-    with atomic_write(folder / "README.md", overwrite=True) as temporary:  # refused above unless --overwrite
-        temporary.write_text("\n".join(readme), encoding="utf-8")
+    names = [*written, "README.md"]
+    # every file or none: a run that fails part way (a full disk, say) leaves the folder as it was
+    with atomic_write_group([folder / name for name in names], overwrite=overwrite) as temporaries:
+        into = dict(zip(names, temporaries))
+        save_table(into["plain.npy"], plain, overwrite=True)
+        save_table(into["stabilized.npz"], result.table, {**result.metadata, "seed": DEMO_SEED}, overwrite=True)
+        _render(plain, (-1.0, 1.0), "plain", into)
+        _render(result.table, (-1.0, 1.0), "stabilized", into)
+        if not no_figures:
+            from .. import figures
+
+            figures.figure4(plain, result.table, into["figure4.png"], periodic=True, bounds=(-1.0, 1.0),
+                            overwrite=True)
+        into["README.md"].write_text("\n".join(readme), encoding="utf-8")
     click.echo(f"\nWrote {', '.join(written)} and README.md to {folder}/")

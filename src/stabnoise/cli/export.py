@@ -6,6 +6,7 @@ import click
 
 from ..defaults import open_table
 from ..io.export import DEFAULT_EXPORT_NAME, EXPORT_FORMATS, export_table
+from ..io.files import check_file_name
 from .options import bounds_option
 
 
@@ -40,6 +41,8 @@ from .options import bounds_option
 @click.option("--overwrite", is_flag=True, help="Replace existing output files.")
 def command(table, format_, output, bounds, dim, name, group, binding, overwrite):
     """Write TABLE (.npy or .npz) for shaders and engines, with a JSON sidecar."""
+    if (format_ or "").lower() != "web":  # the one format whose output is a folder
+        check_file_name(output)
     loaded = open_table(table)
     written = export_table(
         loaded, output, format=format_, bounds=bounds, dim=dim, name=name, group=group, binding=binding,

@@ -35,7 +35,7 @@ import numpy as np
 from .._validation import SUPPORTED_DIMS, InputError
 from .._version import __version__
 from ..defaults import open_table
-from ..io.files import atomic_write, atomic_write_group, check_output
+from ..io.files import atomic_write, atomic_write_group, check_file_name, check_output
 from ..io.images import PNG_MAX_PIXELS, save_png16, to_uint16, write_png16
 from ..io.schedulers import LOCAL_SCHEDULERS, check_scheduler, local_workers, open_scheduler
 from ..io.tiff import check_tile, write_tiff
@@ -377,8 +377,8 @@ def command(table, kind, seed, period, order, size, spacing, offset, mode, octav
             ridge_gain, pingpong_strength, warp_amplitude, cell_return, distance, jitter, dtype, chunks, scheduler,
             output, overwrite):
     """Render noise from TABLE or --kind to a 16-bit PNG (a stack for 3D), .npy, Zarr or tiled BigTIFF."""
-    output = Path(output)
-    form = FORMATS.get(output.suffix.lower())
+    form = FORMATS.get(Path(output).suffix.lower())
+    output = Path(output) if form == "zarr" else check_file_name(output)  # a store is a folder: r.zarr/ names it
     if form is None:
         raise InputError(
             f"--output {str(output)!r} must end in {', '.join(FORMATS)}; got suffix {output.suffix!r}"

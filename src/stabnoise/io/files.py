@@ -16,13 +16,21 @@ group with `overwrite` cannot interleave (the table of one run beside the sideca
 interruption cannot split a group. Where ``fcntl`` or hard links are missing (Windows, some network and
 FAT file systems) the group is still all-or-nothing for one writer, but concurrent writers are not
 serialized.
+
+A temporary file's name says whose it is (:data:`TEMPORARY_PREFIX`, the writer's process id and host,
+the output's name): a writer killed outright (SIGKILL, a power cut) cannot remove its temporaries, so
+the next write into that folder removes those of writers of this host that are no longer running.
+A full disk is reported as :class:`DiskFullError`, once the temporaries are removed.
 """
 
 from __future__ import annotations
 
 import contextlib
+import errno
 import os
+import re
 import signal
+import socket
 import tempfile
 import threading
 from pathlib import Path
@@ -34,10 +42,34 @@ try:
 except ImportError:  # Windows
     fcntl = None
 
-__all__ = ["atomic_write", "atomic_write_group", "check_folder", "check_output"]
+__all__ = ["DiskFullError", "atomic_write", "atomic_write_group", "check_file_name", "check_folder", "check_output"]
 
 #: Name of the lock file that serializes the renames of stabnoise writers in one folder.
 LOCK_NAME = ".stabnoise.lock"
+#: Start of the name of every temporary file, followed by ``PID-HOST-`` and the output's name.
+TEMPORARY_PREFIX = ".stabnoise-tmp-"
+#: This host as it appears in temporary names (letters, digits and underscores only).
+_HOST = re.sub(r"[^A-Za-z0-9]", "_", socket.gethostname()) or "host"
+_TEMPORARY = re.compile(re.escape(TEMPORARY_PREFIX) + r"(\d+)-([A-Za-z0-9_]+)-")
+#: The errors of a full disk (and of a full quota, where the system has quotas).
+_FULL = {errno.ENOSPC} | ({errno.EDQUOT} if hasattr(errno, "EDQUOT") else set())
+
+
+class DiskFullError(OSError):
+    """An output could not be written because the disk (or the quota) is full; nothing is left of it.
+
+    Its message, one line, names the output and says what was removed. `filename` is that output.
+    """
+
+    def __init__(self, path: Path, count: int, kept: int):
+        super().__init__(errno.ENOSPC, os.strerror(errno.ENOSPC), str(path))
+        group = f" (none of the {count} outputs of the group was written)" if count > 1 else ""
+        left = f"; the {kept} existing output(s) are as they were" if kept else ""
+        self.message = (f"the disk is full: no space left on device while writing {str(path)!r}{group}; its temporary "
+                        f"files were removed{left}")
+
+    def __str__(self) -> str:
+        return self.message
 
 
 def check_output(path, *, overwrite: bool = False) -> Path:
@@ -45,12 +77,20 @@ def check_output(path, *, overwrite: bool = False) -> Path:
 
     Called before long work, so that a run does not end by failing to save.
     """
-    path = Path(path)
+    path = check_file_name(path)
     if path.is_dir():
         raise InputError(f"output {str(path)!r} is a folder; give a file name")
     if path.exists() and not overwrite:
         raise _exists(path)
     return check_folder(path)
+
+
+def check_file_name(path) -> Path:
+    """`path` as a Path, refused if it ends in a slash (which names a folder, and which Path would drop)."""
+    text = os.fspath(path)
+    if isinstance(text, str) and text.endswith(tuple({"/", os.sep, os.altsep or "/"})):
+        raise InputError(f"output {text!r} ends in a slash, which names a folder; give a file name (without the slash)")
+    return Path(path)
 
 
 def check_folder(path: Path) -> Path:
@@ -106,10 +146,13 @@ def _atomic_group(paths, overwrite: bool, suffixes=None):
     existing = [path for path in paths if path.exists()]
     if existing and not overwrite:
         raise _exists(existing[0], len(existing) - 1)
+    for folder in {path.parent for path in paths}:
+        _remove_stale_temporaries(folder)
     temporaries = []
     try:
         for path, suffix in zip(paths, suffixes or [""] * len(paths)):
-            handle, temporary = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=suffix or path.suffix)
+            handle, temporary = tempfile.mkstemp(dir=path.parent, prefix=f"{TEMPORARY_PREFIX}{os.getpid()}-{_HOST}-"
+                                                 f"{path.name}.", suffix=suffix or path.suffix)
             os.close(handle)
             temporaries.append(Path(temporary))
         yield list(temporaries)
@@ -122,10 +165,43 @@ def _atomic_group(paths, overwrite: bool, suffixes=None):
                 locks.enter_context(_folder_lock(folder))
             with _signals_held():
                 _give_names(list(zip(temporaries, paths)), overwrite)
+    except OSError as error:
+        if error.errno not in _FULL:
+            raise
+        written = dict(zip(map(str, temporaries), paths)).get(str(error.filename), paths[0] if len(paths) == 1 else
+                                                                None)
+        raise DiskFullError(written or paths[0], len(paths), len(existing)) from error
     finally:
         for temporary in temporaries:
             with contextlib.suppress(FileNotFoundError):
                 os.unlink(temporary)
+
+
+def _remove_stale_temporaries(folder: Path) -> None:
+    """Remove the temporary files in `folder` of writers of this host that are no longer running."""
+    if os.name != "posix":  # os.kill(pid, 0) asks whether a process runs only on POSIX
+        return
+    try:
+        entries = [entry for entry in os.scandir(folder) if entry.name.startswith(TEMPORARY_PREFIX)]
+    except OSError:
+        return
+    for entry in entries:
+        match = _TEMPORARY.match(entry.name)
+        if match is None or match[2] != _HOST or _running(int(match[1])) or not entry.is_file(follow_symlinks=False):
+            continue
+        with contextlib.suppress(OSError):
+            os.unlink(entry.path)
+
+
+def _running(pid: int) -> bool:
+    """Whether a process `pid` runs on this host (one of another user counts)."""
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except (PermissionError, OverflowError):
+        return True
+    return True
 
 
 def _give_names(pairs, overwrite: bool) -> None:

@@ -166,3 +166,59 @@ def test_interrupt_while_commands_are_imported_is_one_line(tmp_path):
     _, err = process.communicate(timeout=120)
     assert process.returncode == 130 and err.strip().splitlines() == ["Interrupted (SIGINT)."], err
     assert not list(tmp_path.iterdir())
+
+
+def _npz(path, members):
+    """Write an .npz archive of raw members (name -> array), compressed, as a crafted file would be."""
+    import io
+    import zipfile
+
+    with zipfile.ZipFile(path, "w", compression=zipfile.ZIP_DEFLATED) as archive:
+        for name, array in members.items():
+            buffer = io.BytesIO()
+            np.lib.format.write_array(buffer, np.asarray(array), allow_pickle=False)
+            archive.writestr(f"{name}.npy", buffer.getvalue())
+    return path
+
+
+@pytest.mark.parametrize("depth", [33, 1000, 200_000])
+def test_measure_refuses_deeply_nested_metadata(depth, tmp_path, capsys):
+    text = '{"bounds": [-1, 1], "notes": ' + "[" * depth + "]" * depth + "}"
+    path = _npz(tmp_path / "nested.npz", {"table": np.zeros((8, 8)), "metadata": np.array(text)})
+    code, _, err = run(["measure", str(path)], capsys)
+    assert code == 2 and err.count("\n") == 1 and f"metadata nested {depth + 1} deep; at most 32" in err, err
+
+
+def test_metadata_brackets_inside_strings_do_not_count(tmp_path):
+    text = '{"bounds": [-1, 1], "notes": "' + "[" * 100 + '\\" {"}'
+    path = _npz(tmp_path / "strings.npz", {"table": np.zeros((8, 8)), "metadata": np.array(text)})
+    assert load_table(path).metadata["notes"] == "[" * 100 + '" {'
+
+
+def test_measure_refuses_an_npz_that_inflates_beyond_the_limit(tmp_path, capsys, monkeypatch):
+    """A zip bomb: 64 MiB of zeros in about 64 KiB, refused from the zip directory before decompressing."""
+    from stabnoise.io import tables
+
+    monkeypatch.setattr(tables, "MAX_TABLE_BYTES", 2**20)
+    path = _npz(tmp_path / "bomb.npz", {"table": np.zeros((2048, 4096))})
+    assert path.stat().st_size < 2**18
+    inflated = []
+    monkeypatch.setattr(tables.np.lib.npyio.NpzFile, "__getitem__", lambda self, key: inflated.append(key))
+    code, _, err = run(["measure", str(path)], capsys)
+    assert code == 2 and err.count("\n") == 1 and not inflated
+    assert "shape (2048, 4096) and dtype float64 (67,108,864 bytes); at most 1,048,576 bytes" in err
+
+
+def test_an_array_smaller_than_its_header_says_is_refused(tmp_path, capsys):
+    import io
+
+    buffer = io.BytesIO()
+    np.lib.format.write_array(buffer, np.zeros(8))
+    lying = buffer.getvalue().replace(b"(8,)", b"(10000000000,)".ljust(4))  # header says 80 GB, data is 64 bytes
+    path = tmp_path / "lying.npy"
+    path.write_bytes(lying)
+    code, _, err = run(["measure", str(path)], capsys)
+    assert code == 2 and err.count("\n") == 1 and "bytes are allowed" in err, err
+    path.write_bytes(buffer.getvalue().replace(b"(8,)", b"(9,)"))
+    code, _, err = run(["measure", str(path)], capsys)
+    assert code == 2 and err.count("\n") == 1 and "damaged or crafted" in err, err

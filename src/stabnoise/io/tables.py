@@ -4,12 +4,21 @@ An ``.npz`` table holds the array ``table`` and a JSON string ``metadata`` (shap
 method, measures, stabnoise version, ...). Files are written to a temporary file in the same folder and
 renamed into place, so an interrupted run never leaves a half-written file and never loses one it had
 already saved.
+
+Reading refuses crafted files before it spends memory or time on them: an array may hold at most
+:data:`MAX_TABLE_BYTES` and must be as large as its header says (checked from the ``.npy`` header and,
+in an ``.npz``, from the size the zip directory declares, before anything is decompressed: a zip of a
+few kilobytes can inflate to gigabytes), and the metadata may have at most :data:`MAX_METADATA_CHARS`
+characters nested at most :data:`MAX_METADATA_DEPTH` deep (checked before the JSON is parsed).
 """
 
 from __future__ import annotations
 
 import dataclasses
 import json
+import math
+import os
+import re
 import zipfile
 from pathlib import Path
 
@@ -26,6 +35,14 @@ __all__ = ["LoadedTable", "load_table", "save_table"]
 _ZIP_DATE = (1980, 1, 1, 0, 0, 0)
 
 TABLE_SUFFIXES = (".npy", ".npz")
+
+#: Largest array a table file may hold, in bytes (4 GiB: a 1024³ float32 table, 16 times default-4d's 256 MiB
+#: float64 bound of a 64⁴ table).
+MAX_TABLE_BYTES = 2**32
+#: Longest metadata JSON of an .npz, in characters, and the deepest nesting of its lists and objects
+#: (the metadata stabnoise writes is a few kilobytes, nested 4 deep with constraints).
+MAX_METADATA_CHARS = 2**24
+MAX_METADATA_DEPTH = 32
 
 
 @dataclasses.dataclass(frozen=True)
@@ -121,6 +138,8 @@ def load_table(path) -> LoadedTable:
     metadata: dict = {}
     try:
         if path.suffix == ".npy":
+            with open(path, "rb") as stream:
+                _check_npy(stream, os.fstat(stream.fileno()).st_size, MAX_TABLE_BYTES, where)
             array = np.load(path, allow_pickle=False)
         else:
             array, metadata = _read_npz(path, where)
@@ -148,16 +167,50 @@ def _read_npz(path: Path, where: str):
     with contents as archive:
         if "table" not in archive.files:
             raise InputError(f"{where} has no array named 'table' (found: {archive.files})")
+        _check_member(archive, "table", MAX_TABLE_BYTES, where)
         array = archive["table"]
         if "metadata" not in archive.files:
             return array, {}
+        _check_member(archive, "metadata", MAX_METADATA_CHARS * np.dtype("U1").itemsize, where)
+        text = str(archive["metadata"])
+        depth = _nesting(text)
+        if depth > MAX_METADATA_DEPTH:
+            raise InputError(f"{where} has metadata nested {depth} deep; at most {MAX_METADATA_DEPTH} is allowed")
         try:
-            metadata = json.loads(str(archive["metadata"]))
+            metadata = json.loads(text)
         except json.JSONDecodeError as error:
             raise InputError(f"{where} has metadata that is not JSON: {error}") from error
     if not isinstance(metadata, dict):
         raise InputError(f"{where} has metadata {describe(metadata)}; it must be a JSON object")
     return array, metadata
+
+
+def _check_member(archive, name: str, limit: int, where: str) -> None:
+    """Refuse the member `name` of an .npz whose declared size exceeds `limit` or disagrees with its header."""
+    info = archive.zip.getinfo(next(member for member in archive.zip.namelist() if member.removesuffix(".npy") == name))
+    with archive.zip.open(info) as stream:  # decompresses the header only
+        _check_npy(stream, info.file_size, limit, f"{where}: its {name!r}")
+
+
+def _check_npy(stream, size: int, limit: int, where: str) -> None:
+    """Refuse an .npy of `size` bytes whose array exceeds `limit` bytes or is not the size its header says."""
+    version = np.lib.format.read_magic(stream)
+    read_header = np.lib.format.read_array_header_1_0 if version == (1, 0) else np.lib.format.read_array_header_2_0
+    shape, _, dtype = read_header(stream)
+    data = math.prod(shape) * dtype.itemsize
+    if data > limit:
+        raise InputError(f"{where} holds an array of shape {shape} and dtype {dtype} ({data:,} bytes); at most "
+                         f"{limit:,} bytes are allowed")
+    if stream.tell() + data != size:
+        raise InputError(f"{where} declares an array of shape {shape} and dtype {dtype} ({data:,} bytes) in "
+                         f"{size - stream.tell():,} bytes of data: the file is damaged or crafted")
+
+
+def _nesting(text: str) -> int:
+    """The deepest nesting of lists and objects in the JSON `text` (brackets inside strings do not count)."""
+    brackets = re.sub(r"[^\[\]{}]", "", re.sub(r'"(?:[^"\\]|\\.)*"', "", text)).encode("ascii")
+    steps = np.frombuffer(brackets, dtype=np.uint8)
+    return int(np.cumsum(np.where((steps == ord("[")) | (steps == ord("{")), 1, -1)).max(initial=0))
 
 
 def _check_file_bounds(bounds, *, name):

@@ -268,3 +268,14 @@ def test_measure_refuses_an_unknown_band_limit(tmp_path, capsys):
     code, out, err = run(["measure", str(path), "--band-limit", "round"], capsys)
     assert code == 2 and out == "" and "'--band-limit': 'round' is not one of 'separable', 'radial'" in err
     assert len(err.strip().splitlines()) == 1
+
+
+@pytest.mark.parametrize("command", [["stabilize", "--shape", "8,8", "--max-iter", "1", "-q", "-o", "t.npy"],
+                                     ["render", "--kind", "value", "--period", "8", "--size", "8x8", "-o", "t.npy"]])
+def test_seeds_beyond_64_bits_are_refused_with_the_range(command, tmp_path, capsys, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    code, _, err = run([*command, "--seed", str(2**64)], capsys)
+    assert code == 2 and err.count("\n") == 1 and "0<=x<=18446744073709551615" in err, err
+    assert not list(tmp_path.iterdir())
+    code, _, err = run([*command, "--seed", str(2**64 - 1)], capsys)
+    assert code == 0 and (tmp_path / "t.npy").is_file(), err

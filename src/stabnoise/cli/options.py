@@ -2,6 +2,7 @@
 
 - :func:`parse_numbers`, :func:`parse_bounds`, ``bounds_option``, ``json_option``: number lists and
   the options built on them;
+- :data:`SEED`: the type of every ``--seed`` (0 to :data:`MAX_SEED`);
 - :func:`require_extra`: refuse, before anything is written, work that needs an optional dependency
   that is not installed (naming the extra that brings it);
 - :func:`check_memory`: refuse, before anything is computed, work whose estimated memory exceeds what
@@ -14,6 +15,12 @@ from __future__ import annotations
 import click
 
 from .._validation import InputError, available_memory, check_bounds, import_optional
+
+#: Largest --seed: seeds are 64-bit unsigned integers (the library uses every bit of one, through
+#: numpy's SeedSequence; a larger number is refused rather than reduced).
+MAX_SEED = 2**64 - 1
+#: The type of every --seed option.
+SEED = click.IntRange(0, MAX_SEED)
 
 #: Bytes of one float64 value, the unit of the commands' memory estimates.
 FLOAT64_BYTES = 8

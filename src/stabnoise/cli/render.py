@@ -61,6 +61,7 @@ from ..noise.multifractal import (
 from ..noise.perlin import PerlinNoise
 from ..noise.warp import DEFAULT_WARP_AMPLITUDE
 from .options import (
+    SEED,
     FLOAT64_BYTES,
     POINTWISE_VALUES_PER_SAMPLE,
     SEPARABLE_VALUES_PER_SAMPLE,
@@ -316,10 +317,11 @@ def _mode_help() -> str:
 @click.option("--kind", type=click.Choice(KINDS, case_sensitive=False),
               help="Built-in noise instead of a TABLE: value (B-spline of a random table), wavelet (Cook & DeRose), "
                    "perlin (Perlin's improved noise, 2002), perlin-classic (his 1985 gradients).")
-@click.option("--seed", type=click.IntRange(min=0),
+@click.option("--seed", type=SEED,
               help=f"Seed of --kind (value/wavelet default {DEFAULT_TABLE_SEED}; "
                    "perlin default: Perlin's permutation), or of a TABLE: one of the table's variants that keep its "
-                   "measures (cyclic shifts and rotations of the lattice; default: the table as it is).")
+                   "measures (cyclic shifts and rotations of the lattice; default: the table as it is). "
+                   "0 to 2**64-1.")
 @click.option("--period", type=click.IntRange(min=2, max=4096),
               help=f"Table size per axis of --kind value and wavelet (even for wavelet; default {DEFAULT_PERIOD}, "
                    f"{DEFAULT_PERIOD_4D} in 4D).")

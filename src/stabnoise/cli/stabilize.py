@@ -16,7 +16,7 @@ from ..io.tables import save_table
 from ..measures import BAND_LIMITS
 from ..stabilize import METHODS, PRESETS, stabilize
 from . import _interrupts
-from .options import ProgressBar, bounds_option, parse_numbers
+from .options import SEED, ProgressBar, bounds_option, parse_numbers
 
 TERMS = (("CS", "cs"), ("AC", "ac"), ("BL", "bl"), ("D²", "d2"), ("p", "p_value"))
 
@@ -115,7 +115,7 @@ class _Interrupts:
     "it lends its declared bounds and kind of AC.",
 )
 @click.option(
-    "--seed", type=click.IntRange(min=0), default=0, show_default=True, help="Seed of the random initial table."
+    "--seed", type=SEED, default=0, show_default=True, help="Seed of the random initial table (0 to 2**64-1)."
 )
 @click.option(
     "--preset", type=click.Choice(sorted(PRESETS)), default="default", show_default=True,

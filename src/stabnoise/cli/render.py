@@ -61,9 +61,9 @@ from ..noise.multifractal import (
 from ..noise.perlin import PerlinNoise
 from ..noise.warp import DEFAULT_WARP_AMPLITUDE
 from .options import (
-    SEED,
     FLOAT64_BYTES,
     POINTWISE_VALUES_PER_SAMPLE,
+    SEED,
     SEPARABLE_VALUES_PER_SAMPLE,
     check_memory,
     parse_numbers,

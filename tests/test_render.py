@@ -304,3 +304,22 @@ def test_a_later_write_removes_the_temporaries_of_a_killed_writer(tmp_path, caps
     code, _, _ = run(["render", "--kind", "perlin", "--size", "8x8", "-o", str(tmp_path / "n.png")], capsys)
     assert code == 0
     assert sorted(p.name for p in tmp_path.iterdir()) == sorted(["n.png", running.name, elsewhere.name])
+
+
+def test_a_tiff_render_reads_back_without_warnings(tmp_path, capsys):
+    """The shaped metadata tifffile reads (its ``axes`` and ``shape``) agrees with the pages."""
+    import warnings
+
+    tifffile = pytest.importorskip("tifffile")
+    pytest.importorskip("dask.array")
+    out = tmp_path / "t.tif"
+    code, _, err = run(["render", "--kind", "perlin", "--size", "40x40", "--chunks", "16x16", "-o", str(out)], capsys)
+    assert code == 0, err
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        with tifffile.TiffFile(out) as tiff:
+            series = tiff.series[0]
+            assert series.shape == (40, 40) and series.axes == "YX"
+            (metadata,) = tiff.shaped_metadata
+            assert metadata["axes"] == "YX" and metadata["points"].startswith("index (i_0, i_1, ...)")
+            assert series.asarray().shape == (40, 40)

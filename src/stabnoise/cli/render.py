@@ -475,7 +475,7 @@ def command(table, kind, seed, period, order, size, spacing, offset, mode, octav
         "offset": [float(v) for v in offset],
         "dtype": dtype,
         "mapping": "value = lo + (hi - lo) * sample / 65535" if dtype == "uint16" else "sample = value",
-        "axes": "index (i_0, i_1, ...) is the point (offset_0 + i_0*spacing_0, offset_1 + i_1*spacing_1, ...)",
+        "points": "index (i_0, i_1, ...) is the point (offset_0 + i_0*spacing_0, offset_1 + i_1*spacing_1, ...)",
     }
     if form == "png":
         write_png(output, noise, size, grid, blocks, metadata, description, mode, overwrite)

@@ -5,7 +5,8 @@ The blocks of the dask array are runs of whole tiles; they are computed on any
 so memory holds a few blocks, never the field. Tiles are stored uncompressed: noise barely compresses
 (deflate saves 5-15 % of a float32 or 16-bit field) and would cost more time than the noise itself
 (about 15 MB/s per core), and uncompressed tiles are read by every TIFF reader. The render's metadata
-is the JSON of the ImageDescription tag (tifffile's shaped metadata, ``TiffFile.shaped_metadata``).
+is the JSON of the ImageDescription tag (tifffile's shaped metadata, ``TiffFile.shaped_metadata``), with
+the axes of the page, ``"YX"``, under ``axes`` as tifffile reads them back.
 The file is written to a temporary name and renamed when complete: an interrupted render leaves
 nothing.
 """
@@ -70,7 +71,7 @@ def write_tiff(array, path, *, tile, metadata: dict, scheduler, overwrite: bool 
     tile : (int, int)
         Tile rows and columns (multiples of 16).
     metadata : dict
-        JSON-compatible metadata for the ImageDescription tag.
+        JSON-compatible metadata for the ImageDescription tag; its ``axes`` is tifffile's, ``"YX"``.
     scheduler : Scheduler
         Where the blocks are computed.
     overwrite : bool
@@ -97,5 +98,5 @@ def write_tiff(array, path, *, tile, metadata: dict, scheduler, overwrite: bool 
     with atomic_write(path, overwrite=overwrite) as temporary:
         tifffile.imwrite(
             temporary, data=tiles(), shape=array.shape, dtype=array.dtype, tile=(rows, cols), bigtiff=True,
-            photometric="minisblack", metadata=metadata, software=software,
+            photometric="minisblack", metadata={**metadata, "axes": "YX"}, software=software,
         )

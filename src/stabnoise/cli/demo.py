@@ -16,7 +16,7 @@ import click
 import numpy as np
 
 from .._validation import InputError
-from ..io.files import atomic_write_group
+from ..io.files import atomic_write_group, check_path_text
 from ..io.images import save_png16, to_uint16
 from ..io.tables import save_table
 from ..noise import FractalNoise, TableNoise
@@ -79,7 +79,9 @@ def command(output_dir, no_figures, overwrite):
     """Stabilize a 2D table, compare with the paper's Table 1, render noise and draw Fig. 4."""
     if not no_figures:
         require_extra("matplotlib", extra="plot", needed_for="drawing Fig. 4", instead="pass --no-figures")
-    folder = Path(output_dir)
+    folder = Path(check_path_text(output_dir, "--output-dir"))
+    if folder.resolve().exists() and not folder.resolve().is_dir():  # before mkdir creates any folder on the way
+        raise InputError(f"--output-dir {output_dir!r} is a file, not a folder")
     try:
         folder.mkdir(parents=True, exist_ok=True)
     except OSError as error:

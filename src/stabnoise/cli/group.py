@@ -104,6 +104,10 @@ def run(argv=None, *, prog_name="stabnoise", **extra) -> int:
     """Run the group on `argv` and return the exit status (0 for success); print one line for any failure."""
     try:
         try:
+            # a shell cannot pass a NUL character (each argument is a C string); a caller in Python can
+            nul = next((argument for argument in argv or () if "\x00" in str(argument)), None)
+            if nul is not None:
+                raise InputError(f"argument {nul!r} holds a NUL character, which no value or file name may hold")
             status = click.Group.main(cli, args=argv, prog_name=prog_name or "stabnoise", standalone_mode=False,
                                       **extra)
         except click.exceptions.Abort:  # click's form of KeyboardInterrupt (and of EOF at a prompt)

@@ -51,7 +51,7 @@ from ..noise.base import (
     grid_coordinates,
 )
 from ..noise.cellular import CELL_RETURNS, DEFAULT_JITTER, DISTANCES, CellularNoise
-from ..noise.fractal import DEFAULT_GAIN, DEFAULT_LACUNARITY, DEFAULT_OCTAVES, octave_offsets
+from ..noise.fractal import DEFAULT_GAIN, DEFAULT_LACUNARITY, DEFAULT_OCTAVES, MAX_OCTAVES, octave_offsets
 from ..noise.multifractal import (
     DEFAULT_HYBRID_OFFSET,
     DEFAULT_PINGPONG_STRENGTH,
@@ -224,7 +224,7 @@ def mode_settings(noise, mode) -> dict:
 
 def check_warp_reach(noise, extent):
     """Refuse a warp whose displaced points can leave the coordinates a float64 resolves."""
-    reach = extent + abs(noise.amplitude) * max(abs(v) for v in noise.field.range)
+    reach = extent + abs(float(noise.amplitude)) * max(abs(float(v)) for v in noise.field.range)  # inf, no warning
     if reach > MAX_COORDINATE:
         raise InputError(
             f"--warp-amplitude {noise.amplitude:g} displaces points up to coordinate {reach:.3g}, beyond "
@@ -340,7 +340,8 @@ def _mode_help() -> str:
               metavar="X[,X...]", help="Coordinate of sample 0, one for all axes or one per axis (e.g. 3,5).")
 @click.option("--mode", default="noise", show_default=True, type=click.Choice(list(MODES), case_sensitive=False),
               help=_mode_help())
-@click.option("--octaves", type=click.IntRange(min=1), help=f"Bands of fbm/turbulence (default {DEFAULT_OCTAVES}).")
+@click.option("--octaves", type=click.IntRange(1, MAX_OCTAVES),
+              help=f"Bands of the fractal modes, 1 to {MAX_OCTAVES} (default {DEFAULT_OCTAVES}).")
 @click.option("--lacunarity", type=click.FloatRange(min=0, min_open=True),
               help=f"Frequency ratio of successive bands (default {DEFAULT_LACUNARITY:g}).")
 @click.option("--gain", type=float, help=f"Amplitude ratio of successive bands (default {DEFAULT_GAIN:g}).")

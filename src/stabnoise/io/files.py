@@ -42,7 +42,8 @@ try:
 except ImportError:  # Windows
     fcntl = None
 
-__all__ = ["DiskFullError", "atomic_write", "atomic_write_group", "check_file_name", "check_folder", "check_output"]
+__all__ = ["DiskFullError", "atomic_write", "atomic_write_group", "check_file_name", "check_folder", "check_output",
+           "check_path_text"]
 
 #: Name of the lock file that serializes the renames of stabnoise writers in one folder.
 LOCK_NAME = ".stabnoise.lock"
@@ -90,7 +91,14 @@ def check_file_name(path) -> Path:
     text = os.fspath(path)
     if isinstance(text, str) and text.endswith(tuple({"/", os.sep, os.altsep or "/"})):
         raise InputError(f"output {text!r} ends in a slash, which names a folder; give a file name (without the slash)")
-    return Path(path)
+    return Path(check_path_text(text, "output"))
+
+
+def check_path_text(text, what: str):
+    """`text` if a file system can hold it as a name: not empty, no NUL character."""
+    if not text or "\x00" in str(text):
+        raise InputError(f"{what} {str(text)!r} is not a possible file name (it is empty or holds a NUL character)")
+    return text
 
 
 def check_folder(path: Path) -> Path:

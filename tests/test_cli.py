@@ -222,3 +222,30 @@ def test_an_array_smaller_than_its_header_says_is_refused(tmp_path, capsys):
     path.write_bytes(buffer.getvalue().replace(b"(8,)", b"(9,)"))
     code, _, err = run(["measure", str(path)], capsys)
     assert code == 2 and err.count("\n") == 1 and "damaged or crafted" in err, err
+
+
+@pytest.mark.parametrize("argv", [["export", "default-2d", "--format", "glsl", "-o", "noise.glsl"],
+                                  ["stabilize", "--shape", "8,8", "--max-iter", "2", "-q", "-o", "t.npz"],
+                                  ["render", "--kind", "perlin", "--size", "8x8", "-o", "n.npy"]])
+def test_a_full_disk_is_one_line_and_leaves_nothing(argv, tmp_path, capsys, monkeypatch):
+    """ENOSPC on the first data written: the export's group (shader, texture, sidecar) and single files alike."""
+    import builtins
+    import errno
+    import io
+
+    real_open = builtins.open
+
+    def full_disk(file, mode="r", *args, **kwargs):
+        stream = real_open(file, mode, *args, **kwargs)
+        if "w" in mode and Path(file).name.startswith(".stabnoise-tmp-"):
+            stream.close()
+            raise OSError(errno.ENOSPC, "No space left on device", str(file))
+        return stream
+
+    monkeypatch.chdir(tmp_path)
+    monkeypatch.setattr(builtins, "open", full_disk)
+    monkeypatch.setattr(io, "open", full_disk)  # zipfile's (an .npz table)
+    code, _, err = run(argv, capsys)
+    monkeypatch.undo()
+    assert code == 2 and err.count("\n") == 1 and "the disk is full" in err and "were removed" in err, err
+    assert "Errno" not in err and list(tmp_path.iterdir()) == []

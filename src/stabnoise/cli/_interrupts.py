@@ -13,6 +13,8 @@ import threading
 
 #: The signals that stop a command.
 STOPPING_SIGNALS = (signal.SIGINT, signal.SIGTERM)
+#: Exit status of a run they stopped (128 + SIGINT, the shell's convention for Ctrl-C), for either signal.
+INTERRUPTED_STATUS = 130
 
 _received: list[str] = []
 
@@ -20,6 +22,11 @@ _received: list[str] = []
 def received() -> str | None:
     """Name of the first stopping signal received since :func:`install` (``"SIGTERM"``), or None."""
     return _received[0] if _received else None
+
+
+def stopped_line() -> str:
+    """The one line a stopped run prints."""
+    return f"Interrupted ({received() or 'SIGINT'})."
 
 
 def record(signum: int) -> str:

@@ -44,8 +44,6 @@ TABLE_HELP = "TABLE is a .npy or .npz file, or a shipped table: default-1d/2d/3d
 USAGE_STATUS = 2
 #: Exit status of an error no check foresaw (a bug to report).
 UNEXPECTED_STATUS = 1
-#: Exit status of a run stopped by SIGINT or SIGTERM.
-INTERRUPTED_STATUS = 130
 
 
 class _Commands(click.Group):
@@ -122,7 +120,7 @@ def run(argv=None, *, prog_name="stabnoise", **extra) -> int:
             return _fail(f"Error: unexpected {type(error).__name__} ({error}); please report this with the command "
                          "line that caused it", UNEXPECTED_STATUS)
     except KeyboardInterrupt:
-        return _fail(f"Interrupted ({_interrupts.received() or 'SIGINT'}).", INTERRUPTED_STATUS)
+        return _fail(_interrupts.stopped_line(), _interrupts.INTERRUPTED_STATUS)
     if _interrupts.received() is not None:  # the command caught the interrupt, saved its work and returned
-        return INTERRUPTED_STATUS
+        return _interrupts.INTERRUPTED_STATUS
     return status if isinstance(status, int) else 0

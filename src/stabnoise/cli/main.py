@@ -16,9 +16,6 @@ import sys
 
 from . import _interrupts
 
-#: Exit status of a run stopped by SIGINT or SIGTERM (128 + SIGINT, the shell's convention for Ctrl-C).
-INTERRUPTED_STATUS = 130
-
 
 def main(argv=None) -> None:
     """Console entry point: run the group; one line and a non-zero exit status for every failure."""
@@ -40,13 +37,13 @@ def main(argv=None) -> None:
 
 
 def _stopped() -> int:
-    print(f"Interrupted ({_interrupts.received() or 'SIGINT'}).", file=sys.stderr)
-    return INTERRUPTED_STATUS
+    print(_interrupts.stopped_line(), file=sys.stderr)
+    return _interrupts.INTERRUPTED_STATUS
 
 
 def __getattr__(name):
     # the group and its tables, loaded only when asked for (the entry point itself stays light)
-    if name in ("cli", "COMMANDS", "TABLE_HELP", "USAGE_STATUS"):
+    if name in ("cli", "COMMANDS", "TABLE_HELP", "USAGE_STATUS", "UNEXPECTED_STATUS"):
         from . import group
 
         return getattr(group, name)

@@ -205,9 +205,8 @@ def command(
                 compare_unconstrained=not no_compare,
             )
         except KeyboardInterrupt:  # before the first iteration: there is no table yet
-            click.echo(f"Interrupted ({_interrupts.received() or 'SIGINT'}) before the first iteration; nothing saved.",
-                       err=True)
-            sys.exit(130)
+            click.echo(f"{_interrupts.stopped_line()[:-1]} before the first iteration; nothing saved.", err=True)
+            sys.exit(_interrupts.INTERRUPTED_STATUS)
         finally:
             interrupts.disarm()
             progress.close()
@@ -224,6 +223,6 @@ def command(
             click.echo(constraints_summary(result, constraints or result.constraints))
     if result.interrupted or interrupts.received:
         click.echo(f"Interrupted: saved the best table so far ({result.nit} iterations) to {output}", err=True)
-        sys.exit(130)
+        sys.exit(_interrupts.INTERRUPTED_STATUS)
     if not quiet:
         click.echo(f"saved {output}")

@@ -20,6 +20,7 @@ from __future__ import annotations
 import io
 import json
 import math
+import os
 import re
 import signal
 import warnings
@@ -67,8 +68,8 @@ KNOWN_FAILURES = [
     (("analyze", "--seed=18446744073709551616"), "analyze: --seed accepts 2**64"),
     (("analyze", "--seeds 1000000000"), "analyze: --seeds 1000000000 runs without bound (item 6)"),
     *(((f"analyze {{t2}} --stabilized {ref(name)}",), "analyze: creates its output folder before it reads --stabilized")
-      for name in ("odd", "tiny", "empty", "scalar", "nan", "inf", "complex", "strings", "objects", "lying",
-                   "huge_header", "garbage", "text", "empty_file", "wrong_suffix", "missing", "z_no_table",
+      for name in ("fifo", "loop", "device", "odd", "tiny", "empty", "scalar", "nan", "inf", "complex", "strings",
+                   "objects", "lying", "huge_header", "garbage", "text", "empty_file", "wrong_suffix", "missing", "z_no_table",
                    "z_not_json", "z_list_metadata", "z_nested", "z_nan_metadata", "z_bounds_reversed",
                    "z_bounds_text", "z_bounds_bools", "z_periodic_text", "z_band_limit", "z_constraints",
                    "z_constraints_list", "z_metadata_array", "z_pickled", "z_lying", "z_bare_npy", "z_garbage",
@@ -145,6 +146,15 @@ def _write_inputs(folder: Path) -> dict:
     files["folder"].mkdir()
     files["missing"] = folder / "missing.npy"
     files["nul"] = folder / "nul\x00.npy"
+    files["fifo"] = folder / "fifo.npy"
+    os.mkfifo(files["fifo"])  # reading it would wait forever for a writer
+    files["loop"] = folder / "loop.npy"
+    files["loop"].symlink_to(files["loop"])
+    files["device"] = folder / "device.npy"
+    files["device"].symlink_to("/dev/zero")  # endless zeros
+    files["unreadable"] = folder / "unreadable.npy"
+    np.save(files["unreadable"], t2)
+    files["unreadable"].chmod(0)  # unreadable except to root
 
     def npz(name, members, **options):
         files[name] = folder / f"{name}.npz"
@@ -247,17 +257,17 @@ NOT_NUMBERS = ["", "abc", "1,2", "0x10", "1e", "--", " ", "\x00"]
 OTHER_DIGITS = ["１", "٣"]
 FLOAT_EDGES = ["nan", "-nan", "inf", "-inf", "1e308", "-1e308", "1e-308", "5e-324", "0", "-0", "-1", HUGE]
 INT_EDGES = ["0", "-1", "1.5", "1e3", HUGE, str(2**63), "nan", "inf", *OTHER_DIGITS]
-FILES = ["nul", "t1", "t3", "t4", "t5", "f32", "ints", "bools", "constant", "odd", "tiny", "empty", "scalar", "nan",
-         "inf", "huge_values", "complex", "strings", "objects", "big_endian", "fortran", "lying", "huge_header",
-         "garbage", "text", "empty_file", "wrong_suffix", "folder", "missing", "z2", "z_bare", "z_no_table",
-         "z_not_json", "z_list_metadata", "z_nested", "z_nan_metadata", "z_bounds_reversed", "z_bounds_text",
-         "z_bounds_bools", "z_bounds_narrow", "z_bounds_huge", "z_periodic_text", "z_band_limit", "z_constraints",
-         "z_constraints_list", "z_metadata_array", "z_pickled", "z_stored", "z_lying", "z_bare_npy", "z_garbage",
-         "z_truncated"]
+FILES = ["nul", "fifo", "loop", "device", "unreadable", "t1", "t3", "t4", "t5", "f32", "ints", "bools", "constant",
+         "odd", "tiny", "empty", "scalar", "nan", "inf", "huge_values", "complex", "strings", "objects",
+         "big_endian", "fortran", "lying", "huge_header", "garbage", "text", "empty_file", "wrong_suffix", "folder",
+         "missing", "z2", "z_bare", "z_no_table", "z_not_json", "z_list_metadata", "z_nested", "z_nan_metadata",
+         "z_bounds_reversed", "z_bounds_text", "z_bounds_bools", "z_bounds_narrow", "z_bounds_huge",
+         "z_periodic_text", "z_band_limit", "z_constraints", "z_constraints_list", "z_metadata_array", "z_pickled",
+         "z_stored", "z_lying", "z_bare_npy", "z_garbage", "z_truncated"]
 #: Files whose table is fine (with a dimension each command may or may not take).
 GOOD_FILES = {"t1", "t2", "t3", "t4", "f32", "big_endian", "fortran", "z2", "z_bare", "z_stored"}
 #: Input files that are tables of nothing but are valid (a constant table, say): the outcome may go either way.
-MAYBE_FILES = {"bools", "huge_values", "z_bounds_narrow", "z_bounds_huge", "t5", "ints", "constant"}
+MAYBE_FILES = {"unreadable", "bools", "huge_values", "z_bounds_narrow", "z_bounds_huge", "t5", "ints", "constant"}
 BAD_OUTPUTS = ["", "\x00.npy", "out\x00/x.npy", "/", ".", "..", "out/", "missing/folder/out.npy", "/proc/out.npy",
                "exists.npy", "exists.png",
                "a" * 300 + ".npy", "out.NPY", "out", "out.npy.npz", "folder.npy"]

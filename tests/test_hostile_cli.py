@@ -69,7 +69,8 @@ KNOWN_FAILURES = [
     (("analyze", "--seeds 1000000000"), "analyze: --seeds 1000000000 runs without bound (item 6)"),
     *(((f"analyze {{t2}} --stabilized {ref(name)}",), "analyze: creates its output folder before it reads --stabilized")
       for name in ("fifo", "loop", "device", "odd", "tiny", "empty", "scalar", "nan", "inf", "complex", "strings",
-                   "objects", "lying", "huge_header", "garbage", "text", "empty_file", "wrong_suffix", "missing", "z_no_table",
+                   "objects", "lying", "huge_header", "garbage", "text", "empty_file", "wrong_suffix", "missing",
+                   "z_no_table",
                    "z_not_json", "z_list_metadata", "z_nested", "z_nan_metadata", "z_bounds_reversed",
                    "z_bounds_text", "z_bounds_bools", "z_periodic_text", "z_band_limit", "z_constraints",
                    "z_constraints_list", "z_metadata_array", "z_pickled", "z_lying", "z_bare_npy", "z_garbage",

@@ -323,3 +323,10 @@ def test_a_tiff_render_reads_back_without_warnings(tmp_path, capsys):
             (metadata,) = tiff.shaped_metadata
             assert metadata["axes"] == "YX" and metadata["points"].startswith("index (i_0, i_1, ...)")
             assert series.asarray().shape == (40, 40)
+
+
+def test_an_output_name_near_the_file_system_limit_is_written(tmp_path, capsys):
+    """The temporary beside it (prefix, pid, host) stays within 255 characters as well."""
+    out = tmp_path / ("n" * 240 + ".png")
+    code, _, err = run(["render", "--kind", "perlin", "--size", "8x8", "-o", str(out)], capsys)
+    assert code == 0 and [p.name for p in tmp_path.iterdir()] == [out.name], err

@@ -49,8 +49,8 @@ __all__ = ["DiskFullError", "atomic_write", "atomic_write_group", "check_file_na
 LOCK_NAME = ".stabnoise.lock"
 #: Start of the name of every temporary file, followed by ``PID-HOST-`` and the output's name.
 TEMPORARY_PREFIX = ".stabnoise-tmp-"
-#: This host as it appears in temporary names (letters, digits and underscores only).
-_HOST = re.sub(r"[^A-Za-z0-9]", "_", socket.gethostname()) or "host"
+#: This host as it appears in temporary names (letters, digits and underscores only, at most 40).
+_HOST = (re.sub(r"[^A-Za-z0-9]", "_", socket.gethostname()) or "host")[:40]
 _TEMPORARY = re.compile(re.escape(TEMPORARY_PREFIX) + r"(\d+)-([A-Za-z0-9_]+)-")
 #: The errors of a full disk (and of a full quota, where the system has quotas).
 _FULL = {errno.ENOSPC} | ({errno.EDQUOT} if hasattr(errno, "EDQUOT") else set())
@@ -159,8 +159,9 @@ def _atomic_group(paths, overwrite: bool, suffixes=None):
     temporaries = []
     try:
         for path, suffix in zip(paths, suffixes or [""] * len(paths)):
+            # the output's name is cut so that the temporary's stays within the file system's limit (255)
             handle, temporary = tempfile.mkstemp(dir=path.parent, prefix=f"{TEMPORARY_PREFIX}{os.getpid()}-{_HOST}-"
-                                                 f"{path.name}.", suffix=suffix or path.suffix)
+                                                 f"{path.name[:120]}.", suffix=(suffix or path.suffix)[:40])
             os.close(handle)
             temporaries.append(Path(temporary))
         yield list(temporaries)

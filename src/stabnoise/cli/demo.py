@@ -2,7 +2,8 @@
 
 Stabilizes a 2D 128x128 table from a fixed seed, prints its measures before and after beside the
 paper's Table 1 (and a 1D reproduction of that table), renders noise and fBm from the plain and the
-stabilized table, draws the paper's Fig. 4 and writes a README pointing at every file.
+stabilized table, draws the paper's Fig. 4 and writes a README pointing at every file. The files
+appear together or not at all: a run that fails part way (a full disk) leaves none of them.
 
 Fig. 4 needs matplotlib (the ``plot`` extra): without it the demo refuses before writing anything
 unless ``--no-figures`` is given, as ``stabnoise analyze`` does.

@@ -36,8 +36,8 @@ _ZIP_DATE = (1980, 1, 1, 0, 0, 0)
 
 TABLE_SUFFIXES = (".npy", ".npz")
 
-#: Largest array a table file may hold, in bytes (4 GiB: a 1024³ float32 table, 16 times default-4d's 256 MiB
-#: float64 bound of a 64⁴ table).
+#: Largest array a table file may hold, in bytes (4 GiB: a 1024³ float32 table; the shipped default-4d, 32⁴
+#: float64 values, holds 8 MiB).
 MAX_TABLE_BYTES = 2**32
 #: Longest metadata JSON of an .npz, in characters, and the deepest nesting of its lists and objects
 #: (the metadata stabnoise writes is a few kilobytes, nested 4 deep with constraints).

@@ -249,3 +249,27 @@ def test_a_full_disk_is_one_line_and_leaves_nothing(argv, tmp_path, capsys, monk
     monkeypatch.undo()
     assert code == 2 and err.count("\n") == 1 and "the disk is full" in err and "were removed" in err, err
     assert "Errno" not in err and list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.parametrize("error", [RecursionError("maximum recursion depth exceeded"), OverflowError("(34, 'x')"),
+                                   TypeError("bad operand"), KeyError("k"), ZeroDivisionError("division by zero")])
+def test_an_unforeseen_error_is_one_line_with_status_1(error, table_file, capsys, monkeypatch):
+    """No exception a check did not foresee escapes as a traceback; the line names it for a report."""
+    from stabnoise.cli import measure
+
+    def fail(*args, **kwargs):
+        raise error
+
+    monkeypatch.setattr(measure, "measure", fail)
+    code, out, err = run(["measure", str(table_file)], capsys)
+    assert code == 1 and err.count("\n") == 1 and "Traceback" not in err
+    assert err.startswith(f"Error: unexpected {type(error).__name__} (") and "please report" in err
+
+
+def test_the_entry_point_loads_nothing_heavy_before_its_signal_handlers():
+    """``import stabnoise.cli.main`` (the console script's first line) loads neither click nor numpy."""
+    code = "import sys, stabnoise.cli.main; print(sorted({'click', 'numpy', 'scipy'} & set(sys.modules)))"
+    source = Path(stabnoise.__file__).parents[1]
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(source), os.environ.get("PYTHONPATH", "")])}
+    assert subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True,
+                          check=True).stdout.strip() == "[]"

@@ -237,7 +237,7 @@ def test_a_full_disk_is_one_line_and_leaves_nothing(argv, tmp_path, capsys, monk
 
     def full_disk(file, mode="r", *args, **kwargs):
         stream = real_open(file, mode, *args, **kwargs)
-        if "w" in mode and Path(file).name.startswith(".stabnoise-tmp-"):
+        if "w" in mode and ".stabnoise-tmp-" in Path(file).name:
             stream.close()
             raise OSError(errno.ENOSPC, "No space left on device", str(file))
         return stream

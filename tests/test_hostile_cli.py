@@ -32,7 +32,7 @@ import pytest
 from click.testing import CliRunner
 
 from stabnoise.cli.group import cli
-from stabnoise.io.files import TEMPORARY_PREFIX
+from stabnoise.io.files import TEMPORARY_MARK
 
 #: A case still running after this many seconds implies work nobody asked for (a safety net, not a timing).
 HANG_SECONDS = 60
@@ -594,7 +594,7 @@ def test_hostile_invocation(case, inputs, runner, tmp_path, monkeypatch):
     runtime = [str(w.message) for w in caught if issubclass(w.category, RuntimeWarning)]
     assert not runtime and "RuntimeWarning" not in err, runtime or err
     after = _listing(tmp_path)
-    assert not [name for name in after if Path(name).name.startswith(TEMPORARY_PREFIX)], after - before
+    assert not [name for name in after if TEMPORARY_MARK in Path(name).name], after - before
     if result.exit_code == 0:
         assert case.expect != ERROR, f"accepted: {out}"
         for name in case.outputs:

@@ -277,14 +277,14 @@ def test_a_later_write_removes_the_temporaries_of_a_killed_writer(tmp_path, caps
     import subprocess
     import sys
 
-    from stabnoise.io.files import _HOST, TEMPORARY_PREFIX
+    from stabnoise.io.files import _HOST, TEMPORARY_MARK
 
     script = (
         "import os, signal, sys\n"
         "from stabnoise.cli import render\n"
         "def killed(path, image, text):\n"
         "    path.write_bytes(b'slice')\n"
-        "    if path.name.startswith('" + TEMPORARY_PREFIX + "') and '_0005' in path.name:\n"
+        "    if '" + TEMPORARY_MARK + "' in path.name and '_0005' in path.name:\n"
         "        os.kill(os.getpid(), signal.SIGKILL)\n"
         "render.save_png16 = killed\n"
         "from stabnoise.cli.main import main\n"
@@ -295,10 +295,11 @@ def test_a_later_write_removes_the_temporaries_of_a_killed_writer(tmp_path, caps
     killed = subprocess.Popen([sys.executable, "-c", script, str(tmp_path / "v.png")], env=env)
     assert killed.wait(timeout=120) == -signal.SIGKILL
     left = sorted(p.name for p in tmp_path.iterdir())
-    assert len(left) == 8 and all(name.startswith(f"{TEMPORARY_PREFIX}{killed.pid}-{_HOST}-v_") for name in left)
+    assert len(left) == 8 and all(name.startswith(".v_") and f"{TEMPORARY_MARK}{killed.pid}-{_HOST}." in name
+                                for name in left)
     # a temporary of a running writer (this process) and one of the dead pid on another host stay
-    running = tmp_path / f"{TEMPORARY_PREFIX}{os.getpid()}-{_HOST}-w.npy.1.npy"
-    elsewhere = tmp_path / f"{TEMPORARY_PREFIX}{killed.pid}-another_host-w.npy.2.npy"
+    running = tmp_path / f".w.npy{TEMPORARY_MARK}{os.getpid()}-{_HOST}.1.npy"
+    elsewhere = tmp_path / f".w.npy{TEMPORARY_MARK}{killed.pid}-another_host.2.npy"
     for path in (running, elsewhere):
         path.write_bytes(b"")
     code, _, _ = run(["render", "--kind", "perlin", "--size", "8x8", "-o", str(tmp_path / "n.png")], capsys)

@@ -17,8 +17,8 @@ interruption cannot split a group. Where ``fcntl`` or hard links are missing (Wi
 FAT file systems) the group is still all-or-nothing for one writer, but concurrent writers are not
 serialized.
 
-A temporary file's name says whose it is (:data:`TEMPORARY_PREFIX`, the writer's process id and host,
-the output's name): a writer killed outright (SIGKILL, a power cut) cannot remove its temporaries, so
+A temporary file's name says whose it is (``.NAME`` of its output, then :data:`TEMPORARY_MARK`, the
+writer's process id and host): a writer killed outright (SIGKILL, a power cut) cannot remove its temporaries, so
 the next write into that folder removes those of writers of this host that are no longer running.
 A full disk is reported as :class:`DiskFullError`, once the temporaries are removed.
 """
@@ -47,11 +47,11 @@ __all__ = ["DiskFullError", "atomic_write", "atomic_write_group", "check_file_na
 
 #: Name of the lock file that serializes the renames of stabnoise writers in one folder.
 LOCK_NAME = ".stabnoise.lock"
-#: Start of the name of every temporary file, followed by ``PID-HOST-`` and the output's name.
-TEMPORARY_PREFIX = ".stabnoise-tmp-"
+#: What the name of every temporary file holds after ``.`` and its output's name, followed by ``PID-HOST.``.
+TEMPORARY_MARK = ".stabnoise-tmp-"
 #: This host as it appears in temporary names (letters, digits and underscores only, at most 40).
 _HOST = (re.sub(r"[^A-Za-z0-9]", "_", socket.gethostname()) or "host")[:40]
-_TEMPORARY = re.compile(re.escape(TEMPORARY_PREFIX) + r"(\d+)-([A-Za-z0-9_]+)-")
+_TEMPORARY = re.compile(re.escape(TEMPORARY_MARK) + r"(\d+)-([A-Za-z0-9_]+)\.")
 #: The errors of a full disk (and of a full quota, where the system has quotas).
 _FULL = {errno.ENOSPC} | ({errno.EDQUOT} if hasattr(errno, "EDQUOT") else set())
 
@@ -160,8 +160,8 @@ def _atomic_group(paths, overwrite: bool, suffixes=None):
     try:
         for path, suffix in zip(paths, suffixes or [""] * len(paths)):
             # the output's name is cut so that the temporary's stays within the file system's limit (255)
-            handle, temporary = tempfile.mkstemp(dir=path.parent, prefix=f"{TEMPORARY_PREFIX}{os.getpid()}-{_HOST}-"
-                                                 f"{path.name[:120]}.", suffix=(suffix or path.suffix)[:40])
+            handle, temporary = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name[:120]}{TEMPORARY_MARK}"
+                                                 f"{os.getpid()}-{_HOST}.", suffix=(suffix or path.suffix)[:40])
             os.close(handle)
             temporaries.append(Path(temporary))
         yield list(temporaries)
@@ -191,11 +191,11 @@ def _remove_stale_temporaries(folder: Path) -> None:
     if os.name != "posix":  # os.kill(pid, 0) asks whether a process runs only on POSIX
         return
     try:
-        entries = [entry for entry in os.scandir(folder) if entry.name.startswith(TEMPORARY_PREFIX)]
+        entries = [entry for entry in os.scandir(folder) if entry.name.startswith(".") and TEMPORARY_MARK in entry.name]
     except OSError:
         return
     for entry in entries:
-        match = _TEMPORARY.match(entry.name)
+        match = _TEMPORARY.search(entry.name)
         if match is None or match[2] != _HOST or _running(int(match[1])) or not entry.is_file(follow_symlinks=False):
             continue
         with contextlib.suppress(OSError):

@@ -35,7 +35,7 @@ import numpy as np
 from .._validation import SUPPORTED_DIMS, InputError
 from .._version import __version__
 from ..defaults import open_table
-from ..io.files import atomic_write, atomic_write_group, check_output
+from ..io.files import atomic_write, atomic_write_group, check_file_name, check_output
 from ..io.images import PNG_MAX_PIXELS, save_png16, to_uint16, write_png16
 from ..io.schedulers import LOCAL_SCHEDULERS, check_scheduler, local_workers, open_scheduler
 from ..io.schedulers import scheduler_security as load_security
@@ -52,7 +52,7 @@ from ..noise.base import (
     grid_coordinates,
 )
 from ..noise.cellular import CELL_RETURNS, DEFAULT_JITTER, DISTANCES, CellularNoise
-from ..noise.fractal import DEFAULT_GAIN, DEFAULT_LACUNARITY, DEFAULT_OCTAVES, octave_offsets
+from ..noise.fractal import DEFAULT_GAIN, DEFAULT_LACUNARITY, DEFAULT_OCTAVES, MAX_OCTAVES, octave_offsets
 from ..noise.multifractal import (
     DEFAULT_HYBRID_OFFSET,
     DEFAULT_PINGPONG_STRENGTH,
@@ -64,6 +64,7 @@ from ..noise.warp import DEFAULT_WARP_AMPLITUDE
 from .options import (
     FLOAT64_BYTES,
     POINTWISE_VALUES_PER_SAMPLE,
+    SEED,
     SEPARABLE_VALUES_PER_SAMPLE,
     check_memory,
     parse_numbers,
@@ -224,7 +225,7 @@ def mode_settings(noise, mode) -> dict:
 
 def check_warp_reach(noise, extent):
     """Refuse a warp whose displaced points can leave the coordinates a float64 resolves."""
-    reach = extent + abs(noise.amplitude) * max(abs(v) for v in noise.field.range)
+    reach = extent + abs(float(noise.amplitude)) * max(abs(float(v)) for v in noise.field.range)  # inf, no warning
     if reach > MAX_COORDINATE:
         raise InputError(
             f"--warp-amplitude {noise.amplitude:g} displaces points up to coordinate {reach:.3g}, beyond "
@@ -317,10 +318,11 @@ def _mode_help() -> str:
 @click.option("--kind", type=click.Choice(KINDS, case_sensitive=False),
               help="Built-in noise instead of a TABLE: value (B-spline of a random table), wavelet (Cook & DeRose), "
                    "perlin (Perlin's improved noise, 2002), perlin-classic (his 1985 gradients).")
-@click.option("--seed", type=click.IntRange(min=0),
+@click.option("--seed", type=SEED,
               help=f"Seed of --kind (value/wavelet default {DEFAULT_TABLE_SEED}; "
                    "perlin default: Perlin's permutation), or of a TABLE: one of the table's variants that keep its "
-                   "measures (cyclic shifts and rotations of the lattice; default: the table as it is).")
+                   "measures (cyclic shifts and rotations of the lattice; default: the table as it is). "
+                   "0 to 2**64-1.")
 @click.option("--period", type=click.IntRange(min=2, max=4096),
               help=f"Table size per axis of --kind value and wavelet (even for wavelet; default {DEFAULT_PERIOD}, "
                    f"{DEFAULT_PERIOD_4D} in 4D).")
@@ -339,7 +341,8 @@ def _mode_help() -> str:
               metavar="X[,X...]", help="Coordinate of sample 0, one for all axes or one per axis (e.g. 3,5).")
 @click.option("--mode", default="noise", show_default=True, type=click.Choice(list(MODES), case_sensitive=False),
               help=_mode_help())
-@click.option("--octaves", type=click.IntRange(min=1), help=f"Bands of fbm/turbulence (default {DEFAULT_OCTAVES}).")
+@click.option("--octaves", type=click.IntRange(1, MAX_OCTAVES),
+              help=f"Bands of the fractal modes, 1 to {MAX_OCTAVES} (default {DEFAULT_OCTAVES}).")
 @click.option("--lacunarity", type=click.FloatRange(min=0, min_open=True),
               help=f"Frequency ratio of successive bands (default {DEFAULT_LACUNARITY:g}).")
 @click.option("--gain", type=float, help=f"Amplitude ratio of successive bands (default {DEFAULT_GAIN:g}).")
@@ -383,8 +386,8 @@ def command(table, kind, seed, period, order, size, spacing, offset, mode, octav
             ridge_gain, pingpong_strength, warp_amplitude, cell_return, distance, jitter, dtype, chunks, scheduler,
             scheduler_security, output, overwrite):
     """Render noise from TABLE or --kind to a 16-bit PNG (a stack for 3D), .npy, Zarr or tiled BigTIFF."""
-    output = Path(output)
-    form = FORMATS.get(output.suffix.lower())
+    form = FORMATS.get(Path(output).suffix.lower())
+    output = Path(output) if form == "zarr" else check_file_name(output)  # a store is a folder: r.zarr/ names it
     if form is None:
         raise InputError(
             f"--output {str(output)!r} must end in {', '.join(FORMATS)}; got suffix {output.suffix!r}"
@@ -480,7 +483,7 @@ def command(table, kind, seed, period, order, size, spacing, offset, mode, octav
         "offset": [float(v) for v in offset],
         "dtype": dtype,
         "mapping": "value = lo + (hi - lo) * sample / 65535" if dtype == "uint16" else "sample = value",
-        "axes": "index (i_0, i_1, ...) is the point (offset_0 + i_0*spacing_0, offset_1 + i_1*spacing_1, ...)",
+        "points": "index (i_0, i_1, ...) is the point (offset_0 + i_0*spacing_0, offset_1 + i_1*spacing_1, ...)",
     }
     if form == "png":
         write_png(output, noise, size, grid, blocks, metadata, description, mode, overwrite)

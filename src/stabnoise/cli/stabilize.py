@@ -15,7 +15,8 @@ from ..io.files import check_output
 from ..io.tables import save_table
 from ..measures import BAND_LIMITS
 from ..stabilize import METHODS, PRESETS, stabilize
-from .options import ProgressBar, bounds_option, parse_numbers
+from . import _interrupts
+from .options import SEED, ProgressBar, bounds_option, parse_numbers
 
 TERMS = (("CS", "cs"), ("AC", "ac"), ("BL", "bl"), ("D²", "d2"), ("p", "p_value"))
 
@@ -93,6 +94,7 @@ class _Interrupts:
 
     def _handle(self, number, frame):
         self.received.append(number)
+        _interrupts.record(number)
         if self.armed:
             self.armed = False
             raise KeyboardInterrupt
@@ -113,7 +115,7 @@ class _Interrupts:
     "it lends its declared bounds and kind of AC.",
 )
 @click.option(
-    "--seed", type=click.IntRange(min=0), default=0, show_default=True, help="Seed of the random initial table."
+    "--seed", type=SEED, default=0, show_default=True, help="Seed of the random initial table (0 to 2**64-1)."
 )
 @click.option(
     "--preset", type=click.Choice(sorted(PRESETS)), default="default", show_default=True,
@@ -203,8 +205,8 @@ def command(
                 compare_unconstrained=not no_compare,
             )
         except KeyboardInterrupt:  # before the first iteration: there is no table yet
-            click.echo("Interrupted before the first iteration; nothing saved.", err=True)
-            sys.exit(130)
+            click.echo(f"{_interrupts.stopped_line()[:-1]} before the first iteration; nothing saved.", err=True)
+            sys.exit(_interrupts.INTERRUPTED_STATUS)
         finally:
             interrupts.disarm()
             progress.close()
@@ -221,6 +223,6 @@ def command(
             click.echo(constraints_summary(result, constraints or result.constraints))
     if result.interrupted or interrupts.received:
         click.echo(f"Interrupted: saved the best table so far ({result.nit} iterations) to {output}", err=True)
-        sys.exit(130)
+        sys.exit(_interrupts.INTERRUPTED_STATUS)
     if not quiet:
         click.echo(f"saved {output}")

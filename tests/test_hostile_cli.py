@@ -48,18 +48,6 @@ def ref(name: str) -> str:
 #: The cases that fail for causes outside the command line, each with its cause: a case is marked when its
 #: command line holds every part. Remove a row once its cause is fixed (strict: its cases then fail).
 KNOWN_FAILURES = [
-    (("--weights=1e308,1e308,1e308",), "the stabilizer: weights whose weighted terms overflow (RuntimeWarning)"),
-    (("--max-iter=18446744073709551616",), "the stabilizer's max_iter check: 2**64 raises a TypeError"),
-    (("--constraints {csv_huge}",), "constraint points beyond 2**50: RuntimeWarning in an integer cast"),
-    (("--spacing=1e308 ",), "grid_coordinates (noise/base.py) computes offset + i*spacing before its range check: "
-                            "RuntimeWarning"),
-    *((("--mode ridged", f"--signal-offset={value} "), "MultifractalNoise: no range for the ridged offset "
-                                                       "(OverflowError)") for value in ("1e308", "-1e308", "1e155",
-                                                                                        "-1e155", "1e200")),
-    (("--mode pingpong", "--pingpong-strength=1e308 "), "MultifractalNoise: no range for the ping-pong strength "
-                                                        "(OverflowError)"),
-    (("--scheduler=file:///etc/passwd -o r.tif",), "the scheduler probe's message names a raw ValueError "
-                                                   "(io/schedulers.py)"),
     (("analyze", "--compare=table "), "analyze: progress lines on stderr before the one-line error"),
     (("analyze", "--compare=stabilized "), "analyze: progress lines on stderr before the one-line error"),
     (("analyze {t2} --bounds=1,2 ",), "analyze: bounds that exclude the table's values are not refused up front "

@@ -60,14 +60,14 @@ def test_table_report(tmp_path, tables, capsys):
 
 @needs_noise
 def test_same_seed_same_report(tmp_path, tables, capsys):
+    # report.json holds no wall time: two runs give the same bytes (the timing goes to the console)
     before, after = tables
     for name in ("a", "b"):
         main(["analyze", str(before), "--stabilized", str(after), "-o", str(tmp_path / name), "--no-figures", *FAST])
-    first, second = (json.loads((tmp_path / n / "report.json").read_text()) for n in ("a", "b"))
-    for report in (first, second):
-        for numbers in report["noises"].values():
-            numbers["first_seed"]["setup"].pop("seconds")
+    first, second = ((tmp_path / n / "report.json").read_bytes() for n in ("a", "b"))
     assert first == second
+    assert "seconds" not in json.loads(first)["noises"]["table"]["first_seed"]["setup"]
+    assert "analysed 6 noise kinds over 2 seeds in " in capsys.readouterr().err
 
 
 def test_1d_table_report_without_noise(tmp_path, rng, capsys):

@@ -66,6 +66,7 @@ __all__ = [
     "analyze_seeds",
     "analyze_table",
     "analyze_volume",
+    "analysis_samples",
     "sample_tiles",
     "separated",
     "volume_anisotropy",
@@ -443,6 +444,12 @@ class AnalysisSetup:
     seconds: float
     sampling: str
 
+    def as_dict(self) -> dict:
+        """Every field but the wall time `seconds`, so that the same seed gives the same numbers, byte for byte."""
+        out = dataclasses.asdict(self)
+        del out["seconds"]
+        return out
+
 
 @dataclasses.dataclass(frozen=True)
 class NoiseAnalysis:
@@ -476,11 +483,13 @@ class NoiseAnalysis:
     setup: AnalysisSetup | None = None
 
     def as_dict(self) -> dict:
-        """Every number as plain JSON-ready values (the radial profile under ``spectrum``)."""
+        """Every number as plain JSON-ready values (the radial profile under ``spectrum``; no wall time)."""
         out = {"name": self.name, "spectrum": dataclasses.asdict(self.radial)}
         for field in dataclasses.fields(self)[4:]:
             value = getattr(self, field.name)
-            if value is not None:
+            if isinstance(value, AnalysisSetup):
+                out[field.name] = value.as_dict()
+            elif value is not None:
                 out[field.name] = dataclasses.asdict(value) if dataclasses.is_dataclass(value) else value
         return out
 
@@ -855,6 +864,25 @@ def analyze_noise(make_noise, *, name: str = "noise", tiles: int = DEFAULT_TILES
 
 #: Side of the small grid compared between builds of a noise for reproducibility.
 REPRODUCIBILITY_SAMPLES = 64
+#: Samples every run of :func:`analyze_noise` evaluates beside its tiles and its periodicity field: the
+#: lattice check's points and the three reproducibility grids.
+FIXED_SAMPLES = 2 * LATTICE_POINTS + 3 * REPRODUCIBILITY_SAMPLES**2
+
+
+def analysis_samples(noise, *, tiles: int = DEFAULT_TILES, size: int = DEFAULT_TILE_SIZE,
+                     spacing: float = DEFAULT_SPACING, periodicity_size: int = DEFAULT_PERIODICITY_SIZE) -> int:
+    """Noise samples one run of :func:`analyze_noise` evaluates on `noise` with these settings: its work.
+
+    One whole period when it is sampled exactly (else `tiles` tiles of `size`² samples), the periodicity
+    field (one whole period of cells and the same field one period on, else `periodicity_size`² cells) and
+    :data:`FIXED_SAMPLES`. The time of a run grows with this count (the FFTs and the statistics of the
+    samples as well as the noise itself), never below it for tiny tiles.
+    """
+    side = _whole_period(noise, EXACT_PERIOD_SAMPLES, spacing)
+    spectrum = side * side if side is not None else tiles * size * size
+    cells = _whole_period(noise, EXACT_PERIODICITY_CELLS)
+    periodicity = 2 * cells * cells if cells is not None else periodicity_size * periodicity_size
+    return spectrum + periodicity + FIXED_SAMPLES
 
 
 def _reproducibility(make_noise, seed: int, spacing: float, seeded: bool) -> Reproducibility:
@@ -961,7 +989,7 @@ def seed_sequence(rng, seeds: int) -> list[int]:
 
 
 def analyze_seeds(make_noise, *, seeds: int = DEFAULT_SEEDS, name: str = "noise", rng=0, seeded: bool = True,
-                  **options) -> SeededAnalysis:
+                  progress=None, **options) -> SeededAnalysis:
     """:func:`analyze_noise` for `seeds` independent seeds spawned from `rng`.
 
     Parameters
@@ -972,6 +1000,8 @@ def analyze_seeds(make_noise, *, seeds: int = DEFAULT_SEEDS, name: str = "noise"
         table or permutation for each; every noise gets new sampling origins.
     name, rng, seeded, **options
         As for :func:`analyze_noise` (`rng` seeds the seeds).
+    progress : callable ``int -> None``, optional
+        Told the index of each seed (from 0) as its analysis starts.
 
     Returns
     -------
@@ -979,9 +1009,12 @@ def analyze_seeds(make_noise, *, seeds: int = DEFAULT_SEEDS, name: str = "noise"
         Use :meth:`SeededAnalysis.estimate` for any property's mean ± standard deviation, and
         :func:`separated` to compare two.
     """
-    runs = tuple(analyze_noise(make_noise, name=name, rng=seed, seeded=seeded, **options)
-                 for seed in seed_sequence(rng, seeds))
-    return SeededAnalysis(name=name, runs=runs, seeded=bool(seeded))
+    runs = []
+    for index, seed in enumerate(seed_sequence(rng, seeds)):
+        if progress:
+            progress(index)
+        runs.append(analyze_noise(make_noise, name=name, rng=seed, seeded=seeded, **options))
+    return SeededAnalysis(name=name, runs=tuple(runs), seeded=bool(seeded))
 
 
 # -------------------------------------------------------------------------------- full-dimensional

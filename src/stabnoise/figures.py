@@ -7,7 +7,9 @@
   panel per noise kind from :func:`stabnoise.analysis.analyze_noise` results.
 
 Every figure is drawn on its own ``matplotlib.figure.Figure`` (no global pyplot state) with a fixed pixel
-size, and written atomically. matplotlib is the optional extra ``stabnoise[plot]``.
+size, and written atomically; without a path it is returned instead, for :func:`write_png` to write into a
+file of a group (:func:`stabnoise.io.files.atomic_write_group`). matplotlib is the optional extra
+``stabnoise[plot]``.
 
 References
 ----------
@@ -36,6 +38,7 @@ __all__ = [
     "radial_figure",
     "samples_figure",
     "spectra_figure",
+    "write_png",
 ]
 
 DPI = 100
@@ -52,12 +55,20 @@ def _figure(pixels):
     return Figure(figsize=(pixels[0] / DPI, pixels[1] / DPI), dpi=DPI, layout="constrained")
 
 
-def _save(figure, path, overwrite: bool) -> Path:
+def write_png(figure, path) -> None:
+    """Write a drawn figure to `path` as a PNG of its pixel size, in place (not atomically)."""
+    figure.savefig(path, format="png", dpi=DPI)
+
+
+def _save(figure, path, overwrite: bool):
+    """Write `figure` atomically to `path` and return the path; return the figure itself when `path` is None."""
+    if path is None:
+        return figure
     path = Path(path)
     if path.suffix.lower() != ".png":
         raise InputError(f"figure path {str(path)!r} must end in .png")
     with atomic_write(path, overwrite=overwrite) as temporary:
-        figure.savefig(temporary, format="png", dpi=DPI)
+        write_png(figure, temporary)
     return path
 
 
@@ -132,15 +143,15 @@ def _draw_table_histogram(axes, result: TableAnalysis) -> None:
     axes.legend(loc="lower right", fontsize=7)
 
 
-def figure4(before, after, path, *, periodic: bool = False, bounds=None, overwrite: bool = False) -> Path:
+def figure4(before, after, path=None, *, periodic: bool = False, bounds=None, overwrite: bool = False):
     """Write the paper's Fig. 4 for two tables: before and after stabilization.
 
     Parameters
     ----------
     before, after : array_like, object with ``.table`` and ``.bounds``, or TableAnalysis
         Two 1D, 2D or 3D tables (3D tables are shown by their central slices).
-    path : str or Path
-        Output ``.png`` file; its folder must exist.
+    path : str or Path, optional
+        Output ``.png`` file; its folder must exist. None: return the drawn figure.
     periodic : bool
         Circular offsets instead of the paper's zero-padded ones.
     bounds : (float, float), optional
@@ -150,8 +161,8 @@ def figure4(before, after, path, *, periodic: bool = False, bounds=None, overwri
 
     Returns
     -------
-    Path
-        The file written, :data:`FIGURE4_PIXELS` in size.
+    Path or matplotlib.figure.Figure
+        The file written, :data:`FIGURE4_PIXELS` in size (or the figure, when `path` is None).
 
     Notes
     -----
@@ -207,7 +218,7 @@ def _panels(count: int):
     return figure, axes[:count]
 
 
-def spectra_figure(analyses, path, *, overwrite: bool = False) -> Path:
+def spectra_figure(analyses, path=None, *, overwrite: bool = False):
     """Power spectra (log10, a shared colour scale) of each noise, with its octaves outlined.
 
     The fixed octave is a cyan square (the lattice's band); the noise's best octave ``[f, 2f]`` a
@@ -231,7 +242,7 @@ def spectra_figure(analyses, path, *, overwrite: bool = False) -> Path:
     return _save(figure, path, overwrite)
 
 
-def radial_figure(analyses, path, *, overwrite: bool = False) -> Path:
+def radial_figure(analyses, path=None, *, overwrite: bool = False):
     """Radially averaged power of every noise on one plot (each scaled to its peak), the octave shaded."""
     analyses = _check_analyses(analyses)
     figure = _figure((2 * PANEL_PIXELS, PANEL_PIXELS + PANEL_PIXELS // 2))
@@ -249,7 +260,7 @@ def radial_figure(analyses, path, *, overwrite: bool = False) -> Path:
     return _save(figure, path, overwrite)
 
 
-def histogram_figure(analyses, path, *, overwrite: bool = False) -> Path:
+def histogram_figure(analyses, path=None, *, overwrite: bool = False):
     """Amplitude histogram of each noise against the Gaussian of the same mean and variance and its bounds."""
     analyses = _check_analyses(analyses)
     figure, axes = _panels(len(analyses))
@@ -269,7 +280,7 @@ def histogram_figure(analyses, path, *, overwrite: bool = False) -> Path:
     return _save(figure, path, overwrite)
 
 
-def samples_figure(analyses, path, *, overwrite: bool = False) -> Path:
+def samples_figure(analyses, path=None, *, overwrite: bool = False):
     """One sampled tile of each noise, grey from its minimum to its maximum."""
     analyses = _check_analyses(analyses)
     figure, axes = _panels(len(analyses))

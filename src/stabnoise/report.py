@@ -23,20 +23,22 @@ from pathlib import Path
 import numpy as np
 
 from . import analysis
-from ._validation import InputError, as_table
+from ._validation import InputError, as_table, check_count
 from ._version import __version__
-from .io.files import atomic_write
+from .io.files import atomic_write_group
+from .noise import registry
 from .noise.registry import FRACTAL_MODES, KINDS, fractal_noise, make_noise, table_noise
 
 __all__ = [
-    "BASELINE_KINDS", "PROPERTIES", "Comparison", "check_kinds", "compare", "noise_factory", "prepare_output_dir",
-    "split_kind", "write_report",
+    "BASELINE_KINDS", "MAX_SAMPLES", "PROPERTIES", "Comparison", "check_kinds", "check_work", "compare",
+    "noise_factory", "prepare_output_dir", "split_kind", "write_report",
 ]
 
 #: Noise kinds that need no table (:data:`stabnoise.noise.KINDS`), with what they are.
 BASELINE_KINDS = {name: kind.description for name, kind in KINDS.items()}
 #: Rows made from the user's table and its stabilized version: the registry's table kind
-#: (:data:`stabnoise.noise.TABLE_KINDS`) and the table it is fed with.
+#: (:data:`stabnoise.noise.TABLE_KINDS`) and the table it is fed with. A row is always built over the
+#: table it names, never over a shipped one (``cellular`` is also a baseline, over the shipped table).
 TABLE_ROWS = {
     "table": ("table", "table"),
     "stabilized": ("table", "stabilized"),
@@ -65,6 +67,11 @@ MODE_SEPARATOR = "+"
 
 #: Table side of the seeded baselines.
 BASELINE_TABLE_SIZE = 128
+
+#: Most noise samples one comparison evaluates (:func:`check_work`): 2**30, about a billion, which at
+#: the one to three microseconds per sample that an analysis takes (sampling, FFTs and statistics) is a
+#: quarter of an hour to an hour; the default comparison of every kind over 8 seeds is about 5e7.
+MAX_SAMPLES = 2**30
 
 
 @dataclasses.dataclass(frozen=True)
@@ -148,13 +155,16 @@ def split_kind(kind: str) -> tuple[str, str | None]:
 def noise_factory(kind: str, *, table=None, bounds=None):
     """A ``seed -> noise`` builder for a kind, and whether the noise depends on the seed.
 
+    One rule: with `table` given the kind is built over that table, without it the kind is a baseline.
+
     Parameters
     ----------
     kind : str
-        One of :data:`BASELINE_KINDS` (2D, a 128 x 128 table for the table-based ones), or a table
-        kind of :data:`stabnoise.noise.TABLE_KINDS` with `table` given; either may be followed by
-        ``+MODE``, a combinator of :data:`stabnoise.noise.FRACTAL_MODES` with its defaults.
-    table : ndarray, optional
+        Without `table`: one of :data:`BASELINE_KINDS` (2D, a 128 x 128 table for the table-based ones).
+        With `table`: a row of :data:`TABLE_KINDS` (``table-cellular`` and ``stabilized-cellular`` are
+        cellular noise over `table`) or a table kind of :data:`stabnoise.noise.TABLE_KINDS`. Either may
+        be followed by ``+MODE``, a combinator of :data:`stabnoise.noise.FRACTAL_MODES` with its defaults.
+    table : ndarray or object with ``.table`` and ``.bounds``, optional
         The table of a table kind.
     bounds : (float, float), optional
         Its value bounds (default: declared, else (-1, 1)).
@@ -170,13 +180,28 @@ def noise_factory(kind: str, *, table=None, bounds=None):
     def combined(noise):
         return noise if mode is None else fractal_noise(mode, noise)
 
+    if table is not None:
+        name = TABLE_ROWS[base][0] if base in TABLE_ROWS else base
+        if name not in registry.TABLE_KINDS:
+            choices = ", ".join(map(repr, [*TABLE_KINDS, *registry.TABLE_KINDS]))
+            raise InputError(f"noise kind {kind!r} is not built over a table; with a table choose from {choices}")
+        fixed = combined(table_noise(name, table, bounds=bounds))
+        return (lambda seed: fixed), False
     if base in KINDS:
         return (lambda seed: combined(make_noise(base, dim=2, rng=seed))), True
-    if table is None:
-        choices = ", ".join(map(repr, [*BASELINE_KINDS, *TABLE_KINDS]))
-        raise InputError(f"unknown noise kind {kind!r}; choose from {choices} (each optionally +MODE)")
-    fixed = combined(table_noise(base, table, bounds=bounds))
-    return (lambda seed: fixed), False
+    if base in TABLE_ROWS:
+        raise InputError(f"noise kind {kind!r} needs {_needed_table(TABLE_ROWS[base][1])}")
+    choices = ", ".join(map(repr, [*BASELINE_KINDS, *TABLE_KINDS]))
+    raise InputError(f"unknown noise kind {kind!r}; choose from {choices} (each optionally +MODE)")
+
+
+def _needed_table(role: str) -> str:
+    """What a table row needs, and the ways to give it."""
+    if role == "table":
+        return "a table: pass table= to compare (stabnoise analyze: TABLE, or no TABLE for the shipped default-2d)"
+    return ("a stabilized table: pass stabilized= to compare, e.g. stabnoise.default_table(2).table or "
+            "stabnoise.stabilize(table).table (stabnoise analyze: --stabilized FILE, a TABLE it stabilizes or "
+            "that was stabilized, or no TABLE for the shipped default-2d)")
 
 
 def check_kinds(kinds) -> None:
@@ -188,6 +213,58 @@ def check_kinds(kinds) -> None:
         if base not in TABLE_ROWS:
             make, _ = noise_factory(kind)
             make(0)  # FastNoiseLite's kinds without pyfastnoiselite: a one-line error naming the extra
+
+
+def _source(kind: str, tables: dict):
+    """The table a kind is built over (None for a baseline); a table row without a table it can use is refused."""
+    base, _ = split_kind(kind)
+    if base not in TABLE_ROWS:
+        return None
+    name, role = TABLE_ROWS[base]
+    source = tables.get(role)
+    if source is None:
+        raise InputError(f"noise kind {kind!r} needs {_needed_table(role)}")
+    ndim = as_table(getattr(source, "table", source)).ndim
+    if ndim == 1:
+        raise InputError(f"noise kind {kind!r}: a 1D table makes 1D noise; noise analysis needs 2D, 3D or 4D")
+    if name == "table-gradient" and ndim != 2:
+        raise InputError(f"noise kind {kind!r} needs a 2D table; got {ndim} dimensions")
+    return source
+
+
+def check_work(kinds, *, table=None, stabilized=None, bounds=None, seeds: int = analysis.DEFAULT_SEEDS,
+               tiles: int = analysis.DEFAULT_TILES, size: int = analysis.DEFAULT_TILE_SIZE,
+               spacing: float = analysis.DEFAULT_SPACING) -> int:
+    """Refuse, before any work, a comparison of more than :data:`MAX_SAMPLES` noise samples; return its count.
+
+    Parameters
+    ----------
+    kinds, table, stabilized, bounds, seeds, tiles, size, spacing
+        As for :func:`compare`; `stabilized` may be any table of its shape (its values do not matter).
+
+    Returns
+    -------
+    int
+        The noise samples the comparison evaluates (:func:`stabnoise.analysis.analysis_samples` of every
+        kind, times the seeds).
+    """
+    seeds = check_count(seeds, name="seeds")
+    tiles = check_count(tiles, name="tiles")
+    size = check_count(size, name="size")
+    tables = {"table": table, "stabilized": stabilized}
+    per_seed = 0
+    for kind in kinds:
+        make, _ = noise_factory(kind, table=_source(kind, tables), bounds=bounds)
+        per_seed += analysis.analysis_samples(make(0), tiles=tiles, size=size, spacing=spacing)
+    if per_seed * seeds > MAX_SAMPLES:
+        allowed = MAX_SAMPLES // per_seed
+        instead = f"use at most {allowed} seeds, or" if allowed else "use"
+        raise InputError(
+            f"seeds (--seeds) = {seeds} means about {per_seed * seeds:.2g} noise samples for {len(kinds)} noise "
+            f"kinds ({per_seed:.2g} per seed), more than the {MAX_SAMPLES:.2g} (2**30) one comparison evaluates, "
+            f"an hour or more of work: {instead} fewer kinds or smaller tiles (--tiles, --size)"
+        )
+    return per_seed * seeds
 
 
 @dataclasses.dataclass(frozen=True)
@@ -302,20 +379,27 @@ def compare(kinds=(), *, table=None, stabilized=None, periodic: bool = True, bou
         only move the sampling origin (see :class:`stabnoise.analysis.SeededAnalysis`).
     tiles, size, spacing, rng
         Sampling of every noise (see :func:`stabnoise.analysis.analyze_noise`).
-    progress : callable ``str -> None``, optional
-        Told the name of each step as it starts.
+    progress : callable ``(str, int) -> None``, optional
+        Told each analysis as it starts: the kind and the index of the seed (from 0).
 
     Returns
     -------
     Comparison
+
+    Notes
+    -----
+    A comparison of more than :data:`MAX_SAMPLES` noise samples is refused before any work
+    (:func:`check_work`).
     """
     kinds = list(dict.fromkeys(kinds))
     check_kinds(kinds)
     if not kinds and table is None:
         raise InputError("nothing to analyse: give a table and/or noise kinds")
-    seed_list = analysis.seed_sequence(rng, seeds)  # checks seeds before any work
-    seed = analysis.root_seed(rng)  # one seed for every kind, recorded in the settings
     tables = {"table": table, "stabilized": stabilized}
+    check_work(kinds, table=table, stabilized=stabilized, bounds=bounds, seeds=seeds, tiles=tiles, size=size,
+               spacing=spacing)
+    seed_list = analysis.seed_sequence(rng, seeds)
+    seed = analysis.root_seed(rng)  # one seed for every kind, recorded in the settings
     before = after = None
     if table is not None:
         before = analysis.analyze_table(table, periodic=periodic, bounds=bounds)
@@ -323,23 +407,10 @@ def compare(kinds=(), *, table=None, stabilized=None, periodic: bool = True, bou
         after = analysis.analyze_table(stabilized, periodic=periodic, bounds=bounds)
     noises = {}
     for kind in kinds:
-        if progress:
-            progress(kind)
-        base, mode = split_kind(kind)
-        registry_kind, role = TABLE_ROWS.get(base, (base, None))
-        source = tables.get(role)
-        if role is not None and source is None:
-            raise InputError(f"noise kind {kind!r} needs {'a TABLE' if role == 'table' else 'a stabilized table'}")
-        if source is not None:
-            ndim = as_table(getattr(source, "table", source)).ndim
-            if ndim == 1:
-                raise InputError(f"noise kind {kind!r}: a 1D table makes 1D noise; noise analysis needs 2D, 3D or 4D")
-            if registry_kind == "table-gradient" and ndim != 2:
-                raise InputError(f"noise kind {kind!r} needs a 2D table; got {ndim} dimensions")
-        combined = registry_kind if mode is None else f"{registry_kind}{MODE_SEPARATOR}{mode}"
-        make, seeded = noise_factory(combined, table=source, bounds=bounds)
+        make, seeded = noise_factory(kind, table=_source(kind, tables), bounds=bounds)
+        told = (lambda index, kind=kind: progress(kind, index)) if progress else None
         noises[kind] = analysis.analyze_seeds(make, seeds=seeds, name=kind, tiles=tiles, size=size,
-                                              spacing=spacing, rng=seed, seeded=seeded)
+                                              spacing=spacing, rng=seed, seeded=seeded, progress=told)
     settings = {"kinds": kinds, "periodic": bool(periodic), "seeds": len(seed_list), "tiles": tiles, "size": size,
                 "spacing": spacing, "seed": seed, "table_shape": None if table is None else list(np.shape(table))}
     return Comparison(before=before, after=after, noises=noises, settings=settings)
@@ -381,11 +452,6 @@ def _sampling(result: analysis.SeededAnalysis) -> str:
     return f"{setup.tiles} Hann-windowed tiles of {setup.size}²"
 
 
-def _write_text(path: Path, text: str, overwrite: bool) -> None:
-    with atomic_write(path, overwrite=overwrite) as temporary:
-        temporary.write_text(text, encoding="utf-8")
-
-
 def prepare_output_dir(output_dir, *, overwrite: bool = False) -> Path:
     """Create `output_dir` if needed and refuse one holding a report already (unless `overwrite`).
 
@@ -404,11 +470,12 @@ def prepare_output_dir(output_dir, *, overwrite: bool = False) -> Path:
 def write_report(comparison: Comparison, output_dir, *, overwrite: bool = False, figures: bool = True) -> dict:
     """Write ``report.json``, ``report.md``, the figures and ``spectra.npz`` into `output_dir`.
 
-    The folder is created if needed. Existing outputs are refused unless `overwrite`; every file is
-    written atomically. Returns the paths written, by name.
+    The folder is created if needed. Existing outputs are refused unless `overwrite`. The files are one
+    all-or-nothing group (:func:`stabnoise.io.files.atomic_write_group`): if any of them cannot be
+    written (a full disk), none appears and existing ones are left as they were. ``report.json`` holds
+    no wall time, so the same comparison gives the same bytes. Returns the paths written, by name.
     """
     folder = prepare_output_dir(output_dir, overwrite=overwrite)
-    names = ["report.json", "report.md"]
     drawn = {}
     if figures:
         from . import figures as draw
@@ -418,32 +485,22 @@ def write_report(comparison: Comparison, output_dir, *, overwrite: bool = False,
         if comparison.noises:
             drawn.update({"Sample tiles": "samples.png", "Averaged power spectra": "spectra.png",
                           "Radially averaged power": "radial.png", "Amplitude histograms": "histograms.png"})
-    if comparison.noises:
-        names.append("spectra.npz")
-    names += list(drawn.values())
-    if not overwrite:
-        existing = [name for name in names if (folder / name).exists()]
-        if existing:
-            raise InputError(f"output-dir {str(folder)!r} already holds {', '.join(existing)}; pass --overwrite")
-    written = {}
+    names = ["report.json", "report.md", *(["spectra.npz"] if comparison.noises else []), *drawn.values()]
     results = [result.first for result in comparison.noises.values()]
-    for name in drawn.values():
-        path = folder / name
-        if name == "figure4.png":
-            draw.figure4(comparison.before, comparison.after, path, overwrite=overwrite)
-        else:
-            {"samples.png": draw.samples_figure, "spectra.png": draw.spectra_figure,
-             "radial.png": draw.radial_figure, "histograms.png": draw.histogram_figure}[name](
-                results, path, overwrite=overwrite)
-        written[name] = path
-    if comparison.noises:
-        path = folder / "spectra.npz"
-        with atomic_write(path, overwrite=overwrite) as temporary:
-            with open(temporary, "wb") as stream:
+    with atomic_write_group([folder / name for name in names], overwrite=overwrite) as temporaries:
+        temporary = dict(zip(names, temporaries))
+        for name in drawn.values():
+            if name == "figure4.png":
+                figure = draw.figure4(comparison.before, comparison.after)
+            else:
+                figure = {"samples.png": draw.samples_figure, "spectra.png": draw.spectra_figure,
+                          "radial.png": draw.radial_figure, "histograms.png": draw.histogram_figure}[name](results)
+            draw.write_png(figure, temporary[name])
+        if comparison.noises:
+            with open(temporary["spectra.npz"], "wb") as stream:
                 np.savez(stream, **{name.replace("-", "_"): r.first.spectrum.power
                                     for name, r in comparison.noises.items()})
-        written["spectra.npz"] = path
-    _write_text(folder / "report.json", json.dumps(comparison.as_dict(), indent=1, allow_nan=True), overwrite)
-    _write_text(folder / "report.md", _markdown(comparison, drawn), overwrite)
-    written["report.json"], written["report.md"] = folder / "report.json", folder / "report.md"
-    return written
+        temporary["report.json"].write_text(json.dumps(comparison.as_dict(), indent=1, allow_nan=True),
+                                            encoding="utf-8")
+        temporary["report.md"].write_text(_markdown(comparison, drawn), encoding="utf-8")
+    return {name: folder / name for name in names}

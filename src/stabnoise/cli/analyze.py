@@ -1,19 +1,43 @@
 """``stabnoise analyze``: measure a table and noise kinds side by side and write a report folder.
 
-Before any work it refuses figures without matplotlib (the ``plot`` extra) and sampling whose
-estimated memory exceeds what the machine has available.
+Which tables are compared, one rule: TABLE (default: the shipped ``default-2d``) is the "before" and
+``--stabilized FILE`` the "after"; without ``--stabilized`` a TABLE that was stabilized already (a shipped
+table, or a file whose metadata says so) is the "after" as it is, against its plain "before" (the uniform
+table of its shape, bounds and seed: the table its stabilization started from), and any other TABLE is
+stabilized now.
+
+Before any work it refuses figures without matplotlib (the ``plot`` extra), sampling whose estimated
+memory exceeds what the machine has available, and more than :data:`stabnoise.report.MAX_SAMPLES` noise
+samples; on a terminal it shows a progress bar with the time left.
 """
 
 from __future__ import annotations
 
+import dataclasses
+import time
+
 import click
 
 from .. import analysis
+from .._validation import DEFAULT_BOUNDS, InputError, as_generator
 from ..defaults import open_table
 from ..noise import fastnoiselite
 from ..noise.registry import FRACTAL_MODES
-from ..report import BASELINE_KINDS, TABLE_KINDS, check_kinds, compare, prepare_output_dir, split_kind, write_report
+from ..report import (
+    BASELINE_KINDS,
+    MAX_SAMPLES,
+    TABLE_KINDS,
+    check_kinds,
+    check_work,
+    compare,
+    prepare_output_dir,
+    split_kind,
+    write_report,
+)
 from .options import FLOAT64_BYTES, POINTWISE_VALUES_PER_SAMPLE, bounds_option, check_memory, require_extra
+
+#: The TABLE compared when none is given: the shipped stabilized table of the baselines' dimension.
+DEFAULT_TABLE = "default-2d"
 
 #: Float64 values held per sample of all tiles at once (measured as the growth of peak RSS with 16
 #: tiles of 512x512): the tiles, their tapered copy, the complex FFT and the averaged spectrum.
@@ -51,31 +75,76 @@ def _default_kinds(echo) -> list[str]:
     return [kind for kind in BASELINE_KINDS if kind not in left_out]
 
 
-def _stabilized(table, stabilized_path, periodic, bounds, seed, echo):
-    """Return the 'after' table: from a file, else the stabilizer run on TABLE."""
+def _was_stabilized(loaded) -> bool:
+    """Whether a table's metadata says that the stabilizer made it (what ``stabnoise stabilize`` stores)."""
+    return isinstance(loaded.metadata.get("after"), dict) and "method" in loaded.metadata
+
+
+def _tables(table, loaded, stabilized_path, periodic, bounds, seed, echo):
+    """The tables compared, before and after stabilization, and a sentence saying what they are."""
+    name = DEFAULT_TABLE if table is None else table
+    shape = "x".join(map(str, loaded.table.shape))
     if stabilized_path is not None:
-        return open_table(stabilized_path).table
-    try:
+        return loaded.table, open_table(stabilized_path).table, f"{name} against --stabilized {stabilized_path}"
+    if not _was_stabilized(loaded):
         from ..stabilize import stabilize
-    except ImportError:
-        echo("note: this version has no stabilizer; give --stabilized FILE for the 'after' table")
-        return None
-    echo("stabilizing the table ...")
-    return stabilize(table.table, bounds=bounds or table.bounds, periodic=periodic, rng=seed).table
+
+        echo("stabilizing the table ...")
+        after = stabilize(loaded.table, bounds=bounds or loaded.bounds, periodic=periodic, rng=seed).table
+        return loaded.table, after, f"{name} against {name} stabilized now (seed {seed})"
+    recorded = loaded.metadata.get("seed")
+    start = recorded if isinstance(recorded, int) and not isinstance(recorded, bool) else seed
+    lo, hi = loaded.bounds or DEFAULT_BOUNDS  # the bounds it was stabilized in
+    plain = as_generator(start).uniform(lo, hi, loaded.table.shape)  # as the stabilizer draws its start
+    where = "the seed its stabilization started from" if start is recorded else "--seed: the table records none"
+    given = f"{name} (the shipped stabilized table: no TABLE given)" if table is None else name
+    return plain, loaded.table, (f"{given}, stabilized already, compared as it is against its plain before: a "
+                                 f"uniform {shape} table in [{lo:g}, {hi:g}] from seed {start} ({where})")
+
+
+class _Progress:
+    """Told each analysis as it starts: a tqdm bar with the time left on a terminal, else a line per kind."""
+
+    def __init__(self, kinds, seeds: int, echo):
+        from tqdm import tqdm  # imported here: only long-running commands draw progress
+
+        self.kinds, self.echo, self.started = list(kinds), echo, 0
+        # disable=None hides the bar when stderr is not a terminal (logs, pipes)
+        self.bar = tqdm(total=len(self.kinds) * seeds, unit="analysis", delay=0.5, disable=None, leave=False)
+
+    def __call__(self, kind: str, index: int) -> None:
+        if self.started:
+            self.bar.update(1)  # the analysis before this one is done
+        self.started += 1
+        if index == 0:
+            if self.bar.disable:
+                self.echo(f"analysing {kind} ({self.kinds.index(kind) + 1} of {len(self.kinds)}) ...")
+            else:
+                self.bar.set_description(kind)
+
+    def close(self) -> None:
+        """Remove the bar from the terminal."""
+        self.bar.close()
 
 
 @click.command("analyze")
 @click.argument("table", required=False, type=click.Path(dir_okay=False))
 @click.option("--compare", "kinds", callback=parse_kinds, metavar="KINDS",
               help=f"Comma-separated noise kinds to compare: {', '.join(BASELINE_KINDS)}"
-                   " (default: all of them when no TABLE is given); KIND+MODE compares a combinator over it with its "
-                   f"default settings, MODE one of {', '.join(FRACTAL_MODES)} (e.g. value+ridged, table+warp).")
+                   " (default: all of them when no TABLE is given), followed by the rows of the table before and "
+                   "after stabilization (table, stabilized; for a 2D table -gradient; -cellular); KIND+MODE "
+                   "compares a combinator over it with its default settings, MODE one of "
+                   f"{', '.join(FRACTAL_MODES)} (e.g. value+ridged, table+warp).")
 @click.option("--stabilized", "stabilized_path", type=click.Path(dir_okay=False),
-              help="The stabilized version of TABLE (default: stabilize TABLE now).")
+              help="The stabilized version of TABLE. Default: TABLE itself when it was stabilized already "
+                   "(a shipped table, or a file whose metadata says so), against its plain before (the uniform "
+                   "table of its shape, bounds and seed); any other TABLE is stabilized now.")
 @click.option("--output-dir", "-o", required=True, type=click.Path(file_okay=False),
               help="Folder for report.json, report.md, spectra.npz and the PNG figures (created if needed).")
 @click.option("--seeds", default=analysis.DEFAULT_SEEDS, show_default=True, type=click.IntRange(min=1),
-              help="Independent seeds of every property's mean ± standard deviation.")
+              help="Independent seeds of every property's mean ± standard deviation. A run of more than "
+                   f"{MAX_SAMPLES:.2g} (2**30) noise samples over all kinds and seeds, a quarter of an hour to an "
+                   "hour of work, is refused at once with the most seeds allowed.")
 @click.option("--tiles", default=analysis.DEFAULT_TILES, show_default=True, type=click.IntRange(min=1),
               help="Independent tiles averaged per spectrum of a noise not measured over one whole period.")
 @click.option("--size", default=analysis.DEFAULT_TILE_SIZE, show_default=True, type=click.IntRange(min=8),
@@ -88,11 +157,16 @@ def _stabilized(table, stabilized_path, periodic, bounds, seed, echo):
 @click.option("--overwrite", is_flag=True, help="Replace existing report files.")
 def command(table, kinds, stabilized_path, output_dir, seeds, tiles, size, seed, periodic, bounds, no_figures,
             overwrite):
-    """Analyse TABLE (before and after stabilization, the paper's Fig. 4) and/or noise kinds.
+    """Analyse TABLE before and after stabilization (the paper's Fig. 4) beside noise kinds.
 
     Measures what the paper asks of noise — reproducible, bounded, band-limited, non-periodic,
     stationary, isotropic — over independent seeds and writes a comparison with one row per noise
     kind: every property as mean ± standard deviation, better or worse only beyond the uncertainty.
+
+    Without TABLE the shipped stabilized default-2d is compared. A TABLE that was stabilized already
+    (a shipped table, or a stabnoise stabilize output) is not stabilized again: it is compared as it is
+    against its plain before, the uniform table of its shape, bounds and seed; any other TABLE is
+    stabilized now, unless --stabilized FILE gives the after. The output says which.
     """
     def echo(message):
         click.echo(message, err=True)
@@ -105,26 +179,40 @@ def command(table, kinds, stabilized_path, output_dir, seeds, tiles, size, seed,
     samples = max(tiles * size**2, analysis.EXACT_PERIOD_SAMPLES)
     needed = (SPECTRUM_VALUES_PER_SAMPLE * samples + POINTWISE_VALUES_PER_SAMPLE * size**2) * FLOAT64_BYTES
     check_memory(needed, f"--tiles {tiles} of --size {size}x{size}")
+    if stabilized_path is not None and table is None:
+        raise InputError(f"--stabilized {stabilized_path!r} is the stabilized version of TABLE: give TABLE too, or "
+                         "give the file as TABLE to compare it against its plain before")
     if kinds is not None:
         check_kinds(kinds)  # a kind whose optional package is missing fails before anything is written
-    loaded = open_table(table) if table is not None else None
-    prepare_output_dir(output_dir, overwrite=overwrite)
+    loaded = open_table(DEFAULT_TABLE if table is None else table)
     if kinds is None:
-        kinds = [] if loaded is not None else _default_kinds(echo)
-    after = _stabilized(loaded, stabilized_path, periodic, bounds, seed, echo) if loaded is not None else None
-    if loaded is not None and loaded.table.ndim > 1:
-        own = ["table"] + (["stabilized"] if after is not None else [])
-        tables = list(own)
-        if loaded.table.ndim == 2:  # gradient noise fed by the same tables
-            own += [f"{kind}-gradient" for kind in tables]
-        own += [f"{kind}-cellular" for kind in tables]  # and cellular noise
-        kinds = own + [k for k in kinds if k not in TABLE_KINDS]
-    comparison = compare(
-        kinds, table=None if loaded is None else loaded.table, stabilized=after, periodic=periodic,
-        bounds=bounds or (None if loaded is None else loaded.bounds), seeds=seeds, tiles=tiles, size=size,
-        rng=seed, progress=lambda kind: echo(f"analysing {kind} ..."),
-    )
+        kinds = [] if table is not None else _default_kinds(echo)
+    kinds = [k for k in kinds if k not in TABLE_KINDS] + _table_rows(loaded.table.ndim)
+    # the stabilized table has TABLE's shape, which is all the estimate needs
+    check_work(kinds, table=loaded.table, stabilized=loaded.table, bounds=bounds or loaded.bounds, seeds=seeds,
+               tiles=tiles, size=size)
+    prepare_output_dir(output_dir, overwrite=overwrite)
+    before, after, compared = _tables(table, loaded, stabilized_path, periodic, bounds, seed, echo)
+    start = time.perf_counter()
+    progress = _Progress(kinds, seeds, echo)
+    try:
+        comparison = compare(kinds, table=before, stabilized=after, periodic=periodic, bounds=bounds or loaded.bounds,
+                             seeds=seeds, tiles=tiles, size=size, rng=seed, progress=progress)
+    finally:
+        progress.close()
+    if kinds:
+        echo(f"analysed {len(kinds)} noise kinds over {seeds} seeds in {time.perf_counter() - start:.1f} s")
+    comparison = dataclasses.replace(comparison, settings={**comparison.settings, "compared": compared})
     written = write_report(comparison, output_dir, overwrite=overwrite, figures=not no_figures)
+    click.echo(f"Compared: {compared}.")
     for line in comparison.findings():
         click.echo(line)
     click.echo(f"wrote {', '.join(sorted(written))} to {output_dir}")
+
+
+def _table_rows(ndim: int) -> list[str]:
+    """The rows of a table before and after stabilization: its noise, gradient noise (2D) and cellular noise."""
+    if ndim == 1:
+        return []
+    mechanisms = ["", *(["-gradient"] if ndim == 2 else []), "-cellular"]
+    return [f"{role}{mechanism}" for mechanism in mechanisms for role in ("table", "stabilized")]

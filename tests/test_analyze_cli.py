@@ -1,5 +1,6 @@
 """``stabnoise analyze``: the report folder, and one-line errors with exit status 2."""
 
+import importlib
 import json
 import sys
 
@@ -37,9 +38,9 @@ def test_table_report(tmp_path, tables, capsys):
              "radial.png", "histograms.png"}
     assert names <= {p.name for p in out_dir.iterdir()}
     report = json.loads((out_dir / "report.json").read_text())
-    # a 2D table also feeds gradient noise, before and after stabilization
-    assert list(report["noises"]) == ["table", "stabilized", "table-gradient", "stabilized-gradient", "table-cellular",
-                                      "stabilized-cellular", "value"]
+    # the kinds named, then the table's rows: a 2D table also feeds gradient noise, before and after stabilization
+    assert list(report["noises"]) == ["value", "table", "stabilized", "table-gradient", "stabilized-gradient",
+                                      "table-cellular", "stabilized-cellular"]
     assert any(line.startswith("Gradient noise band-limited") for line in report["findings"])
     assert report["table"]["before"]["measures"]["ac"] == pytest.approx(stabnoise.ac(np.load(before), periodic=True))
     markdown = (out_dir / "report.md").read_text()
@@ -144,3 +145,116 @@ def test_figures_without_matplotlib_fail_before_writing(tmp_path, rng, capsys, m
     # the numbers alone need no matplotlib
     main(["analyze", str(path), "--stabilized", str(path), "-o", str(tmp_path / "r"), "--no-figures"])
     assert {p.name for p in (tmp_path / "r").iterdir()} >= {"report.json", "report.md"}
+
+
+# ------------------------------------------------------------------------ which tables are compared
+
+
+def _no_stabilizing(monkeypatch):
+    """Make a call of the stabilizer fail the test."""
+    def refuse(*args, **kwargs):
+        raise AssertionError("the table was stabilized again")
+
+    monkeypatch.setattr(importlib.import_module("stabnoise.stabilize"), "stabilize", refuse)
+
+
+def test_a_shipped_table_is_compared_as_it_is_against_its_plain_before(tmp_path, capsys, monkeypatch):
+    # `analyze default-2d` stabilized the stabilized table again and opened with "WORSE after stabilization"
+    _no_stabilizing(monkeypatch)
+    shipped = stabnoise.default_table(1)
+    code, out, err = run(["analyze", "default-1d", "--no-figures", "-o", str(tmp_path / "r")], capsys)
+    assert code == 0, err
+    assert out.startswith("Compared: default-1d, stabilized already, compared as it is against its plain before: "
+                          "a uniform 128 table in [-1, 1] from seed 1 (the seed its stabilization started from).")
+    report = json.loads((tmp_path / "r" / "report.json").read_text())
+    assert report["settings"]["compared"] in out
+    # the plain before is the very table the shipped one was stabilized from: the same measures as it records
+    for side in ("before", "after"):
+        measures = report["table"][side]["measures"]
+        for term in ("cs", "ac", "bl"):
+            assert measures[term] == pytest.approx(shipped.metadata[side][term], rel=1e-12), (side, term)
+    table_lines = [line for line in report["findings"] if line.startswith("Table ")]
+    assert [line.split(":")[0] for line in table_lines[:3]] == ["Table CS", "Table AC", "Table BL"]
+    assert all(line.endswith("better after stabilization.") for line in table_lines[:3]), table_lines
+
+
+@needs_noise
+def test_a_stabilized_file_is_compared_against_its_plain_before(tmp_path, capsys, monkeypatch):
+    from stabnoise.io.tables import save_table
+
+    result = stabnoise.stabilize((16, 16), rng=5, max_iter=20)
+    save_table(tmp_path / "t.npz", result.table, result.metadata)
+    _no_stabilizing(monkeypatch)
+    code, out, err = run(["analyze", str(tmp_path / "t.npz"), "--no-figures", "-o", str(tmp_path / "r"), *FAST], capsys)
+    assert code == 0, err
+    assert "a uniform 16x16 table in [-1, 1] from seed 5 (the seed its stabilization started from)" in out
+    report = json.loads((tmp_path / "r" / "report.json").read_text())
+    assert report["table"]["before"]["measures"]["cs"] == pytest.approx(result.before.cs, rel=1e-12)
+    assert report["table"]["after"]["measures"]["cs"] == pytest.approx(result.after.cs, rel=1e-12)
+    assert list(report["noises"]) == ["table", "stabilized", "table-gradient", "stabilized-gradient",
+                                      "table-cellular", "stabilized-cellular"]
+
+
+@pytest.mark.slow  # seven noises analysed over the shipped 128² tables (about 10 s)
+def test_without_a_table_the_shipped_stabilized_table_is_compared(tmp_path, capsys):
+    code, out, err = run(["analyze", "--compare", "value", "--seeds", "1", "--no-figures", "-o", str(tmp_path / "r")],
+                         capsys)
+    assert code == 0, err
+    assert out.startswith("Compared: default-2d (the shipped stabilized table: no TABLE given), stabilized already")
+    report = json.loads((tmp_path / "r" / "report.json").read_text())
+    assert list(report["noises"]) == ["value", "table", "stabilized", "table-gradient", "stabilized-gradient",
+                                      "table-cellular", "stabilized-cellular"]
+    shipped = stabnoise.default_table(2)
+    assert report["table"]["after"]["measures"]["ac"] == pytest.approx(shipped.metadata["after"]["ac"], rel=1e-12)
+    assert report["table"]["before"]["measures"]["ac"] == pytest.approx(shipped.metadata["before"]["ac"], rel=1e-12)
+    assert any(line.startswith("Noise band-limited: stabilized ") for line in report["findings"])
+
+
+def test_stabilized_without_a_table_is_refused(tmp_path, capsys):
+    code, _, err = run(["analyze", "--stabilized", "s.npz", "-o", str(tmp_path / "r")], capsys)
+    assert code == 2 and "give TABLE too" in err and err.count("\n") == 1, err
+    assert not (tmp_path / "r").exists()
+
+
+def test_help_says_what_is_compared_and_the_work_limit(capsys):
+    code, out, _ = run(["analyze", "--help"], capsys)
+    text = " ".join(out.split())
+    assert code == 0
+    for words in ("Without TABLE the shipped stabilized default-2d is compared", "against its plain before",
+                  "is not stabilized again", "1.1e+09 (2**30) noise samples"):
+        assert words in text, words
+
+
+# ------------------------------------------------------------------------------------- long runs
+
+
+@pytest.mark.parametrize(("argv", "seeds"), [
+    (["--compare", "value", "--seeds", "1000000000"], "1000000000"),
+    (["--seeds", "1000", "--tiles", "1", "--size", "8"], "1000"),  # tiny tiles: every seed still costs its checks
+])
+def test_hours_of_work_are_refused_at_once(argv, seeds, tmp_path, capsys):
+    code, _, err = run(["analyze", "--no-figures", "-o", str(tmp_path / "r"), *argv], capsys)
+    assert code == 2 and err.count("\n") == 1, err
+    assert f"seeds (--seeds) = {seeds} means about" in err and "use at most" in err and "(2**30)" in err
+    assert not (tmp_path / "r").exists()
+
+
+def test_a_terminal_shows_a_progress_bar_with_the_time_left(tmp_path, tables, capsys, monkeypatch):
+    before, after = tables
+    monkeypatch.setattr(sys.stderr, "isatty", lambda: True)
+    from tqdm import tqdm
+
+    monkeypatch.setattr(tqdm, "__init__", _without_delay(tqdm.__init__))
+    code, _, err = run(["analyze", str(before), "--stabilized", str(after), "--no-figures", "-o", str(tmp_path / "r"),
+                        *FAST], capsys)
+    assert code == 0, err
+    assert "/12 [" in err and "<" in err and "analysis/s" in err, err  # 6 rows × 2 seeds, elapsed<left, rate
+    assert "analysing table (1 of 6)" not in err  # the bar names the kind instead
+
+
+def _without_delay(init):
+    def start_at_once(self, *args, **kwargs):
+        kwargs["delay"] = 0
+        init(self, *args, **kwargs)
+
+    return start_at_once

@@ -5,7 +5,7 @@ import pytest
 import scipy.stats
 
 import stabnoise
-from stabnoise import spectrum
+from stabnoise import analysis, spectrum
 from stabnoise.analysis import (
     Estimate,
     Reproducibility,
@@ -251,6 +251,36 @@ class BilinearTableNoise(stabnoise.Noise):
         if self._zero_on_lattice:
             value = value * np.abs(np.sin(np.pi * points[..., 0]) * np.sin(np.pi * points[..., 1]))
         return value
+
+
+class CountingNoise(BilinearTableNoise):
+    """The bilinear noise, counting in ``evaluated`` every sample any instance computes."""
+
+    evaluated = []
+
+    def _evaluate(self, points):
+        self.evaluated.append(points.size // 2)
+        return super()._evaluate(points)
+
+
+class CountingAperiodic(CountingNoise):
+    """The counting noise with its period hidden: sampled on tiles, its periodicity on a square field."""
+
+    def __init__(self, seed):
+        super().__init__(seed, period=16)
+        self._period = None
+
+
+@pytest.mark.filterwarnings("ignore:tiles=1 gives a noisy spectrum")  # the tiny tile is the point
+@pytest.mark.parametrize(("make", "tiles", "size"), [(CountingNoise, 4, 32), (CountingAperiodic, 1, 8)])
+def test_the_work_of_an_analysis_is_the_samples_it_evaluates(make, tiles, size):
+    # what check_work counts, so a run of tiny tiles is not taken for a short one
+    CountingNoise.evaluated.clear()
+    numbers = analyze_noise(make, tiles=tiles, size=size, periodicity_size=64)
+    expected = analysis.analysis_samples(make(0), tiles=tiles, size=size, periodicity_size=64)
+    assert sum(CountingNoise.evaluated) == expected
+    assert expected > 64**2  # never below the periodicity field and the fixed checks
+    assert "seconds" not in numbers.as_dict()["setup"] and numbers.setup.seconds >= 0  # no wall time in the numbers
 
 
 def test_sample_tiles_is_deterministic_and_shaped():

@@ -64,6 +64,14 @@ def test_noise_figures(tmp_path, rng):
               (2 * figures.PANEL_PIXELS, figures.PANEL_PIXELS * 3 // 2))
 
 
+def test_without_a_path_a_figure_is_returned_for_a_group_to_write(tmp_path, rng):
+    analyses = [analyze_fields(rng.normal(size=(2, 16, 16)), name="field")]
+    drawn = figures.samples_figure(analyses)
+    assert not list(tmp_path.iterdir())
+    figures.write_png(drawn, tmp_path / "samples.png")
+    check_png(tmp_path / "samples.png", figures.grid_pixels(1))
+
+
 def test_figures_refuse_bad_input(tmp_path, rng):
     table = rng.uniform(-1, 1, (16, 16))
     path = figures.figure4(table, table, tmp_path / "a.png")

@@ -235,7 +235,7 @@ def test_help_says_what_is_compared_and_the_work_limit(capsys):
 def test_hours_of_work_are_refused_at_once(argv, seeds, tmp_path, capsys):
     code, _, err = run(["analyze", "--no-figures", "-o", str(tmp_path / "r"), *argv], capsys)
     assert code == 2 and err.count("\n") == 1, err
-    assert f"seeds (--seeds) = {seeds} means about" in err and "use at most" in err and "(2**30)" in err
+    assert f"seeds (--seeds) = {seeds} means about" in err and "use at most" in err and "(2**30, " in err
     assert not (tmp_path / "r").exists()
 
 

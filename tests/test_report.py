@@ -91,7 +91,7 @@ def test_a_billion_seeds_is_refused_before_any_seed_is_drawn(monkeypatch):
     per_seed = analysis.analysis_samples(stabnoise.make_noise("value", rng=0))
     assert "seeds (--seeds) = 1000000000" in message
     assert f"use at most {report.MAX_SAMPLES // per_seed} seeds" in message
-    assert f"{report.MAX_SAMPLES:.2g} (2**30)" in message
+    assert f"{report.MAX_SAMPLES:.2g} (2**30, a quarter of an hour to an hour of work)" in message
 
 
 # ---------------------------------------------------------------------------------------------- files

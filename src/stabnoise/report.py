@@ -261,8 +261,9 @@ def check_work(kinds, *, table=None, stabilized=None, bounds=None, seeds: int = 
         instead = f"use at most {allowed} seeds, or" if allowed else "use"
         raise InputError(
             f"seeds (--seeds) = {seeds} means about {per_seed * seeds:.2g} noise samples for {len(kinds)} noise "
-            f"kinds ({per_seed:.2g} per seed), more than the {MAX_SAMPLES:.2g} (2**30) one comparison evaluates, "
-            f"an hour or more of work: {instead} fewer kinds or smaller tiles (--tiles, --size)"
+            f"kinds ({per_seed:.2g} per seed), more than the most one comparison evaluates, {MAX_SAMPLES:.2g} "
+            f"(2**30, a quarter of an hour to an hour of work): {instead} fewer kinds or smaller tiles "
+            "(--tiles, --size)"
         )
     return per_seed * seeds
 

@@ -187,7 +187,7 @@ def command(table, kinds, stabilized_path, output_dir, seeds, tiles, size, seed,
     loaded = open_table(DEFAULT_TABLE if table is None else table)
     if kinds is None:
         kinds = [] if table is not None else _default_kinds(echo)
-    kinds = [k for k in kinds if k not in TABLE_KINDS] + _table_rows(loaded.table.ndim)
+    kinds = list(dict.fromkeys([k for k in kinds if k not in TABLE_KINDS] + _table_rows(loaded.table.ndim)))
     # the stabilized table has TABLE's shape, which is all the estimate needs
     check_work(kinds, table=loaded.table, stabilized=loaded.table, bounds=bounds or loaded.bounds, seeds=seeds,
                tiles=tiles, size=size)

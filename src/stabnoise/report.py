@@ -11,6 +11,9 @@ found into a folder:
 - ``figure4.png``, ``spectra.png``, ``radial.png``, ``histograms.png``, ``samples.png``;
 - ``spectra.npz`` — the power spectrum of each kind's first seed, one array per kind (one whole period,
   or the average of the tiles).
+
+They are written as one group, all or none. A comparison of more than :data:`MAX_SAMPLES` noise samples
+is refused before any work (:func:`check_work`).
 """
 
 from __future__ import annotations
@@ -365,11 +368,14 @@ def compare(kinds=(), *, table=None, stabilized=None, periodic: bool = True, bou
     Parameters
     ----------
     kinds : sequence of str
-        Noise kinds (:data:`BASELINE_KINDS`, and ``"table"``/``"stabilized"`` when those tables are
-        given), each optionally ``KIND+MODE`` (a combinator over it, :func:`split_kind`); each is
-        analysed by :func:`stabnoise.analysis.analyze_seeds`.
+        Noise kinds (:data:`BASELINE_KINDS`, and the rows of :data:`TABLE_KINDS` when their tables are
+        given: ``table-cellular`` over `table`, ``stabilized-cellular`` over `stabilized`, ...), each
+        optionally ``KIND+MODE`` (a combinator over it, :func:`split_kind`); each is analysed by
+        :func:`stabnoise.analysis.analyze_seeds`.
     table, stabilized : array_like, optional
-        The table before and after stabilization (Fig. 4 and the ``table``/``stabilized`` rows).
+        The table before and after stabilization (Fig. 4 and the rows over them). For a stabilized
+        table compared as it is, `table` is its plain before: the uniform table of its shape, bounds and
+        seed, e.g. ``np.random.default_rng(2).uniform(-1, 1, (128, 128))`` for ``default_table(2)``.
     periodic : bool
         Circular (True, tiles that wrap) or zero-padded (False, the paper's) autocorrelation for the tables.
     bounds : (float, float), optional

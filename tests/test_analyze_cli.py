@@ -1,5 +1,6 @@
 """``stabnoise analyze``: the report folder, and one-line errors with exit status 2."""
 
+import errno
 import importlib
 import json
 import sys
@@ -258,3 +259,18 @@ def _without_delay(init):
         init(self, *args, **kwargs)
 
     return start_at_once
+
+
+def test_a_full_disk_is_one_line_and_leaves_no_report(tmp_path, rng, capsys, monkeypatch):
+    import matplotlib.figure
+
+    def full(self, *args, **kwargs):
+        raise OSError(errno.ENOSPC, "No space left on device")
+
+    monkeypatch.setattr(matplotlib.figure.Figure, "savefig", full)
+    np.save(tmp_path / "t.npy", rng.uniform(-1, 1, 64))
+    np.save(tmp_path / "s.npy", np.linspace(-0.99, 0.99, 64))
+    code, _, err = run(["analyze", str(tmp_path / "t.npy"), "--stabilized", str(tmp_path / "s.npy"),
+                        "-o", str(tmp_path / "r")], capsys)
+    assert code == 2 and "No space left on device" in err and err.count("\n") == 1, err
+    assert list((tmp_path / "r").iterdir()) == []

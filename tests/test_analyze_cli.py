@@ -249,7 +249,8 @@ def test_a_terminal_shows_a_progress_bar_with_the_time_left(tmp_path, tables, ca
     code, _, err = run(["analyze", str(before), "--stabilized", str(after), "--no-figures", "-o", str(tmp_path / "r"),
                         *FAST], capsys)
     assert code == 0, err
-    assert "/12 [" in err and "<" in err and "analysis/s" in err, err  # 6 rows × 2 seeds, elapsed<left, rate
+    # 6 rows × 2 seeds, [elapsed<left, rate] (analysis/s, or s/analysis on a slow machine)
+    assert "/12 [" in err and "<" in err and "analysis" in err, err
     assert "analysing table (1 of 6)" not in err  # the bar names the kind instead
 
 

@@ -170,10 +170,11 @@ def test_a_shipped_table_is_compared_as_it_is_against_its_plain_before(tmp_path,
     report = json.loads((tmp_path / "r" / "report.json").read_text())
     assert report["settings"]["compared"] in out
     # the plain before is the very table the shipped one was stabilized from: the same measures as it records
+    # (within 1e-9: the FFTs of another processor may differ in the last digits)
     for side in ("before", "after"):
         measures = report["table"][side]["measures"]
         for term in ("cs", "ac", "bl"):
-            assert measures[term] == pytest.approx(shipped.metadata[side][term], rel=1e-12), (side, term)
+            assert measures[term] == pytest.approx(shipped.metadata[side][term], rel=1e-9), (side, term)
     table_lines = [line for line in report["findings"] if line.startswith("Table ")]
     assert [line.split(":")[0] for line in table_lines[:3]] == ["Table CS", "Table AC", "Table BL"]
     assert all(line.endswith("better after stabilization.") for line in table_lines[:3]), table_lines
@@ -190,8 +191,8 @@ def test_a_stabilized_file_is_compared_against_its_plain_before(tmp_path, capsys
     assert code == 0, err
     assert "a uniform 16x16 table in [-1, 1] from seed 5 (the seed its stabilization started from)" in out
     report = json.loads((tmp_path / "r" / "report.json").read_text())
-    assert report["table"]["before"]["measures"]["cs"] == pytest.approx(result.before.cs, rel=1e-12)
-    assert report["table"]["after"]["measures"]["cs"] == pytest.approx(result.after.cs, rel=1e-12)
+    assert report["table"]["before"]["measures"]["cs"] == pytest.approx(result.before.cs, rel=1e-9)
+    assert report["table"]["after"]["measures"]["cs"] == pytest.approx(result.after.cs, rel=1e-9)
     assert list(report["noises"]) == ["table", "stabilized", "table-gradient", "stabilized-gradient",
                                       "table-cellular", "stabilized-cellular"]
 
@@ -206,8 +207,8 @@ def test_without_a_table_the_shipped_stabilized_table_is_compared(tmp_path, caps
     assert list(report["noises"]) == ["value", "table", "stabilized", "table-gradient", "stabilized-gradient",
                                       "table-cellular", "stabilized-cellular"]
     shipped = stabnoise.default_table(2)
-    assert report["table"]["after"]["measures"]["ac"] == pytest.approx(shipped.metadata["after"]["ac"], rel=1e-12)
-    assert report["table"]["before"]["measures"]["ac"] == pytest.approx(shipped.metadata["before"]["ac"], rel=1e-12)
+    assert report["table"]["after"]["measures"]["ac"] == pytest.approx(shipped.metadata["after"]["ac"], rel=1e-9)
+    assert report["table"]["before"]["measures"]["ac"] == pytest.approx(shipped.metadata["before"]["ac"], rel=1e-9)
     assert any(line.startswith("Noise band-limited: stabilized ") for line in report["findings"])
 
 

@@ -65,7 +65,7 @@ def test_noise_figures(tmp_path, rng):
 
 
 def test_without_a_path_a_figure_is_returned_for_a_group_to_write(tmp_path, rng):
-    analyses = [analyze_fields(rng.normal(size=(2, 16, 16)), name="field")]
+    analyses = [analyze_fields(rng.normal(size=(4, 16, 16)), name="field")]
     drawn = figures.samples_figure(analyses)
     assert not list(tmp_path.iterdir())
     figures.write_png(drawn, tmp_path / "samples.png")

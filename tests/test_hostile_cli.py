@@ -9,10 +9,6 @@ Each case runs ``stabnoise ARGS`` in-process (click's test runner, in a folder o
 - nothing left behind by a refused or failed run (no output, no temporary file);
 - work that would take hours is refused up front (a case still running after :data:`HANG_SECONDS`
   fails; every case that works is tiny: 8x8 grids, 8x8 tables, two iterations).
-
-Cases whose cause lies outside the command line (the noise's and the validators' parameter ranges,
-``analyze``, the schedulers) are marked ``xfail(strict=True)`` with the reason, so that each one turns
-into a failure to unmark the day it is fixed.
 """
 
 from __future__ import annotations
@@ -43,27 +39,6 @@ RAW_EXCEPTION = re.compile(r"\b(?:[A-Z][a-z]+)+(?:Error|Exception|Warning)\b|Tra
 def ref(name: str) -> str:
     """The placeholder of input file `name` in a case's command line."""
     return "{" + name + "}"
-
-
-#: The cases that fail for causes outside the command line, each with its cause: a case is marked when its
-#: command line holds every part. Remove a row once its cause is fixed (strict: its cases then fail).
-KNOWN_FAILURES = [
-    (("analyze", "--compare=table "), "analyze: progress lines on stderr before the one-line error"),
-    (("analyze", "--compare=stabilized "), "analyze: progress lines on stderr before the one-line error"),
-    (("analyze {t2} --bounds=1,2 ",), "analyze: bounds that exclude the table's values are not refused up front "
-                                      "(progress lines, then the error)"),
-    (("analyze", "--seeds=18446744073709551616"), "analyze: --seeds has no upper bound (OverflowError)"),
-    (("analyze", "--seed=18446744073709551616"), "analyze: --seed accepts 2**64"),
-    (("analyze", "--seeds 1000000000"), "analyze: --seeds 1000000000 runs without bound (item 6)"),
-    *(((f"analyze {{t2}} --stabilized {ref(name)}",), "analyze: creates its output folder before it reads --stabilized")
-      for name in ("fifo", "loop", "device", "odd", "tiny", "empty", "scalar", "nan", "inf", "complex", "strings",
-                   "objects", "lying", "huge_header", "garbage", "text", "empty_file", "wrong_suffix", "missing",
-                   "z_no_table",
-                   "z_not_json", "z_list_metadata", "z_nested", "z_nan_metadata", "z_bounds_reversed",
-                   "z_bounds_text", "z_bounds_bools", "z_periodic_text", "z_band_limit", "z_constraints",
-                   "z_constraints_list", "z_metadata_array", "z_pickled", "z_lying", "z_bare_npy", "z_garbage",
-                   "z_truncated")),
-]
 
 
 class Hang(BaseException):
@@ -224,15 +199,8 @@ class Case:
         self.argv, self.outputs, self.expect, self.slow = list(argv), tuple(outputs), expect, slow
 
     def param(self):
-        """The case as a pytest parameter, marked slow or as a known failure."""
-        marks = []
-        text = " ".join(self.argv)
-        reason = next((why for parts, why in KNOWN_FAILURES if all(part in text for part in parts)), None)
-        if reason:
-            marks.append(pytest.mark.xfail(strict=True, reason=reason))
-        if self.slow:
-            marks.append(pytest.mark.slow)
-        return pytest.param(self, marks=marks, id=_case_id(self.argv))
+        """The case as a pytest parameter, marked slow where it takes seconds."""
+        return pytest.param(self, marks=[pytest.mark.slow] if self.slow else [], id=_case_id(self.argv))
 
 
 def _case_id(argv) -> str:

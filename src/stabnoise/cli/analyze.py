@@ -34,7 +34,15 @@ from ..report import (
     split_kind,
     write_report,
 )
-from .options import FLOAT64_BYTES, POINTWISE_VALUES_PER_SAMPLE, bounds_option, check_memory, require_extra
+from .options import (
+    FLOAT64_BYTES,
+    MAX_SEED,
+    POINTWISE_VALUES_PER_SAMPLE,
+    SEED,
+    bounds_option,
+    check_memory,
+    require_extra,
+)
 
 #: The TABLE compared when none is given: the shipped stabilized table of the baselines' dimension.
 DEFAULT_TABLE = "default-2d"
@@ -80,12 +88,12 @@ def _was_stabilized(loaded) -> bool:
     return isinstance(loaded.metadata.get("after"), dict) and "method" in loaded.metadata
 
 
-def _tables(table, loaded, stabilized_path, periodic, bounds, seed, echo):
+def _tables(table, loaded, stabilized_path, stabilized, periodic, bounds, seed, echo):
     """The tables compared, before and after stabilization, and a sentence saying what they are."""
     name = DEFAULT_TABLE if table is None else table
     shape = "x".join(map(str, loaded.table.shape))
-    if stabilized_path is not None:
-        return loaded.table, open_table(stabilized_path).table, f"{name} against --stabilized {stabilized_path}"
+    if stabilized is not None:
+        return loaded.table, stabilized.table, f"{name} against --stabilized {stabilized_path}"
     if not _was_stabilized(loaded):
         from ..stabilize import stabilize
 
@@ -149,7 +157,7 @@ class _Progress:
               help="Independent tiles averaged per spectrum of a noise not measured over one whole period.")
 @click.option("--size", default=analysis.DEFAULT_TILE_SIZE, show_default=True, type=click.IntRange(min=8),
               help="Samples per side of each tile.")
-@click.option("--seed", default=0, show_default=True, type=click.IntRange(min=0), help="Seed of every sample.")
+@click.option("--seed", default=0, show_default=True, type=SEED, help=f"Seed of every sample (0 to {MAX_SEED}).")
 @click.option("--periodic/--aperiodic", default=True, show_default=True,
               help="Circular autocorrelation (tiles that wrap) or the paper's zero-padded one, for the tables.")
 @bounds_option
@@ -185,6 +193,8 @@ def command(table, kinds, stabilized_path, output_dir, seeds, tiles, size, seed,
     if kinds is not None:
         check_kinds(kinds)  # a kind whose optional package is missing fails before anything is written
     loaded = open_table(DEFAULT_TABLE if table is None else table)
+    # read before the output folder is made, so that a bad file leaves nothing behind
+    stabilized = None if stabilized_path is None else open_table(stabilized_path)
     if kinds is None:
         kinds = [] if table is not None else _default_kinds(echo)
     kinds = list(dict.fromkeys([k for k in kinds if k not in TABLE_KINDS] + _table_rows(loaded.table.ndim)))
@@ -192,7 +202,7 @@ def command(table, kinds, stabilized_path, output_dir, seeds, tiles, size, seed,
     check_work(kinds, table=loaded.table, stabilized=loaded.table, bounds=bounds or loaded.bounds, seeds=seeds,
                tiles=tiles, size=size)
     prepare_output_dir(output_dir, overwrite=overwrite)
-    before, after, compared = _tables(table, loaded, stabilized_path, periodic, bounds, seed, echo)
+    before, after, compared = _tables(table, loaded, stabilized_path, stabilized, periodic, bounds, seed, echo)
     start = time.perf_counter()
     progress = _Progress(kinds, seeds, echo)
     try:

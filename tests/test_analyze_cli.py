@@ -274,5 +274,5 @@ def test_a_full_disk_is_one_line_and_leaves_no_report(tmp_path, rng, capsys, mon
     np.save(tmp_path / "s.npy", np.linspace(-0.99, 0.99, 64))
     code, _, err = run(["analyze", str(tmp_path / "t.npy"), "--stabilized", str(tmp_path / "s.npy"),
                         "-o", str(tmp_path / "r")], capsys)
-    assert code == 2 and "No space left on device" in err and err.count("\n") == 1, err
+    assert code == 2 and "the disk is full" in err and err.count("\n") == 1, err
     assert list((tmp_path / "r").iterdir()) == []

@@ -132,7 +132,7 @@ def test_a_full_disk_leaves_no_part_of_the_report(comparison, tmp_path, monkeypa
     pytest.importorskip("matplotlib")
     _full_disk_at(monkeypatch, call=2)  # Fig. 4 is written; the sample tiles fail
     folder = tmp_path / "report"
-    with pytest.raises(OSError, match="No space left on device"):
+    with pytest.raises(OSError, match="the disk is full"):
         write_report(comparison, folder)
     assert sorted(path.name for path in folder.iterdir()) == []  # no output and no temporary file
 
@@ -145,6 +145,6 @@ def test_a_full_disk_leaves_an_earlier_report_as_it_was(comparison, tmp_path, mo
     before = {path.name: path.read_bytes() for path in folder.iterdir()}
     assert {"report.json", "report.md", "spectra.npz", "figure4.png", "samples.png"} <= set(before)
     _full_disk_at(monkeypatch, call=5)
-    with pytest.raises(OSError, match="No space left on device"):
+    with pytest.raises(OSError, match="the disk is full"):
         write_report(comparison, folder, overwrite=True)
     assert {path.name: path.read_bytes() for path in folder.iterdir()} == before

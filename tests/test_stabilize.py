@@ -307,6 +307,7 @@ def test_blas_threads_are_limited_inside_the_optimizer_only():
 #: iterate of the optimizer's own phase (from the callback, inside it) and after the run.
 FRESH_PROCESS_RUN = """
 import json, sys
+import numpy  # loads numpy's BLAS, as any caller has (importing stabnoise alone loads nothing heavy)
 from threadpoolctl import threadpool_info
 import stabnoise
 

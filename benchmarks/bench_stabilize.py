@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import argparse
 import datetime
+import importlib
 import json
 import os
 import resource
@@ -33,7 +34,7 @@ from threadpoolctl import threadpool_info
 import stabnoise
 
 #: The stabilizer's module (``stabnoise.stabilize`` is also the name of the function).
-STABILIZER = sys.modules["stabnoise.stabilize"]
+STABILIZER = importlib.import_module("stabnoise.stabilize")
 
 HALF = (-0.5, 0.5)
 PAPER_TABLE1 = {  # Yoon & Lee 2007, Table 1 (mean of 100 tables)

@@ -2,9 +2,12 @@
 
 import contextlib
 import json
+import os
 import pickle
 import socket
 import struct
+import subprocess
+import sys
 import threading
 
 import msgpack
@@ -96,6 +99,127 @@ def test_the_probe_reads_a_real_schedulers_identity():
                                   host="127.0.0.1", dashboard_address=":0") as cluster:
         identity = probe_scheduler(cluster.scheduler_address)
     assert identity["type"] == "Scheduler" and identity["address"] == cluster.scheduler_address
+
+
+# -------------------------------------------------------------------------------------------- stalls
+def _read_message(connection):
+    """The first frame of the next message a client sends, as msgpack (None if it is not plain msgpack)."""
+    def exactly(size):
+        data = b""
+        while len(data) < size:
+            chunk = connection.recv(size - len(data))
+            if not chunk:
+                raise OSError("closed")
+            data += chunk
+        return data
+
+    (size,) = struct.unpack("Q", exactly(8))
+    data = exactly(size)
+    count, first = struct.unpack_from("QQ", data)
+    with contextlib.suppress(Exception):
+        return msgpack.loads(data[8 * (1 + count) : 8 * (1 + count) + first], strict_map_key=False)
+    return None
+
+
+#: How far a fake scheduler goes before it stops answering (and keeps the connections open).
+STALLS = ("after the probe", "after the identity", "after the registration")
+
+
+@pytest.fixture
+def stalling_scheduler():
+    """A listener on 127.0.0.1 that answers as a scheduler up to a point, then stops; yields a function of the point.
+
+    It answers the probe's handshake and identity request on the first connection. "after the probe":
+    later connections are accepted and get nothing; "after the identity": every connection gets the
+    handshake and its identity requests answered, nothing else; "after the registration": a client's
+    registration is answered too, and then no request (the count of workers) ever is.
+    """
+    server = socket.create_server(("127.0.0.1", 0))
+    address = f"tcp://127.0.0.1:{server.getsockname()[1]}"
+    identity = {"type": "Scheduler", "id": "Scheduler-fake", "address": address, "services": {}, "started": 0.0,
+                "workers": {}}
+    stop = threading.Event()
+
+    def handle(connection, first, stall):
+        with connection, contextlib.suppress(OSError):
+            connection.settimeout(60)
+            if not first and stall == "after the probe":
+                while connection.recv(65536) and not stop.is_set():
+                    pass
+                return
+            connection.sendall(_message(msgpack.dumps(HANDSHAKE)))
+            while not stop.is_set():
+                message = _read_message(connection)
+                op = message.get("op") if isinstance(message, dict) else None
+                if op == "identity":
+                    connection.sendall(_message(msgpack.dumps(identity)))
+                elif op == "register-client" and stall == "after the registration":
+                    connection.sendall(_message(msgpack.dumps([{"op": "stream-start"}])))
+
+    def serve(stall):
+        def accept():
+            first = True
+            with contextlib.suppress(OSError):
+                while not stop.is_set():
+                    connection, _ = server.accept()
+                    threading.Thread(target=handle, args=(connection, first, stall), daemon=True).start()
+                    first = False
+
+        threading.Thread(target=accept, daemon=True).start()
+        return address
+
+    yield serve
+    stop.set()
+    server.close()
+
+
+def _within(seconds, function):
+    """`function()`'s result or exception, failing the test if it has not returned after `seconds` (a hang)."""
+    outcome = {}
+
+    def call():
+        try:
+            outcome["result"] = function()
+        except BaseException as error:  # noqa: BLE001 - handed to the test
+            outcome["error"] = error
+
+    thread = threading.Thread(target=call, daemon=True)
+    thread.start()
+    thread.join(seconds)
+    assert outcome, f"still waiting after {seconds} s: a hang"
+    return outcome
+
+
+@pytest.mark.parametrize("stall", STALLS)
+def test_a_scheduler_that_stalls_after_the_probe_is_an_error_within_the_timeout(stall, stalling_scheduler):
+    from stabnoise.io.schedulers import open_scheduler
+
+    address = stalling_scheduler(stall)
+
+    def connect():
+        with open_scheduler(address, timeout=1.0):
+            raise AssertionError("a client was made")
+
+    error = _within(60, connect).get("error")  # "after the registration" hung for ever
+    assert isinstance(error, stabnoise.InputError), repr(error)
+    assert str(error).startswith(f"--scheduler {address}: the scheduler answered who it is, then did not complete "
+                                 f"the connection within 1 s"), error
+
+
+@pytest.mark.slow
+def test_a_render_on_a_stalled_scheduler_is_a_one_line_error_and_writes_nothing(stalling_scheduler, tmp_path):
+    """The command as its user runs it, with the default timeout (5 s): no hang, a line naming the address."""
+    address = stalling_scheduler("after the registration")
+    code = "import sys; from stabnoise.cli.main import main; sys.argv[0] = 'stabnoise'; main()"
+    argv = [sys.executable, "-c", code, "render", "default-2d", "--size", "32x32", "--scheduler", address,
+            "-o", str(tmp_path / "f.zarr")]
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join(sys.path)}
+    done = subprocess.run(argv, capture_output=True, text=True, env=env, timeout=120)  # it used to hang for ever
+    assert done.returncode == 2, (done.stdout, done.stderr)
+    assert done.stderr.count("\n") == 1, done.stderr
+    assert f"--scheduler {address}: the scheduler answered who it is, then did not complete the connection " \
+           f"within 5 s" in done.stderr
+    assert not list(tmp_path.iterdir())
 
 
 # -------------------------------------------------------------------------------------------- TLS

@@ -5,7 +5,7 @@ for, counting finished tasks for a progress bar. ``"threads"`` and ``"processes"
 schedulers (a thread pool, or a pool of worker processes that each import stabnoise once); any other
 name is the address of a running ``dask.distributed`` scheduler (``tcp://host:8786``, or ``tls://`` with
 certificates), reached with a connect timeout so that an address where nothing answers fails in seconds
-instead of hanging.
+instead of hanging, and one that answers who it is but then stalls fails within as many seconds again.
 
 A scheduler address is trusted code: dask.distributed's scheduler sends its clients pickled results and
 functions, which the client runs. Before a client is made, the address is asked who it is
@@ -426,8 +426,9 @@ def open_scheduler(spec: str, *, timeout: float = CONNECT_TIMEOUT, security=None
     A distributed address needs ``dask.distributed`` (the ``big`` extra) and is trusted code: a
     scheduler runs code on its clients. It is first asked who it is without deserializing anything
     (:func:`probe_scheduler`); an address where no scheduler answers within `timeout` seconds, or where
-    something else answers, raises :class:`~stabnoise.InputError`. `security` is that of
-    :func:`scheduler_security` (for ``tls://``).
+    something else answers, raises :class:`~stabnoise.InputError`, and so does one whose client connection
+    (the registration and the count of its workers) is not complete within `timeout` seconds more: at most
+    twice `timeout` in all. `security` is that of :func:`scheduler_security` (for ``tls://``).
     """
     spec = check_scheduler(spec)
     security = scheduler_security(spec, security)
@@ -458,16 +459,71 @@ def open_scheduler(spec: str, *, timeout: float = CONNECT_TIMEOUT, security=None
     except OSError as error:  # unreachable, timed out
         raise _no_answer(spec, timeout, error) from None
     try:
-        client = Client(spec, timeout=f"{timeout}s", set_as_default=False, security=security)
-    except Exception as error:  # it stopped answering between the probe and the client
+        client, workers = _connect(Client, spec, timeout, security)
+    except TimeoutError:  # it answered who it is, then stopped answering: a stalled process or a port taken over
+        raise InputError(
+            f"--scheduler {spec}: the scheduler answered who it is, then did not complete the connection within "
+            f"{timeout:g} s; check that it runs (dask scheduler) or use threads or processes"
+        ) from None
+    except Exception as error:  # it closed the connection between the probe and the client
         raise _no_answer(spec, timeout, error) from None
     try:
-        workers = sum(client.nthreads().values())
         if workers == 0:
             raise InputError(f"--scheduler {spec}: the scheduler has no workers; start some (dask worker {spec})")
         yield Scheduler(spec, workers, None, client)
     finally:
         client.close()
+
+
+def _connect(Client, spec: str, timeout: float, security):
+    """A client of the scheduler `spec` and its workers' thread count, all within `timeout` seconds.
+
+    ``Client(timeout=)`` bounds each step of its connection (the connect, the scheduler's identity, the
+    registration) on its own, and the worker count is a request without any bound: a scheduler that
+    answers who it is and then stops answering would hang it. The client is made in a thread of its
+    own and waited for at most `timeout` seconds in all; a client that is made after that is closed
+    by that thread, which the caller does not wait for.
+
+    Raises
+    ------
+    TimeoutError
+        The connection was not complete within `timeout` seconds.
+    """
+    lock, outcome, abandoned = threading.Lock(), concurrent.futures.Future(), []
+
+    def connect():
+        try:
+            client = Client(spec, timeout=f"{timeout}s", set_as_default=False, security=security)
+        except BaseException as error:
+            outcome.set_exception(error)
+            return
+        try:
+            workers = sum(client.nthreads(callback_timeout=timeout).values())
+        except BaseException as error:
+            with contextlib.suppress(Exception):
+                client.close()
+            outcome.set_exception(error)
+            return
+        with lock:
+            if not abandoned:
+                outcome.set_result((client, workers))
+                return
+        with contextlib.suppress(Exception):  # the caller has given up on it
+            client.close()
+
+    threading.Thread(target=connect, name=f"connect to {spec}", daemon=True).start()
+    try:
+        return outcome.result(timeout)
+    except BaseException as error:  # the time is up, or Ctrl-C while waiting
+        with lock:
+            abandoned.append(True)
+            if outcome.done() and outcome.exception() is None:  # made just now: the caller has it after all
+                if isinstance(error, concurrent.futures.TimeoutError):
+                    return outcome.result()
+                outcome.result()[0].close()
+        if isinstance(error, concurrent.futures.TimeoutError):
+            raise TimeoutError(f"no complete connection after {timeout:g} s") from None
+        raise
 
 
 def _no_answer(spec, timeout, error) -> InputError:

@@ -1,5 +1,6 @@
 """``stabnoise stabilize``: outputs with metadata, reproducible bytes, Ctrl-C, one-line errors."""
 
+import importlib
 import json
 import os
 import signal
@@ -279,3 +280,46 @@ def test_seeds_beyond_64_bits_are_refused_with_the_range(command, tmp_path, caps
     assert not list(tmp_path.iterdir())
     code, _, err = run([*command, "--seed", str(2**64 - 1)], capsys)
     assert code == 0 and (tmp_path / "t.npy").is_file(), err
+
+
+@pytest.mark.parametrize(
+    ("argv", "message"),
+    [
+        (["--shape", "128,128", "--method", "paper"],
+         "--shape 128,128: stabilizing a 128x128 table with method paper would take about 31 hours, beyond the 3 "
+         "hours allowed without a limit; give --max-time SECONDS or --max-iter N"),
+        (["--dim", "2", "--size", "32768"],  # as if the memory were there
+         "--dim 2 --size 32768: stabilizing a 32768x32768 table with method spectral would take about 8.9 hours"),
+    ],
+)
+def test_a_run_estimated_beyond_hours_is_refused_before_it_starts(argv, message, tmp_path, capsys, monkeypatch):
+    def never(*args, **kwargs):
+        raise AssertionError("the run started")
+
+    monkeypatch.setattr(stabilize_command, "stabilize", never)
+    monkeypatch.setattr(importlib.import_module("stabnoise.stabilize"), "available_memory", lambda: 2**50)
+    code, out, err = run(["stabilize", *argv, "-o", str(tmp_path / "t.npz")], capsys)
+    assert code == 2 and message in err and err.count("\n") == 1, err
+    assert out == "" and not list(tmp_path.iterdir())
+
+
+def test_a_run_estimated_beyond_hours_runs_with_a_limit_and_says_its_estimate(tmp_path, capsys):
+    output = tmp_path / "t.npz"
+    code, out, err = run(["stabilize", "--shape", "128,128", "--method", "paper", "--max-time", "0.2", "-o",
+                          str(output)], capsys)
+    assert code == 0, err
+    assert err.splitlines()[0] == ("stabilizing a 128x128 table, estimated 31 hours, at most 0.2 s (--max-time) "
+                                   "(Ctrl-C stops and saves the best so far)")
+    assert "reached max_time=0.2 s" in out and f"saved {output}" in out
+    loaded = load_table(output)
+    assert loaded.table.shape == (128, 128) and loaded.metadata["max_time"] == 0.2
+
+
+def test_the_estimate_is_shown_for_large_tables_only():
+    from stabnoise.cli.stabilize import ESTIMATE_SHOWN, duration, estimated_seconds
+
+    assert estimated_seconds((48, 48, 48), "spectral") < ESTIMATE_SHOWN <= estimated_seconds((1024, 1024), "spectral")
+    assert estimated_seconds((16, 16), "paper") > estimated_seconds((256, 256), "spectral")  # the paper's is slower
+    assert estimated_seconds((64, 64), "spectral", runs=2) == 2 * estimated_seconds((64, 64), "spectral")
+    assert [duration(s) for s in (4.2, 42, 420, 4200, 42000, 420000)] == [
+        "4.2 s", "42 s", "7 min", "70 min", "12 hours", "4.9 days"]

@@ -2,19 +2,20 @@
 
 from __future__ import annotations
 
+import math
 import signal
 import sys
 import threading
 
 import click
 
-from .._validation import SUPPORTED_DIMS
+from .._validation import SUPPORTED_DIMS, InputError
 from ..defaults import open_table
 from ..io.constraint_files import load_constraints
 from ..io.files import check_output
 from ..io.tables import save_table
 from ..measures import BAND_LIMITS
-from ..stabilize import METHODS, PRESETS, stabilize
+from ..stabilize import METHODS, PRESETS, _check_memory, _check_shape, stabilize
 from . import _interrupts
 from .options import SEED, ProgressBar, bounds_option, parse_numbers
 
@@ -37,6 +38,62 @@ def results_table(result) -> str:
         ratio = f"{after / before:>14.4g}" if has_ratio and before else f"{'':>14}"  # no ratio to a 0
         lines.append(f"{label:<10}{before:>14.6g}{after:>14.6g}{ratio}")
     return "\n".join(lines)
+
+
+#: The cost model of :func:`estimated_seconds`, measured on two cores with a second job on them (load
+#: average 1.7 to 3.1). The spectral method's iterations are a few FFTs of the table each, and its stall
+#: rules end it after 30 to 120 iterations at any size (about 50 from 256x256 and 32x32x32 on), so a whole
+#: run costs a constant times N log2 N for N values: 0.80 to 0.93 µs measured from 256x256 to 1024x1024
+#: (19 s) and from 32x32x32 to 64x64x64. An iteration of the paper's method (a trust-region step, an lsmr
+#: solve of many FFT products) costs 12.5 to 15 µs times N log2 N (0.6 s at 64x64), and it needs more
+#: iterations than the table has values (a 16x16 table had not converged after 471 in 90 s): its estimate
+#: is a lower bound of 2 N iterations.
+SPECTRAL_SECONDS = 1.0e-6
+PAPER_SECONDS_PER_ITERATION = 1.5e-5
+PAPER_ITERATIONS_PER_VALUE = 2
+#: Estimates from this many seconds on are printed before the run.
+ESTIMATE_SHOWN = 10.0
+#: Without --max-time or --max-iter, runs estimated to take longer than this (3 hours) are refused.
+ESTIMATE_LIMIT = 3 * 3600.0
+
+
+def estimated_seconds(shape, method: str, runs: int = 1) -> float:
+    """Seconds that `runs` stabilizations of a table of `shape` by `method` take without limits, from the cost model.
+
+    ``SPECTRAL_SECONDS * N log2 N`` for the spectral method, ``PAPER_ITERATIONS_PER_VALUE * N`` iterations of
+    ``PAPER_SECONDS_PER_ITERATION * N log2 N`` for the paper's: within a factor of about 2 on a machine like the
+    one measured for the spectral method, a lower bound for the paper's.
+    """
+    size = math.prod(int(n) for n in shape)
+    work = size * max(1.0, math.log2(size))
+    if method == "spectral":
+        return runs * SPECTRAL_SECONDS * work
+    return runs * PAPER_ITERATIONS_PER_VALUE * size * PAPER_SECONDS_PER_ITERATION * work
+
+
+def duration(seconds: float) -> str:
+    """`seconds` for a person: 40 s, 12 min, 3.5 hours, 2.1 days."""
+    for unit, length in (("days", 86400.0), ("hours", 3600.0), ("min", 60.0)):
+        if seconds >= 2 * length:
+            return f"{seconds / length:.2g} {unit}" if seconds < 10 * length else f"{seconds / length:,.0f} {unit}"
+    return f"{seconds:.2g} s" if seconds < 10 else f"{seconds:.0f} s"
+
+
+def check_duration(given: str, shape, method: str, runs: int, max_time, max_iter) -> float:
+    """The estimate of the run (:func:`estimated_seconds`); refuse one beyond :data:`ESTIMATE_LIMIT` without a limit.
+
+    `given` names the option that gave the table (``--shape 1024,1024``) for the message.
+    """
+    seconds = estimated_seconds(shape, method, runs)
+    if seconds > ESTIMATE_LIMIT and max_time is None and max_iter is None:
+        size = "x".join(map(str, shape))
+        runs_text = f" ({runs} runs: with and without the constraints)" if runs > 1 else ""
+        raise InputError(
+            f"{given}: stabilizing a {size} table with method {method} would take about "
+            f"{duration(seconds)}{runs_text}, beyond the {duration(ESTIMATE_LIMIT)} allowed without a limit; give "
+            f"--max-time SECONDS or --max-iter N (it saves the best table so far when the limit is reached)"
+        )
+    return seconds
 
 
 #: Up to this many constraints the summary lists each one's residual.
@@ -166,6 +223,9 @@ def command(
     With --constraints the table's noise passes through the values set there (checked before the run);
     the summary gives every constraint's residual and the measures of the same run without them.
 
+    A run estimated to take 10 s or more says so as it starts; one estimated beyond 3 hours is refused
+    unless --max-time or --max-iter limits it.
+
     Ctrl-C or SIGTERM stops the run, saves the best table so far and exits with status 130.
     """
     if sum(x is not None for x in (shape, initial)) + (dim is not None or size is not None) != 1:
@@ -179,13 +239,27 @@ def command(
     check_output(output, overwrite=overwrite)  # before the run, not after it
     start = open_table(initial) if initial else shape
     constraints = load_constraints(constraints_file) if constraints_file else None
+    table_shape = start.table.shape if initial else shape
+    given = f"--initial {initial}" if initial else f"--shape {','.join(map(str, shape))}" if size is None else \
+        f"--dim {dim} --size {size}"
+    constrained = constraints is not None or (initial and getattr(start, "constraints", None) is not None)
+    periodic = autocorrelation == "periodic" if autocorrelation else getattr(start, "periodic", None)
+    if not initial:
+        _check_shape(shape)  # what the run would refuse first, before its estimate
+    _check_memory(table_shape, PRESETS[preset].periodic if periodic is None else periodic)
+    seconds = check_duration(given, table_shape, method, 2 if constrained and not no_compare else 1, max_time,
+                             max_iter)
     with _Interrupts() as interrupts:
         progress = ProgressBar(enabled=not quiet, total=max_iter)
 
         def callback(iterate):
             if iterate.iteration == 0 and not quiet:  # the checks have passed and the run begins
-                size = "x".join(map(str, start.table.shape if initial else shape))
-                click.echo(f"stabilizing a {size} table (Ctrl-C stops and saves the best so far)", err=True)
+                estimate = ""
+                if seconds >= ESTIMATE_SHOWN:
+                    limit = f", at most {duration(max_time)} (--max-time)" if max_time and max_time < seconds else ""
+                    estimate = f", estimated {duration(seconds)}{limit}"
+                click.echo(f"stabilizing a {'x'.join(map(str, table_shape))} table{estimate} (Ctrl-C stops and saves "
+                           f"the best so far)", err=True)
             return progress(iterate)
 
         try:

@@ -138,7 +138,7 @@ def stalling_scheduler():
     address = f"tcp://127.0.0.1:{server.getsockname()[1]}"
     identity = {"type": "Scheduler", "id": "Scheduler-fake", "address": address, "services": {}, "started": 0.0,
                 "workers": {}}
-    stop = threading.Event()
+    stop, connections = threading.Event(), []
 
     def handle(connection, first, stall):
         with connection, contextlib.suppress(OSError):
@@ -162,6 +162,7 @@ def stalling_scheduler():
             with contextlib.suppress(OSError):
                 while not stop.is_set():
                     connection, _ = server.accept()
+                    connections.append(connection)
                     threading.Thread(target=handle, args=(connection, first, stall), daemon=True).start()
                     first = False
 
@@ -171,6 +172,9 @@ def stalling_scheduler():
     yield serve
     stop.set()
     server.close()
+    for connection in connections:  # a client given up on, still connecting in its thread, ends at once
+        with contextlib.suppress(OSError):
+            connection.shutdown(socket.SHUT_RDWR)
 
 
 def _within(seconds, function):

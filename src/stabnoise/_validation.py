@@ -23,6 +23,7 @@ __all__ = [
     "check_choice",
     "check_count",
     "check_real",
+    "check_seed",
     "check_shape",
     "check_within_bounds",
     "describe",
@@ -39,6 +40,9 @@ DEFAULT_BOUNDS = (-1.0, 1.0)
 
 #: Largest number of values a table or a grid may hold (2**31, an 8 GiB float32 array).
 MAX_SIZE = 2**31
+
+#: Largest seed (``rng=`` and ``--seed``): seeds are 64-bit unsigned integers (:func:`check_seed`).
+MAX_SEED = 2**64 - 1
 
 #: Largest magnitude of the bounds of a table that is measured or read as noise (``check_bounds(...,
 #: within=MAX_VALUE)``). The measures sum squares of up to :data:`MAX_SIZE` values within the bounds (BL,
@@ -67,7 +71,12 @@ def describe(value, limit: int = 60) -> str:
     """Short printable form of a value for an error message, on one line."""
     if isinstance(value, np.ndarray):
         return f"array of shape {value.shape} and dtype {value.dtype}"
-    text = " ".join(repr(value).split())  # a sequence holding arrays prints over several lines
+    if isinstance(value, int) and value.bit_length() > 4 * limit:  # printing it could take long, or be refused
+        return f"{'-' if value < 0 else ''}an integer of {value.bit_length()} bits"
+    try:
+        text = " ".join(repr(value).split())  # a sequence holding arrays prints over several lines
+    except ValueError:  # it holds an integer of more digits than Python prints
+        return f"{type(value).__name__} holding an integer too long to print"
     return text if len(text) <= limit else text[: limit - 3] + "..."
 
 
@@ -166,22 +175,35 @@ def check_choice(value, choices, *, name: str) -> str:
 
 
 def as_generator(rng, *, name: str = "rng") -> np.random.Generator:
-    """`rng` (None, a non-negative integer seed, a SeedSequence or a Generator) as a Generator (SPEC 7).
+    """`rng` (None, an integer seed from 0 to :data:`MAX_SEED`, a SeedSequence or a Generator) as a Generator (SPEC 7).
 
-    A Generator passed in is used as it is (its state advances); anything else that
-    :func:`numpy.random.default_rng` would misread — text, floats, booleans, negative seeds — is refused.
+    A Generator passed in is used as it is (its state advances); a seed is checked by :func:`check_seed`;
+    anything else that :func:`numpy.random.default_rng` would misread (text, floats, booleans, arrays) is
+    refused.
     """
     if isinstance(rng, np.random.Generator):
         return rng
     if rng is None or isinstance(rng, np.random.SeedSequence):
         return np.random.default_rng(rng)
-    if isinstance(rng, numbers.Integral) and not isinstance(rng, bool):
-        if rng < 0:
-            raise InputError(f"{name} must be a seed >= 0 or a numpy.random.Generator; got {rng!r}")
-        return np.random.default_rng(int(rng))
-    raise InputError(
-        f"{name} must be None, an integer seed >= 0 or a numpy.random.Generator; got {describe(rng)}"
-    )
+    return np.random.default_rng(check_seed(rng, name=name))
+
+
+def check_seed(seed, *, name: str = "rng") -> int:
+    """`seed` as an int from 0 to :data:`MAX_SEED` (a 64-bit unsigned integer); anything else is refused.
+
+    numpy's SeedSequence would take any integer >= 0 and use all of its bits, but a seed is recorded in
+    table metadata, sidecars and reports and given back to ``stabnoise --seed``, which takes this range:
+    a larger seed is refused, never reduced.
+    """
+    if isinstance(seed, (bool, np.bool_)) or not isinstance(seed, numbers.Integral):
+        raise InputError(
+            f"{name} must be None, an integer seed >= 0 (at most 2**64-1), a numpy.random.SeedSequence or a "
+            f"numpy.random.Generator; got {describe(seed)}"
+        )
+    if not 0 <= seed <= MAX_SEED:
+        raise InputError(f"{name} must be a seed >= 0 and at most 2**64-1 (a 64-bit unsigned integer); got "
+                         f"{describe(seed)}")
+    return int(seed)
 
 
 def table_and_bounds(
@@ -210,14 +232,22 @@ def check_real(value, *, name: str, low=None, low_open: bool = True, high=None, 
     Booleans, text, arrays and complex numbers are refused, as are NaN and infinities; `why` (a clause)
     tells in a refusal where the limits come from.
     """
-    if isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Real) or not math.isfinite(value):
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Real) or not _finite_real(value):
         raise InputError(f"{name} must be a finite number; got {describe(value)}")
     reason = f" ({why})" if why else ""
     if low is not None and (value <= low if low_open else value < low):
-        raise InputError(f"{name} must be {'>' if low_open else '>='} {low:.6g}{reason}; got {value!r}")
+        raise InputError(f"{name} must be {'>' if low_open else '>='} {low:.6g}{reason}; got {describe(value)}")
     if high is not None and value > high:
-        raise InputError(f"{name} must be at most {high:.6g}{reason}; got {value!r}")
+        raise InputError(f"{name} must be at most {high:.6g}{reason}; got {describe(value)}")
     return float(value)
+
+
+def _finite_real(value) -> bool:
+    """Whether a real number is finite as a float64 (an integer beyond the float range is not)."""
+    try:
+        return math.isfinite(value)
+    except OverflowError:
+        return False
 
 
 def check_count(value, *, name: str, minimum: int = 1, maximum: int | None = None) -> int:
@@ -226,7 +256,7 @@ def check_count(value, *, name: str, minimum: int = 1, maximum: int | None = Non
         raise InputError(f"{name} must be a whole number; got {describe(value)}")
     if value < minimum or (maximum is not None and value > maximum):
         allowed = f"from {minimum} to {maximum}" if maximum is not None else f"at least {minimum}"
-        raise InputError(f"{name} must be a whole number {allowed}; got {value!r}")
+        raise InputError(f"{name} must be a whole number {allowed}; got {describe(value)}")
     return int(value)
 
 
@@ -253,7 +283,7 @@ def check_shape(shape, *, name: str = "shape", dims=SUPPORTED_DIMS, even: bool =
     for n in sizes:
         total *= n
     if total > MAX_SIZE:
-        raise InputError(f"{name} {sizes} has {total} values; at most {MAX_SIZE} are allowed")
+        raise InputError(f"{name} {describe(sizes)} has {describe(total)} values; at most {MAX_SIZE} are allowed")
     return sizes
 
 

@@ -37,7 +37,17 @@ import warnings
 import numpy as np
 
 from . import spectrum as _spectrum
-from ._validation import MAX_VALUE, InputError, as_generator, as_table, check_bounds, check_count, check_real, describe
+from ._validation import (
+    MAX_VALUE,
+    InputError,
+    as_generator,
+    as_table,
+    check_bounds,
+    check_count,
+    check_real,
+    check_seed,
+    describe,
+)
 from .measures import Measures, autocorrelation, measure
 from .noise.base import Noise
 
@@ -506,8 +516,8 @@ def _noise_dim(noise) -> int:
 
 def root_seed(rng) -> int:
     """The integer every sample is derived from: a seed as given, else one drawn from `rng`."""
-    if isinstance(rng, (int, np.integer)) and not isinstance(rng, bool) and rng >= 0:
-        return int(rng)
+    if isinstance(rng, (int, np.integer)) and not isinstance(rng, bool):
+        return check_seed(rng)
     return int(as_generator(rng).integers(2**63))
 
 
@@ -894,7 +904,7 @@ def _reproducibility(make_noise, seed: int, spacing: float, seeded: bool) -> Rep
 
     first = grid(seed)
     return Reproducibility(same_seed_identical=grid(seed) == first,
-                           other_seed_differs=grid(seed + 1) != first if seeded else None)
+                           other_seed_differs=grid(seed ^ 1) != first if seeded else None)  # within 64 bits
 
 
 # ------------------------------------------------------------------------------------------ over seeds

@@ -31,6 +31,7 @@ import numpy as np
 
 from .._validation import InputError, describe
 from ..constraints import AXES, Constraints
+from ..measures import check_periodic
 from .files import atomic_write
 
 __all__ = ["ROW_KINDS", "load_constraints", "save_constraints"]
@@ -131,6 +132,11 @@ def load_constraints(path) -> Constraints:
 
 def save_constraints(path, constraints: Constraints, *, overwrite: bool = False) -> Path:
     """Write `constraints` as a CSV file :func:`load_constraints` reads back (atomically)."""
+    if not isinstance(path, (str, os.PathLike)):
+        raise TypeError(f"constraints file must be a path (str or os.PathLike); got {describe(path)}")
+    if not isinstance(constraints, Constraints):
+        raise TypeError(f"constraints must be a Constraints; got {describe(constraints)}")
+    overwrite = check_periodic(overwrite, name="overwrite")
     path = Path(path)
     dim = constraints.dim or 1
     gradients = bool(constraints.has_gradient.any())

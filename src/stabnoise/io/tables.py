@@ -97,23 +97,34 @@ def save_table(path, table, metadata: dict | None = None, *, overwrite: bool = F
     ----------
     path : str or Path
         Output file; its suffix picks the format.
-    table : ndarray
-        The table.
+    table : array_like
+        The table: what :func:`load_table` reads back (finite integer or float values, 1 to 4 dimensions,
+        even sizes), stored in its own dtype.
     metadata : dict, optional
-        JSON-serializable description; stored only in ``.npz`` files.
+        JSON data (text, finite numbers, booleans, None, lists and dicts with text keys; NumPy scalars
+        and arrays are converted), at most :data:`MAX_METADATA_CHARS` characters nested at most
+        :data:`MAX_METADATA_DEPTH` deep; stored only in ``.npz`` files.
     overwrite : bool
         Replace an existing file.
+
+    Raises
+    ------
+    InputError
+        A path that is not a ``.npy`` or ``.npz`` file name, a table :func:`load_table` would refuse,
+        metadata that is not such JSON data. Nothing is written then.
     """
-    path = Path(path)
+    path = _table_path(path, "path")
     if path.suffix not in TABLE_SUFFIXES:
-        raise InputError(f"output {str(path)!r} must end in .npy or .npz; got suffix {path.suffix!r}")
+        raise InputError(f"path {str(path)!r} must end in .npy or .npz; got suffix {path.suffix!r}")
+    as_table(table, name="table")  # refused here rather than by load_table later
     table = np.asarray(table)
+    overwrite = check_periodic(overwrite, name="overwrite")
+    text = _metadata_text(metadata) if path.suffix == ".npz" else None
     with atomic_write(path, overwrite=overwrite) as temporary:
         if path.suffix == ".npy":
             with open(temporary, "wb") as stream:
-                np.save(stream, table)
+                np.save(stream, table, allow_pickle=False)
         else:
-            text = json.dumps(metadata or {}, default=_json_default, sort_keys=True)
             # np.savez stamps members with the current time; a fixed stamp keeps the bytes reproducible.
             with zipfile.ZipFile(temporary, "w") as archive:
                 for name, array in (("table", table), ("metadata", np.array(text))):
@@ -122,12 +133,37 @@ def save_table(path, table, metadata: dict | None = None, *, overwrite: bool = F
     return path
 
 
+def _table_path(path, name: str) -> Path:
+    """`path` (a str or os.PathLike) as a Path; anything else is refused naming `name`."""
+    if not isinstance(path, (str, os.PathLike)):
+        raise TypeError(f"{name} must be a file name (a str or os.PathLike); got {describe(path)}")
+    return Path(path)
+
+
+def _metadata_text(metadata) -> str:
+    """`metadata` (None or a dict) as the JSON text of an .npz, checked as :func:`load_table` reads it back."""
+    if metadata is None:
+        metadata = {}
+    if not isinstance(metadata, dict):
+        raise InputError(f"metadata must be a dict (or None); got {describe(metadata)}")
+    try:
+        text = json.dumps(metadata, default=_json_default, sort_keys=True, allow_nan=False)
+    except (TypeError, ValueError, RecursionError) as error:  # NaN, keys that do not sort, deep nesting ...
+        raise InputError(f"metadata cannot be stored as JSON: {' '.join(str(error).split())}") from None
+    if len(text) > MAX_METADATA_CHARS:
+        raise InputError(f"metadata takes {len(text):,} characters as JSON; at most {MAX_METADATA_CHARS:,} are allowed")
+    depth = _nesting(text)
+    if depth > MAX_METADATA_DEPTH:
+        raise InputError(f"metadata is nested {depth} deep; at most {MAX_METADATA_DEPTH} is allowed")
+    return text
+
+
 def load_table(path) -> LoadedTable:
     """Read a table from ``.npy`` or ``.npz`` and check it (finite values, 1 to 4 dimensions, even sizes).
 
     :func:`stabnoise.defaults.open_table` also accepts the names of the shipped tables.
     """
-    path = Path(path)
+    path = _table_path(path, "path (TABLE)")
     if path.suffix not in TABLE_SUFFIXES:
         raise InputError(
             f"TABLE {str(path)!r} must be a .npy or .npz file; got suffix {path.suffix!r}"

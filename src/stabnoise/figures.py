@@ -19,17 +19,20 @@ References
 from __future__ import annotations
 
 import math
+import os
 from pathlib import Path
 
 import numpy as np
 
-from ._validation import InputError, import_optional
-from .analysis import TableAnalysis, analyze_table
+from ._validation import InputError, check_count, describe, import_optional
+from .analysis import NoiseAnalysis, TableAnalysis, analyze_table
 from .io.files import atomic_write
+from .measures import check_periodic
 
 __all__ = [
     "DPI",
     "FIGURE4_PIXELS",
+    "MAX_PANELS",
     "PANEL_PIXELS",
     "PANELS_PER_ROW",
     "figure4",
@@ -48,6 +51,8 @@ FIGURE4_PIXELS = (1000, 1350)
 PANEL_PIXELS = 320
 #: Kinds per row of the per-kind figures.
 PANELS_PER_ROW = 4
+#: Most panels of a per-kind figure (64: 16 rows, 1280 x 5120 pixels).
+MAX_PANELS = 64
 
 
 def _figure(pixels):
@@ -57,16 +62,31 @@ def _figure(pixels):
 
 def write_png(figure, path) -> None:
     """Write a drawn figure to `path` as a PNG of its pixel size, in place (not atomically)."""
+    if not callable(getattr(figure, "savefig", None)):
+        raise TypeError(f"figure must be a matplotlib Figure (as the functions here return); got {describe(figure)}")
+    if not isinstance(path, (str, os.PathLike)):
+        raise TypeError(f"path must be a file name (a str or os.PathLike); got {describe(path)}")
     figure.savefig(path, format="png", dpi=DPI)
+
+
+def _output(path, overwrite) -> tuple[Path | None, bool]:
+    """`path` (None or a ``.png`` file name) and `overwrite` checked, before a figure is drawn."""
+    overwrite = check_periodic(overwrite, name="overwrite")
+    if path is None:
+        return None, overwrite
+    if not isinstance(path, (str, os.PathLike)):
+        raise TypeError(f"figure path must be a file name (a str or os.PathLike) or None; got {describe(path)}")
+    path = Path(path)
+    if path.suffix.lower() != ".png":
+        raise InputError(f"figure path {str(path)!r} must end in .png")
+    return path, overwrite
 
 
 def _save(figure, path, overwrite: bool):
     """Write `figure` atomically to `path` and return the path; return the figure itself when `path` is None."""
+    path, overwrite = _output(path, overwrite)
     if path is None:
         return figure
-    path = Path(path)
-    if path.suffix.lower() != ".png":
-        raise InputError(f"figure path {str(path)!r} must end in .png")
     with atomic_write(path, overwrite=overwrite) as temporary:
         write_png(figure, temporary)
     return path
@@ -74,6 +94,7 @@ def _save(figure, path, overwrite: bool):
 
 def grid_pixels(count: int) -> tuple[int, int]:
     """Pixel size of a per-kind figure with `count` panels, :data:`PANELS_PER_ROW` to a row."""
+    count = check_count(count, name="count", maximum=MAX_PANELS)
     columns = min(count, PANELS_PER_ROW)
     rows = math.ceil(count / PANELS_PER_ROW)
     return columns * PANEL_PIXELS, rows * PANEL_PIXELS
@@ -171,6 +192,8 @@ def figure4(before, after, path=None, *, periodic: bool = False, bounds=None, ov
     the uniform count. Both columns share their colour scales, so they can be compared by eye. Column
     titles give the measures and the number of marks against the number expected by chance.
     """
+    _output(path, overwrite)
+    periodic = check_periodic(periodic)
     results = [_as_analysis(before, periodic, bounds, "before"), _as_analysis(after, periodic, bounds, "after")]
     if results[0].energy.ndim != results[1].energy.ndim:
         raise InputError(
@@ -203,10 +226,17 @@ def figure4(before, after, path=None, *, periodic: bool = False, bounds=None, ov
 
 
 def _check_analyses(analyses) -> list:
-    analyses = list(analyses)
+    if not isinstance(analyses, (list, tuple)):
+        raise TypeError(f"analyses must be a list of noise analyses (NoiseAnalysis); got {describe(analyses)}")
     if not analyses:
         raise InputError("analyses is empty; give at least one noise analysis to draw")
-    return analyses
+    for analysis in analyses:
+        if not isinstance(analysis, NoiseAnalysis):
+            raise TypeError(f"analyses must hold noise analyses (NoiseAnalysis, as analyze_noise returns); got "
+                            f"{describe(analysis)}")
+    if len(analyses) > MAX_PANELS:
+        raise InputError(f"analyses holds {len(analyses)} noise analyses; a figure draws at most {MAX_PANELS}")
+    return list(analyses)
 
 
 def _panels(count: int):
@@ -224,6 +254,7 @@ def spectra_figure(analyses, path=None, *, overwrite: bool = False):
     The fixed octave is a cyan square (the lattice's band); the noise's best octave ``[f, 2f]`` a
     dashed white annulus.
     """
+    _output(path, overwrite)
     analyses = _check_analyses(analyses)
     figure, axes = _panels(len(analyses))
     logs = [np.log10(np.maximum(a.spectrum.power, 1e-300) / a.spectrum.power.max()) for a in analyses]
@@ -244,6 +275,7 @@ def spectra_figure(analyses, path=None, *, overwrite: bool = False):
 
 def radial_figure(analyses, path=None, *, overwrite: bool = False):
     """Radially averaged power of every noise on one plot (each scaled to its peak), the octave shaded."""
+    _output(path, overwrite)
     analyses = _check_analyses(analyses)
     figure = _figure((2 * PANEL_PIXELS, PANEL_PIXELS + PANEL_PIXELS // 2))
     ax = figure.subplots()
@@ -262,6 +294,7 @@ def radial_figure(analyses, path=None, *, overwrite: bool = False):
 
 def histogram_figure(analyses, path=None, *, overwrite: bool = False):
     """Amplitude histogram of each noise against the Gaussian of the same mean and variance and its bounds."""
+    _output(path, overwrite)
     analyses = _check_analyses(analyses)
     figure, axes = _panels(len(analyses))
     for ax, analysis in zip(axes, analyses):
@@ -282,6 +315,7 @@ def histogram_figure(analyses, path=None, *, overwrite: bool = False):
 
 def samples_figure(analyses, path=None, *, overwrite: bool = False):
     """One sampled tile of each noise, grey from its minimum to its maximum."""
+    _output(path, overwrite)
     analyses = _check_analyses(analyses)
     figure, axes = _panels(len(analyses))
     for ax, analysis in zip(axes, analyses):

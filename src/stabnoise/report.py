@@ -21,16 +21,19 @@ from __future__ import annotations
 import dataclasses
 import json
 import math
+import os
 from pathlib import Path
 
 import numpy as np
 
 from . import analysis
-from ._validation import InputError, as_table, check_count, describe
+from ._validation import MAX_VALUE, InputError, as_table, check_bounds, check_count, describe
 from ._version import __version__
 from .io.files import atomic_write_group
+from .measures import check_periodic
 from .noise import registry
 from .noise.registry import FRACTAL_MODES, KINDS, fractal_noise, make_noise, table_noise
+from .spectrum import check_spacing
 
 __all__ = [
     "BASELINE_KINDS", "MAX_SAMPLES", "PROPERTIES", "Comparison", "check_kinds", "check_work", "compare",
@@ -227,7 +230,7 @@ def _source(kind: str, tables: dict):
     source = tables.get(role)
     if source is None:
         raise InputError(f"noise kind {kind!r} needs {_needed_table(role)}")
-    ndim = as_table(getattr(source, "table", source)).ndim
+    ndim = as_table(getattr(source, "table", source), name=role).ndim
     if ndim == 1:
         raise InputError(f"noise kind {kind!r}: a 1D table makes 1D noise; noise analysis needs 2D, 3D or 4D")
     if name == "table-gradient" and ndim != 2:
@@ -398,29 +401,53 @@ def compare(kinds=(), *, table=None, stabilized=None, periodic: bool = True, bou
     A comparison of more than :data:`MAX_SAMPLES` noise samples is refused before any work
     (:func:`check_work`).
     """
-    kinds = list(dict.fromkeys(kinds))
+    kinds = _kind_list(kinds)
     check_kinds(kinds)
     if not kinds and table is None:
         raise InputError("nothing to analyse: give a table and/or noise kinds")
+    periodic = check_periodic(periodic)
+    if bounds is not None:
+        bounds = check_bounds(bounds, within=MAX_VALUE)
+    spacing = check_spacing(spacing)  # also without kinds: the settings record it
+    if progress is not None and not callable(progress):
+        raise TypeError(f"progress must be a callable (kind, seed index) -> None, or None; got {describe(progress)}")
+    seed = analysis.root_seed(rng)  # one seed for every kind, recorded in the settings
     tables = {"table": table, "stabilized": stabilized}
     check_work(kinds, table=table, stabilized=stabilized, bounds=bounds, seeds=seeds, tiles=tiles, size=size,
                spacing=spacing)
-    seed_list = analysis.seed_sequence(rng, seeds)
-    seed = analysis.root_seed(rng)  # one seed for every kind, recorded in the settings
-    before = after = None
-    if table is not None:
-        before = analysis.analyze_table(table, periodic=periodic, bounds=bounds)
-    if stabilized is not None:
-        after = analysis.analyze_table(stabilized, periodic=periodic, bounds=bounds)
+    seeds = check_count(seeds, name="seeds", maximum=MAX_SAMPLES)  # without kinds too: a seed is work
+    before, after = (None if source is None else _analyze_table(source, role, periodic, bounds)
+                     for role, source in tables.items())
     noises = {}
     for kind in kinds:
         make, seeded = noise_factory(kind, table=_source(kind, tables), bounds=bounds)
         told = (lambda index, kind=kind: progress(kind, index)) if progress else None
         noises[kind] = analysis.analyze_seeds(make, seeds=seeds, name=kind, tiles=tiles, size=size,
                                               spacing=spacing, rng=seed, seeded=seeded, progress=told)
-    settings = {"kinds": kinds, "periodic": bool(periodic), "seeds": len(seed_list), "tiles": tiles, "size": size,
-                "spacing": spacing, "seed": seed, "table_shape": None if table is None else list(np.shape(table))}
+    shape = None if table is None else list(np.shape(getattr(table, "table", table)))
+    settings = {"kinds": kinds, "periodic": periodic, "seeds": seeds, "tiles": tiles, "size": size,
+                "spacing": spacing, "seed": seed, "table_shape": shape}
     return Comparison(before=before, after=after, noises=noises, settings=settings)
+
+
+def _analyze_table(table, role: str, periodic: bool, bounds) -> analysis.TableAnalysis:
+    """:func:`stabnoise.analysis.analyze_table` of the table `role` (table or stabilized); a refusal names it."""
+    try:
+        return analysis.analyze_table(table, periodic=periodic, bounds=bounds)
+    except InputError as error:
+        if role in str(error):
+            raise
+        raise InputError(f"{role}: {error}") from None
+
+
+def _kind_list(kinds) -> list[str]:
+    """`kinds` (a sequence of names) as a list without repeats; text alone and other items are refused."""
+    if not isinstance(kinds, (list, tuple, np.ndarray)) or (isinstance(kinds, np.ndarray) and kinds.ndim != 1):
+        raise TypeError(f"kinds must be a sequence of noise kind names, e.g. ['value']; got {describe(kinds)}")
+    for kind in kinds:
+        if not isinstance(kind, str):
+            raise TypeError(f"kinds must hold noise kind names (text); got {describe(kind)} in {describe(kinds)}")
+    return list(dict.fromkeys(str(kind) for kind in kinds))
 
 
 def _markdown(comparison: Comparison, figures: dict) -> str:
@@ -464,6 +491,9 @@ def prepare_output_dir(output_dir, *, overwrite: bool = False) -> Path:
 
     Call it before long work so that a bad folder fails at once.
     """
+    if not isinstance(output_dir, (str, os.PathLike)):
+        raise TypeError(f"output_dir must be a folder name (a str or os.PathLike); got {describe(output_dir)}")
+    overwrite = check_periodic(overwrite, name="overwrite")
     folder = Path(output_dir)
     try:
         folder.mkdir(parents=True, exist_ok=True)
@@ -484,6 +514,7 @@ def write_report(comparison: Comparison, output_dir, *, overwrite: bool = False,
     """
     if not isinstance(comparison, Comparison):
         raise TypeError(f"comparison must be a Comparison (as compare returns); got {describe(comparison)}")
+    figures = check_periodic(figures, name="figures")
     folder = prepare_output_dir(output_dir, overwrite=overwrite)
     drawn = {}
     if figures:

@@ -9,7 +9,10 @@ with warnings as errors), fails. Every case is tiny, so none can hang.
 """
 
 import dataclasses
+import functools
+import json
 import math
+import os
 import warnings
 
 import numpy as np
@@ -19,8 +22,9 @@ from hypothesis import strategies as st
 from hypothesis.extra import numpy as hnp
 
 import stabnoise
-from stabnoise import InputError, filters, spectrum
-from stabnoise.io import constraint_files
+from stabnoise import InputError, analysis, figures, filters, spectrum
+from stabnoise._validation import MAX_SEED
+from stabnoise.io import constraint_files, tables
 
 #: The hostile values, by name. Arrays are built fresh for every case (a call must not see another's).
 HOSTILE = {
@@ -38,6 +42,8 @@ HOSTILE = {
     "zero-float": lambda: 0.0,
     "true": lambda: True,
     "big-int": lambda: 2**64,
+    "negative-int": lambda: -1,
+    "bigger-int": lambda: 2**200,
     "complex": lambda: 1 + 2j,
     "empty": lambda: np.array([]),
     "0d": lambda: np.array(2.5),
@@ -55,6 +61,47 @@ FIELDS = np.random.default_rng(7).standard_normal((4, 16, 16))
 
 def _source():
     return stabnoise.TableNoise(TABLE_2D)
+
+
+#: Tiny settings of every comparison: one seed of one 16 x 16 tile.
+TINY = {"seeds": 1, "tiles": 1, "size": 16}
+
+
+@functools.cache
+def _analysis():
+    """A noise analysis of a tiny tile, for the figures."""
+    return analysis.analyze_noise(lambda seed: stabnoise.ValueNoise((8, 8), rng=seed), name="value", tiles=1,
+                                  size=16)
+
+
+@functools.cache
+def _comparison():
+    """A comparison of a table alone (no noise kinds, so write_report draws no figure: fast)."""
+    return stabnoise.compare(table=TABLE_2D, **TINY)
+
+
+@functools.cache
+def _drawn():
+    return figures.samples_figure([_analysis()])
+
+
+def _hashable(value):
+    try:
+        hash(value)
+    except TypeError:
+        return False
+    return True
+
+
+def _strict_sidecar(paths):
+    """An export whose sidecar is strict JSON (no NaN or Infinity)."""
+    sidecar = next(path for path in paths if path.name.endswith(".json"))
+    json.loads(sidecar.read_text(), parse_constant=lambda name: pytest.fail(f"{sidecar.name} holds {name}"))
+
+
+def _loads_back(path):
+    """A table file save_table accepted: load_table reads it back, finite."""
+    _finite(tables.load_table(path))
 
 
 def _noise_kinds():
@@ -279,7 +326,85 @@ def _slots(tmp):
         ("Constraints.system-bounds", "bounds",
          lambda v: stabnoise.Constraints([[1.5, 2.5]], [0.1]).system((8, 8), (-1.0, v)), lambda result: None),
         ("TableNoise.with_variant", "variant", lambda v: S.with_variant(v), _finite),
+        # table files
+        ("save_table.path", "path", lambda v: tables.save_table(v, T), _loads_back),
+        ("save_table.table", "table", lambda v: tables.save_table(tmp / "t.npz", v, overwrite=True), _loads_back),
+        ("save_table.table-npy", "table", lambda v: tables.save_table(tmp / "t.npy", v, overwrite=True), _loads_back),
+        ("save_table.metadata", "metadata", lambda v: tables.save_table(tmp / "t.npz", T, v, overwrite=True),
+         _loads_back),
+        ("save_table.metadata-value", "metadata",
+         lambda v: tables.save_table(tmp / "t.npz", T, {"seed": v}, overwrite=True), _loads_back),
+        ("save_table.metadata-key", "metadata",
+         lambda v: tables.save_table(tmp / "t.npz", T, {"seed": 1, v: 2} if _hashable(v) else {"x": [v]},
+                                     overwrite=True), _loads_back),
+        ("save_table.overwrite", "overwrite", lambda v: tables.save_table(tmp / "o.npz", T, overwrite=v), _loads_back),
+        ("load_table.path", "path", lambda v: tables.load_table(v), _finite),
+        ("save_constraints.path", "constraints",
+         lambda v: constraint_files.save_constraints(v, stabnoise.Constraints([[1.5, 2.5]], [0.1])),
+         lambda result: None),
+        ("save_constraints.constraints", "constraints",
+         lambda v: constraint_files.save_constraints(tmp / "c.csv", v, overwrite=True), lambda result: None),
+        ("save_constraints.overwrite", "overwrite",
+         lambda v: constraint_files.save_constraints(tmp / "o.csv", stabnoise.Constraints([[1.5, 2.5]], [0.1]),
+                                                     overwrite=v), lambda result: None),
+        # the other parameters of export_table
+        ("export_table.metadata", "metadata",
+         lambda v: stabnoise.export_table(T, tmp / "t.npy", metadata=v, overwrite=True), lambda result: None),
+        ("export_table.metadata-value", "metadata",
+         lambda v: stabnoise.export_table(T, tmp / "t.npy", metadata={"seed": v}, overwrite=True), _strict_sidecar),
+        ("export_table.dim", "dim", lambda v: stabnoise.export_table(T, tmp / "t.npy", dim=v, overwrite=True),
+         lambda result: None),
+        ("export_table.group", "group", lambda v: stabnoise.export_table(T, tmp / "t.wgsl", group=v, overwrite=True),
+         lambda result: None),
+        ("export_table.group-npy", "group", lambda v: stabnoise.export_table(T, tmp / "t.npy", group=v, overwrite=True),
+         lambda result: None),
+        ("export_table.overwrite", "overwrite", lambda v: stabnoise.export_table(T, tmp / "o.npy", overwrite=v),
+         lambda result: None),
+        # comparisons and reports, tiny
+        ("compare.kinds", "kinds", lambda v: stabnoise.compare(v, **TINY), _finite),
+        ("compare.kind", "kind", lambda v: stabnoise.compare(["value", v], **TINY), _finite),
+        ("compare.table", "table", lambda v: stabnoise.compare(table=v, **TINY), _finite),
+        ("compare.stabilized", "stabilized", lambda v: stabnoise.compare(["stabilized"], table=T, stabilized=v, **TINY),
+         _finite),
+        ("compare.stabilized-table", "stabilized", lambda v: stabnoise.compare(table=T, stabilized=v, **TINY), _finite),
+        ("compare.periodic", "periodic", lambda v: stabnoise.compare(table=T, periodic=v, **TINY), _finite),
+        ("compare.bounds", "bounds", lambda v: stabnoise.compare(table=T, bounds=(-1.0, v), **TINY), _finite),
+        ("compare.seeds", "seeds", lambda v: stabnoise.compare(["value"], seeds=v, tiles=1, size=16), _finite),
+        ("compare.seeds-table", "seeds", lambda v: stabnoise.compare(table=T, seeds=v, tiles=1, size=16), _finite),
+        ("compare.tiles", "tiles", lambda v: stabnoise.compare(["value"], seeds=1, tiles=v, size=16), _finite),
+        ("compare.size", "size", lambda v: stabnoise.compare(["value"], seeds=1, tiles=1, size=v), _finite),
+        # 4 tiles: a spacing that does not tile the period samples tiles, and fewer than 4 are warned about
+        ("compare.spacing", "spacing", lambda v: stabnoise.compare(["value"], seeds=1, tiles=4, size=16, spacing=v),
+         _finite),
+        ("compare.spacing-table", "spacing", lambda v: stabnoise.compare(table=T, spacing=v, **TINY), _finite),
+        ("compare.rng", "rng", lambda v: stabnoise.compare(["value"], rng=v, **TINY), _finite),
+        ("compare.progress", "progress", lambda v: stabnoise.compare(["value"], progress=v, **TINY), _finite),
+        ("write_report.output_dir", "output_dir", lambda v: stabnoise.write_report(_comparison(), v, overwrite=True),
+         lambda result: None),
+        ("write_report.overwrite", "overwrite",
+         lambda v: stabnoise.write_report(_comparison(), tmp / "o-report", overwrite=v), lambda result: None),
+        ("write_report.figures", "figures",
+         lambda v: stabnoise.write_report(_comparison(), tmp / "report", overwrite=True, figures=v),
+         lambda result: None),
+        # figures, of tiny tables and analyses
+        ("figure4.before", "before", lambda v: figures.figure4(v, T), lambda result: None),
+        ("figure4.after", "after", lambda v: figures.figure4(T, v), lambda result: None),
+        ("figure4.path", "path", lambda v: figures.figure4(T, T, v), lambda result: None),
+        ("figure4.periodic", "periodic", lambda v: figures.figure4(T, T, periodic=v), lambda result: None),
+        ("figure4.bounds", "bounds", lambda v: figures.figure4(T, T, bounds=(-1.0, v)), lambda result: None),
+        ("figure4.overwrite", "overwrite", lambda v: figures.figure4(T, T, overwrite=v), lambda result: None),
+        ("grid_pixels.count", "count", lambda v: figures.grid_pixels(v), lambda result: None),
+        ("write_png.figure", "figure", lambda v: figures.write_png(v, tmp / "f.png"), lambda result: None),
+        ("write_png.path", "path", lambda v: figures.write_png(_drawn(), v), lambda result: None),
     ]
+    for draw in (figures.spectra_figure, figures.radial_figure, figures.histogram_figure, figures.samples_figure):
+        name = draw.__name__
+        slots += [
+            (f"{name}.analyses", "analyses", lambda v, d=draw: d(v), lambda result: None),
+            (f"{name}.analysis", "analyses", lambda v, d=draw: d([_analysis(), v]), lambda result: None),
+            (f"{name}.path", "path", lambda v, d=draw: d([_analysis()], v), lambda result: None),
+            (f"{name}.overwrite", "overwrite", lambda v, d=draw: d([_analysis()], overwrite=v), lambda result: None),
+        ]
     # the methods of every kind of noise
     for kind, noise in NOISES.items():
         slots += [
@@ -309,9 +434,20 @@ ALIASES = {
     "constraints": ("constraint", "points"),
     "name": ("name", "kind"),
     "period": ("period", "shape"),
+    "path": ("path", "table"),
+    "output_dir": ("output_dir", "output-dir"),
 }
 
 SLOT_NAMES = [slot[0] for slot in _slots(None)]
+
+
+@pytest.fixture(scope="module", autouse=True)
+def _in_a_temporary_folder(tmp_path_factory):
+    """The cases run in a folder of their own: a hostile text value is a valid relative file name."""
+    before = os.getcwd()
+    os.chdir(tmp_path_factory.mktemp("cwd"))
+    yield
+    os.chdir(before)
 
 
 @pytest.fixture(scope="module")
@@ -454,3 +590,80 @@ def test_measures_of_any_table(table, term):
         return stabnoise.measure(t, bounds=(lo, hi))
 
     _run_case((term, "table", call, _finite), table)
+
+
+# --------------------------------------------------------------------------------------------- rng=
+# One rule for every rng= (as_generator, check_seed): None, a SeedSequence, a Generator, or an integer seed from
+# 0 to 2**64-1, the range of every --seed; a larger integer is refused, never reduced.
+def _value_noise(seed):
+    return stabnoise.ValueNoise((8, 8), rng=seed)
+
+
+RNG_CALLS = {
+    "TableNoise": lambda rng: stabnoise.TableNoise(stabnoise.default_table(2), rng=rng),
+    "TableNoise.default": lambda rng: stabnoise.TableNoise.default(2, rng=rng),
+    "ValueNoise": lambda rng: stabnoise.ValueNoise((8, 8), rng=rng),
+    "WaveletNoise": lambda rng: stabnoise.WaveletNoise((8, 8), rng=rng),
+    "PerlinNoise": lambda rng: stabnoise.PerlinNoise(rng=rng),
+    "PerlinNoise.classic": lambda rng: stabnoise.PerlinNoise(kind="classic", rng=rng),
+    "CellularNoise": lambda rng: stabnoise.CellularNoise(TABLE_2D, rng=rng),
+    "make_noise": lambda rng: stabnoise.make_noise("wavelet", period=8, rng=rng),
+    "stabilize": lambda rng: stabnoise.stabilize((16,), max_iter=2, rng=rng),
+    "sample_tiles": lambda rng: analysis.sample_tiles(_value_noise, tiles=1, size=8, rng=rng),
+    "analyze_noise": lambda rng: stabnoise.analyze_noise(_value_noise, tiles=1, size=16, rng=rng),
+    "analyze_seeds": lambda rng: analysis.analyze_seeds(_value_noise, seeds=1, tiles=1, size=16, rng=rng),
+    "seed_sequence": lambda rng: analysis.seed_sequence(rng, 2),
+    "compare": lambda rng: stabnoise.compare(["value"], rng=rng, **TINY),
+}
+
+#: Seeds beyond the range, and values that are not seeds.
+BAD_SEEDS = {
+    "2**64": 2**64, "2**200": 2**200, "2**20000": 2**20000, "-1": -1, "-2**64": -(2**64), "int8 -1": np.int8(-1),
+    "1.5": 1.5, "2.0": 2.0, "float64": np.float64(3.0), "nan": math.nan, "True": True, "numpy True": np.True_,
+    "text": "3", "0-d array": np.array(3), "list": [1, 2],
+}
+
+
+def _fingerprint(result):
+    """Bytes that differ when a result drawn from a seed differs."""
+    if isinstance(result, stabnoise.noise.Noise):
+        points = np.random.default_rng(6).uniform(-10, 10, (16, result.dim))
+        return result(points).tobytes() + result.grid((4,) * result.dim).tobytes()
+    if isinstance(result, np.ndarray):
+        return result.tobytes()
+    if isinstance(result, analysis.SeededAnalysis):
+        return b"".join(_fingerprint(run) for run in result.runs)
+    if hasattr(result, "as_dict"):
+        return json.dumps(result.as_dict(), sort_keys=True, default=repr).encode()
+    if hasattr(result, "table"):
+        return np.asarray(result.table).tobytes()
+    return repr(result).encode()
+
+
+@pytest.mark.parametrize("call", list(RNG_CALLS))
+def test_every_seed_of_64_bits_is_taken_and_deterministic(call):
+    """The largest seed works everywhere and gives the same bytes each time, as a Python or a NumPy integer."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        first = _fingerprint(RNG_CALLS[call](MAX_SEED))
+        assert _fingerprint(RNG_CALLS[call](MAX_SEED)) == first
+        assert _fingerprint(RNG_CALLS[call](np.uint64(MAX_SEED))) == first
+
+
+@pytest.mark.parametrize("value", list(BAD_SEEDS))
+@pytest.mark.parametrize("call", list(RNG_CALLS))
+def test_seeds_beyond_64_bits_and_non_seeds_are_refused(call, value):
+    """2**64 and beyond, negative integers, floats, booleans, text and arrays: one line naming rng (and the range)."""
+    seed = BAD_SEEDS[value]
+    with pytest.raises(InputError) as refusal:
+        RNG_CALLS[call](seed)
+    message = str(refusal.value)
+    assert "\n" not in message and "rng" in message and "2**64-1" in message, message
+
+
+def test_the_library_and_the_command_line_take_the_same_seeds():
+    from stabnoise.cli import options
+
+    assert options.MAX_SEED == MAX_SEED == 2**64 - 1
+    assert stabnoise._validation.as_generator(MAX_SEED).integers(2**63, size=4).tolist() == (
+        np.random.default_rng(MAX_SEED).integers(2**63, size=4).tolist())  # the seed is used whole, not reduced

@@ -154,6 +154,8 @@ PROPERTIES = {
 
 def split_kind(kind: str) -> tuple[str, str | None]:
     """``"KIND+MODE"`` → ``("KIND", "MODE")``; a plain kind → ``(kind, None)`` (neither part is checked here)."""
+    if not isinstance(kind, str):
+        raise TypeError(f"noise kind must be a name (text), e.g. 'value' or 'value+ridged'; got {describe(kind)}")
     base, _, mode = kind.partition(MODE_SEPARATOR)
     return base, (mode if mode else None) if MODE_SEPARATOR in kind else None
 
@@ -212,7 +214,7 @@ def _needed_table(role: str) -> str:
 
 def check_kinds(kinds) -> None:
     """Refuse, before any long work, unknown kinds and kinds whose optional package is missing."""
-    for kind in kinds:
+    for kind in _kind_list(kinds):
         base, mode = split_kind(kind)
         if mode is not None and mode not in FRACTAL_MODES:
             raise InputError(f"unknown mode {mode!r} in noise kind {kind!r}; choose from {', '.join(FRACTAL_MODES)}")
@@ -254,6 +256,7 @@ def check_work(kinds, *, table=None, stabilized=None, bounds=None, seeds: int = 
         The noise samples the comparison evaluates (:func:`stabnoise.analysis.analysis_samples` of every
         kind, times the seeds).
     """
+    kinds = _kind_list(kinds)
     seeds = check_count(seeds, name="seeds")
     tiles = check_count(tiles, name="tiles")
     size = check_count(size, name="size")

@@ -332,6 +332,8 @@ def _slots(tmp):
         ("save_table.table-npy", "table", lambda v: tables.save_table(tmp / "t.npy", v, overwrite=True), _loads_back),
         ("save_table.metadata", "metadata", lambda v: tables.save_table(tmp / "t.npz", T, v, overwrite=True),
          _loads_back),
+        ("save_table.metadata-npy", "metadata", lambda v: tables.save_table(tmp / "t.npy", T, v, overwrite=True),
+         _loads_back),
         ("save_table.metadata-value", "metadata",
          lambda v: tables.save_table(tmp / "t.npz", T, {"seed": v}, overwrite=True), _loads_back),
         ("save_table.metadata-key", "metadata",

@@ -103,7 +103,7 @@ def save_table(path, table, metadata: dict | None = None, *, overwrite: bool = F
     metadata : dict, optional
         JSON data (text, finite numbers, booleans, None, lists and dicts with text keys; NumPy scalars
         and arrays are converted), at most :data:`MAX_METADATA_CHARS` characters nested at most
-        :data:`MAX_METADATA_DEPTH` deep; stored only in ``.npz`` files.
+        :data:`MAX_METADATA_DEPTH` deep; checked always, stored only in ``.npz`` files.
     overwrite : bool
         Replace an existing file.
 
@@ -119,7 +119,7 @@ def save_table(path, table, metadata: dict | None = None, *, overwrite: bool = F
     as_table(table, name="table")  # refused here rather than by load_table later
     table = np.asarray(table)
     overwrite = check_periodic(overwrite, name="overwrite")
-    text = _metadata_text(metadata) if path.suffix == ".npz" else None
+    text = _metadata_text(metadata)  # checked for .npy too: metadata that is not JSON data is a mistake anyway
     with atomic_write(path, overwrite=overwrite) as temporary:
         if path.suffix == ".npy":
             with open(temporary, "wb") as stream:

@@ -10,6 +10,7 @@ with warnings as errors), fails. Every case is tiny, so none can hang.
 
 import dataclasses
 import functools
+import importlib.util
 import json
 import math
 import os
@@ -541,6 +542,23 @@ def test_constant_tables_can_be_exported(tmp_path, format, name):
     assert json.loads(sidecar.read_text())["measures"] is None
 
 
+@pytest.mark.parametrize("value", [2**1100, -(2**1100), 2**20000, (8, 2**20000)],
+                         ids=["2**1100", "-2**1100", "2**20000", "shape-2**20000"])
+@pytest.mark.parametrize("check", ["count", "real", "shape", "seed"])
+def test_integers_beyond_float64_and_beyond_printing_are_refused_in_one_line(check, value):
+    """Integers beyond float64 overflowed in the checks; one of over 4300 digits could not be printed."""
+    from stabnoise import _validation
+
+    call = {"count": lambda v: _validation.check_count(v, name="octaves", maximum=64),
+            "real": lambda v: _validation.check_real(v, name="gain"),
+            "shape": lambda v: _validation.check_shape(v),
+            "seed": lambda v: _validation.as_generator(v)}[check]
+    with pytest.raises(InputError) as refusal:
+        call(value)
+    message = str(refusal.value)
+    assert "\n" not in message and len(message) < 300, message
+
+
 @pytest.mark.parametrize("weights", [(1e308, 1e308, 1e308), (1e101, 0.0, 0.0), (1.0, 1.0, 2e100)])
 def test_stabilizer_weights_beyond_their_range_are_refused(weights):
     """Weights of 1e308 made the objective infinite and wrote Infinity (not JSON) into the table's metadata."""
@@ -623,8 +641,11 @@ RNG_CALLS = {
     "analyze_noise": lambda rng: stabnoise.analyze_noise(_value_noise, tiles=1, size=16, rng=rng),
     "analyze_seeds": lambda rng: analysis.analyze_seeds(_value_noise, seeds=1, tiles=1, size=16, rng=rng),
     "seed_sequence": lambda rng: analysis.seed_sequence(rng, 2),
+    "analyze_volume": lambda rng: analysis.analyze_volume(_value_noise, seeds=1, rng=rng),
     "compare": lambda rng: stabnoise.compare(["value"], rng=rng, **TINY),
 }
+if importlib.util.find_spec("pyfastnoiselite") is not None:  # the optional FastNoiseLite kinds
+    RNG_CALLS["make_noise.fastnoiselite"] = lambda rng: stabnoise.make_noise("opensimplex2", rng=rng)
 
 #: Seeds beyond the range, and values that are not seeds.
 BAD_SEEDS = {

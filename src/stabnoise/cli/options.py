@@ -14,12 +14,10 @@ from __future__ import annotations
 
 import click
 
-from .._validation import InputError, available_memory, check_bounds, import_optional
+from .._validation import MAX_SEED, InputError, available_memory, check_bounds, import_optional
 
-#: Largest --seed: seeds are 64-bit unsigned integers (the library uses every bit of one, through
-#: numpy's SeedSequence; a larger number is refused rather than reduced).
-MAX_SEED = 2**64 - 1
-#: The type of every --seed option.
+#: The type of every --seed option: the library's seeds, 64-bit unsigned integers (every bit is used,
+#: through numpy's SeedSequence; a larger number is refused rather than reduced).
 SEED = click.IntRange(0, MAX_SEED)
 
 #: Bytes of one float64 value, the unit of the commands' memory estimates.

@@ -337,12 +337,12 @@ def _full_disk_after(monkeypatch, chunks):
 
     put, written = _local._put, []
 
-    def put_until_full(path, value, exclusive=False):
+    def put_until_full(path, value, *args, **kwargs):  # zarr's own arguments vary across versions
         if "c" in path.parts:
             if len(written) >= chunks:
                 raise OSError(errno.ENOSPC, "No space left on device", str(path))
             written.append(path)
-        return put(path, value, exclusive=exclusive)
+        return put(path, value, *args, **kwargs)
 
     monkeypatch.setattr(_local, "_put", put_until_full)
     return written

@@ -357,7 +357,14 @@ def probe_scheduler(address: str, timeout: float = CONNECT_TIMEOUT, *, security=
             handshake = await _read_message(reader)
             if not isinstance(handshake, dict) or "pickle-protocol" not in handshake:
                 raise ConnectionError("its first reply is not dask's handshake")
-            return await _read_message(reader)
+            reply = await _read_message(reader)
+            if isinstance(reply, dict) and reply.get("status") == "uncaught-error":
+                # an older scheduler takes no n_workers (distributed 2024.8, the lowest the big extra
+                # allows): ask again without it (its identity then lists its workers, within PROBE_LIMIT)
+                writer.write(_frames({"op": "identity", "reply": True}))
+                await writer.drain()
+                reply = await _read_message(reader)
+            return reply
         except (asyncio.IncompleteReadError, ConnectionResetError, BrokenPipeError):
             if context:  # a TLS 1.3 server checks the client's certificate after the client's handshake ends
                 raise ssl.SSLError("the other end closed the connection after the handshake: it does not accept "

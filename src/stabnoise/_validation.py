@@ -22,6 +22,7 @@ __all__ = [
     "check_bounds",
     "check_choice",
     "check_count",
+    "check_flag",
     "check_real",
     "check_seed",
     "check_shape",
@@ -162,6 +163,13 @@ def check_within_bounds(
     low, high = float(np.min(array)), float(np.max(array))
     if low < lo or high > hi:
         raise InputError(f"{name} values span [{low:.6g}, {high:.6g}], outside bounds [{lo:g}, {hi:g}]; {hint}")
+
+
+def check_flag(value, *, name: str) -> bool:
+    """`value` as a bool: True or False only (text such as "no" is not read as a truth value)."""
+    if not isinstance(value, (bool, np.bool_)):
+        raise InputError(f"{name} must be True or False; got {describe(value)}")
+    return bool(value)
 
 
 def check_choice(value, choices, *, name: str) -> str:

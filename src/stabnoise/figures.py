@@ -24,7 +24,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ._validation import InputError, check_count, describe, import_optional
+from ._validation import InputError, check_count, check_flag, describe, import_optional
 from .analysis import NoiseAnalysis, TableAnalysis, analyze_table
 from .io.files import atomic_write
 from .measures import check_periodic
@@ -71,7 +71,7 @@ def write_png(figure, path) -> None:
 
 def _output(path, overwrite) -> tuple[Path | None, bool]:
     """`path` (None or a ``.png`` file name) and `overwrite` checked, before a figure is drawn."""
-    overwrite = check_periodic(overwrite, name="overwrite")
+    overwrite = check_flag(overwrite, name="overwrite")
     if path is None:
         return None, overwrite
     if not isinstance(path, (str, os.PathLike)):

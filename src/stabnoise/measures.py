@@ -40,6 +40,7 @@ from ._validation import (
     InputError,
     check_bounds,
     check_choice,
+    check_flag,
     check_real,
     check_within_bounds,
     describe,
@@ -139,10 +140,8 @@ class Measures:
 
 
 def check_periodic(periodic, *, name: str = "periodic") -> bool:
-    """`periodic` as a bool: True or False only (text such as "no" is not read as a truth value)."""
-    if not isinstance(periodic, (bool, np.bool_)):
-        raise InputError(f"{name} must be True or False; got {describe(periodic)}")
-    return bool(periodic)
+    """`periodic` (the kind of AC) as a bool: True or False only (:func:`~stabnoise._validation.check_flag`)."""
+    return check_flag(periodic, name=name)
 
 
 def check_band_limit(band_limit, *, name: str = "band_limit") -> str:

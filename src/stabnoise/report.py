@@ -27,7 +27,7 @@ from pathlib import Path
 import numpy as np
 
 from . import analysis
-from ._validation import MAX_VALUE, InputError, as_table, check_bounds, check_count, describe
+from ._validation import MAX_VALUE, InputError, as_table, check_bounds, check_count, check_flag, describe
 from ._version import __version__
 from .io.files import atomic_write_group
 from .measures import check_periodic
@@ -496,7 +496,7 @@ def prepare_output_dir(output_dir, *, overwrite: bool = False) -> Path:
     """
     if not isinstance(output_dir, (str, os.PathLike)):
         raise TypeError(f"output_dir must be a folder name (a str or os.PathLike); got {describe(output_dir)}")
-    overwrite = check_periodic(overwrite, name="overwrite")
+    overwrite = check_flag(overwrite, name="overwrite")
     folder = Path(output_dir)
     try:
         folder.mkdir(parents=True, exist_ok=True)
@@ -517,7 +517,7 @@ def write_report(comparison: Comparison, output_dir, *, overwrite: bool = False,
     """
     if not isinstance(comparison, Comparison):
         raise TypeError(f"comparison must be a Comparison (as compare returns); got {describe(comparison)}")
-    figures = check_periodic(figures, name="figures")
+    figures = check_flag(figures, name="figures")
     folder = prepare_output_dir(output_dir, overwrite=overwrite)
     drawn = {}
     if figures:

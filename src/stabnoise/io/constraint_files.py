@@ -29,9 +29,8 @@ from pathlib import Path
 
 import numpy as np
 
-from .._validation import InputError, describe
+from .._validation import InputError, check_flag, describe
 from ..constraints import AXES, Constraints
-from ..measures import check_periodic
 from .files import atomic_write
 
 __all__ = ["ROW_KINDS", "load_constraints", "save_constraints"]
@@ -136,7 +135,7 @@ def save_constraints(path, constraints: Constraints, *, overwrite: bool = False)
         raise TypeError(f"constraints file must be a path (str or os.PathLike); got {describe(path)}")
     if not isinstance(constraints, Constraints):
         raise TypeError(f"constraints must be a Constraints; got {describe(constraints)}")
-    overwrite = check_periodic(overwrite, name="overwrite")
+    overwrite = check_flag(overwrite, name="overwrite")
     path = Path(path)
     dim = constraints.dim or 1
     gradients = bool(constraints.has_gradient.any())

@@ -104,13 +104,14 @@ from .._validation import (
     InputError,
     check_choice,
     check_count,
+    check_flag,
     check_within_bounds,
     describe,
     import_optional,
     table_and_bounds,
 )
 from .._version import __version__
-from ..measures import check_periodic, measure
+from ..measures import measure
 from .atlas import atlas_layout, table_from_atlas, table_to_atlas
 from .code import (
     DEFAULT_EXPORT_NAME,
@@ -485,7 +486,7 @@ def export_table(table, output, *, format: str | None = None, bounds=None, metad
     metadata = _plain_json(dict(metadata or {}), "metadata")
     output = _output_path(output)
     format = _format_for(output, format)
-    overwrite = check_periodic(overwrite, name="overwrite")
+    overwrite = check_flag(overwrite, name="overwrite")
     if dim is not None:
         dim = check_count(dim, name="dim", maximum=4)
     if dim is not None and dim != table.ndim:

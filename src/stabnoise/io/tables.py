@@ -24,7 +24,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .._validation import InputError, as_table, check_bounds, describe
+from .._validation import InputError, as_table, check_bounds, check_flag, describe
 from ..constraints import Constraints
 from ..measures import check_band_limit, check_periodic
 from .files import atomic_write
@@ -118,7 +118,7 @@ def save_table(path, table, metadata: dict | None = None, *, overwrite: bool = F
         raise InputError(f"path {str(path)!r} must end in .npy or .npz; got suffix {path.suffix!r}")
     as_table(table, name="table")  # refused here rather than by load_table later
     table = np.asarray(table)
-    overwrite = check_periodic(overwrite, name="overwrite")
+    overwrite = check_flag(overwrite, name="overwrite")
     text = _metadata_text(metadata)  # checked for .npy too: metadata that is not JSON data is a mistake anyway
     with atomic_write(path, overwrite=overwrite) as temporary:
         if path.suffix == ".npy":

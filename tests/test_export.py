@@ -497,7 +497,7 @@ def test_a_failure_while_writing_leaves_no_file_behind(tmp_path, rng, monkeypatc
         path.write_bytes(b"half")
         raise OSError("disk full")
 
-    monkeypatch.setattr("stabnoise.io.export._write_raw", broken)
+    monkeypatch.setattr("stabnoise.io.export._binary.write_raw", broken)
     with pytest.raises(OSError, match="disk full"):
         export_table(rng.uniform(-1, 1, (4, 4)), tmp_path / "noise.glsl")
     assert list(tmp_path.iterdir()) == []
@@ -627,7 +627,7 @@ def test_a_failed_web_export_removes_the_folder_it_created(tmp_path, monkeypatch
     def broken(path, table):
         raise OSError("disk full")
 
-    monkeypatch.setattr("stabnoise.io.export._write_raw", broken)
+    monkeypatch.setattr("stabnoise.io.export._binary.write_raw", broken)
     with pytest.raises(OSError, match="disk full"):
         export_table(np.linspace(-1, 1, 16).reshape(4, 4), tmp_path / "site", format="web")
     assert list(tmp_path.iterdir()) == []
@@ -701,13 +701,13 @@ def _race(tmp_path, monkeypatch, tables, overwrite):
     All are past their existence checks before any commits; thread → the exception it raised (or None).
     """
     barrier = threading.Barrier(len(tables))
-    write_raw = stabnoise.io.export._write_raw
+    write_raw = stabnoise.io.export._binary.write_raw
 
     def write_after_all_checked(path, table):
         barrier.wait(timeout=10)
         write_raw(path, table)
 
-    monkeypatch.setattr("stabnoise.io.export._write_raw", write_after_all_checked)
+    monkeypatch.setattr("stabnoise.io.export._binary.write_raw", write_after_all_checked)
     outcome = {}
 
     def export(label, table):

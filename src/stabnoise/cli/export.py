@@ -6,6 +6,7 @@ import click
 
 from ..defaults import open_table
 from ..io.export import DEFAULT_EXPORT_NAME, EXPORT_FORMATS, export_table
+from ..io.export._registry import format_help, writes_folder
 from ..io.files import check_file_name
 from .options import bounds_option
 
@@ -14,13 +15,7 @@ from .options import bounds_option
 @click.argument("table", type=click.Path(dir_okay=False))
 @click.option(
     "--format", "format_", metavar="|".join(EXPORT_FORMATS),
-    help="npy: the table in its own dtype; raw: little-endian float32, C order; png: 16-bit grayscale (3D as "
-    'an atlas of slices); exr: the same image as float32 (pip install "stabnoise[exr]"); c: a C/C++ header '
-    "with reference functions (noise, gradient, fBm); glsl: a GLSL ES 3.00/3.30 snippet and its .raw texture; "
-    "glsl-vulkan: the snippet for Vulkan (#version 450, layout(set, binding)); hlsl: an HLSL include for Unity "
-    "and Unreal; wgsl: a WGSL module for WebGPU; osl: an OSL shader and function file and its float32 .tif "
-    "texture; dds: an R32F 1D/2D/3D DDS texture; web: a folder with a WebGL2 page that renders the GLSL export "
-    "(default: from the output's suffix: .npy .raw .png .exr .h .glsl .hlsl .wgsl .osl .dds).",
+    help=format_help(),
 )
 @click.option(
     "--output", "-o", required=True, type=click.Path(),
@@ -41,7 +36,7 @@ from .options import bounds_option
 @click.option("--overwrite", is_flag=True, help="Replace existing output files.")
 def command(table, format_, output, bounds, dim, name, group, binding, overwrite):
     """Write TABLE (.npy or .npz) for shaders and engines, with a JSON sidecar."""
-    if (format_ or "").lower() != "web":  # the one format whose output is a folder
+    if not writes_folder(format_):
         check_file_name(output)
     loaded = open_table(table)
     written = export_table(

@@ -788,3 +788,14 @@ def test_every_template_file_is_package_data():
     assert {"io/templates/noise.h", "io/templates/noise.glsl", "io/templates/web/index.html"} <= set(files)
     missing = [f for f in files if not any(fnmatch.fnmatch(f, pattern) for pattern in patterns)]
     assert missing == []
+
+
+def test_each_format_is_one_record_that_the_cli_help_lists(capsys):
+    """EXPORT_FORMATS, FORMAT_SUFFIXES and the --format help all come from the one registry of formats."""
+    from stabnoise.io.export._registry import FORMATS
+
+    assert stabnoise.io.export.EXPORT_FORMATS == tuple(FORMATS)
+    assert FORMAT_SUFFIXES == {name: record.suffixes for name, record in FORMATS.items() if not record.folder}
+    code, out, _ = run(["export", "--help"], capsys)
+    help_text = " ".join(out.split())
+    assert code == 0 and all(f"{name}: {record.description}" in help_text for name, record in FORMATS.items())

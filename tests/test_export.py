@@ -497,7 +497,7 @@ def test_a_failure_while_writing_leaves_no_file_behind(tmp_path, rng, monkeypatc
         path.write_bytes(b"half")
         raise OSError("disk full")
 
-    monkeypatch.setattr("stabnoise.io.export._write_raw", broken)
+    monkeypatch.setattr("stabnoise.io.export._binary.write_raw", broken)
     with pytest.raises(OSError, match="disk full"):
         export_table(rng.uniform(-1, 1, (4, 4)), tmp_path / "noise.glsl")
     assert list(tmp_path.iterdir()) == []
@@ -627,7 +627,7 @@ def test_a_failed_web_export_removes_the_folder_it_created(tmp_path, monkeypatch
     def broken(path, table):
         raise OSError("disk full")
 
-    monkeypatch.setattr("stabnoise.io.export._write_raw", broken)
+    monkeypatch.setattr("stabnoise.io.export._binary.write_raw", broken)
     with pytest.raises(OSError, match="disk full"):
         export_table(np.linspace(-1, 1, 16).reshape(4, 4), tmp_path / "site", format="web")
     assert list(tmp_path.iterdir()) == []
@@ -701,13 +701,13 @@ def _race(tmp_path, monkeypatch, tables, overwrite):
     All are past their existence checks before any commits; thread → the exception it raised (or None).
     """
     barrier = threading.Barrier(len(tables))
-    write_raw = stabnoise.io.export._write_raw
+    write_raw = stabnoise.io.export._binary.write_raw
 
     def write_after_all_checked(path, table):
         barrier.wait(timeout=10)
         write_raw(path, table)
 
-    monkeypatch.setattr("stabnoise.io.export._write_raw", write_after_all_checked)
+    monkeypatch.setattr("stabnoise.io.export._binary.write_raw", write_after_all_checked)
     outcome = {}
 
     def export(label, table):
@@ -788,3 +788,14 @@ def test_every_template_file_is_package_data():
     assert {"io/templates/noise.h", "io/templates/noise.glsl", "io/templates/web/index.html"} <= set(files)
     missing = [f for f in files if not any(fnmatch.fnmatch(f, pattern) for pattern in patterns)]
     assert missing == []
+
+
+def test_each_format_is_one_record_that_the_cli_help_lists(capsys):
+    """EXPORT_FORMATS, FORMAT_SUFFIXES and the --format help all come from the one registry of formats."""
+    from stabnoise.io.export._registry import FORMATS
+
+    assert stabnoise.io.export.EXPORT_FORMATS == tuple(FORMATS)
+    assert FORMAT_SUFFIXES == {name: record.suffixes for name, record in FORMATS.items() if not record.folder}
+    code, out, _ = run(["export", "--help"], capsys)
+    help_text = " ".join(out.split())
+    assert code == 0 and all(f"{name}: {record.description}" in help_text for name, record in FORMATS.items())

@@ -33,8 +33,8 @@ from threadpoolctl import threadpool_info
 
 import stabnoise
 
-#: The stabilizer's module (``stabnoise.stabilize`` is also the name of the function).
-STABILIZER = importlib.import_module("stabnoise.stabilize")
+#: The stabilizer's constants (the BLAS thread limit of a run is read there when the run starts).
+STABILIZER = importlib.import_module("stabnoise._stabilize._constants")
 
 HALF = (-0.5, 0.5)
 PAPER_TABLE1 = {  # Yoon & Lee 2007, Table 1 (mean of 100 tables)

@@ -146,7 +146,7 @@ def test_radial_response_is_the_1d_response_along_an_axis():
 
 def test_equal_volume_scale_of_the_4_ball():
     """s_4 = 2 / V_4^(1/4) with V_4 = π²/2: the ball of radius s_4/4 has the volume of the cube |ω_i| < 1/4."""
-    from stabnoise.stabilize import _equal_volume_scale
+    from stabnoise._stabilize._spectral import _equal_volume_scale
 
     s = _equal_volume_scale(4)
     assert s == pytest.approx(2.0 / (math.pi**2 / 2) ** 0.25, rel=1e-15)

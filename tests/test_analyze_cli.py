@@ -156,7 +156,7 @@ def _no_stabilizing(monkeypatch):
     def refuse(*args, **kwargs):
         raise AssertionError("the table was stabilized again")
 
-    monkeypatch.setattr(importlib.import_module("stabnoise.stabilize"), "stabilize", refuse)
+    monkeypatch.setattr(importlib.import_module("stabnoise._stabilize"), "stabilize", refuse)
 
 
 def test_a_shipped_table_is_compared_as_it_is_against_its_plain_before(tmp_path, capsys, monkeypatch):

@@ -6,6 +6,7 @@ import pytest
 import stabnoise
 from cli_helpers import run
 from stabnoise import InputError
+from stabnoise._stabilize._constrained import even_histogram
 from stabnoise.constraints import Constraints
 from stabnoise.io.constraint_files import load_constraints, save_constraints
 from stabnoise.io.tables import load_table, save_table
@@ -104,7 +105,7 @@ def test_even_histogram_moves_only_values_no_constraint_touches():
     on_top = np.sort(projected.ravel()[system.support])[::-1][:3]
     np.testing.assert_allclose(on_top, 1 - np.array([0.5, 1.5, 2.5]) * 2.0 / size, rtol=0, atol=1e-15)
     before = stabnoise.measures.cs(projected, bounds=bounds, buckets=buckets)
-    evened = system.even_histogram(projected, buckets)
+    evened = even_histogram(system, projected, buckets)
     after = stabnoise.measures.cs(evened, bounds=bounds, buckets=buckets)
     assert before > 100 and after < 0.05
     held = np.zeros(size, dtype=bool)

@@ -12,8 +12,8 @@ from threadpoolctl import threadpool_info, threadpool_limits
 
 import stabnoise
 from stabnoise import InputError
+from stabnoise._stabilize import Objective, least_squares_problem
 from stabnoise.measures import expected_terms
-from stabnoise.stabilize import Objective, least_squares_problem
 
 HALF = (-0.5, 0.5)
 
@@ -434,14 +434,14 @@ def test_radial_band_limit_with_bl_alone(method):
 
 
 def _target_power(shape, band_limit):
-    from stabnoise.stabilize import _target_amplitude
+    from stabnoise._stabilize._spectral import _target_amplitude
     return _target_amplitude(shape, band_limit) ** 2
 
 
 @pytest.mark.parametrize("shape", [(64, 64), (32, 32, 32)])
 def test_radial_target_hole_has_the_volume_of_the_separable_one(shape):
     """The round hole (radius s/4, where L(|f| / s) is 1/2) holds as many frequencies as the square |f_i| < 1/4."""
-    from stabnoise.stabilize import _equal_volume_scale
+    from stabnoise._stabilize._spectral import _equal_volume_scale
     assert [_equal_volume_scale(d) for d in (1, 2, 3)] == pytest.approx([1.0, 2 / np.sqrt(np.pi), 1.2407], abs=1e-4)
     scale = _equal_volume_scale(len(shape))
     grids = np.meshgrid(*[np.fft.fftfreq(n) for n in shape], indexing="ij")
@@ -461,7 +461,7 @@ def test_radial_target_makes_the_interpolated_noise_spectrum_round(shape, same_r
 
     The weight is 1 on the axes (there the target is 1 - L(|f| / s) itself) and below 1 off them.
     """
-    from stabnoise.stabilize import _equal_volume_scale, _round_after_interpolation
+    from stabnoise._stabilize._spectral import _equal_volume_scale, _round_after_interpolation
     power = _target_power(shape, "radial")
     weight = _round_after_interpolation(shape)
     noise = [power[index] * np.prod([np.sinc(k / n) ** 6 for k, n in zip(index, shape)]) for index in same_radius]

@@ -297,7 +297,7 @@ def test_a_run_estimated_beyond_hours_is_refused_before_it_starts(argv, message,
         raise AssertionError("the run started")
 
     monkeypatch.setattr(stabilize_command, "stabilize", never)
-    monkeypatch.setattr(importlib.import_module("stabnoise.stabilize"), "available_memory", lambda: 2**50)
+    monkeypatch.setattr(importlib.import_module("stabnoise._stabilize._checks"), "available_memory", lambda: 2**50)
     code, out, err = run(["stabilize", *argv, "-o", str(tmp_path / "t.npz")], capsys)
     assert code == 2 and message in err and err.count("\n") == 1, err
     assert out == "" and not list(tmp_path.iterdir())

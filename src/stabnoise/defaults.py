@@ -95,7 +95,7 @@ def default_table(dim: int = 2, preset: str = "default") -> LoadedTable:
 
 def generate_default_table(dim: int, preset: str = "default"):
     """Stabilize a shipped table from its fixed seed with the default method (what the file holds)."""
-    from .stabilize import stabilize  # the optimizer is needed only to regenerate
+    from ._stabilize import stabilize  # the optimizer is needed only to regenerate
 
     dim, preset = _check_dim(dim), _check_preset(preset)
     return stabilize(DEFAULT_TABLE_SHAPES[dim], rng=DEFAULT_TABLE_SEEDS[dim], preset=preset)

@@ -95,7 +95,7 @@ def _tables(table, loaded, stabilized_path, stabilized, periodic, bounds, seed, 
     if stabilized is not None:
         return loaded.table, stabilized.table, f"{name} against --stabilized {stabilized_path}"
     if not _was_stabilized(loaded):
-        from ..stabilize import stabilize
+        from .._stabilize import stabilize
 
         echo("stabilizing the table ...")
         after = stabilize(loaded.table, bounds=bounds or loaded.bounds, periodic=periodic, rng=seed).table

@@ -16,12 +16,12 @@ from pathlib import Path
 import click
 import numpy as np
 
+from .._stabilize import stabilize
 from .._validation import InputError
 from ..io.files import atomic_write_group, check_path_text
 from ..io.images import save_png16, to_uint16
 from ..io.tables import save_table
 from ..noise import FractalNoise, TableNoise
-from ..stabilize import stabilize
 from .options import ProgressBar, require_extra
 from .stabilize import results_table
 

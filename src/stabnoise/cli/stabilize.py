@@ -9,13 +9,15 @@ import threading
 
 import click
 
+from .._stabilize import METHODS, PRESETS, stabilize
+from .._stabilize import check_memory as _check_memory
+from .._stabilize import check_table_shape as _check_shape
 from .._validation import SUPPORTED_DIMS, InputError
 from ..defaults import open_table
 from ..io.constraint_files import load_constraints
 from ..io.files import check_output
 from ..io.tables import save_table
 from ..measures import BAND_LIMITS
-from ..stabilize import METHODS, PRESETS, _check_memory, _check_shape, stabilize
 from . import _interrupts
 from .options import SEED, ProgressBar, bounds_option, parse_numbers
 

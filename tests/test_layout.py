@@ -3,7 +3,10 @@
 import ast
 import importlib
 import inspect
+import os
 import pathlib
+import subprocess
+import sys
 
 import pytest
 
@@ -106,3 +109,22 @@ def test_top_level_names_survive_importing_every_module():
     for name in stabnoise.__all__:
         assert not inspect.ismodule(getattr(stabnoise, name)), name
     assert callable(stabnoise.stabilize)
+
+
+def test_public_names_are_declared_once_in_the_stub():
+    """``__all__``, ``dir()`` and the lazy loading all come from ``__init__.pyi``, its only declaration."""
+    stub = ast.parse((PACKAGE / "__init__.pyi").read_text(encoding="utf-8"))
+    declared = {alias.asname or alias.name for node in stub.body if isinstance(node, ast.ImportFrom)
+                for alias in node.names}
+    subpackages = {name for name in declared if f"stabnoise.{name}" in _modules()}
+    assert subpackages and set(stabnoise.__all__) == declared - subpackages
+    assert set(dir(stabnoise)) == declared
+    assert sorted(stabnoise.__all__) == stabnoise.__all__
+
+
+def test_importing_the_package_loads_nothing_heavy():
+    """The public names load on first use: ``import stabnoise`` (and the command line's start) loads no numpy."""
+    code = "import sys, stabnoise; print(sorted(m for m in ('numpy', 'scipy', 'click') if m in sys.modules))"
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(PACKAGE.parent), os.environ.get("PYTHONPATH", "")])}
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True, env=env).stdout
+    assert out.strip() == "[]"

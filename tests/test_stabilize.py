@@ -484,3 +484,9 @@ def test_isotropic_preset_noise_is_rounder_than_the_separable_one():
         return spectrum.anisotropy(spectrum.power_spectrum(period, spacing=0.25, window="none"))
 
     assert anisotropy("isotropic") < 0.25 * anisotropy("separable")
+
+
+def test_every_method_is_a_row_of_the_registry():
+    from stabnoise._stabilize import METHODS, RUNS
+
+    assert tuple(RUNS) == METHODS and all(callable(run) for run in RUNS.values())

@@ -4,11 +4,12 @@ A Perlin-style noise interpolates a table of random numbers. stabnoise measures 
 three terms of Yoon & Lee's "Stabilized Noise" (Eurographics 2007) — uniformity (CS), periodicity (AC)
 and band limitation (BL) — and optimizes them.
 
-Data flows one way: ``filters`` → ``measures`` → ``stabilize`` → ``noise`` → ``spectrum``/``analysis``/
-``report``/``figures`` and ``io`` (files and exports); ``defaults`` serves the shipped tables.
+Data flows one way: ``filters`` → ``measures`` → the stabilizer (``_stabilize``) → ``noise`` →
+``spectrum``/``analysis``/``report``/``figures`` and ``io`` (files and exports); ``defaults`` serves the
+shipped tables.
 """
 
-from pathlib import Path
+import os
 
 import lazy_loader
 
@@ -19,8 +20,9 @@ __getattr__, __dir__, _names = lazy_loader.attach_stub(__name__, __file__)
 
 
 def _is_module(name: str) -> bool:
-    here = Path(__file__).parent
-    return (here / name / "__init__.py").is_file() or (here / f"{name}.py").is_file()
+    """Whether `name` is one of the package's modules (a file or a subpackage beside this one)."""
+    here = os.path.dirname(__file__)
+    return os.path.isfile(os.path.join(here, name, "__init__.py")) or os.path.isfile(os.path.join(here, f"{name}.py"))
 
 
 #: The stub's names without the subpackages it also lists (``from stabnoise import *`` loads none of them).

@@ -15,12 +15,23 @@ from .._validation import (
     describe,
 )
 from ..constraints import Constraints
-from ._constants import _BYTES_PER_LAG, _BYTES_PER_VALUE, MAX_WEIGHT, MIN_SIZE, WIDTH_RANGE
+from ._constants import BYTES_PER_LAG, BYTES_PER_VALUE, MAX_WEIGHT, MIN_SIZE, WIDTH_RANGE
 
-__all__ = ["check_memory", "check_table_shape", "working_memory"]
+__all__ = [
+    "check_buckets",
+    "check_constraints",
+    "check_limit",
+    "check_memory",
+    "check_table_shape",
+    "check_weights",
+    "check_width",
+    "initial_table",
+    "working_memory",
+]
 
 
 def check_weights(weights):
+    """`weights` as three floats (w_cs, w_ac, w_bl) from 0 to MAX_WEIGHT, not all zero."""
     try:
         if isinstance(weights, (str, bytes)):  # "114" would iterate as (1, 1, 4)
             raise TypeError
@@ -42,6 +53,7 @@ def check_weights(weights):
 
 
 def check_width(bounds):
+    """`bounds` (checked already) when their width is within WIDTH_RANGE."""
     low, high = WIDTH_RANGE
     with np.errstate(over="ignore"):
         width = bounds[1] - bounds[0]
@@ -54,6 +66,7 @@ def check_width(bounds):
 
 
 def check_limit(value, name, integer):
+    """`value` of `max_iter` or `max_time`: None, or a number (whole when `integer`) greater than 0."""
     if value is None:
         return None
     kinds = (int, np.integer) if integer else (int, float, np.integer, np.floating)
@@ -70,6 +83,7 @@ def _is_shape(value) -> bool:
 
 
 def check_table_shape(shape) -> tuple[int, ...]:
+    """`shape` as a tuple of 1 to 4 even sizes of at least MIN_SIZE each."""
     shape = tuple(int(n) for n in shape)
     if len(shape) not in SUPPORTED_DIMS:
         raise InputError(f"shape must have {min(SUPPORTED_DIMS)} to {max(SUPPORTED_DIMS)} sizes; got {shape}")
@@ -82,7 +96,7 @@ def working_memory(shape, periodic: bool) -> int:
     """Estimated peak bytes of stabilizing a table of `shape` (within a factor of about 1.5)."""
     size = int(np.prod([int(n) for n in shape], dtype=object))
     lag_values = size if periodic else size * 2 ** len(shape)
-    return size * _BYTES_PER_VALUE + lag_values * _BYTES_PER_LAG
+    return size * BYTES_PER_VALUE + lag_values * BYTES_PER_LAG
 
 
 def check_memory(shape, periodic: bool) -> None:
@@ -112,6 +126,7 @@ def initial_table(initial_or_shape, rng, bounds, periodic):
 
 
 def check_buckets(size: int, buckets, w_cs: float) -> int:
+    """The number of CS buckets for a table of `size` values; at least 2 when CS weighs."""
     k = measures.bucket_count(size, buckets)
     if w_cs > 0 and k < 2:
         raise InputError(

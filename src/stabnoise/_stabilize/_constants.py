@@ -65,10 +65,10 @@ MAX_WEIGHT = 1e100
 OPTIMIZER_BLAS_THREADS = 1
 #: Bytes per table value the stabilizer holds at its peak, besides the lag grid: the L-BFGS-B history
 #: (2 x 10 vectors) and about a dozen working tables, all float64.
-_BYTES_PER_VALUE = 8 * (2 * 10 + 12)
+BYTES_PER_VALUE = 8 * (2 * 10 + 12)
 #: Bytes per value of the lag grid (the table's size, or 2^d times it zero-padded): its lags, their
 #: ratios, the smoothed |r| and the half-size complex spectrum.
-_BYTES_PER_LAG = 8 * 4
+BYTES_PER_LAG = 8 * 4
 #: Most Gauss-Newton rounds of :func:`~._constrained.even_histogram`, which evens a constrained table's
 #: histogram (each a tridiagonal solve); it stops earlier once a round no longer lowers CS.
 HISTOGRAM_ROUNDS = 20

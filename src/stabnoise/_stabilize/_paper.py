@@ -8,6 +8,8 @@ from ._constrained import constrained_views, with_equations
 from ._objective import Objective, least_squares_problem
 from ._tracker import Tracker
 
+__all__ = ["paper"]
+
 
 def paper(x0, objective: Objective, tracker: Tracker, system=None) -> tuple[str, bool]:
     """Scipy's trust-region reflective least squares (Coleman & Li) on the three terms as residuals.

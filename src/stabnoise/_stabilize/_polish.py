@@ -9,6 +9,8 @@ from ._constrained import constrained_views
 from ._objective import Objective
 from ._tracker import Stalled, Tracker
 
+__all__ = ["polish"]
+
 
 def polish(x, objective: Objective, tracker: Tracker, system=None) -> tuple[str, bool]:
     """L-BFGS-B on the weighted objective within the bounds, in stages of decreasing AC smoothing.

@@ -1,7 +1,4 @@
-"""The spectral method: alternating projections onto the target spectrum, the band limit and the quantiles.
-
-Then the polish (:mod:`._polish`).
-"""
+"""The spectral method: alternating projections (target spectrum, band limit, quantiles), then the polish."""
 
 from __future__ import annotations
 
@@ -14,6 +11,8 @@ from ._constants import SPECTRAL_RELAXATION
 from ._objective import Objective, shifted
 from ._polish import polish
 from ._tracker import Tracker
+
+__all__ = ["spectral"]
 
 
 def _target_amplitude(lag_shape, band_limit) -> np.ndarray:
@@ -118,6 +117,11 @@ def _fit_into_bounds(y, bounds):
 
 
 def spectral(x0, objective: Objective, tracker: Tracker, system=None) -> tuple[str, bool]:
+    """The spectral method from `x0`: projections until they stop improving, then :func:`~._polish.polish`.
+
+    Every iterate is recorded in `tracker`; with constraints (`system`) each is projected onto them.
+    Returns the polish's message and success (a limit raises :class:`~._tracker.Stop` instead).
+    """
     w_cs, w_ac, w_bl = objective.weights
     shape = x0.shape
     lag_shape = shape if objective.periodic else tuple(2 * n for n in shape)

@@ -10,7 +10,7 @@ import numpy as np
 from ._constants import PATIENCE, PROGRESS_TOLERANCE, STALL_TOLERANCE
 from ._objective import Objective
 
-__all__ = ["Iterate"]
+__all__ = ["Iterate", "Stalled", "Stop", "Tracker"]
 
 
 @dataclasses.dataclass(frozen=True)

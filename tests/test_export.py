@@ -673,7 +673,7 @@ def test_sigint_while_a_group_gets_its_names_comes_after_the_whole_group(tmp_pat
 def test_an_interrupted_3d_png_stack_render_leaves_no_slice_and_the_rerun_works(tmp_path, monkeypatch, capsys):
     from stabnoise.cli import render
 
-    save = render.save_png16
+    save = render.formats.save_png16
     calls = []
 
     def interrupted(path, image, text):
@@ -685,10 +685,10 @@ def test_an_interrupted_3d_png_stack_render_leaves_no_slice_and_the_rerun_works(
     argv = [
         "render", "--kind", "value", "--seed", "1", "--period", "8", "--size", "8x8x16", "-o", str(tmp_path / "v.png")
     ]
-    monkeypatch.setattr(render, "save_png16", interrupted)
+    monkeypatch.setattr(render.formats, "save_png16", interrupted)
     code, _, _ = run(argv, capsys)
     assert code == 130 and list(tmp_path.iterdir()) == []
-    monkeypatch.setattr(render, "save_png16", save)
+    monkeypatch.setattr(render.formats, "save_png16", save)
     main(argv)
     assert sorted(p.name for p in tmp_path.iterdir()) == [f"v_{k:04d}.png" for k in range(16)]
     code, _, err = run(argv, capsys)

@@ -263,7 +263,7 @@ def test_a_full_disk_leaves_no_slice_of_a_png_stack(tmp_path, capsys, monkeypatc
             raise OSError(errno.ENOSPC, "No space left on device", str(path))
         path.write_bytes(b"partial")
 
-    monkeypatch.setattr(render, "save_png16", full_disk)
+    monkeypatch.setattr(render.formats, "save_png16", full_disk)
     code, _, err = run(["render", "--kind", "perlin", "--size", "8x8x8", "-o", str(tmp_path / "v.png")], capsys)
     assert code == 2 and err.count("\n") == 1 and "disk is full" in err and "v_0004.png" in err, err
     assert "none of the 8 outputs" in err and "temporary files were removed" in err
@@ -286,7 +286,7 @@ def test_a_later_write_removes_the_temporaries_of_a_killed_writer(tmp_path, caps
         "    path.write_bytes(b'slice')\n"
         "    if '" + TEMPORARY_MARK + "' in path.name and '_0005' in path.name:\n"
         "        os.kill(os.getpid(), signal.SIGKILL)\n"
-        "render.save_png16 = killed\n"
+        "render.formats.save_png16 = killed\n"
         "from stabnoise.cli.main import main\n"
         "main(['render', '--kind', 'perlin', '--size', '8x8x8', '-o', sys.argv[1]])\n"
     )

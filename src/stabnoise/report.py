@@ -32,7 +32,7 @@ from ._version import __version__
 from .io.files import atomic_write_group
 from .measures import check_periodic
 from .noise import registry
-from .noise.registry import FRACTAL_MODES, KINDS, fractal_noise, make_noise, table_noise
+from .noise.registry import FRACTAL_MODES, KINDS, builtin_noise, fractal_noise, table_noise
 from .spectrum import check_spacing
 
 __all__ = [
@@ -196,7 +196,7 @@ def noise_factory(kind: str, *, table=None, bounds=None):
         fixed = combined(table_noise(name, table, bounds=bounds))
         return (lambda seed: fixed), False
     if base in KINDS:
-        return (lambda seed: combined(make_noise(base, dim=2, rng=seed))), True
+        return (lambda seed: combined(builtin_noise(base, dim=2, rng=seed))), True
     if base in TABLE_ROWS:
         raise InputError(f"noise kind {kind!r} needs {_needed_table(TABLE_ROWS[base][1])}")
     choices = ", ".join(map(repr, [*BASELINE_KINDS, *TABLE_KINDS]))

@@ -3,6 +3,8 @@
 - :func:`parse_numbers`, :func:`parse_bounds`, ``bounds_option``, ``json_option``: number lists and
   the options built on them;
 - :data:`SEED`: the type of every ``--seed`` (0 to :data:`MAX_SEED`);
+- the TABLE argument and the options several commands take (``--seed``, ``--size``, ``--dim``,
+  ``--autocorrelation``, ``--output``, ``--overwrite``), each defined once here;
 - :func:`require_extra`: refuse, before anything is written, work that needs an optional dependency
   that is not installed (naming the extra that brings it);
 - :func:`check_memory`: refuse, before anything is computed, work whose estimated memory exceeds what
@@ -14,7 +16,7 @@ from __future__ import annotations
 
 import click
 
-from .._validation import MAX_SEED, InputError, available_memory, check_bounds, import_optional
+from .._validation import MAX_SEED, SUPPORTED_DIMS, InputError, available_memory, check_bounds, import_optional
 
 #: The type of every --seed option: the library's seeds, 64-bit unsigned integers (every bit is used,
 #: through numpy's SeedSequence; a larger number is refused rather than reduced).
@@ -121,3 +123,42 @@ class ProgressBar:
     def close(self):
         """Remove the bar from the terminal."""
         self.bar.close()
+
+
+def table_argument(*, required: bool = True):
+    """The TABLE argument: a .npy or .npz file, or a shipped table (default-2d, ...)."""
+    return click.argument("table", required=required, type=click.Path(dir_okay=False))
+
+
+def seed_option(help: str, **settings):
+    """``--seed``: an integer from 0 to :data:`MAX_SEED` (what it seeds is each command's `help`)."""
+    return click.option("--seed", type=SEED, help=help, **settings)
+
+
+def output_option(help: str, *, names=("--output", "-o"), **settings):
+    """The required output (``--output``/``-o``: a file, a folder or a store, as `settings`' type says)."""
+    return click.option(*names, required=True, type=settings.pop("type", click.Path()), help=help, **settings)
+
+
+def overwrite_option(help: str = "Replace existing output files."):
+    """``--overwrite``: replace what the command would otherwise refuse to write over."""
+    return click.option("--overwrite", is_flag=True, help=help)
+
+
+def dim_option(help: str, *, maximum: int = max(SUPPORTED_DIMS)):
+    """``--dim``: a number of axes, 1 to `maximum`."""
+    return click.option("--dim", type=click.IntRange(min(SUPPORTED_DIMS), maximum), help=help)
+
+
+def size_option(help: str, **settings):
+    """``--size``: samples (or values) per axis; its type and default are each command's `settings`."""
+    return click.option("--size", help=help, **settings)
+
+
+#: ``--autocorrelation``: the kind of AC, circular (periodic) or the paper's zero-padded one (aperiodic).
+AC_KINDS = ("periodic", "aperiodic")
+
+
+def autocorrelation_option(help: str):
+    """``--autocorrelation periodic|aperiodic``: the kind of AC of the measures."""
+    return click.option("--autocorrelation", type=click.Choice(AC_KINDS), help=help)

@@ -21,7 +21,7 @@ from .fractal import FractalNoise, fbm, turbulence
 from .loop import LoopNoise
 from .multifractal import MultifractalNoise, billow, hybrid_multifractal, pingpong, ridged_multifractal
 from .perlin import PerlinNoise, TableGradientNoise
-from .registry import FRACTAL_MODES, KINDS, TABLE_KINDS, fractal_noise, make_noise, table_noise
+from .registry import FRACTAL_MODES, KINDS, TABLE_KINDS, builtin_noise, fractal_noise, make_noise, table_noise
 from .warp import DomainWarpNoise, domain_warp
 from .wavelet import WaveletNoise
 
@@ -41,6 +41,7 @@ __all__ = [
     "ValueNoise",
     "WaveletNoise",
     "billow",
+    "builtin_noise",
     "domain_warp",
     "fbm",
     "fractal_noise",

@@ -16,13 +16,18 @@ new pattern from the same stabilized table, at no cost.
 A kind refuses the options it has no use for, so that no option is silently ignored.
 
 Over any of them, :data:`FRACTAL_MODES` names the combinators (fBm, turbulence, the multifractals and
-domain warp): ``fractal_noise(mode, source, **options)``.
+domain warp): ``fractal_noise(mode, source, **options)``; :data:`MODES` says what each draws and which
+options it takes.
+
+The command line's ``render --kind`` and ``--mode`` choices and help, ``analyze --compare`` and
+:func:`stabnoise.compare` all read these tables.
 """
 
 from __future__ import annotations
 
 import dataclasses
 import inspect
+import warnings
 from collections.abc import Callable
 
 from .._validation import SUPPORTED_DIMS, InputError, check_choice, check_count
@@ -32,13 +37,13 @@ from .cellular import CellularNoise
 from .fastnoiselite import FastNoiseLiteNoise
 from .fractal import MODES as SUM_MODES
 from .fractal import FractalNoise
-from .multifractal import MULTIFRACTAL_MODES, MultifractalNoise
+from .multifractal import MultifractalNoise
 from .perlin import PerlinNoise, TableGradientNoise
 from .warp import DomainWarpNoise
 from .wavelet import WaveletNoise
 
-__all__ = ["CELLULAR_OPTIONS", "DEFAULT_PERIOD", "FRACTAL_MODES", "KINDS", "TABLE_KINDS", "NoiseKind", "fractal_noise",
-           "make_noise", "table_noise"]
+__all__ = ["BAND_OPTIONS", "CELLULAR_OPTIONS", "DEFAULT_PERIOD", "FRACTAL_MODES", "KINDS", "MODES", "TABLE_KINDS",
+           "NoiseKind", "NoiseMode", "builtin_noise", "fractal_noise", "make_noise", "table_noise"]
 
 #: Table side of the seeded table kinds (value, wavelet) when no period is given.
 DEFAULT_PERIOD = 128
@@ -124,8 +129,8 @@ def _options(kind: NoiseKind, options: dict) -> dict:
     return given
 
 
-def make_noise(name: str, *, dim: int = 2, rng=None, **options) -> Noise:
-    """The noise kind `name` of :data:`KINDS` in `dim` dimensions.
+def builtin_noise(name: str, *, dim: int = 2, rng=None, **options) -> Noise:
+    """The noise kind `name` of :data:`KINDS` (a kind that needs no table) in `dim` dimensions.
 
     Parameters
     ----------
@@ -144,15 +149,54 @@ def make_noise(name: str, *, dim: int = 2, rng=None, **options) -> Noise:
     return kind.build(dim=dim, rng=rng, **_options(kind, options))
 
 
+def make_noise(name: str, *, dim: int = 2, rng=None, **options) -> Noise:
+    """Deprecated spelling of :func:`builtin_noise` (0.2.x); it warns and returns the same noise."""
+    warnings.warn("make_noise is deprecated and will be removed after 0.2.x: call builtin_noise (the same noise)",
+                  DeprecationWarning, stacklevel=2)
+    return builtin_noise(name, dim=dim, rng=rng, **options)
+
+
 def table_noise(name: str, table, **options) -> Noise:
     """The table-fed kind `name` of :data:`TABLE_KINDS` on `table` (an array or a table with bounds)."""
     kind = TABLE_KINDS[check_choice(name, tuple(TABLE_KINDS), name="kind")]
     return kind.build(table, **_options(kind, options))
 
 
+#: Options every combinator takes: the bands (how many, their frequency ratio, their amplitude ratio).
+BAND_OPTIONS = ("octaves", "lacunarity", "gain")
+
+
+@dataclasses.dataclass(frozen=True)
+class NoiseMode:
+    """A combinator over a source noise: its name, what it draws and the options it takes."""
+
+    name: str
+    description: str
+    options: tuple[str, ...] = BAND_OPTIONS
+
+
 #: Combinators over a source, by name: the sums of :class:`FractalNoise`, the rules of
 #: :class:`MultifractalNoise` and the domain warp :class:`DomainWarpNoise`.
-FRACTAL_MODES = (*SUM_MODES, *MULTIFRACTAL_MODES, "warp")
+MODES = {
+    mode.name: mode
+    for mode in (
+        NoiseMode("fbm", "fractional Brownian motion, the sum of the bands, band b at frequency lacunarity**b "
+                         "with amplitude gain**b"),
+        NoiseMode("turbulence", "the same sum of the bands' absolute values (Perlin's turbulence)"),
+        NoiseMode("ridged", "Musgrave's ridged multifractal of the bands ((offset - |n|)^2, each band weighted by "
+                            "the one before through the ridge gain)", (*BAND_OPTIONS, "offset", "ridge_gain")),
+        NoiseMode("billow", "the sum of the bands' 2|n| - 1 (billowy clouds)"),
+        NoiseMode("hybrid", "Musgrave's hybrid multifractal (smooth valleys, rough peaks; n + offset)",
+                  (*BAND_OPTIONS, "offset")),
+        NoiseMode("pingpong", "the sum of the bands folded by a triangle wave (FastNoiseLite's ping-pong)",
+                  (*BAND_OPTIONS, "strength")),
+        NoiseMode("warp", "the single band at points displaced by amplitude times an fBm of the same noise (the "
+                          "bands set that fBm)", ("amplitude", *BAND_OPTIONS)),
+    )
+}
+
+#: The combinators' names, in the order of :data:`MODES`.
+FRACTAL_MODES = tuple(MODES)
 
 
 def fractal_noise(mode: str, source: Noise, **options) -> Noise:

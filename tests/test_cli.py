@@ -273,3 +273,25 @@ def test_the_entry_point_loads_nothing_heavy_before_its_signal_handlers():
     env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(source), os.environ.get("PYTHONPATH", "")])}
     assert subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True,
                           check=True).stdout.strip() == "[]"
+
+
+def test_render_help_lists_every_registered_kind_and_mode(capsys):
+    """--kind and --mode help come from the noise-kind registry: every kind and mode, with what it is."""
+    from stabnoise.noise.registry import MODES
+
+    out = " ".join(run(["render", "--help"], capsys)[1].split())
+    for name, kind in stabnoise.noise.KINDS.items():
+        assert f"{name}: {kind.description}" in out, name
+        for option in kind.options:
+            assert f"--{option.replace('_', '-')}" in out
+    for name, mode in MODES.items():
+        assert f"{name}: {mode.description}" in out, name
+    for name in ("noise", "cellular"):
+        assert f"{name}: " in out
+
+
+def test_make_noise_is_the_deprecated_spelling_of_builtin_noise():
+    with pytest.warns(DeprecationWarning, match="builtin_noise"):
+        old = stabnoise.make_noise("value", dim=2, rng=3)
+    points = np.random.default_rng(0).uniform(0, 8, (16, 2))
+    np.testing.assert_array_equal(old(points), stabnoise.builtin_noise("value", dim=2, rng=3)(points))

@@ -39,7 +39,7 @@ def test_png_states_the_mode_its_settings_and_range(tmp_path):
     with Image.open(out) as image:
         text = dict(image.text)
     assert text["stabnoise:mode"] == "ridged, 6 octaves, lacunarity 2.0, gain 0.5, signal offset 1, ridge gain 1.5"
-    noise = stabnoise.MultifractalNoise(stabnoise.make_noise("value", dim=2, rng=0), mode="ridged", ridge_gain=1.5)
+    noise = stabnoise.MultifractalNoise(stabnoise.builtin_noise("value", dim=2, rng=0), mode="ridged", ridge_gain=1.5)
     assert json.loads(text["stabnoise:range"]) == pytest.approx(list(noise.range))
 
 

@@ -38,10 +38,14 @@ from .options import (
     FLOAT64_BYTES,
     MAX_SEED,
     POINTWISE_VALUES_PER_SAMPLE,
-    SEED,
     bounds_option,
     check_memory,
+    output_option,
+    overwrite_option,
     require_extra,
+    seed_option,
+    size_option,
+    table_argument,
 )
 
 #: The TABLE compared when none is given: the shipped stabilized table of the baselines' dimension.
@@ -136,7 +140,7 @@ class _Progress:
 
 
 @click.command("analyze")
-@click.argument("table", required=False, type=click.Path(dir_okay=False))
+@table_argument(required=False)
 @click.option("--compare", "kinds", callback=parse_kinds, metavar="KINDS",
               help=f"Comma-separated noise kinds to compare: {', '.join(BASELINE_KINDS)}"
                    " (default: all of them when no TABLE is given), followed by the rows of the table before and "
@@ -147,22 +151,22 @@ class _Progress:
               help="The stabilized version of TABLE. Default: TABLE itself when it was stabilized already "
                    "(a shipped table, or a file whose metadata says so), against its plain before (the uniform "
                    "table of its shape, bounds and seed); any other TABLE is stabilized now.")
-@click.option("--output-dir", "-o", required=True, type=click.Path(file_okay=False),
-              help="Folder for report.json, report.md, spectra.npz and the PNG figures (created if needed).")
+@output_option("Folder for report.json, report.md, spectra.npz and the PNG figures (created if needed).",
+               names=("--output-dir", "-o"), type=click.Path(file_okay=False))
 @click.option("--seeds", default=analysis.DEFAULT_SEEDS, show_default=True, type=click.IntRange(min=1),
               help="Independent seeds of every property's mean ± standard deviation. A run of more than "
                    f"{MAX_SAMPLES:.2g} (2**30) noise samples over all kinds and seeds, a quarter of an hour to an "
                    "hour of work, is refused at once with the most seeds allowed.")
 @click.option("--tiles", default=analysis.DEFAULT_TILES, show_default=True, type=click.IntRange(min=1),
               help="Independent tiles averaged per spectrum of a noise not measured over one whole period.")
-@click.option("--size", default=analysis.DEFAULT_TILE_SIZE, show_default=True, type=click.IntRange(min=8),
-              help="Samples per side of each tile.")
-@click.option("--seed", default=0, show_default=True, type=SEED, help=f"Seed of every sample (0 to {MAX_SEED}).")
+@size_option("Samples per side of each tile.", default=analysis.DEFAULT_TILE_SIZE, show_default=True,
+             type=click.IntRange(min=8))
+@seed_option(f"Seed of every sample (0 to {MAX_SEED}).", default=0, show_default=True)
 @click.option("--periodic/--aperiodic", default=True, show_default=True,
               help="Circular autocorrelation (tiles that wrap) or the paper's zero-padded one, for the tables.")
 @bounds_option
 @click.option("--no-figures", is_flag=True, help="Write the numbers only.")
-@click.option("--overwrite", is_flag=True, help="Replace existing report files.")
+@overwrite_option("Replace existing report files.")
 def command(table, kinds, stabilized_path, output_dir, seeds, tiles, size, seed, periodic, bounds, no_figures,
             overwrite):
     """Analyse TABLE before and after stabilization (the paper's Fig. 4) beside noise kinds.

@@ -7,11 +7,11 @@ import click
 from ..defaults import open_table
 from ..io.export import DEFAULT_EXPORT_NAME, EXPORT_FORMATS, export_table
 from ..io.files import check_file_name
-from .options import bounds_option
+from .options import bounds_option, dim_option, output_option, overwrite_option, table_argument
 
 
 @click.command("export")
-@click.argument("table", type=click.Path(dir_okay=False))
+@table_argument()
 @click.option(
     "--format", "format_", metavar="|".join(EXPORT_FORMATS),
     help="npy: the table in its own dtype; raw: little-endian float32, C order; png: 16-bit grayscale (3D as "
@@ -22,14 +22,9 @@ from .options import bounds_option
     "texture; dds: an R32F 1D/2D/3D DDS texture; web: a folder with a WebGL2 page that renders the GLSL export "
     "(default: from the output's suffix: .npy .raw .png .exr .h .glsl .hlsl .wgsl .osl .dds).",
 )
-@click.option(
-    "--output", "-o", required=True, type=click.Path(),
-    help="Output file; its sidecar is the same name with .json appended (for --format web: a folder).",
-)
+@output_option("Output file; its sidecar is the same name with .json appended (for --format web: a folder).")
 @bounds_option
-@click.option(
-    "--dim", type=click.IntRange(1, 3), help="Refuse a table that does not have this many axes (e.g. 2 for vec2 GLSL)."
-)
+@dim_option("Refuse a table that does not have this many axes (e.g. 2 for vec2 GLSL).", maximum=3)
 @click.option(
     "--name", default=DEFAULT_EXPORT_NAME, show_default=True,
     help="Prefix of the names in the code (not a keyword or built-in of C, GLSL, HLSL, WGSL or OSL).",
@@ -38,7 +33,7 @@ from .options import bounds_option
     "--group", type=int, help="wgsl: @group of the table texture; glsl-vulkan: its descriptor set (0-3, default 0).",
 )
 @click.option("--binding", type=int, help="wgsl, glsl-vulkan: binding of the table texture (0-999, default 0).")
-@click.option("--overwrite", is_flag=True, help="Replace existing output files.")
+@overwrite_option()
 def command(table, format_, output, bounds, dim, name, group, binding, overwrite):
     """Write TABLE (.npy or .npz) for shaders and engines, with a JSON sidecar."""
     if (format_ or "").lower() != "web":  # the one format whose output is a folder

@@ -9,7 +9,7 @@ import click
 
 from ..defaults import open_table
 from ..measures import BAND_LIMITS, measure
-from .options import bounds_option, json_option
+from .options import bounds_option, json_option, table_argument
 
 
 def measures_table(rows) -> str:
@@ -27,7 +27,7 @@ def _json_number(value):
 
 
 @click.command("measure")
-@click.argument("table", type=click.Path(dir_okay=False))
+@table_argument()
 @click.option(
     "--periodic/--aperiodic",
     default=None,

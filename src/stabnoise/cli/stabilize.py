@@ -9,7 +9,7 @@ import threading
 
 import click
 
-from .._validation import SUPPORTED_DIMS, InputError
+from .._validation import InputError
 from ..defaults import open_table
 from ..io.constraint_files import load_constraints
 from ..io.files import check_output
@@ -17,7 +17,17 @@ from ..io.tables import save_table
 from ..measures import BAND_LIMITS
 from ..stabilize import METHODS, PRESETS, _check_memory, _check_shape, stabilize
 from . import _interrupts
-from .options import SEED, ProgressBar, bounds_option, parse_numbers
+from .options import (
+    ProgressBar,
+    autocorrelation_option,
+    bounds_option,
+    dim_option,
+    output_option,
+    overwrite_option,
+    parse_numbers,
+    seed_option,
+    size_option,
+)
 
 TERMS = (("CS", "cs"), ("AC", "ac"), ("BL", "bl"), ("D²", "d2"), ("p", "p_value"))
 
@@ -161,19 +171,56 @@ class _Interrupts:
         self.armed = False
 
 
+def _requested_shape(shape, dim, size, initial, output):
+    """The table shape --shape or --dim with --size ask for (None with --initial); refuse other combinations."""
+    if sum(x is not None for x in (shape, initial)) + (dim is not None or size is not None) != 1:
+        raise click.UsageError("give exactly one of --shape, --dim with --size, or --initial")
+    if (dim is None) != (size is None):
+        raise click.UsageError("--dim and --size go together")
+    if dim is not None:
+        shape = (size,) * dim
+    if not output.endswith((".npy", ".npz")):
+        raise click.BadParameter(f"must end in .npy or .npz; got {output!r}", param_hint="--output")
+    return shape
+
+
+def _announcing(progress, quiet, table_shape, seconds, max_time):
+    """The stabilizer's callback: one line on stderr as the run begins (with its estimate), then `progress`."""
+    def callback(iterate):
+        if iterate.iteration == 0 and not quiet:  # the checks have passed and the run begins
+            estimate = ""
+            if seconds >= ESTIMATE_SHOWN:
+                limit = f", at most {duration(max_time)} (--max-time)" if max_time and max_time < seconds else ""
+                estimate = f", estimated {duration(seconds)}{limit}"
+            click.echo(f"stabilizing a {'x'.join(map(str, table_shape))} table{estimate} (Ctrl-C stops and saves "
+                       f"the best so far)", err=True)
+        return progress(iterate)
+
+    return callback
+
+
+def _print_summary(result, method, preset, constraints):
+    """What the run did: its settings and length, the measures before and after, the constraints' residuals."""
+    shape_text = "x".join(map(str, result.table.shape))
+    periodic = "periodic" if result.parameters["periodic"] else "aperiodic"
+    click.echo(f"{shape_text} table, method {method}, preset {preset}, {periodic} AC, "
+               f"{result.band_limit} band limit, {result.nit} iterations in {result.elapsed:.2f} s: "
+               f"{result.message}")
+    click.echo(results_table(result))
+    if result.constraint_report is not None:
+        click.echo(constraints_summary(result, constraints or result.constraints))
+
+
 @click.command("stabilize")
 @click.option("--shape", callback=_shape, metavar="N[,M[,L[,K]]]", help="Table shape, e.g. 128,128.")
-@click.option("--dim", type=click.IntRange(min(SUPPORTED_DIMS), max(SUPPORTED_DIMS)),
-              help="Number of dimensions (with --size).")
-@click.option("--size", type=click.IntRange(min=1), help="Size of every axis (with --dim).")
+@dim_option("Number of dimensions (with --size).")
+@size_option("Size of every axis (with --dim).", type=click.IntRange(min=1))
 @click.option(
     "--initial", type=click.Path(dir_okay=False),
     help="Start from this table (.npy/.npz, or a shipped table such as default-2d) instead of a random one; "
     "it lends its declared bounds and kind of AC.",
 )
-@click.option(
-    "--seed", type=SEED, default=0, show_default=True, help="Seed of the random initial table (0 to 2**64-1)."
-)
+@seed_option("Seed of the random initial table (0 to 2**64-1).", default=0, show_default=True)
 @click.option(
     "--preset", type=click.Choice(sorted(PRESETS)), default="default", show_default=True,
     help="default (= isotropic): normalized terms, [-1, 1], periodic AC, radial band limit; separable: "
@@ -188,10 +235,7 @@ class _Interrupts:
     help="spectral: fast alternating projections + polish; paper: trust-region reflective least squares.",
 )
 @bounds_option
-@click.option(
-    "--autocorrelation", type=click.Choice(["periodic", "aperiodic"]),
-    help="Kind of AC (default: the initial table's, else the preset's).",
-)
+@autocorrelation_option("Kind of AC (default: the initial table's, else the preset's).")
 @click.option(
     "--band-limit", type=click.Choice(BAND_LIMITS),
     help="Band limit of BL: separable (a square low band) or radial (a round one); "
@@ -208,11 +252,8 @@ class _Interrupts:
     "--no-compare", is_flag=True,
     help="With constraints, skip the unconstrained run from the same table that the summary compares with.",
 )
-@click.option(
-    "--output", "-o", required=True, type=click.Path(dir_okay=False),
-    help="Output table: FILE.npy (bare) or FILE.npz (with metadata).",
-)
-@click.option("--overwrite", is_flag=True, help="Replace an existing output file.")
+@output_option("Output table: FILE.npy (bare) or FILE.npz (with metadata).", type=click.Path(dir_okay=False))
+@overwrite_option("Replace an existing output file.")
 @click.option("--quiet", "-q", is_flag=True, help="No progress bar and no table.")
 def command(
     shape, dim, size, initial, seed, preset, weights, method, bounds, autocorrelation, band_limit, max_time, max_iter,
@@ -228,14 +269,7 @@ def command(
 
     Ctrl-C or SIGTERM stops the run, saves the best table so far and exits with status 130.
     """
-    if sum(x is not None for x in (shape, initial)) + (dim is not None or size is not None) != 1:
-        raise click.UsageError("give exactly one of --shape, --dim with --size, or --initial")
-    if (dim is None) != (size is None):
-        raise click.UsageError("--dim and --size go together")
-    if dim is not None:
-        shape = (size,) * dim
-    if not output.endswith((".npy", ".npz")):
-        raise click.BadParameter(f"must end in .npy or .npz; got {output!r}", param_hint="--output")
+    shape = _requested_shape(shape, dim, size, initial, output)
     check_output(output, overwrite=overwrite)  # before the run, not after it
     start = open_table(initial) if initial else shape
     constraints = load_constraints(constraints_file) if constraints_file else None
@@ -251,16 +285,7 @@ def command(
                              max_iter)
     with _Interrupts() as interrupts:
         progress = ProgressBar(enabled=not quiet, total=max_iter)
-
-        def callback(iterate):
-            if iterate.iteration == 0 and not quiet:  # the checks have passed and the run begins
-                estimate = ""
-                if seconds >= ESTIMATE_SHOWN:
-                    limit = f", at most {duration(max_time)} (--max-time)" if max_time and max_time < seconds else ""
-                    estimate = f", estimated {duration(seconds)}{limit}"
-                click.echo(f"stabilizing a {'x'.join(map(str, table_shape))} table{estimate} (Ctrl-C stops and saves "
-                           f"the best so far)", err=True)
-            return progress(iterate)
+        callback = _announcing(progress, quiet, table_shape, seconds, max_time)
 
         try:
             result = stabilize(
@@ -287,14 +312,7 @@ def command(
         metadata = {**result.metadata, "seed": seed if initial is None else None, "initial": initial}
         save_table(output, result.table, metadata, overwrite=overwrite)
     if not quiet:
-        shape_text = "x".join(map(str, result.table.shape))
-        periodic = "periodic" if result.parameters["periodic"] else "aperiodic"
-        click.echo(f"{shape_text} table, method {method}, preset {preset}, {periodic} AC, "
-                   f"{result.band_limit} band limit, {result.nit} iterations in {result.elapsed:.2f} s: "
-                   f"{result.message}")
-        click.echo(results_table(result))
-        if result.constraint_report is not None:
-            click.echo(constraints_summary(result, constraints or result.constraints))
+        _print_summary(result, method, preset, constraints)
     if result.interrupted or interrupts.received:
         click.echo(f"Interrupted: saved the best table so far ({result.nit} iterations) to {output}", err=True)
         sys.exit(_interrupts.INTERRUPTED_STATUS)

@@ -219,11 +219,11 @@ def test_png_range_is_finite_for_a_large_finite_gain(tmp_path):
     assert all(np.isfinite(json.loads(text["stabnoise:range"])))
 
 
-def test_seed_picks_a_variant_of_a_table(tmp_path):
-    """--seed with a TABLE: one of its variants that keep its measures; same seed, same bytes."""
+def test_variant_picks_a_variant_of_a_table(tmp_path):
+    """--variant with a TABLE: one of its variants that keep its measures; same variant, same bytes."""
     paths = [tmp_path / f"{name}.npy" for name in ("a", "b", "c")]
-    for path, seed in zip(paths, (4, 4, 5)):
-        main(["render", "default-2d", "--seed", str(seed), "--size", "64x64", "--mode", "fbm", "-o", str(path)])
+    for path, variant in zip(paths, (4, 4, 5)):
+        main(["render", "default-2d", "--variant", str(variant), "--size", "64x64", "--mode", "fbm", "-o", str(path)])
     a, b, c = (path.read_bytes() for path in paths)
     assert a == b and a != c
     noise = stabnoise.TableNoise(stabnoise.default_table(2), rng=4)
@@ -231,11 +231,30 @@ def test_seed_picks_a_variant_of_a_table(tmp_path):
     np.testing.assert_array_equal(np.load(paths[0]), expected)
 
 
-@pytest.mark.parametrize(("seed", "message"), [("x", "'--seed'"), ("-1", "'--seed'"),
-                                               ("3", "--seed 3: a table of shape (16,)")])
-def test_seed_a_table_cannot_use_is_refused(seed, message, tmp_path, capsys, rng):
+def test_seed_with_a_table_is_the_deprecated_spelling_of_variant(tmp_path, capsys):
+    """--seed with a TABLE still picks the variant (0.2.x), with one note on stderr once the render is written."""
+    for option in ("--seed", "--variant"):
+        output = str(tmp_path / f"{option}.npy")
+        code, out, err = run(["render", "default-2d", option, "4", "--size", "16x16", "-o", output], capsys)
+        assert code == 0 and "variant 4" in out, err
+        assert err == ("note: --seed with a TABLE is deprecated and will be removed after 0.2.x; use --variant\n"
+                       if option == "--seed" else "")
+    assert (tmp_path / "--seed.npy").read_bytes() == (tmp_path / "--variant.npy").read_bytes()
+    code, _, err = run(["render", "default-2d", "--seed", "4", "--variant", "4", "--size", "16x16", "-o",
+                        str(tmp_path / "x.npy")], capsys)
+    assert code == 2 and err.count("\n") == 1 and "give either --variant or --seed" in err
+    code, _, err = run(["render", "--kind", "value", "--variant", "4", "--size", "16x16", "-o",
+                        str(tmp_path / "x.npy")], capsys)
+    assert code == 2 and err.count("\n") == 1 and "--variant 4 does not apply to --kind value" in err
+
+
+@pytest.mark.parametrize(("option", "value", "message"),
+                         [("--variant", "x", "'--variant'"), ("--variant", "-1", "'--variant'"),
+                          ("--variant", "3", "--variant 3: a table of shape (16,)"),
+                          ("--seed", "3", "--seed 3: a table of shape (16,)")])
+def test_a_variant_a_table_cannot_have_is_refused(option, value, message, tmp_path, capsys, rng):
     np.save(tmp_path / "t.npy", rng.uniform(-1, 1, 16))  # a plain 1D array: no variant keeps its measures
-    code, _, err = run(["render", str(tmp_path / "t.npy"), "--seed", seed, "--size", "16", "-o",
+    code, _, err = run(["render", str(tmp_path / "t.npy"), option, value, "--size", "16", "-o",
                         str(tmp_path / "x.npy")], capsys)
     assert code == 2 and message in err and err.count("\n") == 1, err
     assert not (tmp_path / "x.npy").exists()

@@ -6,6 +6,7 @@
   this however it is run (the console entry point, ``python -m``, click's test runner).
 - SIGINT and SIGTERM: see :mod:`.main` (the handlers) and :mod:`._interrupts`.
 - Subcommands are imported when they are used: ``stabnoise render`` does not load the stabilizer.
+- A deprecated spelling that still works adds one note on stderr once the command has succeeded.
 
 The group works the same with every click from the declared minimum (8.1) on.
 """
@@ -19,6 +20,7 @@ import click
 
 from .._validation import InputError
 from . import _interrupts
+from .options import take_deprecations
 
 #: Every command (listed in this order by ``--help``, each in the module of its name): the summary the
 #: command list shows (short enough not to be cut) and the example ending its ``--help``. The shipped
@@ -100,6 +102,7 @@ def _fail(message: str, status: int) -> int:
 
 def run(argv=None, *, prog_name="stabnoise", **extra) -> int:
     """Run the group on `argv` and return the exit status (0 for success); print one line for any failure."""
+    take_deprecations()  # none left from an earlier run in this process
     try:
         try:
             # a shell cannot pass a NUL character (each argument is a C string); a caller in Python can
@@ -123,4 +126,6 @@ def run(argv=None, *, prog_name="stabnoise", **extra) -> int:
         return _fail(_interrupts.stopped_line(), _interrupts.INTERRUPTED_STATUS)
     if _interrupts.received() is not None:  # the command caught the interrupt, saved its work and returned
         return _interrupts.INTERRUPTED_STATUS
+    for note in take_deprecations():
+        click.echo(note, err=True)
     return status if isinstance(status, int) else 0

@@ -162,3 +162,22 @@ AC_KINDS = ("periodic", "aperiodic")
 def autocorrelation_option(help: str):
     """``--autocorrelation periodic|aperiodic``: the kind of AC of the measures."""
     return click.option("--autocorrelation", type=click.Choice(AC_KINDS), help=help)
+
+
+#: Deprecation notes of the run under way, printed on stderr once it has succeeded (a refused run keeps its
+#: one line).
+_DEPRECATIONS: list[str] = []
+
+
+def deprecated(old: str, new: str) -> None:
+    """Note that the spelling `old` is deprecated (it works through 0.2.x) and `new` is the one to use."""
+    note = f"note: {old} is deprecated and will be removed after 0.2.x; use {new}"
+    if note not in _DEPRECATIONS:
+        _DEPRECATIONS.append(note)
+
+
+def take_deprecations() -> list[str]:
+    """The deprecation notes noted since the last call (emptied)."""
+    notes = list(_DEPRECATIONS)
+    _DEPRECATIONS.clear()
+    return notes

@@ -184,10 +184,10 @@ MODES = {
                          "with amplitude gain**b"),
         NoiseMode("turbulence", "the same sum of the bands' absolute values (Perlin's turbulence)"),
         NoiseMode("ridged", "Musgrave's ridged multifractal of the bands ((offset - |n|)^2, each band weighted by "
-                            "the one before through the ridge gain)", (*BAND_OPTIONS, "offset", "ridge_gain")),
+                            "the one before through the ridge gain)", (*BAND_OPTIONS, "signal_offset", "ridge_gain")),
         NoiseMode("billow", "the sum of the bands' 2|n| - 1 (billowy clouds)"),
         NoiseMode("hybrid", "Musgrave's hybrid multifractal (smooth valleys, rough peaks; n + offset)",
-                  (*BAND_OPTIONS, "offset")),
+                  (*BAND_OPTIONS, "signal_offset")),
         NoiseMode("pingpong", "the sum of the bands folded by a triangle wave (FastNoiseLite's ping-pong)",
                   (*BAND_OPTIONS, "strength")),
         NoiseMode("warp", "the single band at points displaced by amplitude times an fBm of the same noise (the "
@@ -204,14 +204,25 @@ def fractal_noise(mode: str, source: Noise, **options) -> Noise:
 
     ``fbm``/``turbulence``: :class:`FractalNoise`; ``ridged``/``billow``/``hybrid``/``pingpong``:
     :class:`MultifractalNoise`; ``warp``: :class:`DomainWarpNoise` (the source warped by an fBm of itself,
-    ``octaves``/``lacunarity``/``gain`` setting the warp field). An option the combinator does not take
-    is refused.
+    ``octaves``/``lacunarity``/``gain`` setting the warp field). ``signal_offset`` is the multifractals'
+    ``offset`` (``offset`` alone is the first point of a grid); ``offset=`` here is its deprecated spelling
+    (0.2.x). An option the combinator does not take is refused.
     """
     mode = check_choice(mode, FRACTAL_MODES, name="mode")
     options = {name: value for name, value in options.items() if value is not None}
+    if "offset" in options:
+        warnings.warn("fractal_noise(offset=) is deprecated and will be removed after 0.2.x: pass signal_offset= "
+                      "(offset is the first point of a grid)", DeprecationWarning, stacklevel=2)
     kind = DomainWarpNoise if mode == "warp" else FractalNoise if mode in SUM_MODES else MultifractalNoise
-    takes = [name for name in inspect.signature(kind).parameters if name not in ("source", "warp", "mode")]
-    unused = [name for name in options if name not in takes]
+    takes = [_SPELLINGS.get(name, name) for name in inspect.signature(kind).parameters
+             if name not in ("source", "warp", "mode")]
+    unused = [name for name in options if _SPELLINGS.get(name, name) not in takes]
     if unused:
         raise InputError(f"{unused[0]} does not apply to {mode} (it takes {', '.join(takes)})")
+    options = {_CLASS_NAMES.get(name, name): value for name, value in options.items()}
     return kind(source, **options) if mode == "warp" else kind(source, mode=mode, **options)
+
+
+#: The registry's name of a combinator class's keyword where they differ, and the way back.
+_SPELLINGS = {"offset": "signal_offset"}
+_CLASS_NAMES = {"signal_offset": "offset"}

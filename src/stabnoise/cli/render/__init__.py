@@ -37,7 +37,7 @@ from ...noise.multifractal import (
     DEFAULT_RIDGED_OFFSET,
 )
 from ...noise.warp import DEFAULT_WARP_AMPLITUDE
-from ..options import output_option, overwrite_option, seed_option, size_option, table_argument
+from ..options import SEED, output_option, overwrite_option, seed_option, size_option, table_argument
 from .arguments import (
     DEFAULT_ORDER,
     DEFAULT_PERIOD,
@@ -47,6 +47,7 @@ from .arguments import (
     MODES,
     check_counts,
     check_sources,
+    check_variant,
     kind_help,
     mode_help,
     parse_chunks,
@@ -72,10 +73,11 @@ from .source import build_noise, build_source, mode_values
 @click.command("render")
 @table_argument(required=False)
 @click.option("--kind", type=click.Choice(KINDS, case_sensitive=False), help=kind_help())
-@seed_option(f"Seed of --kind (value/wavelet default {DEFAULT_TABLE_SEED}; "
-             "perlin default: Perlin's permutation), or of a TABLE: one of the table's variants that keep its "
-             "measures (cyclic shifts and rotations of the lattice; default: the table as it is). "
-             "0 to 2**64-1.")
+@seed_option(f"Seed of --kind (value/wavelet default {DEFAULT_TABLE_SEED}; perlin default: Perlin's permutation), "
+             "0 to 2**64-1. With a TABLE: the deprecated spelling of --variant.")
+@click.option("--variant", type=SEED,
+              help="One of TABLE's variants that keep its measures (cyclic shifts and rotations of the lattice; "
+                   "default: the table as it is), 0 to 2**64-1.")
 @click.option("--period", type=click.IntRange(min=2, max=4096),
               help=f"Table size per axis of --kind value and wavelet (even for wavelet; default {DEFAULT_PERIOD}, "
                    f"{DEFAULT_PERIOD_4D} in 4D).")
@@ -133,9 +135,9 @@ from .source import build_noise, build_source, mode_values
                    "(distributed.comm.tls.*).")
 @output_option("image.png (16-bit), volume.npy, field.zarr (Zarr v3, chunked) or field.tif (tiled BigTIFF, 2D).")
 @overwrite_option()
-def command(table, kind, seed, period, order, size, spacing, offset, mode, octaves, lacunarity, gain, signal_offset,
-            ridge_gain, pingpong_strength, warp_amplitude, cell_return, distance, jitter, dtype, chunks, scheduler,
-            scheduler_security, output, overwrite):
+def command(table, kind, seed, variant, period, order, size, spacing, offset, mode, octaves, lacunarity, gain,
+            signal_offset, ridge_gain, pingpong_strength, warp_amplitude, cell_return, distance, jitter, dtype, chunks,
+            scheduler, scheduler_security, output, overwrite):
     """Render noise from TABLE or --kind to a 16-bit PNG (a stack for 3D), .npy, Zarr or tiled BigTIFF."""
     form, output = output_format(output)
     dim = len(size)
@@ -148,6 +150,7 @@ def command(table, kind, seed, period, order, size, spacing, offset, mode, octav
     check_sources(table, kind, seed, period, order, mode, bands, cellular,
                   {"--signal-offset": signal_offset, "--ridge-gain": ridge_gain,
                    "--pingpong-strength": pingpong_strength, "--warp-amplitude": warp_amplitude})
+    variant, variant_option = check_variant(table, kind, seed, variant)
     check_counts(dim, spacing=spacing, offset=offset, chunks=chunks)
     blocks = block_sizes(form, size, chunks)
     security = check_resources(form, size, scheduler, scheduler_security)
@@ -159,10 +162,11 @@ def command(table, kind, seed, period, order, size, spacing, offset, mode, octav
     check_render_memory(form, kind, table is not None, size, blocks, period, mode_values(mode), scheduler)
 
     cellular = {name: value for name, value in cellular.items() if value is not None}
-    source, description, table_text = build_source(table, kind, seed, period, order, dim, cellular)
+    source, description, table_text = build_source(table, kind, seed, period, order, dim, cellular, variant,
+                                                   variant_option)
     spacing = None if spacing is None else (spacing * dim if len(spacing) == 1 else spacing)
     offset = offset * dim if len(offset) == 1 else offset
-    modal = {"offset": signal_offset, "ridge_gain": ridge_gain, "strength": pingpong_strength,
+    modal = {"signal_offset": signal_offset, "ridge_gain": ridge_gain, "strength": pingpong_strength,
              "amplitude": warp_amplitude}
     noise, description = build_noise(source, description, mode, size, spacing, offset, cellular, bands, modal)
     spacing_used = default_spacing(noise.period, size) if spacing is None else list(spacing)

@@ -19,12 +19,12 @@ from ...noise.base import MAX_COORDINATE
 from ...noise.fractal import octave_offsets
 from ...noise.registry import CELLULAR_OPTIONS
 from ...noise.registry import MODES as FRACTAL_MODE_RECORDS
-from ..options import parse_numbers
+from ..options import deprecated, parse_numbers
 
 KINDS = tuple(NOISE_KINDS)
 #: The command-line spelling of a registry option where it is not ``--`` and the name with dashes: the
-#: combinators' ``offset``, ``strength`` and ``amplitude`` (``--offset`` is the grid's first point).
-OPTION_NAMES = {"offset": "--signal-offset", "strength": "--pingpong-strength", "amplitude": "--warp-amplitude"}
+#: combinators' ``strength`` and ``amplitude`` name their mode.
+OPTION_NAMES = {"strength": "--pingpong-strength", "amplitude": "--warp-amplitude"}
 
 
 def option_name(name: str) -> str:
@@ -41,7 +41,7 @@ MODES = {
 }
 #: The options of the combinators beyond the bands', and the modes that take each.
 MODE_OPTIONS = {option_name(name): tuple(mode for mode in FRACTAL_MODES if name in FRACTAL_MODE_RECORDS[mode].options)
-                for name in ("offset", "ridge_gain", "strength", "amplitude")}
+                for name in ("signal_offset", "ridge_gain", "strength", "amplitude")}
 #: Seed of --kind value and wavelet when --seed is not given (Perlin then uses his own permutation).
 DEFAULT_TABLE_SEED = 0
 #: Table size per axis of --kind value and wavelet when --period is not given (4D: 32, as default-4d;
@@ -116,6 +116,19 @@ def check_sources(table, kind, seed, period, order, mode, bands, cellular, modal
     check_cellular(table, kind, mode, period, order, *bands.values(), cellular)
     check_combination(table, kind, seed, period, order, mode, *bands.values())
     check_mode_options(mode, modal)
+
+
+def check_variant(table, kind, seed, variant):
+    """The variant of TABLE asked for (or None) and the option that asked: --seed is its deprecated spelling."""
+    if variant is not None and table is None:
+        raise InputError(f"--variant {variant} does not apply to --kind {kind}: it picks one of a TABLE's variants "
+                         "(--seed seeds a --kind)")
+    if table is None or seed is None:
+        return variant, "--variant"
+    if variant is not None:
+        raise InputError("give either --variant or --seed (its deprecated spelling with a TABLE), not both")
+    deprecated("--seed with a TABLE", "--variant")
+    return seed, "--seed"
 
 
 def check_combination(table, kind, seed, period, order, mode, octaves, lacunarity, gain):

@@ -48,10 +48,12 @@ def table_memory(kind, period, dim) -> float:
     return TABLE_VALUES_PER_ENTRY.get(kind, 0) * period**dim * FLOAT64_BYTES
 
 
-def build_source(table, kind, seed, period, order, dim, cellular=None):
+def build_source(table, kind, seed, period, order, dim, cellular=None, variant=None, variant_option="--variant"):
     """The single-band noise named by the options, its description, and what its table is (for metadata).
 
     A TABLE may have one axis more than --size: the render is then a looping animation (:class:`LoopNoise`).
+    `variant` picks one of a TABLE's variants (`variant_option` names the option that gave it), `seed`
+    seeds a --kind.
     """
     if table is not None:
         loaded = open_table(table)
@@ -62,9 +64,9 @@ def build_source(table, kind, seed, period, order, dim, cellular=None):
             )
         name = Path(table).name
         noise = TableNoise(loaded, order=order)
-        if seed is not None:  # a seed picks one of the table's variants that keep its measures
-            noise = noise.with_variant(noise.variants_of().choose(seed, name="--seed"))
-            name = f"{name}, seed {seed} ({noise.variant})"
+        if variant is not None:  # one of the table's variants that keep its measures
+            noise = noise.with_variant(noise.variants_of().choose(variant, name=variant_option))
+            name = f"{name}, variant {variant} ({noise.variant})"
         return noise, f"table {name}", name
     if "period" in NOISE_KINDS[kind].options:
         seed = DEFAULT_TABLE_SEED if seed is None else seed

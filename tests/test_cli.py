@@ -35,7 +35,7 @@ def test_version(capsys):
 
 
 def test_measure_json_matches_api(table_file, capsys):
-    out = run_ok(["measure", str(table_file), "--json", "--periodic"], capsys)
+    out = run_ok(["measure", str(table_file), "--json", "--autocorrelation", "periodic"], capsys)
     data = json.loads(out)
     assert set(data) == {"cs", "ac", "ac_kind", "bl", "band_limit", "d2", "p_value"}
     expected = stabnoise.measure(np.load(table_file), periodic=True)
@@ -279,15 +279,19 @@ def test_render_help_lists_every_registered_kind_and_mode(capsys):
     """--kind and --mode help come from the noise-kind registry: every kind and mode, with what it is."""
     from stabnoise.noise.registry import MODES
 
-    out = " ".join(run(["render", "--help"], capsys)[1].split())
+    code, out, _ = run(["render", "--help"], capsys)
+    words = set(out.replace("(", " ").replace(")", " ").split())
+    helps = {param.name: (param.help, param.type.choices) for param in cli.get_command(None, "render").params
+             if param.name in ("kind", "mode")}
     for name, kind in stabnoise.noise.KINDS.items():
-        assert f"{name}: {kind.description}" in out, name
+        assert f"{name}: {kind.description}" in helps["kind"][0] and name in helps["kind"][1], name
         for option in kind.options:
-            assert f"--{option.replace('_', '-')}" in out
+            assert f"--{option.replace('_', '-')}" in helps["kind"][0]
     for name, mode in MODES.items():
-        assert f"{name}: {mode.description}" in out, name
+        assert f"{name}: {mode.description}" in helps["mode"][0] and name in helps["mode"][1], name
     for name in ("noise", "cellular"):
-        assert f"{name}: " in out
+        assert f"{name}: " in helps["mode"][0]
+    assert code == 0 and {"value:", "wavelet:", "perlin:", "fbm:", "warp:", "cellular:"} <= words
 
 
 def test_make_noise_is_the_deprecated_spelling_of_builtin_noise():
@@ -295,3 +299,21 @@ def test_make_noise_is_the_deprecated_spelling_of_builtin_noise():
         old = stabnoise.make_noise("value", dim=2, rng=3)
     points = np.random.default_rng(0).uniform(0, 8, (16, 2))
     np.testing.assert_array_equal(old(points), stabnoise.builtin_noise("value", dim=2, rng=3)(points))
+
+
+@pytest.mark.parametrize("command", ["measure", "analyze"])
+def test_periodic_flag_is_the_deprecated_spelling_of_autocorrelation(command, table_file, tmp_path, capsys):
+    """--periodic/--aperiodic still work through 0.2.x, with one note on stderr once the command succeeds."""
+    if command == "measure":
+        argv = ["measure", str(table_file), "--json"]
+    else:
+        argv = ["analyze", "default-1d", "--no-figures", "--seeds", "1", "-o", str(tmp_path / "r")]
+    code, new, err = run([*argv, "--autocorrelation", "aperiodic"], capsys)
+    assert code == 0 and not err, err
+    code, old, err = run([*argv, "--aperiodic", *(["--overwrite"] if command == "analyze" else [])], capsys)
+    assert code == 0 and err.endswith("note: --periodic/--aperiodic is deprecated and will be removed after 0.2.x; "
+                                      "use --autocorrelation periodic|aperiodic\n"), err
+    if command == "measure":
+        assert json.loads(old) == json.loads(new) and json.loads(new)["ac_kind"] == "aperiodic"
+    code, _, err = run([*argv, "--aperiodic", "--autocorrelation", "periodic"], capsys)
+    assert code == 2 and err.count("\n") == 1 and "give either --autocorrelation or --periodic" in err

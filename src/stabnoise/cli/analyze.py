@@ -38,10 +38,13 @@ from .options import (
     FLOAT64_BYTES,
     MAX_SEED,
     POINTWISE_VALUES_PER_SAMPLE,
+    autocorrelation_option,
     bounds_option,
     check_memory,
     output_option,
     overwrite_option,
+    periodic_flag,
+    periodic_from,
     require_extra,
     seed_option,
     size_option,
@@ -162,13 +165,14 @@ class _Progress:
 @size_option("Samples per side of each tile.", default=analysis.DEFAULT_TILE_SIZE, show_default=True,
              type=click.IntRange(min=8))
 @seed_option(f"Seed of every sample (0 to {MAX_SEED}).", default=0, show_default=True)
-@click.option("--periodic/--aperiodic", default=True, show_default=True,
-              help="Circular autocorrelation (tiles that wrap) or the paper's zero-padded one, for the tables.")
+@autocorrelation_option("Kind of AC of the tables: periodic, circular (tiles that wrap; the default), or aperiodic, "
+                        "the paper's zero-padded one.")
+@periodic_flag
 @bounds_option
 @click.option("--no-figures", is_flag=True, help="Write the numbers only.")
 @overwrite_option("Replace existing report files.")
-def command(table, kinds, stabilized_path, output_dir, seeds, tiles, size, seed, periodic, bounds, no_figures,
-            overwrite):
+def command(table, kinds, stabilized_path, output_dir, seeds, tiles, size, seed, autocorrelation, periodic, bounds,
+            no_figures, overwrite):
     """Analyse TABLE before and after stabilization (the paper's Fig. 4) beside noise kinds.
 
     Measures what the paper asks of noise — reproducible, bounded, band-limited, non-periodic,
@@ -183,6 +187,7 @@ def command(table, kinds, stabilized_path, output_dir, seeds, tiles, size, seed,
     def echo(message):
         click.echo(message, err=True)
 
+    periodic = periodic_from(autocorrelation, periodic, default=True)
     if not no_figures:
         require_extra("matplotlib", extra="plot", needed_for="drawing the figures", instead="pass --no-figures")
     # All tiles are held together for their spectrum; one tile at a time is evaluated (point by point

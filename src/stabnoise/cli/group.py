@@ -29,7 +29,7 @@ COMMANDS = {
     "stabilize": ("Optimize a random-number table and save it.",
                   "stabnoise stabilize --shape 128,128 --seed 1 -o table.npz"),
     "measure": ("Print CS, AC, BL, D² and p-value of a table.",
-                "stabnoise measure default-2d --periodic --json"),
+                "stabnoise measure default-2d --autocorrelation periodic --json"),
     "render": ("Render noise to PNG, .npy, Zarr or tiled TIFF.",
                "stabnoise render default-2d --mode fbm --size 512x512 -o fbm.png"),
     "export": ("Write a table for shaders and engines (C, GLSL...).",

@@ -9,7 +9,7 @@ import click
 
 from ..defaults import open_table
 from ..measures import BAND_LIMITS, measure
-from .options import bounds_option, json_option, table_argument
+from .options import autocorrelation_option, bounds_option, json_option, periodic_flag, periodic_from, table_argument
 
 
 def measures_table(rows) -> str:
@@ -28,12 +28,9 @@ def _json_number(value):
 
 @click.command("measure")
 @table_argument()
-@click.option(
-    "--periodic/--aperiodic",
-    default=None,
-    help="Circular autocorrelation (for wrapping tiles) or the paper's zero-padded one "
-    "(default: the kind the table declares, else aperiodic).",
-)
+@autocorrelation_option("Kind of AC: periodic, circular (for wrapping tiles), or aperiodic, the paper's zero-padded "
+                        "one (default: the kind the table declares, else aperiodic).")
+@periodic_flag
 @click.option(
     "--band-limit", type=click.Choice(BAND_LIMITS),
     help="Band limit of BL: separable (the paper's X↓↑) or radial (default: the table's declared one, "
@@ -42,12 +39,13 @@ def _json_number(value):
 @bounds_option
 @click.option("--buckets", type=click.IntRange(min=1), help="Number of buckets K for CS and D² (default N/5).")
 @json_option
-def command(table, periodic, band_limit, bounds, buckets, as_json):
+def command(table, autocorrelation, periodic, band_limit, bounds, buckets, as_json):
     """Print the measures CS, AC, BL, D² and its p-value of TABLE (.npy or .npz, or a shipped table such as default-2d).
 
     Bounds, the kind of AC and the band limit default to those the table file declares; every number is printed with
     its kind (``ac_kind``, ``band_limit`` in the JSON).
     """
+    periodic = periodic_from(autocorrelation, periodic)
     loaded = open_table(table)
     result = measure(loaded, bounds=bounds, periodic=periodic, buckets=buckets, band_limit=band_limit)
     if as_json:

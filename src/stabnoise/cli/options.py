@@ -160,8 +160,22 @@ AC_KINDS = ("periodic", "aperiodic")
 
 
 def autocorrelation_option(help: str):
-    """``--autocorrelation periodic|aperiodic``: the kind of AC of the measures."""
+    """``--autocorrelation periodic|aperiodic``: the kind of AC of the measures (None when not given)."""
     return click.option("--autocorrelation", type=click.Choice(AC_KINDS), help=help)
+
+
+#: ``--periodic/--aperiodic``: the deprecated spelling of ``--autocorrelation`` (hidden; works through 0.2.x).
+periodic_flag = click.option("--periodic/--aperiodic", default=None, hidden=True)
+
+
+def periodic_from(autocorrelation, periodic, default=None):
+    """The kind of AC asked for, True (periodic), False or `default`: --autocorrelation or --periodic/--aperiodic."""
+    if periodic is None:
+        return default if autocorrelation is None else autocorrelation == "periodic"
+    if autocorrelation is not None:
+        raise InputError("give either --autocorrelation or --periodic/--aperiodic (its deprecated spelling), not both")
+    deprecated("--periodic/--aperiodic", "--autocorrelation periodic|aperiodic")
+    return periodic
 
 
 #: Deprecation notes of the run under way, printed on stderr once it has succeeded (a refused run keeps its

@@ -20,8 +20,11 @@ the table's third axis.
 
 Every check runs before any noise is computed: options that would be ignored, fractal settings whose
 range overflows, and sizes whose estimated memory exceeds what the machine has available.
-"""
 
+The command parses, checks, builds and writes through one module each: :mod:`.arguments` (parsed
+values, the help generated from the noise-kind registry, the checks of what would be ignored),
+:mod:`.source` (the noise and its memory) and :mod:`.formats` (one record per output format).
+"""
 
 from __future__ import annotations
 

@@ -16,10 +16,10 @@ from stabnoise.cli.main import main
     [
         (["--mode", "ridged"], "ridged", {}),
         (["--mode", "ridged", "--signal-offset", "0.8", "--ridge-gain", "1.5", "--octaves", "4"], "ridged",
-         {"offset": 0.8, "ridge_gain": 1.5, "octaves": 4}),
+         {"signal_offset": 0.8, "ridge_gain": 1.5, "octaves": 4}),
         (["--mode", "billow", "--gain", "0.6"], "billow", {"gain": 0.6}),
         (["--mode", "hybrid", "--signal-offset", "0.5", "--lacunarity", "3"], "hybrid",
-         {"offset": 0.5, "lacunarity": 3}),
+         {"signal_offset": 0.5, "lacunarity": 3}),
         (["--mode", "pingpong", "--pingpong-strength", "1.5"], "pingpong", {"strength": 1.5}),
         (["--mode", "warp", "--warp-amplitude", "4", "--octaves", "3"], "warp", {"amplitude": 4.0, "octaves": 3}),
         (["--mode", "WARP"], "warp", {}),

@@ -57,6 +57,7 @@ from .noise.multifractal import billow as billow
 from .noise.multifractal import hybrid_multifractal as hybrid_multifractal
 from .noise.multifractal import pingpong as pingpong
 from .noise.multifractal import ridged_multifractal as ridged_multifractal
+from .noise.registry import builtin_noise as builtin_noise
 from .noise.registry import fractal_noise as fractal_noise
 from .noise.warp import DomainWarpNoise as DomainWarpNoise
 from .noise.warp import domain_warp as domain_warp

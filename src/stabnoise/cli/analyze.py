@@ -38,10 +38,17 @@ from .options import (
     FLOAT64_BYTES,
     MAX_SEED,
     POINTWISE_VALUES_PER_SAMPLE,
-    SEED,
+    autocorrelation_option,
     bounds_option,
     check_memory,
+    output_option,
+    overwrite_option,
+    periodic_flag,
+    periodic_from,
     require_extra,
+    seed_option,
+    size_option,
+    table_argument,
 )
 
 #: The TABLE compared when none is given: the shipped stabilized table of the baselines' dimension.
@@ -136,7 +143,7 @@ class _Progress:
 
 
 @click.command("analyze")
-@click.argument("table", required=False, type=click.Path(dir_okay=False))
+@table_argument(required=False)
 @click.option("--compare", "kinds", callback=parse_kinds, metavar="KINDS",
               help=f"Comma-separated noise kinds to compare: {', '.join(BASELINE_KINDS)}"
                    " (default: all of them when no TABLE is given), followed by the rows of the table before and "
@@ -147,24 +154,25 @@ class _Progress:
               help="The stabilized version of TABLE. Default: TABLE itself when it was stabilized already "
                    "(a shipped table, or a file whose metadata says so), against its plain before (the uniform "
                    "table of its shape, bounds and seed); any other TABLE is stabilized now.")
-@click.option("--output-dir", "-o", required=True, type=click.Path(file_okay=False),
-              help="Folder for report.json, report.md, spectra.npz and the PNG figures (created if needed).")
+@output_option("Folder for report.json, report.md, spectra.npz and the PNG figures (created if needed).",
+               names=("--output-dir", "-o"), type=click.Path(file_okay=False))
 @click.option("--seeds", default=analysis.DEFAULT_SEEDS, show_default=True, type=click.IntRange(min=1),
               help="Independent seeds of every property's mean ± standard deviation. A run of more than "
                    f"{MAX_SAMPLES:.2g} (2**30) noise samples over all kinds and seeds, a quarter of an hour to an "
                    "hour of work, is refused at once with the most seeds allowed.")
 @click.option("--tiles", default=analysis.DEFAULT_TILES, show_default=True, type=click.IntRange(min=1),
               help="Independent tiles averaged per spectrum of a noise not measured over one whole period.")
-@click.option("--size", default=analysis.DEFAULT_TILE_SIZE, show_default=True, type=click.IntRange(min=8),
-              help="Samples per side of each tile.")
-@click.option("--seed", default=0, show_default=True, type=SEED, help=f"Seed of every sample (0 to {MAX_SEED}).")
-@click.option("--periodic/--aperiodic", default=True, show_default=True,
-              help="Circular autocorrelation (tiles that wrap) or the paper's zero-padded one, for the tables.")
+@size_option("Samples per side of each tile.", default=analysis.DEFAULT_TILE_SIZE, show_default=True,
+             type=click.IntRange(min=8))
+@seed_option(f"Seed of every sample (0 to {MAX_SEED}).", default=0, show_default=True)
+@autocorrelation_option("Kind of AC of the tables: periodic, circular (tiles that wrap; the default), or aperiodic, "
+                        "the paper's zero-padded one.")
+@periodic_flag
 @bounds_option
 @click.option("--no-figures", is_flag=True, help="Write the numbers only.")
-@click.option("--overwrite", is_flag=True, help="Replace existing report files.")
-def command(table, kinds, stabilized_path, output_dir, seeds, tiles, size, seed, periodic, bounds, no_figures,
-            overwrite):
+@overwrite_option("Replace existing report files.")
+def command(table, kinds, stabilized_path, output_dir, seeds, tiles, size, seed, autocorrelation, periodic, bounds,
+            no_figures, overwrite):
     """Analyse TABLE before and after stabilization (the paper's Fig. 4) beside noise kinds.
 
     Measures what the paper asks of noise — reproducible, bounded, band-limited, non-periodic,
@@ -179,6 +187,7 @@ def command(table, kinds, stabilized_path, output_dir, seeds, tiles, size, seed,
     def echo(message):
         click.echo(message, err=True)
 
+    periodic = periodic_from(autocorrelation, periodic, default=True)
     if not no_figures:
         require_extra("matplotlib", extra="plot", needed_for="drawing the figures", instead="pass --no-figures")
     # All tiles are held together for their spectrum; one tile at a time is evaluated (point by point

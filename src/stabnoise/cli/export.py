@@ -8,23 +8,18 @@ from ..defaults import open_table
 from ..io.export import DEFAULT_EXPORT_NAME, EXPORT_FORMATS, export_table
 from ..io.export._registry import format_help, writes_folder
 from ..io.files import check_file_name
-from .options import bounds_option
+from .options import bounds_option, dim_option, output_option, overwrite_option, table_argument
 
 
 @click.command("export")
-@click.argument("table", type=click.Path(dir_okay=False))
+@table_argument()
 @click.option(
     "--format", "format_", metavar="|".join(EXPORT_FORMATS),
     help=format_help(),
 )
-@click.option(
-    "--output", "-o", required=True, type=click.Path(),
-    help="Output file; its sidecar is the same name with .json appended (for --format web: a folder).",
-)
+@output_option("Output file; its sidecar is the same name with .json appended (for --format web: a folder).")
 @bounds_option
-@click.option(
-    "--dim", type=click.IntRange(1, 3), help="Refuse a table that does not have this many axes (e.g. 2 for vec2 GLSL)."
-)
+@dim_option("Refuse a table that does not have this many axes (e.g. 2 for vec2 GLSL).", maximum=3)
 @click.option(
     "--name", default=DEFAULT_EXPORT_NAME, show_default=True,
     help="Prefix of the names in the code (not a keyword or built-in of C, GLSL, HLSL, WGSL or OSL).",
@@ -33,7 +28,7 @@ from .options import bounds_option
     "--group", type=int, help="wgsl: @group of the table texture; glsl-vulkan: its descriptor set (0-3, default 0).",
 )
 @click.option("--binding", type=int, help="wgsl, glsl-vulkan: binding of the table texture (0-999, default 0).")
-@click.option("--overwrite", is_flag=True, help="Replace existing output files.")
+@overwrite_option()
 def command(table, format_, output, bounds, dim, name, group, binding, overwrite):
     """Write TABLE (.npy or .npz) for shaders and engines, with a JSON sidecar."""
     if not writes_folder(format_):

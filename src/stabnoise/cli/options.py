@@ -3,6 +3,8 @@
 - :func:`parse_numbers`, :func:`parse_bounds`, ``bounds_option``, ``json_option``: number lists and
   the options built on them;
 - :data:`SEED`: the type of every ``--seed`` (0 to :data:`MAX_SEED`);
+- the TABLE argument and the options several commands take (``--seed``, ``--size``, ``--dim``,
+  ``--autocorrelation``, ``--output``, ``--overwrite``), each defined once here;
 - :func:`require_extra`: refuse, before anything is written, work that needs an optional dependency
   that is not installed (naming the extra that brings it);
 - :func:`check_memory`: refuse, before anything is computed, work whose estimated memory exceeds what
@@ -14,7 +16,7 @@ from __future__ import annotations
 
 import click
 
-from .._validation import MAX_SEED, InputError, available_memory, check_bounds, import_optional
+from .._validation import MAX_SEED, SUPPORTED_DIMS, InputError, available_memory, check_bounds, import_optional
 
 #: The type of every --seed option: the library's seeds, 64-bit unsigned integers (every bit is used,
 #: through numpy's SeedSequence; a larger number is refused rather than reduced).
@@ -121,3 +123,75 @@ class ProgressBar:
     def close(self):
         """Remove the bar from the terminal."""
         self.bar.close()
+
+
+def table_argument(*, required: bool = True):
+    """The TABLE argument: a .npy or .npz file, or a shipped table (default-2d, ...)."""
+    return click.argument("table", required=required, type=click.Path(dir_okay=False))
+
+
+def seed_option(help: str, **settings):
+    """``--seed``: an integer from 0 to :data:`MAX_SEED` (what it seeds is each command's `help`)."""
+    return click.option("--seed", type=SEED, help=help, **settings)
+
+
+def output_option(help: str, *, names=("--output", "-o"), **settings):
+    """The required output (``--output``/``-o``: a file, a folder or a store, as `settings`' type says)."""
+    return click.option(*names, required=True, type=settings.pop("type", click.Path()), help=help, **settings)
+
+
+def overwrite_option(help: str = "Replace existing output files."):
+    """``--overwrite``: replace what the command would otherwise refuse to write over."""
+    return click.option("--overwrite", is_flag=True, help=help)
+
+
+def dim_option(help: str, *, maximum: int = max(SUPPORTED_DIMS)):
+    """``--dim``: a number of axes, 1 to `maximum`."""
+    return click.option("--dim", type=click.IntRange(min(SUPPORTED_DIMS), maximum), help=help)
+
+
+def size_option(help: str, **settings):
+    """``--size``: samples (or values) per axis; its type and default are each command's `settings`."""
+    return click.option("--size", help=help, **settings)
+
+
+#: ``--autocorrelation``: the kind of AC, circular (periodic) or the paper's zero-padded one (aperiodic).
+AC_KINDS = ("periodic", "aperiodic")
+
+
+def autocorrelation_option(help: str):
+    """``--autocorrelation periodic|aperiodic``: the kind of AC of the measures (None when not given)."""
+    return click.option("--autocorrelation", type=click.Choice(AC_KINDS), help=help)
+
+
+#: ``--periodic/--aperiodic``: the deprecated spelling of ``--autocorrelation`` (hidden; works through 0.2.x).
+periodic_flag = click.option("--periodic/--aperiodic", default=None, hidden=True)
+
+
+def periodic_from(autocorrelation, periodic, default=None):
+    """The kind of AC asked for, True (periodic), False or `default`: --autocorrelation or --periodic/--aperiodic."""
+    if periodic is None:
+        return default if autocorrelation is None else autocorrelation == "periodic"
+    if autocorrelation is not None:
+        raise InputError("give either --autocorrelation or --periodic/--aperiodic (its deprecated spelling), not both")
+    deprecated("--periodic/--aperiodic", "--autocorrelation periodic|aperiodic")
+    return periodic
+
+
+#: Deprecation notes of the run under way, printed on stderr once it has succeeded (a refused run keeps its
+#: one line).
+_DEPRECATIONS: list[str] = []
+
+
+def deprecated(old: str, new: str) -> None:
+    """Note that the spelling `old` is deprecated (it works through 0.2.x) and `new` is the one to use."""
+    note = f"note: {old} is deprecated and will be removed after 0.2.x; use {new}"
+    if note not in _DEPRECATIONS:
+        _DEPRECATIONS.append(note)
+
+
+def take_deprecations() -> list[str]:
+    """The deprecation notes noted since the last call (emptied)."""
+    notes = list(_DEPRECATIONS)
+    _DEPRECATIONS.clear()
+    return notes

@@ -9,7 +9,7 @@ from setuptools import Extension, setup
 kernels = Extension(
     "stabnoise.noise._ckernels",
     sources=["src/stabnoise/noise/_ckernels.c"],
-    depends=["src/stabnoise/noise/_ckernels_real.h"],
+    depends=["src/stabnoise/noise/_ckernels_real.h", "src/stabnoise/noise/_kernels_common.h"],
     extra_compile_args=[] if sys.platform == "win32" else ["-O3"],
     optional=True,
 )
@@ -18,6 +18,7 @@ kernels = Extension(
 cellular = Extension(
     "stabnoise.noise._ccellular",
     sources=["src/stabnoise/noise/_ccellular.c"],
+    depends=["src/stabnoise/noise/_kernels_common.h"],
     extra_compile_args=[] if sys.platform == "win32" else ["-O3"],
     optional=True,
 )

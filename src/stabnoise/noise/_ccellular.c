@@ -12,15 +12,7 @@
 #define PY_SSIZE_T_CLEAN
 #include <Python.h>
 #include <math.h>
-#include <stdint.h>
-
-#define MAXDIM 4
-
-#if defined(_MSC_VER)
-#define ALWAYS static __forceinline
-#else
-#define ALWAYS static inline __attribute__((always_inline))
-#endif
+#include "_kernels_common.h"
 
 enum { EUCLIDEAN, MANHATTAN, CHEBYSHEV };
 
@@ -31,7 +23,7 @@ enum { F1, F2, F2_MINUS_F1, VALUE };
 typedef struct {
     const uint8_t *positions; /* (cells, dim): each cell's point within the cell, in 1/256 of a cell */
     const double *values;   /* (cells,): the cell values */
-    Py_ssize_t period[MAXDIM], stride[MAXDIM];
+    Py_ssize_t period[MAX_DIM], stride[MAX_DIM];
     int dim, metric, ret;
     double qmin, qmax; /* extreme point positions in a cell: the search's stopping bound */
 } Lattice;
@@ -39,7 +31,7 @@ typedef struct {
 /* The 3^d cells of the first shell in lexicographic order (last axis fastest) of their digits per axis:
  * 0 the point's own cell, 1 the neighbour on the side of the cell's centre the point lies on (nearer),
  * 2 the one on the other side. */
-static signed char cube[MAXDIM + 1][81][MAXDIM];
+static signed char cube[MAX_DIM + 1][81][MAX_DIM];
 
 /* UNIT * q for every position code q (exact): a load in place of a conversion and a product. */
 static double unit_positions[256];
@@ -48,7 +40,7 @@ static void fill_tables(void)
 {
     for (int q = 0; q < 256; q++)
         unit_positions[q] = UNIT * (double)q;
-    for (int d = 1; d <= MAXDIM; d++) {
+    for (int d = 1; d <= MAX_DIM; d++) {
         int count = 1;
         for (int a = 0; a < d; a++)
             count *= 3;
@@ -60,14 +52,6 @@ static void fill_tables(void)
             }
         }
     }
-}
-
-ALWAYS Py_ssize_t wrap(Py_ssize_t i, Py_ssize_t n)
-{
-    if ((n & (n - 1)) == 0)
-        return i & (n - 1);
-    i %= n;
-    return i < 0 ? i + n : i;
 }
 
 /* One axis's difference folded into the distance measure (squared for euclidean). */
@@ -166,8 +150,8 @@ ALWAYS double nearest_2d(const Lattice *L, const double *p, const int metric)
 ALWAYS double search(const Lattice *L, const double *p, const int d, const int metric, const int track,
                      const int need2)
 {
-    Py_ssize_t cell[MAXDIM], rows[MAXDIM][3];
-    double f[MAXDIM], step[MAXDIM][3], gap[MAXDIM][3]; /* step: offset - f */
+    Py_ssize_t cell[MAX_DIM], rows[MAX_DIM][3];
+    double f[MAX_DIM], step[MAX_DIM][3], gap[MAX_DIM][3]; /* step: offset - f */
     for (int a = 0; a < d; a++) {
         /* floor without a libm call (baseline x86-64 has no rounding instruction); exact, |p| <= 2^50 */
         Py_ssize_t c = (Py_ssize_t)p[a];
@@ -254,7 +238,7 @@ ALWAYS double search(const Lattice *L, const double *p, const int d, const int m
         }
         if (!(fold(0.0, gap, metric) < BOUND))
             break;
-        int o[MAXDIM];
+        int o[MAX_DIM];
         for (int a = 0; a < d; a++)
             o[a] = -r;
         for (;;) {
@@ -303,7 +287,7 @@ ALWAYS void evaluate(const Lattice *L, const double *points, const double *coord
                      const int metric, const int track, const int need2)
 {
     for (Py_ssize_t m = start; m < stop; m++) {
-        double p[MAXDIM];
+        double p[MAX_DIM];
         if (coordinates == NULL) {
             for (int a = 0; a < d; a++)
                 p[a] = points[m * d + a];
@@ -322,15 +306,6 @@ ALWAYS void evaluate(const Lattice *L, const double *points, const double *coord
         }
     }
 }
-
-/* On x86-64 Linux also compiled for AVX2 and chosen at load time, as the table-noise kernels are (no
- * FMA, so every CPU computes the same bytes as the numpy reference). */
-#if defined(__x86_64__) && defined(__linux__) && defined(__GLIBC__) \
-    && ((defined(__clang__) && __clang_major__ >= 14) || (!defined(__clang__) && __GNUC__ >= 6))
-#define CLONES __attribute__((target_clones("avx2", "default")))
-#else
-#define CLONES
-#endif
 
 /* kind 0: F1, 1: F2 or F2 - F1, 2: the cell value */
 #define CASE(d, metric, kind)                                                                     \
@@ -357,20 +332,9 @@ CLONES static void run(const Lattice *L, const double *points, const double *coo
  * 'q' int64. */
 static int get(PyObject *object, Py_buffer *view, int ndim, char kind, int writable, const char *name)
 {
-    int flags = PyBUF_C_CONTIGUOUS | PyBUF_FORMAT | (writable ? PyBUF_WRITABLE : 0);
-    if (PyObject_GetBuffer(object, view, flags) < 0)
+    if (get_buffer(object, view, writable) < 0)
         return -1;
-    const char *format = view->format ? view->format : "B";
-    if (*format == '@' || *format == '=')
-        format++;
-    int ok = view->ndim == ndim && format[0] != 0 && format[1] == 0;
-    if (kind == 'q')
-        ok = ok && (format[0] == 'l' || format[0] == 'q') && view->itemsize == 8;
-    else if (kind == 'B')
-        ok = ok && format[0] == 'B' && view->itemsize == 1;
-    else
-        ok = ok && format[0] == kind && view->itemsize == 8;
-    if (!ok) {
+    if (view->ndim != ndim || element(view) != kind) {
         PyErr_Format(PyExc_TypeError, "%s: expected a C-contiguous %s array with %d dimension(s); got %d of '%s'",
                      name, kind == 'd' ? "float64" : kind == 'B' ? "uint8" : "int64", ndim, view->ndim,
                      view->format ? view->format : "B");
@@ -409,7 +373,7 @@ static int lattice(Lattice *L, Shared *shared, PyObject *positions, PyObject *va
         return -1;
     }
     const Py_ssize_t d = shared->period.shape[0], rows = shared->positions.shape[0];
-    if (d < 1 || d > MAXDIM || shared->positions.shape[1] != d || shared->values.shape[0] != rows
+    if (d < 1 || d > MAX_DIM || shared->positions.shape[1] != d || shared->values.shape[0] != rows
         || metric < EUCLIDEAN || metric > CHEBYSHEV || ret < F1 || ret > VALUE) {
         PyErr_Format(PyExc_ValueError, "positions (%zd, %zd), values (%zd), period (%zd), metric %d, return %d disagree",
                      rows, shared->positions.shape[1], shared->values.shape[0], d, metric, ret);
@@ -440,15 +404,6 @@ static int lattice(Lattice *L, Shared *shared, PyObject *positions, PyObject *va
     L->ret = ret;
     L->qmin = qmin;
     L->qmax = qmax;
-    return 0;
-}
-
-static int check_range(Py_ssize_t start, Py_ssize_t stop, Py_ssize_t total)
-{
-    if (start < 0 || start > stop || stop > total) {
-        PyErr_Format(PyExc_ValueError, "range [%zd, %zd) outside [0, %zd)", start, stop, total);
-        return -1;
-    }
     return 0;
 }
 
@@ -530,7 +485,7 @@ static PyObject *grid(PyObject *self, PyObject *args)
     if (get(out_object, &out, 1, 'd', 1, "out") < 0)
         goto release_sizes;
     const int64_t *n = sizes.buf;
-    Py_ssize_t first[MAXDIM], size[MAXDIM], total = 1, used = 0;
+    Py_ssize_t first[MAX_DIM], size[MAX_DIM], total = 1, used = 0;
     int ok = sizes.shape[0] == L.dim;
     for (int a = 0; ok && a < L.dim; a++) {
         ok = n[a] >= 1;

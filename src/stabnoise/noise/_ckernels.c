@@ -10,39 +10,11 @@
 #define PY_SSIZE_T_CLEAN
 #include <Python.h>
 #include <math.h>
-#include <stdint.h>
 
-#if defined(_MSC_VER)
-#define KERNEL static __forceinline
-#define RESTRICT __restrict
-#else
-#define KERNEL static inline __attribute__((always_inline))
-#define RESTRICT __restrict__
-#endif
-
-/* On x86-64 Linux the kernels are also compiled for AVX2 and chosen at load time (GCC and clang
- * function clones): wheels stay portable, the grid contraction gets twice the vector width. No FMA,
- * so that every CPU computes the same bytes. */
-#if defined(__x86_64__) && defined(__linux__) && defined(__GLIBC__) /* ifunc: glibc, not musl */ \
-    && ((defined(__clang__) && __clang_major__ >= 14) || (!defined(__clang__) && __GNUC__ >= 6))
-#define CLONES __attribute__((target_clones("avx2", "default")))
-#else
-#define CLONES
-#endif
+#include "_kernels_common.h"
 
 /* Points per block of the scattered-point kernel (its offsets and fractions stay in the L1 cache). */
 #define BLOCK 512
-/* Most axes a table has (stabnoise's SUPPORTED_DIMS). */
-#define MAX_DIM 4
-
-/* i mod n in [0, n); power-of-two periods (the usual 128) wrap with a mask instead of a division. */
-KERNEL Py_ssize_t wrap(Py_ssize_t i, Py_ssize_t n)
-{
-    if ((n & (n - 1)) == 0)
-        return i & (n - 1);
-    i %= n;
-    return i < 0 ? i + n : i;
-}
 
 #define REAL float
 #define NAME(x) x##_float
@@ -58,29 +30,11 @@ KERNEL Py_ssize_t wrap(Py_ssize_t i, Py_ssize_t n)
 
 /* ---------------------------------------------------------------------------------- argument checks */
 
-/* The element type of a buffer: 'f' (float32), 'd' (float64), 'q' (int64) or 0 for anything else. */
-static char element(const Py_buffer *view)
-{
-    const char *format = view->format ? view->format : "B";
-    if (*format == '@' || *format == '=')
-        format++;
-    if (format[0] == 0 || format[1] != 0)
-        return 0;
-    if (format[0] == 'f' && view->itemsize == 4)
-        return 'f';
-    if (format[0] == 'd' && view->itemsize == 8)
-        return 'd';
-    if ((format[0] == 'l' || format[0] == 'q') && view->itemsize == 8)
-        return 'q';
-    return 0;
-}
-
 /* Get a C-contiguous buffer of `ndim` dimensions (0: 1 to MAX_DIM) holding `kind` elements (0: float32 or
  * float64; the caller reads the kind from view->format with element()). */
 static int get(PyObject *object, Py_buffer *view, int ndim, char kind, int writable, const char *name)
 {
-    int flags = PyBUF_C_CONTIGUOUS | PyBUF_FORMAT | (writable ? PyBUF_WRITABLE : 0);
-    if (PyObject_GetBuffer(object, view, flags) < 0)
+    if (get_buffer(object, view, writable) < 0)
         return -1;
     const char found = element(view);
     const int shape_ok = ndim ? view->ndim == ndim : view->ndim >= 1 && view->ndim <= MAX_DIM;
@@ -91,15 +45,6 @@ static int get(PyObject *object, Py_buffer *view, int ndim, char kind, int writa
                      ndim == 3 ? "3" : ndim == 2 ? "2" : ndim == 1 ? "1" : "1 to 4", view->ndim,
                      view->format ? view->format : "B");
         PyBuffer_Release(view);
-        return -1;
-    }
-    return 0;
-}
-
-static int check_range(Py_ssize_t start, Py_ssize_t stop, Py_ssize_t total)
-{
-    if (start < 0 || start > stop || stop > total) {
-        PyErr_Format(PyExc_ValueError, "range [%zd, %zd) outside [0, %zd)", start, stop, total);
         return -1;
     }
     return 0;

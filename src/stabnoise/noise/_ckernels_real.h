@@ -8,7 +8,7 @@
 /* The 4 weights of fraction f; w[3] = 0 for the quadratic. Quadratic on the cells
  * floor(p - 1/2) + (0, 1, 2): where p - 1/2 is an integer these are the cells one to the right of the
  * reference's ceil, with weights (1/2, 1/2, 0) instead of (0, 1/2, 1/2): the same value. */
-KERNEL void NAME(weights)(REAL f, const int order, REAL *w)
+ALWAYS void NAME(weights)(REAL f, const int order, REAL *w)
 {
     const REAL u = (REAL)1 - f;
     if (order == 2) {
@@ -28,7 +28,7 @@ KERNEL void NAME(weights)(REAL f, const int order, REAL *w)
 }
 
 /* Σ_j w[j] * v[j * step] over the order + 1 taps. */
-KERNEL REAL NAME(taps)(const REAL *v, const Py_ssize_t step, const int order, const REAL *w)
+ALWAYS REAL NAME(taps)(const REAL *v, const Py_ssize_t step, const int order, const REAL *w)
 {
     REAL value = w[0] * v[0] + w[1] * v[step] + w[2] * v[2 * step];
     if (order == 3)
@@ -36,7 +36,7 @@ KERNEL REAL NAME(taps)(const REAL *v, const Py_ssize_t step, const int order, co
     return value;
 }
 
-KERNEL REAL NAME(clip)(REAL value, REAL lo, REAL hi)
+ALWAYS REAL NAME(clip)(REAL value, REAL lo, REAL hi)
 {
     value = value < lo ? lo : value;
     return value > hi ? hi : value;
@@ -44,7 +44,7 @@ KERNEL REAL NAME(clip)(REAL value, REAL lo, REAL hi)
 
 /* The B-spline value at table + offset, fractions fraction[k][m] (1 to 4 axes): the last axis's taps
  * first, then each earlier axis combines the order + 1 values of the axis after it. */
-KERNEL REAL NAME(combine)(const REAL *table, const Py_ssize_t *stride, const int dim, const int order,
+ALWAYS REAL NAME(combine)(const REAL *table, const Py_ssize_t *stride, const int dim, const int order,
                           REAL (*fraction)[BLOCK], const int m)
 {
     REAL w[MAX_DIM][4], v[4], u[4], t[4];
@@ -76,7 +76,7 @@ KERNEL REAL NAME(combine)(const REAL *table, const Py_ssize_t *stride, const int
 /* Points start .. stop - 1 of points (N, dim) from the padded table into out, in blocks of BLOCK:
  * first the cell offsets and fractions axis by axis (plain loops the compiler vectorizes), then the
  * table lookups. The cell index is split off in double whatever REAL is. */
-KERNEL void NAME(points_range)(const REAL *RESTRICT points, const REAL *RESTRICT table,
+ALWAYS void NAME(points_range)(const REAL *RESTRICT points, const REAL *RESTRICT table,
                                const Py_ssize_t *period, const Py_ssize_t *stride, const int dim,
                                const int order, const REAL lo, const REAL hi, REAL *RESTRICT out,
                                const Py_ssize_t start, const Py_ssize_t stop)
@@ -119,7 +119,7 @@ CLONES static void NAME(points)(const REAL *points, const REAL *table, const Py_
 
 /* out[p, r, q] = Σ_j weight[r, j] * inp[p, index[r, j], q], clipped, for the rows p * nout + r in
  * start .. stop - 1; inp is (npre, nin, nq), out (npre, nout, nq). */
-KERNEL void NAME(contract_range)(const REAL *RESTRICT inp, const int64_t *RESTRICT index,
+ALWAYS void NAME(contract_range)(const REAL *RESTRICT inp, const int64_t *RESTRICT index,
                                  const REAL *RESTRICT weight, const int taps, const Py_ssize_t nin,
                                  const Py_ssize_t nout, const Py_ssize_t nq, const REAL lo, const REAL hi,
                                  REAL *RESTRICT out, const Py_ssize_t start, const Py_ssize_t stop)

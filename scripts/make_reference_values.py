@@ -341,6 +341,7 @@ def osl_groups() -> dict:
         }
         outputs = {name: f"({expression}).astype(np.float32)" for name, expression in outputs.items()}
         outputs.update({"range": "np.array(noise.range)",
+                        "combinator_widths": "np.array([np.ptp(c.range) for c in combinators(noise)])",
                         "cellular_widths": "cellular_widths(cells, CELLULAR_SHADER_CASES, jitter=1.0)"})
         define = {"noise": "TableNoise(table)", "points": f"osl_points({dim})",
                   "coarse": f"osl_points({dim}, OSL_COARSE_RESOLUTION)"}

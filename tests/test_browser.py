@@ -1,7 +1,9 @@
 """The exported GLSL in a real browser matches the library's rendering of the same region.
 
 The page ``stabnoise export --format web`` writes, rendered by headless Chromium (WebGL2, software GL is
-fine), must match the library's rendering of the same region within 2/255 after 8-bit quantization.
+fine), must match the library's rendering of the same region within 2/255 after 8-bit quantization: the
+library's 8-bit levels of ``stabnoise render`` (or of the noise itself, for the 3D slice and the gradient)
+are frozen in tests/data (group ``browser``, with the tables).
 
 The page evaluates the exported snippet on the exported 2D table, reads the pixels back with
 ``gl.readPixels`` and writes them (base64, row 0 at the top) into the DOM, which Chromium's
@@ -24,10 +26,9 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from PIL import Image
 
-from stabnoise import TableNoise, fractal_noise
 from stabnoise.cli.main import main
+from test_reference_values import frozen
 
 CHROMIUM = os.environ.get("STABNOISE_CHROMIUM") or shutil.which("chromium") or shutil.which("chromium-browser")
 pytestmark = pytest.mark.skipif(
@@ -48,13 +49,14 @@ class _QuietHandler(http.server.SimpleHTTPRequestHandler):
 
 
 @pytest.fixture
-def site(tmp_path, rng):
-    """A folder served over HTTP with two web exports, ``plane/`` and ``volume/``.
+def site(tmp_path):
+    """A folder served over HTTP with two web exports, ``plane/`` and ``volume/``, and the frozen values.
 
     ``plane/`` holds a 16x12 table (non-square, so that swapped axes cannot pass), ``volume/`` a 6x8x10
     table exported with another ``--name``.
     """
-    tables = {"stabnoise": rng.uniform(-1, 1, (16, 12)), "volume": rng.uniform(-1, 1, (6, 8, 10))}
+    expected = frozen("browser")
+    tables = {"stabnoise": expected["plane"], "volume": expected["volume"]}
     for (name, table), folder, prefix in zip(tables.items(), ("plane", "volume"), ("stabnoise", "volume")):
         np.save(tmp_path / f"{name}.npy", table)
         main(["export", str(tmp_path / f"{name}.npy"), "--format", "web", "--dim", str(table.ndim),
@@ -65,7 +67,7 @@ def site(tmp_path, rng):
     thread = threading.Thread(target=server.serve_forever, daemon=True)
     thread.start()
     try:
-        yield tmp_path, tables, f"http://127.0.0.1:{server.server_address[1]}"
+        yield expected, f"http://127.0.0.1:{server.server_address[1]}"
     finally:
         server.shutdown()
         server.server_close()
@@ -90,28 +92,14 @@ def render_in_browser(url: str, profile: Path) -> np.ndarray:
     return data.reshape(height, width)
 
 
-def rendered(folder: Path, *options) -> np.ndarray:
-    """``stabnoise render table.npy ...`` of the 2D table: its 16-bit PNG as an array."""
-    output = folder / f"render{len(list(folder.glob('render*.png')))}.png"
-    main(["render", str(folder / "stabnoise.npy"), *options, "--output", str(output)])
-    with Image.open(output) as image:
-        return np.asarray(image, dtype=np.int64)
-
-
-def to_8bit(levels16) -> np.ndarray:
-    """16-bit levels quantized to 8 bits the way a display does: round(v * 255 / 65535)."""
-    return np.rint(np.asarray(levels16, dtype=np.float64) * 255 / 65535).astype(np.int64)
-
-
 def test_webgl_noise_matches_library_render(site, tmp_path_factory):
-    folder, tables, base = site
+    expected, base = site
     rows, columns = SIZE
     browser = render_in_browser(
         f"{base}/plane/index.html?size={rows}x{columns}&spacing={SPACING}&offset=0,0",
         tmp_path_factory.mktemp("profile"),
     )
-    expected = to_8bit(rendered(folder, "--size", f"{rows}x{columns}", "--spacing", str(SPACING)))
-    difference = np.abs(browser.astype(np.int64) - expected)
+    difference = np.abs(browser.astype(np.int64) - expected["value"].astype(np.int64))
     assert difference.max() <= MAX_LEVEL_DIFFERENCE, (
         f"largest difference {difference.max()} levels at {np.unravel_index(difference.argmax(), difference.shape)}"
     )
@@ -125,7 +113,7 @@ def test_webgl_fbm_at_negative_coordinates_matches_library(site, tmp_path_factor
     That is stabnoise.fbm with its defaults (6 octaves, lacunarity 2, gain 1/2, per-band offsets); a region
     with negative coordinates exercises the shader's floor-based wrap.
     """
-    folder, tables, base = site
+    expected, base = site
     rows, columns = SIZE
     offset = -9.3
     browser = render_in_browser(
@@ -133,9 +121,7 @@ def test_webgl_fbm_at_negative_coordinates_matches_library(site, tmp_path_factor
         f"&offset={offset},{offset}&mode=fbm",
         tmp_path_factory.mktemp("profile"),
     )
-    expected = to_8bit(rendered(folder, "--size", f"{rows}x{columns}", "--spacing", str(SPACING),
-                                "--offset", str(offset), "--mode", "fbm"))
-    difference = np.abs(browser.astype(np.int64) - expected)
+    difference = np.abs(browser.astype(np.int64) - expected["fbm"].astype(np.int64))
     assert difference.max() <= MAX_LEVEL_DIFFERENCE, f"largest difference {difference.max()} levels"
     print(f"largest difference {difference.max()} of 255, mean {difference.mean():.4f}")
 
@@ -146,20 +132,14 @@ def test_webgl_3d_noise_slice_matches_library(site, tmp_path_factory):
     The snippet reads a sampler3D with texelFetch(ivec3(x2, x1, x0)); its prefix is the one given with
     ``--name``, which the page takes from the sidecar.
     """
-    folder, tables, base = site
-    table = tables["volume"]
+    expected, base = site
     height, width = SIZE
     z = -3.3
     browser = render_in_browser(
         f"{base}/volume/index.html?size={height}x{width}&spacing={SPACING}&offset=0.2,1.7&z={z}",
         tmp_path_factory.mktemp("profile"),
     )
-    rows, columns = np.meshgrid(np.arange(height), np.arange(width), indexing="ij")
-    points = np.stack([0.2 + rows * SPACING, 1.7 + columns * SPACING, np.full(rows.shape, z)], axis=-1)
-    noise = TableNoise(table)
-    lo, hi = noise.range
-    expected = to_8bit(np.rint((noise(points) - lo) / (hi - lo) * 65535))
-    difference = np.abs(browser.astype(np.int64) - expected)
+    difference = np.abs(browser.astype(np.int64) - expected["slice"].astype(np.int64))
     assert difference.max() <= MAX_LEVEL_DIFFERENCE, f"largest difference {difference.max()} levels"
     print(f"largest difference {difference.max()} of 255, mean {difference.mean():.4f}")
 
@@ -170,7 +150,7 @@ def test_webgl_gradient_matches_the_librarys_analytic_gradient(site, tmp_path_fa
 
     The page maps a component from ±(hi - lo), its bound for the quadratic B-spline.
     """
-    folder, tables, base = site
+    expected, base = site
     rows, columns = SIZE
     offset = (-2.6, 5.1)
     browser = render_in_browser(
@@ -178,14 +158,7 @@ def test_webgl_gradient_matches_the_librarys_analytic_gradient(site, tmp_path_fa
         f"&mode=gradient&axis={axis}",
         tmp_path_factory.mktemp("profile"),
     )
-    r, c = np.meshgrid(np.arange(rows), np.arange(columns), indexing="ij")
-    points = np.stack([offset[0] + r * SPACING, offset[1] + c * SPACING], axis=-1)
-    noise = TableNoise(tables["stabnoise"])
-    lo, hi = noise.range
-    gradient = noise.gradient(points)[..., axis]
-    assert np.abs(gradient).max() <= hi - lo
-    expected = np.rint((gradient + (hi - lo)) / (2 * (hi - lo)) * 255).astype(np.int64)
-    difference = np.abs(browser.astype(np.int64) - expected)
+    difference = np.abs(browser.astype(np.int64) - expected[f"gradient_{axis}"].astype(np.int64))
     assert difference.max() <= MAX_LEVEL_DIFFERENCE, f"largest difference {difference.max()} levels"
     print(f"largest difference {difference.max()} of 255, mean {difference.mean():.4f}")
     assert browser.std() > 10
@@ -200,19 +173,16 @@ def test_webgl_combinators_match_library_render(site, tmp_path_factory, mode):
 
     The page maps the value from the library's range (``range=LO,HI``), as the PNG does.
     """
-    folder, tables, base = site
+    expected, base = site
     rows, columns = SIZE
     offset = (-4.1, 2.3)
-    noise = fractal_noise(mode, TableNoise(tables["stabnoise"].astype(np.float32).astype(np.float64)))
-    lo, hi = noise.range
+    lo, hi = (float(v) for v in expected[f"range_{mode}"])
     browser = render_in_browser(
         f"{base}/plane/index.html?size={rows}x{columns}&spacing={SPACING}&offset={offset[0]},{offset[1]}"
         f"&mode={mode}&range={lo!r},{hi!r}",
         tmp_path_factory.mktemp("profile"),
     )
-    expected = to_8bit(rendered(folder, "--size", f"{rows}x{columns}", "--spacing", str(SPACING),
-                                "--offset", f"{offset[0]},{offset[1]}", "--mode", mode))
-    difference = np.abs(browser.astype(np.int64) - expected)
+    difference = np.abs(browser.astype(np.int64) - expected[mode].astype(np.int64))
     assert difference.max() <= MAX_LEVEL_DIFFERENCE, f"largest difference {difference.max()} levels"
     print(f"{mode}: largest difference {difference.max()} of 255, mean {difference.mean():.4f}")
     assert browser.std() > 3

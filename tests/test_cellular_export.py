@@ -1,4 +1,8 @@
-"""The exports' cellular noise, compiled and executed, against stabnoise.CellularNoise on the exported table."""
+"""The exports' cellular noise, compiled and executed, against stabnoise.CellularNoise on the exported table.
+
+The expected values are the library's, frozen in tests/data (groups ``cellular_c_<d>d``,
+``cellular_shader_<d>d``, ``osl_<d>d`` and ``browser``, with their tables and points).
+"""
 
 import subprocess
 
@@ -6,9 +10,9 @@ import numpy as np
 import pytest
 
 from stabnoise import export_table
-from stabnoise.noise import CellularNoise
 from stabnoise.noise.cellular import CELL_RETURNS, DISTANCES
 from test_export import GCC, SHAPES, compile_c
+from test_reference_values import frozen, record
 
 _C_CELLULAR_DRIVER = r"""
 #include <stdio.h>
@@ -27,38 +31,31 @@ int main(void)
 """
 
 
-@pytest.fixture
-def rng():
-    return np.random.default_rng(1515)
-
-
 @pytest.mark.skipif(GCC is None, reason="gcc not found: cannot compile the exported C header")
 @pytest.mark.parametrize("shape", SHAPES)
-def test_c_header_cellular_matches_the_library(tmp_path, rng, shape):
+def test_c_header_cellular_matches_the_library(tmp_path, shape):
     """Every return type and metric at jitter 1 and 0.6, inside and far outside the table: to 1e-12.
 
-    The header reads the float32 table it stores, so the library is given the same float32 values.
+    The header reads the float32 table it stores, and the frozen values are the library's on the same
+    float32 values.
     """
-    table = rng.uniform(-1, 1, shape).astype(np.float32)
+    case = frozen(f"cellular_c_{len(shape)}d")
+    table, points = case["table"], case["points"]
+    assert table.shape == shape and table.dtype == np.float32
     export_table(table, tmp_path / "table.h")
     arguments = ", ".join(f"p[{k}]" for k in range(len(shape)))
     program = compile_c(tmp_path, _C_CELLULAR_DRIVER.replace("%ARGS%", arguments))
-    points = rng.uniform(-3.0, 3.0, (150, len(shape))) * np.array(shape)
-    points[:20] += 1000.0 * np.array(shape)
-    points[20:40] -= 1000.0 * np.array(shape)
-    cases = [(r, d, j) for r in range(len(CELL_RETURNS)) for d in range(len(DISTANCES)) for j in (1.0, 0.6)]
+    cases = [(CELL_RETURNS.index(r), DISTANCES.index(d), j) for r, d, j in record()["cellular_c_cases"]]
     lines = [f"{r} {d} {j!r} " + " ".join(repr(float(v)) for v in p) for r, d, j in cases for p in points]
     done = subprocess.run([str(program)], input="\n".join(lines), check=True, capture_output=True, text=True)
     from_c = np.array(done.stdout.split(), dtype=np.float64).reshape(len(cases), len(points))
-    for row, (r, d, j) in zip(from_c, cases):
-        noise = CellularNoise(table.astype(np.float64), cell_return=CELL_RETURNS[r], distance=DISTANCES[d], jitter=j)
-        np.testing.assert_allclose(row, noise(points), rtol=0, atol=1e-12, err_msg=f"{noise!r}")
+    for row, expected, call in zip(from_c, case["values"], record()["cellular_c_cases"]):
+        np.testing.assert_allclose(row, expected, rtol=0, atol=1e-12, err_msg=f"{call}")
 
 
 # --- GLSL (Vulkan) and WGSL, run as compute shaders on lavapipe ----------------------------------------------------
 #: What the driver writes per point: three values, then one per axis (the runtime's layout).
-_GLSL_CASES = [("f1", "euclidean"), ("f2", "manhattan"), ("f2-f1", "chebyshev"),
-               ("value", "euclidean"), ("f1", "chebyshev"), ("f2", "euclidean")]
+_GLSL_CASES = [tuple(case) for case in record()["cellular_shader_cases"]]
 
 
 def _glsl_cellular_driver(snippet, dim, jitter):
@@ -79,15 +76,6 @@ void main()
     results[2u * i + 1u] = vec4({second});
 }}
 """
-
-
-def _quarter_step_table(shape, rng):
-    """A float32 table whose feature positions (jitter 1 and 1/2) keep away from the 2^-8 grid's rounding edges.
-
-    Every position lies a quarter step or more from a boundary, so float32 and float64 round it alike.
-    """
-    steps = rng.integers(0, 256, shape)
-    return (-1.0 + 2.0 * (steps + 0.25) / 256).astype(np.float32)
 
 
 def _wgsl_cellular_driver(module, dim, jitter):
@@ -138,10 +126,12 @@ void main(uint3 id : SV_DispatchThreadID)
 @pytest.mark.parametrize("shape", SHAPES)
 @pytest.mark.parametrize("jitter", [1.0, 0.5])
 @pytest.mark.parametrize("language", ["glsl-vulkan", "wgsl", "hlsl"])
-def test_shader_cellular_runs_on_vulkan_and_matches_the_library(tmp_path, rng, shape, jitter, language):
-    """Six return/metric pairs at 700 points (some 1000 periods away) within 1e-5 of the range, in float32.
+def test_shader_cellular_runs_on_vulkan_and_matches_the_library(tmp_path, shape, jitter, language):
+    """Six return/metric pairs at 350 points (some 1000 periods away) within 1e-5 of the range, in float32.
 
-    Vulkan GLSL and HLSL go to wgpu as the SPIR-V glslangValidator makes of them, WGSL as text.
+    The table's feature positions keep a quarter step away from the 2^-8 grid's rounding edges, so that
+    float32 and float64 round them alike. Vulkan GLSL and HLSL go to wgpu as the SPIR-V glslangValidator
+    makes of them, WGSL as text.
     """
     import shader_runtime
     from stabnoise.io.code import glsl_source, hlsl_source, wgsl_source
@@ -151,10 +141,9 @@ def test_shader_cellular_runs_on_vulkan_and_matches_the_library(tmp_path, rng, s
     if isinstance(reason, str):
         pytest.skip(reason)
     dim = len(shape)
-    table = _quarter_step_table(shape, rng)
-    near = rng.uniform(-2.0, 2.0, (600, dim)) * np.array(shape)
-    far = np.round(rng.uniform(-3.0, 3.0, (100, dim)) * np.array(shape)) + 0.25 + 1000.0 * np.array(shape)
-    points = np.concatenate([near, far]).astype(np.float32)
+    case = frozen(f"cellular_shader_{dim}d")
+    table, points = case["table"], case["points"]
+    assert table.shape == shape
     if language == "wgsl":
         shader, group, binding = _wgsl_cellular_driver(wgsl_source(table, group=1, binding=2), dim, jitter), 1, 2
     else:
@@ -169,11 +158,9 @@ def test_shader_cellular_runs_on_vulkan_and_matches_the_library(tmp_path, rng, s
         shader = shader_runtime.spirv(source, tmp_path, hlsl=language == "hlsl")
     first, second = shader_runtime.run_compute(shader, table, points, group=group, binding=binding)
     got = np.concatenate([first, second], axis=1)
+    expected, widths = case[f"values_{jitter}"], case[f"widths_{jitter}"]
     for column, (cell_return, distance) in enumerate(_GLSL_CASES[:3 + dim]):
-        noise = CellularNoise(table.astype(np.float64), cell_return=cell_return, distance=distance, jitter=jitter)
-        expected = noise(points.astype(np.float64))
-        width = noise.range[1] - noise.range[0]
-        largest = np.abs(got[:, column] - expected).max() / width
+        largest = np.abs(got[:, column] - expected[column]).max() / widths[column]
         assert largest <= 1e-5, (language, cell_return, distance, largest)
 
 
@@ -193,13 +180,14 @@ shader user_cells(point Vector = P, {outputs})
 @pytest.mark.blender
 @pytest.mark.parametrize("dim", [1, 2, 3])
 def test_osl_cellular_rendered_by_cycles_matches_the_library(tmp_path, dim):
-    """Six return/metric pairs at jitter 1 on the render's grid of points within 1e-5 of the range."""
+    """Six return/metric pairs at jitter 1 on the render's coarse grid of points within 1e-5 of the range."""
     import blender_osl
-    from test_osl import GRIDS, SHAPES, _points
+    from test_osl import coarse_grid, coarse_index
 
     if blender_osl.blender_python() is None:
         pytest.skip(blender_osl.MISSING)
-    table = _quarter_step_table(SHAPES[dim], np.random.default_rng(dim))
+    case = frozen(f"osl_{dim}d")
+    table = case["cells"]
     _, _, texture = export_table(table, tmp_path / "noise.osl")
     point = "Vector[0]" if dim == 1 else "Vector"
     names = [f"C{k}" for k in range(len(_GLSL_CASES))]
@@ -208,29 +196,30 @@ def test_osl_cellular_rendered_by_cycles_matches_the_library(tmp_path, dim):
                      for n, (r, d) in zip(names, _GLSL_CASES))
     user = tmp_path / "user.osl"
     user.write_text(_OSL_USER_SHADER.format(texture=texture, outputs=outputs, body=body))
-    columns, rows, out = blender_osl.render(tmp_path, user, inputs={}, outputs=names, origin=GRIDS[dim][0],
-                                            column_step=GRIDS[dim][1], row_step=GRIDS[dim][2])
-    points = _points(dim, columns, rows)
-    for n, (cell_return, distance) in zip(names, _GLSL_CASES):
-        noise = CellularNoise(table.astype(np.float64), cell_return=cell_return, distance=distance)
-        largest = np.abs(out[n] - noise(points)).max() / (noise.range[1] - noise.range[0])
+    columns, rows, out = blender_osl.render(tmp_path, user, inputs={}, outputs=names, **coarse_grid(dim))
+    index = coarse_index(columns, rows)
+    for k, (n, (cell_return, distance)) in enumerate(zip(names, _GLSL_CASES)):
+        largest = np.abs(out[n] - case["cellular"][k][index]).max() / case["cellular_widths"][k]
         assert largest <= 1e-5, (cell_return, distance, largest)
 
 
 # --- WebGL2 in headless Chromium: the web export's page in mode=cellular ------------------------------------
 def test_webgl_cellular_matches_library_render(tmp_path, tmp_path_factory):
-    """The page's cellular mode (F1, euclidean, jitter 1) against `stabnoise render --mode cellular`, to 2/255."""
+    """The page's cellular mode (F1, euclidean, jitter 1) against `stabnoise render --mode cellular`, to 2/255.
+
+    The render's 8-bit levels are frozen (group ``browser``).
+    """
     import functools
     import http.server
     import threading
 
     from stabnoise.cli.main import main
-    from test_browser import CHROMIUM, MAX_LEVEL_DIFFERENCE, SIZE, SPACING, _QuietHandler, render_in_browser, to_8bit
+    from test_browser import CHROMIUM, MAX_LEVEL_DIFFERENCE, SIZE, SPACING, _QuietHandler, render_in_browser
 
     if CHROMIUM is None:
         pytest.skip("headless Chromium not found (install Debian's chromium package, or set STABNOISE_CHROMIUM)")
-    table = np.random.default_rng(3).uniform(-1, 1, (16, 12))
-    np.save(tmp_path / "t.npy", table)
+    case = frozen("browser")
+    np.save(tmp_path / "t.npy", case["cells"])
     main(["export", str(tmp_path / "t.npy"), "--format", "web", "--output", str(tmp_path / "plane")])
     handler = functools.partial(_QuietHandler, directory=str(tmp_path))
     server = http.server.ThreadingHTTPServer(("127.0.0.1", 0), handler)
@@ -245,12 +234,6 @@ def test_webgl_cellular_matches_library_render(tmp_path, tmp_path_factory):
         server.shutdown()
         server.server_close()
         thread.join()
-    main(["render", str(tmp_path / "t.npy"), "--mode", "cellular", "--size", f"{rows}x{columns}", "--spacing",
-          str(SPACING), "--offset", "-3,2", "-o", str(tmp_path / "c.png")])
-    from PIL import Image
-
-    with Image.open(tmp_path / "c.png") as image:
-        expected = to_8bit(np.asarray(image, dtype=np.int64))
-    difference = np.abs(browser.astype(np.int64) - expected)
+    difference = np.abs(browser.astype(np.int64) - case["cellular"].astype(np.int64))
     assert difference.max() <= MAX_LEVEL_DIFFERENCE, difference.max()
     assert browser.std() > 10  # a real image

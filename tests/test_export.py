@@ -28,7 +28,6 @@ import stabnoise
 import stabnoise.defaults
 import stabnoise.io.export
 from cli_helpers import run
-from stabnoise import TableNoise
 from stabnoise.cli.main import main
 from stabnoise.io.export import (
     FORMAT_SUFFIXES,
@@ -44,6 +43,7 @@ from stabnoise.io.export import (
 )
 from stabnoise.io.files import atomic_write_group
 from stabnoise.io.tables import save_table
+from test_reference_values import frozen
 
 SHAPES = [(16,), (8, 6), (4, 6, 8)]
 GCC = shutil.which("gcc")
@@ -204,40 +204,28 @@ def compile_c(folder, driver: str):
     return program
 
 
-def points_for(shape, rng):
-    """Points inside and far outside the table, so that every branch of the wrap is taken.
-
-    They lie on cell boundaries (half-integers) and on lattice points, in both signs.
-    """
-    count = 300
-    points = rng.uniform(-3.0, 3.0, (count, len(shape))) * np.array(shape)
-    points[:40] = np.round(points[:40])  # lattice points: weights 1/8, 3/4, 1/8
-    points[40:80] = np.round(points[40:80]) + 0.5  # cell boundaries: t = 0
-    points[80:90] += 1000.0 * np.array(shape)
-    points[90:100] -= 1000.0 * np.array(shape)
-    return points
-
-
 @pytest.mark.skipif(GCC is None, reason="gcc not found: cannot compile the exported C header")
 @pytest.mark.parametrize("shape", SHAPES)
-def test_c_header_compiles_and_its_function_matches_the_library(tmp_path, rng, shape):
+def test_c_header_compiles_and_its_function_matches_the_library(tmp_path, shape):
     """The header's reference function, compiled by gcc, evaluates the same noise as the library.
 
     Compiled with gcc -std=c99 -Wall -Werror, it works on the float32 values it stores, in double
-    arithmetic, so it agrees to ~1e-15.
+    arithmetic, so it agrees to ~1e-15 with the library's frozen values of the float32-rounded table
+    (tests/data, group ``c_header_<d>d``: points on lattice points and cell boundaries, inside the table
+    and about 1000 periods away in both signs, so that every branch of the wrap is taken).
     """
-    table = rng.uniform(-1, 1, shape)
+    case = frozen(f"c_header_{len(shape)}d")
+    table, points = case["table"], case["points"]
+    assert table.shape == shape
     export_table(table, tmp_path / "table.h")
     arguments = ", ".join(f"p[{k}]" for k in range(len(shape)))
     program = compile_c(tmp_path, _C_DRIVER.replace("%ARGS%", arguments))
-    points = points_for(shape, rng)
     done = subprocess.run(
         [str(program)], input="\n".join(" ".join(repr(float(v)) for v in p) for p in points),
         check=True, capture_output=True, text=True,
     )
     from_c = np.array(done.stdout.split(), dtype=np.float64)
-    expected = TableNoise(table.astype(np.float32).astype(np.float64))(points)
-    np.testing.assert_allclose(from_c, expected, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(from_c, case["value"], rtol=0, atol=1e-12)
 
 
 def test_c_header_declares_the_table_sizes_and_bounds(rng):

@@ -1,7 +1,8 @@
 """The exports' combinators (ridged, billow, hybrid, ping-pong, warp), compiled, executed and compared with the library.
 
-C here (gcc); the shaders in tests/test_shader_exports.py (Vulkan), tests/test_browser.py (WebGL2) and
-tests/test_osl.py (Blender), through :data:`CASES` and :func:`library_values`.
+C (gcc), the shaders as compute shaders on a Vulkan device and the OSL export in Blender's Cycles, against
+the library's values frozen in tests/data (groups ``combinators_<d>d`` and ``osl_<d>d``); the WebGL page's
+combinators are in tests/test_browser.py.
 """
 
 from __future__ import annotations
@@ -15,30 +16,15 @@ import pytest
 import blender_osl
 import shader_runtime
 import stabnoise
-from stabnoise import TableNoise
 from stabnoise.io.export import export_table
+from test_reference_values import frozen, record
 
 GCC = shutil.which("gcc")
 SHAPES = [(16,), (8, 6), (4, 6, 8)]
 
-#: Each exported combinator call, as (function, its arguments after the point, the library's noise options).
-CASES = [
-    ("ridged", "4, 2.0, 0.5, 1.0, 2.0", "ridged", {"octaves": 4}),
-    ("ridged", "3, 1.7, 0.8, 0.6, 1.3", "ridged", {"octaves": 3, "lacunarity": 1.7, "gain": 0.8, "offset": 0.6,
-                                                   "ridge_gain": 1.3}),
-    ("billow", "5, 2.0, 0.5", "billow", {"octaves": 5}),
-    ("hybrid", "4, 2.0, 0.6, 0.7", "hybrid", {"octaves": 4, "gain": 0.6}),
-    ("pingpong", "4, 2.0, 0.5, 2.0", "pingpong", {"octaves": 4}),
-    ("pingpong", "2, 3.0, 0.5, 0.75", "pingpong", {"octaves": 2, "lacunarity": 3.0, "strength": 0.75}),
-    ("warp", "1.0, 3, 2.0, 0.5", "warp", {"amplitude": 1.0, "octaves": 3}),
-    ("warp", "-4.5, 1, 2.0, 0.5", "warp", {"amplitude": -4.5, "octaves": 1}),
-]
-
-
-def library_values(table, points, case) -> np.ndarray:
-    """The library's value of a case of :data:`CASES` at `points`, for the float32 table the exports hold."""
-    source = TableNoise(np.asarray(table, dtype=np.float32).astype(np.float64))
-    return stabnoise.fractal_noise(case[2], source, **case[3])(points)
+#: Each exported combinator call, as (function, its arguments after the point, the library's mode and options):
+#: the calls whose values are frozen.
+CASES = [tuple(case) for case in record()["combinator_cases"]]
 
 
 _DRIVER = r"""
@@ -59,8 +45,11 @@ int main(void)
 
 @pytest.mark.skipif(GCC is None, reason="gcc not found: cannot compile the exported C header")
 @pytest.mark.parametrize("shape", SHAPES)
-def test_c_combinators_compile_and_match_the_library(tmp_path, rng, shape):
-    table = rng.uniform(-1, 1, shape)
+def test_c_combinators_compile_and_match_the_library(tmp_path, shape):
+    """The header's combinators on the float32 table it stores, to 1e-11 of the frozen values (lattice points too)."""
+    case = frozen(f"combinators_{len(shape)}d")
+    table, points = case["table"], case["points"].astype(np.float64)
+    assert table.shape == shape
     export_table(table, tmp_path / "table.h")
     point = ", ".join(f"p[{k}]" for k in range(len(shape)))
     calls = "\n".join(f'        printf("%.17g\\n", stabnoise_{function}({point}, {arguments}));'
@@ -70,14 +59,12 @@ def test_c_combinators_compile_and_match_the_library(tmp_path, rng, shape):
     done = subprocess.run([GCC, "-std=c99", "-O2", "-Wall", "-Wextra", "-Werror", "-pedantic",
                            str(tmp_path / "driver.c"), "-o", str(program), "-lm"], capture_output=True, text=True)
     assert done.returncode == 0, done.stderr
-    points = rng.uniform(-3.0, 3.0, (200, len(shape))) * np.array(shape)
-    points[:20] = np.round(points[:20])  # lattice points
     done = subprocess.run([str(program)], input="\n".join(" ".join(repr(float(v)) for v in p) for p in points),
                           check=True, capture_output=True, text=True)
     from_c = np.array(done.stdout.split(), dtype=np.float64).reshape(len(points), len(CASES))
-    for column, case in enumerate(CASES):
-        np.testing.assert_allclose(from_c[:, column], library_values(table, points, case), rtol=0, atol=1e-11,
-                                   err_msg=f"{case[0]}({case[1]})")
+    for column, (function, arguments, _, _) in enumerate(CASES):
+        np.testing.assert_allclose(from_c[:, column], case["values"][column], rtol=0, atol=1e-11,
+                                   err_msg=f"{function}({arguments})")
 
 
 def test_c_header_declares_the_combinators(rng):
@@ -196,16 +183,14 @@ def shader_values(language: str, table, points, folder) -> np.ndarray:
 @pytest.mark.vulkan
 @pytest.mark.parametrize("shape", SHAPES)
 @pytest.mark.parametrize("language", ["glsl-vulkan", "hlsl", "wgsl"])
-def test_shader_combinators_run_on_vulkan_and_match_the_library(tmp_path, rng, shape, language):
-    table = rng.uniform(-1, 1, shape).astype(np.float32)
-    points = (rng.uniform(-2.0, 2.0, (1000, len(shape))) * np.array(shape)).astype(np.float32)
-    values = shader_values(language, table, points, tmp_path)
+def test_shader_combinators_run_on_vulkan_and_match_the_library(tmp_path, shape, language):
+    """Every case at 400 points of [-2n, 2n] (lattice points among them) on the float32-rounded frozen table."""
+    case = frozen(f"combinators_{len(shape)}d")
+    values = shader_values(language, case["table"].astype(np.float32), case["points"], tmp_path)
     largest = {}
-    for column, case in enumerate(CASES):
-        source = TableNoise(table.astype(np.float64))
-        noise = stabnoise.fractal_noise(case[2], source, **case[3])
-        width = np.ptp(noise.range)
-        largest[f"{case[0]}({case[1]})"] = np.abs(values[:, column] - noise(points.astype(np.float64))).max() / width
+    for column, (function, arguments, _, _) in enumerate(CASES):
+        difference = np.abs(values[:, column] - case["values"][column]).max()
+        largest[f"{function}({arguments})"] = difference / case["widths"][column]
     print(f"{language} {len(shape)}D largest differences / range: "
           + ", ".join(f"{k} {v:.2e}" for k, v in largest.items()))
     assert max(largest.values()) <= SHADER_TOLERANCE, largest
@@ -231,10 +216,11 @@ shader user_combinators(point Vector = P, {outputs})
 @pytest.mark.skipif(blender_osl.blender_python() is None, reason=blender_osl.MISSING)
 @pytest.mark.parametrize("dim", [1, 2, 3])
 def test_osl_combinators_rendered_by_cycles_match_the_library(tmp_path, dim):
-    from test_osl import GRIDS, _points, _table
+    """Every case on the render's coarse grid of points, against the frozen values (group ``osl_<d>d``)."""
+    from test_osl import coarse_grid, coarse_index
 
-    table = _table(dim)
-    _, _, texture = export_table(table, tmp_path / "noise.osl")
+    case = frozen(f"osl_{dim}d")
+    _, _, texture = export_table(case["table"], tmp_path / "noise.osl")
     names = [f"Case{k}" for k in range(len(CASES))]
     user = tmp_path / "user.osl"
     user.write_text(_OSL_USER.format(
@@ -244,13 +230,12 @@ def test_osl_combinators_rendered_by_cycles_match_the_library(tmp_path, dim):
         assignments="\n".join(f"    {name} = stabnoise_{function}(p, {arguments});"
                               for name, (function, arguments, _, _) in zip(names, CASES)),
     ))
-    columns, rows, out = blender_osl.render(tmp_path, user, inputs={}, outputs=names, origin=GRIDS[dim][0],
-                                            column_step=GRIDS[dim][1], row_step=GRIDS[dim][2])
-    points = _points(dim, columns, rows)
+    columns, rows, out = blender_osl.render(tmp_path, user, inputs={}, outputs=names, **coarse_grid(dim))
+    index = coarse_index(columns, rows)
     largest = {}
-    for name, case in zip(names, CASES):
-        noise = stabnoise.fractal_noise(case[2], TableNoise(table.astype(np.float64)), **case[3])
-        largest[f"{case[0]}({case[1]})"] = np.abs(out[name] - noise(points)).max() / np.ptp(noise.range)
+    for column, (name, (function, arguments, _, _)) in enumerate(zip(names, CASES)):
+        difference = np.abs(out[name] - case["combinators"][column][index]).max()
+        largest[f"{function}({arguments})"] = difference / case["combinator_widths"][column]
     print(f"OSL {dim}D combinators in Cycles, largest differences / range: "
           + ", ".join(f"{k} {v:.2e}" for k, v in largest.items()))
     assert max(largest.values()) <= SHADER_TOLERANCE, largest

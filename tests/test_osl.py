@@ -1,8 +1,9 @@
 """The OSL export: its files, its names, and its shader compiled by oslc and rendered by Blender's Cycles.
 
 The renders (``blender_osl``) evaluate the exported shader, as a script node and as functions included
-in a user's shader, at a grid of points and compare value, gradient and fBm with :class:`TableNoise`,
-:meth:`TableNoise.gradient` and :func:`stabnoise.fbm`.
+in a user's shader, at a grid of points and compare value, gradient and fBm with the frozen values of
+:class:`TableNoise`, :meth:`TableNoise.gradient` and :func:`stabnoise.fbm` on the same table and points
+(tests/data, groups ``osl_<d>d``).
 """
 
 from __future__ import annotations
@@ -14,13 +15,12 @@ import pytest
 from PIL import Image
 
 import blender_osl
-import stabnoise
 from cli_helpers import run
-from stabnoise import TableNoise
 from stabnoise.io.export import export_table, table_to_atlas
 from stabnoise.io.osl import osl_source
 from stabnoise.io.tables import save_table
 from stabnoise.noise.fractal import MAX_OCTAVES, octave_offsets
+from test_reference_values import frozen, record
 
 #: Blender renders are heavy (seconds each): behind the `blender` marker, which CI runs on purpose.
 _skip_without_blender = pytest.mark.skipif(blender_osl.blender_python() is None, reason=blender_osl.MISSING)
@@ -29,24 +29,31 @@ _skip_without_blender = pytest.mark.skipif(blender_osl.blender_python() is None,
 def needs_blender(test):
     return pytest.mark.blender(_skip_without_blender(test))
 
-#: Grids of points per dimension (origin, column step, row step): dyadic steps, so that the shader's
-#: float32 arithmetic Origin + Column * ColumnStep + Row * RowStep gives the points exactly; they cover
-#: negative coordinates and more than one period of the tables below.
-GRIDS = {
-    1: ((-20.0, 0.0, 0.0), (0.03125, 0.0, 0.0), (1.25, 0.0, 0.0)),
-    2: ((-6.0, -5.0, 0.0), (0.375, 0.0, 0.0), (0.0, 0.375, 0.0)),
-    3: ((-3.0, -2.0, -4.0), (0.375, 0.0, 0.125), (0.0, 0.375, 0.25)),
-}
-SHAPES = {1: (16,), 2: (16, 12), 3: (8, 6, 10)}
+#: Grids of points per dimension (origin, column step, row step) at RESOLUTION pixels a side: dyadic
+#: steps, so that the shader's float32 arithmetic Origin + Column * ColumnStep + Row * RowStep gives the
+#: points exactly; they cover negative coordinates and more than one period of the frozen tables.
+GRIDS = {int(dim): grid for dim, grid in record()["osl_grids"].items()}
+RESOLUTION = record()["osl_resolution"]
+#: The coarser grid of the combinator and cellular renders: the same region at twice the steps.
+COARSE_RESOLUTION = record()["osl_coarse_resolution"]
 
 
-def _points(dim, columns, rows):
-    origin, column_step, row_step = (np.array(v) for v in GRIDS[dim])
-    return (origin + columns[:, None] * column_step + rows[:, None] * row_step)[:, :dim]
+def grid_index(columns, rows):
+    """Where the pixels (columns, rows) of a render of GRIDS sit in the frozen arrays."""
+    return columns * RESOLUTION + rows
 
 
-def _table(dim):
-    return np.random.default_rng(20070901 + dim).uniform(-1, 1, SHAPES[dim]).astype(np.float32)
+def coarse_grid(dim) -> dict:
+    """The :func:`blender_osl.render` grid arguments of the coarse grid of `dim` dimensions."""
+    origin, column_step, row_step = GRIDS[dim]
+    scale = RESOLUTION // COARSE_RESOLUTION
+    return {"origin": origin, "column_step": [scale * v for v in column_step],
+            "row_step": [scale * v for v in row_step], "resolution": COARSE_RESOLUTION}
+
+
+def coarse_index(columns, rows):
+    """Where the pixels (columns, rows) of a render of :func:`coarse_grid` sit in the frozen coarse arrays."""
+    return columns * COARSE_RESOLUTION + rows
 
 
 # --- the files ---------------------------------------------------------------------------------------
@@ -115,7 +122,7 @@ def test_osl_refuses_bounds_beyond_float32(tmp_path, table_file, capsys):
 # --- compiled by oslc and rendered by Cycles --------------------------------------------------------
 
 
-def _tolerance(noise, gain=None, octaves=None):
+def _tolerance(value_range, gain=None, octaves=None):
     """The issue's bound for float32 targets: 1e-5 of the output range (of fBm's range for fBm).
 
     What float32 costs here: the value is a sum of at most 27 products of values <= 1 (about 2e-6);
@@ -123,14 +130,15 @@ def _tolerance(noise, gain=None, octaves=None):
     (below 256 here: half an ulp is 1.5e-5 cells, times a slope <= max |table difference| = 2, times
     gain^b), which sums to about 1.5e-5 over the bands, below 1e-5 of fBm's range (2 * sum gain^b).
     """
-    lo, hi = noise.range
+    lo, hi = value_range
     return 1e-5 * (hi - lo) * (1.0 if gain is None else sum(gain**b for b in range(octaves)))
 
 
 @needs_blender
 @pytest.mark.parametrize("dim", [1, 2, 3])
 def test_osl_shader_rendered_by_cycles_matches_the_library(tmp_path, dim):
-    table = _table(dim)
+    case = frozen(f"osl_{dim}d")
+    table = case["table"]
     name = "rock_noise" if dim == 3 else "stabnoise"
     shader, _, texture = export_table(table, tmp_path / "noise.osl", name=name)
     octaves, lacunarity, gain = 5, 1.875, 0.6
@@ -140,29 +148,26 @@ def test_osl_shader_rendered_by_cycles_matches_the_library(tmp_path, dim):
         outputs=["Value", *components, "Fbm"], origin=GRIDS[dim][0], column_step=GRIDS[dim][1],
         row_step=GRIDS[dim][2],
     )
-    points = _points(dim, columns, rows)
-    noise = TableNoise(table)
+    index = grid_index(columns, rows)
     errors = {
-        "value": np.abs(out["Value"] - noise(points)).max(),
-        "gradient": max(np.abs(out[c] - noise.gradient(points)[:, k]).max() for k, c in enumerate(components)),
-        "fbm": np.abs(out["Fbm"] - stabnoise.fbm(noise, points, octaves=octaves, lacunarity=lacunarity,
-                                                 gain=gain)).max(),
+        "value": np.abs(out["Value"] - case["value"][index]).max(),
+        "gradient": max(np.abs(out[c] - case["gradient"][index, k]).max() for k, c in enumerate(components)),
+        "fbm": np.abs(out["Fbm"] - case["fbm"][index]).max(),  # the frozen fBm has these options
     }
     print(f"OSL {dim}D in Cycles, largest differences: {errors}")
-    assert errors["value"] <= _tolerance(noise) and errors["gradient"] <= _tolerance(noise)
-    assert errors["fbm"] <= _tolerance(noise, gain, octaves)
+    assert errors["value"] <= _tolerance(case["range"]) and errors["gradient"] <= _tolerance(case["range"])
+    assert errors["fbm"] <= _tolerance(case["range"], gain, octaves)
 
 
 @needs_blender
 def test_osl_shader_finds_its_texture_by_the_default_relative_name(tmp_path):
     """Dropped in as it is (Table left at its default file name), it finds the texture in the working directory."""
-    table = _table(2)
-    shader, _, _ = export_table(table, tmp_path / "noise.osl")
+    case = frozen("osl_2d")
+    shader, _, _ = export_table(case["table"], tmp_path / "noise.osl")
     columns, rows, out = blender_osl.render(tmp_path, shader, inputs={}, outputs=["Value"], origin=GRIDS[2][0],
                                             column_step=GRIDS[2][1], row_step=GRIDS[2][2], resolution=8,
-                                            cwd=tmp_path)
-    noise = TableNoise(table)
-    assert np.abs(out["Value"] - noise(_points(2, columns, rows))).max() <= _tolerance(noise)
+                                            cwd=tmp_path)  # the first 8 columns and rows of the grid
+    assert np.abs(out["Value"] - case["value"][grid_index(columns, rows)]).max() <= _tolerance(case["range"])
 
 
 @needs_blender
@@ -198,23 +203,21 @@ shader user_noise(point Vector = P, output float Value = 0.0, output vector Grad
 @needs_blender
 def test_osl_functions_included_in_a_users_shader_match_the_library(tmp_path):
     """The function file included by a user's shader, with the fBm defaults (6 octaves, 2, 0.5)."""
-    table = _table(2)
-    _, _, texture = export_table(table, tmp_path / "noise.osl")
+    case = frozen("osl_2d")
+    _, _, texture = export_table(case["table"], tmp_path / "noise.osl")
     user = tmp_path / "user.osl"
     user.write_text(USER_SHADER.format(texture=texture))
     columns, rows, out = blender_osl.render(
         tmp_path, user, inputs={}, outputs=["Value", "Gradient.0", "Gradient.1", "Twice", "Fbm"],
         origin=GRIDS[2][0], column_step=GRIDS[2][1], row_step=GRIDS[2][2],
     )
-    points = _points(2, columns, rows)
-    noise = TableNoise(table)
-    gradient = noise.gradient(points)
+    index = grid_index(columns, rows)
     errors = {
-        "value": np.abs(out["Value"] - noise(points)).max(),
-        "gradient": max(np.abs(out[f"Gradient.{k}"] - gradient[:, k]).max() for k in range(2)),
-        "fbm": np.abs(out["Fbm"] - stabnoise.fbm(noise, points)).max(),
+        "value": np.abs(out["Value"] - case["value"][index]).max(),
+        "gradient": max(np.abs(out[f"Gradient.{k}"] - case["gradient"][index, k]).max() for k in range(2)),
+        "fbm": np.abs(out["Fbm"] - case["fbm_default"][index]).max(),
     }
     print(f"OSL functions in a user's shader in Cycles, largest differences: {errors}")
     assert np.array_equal(out["Twice"], np.zeros_like(out["Twice"]))
-    assert errors["value"] <= _tolerance(noise) and errors["gradient"] <= _tolerance(noise)
-    assert errors["fbm"] <= _tolerance(noise, 0.5, 6)
+    assert errors["value"] <= _tolerance(case["range"]) and errors["gradient"] <= _tolerance(case["range"])
+    assert errors["fbm"] <= _tolerance(case["range"], 0.5, 6)

@@ -3,8 +3,10 @@
 Each export is compiled by its language's real compiler (glslangValidator for Vulkan GLSL and, through
 its HLSL front end, HLSL; naga, the WGSL validator of wgpu and Firefox; gcc and g++), and executed on a
 real runtime: the C functions as a program, the shaders as compute shaders on a Vulkan device through
-wgpu (tests/shader_runtime.py; Mesa's lavapipe, a CPU device, where there is no GPU), compared with
-:class:`~stabnoise.TableNoise`, its gradient and :class:`~stabnoise.FractalNoise` on the same points.
+wgpu (tests/shader_runtime.py; Mesa's lavapipe, a CPU device, where there is no GPU), compared with the
+frozen values of :class:`~stabnoise.TableNoise`, its gradient and :class:`~stabnoise.FractalNoise` on the
+same tables and points (tests/data, groups ``shader_<d>d``: near points with lattice points and cell
+boundaries among them, then far points).
 
 Tolerance of the float32 shaders: 1e-5 of the output range (the issue's target). The shaders compute in
 float32, so a point ``p`` is itself known to ``ulp(p)/2`` and the noise, whose slope is at most
@@ -34,6 +36,7 @@ from stabnoise.io.code import TEXTURE_LIMITS, c_header, glsl_source, hlsl_source
 from stabnoise.io.export import export_table
 from stabnoise.noise.fractal import DEFAULT_GAIN, DEFAULT_OCTAVES
 from test_export import EDGE_TABLES, edge_table
+from test_reference_values import frozen, record
 
 SHAPES = [(32,), (16, 24), (8, 12, 16)]
 GCC, GXX = shutil.which("gcc"), shutil.which("g++")
@@ -50,38 +53,33 @@ def table_for(shape, rng):
     return rng.uniform(-1.0, 1.0, shape).astype(np.float32)
 
 
-def points_for(shape, rng):
-    """Float32 points (near, far).
+def shader_case(shape):
+    """The frozen float64 table, float32 points (near, then far), far count and expected values of `shape`."""
+    case = frozen(f"shader_{len(shape)}d")
+    assert case["table"].shape == shape
+    assert tuple(record()["other_fbm"]) == shader_runtime.OTHER_FBM
+    return case
 
-    Near: random in [-2n, 2n] per axis with whole and half lattice points among them; far: whole and half
-    lattice coordinates about ±1000 periods away.
-    """
-    size = np.array(shape)
-    near = rng.uniform(-2.0, 2.0, (1500, len(shape))) * size
-    near[:100] = np.round(near[:100])  # lattice points: weights 1/8, 3/4, 1/8
-    near[100:200] = np.round(near[100:200]) + 0.5  # cell boundaries: t = 0
-    far = np.round(rng.uniform(-3.0, 3.0, (200, len(shape))) * size) + 1000.0 * size * rng.choice([-1, 1], (200, 1))
-    far[::2] += 0.5
-    return near.astype(np.float32), far.astype(np.float32)
+
+def expected_values(case) -> np.ndarray:
+    """The frozen (value, fBm with the defaults, fBm with the drivers' other options), shape (N, 3)."""
+    return np.stack([case["value"], case["fbm"], case["fbm_other"]], axis=1)
 
 
 def reference(table, points):
-    """(value, fBm with the defaults, fBm with the drivers' other options) and the gradient, in float64."""
+    """(value, fBm with the defaults, fBm with the drivers' other options) and the gradient, in float64, live."""
     noise = TableNoise(table.astype(np.float64), bounds=(-1.0, 1.0))
     octaves, lacunarity, gain = shader_runtime.OTHER_FBM
     other = FractalNoise(noise, octaves=octaves, lacunarity=lacunarity, gain=gain)
     points = points.astype(np.float64)
-    values = np.stack([noise(points), FractalNoise(noise)(points), other(points)], axis=1)
-    widths = [2.0, np.ptp(FractalNoise(noise).range), np.ptp(other.range)]
-    return values, noise.gradient(points), np.array(widths)
+    return np.stack([noise(points), FractalNoise(noise)(points), other(points)], axis=1), noise.gradient(points)
 
 
-def largest_differences(table, points, far_count, values, gradients):
-    """Largest differences from the library as fractions of the ranges: value, fBm, other fBm, gradient."""
-    expected, expected_gradient, widths = reference(table, points)
-    difference = np.abs(values - expected) / widths
-    difference[len(points) - far_count :, 1:] = 0.0  # no fBm at far points (see the module docstring)
-    gradient = np.abs(gradients - expected_gradient).max() / 2.0  # the slope's bound is hi - lo = 2
+def largest_differences(case, values, gradients):
+    """Largest differences from the frozen values as fractions of the ranges: value, fBm, other fBm, gradient."""
+    difference = np.abs(values - expected_values(case)) / case["widths"]
+    difference[len(case["points"]) - int(case["far"]) :, 1:] = 0.0  # no fBm at far points (see the module docstring)
+    gradient = np.abs(gradients - case["gradient"]).max() / 2.0  # the slope's bound is hi - lo = 2
     return {"value": difference[:, 0].max(), "fbm": difference[:, 1].max(), "fbm_other": difference[:, 2].max(),
             "gradient": gradient}
 
@@ -128,11 +126,12 @@ int main(void)
 
 @pytest.mark.parametrize("shape", SHAPES)
 @pytest.mark.parametrize("compiler", ["gcc", "g++"])
-def test_c_gradient_and_fbm_compile_strictly_and_match_the_library(tmp_path, rng, shape, compiler):
+def test_c_gradient_and_fbm_compile_strictly_and_match_the_library(tmp_path, shape, compiler):
     """Compiled as C99 and C++11 with -Wall -Wextra -Werror -pedantic, value, gradient and fBm agree.
 
-    With the library's noise of the float32-rounded table to 1e-12: the header computes in double on the
-    float32 table it stores, with the same band offsets. With the noise of the float64 table itself within
+    With the frozen values of the library's noise of the float32-rounded table to 1e-12: the header
+    computes in double on the float32 table it stores, with the same band offsets. With the library's
+    noise of the float64 table itself (computed here) within
     what its header comment states: the rounding moves each table value by at most 2^-24 of the largest
     |value|, the B-spline weights are non-negative and sum to one (value, every fBm band) and the
     derivative weights' absolute values sum to at most 2 (gradient).
@@ -140,7 +139,8 @@ def test_c_gradient_and_fbm_compile_strictly_and_match_the_library(tmp_path, rng
     path = shutil.which(compiler)
     if path is None:
         pytest.skip(f"{compiler} not found: cannot compile the exported C header")
-    table = rng.uniform(-1.0, 1.0, shape)  # float64, as a stabilized table is
+    case = shader_case(shape)
+    table = case["table"]  # float64, as a stabilized table is
     header = c_header(table)
     (tmp_path / "table.h").write_text(header)
     # the tolerances the header's comment states: against the float32-rounded table, and the rounding
@@ -152,18 +152,16 @@ def test_c_gradient_and_fbm_compile_strictly_and_match_the_library(tmp_path, rng
     language = ["-x", "c", "-std=c99"] if compiler == "gcc" else ["-x", "c++", "-std=c++11"]
     compile_or_fail([path, *language, "-O2", "-Wall", "-Wextra", "-Werror", "-pedantic", "driver.c", "-o", "driver",
                      "-lm"], cwd=tmp_path)
-    near, far = points_for(shape, rng)
-    points = np.concatenate([near, far]).astype(np.float64)
+    points = case["points"].astype(np.float64)
     lines = "\n".join(" ".join(repr(float(v)) for v in p) for p in points)
     done = subprocess.run([str(tmp_path / "driver")], input=lines, capture_output=True, text=True, check=True)
     out = np.array(done.stdout.split(), dtype=np.float64).reshape(len(points), 6)
-    values, gradient, _ = reference(table.astype(np.float32), points)
-    np.testing.assert_allclose(out[:, :3], values, rtol=0, atol=float32_tolerance)
-    np.testing.assert_allclose(out[:, 3 : 3 + len(shape)], gradient, rtol=0, atol=float32_tolerance)
+    np.testing.assert_allclose(out[:, :3], expected_values(case), rtol=0, atol=float32_tolerance)
+    np.testing.assert_allclose(out[:, 3 : 3 + len(shape)], case["gradient"], rtol=0, atol=float32_tolerance)
     rounding *= np.abs(table).max()
     fbm_options = ((DEFAULT_OCTAVES, DEFAULT_GAIN), shader_runtime.OTHER_FBM[::2])
     gains = [sum(gain**b for b in range(octaves)) for octaves, gain in fbm_options]
-    values, gradient, _ = reference(table, points)
+    values, gradient = reference(table, points)
     assert np.all(np.abs(out[:, :3] - values) <= rounding * np.array([1.0, *gains]) + float32_tolerance)
     assert np.all(np.abs(out[:, 3 : 3 + len(shape)] - gradient) <= 2.0 * rounding + float32_tolerance)
     assert np.abs(out[:, 0] - values[:, 0]).max() > 1e-10  # so the header comment has to say which table
@@ -291,16 +289,15 @@ def _run(language, table, points, tmp_path):
 @pytest.mark.vulkan
 @pytest.mark.parametrize("shape", SHAPES)
 @pytest.mark.parametrize("language", ["wgsl", "glsl-vulkan", "hlsl"])
-def test_shader_runs_on_vulkan_and_matches_the_library(tmp_path, rng, shape, language):
-    """Value, gradient, default fBm and another fBm within 1e-5 of their ranges at 1900 points.
+def test_shader_runs_on_vulkan_and_matches_the_library(tmp_path, shape, language):
+    """Value, gradient, default fBm and another fBm within 1e-5 of their ranges of the frozen values.
 
-    WGSL goes to wgpu as text; Vulkan GLSL and HLSL as the SPIR-V glslangValidator makes of them.
+    At 525 points of the float32-rounded frozen table. WGSL goes to wgpu as text; Vulkan GLSL and HLSL as
+    the SPIR-V glslangValidator makes of them.
     """
-    table = table_for(shape, rng)
-    near, far = points_for(shape, rng)
-    points = np.concatenate([near, far])
-    values, gradients = _run(language, table, points, tmp_path)
-    largest = largest_differences(table, points, len(far), values, gradients)
+    case = shader_case(shape)
+    values, gradients = _run(language, case["table"].astype(np.float32), case["points"], tmp_path)
+    largest = largest_differences(case, values, gradients)
     print(f"{language} {len(shape)}D largest differences / range: "
           + ", ".join(f"{k} {v:.2e}" for k, v in largest.items()))
     assert max(largest.values()) <= TOLERANCE, largest

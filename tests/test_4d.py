@@ -398,11 +398,11 @@ def test_render_measure_stabilize_in_4d(tmp_path, capsys):
     code, out, err = run(["measure", str(table)], capsys)
     assert code == 0 and "8x8x8x8" in out
     saved = load_table(table)
-    assert saved.table.shape == (8, 8, 8, 8) and saved.metadata["shape"] == [8, 8, 8, 8]
+    assert saved.values.shape == (8, 8, 8, 8) and saved.metadata["shape"] == [8, 8, 8, 8]
     volume = tmp_path / "v.npy"
     code, out, err = run(["render", str(table), "--size", "4x4x4x4", "--spacing", "2", "-o", str(volume)], capsys)
     assert code == 0, err
-    expected = stabnoise.TableNoise(saved.table, bounds=saved.bounds).grid((4, 4, 4, 4), spacing=2)
+    expected = stabnoise.TableNoise(saved.values, bounds=saved.bounds).grid((4, 4, 4, 4), spacing=2)
     np.testing.assert_array_equal(np.load(volume), expected)
 
 
@@ -450,7 +450,7 @@ def test_export_keeps_4d_tables_to_npy(tmp_path, capsys):
     assert list(tmp_path.iterdir()) == []
     code, out, err = run(["export", "default-4d", "-o", str(tmp_path / "t.npy")], capsys)
     assert code == 0, err
-    np.testing.assert_array_equal(np.load(tmp_path / "t.npy"), stabnoise.default_table(4).table)
+    np.testing.assert_array_equal(np.load(tmp_path / "t.npy"), stabnoise.default_table(4).values)
 
 
 # --- constraints ------------------------------------------------------------------------------------

@@ -361,7 +361,7 @@ def test_table_analysis_inherits_the_declared_kind_of_autocorrelation():
     loaded = stabnoise.default_table(2)  # declares periodic: true
     assert loaded.periodic is True
     assert analyze_table(loaded).periodic is True
-    assert analyze_table(loaded).measures.ac == pytest.approx(stabnoise.ac(loaded.table, periodic=True))
+    assert analyze_table(loaded).measures.ac == pytest.approx(stabnoise.ac(loaded.values, periodic=True))
     assert analyze_table(loaded, periodic=False).periodic is False
 
 

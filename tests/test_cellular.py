@@ -307,7 +307,7 @@ def test_stabilized_table_fills_cells_evenly(dim, margin):
         return float(distances[:, 1].mean())
 
     ours = nearest(CellularNoise(stabilized))
-    randoms = [nearest(CellularNoise(np.random.default_rng(seed).uniform(-1, 1, stabilized.table.shape)))
+    randoms = [nearest(CellularNoise(np.random.default_rng(seed).uniform(-1, 1, stabilized.values.shape)))
                for seed in range(5)]
     assert ours > max(randoms) + margin, (ours, randoms)
 
@@ -325,7 +325,7 @@ def test_seeds_give_new_patterns_and_same_seed_same_bytes(rng):
 def test_registry_kinds_and_their_options():
     noise = make_noise("cellular", dim=3, rng=7, cell_return="f2", distance="chebyshev", jitter=0.5)
     assert isinstance(noise, CellularNoise) and noise.period == (64, 64, 64) and noise.cell_return == "f2"
-    assert make_noise("cellular").period == stabnoise.default_table(2).table.shape
+    assert make_noise("cellular").period == stabnoise.default_table(2).values.shape
     over = table_noise("cellular", stabnoise.default_table(2), distance="manhattan")
     assert over.distance == "manhattan"
     with pytest.raises(InputError, match="period does not apply to cellular noise"):
@@ -339,7 +339,7 @@ def test_registry_kinds_and_their_options():
 def test_analysis_compares_cellular_noise_before_and_after_stabilization(rng):
     before = rng.uniform(-1, 1, (32, 32))
     comparison = stabnoise.compare(["table-cellular", "stabilized-cellular", "cellular"], table=before,
-                                   stabilized=stabnoise.default_table(2).table[:32, :32], seeds=2, size=64, tiles=1)
+                                   stabilized=stabnoise.default_table(2).values[:32, :32], seeds=2, size=64, tiles=1)
     assert set(comparison.noises) == {"table-cellular", "stabilized-cellular", "cellular"}
     assert any(line.startswith("Cellular noise") for line in comparison.findings())
 

@@ -323,7 +323,7 @@ def test_cli_round_trip(tmp_path, capsys):
     assert loaded.constraints.as_dict() == constraints.as_dict()
     noise = stabnoise.TableNoise(loaded)
     np.testing.assert_allclose(noise(constraints.points), constraints.values, rtol=0, atol=1e-12)
-    assert loaded.table[2, 14] == -0.9
+    assert loaded.values[2, 14] == -0.9
     report = loaded.metadata["constraint_report"]
     assert report["largest_relative"] < 1e-12 and report["unconstrained"]["ac"] > 0
 

@@ -27,7 +27,7 @@ BAND_LIMITS = {"default": "radial", "separable": "separable"}
 @pytest.mark.parametrize("dim", [1, 2, 3, 4])
 def test_shipped_table_is_stabilized(dim, preset):
     loaded = stabnoise.default_table(dim, preset)
-    assert loaded.table.shape == DEFAULT_TABLE_SHAPES[dim] and loaded.bounds == (-1.0, 1.0)
+    assert loaded.values.shape == DEFAULT_TABLE_SHAPES[dim] and loaded.bounds == (-1.0, 1.0)
     meta = loaded.metadata
     assert meta["seed"] == DEFAULT_TABLE_SEEDS[dim] and meta["method"] == "spectral" and meta["preset"] == preset
     assert loaded.periodic is True and loaded.band_limit == (BAND_LIMITS[preset] if dim > 1 else "separable")
@@ -37,7 +37,7 @@ def test_shipped_table_is_stabilized(dim, preset):
     cs_tolerance = 1e-8 * meta["before"]["cs"] if dim in FLOAT32_DIMS else None
     assert measured.cs == pytest.approx(meta["after"]["cs"], abs=cs_tolerance)
     assert measured.ac == pytest.approx(meta["after"]["ac"])
-    assert loaded.table.dtype == np.float64
+    assert loaded.values.dtype == np.float64
     for key in ("cs", "ac", "bl"):
         assert meta["after"][key] < 0.25 * meta["before"][key]
 
@@ -75,7 +75,7 @@ def test_regenerating_gives_the_shipped_table(dim, preset):
     if reason is not None:
         pytest.skip(f"bytes not compared: {reason}")
     values = regenerated(dim, preset).table
-    np.testing.assert_array_equal(values.astype(np.float32) if dim in FLOAT32_DIMS else values, shipped.table)
+    np.testing.assert_array_equal(values.astype(np.float32) if dim in FLOAT32_DIMS else values, shipped.values)
 
 
 def test_measures_differ_names_the_terms_a_regeneration_misses():
@@ -100,11 +100,11 @@ def test_kernels_of_a_result_are_this_machines():
 def test_table_noise_default_and_names():
     noise = stabnoise.TableNoise.default(dim=2)
     assert noise.period == (128, 128) and noise.range == (-1.0, 1.0)
-    assert np.array_equal(load_table("default-3d").table, stabnoise.default_table(3).table)
+    assert np.array_equal(load_table("default-3d").values, stabnoise.default_table(3).values)
     separable = load_table("separable-2d")
     assert separable.band_limit == "separable"
-    assert np.array_equal(separable.table, stabnoise.default_table(2, preset="separable").table)
-    assert not np.array_equal(separable.table, stabnoise.default_table(2).table)
+    assert np.array_equal(separable.values, stabnoise.default_table(2, preset="separable").values)
+    assert not np.array_equal(separable.values, stabnoise.default_table(2).values)
 
 
 def test_bad_dimension_or_preset():

@@ -579,7 +579,7 @@ def test_output_suffixes_in_any_case_hold_the_data(tmp_path, monkeypatch, capsys
     """`-o UP.NPY` used to exit 0 leaving UP.NPY empty: np.save appended .npy to the temporary file."""
     monkeypatch.chdir(tmp_path)
     main(["export", "default-2d", "-o", output])
-    table = stabnoise.defaults.open_table("default-2d").table
+    table = stabnoise.defaults.open_table("default-2d").values
     written = sorted(p.name for p in tmp_path.iterdir())
     assert output in written and f"{output}.json" in written and not [n for n in written if n.startswith(".")]
     if output.lower().endswith(".npy"):

@@ -1,6 +1,5 @@
 """The measures CS, AC, BL and D² against mathematics and against the paper's Table 1."""
 
-import types
 
 import numpy as np
 import pytest
@@ -228,11 +227,7 @@ def test_measure_returns_all_fields(rng):
 
 
 def test_measure_uses_declared_bounds(rng):
-    class Declared:
-        table = rng.uniform(0, 1, 64)
-        bounds = (0.0, 1.0)
-
-    assert stabnoise.measure(Declared()).bounds == (0.0, 1.0)
+    assert stabnoise.measure(stabnoise.Table(rng.uniform(0, 1, 64), bounds=(0.0, 1.0))).bounds == (0.0, 1.0)
 
 
 # --- bad input ---------------------------------------------------------------------------------------
@@ -308,21 +303,15 @@ def test_masked_array_without_masked_values_is_a_table(rng):
 # --- what a table declares -------------------------------------------------------------------------
 
 
-class Declared:
-    """A table that declares its bounds and kind of AC, as results and table files do."""
-
-    def __init__(self, table, bounds, periodic=None):
-        self.table, self.bounds, self.periodic = table, bounds, periodic
-
-
 @pytest.mark.parametrize("periodic", [True, False])
 def test_measure_inherits_the_declared_kind_of_ac(periodic, rng):
     x = rng.uniform(-1, 1, (16, 16))
-    m = stabnoise.measure(Declared(x, (-1, 1), periodic))
+    declared = stabnoise.Table(x, bounds=(-1, 1), periodic=periodic)
+    m = stabnoise.measure(declared)
     assert m.periodic is periodic and m.as_dict()["ac_kind"] == ("periodic" if periodic else "aperiodic")
-    assert m.ac == stabnoise.ac(x, periodic=periodic) == stabnoise.ac(Declared(x, (-1, 1), periodic))
-    assert stabnoise.measure(Declared(x, (-1, 1), periodic), periodic=not periodic).periodic is (not periodic)
-    assert stabnoise.measure(Declared(x, (-1, 1))).periodic is False  # nothing declared: the paper's
+    assert m.ac == stabnoise.ac(x, periodic=periodic) == stabnoise.ac(declared)
+    assert stabnoise.measure(declared, periodic=not periodic).periodic is (not periodic)
+    assert stabnoise.measure(stabnoise.Table(x, bounds=(-1, 1))).periodic is False  # nothing declared: the paper's
 
 
 def test_a_stabilization_result_is_measured_as_it_was_stabilized():
@@ -436,7 +425,7 @@ def test_radial_band_limit_flows_through_the_measures(rng):
     m = stabnoise.measure(table, band_limit="RADIAL")
     assert m.band_limit == "radial" and m.as_dict()["band_limit"] == "radial"
     assert m.bl == stabnoise.bl(table, band_limit="radial") != stabnoise.bl(table)
-    declared = types.SimpleNamespace(table=table, bounds=(-1.0, 1.0), band_limit="radial")
+    declared = stabnoise.Table(table, bounds=(-1.0, 1.0), band_limit="radial")
     assert stabnoise.measure(declared).band_limit == "radial"
     assert stabnoise.bl(declared) == m.bl  # bl takes the declared band limit too
     assert stabnoise.measure(declared, band_limit="separable").bl == stabnoise.bl(table)  # the argument wins

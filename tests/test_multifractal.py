@@ -24,7 +24,7 @@ def _combinator(mode, source, **options):
 def _sources():
     """Several sources with documented ranges: the shipped table, Perlin's noise, value noise, a 3D table."""
     return {
-        "default-2d": stabnoise.TableNoise(stabnoise.default_table(2).table),
+        "default-2d": stabnoise.TableNoise(stabnoise.default_table(2).values),
         "perlin": stabnoise.PerlinNoise(dim=2),
         "value": stabnoise.make_noise("value", dim=2, rng=3, period=64),
         "table-3d": stabnoise.TableNoise(np.random.default_rng(4).uniform(-1, 1, (16, 16, 16))),
@@ -250,7 +250,7 @@ def test_warp_is_the_source_at_displaced_points(rng):
 def test_warp_components_are_decorrelated():
     """The displacement's d components and the field at the point itself are uncorrelated (10^5 points)."""
     for dim in SUPPORTED_DIMS:
-        source = stabnoise.TableNoise(stabnoise.default_table(dim).table)
+        source = stabnoise.TableNoise(stabnoise.default_table(dim).values)
         noise = DomainWarpNoise(source, octaves=3)
         points = np.random.default_rng(dim).uniform(-1000, 1000, (10**5, dim))
         columns = np.column_stack([noise.displacement(points), noise.field(points)])

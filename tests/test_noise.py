@@ -13,7 +13,6 @@ import numpy as np
 import pytest
 
 import stabnoise
-from stabnoise.io.tables import LoadedTable
 from stabnoise.noise import _kernels
 from stabnoise.noise.base import MAX_COORDINATE, grid_coordinates
 from stabnoise.noise.bspline import (
@@ -398,7 +397,7 @@ def test_output_never_leaves_table_bounds(order, path, rng):
         assert values.min() >= -1.0 and values.max() <= 1.0
     # Default range: the bounds the table declares, else (-1, 1) — never silently the table's extremes.
     assert stabnoise.TableNoise(table * 0.5).range == stabnoise.DEFAULT_BOUNDS
-    declared = LoadedTable(table * 0.5, (-0.5, 0.5), {}, None)
+    declared = stabnoise.Table(table * 0.5, bounds=(-0.5, 0.5))
     assert stabnoise.TableNoise(declared).range == (-0.5, 0.5)
     with pytest.raises(stabnoise.InputError, match="outside bounds"):
         stabnoise.TableNoise(table * 2)

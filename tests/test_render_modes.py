@@ -28,7 +28,7 @@ from stabnoise.cli.main import main
 def test_render_modes_equal_the_library(argv, mode, options, tmp_path):
     out = tmp_path / "x.npy"
     main(["render", "default-2d", "--size", "24x20", "--spacing", "0.7", "--offset", "3,-2", *argv, "-o", str(out)])
-    source = stabnoise.TableNoise(stabnoise.default_table(2).table)
+    source = stabnoise.TableNoise(stabnoise.default_table(2).values)
     expected = stabnoise.fractal_noise(mode, source, **options).grid((24, 20), spacing=0.7, offset=(3, -2))
     np.testing.assert_array_equal(np.load(out), expected)
 

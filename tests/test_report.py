@@ -29,7 +29,7 @@ def test_cellular_rows_are_built_over_the_table_they_name(two_tables, rng):
         assert not seeded
         np.testing.assert_array_equal(make(0)(points), CellularNoise(table)(points), err_msg=row)
     shipped, seeded = noise_factory("cellular")  # without a table: the baseline over the shipped table
-    assert seeded and shipped(3).period == stabnoise.default_table(2).table.shape
+    assert seeded and shipped(3).period == stabnoise.default_table(2).values.shape
 
 
 def test_the_two_cellular_rows_of_a_comparison_differ_and_match_their_tables(two_tables):

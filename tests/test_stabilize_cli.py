@@ -30,7 +30,7 @@ def test_npz_carries_table_and_metadata(tmp_path, capsys):
     assert "before" in out and "after/before" in out and f"saved {output}" in out
     loaded = load_table(output)
     meta = loaded.metadata
-    assert loaded.table.shape == (16, 16) and loaded.bounds == (-1.0, 1.0)
+    assert loaded.values.shape == (16, 16) and loaded.bounds == (-1.0, 1.0)
     assert meta["shape"] == [16, 16] and meta["seed"] == 4 and meta["method"] == "spectral"
     assert meta["weights"] == [1.0, 1.0, 4.0] and meta["periodic"] is True
     assert set(meta["before"]) == set(meta["after"]) == {"cs", "ac", "ac_kind", "bl", "band_limit", "d2", "p_value"}
@@ -218,7 +218,7 @@ def test_signal_during_the_save_still_saves_and_exits_130(tmp_path, capsys, monk
     output = tmp_path / "t.npz"
     code, _, err = run(["stabilize", "--shape", "16,16", "-o", str(output)], capsys)
     assert code == 130 and "Interrupted: saved" in err
-    assert load_table(output).table.shape == (16, 16)
+    assert load_table(output).values.shape == (16, 16)
     assert signal.getsignal(signal.SIGINT) is signal.default_int_handler  # the handler is restored
 
 
@@ -254,9 +254,9 @@ def test_isotropic_preset_and_band_limit_reach_the_file_and_measure(tmp_path, ca
     code, out, _ = run(["measure", str(output), "--json"], capsys)
     measured = json.loads(out)
     assert code == 0 and measured["band_limit"] == "radial"
-    assert measured["bl"] == pytest.approx(stabnoise.bl(loaded.table, band_limit="radial"), rel=1e-12)
+    assert measured["bl"] == pytest.approx(stabnoise.bl(loaded.values, band_limit="radial"), rel=1e-12)
     code, out, _ = run(["measure", str(output), "--json", "--band-limit", "separable"], capsys)
-    assert json.loads(out)["bl"] == pytest.approx(stabnoise.bl(loaded.table), rel=1e-12)
+    assert json.loads(out)["bl"] == pytest.approx(stabnoise.bl(loaded.values), rel=1e-12)
     separable = tmp_path / "s.npz"
     main(["stabilize", "--initial", str(output), "--band-limit", "separable", "--max-iter", "2", "-q", "-o",
           str(separable)])
@@ -312,7 +312,7 @@ def test_a_run_estimated_beyond_hours_runs_with_a_limit_and_says_its_estimate(tm
                                    "(Ctrl-C stops and saves the best so far)")
     assert "reached max_time=0.2 s" in out and f"saved {output}" in out
     loaded = load_table(output)
-    assert loaded.table.shape == (128, 128) and loaded.metadata["max_time"] == 0.2
+    assert loaded.values.shape == (128, 128) and loaded.metadata["max_time"] == 0.2
 
 
 def test_the_estimate_is_shown_for_large_tables_only():

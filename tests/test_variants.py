@@ -70,9 +70,9 @@ def test_every_variant_keeps_the_measures_to_rounding(small_tables, shape, prese
 @pytest.mark.parametrize("dim", [1, 2])
 def test_every_variant_of_the_shipped_tables_keeps_the_measures(dim, preset):
     table = stabnoise.default_table(dim, preset=preset)
-    expected = declared_terms(table.table, table)
+    expected = declared_terms(table.values, table)
     for variant in stabnoise.TableNoise(table).variants_of(proper=False):
-        assert_same_to_rounding(declared_terms(variant.apply(table.table), table), expected, f"variant {variant}")
+        assert_same_to_rounding(declared_terms(variant.apply(table.values), table), expected, f"variant {variant}")
 
 
 @pytest.mark.parametrize("shape", SHAPES, ids=lambda s: "x".join(map(str, s)))
@@ -268,7 +268,7 @@ def test_small_shifts_would_be_correlated():
     base = stabnoise.TableNoise(table)
     shape = tuple(2 * n for n in base.period)
     grid = base.grid(shape)
-    near = stabnoise.TableNoise(np.roll(table.table, 2, axis=0)).grid(shape)
+    near = stabnoise.TableNoise(np.roll(table.values, 2, axis=0)).grid(shape)
     power = np.abs(np.fft.fftn(grid - grid.mean())) ** 2
     assert abs(np.corrcoef(grid.ravel(), near.ravel())[0, 1]) > 10 * random_phase_sigma(power, power)
 
@@ -277,7 +277,7 @@ def test_small_shifts_would_be_correlated():
 def test_seeds_choose_variants_deterministically():
     table = stabnoise.default_table(2)
     plain = stabnoise.TableNoise(table)
-    assert plain.variant is None and np.array_equal(plain.table, table.table)  # rng=None: the table as given
+    assert plain.variant is None and np.array_equal(plain.table, table.values)  # rng=None: the table as given
     a, b, c = (stabnoise.TableNoise(table, rng=seed) for seed in (7, 7, 8))
     assert a.variant == b.variant and a.grid((64, 64)).tobytes() == b.grid((64, 64)).tobytes()
     assert a.variant != c.variant and f"variant {a.variant}" in repr(a)

@@ -31,6 +31,7 @@ _HOMES = {
     "report": ("Comparison", "compare", "write_report"),
     "spectrum": ("PowerSpectrum", "power_spectrum", "radial_profile"),
     "stabilize": ("PRESETS", "Iterate", "StabilizationResult"),
+    "table": ("Table", "as_table"),
 }
 _HOME_OF = {name: module for module, names in _HOMES.items() for name in names}
 _SUBPACKAGES = ("analysis", "cli", "constraints", "defaults", "figures", "filters", "io", "measures", "noise", "report",
@@ -94,6 +95,7 @@ __all__ = [
     "PerlinNoise",
     "PowerSpectrum",
     "StabilizationResult",
+    "Table",
     "TableAnalysis",
     "TableGradientNoise",
     "TableNoise",
@@ -104,6 +106,7 @@ __all__ = [
     "analyze_fields",
     "analyze_noise",
     "analyze_table",
+    "as_table",
     "autocorrelation",
     "band_limit_projection",
     "billow",

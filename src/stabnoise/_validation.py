@@ -14,21 +14,24 @@ import os
 import numpy as np
 
 __all__ = [
+    "BAND_LIMITS",
     "DEFAULT_BOUNDS",
     "InputError",
     "as_generator",
     "available_memory",
-    "as_table",
+    "check_band_limit",
     "check_bounds",
     "check_choice",
     "check_count",
+    "check_even_sizes",
     "check_flag",
+    "check_periodic",
     "check_real",
     "check_seed",
     "check_shape",
+    "check_table_values",
     "check_within_bounds",
     "describe",
-    "table_and_bounds",
 ]
 
 #: Table dimensions the measures, the optimizer and the noise support.
@@ -38,6 +41,11 @@ SUPPORTED_DIMS = (1, 2, 3, 4)
 #: default tables. This is the one meaning of ``bounds=None`` everywhere (measures, stabilizer, noise,
 #: export): the bounds the table declares (a loaded file's or a stabilization result's), else these.
 DEFAULT_BOUNDS = (-1.0, 1.0)
+
+#: Band limits BL can measure: the separable down-up operator X↓↑ of Cook & DeRose (one filter per axis,
+#: the paper's), and the same filter's half-band response made radially symmetric (see
+#: :func:`stabnoise.measures.bl`).
+BAND_LIMITS = ("separable", "radial")
 
 #: Largest number of values a table or a grid may hold (2**31, an 8 GiB float32 array).
 MAX_SIZE = 2**31
@@ -86,19 +94,24 @@ def float_dtype(dtype) -> np.dtype:
     return np.dtype(np.float32) if np.dtype(dtype) == np.float32 else np.dtype(np.float64)
 
 
-def as_table(table, *, name: str = "table", dims=SUPPORTED_DIMS, even: bool = True) -> np.ndarray:
-    """Return `table` as a finite float32/float64 array of a supported dimension and size.
+def check_table_values(table, *, name: str = "table", dims=SUPPORTED_DIMS, even: bool = True) -> np.ndarray:
+    """Return the values of `table` as a finite float32/float64 array of a supported dimension and size.
 
     Parameters
     ----------
     table : array_like
-        The table to check.
+        The values to check (anything :func:`numpy.asarray` takes, a :class:`~stabnoise.Table` too).
     name : str
         Parameter name used in error messages.
     dims : tuple of int
         Allowed numbers of dimensions.
     even : bool
         Require an even size (at least 2) along every axis, as the wavelet filters do.
+
+    Returns
+    -------
+    ndarray
+        The values, float32 when given in float32, else float64 (not copied when already so).
     """
     if np.ma.is_masked(table):  # np.asarray would drop the mask and keep the hidden values
         masked = int(np.ma.count_masked(table))
@@ -118,17 +131,31 @@ def as_table(table, *, name: str = "table", dims=SUPPORTED_DIMS, even: bool = Tr
             f"{name} has {array.ndim} dimensions (shape {array.shape}); allowed: {', '.join(map(str, dims))}"
         )
     if even:
-        odd = [n for n in array.shape if n < 2 or n % 2]
-        if odd:
-            raise InputError(
-                f"{name} has shape {array.shape}; every size must be even and at least 2 "
-                f"(the wavelet down/up-sampling halves each axis)"
-            )
+        check_even_sizes(array.shape, name=name)
     array = array.astype(float_dtype(array.dtype), copy=False)
     if not np.all(np.isfinite(array)):
         bad = int(np.size(array) - np.count_nonzero(np.isfinite(array)))
         raise InputError(f"{name} contains {bad} NaN or infinite value(s); all values must be finite")
     return array
+
+
+def check_even_sizes(shape: tuple, *, name: str = "table") -> None:
+    """Refuse a table `shape` with a size that is odd or below 2 (the wavelet filters halve each axis)."""
+    if any(n < 2 or n % 2 for n in shape):
+        raise InputError(
+            f"{name} has shape {shape}; every size must be even and at least 2 "
+            f"(the wavelet down/up-sampling halves each axis)"
+        )
+
+
+def check_periodic(periodic, *, name: str = "periodic") -> bool:
+    """`periodic` (the kind of AC) as a bool: True or False only (:func:`check_flag`)."""
+    return check_flag(periodic, name=name)
+
+
+def check_band_limit(band_limit, *, name: str = "band_limit") -> str:
+    """`band_limit` as one of :data:`BAND_LIMITS`."""
+    return check_choice(band_limit, BAND_LIMITS, name=name)
 
 
 def check_bounds(bounds, *, name: str = "bounds", within: float | None = None) -> tuple[float, float]:
@@ -212,26 +239,6 @@ def check_seed(seed, *, name: str = "rng") -> int:
         raise InputError(f"{name} must be a seed >= 0 and at most 2**64-1 (a 64-bit unsigned integer); got "
                          f"{describe(seed)}")
     return int(seed)
-
-
-def table_and_bounds(
-    table, bounds=None, *, name: str = "table", even: bool = True
-) -> tuple[np.ndarray, tuple[float, float]]:
-    """Split a table-like input into its checked array and its bounds.
-
-    `table` is an array or an object with ``.table`` and ``.bounds`` (a loaded table file, a
-    stabilization result). `bounds` given wins; else the declared bounds; else :data:`DEFAULT_BOUNDS`.
-    Whether the values lie within the bounds is for the caller to check (:func:`check_within_bounds`):
-    they are never clamped.
-    """
-    declared = None
-    if hasattr(table, "table") and hasattr(table, "bounds"):
-        table, declared = table.table, table.bounds
-    if bounds is None:
-        bounds = declared if declared is not None else DEFAULT_BOUNDS
-    array = as_table(table, name=name, even=even)
-    checked = check_bounds(bounds, within=MAX_VALUE)
-    return array, checked
 
 
 def check_real(value, *, name: str, low=None, low_open: bool = True, high=None, why: str = "") -> float:

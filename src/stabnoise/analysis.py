@@ -41,7 +41,6 @@ from ._validation import (
     MAX_VALUE,
     InputError,
     as_generator,
-    as_table,
     check_bounds,
     check_count,
     check_real,
@@ -50,6 +49,7 @@ from ._validation import (
 )
 from .measures import Measures, autocorrelation, measure
 from .noise.base import Noise
+from .table import as_table
 
 __all__ = [
     "Amplitude",
@@ -273,8 +273,9 @@ def analyze_table(table, *, periodic=None, bounds=None, sigmas: float = DEFAULT_
 
     Parameters
     ----------
-    table : (n,) or (n, m) or (n, m, l) array_like, or an object with ``.table`` and ``.bounds``
-        A non-constant table of even sizes.
+    table : (n,) or (n, m) or (n, m, l) array_like, Table or StabilizationResult
+        A non-constant table of even sizes (a :class:`~stabnoise.Table` or a result lends what it
+        declares).
     periodic : bool, optional
         Circular offsets (for tables used as wrapping tiles) instead of the paper's zero-padded ones.
         Default: the kind the table declares (a stabilization result, a loaded file), else False.
@@ -295,7 +296,7 @@ def analyze_table(table, *, periodic=None, bounds=None, sigmas: float = DEFAULT_
     """
     result = measure(table, bounds=bounds, periodic=periodic)
     periodic = result.periodic  # as given, else as the table declares
-    x = as_table(getattr(table, "table", table))
+    x = as_table(table).values
     r = _centred_lags(autocorrelation(x, periodic=periodic), periodic)
     level = white_noise_level(x.shape, periodic=periodic, sigmas=sigmas)
     marked = (np.abs(r) > level) & (level > 0)

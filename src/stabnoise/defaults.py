@@ -16,7 +16,6 @@ In the command line they are loadable by name wherever a table file is taken: ``
 
 from __future__ import annotations
 
-import dataclasses
 import numbers
 from importlib import resources
 from pathlib import Path
@@ -24,7 +23,8 @@ from pathlib import Path
 import numpy as np
 
 from ._validation import InputError, check_choice, describe
-from .io.tables import LoadedTable, load_table
+from .io.tables import load_table
+from .table import Table
 
 __all__ = [
     "DEFAULT_TABLE_SEEDS",
@@ -72,7 +72,7 @@ def default_table_path(dim: int, preset: str = "default") -> Path:
     return Path(str(resources.files("stabnoise") / "data" / name))
 
 
-def default_table(dim: int = 2, preset: str = "default") -> LoadedTable:
+def default_table(dim: int = 2, preset: str = "default") -> Table:
     """The shipped stabilized table of `dim` dimensions, with its bounds and metadata.
 
     Parameters
@@ -81,16 +81,22 @@ def default_table(dim: int = 2, preset: str = "default") -> LoadedTable:
     preset : {'default', 'separable'}
         The default preset's table (the radial band limit) or the separable preset's, from one seed.
 
+    Returns
+    -------
+    Table
+        Its values in float64 (``stored_dtype`` says what the file holds), with the bounds, kind of AC,
+        band limit and metadata it was made with.
+
     Examples
     --------
     >>> import stabnoise
-    >>> stabnoise.default_table(2).table.shape
+    >>> stabnoise.default_table(2).shape
     (128, 128)
     >>> stabnoise.default_table(2, preset="separable").band_limit
     'separable'
     """
     loaded = load_table(default_table_path(dim, preset))
-    return dataclasses.replace(loaded, table=loaded.table.astype(np.float64, copy=False))
+    return loaded.replace(values=loaded.values.astype(np.float64, copy=False))
 
 
 def generate_default_table(dim: int, preset: str = "default"):
@@ -133,7 +139,7 @@ def measures_differ(metadata: dict, result) -> list[str]:
     return missed
 
 
-def open_table(source) -> LoadedTable:
+def open_table(source) -> Table:
     """A table file (``.npy``/``.npz``), or a shipped table by name (``default-2d``, ``separable-3d``, ...).
 
     A name is taken as a shipped table only when no file of that name exists.

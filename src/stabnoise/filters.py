@@ -27,7 +27,7 @@ import numbers
 
 import numpy as np
 
-from ._validation import MAX_VALUE, SUPPORTED_DIMS, InputError, as_table, describe
+from ._validation import MAX_VALUE, SUPPORTED_DIMS, InputError, check_table_values, describe
 
 __all__ = [
     "ANALYSIS_COEFFS",
@@ -72,7 +72,7 @@ def _checked(x, *, even: bool = False) -> np.ndarray:
     every axis with `even`, with values within ±:data:`~stabnoise._validation.MAX_VALUE` (1e100), so
     that the FFTs' sums of up to 2**31 of them stay finite.
     """
-    x = as_table(x, name="x", even=even)
+    x = check_table_values(x, name="x", even=even)
     top = max(-float(x.min()), float(x.max()))
     if top > MAX_VALUE:
         raise InputError(f"x holds a value of magnitude {top:.3g}; at most {MAX_VALUE:g} is allowed (the filters "

@@ -17,7 +17,8 @@ What a table declares
 CS and D² bucket the values over ``bounds = (lo, hi)``, and BL measures the table about the centre of
 its bounds, its zero level: shifting a table and its bounds together changes no measure. A table may
 declare its bounds, its kind of AC (``periodic``) and its band limit (``band_limit``, one of
-:data:`BAND_LIMITS`): a stabilization result and a table read from a file do. Every measure takes them from
+:data:`BAND_LIMITS`): a :class:`~stabnoise.Table` (a table read from a file) and a stabilization result
+do. Every measure takes them from
 the table when the call does not give them (explicit arguments win), else :data:`DEFAULT_BOUNDS` (the
 value range of stabnoise's default tables) and the paper's aperiodic AC. Values outside the bounds are
 an error, never clamped.
@@ -35,17 +36,18 @@ import numpy as np
 
 from . import filters
 from ._validation import (
+    BAND_LIMITS,
     DEFAULT_BOUNDS,
     MAX_VALUE,
     InputError,
+    check_band_limit,
     check_bounds,
-    check_choice,
-    check_flag,
+    check_periodic,
     check_real,
     check_within_bounds,
     describe,
-    table_and_bounds,
 )
+from .table import as_table
 
 __all__ = [
     "BAND_LIMITS",
@@ -72,10 +74,6 @@ AC_SMOOTHING_RANGE = (1e-150, 1.0)
 
 #: The paper's rule of thumb: at least five values per bucket, so K = N / 5.
 VALUES_PER_BUCKET = 5
-
-#: Band limits BL can measure: the separable down-up operator X↓↑ of Cook & DeRose (one filter per axis,
-#: the paper's), and the same filter's half-band response made radially symmetric (see :func:`bl`).
-BAND_LIMITS = ("separable", "radial")
 
 #: Centred tables whose largest magnitude lies outside this range are rescaled by a power of two (exact)
 #: before their autocorrelation: its squared sums would underflow or overflow (AC is scale-invariant).
@@ -139,32 +137,14 @@ class Measures:
         }
 
 
-def check_periodic(periodic, *, name: str = "periodic") -> bool:
-    """`periodic` (the kind of AC) as a bool: True or False only (:func:`~stabnoise._validation.check_flag`)."""
-    return check_flag(periodic, name=name)
-
-
-def check_band_limit(band_limit, *, name: str = "band_limit") -> str:
-    """`band_limit` as one of :data:`BAND_LIMITS`."""
-    return check_choice(band_limit, BAND_LIMITS, name=name)
-
-
 def _resolve(table, bounds=None, periodic=None, band_limit=None):
-    """Split a table-like object into its array, bounds, kind of AC and band limit.
+    """The values of `table` (a :class:`~stabnoise.Table` or an array), and its bounds, AC kind and band limit.
 
-    Each is the argument when given, else what the table declares (attributes ``bounds``, ``periodic``,
-    ``band_limit`` beside ``table``), else the default.
+    Each is the argument when given, else what the table declares, else the default
+    (:meth:`stabnoise.Table.resolve`).
     """
-    if hasattr(table, "table") and hasattr(table, "bounds"):
-        periodic = getattr(table, "periodic", None) if periodic is None else periodic
-        band_limit = getattr(table, "band_limit", None) if band_limit is None else band_limit
-    array, bounds = table_and_bounds(table, bounds)
-    return (
-        array,
-        bounds,
-        False if periodic is None else check_periodic(periodic),
-        BAND_LIMITS[0] if band_limit is None else check_band_limit(band_limit),
-    )
+    declared = as_table(table)
+    return (declared.values, *declared.resolve(bounds, periodic, band_limit))
 
 
 def bucket_count(table_size: int, buckets=None) -> int:
@@ -509,10 +489,10 @@ def measure(table, *, bounds=None, periodic=None, buckets=None, band_limit=None)
 
     Parameters
     ----------
-    table : array_like or object with ``.table`` and ``.bounds``
-        The table (1D to 4D, even sizes, finite values inside the bounds), or an object declaring
-        its bounds and optionally ``periodic`` and ``band_limit`` (a stabilization result, a table read
-        from a file).
+    table : array_like, Table or StabilizationResult
+        The table (1D to 4D, even sizes, finite values inside the bounds). A :class:`~stabnoise.Table`
+        (a table read from a file) or a stabilization result lends what it declares: its bounds, its
+        kind of AC and its band limit.
     bounds : (float, float), optional
         Value bounds for CS, D² and BL; default: the table's declared bounds, else
         :data:`DEFAULT_BOUNDS`.

@@ -27,13 +27,14 @@ from pathlib import Path
 import numpy as np
 
 from . import analysis
-from ._validation import MAX_VALUE, InputError, as_table, check_bounds, check_count, check_flag, describe
+from ._validation import MAX_VALUE, InputError, check_bounds, check_count, check_flag, describe
 from ._version import __version__
 from .io.files import atomic_write_group
 from .measures import check_periodic
 from .noise import registry
 from .noise.registry import FRACTAL_MODES, KINDS, fractal_noise, make_noise, table_noise
 from .spectrum import check_spacing
+from .table import as_table
 
 __all__ = [
     "BASELINE_KINDS", "MAX_SAMPLES", "PROPERTIES", "Comparison", "check_kinds", "check_work", "compare",
@@ -172,7 +173,7 @@ def noise_factory(kind: str, *, table=None, bounds=None):
         With `table`: a row of :data:`TABLE_KINDS` (``table-cellular`` and ``stabilized-cellular`` are
         cellular noise over `table`) or a table kind of :data:`stabnoise.noise.TABLE_KINDS`. Either may
         be followed by ``+MODE``, a combinator of :data:`stabnoise.noise.FRACTAL_MODES` with its defaults.
-    table : ndarray or object with ``.table`` and ``.bounds``, optional
+    table : ndarray, Table or StabilizationResult, optional
         The table of a table kind.
     bounds : (float, float), optional
         Its value bounds (default: declared, else (-1, 1)).
@@ -207,8 +208,8 @@ def _needed_table(role: str) -> str:
     """What a table row needs, and the ways to give it."""
     if role == "table":
         return "a table: pass table= to compare (stabnoise analyze: TABLE, or no TABLE for the shipped default-2d)"
-    return ("a stabilized table: pass stabilized= to compare, e.g. stabnoise.default_table(2).table or "
-            "stabnoise.stabilize(table).table (stabnoise analyze: --stabilized FILE, a TABLE it stabilizes or "
+    return ("a stabilized table: pass stabilized= to compare, e.g. stabnoise.default_table(2) or "
+            "stabnoise.stabilize(table) (stabnoise analyze: --stabilized FILE, a TABLE it stabilizes or "
             "that was stabilized, or no TABLE for the shipped default-2d)")
 
 
@@ -232,7 +233,7 @@ def _source(kind: str, tables: dict):
     source = tables.get(role)
     if source is None:
         raise InputError(f"noise kind {kind!r} needs {_needed_table(role)}")
-    ndim = as_table(getattr(source, "table", source), name=role).ndim
+    ndim = as_table(source, name=role).ndim
     if ndim == 1:
         raise InputError(f"noise kind {kind!r}: a 1D table makes 1D noise; noise analysis needs 2D, 3D or 4D")
     if name == "table-gradient" and ndim != 2:
@@ -427,7 +428,7 @@ def compare(kinds=(), *, table=None, stabilized=None, periodic: bool = True, bou
         told = (lambda index, kind=kind: progress(kind, index)) if progress else None
         noises[kind] = analysis.analyze_seeds(make, seeds=seeds, name=kind, tiles=tiles, size=size,
                                               spacing=spacing, rng=seed, seeded=seeded, progress=told)
-    shape = None if table is None else list(np.shape(getattr(table, "table", table)))
+    shape = None if table is None else list(as_table(table).shape)
     settings = {"kinds": kinds, "periodic": periodic, "seeds": seeds, "tiles": tiles, "size": size,
                 "spacing": spacing, "seed": seed, "table_shape": shape}
     return Comparison(before=before, after=after, noises=noises, settings=settings)

@@ -90,15 +90,16 @@ from ._validation import (
     SUPPORTED_DIMS,
     InputError,
     as_generator,
-    as_table,
     available_memory,
     check_bounds,
     check_choice,
+    check_table_values,
     check_within_bounds,
     describe,
 )
 from ._version import __version__
 from .constraints import Constraints, constraint_report
+from .table import Table, as_table
 
 __all__ = [
     "METHODS",
@@ -319,7 +320,7 @@ class StabilizationResult:
     def metadata(self) -> dict:
         """What a table file stores beside the table: every parameter, the measures and the outcome.
 
-        An attribute, as on :class:`~stabnoise.tables.LoadedTable`, so exports take either. It holds no
+        An attribute, as on :class:`~stabnoise.Table`, so exports take either. It holds no
         wall time, so that the same run writes the same bytes: the times are :attr:`elapsed`, the
         history's and ``constraint_report["unconstrained_elapsed"]``.
         """
@@ -344,6 +345,11 @@ class StabilizationResult:
         """The constraints the table was stabilized under (so a later run on it keeps them), or None."""
         spec = self.parameters.get("constraints")
         return None if spec is None else Constraints.from_dict(spec)
+
+    def as_table(self) -> Table:
+        """The stabilized table as a :class:`~stabnoise.Table`, with what it was made for and its metadata."""
+        return Table(self.table, bounds=self.bounds, periodic=self.periodic, band_limit=self.band_limit,
+                     constraints=self.constraints, metadata=self.metadata)
 
 
 class _Stop(Exception):
@@ -899,7 +905,7 @@ def _initial_table(initial_or_shape, rng, bounds, periodic):
         _check_memory(shape, periodic)
         seed = int(rng) if isinstance(rng, (int, np.integer)) else None
         return generator.uniform(bounds[0], bounds[1], shape), seed
-    table = as_table(initial_or_shape, name="initial table")
+    table = check_table_values(initial_or_shape, name="initial table")
     if min(table.shape) < MIN_SIZE:
         raise InputError(f"initial table sizes must be at least {MIN_SIZE}; got shape {table.shape}")
     _check_memory(table.shape, periodic)
@@ -954,10 +960,10 @@ def stabilize(
 
     Parameters
     ----------
-    initial_or_shape : tuple of int, array_like, or object with ``.table`` and ``.bounds``
+    initial_or_shape : tuple of int, array_like, Table or StabilizationResult
         A shape (1 to 4 even sizes, each at least 4) to start from a uniform random table, or the
-        initial table itself (inside the bounds). A table that declares its bounds and ``periodic``
-        (a :class:`~stabnoise.io.tables.LoadedTable`, an earlier result) lends them as defaults.
+        initial table itself (inside the bounds). A :class:`~stabnoise.Table` (a table file) or an
+        earlier result lends what it declares as defaults: bounds, kind of AC, band limit, constraints.
     weights : (float, float, float), optional
         w1, w2, w3 of CS, AC and BL; from 0 to :data:`MAX_WEIGHT`, not all zero. Default: the preset's.
     bounds : (float, float), optional
@@ -1023,13 +1029,14 @@ def stabilize(
     preset_name = check_choice(preset, tuple(PRESETS), name="preset")
     chosen = PRESETS[preset_name]
     method = check_choice(method, METHODS, name="method")
-    if hasattr(initial_or_shape, "table") and hasattr(initial_or_shape, "bounds"):
-        # a table that declares its bounds and kind of AC (a file, an earlier result) keeps them
-        declared, initial_or_shape = initial_or_shape, initial_or_shape.table
+    if not _is_shape(initial_or_shape):
+        # a table keeps what it declares (a file, an earlier result): its bounds, kind of AC, band limit, constraints
+        declared = as_table(initial_or_shape, name="initial table")
+        initial_or_shape = declared.values
         bounds = declared.bounds if bounds is None else bounds
-        periodic = getattr(declared, "periodic", None) if periodic is None else periodic
-        band_limit = getattr(declared, "band_limit", None) if band_limit is None else band_limit
-        constraints = getattr(declared, "constraints", None) if constraints is None else constraints
+        periodic = declared.periodic if periodic is None else periodic
+        band_limit = declared.band_limit if band_limit is None else band_limit
+        constraints = declared.constraints if constraints is None else constraints
     weights = _check_weights(chosen.weights if weights is None else weights)
     bounds = _check_width(check_bounds(chosen.bounds if bounds is None else bounds))
     periodic = chosen.periodic if periodic is None else measures.check_periodic(periodic)

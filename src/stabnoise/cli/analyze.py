@@ -91,22 +91,22 @@ def _was_stabilized(loaded) -> bool:
 def _tables(table, loaded, stabilized_path, stabilized, periodic, bounds, seed, echo):
     """The tables compared, before and after stabilization, and a sentence saying what they are."""
     name = DEFAULT_TABLE if table is None else table
-    shape = "x".join(map(str, loaded.table.shape))
+    shape = "x".join(map(str, loaded.values.shape))
     if stabilized is not None:
-        return loaded.table, stabilized.table, f"{name} against --stabilized {stabilized_path}"
+        return loaded.values, stabilized.values, f"{name} against --stabilized {stabilized_path}"
     if not _was_stabilized(loaded):
         from ..stabilize import stabilize
 
         echo("stabilizing the table ...")
-        after = stabilize(loaded.table, bounds=bounds or loaded.bounds, periodic=periodic, rng=seed).table
-        return loaded.table, after, f"{name} against {name} stabilized now (seed {seed})"
+        after = stabilize(loaded.values, bounds=bounds or loaded.bounds, periodic=periodic, rng=seed).table
+        return loaded.values, after, f"{name} against {name} stabilized now (seed {seed})"
     recorded = loaded.metadata.get("seed")
     start = recorded if isinstance(recorded, int) and not isinstance(recorded, bool) else seed
     lo, hi = loaded.bounds or DEFAULT_BOUNDS  # the bounds it was stabilized in
-    plain = as_generator(start).uniform(lo, hi, loaded.table.shape)  # as the stabilizer draws its start
+    plain = as_generator(start).uniform(lo, hi, loaded.values.shape)  # as the stabilizer draws its start
     where = "the seed its stabilization started from" if start is recorded else "--seed: the table records none"
     given = f"{name} (the shipped stabilized table: no TABLE given)" if table is None else name
-    return plain, loaded.table, (f"{given}, stabilized already, compared as it is against its plain before: a "
+    return plain, loaded.values, (f"{given}, stabilized already, compared as it is against its plain before: a "
                                  f"uniform {shape} table in [{lo:g}, {hi:g}] from seed {start} ({where})")
 
 
@@ -197,9 +197,9 @@ def command(table, kinds, stabilized_path, output_dir, seeds, tiles, size, seed,
     stabilized = None if stabilized_path is None else open_table(stabilized_path)
     if kinds is None:
         kinds = [] if table is not None else _default_kinds(echo)
-    kinds = list(dict.fromkeys([k for k in kinds if k not in TABLE_KINDS] + _table_rows(loaded.table.ndim)))
+    kinds = list(dict.fromkeys([k for k in kinds if k not in TABLE_KINDS] + _table_rows(loaded.values.ndim)))
     # the stabilized table has TABLE's shape, which is all the estimate needs
-    check_work(kinds, table=loaded.table, stabilized=loaded.table, bounds=bounds or loaded.bounds, seeds=seeds,
+    check_work(kinds, table=loaded.values, stabilized=loaded.values, bounds=bounds or loaded.bounds, seeds=seeds,
                tiles=tiles, size=size)
     prepare_output_dir(output_dir, overwrite=overwrite)
     before, after, compared = _tables(table, loaded, stabilized_path, stabilized, periodic, bounds, seed, echo)

@@ -53,9 +53,9 @@ def command(table, periodic, band_limit, bounds, buckets, as_json):
     if as_json:
         click.echo(json.dumps({key: _json_number(value) for key, value in result.as_dict().items()}, allow_nan=False))
         return
-    shape = "x".join(map(str, loaded.table.shape))
+    shape = "x".join(map(str, loaded.values.shape))
     click.echo(
-        f"{table}: {shape} {loaded.table.dtype}, bounds [{result.bounds[0]:g}, {result.bounds[1]:g}], "
+        f"{table}: {shape} {loaded.values.dtype}, bounds [{result.bounds[0]:g}, {result.bounds[1]:g}], "
         f"K = {result.buckets} buckets, {result.ac_kind} AC, {result.band_limit} band limit"
     )
     click.echo(measures_table({"value": result}))

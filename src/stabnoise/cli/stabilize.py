@@ -239,11 +239,11 @@ def command(
     check_output(output, overwrite=overwrite)  # before the run, not after it
     start = open_table(initial) if initial else shape
     constraints = load_constraints(constraints_file) if constraints_file else None
-    table_shape = start.table.shape if initial else shape
+    table_shape = start.values.shape if initial else shape
     given = f"--initial {initial}" if initial else f"--shape {','.join(map(str, shape))}" if size is None else \
         f"--dim {dim} --size {size}"
-    constrained = constraints is not None or (initial and getattr(start, "constraints", None) is not None)
-    periodic = autocorrelation == "periodic" if autocorrelation else getattr(start, "periodic", None)
+    constrained = constraints is not None or (initial and start.constraints is not None)
+    periodic = autocorrelation == "periodic" if autocorrelation else start.periodic if initial else None
     if not initial:
         _check_shape(shape)  # what the run would refuse first, before its estimate
     _check_memory(table_shape, PRESETS[preset].periodic if periodic is None else periodic)

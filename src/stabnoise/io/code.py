@@ -37,7 +37,7 @@ from importlib import resources
 
 import numpy as np
 
-from .._validation import InputError, check_count, describe, table_and_bounds
+from .._validation import InputError, check_count, describe
 from .._version import __version__
 from ..noise.fractal import (
     DEFAULT_GAIN,
@@ -53,6 +53,7 @@ from ..noise.multifractal import (
     DEFAULT_RIDGED_OFFSET,
 )
 from ..noise.warp import DEFAULT_WARP_AMPLITUDE, warp_shifts
+from ..table import table_and_bounds
 from ._identifiers import reserved_reason
 
 __all__ = [

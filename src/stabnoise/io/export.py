@@ -108,10 +108,10 @@ from .._validation import (
     check_within_bounds,
     describe,
     import_optional,
-    table_and_bounds,
 )
 from .._version import __version__
 from ..measures import measure
+from ..table import as_table, table_and_bounds
 from .atlas import atlas_layout, table_from_atlas, table_to_atlas
 from .code import (
     DEFAULT_EXPORT_NAME,
@@ -432,10 +432,10 @@ def export_table(table, output, *, format: str | None = None, bounds=None, metad
 
     Parameters
     ----------
-    table : (n0[, n1[, n2]]) array_like or LoadedTable
-        The table (1D to 3D, even sizes, finite values inside `bounds`). A
-        :class:`~stabnoise.io.tables.LoadedTable` or a :class:`~stabnoise.StabilizationResult` brings
-        its bounds and metadata along.
+    table : (n0[, n1[, n2]]) array_like, Table or StabilizationResult
+        The table (1D to 3D, even sizes, finite values inside `bounds`). A :class:`~stabnoise.Table`
+        (a loaded file) or a :class:`~stabnoise.StabilizationResult` brings its bounds and metadata
+        along.
     output : str or Path
         The main output file; its suffix must suit the format (see :data:`FORMAT_SUFFIXES`, any case).
         The sidecar is `output` with ``.json`` appended; the shader formats (``glsl``, ``glsl-vulkan``,
@@ -475,12 +475,12 @@ def export_table(table, output, *, format: str | None = None, bounds=None, metad
         out of range or for a format without one, metadata that is not JSON data, an existing file
         without `overwrite`, a missing or unwritable folder. Nothing is written then.
     """
-    source = table
-    table, bounds = table_and_bounds(source, bounds)
-    if metadata is None:  # a LoadedTable or a StabilizationResult brings its metadata along
-        metadata = getattr(source, "metadata", None)
+    declared = as_table(table)
+    table, bounds = table_and_bounds(declared, bounds)
+    if metadata is None:  # a Table (a loaded file, a stabilization result) brings its metadata along
+        metadata = dict(declared.metadata)
     # the table in its own dtype, which npy keeps (a loaded file says which it held)
-    own = np.asarray(getattr(source, "table", source), dtype=getattr(source, "stored_dtype", None))
+    own = np.asarray(declared.values, dtype=declared.stored_dtype)
     if metadata is not None and not isinstance(metadata, dict):
         raise InputError(f"metadata must be a dict; got {describe(metadata)}")
     metadata = _plain_json(dict(metadata or {}), "metadata")

@@ -22,9 +22,10 @@ from __future__ import annotations
 import functools
 import re
 
-from .._validation import InputError, describe, table_and_bounds
+from .._validation import InputError, describe
 from ..noise.fractal import DEFAULT_GAIN, DEFAULT_LACUNARITY, DEFAULT_OCTAVES, MAX_OCTAVES, octave_offsets
 from ..noise.warp import warp_shifts
+from ..table import table_and_bounds
 from .atlas import atlas_layout
 from .code import (
     _COMMENT,

@@ -19,17 +19,26 @@ import json
 import math
 import os
 import re
+import types
 import zipfile
 from pathlib import Path
 
 import numpy as np
 
-from .._validation import InputError, as_table, check_bounds, check_flag, describe
+from .._validation import (
+    InputError,
+    check_band_limit,
+    check_bounds,
+    check_flag,
+    check_periodic,
+    check_table_values,
+    describe,
+)
 from ..constraints import Constraints
-from ..measures import check_band_limit, check_periodic
+from ..table import Table
 from .files import atomic_write
 
-__all__ = ["LoadedTable", "load_table", "save_table"]
+__all__ = ["load_table", "save_table"]
 
 #: Fixed timestamp of the members of .npz files, so that the same table gives the same bytes.
 _ZIP_DATE = (1980, 1, 1, 0, 0, 0)
@@ -43,41 +52,6 @@ MAX_TABLE_BYTES = 2**32
 #: (the metadata stabnoise writes is a few kilobytes, nested 4 deep with constraints).
 MAX_METADATA_CHARS = 2**24
 MAX_METADATA_DEPTH = 32
-
-
-@dataclasses.dataclass(frozen=True)
-class LoadedTable:
-    """A table read from a file, with what it declares (each None when the file does not say).
-
-    Attributes
-    ----------
-    table : ndarray
-    bounds : (float, float) or None
-        The value bounds (metadata ``bounds``).
-    metadata : dict
-        Everything the file stores beside the table.
-    path : Path
-    periodic : bool or None
-        The kind of AC the table was made for (metadata ``periodic``), which :func:`~stabnoise.measure`
-        inherits.
-    band_limit : str or None
-        The band limit it was made for (metadata ``band_limit``).
-    stored_dtype : numpy.dtype or None
-        The dtype the file holds the table in (``table`` itself is float32 or float64).
-    constraints : Constraints or None
-        The constraints it was stabilized under (metadata ``constraints``, as
-        :meth:`~stabnoise.constraints.Constraints.as_dict` wrote them), which a later stabilization of
-        the table keeps.
-    """
-
-    table: np.ndarray
-    bounds: tuple[float, float] | None
-    metadata: dict
-    path: Path
-    periodic: bool | None = None
-    band_limit: str | None = None
-    stored_dtype: np.dtype | None = None
-    constraints: Constraints | None = None
 
 
 def _json_default(value):
@@ -97,13 +71,14 @@ def save_table(path, table, metadata: dict | None = None, *, overwrite: bool = F
     ----------
     path : str or Path
         Output file; its suffix picks the format.
-    table : array_like
+    table : array_like or Table
         The table: what :func:`load_table` reads back (finite integer or float values, 1 to 4 dimensions,
-        even sizes), stored in its own dtype.
+        even sizes), stored in its own dtype (a :class:`~stabnoise.Table`'s ``stored_dtype``).
     metadata : dict, optional
         JSON data (text, finite numbers, booleans, None, lists and dicts with text keys; NumPy scalars
         and arrays are converted), at most :data:`MAX_METADATA_CHARS` characters nested at most
-        :data:`MAX_METADATA_DEPTH` deep; checked always, stored only in ``.npz`` files.
+        :data:`MAX_METADATA_DEPTH` deep; checked always, stored only in ``.npz`` files. Default: a
+        :class:`~stabnoise.Table`'s own metadata, else none.
     overwrite : bool
         Replace an existing file.
 
@@ -116,7 +91,10 @@ def save_table(path, table, metadata: dict | None = None, *, overwrite: bool = F
     path = _table_path(path, "path")
     if path.suffix not in TABLE_SUFFIXES:
         raise InputError(f"path {str(path)!r} must end in .npy or .npz; got suffix {path.suffix!r}")
-    as_table(table, name="table")  # refused here rather than by load_table later
+    check_table_values(table, name="table")  # refused here rather than by load_table later
+    if isinstance(table, Table):  # in the dtype it was stored in, with its metadata unless others are given
+        metadata = dict(table.metadata) if metadata is None else metadata
+        table = table.values.astype(table.stored_dtype, copy=False)
     table = np.asarray(table)
     overwrite = check_flag(overwrite, name="overwrite")
     text = _metadata_text(metadata)  # checked for .npy too: metadata that is not JSON data is a mistake anyway
@@ -144,6 +122,8 @@ def _metadata_text(metadata) -> str:
     """`metadata` (None or a dict) as the JSON text of an .npz, checked as :func:`load_table` reads it back."""
     if metadata is None:
         metadata = {}
+    if isinstance(metadata, types.MappingProxyType):  # a Table's metadata
+        metadata = dict(metadata)
     if not isinstance(metadata, dict):
         raise InputError(f"metadata must be a dict (or None); got {describe(metadata)}")
     try:
@@ -158,10 +138,24 @@ def _metadata_text(metadata) -> str:
     return text
 
 
-def load_table(path) -> LoadedTable:
+def load_table(path) -> Table:
     """Read a table from ``.npy`` or ``.npz`` and check it (finite values, 1 to 4 dimensions, even sizes).
 
     :func:`stabnoise.defaults.open_table` also accepts the names of the shipped tables.
+
+    Parameters
+    ----------
+    path : str or Path
+        A ``.npy`` (the bare values) or ``.npz`` file (the values and their metadata).
+
+    Returns
+    -------
+    Table
+        The values (float32 or float64; ``stored_dtype`` is the file's) with what the file declares,
+        each None when it does not say: ``bounds`` (metadata ``bounds``), ``periodic`` (the kind of AC
+        it was made for), ``band_limit``, ``constraints`` (as
+        :meth:`~stabnoise.constraints.Constraints.as_dict` wrote them), all of ``metadata``, and
+        ``path``.
     """
     path = _table_path(path, "path (TABLE)")
     if path.suffix not in TABLE_SUFFIXES:
@@ -183,8 +177,8 @@ def load_table(path) -> LoadedTable:
         if isinstance(error, InputError):
             raise
         raise InputError(f"{where} is not a readable {path.suffix} table: {error}") from error
-    return LoadedTable(
-        table=as_table(array, name=where),
+    return Table(
+        values=check_table_values(array, name=where),
         bounds=_declared(metadata, "bounds", _check_file_bounds, where),
         metadata=metadata,
         path=path,

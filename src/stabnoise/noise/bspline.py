@@ -16,7 +16,6 @@ from __future__ import annotations
 import functools
 import math
 import numbers
-import types
 
 import numpy as np
 
@@ -29,12 +28,12 @@ from .._validation import (
     check_shape,
     check_within_bounds,
     describe,
-    table_and_bounds,
 )
 from ..splines import bspline_weights  # the one weight rule, shared with the constraints
+from ..table import Table, as_table
 from . import _kernels
 from .base import Noise
-from .variants import Variant, declared_measures, variant_group
+from .variants import Variant, variant_group
 
 __all__ = [
     "ORDERS",
@@ -145,11 +144,11 @@ class TableNoise(Noise):
 
     Parameters
     ----------
-    table : array_like with 1 to 4 dimensions, or a table with bounds
-        Random-number table: an array, or an object with ``.table`` and ``.bounds`` (a stabilization
-        result, a loaded table file). Point component ``k`` indexes axis ``k``; value ``i`` sits at
-        lattice coordinate ``i``; the table wraps, so :attr:`period` is ``table.shape``. float32 tables
-        stay float32.
+    table : array_like with 1 to 4 dimensions, Table or StabilizationResult
+        Random-number table: an array, or a :class:`~stabnoise.Table` (a loaded table file) or a
+        stabilization result, which lend what they declare. Point component ``k`` indexes axis ``k``;
+        value ``i`` sits at lattice coordinate ``i``; the table wraps, so :attr:`period` is
+        ``table.shape``. float32 tables stay float32.
     order : {2, 3}
         Quadratic (default, as in the paper and in wavelet noise) or cubic B-spline.
     bounds : (float, float), optional
@@ -162,7 +161,8 @@ class TableNoise(Noise):
         as given. Which variants a table offers depends on the kind of AC and the band limit it declares
         (a stabilization result or a loaded ``.npz`` declares them). A plain array has the measures'
         defaults, zero-padded AC and the separable band limit, hence no shifts: a 3D one offers its
-        cyclic axis orders, a 1D or 2D one nothing, and `rng` is then refused.
+        cyclic axis orders, a 1D or 2D one nothing, and `rng` is then refused (declare the table's AC
+        with ``stabnoise.Table(values, periodic=True)``).
 
     Notes
     -----
@@ -194,10 +194,12 @@ class TableNoise(Noise):
 
     def __init__(self, table, *, order: int = 2, bounds=None, rng=None):
         self._order = _check_order(order)
-        self._declared = declared_measures(table)
-        table, self._range = table_and_bounds(table, bounds, even=False)
+        declared = as_table(table, even=False)
+        self._range, *self._declared = declared.resolve(bounds)
+        table = declared.values
         check_within_bounds(table, self._range)
-        self._variant = None if rng is None else self.variants_of(table).choose(rng)
+        chosen = None if rng is None else self.variants_of(table).choose(rng, declared=declared.periodic is not None)
+        self._variant = chosen
         self._table = np.ascontiguousarray(table) if self._variant is None else self._variant.apply(table)
         self._table.setflags(write=False)
         self._dim = self._table.ndim
@@ -238,8 +240,7 @@ class TableNoise(Noise):
         if variant not in self.variants_of(proper=False):
             raise InputError(f"variant {describe(variant)} is not one of this table's variants that keep its measures")
         periodic, band_limit = self._declared
-        declared = types.SimpleNamespace(table=variant.apply(self._table), bounds=self._range, periodic=periodic,
-                                         band_limit=band_limit)
+        declared = Table(variant.apply(self._table), bounds=self._range, periodic=periodic, band_limit=band_limit)
         other = TableNoise(declared, order=self._order)
         other._variant = variant
         return other

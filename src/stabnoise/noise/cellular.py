@@ -96,8 +96,8 @@ from .._validation import (
     check_choice,
     check_within_bounds,
     describe,
-    table_and_bounds,
 )
+from ..table import table_and_bounds
 from . import _kernels
 from .base import Noise
 

@@ -36,13 +36,13 @@ import numpy as np
 from .._validation import (
     InputError,
     as_generator,
-    as_table,
     check_choice,
     check_count,
+    check_table_values,
     check_within_bounds,
     describe,
-    table_and_bounds,
 )
+from ..table import table_and_bounds
 from .base import Noise
 
 __all__ = [
@@ -280,7 +280,7 @@ class TableGradientNoise(_GradientNoise):
         if isinstance(tables, np.ndarray):
             tables = list(tables) if tables.ndim >= 2 else [tables]
         try:
-            arrays = [as_table(t, name=f"tables[{k}]", even=False) for k, t in enumerate(tables)]
+            arrays = [check_table_values(t, name=f"tables[{k}]", even=False) for k, t in enumerate(tables)]
         except TypeError as error:
             raise InputError(f"tables must be a sequence of d tables; got {describe(tables)}") from error
         dim = len(arrays)

@@ -40,14 +40,12 @@ import math
 
 import numpy as np
 
-from .._validation import InputError, as_generator, describe
-from ..measures import BAND_LIMITS, check_band_limit, check_periodic
+from .._validation import InputError, as_generator, check_band_limit, check_periodic, describe
 
 __all__ = [
     "SHIFT_STEP",
     "Variant",
     "VariantGroup",
-    "declared_measures",
     "spread_variants",
     "variant_group",
 ]
@@ -232,33 +230,25 @@ class VariantGroup:
     def __iter__(self):
         return (self[i] for i in range(len(self)))
 
-    def choose(self, rng, *, name: str = "rng") -> Variant:
+    def choose(self, rng, *, name: str = "rng", declared: bool = True) -> Variant:
         """The variant a seed or Generator picks (uniformly; the same seed, the same variant).
 
-        A group with only the identity refuses: a seed would change nothing.
+        A group with only the identity refuses: a seed would change nothing. `declared`: whether the
+        table declared its kind of AC (False for a plain array, whose refusal tells how to declare it).
         """
         generator = as_generator(rng, name=name)
         if len(self) == 1:
             kind = "circular" if self.periodic else "zero-padded"
+            how = ("shifts need a table that declares a circular AC, as stabilized tables and table files do"
+                   if declared else
+                   "a plain array declares no AC kind; pass stabnoise.Table(values, periodic=True, ...) for a table "
+                   "made for a circular AC, or read its file with stabnoise.io.load_table")
             raise InputError(
                 f"{name} {describe(rng)}: a table of shape {self.shape} with {kind} "
                 f"AC and the {self.band_limit} band limit has no variant besides itself that keeps its measures and "
-                "gives an uncorrelated noise (shifts need a table that declares a circular AC, as stabilized tables "
-                "and table files do); stabilize a new table for another seed"
+                f"gives an uncorrelated noise ({how}); stabilize a new table for another seed"
             )
         return self[int(generator.integers(len(self)))]
-
-
-def declared_measures(table) -> tuple[bool, str]:
-    """The kind of AC and the band limit a table declares (``.periodic``, ``.band_limit``), else the defaults.
-
-    The defaults are the measures' own (:func:`stabnoise.measures.measure`): zero-padded AC and the
-    separable band limit, for a plain array.
-    """
-    periodic = getattr(table, "periodic", None)
-    band_limit = getattr(table, "band_limit", None)
-    return (False if periodic is None else check_periodic(periodic),
-            BAND_LIMITS[0] if band_limit is None else check_band_limit(band_limit))
 
 
 def variant_group(shape, *, periodic: bool, band_limit: str, proper: bool = True) -> VariantGroup:

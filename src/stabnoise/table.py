@@ -38,6 +38,8 @@ __all__ = ["Table", "as_table", "table_and_bounds"]
 
 #: The metadata of a table that declares nothing.
 _NOTHING = types.MappingProxyType({})
+#: The fields that a plain array leaves None.
+_DECLARED = ("bounds", "periodic", "band_limit", "constraints", "path")
 
 
 @dataclasses.dataclass(frozen=True, eq=False, repr=False, slots=True)
@@ -125,9 +127,11 @@ class Table:
         table = object.__new__(cls)
         values = values.view()
         values.setflags(write=False)
-        fields = dict.fromkeys(cls.__slots__) | {"values": values, "metadata": _NOTHING, "stored_dtype": stored_dtype}
-        for name, value in fields.items():
-            object.__setattr__(table, name, value)
+        for name in _DECLARED:
+            object.__setattr__(table, name, None)
+        object.__setattr__(table, "values", values)
+        object.__setattr__(table, "metadata", _NOTHING)
+        object.__setattr__(table, "stored_dtype", stored_dtype)
         return table
 
     # ------------------------------------------------------------------------------------ like an array
@@ -172,10 +176,12 @@ class Table:
         periodic : bool
         band_limit : str
         """
-        bounds = _first(bounds, self.bounds, DEFAULT_BOUNDS)
-        periodic = _first(periodic, self.periodic, False)
-        band_limit = _first(band_limit, self.band_limit, BAND_LIMITS[0])
-        return check_bounds(bounds, within=MAX_VALUE), check_periodic(periodic), check_band_limit(band_limit)
+        # what the table declares was checked when it was made (its bounds, not yet against MAX_VALUE)
+        bounds = _first(bounds, self.bounds)
+        bounds = DEFAULT_BOUNDS if bounds is None else check_bounds(bounds, within=MAX_VALUE)
+        periodic = _first(self.periodic, False) if periodic is None else check_periodic(periodic)
+        band_limit = _first(self.band_limit, BAND_LIMITS[0]) if band_limit is None else check_band_limit(band_limit)
+        return bounds, periodic, band_limit
 
 
 def as_table(table, *, name: str = "table", even: bool = True) -> Table:
@@ -230,8 +236,11 @@ def table_and_bounds(table, bounds=None, *, name: str = "table", even: bool = Tr
 
 
 def _first(*choices):
-    """The first of `choices` that is not None."""
-    return next(choice for choice in choices if choice is not None)
+    """The first of `choices` that is not None (the last when all are)."""
+    for choice in choices[:-1]:
+        if choice is not None:
+            return choice
+    return choices[-1]
 
 
 def _dtype_of(values) -> np.dtype:

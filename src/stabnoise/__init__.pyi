@@ -67,3 +67,5 @@ from .report import write_report as write_report
 from .spectrum import PowerSpectrum as PowerSpectrum
 from .spectrum import power_spectrum as power_spectrum
 from .spectrum import radial_profile as radial_profile
+from .table import Table as Table
+from .table import as_table as as_table

@@ -9,8 +9,8 @@ from .._validation import (
     SUPPORTED_DIMS,
     InputError,
     as_generator,
-    as_table,
     available_memory,
+    check_table_values,
     check_within_bounds,
     describe,
 )
@@ -26,6 +26,7 @@ __all__ = [
     "check_weights",
     "check_width",
     "initial_table",
+    "is_shape",
     "working_memory",
 ]
 
@@ -76,7 +77,7 @@ def check_limit(value, name, integer):
     return int(value) if integer else float(value)
 
 
-def _is_shape(value) -> bool:
+def is_shape(value) -> bool:
     return isinstance(value, (tuple, list)) and all(
         isinstance(n, (int, np.integer)) and not isinstance(n, bool) for n in value
     )
@@ -112,12 +113,12 @@ def check_memory(shape, periodic: bool) -> None:
 def initial_table(initial_or_shape, rng, bounds, periodic):
     """The starting table: given, or uniform random in the bounds for a shape. Returns (table, seed)."""
     generator = as_generator(rng)  # checked even when a table is given: a bad rng is a mistake anyway
-    if _is_shape(initial_or_shape):
+    if is_shape(initial_or_shape):
         shape = check_table_shape(initial_or_shape)
         check_memory(shape, periodic)
         seed = int(rng) if isinstance(rng, (int, np.integer)) else None
         return generator.uniform(bounds[0], bounds[1], shape), seed
-    table = as_table(initial_or_shape, name="initial table")
+    table = check_table_values(initial_or_shape, name="initial table")
     if min(table.shape) < MIN_SIZE:
         raise InputError(f"initial table sizes must be at least {MIN_SIZE}; got shape {table.shape}")
     check_memory(table.shape, periodic)

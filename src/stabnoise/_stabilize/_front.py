@@ -13,8 +13,17 @@ from .._platform import kernel_identity, load_optimizer_libraries
 from .._validation import InputError, check_bounds, check_choice, describe
 from .._version import __version__
 from ..constraints import Constraints, constraint_report
+from ..table import as_table
 from . import _constants
-from ._checks import check_buckets, check_constraints, check_limit, check_weights, check_width, initial_table
+from ._checks import (
+    check_buckets,
+    check_constraints,
+    check_limit,
+    check_weights,
+    check_width,
+    initial_table,
+    is_shape,
+)
 from ._constants import METHODS, PRESETS
 from ._constrained import even_histogram
 from ._objective import Objective
@@ -69,10 +78,10 @@ def stabilize(
 
     Parameters
     ----------
-    initial_or_shape : tuple of int, array_like, or object with ``.table`` and ``.bounds``
+    initial_or_shape : tuple of int, array_like, Table or StabilizationResult
         A shape (1 to 4 even sizes, each at least 4) to start from a uniform random table, or the
-        initial table itself (inside the bounds). A table that declares its bounds and ``periodic``
-        (a :class:`~stabnoise.io.tables.LoadedTable`, an earlier result) lends them as defaults.
+        initial table itself (inside the bounds). A :class:`~stabnoise.Table` (a table file) or an
+        earlier result lends what it declares as defaults: bounds, kind of AC, band limit, constraints.
     weights : (float, float, float), optional
         w1, w2, w3 of CS, AC and BL; from 0 to :data:`MAX_WEIGHT`, not all zero. Default: the preset's.
     bounds : (float, float), optional
@@ -190,13 +199,14 @@ def _settings(
     preset_name = check_choice(preset, tuple(PRESETS), name="preset")
     chosen = PRESETS[preset_name]
     method = check_choice(method, METHODS, name="method")
-    if hasattr(initial_or_shape, "table") and hasattr(initial_or_shape, "bounds"):
-        # a table that declares its bounds and kind of AC (a file, an earlier result) keeps them
-        declared, initial_or_shape = initial_or_shape, initial_or_shape.table
+    if not is_shape(initial_or_shape):
+        # a table keeps what it declares (a file, an earlier result): its bounds, kind of AC, band limit, constraints
+        declared = as_table(initial_or_shape, name="initial table")
+        initial_or_shape = declared.values
         bounds = declared.bounds if bounds is None else bounds
-        periodic = getattr(declared, "periodic", None) if periodic is None else periodic
-        band_limit = getattr(declared, "band_limit", None) if band_limit is None else band_limit
-        constraints = getattr(declared, "constraints", None) if constraints is None else constraints
+        periodic = declared.periodic if periodic is None else periodic
+        band_limit = declared.band_limit if band_limit is None else band_limit
+        constraints = declared.constraints if constraints is None else constraints
     weights = check_weights(chosen.weights if weights is None else weights)
     bounds = check_width(check_bounds(chosen.bounds if bounds is None else bounds))
     periodic = chosen.periodic if periodic is None else measures.check_periodic(periodic)

@@ -8,6 +8,7 @@ import numpy as np
 
 from .. import measures
 from ..constraints import Constraints
+from ..table import Table
 
 __all__ = ["StabilizationResult"]
 
@@ -84,7 +85,7 @@ class StabilizationResult:
     def metadata(self) -> dict:
         """What a table file stores beside the table: every parameter, the measures and the outcome.
 
-        An attribute, as on :class:`~stabnoise.tables.LoadedTable`, so exports take either. It holds no
+        An attribute, as on :class:`~stabnoise.Table`, so exports take either. It holds no
         wall time, so that the same run writes the same bytes: the times are :attr:`elapsed`, the
         history's and ``constraint_report["unconstrained_elapsed"]``.
         """
@@ -109,3 +110,8 @@ class StabilizationResult:
         """The constraints the table was stabilized under (so a later run on it keeps them), or None."""
         spec = self.parameters.get("constraints")
         return None if spec is None else Constraints.from_dict(spec)
+
+    def as_table(self) -> Table:
+        """The stabilized table as a :class:`~stabnoise.Table`, with what it was made for and its metadata."""
+        return Table(self.table, bounds=self.bounds, periodic=self.periodic, band_limit=self.band_limit,
+                     constraints=self.constraints, metadata=self.metadata)

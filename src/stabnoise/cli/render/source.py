@@ -57,10 +57,10 @@ def build_source(table, kind, seed, period, order, dim, cellular=None, variant=N
     """
     if table is not None:
         loaded = open_table(table)
-        if loaded.table.ndim not in (dim, dim + 1):
+        if loaded.values.ndim not in (dim, dim + 1):
             raise InputError(
-                f"--size has {dim} axes but TABLE {table!r} has {loaded.table.ndim} (shape {loaded.table.shape}); "
-                f"give {loaded.table.ndim} sizes, or {loaded.table.ndim - 1} for a looping animation"
+                f"--size has {dim} axes but TABLE {table!r} has {loaded.values.ndim} (shape {loaded.values.shape}); "
+                f"give {loaded.values.ndim} sizes, or {loaded.values.ndim - 1} for a looping animation"
             )
         name = Path(table).name
         noise = TableNoise(loaded, order=order)

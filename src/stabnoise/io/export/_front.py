@@ -20,8 +20,8 @@ from ..._validation import (
     check_flag,
     check_within_bounds,
     describe,
-    table_and_bounds,
 )
+from ...table import as_table, table_and_bounds
 from ..code import DEFAULT_EXPORT_NAME, _check_float32, check_binding
 from ..files import atomic_write_group
 from ._code_files import web_folder, write_text
@@ -87,11 +87,12 @@ def export_metadata(table, *, bounds, format: str, files: dict, metadata: dict |
 
 def _table_of(source, bounds, metadata):
     """The table's values, bounds and metadata as `source` brings them, and the table in its own dtype."""
-    table, bounds = table_and_bounds(source, bounds)
-    if metadata is None:  # a LoadedTable or a StabilizationResult brings its metadata along
-        metadata = getattr(source, "metadata", None)
+    declared = as_table(source)
+    table, bounds = table_and_bounds(declared, bounds)
+    if metadata is None:  # a Table (a loaded file, a stabilization result) brings its metadata along
+        metadata = dict(declared.metadata)
     # the table in its own dtype, which npy keeps (a loaded file says which it held)
-    own = np.asarray(getattr(source, "table", source), dtype=getattr(source, "stored_dtype", None))
+    own = np.asarray(declared.values, dtype=declared.stored_dtype)
     return table, bounds, metadata, own
 
 
@@ -152,10 +153,10 @@ def export_table(table, output, *, format: str | None = None, bounds=None, metad
 
     Parameters
     ----------
-    table : (n0[, n1[, n2]]) array_like or LoadedTable
-        The table (1D to 3D, even sizes, finite values inside `bounds`). A
-        :class:`~stabnoise.io.tables.LoadedTable` or a :class:`~stabnoise.StabilizationResult` brings
-        its bounds and metadata along.
+    table : (n0[, n1[, n2]]) array_like, Table or StabilizationResult
+        The table (1D to 3D, even sizes, finite values inside `bounds`). A :class:`~stabnoise.Table`
+        (a loaded file) or a :class:`~stabnoise.StabilizationResult` brings its bounds and metadata
+        along.
     output : str or Path
         The main output file; its suffix must suit the format (see
         :data:`~stabnoise.io.export.FORMAT_SUFFIXES`, any case). The sidecar is `output` with ``.json``

@@ -106,3 +106,73 @@ def test_top_level_names_survive_importing_every_module():
     for name in stabnoise.__all__:
         assert not inspect.ismodule(getattr(stabnoise, name)), name
     assert callable(stabnoise.stabilize)
+
+
+# ------------------------------------------------------------------------------------------ sizes and names
+# A module holds one job and a function one step: past these sizes a reader loses the thread.
+
+MAX_MODULE_LINES = 600
+MAX_FUNCTION_LINES = 80
+
+
+def _python_modules() -> dict:
+    """The package's Python modules by dotted name (compiled extensions left out)."""
+    return {name: path for name, path in _modules().items() if path.suffix == ".py"}
+
+
+def test_no_module_over_the_size_limit():
+    """Every Python module of the package has at most ``MAX_MODULE_LINES`` lines."""
+    sizes = {name: len(path.read_text(encoding="utf-8").splitlines()) for name, path in _python_modules().items()}
+    over = {name: lines for name, lines in sorted(sizes.items()) if lines > MAX_MODULE_LINES}
+    assert not over, f"modules over {MAX_MODULE_LINES} lines: {over}"
+
+
+def _functions(tree: ast.AST, prefix: str = ""):
+    """``(qualified name, lines)`` of every function and method, nested ones too, from ``def`` to its end."""
+    for node in ast.iter_child_nodes(tree):
+        if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef)):
+            yield f"{prefix}{node.name}", node.end_lineno - node.lineno + 1
+            yield from _functions(node, f"{prefix}{node.name}.")
+        elif isinstance(node, ast.ClassDef):
+            yield from _functions(node, f"{prefix}{node.name}.")
+        else:
+            yield from _functions(node, prefix)
+
+
+def test_no_function_over_the_size_limit():
+    """Every function and method of the package has at most ``MAX_FUNCTION_LINES`` lines."""
+    over = {}
+    for name, path in sorted(_python_modules().items()):
+        for function, lines in _functions(ast.parse(path.read_text(encoding="utf-8"))):
+            if lines > MAX_FUNCTION_LINES:
+                over[f"{name}.{function}"] = lines
+    assert not over, f"functions over {MAX_FUNCTION_LINES} lines: {over}"
+
+
+def test_top_level_names_are_declared_once():
+    """``__all__``, ``dir(stabnoise)`` and the lazy imports agree: each declared name imports, none is extra."""
+    declared = set(stabnoise.__all__)
+    assert len(declared) == len(stabnoise.__all__), "__all__ lists a name twice"
+    listed = set(dir(stabnoise))
+    assert declared <= listed, f"in __all__ but not in dir(stabnoise): {sorted(declared - listed)}"
+    for name in sorted(listed - declared):
+        value = getattr(stabnoise, name)
+        assert name.startswith("_") or (inspect.ismodule(value) and value.__name__ == f"stabnoise.{name}"), (
+            f"dir(stabnoise) lists {name!r}, which __all__ does not declare"
+        )
+    for name in sorted(declared):
+        namespace = {}
+        exec(f"from stabnoise import {name}", namespace)  # as a user imports it
+        assert namespace[name] is getattr(stabnoise, name), name
+    star = {}
+    exec("from stabnoise import *", star)
+    assert set(star) - {"__builtins__"} == declared
+    stub = PACKAGE / "__init__.pyi"
+    if stub.exists():  # a stub declaring the lazy imports: exactly the names of __all__
+        names = set()
+        for node in ast.parse(stub.read_text(encoding="utf-8")).body:
+            if isinstance(node, ast.ImportFrom) and node.module != "__future__":
+                names.update(alias.asname or alias.name for alias in node.names)
+        submodules = {name for name in names - declared if inspect.ismodule(getattr(stabnoise, name, None))}
+        differ = (names - submodules) ^ declared
+        assert differ <= {"__version__"}, f"the stub and __all__ differ: {sorted(differ)}"

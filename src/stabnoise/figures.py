@@ -20,7 +20,9 @@ from __future__ import annotations
 
 import math
 import os
+from collections.abc import Sequence
 from pathlib import Path
+from typing import TYPE_CHECKING, Union
 
 import numpy as np
 
@@ -28,6 +30,15 @@ from ._validation import InputError, check_count, check_flag, describe, import_o
 from .analysis import NoiseAnalysis, TableAnalysis, analyze_table
 from .io.files import atomic_write
 from .measures import check_periodic
+
+if TYPE_CHECKING:
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure
+
+    from .analysis._types import Pair, TableLike
+
+#: A file name: a str or an os.PathLike.
+FileName = Union[str, "os.PathLike[str]"]
 
 __all__ = [
     "DPI",
@@ -55,12 +66,12 @@ PANELS_PER_ROW = 4
 MAX_PANELS = 64
 
 
-def _figure(pixels):
+def _figure(pixels: tuple[int, int]) -> Figure:
     Figure = import_optional("matplotlib.figure", "figures need matplotlib: pip install 'stabnoise[plot]'").Figure
     return Figure(figsize=(pixels[0] / DPI, pixels[1] / DPI), dpi=DPI, layout="constrained")
 
 
-def write_png(figure, path) -> None:
+def write_png(figure: Figure, path: FileName) -> None:
     """Write a drawn figure to `path` as a PNG of its pixel size, in place (not atomically)."""
     if not callable(getattr(figure, "savefig", None)):
         raise TypeError(f"figure must be a matplotlib Figure (as the functions here return); got {describe(figure)}")
@@ -69,7 +80,7 @@ def write_png(figure, path) -> None:
     figure.savefig(path, format="png", dpi=DPI)
 
 
-def _output(path, overwrite) -> tuple[Path | None, bool]:
+def _output(path: object, overwrite: object) -> tuple[Path | None, bool]:
     """`path` (None or a ``.png`` file name) and `overwrite` checked, before a figure is drawn."""
     overwrite = check_flag(overwrite, name="overwrite")
     if path is None:
@@ -82,7 +93,7 @@ def _output(path, overwrite) -> tuple[Path | None, bool]:
     return path, overwrite
 
 
-def _save(figure, path, overwrite: bool):
+def _save(figure: Figure, path: FileName | None, overwrite: bool) -> Path | Figure:
     """Write `figure` atomically to `path` and return the path; return the figure itself when `path` is None."""
     path, overwrite = _output(path, overwrite)
     if path is None:
@@ -100,7 +111,7 @@ def grid_pixels(count: int) -> tuple[int, int]:
     return columns * PANEL_PIXELS, rows * PANEL_PIXELS
 
 
-def _as_analysis(table, periodic, bounds, name) -> TableAnalysis:
+def _as_analysis(table: TableLike, periodic: bool, bounds: Pair | None, name: str) -> TableAnalysis:
     if isinstance(table, TableAnalysis):
         return table
     try:
@@ -114,7 +125,7 @@ def _slice_2d(values: np.ndarray) -> np.ndarray:
     return values[..., values.shape[-1] // 2] if values.ndim == 3 else values
 
 
-def _draw_autocorrelation(axes, result: TableAnalysis, limit: float) -> None:
+def _draw_autocorrelation(axes: Axes, result: TableAnalysis, limit: float) -> None:
     r, marked = result.autocorrelation, result.marked
     if r.ndim == 1:
         lags = result.lags[0]
@@ -136,7 +147,7 @@ def _draw_autocorrelation(axes, result: TableAnalysis, limit: float) -> None:
     axes.set_ylabel("offset k₁")
 
 
-def _draw_energy(axes, result: TableAnalysis, limits) -> None:
+def _draw_energy(axes: Axes, result: TableAnalysis, limits: Pair) -> None:
     energy = result.energy
     if energy.ndim == 1:
         f = result.frequencies[0]
@@ -156,7 +167,7 @@ def _draw_energy(axes, result: TableAnalysis, limits) -> None:
     axes.set_ylabel("f₁")
 
 
-def _draw_table_histogram(axes, result: TableAnalysis) -> None:
+def _draw_table_histogram(axes: Axes, result: TableAnalysis) -> None:
     edges, counts = result.edges, result.histogram
     axes.stairs(counts, edges, fill=True, color="0.6")
     axes.axhline(counts.sum() / counts.size, color="red", lw=1, label="uniform target")
@@ -164,7 +175,8 @@ def _draw_table_histogram(axes, result: TableAnalysis) -> None:
     axes.legend(loc="lower right", fontsize=7)
 
 
-def figure4(before, after, path=None, *, periodic: bool = False, bounds=None, overwrite: bool = False):
+def figure4(before: TableLike, after: TableLike, path: FileName | None = None, *, periodic: bool = False,
+            bounds: Pair | None = None, overwrite: bool = False) -> Path | Figure:
     """Write the paper's Fig. 4 for two tables: before and after stabilization.
 
     Parameters
@@ -225,7 +237,7 @@ def figure4(before, after, path=None, *, periodic: bool = False, bounds=None, ov
     return _save(figure, path, overwrite)
 
 
-def _check_analyses(analyses) -> list:
+def _check_analyses(analyses: object) -> list[NoiseAnalysis]:
     if not isinstance(analyses, (list, tuple)):
         raise TypeError(f"analyses must be a list of noise analyses (NoiseAnalysis); got {describe(analyses)}")
     if not analyses:
@@ -239,7 +251,7 @@ def _check_analyses(analyses) -> list:
     return list(analyses)
 
 
-def _panels(count: int):
+def _panels(count: int) -> tuple[Figure, np.ndarray]:
     figure = _figure(grid_pixels(count))
     rows, columns = math.ceil(count / PANELS_PER_ROW), min(count, PANELS_PER_ROW)
     axes = figure.subplots(rows, columns, squeeze=False).ravel()
@@ -248,7 +260,8 @@ def _panels(count: int):
     return figure, axes[:count]
 
 
-def spectra_figure(analyses, path=None, *, overwrite: bool = False):
+def spectra_figure(analyses: Sequence[NoiseAnalysis], path: FileName | None = None, *,
+                   overwrite: bool = False) -> Path | Figure:
     """Power spectra (log10, a shared colour scale) of each noise, with its octaves outlined.
 
     The fixed octave is a cyan square (the lattice's band); the noise's best octave ``[f, 2f]`` a
@@ -273,7 +286,8 @@ def spectra_figure(analyses, path=None, *, overwrite: bool = False):
     return _save(figure, path, overwrite)
 
 
-def radial_figure(analyses, path=None, *, overwrite: bool = False):
+def radial_figure(analyses: Sequence[NoiseAnalysis], path: FileName | None = None, *,
+                  overwrite: bool = False) -> Path | Figure:
     """Radially averaged power of every noise on one plot (each scaled to its peak), the octave shaded."""
     _output(path, overwrite)
     analyses = _check_analyses(analyses)
@@ -292,7 +306,8 @@ def radial_figure(analyses, path=None, *, overwrite: bool = False):
     return _save(figure, path, overwrite)
 
 
-def histogram_figure(analyses, path=None, *, overwrite: bool = False):
+def histogram_figure(analyses: Sequence[NoiseAnalysis], path: FileName | None = None, *,
+                     overwrite: bool = False) -> Path | Figure:
     """Amplitude histogram of each noise against the Gaussian of the same mean and variance and its bounds."""
     _output(path, overwrite)
     analyses = _check_analyses(analyses)
@@ -313,7 +328,8 @@ def histogram_figure(analyses, path=None, *, overwrite: bool = False):
     return _save(figure, path, overwrite)
 
 
-def samples_figure(analyses, path=None, *, overwrite: bool = False):
+def samples_figure(analyses: Sequence[NoiseAnalysis], path: FileName | None = None, *,
+                   overwrite: bool = False) -> Path | Figure:
     """One sampled tile of each noise, grey from its minimum to its maximum."""
     _output(path, overwrite)
     analyses = _check_analyses(analyses)

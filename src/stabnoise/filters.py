@@ -26,6 +26,7 @@ import functools
 import numbers
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ._validation import MAX_VALUE, SUPPORTED_DIMS, InputError, as_table, describe
 
@@ -65,7 +66,7 @@ def _check_axis_length(x: np.ndarray, axis: int) -> int:
     return n
 
 
-def _checked(x, *, even: bool = False) -> np.ndarray:
+def _checked(x: ArrayLike, *, even: bool = False) -> np.ndarray:
     """The check of every public filter's input.
 
     A finite real array of 1 to 4 dimensions (float32 kept, other dtypes as float64), of even sizes on
@@ -80,7 +81,7 @@ def _checked(x, *, even: bool = False) -> np.ndarray:
     return x
 
 
-def _along(x, axis, *, even: bool = True) -> tuple[np.ndarray, int]:
+def _along(x: ArrayLike, axis: int, *, even: bool = True) -> tuple[np.ndarray, int]:
     """`x` checked and `axis` as one of its axes (a non-negative int), of even length with `even`."""
     x = _checked(x)
     if isinstance(axis, (bool, np.bool_)) or not isinstance(axis, numbers.Integral) or not -x.ndim <= axis < x.ndim:
@@ -132,7 +133,7 @@ RADIAL_RESPONSE_POINTS = 4096
 
 
 @functools.lru_cache(maxsize=16)
-def radial_half_band_response(shape, radius_scale: float = 1.0) -> np.ndarray:
+def radial_half_band_response(shape: tuple[int, ...], radius_scale: float = 1.0) -> np.ndarray:
     """The half-band response at the radius of every frequency of a periodic grid: ``L(|f|)``.
 
     Parameters
@@ -170,7 +171,7 @@ def radial_half_band_response(shape, radius_scale: float = 1.0) -> np.ndarray:
     return response
 
 
-def radial_low_band(x) -> np.ndarray:
+def radial_low_band(x: ArrayLike) -> np.ndarray:
     """The radial low band of a periodic table: its spectrum weighted by ``sqrt(L(|f|))``.
 
     The operator is symmetric (a real, even weight on the spectrum), and ``||radial_low_band(X)||²`` is
@@ -193,7 +194,7 @@ def _spectrum_along(n: int, axis: int, ndim: int) -> np.ndarray:
     return _analysis_spectrum(n).reshape(shape)
 
 
-def downsample(x, axis: int = -1) -> np.ndarray:
+def downsample(x: ArrayLike, axis: int = -1) -> np.ndarray:
     """Periodic wavelet downsampling along one axis, halving its length.
 
     ``to[i] = sum_{k=2i-16}^{2i+15} a[k-2i] * from[k mod n]`` (Cook & DeRose's loop with the exclusive
@@ -214,7 +215,7 @@ def downsample(x, axis: int = -1) -> np.ndarray:
     return _downsample(*_along(x, axis))
 
 
-def _downsample(x, axis):
+def _downsample(x: np.ndarray, axis: int) -> np.ndarray:
     import scipy.fft  # on first use: most of the package's import time
     n = x.shape[axis]
     # c[k] = sum_d a[d] x[k + d] is a circular correlation: conj of the kernel spectrum.
@@ -227,12 +228,12 @@ def _downsample(x, axis):
     return scipy.fft.irfft((low + high) / 2, n=half, axis=axis, workers=-1).astype(x.dtype, copy=False)
 
 
-def downsample_adjoint(y, axis: int = -1) -> np.ndarray:
+def downsample_adjoint(y: ArrayLike, axis: int = -1) -> np.ndarray:
     """Transpose of :func:`downsample`: doubles the length of `axis`."""
     return _downsample_adjoint(*_along(y, axis, even=False))
 
 
-def _downsample_adjoint(y, axis):
+def _downsample_adjoint(y: np.ndarray, axis: int) -> np.ndarray:
     import scipy.fft  # on first use: most of the package's import time
     n = 2 * y.shape[axis]
     shape = list(y.shape)
@@ -246,7 +247,7 @@ def _downsample_adjoint(y, axis):
     return scipy.fft.irfft(spectrum, n=n, axis=axis, workers=-1).astype(y.dtype, copy=False)
 
 
-def upsample(x, axis: int = -1) -> np.ndarray:
+def upsample(x: ArrayLike, axis: int = -1) -> np.ndarray:
     """Periodic quadratic B-spline upsampling along one axis, doubling its length.
 
     ``to[2m] = 3/4 from[m] + 1/4 from[m+1]`` and ``to[2m+1] = 1/4 from[m] + 3/4 from[m+1]``,
@@ -255,7 +256,7 @@ def upsample(x, axis: int = -1) -> np.ndarray:
     return _upsample(*_along(x, axis, even=False))
 
 
-def _upsample(x, axis):
+def _upsample(x: np.ndarray, axis: int) -> np.ndarray:
     following = np.roll(x, -1, axis=axis)
     shape = list(x.shape)
     shape[axis] *= 2
@@ -268,12 +269,12 @@ def _upsample(x, axis):
     return out
 
 
-def upsample_adjoint(y, axis: int = -1) -> np.ndarray:
+def upsample_adjoint(y: ArrayLike, axis: int = -1) -> np.ndarray:
     """Transpose of :func:`upsample`: halves the length of `axis` (which must be even)."""
     return _upsample_adjoint(*_along(y, axis))
 
 
-def _upsample_adjoint(y, axis):
+def _upsample_adjoint(y: np.ndarray, axis: int) -> np.ndarray:
     y = np.moveaxis(y, axis, -1)
     even, odd = y[..., 0::2], y[..., 1::2]
     # from[m] feeds to[2m], to[2m+1] (weights 3/4, 1/4) and to[2m-2], to[2m-1] (weights 1/4, 3/4).
@@ -281,7 +282,7 @@ def _upsample_adjoint(y, axis):
     return np.moveaxis(out.astype(y.dtype, copy=False), -1, axis)
 
 
-def down_up(x) -> np.ndarray:
+def down_up(x: ArrayLike) -> np.ndarray:
     """The separable down-up operator X↓↑: downsample then upsample along every axis.
 
     ``X - X↓↑`` is Cook & DeRose's band-limited noise tile; ``||X↓↑||²`` is the stabilizer's BL term.
@@ -296,7 +297,7 @@ def down_up(x) -> np.ndarray:
     return out
 
 
-def down_up_adjoint(x) -> np.ndarray:
+def down_up_adjoint(x: ArrayLike) -> np.ndarray:
     """Transpose of :func:`down_up`: ``(⊗D_i^T)(⊗U_i^T)``."""
     out = _checked(x, even=True)
     for axis in range(out.ndim):
@@ -318,7 +319,7 @@ def _row_space_basis(n: int) -> np.ndarray:
     return basis
 
 
-def band_limit_projection(x) -> np.ndarray:
+def band_limit_projection(x: ArrayLike) -> np.ndarray:
     """Orthogonal projection of a table onto the tables with X↓↑ = 0.
 
     The down-up operator is a Kronecker product of per-axis matrices ``M_i``, so the tables it maps to

@@ -23,8 +23,10 @@ from __future__ import annotations
 
 import dataclasses
 import warnings
+from collections.abc import Sequence
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ._validation import MAX_VALUE, InputError, check_choice, check_count, describe
 
@@ -94,7 +96,7 @@ class PowerSpectrum:
         """Coarsest frequency step over the axes, the width of one ring of :func:`radial_profile`."""
         return max(float(f[1] - f[0]) for f in self.frequencies)
 
-    def grids(self) -> list[np.ndarray]:
+    def grids(self) -> Sequence[np.ndarray]:
         """Frequency of every bin along each axis, broadcast to the spectrum's shape."""
         return np.meshgrid(*self.frequencies, indexing="ij")
 
@@ -112,7 +114,7 @@ class PowerSpectrum:
 SPACING_RANGE = (1e-100, 1e100)
 
 
-def check_spacing(spacing) -> float:
+def check_spacing(spacing: object) -> float:
     """`spacing` as a float of units per sample, positive and finite; anything else is refused."""
     if isinstance(spacing, bool) or not (
         isinstance(spacing, (int, float, np.integer, np.floating)) and np.isfinite(float(spacing)) and spacing > 0
@@ -127,14 +129,14 @@ def check_spacing(spacing) -> float:
     return float(spacing)
 
 
-def _check_spectrum(spectrum) -> PowerSpectrum:
+def _check_spectrum(spectrum: object) -> PowerSpectrum:
     """The check of the functions that read a spectrum: a :class:`PowerSpectrum`, nothing else."""
     if not isinstance(spectrum, PowerSpectrum):
         raise TypeError(f"spectrum must be a PowerSpectrum (as power_spectrum returns); got {describe(spectrum)}")
     return spectrum
 
 
-def _window(shape, window: str) -> np.ndarray:
+def _window(shape: tuple[int, ...], window: str) -> np.ndarray:
     if window == "none":
         return np.ones(shape)
     taper = np.ones(shape)
@@ -144,7 +146,7 @@ def _window(shape, window: str) -> np.ndarray:
     return taper
 
 
-def power_spectrum(fields, *, spacing: float = 1.0, window: str = "hann") -> PowerSpectrum:
+def power_spectrum(fields: ArrayLike, *, spacing: float = 1.0, window: str = "hann") -> PowerSpectrum:
     """Bartlett estimate of the power spectrum: the mean periodogram of independent tiles.
 
     Parameters
@@ -212,7 +214,7 @@ def _ring_index(spectrum: PowerSpectrum) -> np.ndarray:
     return np.rint(spectrum.magnitude() / spectrum.resolution).astype(np.int64)
 
 
-def radial_profile(spectrum: PowerSpectrum):
+def radial_profile(spectrum: PowerSpectrum) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Radially averaged power: the mean power over rings of width :attr:`PowerSpectrum.resolution`.
 
     Returns
@@ -244,7 +246,7 @@ def _ring_power_at_bins(spectrum: PowerSpectrum) -> np.ndarray:
     return mean[ring]
 
 
-def band_fractions(spectrum: PowerSpectrum, band=(0.25, 0.5)) -> dict:
+def band_fractions(spectrum: PowerSpectrum, band: tuple[float, float] = (0.25, 0.5)) -> dict[str, float]:
     """Fractions of the spectral energy below, inside and above a band of frequencies.
 
     Parameters

@@ -8,11 +8,12 @@ Table noise (:class:`stabnoise.TableNoise`) and the stabilizer's point constrain
 from __future__ import annotations
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 __all__ = ["bspline_weights"]
 
 
-def bspline_weights(coords, order: int = 2, *, derivative: bool = False):
+def bspline_weights(coords: ArrayLike, order: int = 2, *, derivative: bool = False) -> tuple[np.ndarray, np.ndarray]:
     """First cell and weights of the centered B-spline at coordinates `coords` (one axis).
 
     Parameters

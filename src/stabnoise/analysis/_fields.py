@@ -3,14 +3,16 @@
 from __future__ import annotations
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from .. import spectrum as _spectrum
 from .._validation import MAX_VALUE, InputError, check_bounds, describe
 from ._results import Amplitude, Anisotropy, BandLimitation, NoiseAnalysis, RadialSpectrum, Stationarity
 from ._settings import DEFAULT_SPACING, HISTOGRAM_BINS, STATIONARITY_WAVELENGTHS
+from ._types import Pair
 
 
-def _amplitude(values: np.ndarray, bounds) -> Amplitude:
+def _amplitude(values: np.ndarray, bounds: Pair | None) -> Amplitude:
     values = values.ravel()
     mean, std = float(values.mean()), float(values.std())
     lo, hi = (float(values.min()), float(values.max())) if bounds is None else bounds
@@ -53,14 +55,15 @@ def _stationarity(fields: np.ndarray, side: int) -> Stationarity:
     )
 
 
-def _band_limitation(power: _spectrum.PowerSpectrum, band) -> BandLimitation:
+def _band_limitation(power: _spectrum.PowerSpectrum, band: Pair) -> BandLimitation:
     fractions = _spectrum.band_fractions(power, band)
     best_low, best_inside = _spectrum.best_octave(power)
     return BandLimitation(low=float(band[0]), high=float(band[1]), **fractions, best_low=best_low,
                           best_outside=1.0 - best_inside)
 
 
-def analyze_fields(fields, *, spacing: float = DEFAULT_SPACING, band=(0.25, 0.5), bounds=None,
+def analyze_fields(fields: ArrayLike, *, spacing: float = DEFAULT_SPACING, band: Pair = (0.25, 0.5),
+                   bounds: Pair | None = None,
                    name: str = "fields", block_wavelengths: float = STATIONARITY_WAVELENGTHS,
                    window: str = "hann") -> NoiseAnalysis:
     """Spectral and statistical properties of square tiles of samples.

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+
 import numpy as np
 
 from .._validation import check_real
@@ -16,14 +18,14 @@ def _centred_lags(values: np.ndarray, periodic: bool) -> np.ndarray:
     return shifted[tuple(slice(1, None) for _ in range(values.ndim))]
 
 
-def _lag_vectors(shape, periodic: bool) -> list[np.ndarray]:
+def _lag_vectors(shape: Sequence[int], periodic: bool) -> list[np.ndarray]:
     """Centred integer lag along each axis, matching :func:`_centred_lags`."""
     if periodic:
         return [np.fft.fftshift(np.fft.fftfreq(n, 1.0 / n)).astype(np.int64) for n in shape]
     return [np.arange(-(n - 1), n) for n in shape]
 
 
-def white_noise_level(shape, *, periodic: bool = False, sigmas: float = DEFAULT_SIGMAS) -> np.ndarray:
+def white_noise_level(shape: Sequence[int], *, periodic: bool = False, sigmas: float = DEFAULT_SIGMAS) -> np.ndarray:
     """`sigmas` standard deviations of the autocorrelation of white noise at every centred offset.
 
     Notes
@@ -53,7 +55,7 @@ def white_noise_level(shape, *, periodic: bool = False, sigmas: float = DEFAULT_
     return level
 
 
-def _origin(lags) -> np.ndarray:
+def _origin(lags: Sequence[np.ndarray]) -> np.ndarray:
     origin = np.ones(lags[0].shape, dtype=bool)
     for lag in lags:
         origin &= lag == 0

@@ -10,6 +10,7 @@ import numpy as np
 
 from .. import spectrum as _spectrum
 from .._validation import InputError, check_count
+from ..noise.base import Noise
 from ._fields import analyze_fields
 from ._periodicity import _periodicity
 from ._results import AnalysisSetup, LatticeArtefacts, NoiseAnalysis, Reproducibility
@@ -24,9 +25,10 @@ from ._settings import (
     LATTICE_POINTS,
     MIN_PERIODICITY_SIZE,
 )
+from ._types import NoiseFactory, Pair, Seed
 
 
-def _lattice(noise, rng: np.random.Generator, spectrum: _spectrum.PowerSpectrum) -> LatticeArtefacts:
+def _lattice(noise: Noise, rng: np.random.Generator, spectrum: _spectrum.PowerSpectrum) -> LatticeArtefacts:
     dim = noise.dim
     origin = np.floor(_offset(noise, rng))
     integer = origin + rng.integers(0, 256, (LATTICE_POINTS, dim))
@@ -41,9 +43,9 @@ def _lattice(noise, rng: np.random.Generator, spectrum: _spectrum.PowerSpectrum)
     )
 
 
-def analyze_noise(make_noise, *, name: str = "noise", tiles: int = DEFAULT_TILES,
-                  size: int = DEFAULT_TILE_SIZE, spacing: float = DEFAULT_SPACING, rng=0,
-                  band=(0.25, 0.5), periodicity_size: int = DEFAULT_PERIODICITY_SIZE,
+def analyze_noise(make_noise: NoiseFactory, *, name: str = "noise", tiles: int = DEFAULT_TILES,
+                  size: int = DEFAULT_TILE_SIZE, spacing: float = DEFAULT_SPACING, rng: Seed = 0,
+                  band: Pair = (0.25, 0.5), periodicity_size: int = DEFAULT_PERIODICITY_SIZE,
                   seeded: bool = True) -> NoiseAnalysis:
     """Measure every property of section 1 of the paper on a noise, for one seed.
 
@@ -86,7 +88,7 @@ def analyze_noise(make_noise, *, name: str = "noise", tiles: int = DEFAULT_TILES
     dim = _noise_dim(noise)
     fields = _exact_tile(noise, spacing, np.random.default_rng(np.random.SeedSequence([seed, 2])))
     exact = fields is not None
-    if not exact:
+    if fields is None:
         if tiles < _spectrum.MIN_TILES_WARNING:
             warnings.warn(f"tiles={tiles} gives a noisy spectrum; use at least {_spectrum.MIN_TILES_WARNING}",
                           stacklevel=2)
@@ -114,7 +116,7 @@ REPRODUCIBILITY_SAMPLES = 64
 FIXED_SAMPLES = 2 * LATTICE_POINTS + 3 * REPRODUCIBILITY_SAMPLES**2
 
 
-def analysis_samples(noise, *, tiles: int = DEFAULT_TILES, size: int = DEFAULT_TILE_SIZE,
+def analysis_samples(noise: Noise, *, tiles: int = DEFAULT_TILES, size: int = DEFAULT_TILE_SIZE,
                      spacing: float = DEFAULT_SPACING, periodicity_size: int = DEFAULT_PERIODICITY_SIZE) -> int:
     """Noise samples one run of :func:`analyze_noise` evaluates on `noise` with these settings: its work.
 
@@ -130,11 +132,11 @@ def analysis_samples(noise, *, tiles: int = DEFAULT_TILES, size: int = DEFAULT_T
     return spectrum + periodicity + FIXED_SAMPLES
 
 
-def _reproducibility(make_noise, seed: int, spacing: float, seeded: bool) -> Reproducibility:
+def _reproducibility(make_noise: NoiseFactory, seed: int, spacing: float, seeded: bool) -> Reproducibility:
     """Two builds for `seed` give identical bytes; a build for another seed gives other values."""
     origin = _offset(make_noise(seed), np.random.default_rng(np.random.SeedSequence([seed, 3])))
 
-    def grid(for_seed):
+    def grid(for_seed: int) -> bytes:
         return _grid_slice(make_noise(for_seed), REPRODUCIBILITY_SAMPLES, spacing, origin).tobytes()
 
     first = grid(seed)

@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..measures import autocorrelation
+from ..noise.base import Noise
 from ._lags import _centred_lags, _lag_vectors
 from ._results import Periodicity
 from ._sampling import _grid_slice, _offset, _whole_period
@@ -41,7 +42,7 @@ def _correlation_length(excess: np.ndarray, ring: np.ndarray, searched: np.ndarr
     return reach
 
 
-def _periodicity(noise, size: int, rng: np.random.Generator) -> Periodicity:
+def _periodicity(noise: Noise, size: int, rng: np.random.Generator) -> Periodicity:
     """Autocorrelation peaks of a field sampled once per cell, beyond the noise's own correlation length.
 
     A periodic noise is sampled over one whole period (circular lags, so the declared period itself is
@@ -59,7 +60,7 @@ def _periodicity(noise, size: int, rng: np.random.Generator) -> Periodicity:
     offset = _offset(noise, rng) + rng.uniform(0.25, 0.75)
     side = _whole_period(noise, EXACT_PERIODICITY_CELLS)
     exact = side is not None
-    field = _grid_slice(noise, side if exact else size, 1.0, offset)
+    field = _grid_slice(noise, side if side is not None else size, 1.0, offset)
     n = field.shape[0]
     k0, k1 = np.meshgrid(*_lag_vectors(field.shape, exact), indexing="ij")
     if exact:
@@ -97,7 +98,7 @@ def _periodicity(noise, size: int, rng: np.random.Generator) -> Periodicity:
     at = np.unravel_index(int(np.argmax(excess)), excess.shape)
     if exact:  # the declared period, checked: the field against the field one period on
         shifted = _grid_slice(noise, n, 1.0, offset + np.eye(noise.dim)[0] * float(period[0]))
-        period_peak = float(np.corrcoef(field.ravel(), shifted.ravel())[0, 1])
+        period_peak: float | None = float(np.corrcoef(field.ravel(), shifted.ravel())[0, 1])
     else:
         period_peak = float(np.abs(r[tiling]).max()) if np.any(tiling) else None
     count = int(np.count_nonzero(candidates))

@@ -190,5 +190,5 @@ class NoiseAnalysis:
             if isinstance(value, AnalysisSetup):
                 out[field.name] = value.as_dict()
             elif value is not None:
-                out[field.name] = dataclasses.asdict(value) if dataclasses.is_dataclass(value) else value
+                out[field.name] = dataclasses.asdict(value) if dataclasses.is_dataclass(value) else value  # type: ignore[arg-type]
         return out

@@ -2,15 +2,18 @@
 
 from __future__ import annotations
 
+from collections.abc import Iterable
+
 import numpy as np
 
 from .. import spectrum as _spectrum
 from .._validation import InputError, as_generator, check_count, check_seed, describe
 from ..noise.base import Noise
 from ._settings import APERIODIC_OFFSET_SPAN, DEFAULT_SPACING, DEFAULT_TILE_SIZE, DEFAULT_TILES, EXACT_PERIOD_SAMPLES
+from ._types import NoiseFactory, Seed
 
 
-def _noise_dim(noise) -> int:
+def _noise_dim(noise: object) -> int:
     if not isinstance(noise, Noise):
         raise TypeError(f"noise analysis needs a stabnoise noise (a Noise); got {describe(noise)}")
     if noise.dim not in (2, 3, 4):
@@ -21,14 +24,14 @@ def _noise_dim(noise) -> int:
     return noise.dim
 
 
-def root_seed(rng) -> int:
+def root_seed(rng: Seed) -> int:
     """The integer every sample is derived from: a seed as given, else one drawn from `rng`."""
     if isinstance(rng, (int, np.integer)) and not isinstance(rng, bool):
         return check_seed(rng)
     return int(as_generator(rng).integers(2**63))
 
 
-def _offset(noise, rng: np.random.Generator) -> np.ndarray:
+def _offset(noise: Noise, rng: np.random.Generator) -> np.ndarray:
     """A random sampling origin: anywhere in the period, or far out in an aperiodic noise."""
     dim = noise.dim
     span = (
@@ -37,7 +40,7 @@ def _offset(noise, rng: np.random.Generator) -> np.ndarray:
     return rng.uniform(0.0, 1.0, dim) * np.broadcast_to(span, (dim,))
 
 
-def _grid_slice(noise, size: int, spacing: float, offset) -> np.ndarray:
+def _grid_slice(noise: Noise, size: int, spacing: float, offset: Iterable[float]) -> np.ndarray:
     """A size × size grid of samples in the plane of the first two axes (the others fixed at `offset`)."""
     dim = noise.dim
     shape = (size, size) + (1,) * (dim - 2)
@@ -45,8 +48,8 @@ def _grid_slice(noise, size: int, spacing: float, offset) -> np.ndarray:
     return np.asarray(values, dtype=np.float64).reshape(size, size)
 
 
-def sample_tiles(make_noise, *, tiles: int = DEFAULT_TILES, size: int = DEFAULT_TILE_SIZE,
-                 spacing: float = DEFAULT_SPACING, rng=0) -> np.ndarray:
+def sample_tiles(make_noise: NoiseFactory, *, tiles: int = DEFAULT_TILES, size: int = DEFAULT_TILE_SIZE,
+                 spacing: float = DEFAULT_SPACING, rng: Seed = 0) -> np.ndarray:
     """Sample `tiles` independent square tiles of a noise.
 
     Parameters
@@ -78,7 +81,7 @@ def sample_tiles(make_noise, *, tiles: int = DEFAULT_TILES, size: int = DEFAULT_
     return out
 
 
-def _whole_period(noise, limit: int, step: float = 1.0) -> int | None:
+def _whole_period(noise: Noise, limit: int, step: float = 1.0) -> int | None:
     """Samples per side of one whole period of the first two axes at `step` units, if square and within `limit`."""
     period = noise.period
     if period is None or float(period[0]) != float(period[1]):
@@ -90,7 +93,7 @@ def _whole_period(noise, limit: int, step: float = 1.0) -> int | None:
     return side
 
 
-def _exact_tile(noise, spacing: float, rng: np.random.Generator) -> np.ndarray | None:
+def _exact_tile(noise: Noise, spacing: float, rng: np.random.Generator) -> np.ndarray | None:
     """One whole period of the first two axes at `spacing`, from a random origin; None when unaffordable."""
     side = _whole_period(noise, EXACT_PERIOD_SAMPLES, spacing)
     if side is None:

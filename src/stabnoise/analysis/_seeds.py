@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import dataclasses
+from collections.abc import Callable, Iterable
+from typing import Any
 
 import numpy as np
 
@@ -11,6 +13,7 @@ from ._noise import analyze_noise
 from ._results import NoiseAnalysis
 from ._sampling import root_seed
 from ._settings import DEFAULT_SEEDS
+from ._types import NoiseFactory, Seed
 
 
 @dataclasses.dataclass(frozen=True)
@@ -25,7 +28,7 @@ class Estimate:
     values: tuple
 
     @classmethod
-    def of(cls, values) -> Estimate:
+    def of(cls, values: Iterable[float]) -> Estimate:
         """The estimate of the values of a property over seeds (sample standard deviation, ddof = 1)."""
         array = np.asarray([float(v) for v in values], dtype=np.float64)
         if array.size == 0 or np.isnan(array).any():
@@ -89,20 +92,21 @@ class SeededAnalysis:
         """The seed of every run."""
         return [run.setup.seed for run in self.runs]
 
-    def estimate(self, score) -> Estimate:
+    def estimate(self, score: Callable[[NoiseAnalysis], float]) -> Estimate:
         """Mean and standard deviation of ``score(run)`` (a NoiseAnalysis → float) over the runs."""
         return Estimate.of(score(run) for run in self.runs)
 
 
-def seed_sequence(rng, seeds: int) -> list[int]:
+def seed_sequence(rng: Seed, seeds: int) -> list[int]:
     """`seeds` independent integer seeds spawned from the root seed of `rng`."""
     seeds = check_count(seeds, name="seeds")
     children = np.random.SeedSequence(root_seed(rng)).spawn(seeds)
     return [int(child.generate_state(1)[0]) for child in children]
 
 
-def analyze_seeds(make_noise, *, seeds: int = DEFAULT_SEEDS, name: str = "noise", rng=0, seeded: bool = True,
-                  progress=None, **options) -> SeededAnalysis:
+def analyze_seeds(make_noise: NoiseFactory, *, seeds: int = DEFAULT_SEEDS, name: str = "noise", rng: Seed = 0,
+                  seeded: bool = True, progress: Callable[[int], object] | None = None,
+                  **options: Any) -> SeededAnalysis:
     """:func:`analyze_noise` for `seeds` independent seeds spawned from `rng`.
 
     Parameters

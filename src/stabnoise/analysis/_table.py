@@ -10,6 +10,7 @@ from .._validation import as_table
 from ..measures import Measures, autocorrelation, measure
 from ._lags import _centred_lags, _lag_vectors, white_noise_level
 from ._settings import DEFAULT_SIGMAS, HISTOGRAM_BINS
+from ._types import Pair, TableLike
 
 
 @dataclasses.dataclass(frozen=True)
@@ -95,7 +96,8 @@ class TableAnalysis:
         }
 
 
-def analyze_table(table, *, periodic=None, bounds=None, sigmas: float = DEFAULT_SIGMAS) -> TableAnalysis:
+def analyze_table(table: TableLike, *, periodic: bool | None = None, bounds: Pair | None = None,
+                  sigmas: float = DEFAULT_SIGMAS) -> TableAnalysis:
     """Autocorrelation, spectrum, histogram and measures of a table (the paper's Fig. 4).
 
     Parameters

@@ -4,11 +4,14 @@ from __future__ import annotations
 
 import dataclasses
 import warnings
+from collections.abc import Iterable
+from typing import Any
 
 import numpy as np
 
 from .. import spectrum as _spectrum
 from .._validation import check_count
+from ..noise.base import Noise
 from ._sampling import _noise_dim, _offset
 from ._seeds import Estimate, seed_sequence
 from ._settings import (
@@ -19,9 +22,10 @@ from ._settings import (
     DEFAULT_VOLUME_SIZE,
     EXACT_VOLUME_SAMPLES,
 )
+from ._types import NoiseFactory, Seed
 
 
-def _whole_volume(noise, limit: int, step: float) -> int | None:
+def _whole_volume(noise: Noise, limit: int, step: float) -> int | None:
     """Samples per side of one whole period at `step` units, if it is a cube of at most `limit` samples."""
     period = noise.period
     if period is None or len({float(p) for p in period}) != 1:
@@ -33,14 +37,14 @@ def _whole_volume(noise, limit: int, step: float) -> int | None:
     return side
 
 
-def _grid_volume(noise, size: int, spacing: float, offset) -> np.ndarray:
+def _grid_volume(noise: Noise, size: int, spacing: float, offset: Iterable[float]) -> np.ndarray:
     """A cube (square in 2D) of ``size`` samples per side over every axis of the noise."""
     values = noise.grid((size,) * noise.dim, spacing=(spacing,) * noise.dim,
                         offset=tuple(float(o) for o in offset))
     return np.asarray(values, dtype=np.float64)
 
 
-def _volume_spectrum(make_noise, seed: int, *, tiles: int, size: int | None,
+def _volume_spectrum(make_noise: NoiseFactory, seed: int, *, tiles: int, size: int | None,
                      spacing: float) -> _spectrum.PowerSpectrum:
     """The full-dimensional spectrum of the noise of one seed: over one whole period, else averaged tiles.
 
@@ -87,7 +91,8 @@ class VolumeAnalysis:
     best_low: Estimate
 
 
-def analyze_volume(make_noise, *, seeds: int = DEFAULT_SEEDS, spacing: float = DEFAULT_SPACING, rng=0,
+def analyze_volume(make_noise: NoiseFactory, *, seeds: int = DEFAULT_SEEDS, spacing: float = DEFAULT_SPACING,
+                   rng: Seed = 0,
                    tiles: int = DEFAULT_TILES, size: int | None = None, wedges: int | None = None) -> VolumeAnalysis:
     """Anisotropy and band limitation of a noise from its spectrum over all its dimensions, over seeds.
 
@@ -138,6 +143,6 @@ def analyze_volume(make_noise, *, seeds: int = DEFAULT_SEEDS, spacing: float = D
                           best_low=Estimate.of(lows))
 
 
-def volume_anisotropy(make_noise, **options) -> Estimate:
+def volume_anisotropy(make_noise: NoiseFactory, **options: Any) -> Estimate:
     """The anisotropy of :func:`analyze_volume` (options as there): the 3D isotropy of a 3D noise."""
     return analyze_volume(make_noise, **options).anisotropy

@@ -3,17 +3,12 @@
 from __future__ import annotations
 
 from collections.abc import Callable
-from typing import Any
 
-import numpy as np
+from ..noise.base import Noise, Seed, TableLike
 
-from ..noise.base import Noise
+__all__ = ["NoiseFactory", "Pair", "Seed", "TableLike"]
 
 #: Builds the noise for a seed (``seed -> Noise``).
 NoiseFactory = Callable[[int], Noise]
-#: An integer seed, a SeedSequence or a Generator to draw one from, or None for a fresh one.
-Seed = int | np.integer | np.random.SeedSequence | np.random.Generator | None
 #: Two floats, ``(low, high)``: value bounds or an octave of frequencies.
 Pair = tuple[float, float]
-#: A table: an array, or an object with ``.table`` and ``.bounds`` (a stabilization result, a loaded table).
-TableLike = Any

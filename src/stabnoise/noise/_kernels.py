@@ -31,13 +31,18 @@ import functools
 import itertools
 import os
 import threading
+from collections.abc import Callable
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from .._validation import InputError
 
+if TYPE_CHECKING:
+    from concurrent.futures import Executor
+
 try:
-    from . import _ckernels
+    from . import _ckernels  # type: ignore[attr-defined]  # compiled, without a stub
 except ImportError:  # built without a C compiler (the extension is optional): the numpy path remains
     _ckernels = None
 
@@ -47,7 +52,7 @@ __all__ = ["AVAILABLE", "BUILT", "PURE_NUMPY", "bspline_points", "contract_axis"
 BUILT = _ckernels is not None
 
 #: True when STABNOISE_PURE_NUMPY asks for the numpy reference kernels of every noise (read at import).
-PURE_NUMPY = os.environ.get("STABNOISE_PURE_NUMPY", "").strip() not in ("", "0")
+PURE_NUMPY: bool = os.environ.get("STABNOISE_PURE_NUMPY", "").strip() not in ("", "0")
 
 #: True when TableNoise uses the compiled kernels: built, and STABNOISE_PURE_NUMPY not set.
 AVAILABLE = BUILT and not PURE_NUMPY
@@ -75,10 +80,10 @@ def num_threads() -> int:
 
 
 _pool_lock = threading.Lock()
-_pool = None  # (process id, workers, executor): a forked child makes its own
+_pool: tuple[int, int, Executor] | None = None  # (process id, workers, executor): a forked child makes its own
 
 
-def _executor(workers: int):
+def _executor(workers: int) -> Executor:
     global _pool
     with _pool_lock:
         if _pool is None or _pool[0] != os.getpid() or _pool[1] < workers:
@@ -89,7 +94,7 @@ def _executor(workers: int):
         return _pool[2]
 
 
-def _run(kernel, args, total: int, grain: int) -> None:
+def _run(kernel: Callable[..., object], args: tuple[Any, ...], total: int, grain: int) -> None:
     """``kernel(*args, start, stop)`` over ``0 .. total``, split into up to num_threads() parts."""
     parts = min(num_threads(), total // max(grain, 1))
     if parts <= 1:
@@ -110,7 +115,8 @@ def pad_table(table: np.ndarray, order: int) -> np.ndarray:
     return np.ascontiguousarray(np.pad(table, [(0, order)] * table.ndim, mode="wrap"))
 
 
-def bspline_points(points, padded, order, lo, hi, out):
+def bspline_points(points: np.ndarray, padded: np.ndarray, order: int, lo: float, hi: float,
+                   out: np.ndarray) -> None:
     """Evaluate the B-spline at ``points`` (N, d) from a :func:`pad_table` table into ``out`` (N,).
 
     ``points``, ``padded`` and ``out`` share one dtype (float32 or float64), the arithmetic's; results
@@ -119,7 +125,8 @@ def bspline_points(points, padded, order, lo, hi, out):
     _run(_ckernels.points, (points, padded, order, float(lo), float(hi), out), points.shape[0], GRAIN)
 
 
-def contract_axis(inp, index, weight, out, lo=-np.inf, hi=np.inf):
+def contract_axis(inp: np.ndarray, index: np.ndarray, weight: np.ndarray, out: np.ndarray, lo: float = -np.inf,
+                  hi: float = np.inf) -> None:
     """``out[p, r, q] = sum_j weight[r, j] * inp[p, index[r, j], q]`` clipped to ``[lo, hi]`` (C-contiguous).
 
     ``index`` (int64) and ``weight`` have 3 (quadratic) or 4 (cubic) taps per output; ``inp``,

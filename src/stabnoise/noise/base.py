@@ -26,8 +26,11 @@ into the one-shot :meth:`Noise.grid` bit for bit, whatever the chunks: block bor
 from __future__ import annotations
 
 import numbers
+from collections.abc import Iterable, Iterator, Sequence
+from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike, DTypeLike
 
 from .._validation import MAX_COORDINATE, InputError, check_shape, describe, float_dtype
 
@@ -55,10 +58,16 @@ NONPERIODIC_DEFAULT_SPACING = 0.125
 #: per-task overhead is negligible, small enough that a few blocks in flight per core stay far below a
 #: GiB. Per axis: the largest power of two whose d-th power does not exceed it (2D 2048², 3D 128³).
 DEFAULT_CHUNK_SAMPLES = 2**22
+#: A seed: an integer, a numpy SeedSequence or Generator, or None for a fresh one (SPEC 7).
+Seed = int | np.integer | np.random.SeedSequence | np.random.Generator | None
+#: A table: an array, or an object with ``.table`` and ``.bounds`` (a stabilization result, a loaded table).
+TableLike = Any
+#: Block sizes of a blocked grid: one for every axis, one per axis, or each axis's sizes (None: the default).
+Chunks = int | Sequence[int | Sequence[int]] | None
 
 
 # ----------------------------------------------------------------------------------------------- checks
-def as_points(points, dim: int, *, name: str = "points") -> tuple[np.ndarray, tuple[int, ...]]:
+def as_points(points: ArrayLike, dim: int, *, name: str = "points") -> tuple[np.ndarray, tuple[int, ...]]:
     """Check `points` of shape ``(..., dim)`` and return them flattened to ``(N, dim)`` plus the lead shape.
 
     float32 stays float32; other real dtypes become float64. NaN, infinite and too large coordinates
@@ -89,7 +98,7 @@ def as_points(points, dim: int, *, name: str = "points") -> tuple[np.ndarray, tu
     return flat, array.shape[:-1]
 
 
-def _per_axis(value, dim: int, *, name: str, positive: bool) -> np.ndarray:
+def _per_axis(value: ArrayLike, dim: int, *, name: str, positive: bool) -> np.ndarray:
     """A scalar or a length-`dim` sequence of finite numbers as a float64 array of length `dim`."""
     try:
         array = np.array(value, dtype=float)
@@ -106,7 +115,7 @@ def _per_axis(value, dim: int, *, name: str, positive: bool) -> np.ndarray:
     return array
 
 
-def default_spacing(period, shape) -> list[float]:
+def default_spacing(period: Sequence[float] | None, shape: Sequence[int]) -> list[float]:
     """The grid spacing used when none is given: one whole period over the grid (so it tiles seamlessly).
 
     ``period_k / shape_k`` per axis, or :data:`NONPERIODIC_DEFAULT_SPACING` for a noise without a period.
@@ -116,7 +125,8 @@ def default_spacing(period, shape) -> list[float]:
     return [p / n for p, n in zip(period, shape)]
 
 
-def grid_coordinates(shape, dim: int, period, *, spacing=None, offset=None) -> list[np.ndarray]:
+def grid_coordinates(shape: Sequence[int], dim: int, period: Sequence[float] | None, *,
+                     spacing: ArrayLike | None = None, offset: ArrayLike | None = None) -> list[np.ndarray]:
     """Per-axis sample coordinates ``offset_k + i * spacing_k`` (float64) of a regular grid.
 
     Parameters
@@ -150,7 +160,7 @@ def grid_coordinates(shape, dim: int, period, *, spacing=None, offset=None) -> l
     return axes
 
 
-def check_reach(axes, context: str) -> None:
+def check_reach(axes: Iterable[np.ndarray], context: str) -> None:
     """Refuse grid coordinate vectors that go beyond :data:`MAX_COORDINATE`; `context` says how they were made."""
     extreme = max(float(np.max(np.abs(axis))) for axis in axes)
     if extreme > MAX_COORDINATE:
@@ -164,7 +174,7 @@ def _default_chunk(dim: int) -> int:
     return edge
 
 
-def check_chunks(chunks, shape, *, name: str = "chunks") -> tuple[tuple[int, ...], ...]:
+def check_chunks(chunks: Any, shape: Sequence[int], *, name: str = "chunks") -> tuple[tuple[int, ...], ...]:
     """Block sizes per axis of a grid of `shape`, from `chunks` in any of the forms :meth:`Noise.to_dask` takes.
 
     `chunks` is None (:data:`DEFAULT_CHUNK_SAMPLES` per block, cut to the grid), one int for every axis,
@@ -192,7 +202,7 @@ def check_chunks(chunks, shape, *, name: str = "chunks") -> tuple[tuple[int, ...
     blocks = []
     for k, (size, chunk) in enumerate(zip(shape, per_axis)):
         if isinstance(chunk, numbers.Integral) and not isinstance(chunk, bool):
-            if not 1 <= chunk <= size:
+            if not 1 <= chunk <= size:  # type: ignore[operator]  # numbers.Integral declares no comparison
                 raise InputError(
                     f"{name} {int(chunk)} on axis {k} must be from 1 to {size} (the grid's size on that axis)"
                 )
@@ -203,7 +213,7 @@ def check_chunks(chunks, shape, *, name: str = "chunks") -> tuple[tuple[int, ...
             sizes = tuple(chunk)
         except TypeError:
             sizes = None
-        if (not sizes or not all(isinstance(c, numbers.Integral) and not isinstance(c, bool) and c >= 1 for c in sizes)
+        if (not sizes or not all(isinstance(c, numbers.Integral) and not isinstance(c, bool) and c >= 1 for c in sizes)  # type: ignore[operator]
                 or sum(sizes) != size):
             raise InputError(
                 f"{name} on axis {k} must be a block size from 1 to {size} or positive block sizes summing to "
@@ -213,7 +223,7 @@ def check_chunks(chunks, shape, *, name: str = "chunks") -> tuple[tuple[int, ...
     return tuple(blocks)
 
 
-def block_regions(blocks) -> list[tuple[tuple[int, ...], tuple[slice, ...]]]:
+def block_regions(blocks: Sequence[Sequence[int]]) -> list[tuple[tuple[int, ...], tuple[slice, ...]]]:
     """Every block's index and its region of the grid (one slice per axis), in C order."""
     starts = [np.concatenate([[0], np.cumsum(sizes)]).astype(int) for sizes in blocks]
     return [
@@ -222,7 +232,7 @@ def block_regions(blocks) -> list[tuple[tuple[int, ...], tuple[slice, ...]]]:
     ]
 
 
-def grid_block(noise, dtype, *axes) -> np.ndarray:
+def grid_block(noise: Noise, dtype: DTypeLike, *axes: np.ndarray) -> np.ndarray:
     """One block of a grid: `noise` at the coordinate vectors `axes`, slices of the whole grid's.
 
     The one rule of every blocked grid (:meth:`Noise.grid_blocks`, :meth:`Noise.to_dask` and the
@@ -232,7 +242,7 @@ def grid_block(noise, dtype, *axes) -> np.ndarray:
     return noise._grid(list(axes), np.dtype(dtype))
 
 
-def _check_dtype(dtype, default, noise=None) -> np.dtype:
+def _check_dtype(dtype: DTypeLike | None, default: DTypeLike | None, noise: Noise | None = None) -> np.dtype:
     """`dtype` (None: `default`) as float32 or float64; float32 only if it can hold `noise`'s range."""
     if dtype is None:
         dtype = default
@@ -264,26 +274,27 @@ class Noise:
     range = property(lambda self: self._range, doc="Documented bounds (lo, hi) the output never leaves.")
     period = property(lambda self: self._period, doc="Lattice periods per axis, or None (aperiodic).")
     #: Default dtype of :meth:`grid`.
-    grid_dtype = np.dtype(np.float64)
+    grid_dtype: np.dtype = np.dtype(np.float64)
 
-    def __setattr__(self, name, value):
+    def __setattr__(self, name: str, value: object) -> None:
         if not name.startswith("_"):
             raise AttributeError(f"{type(self).__name__} is immutable: cannot set {name!r}; make a new noise")
         object.__setattr__(self, name, value)
 
-    def __call__(self, points) -> np.ndarray:
+    def __call__(self, points: ArrayLike) -> np.ndarray:
         """Noise values at `points` of shape ``(..., dim)``; returns shape ``(...)`` in the points' dtype."""
         flat, lead = as_points(points, self.dim)
         _check_dtype(flat.dtype, None, self)
         return self._evaluate(flat).astype(flat.dtype, copy=False).reshape(lead)
 
-    def gradient(self, points) -> np.ndarray:
+    def gradient(self, points: ArrayLike) -> np.ndarray:
         """Analytic gradient at `points` of shape ``(..., dim)``; returns shape ``(..., dim)``."""
         flat, lead = as_points(points, self.dim)
         _check_dtype(flat.dtype, None, self)
         return self._gradient(flat).astype(flat.dtype, copy=False).reshape(lead + (self.dim,))
 
-    def grid(self, shape, *, spacing=None, offset=None, dtype=None) -> np.ndarray:
+    def grid(self, shape: Sequence[int], *, spacing: ArrayLike | None = None, offset: ArrayLike | None = None,
+             dtype: DTypeLike | None = None) -> np.ndarray:
         """Noise on a regular grid: sample ``i`` is the point ``offset + i * spacing`` (per axis).
 
         Parameters
@@ -306,7 +317,9 @@ class Noise:
         axes = grid_coordinates(shape, self.dim, self.period, spacing=spacing, offset=offset)
         return self._grid(axes, _check_dtype(dtype, self.grid_dtype, self))
 
-    def grid_blocks(self, shape, *, chunks=None, spacing=None, offset=None, dtype=None):
+    def grid_blocks(self, shape: Sequence[int], *, chunks: Chunks = None, spacing: ArrayLike | None = None,
+                    offset: ArrayLike | None = None,
+                    dtype: DTypeLike | None = None) -> Iterator[tuple[tuple[slice, ...], np.ndarray]]:
         """The grid of :meth:`grid`, one block at a time: yields ``(region, values)`` in C order.
 
         `region` is a tuple of slices of the whole grid; ``grid(...)[region]`` equals `values` bit for
@@ -318,7 +331,8 @@ class Noise:
         for _, region in block_regions(check_chunks(chunks, shape)):
             yield region, grid_block(self, dtype, *(a[r] for a, r in zip(axes, region)))
 
-    def to_dask(self, shape, *, chunks=None, spacing=None, offset=None, dtype=None):
+    def to_dask(self, shape: Sequence[int], *, chunks: Chunks = None, spacing: ArrayLike | None = None,
+                offset: ArrayLike | None = None, dtype: DTypeLike | None = None) -> Any:
         """The grid of :meth:`grid` as a lazy ``dask.array``, one task per block (``pip install "stabnoise[big]"``).
 
         Parameters
@@ -344,13 +358,13 @@ class Noise:
 
         return dask_grid(grid_block, self, axes, dtype, blocks)
 
-    def _grid(self, axes, dtype) -> np.ndarray:
+    def _grid(self, axes: Sequence[np.ndarray], dtype: np.dtype) -> np.ndarray:
         mesh = np.meshgrid(*axes, indexing="ij")
         flat = np.stack([m.ravel() for m in mesh], axis=-1)
         return self._evaluate(flat).astype(dtype, copy=False).reshape(tuple(a.size for a in axes))
 
-    def _evaluate(self, flat):  # pragma: no cover - abstract
+    def _evaluate(self, flat: np.ndarray) -> np.ndarray:  # pragma: no cover - abstract
         raise NotImplementedError
 
-    def _gradient(self, flat):  # pragma: no cover - abstract
+    def _gradient(self, flat: np.ndarray) -> np.ndarray:  # pragma: no cover - abstract
         raise NotImplementedError

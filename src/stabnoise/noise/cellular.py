@@ -86,8 +86,11 @@ from __future__ import annotations
 import itertools
 import math
 import numbers
+from collections.abc import Sequence
+from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from .._validation import (
     SUPPORTED_DIMS,
@@ -99,10 +102,10 @@ from .._validation import (
     table_and_bounds,
 )
 from . import _kernels
-from .base import Noise
+from .base import Noise, Seed, TableLike
 
 try:
-    from . import _ccellular
+    from . import _ccellular  # type: ignore[attr-defined]  # compiled, without a stub
 except ImportError:  # built without a C compiler (the extension is optional): the numpy kernel remains
     _ccellular = None
 
@@ -132,7 +135,7 @@ COMPILED = _ccellular is not None and not _kernels.PURE_NUMPY
 _NUMPY_BLOCK = 65536
 
 
-def _check_jitter(jitter) -> float:
+def _check_jitter(jitter: object) -> float:
     if isinstance(jitter, bool) or not isinstance(jitter, numbers.Real) or not 0.0 <= float(jitter) <= 1.0:
         raise InputError(
             f"jitter must be a number from 0 (points at the cell centres) to 1 (anywhere in the cell); "
@@ -141,13 +144,13 @@ def _check_jitter(jitter) -> float:
     return float(jitter)
 
 
-def default_shifts(shape) -> np.ndarray:
+def default_shifts(shape: Sequence[int]) -> np.ndarray:
     """The table shifts of the d point components and the cell value: ``k * n_a // (d + 1)``, (d + 1, d)."""
     dim = len(shape)
     return np.array([[k * n // (dim + 1) for n in shape] for k in range(dim + 1)], dtype=np.int64)
 
 
-def _check_shifts(shifts, shape) -> np.ndarray:
+def _check_shifts(shifts: ArrayLike, shape: Sequence[int]) -> np.ndarray:
     dim = len(shape)
     array = np.asarray(shifts)
     if array.shape != (dim + 1, dim) or array.dtype.kind not in "iu":
@@ -162,7 +165,8 @@ def _check_shifts(shifts, shape) -> np.ndarray:
 POSITION_STEPS = 2**8
 
 
-def feature_table(table, bounds, jitter, shifts) -> tuple[np.ndarray, np.ndarray]:
+def feature_table(table: np.ndarray, bounds: tuple[float, float], jitter: float,
+                  shifts: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Each cell's feature point within the cell and its cell value: (cells, d) uint8 and (cells,) float64.
 
     Row ``i`` is the cell of flat (C-order) index ``i`` of the table's lattice. Column ``k`` of the
@@ -205,7 +209,7 @@ def _shell(radius: int, dim: int) -> np.ndarray:
     return offsets[np.max(np.abs(offsets), axis=1) == radius]
 
 
-def _first_shell(frac) -> list[np.ndarray]:
+def _first_shell(frac: np.ndarray) -> list[np.ndarray]:
     """The 3^d offsets around each point's cell, (N, d) each, in the order both kernels visit them.
 
     Per axis the point's own cell (0), then the neighbour on the side of the cell's centre the point
@@ -218,7 +222,7 @@ def _first_shell(frac) -> list[np.ndarray]:
             for digits in itertools.product(range(3), repeat=frac.shape[1])]
 
 
-def _measure(delta_sum, delta, distance):
+def _measure(delta_sum: np.ndarray, delta: np.ndarray, distance: str) -> np.ndarray:
     """Fold one axis's difference into the running distance measure (squared for euclidean)."""
     if distance == "euclidean":
         return delta_sum + delta * delta
@@ -227,7 +231,8 @@ def _measure(delta_sum, delta, distance):
     return np.maximum(delta_sum, np.abs(delta))
 
 
-def cellular_reference(points, positions, values, period, distance, *, vectors: bool = False):
+def cellular_reference(points: ArrayLike, positions: ArrayLike, values: np.ndarray, period: ArrayLike,
+                       distance: str, *, vectors: bool = False) -> tuple[np.ndarray, ...]:
     """Nearest and second-nearest feature distances and the nearest cell's value, in plain numpy.
 
     Parameters
@@ -255,7 +260,8 @@ def cellular_reference(points, positions, values, period, distance, *, vectors: 
     return tuple(np.concatenate(column) for column in zip(*parts))
 
 
-def _reference_block(points, positions, values, period, distance, vectors):
+def _reference_block(points: np.ndarray, positions: np.ndarray, values: np.ndarray, period: ArrayLike,
+                     distance: str, vectors: bool) -> tuple[np.ndarray, ...]:
     n, dim = points.shape
     period = np.array(period, dtype=np.int64)
     strides = np.array([math.prod(period[a + 1 :]) for a in range(dim)], dtype=np.int64)
@@ -301,13 +307,13 @@ def _reference_block(points, positions, values, period, distance, vectors):
         radius += 1
     if distance == "euclidean":
         best1, best2 = np.sqrt(best1), np.sqrt(best2)
-    result = (best1, best2, values[index1])
+    result: tuple[np.ndarray, ...] = (best1, best2, values[index1])
     if vectors:
         result += (frac - (offset1 + positions[index1]), frac - (offset2 + positions[index2]))
     return result
 
 
-def _distance_gradient(x, distance):
+def _distance_gradient(x: np.ndarray, distance: str) -> np.ndarray:
     """Gradient of the distance |x| (x = p - f) with respect to p: unit vector, sign vector or axis vector."""
     if distance == "euclidean":
         norm = np.sqrt(np.sum(x * x, axis=1, keepdims=True))
@@ -361,8 +367,9 @@ class CellularNoise(Noise):
     (128, 128)
     """
 
-    def __init__(self, table, *, cell_return: str = "f1", distance: str = "euclidean",
-                 jitter: float = DEFAULT_JITTER, bounds=None, rng=None):
+    def __init__(self, table: TableLike, *, cell_return: str = "f1", distance: str = "euclidean",
+                 jitter: float = DEFAULT_JITTER, bounds: tuple[float, float] | None = None,
+                 rng: Seed = None) -> None:
         self._return = check_choice(cell_return, CELL_RETURNS, name="cell_return")
         self._distance = check_choice(distance, DISTANCES, name="distance")
         self._jitter = _check_jitter(jitter)
@@ -406,7 +413,7 @@ class CellularNoise(Noise):
 
     _cells = property(lambda self: (self._positions, self._values))
 
-    def _combine(self, f1, f2, value):
+    def _combine(self, f1: np.ndarray, f2: np.ndarray, value: np.ndarray) -> np.ndarray:
         if self._return == "f1":
             return f1
         if self._return == "f2":
@@ -415,30 +422,30 @@ class CellularNoise(Noise):
             return f2 - f1
         return value
 
-    def _evaluate(self, flat):
+    def _evaluate(self, flat: np.ndarray) -> np.ndarray:
         points = np.ascontiguousarray(flat, dtype=np.float64)
         if not COMPILED:
-            return self._combine(*cellular_reference(points, *self._cells, self._period, self._distance))
+            return self._combine(*cellular_reference(points, *self._cells, self._period, self._distance))  # type: ignore[call-arg]  # _cells: two arrays
         out = np.empty(points.shape[0])
         _kernels._run(_ccellular.points, (points, *self._kernel_args(), out), points.shape[0], _kernels.GRAIN)
         return out
 
-    def _kernel_args(self):
+    def _kernel_args(self) -> tuple[Any, ...]:
         period = np.array(self._period, dtype=np.int64)
         return (self._codes, self._values, period, *self._stop, DISTANCES.index(self._distance),
                 CELL_RETURNS.index(self._return))
 
-    def _gradient(self, flat):
+    def _gradient(self, flat: np.ndarray) -> np.ndarray:
         if self._return == "value":
             return np.zeros_like(flat, dtype=np.float64)
-        _, _, _, x1, x2 = cellular_reference(flat, *self._cells, self._period, self._distance, vectors=True)
+        _, _, _, x1, x2 = cellular_reference(flat, *self._cells, self._period, self._distance, vectors=True)  # type: ignore[call-arg, misc]
         g1 = _distance_gradient(x1, self._distance)
         if self._return == "f1":
             return g1
         g2 = _distance_gradient(x2, self._distance)
         return g2 if self._return == "f2" else g2 - g1
 
-    def _grid(self, axes, dtype):
+    def _grid(self, axes: Sequence[np.ndarray], dtype: np.dtype) -> np.ndarray:
         shape = tuple(a.size for a in axes)
         if not COMPILED:
             return super()._grid(axes, dtype)

@@ -9,6 +9,8 @@ once per block, and every block is computed exactly as the same samples of a one
 from __future__ import annotations
 
 import uuid
+from collections.abc import Callable, Sequence
+from typing import Any
 
 import numpy as np
 
@@ -20,12 +22,13 @@ __all__ = ["MISSING_DASK", "dask_grid", "import_dask_array"]
 MISSING_DASK = 'chunked grids need dask, which is not installed: pip install "stabnoise[big]"'
 
 
-def import_dask_array():
+def import_dask_array() -> Any:
     """``dask.array``, or an ImportError naming the extra that installs it."""
     return import_optional("dask.array", MISSING_DASK)
 
 
-def dask_grid(block, noise, axes, dtype, blocks):
+def dask_grid(block: Callable[..., np.ndarray], noise: object, axes: Sequence[np.ndarray], dtype: np.dtype,
+              blocks: tuple[tuple[int, ...], ...]) -> Any:
     """The dask array whose block ``index`` is ``block(noise, dtype, *slices of axes)``.
 
     Parameters

@@ -15,10 +15,12 @@ References
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 
 from .._validation import InputError, as_generator, check_choice, import_optional
-from .base import Noise
+from .base import Noise, Seed
 
 __all__ = [
     "DEFAULT_SEED", "EXTRA", "FASTNOISELITE_KINDS", "MAX_FASTNOISELITE_COORDINATE", "FastNoiseLiteNoise", "available",
@@ -44,7 +46,7 @@ def available() -> bool:
         return False
 
 
-def _module():
+def _module() -> Any:
     return import_optional(
         "pyfastnoiselite.pyfastnoiselite",
         f'FastNoiseLite noise needs the optional package pyfastnoiselite: pip install "stabnoise[{EXTRA}]"',
@@ -71,7 +73,7 @@ class FastNoiseLiteNoise(Noise):
     float32. :meth:`gradient` is not available.
     """
 
-    def __init__(self, kind: str = "opensimplex2", *, dim: int = 2, rng=None):
+    def __init__(self, kind: str = "opensimplex2", *, dim: int = 2, rng: Seed = None) -> None:
         kind = check_choice(kind, tuple(FASTNOISELITE_KINDS), name="kind")
         if isinstance(dim, bool) or dim not in (2, 3):
             raise InputError(f"dim must be 2 or 3 for FastNoiseLite noise; got {dim!r}")
@@ -90,7 +92,7 @@ class FastNoiseLiteNoise(Noise):
     def __repr__(self) -> str:
         return f"{type(self).__name__}({self._kind!r}, dim={self._dim}, seed={self._seed})"
 
-    def _evaluate(self, flat):
+    def _evaluate(self, flat: np.ndarray) -> np.ndarray:
         if flat.size and float(np.max(np.abs(flat))) > MAX_FASTNOISELITE_COORDINATE:
             raise InputError(
                 f"points reach {float(np.max(np.abs(flat))):.3g}; FastNoiseLite noise takes coordinates up to "
@@ -99,5 +101,5 @@ class FastNoiseLiteNoise(Noise):
         coords = np.ascontiguousarray(flat.T, dtype=np.float32)
         return np.asarray(self._generator.gen_from_coords(coords), dtype=np.float32)
 
-    def _gradient(self, flat):
+    def _gradient(self, flat: np.ndarray) -> np.ndarray:
         raise NotImplementedError("FastNoiseLite noise has no analytic gradient")

@@ -19,8 +19,11 @@ References
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
+from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from .._validation import MAX_COORDINATE, InputError, check_choice, check_count, check_real, describe
 from .base import Noise, check_reach
@@ -98,7 +101,7 @@ def octave_rotations(octaves: int, dim: int) -> np.ndarray:
     return out
 
 
-def _check_source(source, name: str = "source") -> Noise:
+def _check_source(source: object, name: str = "source") -> Noise:
     if not isinstance(source, Noise):
         raise TypeError(
             f"{name} must be a stabnoise noise (a Noise such as TableNoise or PerlinNoise); got {describe(source)}"
@@ -112,7 +115,7 @@ def _frozen(array: np.ndarray) -> np.ndarray:
     return array
 
 
-def _band_variant_sources(source, octaves, band_variants):
+def _band_variant_sources(source: Any, octaves: int, band_variants: bool) -> tuple[Noise, ...] | None:
     """One table-noise variant per band (band 0 the source itself), or None without `band_variants`."""
     if not isinstance(band_variants, (bool, np.bool_)):
         raise InputError(f"band_variants must be True or False; got {describe(band_variants)}")
@@ -170,9 +173,10 @@ class FractalNoise(Noise):
     (each band then repeats on the source period), else None.
     """
 
-    def __init__(self, source, *, mode="fbm", octaves=DEFAULT_OCTAVES, lacunarity=DEFAULT_LACUNARITY,
-                 gain=DEFAULT_GAIN, weights=None, offset_octaves=True, rotate=False, normalize=False,
-                 variance=None, band_variants=False):
+    def __init__(self, source: Noise, *, mode: str = "fbm", octaves: int = DEFAULT_OCTAVES,
+                 lacunarity: float = DEFAULT_LACUNARITY, gain: float = DEFAULT_GAIN, weights: ArrayLike | None = None,
+                 offset_octaves: bool = True, rotate: bool = False, normalize: bool = False,
+                 variance: float | None = None, band_variants: bool = False) -> None:
         self._source = _check_source(source)
         self._mode = check_choice(mode, MODES, name="mode")
         self._octaves = check_count(octaves, name="octaves", minimum=1, maximum=MAX_OCTAVES)
@@ -255,7 +259,7 @@ class FractalNoise(Noise):
     rotations = property(lambda self: self._rotations, doc="Per-band rotations R_b, or None.")
     amplitude = property(lambda self: self._amplitude, doc="The factor s of the sum: 1, or the normalization.")
 
-    def _bounds(self, source_range):
+    def _bounds(self, source_range: tuple[float, float]) -> tuple[float, float]:
         lo, hi = source_range
         if self.mode == "turbulence":
             top = max(abs(lo), abs(hi))
@@ -265,7 +269,7 @@ class FractalNoise(Noise):
         return (self._amplitude * low, self._amplitude * high)
 
     @property
-    def grid_dtype(self):
+    def grid_dtype(self) -> np.dtype:  # type: ignore[override]  # the source's
         """Default grid dtype: the source's."""
         return self.source.grid_dtype
 
@@ -283,15 +287,15 @@ class FractalNoise(Noise):
         """The single-band noise of every band (each the source unless :attr:`band_variants`)."""
         return self._band_sources or (self._source,) * self._octaves
 
-    def _band_source(self, b):
+    def _band_source(self, b: int) -> Noise:
         """The single-band noise of band `b`: the source, or its band's variant of the table."""
         return self._source if self._band_sources is None else self._band_sources[b]
 
-    def _band_points(self, flat, b):
+    def _band_points(self, flat: np.ndarray, b: int) -> np.ndarray:
         x = flat if self.rotations is None else flat @ self.rotations[b].T
         return x * self.frequencies[b] + self.offsets[b]
 
-    def _evaluate(self, flat):
+    def _evaluate(self, flat: np.ndarray) -> np.ndarray:
         flat = flat.astype(np.float64)
         total = np.zeros(flat.shape[0])
         for b in range(self.octaves):
@@ -299,7 +303,7 @@ class FractalNoise(Noise):
             total += self.weights[b] * (np.abs(band) if self.mode == "turbulence" else band)
         return self._amplitude * total
 
-    def _gradient(self, flat):
+    def _gradient(self, flat: np.ndarray) -> np.ndarray:
         flat = flat.astype(np.float64)
         total = np.zeros_like(flat)
         for b in range(self.octaves):
@@ -313,10 +317,10 @@ class FractalNoise(Noise):
             total += self.weights[b] * g
         return self._amplitude * total
 
-    def _grid(self, axes, dtype):
+    def _grid(self, axes: Sequence[np.ndarray], dtype: np.dtype) -> np.ndarray:
         if self.rotations is not None:
             return super()._grid(axes, dtype)
-        total = None
+        total: Any = None
         for b in range(self.octaves):
             # Each band's coordinate vectors from the grid's, sample by sample as at points (x*L^b + o_b):
             # a block of the grid then gets exactly the band coordinates of the same samples of the whole.
@@ -333,7 +337,7 @@ class FractalNoise(Noise):
         return np.clip(total, *self.range, out=total)
 
 
-def fbm(source, points, **options) -> np.ndarray:
+def fbm(source: Noise, points: ArrayLike, **options: Any) -> np.ndarray:
     """Fractal Brownian motion of `source` at `points` (..., d); options as :class:`FractalNoise`.
 
     Output range: ``FractalNoise(source, **options).range``; for weights ``gain**b > 0`` and a source in
@@ -342,7 +346,7 @@ def fbm(source, points, **options) -> np.ndarray:
     return FractalNoise(source, mode="fbm", **options)(points)
 
 
-def turbulence(source, points, **options) -> np.ndarray:
+def turbulence(source: Noise, points: ArrayLike, **options: Any) -> np.ndarray:
     """Turbulence ``Σ_b w_b |N_b|`` of `source` at `points` (..., d); options as :class:`FractalNoise`.
 
     Output range: ``FractalNoise(source, mode="turbulence", **options).range``, within

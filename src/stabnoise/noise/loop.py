@@ -19,8 +19,10 @@ band), and a round path has no preferred lattice direction.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from .._validation import MAX_COORDINATE, InputError, check_real, describe
 from .base import Noise
@@ -57,7 +59,7 @@ class LoopNoise(Noise):
     ``∂/∂τ = (∂N/∂z)(-sin θ) + (∂N/∂w)(cos θ)``.
     """
 
-    def __init__(self, source, *, length=None):
+    def __init__(self, source: Noise, *, length: float | None = None) -> None:
         if not isinstance(source, Noise):
             raise TypeError(f"source must be a stabnoise noise; got {describe(source)}")
         if source.dim < 2:
@@ -77,35 +79,35 @@ class LoopNoise(Noise):
     radius = property(lambda self: self._length / (2.0 * math.pi), doc="Radius r = L / (2π) of the circle.")
 
     @property
-    def grid_dtype(self):
+    def grid_dtype(self) -> np.dtype:  # type: ignore[override]  # the source's
         """Default grid dtype: the source's."""
         return self._source.grid_dtype
 
     def __repr__(self) -> str:
         return f"LoopNoise({self._source!r}, length={self._length:g})"
 
-    def _angles(self, time):
+    def _angles(self, time: ArrayLike) -> np.ndarray:
         # the time reduced modulo the loop length first, exactly (fmod rounds nothing), so that a large
         # time keeps its phase: 2π τ / L rounded at τ = 1e15 would be off by hundredths of a radian
         phase = np.fmod(np.asarray(time, dtype=np.float64), self._length)
         return (2.0 * math.pi) * (phase / self._length)
 
-    def _source_points(self, flat):
+    def _source_points(self, flat: np.ndarray) -> np.ndarray:
         theta = self._angles(flat[:, -1])
         circle = np.stack([LOOP_CENTRE + self.radius * np.cos(theta), LOOP_CENTRE + self.radius * np.sin(theta)], 1)
         return np.concatenate([flat[:, :-1].astype(np.float64), circle], axis=1).astype(flat.dtype, copy=False)
 
-    def _evaluate(self, flat):
+    def _evaluate(self, flat: np.ndarray) -> np.ndarray:
         return self._source(self._source_points(flat))
 
-    def _gradient(self, flat):
+    def _gradient(self, flat: np.ndarray) -> np.ndarray:
         g = self._source.gradient(self._source_points(flat)).astype(np.float64)
         theta = self._angles(flat[:, -1])
         # d(c + r cos θ)/dτ = -sin θ and d(c + r sin θ)/dτ = cos θ, as r dθ/dτ = 1
         time = -np.sin(theta) * g[:, -2] + np.cos(theta) * g[:, -1]
         return np.concatenate([g[:, :-2], time[:, None]], axis=1)
 
-    def _grid(self, axes, dtype):
+    def _grid(self, axes: Sequence[np.ndarray], dtype: np.dtype) -> np.ndarray:
         theta = self._angles(axes[-1])
         z, w = LOOP_CENTRE + self.radius * np.cos(theta), LOOP_CENTRE + self.radius * np.sin(theta)
         out = np.empty(tuple(a.size for a in axes), dtype=dtype)

@@ -25,11 +25,14 @@ References
 from __future__ import annotations
 
 import math
+from collections.abc import Iterable, Iterator, Sequence
+from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from .._validation import MAX_RESOLVED, MAX_VALUE, InputError, check_choice, check_real
-from .base import check_reach
+from .base import Noise, check_reach
 from .fractal import DEFAULT_GAIN, DEFAULT_LACUNARITY, DEFAULT_OCTAVES, FractalNoise, _check_source
 
 __all__ = [
@@ -63,24 +66,24 @@ _DEFAULTS = {"ridged": {"offset": DEFAULT_RIDGED_OFFSET, "ridge_gain": DEFAULT_R
              "pingpong": {"strength": DEFAULT_PINGPONG_STRENGTH}}
 
 
-def _magnitudes(lo, hi):
+def _magnitudes(lo: float, hi: float) -> tuple[float, float]:
     """Bounds of ``|n|`` for ``n`` in ``[lo, hi]``."""
     top = max(abs(lo), abs(hi))
     return (0.0 if lo <= 0.0 <= hi else min(abs(lo), abs(hi))), top
 
 
-def _product(a, b):
+def _product(a: tuple[float, float], b: tuple[float, float]) -> tuple[float, float]:
     """Interval product ``a · b`` of two intervals (lo, hi)."""
     ends = [x * y for x in a for y in b]
     return min(ends), max(ends)
 
 
-def _triangle(t):
+def _triangle(t: ArrayLike) -> np.ndarray:
     """``T(t) = 1 - |t mod 2 - 1|``: 0 at even, 1 at odd integers, slope ±1 between."""
     return 1.0 - np.abs(np.mod(t, 2.0) - 1.0)
 
 
-def _triangle_bounds(t0, t1):
+def _triangle_bounds(t0: float, t1: float) -> tuple[float, float]:
     """Exact bounds of :func:`_triangle` over ``[t0, t1]``: an odd integer inside reaches 1, an even one 0."""
     ends = [float(_triangle(t0)), float(_triangle(t1))]
     top = 1.0 if math.ceil((t0 - 1) / 2) <= math.floor((t1 - 1) / 2) else max(ends)
@@ -142,9 +145,15 @@ class MultifractalNoise(FractalNoise):
     ``g s = 0`` and ``g s = 1``, hybrid at ``P = 1``) take the clamped side, gradient 0 through the clamp.
     """
 
-    def __init__(self, source, *, mode="ridged", octaves=DEFAULT_OCTAVES, lacunarity=DEFAULT_LACUNARITY,
-                 gain=DEFAULT_GAIN, weights=None, offset_octaves=True, rotate=False, offset=None, ridge_gain=None,
-                 strength=None):
+    # The parameters of the mode (None for the modes that do not take them): numbers wherever they are used.
+    _offset: Any
+    _ridge_gain: Any
+    _strength: Any
+
+    def __init__(self, source: Noise, *, mode: str = "ridged", octaves: int = DEFAULT_OCTAVES,
+                 lacunarity: float = DEFAULT_LACUNARITY, gain: float = DEFAULT_GAIN, weights: ArrayLike | None = None,
+                 offset_octaves: bool = True, rotate: bool = False, offset: float | None = None,
+                 ridge_gain: float | None = None, strength: float | None = None) -> None:
         mode = check_choice(mode, MULTIFRACTAL_MODES, name="mode")
         given = {"offset": offset, "ridge_gain": ridge_gain, "strength": strength}
         for name, value in given.items():
@@ -192,7 +201,7 @@ class MultifractalNoise(FractalNoise):
                 f"lacunarity={self.lacunarity}{extra})")
 
     # ------------------------------------------------------------------------------------------ range
-    def _bounds(self, source_range):
+    def _bounds(self, source_range: tuple[float, float]) -> tuple[float, float]:
         lo, hi = source_range
         mode = self._combination
         if mode == "hybrid":
@@ -221,13 +230,20 @@ class MultifractalNoise(FractalNoise):
         return (float(low), float(high))
 
     # ------------------------------------------------------------------------------------ combination
-    def _combine(self, bands, gradients=None):
+    def _combine(self, bands: Iterable[np.ndarray], gradients: Iterator[np.ndarray] | None = None) -> Any:
         """The rule applied to the bands, one at a time: value (and gradient if band gradients are given).
 
         `bands` yields the band values ``n_b`` (any shape; they are overwritten); `gradients` the matching
         ``∇n_b`` (shape + (d,)). Values are combined in place, in the bands' dtype, as a grid needs.
         """
         mode = self._combination
+        total: Any
+        total_gradient: Any
+        state: Any
+        state_gradient: Any
+        term_gradient: Any
+        slope: Any
+        s_gradient: Any
         total = total_gradient = state = state_gradient = term_gradient = None
         for b, n in enumerate(bands):
             g = None if gradients is None else next(gradients)
@@ -292,28 +308,28 @@ class MultifractalNoise(FractalNoise):
                 total_gradient = term_gradient if total_gradient is None else total_gradient + term_gradient
         return total if gradients is None else (total, total_gradient)
 
-    def _band_values(self, flat):
+    def _band_values(self, flat: np.ndarray) -> Iterator[np.ndarray]:
         for b in range(self.octaves):
             yield self._band_source(b)(self._band_points(flat, b)).astype(np.float64, copy=False)
 
-    def _band_gradients(self, flat):
+    def _band_gradients(self, flat: np.ndarray) -> Iterator[np.ndarray]:
         for b in range(self.octaves):
             g = self._band_source(b).gradient(self._band_points(flat, b)).astype(np.float64) * self.frequencies[b]
             yield g if self.rotations is None else g @ self.rotations[b]  # d/dx N(R x) = R^T ∇N
 
-    def _evaluate(self, flat):
+    def _evaluate(self, flat: np.ndarray) -> np.ndarray:
         flat = flat.astype(np.float64)
         return self._combine(self._band_values(flat))
 
-    def _gradient(self, flat):
+    def _gradient(self, flat: np.ndarray) -> np.ndarray:
         flat = flat.astype(np.float64)
         return self._combine(self._band_values(flat), self._band_gradients(flat))[1]
 
-    def _grid(self, axes, dtype):
+    def _grid(self, axes: Sequence[np.ndarray], dtype: np.dtype) -> np.ndarray:
         if self.rotations is not None:
             return super()._grid(axes, dtype)
 
-        def bands():
+        def bands() -> Iterator[np.ndarray]:
             for b in range(self.octaves):
                 # band coordinates sample by sample as at points (x*L^b + o_b), so blocks match the whole
                 band_axes = [a * self.frequencies[b] + o for a, o in zip(axes, self.offsets[b])]
@@ -324,7 +340,7 @@ class MultifractalNoise(FractalNoise):
         return np.clip(total, *self.range, out=total).astype(dtype, copy=False)
 
 
-def ridged_multifractal(source, points, **options) -> np.ndarray:
+def ridged_multifractal(source: Noise, points: ArrayLike, **options: Any) -> np.ndarray:
     """Musgrave's ridged multifractal of `source` at `points` (..., d); options as :class:`MultifractalNoise`.
 
     Output range: ``MultifractalNoise(source, mode="ridged", **options).range``; for a source in [-1, 1]
@@ -333,7 +349,7 @@ def ridged_multifractal(source, points, **options) -> np.ndarray:
     return MultifractalNoise(source, mode="ridged", **options)(points)
 
 
-def billow(source, points, **options) -> np.ndarray:
+def billow(source: Noise, points: ArrayLike, **options: Any) -> np.ndarray:
     """Billow ``Σ_b w_b (2|n_b| - 1)`` of `source` at `points` (..., d); options as :class:`MultifractalNoise`.
 
     Output range: ``MultifractalNoise(source, mode="billow", **options).range``; ``[-1, 1] Σ_b w_b`` for
@@ -342,7 +358,7 @@ def billow(source, points, **options) -> np.ndarray:
     return MultifractalNoise(source, mode="billow", **options)(points)
 
 
-def hybrid_multifractal(source, points, **options) -> np.ndarray:
+def hybrid_multifractal(source: Noise, points: ArrayLike, **options: Any) -> np.ndarray:
     """Musgrave's hybrid multifractal of `source` at `points` (..., d); options as :class:`MultifractalNoise`.
 
     Output range: ``MultifractalNoise(source, mode="hybrid", **options).range`` (interval bounds).
@@ -350,7 +366,7 @@ def hybrid_multifractal(source, points, **options) -> np.ndarray:
     return MultifractalNoise(source, mode="hybrid", **options)(points)
 
 
-def pingpong(source, points, **options) -> np.ndarray:
+def pingpong(source: Noise, points: ArrayLike, **options: Any) -> np.ndarray:
     """Ping-pong ``Σ_b w_b (2 T(k (n_b + 1)) - 1)`` of `source` at `points`; options as :class:`MultifractalNoise`.
 
     Output range: ``MultifractalNoise(source, mode="pingpong", **options).range``, within

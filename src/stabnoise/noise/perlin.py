@@ -30,8 +30,11 @@ from __future__ import annotations
 
 import itertools
 import math
+from collections.abc import Callable, Sequence
+from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from .._validation import (
     InputError,
@@ -43,7 +46,7 @@ from .._validation import (
     describe,
     table_and_bounds,
 )
-from .base import Noise
+from .base import Noise, Seed, TableLike
 
 __all__ = [
     "FADES",
@@ -82,12 +85,12 @@ PERLIN_PERIOD = 256
 CLASSIC_DEFAULT_GRADIENT_SEED = 1985
 
 
-def fade_cubic(t):
+def fade_cubic(t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Perlin's 1985 fade :math:`3t^2 - 2t^3` and its derivative :math:`6t - 6t^2`."""
     return t * t * (3.0 - 2.0 * t), 6.0 * t * (1.0 - t)
 
 
-def fade_quintic(t):
+def fade_quintic(t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Perlin's 2002 fade :math:`6t^5 - 15t^4 + 10t^3` and its derivative :math:`30t^2(t-1)^2`."""
     return t * t * t * (t * (t * 6.0 - 15.0) + 10.0), 30.0 * t * t * (t - 1.0) ** 2
 
@@ -111,7 +114,8 @@ def improved_gradients() -> np.ndarray:
     return gradients
 
 
-def gradient_noise(points, lattice_gradients, *, fade: str = "quintic", derivative: bool = False):
+def gradient_noise(points: ArrayLike, lattice_gradients: Callable[[np.ndarray], np.ndarray], *, fade: str = "quintic",
+                   derivative: bool = False) -> Any:
     """Gradient noise at `points` with gradients given by a lookup on integer lattice points.
 
     Parameters
@@ -135,7 +139,7 @@ def gradient_noise(points, lattice_gradients, *, fade: str = "quintic", derivati
     dim = p.shape[1]
     weight, slope = FADES[fade](f)
     value = np.zeros(p.shape[0])
-    grad = np.zeros_like(p) if derivative else None
+    grad: Any = np.zeros_like(p) if derivative else None
     for corner in itertools.product((0, 1), repeat=dim):
         e = np.array(corner)
         g = lattice_gradients(cell + e)
@@ -151,7 +155,7 @@ def gradient_noise(points, lattice_gradients, *, fade: str = "quintic", derivati
     return (value, grad) if derivative else value
 
 
-def gradient_noise_bound(gradients, dim: int) -> float:
+def gradient_noise_bound(gradients: ArrayLike, dim: int) -> float:
     """Bound on ``|n|`` for gradients drawn from `gradients` (rows, first `dim` components used).
 
     ``min(G_c * d / 2, G_n * sqrt(d) / 2)``, proved in the module notes.
@@ -166,11 +170,12 @@ class _GradientNoise(Noise):
     """Shared evaluation of the gradient noises; subclasses provide ``_lattice_gradients``."""
 
     _fade = "quintic"
+    _lattice_gradients: Callable[[np.ndarray], np.ndarray]  # integer lattice points (N, d) -> gradients (N, d)
 
-    def _evaluate(self, flat):
+    def _evaluate(self, flat: np.ndarray) -> np.ndarray:
         return gradient_noise(flat, self._lattice_gradients, fade=self._fade)
 
-    def _gradient(self, flat):
+    def _gradient(self, flat: np.ndarray) -> np.ndarray:
         return gradient_noise(flat, self._lattice_gradients, fade=self._fade, derivative=True)[1]
 
 
@@ -200,7 +205,7 @@ class PerlinNoise(_GradientNoise):
     negative coordinates valid.
     """
 
-    def __init__(self, *, dim: int = 2, kind: str = "improved", rng=None):
+    def __init__(self, *, dim: int = 2, kind: str = "improved", rng: Seed = None) -> None:
         self._kind = check_choice(kind, ("improved", "classic"), name="kind")
         self._dim = check_count(dim, name="dim", minimum=1, maximum=3)
         self._seeded = rng is not None
@@ -226,7 +231,7 @@ class PerlinNoise(_GradientNoise):
         source = "drawn from rng" if self._seeded else "Perlin's"
         return f"PerlinNoise(dim={self.dim}, kind={self._kind!r}, permutation {source})"
 
-    def _lattice_gradients(self, corners):
+    def _lattice_gradients(self, corners: np.ndarray) -> np.ndarray:
         P = self._permutation
         wrapped = corners & (PERLIN_PERIOD - 1)
         if self._kind == "improved":
@@ -243,7 +248,7 @@ class PerlinNoise(_GradientNoise):
         return self._table[index]
 
 
-def _classic_gradients(rng, dim: int) -> np.ndarray:
+def _classic_gradients(rng: np.random.Generator, dim: int) -> np.ndarray:
     """Perlin's 1985 gradients: components ``(random() % 512 - 256) / 256``, normalized (not in 1D)."""
     gradients = np.zeros((PERLIN_PERIOD, dim))
     for i in range(PERLIN_PERIOD):
@@ -275,7 +280,7 @@ class TableGradientNoise(_GradientNoise):
     Use :meth:`from_angles` in 2D to build unit gradients from a single table.
     """
 
-    def __init__(self, tables, *, fade: str = "quintic"):
+    def __init__(self, tables: Sequence[ArrayLike] | np.ndarray, *, fade: str = "quintic") -> None:
         self._fade = check_choice(fade, tuple(FADES), name="fade")
         if isinstance(tables, np.ndarray):
             tables = list(tables) if tables.ndim >= 2 else [tables]
@@ -298,7 +303,8 @@ class TableGradientNoise(_GradientNoise):
         self._range = (-bound, bound)
 
     @classmethod
-    def from_angles(cls, table, *, bounds=None, fade: str = "quintic") -> TableGradientNoise:
+    def from_angles(cls, table: TableLike, *, bounds: tuple[float, float] | None = None,
+                    fade: str = "quintic") -> TableGradientNoise:
         """2D gradient noise with unit gradients at angles ``2π (T - lo) / (hi - lo)`` from one 2D table.
 
         `table` is an array or a table with bounds (as :class:`TableNoise` takes); `bounds` default to
@@ -317,6 +323,6 @@ class TableGradientNoise(_GradientNoise):
     def __repr__(self) -> str:
         return f"TableGradientNoise(tables of shape {self.period}, fade={self._fade!r})"
 
-    def _lattice_gradients(self, corners):
+    def _lattice_gradients(self, corners: np.ndarray) -> np.ndarray:
         index = tuple((corners[:, k] % n) for k, n in enumerate(self.period))
         return self._components[index]

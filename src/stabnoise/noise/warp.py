@@ -19,8 +19,11 @@ References
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
+from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from .._validation import MAX_RESOLVED, InputError, check_real
 from .base import Noise, as_points
@@ -44,7 +47,7 @@ def warp_shifts(dim: int) -> np.ndarray:
     return octave_offsets(dim + 1, dim)[1:]
 
 
-def _common_period(a, b):
+def _common_period(a: Sequence[float] | None, b: Sequence[float] | None) -> tuple[float, ...] | None:
     """A period of both noises: equal periods, else the least common multiple of integer ones, else None."""
     if a is None or b is None:
         return None
@@ -90,8 +93,9 @@ class DomainWarpNoise(Noise):
     the source at the displaced points.
     """
 
-    def __init__(self, source, warp=None, *, amplitude=DEFAULT_WARP_AMPLITUDE, octaves=DEFAULT_OCTAVES,
-                 lacunarity=DEFAULT_LACUNARITY, gain=DEFAULT_GAIN):
+    def __init__(self, source: Noise, warp: Noise | None = None, *, amplitude: float = DEFAULT_WARP_AMPLITUDE,
+                 octaves: int = DEFAULT_OCTAVES, lacunarity: float = DEFAULT_LACUNARITY,
+                 gain: float = DEFAULT_GAIN) -> None:
         self._source = _check_source(source)
         warp = self._source if warp is None else _check_source(warp, "warp")
         if warp.dim != source.dim:
@@ -114,33 +118,33 @@ class DomainWarpNoise(Noise):
     shifts = property(lambda self: self._shifts, doc="Shifts c_k of the components, shape (dim, dim).")
 
     @property
-    def grid_dtype(self):
+    def grid_dtype(self) -> np.dtype:  # type: ignore[override]  # the source's
         """Default grid dtype: the source's."""
         return self.source.grid_dtype
 
     def __repr__(self) -> str:
         return f"DomainWarpNoise({self.source!r}, warp={self.field!r}, amplitude={self.amplitude!r})"
 
-    def displacement(self, points) -> np.ndarray:
+    def displacement(self, points: ArrayLike) -> np.ndarray:
         """The displacement ``a · w(x)`` at `points` (..., d), shape (..., d)."""
         flat, lead = as_points(points, self.dim)
         return (self._amplitude * self._components(flat.astype(np.float64))).reshape(lead + (self.dim,))
 
-    def _components(self, flat):
+    def _components(self, flat: np.ndarray) -> np.ndarray:
         return np.stack([self._field._evaluate(flat + c) for c in self._shifts], axis=-1)
 
-    def _evaluate(self, flat):
+    def _evaluate(self, flat: np.ndarray) -> np.ndarray:
         flat = flat.astype(np.float64)
         return self._source(flat + self._amplitude * self._components(flat)).astype(np.float64)
 
-    def _gradient(self, flat):
+    def _gradient(self, flat: np.ndarray) -> np.ndarray:
         flat = flat.astype(np.float64)
         moved = flat + self._amplitude * self._components(flat)
         outer = self._source.gradient(moved).astype(np.float64)  # ∇n at the displaced points
         jacobian = np.stack([self._field._gradient(flat + c) for c in self._shifts], axis=1)  # (N, k, j)
         return outer + self._amplitude * np.einsum("nk,nkj->nj", outer, jacobian)
 
-    def _grid(self, axes, dtype):
+    def _grid(self, axes: Sequence[np.ndarray], dtype: np.dtype) -> np.ndarray:
         mesh = np.meshgrid(*axes, indexing="ij")
         moved = np.empty(mesh[0].shape + (self.dim,))
         for k, shift in enumerate(self._shifts):
@@ -150,7 +154,7 @@ class DomainWarpNoise(Noise):
         return self._source(moved).astype(dtype, copy=False)
 
 
-def domain_warp(source, points, warp=None, **options) -> np.ndarray:
+def domain_warp(source: Noise, points: ArrayLike, warp: Noise | None = None, **options: Any) -> np.ndarray:
     """`source` warped by `warp` (default: itself) at `points` (..., d); options as :class:`DomainWarpNoise`.
 
     Output range: the source's, ``source.range``.

@@ -9,18 +9,20 @@ from __future__ import annotations
 
 import itertools
 import math
+from collections.abc import Sequence
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from .._validation import InputError, as_generator, check_shape, describe
 from ..filters import down_up
-from .base import as_points
+from .base import Seed, as_points
 from .bspline import TableNoise
 
 __all__ = ["WaveletNoise", "projected_bspline_value", "wavelet_tile"]
 
 # ---------------------------------------------------------------------------------------- wavelet noise
-def wavelet_tile(shape, *, rng=None) -> np.ndarray:
+def wavelet_tile(shape: int | Sequence[int], *, rng: Seed = None) -> np.ndarray:
     """Cook & DeRose's wavelet-noise tile: band-limited, periodic, from Gaussian random numbers.
 
     Parameters
@@ -47,7 +49,7 @@ def wavelet_tile(shape, *, rng=None) -> np.ndarray:
     return tile + np.roll(tile, [-o for o in offsets], axis=tuple(range(len(shape))))
 
 
-def projected_bspline_value(points, normals, table) -> np.ndarray:
+def projected_bspline_value(points: ArrayLike, normals: ArrayLike, table: np.ndarray) -> np.ndarray:
     """Cook & DeRose's 3D noise projected onto 2D: the quadratic B-spline of `table` flattened along `normals`.
 
     Parameters
@@ -95,7 +97,7 @@ def projected_bspline_value(points, normals, table) -> np.ndarray:
     return total
 
 
-def _quadratic_bspline(x):
+def _quadratic_bspline(x: np.ndarray) -> np.ndarray:
     """The centered quadratic B-spline: 3/4 - x^2 for |x| < 1/2, (3/2 - |x|)^2 / 2 up to 3/2, else 0."""
     a = np.abs(x)
     return np.where(a < 0.5, 0.75 - a * a, np.where(a < 1.5, 0.5 * (1.5 - a) ** 2, 0.0))
@@ -120,11 +122,11 @@ class WaveletNoise(TableNoise):
     tile's min and max (the output never leaves it); for a 128 x 128 tile that is typically about ±2.3.
     """
 
-    def __init__(self, shape=(128, 128), *, rng=None, order: int = 2):
+    def __init__(self, shape: int | Sequence[int] = (128, 128), *, rng: Seed = None, order: int = 2) -> None:
         tile = wavelet_tile(shape, rng=rng)
         super().__init__(tile, order=order, bounds=(float(tile.min()), float(tile.max())))
 
-    def projected(self, points, normal) -> np.ndarray:
+    def projected(self, points: ArrayLike, normal: ArrayLike) -> np.ndarray:
         """3D noise projected onto the surface with `normal` at `points` (Cook & DeRose's 3D-on-2D noise).
 
         Parameters
@@ -151,7 +153,7 @@ class WaveletNoise(TableNoise):
         return values.astype(flat.dtype, copy=False).reshape(lead)
 
 
-def _unit_normals(normal, lead) -> np.ndarray:
+def _unit_normals(normal: ArrayLike, lead: tuple[int, ...]) -> np.ndarray:
     """`normal` of shape (3,) or lead + (3,), checked and scaled to unit length, as (N, 3) or (3,)."""
     try:
         array = np.asarray(normal, dtype=np.float64)

@@ -24,11 +24,14 @@ from __future__ import annotations
 
 import functools
 import numbers
+from typing import TYPE_CHECKING
 
 import numpy as np
-from numpy.typing import ArrayLike
 
 from ._validation import MAX_VALUE, SUPPORTED_DIMS, InputError, as_table, describe
+
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike
 
 __all__ = [
     "ANALYSIS_COEFFS",

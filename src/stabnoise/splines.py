@@ -7,8 +7,12 @@ Table noise (:class:`stabnoise.TableNoise`) and the stabilizer's point constrain
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
-from numpy.typing import ArrayLike
+
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike
 
 __all__ = ["bspline_weights"]
 

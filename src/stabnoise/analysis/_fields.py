@@ -2,14 +2,18 @@
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
-from numpy.typing import ArrayLike
 
 from .. import spectrum as _spectrum
 from .._validation import MAX_VALUE, InputError, check_bounds, describe
 from ._results import Amplitude, Anisotropy, BandLimitation, NoiseAnalysis, RadialSpectrum, Stationarity
 from ._settings import DEFAULT_SPACING, HISTOGRAM_BINS, STATIONARITY_WAVELENGTHS
 from ._types import Pair
+
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike
 
 
 def _amplitude(values: np.ndarray, bounds: Pair | None) -> Amplitude:

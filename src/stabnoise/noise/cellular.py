@@ -87,10 +87,9 @@ import itertools
 import math
 import numbers
 from collections.abc import Sequence
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
-from numpy.typing import ArrayLike
 
 from .._validation import (
     SUPPORTED_DIMS,
@@ -103,6 +102,9 @@ from .._validation import (
 )
 from . import _kernels
 from .base import Noise, Seed, TableLike
+
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike
 
 try:
     from . import _ccellular  # type: ignore[attr-defined]  # compiled, without a stub

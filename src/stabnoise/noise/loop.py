@@ -20,12 +20,15 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from typing import TYPE_CHECKING
 
 import numpy as np
-from numpy.typing import ArrayLike
 
 from .._validation import MAX_COORDINATE, InputError, check_real, describe
 from .base import Noise
+
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike
 
 __all__ = ["LOOP_CENTRE", "LoopNoise", "MAX_LENGTH"]
 

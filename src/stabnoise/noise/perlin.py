@@ -31,10 +31,9 @@ from __future__ import annotations
 import itertools
 import math
 from collections.abc import Callable, Sequence
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
-from numpy.typing import ArrayLike
 
 from .._validation import (
     InputError,
@@ -47,6 +46,9 @@ from .._validation import (
     table_and_bounds,
 )
 from .base import Noise, Seed, TableLike
+
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike
 
 __all__ = [
     "FADES",

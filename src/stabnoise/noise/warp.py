@@ -20,10 +20,9 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
-from numpy.typing import ArrayLike
 
 from .._validation import MAX_RESOLVED, InputError, check_real
 from .base import Noise, as_points
@@ -35,6 +34,9 @@ from .fractal import (
     _check_source,
     octave_offsets,
 )
+
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike
 
 __all__ = ["DEFAULT_WARP_AMPLITUDE", "DomainWarpNoise", "domain_warp", "warp_shifts"]
 

@@ -10,14 +10,17 @@ from __future__ import annotations
 import itertools
 import math
 from collections.abc import Sequence
+from typing import TYPE_CHECKING
 
 import numpy as np
-from numpy.typing import ArrayLike
 
 from .._validation import InputError, as_generator, check_shape, describe
 from ..filters import down_up
 from .base import Seed, as_points
 from .bspline import TableNoise
+
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike
 
 __all__ = ["WaveletNoise", "projected_bspline_value", "wavelet_tile"]
 

@@ -7,6 +7,7 @@ import dataclasses
 import numpy as np
 
 from ..measures import Measures, autocorrelation, measure
+from ..table import as_table
 from ._lags import _centred_lags, _lag_vectors, white_noise_level
 from ._settings import DEFAULT_SIGMAS, HISTOGRAM_BINS
 from ._types import Pair, TableLike

@@ -150,10 +150,18 @@ def test_no_module_over_the_size_limit():
 
 
 def _functions(tree: ast.AST, prefix: str = ""):
-    """``(qualified name, lines)`` of every function and method, nested ones too, from ``def`` to its end."""
+    """``(qualified name, lines)`` of every function and method, nested ones too, from ``def`` to its end.
+
+    The docstring is not counted: a public function documents every parameter (numpydoc), and that text
+    is the reader's help, not code to follow.
+    """
     for node in ast.iter_child_nodes(tree):
         if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef)):
-            yield f"{prefix}{node.name}", node.end_lineno - node.lineno + 1
+            lines = node.end_lineno - node.lineno + 1
+            first = node.body[0]
+            if isinstance(first, ast.Expr) and isinstance(getattr(first.value, "value", None), str):
+                lines -= first.end_lineno - first.lineno + 1
+            yield f"{prefix}{node.name}", lines
             yield from _functions(node, f"{prefix}{node.name}.")
         elif isinstance(node, ast.ClassDef):
             yield from _functions(node, f"{prefix}{node.name}.")

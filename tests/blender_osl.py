@@ -17,10 +17,11 @@ asks for, and the column and row come back with every quantity to say where each
 from __future__ import annotations
 
 import json
-import os
 import subprocess
 import sys
 from pathlib import Path
+
+import _tools
 
 #: The test shader that maps a pixel to its grid point: Origin + Column * ColumnStep + Row * RowStep.
 GRID_POINT_OSL = """\
@@ -42,20 +43,12 @@ shader grid_point(
 
 
 def blender_python() -> str | None:
-    """A Python that can import ``bpy``, or None."""
-    configured = os.environ.get("STABNOISE_BLENDER_PYTHON")
-    if configured:
-        return configured
-    import importlib.util
-
-    return sys.executable if importlib.util.find_spec("bpy") is not None else None
+    """A Python that can import ``bpy``, or None (found as ``tests/_tools.py`` says)."""
+    return _tools.path("blender-python")
 
 
 #: Why the Blender tests skip when there is no such Python.
-MISSING = (
-    "a Python with bpy (Blender as a module) not found: pip install bpy (Python 3.11) and set STABNOISE_BLENDER_PYTHON "
-    "to that Python (.ci/run does)"
-)
+MISSING = _tools.TOOLS["blender-python"].missing
 
 
 def render(folder: Path, shader: Path, *, inputs: dict, outputs: list[str], origin, column_step, row_step,

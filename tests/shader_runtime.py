@@ -14,12 +14,13 @@ from __future__ import annotations
 
 import functools
 import os
-import shutil
 import subprocess
 import tempfile
 from pathlib import Path
 
 import numpy as np
+
+import _tools
 
 #: Mesa's CPU Vulkan driver (Debian's mesa-vulkan-drivers), chosen when the environment names none.
 LAVAPIPE = Path("/usr/share/vulkan/icd.d/lvp_icd.x86_64.json")
@@ -27,7 +28,7 @@ LAVAPIPE = Path("/usr/share/vulkan/icd.d/lvp_icd.x86_64.json")
 OTHER_FBM = (3, 1.9, 0.6)
 WORKGROUP = 64
 
-GLSLANG = shutil.which("glslangValidator")
+GLSLANG = _tools.path("glslang")
 
 
 @functools.cache
@@ -39,12 +40,12 @@ def device():
     try:
         import wgpu
     except ImportError:
-        return "wgpu not installed (pip install wgpu)"
+        return "wgpu not found (pip install wgpu)"
     try:
         adapter = wgpu.gpu.request_adapter_sync(power_preference="high-performance")
         return adapter.request_device_sync()
     except Exception as error:  # no Vulkan driver: say which package brings one
-        return f"no wgpu adapter ({error}); install Mesa's lavapipe (Debian package mesa-vulkan-drivers)"
+        return f"a wgpu adapter not found ({error}); install Mesa's lavapipe (Debian package mesa-vulkan-drivers)"
 
 
 def _swizzle(dim: int) -> str:

@@ -37,10 +37,11 @@ from pathlib import Path
 
 import pytest
 
+import _tools
 from cli_helpers import run
 from stabnoise.cli.main import COMMANDS
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = _tools.ROOT
 README = ROOT / "README.md"
 #: Fence languages of the blocks that hold shell commands.
 SHELL_FENCES = ("", "sh")
@@ -280,10 +281,10 @@ def test_readme_python_example_runs(tmp_path, monkeypatch):
     assert {"fig4.png", "noise.glsl", "noise.glsl.json", "noise.glsl.raw"} <= {p.name for p in tmp_path.iterdir()}
 
 
-GLSLANG = shutil.which("glslangValidator")
+GLSLANG = _tools.path("glslang")
 
 
-@pytest.mark.skipif(GLSLANG is None, reason="glslangValidator not found (Debian package glslang-tools)")
+@_tools.needs("glslang")
 def test_readme_hlsl_snippet_compiles_with_the_file_its_command_writes(tmp_path, capsys, monkeypatch):
     """Each ``hlsl`` block compiles as a pixel shader (glslang's HLSL front end) with the include it names.
 

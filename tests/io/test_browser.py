@@ -15,9 +15,7 @@ import base64
 import functools
 import html
 import http.server
-import os
 import re
-import shutil
 import subprocess
 import threading
 from pathlib import Path
@@ -26,14 +24,12 @@ import numpy as np
 import pytest
 from PIL import Image
 
+import _tools
 from stabnoise import TableNoise, fractal_noise
 from stabnoise.cli.main import main
 
-CHROMIUM = os.environ.get("STABNOISE_CHROMIUM") or shutil.which("chromium") or shutil.which("chromium-browser")
-pytestmark = pytest.mark.skipif(
-    CHROMIUM is None,
-    reason="headless Chromium not found (install Debian's chromium package, or set STABNOISE_CHROMIUM)",
-)
+CHROMIUM = _tools.path("chromium")
+pytestmark = _tools.needs("chromium")
 
 #: Largest allowed difference in 8-bit levels: one level for each side's rounding to 8 bits (the GPU in
 #: float32 and the library in float64 can round a value near a level boundary to neighbouring levels).

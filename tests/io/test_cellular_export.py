@@ -5,10 +5,11 @@ import subprocess
 import numpy as np
 import pytest
 
+import _tools
 from stabnoise import export_table
 from stabnoise.noise import CellularNoise
 from stabnoise.noise.cellular import CELL_RETURNS, DISTANCES
-from test_export import GCC, SHAPES, compile_c
+from test_export import SHAPES, compile_c
 
 _C_CELLULAR_DRIVER = r"""
 #include <stdio.h>
@@ -32,7 +33,7 @@ def rng():
     return np.random.default_rng(1515)
 
 
-@pytest.mark.skipif(GCC is None, reason="gcc not found: cannot compile the exported C header")
+@_tools.needs("gcc")
 @pytest.mark.parametrize("shape", SHAPES)
 def test_c_header_cellular_matches_the_library(tmp_path, rng, shape):
     """Every return type and metric at jitter 1 and 0.6, inside and far outside the table: to 1e-12.
@@ -197,8 +198,7 @@ def test_osl_cellular_rendered_by_cycles_matches_the_library(tmp_path, dim):
     import blender_osl
     from test_osl import GRIDS, SHAPES, _points
 
-    if blender_osl.blender_python() is None:
-        pytest.skip(blender_osl.MISSING)
+    _tools.require("blender-python")
     table = _quarter_step_table(SHAPES[dim], np.random.default_rng(dim))
     _, _, texture = export_table(table, tmp_path / "noise.osl")
     point = "Vector[0]" if dim == 1 else "Vector"
@@ -225,10 +225,9 @@ def test_webgl_cellular_matches_library_render(tmp_path, tmp_path_factory):
     import threading
 
     from stabnoise.cli.main import main
-    from test_browser import CHROMIUM, MAX_LEVEL_DIFFERENCE, SIZE, SPACING, _QuietHandler, render_in_browser, to_8bit
+    from test_browser import MAX_LEVEL_DIFFERENCE, SIZE, SPACING, _QuietHandler, render_in_browser, to_8bit
 
-    if CHROMIUM is None:
-        pytest.skip("headless Chromium not found (install Debian's chromium package, or set STABNOISE_CHROMIUM)")
+    _tools.require("chromium")
     table = np.random.default_rng(3).uniform(-1, 1, (16, 12))
     np.save(tmp_path / "t.npy", table)
     main(["export", str(tmp_path / "t.npy"), "--format", "web", "--output", str(tmp_path / "plane")])

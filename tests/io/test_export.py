@@ -11,19 +11,18 @@ import fnmatch
 import json
 import os
 import re
-import shutil
 import signal
 import stat
 import subprocess
 import sys
 import threading
 import time
-from pathlib import Path
 
 import numpy as np
 import pytest
 from PIL import Image
 
+import _tools
 import stabnoise
 import stabnoise.defaults
 import stabnoise.io.export
@@ -46,8 +45,8 @@ from stabnoise.io.files import atomic_write_group
 from stabnoise.io.tables import save_table
 
 SHAPES = [(16,), (8, 6), (4, 6, 8)]
-GCC = shutil.which("gcc")
-GLSLANG = shutil.which("glslangValidator")
+GCC = _tools.path("gcc")
+GLSLANG = _tools.path("glslang")
 
 
 def export_all(table, folder, **options):
@@ -218,7 +217,7 @@ def points_for(shape, rng):
     return points
 
 
-@pytest.mark.skipif(GCC is None, reason="gcc not found: cannot compile the exported C header")
+@_tools.needs("gcc")
 @pytest.mark.parametrize("shape", SHAPES)
 def test_c_header_compiles_and_its_function_matches_the_library(tmp_path, rng, shape):
     """The header's reference function, compiled by gcc, evaluates the same noise as the library.
@@ -253,7 +252,7 @@ def test_c_header_declares_the_table_sizes_and_bounds(rng):
 # --- the GLSL snippet ---------------------------------------------------------------------------------
 
 
-@pytest.mark.skipif(GLSLANG is None, reason="glslangValidator not found (Debian package glslang-tools)")
+@_tools.needs("glslang")
 @pytest.mark.parametrize("shape", SHAPES)
 @pytest.mark.parametrize("version", ["300 es", "330"])
 def test_glsl_compiles_as_es300_and_330(tmp_path, rng, shape, version):
@@ -328,7 +327,7 @@ def edge_table(case):
     return np.array(values, dtype=np.float64).reshape(2, 4), bounds
 
 
-@pytest.mark.skipif(GCC is None, reason="gcc not found: cannot compile the exported C header")
+@_tools.needs("gcc")
 @pytest.mark.parametrize("case", EDGE_TABLES)
 def test_c_header_literals_compile_and_read_back_bit_for_bit(tmp_path, case):
     """Gcc -std=c99 -pedantic -Werror accepts every literal of the C header, and each reads back exactly.
@@ -345,7 +344,7 @@ def test_c_header_literals_compile_and_read_back_bit_for_bit(tmp_path, case):
     assert [float.fromhex(v) for v in last.split()] == list(bounds)
 
 
-@pytest.mark.skipif(GLSLANG is None, reason="glslangValidator not found (Debian package glslang-tools)")
+@_tools.needs("glslang")
 @pytest.mark.parametrize("case", EDGE_TABLES)
 def test_glsl_literals_compile_and_read_back(tmp_path, case):
     """The GLSL snippet compiles as ES 3.00 and 3.30, and its literals and its texture read back.
@@ -771,7 +770,7 @@ def test_two_writers_with_overwrite_never_mix_their_files(tmp_path, monkeypatch)
 
 # --- packaging ----------------------------------------------------------------------------------------
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = _tools.ROOT
 
 
 def test_every_template_file_is_package_data():

@@ -6,19 +6,19 @@ tests/test_osl.py (Blender), through :data:`CASES` and :func:`library_values`.
 
 from __future__ import annotations
 
-import shutil
 import subprocess
 
 import numpy as np
 import pytest
 
+import _tools
 import blender_osl
 import shader_runtime
 import stabnoise
 from stabnoise import TableNoise
 from stabnoise.io.export import export_table
 
-GCC = shutil.which("gcc")
+GCC = _tools.path("gcc")
 SHAPES = [(16,), (8, 6), (4, 6, 8)]
 
 #: Each exported combinator call, as (function, its arguments after the point, the library's noise options).
@@ -57,7 +57,7 @@ int main(void)
 """
 
 
-@pytest.mark.skipif(GCC is None, reason="gcc not found: cannot compile the exported C header")
+@_tools.needs("gcc")
 @pytest.mark.parametrize("shape", SHAPES)
 def test_c_combinators_compile_and_match_the_library(tmp_path, rng, shape):
     table = rng.uniform(-1, 1, shape)
@@ -228,7 +228,7 @@ shader user_combinators(point Vector = P, {outputs})
 
 
 @pytest.mark.blender
-@pytest.mark.skipif(blender_osl.blender_python() is None, reason=blender_osl.MISSING)
+@_tools.needs("blender-python")
 @pytest.mark.parametrize("dim", [1, 2, 3])
 def test_osl_combinators_rendered_by_cycles_match_the_library(tmp_path, dim):
     from test_osl import GRIDS, _points, _table

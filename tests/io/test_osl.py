@@ -13,6 +13,7 @@ import numpy as np
 import pytest
 from PIL import Image
 
+import _tools
 import blender_osl
 import stabnoise
 from cli_helpers import run
@@ -23,7 +24,7 @@ from stabnoise.io.tables import save_table
 from stabnoise.noise.fractal import MAX_OCTAVES, octave_offsets
 
 #: Blender renders are heavy (seconds each): behind the `blender` marker, which CI runs on purpose.
-_skip_without_blender = pytest.mark.skipif(blender_osl.blender_python() is None, reason=blender_osl.MISSING)
+_skip_without_blender = _tools.needs("blender-python")
 
 
 def needs_blender(test):

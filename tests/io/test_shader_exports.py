@@ -21,12 +21,12 @@ far coordinates beyond float32's resolution, as any float32 shader does).
 from __future__ import annotations
 
 import re
-import shutil
 import subprocess
 
 import numpy as np
 import pytest
 
+import _tools
 import shader_runtime
 from cli_helpers import run
 from stabnoise import FractalNoise, TableNoise
@@ -36,14 +36,14 @@ from stabnoise.noise.fractal import DEFAULT_GAIN, DEFAULT_OCTAVES
 from test_export import EDGE_TABLES, edge_table
 
 SHAPES = [(32,), (16, 24), (8, 12, 16)]
-GCC, GXX = shutil.which("gcc"), shutil.which("g++")
-GLSLANG = shutil.which("glslangValidator")
-NAGA = shutil.which("naga")
+GCC, GXX = _tools.path("gcc"), _tools.path("g++")
+GLSLANG = _tools.path("glslang")
+NAGA = _tools.path("naga")
 #: Largest difference from the library, as a fraction of the output range (see the module docstring).
 TOLERANCE = 1e-5
 
-needs_glslang = pytest.mark.skipif(GLSLANG is None, reason="glslangValidator not found (Debian package glslang-tools)")
-needs_naga = pytest.mark.skipif(NAGA is None, reason="naga not found (cargo install naga-cli)")
+needs_glslang = _tools.needs("glslang")
+needs_naga = _tools.needs("naga")
 
 
 def table_for(shape, rng):
@@ -137,9 +137,7 @@ def test_c_gradient_and_fbm_compile_strictly_and_match_the_library(tmp_path, rng
     |value|, the B-spline weights are non-negative and sum to one (value, every fBm band) and the
     derivative weights' absolute values sum to at most 2 (gradient).
     """
-    path = shutil.which(compiler)
-    if path is None:
-        pytest.skip(f"{compiler} not found: cannot compile the exported C header")
+    path = _tools.require(compiler)
     table = rng.uniform(-1.0, 1.0, shape)  # float64, as a stabilized table is
     header = c_header(table)
     (tmp_path / "table.h").write_text(header)

@@ -7,21 +7,19 @@ from ``tests/dds_reader`` with cargo; the test skips, saying so, where cargo is 
 from __future__ import annotations
 
 import json
-import shutil
 import subprocess
-from pathlib import Path
 
 import numpy as np
 import pytest
 
+import _tools
 from cli_helpers import run
 from stabnoise.io.export import export_table
 from stabnoise.io.tables import save_table
 from stabnoise.io.textures import DDS_HEADER_BYTES, texture_layout
 
 SHAPES = [(16,), (8, 6), (6, 4, 8)]
-CARGO = shutil.which("cargo")
-READER = Path(__file__).parent / "dds_reader"
+READER = _tools.DDS_READER
 
 
 @pytest.mark.parametrize("shape", SHAPES)
@@ -58,9 +56,8 @@ def test_dds_export_is_the_raw_texels_behind_a_dx10_header(tmp_path, rng, capsys
 @pytest.fixture(scope="module")
 def dds_reader():
     """The reader, built by cargo in its own target/ (about 20 s the first time, then up to date at once)."""
-    if CARGO is None:
-        pytest.skip("cargo not found (Debian package cargo): the DDS reader is the ddsfile crate")
-    subprocess.run([CARGO, "build", "--quiet", "--manifest-path", str(READER / "Cargo.toml")], check=True, timeout=900)
+    cargo = _tools.require("cargo")
+    subprocess.run([cargo, "build", "--quiet", "--manifest-path", str(READER / "Cargo.toml")], check=True, timeout=900)
     return READER / "target" / "debug" / "dds_reader"
 
 

@@ -35,12 +35,13 @@ def rng():
     return np.random.default_rng(20070901)
 
 
-def pytest_runtest_setup(item):
+def pytest_collection_modifyitems(config, items):
     """Skip a test whose ``tools`` marker names a program that is not found, with the registry's reason."""
-    for mark in item.iter_markers("tools"):
-        reason = _tools.missing(*mark.args)
-        if reason is not None:
-            pytest.skip(reason)
+    for item in items:
+        for mark in item.iter_markers("tools"):
+            reason = _tools.missing(*mark.args)
+            if reason is not None:
+                item.add_marker(pytest.mark.skip(reason=reason))
 
 
 @pytest.hookimpl(hookwrapper=True)

@@ -2,7 +2,7 @@
 
 For each mode with its defaults (6 octaves, lacunarity 2, gain 1/2) over ``TableNoise`` of the shipped
 default 2D table: the documented range (``.range``, the proved bound), the extremes of 10⁶ random
-points in [-500, 500]² (always inside the range: tests/test_multifractal.py checks it) and the share of
+points in [-500, 500]² (always inside the range: tests/noise/test_multifractal.py checks it) and the share of
 the range they span, and the grid speed of a 1024² float32 grid (best of ``--repeat``), side by side in
 one run with fBm's. Writes ``results/combinators.md``.
 

@@ -258,7 +258,7 @@ def test_c_header_declares_the_table_sizes_and_bounds(rng):
 def test_glsl_compiles_as_es300_and_330(tmp_path, rng, shape, version):
     """The snippet is valid GLSL ES 3.00 and GLSL 3.30 behind either #version line, in 1D/2D/3D.
 
-    Its values are checked in a browser by tests/test_browser.py.
+    Its values are checked in a browser by tests/io/test_browser.py.
     """
     check_glsl(tmp_path, glsl_source(rng.uniform(-1, 1, shape)), len(shape), version)
 

@@ -1,7 +1,7 @@
 """The exports' combinators (ridged, billow, hybrid, ping-pong, warp), compiled, executed and compared with the library.
 
-C here (gcc); the shaders in tests/test_shader_exports.py (Vulkan), tests/test_browser.py (WebGL2) and
-tests/test_osl.py (Blender), through :data:`CASES` and :func:`library_values`.
+C here (gcc); the shaders in tests/io/test_shader_exports.py (Vulkan), tests/io/test_browser.py (WebGL2)
+and tests/io/test_osl.py (Blender), through :data:`CASES` and :func:`library_values`.
 """
 
 from __future__ import annotations
@@ -102,7 +102,7 @@ def test_c_header_declares_the_combinators(rng):
 
 #: Largest difference of a float32 shader from the library, as a fraction of the case's output range.
 #: The shaders compute in float32: the band coordinates carry the rounding the fBm's do (within 1e-5 of
-#: the range, tests/test_shader_exports.py), which ping-pong's folds multiply by 2·strength per band and
+#: the range, tests/io/test_shader_exports.py), which ping-pong's folds multiply by 2·strength per band and
 #: the warp's displacement by the source's slope times the amplitude; measured on lavapipe at most 8.5e-6
 #: (the warp with amplitude -4.5), so twice 1e-5.
 SHADER_TOLERANCE = 2e-5

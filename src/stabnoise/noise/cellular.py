@@ -24,7 +24,7 @@ the components are independent of one another. The sign ``(-1)^{c_k}`` alternate
 a stabilized table is band-limited to high frequencies, so neighbouring values tend to lie on
 opposite sides of the middle, which without the sign would push the points of neighbouring cells
 towards each other (pairs and clusters); with it neighbours are displaced alike and keep their
-distance. Measured (``tests/test_cellular.py``): the mean nearest-neighbour distance of the feature
+distance. Measured (``tests/noise/test_cellular.py``): the mean nearest-neighbour distance of the feature
 points is 0.672 cells with the shipped 2D table against 0.633 with uniform random tables (0.604
 without the sign), 0.644 against 0.635 in 3D; the price is that the positions' histogram is that of
 two halves of the table (one mirrored), not exactly the table's flat one. For an odd ``n_k`` two

@@ -2,7 +2,7 @@
 
 A variant rearranges the table's entries: it permutes axes of equal size, reflects axes and shifts the
 table cyclically. Rearranging keeps the histogram (CS); the question is which rearrangements keep AC and
-the band limit BL as well. Measured on stabilized tables of both presets (``tests/test_variants.py``
+the band limit BL as well. Measured on stabilized tables of both presets (``tests/noise/test_variants.py``
 measures every variant and every rejected candidate):
 
 - **axis permutations** among axes of equal size keep every measure (each is symmetric in the axes);

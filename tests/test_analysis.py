@@ -483,6 +483,7 @@ def test_isotropy_separates_a_field_stretched_by_a_fifth():
     assert separated(isotropic, stretched, factor=4.0)  # clearly: beyond twice the factor the report uses
 
 
+@pytest.mark.slow  # two seeded analyses of value noise (about 5 s); CI runs it
 def test_two_independent_white_tables_agree_within_the_uncertainty():
     """Value noise (a white table per seed) from two root seeds: the same anisotropy within the reported uncertainty."""
     runs = [analyze_seeds(lambda seed: stabnoise.make_noise("value", rng=seed), rng=root) for root in (1, 2)]

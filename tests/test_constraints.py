@@ -116,6 +116,7 @@ def test_even_histogram_moves_only_values_no_constraint_touches():
     assert np.abs(evened - projected).max() < 30 * 2.0 / size  # a few quantile spacings
 
 
+@pytest.mark.slow  # a 32x32 stabilization and its unconstrained run beside it (about 19 s); CI runs it
 def test_constrained_stabilization_keeps_cs_near_the_unconstrained_runs():
     """With 1% of the values constrained, CS, AC and BL stay within 2x of the unconstrained run's.
 

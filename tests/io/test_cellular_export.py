@@ -9,9 +9,10 @@ import subprocess
 import numpy as np
 import pytest
 
+import _tools
 from stabnoise import export_table
 from stabnoise.noise.cellular import CELL_RETURNS, DISTANCES
-from test_export import GCC, SHAPES, compile_c
+from test_export import SHAPES, compile_c
 from test_reference_values import frozen, record
 
 _C_CELLULAR_DRIVER = r"""
@@ -31,7 +32,7 @@ int main(void)
 """
 
 
-@pytest.mark.skipif(GCC is None, reason="gcc not found: cannot compile the exported C header")
+@_tools.needs("gcc")
 @pytest.mark.parametrize("shape", SHAPES)
 def test_c_header_cellular_matches_the_library(tmp_path, shape):
     """Every return type and metric at jitter 1 and 0.6, inside and far outside the table: to 1e-12.
@@ -184,8 +185,7 @@ def test_osl_cellular_rendered_by_cycles_matches_the_library(tmp_path, dim):
     import blender_osl
     from test_osl import coarse_grid, coarse_index
 
-    if blender_osl.blender_python() is None:
-        pytest.skip(blender_osl.MISSING)
+    _tools.require("blender-python")
     case = frozen(f"osl_{dim}d")
     table = case["cells"]
     _, _, texture = export_table(table, tmp_path / "noise.osl")
@@ -214,10 +214,9 @@ def test_webgl_cellular_matches_library_render(tmp_path, tmp_path_factory):
     import threading
 
     from stabnoise.cli.main import main
-    from test_browser import CHROMIUM, MAX_LEVEL_DIFFERENCE, SIZE, SPACING, _QuietHandler, render_in_browser
+    from test_browser import MAX_LEVEL_DIFFERENCE, SIZE, SPACING, _QuietHandler, render_in_browser
 
-    if CHROMIUM is None:
-        pytest.skip("headless Chromium not found (install Debian's chromium package, or set STABNOISE_CHROMIUM)")
+    _tools.require("chromium")
     case = frozen("browser")
     np.save(tmp_path / "t.npy", case["cells"])
     main(["export", str(tmp_path / "t.npy"), "--format", "web", "--output", str(tmp_path / "plane")])

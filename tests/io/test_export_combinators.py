@@ -2,24 +2,24 @@
 
 C (gcc), the shaders as compute shaders on a Vulkan device and the OSL export in Blender's Cycles, against
 the library's values frozen in tests/data (groups ``combinators_<d>d`` and ``osl_<d>d``); the WebGL page's
-combinators are in tests/test_browser.py.
+combinators are in tests/io/test_browser.py.
 """
 
 from __future__ import annotations
 
-import shutil
 import subprocess
 
 import numpy as np
 import pytest
 
+import _tools
 import blender_osl
 import shader_runtime
 import stabnoise
 from stabnoise.io.export import export_table
 from test_reference_values import frozen, record
 
-GCC = shutil.which("gcc")
+GCC = _tools.path("gcc")
 SHAPES = [(16,), (8, 6), (4, 6, 8)]
 
 #: Each exported combinator call, as (function, its arguments after the point, the library's mode and options):
@@ -43,7 +43,7 @@ int main(void)
 """
 
 
-@pytest.mark.skipif(GCC is None, reason="gcc not found: cannot compile the exported C header")
+@_tools.needs("gcc")
 @pytest.mark.parametrize("shape", SHAPES)
 def test_c_combinators_compile_and_match_the_library(tmp_path, shape):
     """The header's combinators on the float32 table it stores, to 1e-11 of the frozen values (lattice points too)."""
@@ -89,7 +89,7 @@ def test_c_header_declares_the_combinators(rng):
 
 #: Largest difference of a float32 shader from the library, as a fraction of the case's output range.
 #: The shaders compute in float32: the band coordinates carry the rounding the fBm's do (within 1e-5 of
-#: the range, tests/test_shader_exports.py), which ping-pong's folds multiply by 2·strength per band and
+#: the range, tests/io/test_shader_exports.py), which ping-pong's folds multiply by 2·strength per band and
 #: the warp's displacement by the source's slope times the amplitude; measured on lavapipe at most 8.5e-6
 #: (the warp with amplitude -4.5), so twice 1e-5.
 SHADER_TOLERANCE = 2e-5
@@ -213,7 +213,7 @@ shader user_combinators(point Vector = P, {outputs})
 
 
 @pytest.mark.blender
-@pytest.mark.skipif(blender_osl.blender_python() is None, reason=blender_osl.MISSING)
+@_tools.needs("blender-python")
 @pytest.mark.parametrize("dim", [1, 2, 3])
 def test_osl_combinators_rendered_by_cycles_match_the_library(tmp_path, dim):
     """Every case on the render's coarse grid of points, against the frozen values (group ``osl_<d>d``)."""

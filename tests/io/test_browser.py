@@ -17,9 +17,7 @@ import base64
 import functools
 import html
 import http.server
-import os
 import re
-import shutil
 import subprocess
 import threading
 from pathlib import Path
@@ -27,14 +25,12 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+import _tools
 from stabnoise.cli.main import main
 from test_reference_values import frozen
 
-CHROMIUM = os.environ.get("STABNOISE_CHROMIUM") or shutil.which("chromium") or shutil.which("chromium-browser")
-pytestmark = pytest.mark.skipif(
-    CHROMIUM is None,
-    reason="headless Chromium not found (install Debian's chromium package, or set STABNOISE_CHROMIUM)",
-)
+CHROMIUM = _tools.path("chromium")
+pytestmark = _tools.needs("chromium")
 
 #: Largest allowed difference in 8-bit levels: one level for each side's rounding to 8 bits (the GPU in
 #: float32 and the library in float64 can round a value near a level boundary to neighbouring levels).

@@ -1,9 +1,12 @@
-"""The README runs as printed: its Python examples and every command it gives, read from the README itself.
+"""The README and the documentation's pages run as printed: every command they give, read from the pages themselves.
 
-The commands are those of its shell blocks (fenced blocks without a language, or ``sh``) and the inline
-code spans that give a whole command to run (``stabnoise COMMAND ...`` with no placeholder such as
-``TABLE`` or ``[--seed S]``, ``python benchmarks/...``). They run in the order the README gives them, all
-in one temporary folder, so that a command may use what an earlier one made:
+The README's Python example runs here too; the pages' Python examples are doctests, run by the
+documentation build (``python3 -m sphinx -b doctest docs ...``). The commands are those of the shell
+blocks (fenced blocks without a language, or ``sh``; not MyST's directives such as ``{doctest}``) and
+the inline code spans that give a whole command to run (``stabnoise COMMAND ...`` with no placeholder
+such as ``TABLE`` or ``[--seed S]``, ``python benchmarks/...``). Each page's run in the order the page
+gives them, all in one temporary folder per page, so that a command may use what an earlier one of its
+page made:
 
 - ``stabnoise ...``: the command line's entry point, in this process; it must exit 0;
 - ``python benchmarks/X.py``, ``python scripts/X.py`` (too long to run): the file exists and ``--help``
@@ -42,27 +45,31 @@ from stabnoise.cli.main import COMMANDS
 
 ROOT = Path(__file__).resolve().parents[1]
 README = ROOT / "README.md"
+#: The pages whose commands run: the README and the documentation's user guide and results pages
+#: (those of the benchmarks' outputs only include them).
+PAGES = (README, *sorted((ROOT / "docs" / "guide").glob("*.md")), *sorted((ROOT / "docs" / "results").glob("*.md")))
 #: Fence languages of the blocks that hold shell commands.
 SHELL_FENCES = ("", "sh")
-#: The subcommands, as the README gives them.
+#: The subcommands, as the pages give them.
 SUBCOMMANDS = tuple(COMMANDS)
 #: Subcommands that take seconds whatever their options.
 SLOW_SUBCOMMANDS = ("stabilize", "analyze", "demo")
 #: A render of at most this many samples (``--size``, default 1024x1024) is quick.
 QUICK_SAMPLES = 2**20
 _ASSIGNMENT = re.compile(r"\w+=")  # an environment variable set for one command
-_FENCE = re.compile(r"^( *)```(\w*)\n(.*?)^\1```", re.S | re.M)
+_FENCE = re.compile(r"^( *)```(\w*|\{[\w-]+\})\n(.*?)^\1```", re.S | re.M)  # a language, or a MyST directive
 _PLACEHOLDER = re.compile(r"\[|\||…|(?<![\w-])[A-Z][A-Z0-9_]*(\.\w+)?(?![\w-])")
 _INLINE_COMMAND = re.compile(rf"(stabnoise ({'|'.join(SUBCOMMANDS)}) \S.*|python3? (benchmarks|scripts)/\S+\.py.*)")
 
 
 @dataclasses.dataclass(frozen=True)
 class Command:
-    """One command of the README: its text as printed (``line`` is its README line) and how to run it."""
+    """One command of a page: its text as printed (``line`` is its line on ``page``) and how to run it."""
 
     text: str
     line: int
     kind: str  # "stabnoise", "script", "background", "bash" or "skip"
+    page: str = "README.md"  # where it is printed, from the repository's root
 
     @property
     def words(self) -> list[str]:
@@ -112,10 +119,10 @@ def _kind(text: str) -> str:
         return "script"
     if program[0] == "pip" or program[:2] in (["python", "-m"], ["python3", "-m"]):
         return "skip"
-    raise AssertionError(f"README: no rule to run {text!r}; add one to {Path(__file__).name}")
+    raise AssertionError(f"no rule to run {text!r}; add one to {Path(__file__).name}")
 
 
-def _block_commands(block: str, first_line: int) -> list[Command]:
+def _block_commands(block: str, first_line: int, page: str) -> list[Command]:
     """The commands of a shell block: lines (joined at a trailing backslash, here-documents whole), split at &&."""
     commands, lines, k = [], block.splitlines(), 0
     while k < len(lines):
@@ -132,34 +139,40 @@ def _block_commands(block: str, first_line: int) -> list[Command]:
             continue
         text = text if heredoc else re.sub(r"\s+#\s.*", "", text)  # a trailing comment
         parts = [text] if heredoc else [part.strip() for part in re.split(r"\s&&\s", text)]
-        commands += [Command(part, first_line + start, _kind(part)) for part in parts]
+        commands += [Command(part, first_line + start, _kind(part), page) for part in parts]
     return commands
 
 
-def readme_commands(text: str | None = None) -> list[Command]:
-    """Every command the README gives, in its order: those of its shell blocks and of its inline code."""
-    text = README.read_text() if text is None else text
-    found = []
+def _page_name(path: Path) -> str:
+    return str(path.relative_to(ROOT))
+
+
+def readme_commands(text: str | None = None, page: Path = README) -> list[Command]:
+    """Every command a page gives (the README's by default), in its order: its shell blocks', its inline code's."""
+    text = page.read_text() if text is None else text
+    name, found = _page_name(page), []
     for fence in _FENCE.finditer(text):
         if fence[2] in SHELL_FENCES:
-            found += [(fence.start(), c) for c in _block_commands(fence[3], text.count("\n", 0, fence.start(3)) + 1)]
+            first_line = text.count("\n", 0, fence.start(3)) + 1
+            found += [(fence.start(), c) for c in _block_commands(fence[3], first_line, name)]
     prose = _FENCE.sub(lambda fence: " " * len(fence[0]), text)
     for span in re.finditer(r"`([^`\n]+(?:\n[^`\n]+)?)`", prose):
         command = " ".join(span[1].split())
         if _INLINE_COMMAND.fullmatch(command) and not _PLACEHOLDER.search(command):
-            found.append((span.start(), Command(command, text.count("\n", 0, span.start()) + 1, _kind(command))))
+            line = text.count("\n", 0, span.start()) + 1
+            found.append((span.start(), Command(command, line, _kind(command), name)))
     return [command for _, command in sorted(found, key=lambda item: item[0])]
 
 
 def _script_paths(command: Command) -> list[Path]:
     pattern = command.argv[0]
     paths = [Path(p) for p in sorted(glob.glob(str(ROOT / pattern)))]
-    assert paths, f"README line {command.line}: {pattern} does not exist"
+    assert paths, f"{command.page} line {command.line}: {pattern} does not exist"
     return paths
 
 
 def _run_commands(commands, folder, capsys, monkeypatch):
-    """Run `commands` in `folder` in order; the failures, one line each (README line, command, why)."""
+    """Run `commands` in `folder` in order; the failures, one line each (page and line, command, why)."""
     monkeypatch.chdir(folder)
     failures, services, checked = [], [], set()
     try:
@@ -170,21 +183,23 @@ def _run_commands(commands, folder, capsys, monkeypatch):
                         patch.setenv(name, value)
                     code, out, err = run(command.argv, capsys)
                 if code != 0:
-                    failures.append(f"line {command.line}: {command.text!r} exited {code}: {err.strip()[-500:]}")
+                    failures.append(f"{command.page} line {command.line}: {command.text!r} exited {code}: "
+                                    f"{err.strip()[-500:]}")
             elif command.kind == "script":
                 for path in set(_script_paths(command)) - checked:
                     checked.add(path)
                     done = subprocess.run([sys.executable, str(path), "--help"], capture_output=True, text=True,
                                           timeout=300, check=False)
                     if done.returncode != 0 or not done.stdout.startswith("usage:"):
-                        failures.append(f"line {command.line}: {path.name} --help exited {done.returncode}: "
-                                        f"{(done.stdout + done.stderr).strip()[-500:]}")
+                        failures.append(f"{command.page} line {command.line}: {path.name} --help exited "
+                                        f"{done.returncode}: {(done.stdout + done.stderr).strip()[-500:]}")
             elif command.kind == "background":
                 services.append(_start_service(command))
             elif command.kind == "bash":
                 done = subprocess.run(["bash", "-c", command.text], capture_output=True, text=True, check=False)
                 if done.returncode != 0:
-                    failures.append(f"line {command.line}: {command.text.splitlines()[0]!r}: {done.stderr.strip()}")
+                    failures.append(f"{command.page} line {command.line}: {command.text.splitlines()[0]!r}: "
+                                    f"{done.stderr.strip()}")
     finally:
         for service in services:
             with contextlib.suppress(ProcessLookupError):
@@ -215,7 +230,8 @@ def _start_service(command: Command, timeout: float = 120.0) -> subprocess.Popen
             return service
         time.sleep(0.2)
     log.seek(0)
-    raise AssertionError(f"README line {command.line}: {command.text!r} did not get ready: {log.read()[-500:]!r}")
+    raise AssertionError(f"{command.page} line {command.line}: {command.text!r} did not get ready: "
+                         f"{log.read()[-500:]!r}")
 
 
 def quick_commands(commands: list[Command]) -> list[Command]:
@@ -224,9 +240,14 @@ def quick_commands(commands: list[Command]) -> list[Command]:
     return [c for c in commands if not c.is_slow() and not (made_slowly & set(c.words))]
 
 
+def page_commands() -> list[Command]:
+    """The commands of every page of :data:`PAGES`, page by page, each page's in its order."""
+    return [command for page in PAGES for command in readme_commands(page=page)]
+
+
 def test_readme_commands_are_found_with_their_kinds():
-    """The parser sees the README's blocks and inline commands, and none of the synopses in its tables."""
-    commands = readme_commands()
+    """The parser sees the pages' blocks and inline commands, and none of the synopses in their tables."""
+    commands = page_commands()
     texts = [command.text for command in commands]
     assert "stabnoise export default-2d --format glsl -o noise.glsl" in texts  # a block, after its comment
     assert "stabnoise demo" in texts and 'pip install ".[plot]"' in texts  # a block's && chain
@@ -235,6 +256,7 @@ def test_readme_commands_are_found_with_their_kinds():
     kinds = {command.kind for command in commands}
     assert {"stabnoise", "script", "skip"} <= kinds
     assert quick_commands(commands), "no quick command to run in the default test"
+    assert {command.page for command in commands} >= {"README.md", "docs/guide/exports.md"}
 
 
 def test_synthetic_readme_is_parsed_into_its_commands():
@@ -254,16 +276,44 @@ def test_synthetic_readme_is_parsed_into_its_commands():
         readme_commands("```\ncargo build\n```\n")
 
 
-def test_readme_quick_commands_run_as_printed(tmp_path, capsys, monkeypatch):
-    failures = _run_commands(quick_commands(readme_commands()), tmp_path, capsys, monkeypatch)
+_LINK = re.compile(r"\]\(([^)\s]+)\)")
+
+
+def _anchor(heading: str) -> str:
+    """The anchor a Markdown renderer gives a heading (GitHub's and MyST's rule: lower case, words by hyphens)."""
+    return re.sub(r"[^\w\- ]", "", heading.strip().lower()).replace(" ", "-")
+
+
+@pytest.mark.parametrize("page", PAGES, ids=_page_name)
+def test_page_links_resolve(page):
+    """Every relative link of a page names a file that exists, and every #anchor a heading of its target."""
+    broken = []
+    for target in _LINK.findall(_FENCE.sub("", page.read_text())):
+        if re.match(r"\w+://", target):
+            continue
+        path, _, anchor = target.partition("#")
+        linked = (page.parent / path).resolve() if path else page
+        if not linked.exists():
+            broken.append(target)
+        elif anchor and linked.suffix == ".md":
+            headings = re.findall(r"^#+ (.+)$", _FENCE.sub("", linked.read_text()), flags=re.M)
+            if anchor not in {_anchor(heading) for heading in headings}:
+                broken.append(target)
+    assert not broken, f"{_page_name(page)}: broken links {broken}"
+
+
+@pytest.mark.parametrize("page", PAGES, ids=_page_name)
+def test_readme_quick_commands_run_as_printed(page, tmp_path, capsys, monkeypatch):
+    failures = _run_commands(quick_commands(readme_commands(page=page)), tmp_path, capsys, monkeypatch)
     assert not failures, "\n".join(failures)
 
 
 @pytest.mark.slow
-def test_readme_commands_all_run_as_printed(tmp_path, capsys, monkeypatch):
-    """Every command, in the README's order (minutes: stabilizations, a 3D one among them, and big fields)."""
+@pytest.mark.parametrize("page", PAGES, ids=_page_name)
+def test_readme_commands_all_run_as_printed(page, tmp_path, capsys, monkeypatch):
+    """Every command of a page, in its order (minutes: stabilizations, a 3D one among them, and big fields)."""
     try:
-        failures = _run_commands(readme_commands(), tmp_path, capsys, monkeypatch)
+        failures = _run_commands(readme_commands(page=page), tmp_path, capsys, monkeypatch)
     finally:
         shutil.rmtree(tmp_path, ignore_errors=True)  # gigabytes of big fields, which pytest would keep
     assert not failures, "\n".join(failures)
@@ -271,13 +321,13 @@ def test_readme_commands_all_run_as_printed(tmp_path, capsys, monkeypatch):
 
 @pytest.mark.slow
 def test_readme_python_example_runs(tmp_path, monkeypatch):
-    """The README's Python blocks run as printed (they stabilize, draw Fig. 4 and compare noises)."""
+    """The README's Python blocks run as printed (they stabilize, make noise and export it)."""
     blocks = re.findall(r"```python\n(.*?)```", README.read_text(), flags=re.S)
     assert blocks, "the README has no Python example"
-    monkeypatch.chdir(tmp_path)  # the example writes fig4.png and noise.* into the working folder
+    monkeypatch.chdir(tmp_path)  # the example writes noise.* into the working folder
     for block in blocks:
         exec(compile(block, str(README), "exec"), {})
-    assert {"fig4.png", "noise.glsl", "noise.glsl.json", "noise.glsl.raw"} <= {p.name for p in tmp_path.iterdir()}
+    assert {"noise.glsl", "noise.glsl.json", "noise.glsl.raw"} <= {p.name for p in tmp_path.iterdir()}
 
 
 GLSLANG = shutil.which("glslangValidator")
@@ -285,18 +335,18 @@ GLSLANG = shutil.which("glslangValidator")
 
 @pytest.mark.skipif(GLSLANG is None, reason="glslangValidator not found (Debian package glslang-tools)")
 def test_readme_hlsl_snippet_compiles_with_the_file_its_command_writes(tmp_path, capsys, monkeypatch):
-    """Each ``hlsl`` block compiles as a pixel shader (glslang's HLSL front end) with the include it names.
+    """Each ``hlsl`` block of the pages compiles as a pixel shader (glslang's HLSL front end) with its include.
 
-    The include is made by the README command that writes it; the block's declarations stay global and
+    The include is made by the command of the pages that writes it; the block's declarations stay global and
     its statements go into the entry point, at a point ``p`` of the texture's dimension.
     """
-    blocks = re.findall(r"^```hlsl\n(.*?)^```", README.read_text(), flags=re.S | re.M)
-    assert blocks, "the README has no HLSL example"
-    commands = readme_commands()
+    blocks = [block for page in PAGES for block in re.findall(r"^```hlsl\n(.*?)^```", page.read_text(), re.S | re.M)]
+    assert blocks, "the pages have no HLSL example"
+    commands = page_commands()
     for block in blocks:
         included = re.findall(r'#include "(.+?)"', block)
         makers = [c for c in commands if c.kind == "stabnoise" and set(included) & set(c.outputs())]
-        assert makers, f"no README command writes {included}"
+        assert makers, f"no command of the pages writes {included}"
         assert not _run_commands(makers, tmp_path, capsys, monkeypatch)
         lines = block.splitlines()
         declarations = [line for line in lines if line.startswith("#") or re.fullmatch(r"[\w<>]+ \w+;", line)]

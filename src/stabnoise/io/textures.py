@@ -4,7 +4,7 @@ A table of shape ``(n0)``, ``(n0, n1)`` or ``(n0, n1, n2)`` is a 1D, 2D or 3D te
 along the last table axis: width ``n_last``, height ``n0`` (2D) or ``n1`` (3D), depth ``n0`` (3D), and
 texel ``(x, y, z)`` is table value ``[z, y, x]`` (``[y, x]``, ``[x]``). The ``raw`` export is exactly
 those texels, float32 little-endian, x fastest; the ``dds`` export is the same bytes behind a DirectDraw
-Surface header with the DX10 extension (``DXGI_FORMAT_R32_FLOAT``, a ``TEXTURE1D``/``2D``/``3D``
+Surface header with the DX10 extension [1]_ (``DXGI_FORMAT_R32_FLOAT``, a ``TEXTURE1D``/``2D``/``3D``
 resource, one MIP level), which DirectX tools and engines that read DDS load as a real 3D texture.
 
 No well-kept Python KTX2 writer installs from the package registries (``pyktx``, the Khronos

@@ -337,26 +337,28 @@ GLSLANG = shutil.which("glslangValidator")
 def test_readme_hlsl_snippet_compiles_with_the_file_its_command_writes(tmp_path, capsys, monkeypatch):
     """Each ``hlsl`` block of the pages compiles as a pixel shader (glslang's HLSL front end) with its include.
 
-    The include is made by the command of the pages that writes it; the block's declarations stay global and
+    The include is made by the command of the block's page that writes it; the block's declarations stay global and
     its statements go into the entry point, at a point ``p`` of the texture's dimension.
     """
-    blocks = [block for page in PAGES for block in re.findall(r"^```hlsl\n(.*?)^```", page.read_text(), re.S | re.M)]
+    blocks = [(page, block) for page in PAGES for block in re.findall(r"^```hlsl\n(.*?)^```", page.read_text(),
+                                                                     re.S | re.M)]
     assert blocks, "the pages have no HLSL example"
-    commands = page_commands()
-    for block in blocks:
+    for k, (page, block) in enumerate(blocks):
         included = re.findall(r'#include "(.+?)"', block)
-        makers = [c for c in commands if c.kind == "stabnoise" and set(included) & set(c.outputs())]
-        assert makers, f"no command of the pages writes {included}"
-        assert not _run_commands(makers, tmp_path, capsys, monkeypatch)
+        makers = [c for c in readme_commands(page=page) if c.kind == "stabnoise" and set(included) & set(c.outputs())]
+        assert makers, f"no command of {_page_name(page)} writes {included}"
+        folder = tmp_path / str(k)
+        folder.mkdir()
+        assert not _run_commands(makers, folder, capsys, monkeypatch)
         lines = block.splitlines()
         declarations = [line for line in lines if line.startswith("#") or re.fullmatch(r"[\w<>]+ \w+;", line)]
         statements = [line for line in lines if line not in declarations]
         point = "float3" if "Texture3D" in block else "float2"
-        (tmp_path / "shader.hlsl").write_text("\n".join([
+        (folder / "shader.hlsl").write_text("\n".join([
             *declarations, "float4 main(float4 position : SV_Position) : SV_Target", "{",
             f"    {point} p = position.{'xyz' if point == 'float3' else 'xy'};", *statements,
             "    return float4(0.0, 0.0, 0.0, 1.0);", "}", ""]))
         done = subprocess.run([GLSLANG, "-D", "-V", "-S", "frag", "-e", "main", "--auto-map-bindings", "-o",
-                               str(tmp_path / "shader.spv"), str(tmp_path / "shader.hlsl")],
+                               str(folder / "shader.spv"), str(folder / "shader.hlsl")],
                               capture_output=True, text=True, check=False)
         assert done.returncode == 0, done.stdout + done.stderr

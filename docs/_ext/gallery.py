@@ -108,6 +108,7 @@ class NoiseGallery(Directive):
     has_content = False
 
     def run(self):
+        """The nodes: a heading and the pictures of each kind (none for the doctest builder)."""
         env = self.state.document.settings.env
         if env.app.builder.name == "doctest":
             return []  # the doctest builder runs examples, not pictures

@@ -53,14 +53,14 @@ def stabilized_kind(preset: str, shape, record: dict):
 def peer_kinds(dim: int, size: int) -> dict:
     """The comparison kinds available here: value noise, Perlin's, and OpenSimplex2 if installed."""
     kinds = {
-        "value": lambda seed: stabnoise.make_noise("value", dim=dim, rng=seed, period=size),
-        "perlin": lambda seed: stabnoise.make_noise("perlin", dim=dim, rng=seed),
+        "value": lambda seed: stabnoise.builtin_noise("value", dim=dim, rng=seed, period=size),
+        "perlin": lambda seed: stabnoise.builtin_noise("perlin", dim=dim, rng=seed),
     }
     try:
         import pyfastnoiselite  # noqa: F401 - only to know whether the peer kind can be made
     except ImportError:
         return kinds
-    kinds["opensimplex2"] = lambda seed: stabnoise.make_noise("opensimplex2", dim=dim, rng=seed)
+    kinds["opensimplex2"] = lambda seed: stabnoise.builtin_noise("opensimplex2", dim=dim, rng=seed)
     return kinds
 
 

@@ -486,7 +486,7 @@ def test_isotropy_separates_a_field_stretched_by_a_fifth():
 @pytest.mark.slow  # two seeded analyses of value noise (about 5 s); CI runs it
 def test_two_independent_white_tables_agree_within_the_uncertainty():
     """Value noise (a white table per seed) from two root seeds: the same anisotropy within the reported uncertainty."""
-    runs = [analyze_seeds(lambda seed: stabnoise.make_noise("value", rng=seed), rng=root) for root in (1, 2)]
+    runs = [analyze_seeds(lambda seed: stabnoise.builtin_noise("value", rng=seed), rng=root) for root in (1, 2)]
     first, second = (run.estimate(lambda n: n.anisotropy.value) for run in runs)
     assert first.std > 0 and second.std > 0
     assert not separated(first, second)
@@ -562,7 +562,7 @@ def test_volume_anisotropy_separates_a_3d_field_stretched_by_a_fifth():
 def test_volume_anisotropy_of_two_independent_white_tables_agrees_within_the_uncertainty():
     """3D value noise on a new white 16³ table per seed, from two root seeds: the same within the uncertainty."""
     def make(seed):
-        return stabnoise.make_noise("value", dim=3, rng=seed, period=16)
+        return stabnoise.builtin_noise("value", dim=3, rng=seed, period=16)
 
     first, second = (volume_anisotropy(make, seeds=6, rng=root) for root in (1, 2))
     assert first.std > 0 and second.std > 0
@@ -589,7 +589,7 @@ def test_volume_anisotropy_of_2d_noise_is_that_of_its_2d_spectrum(options):
 ])
 def test_volume_anisotropy_refuses_bad_input(options, message):
     def make(seed):
-        return stabnoise.make_noise("value", dim=3, rng=seed, period=8)
+        return stabnoise.builtin_noise("value", dim=3, rng=seed, period=8)
 
     with pytest.raises(stabnoise.InputError, match=message):
         volume_anisotropy(make, **options)

@@ -238,10 +238,10 @@ def _slots(tmp):
         ("pingpong.points", "points", lambda v: stabnoise.pingpong(S, v, octaves=2), _in_range(NOISES["pingpong"])),
         ("domain_warp.amplitude", "amplitude", lambda v: stabnoise.domain_warp(S, P, octaves=1, amplitude=v),
          _finite),
-        ("make_noise.name", "name", lambda v: stabnoise.make_noise(v), _finite),
-        ("make_noise.dim", "dim", lambda v: stabnoise.make_noise("value", dim=v, period=8), _finite),
-        ("make_noise.period", "period", lambda v: stabnoise.make_noise("value", period=v), _finite),
-        ("make_noise.rng", "rng", lambda v: stabnoise.make_noise("value", period=8, rng=v), _finite),
+        ("builtin_noise.name", "name", lambda v: stabnoise.builtin_noise(v), _finite),
+        ("builtin_noise.dim", "dim", lambda v: stabnoise.builtin_noise("value", dim=v, period=8), _finite),
+        ("builtin_noise.period", "period", lambda v: stabnoise.builtin_noise("value", period=v), _finite),
+        ("builtin_noise.rng", "rng", lambda v: stabnoise.builtin_noise("value", period=8, rng=v), _finite),
         ("fractal_noise.mode", "mode", lambda v: stabnoise.fractal_noise(v, S), _finite),
         ("fractal_noise.source", "source", lambda v: stabnoise.fractal_noise("fbm", v), _finite),
         ("table_noise.table", "table", lambda v: stabnoise.noise.table_noise("table", v), _finite),
@@ -635,7 +635,7 @@ RNG_CALLS = {
     "PerlinNoise": lambda rng: stabnoise.PerlinNoise(rng=rng),
     "PerlinNoise.classic": lambda rng: stabnoise.PerlinNoise(kind="classic", rng=rng),
     "CellularNoise": lambda rng: stabnoise.CellularNoise(TABLE_2D, rng=rng),
-    "make_noise": lambda rng: stabnoise.make_noise("wavelet", period=8, rng=rng),
+    "builtin_noise": lambda rng: stabnoise.builtin_noise("wavelet", period=8, rng=rng),
     "stabilize": lambda rng: stabnoise.stabilize((16,), max_iter=2, rng=rng),
     "sample_tiles": lambda rng: analysis.sample_tiles(_value_noise, tiles=1, size=8, rng=rng),
     "analyze_noise": lambda rng: stabnoise.analyze_noise(_value_noise, tiles=1, size=16, rng=rng),
@@ -645,7 +645,7 @@ RNG_CALLS = {
     "compare": lambda rng: stabnoise.compare(["value"], rng=rng, **TINY),
 }
 if importlib.util.find_spec("pyfastnoiselite") is not None:  # the optional FastNoiseLite kinds
-    RNG_CALLS["make_noise.fastnoiselite"] = lambda rng: stabnoise.make_noise("opensimplex2", rng=rng)
+    RNG_CALLS["builtin_noise.fastnoiselite"] = lambda rng: stabnoise.builtin_noise("opensimplex2", rng=rng)
 
 #: Seeds beyond the range, and values that are not seeds.
 BAD_SEEDS = {

@@ -8,6 +8,8 @@ import pytest
 
 import stabnoise
 from stabnoise import analysis, report
+from stabnoise.analysis import _seeds as analysis_seeds
+from stabnoise.analysis import _volume as analysis_volume
 from stabnoise.noise import CellularNoise
 from stabnoise.report import check_work, compare, noise_factory, write_report
 
@@ -84,11 +86,13 @@ def test_tiny_tiles_do_not_make_the_work_vanish():
 
 
 def test_a_billion_seeds_is_refused_before_any_seed_is_drawn(monkeypatch):
-    monkeypatch.setattr(analysis, "seed_sequence", None)  # drawing the seeds would fail loudly
+    # drawing the seeds would fail loudly, in every module of the analysis that draws them
+    for module in (analysis, analysis_seeds, analysis_volume):
+        monkeypatch.setattr(module, "seed_sequence", None)
     with pytest.raises(stabnoise.InputError) as error:
         compare(["value"], seeds=10**9)
     message = str(error.value)
-    per_seed = analysis.analysis_samples(stabnoise.make_noise("value", rng=0))
+    per_seed = analysis.analysis_samples(stabnoise.builtin_noise("value", rng=0))
     assert "seeds (--seeds) = 1000000000" in message
     assert f"use at most {report.MAX_SAMPLES // per_seed} seeds" in message
     assert f"{report.MAX_SAMPLES:.2g} (2**30, a quarter of an hour to an hour of work)" in message

@@ -26,7 +26,7 @@ SEED = 1
 def _kinds():
     """The noise kinds drawn, by name: a builder of each 2D noise (FastNoiseLite's when it is installed)."""
     import stabnoise
-    from stabnoise.noise import KINDS, make_noise, table_noise
+    from stabnoise.noise import KINDS, builtin_noise, table_noise
 
     table = stabnoise.default_table(2)
     kinds = {name: (lambda name=name: table_noise(name, table)) for name in ("table", "table-gradient", "cellular")}
@@ -34,7 +34,7 @@ def _kinds():
     for name in KINDS:
         if name == "cellular" or (name in ("opensimplex2", "fnl-perlin") and not peers):
             continue  # cellular noise over the shipped table is drawn above
-        kinds[name] = lambda name=name: make_noise(name, dim=2, rng=SEED)
+        kinds[name] = lambda name=name: builtin_noise(name, dim=2, rng=SEED)
     return kinds
 
 

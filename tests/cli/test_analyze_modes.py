@@ -24,7 +24,7 @@ def test_factory_wraps_the_kind_in_the_combinator(mode, rng):
     make, seeded = noise_factory(f"value+{mode}")
     assert seeded
     noise = make(5)
-    expected = stabnoise.fractal_noise(mode, stabnoise.make_noise("value", dim=2, rng=5))
+    expected = stabnoise.fractal_noise(mode, stabnoise.builtin_noise("value", dim=2, rng=5))
     points = rng.uniform(-9, 9, (50, 2))
     np.testing.assert_array_equal(noise(points), expected(points))
     table = rng.uniform(-1, 1, (16, 16))

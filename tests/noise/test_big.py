@@ -11,7 +11,7 @@ import stabnoise
 from cli_helpers import run
 from stabnoise import InputError
 from stabnoise.io.images import PNG_MAX_PIXELS, to_uint16
-from stabnoise.noise import FractalNoise, make_noise
+from stabnoise.noise import FractalNoise, builtin_noise
 from stabnoise.noise.base import check_chunks
 
 da = pytest.importorskip("dask.array", reason="the big extra is not installed (pip install 'stabnoise[big]')")
@@ -22,12 +22,12 @@ tifffile = pytest.importorskip("tifffile", reason="tifffile (the big extra) is n
 def _noises(dim):
     table = stabnoise.TableNoise.default(dim=dim)
     yield "table", table
-    yield "value", make_noise("value", dim=dim, rng=3, period=16)
-    yield "wavelet", make_noise("wavelet", dim=dim, rng=3, period=16)
-    yield "perlin", make_noise("perlin", dim=dim)
-    yield "perlin-classic", make_noise("perlin-classic", dim=dim, rng=2)
+    yield "value", builtin_noise("value", dim=dim, rng=3, period=16)
+    yield "wavelet", builtin_noise("wavelet", dim=dim, rng=3, period=16)
+    yield "perlin", builtin_noise("perlin", dim=dim)
+    yield "perlin-classic", builtin_noise("perlin-classic", dim=dim, rng=2)
     yield "fbm", FractalNoise(table, octaves=5)
-    yield "turbulence", FractalNoise(make_noise("perlin", dim=dim), mode="turbulence", octaves=3, lacunarity=2.5)
+    yield "turbulence", FractalNoise(builtin_noise("perlin", dim=dim), mode="turbulence", octaves=3, lacunarity=2.5)
     yield "rotated fbm", FractalNoise(table, octaves=3, rotate=True)
 
 
@@ -122,7 +122,7 @@ def test_render_zarr_3d_uint16_maps_the_range(tmp_path, capsys):
     code, _, err = run(["render", "--kind", "value", "--period", "16", "--size", "20x18x10", "--chunks", "8",
                         "--dtype", "uint16", "-o", str(out)], capsys)
     assert code == 0, err
-    noise = make_noise("value", dim=3, rng=0, period=16)
+    noise = builtin_noise("value", dim=3, rng=0, period=16)
     array = zarr.open_array(str(out), mode="r")
     assert array.dtype == np.uint16 and array.chunks == (8, 8, 8)
     np.testing.assert_array_equal(array[...], to_uint16(noise.grid((20, 18, 10)), noise.range))
@@ -136,7 +136,7 @@ def test_render_tiff_is_a_tiled_bigtiff_equal_to_the_grid(tmp_path, capsys, dtyp
     code, _, err = run(["render", "--kind", "perlin", "--size", "100x300", "--spacing", "0.05", "--chunks", "32x64",
                         "--dtype", dtype, "-o", str(out)], capsys)
     assert code == 0, err
-    noise = make_noise("perlin", dim=2)
+    noise = builtin_noise("perlin", dim=2)
     expected = noise.grid((100, 300), spacing=0.05, dtype="float32" if dtype == "float32" else None)
     if dtype == "uint16":
         expected = to_uint16(expected, noise.range)

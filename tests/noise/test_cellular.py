@@ -19,7 +19,7 @@ from cli_helpers import run
 from stabnoise import InputError
 from stabnoise._validation import SUPPORTED_DIMS
 from stabnoise.cli.main import main
-from stabnoise.noise import CellularNoise, make_noise, table_noise
+from stabnoise.noise import CellularNoise, builtin_noise, table_noise
 from stabnoise.noise import cellular as cell
 
 DIMS = [d for d in SUPPORTED_DIMS if d >= 2]  # 4D runs once the core supports it
@@ -323,15 +323,15 @@ def test_seeds_give_new_patterns_and_same_seed_same_bytes(rng):
 
 # ------------------------------------------------------------------------------------------ registry
 def test_registry_kinds_and_their_options():
-    noise = make_noise("cellular", dim=3, rng=7, cell_return="f2", distance="chebyshev", jitter=0.5)
+    noise = builtin_noise("cellular", dim=3, rng=7, cell_return="f2", distance="chebyshev", jitter=0.5)
     assert isinstance(noise, CellularNoise) and noise.period == (64, 64, 64) and noise.cell_return == "f2"
-    assert make_noise("cellular").period == stabnoise.default_table(2).values.shape
+    assert builtin_noise("cellular").period == stabnoise.default_table(2).values.shape
     over = table_noise("cellular", stabnoise.default_table(2), distance="manhattan")
     assert over.distance == "manhattan"
     with pytest.raises(InputError, match="period does not apply to cellular noise"):
-        make_noise("cellular", period=16)
+        builtin_noise("cellular", period=16)
     with pytest.raises(InputError, match="distance does not apply to value noise"):
-        make_noise("value", distance="manhattan")
+        builtin_noise("value", distance="manhattan")
     with pytest.raises(InputError, match="jitter does not apply to table noise"):
         table_noise("table", stabnoise.default_table(2), jitter=0.5)
 
@@ -398,7 +398,7 @@ def test_render_mode_cellular_writes_the_noise(tmp_path):
 def test_render_kind_cellular_with_fbm_and_png(tmp_path):
     main(["render", "--kind", "cellular", "--seed", "4", "--mode", "fbm", "--octaves", "2", "--size", "16x16",
           "-o", str(tmp_path / "f.npy")])
-    noise = stabnoise.FractalNoise(make_noise("cellular", rng=4), mode="fbm", octaves=2)
+    noise = stabnoise.FractalNoise(builtin_noise("cellular", rng=4), mode="fbm", octaves=2)
     np.testing.assert_allclose(np.load(tmp_path / "f.npy"), noise.grid((16, 16)), atol=1e-12)
     main(["render", "default-2d", "--mode", "cellular", "--size", "16x16", "-o", str(tmp_path / "c.png")])
     from PIL import Image

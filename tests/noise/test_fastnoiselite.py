@@ -8,7 +8,7 @@ import pytest
 
 import stabnoise
 from stabnoise.noise.fastnoiselite import FastNoiseLiteNoise
-from stabnoise.noise.registry import KINDS, make_noise
+from stabnoise.noise.registry import KINDS, builtin_noise
 
 pytest.importorskip("pyfastnoiselite")
 
@@ -16,23 +16,23 @@ pytest.importorskip("pyfastnoiselite")
 @pytest.mark.parametrize("kind", ["opensimplex2", "fnl-perlin"])
 @pytest.mark.parametrize("dim", [2, 3])
 def test_kind_follows_the_noise_interface(kind, dim):
-    noise = make_noise(kind, dim=dim, rng=7)
+    noise = builtin_noise(kind, dim=dim, rng=7)
     assert isinstance(noise, stabnoise.Noise) and noise.dim == dim and noise.period is None
     points = np.random.default_rng(1).uniform(-50, 50, (5, 7, dim))
     values = noise(points)
     assert values.shape == (5, 7) and values.dtype == np.float64
     assert noise.grid((16,) * dim, spacing=0.25).shape == (16,) * dim
     # same seed, same bytes; another seed, other values
-    assert make_noise(kind, dim=dim, rng=7)(points).tobytes() == values.tobytes()
-    assert not np.array_equal(make_noise(kind, dim=dim, rng=8)(points), values)
-    assert make_noise(kind, dim=dim).seed == 1337  # no rng: FastNoiseLite's own default seed, every time
+    assert builtin_noise(kind, dim=dim, rng=7)(points).tobytes() == values.tobytes()
+    assert not np.array_equal(builtin_noise(kind, dim=dim, rng=8)(points), values)
+    assert builtin_noise(kind, dim=dim).seed == 1337  # no rng: FastNoiseLite's own default seed, every time
 
 
 @pytest.mark.parametrize("kind", ["opensimplex2", "fnl-perlin"])
 @pytest.mark.parametrize("dim", [2, 3])
 def test_values_stay_in_the_documented_range(kind, dim):
     """FastNoiseLite documents [-1, 1]; a million random points never leave it and use most of it."""
-    noise = make_noise(kind, dim=dim, rng=3)
+    noise = builtin_noise(kind, dim=dim, rng=3)
     values = noise(np.random.default_rng(2).uniform(-1000, 1000, (10**6, dim)))
     lo, hi = noise.range
     assert (lo, hi) == (-1.0, 1.0)
@@ -55,7 +55,7 @@ def test_bad_arguments_are_refused_in_one_line(arguments, message):
 
 
 def test_far_points_and_gradients_are_refused():
-    noise = make_noise("opensimplex2", rng=0)
+    noise = builtin_noise("opensimplex2", rng=0)
     with pytest.raises(stabnoise.InputError, match="float32"):
         noise([[2.0**25, 0.0]])
     with pytest.raises(NotImplementedError, match="no analytic gradient"):
@@ -66,9 +66,9 @@ def test_missing_package_is_refused_naming_the_extra(monkeypatch):
     monkeypatch.setitem(sys.modules, "pyfastnoiselite", None)  # import pyfastnoiselite now raises ImportError
     for kind in ("opensimplex2", "fnl-perlin"):
         with pytest.raises(stabnoise.InputError, match=r'pip install "stabnoise\[peers\]"') as error:
-            make_noise(kind, rng=0)
+            builtin_noise(kind, rng=0)
         assert "\n" not in str(error.value)
-    assert make_noise("perlin", rng=0).dim == 2  # the other kinds do not need it
+    assert builtin_noise("perlin", rng=0).dim == 2  # the other kinds do not need it
 
 
 def test_registry_does_not_import_the_package():

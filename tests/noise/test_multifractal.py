@@ -26,7 +26,7 @@ def _sources():
     return {
         "default-2d": stabnoise.TableNoise(stabnoise.default_table(2).values),
         "perlin": stabnoise.PerlinNoise(dim=2),
-        "value": stabnoise.make_noise("value", dim=2, rng=3, period=64),
+        "value": stabnoise.builtin_noise("value", dim=2, rng=3, period=64),
         "table-3d": stabnoise.TableNoise(np.random.default_rng(4).uniform(-1, 1, (16, 16, 16))),
     }
 

@@ -687,8 +687,8 @@ def test_bad_tables_raise(rng):
         (lambda: stabnoise.TableGradientNoise.from_angles(np.zeros((4, 4, 4))), stabnoise.InputError, "2 dimensions"),
         (lambda: stabnoise.TableGradientNoise.from_angles(np.full((4, 4), 3.0)),
          stabnoise.InputError, "outside bounds"),
-        (lambda: stabnoise.make_noise("simplex"), stabnoise.InputError, "kind must be one of"),
-        (lambda: stabnoise.make_noise("perlin", order=3), stabnoise.InputError, "order does not apply to perlin"),
+        (lambda: stabnoise.builtin_noise("simplex"), stabnoise.InputError, "kind must be one of"),
+        (lambda: stabnoise.builtin_noise("perlin", order=3), stabnoise.InputError, "order does not apply to perlin"),
     ],
 )
 def test_bad_noise_arguments_give_one_line_errors(build, error, match):
@@ -717,11 +717,11 @@ def test_every_noise_is_2d_by_default_and_immutable(noise):
 
 def test_registry_builds_each_kind_and_refuses_unused_options():
     for name in stabnoise.noise.KINDS:
-        noise = stabnoise.make_noise(name, dim=3, rng=1)
+        noise = stabnoise.builtin_noise(name, dim=3, rng=1)
         assert isinstance(noise, stabnoise.Noise) and noise.dim == 3
-    assert stabnoise.make_noise("value", rng=0, period=16).period == (16, 16)
-    assert stabnoise.make_noise("value", rng=0, period=None).period == (128, 128)  # None: the default
-    assert np.array_equal(stabnoise.make_noise("value", rng=4).table, stabnoise.ValueNoise((128, 128), rng=4).table)
+    assert stabnoise.builtin_noise("value", rng=0, period=16).period == (16, 16)
+    assert stabnoise.builtin_noise("value", rng=0, period=None).period == (128, 128)  # None: the default
+    assert np.array_equal(stabnoise.builtin_noise("value", rng=4).table, stabnoise.ValueNoise((128, 128), rng=4).table)
 
 
 @pytest.mark.parametrize("call", [lambda n, p: n(p), lambda n, p: n.gradient(p),

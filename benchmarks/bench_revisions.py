@@ -82,17 +82,19 @@ def main() -> None:
     parser.add_argument("head", type=Path)
     parser.add_argument("--rounds", type=int, default=7)
     parser.add_argument("--repeat", type=int, default=3)
+    parser.add_argument("--case", action="append", choices=list(CASES), help="only these cases (repeatable)")
     arguments = parser.parse_args()
+    cases = {name: CASES[name] for name in arguments.case or CASES}
     trees = {"base": arguments.base.resolve(), "head": arguments.head.resolve()}
     load_before = os.getloadavg()
-    times = {name: {tree: [] for tree in trees} for name in [*CASES, "import"]}
+    times = {name: {tree: [] for tree in trees} for name in [*cases, "import"]}
     for round_ in range(arguments.rounds):
         order = list(trees) if round_ % 2 == 0 else list(trees)[::-1]
-        for name, (setup, statement, _) in CASES.items():
+        for index, (name, (setup, statement, _)) in enumerate(cases.items()):
             for tree in order:
                 result = run_case(trees[tree], setup, statement, arguments.repeat)
                 times[name][tree].append(result["best"])
-                if name == "grid 2D":  # one import time per round and tree
+                if index == 0:  # one import time per round and tree
                     times["import"][tree].append(result["import"])
     load_after = os.getloadavg()
     lines = [

@@ -7,15 +7,20 @@ viewers and editors, OpenImageIO, OSL's ``texture``) take 2D images.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from .._validation import InputError, describe
 
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike
+
 __all__ = ["atlas_layout", "table_from_atlas", "table_to_atlas"]
 
 
-def atlas_layout(shape) -> dict:
+def atlas_layout(shape: Sequence[int]) -> dict:
     """Where each table value sits in the 2D image of the ``png`` and ``exr`` exports.
 
     Parameters
@@ -57,7 +62,7 @@ def atlas_layout(shape) -> dict:
     }
 
 
-def table_to_atlas(table) -> np.ndarray:
+def table_to_atlas(table: ArrayLike) -> np.ndarray:
     """Lay a 1D/2D/3D table out as the 2D image described by :func:`atlas_layout` (same dtype)."""
     table = np.asarray(table)
     layout = atlas_layout(table.shape)
@@ -70,7 +75,7 @@ def table_to_atlas(table) -> np.ndarray:
     return padded.reshape(rows, columns, h, w).transpose(0, 2, 1, 3).reshape(rows * h, columns * w)
 
 
-def table_from_atlas(image, shape) -> np.ndarray:
+def table_from_atlas(image: ArrayLike, shape: Sequence[int]) -> np.ndarray:
     """Inverse of :func:`table_to_atlas`: the table of `shape` stored in the 2D `image`."""
     image = np.asarray(image)
     layout = atlas_layout(shape)

@@ -33,7 +33,9 @@ import functools
 import json
 import re
 import string
+from collections.abc import Iterable, Mapping, Sequence
 from importlib import resources
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -56,6 +58,9 @@ from ..noise.warp import DEFAULT_WARP_AMPLITUDE, warp_shifts
 from ..table import table_and_bounds
 from ._identifiers import reserved_reason
 
+if TYPE_CHECKING:
+    from ..noise.base import TableLike
+
 __all__ = [
     "DEFAULT_EXPORT_NAME",
     "TEXTURE_LIMITS",
@@ -74,7 +79,7 @@ _IDENTIFIER = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
 _FLOAT32_MAX = float(np.finfo(np.float32).max)
 
 
-def _check_name(name) -> str:
+def _check_name(name: object) -> str:
     """`name` if every name the code exports derives from it validly in C and GLSL."""
     if not isinstance(name, str) or not _IDENTIFIER.match(name):
         raise InputError(
@@ -161,17 +166,17 @@ def _with_point(text: str) -> str:
     return text if any(ch in text for ch in ".e") else text + ".0"
 
 
-def _float_literal(value) -> str:
+def _float_literal(value: float) -> str:
     """A C double / GLSL float literal: Python's shortest round-trip form (``1.0``, ``-0.0``, ``1e-30``)."""
     return _with_point(repr(float(value)))
 
 
-def _c_float(value) -> str:
+def _c_float(value: float) -> str:
     """A C ``float`` literal that reads back as exactly the float32 `value` (9 significant digits)."""
     return _with_point(f"{float(value):.9g}") + "f"
 
 
-def _comment_text(value) -> str:
+def _comment_text(value: object) -> str:
     """`value` as text that can neither end nor break a C or GLSL comment.
 
     Printable ASCII without ``*/``, ``/*`` or a backslash stays as it is; anything else (a newline,
@@ -184,7 +189,9 @@ def _comment_text(value) -> str:
     return json.dumps(text).replace("/", "\\u002f")
 
 
-def _common_fields(table, bounds, name: str, metadata) -> dict:
+def _common_fields(
+    table: np.ndarray, bounds: tuple[float, float], name: str, metadata: Mapping[str, Any] | None,
+) -> dict:
     """The fields both templates share: the table's description, its sizes and the names."""
     seed = (metadata or {}).get("seed")
     fields = {
@@ -201,7 +208,7 @@ def _common_fields(table, bounds, name: str, metadata) -> dict:
     return fields
 
 
-def _vector_rows(rows, vector: str | None, separator: str) -> str:
+def _vector_rows(rows: Iterable[Sequence[float]], vector: str | None, separator: str) -> str:
     """Rows of vectors as initializer lines: ``{a, b}`` (C, `vector` None), ``vec2(a, b)``, or ``a`` in 1D."""
     items = [separator.join(_float_literal(v) for v in row) for row in rows]
     lines = ["{" + item + "}" if vector is None else item if len(row) == 1 else f"{vector}({item})"
@@ -237,7 +244,10 @@ def _combinator_fields(dim: int, vector: str | None, separator: str = ", ") -> d
     }
 
 
-def c_header(table, *, bounds=None, name: str = DEFAULT_EXPORT_NAME, metadata: dict | None = None) -> str:
+def c_header(
+    table: TableLike, *, bounds: tuple[float, float] | None = None, name: str = DEFAULT_EXPORT_NAME,
+    metadata: dict | None = None,
+) -> str:
     """C header holding `table` and reference functions evaluating its noise, gradient and fBm.
 
     Parameters
@@ -312,7 +322,7 @@ MAX_BIND_GROUPS = 4
 MAX_BINDINGS = 1000
 
 
-def check_texture_size(shape, format: str) -> None:
+def check_texture_size(shape: Sequence[int], format: str) -> None:
     """Refuse a table whose texture is larger than the texture limits of `format` (:data:`TEXTURE_LIMITS`)."""
     if format not in TEXTURE_LIMITS:
         return
@@ -326,14 +336,17 @@ def check_texture_size(shape, format: str) -> None:
         )
 
 
-def check_binding(group, binding) -> tuple[int, int]:
+def check_binding(group: int, binding: int) -> tuple[int, int]:
     """`group` (WGSL ``@group``, Vulkan ``set``) and `binding` as whole numbers within WebGPU's limits."""
     group = check_count(group, name="group", minimum=0, maximum=MAX_BIND_GROUPS - 1)
     binding = check_count(binding, name="binding", minimum=0, maximum=MAX_BINDINGS - 1)
     return group, binding
 
 
-def _shader_source(table, language: str, *, bounds, name, metadata, texture_file, format: str, **extra) -> str:
+def _shader_source(
+    table: TableLike, language: str, *, bounds: tuple[float, float] | None, name: str,
+    metadata: Mapping[str, Any] | None, texture_file: str | None, format: str, **extra: object,
+) -> str:
     """The `language` template for `table`: the fields every shader shares, plus `extra`."""
     table, bounds = table_and_bounds(table, bounds)
     name = _check_name(name)
@@ -360,8 +373,11 @@ def _shader_source(table, language: str, *, bounds, name, metadata, texture_file
     return _render(shader.template, dim, fields)
 
 
-def glsl_source(table, *, bounds=None, name: str = DEFAULT_EXPORT_NAME, metadata: dict | None = None,
-                texture_file: str | None = None, vulkan: bool = False, group: int = 0, binding: int = 0) -> str:
+def glsl_source(
+    table: TableLike, *, bounds: tuple[float, float] | None = None, name: str = DEFAULT_EXPORT_NAME,
+    metadata: dict | None = None, texture_file: str | None = None, vulkan: bool = False, group: int = 0,
+    binding: int = 0,
+) -> str:
     """Self-contained GLSL snippet evaluating the noise of `table` on the GPU (GLSL ES 3.00 / 3.30, or Vulkan).
 
     Parameters
@@ -435,8 +451,10 @@ def glsl_source(table, *, bounds=None, name: str = DEFAULT_EXPORT_NAME, metadata
     )
 
 
-def hlsl_source(table, *, bounds=None, name: str = DEFAULT_EXPORT_NAME, metadata: dict | None = None,
-                texture_file: str | None = None) -> str:
+def hlsl_source(
+    table: TableLike, *, bounds: tuple[float, float] | None = None, name: str = DEFAULT_EXPORT_NAME,
+    metadata: dict | None = None, texture_file: str | None = None,
+) -> str:
     """HLSL include (Shader Model 5.0 and later: Unity, Unreal) evaluating the noise of `table`.
 
     Parameters
@@ -463,8 +481,10 @@ def hlsl_source(table, *, bounds=None, name: str = DEFAULT_EXPORT_NAME, metadata
                           format="hlsl")
 
 
-def wgsl_source(table, *, bounds=None, name: str = DEFAULT_EXPORT_NAME, metadata: dict | None = None,
-                texture_file: str | None = None, group: int = 0, binding: int = 0) -> str:
+def wgsl_source(
+    table: TableLike, *, bounds: tuple[float, float] | None = None, name: str = DEFAULT_EXPORT_NAME,
+    metadata: dict | None = None, texture_file: str | None = None, group: int = 0, binding: int = 0,
+) -> str:
     """WGSL module (WebGPU, wgpu, Bevy) evaluating the noise of `table`.
 
     Parameters
@@ -495,7 +515,7 @@ def wgsl_source(table, *, bounds=None, name: str = DEFAULT_EXPORT_NAME, metadata
                           format="wgsl", group=group, binding=binding)
 
 
-def _check_float32(table, format: str, bounds=None) -> None:
+def _check_float32(table: np.ndarray, format: str, bounds: tuple[float, float] | None = None) -> None:
     """Refuse values (and GLSL bounds) that float32, the type `format` stores them in, cannot hold."""
     largest = float(np.max(np.abs(table)))
     if largest > _FLOAT32_MAX:

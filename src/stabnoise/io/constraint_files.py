@@ -25,6 +25,7 @@ from __future__ import annotations
 import csv
 import math
 import os
+from collections.abc import Sequence
 from pathlib import Path
 
 import numpy as np
@@ -40,7 +41,7 @@ ROW_KINDS = ("point", "pin")
 _GRADIENTS = tuple(f"g{axis}" for axis in AXES)
 
 
-def _columns(header, where):
+def _columns(header: Sequence[str], where: str) -> tuple[dict[str, int], int, bool]:
     names = [name.strip().lower() for name in header]
     allowed = {"kind", "value", *AXES, *_GRADIENTS}
     unknown = [name for name in names if name not in allowed]
@@ -61,7 +62,7 @@ def _columns(header, where):
     return {name: names.index(name) for name in names}, dim, bool(gradients)
 
 
-def _number(text, column, where):
+def _number(text: str, column: str, where: str) -> float:
     try:
         value = float(text)
     except ValueError:
@@ -71,7 +72,7 @@ def _number(text, column, where):
     return value
 
 
-def load_constraints(path) -> Constraints:
+def load_constraints(path: str | os.PathLike[str]) -> Constraints:
     """Read a constraint CSV file (format in the module notes) as :class:`~stabnoise.constraints.Constraints`."""
     if not isinstance(path, (str, os.PathLike)):
         raise TypeError(f"constraints file must be a path (str or os.PathLike); got {describe(path)}")
@@ -129,7 +130,7 @@ def load_constraints(path) -> Constraints:
     )
 
 
-def save_constraints(path, constraints: Constraints, *, overwrite: bool = False) -> Path:
+def save_constraints(path: str | os.PathLike[str], constraints: Constraints, *, overwrite: bool = False) -> Path:
     """Write `constraints` as a CSV file :func:`load_constraints` reads back (atomically)."""
     if not isinstance(path, (str, os.PathLike)):
         raise TypeError(f"constraints file must be a path (str or os.PathLike); got {describe(path)}")

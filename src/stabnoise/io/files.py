@@ -34,14 +34,19 @@ import socket
 import stat
 import tempfile
 import threading
+from collections.abc import Iterable, Iterator, Sequence
 from pathlib import Path
+from typing import TypeVar
 
 from .._validation import InputError
+
+#: A file name given as text or as a path (returned as given by :func:`check_path_text`).
+T = TypeVar("T")
 
 try:
     import fcntl
 except ImportError:  # Windows
-    fcntl = None
+    fcntl = None  # type: ignore[assignment]  # no fcntl module here: held_lock checks for None
 
 __all__ = ["DiskFullError", "atomic_write", "atomic_write_group", "check_file_name", "check_folder", "check_output",
            "check_path_text", "held_lock"]
@@ -63,7 +68,7 @@ class DiskFullError(OSError):
     Its message, one line, names the output and says what was removed. `filename` is that output.
     """
 
-    def __init__(self, path: Path, count: int, kept: int):
+    def __init__(self, path: Path, count: int, kept: int) -> None:
         super().__init__(errno.ENOSPC, os.strerror(errno.ENOSPC), str(path))
         group = f" (none of the {count} outputs of the group was written)" if count > 1 else ""
         left = f"; the {kept} existing output(s) are as they were" if kept else ""
@@ -74,7 +79,7 @@ class DiskFullError(OSError):
         return self.message
 
 
-def check_output(path, *, overwrite: bool = False) -> Path:
+def check_output(path: str | os.PathLike[str], *, overwrite: bool = False) -> Path:
     """Refuse an output that exists (unless `overwrite`) or whose folder is missing or not writable.
 
     Called before long work, so that a run does not end by failing to save.
@@ -87,7 +92,7 @@ def check_output(path, *, overwrite: bool = False) -> Path:
     return check_folder(path)
 
 
-def check_file_name(path) -> Path:
+def check_file_name(path: str | os.PathLike[str]) -> Path:
     """`path` as a Path, refused if it ends in a slash (which names a folder, and which Path would drop)."""
     text = os.fspath(path)
     if isinstance(text, str) and text.endswith(tuple({"/", os.sep, os.altsep or "/"})):
@@ -95,7 +100,7 @@ def check_file_name(path) -> Path:
     return Path(check_path_text(text, "output"))
 
 
-def check_path_text(text, what: str):
+def check_path_text(text: T, what: str) -> T:
     """`text` if a file system can hold it as a name: not empty, no NUL character."""
     if not text or "\x00" in str(text):
         raise InputError(f"{what} {str(text)!r} is not a possible file name (it is empty or holds a NUL character)")
@@ -113,7 +118,7 @@ def check_folder(path: Path) -> Path:
 
 
 @contextlib.contextmanager
-def atomic_write(path, *, overwrite: bool = False, suffix: str = ""):
+def atomic_write(path: str | os.PathLike[str], *, overwrite: bool = False, suffix: str = "") -> Iterator[Path]:
     """Yield a temporary path beside `path`; on success rename it onto `path`, on failure remove it.
 
     Refuses an existing `path` unless `overwrite` (atomically, see the module notes), and a folder that
@@ -124,7 +129,7 @@ def atomic_write(path, *, overwrite: bool = False, suffix: str = ""):
 
 
 @contextlib.contextmanager
-def atomic_write_group(paths, *, overwrite: bool = False):
+def atomic_write_group(paths: Iterable[str | os.PathLike[str]], *, overwrite: bool = False) -> Iterator[list[Path]]:
     """Write several files all-or-nothing: yield one temporary path per output, in the same order.
 
     When the block ends normally, every temporary file gets its output name; when it raises or is
@@ -148,7 +153,9 @@ def atomic_write_group(paths, *, overwrite: bool = False):
 
 
 @contextlib.contextmanager
-def _atomic_group(paths, overwrite: bool, suffixes=None):
+def _atomic_group(
+    paths: Iterable[str | os.PathLike[str]], overwrite: bool, suffixes: Sequence[str] | None = None,
+) -> Iterator[list[Path]]:
     paths = [check_output(path, overwrite=True) for path in paths]
     if len({path.resolve() for path in paths}) < len(paths):
         raise InputError(f"outputs must be distinct files; got {[str(p) for p in paths]}")
@@ -157,7 +164,8 @@ def _atomic_group(paths, overwrite: bool, suffixes=None):
         raise _exists(existing[0], len(existing) - 1)
     for folder in {path.parent for path in paths}:
         _remove_stale_temporaries(folder)
-    temporaries = []
+    temporaries: list[Path] = []
+    temporary: str | Path  # mkstemp's name, then each temporary Path
     try:
         for path, suffix in zip(paths, suffixes or [""] * len(paths)):
             # the output's name is cut so that the temporary's stays within the file system's limit (255)
@@ -214,7 +222,7 @@ def _running(pid: int) -> bool:
     return True
 
 
-def _give_names(pairs, overwrite: bool) -> None:
+def _give_names(pairs: Iterable[tuple[Path, Path]], overwrite: bool) -> None:
     """Rename each temporary file onto its output; without `overwrite`, never onto an existing file."""
     created = []
     try:
@@ -247,14 +255,14 @@ def _link_new(temporary: Path, path: Path) -> None:
 
 
 @contextlib.contextmanager
-def _folder_lock(folder: Path):
+def _folder_lock(folder: Path) -> Iterator[None]:
     """Hold the exclusive lock of `folder`, a lock file that exists only while it is held."""
     with held_lock(folder / LOCK_NAME):
         yield
 
 
 @contextlib.contextmanager
-def held_lock(path, *, busy: str | None = None):
+def held_lock(path: str | os.PathLike[str], *, busy: str | None = None) -> Iterator[None]:
     """Hold the exclusive lock file `path`, which exists only while it is held; a symbolic link there is refused.
 
     The lock is an ``fcntl.flock`` of the file, so a holder that dies (even by SIGKILL) releases it; the
@@ -322,7 +330,7 @@ def _lock(path: Path, busy: str | None) -> int | None:
 
 
 @contextlib.contextmanager
-def _signals_held():
+def _signals_held() -> Iterator[None]:
     """Hold back SIGINT and SIGTERM until the block ends, then deliver them.
 
     The handlers are swapped for a recorder rather than the signals blocked: Python runs its handlers
@@ -332,7 +340,8 @@ def _signals_held():
     if threading.current_thread() is not threading.main_thread():
         yield
         return
-    pending = []
+    pending: list[int] = []
+    number: int  # a signal, then each pending signal number
     held = [s for s in (signal.SIGINT, signal.SIGTERM) if signal.getsignal(s) is not None]
     previous = {s: signal.signal(s, lambda number, frame: pending.append(number)) for s in held}
     try:

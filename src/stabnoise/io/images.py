@@ -23,7 +23,7 @@ PIECE = 2**18
 PNG_MAX_PIXELS = 89_478_485
 
 
-def to_uint16(values: np.ndarray, value_range, *, out: np.ndarray | None = None) -> np.ndarray:
+def to_uint16(values: np.ndarray, value_range: tuple[float, float], *, out: np.ndarray | None = None) -> np.ndarray:
     """Map `values` linearly from ``value_range`` (lo → 0, hi → 65535), rounding to nearest.
 
     The arithmetic is float64 on pieces of :data:`PIECE` values, so the memory beyond the input and the

@@ -21,6 +21,8 @@ from __future__ import annotations
 
 import functools
 import re
+from collections.abc import Sequence
+from typing import TYPE_CHECKING
 
 from .._validation import InputError, describe
 from ..noise.fractal import DEFAULT_GAIN, DEFAULT_LACUNARITY, DEFAULT_OCTAVES, MAX_OCTAVES, octave_offsets
@@ -40,6 +42,9 @@ from .code import (
     _render,
     _template,
 )
+
+if TYPE_CHECKING:
+    from ..noise.base import TableLike
 
 __all__ = ["OSL_TEMPLATE", "check_osl_name", "osl_source", "osl_texture_description"]
 
@@ -80,7 +85,7 @@ def _template_names() -> frozenset[str]:
     return frozenset(re.findall(r"(?<![.\w])[A-Za-z_]\w*", code))
 
 
-def check_osl_name(name) -> str:
+def check_osl_name(name: object) -> str:
     """`name` if every name the OSL export derives from it (``name``, ``name_fbm``, ``NAME_LO``...) is valid."""
     if not isinstance(name, str) or not _IDENTIFIER.match(name):
         raise InputError(
@@ -99,7 +104,7 @@ def check_osl_name(name) -> str:
                      f"for example {'_'.join(['noise', *re.findall('[A-Za-z0-9]+', name)])!r}")
 
 
-def osl_texture_description(shape) -> dict:
+def osl_texture_description(shape: Sequence[int]) -> dict:
     """The OSL export's texture file: its format, layout, how the shader reads it, what a renderer must keep."""
     layout = atlas_layout(shape)
     (height, width), columns = layout["image_shape"], layout["tiles"][1]
@@ -117,8 +122,10 @@ def osl_texture_description(shape) -> dict:
     }
 
 
-def osl_source(table, *, bounds=None, name: str = DEFAULT_EXPORT_NAME, metadata: dict | None = None,
-               texture_file: str = "stabnoise.osl.tif") -> str:
+def osl_source(
+    table: TableLike, *, bounds: tuple[float, float] | None = None, name: str = DEFAULT_EXPORT_NAME,
+    metadata: dict | None = None, texture_file: str = "stabnoise.osl.tif",
+) -> str:
     """OSL shader and function file evaluating the noise of `table`, its gradient and its fBm.
 
     Parameters

@@ -21,7 +21,9 @@ import os
 import re
 import types
 import zipfile
+from collections.abc import Callable, Mapping
 from pathlib import Path
+from typing import IO, TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -37,6 +39,9 @@ from .._validation import (
 from ..constraints import Constraints
 from ..table import Table
 from .files import atomic_write
+
+if TYPE_CHECKING:
+    from ..noise.base import TableLike
 
 __all__ = ["load_table", "save_table"]
 
@@ -54,17 +59,20 @@ MAX_METADATA_CHARS = 2**24
 MAX_METADATA_DEPTH = 32
 
 
-def _json_default(value):
+def _json_default(value: object) -> Any:
     if isinstance(value, np.generic):
         return value.item()
     if isinstance(value, np.ndarray):
         return value.tolist()
     if dataclasses.is_dataclass(value):
-        return dataclasses.asdict(value)
+        # an instance: a dataclass itself is no metadata, and asdict refuses it with a TypeError as well
+        return dataclasses.asdict(value)  # type: ignore[arg-type]
     raise TypeError(f"cannot store {type(value).__name__} in table metadata")
 
 
-def save_table(path, table, metadata: dict | None = None, *, overwrite: bool = False) -> Path:
+def save_table(
+    path: str | os.PathLike[str], table: TableLike, metadata: dict | None = None, *, overwrite: bool = False,
+) -> Path:
     """Write a table as ``.npy`` (bare) or ``.npz`` (with `metadata` as JSON), atomically.
 
     Parameters
@@ -111,14 +119,14 @@ def save_table(path, table, metadata: dict | None = None, *, overwrite: bool = F
     return path
 
 
-def _table_path(path, name: str) -> Path:
+def _table_path(path: object, name: str) -> Path:
     """`path` (a str or os.PathLike) as a Path; anything else is refused naming `name`."""
     if not isinstance(path, (str, os.PathLike)):
         raise TypeError(f"{name} must be a file name (a str or os.PathLike); got {describe(path)}")
     return Path(path)
 
 
-def _metadata_text(metadata) -> str:
+def _metadata_text(metadata: Mapping[str, Any] | None) -> str:
     """`metadata` (None or a dict) as the JSON text of an .npz, checked as :func:`load_table` reads it back."""
     if metadata is None:
         metadata = {}
@@ -138,7 +146,7 @@ def _metadata_text(metadata) -> str:
     return text
 
 
-def load_table(path) -> Table:
+def load_table(path: str | os.PathLike[str]) -> Table:
     """Read a table from ``.npy`` or ``.npz`` and check it (finite values, 1 to 4 dimensions, even sizes).
 
     :func:`stabnoise.defaults.open_table` also accepts the names of the shipped tables.
@@ -189,7 +197,7 @@ def load_table(path) -> Table:
     )
 
 
-def _read_npz(path: Path, where: str):
+def _read_npz(path: Path, where: str) -> tuple[np.ndarray, dict]:
     """The table and the metadata dict of an .npz file; refuses anything else under that suffix."""
     contents = np.load(path, allow_pickle=False)
     if not isinstance(contents, np.lib.npyio.NpzFile):
@@ -215,14 +223,15 @@ def _read_npz(path: Path, where: str):
     return array, metadata
 
 
-def _check_member(archive, name: str, limit: int, where: str) -> None:
+def _check_member(archive: np.lib.npyio.NpzFile, name: str, limit: int, where: str) -> None:
     """Refuse the member `name` of an .npz whose declared size exceeds `limit` or disagrees with its header."""
-    info = archive.zip.getinfo(next(member for member in archive.zip.namelist() if member.removesuffix(".npy") == name))
-    with archive.zip.open(info) as stream:  # decompresses the header only
+    # an NpzFile opened from a file always has its zip (None only once it is closed)
+    info = archive.zip.getinfo(next(member for member in archive.zip.namelist() if member.removesuffix(".npy") == name))  # type: ignore[union-attr]
+    with archive.zip.open(info) as stream:  # type: ignore[union-attr]  # decompresses the header only
         _check_npy(stream, info.file_size, limit, f"{where}: its {name!r}")
 
 
-def _check_npy(stream, size: int, limit: int, where: str) -> None:
+def _check_npy(stream: IO[bytes], size: int, limit: int, where: str) -> None:
     """Refuse an .npy of `size` bytes whose array exceeds `limit` bytes or is not the size its header says."""
     version = np.lib.format.read_magic(stream)
     read_header = np.lib.format.read_array_header_1_0 if version == (1, 0) else np.lib.format.read_array_header_2_0
@@ -243,14 +252,14 @@ def _nesting(text: str) -> int:
     return int(np.cumsum(np.where((steps == ord("[")) | (steps == ord("{")), 1, -1)).max(initial=0))
 
 
-def _check_file_bounds(bounds, *, name):
+def _check_file_bounds(bounds: object, *, name: str) -> tuple[float, float]:
     # JSON true/false are numbers to Python; as bounds they are a mistake.
     if not isinstance(bounds, list) or any(isinstance(v, bool) for v in bounds):
         raise InputError(f"{name} must be a list of two numbers [lo, hi]; got {describe(bounds)}")
     return check_bounds(bounds, name=name)
 
 
-def _declared(metadata: dict, key: str, check, where: str):
+def _declared(metadata: dict, key: str, check: Callable[..., Any], where: str) -> Any:
     """``metadata[key]`` checked, or None when absent (a JSON null counts as absent)."""
     value = metadata.get(key)
     return None if value is None else check(value, name=f"{key} in {where}")

@@ -19,11 +19,16 @@ References
 from __future__ import annotations
 
 import struct
+from collections.abc import Sequence
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from .._validation import InputError
 from .code import TEXTURE_LIMITS
+
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike
 
 __all__ = ["DDS_HEADER_BYTES", "DDS_SIZE_LIMITS", "IMPORT_SETTINGS", "check_dds_size", "dds_bytes", "texture_layout"]
 
@@ -66,7 +71,7 @@ _DXGI_FORMAT_R32_FLOAT = 41
 _RESOURCE_DIMENSION = {1: 2, 2: 3, 3: 4}  # D3D10_RESOURCE_DIMENSION_TEXTURE1D / 2D / 3D
 
 
-def texture_layout(shape) -> dict:
+def texture_layout(shape: Sequence[int]) -> dict:
     """Size and texel order of the texture holding a table of `shape` (the ``raw`` and ``dds`` bytes).
 
     Returns
@@ -90,7 +95,7 @@ def texture_layout(shape) -> dict:
     }
 
 
-def check_dds_size(shape) -> None:
+def check_dds_size(shape: Sequence[int]) -> None:
     """Refuse a table whose texture exceeds the Direct3D 11 size limit of its dimension (:data:`DDS_SIZE_LIMITS`)."""
     limit = DDS_SIZE_LIMITS[len(shape)]
     if max(shape) > limit:
@@ -100,7 +105,7 @@ def check_dds_size(shape) -> None:
         )
 
 
-def dds_bytes(table) -> bytes:
+def dds_bytes(table: ArrayLike) -> bytes:
     """A DDS file holding `table` as an uncompressed R32_FLOAT 1D, 2D or 3D texture with one MIP level.
 
     The header is DDS_HEADER with the ``DX10`` four-character code and DDS_HEADER_DXT10 (format

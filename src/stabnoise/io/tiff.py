@@ -13,11 +13,21 @@ nothing.
 
 from __future__ import annotations
 
+import os
+from collections.abc import Callable, Iterable, Iterator, Sequence
+from types import ModuleType
+from typing import TYPE_CHECKING
+
 import numpy as np
 
 from .._validation import InputError, import_optional
 from .files import atomic_write
 from .schedulers import block_tasks
+
+if TYPE_CHECKING:
+    import dask.array as da
+
+    from .schedulers import Scheduler
 
 __all__ = ["MISSING_TIFFFILE", "TIFF_DTYPES", "TILE_MULTIPLE", "check_tile", "import_tifffile", "write_tiff"]
 
@@ -29,12 +39,12 @@ TIFF_DTYPES = ("uint16", "float32", "float64")
 TILE_MULTIPLE = 16
 
 
-def import_tifffile():
+def import_tifffile() -> ModuleType:
     """The ``tifffile`` package, or an ImportError naming the extra that installs it."""
     return import_optional("tifffile", MISSING_TIFFFILE)
 
 
-def check_tile(tile, shape, *, name: str = "--chunks") -> tuple[int, int]:
+def check_tile(tile: Iterable[int], shape: Sequence[int], *, name: str = "--chunks") -> tuple[int, int]:
     """The tile shape (rows, columns) of a TIFF of `shape`: multiples of 16, at most the image plus padding."""
     tile = tuple(int(t) for t in tile)
     if len(tile) != 2 or any(t % TILE_MULTIPLE or t < TILE_MULTIPLE for t in tile):
@@ -45,7 +55,7 @@ def check_tile(tile, shape, *, name: str = "--chunks") -> tuple[int, int]:
     return tile
 
 
-def _tile_block(block, region, tile):
+def _tile_block(block: np.ndarray, region: tuple[slice, ...], tile: tuple[int, int]) -> list[np.ndarray]:
     """The tiles of one block (a run of whole tiles of one tile row), each padded to the full tile shape."""
     rows, cols = tile
     tiles = []
@@ -59,8 +69,10 @@ def _tile_block(block, region, tile):
     return tiles
 
 
-def write_tiff(array, path, *, tile, metadata: dict, scheduler, overwrite: bool = False, progress=None,
-               software: str = "stabnoise"):
+def write_tiff(
+    array: da.Array, path: str | os.PathLike[str], *, tile: Iterable[int], metadata: dict, scheduler: Scheduler,
+    overwrite: bool = False, progress: Callable[[int], object] | None = None, software: str = "stabnoise",
+) -> None:
     """Compute the 2D dask `array` into a tiled BigTIFF at `path`.
 
     Parameters
@@ -90,7 +102,7 @@ def write_tiff(array, path, *, tile, metadata: dict, scheduler, overwrite: bool 
         raise InputError(f"the blocks {array.chunks} are not runs of whole {rows}x{cols} tiles of one tile row")
     graph, keys = block_tasks(array, f"stabnoise-tiff-{array.name}", _tile_block, (rows, cols))
 
-    def tiles():
+    def tiles() -> Iterator[np.ndarray]:
         # a few blocks ahead of the writer: the workers stay busy while memory holds only those
         for block_tiles in scheduler.results(graph, keys, window=2 * scheduler.workers, progress=progress):
             yield from block_tiles

@@ -26,13 +26,21 @@ from __future__ import annotations
 import contextlib
 import os
 import shutil
+from collections.abc import Callable
 from pathlib import Path
+from types import ModuleType
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from .._validation import InputError, import_optional
 from .files import check_folder, held_lock
 from .schedulers import block_tasks
+
+if TYPE_CHECKING:
+    import dask.array as da
+
+    from .schedulers import Scheduler
 
 __all__ = ["COMPLETE", "MISSING_ZARR", "check_zarr_output", "import_zarr", "store_block", "write_zarr"]
 
@@ -44,7 +52,7 @@ MISSING_ZARR = 'Zarr output needs zarr (3.0 or later), which is not installed: p
 METADATA = "zarr.json"
 
 
-def import_zarr():
+def import_zarr() -> ModuleType:
     """The ``zarr`` package (version 3), or an ImportError naming the extra that installs it."""
     zarr = import_optional("zarr", MISSING_ZARR)
     if int(zarr.__version__.split(".")[0]) < 3:
@@ -52,7 +60,7 @@ def import_zarr():
     return zarr
 
 
-def check_zarr_output(path, *, overwrite: bool) -> Path:
+def check_zarr_output(path: str | os.PathLike[str], *, overwrite: bool) -> Path:
     """Refuse an existing output without `overwrite`, a folder that is not a Zarr store, or a missing folder.
 
     Also refuses a store that another render is writing (whose lock is held), where a store half
@@ -72,7 +80,7 @@ def _check_store(path: Path, overwrite: bool) -> Path:
     return path
 
 
-def _store_lock(path: Path):
+def _store_lock(path: Path) -> contextlib.AbstractContextManager[None]:
     """The lock of the store `path` (``.NAME.lock`` beside it), refused at once if another render holds it."""
     busy = f"output {str(path)!r} is being written by another render; try again when it has finished"
     return held_lock(path.with_name(f".{path.name}.lock"), busy=busy)
@@ -87,13 +95,16 @@ def _remove(path: Path) -> None:
         os.unlink(path)
 
 
-def store_block(block, region, path: str) -> None:
+def store_block(block: np.ndarray, region: tuple[slice, ...], path: str) -> None:
     """Write one block into its region of the Zarr array at `path` (a task, run where the block was made)."""
     zarr = import_zarr()
     zarr.open_array(path, mode="r+")[region] = block
 
 
-def write_zarr(array, path, *, attributes: dict, scheduler, overwrite: bool = False, progress=None):
+def write_zarr(
+    array: da.Array, path: str | os.PathLike[str], *, attributes: dict, scheduler: Scheduler, overwrite: bool = False,
+    progress: Callable[[int], object] | None = None,
+) -> Any:
     """Compute the dask `array` block by block into a new Zarr v3 store at `path`.
 
     Parameters

@@ -38,9 +38,22 @@ import struct
 import sys
 import threading
 import time
+from collections.abc import Callable, Collection, Iterable, Iterator
 from pathlib import Path
+from types import ModuleType
+from typing import TYPE_CHECKING, Any
 
 from .._validation import InputError, import_optional
+
+if TYPE_CHECKING:
+    import dask.array as da
+    from dask.highlevelgraph import HighLevelGraph
+    from dask.typing import Key
+    from distributed import Client
+    from distributed.security import Security
+
+    #: A local scheduler's ``get(graph, keys, progress)``: the results of the tasks `keys`, in their order.
+    LocalGet = Callable[[HighLevelGraph, list[Key], Callable[[int], object] | None], Any]
 
 __all__ = ["CONNECT_TIMEOUT", "LOCAL_SCHEDULERS", "SECURITY_KEYS", "Scheduler", "block_tasks", "check_scheduler",
            "local_workers", "open_scheduler", "probe_scheduler", "scheduler_security"]
@@ -78,7 +91,9 @@ def check_scheduler(spec: str) -> str:
     return spec
 
 
-def block_tasks(array, name: str, function, *args):
+def block_tasks(
+    array: da.Array, name: str, function: Callable[..., Any], *args: object,
+) -> tuple[HighLevelGraph, list[Key]]:
     """A graph with one task ``function(block, region, *args)`` per block of the dask `array`, and their keys.
 
     `region` is the block's place in the array (a tuple of slices); the keys are in C order of the blocks.
@@ -91,7 +106,8 @@ def block_tasks(array, name: str, function, *args):
     for index in np.ndindex(*array.numblocks):
         region = tuple(slice(int(s[i]), int(s[i + 1])) for s, i in zip(starts, index))
         layer[(name,) + index] = (function, (array.name,) + index, region, *args)
-    graph = HighLevelGraph.from_collections(name, layer, dependencies=[array])
+    # a dask Array is a collection; its __dask_scheduler__ is declared otherwise than by dask's protocol
+    graph = HighLevelGraph.from_collections(name, layer, dependencies=[array])  # type: ignore[list-item]
     return graph, list(layer)
 
 
@@ -114,10 +130,19 @@ class Scheduler:
         Tasks that run at once (threads, processes or the cluster's worker threads).
     """
 
-    def __init__(self, name, workers, get, client=None, pool=None):
+    _get: Any  # a LocalGet when there is no client, else None
+    _client: Any  # a distributed Client, or None for a local pool
+
+    def __init__(
+        self, name: str, workers: int, get: LocalGet | None, client: Client | None = None,
+        pool: _ThreadPool | _ProcessPool | None = None,
+    ) -> None:
         self.name, self.workers, self._get, self._client, self._pool = name, workers, get, client, pool
 
-    def results(self, graph, keys, *, window=None, progress=None):
+    def results(
+        self, graph: HighLevelGraph, keys: Iterable[Key], *, window: int | None = None,
+        progress: Callable[[int], object] | None = None,
+    ) -> Iterator[Any]:
         """Yield the results of the tasks `keys` of `graph`, in the order of `keys`.
 
         At most `window` results are computed ahead of the one being consumed (default: all of them
@@ -137,8 +162,10 @@ class Scheduler:
             self._settle({key[0] if isinstance(key, tuple) else key for key in keys})
             raise
 
-    def _cluster_results(self, graph, keys, window, progress):
-        pending = []  # futures in the order of keys
+    def _cluster_results(
+        self, graph: HighLevelGraph, keys: list[Key], window: int, progress: Callable[[int], object] | None,
+    ) -> Iterator[Any]:
+        pending: list[Any] = []  # futures in the order of keys
         submitted = 0
         try:
             while submitted < len(keys) or pending:
@@ -159,7 +186,7 @@ class Scheduler:
                 self._client.cancel(pending)
             raise
 
-    def _settle(self, names) -> None:
+    def _settle(self, names: Iterable[object]) -> None:
         """Wait for the tasks of the graphs `names` that are still running (local pools: every task handed out)."""
         if self._pool is not None:
             self._pool.wait_started()
@@ -168,11 +195,11 @@ class Scheduler:
                 self._client.run(_wait_for_tasks, sorted(map(str, names)), SETTLE_TIMEOUT)
 
 
-async def _wait_for_tasks(names, timeout, dask_worker=None):
+async def _wait_for_tasks(names: Collection[str], timeout: float, dask_worker: Any = None) -> None:
     """On a worker, in its event loop: wait (at most `timeout` s) until no task of the graphs `names` runs."""
     deadline = time.monotonic() + timeout
 
-    def running():
+    def running() -> bool:
         return any(str(task.key[0] if isinstance(task.key, tuple) else task.key) in names
                    for task in dask_worker.state.all_running_tasks)
 
@@ -183,14 +210,18 @@ async def _wait_for_tasks(names, timeout, dask_worker=None):
 class _Started:
     """An executor that keeps its unfinished futures, so that a failed run can wait for them."""
 
-    def submit(self, *args, **kwargs):
-        future = super().submit(*args, **kwargs)
+    _lock: threading.Lock
+    _unfinished: set[concurrent.futures.Future[Any]]
+
+    def submit(self, *args: Any, **kwargs: Any) -> concurrent.futures.Future[Any]:
+        # a mixin: submit is that of the executor class it is mixed with
+        future = super().submit(*args, **kwargs)  # type: ignore[misc]
         with self._lock:
             self._unfinished.add(future)
         future.add_done_callback(self._finished)
         return future
 
-    def _finished(self, future):
+    def _finished(self, future: concurrent.futures.Future[Any]) -> None:
         with self._lock:
             self._unfinished.discard(future)
 
@@ -202,29 +233,30 @@ class _Started:
 
 
 class _ThreadPool(_Started, concurrent.futures.ThreadPoolExecutor):
-    def __init__(self, *args, **kwargs):
+    def __init__(self, *args: Any, **kwargs: Any) -> None:
         super().__init__(*args, **kwargs)
         self._lock, self._unfinished = threading.Lock(), set()
 
 
 class _ProcessPool(_Started, concurrent.futures.ProcessPoolExecutor):
-    def __init__(self, *args, **kwargs):
+    def __init__(self, *args: Any, **kwargs: Any) -> None:
         super().__init__(*args, **kwargs)
         self._lock, self._unfinished = threading.Lock(), set()
 
 
-def _local_get(scheduler: str, pool, workers: int):
+def _local_get(scheduler: str, pool: _ThreadPool | _ProcessPool, workers: int) -> LocalGet:
     """A ``get(graph, keys, progress)`` on dask's local scheduler `scheduler` over `pool`."""
     from dask.callbacks import Callback
 
+    get: Callable[..., Any]  # dask's threaded or multiprocessing get, whose signatures differ
     if scheduler == "threads":
         from dask.threaded import get
     else:
         from dask.multiprocessing import get
 
-    def run(graph, keys, progress):
+    def run(graph: HighLevelGraph, keys: list[Key], progress: Callable[[int], object] | None) -> Any:
         wanted = set(keys)
-        callbacks = ()
+        callbacks: tuple[Callback, ...] = ()
         if progress is not None:  # called by dask in this thread as each task's result comes back
             callbacks = (Callback(posttask=lambda key, result, dsk, state, worker: progress(1) if key in wanted
                                   else None),)
@@ -236,7 +268,7 @@ def _local_get(scheduler: str, pool, workers: int):
     return run
 
 
-def scheduler_security(spec: str, security=None):
+def scheduler_security(spec: str, security: str | os.PathLike[str] | Security | None = None) -> Security | None:
     """The ``distributed.security.Security`` to reach the scheduler `spec` with, or None for a ``tcp://`` one.
 
     Parameters
@@ -264,7 +296,8 @@ def scheduler_security(spec: str, security=None):
     distributed = _import_distributed(spec)
     if isinstance(security, distributed.security.Security):
         return security
-    settings = None if security is None else _security_file(Path(security))
+    # a Security has been returned above: what is left is a file name
+    settings = None if security is None else _security_file(Path(security))  # type: ignore[arg-type]
     if settings is None:
         import dask
 
@@ -282,7 +315,7 @@ def scheduler_security(spec: str, security=None):
 
 def _security_file(path: Path) -> dict:
     """The certificate files named by the --scheduler-security file `path`, checked."""
-    import yaml
+    import yaml  # type: ignore[import-untyped]  # no type stubs are installed for PyYAML
 
     name = f"--scheduler-security {str(path)!r}"
     try:
@@ -305,7 +338,7 @@ def _security_file(path: Path) -> dict:
     return files
 
 
-def probe_scheduler(address: str, timeout: float = CONNECT_TIMEOUT, *, security=None) -> dict:
+def probe_scheduler(address: str, timeout: float = CONNECT_TIMEOUT, *, security: Security | None = None) -> dict:
     """Ask `address` who it is, all within `timeout` seconds, deserializing nothing it sends.
 
     The exchange is dask.distributed's handshake and an ``identity`` request, written and read as its
@@ -343,9 +376,10 @@ def probe_scheduler(address: str, timeout: float = CONNECT_TIMEOUT, *, security=
     host, port = parse_host_port(location)
     context = None
     if scheme == "tls":
-        context = (security or scheduler_security(address)).get_connection_args("client")["ssl_context"]
+        # scheduler_security gives every tls:// address a Security (or refuses it)
+        context = (security or scheduler_security(address)).get_connection_args("client")["ssl_context"]  # type: ignore[union-attr]
 
-    async def identify():
+    async def identify() -> Any:
         reader, writer = await asyncio.open_connection(host, port, ssl=context,
                                                        server_hostname=host if context else None)
         try:
@@ -384,16 +418,16 @@ def probe_scheduler(address: str, timeout: float = CONNECT_TIMEOUT, *, security=
     return reply
 
 
-def _frames(message) -> bytes:
+def _frames(message: object) -> bytes:
     """`message` as one dask.distributed message on the wire: its size, its frame count and size, its msgpack."""
-    import msgpack
+    import msgpack  # type: ignore[import-untyped]  # msgpack ships no type information
 
     body = msgpack.dumps(message, use_bin_type=True)
     prelude = struct.pack("QQ", 1, len(body))
     return struct.pack("Q", len(prelude) + len(body)) + prelude + body
 
 
-async def _read_message(reader):
+async def _read_message(reader: asyncio.StreamReader) -> Any:
     """The first frame of the next dask.distributed message from `reader`, decoded as plain msgpack."""
     import msgpack
 
@@ -414,7 +448,7 @@ async def _read_message(reader):
         raise ConnectionError("its reply is not msgpack") from None
 
 
-def _import_distributed(spec):
+def _import_distributed(spec: str) -> ModuleType:
     return import_optional(
         "distributed",
         f'--scheduler {spec} needs dask.distributed, which is not installed: pip install "stabnoise[big]"',
@@ -422,12 +456,14 @@ def _import_distributed(spec):
     )
 
 
-def _one_line(error) -> str:
+def _one_line(error: BaseException) -> str:
     return f"{type(error).__name__}: {' '.join(str(error).split())[:160]}"
 
 
 @contextlib.contextmanager
-def open_scheduler(spec: str, *, timeout: float = CONNECT_TIMEOUT, security=None):
+def open_scheduler(
+    spec: str, *, timeout: float = CONNECT_TIMEOUT, security: str | os.PathLike[str] | Security | None = None,
+) -> Iterator[Scheduler]:
     """Yield a :class:`Scheduler` for `spec` (see :func:`check_scheduler`); its pool or client is closed after.
 
     A distributed address needs ``dask.distributed`` (the ``big`` extra) and is trusted code: a
@@ -441,6 +477,7 @@ def open_scheduler(spec: str, *, timeout: float = CONNECT_TIMEOUT, security=None
     security = scheduler_security(spec, security)
     if spec in LOCAL_SCHEDULERS:
         workers = local_workers()
+        pool: _ThreadPool | _ProcessPool
         if spec == "threads":
             pool = _ThreadPool(workers)
         else:  # spawn: a fresh interpreter per worker, never a fork of a process holding threads and locks
@@ -482,7 +519,7 @@ def open_scheduler(spec: str, *, timeout: float = CONNECT_TIMEOUT, security=None
         client.close()
 
 
-def _connect(Client, spec: str, timeout: float, security):
+def _connect(Client: type[Client], spec: str, timeout: float, security: Security | None) -> tuple[Client, int]:
     """A client of the scheduler `spec` and its workers' thread count, all within `timeout` seconds.
 
     ``Client(timeout=)`` bounds each step of its connection (the connect, the scheduler's identity, the
@@ -496,9 +533,11 @@ def _connect(Client, spec: str, timeout: float, security):
     TimeoutError
         The connection was not complete within `timeout` seconds.
     """
+    outcome: concurrent.futures.Future[tuple[Any, int]]  # the client (`Client` is the class given) and its workers
+    abandoned: list[bool]
     lock, outcome, abandoned = threading.Lock(), concurrent.futures.Future(), []
 
-    def connect():
+    def connect() -> None:
         try:
             client = Client(spec, timeout=f"{timeout}s", set_as_default=False, security=security)
         except BaseException as error:
@@ -533,7 +572,7 @@ def _connect(Client, spec: str, timeout: float, security):
         raise
 
 
-def _no_answer(spec, timeout, error) -> InputError:
+def _no_answer(spec: str, timeout: float, error: BaseException) -> InputError:
     return InputError(
         f"--scheduler {spec}: no dask scheduler answered within {timeout:g} s ({_one_line(error)}); "
         f"start one (dask scheduler) or use threads or processes"

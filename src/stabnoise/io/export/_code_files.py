@@ -9,13 +9,18 @@ writes that file to a path. The source comes from :mod:`stabnoise.io.code` and :
 from __future__ import annotations
 
 import contextlib
+from collections.abc import Iterator
 from importlib import resources
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from ..._validation import InputError
 from ..code import c_header, glsl_source, hlsl_source, wgsl_source
 from ..osl import osl_source
 from . import _binary
+
+if TYPE_CHECKING:
+    from ._binary import Export, Writers
 
 #: The web page's files (copied from templates/web), in the order the web export lists them.
 WEB_PAGE = ("index.html", "stabnoise.js")
@@ -34,51 +39,55 @@ def write_page_file(path: Path, file_name: str) -> None:
     path.write_bytes((resources.files("stabnoise.io") / "templates" / "web" / file_name).read_bytes())
 
 
-def _source_options(job) -> dict:
+def _source_options(job: Export) -> dict:
     return {"bounds": job.bounds, "name": job.name, "metadata": job.metadata,
             "texture_file": job.paths["texture"].name}
 
 
-def _shader_files(job, shader: str) -> dict:
+def _shader_files(job: Export, shader: str) -> Writers:
     """The shader source and its float32 texture beside it."""
     return {"shader": lambda path: write_text(path, shader), "texture": lambda path: _binary.write_raw(path, job.table)}
 
 
-def c_files(job) -> dict:
+def c_files(job: Export) -> Writers:
     """``c``: the header holding the values."""
-    header = c_header(job.table, bounds=job.bounds, name=job.name, metadata=job.metadata)
+    # the export of a format with code has a name: None is only that of a format without code
+    header = c_header(job.table, bounds=job.bounds, name=job.name, metadata=job.metadata)  # type: ignore[arg-type]
     return {"data": lambda path: write_text(path, header)}
 
 
-def glsl_files(job) -> dict:
+def glsl_files(job: Export) -> Writers:
     """``glsl``: the GLSL ES 3.00 / 3.30 snippet and its texture."""
     return _shader_files(job, glsl_source(job.table, **_source_options(job)))
 
 
-def glsl_vulkan_files(job) -> dict:
+def glsl_vulkan_files(job: Export) -> Writers:
     """``glsl-vulkan``: the Vulkan GLSL snippet (``layout(set, binding)``) and its texture."""
-    shader = glsl_source(job.table, vulkan=True, group=job.group, binding=job.binding, **_source_options(job))
+    # the export of a format with a texture binding has its group and binding (None only without one)
+    shader = glsl_source(job.table, vulkan=True, group=job.group, binding=job.binding,  # type: ignore[arg-type]
+                         **_source_options(job))
     return _shader_files(job, shader)
 
 
-def hlsl_files(job) -> dict:
+def hlsl_files(job: Export) -> Writers:
     """``hlsl``: the HLSL include and its texture."""
     return _shader_files(job, hlsl_source(job.table, **_source_options(job)))
 
 
-def wgsl_files(job) -> dict:
+def wgsl_files(job: Export) -> Writers:
     """``wgsl``: the WGSL module (``@group @binding``) and its texture."""
-    return _shader_files(job, wgsl_source(job.table, group=job.group, binding=job.binding, **_source_options(job)))
+    # the export of a format with a texture binding has its group and binding (None only without one)
+    return _shader_files(job, wgsl_source(job.table, group=job.group, binding=job.binding, **_source_options(job)))  # type: ignore[arg-type]
 
 
-def osl_files(job) -> dict:
+def osl_files(job: Export) -> Writers:
     """``osl``: the OSL shader and function file and its float32 TIFF texture."""
     shader = osl_source(job.table, **_source_options(job))
     return {"shader": lambda path: write_text(path, shader),
             "texture": lambda path: _binary.write_tiff(path, job.table)}
 
 
-def web_files(job) -> dict:
+def web_files(job: Export) -> Writers:
     """``web``: the page, its script, and the ``glsl`` export they render."""
     page, script = WEB_PAGE
     return {
@@ -89,7 +98,7 @@ def web_files(job) -> dict:
 
 
 @contextlib.contextmanager
-def web_folder(folder: Path):
+def web_folder(folder: Path) -> Iterator[None]:
     """The output folder of a ``web`` export: created if missing, and removed again if the export fails."""
     if folder.is_dir():
         yield

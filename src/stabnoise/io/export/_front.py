@@ -11,6 +11,7 @@ import contextlib
 import dataclasses
 import os
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -27,6 +28,10 @@ from ..files import atomic_write_group
 from ._code_files import web_folder, write_text
 from ._registry import EXPORT_FORMATS, FORMATS, format_for
 from ._sidecar import json_text, plain_json, sidecar_document
+
+if TYPE_CHECKING:
+    from ...noise.base import TableLike
+    from ._registry import ExportFormat
 
 __all__ = ["export_metadata", "export_table"]
 
@@ -48,8 +53,10 @@ class _Export:
     paths: dict  # role → path of every file, the main output first
 
 
-def export_metadata(table, *, bounds, format: str, files: dict, metadata: dict | None = None,
-                    name: str | None = None, binding: tuple[int, int] | None = None) -> dict:
+def export_metadata(
+    table: np.ndarray, *, bounds: tuple[float, float], format: str, files: dict, metadata: dict | None = None,
+    name: str | None = None, binding: tuple[int, int] | None = None,
+) -> dict:
     """The JSON sidecar of an export.
 
     Parameters
@@ -85,7 +92,9 @@ def export_metadata(table, *, bounds, format: str, files: dict, metadata: dict |
                             binding=binding)
 
 
-def _table_of(source, bounds, metadata):
+def _table_of(
+    source: TableLike, bounds: tuple[float, float] | None, metadata: dict | None,
+) -> tuple[np.ndarray, tuple[float, float], dict, np.ndarray]:
     """The table's values, bounds and metadata as `source` brings them, and the table in its own dtype."""
     declared = as_table(source)
     table, bounds = table_and_bounds(declared, bounds)
@@ -96,13 +105,13 @@ def _table_of(source, bounds, metadata):
     return table, bounds, metadata, own
 
 
-def _output_path(output) -> Path:
+def _output_path(output: object) -> Path:
     if not isinstance(output, (str, os.PathLike)):
         raise InputError(f"output must be a file name (a str or a path); got {describe(output)}")
     return Path(output)
 
 
-def _check_axes(record, table, dim) -> None:
+def _check_axes(record: ExportFormat, table: np.ndarray, dim: int | None) -> None:
     """Refuse a table with another number of axes than `dim`, or than the format holds."""
     if dim is not None:
         dim = check_count(dim, name="dim", maximum=4)
@@ -122,7 +131,9 @@ def _check_axes(record, table, dim) -> None:
     raise InputError(f"format {record.name!r} {record.dims_text}; got a {table.ndim}D table (shape {table.shape})")
 
 
-def _check_code_options(record, name, group, binding):
+def _check_code_options(
+    record: ExportFormat, name: str, group: int | None, binding: int | None,
+) -> tuple[str | None, tuple[int, int] | None]:
     """The checked name of the code (None without code) and texture binding (None unbound) of the export."""
     if record.check_name is not None:
         name = record.check_name(name)
@@ -137,7 +148,7 @@ def _check_code_options(record, name, group, binding):
     return (name if record.check_name is not None else None), None
 
 
-def _check_values(record, table, bounds) -> None:
+def _check_values(record: ExportFormat, table: np.ndarray, bounds: tuple[float, float]) -> None:
     """Refuse values outside the bounds, beyond the format's float32, or a table beyond its size limits."""
     check_within_bounds(table, bounds, hint="pass bounds (--bounds LO,HI) that contain them")
     if record.float32:
@@ -146,9 +157,11 @@ def _check_values(record, table, bounds) -> None:
         record.check_size(table.shape)
 
 
-def export_table(table, output, *, format: str | None = None, bounds=None, metadata: dict | None = None,
-                 dim: int | None = None, name: str = DEFAULT_EXPORT_NAME, group: int | None = None,
-                 binding: int | None = None, overwrite: bool = False) -> list[Path]:
+def export_table(
+    table: TableLike, output: str | os.PathLike[str], *, format: str | None = None,
+    bounds: tuple[float, float] | None = None, metadata: dict | None = None, dim: int | None = None,
+    name: str = DEFAULT_EXPORT_NAME, group: int | None = None, binding: int | None = None, overwrite: bool = False,
+) -> list[Path]:
     """Write `table` for use outside Python, with a JSON sidecar, all files together or none.
 
     Parameters
@@ -205,13 +218,15 @@ def export_table(table, output, *, format: str | None = None, bounds=None, metad
     record = format_for(output, format)
     overwrite = check_flag(overwrite, name="overwrite")
     _check_axes(record, table, dim)
-    name, bound = _check_code_options(record, name, group, binding)
+    # the name becomes None for a format without code
+    name, bound = _check_code_options(record, name, group, binding)  # type: ignore[assignment]
     _check_values(record, table, bounds)
     paths = record.paths(output)
     files = {role: path.name for role, path in paths.items() if role != "sidecar"}
     sidecar = sidecar_document(record, own if record.own_dtype else table, bounds=bounds, files=files,
                                metadata=metadata, name=name, binding=bound)
-    export = _Export(table, own, bounds, name, metadata, *(bound or (None, None)), paths)
+    # `bound or (None, None)` is two values: the group and the binding
+    export = _Export(table, own, bounds, name, metadata, *(bound or (None, None)), paths)  # type: ignore[call-arg]
     writers = {"sidecar": lambda path: write_text(path, json_text(sidecar)), **record.write(export)}
     folder = web_folder(output) if record.folder else contextlib.nullcontext()
     with folder, atomic_write_group(list(paths.values()), overwrite=overwrite) as temporaries:

@@ -10,8 +10,9 @@ from __future__ import annotations
 
 import dataclasses
 import functools
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
 from ..._validation import InputError, check_choice
 from ..code import _check_name, check_texture_size
@@ -20,6 +21,9 @@ from ..osl import check_osl_name
 from ..textures import check_dds_size
 from . import _binary, _code_files, _sidecar
 from ._sidecar import ShaderTexture
+
+if TYPE_CHECKING:
+    from ._binary import Export, Writers
 
 
 @dataclasses.dataclass(frozen=True)
@@ -71,19 +75,19 @@ class ExportFormat:
     description: str
     suffixes: tuple[str, ...]
     files: tuple[tuple[str, str], ...]
-    write: Callable
-    sidecar: Callable = _sidecar.no_entries
+    write: Callable[[Export], Writers]
+    sidecar: Callable[..., dict] = _sidecar.no_entries
     dims: tuple[int, ...] | None = (1, 2, 3)
     dims_text: str = "holds 1D to 3D tables"
     float32: bool = True
     float32_bounds: bool = False
     own_dtype: bool = False
-    check_name: Callable | None = None
+    check_name: Callable[[object], str] | None = None
     binding_key: str | None = None
-    check_size: Callable | None = None
+    check_size: Callable[[Sequence[int]], None] | None = None
     folder: bool = False
 
-    def paths(self, output: Path) -> dict:
+    def paths(self, output: Path) -> dict[str, Path]:
         """Role → path of every file of an export to `output`, the main output first."""
         if self.folder:
             return {role: output / file_name for role, file_name in self.files}
@@ -92,10 +96,10 @@ class ExportFormat:
 
 _DATA = (("data", ""), ("sidecar", ".json"))
 _SHADER = (("shader", ""), ("sidecar", ".json"), ("texture", ".raw"))
-_CODE = {"check_name": _check_name, "float32_bounds": True}
+_CODE: dict[str, Any] = {"check_name": _check_name, "float32_bounds": True}
 
 
-def _shader_texture(flat, volume, texel, read):
+def _shader_texture(flat: str, volume: str, texel: str, read: str) -> Callable[..., dict]:
     return functools.partial(_sidecar.shader_texture_entries, texture=ShaderTexture(flat, volume, texel, read))
 
 
@@ -103,11 +107,11 @@ _GLSL_TEXTURE = _shader_texture("TEXTURE_2D (sampler2D)", "TEXTURE_3D (sampler3D
                                 "texelFetch")
 
 
-def _size_limit(format: str):
+def _size_limit(format: str) -> Callable[[Sequence[int]], None]:
     return functools.partial(check_texture_size, format=format)
 
 
-def _openexr_present(shape) -> None:
+def _openexr_present(shape: Sequence[int]) -> None:
     _binary.openexr()
 
 
@@ -182,7 +186,7 @@ EXPORT_FORMATS = tuple(FORMATS)
 FORMAT_SUFFIXES = {record.name: record.suffixes for record in _FORMAT_LIST if not record.folder}
 
 
-def format_for(output: Path, format) -> ExportFormat:
+def format_for(output: Path, format: str | None) -> ExportFormat:
     """The record of the export format: `format` checked, or inferred from the output suffix (any case)."""
     if format is None:
         for choice, suffixes in FORMAT_SUFFIXES.items():
@@ -201,7 +205,7 @@ def format_for(output: Path, format) -> ExportFormat:
     return record
 
 
-def writes_folder(format) -> bool:
+def writes_folder(format: object) -> bool:
     """Whether the export format named `format` (any case; None: inferred from the suffix) writes a folder."""
     record = FORMATS.get(format.lower()) if isinstance(format, str) else None
     return record is not None and record.folder

@@ -11,6 +11,8 @@ from __future__ import annotations
 import dataclasses
 import json
 import math
+from collections.abc import Mapping, Sequence
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -20,6 +22,9 @@ from ...measures import measure
 from ..atlas import atlas_layout
 from ..osl import osl_texture_description
 from ..textures import IMPORT_SETTINGS, texture_layout
+
+if TYPE_CHECKING:
+    from ._registry import ExportFormat
 
 _AXIS_ORDER = (
     "C order: the last axis varies fastest; point component k indexes table axis k; "
@@ -41,8 +46,10 @@ class ShaderTexture:
     read: str  # the function that loads one texel
 
 
-def sidecar_document(record, table, *, bounds, files: dict, metadata: dict | None, name: str | None,
-                     binding: tuple[int, int] | None) -> dict:
+def sidecar_document(
+    record: ExportFormat, table: np.ndarray, *, bounds: tuple[float, float], files: dict, metadata: dict | None,
+    name: str | None, binding: tuple[int, int] | None,
+) -> dict:
     """The sidecar of an export in the format `record` (see :func:`~stabnoise.io.export.export_metadata`)."""
     metadata = dict(metadata or {})
     lo, hi = bounds
@@ -70,27 +77,29 @@ def sidecar_document(record, table, *, bounds, files: dict, metadata: dict | Non
     return sidecar
 
 
-def no_entries(shape, binding=None) -> dict:
+def no_entries(shape: Sequence[int], binding: Mapping[str, int] | None = None) -> dict:
     """A format that adds nothing to the common sidecar (``npy``, ``c``)."""
     return {}
 
 
-def image_entries(shape, binding=None, *, encoding: str) -> dict:
+def image_entries(shape: Sequence[int], binding: Mapping[str, int] | None = None, *, encoding: str) -> dict:
     """``png``/``exr``: the atlas layout of the image and how a pixel encodes a value."""
     return {"atlas": atlas_layout(shape), "encoding": encoding}
 
 
-def file_texture_entries(shape, binding=None) -> dict:
+def file_texture_entries(shape: Sequence[int], binding: Mapping[str, int] | None = None) -> dict:
     """``raw``/``dds``: the texture's size, texel layout and the import settings engines need."""
     return {"texture": {**texture_layout(shape), "import_settings": IMPORT_SETTINGS}}
 
 
-def osl_entries(shape, binding=None) -> dict:
+def osl_entries(shape: Sequence[int], binding: Mapping[str, int] | None = None) -> dict:
     """``osl``: the TIFF texture beside the shader, how the shader reads it and what a renderer must keep."""
     return {"texture": osl_texture_description(shape)}
 
 
-def shader_texture_entries(shape, binding=None, *, texture: ShaderTexture) -> dict:
+def shader_texture_entries(
+    shape: Sequence[int], binding: Mapping[str, int] | None = None, *, texture: ShaderTexture,
+) -> dict:
     """How a shader export expects its ``.raw`` texture to be uploaded (and, if bound, where)."""
     if len(shape) == 3:
         target, size = texture.volume, {"width": shape[2], "height": shape[1], "depth": shape[0]}
@@ -107,12 +116,12 @@ def shader_texture_entries(shape, binding=None, *, texture: ShaderTexture) -> di
     return {"texture": description}
 
 
-def json_text(document, *, name: str = "metadata") -> str:
+def json_text(document: object, *, name: str = "metadata") -> str:
     """`document` as indented JSON with sorted keys; a value JSON cannot hold is an InputError."""
     return json.dumps(plain_json(document, name), indent=2, sort_keys=True, allow_nan=False) + "\n"
 
 
-def plain_json(value, where: str):
+def plain_json(value: object, where: str) -> Any:
     """`value` as plain JSON data (NumPy scalars and arrays, tuples and dataclasses converted).
 
     A number that is not finite (a measure of a table near the float range's ends) becomes ``null``:

@@ -11,8 +11,8 @@ from __future__ import annotations
 import dataclasses
 import json
 import math
-from collections.abc import Mapping, Sequence
-from typing import TYPE_CHECKING, Any
+from collections.abc import Callable, Mapping, Sequence
+from typing import Any, Protocol
 
 import numpy as np
 
@@ -22,9 +22,6 @@ from ...measures import measure
 from ..atlas import atlas_layout
 from ..osl import osl_texture_description
 from ..textures import IMPORT_SETTINGS, texture_layout
-
-if TYPE_CHECKING:
-    from ._registry import ExportFormat
 
 _AXIS_ORDER = (
     "C order: the last axis varies fastest; point component k indexes table axis k; "
@@ -46,8 +43,21 @@ class ShaderTexture:
     read: str  # the function that loads one texel
 
 
+class _Format(Protocol):
+    """What the sidecar reads of a format's record (:class:`~stabnoise.io.export._registry.ExportFormat`)."""
+
+    @property
+    def name(self) -> str: ...
+    @property
+    def own_dtype(self) -> bool: ...
+    @property
+    def binding_key(self) -> str | None: ...
+    @property
+    def sidecar(self) -> Callable[..., dict]: ...
+
+
 def sidecar_document(
-    record: ExportFormat, table: np.ndarray, *, bounds: tuple[float, float], files: dict, metadata: dict | None,
+    record: _Format, table: np.ndarray, *, bounds: tuple[float, float], files: dict, metadata: dict | None,
     name: str | None, binding: tuple[int, int] | None,
 ) -> dict:
     """The sidecar of an export in the format `record` (see :func:`~stabnoise.io.export.export_metadata`)."""

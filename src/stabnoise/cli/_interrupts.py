@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import signal
 import threading
+from types import FrameType
 
 #: The signals that stop a command.
 STOPPING_SIGNALS = (signal.SIGINT, signal.SIGTERM)
@@ -36,7 +37,7 @@ def record(signum: int) -> str:
     return _received[0]
 
 
-def _interrupt(signum, frame) -> None:
+def _interrupt(signum: int, frame: FrameType | None) -> None:
     """Signal handler: remember the signal and stop the way Ctrl-C does."""
     raise KeyboardInterrupt(record(signum))
 

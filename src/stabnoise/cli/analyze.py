@@ -15,6 +15,8 @@ from __future__ import annotations
 
 import dataclasses
 import time
+from collections.abc import Callable, Iterable
+from typing import TYPE_CHECKING
 
 import click
 
@@ -51,6 +53,11 @@ from .options import (
     table_argument,
 )
 
+if TYPE_CHECKING:
+    import numpy as np
+
+    from ..table import Table
+
 #: The TABLE compared when none is given: the shipped stabilized table of the baselines' dimension.
 DEFAULT_TABLE = "default-2d"
 
@@ -59,7 +66,7 @@ DEFAULT_TABLE = "default-2d"
 SPECTRUM_VALUES_PER_SAMPLE = 5
 
 
-def parse_kinds(ctx, param, value):
+def parse_kinds(ctx: click.Context, param: click.Parameter, value: str | None) -> list[str] | None:
     """``value,wavelet,perlin+ridged,...`` → a list of known kind names, each optionally +MODE (case-insensitive)."""
     if value is None:
         return None
@@ -81,7 +88,7 @@ def parse_kinds(ctx, param, value):
     return kinds
 
 
-def _default_kinds(echo) -> list[str]:
+def _default_kinds(echo: Callable[[str], None]) -> list[str]:
     """Every kind that needs no table; FastNoiseLite's only when its package is installed."""
     if fastnoiselite.available():
         return list(BASELINE_KINDS)
@@ -90,12 +97,15 @@ def _default_kinds(echo) -> list[str]:
     return [kind for kind in BASELINE_KINDS if kind not in left_out]
 
 
-def _was_stabilized(loaded) -> bool:
+def _was_stabilized(loaded: Table) -> bool:
     """Whether a table's metadata says that the stabilizer made it (what ``stabnoise stabilize`` stores)."""
     return isinstance(loaded.metadata.get("after"), dict) and "method" in loaded.metadata
 
 
-def _tables(table, loaded, stabilized_path, stabilized, periodic, bounds, seed, echo):
+def _tables(
+    table: str | None, loaded: Table, stabilized_path: str | None, stabilized: Table | None, periodic: bool,
+    bounds: tuple[float, float] | None, seed: int, echo: Callable[[str], None],
+) -> tuple[np.ndarray, np.ndarray, str]:
     """The tables compared, before and after stabilization, and a sentence saying what they are."""
     name = DEFAULT_TABLE if table is None else table
     shape = "x".join(map(str, loaded.values.shape))
@@ -120,8 +130,9 @@ def _tables(table, loaded, stabilized_path, stabilized, periodic, bounds, seed, 
 class _Progress:
     """Told each analysis as it starts: a tqdm bar with the time left on a terminal, else a line per kind."""
 
-    def __init__(self, kinds, seeds: int, echo):
-        from tqdm import tqdm  # imported here: only long-running commands draw progress
+    def __init__(self, kinds: Iterable[str], seeds: int, echo: Callable[[str], None]):
+        # imported here: only long-running commands draw progress (tqdm's type stubs are not installed)
+        from tqdm import tqdm  # type: ignore[import-untyped]
 
         self.kinds, self.echo, self.started = list(kinds), echo, 0
         # disable=None hides the bar when stderr is not a terminal (logs, pipes)
@@ -171,8 +182,11 @@ class _Progress:
 @bounds_option
 @click.option("--no-figures", is_flag=True, help="Write the numbers only.")
 @overwrite_option("Replace existing report files.")
-def command(table, kinds, stabilized_path, output_dir, seeds, tiles, size, seed, autocorrelation, periodic, bounds,
-            no_figures, overwrite):
+def command(
+    table: str | None, kinds: list[str] | None, stabilized_path: str | None, output_dir: str, seeds: int, tiles: int,
+    size: int, seed: int, autocorrelation: str | None, periodic: bool | None, bounds: tuple[float, float] | None,
+    no_figures: bool, overwrite: bool,
+) -> None:
     """Analyse TABLE before and after stabilization (the paper's Fig. 4) beside noise kinds.
 
     Measures what the paper asks of noise — reproducible, bounded, band-limited, non-periodic,
@@ -184,7 +198,7 @@ def command(table, kinds, stabilized_path, output_dir, seeds, tiles, size, seed,
     against its plain before, the uniform table of its shape, bounds and seed; any other TABLE is
     stabilized now, unless --stabilized FILE gives the after. The output says which.
     """
-    def echo(message):
+    def echo(message: str) -> None:
         click.echo(message, err=True)
 
     periodic = periodic_from(autocorrelation, periodic, default=True)

@@ -12,6 +12,7 @@ unless ``--no-figures`` is given, as ``stabnoise analyze`` does.
 from __future__ import annotations
 
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import click
 import numpy as np
@@ -24,6 +25,9 @@ from ..io.tables import save_table
 from ..noise import FractalNoise, TableNoise
 from .options import ProgressBar, require_extra
 from .stabilize import results_table
+
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike
 
 #: The paper's Table 1 (1D tables of 128 values, mean of 100): before, and after the composite run.
 PAPER_TABLE1 = {"before": (102.5153, 12.2456, 5.7672), "after": (25.0466, 4.6672, 0.0)}
@@ -61,7 +65,7 @@ def _table1_lines() -> list[str]:
     return lines
 
 
-def _render(table, bounds, name: str, into: dict) -> None:
+def _render(table: ArrayLike, bounds: tuple[float, float], name: str, into: dict) -> None:
     """Write the noise and fBm images of `table` to their temporary files in `into` (output name → path)."""
     noise = TableNoise(table, bounds=bounds)
     fractal = FractalNoise(noise, mode="fbm")
@@ -76,7 +80,7 @@ def _render(table, bounds, name: str, into: dict) -> None:
               help="Folder for the tables, images and figure.")
 @click.option("--no-figures", is_flag=True, help="Skip figure4.png (no matplotlib needed).")
 @click.option("--overwrite", is_flag=True, help="Replace the files of an earlier demo in the folder.")
-def command(output_dir, no_figures, overwrite):
+def command(output_dir: str, no_figures: bool, overwrite: bool) -> None:
     """Stabilize a 2D table, compare with the paper's Table 1, render noise and draw Fig. 4."""
     if not no_figures:
         require_extra("matplotlib", extra="plot", needed_for="drawing Fig. 4", instead="pass --no-figures")

@@ -29,7 +29,10 @@ from .options import bounds_option, dim_option, output_option, overwrite_option,
 )
 @click.option("--binding", type=int, help="wgsl, glsl-vulkan: binding of the table texture (0-999, default 0).")
 @overwrite_option()
-def command(table, format_, output, bounds, dim, name, group, binding, overwrite):
+def command(
+    table: str, format_: str | None, output: str, bounds: tuple[float, float] | None, dim: int | None, name: str,
+    group: int | None, binding: int | None, overwrite: bool,
+) -> None:
     """Write TABLE (.npy or .npz) for shaders and engines, with a JSON sidecar."""
     if not writes_folder(format_):
         check_file_name(output)

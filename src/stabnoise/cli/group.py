@@ -15,6 +15,8 @@ from __future__ import annotations
 
 import importlib
 import sys
+from collections.abc import Sequence
+from typing import Any
 
 import click
 
@@ -51,10 +53,10 @@ UNEXPECTED_STATUS = 1
 class _Commands(click.Group):
     """A group whose subcommands are imported on first use, with their summary and example."""
 
-    def list_commands(self, ctx) -> list[str]:
+    def list_commands(self, ctx: click.Context) -> list[str]:
         return list(COMMANDS)
 
-    def get_command(self, ctx, name):
+    def get_command(self, ctx: click.Context, name: str) -> click.Command | None:
         if name not in COMMANDS:
             return None
         command = importlib.import_module(f".{name}", __package__).command
@@ -65,7 +67,10 @@ class _Commands(click.Group):
             command.epilog += f"\n\n{TABLE_HELP}"
         return command
 
-    def main(self, args=None, prog_name=None, complete_var=None, standalone_mode=True, **extra):
+    def main(
+        self, args: Sequence[str] | None = None, prog_name: str | None = None, complete_var: str | None = None,
+        standalone_mode: bool = True, **extra: Any,
+    ) -> Any:
         """Run as a program: every failure becomes one line on stderr and a non-zero exit status."""
         if not standalone_mode:
             return super().main(args, prog_name, complete_var, standalone_mode=False, **extra)
@@ -88,7 +93,7 @@ def _version() -> str:
 )
 @click.version_option(_version(), prog_name="stabnoise")
 @click.pass_context
-def cli(ctx) -> None:
+def cli(ctx: click.Context) -> None:
     """Stabilized random-number tables and the noise built on them (Yoon & Lee 2007)."""
     if ctx.invoked_subcommand is None:  # bare `stabnoise`: the help, as a usage error
         click.echo(ctx.get_help())
@@ -100,7 +105,7 @@ def _fail(message: str, status: int) -> int:
     return status
 
 
-def run(argv=None, *, prog_name="stabnoise", **extra) -> int:
+def run(argv: Sequence[str] | None = None, *, prog_name: str | None = "stabnoise", **extra: Any) -> int:
     """Run the group on `argv` and return the exit status (0 for success); print one line for any failure."""
     take_deprecations()  # none left from an earlier run in this process
     try:

@@ -13,13 +13,15 @@
 from __future__ import annotations
 
 import sys
+from collections.abc import Sequence
+from typing import Any
 
 from . import _interrupts
 
 
-def main(argv=None) -> None:
+def main(argv: Sequence[str] | None = None) -> None:
     """Console entry point: run the group; one line and a non-zero exit status for every failure."""
-    previous = {}
+    previous: dict = {}  # what the handlers replaced
     try:
         try:
             _interrupts.install(previous)
@@ -41,7 +43,7 @@ def _stopped() -> int:
     return _interrupts.INTERRUPTED_STATUS
 
 
-def __getattr__(name):
+def __getattr__(name: str) -> Any:
     # the group and its tables, loaded only when asked for (the entry point itself stays light)
     if name in ("cli", "COMMANDS", "TABLE_HELP", "USAGE_STATUS", "UNEXPECTED_STATUS"):
         from . import group

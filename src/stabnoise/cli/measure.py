@@ -4,15 +4,21 @@ from __future__ import annotations
 
 import json
 import math
+from collections.abc import Mapping
+from typing import TYPE_CHECKING
 
 import click
 
 from ..defaults import open_table
 from ..measures import BAND_LIMITS, measure
+
+if TYPE_CHECKING:
+    from ..measures import Measures
+
 from .options import autocorrelation_option, bounds_option, json_option, periodic_flag, periodic_from, table_argument
 
 
-def measures_table(rows) -> str:
+def measures_table(rows: Mapping[str, Measures]) -> str:
     """Text table with one line per measure; `rows` maps a column title to a Measures."""
     names = list(rows)
     lines = ["term  " + "".join(f"{name:>14}" for name in names)]
@@ -21,7 +27,7 @@ def measures_table(rows) -> str:
     return "\n".join(lines)
 
 
-def _json_number(value):
+def _json_number(value: object) -> object:
     """JSON has no NaN or infinity: a measure beyond the float range is written as null."""
     return value if not isinstance(value, float) or math.isfinite(value) else None
 
@@ -39,7 +45,10 @@ def _json_number(value):
 @bounds_option
 @click.option("--buckets", type=click.IntRange(min=1), help="Number of buckets K for CS and D² (default N/5).")
 @json_option
-def command(table, autocorrelation, periodic, band_limit, bounds, buckets, as_json):
+def command(
+    table: str, autocorrelation: str | None, periodic: bool | None, band_limit: str | None,
+    bounds: tuple[float, float] | None, buckets: int | None, as_json: bool,
+) -> None:
     """Print the measures CS, AC, BL, D² and its p-value of TABLE (.npy or .npz, or a shipped table such as default-2d).
 
     Bounds, the kind of AC and the band limit default to those the table file declares; every number is printed with

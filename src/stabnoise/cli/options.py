@@ -14,9 +14,17 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable, Sequence
+from typing import TYPE_CHECKING, Any, overload
+
 import click
 
 from .._validation import MAX_SEED, SUPPORTED_DIMS, InputError, available_memory, check_bounds, import_optional
+
+if TYPE_CHECKING:
+    from click.decorators import FC
+
+    from .._stabilize._tracker import Iterate
 
 #: The type of every --seed option: the library's seeds, 64-bit unsigned integers (every bit is used,
 #: through numpy's SeedSequence; a larger number is refused rather than reduced).
@@ -33,7 +41,9 @@ SEPARABLE_VALUES_PER_SAMPLE = 3
 POINTWISE_VALUES_PER_SAMPLE = 48
 
 
-def parse_numbers(value, param, count=None, example="1,2"):
+def parse_numbers(
+    value: str | None, param: click.Parameter | None, count: int | None = None, example: str = "1, 2",
+) -> tuple[float, ...] | None:
     """``A,B,...`` → tuple of floats (exactly `count` of them when given), or None."""
     if value is None:
         return None
@@ -50,7 +60,7 @@ def parse_numbers(value, param, count=None, example="1,2"):
     return numbers
 
 
-def parse_bounds(ctx, param, value):
+def parse_bounds(ctx: click.Context, param: click.Parameter, value: str | None) -> tuple[float, float] | None:
     """``LO,HI`` → ``(lo, hi)`` with lo < hi, or None."""
     bounds = parse_numbers(value, param, count=2, example="LO,HI = -1,1")
     if bounds is None:
@@ -106,13 +116,14 @@ def check_memory(needed: float, what: str) -> None:
 class ProgressBar:
     """Stabilizer callback drawing a tqdm bar with the current terms, once a run passes half a second."""
 
-    def __init__(self, enabled: bool, total=None):
-        from tqdm import tqdm  # imported here: only long-running commands draw progress
+    def __init__(self, enabled: bool, total: int | None = None):
+        # imported here: only long-running commands draw progress (tqdm's type stubs are not installed)
+        from tqdm import tqdm  # type: ignore[import-untyped]
 
         # disable=None hides the bar when stderr is not a terminal (logs, pipes)
         self.bar = tqdm(total=total, unit="it", delay=0.5, disable=None if enabled else True, leave=False)
 
-    def __call__(self, iterate) -> bool:
+    def __call__(self, iterate: Iterate) -> bool:
         """Advance the bar by one iterate and show its terms; never asks the run to stop."""
         self.bar.set_postfix_str(
             f"obj {iterate.objective:.4g} CS {iterate.cs:.3g} AC {iterate.ac:.4g} BL {iterate.bl:.3g}", refresh=False
@@ -120,37 +131,37 @@ class ProgressBar:
         self.bar.update(1)
         return False
 
-    def close(self):
+    def close(self) -> None:
         """Remove the bar from the terminal."""
         self.bar.close()
 
 
-def table_argument(*, required: bool = True):
+def table_argument(*, required: bool = True) -> Callable[[FC], FC]:
     """The TABLE argument: a .npy or .npz file, or a shipped table (default-2d, ...)."""
     return click.argument("table", required=required, type=click.Path(dir_okay=False))
 
 
-def seed_option(help: str, **settings):
+def seed_option(help: str, **settings: Any) -> Callable[[FC], FC]:
     """``--seed``: an integer from 0 to :data:`MAX_SEED` (what it seeds is each command's `help`)."""
     return click.option("--seed", type=SEED, help=help, **settings)
 
 
-def output_option(help: str, *, names=("--output", "-o"), **settings):
+def output_option(help: str, *, names: Sequence[str] = ("--output", "-o"), **settings: Any) -> Callable[[FC], FC]:
     """The required output (``--output``/``-o``: a file, a folder or a store, as `settings`' type says)."""
     return click.option(*names, required=True, type=settings.pop("type", click.Path()), help=help, **settings)
 
 
-def overwrite_option(help: str = "Replace existing output files."):
+def overwrite_option(help: str = "Replace existing output files.") -> Callable[[FC], FC]:
     """``--overwrite``: replace what the command would otherwise refuse to write over."""
     return click.option("--overwrite", is_flag=True, help=help)
 
 
-def dim_option(help: str, *, maximum: int = max(SUPPORTED_DIMS)):
+def dim_option(help: str, *, maximum: int = max(SUPPORTED_DIMS)) -> Callable[[FC], FC]:
     """``--dim``: a number of axes, 1 to `maximum`."""
     return click.option("--dim", type=click.IntRange(min(SUPPORTED_DIMS), maximum), help=help)
 
 
-def size_option(help: str, **settings):
+def size_option(help: str, **settings: Any) -> Callable[[FC], FC]:
     """``--size``: samples (or values) per axis; its type and default are each command's `settings`."""
     return click.option("--size", help=help, **settings)
 
@@ -159,7 +170,7 @@ def size_option(help: str, **settings):
 AC_KINDS = ("periodic", "aperiodic")
 
 
-def autocorrelation_option(help: str):
+def autocorrelation_option(help: str) -> Callable[[FC], FC]:
     """``--autocorrelation periodic|aperiodic``: the kind of AC of the measures (None when not given)."""
     return click.option("--autocorrelation", type=click.Choice(AC_KINDS), help=help)
 
@@ -168,7 +179,13 @@ def autocorrelation_option(help: str):
 periodic_flag = click.option("--periodic/--aperiodic", default=None, hidden=True)
 
 
-def periodic_from(autocorrelation, periodic, default=None):
+@overload
+def periodic_from(autocorrelation: str | None, periodic: bool | None, default: bool) -> bool: ...
+@overload
+def periodic_from(autocorrelation: str | None, periodic: bool | None, default: None = None) -> bool | None: ...
+
+
+def periodic_from(autocorrelation: str | None, periodic: bool | None, default: bool | None = None) -> bool | None:
     """The kind of AC asked for, True (periodic), False or `default`: --autocorrelation or --periodic/--aperiodic."""
     if periodic is None:
         return default if autocorrelation is None else autocorrelation == "periodic"

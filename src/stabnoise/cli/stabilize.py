@@ -6,6 +6,9 @@ import math
 import signal
 import sys
 import threading
+from collections.abc import Callable, Iterable, Sequence
+from types import FrameType
+from typing import TYPE_CHECKING, Any, Literal
 
 import click
 
@@ -31,17 +34,22 @@ from .options import (
     size_option,
 )
 
+if TYPE_CHECKING:
+    from .._stabilize import StabilizationResult
+    from .._stabilize._tracker import Iterate
+    from ..constraints import Constraints
+
 TERMS = (("CS", "cs"), ("AC", "ac"), ("BL", "bl"), ("D²", "d2"), ("p", "p_value"))
 
 
-def _shape(ctx, param, value):
+def _shape(ctx: click.Context, param: click.Parameter, value: str | None) -> tuple[int, ...] | None:
     numbers = parse_numbers(value, param, example="128,128")
     if numbers is not None and not all(n.is_integer() for n in numbers):
         raise click.BadParameter(f"expected whole numbers such as 128,128; got {value!r}", param=param)
     return None if numbers is None else tuple(int(n) for n in numbers)
 
 
-def results_table(result) -> str:
+def results_table(result: StabilizationResult) -> str:
     """The paper's Table 1 layout: before, after and their ratio for every term."""
     lines = [f"{'':<10}{'before':>14}{'after':>14}{'after/before':>14}"]
     rows = [(label, getattr(result.before, key), getattr(result.after, key), key != "p_value") for label, key in TERMS]
@@ -69,7 +77,7 @@ ESTIMATE_SHOWN = 10.0
 ESTIMATE_LIMIT = 3 * 3600.0
 
 
-def estimated_seconds(shape, method: str, runs: int = 1) -> float:
+def estimated_seconds(shape: Iterable[int], method: str, runs: int = 1) -> float:
     """Seconds that `runs` stabilizations of a table of `shape` by `method` take without limits, from the cost model.
 
     ``SPECTRAL_SECONDS * N log2 N`` for the spectral method, ``PAPER_ITERATIONS_PER_VALUE * N`` iterations of
@@ -91,7 +99,9 @@ def duration(seconds: float) -> str:
     return f"{seconds:.2g} s" if seconds < 10 else f"{seconds:.0f} s"
 
 
-def check_duration(given: str, shape, method: str, runs: int, max_time, max_iter) -> float:
+def check_duration(
+    given: str, shape: Sequence[int], method: str, runs: int, max_time: float | None, max_iter: int | None,
+) -> float:
     """The estimate of the run (:func:`estimated_seconds`); refuse one beyond :data:`ESTIMATE_LIMIT` without a limit.
 
     `given` names the option that gave the table (``--shape 1024,1024``) for the message.
@@ -112,9 +122,10 @@ def check_duration(given: str, shape, method: str, runs: int, max_time, max_iter
 LISTED_CONSTRAINTS = 20
 
 
-def constraints_summary(result, constraints) -> str:
+def constraints_summary(result: StabilizationResult, constraints: Constraints) -> str:
     """How well the constraints hold and what they cost beside the unconstrained run."""
-    report = result.constraint_report
+    # called for a constrained result only, which has its report
+    report: dict = result.constraint_report  # type: ignore[assignment]
     points, pins = report["point_residuals"], report["pin_residuals"]
     lines = [
         f"constraints: {report['points']} points ({report['gradients']} with gradients), {report['pins']} pinned "
@@ -148,47 +159,55 @@ class _Interrupts:
 
     SIGNALS = tuple(getattr(signal, name) for name in ("SIGINT", "SIGTERM") if hasattr(signal, name))
 
-    def __init__(self):
+    received: list[int]  # the signals received
+    armed: bool  # the next signal stops the optimizer
+    previous: dict[int, Any]  # the handlers replaced
+
+    def __init__(self) -> None:
         self.received, self.armed, self.previous = [], True, {}
 
-    def __enter__(self):
+    def __enter__(self) -> _Interrupts:
         if threading.current_thread() is threading.main_thread():  # signals reach the main thread only
             self.previous = {number: signal.signal(number, self._handle) for number in self.SIGNALS}
         return self
 
-    def __exit__(self, *exc):
+    def __exit__(self, *exc: object) -> Literal[False]:
         for number, handler in self.previous.items():
             signal.signal(number, handler)
         return False
 
-    def _handle(self, number, frame):
+    def _handle(self, number: int, frame: FrameType | None) -> None:
         self.received.append(number)
         _interrupts.record(number)
         if self.armed:
             self.armed = False
             raise KeyboardInterrupt
 
-    def disarm(self):
+    def disarm(self) -> None:
         """From now on signals are recorded only: the table is being saved."""
         self.armed = False
 
 
-def _requested_shape(shape, dim, size, initial, output):
+def _requested_shape(
+    shape: tuple[int, ...] | None, dim: int | None, size: int | None, initial: str | None, output: str,
+) -> tuple[int, ...] | None:
     """The table shape --shape or --dim with --size ask for (None with --initial); refuse other combinations."""
     if sum(x is not None for x in (shape, initial)) + (dim is not None or size is not None) != 1:
         raise click.UsageError("give exactly one of --shape, --dim with --size, or --initial")
     if (dim is None) != (size is None):
         raise click.UsageError("--dim and --size go together")
     if dim is not None:
-        shape = (size,) * dim
+        shape = (size,) * dim  # type: ignore[assignment]  # --size is given with --dim
     if not output.endswith((".npy", ".npz")):
         raise click.BadParameter(f"must end in .npy or .npz; got {output!r}", param_hint="--output")
     return shape
 
 
-def _announcing(progress, quiet, table_shape, seconds, max_time):
+def _announcing(
+    progress: ProgressBar, quiet: bool, table_shape: Sequence[int], seconds: float, max_time: float | None,
+) -> Callable[[Iterate], bool]:
     """The stabilizer's callback: one line on stderr as the run begins (with its estimate), then `progress`."""
-    def callback(iterate):
+    def callback(iterate: Iterate) -> bool:
         if iterate.iteration == 0 and not quiet:  # the checks have passed and the run begins
             estimate = ""
             if seconds >= ESTIMATE_SHOWN:
@@ -201,7 +220,7 @@ def _announcing(progress, quiet, table_shape, seconds, max_time):
     return callback
 
 
-def _print_summary(result, method, preset, constraints):
+def _print_summary(result: StabilizationResult, method: str, preset: str, constraints: Constraints | None) -> None:
     """What the run did: its settings and length, the measures before and after, the constraints' residuals."""
     shape_text = "x".join(map(str, result.table.shape))
     periodic = "periodic" if result.parameters["periodic"] else "aperiodic"
@@ -210,7 +229,8 @@ def _print_summary(result, method, preset, constraints):
                f"{result.message}")
     click.echo(results_table(result))
     if result.constraint_report is not None:
-        click.echo(constraints_summary(result, constraints or result.constraints))
+        # a constrained result has its constraints
+        click.echo(constraints_summary(result, constraints or result.constraints))  # type: ignore[arg-type]
 
 
 @click.command("stabilize")
@@ -258,9 +278,11 @@ def _print_summary(result, method, preset, constraints):
 @overwrite_option("Replace an existing output file.")
 @click.option("--quiet", "-q", is_flag=True, help="No progress bar and no table.")
 def command(
-    shape, dim, size, initial, seed, preset, weights, method, bounds, autocorrelation, band_limit, max_time, max_iter,
-    constraints_file, no_compare, output, overwrite, quiet,
-):
+    shape: tuple[int, ...] | None, dim: int | None, size: int | None, initial: str | None, seed: int, preset: str,
+    weights: tuple[float, ...] | None, method: str, bounds: tuple[float, float] | None, autocorrelation: str | None,
+    band_limit: str | None, max_time: float | None, max_iter: int | None, constraints_file: str | None,
+    no_compare: bool, output: str, overwrite: bool, quiet: bool,
+) -> None:
     """Stabilize a random-number table (minimize w1·CS + w2·AC + w3·BL within the bounds).
 
     With --constraints the table's noise passes through the values set there (checked before the run);
@@ -273,10 +295,12 @@ def command(
     """
     shape = _requested_shape(shape, dim, size, initial, output)
     check_output(output, overwrite=overwrite)  # before the run, not after it
+    start: Any  # the initial table (a Table), or the shape of a random one
     start = open_table(initial) if initial else shape
     constraints = load_constraints(constraints_file) if constraints_file else None
-    table_shape = start.values.shape if initial else shape
-    given = f"--initial {initial}" if initial else f"--shape {','.join(map(str, shape))}" if size is None else \
+    # without --initial, the shape asked for (_requested_shape gives it)
+    table_shape: tuple[int, ...] = start.values.shape if initial else shape  # type: ignore[assignment]
+    given = f"--initial {initial}" if initial else f"--shape {','.join(map(str, table_shape))}" if size is None else \
         f"--dim {dim} --size {size}"
     constrained = constraints is not None or (initial and start.constraints is not None)
     periodic = autocorrelation == "periodic" if autocorrelation else start.periodic if initial else None

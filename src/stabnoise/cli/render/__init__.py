@@ -28,6 +28,8 @@ values, the help generated from the noise-kind registry, the checks of what woul
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import click
 
 from ...noise.base import NONPERIODIC_DEFAULT_SPACING, default_spacing
@@ -71,6 +73,9 @@ from .formats import (
     output_format,
 )
 from .source import build_noise, build_source, mode_values
+
+if TYPE_CHECKING:
+    from pathlib import Path
 
 
 @click.command("render")
@@ -138,9 +143,14 @@ from .source import build_noise, build_source, mode_values
                    "(distributed.comm.tls.*).")
 @output_option("image.png (16-bit), volume.npy, field.zarr (Zarr v3, chunked) or field.tif (tiled BigTIFF, 2D).")
 @overwrite_option()
-def command(table, kind, seed, variant, period, order, size, spacing, offset, mode, octaves, lacunarity, gain,
-            signal_offset, ridge_gain, pingpong_strength, warp_amplitude, cell_return, distance, jitter, dtype, chunks,
-            scheduler, scheduler_security, output, overwrite):
+def command(
+    table: str | None, kind: str | None, seed: int | None, variant: int | None, period: int | None,
+    order: str | int | None, size: tuple[int, ...], spacing: tuple[float, ...] | None, offset: tuple[float, ...],
+    mode: str, octaves: int | None, lacunarity: float | None, gain: float | None, signal_offset: float | None,
+    ridge_gain: float | None, pingpong_strength: float | None, warp_amplitude: float | None, cell_return: str | None,
+    distance: str | None, jitter: float | None, dtype: str | None, chunks: tuple[int, ...] | None,
+    scheduler: str | None, scheduler_security: str | None, output: str | Path, overwrite: bool,
+) -> None:
     """Render noise from TABLE or --kind to a 16-bit PNG (a stack for 3D), .npy, Zarr or tiled BigTIFF."""
     form, output = output_format(output)
     dim = len(size)

@@ -8,6 +8,8 @@ from __future__ import annotations
 
 import math
 import sys
+from collections.abc import Iterable, Mapping, Sequence
+from typing import TYPE_CHECKING
 
 import click
 import numpy as np
@@ -20,6 +22,9 @@ from ...noise.fractal import octave_offsets
 from ...noise.registry import CELLULAR_OPTIONS
 from ...noise.registry import MODES as FRACTAL_MODE_RECORDS
 from ..options import deprecated, parse_numbers
+
+if TYPE_CHECKING:
+    from ...noise.warp import DomainWarpNoise
 
 KINDS = tuple(NOISE_KINDS)
 #: The command-line spelling of a registry option where it is not ``--`` and the name with dashes: the
@@ -52,7 +57,7 @@ DEFAULT_PERIOD_4D = 32
 DEFAULT_ORDER = 2
 
 
-def _described(name: str, description: str, options) -> str:
+def _described(name: str, description: str, options: Iterable[str]) -> str:
     takes = f" ({', '.join(map(option_name, options))})" if options else ""
     return f"{name}: {description}{takes}"
 
@@ -68,7 +73,7 @@ def mode_help() -> str:
     return "; ".join(_described(name, *MODES[name]) for name in MODES) + "."
 
 
-def parse_size(ctx, param, value):
+def parse_size(ctx: click.Context, param: click.Parameter, value: str) -> tuple[int, ...]:
     """``N0xN1[xN2[xN3]]`` → tuple of ints (sizes in axis order: rows first)."""
     try:
         sizes = tuple(int(part) for part in value.lower().split("x"))
@@ -83,7 +88,7 @@ def parse_size(ctx, param, value):
     return sizes
 
 
-def parse_spacing(ctx, param, value):
+def parse_spacing(ctx: click.Context, param: click.Parameter, value: str | None) -> tuple[float, ...] | None:
     """``S`` or ``S0,S1[,S2]`` → tuple of lattice units per sample, each > 0, or None."""
     spacing = parse_numbers(value, param, example="0.25 or 0.25,0.5")
     if spacing is not None and not all(0 < s < math.inf for s in spacing):
@@ -91,12 +96,12 @@ def parse_spacing(ctx, param, value):
     return spacing
 
 
-def parse_offset(ctx, param, value):
+def parse_offset(ctx: click.Context, param: click.Parameter, value: str) -> tuple[float, ...] | None:
     """``X`` or ``X0,X1[,X2]`` → tuple of coordinates of sample 0."""
     return parse_numbers(value, param, example="3 or 3,5")
 
 
-def parse_chunks(ctx, param, value):
+def parse_chunks(ctx: click.Context, param: click.Parameter, value: str | None) -> tuple[int, ...] | None:
     """``N`` or ``N0xN1[xN2]`` → tuple of ints, or None (the sizes are checked against --size later)."""
     if value is None:
         return None
@@ -107,18 +112,22 @@ def parse_chunks(ctx, param, value):
     return sizes
 
 
-def check_sources(table, kind, seed, period, order, mode, bands, cellular, modal):
+def check_sources(
+    table: str | None, kind: str | None, seed: int | None, period: int | None, order: str | int | None, mode: str,
+    bands: Mapping[str, float | int | None], cellular: Mapping[str, object], modal: Mapping[str, float | None],
+) -> None:
     """Refuse what the chosen source and mode would ignore: cellular options, then the sources, then the modes'.
 
     `bands` maps octaves, lacunarity and gain to their values, `cellular` the cellular options, `modal`
     the combinators' own options (by option name); None means not given.
     """
-    check_cellular(table, kind, mode, period, order, *bands.values(), cellular)
-    check_combination(table, kind, seed, period, order, mode, *bands.values())
+    # bands holds the three values octaves, lacunarity and gain
+    check_cellular(table, kind, mode, period, order, *bands.values(), cellular)  # type: ignore[call-arg, arg-type]
+    check_combination(table, kind, seed, period, order, mode, *bands.values())  # type: ignore[arg-type]
     check_mode_options(mode, modal)
 
 
-def check_variant(table, kind, seed, variant):
+def check_variant(table: str | None, kind: str | None, seed: int | None, variant: int | None) -> tuple[int | None, str]:
     """The variant of TABLE asked for (or None) and the option that asked: --seed is its deprecated spelling."""
     if variant is not None and table is None:
         raise InputError(f"--variant {variant} does not apply to --kind {kind}: it picks one of a TABLE's variants "
@@ -131,16 +140,19 @@ def check_variant(table, kind, seed, variant):
     return seed, "--seed"
 
 
-def check_combination(table, kind, seed, period, order, mode, octaves, lacunarity, gain):
+def check_combination(
+    table: str | None, kind: str | None, seed: int | None, period: int | None, order: str | int | None, mode: str,
+    octaves: int | None, lacunarity: float | None, gain: float | None,
+) -> None:
     """Refuse options that the chosen source or mode would silently ignore."""
     if table is not None and kind is not None:
         raise InputError("give either TABLE or --kind, not both")
     if table is None and kind is None:
         raise InputError(f"give a TABLE (.npy or .npz, or default-1d/2d/3d/4d) or --kind (one of: {', '.join(KINDS)})")
-    ignored = []  # (option, its value, what it does not apply to, why)
+    ignored: list[tuple[str, object, str, str]] = []  # (option, its value, what it does not apply to, why)
     if table is not None:
         ignored += [("--period", period, "a TABLE", "the period of a table is its shape")]
-    elif "period" not in NOISE_KINDS[kind].options:  # Perlin's kinds
+    elif "period" not in NOISE_KINDS[kind].options:  # type: ignore[index]  # Perlin's kinds (a --kind: no TABLE)
         ignored += [("--period", period, f"--kind {kind}", "Perlin noise has period 256"),
                     ("--order", order, f"--kind {kind}", "Perlin noise is gradient noise, not a B-spline of a table")]
     if mode == "noise":
@@ -151,7 +163,7 @@ def check_combination(table, kind, seed, period, order, mode, octaves, lacunarit
             raise InputError(f"{name} {value} does not apply to {target}: {reason}")
 
 
-def check_mode_options(mode, given):
+def check_mode_options(mode: str, given: Mapping[str, float | None]) -> None:
     """Refuse the combinators' own options (`given`: option -> value or None) that `mode` does not use."""
     for name, value in given.items():
         if value is not None and mode not in MODE_OPTIONS[name]:
@@ -162,7 +174,10 @@ def check_mode_options(mode, given):
         raise InputError(f"--warp-amplitude must be a finite number (lattice units); got {amplitude}")
 
 
-def check_cellular(table, kind, mode, period, order, octaves, lacunarity, gain, cellular):
+def check_cellular(
+    table: str | None, kind: str | None, mode: str, period: int | None, order: str | int | None, octaves: int | None,
+    lacunarity: float | None, gain: float | None, cellular: Mapping[str, object],
+) -> None:
     """Refuse the cellular options where no cellular noise is drawn, and what cellular noise does not use."""
     drawn = mode == "cellular" or kind == "cellular"
     given = {name: value for name, value in cellular.items() if value is not None}
@@ -174,7 +189,7 @@ def check_cellular(table, kind, mode, period, order, octaves, lacunarity, gain, 
         raise InputError("--mode cellular reads its feature points from a TABLE (e.g. default-2d); "
                          + ("--kind cellular is cellular noise already (use it with --mode noise, fbm or turbulence)"
                             if kind == "cellular" else f"--kind {kind} has none"))
-    unused = [("--order", order, "it is not a B-spline")]
+    unused: list[tuple[str, object, str]] = [("--order", order, "it is not a B-spline")]
     if kind == "cellular":
         unused.append(("--period", period, "it reads the shipped stabilized table, whose shape is its period"))
     if mode == "cellular":
@@ -185,7 +200,7 @@ def check_cellular(table, kind, mode, period, order, octaves, lacunarity, gain, 
             raise InputError(f"{name} {value} does not apply to cellular noise: {reason}")
 
 
-def check_counts(dim, **given):
+def check_counts(dim: int, **given: Sequence[object] | None) -> None:
     """Refuse --spacing, --offset or --chunks (`given`: name -> values or None) with neither one nor `dim` values."""
     for name, values in given.items():
         if values is not None and len(values) not in (1, dim):
@@ -195,7 +210,9 @@ def check_counts(dim, **given):
             )
 
 
-def check_fractal(octaves, lacunarity, gain, source_range, extent, dim):
+def check_fractal(
+    octaves: int, lacunarity: float, gain: float, source_range: Iterable[float], extent: float, dim: int,
+) -> None:
     """Refuse fBm/turbulence settings whose range or band coordinates overflow, before building them.
 
     The range of the sum is at most ``octaves * |gain|**(octaves-1) * max(|lo|, |hi|)`` and the top band
@@ -222,7 +239,7 @@ def check_fractal(octaves, lacunarity, gain, source_range, extent, dim):
         )
 
 
-def check_warp_reach(noise, extent):
+def check_warp_reach(noise: DomainWarpNoise, extent: float) -> None:
     """Refuse a warp whose displaced points can leave the coordinates a float64 resolves."""
     reach = extent + abs(float(noise.amplitude)) * max(abs(float(v)) for v in noise.field.range)  # inf, no warning
     if reach > MAX_COORDINATE:

@@ -10,8 +10,10 @@ from __future__ import annotations
 import dataclasses
 import json
 import math
-from collections.abc import Callable
+import os
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -27,6 +29,13 @@ from ...noise import FRACTAL_MODES
 from ...noise.base import DEFAULT_CHUNK_SAMPLES, check_chunks
 from ..options import check_memory, require_extra
 from .source import TABLE_VALUES_PER_ENTRY, estimate_memory, mode_settings, table_memory
+
+if TYPE_CHECKING:
+    import dask.array as da
+    from distributed.security import Security
+
+    from ...io.schedulers import Scheduler
+    from ...noise.base import Noise
 
 #: --dtype choices.
 DTYPES = ("float32", "float64", "uint16")
@@ -44,17 +53,17 @@ class Render:
     """A render whose checks have passed: the noise, where and how it is written."""
 
     output: Path
-    noise: object
-    size: tuple
+    noise: Noise
+    size: tuple[int, ...]
     grid: dict
-    blocks: tuple
+    blocks: tuple[tuple[int, ...], ...]
     dtype: str | None
     mode: str
     description: str
     metadata: dict
-    chunks: tuple | None
+    chunks: tuple[int, ...] | None
     scheduler: str | None
-    security: object
+    security: Security | None
     overwrite: bool
 
 
@@ -69,8 +78,8 @@ class OutputFormat:
     name: str
     suffixes: tuple[str, ...]
     default_dtype: str | None
-    memory: Callable
-    write: Callable
+    memory: Callable[[int, int, Callable[[int], float], str | None], float]
+    write: Callable[[Render], tuple[str, bool]]
     dims_error: str | None = None  # refusal of a --size of another number of axes than `dims`
     dims: tuple[int, ...] | None = None
     dtype_error: str | None = None  # refusal of a --dtype other than uint16
@@ -81,10 +90,12 @@ class OutputFormat:
     folder: bool = False
 
 
-def check_options(form, dim, dtype, chunks, scheduler):
+def check_options(
+    form: OutputFormat, dim: int, dtype: str | None, chunks: tuple[int, ...] | None, scheduler: str | None,
+) -> str | None:
     """Refuse --dtype, --chunks and --scheduler where `form` cannot use them; return the dtype."""
     if form.dims is not None and dim not in form.dims:
-        raise InputError(form.dims_error.format(dim=dim))
+        raise InputError(form.dims_error.format(dim=dim))  # type: ignore[union-attr]  # given with dims
     if form.dtype_error is not None and dtype not in (None, "uint16"):
         raise InputError(form.dtype_error.format(dtype=dtype))
     if form.chunks_error is not None and chunks is not None:
@@ -96,7 +107,7 @@ def check_options(form, dim, dtype, chunks, scheduler):
     return dtype or form.default_dtype
 
 
-def check_target(form, output, dim, overwrite):
+def check_target(form: OutputFormat, output: Path, dim: int, overwrite: bool) -> None:
     """Refuse an output that exists (unless `overwrite`) or cannot be written; a PNG stack checks its slices."""
     if form.folder:
         check_zarr_output(output, overwrite=overwrite)
@@ -104,7 +115,9 @@ def check_target(form, output, dim, overwrite):
         check_output(output, overwrite=overwrite)
 
 
-def check_resources(form, size, scheduler, security_file):
+def check_resources(
+    form: OutputFormat, size: Sequence[int], scheduler: str | None, security_file: str | None,
+) -> Security | None:
     """Refuse, before any work, a format whose extra is missing or a PNG too big to open; return the security."""
     if form.modules:
         for module in ("dask.array", *form.modules):
@@ -123,7 +136,7 @@ def check_resources(form, size, scheduler, security_file):
     return security
 
 
-def block_sizes(form, size, chunks):
+def block_sizes(form: OutputFormat, size: Sequence[int], chunks: tuple[int, ...] | None) -> tuple[tuple[int, ...], ...]:
     """The blocks (sizes per axis) a render of `form` computes: --chunks checked against --size, or the default."""
     dim = len(size)
     if chunks is not None and len(chunks) == 1:
@@ -136,7 +149,7 @@ def block_sizes(form, size, chunks):
     return check_chunks(chunks, size, name="--chunks")
 
 
-def tiff_tile(chunks, size):
+def tiff_tile(chunks: tuple[int, ...] | None, size: Sequence[int]) -> tuple[int, int]:
     """The TIFF tile shape: --chunks (one size or two, multiples of 16, within --size) or the default."""
     if chunks is None:
         return (DEFAULT_TILE, DEFAULT_TILE)
@@ -145,9 +158,12 @@ def tiff_tile(chunks, size):
     return check_tile(chunks, size)
 
 
-def check_render_memory(form, kind, is_table, size, blocks, period, fractal, scheduler):
+def check_render_memory(
+    form: OutputFormat, kind: str | None, is_table: bool, size: Sequence[int], blocks: Sequence[Sequence[int]],
+    period: int, fractal: int, scheduler: str | None,
+) -> None:
     """Refuse, before any work, a render whose estimated memory exceeds what is available."""
-    def per_sample(samples):
+    def per_sample(samples: int) -> float:
         return estimate_memory(kind, is_table, samples, period, fractal)
 
     needed = form.memory(math.prod(size), math.prod(b[0] for b in blocks), per_sample, scheduler)
@@ -156,7 +172,10 @@ def check_render_memory(form, kind, is_table, size, blocks, period, fractal, sch
     check_memory(needed, f"--size {'x'.join(map(str, size))}{with_table}")
 
 
-def metadata(noise, kind, table_text, description, mode, bands, spacing, offset, dtype) -> dict:
+def metadata(
+    noise: Noise, kind: str | None, table_text: str, description: str, mode: str, bands: Mapping[str, object],
+    spacing: Iterable[float], offset: Iterable[float], dtype: str | None,
+) -> dict:
     """What a PNG, Zarr store or TIFF records about its noise and grid."""
     return {
         "software": f"stabnoise {__version__}",
@@ -176,14 +195,14 @@ def metadata(noise, kind, table_text, description, mode, bands, spacing, offset,
     }
 
 
-def chunk_bar(output, total):
+def chunk_bar(output: Path, total: int) -> Any:
     """The progress bar over a render's chunks (on a terminal, once a render passes half a second)."""
-    from tqdm import tqdm
+    from tqdm import tqdm  # type: ignore[import-untyped]  # no type stubs are installed for tqdm
 
     return tqdm(total=total, unit="chunk", desc=output.name, delay=0.5, disable=None, leave=False)
 
 
-def write_npy(render):
+def write_npy(render: Render) -> tuple[str, bool]:
     """Compute the whole grid and save it as one .npy file."""
     dtype = render.dtype
     values = render.noise.grid(render.size, **render.grid, dtype=None if dtype == "uint16" else dtype)
@@ -196,7 +215,7 @@ def write_npy(render):
     return f"{render.output}: {shape_text} {values.dtype} {render.mode} of {render.description}", False
 
 
-def write_png(render):
+def write_png(render: Render) -> tuple[str, bool]:
     """Compute the grid block by block into 16-bit pixels and write them as a PNG (or a stack for 3D)."""
     output, noise, size, mode, description, meta = (render.output, render.noise, render.size, render.mode,
                                                     render.description, render.metadata)
@@ -230,17 +249,21 @@ def write_png(render):
             f"{description}"), False
 
 
-def _store_zarr(render, field, where, progress):
+def _store_zarr(render: Render, field: da.Array, where: Scheduler, progress: Callable[[int], object]) -> None:
     write_zarr(field, render.output, attributes=render.metadata, scheduler=where, overwrite=render.overwrite,
                progress=progress)
 
 
-def _store_tiff(render, field, where, progress):
+def _store_tiff(render: Render, field: da.Array, where: Scheduler, progress: Callable[[int], object]) -> None:
     write_tiff(field, render.output, tile=tiff_tile(render.chunks, render.size), metadata=render.metadata,
                scheduler=where, overwrite=render.overwrite, progress=progress, software=render.metadata["software"])
 
 
-def write_chunked(render, store):
+#: Writes a render's dask field on a scheduler, calling the progress with each count of chunks finished.
+Store = Callable[["Render", "da.Array", "Scheduler", Callable[[int], object]], None]
+
+
+def write_chunked(render: Render, store: Store) -> tuple[str, bool]:
     """Compute the grid's blocks on the scheduler and `store` them chunk by chunk (a Zarr store or a TIFF)."""
     output, noise, dtype = render.output, render.noise, render.dtype
     field = noise.to_dask(render.size, chunks=render.blocks, **render.grid, dtype=None if dtype == "uint16" else dtype)
@@ -249,7 +272,7 @@ def write_chunked(render, store):
     bar = chunk_bar(output, math.prod(len(b) for b in render.blocks))
     done = [0]
 
-    def progress(count):
+    def progress(count: int) -> None:
         done[0] += count
         bar.update(count)
 
@@ -267,15 +290,19 @@ def write_chunked(render, store):
     return f"{output}: {shape_text} {dtype} in {bar.total} chunks, {render.mode} of {render.description}", False
 
 
-def _in_one_piece(samples, block, per_sample, scheduler):
+def _in_one_piece(samples: int, block: int, per_sample: Callable[[int], float], scheduler: str | None) -> float:
     return per_sample(samples)
 
 
-def _pixels_and_a_block(samples, block, per_sample, scheduler):  # the 16-bit image and one block in floats
+def _pixels_and_a_block(  # the 16-bit image and one block in floats
+    samples: int, block: int, per_sample: Callable[[int], float], scheduler: str | None,
+) -> float:
     return PNG_BYTES_PER_PIXEL * samples + per_sample(block)
 
 
-def _blocks_in_flight(samples, block, per_sample, scheduler):  # on this machine (a cluster's workers have their own)
+def _blocks_in_flight(  # on this machine (a cluster's workers have their own)
+    samples: int, block: int, per_sample: Callable[[int], float], scheduler: str | None,
+) -> float:
     local = scheduler is None or check_scheduler(scheduler) in LOCAL_SCHEDULERS
     return BLOCKS_IN_FLIGHT * (local_workers() if local else 0) * per_sample(block)
 
@@ -298,7 +325,7 @@ OUTPUT_FORMATS = {form.name: form for form in (_PNG, _NPY, _ZARR, _TIF)}
 SUFFIXES = {suffix: form for form in OUTPUT_FORMATS.values() for suffix in form.suffixes}
 
 
-def output_format(output):
+def output_format(output: str | os.PathLike[str]) -> tuple[OutputFormat, Path]:
     """The format `output`'s suffix names, and the output as a path (a store is a folder: r.zarr/ names it)."""
     form = SUFFIXES.get(Path(output).suffix.lower())
     output = Path(output) if form is not None and form.folder else check_file_name(output)

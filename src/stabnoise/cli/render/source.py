@@ -5,7 +5,9 @@ The source comes from the noise-kind registry; a source with one axis more than 
 
 from __future__ import annotations
 
+from collections.abc import Mapping, Sequence
 from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -19,23 +21,26 @@ from ...noise.perlin import PerlinNoise
 from ..options import FLOAT64_BYTES, POINTWISE_VALUES_PER_SAMPLE, SEPARABLE_VALUES_PER_SAMPLE
 from .arguments import DEFAULT_TABLE_SEED, check_fractal, check_warp_reach
 
+if TYPE_CHECKING:
+    from ...noise.base import Noise
+
 # fbm/turbulence add their running sum; a warp evaluates its source point by point at displaced
 # points (the points and the displacement, d values each, and one component's fBm at a time).
 FRACTAL_VALUES_PER_SAMPLE = 1
 WARP_VALUES_PER_SAMPLE = POINTWISE_VALUES_PER_SAMPLE + 12
 # Building a --kind table, in float64 values per entry (measured the same way on 256^3 tables):
 # value noise keeps the random table and its padded copy; the wavelet tile about four copies.
-TABLE_VALUES_PER_ENTRY = {"value": 2, "wavelet": 5}
+TABLE_VALUES_PER_ENTRY: dict[str | None, int] = {"value": 2, "wavelet": 5}
 
 
-def mode_values(mode) -> int:
+def mode_values(mode: str) -> int:
     """Float64 values per sample that `mode` adds to its source's."""
     if mode in ("noise", "cellular"):
         return 0
     return WARP_VALUES_PER_SAMPLE if mode == "warp" else FRACTAL_VALUES_PER_SAMPLE
 
 
-def estimate_memory(kind, is_table, samples, period, fractal) -> float:
+def estimate_memory(kind: str | None, is_table: bool, samples: int, period: int, fractal: int) -> float:
     """Peak bytes a grid of `samples` samples is expected to need (see the constants above)."""
     separable = is_table or kind in TABLE_VALUES_PER_ENTRY
     per_sample = SEPARABLE_VALUES_PER_SAMPLE if separable else POINTWISE_VALUES_PER_SAMPLE
@@ -43,18 +48,22 @@ def estimate_memory(kind, is_table, samples, period, fractal) -> float:
     return per_sample * samples * FLOAT64_BYTES
 
 
-def table_memory(kind, period, dim) -> float:
+def table_memory(kind: str | None, period: int, dim: int) -> float:
     """Bytes of building the table of a --kind (none for a TABLE or Perlin's kinds)."""
     return TABLE_VALUES_PER_ENTRY.get(kind, 0) * period**dim * FLOAT64_BYTES
 
 
-def build_source(table, kind, seed, period, order, dim, cellular=None, variant=None, variant_option="--variant"):
+def build_source(
+    table: str | None, kind: str | None, seed: int | None, period: int, order: int, dim: int,
+    cellular: Mapping[str, Any] | None = None, variant: int | None = None, variant_option: str = "--variant",
+) -> tuple[Noise, str, str]:
     """The single-band noise named by the options, its description, and what its table is (for metadata).
 
     A TABLE may have one axis more than --size: the render is then a looping animation (:class:`LoopNoise`).
     `variant` picks one of a TABLE's variants (`variant_option` names the option that gave it), `seed`
     seeds a --kind.
     """
+    noise: Noise
     if table is not None:
         loaded = open_table(table)
         if loaded.values.ndim not in (dim, dim + 1):
@@ -68,29 +77,31 @@ def build_source(table, kind, seed, period, order, dim, cellular=None, variant=N
             noise = noise.with_variant(noise.variants_of().choose(variant, name=variant_option))
             name = f"{name}, variant {variant} ({noise.variant})"
         return noise, f"table {name}", name
-    if "period" in NOISE_KINDS[kind].options:
+    # without a TABLE there is a --kind (check_combination refuses neither)
+    if "period" in NOISE_KINDS[kind].options:  # type: ignore[index]
         seed = DEFAULT_TABLE_SEED if seed is None else seed
-        noise = builtin_noise(kind, dim=dim, rng=seed, period=period, order=order)
+        noise = builtin_noise(kind, dim=dim, rng=seed, period=period, order=order)  # type: ignore[arg-type]
         shape = "x".join(map(str, noise.period))
         return noise, f"{kind} noise, table {shape}, seed {seed}", f"{shape}, seed {seed}"
     if kind == "cellular":
         noise = builtin_noise(kind, dim=dim, rng=seed, **(cellular or {}))
         seeded = f"seed {seed}" if seed is not None else "the default shifts"
-        return noise, f"{cellular_text(noise)} of the shipped {dim}D table, {seeded}", seeded
-    noise = builtin_noise(kind, dim=dim, rng=seed)
+        # --kind cellular is a CellularNoise
+        return noise, f"{cellular_text(noise)} of the shipped {dim}D table, {seeded}", seeded  # type: ignore[arg-type]
+    noise = builtin_noise(kind, dim=dim, rng=seed)  # type: ignore[arg-type]
     if not isinstance(noise, PerlinNoise):  # FastNoiseLite's kinds
         seeded = f"seed {seed}" if seed is not None else "its default seed"
-        return noise, f"{NOISE_KINDS[kind].description}, {seeded}", seeded
+        return noise, f"{NOISE_KINDS[kind].description}, {seeded}", seeded  # type: ignore[index]
     seeded = f"seed {seed}" if seed is not None else "Perlin's permutation"
     return noise, f"{noise.kind} Perlin noise, " + seeded, seeded
 
 
-def cellular_text(noise) -> str:
+def cellular_text(noise: CellularNoise) -> str:
     """What a cellular noise draws, for the output's description."""
     return f"cellular noise ({noise.cell_return}, {noise.distance}, jitter {noise.jitter:g})"
 
 
-def mode_settings(noise, mode) -> dict:
+def mode_settings(noise: Noise, mode: str) -> dict:
     """The combinator's own settings as used (ridged/hybrid offset, ridge gain, ping-pong strength, warp amplitude)."""
     if mode in ("noise", "fbm", "turbulence", "cellular"):
         return {}
@@ -99,7 +110,10 @@ def mode_settings(noise, mode) -> dict:
     return {key: float(getattr(noise, name)) for key, name in names.items() if getattr(noise, name) is not None}
 
 
-def build_noise(source, description, mode, size, spacing, offset, cellular, bands, modal):
+def build_noise(
+    source: Noise, description: str, mode: str, size: Sequence[int], spacing: Sequence[float] | None,
+    offset: Sequence[float], cellular: Mapping[str, Any], bands: Mapping[str, Any], modal: Mapping[str, Any],
+) -> tuple[Noise, str]:
     """The noise `mode` draws over `source` on the grid of `size`, and its description.
 
     `bands` holds octaves, lacunarity and gain, `modal` the combinator's own options by their registry
@@ -113,17 +127,19 @@ def build_noise(source, description, mode, size, spacing, offset, cellular, band
     axes = grid_coordinates(size, dim, period, spacing=spacing, offset=offset)  # checks them before any work
     noise = source
     if mode == "cellular":
-        noise = CellularNoise(source.table, bounds=source.range, **cellular)
+        # --mode cellular draws over a TABLE, whose noise is a TableNoise
+        noise = CellularNoise(source.table, bounds=source.range, **cellular)  # type: ignore[attr-defined]
         description = f"{cellular_text(noise)} of {description}"
     elif mode != "noise":
         space = axes if loop is None else axes[:-1]
         # a loop's time axis reaches no further than its circle (centre 0.5, radius r) in the table's axes
         reach = [float(np.max(np.abs(a))) for a in space] + ([] if loop is None else [loop.radius + 1.0])
         extent = max(reach)
-        check_fractal(*bands.values(), source.range, extent, source.dim)
+        # bands holds the three values octaves, lacunarity and gain
+        check_fractal(*bands.values(), source.range, extent, source.dim)  # type: ignore[call-arg]
         noise = fractal_noise(mode, source, **bands, **modal)
         if mode == "warp":
-            check_warp_reach(noise, extent)
+            check_warp_reach(noise, extent)  # type: ignore[arg-type]  # --mode warp is a DomainWarpNoise
     if loop is not None:
         noise = LoopNoise(noise, length=loop.length)
         description = f"a loop through the last two axes of {description}"

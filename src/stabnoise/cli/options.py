@@ -42,7 +42,7 @@ POINTWISE_VALUES_PER_SAMPLE = 48
 
 
 def parse_numbers(
-    value: str | None, param: click.Parameter | None, count: int | None = None, example: str = "1, 2",
+    value: str | None, param: click.Parameter | None, count: int | None = None, example: str = "1,2",
 ) -> tuple[float, ...] | None:
     """``A,B,...`` → tuple of floats (exactly `count` of them when given), or None."""
     if value is None:

@@ -11,6 +11,8 @@ matches.
 
 from __future__ import annotations
 
+from typing import Any
+
 __all__ = ["kernel_identity", "load_optimizer_libraries"]
 
 
@@ -27,10 +29,10 @@ def load_optimizer_libraries() -> None:
     import scipy.sparse.linalg  # noqa: F401
 
 
-def _numpy_simd() -> dict:
+def _numpy_simd() -> dict[str, list[str]]:
     """The instruction sets numpy's loops use here: its build's baseline and those it dispatches to."""
     try:
-        from numpy._core import _multiarray_umath as umath
+        from numpy._core import _multiarray_umath as umath  # type: ignore[attr-defined]  # private: not in numpy's stubs
     except ImportError:  # numpy 1.x
         from numpy.core import _multiarray_umath as umath
     found = umath.__cpu_features__
@@ -40,7 +42,7 @@ def _numpy_simd() -> dict:
     }
 
 
-def kernel_identity() -> dict:
+def kernel_identity() -> dict[str, Any]:
     """What identifies the kernels a stabilization runs on, as JSON data.
 
     Two runs with the same identity, seed and parameters make the same table bit for bit; with another
@@ -57,7 +59,7 @@ def kernel_identity() -> dict:
     """
     import numpy as np
     import scipy
-    from threadpoolctl import threadpool_info
+    from threadpoolctl import threadpool_info  # type: ignore[import-untyped, import-not-found, unused-ignore]  # no stubs
 
     load_optimizer_libraries()
     keys = ("internal_api", "version", "architecture")

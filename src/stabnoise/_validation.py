@@ -10,8 +10,14 @@ import importlib
 import math
 import numbers
 import os
+from collections.abc import Sequence
+from types import ModuleType
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
+
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike, DTypeLike
 
 __all__ = [
     "BAND_LIMITS",
@@ -76,7 +82,7 @@ class InputError(ValueError):
     """A parameter has a value that is not allowed; the message says which and what is."""
 
 
-def describe(value, limit: int = 60) -> str:
+def describe(value: object, limit: int = 60) -> str:
     """Short printable form of a value for an error message, on one line."""
     if isinstance(value, np.ndarray):
         return f"array of shape {value.shape} and dtype {value.dtype}"
@@ -89,12 +95,14 @@ def describe(value, limit: int = 60) -> str:
     return text if len(text) <= limit else text[: limit - 3] + "..."
 
 
-def float_dtype(dtype) -> np.dtype:
+def float_dtype(dtype: DTypeLike) -> np.dtype:
     """The float dtype we compute in: float32 stays float32, everything else becomes float64."""
     return np.dtype(np.float32) if np.dtype(dtype) == np.float32 else np.dtype(np.float64)
 
 
-def check_table_values(table, *, name: str = "table", dims=SUPPORTED_DIMS, even: bool = True) -> np.ndarray:
+def check_table_values(
+    table: ArrayLike, *, name: str = "table", dims: Sequence[int] = SUPPORTED_DIMS, even: bool = True
+) -> np.ndarray:
     """Return the values of `table` as a finite float32/float64 array of a supported dimension and size.
 
     Parameters
@@ -139,7 +147,7 @@ def check_table_values(table, *, name: str = "table", dims=SUPPORTED_DIMS, even:
     return array
 
 
-def check_even_sizes(shape: tuple, *, name: str = "table") -> None:
+def check_even_sizes(shape: tuple[int, ...], *, name: str = "table") -> None:
     """Refuse a table `shape` with a size that is odd or below 2 (the wavelet filters halve each axis)."""
     if any(n < 2 or n % 2 for n in shape):
         raise InputError(
@@ -148,17 +156,17 @@ def check_even_sizes(shape: tuple, *, name: str = "table") -> None:
         )
 
 
-def check_periodic(periodic, *, name: str = "periodic") -> bool:
+def check_periodic(periodic: object, *, name: str = "periodic") -> bool:
     """`periodic` (the kind of AC) as a bool: True or False only (:func:`check_flag`)."""
     return check_flag(periodic, name=name)
 
 
-def check_band_limit(band_limit, *, name: str = "band_limit") -> str:
+def check_band_limit(band_limit: object, *, name: str = "band_limit") -> str:
     """`band_limit` as one of :data:`BAND_LIMITS`."""
     return check_choice(band_limit, BAND_LIMITS, name=name)
 
 
-def check_bounds(bounds, *, name: str = "bounds", within: float | None = None) -> tuple[float, float]:
+def check_bounds(bounds: Any, *, name: str = "bounds", within: float | None = None) -> tuple[float, float]:
     """Return `bounds` as a pair of finite floats ``(lo, hi)`` with ``lo < hi`` (and within ``±within``)."""
     try:
         lo, hi = bounds
@@ -183,8 +191,9 @@ def check_bounds(bounds, *, name: str = "bounds", within: float | None = None) -
 
 
 def check_within_bounds(
-    array: np.ndarray, bounds, *, name: str = "table", hint: str = "pass bounds that contain every value"
-):
+    array: np.ndarray, bounds: Sequence[float], *, name: str = "table",
+    hint: str = "pass bounds that contain every value",
+) -> None:
     """Refuse an array with values outside ``bounds = (lo, hi)``: values are never clamped."""
     lo, hi = bounds
     low, high = float(np.min(array)), float(np.max(array))
@@ -192,14 +201,14 @@ def check_within_bounds(
         raise InputError(f"{name} values span [{low:.6g}, {high:.6g}], outside bounds [{lo:g}, {hi:g}]; {hint}")
 
 
-def check_flag(value, *, name: str) -> bool:
+def check_flag(value: object, *, name: str) -> bool:
     """`value` as a bool: True or False only (text such as "no" is not read as a truth value)."""
     if not isinstance(value, (bool, np.bool_)):
         raise InputError(f"{name} must be True or False; got {describe(value)}")
     return bool(value)
 
 
-def check_choice(value, choices, *, name: str) -> str:
+def check_choice(value: object, choices: Sequence[str], *, name: str) -> str:
     """Return `value` if it is one of `choices` (case-insensitive), else raise naming them all."""
     if isinstance(value, str):
         lowered = value.lower()
@@ -209,7 +218,7 @@ def check_choice(value, choices, *, name: str) -> str:
     raise InputError(f"{name} must be one of {', '.join(map(repr, choices))}; got {describe(value)}")
 
 
-def as_generator(rng, *, name: str = "rng") -> np.random.Generator:
+def as_generator(rng: object, *, name: str = "rng") -> np.random.Generator:
     """`rng` (None, an integer seed from 0 to :data:`MAX_SEED`, a SeedSequence or a Generator) as a Generator (SPEC 7).
 
     A Generator passed in is used as it is (its state advances); a seed is checked by :func:`check_seed`;
@@ -223,7 +232,7 @@ def as_generator(rng, *, name: str = "rng") -> np.random.Generator:
     return np.random.default_rng(check_seed(rng, name=name))
 
 
-def check_seed(seed, *, name: str = "rng") -> int:
+def check_seed(seed: Any, *, name: str = "rng") -> int:
     """`seed` as an int from 0 to :data:`MAX_SEED` (a 64-bit unsigned integer); anything else is refused.
 
     numpy's SeedSequence would take any integer >= 0 and use all of its bits, but a seed is recorded in
@@ -235,13 +244,16 @@ def check_seed(seed, *, name: str = "rng") -> int:
             f"{name} must be None, an integer seed >= 0 (at most 2**64-1), a numpy.random.SeedSequence or a "
             f"numpy.random.Generator; got {describe(seed)}"
         )
-    if not 0 <= seed <= MAX_SEED:
+    if not 0 <= seed <= MAX_SEED:  # type: ignore[operator]  # the stubs of numbers.Integral declare no comparison
         raise InputError(f"{name} must be a seed >= 0 and at most 2**64-1 (a 64-bit unsigned integer); got "
                          f"{describe(seed)}")
     return int(seed)
 
 
-def check_real(value, *, name: str, low=None, low_open: bool = True, high=None, why: str = "") -> float:
+def check_real(
+    value: Any, *, name: str, low: float | None = None, low_open: bool = True, high: float | None = None,
+    why: str = "",
+) -> float:
     """`value` as a finite float, above `low` (or at it unless `low_open`) and at most `high` when given.
 
     Booleans, text, arrays and complex numbers are refused, as are NaN and infinities; `why` (a clause)
@@ -252,12 +264,12 @@ def check_real(value, *, name: str, low=None, low_open: bool = True, high=None, 
     reason = f" ({why})" if why else ""
     if low is not None and (value <= low if low_open else value < low):
         raise InputError(f"{name} must be {'>' if low_open else '>='} {low:.6g}{reason}; got {describe(value)}")
-    if high is not None and value > high:
+    if high is not None and value > high:  # type: ignore[operator]  # the stubs of numbers.Real declare no comparison
         raise InputError(f"{name} must be at most {high:.6g}{reason}; got {describe(value)}")
     return float(value)
 
 
-def _finite_real(value) -> bool:
+def _finite_real(value: Any) -> bool:
     """Whether a real number is finite as a float64 (an integer beyond the float range is not)."""
     try:
         return math.isfinite(value)
@@ -265,17 +277,19 @@ def _finite_real(value) -> bool:
         return False
 
 
-def check_count(value, *, name: str, minimum: int = 1, maximum: int | None = None) -> int:
+def check_count(value: Any, *, name: str, minimum: int = 1, maximum: int | None = None) -> int:
     """`value` as an int in ``[minimum, maximum]``; booleans and non-integers are refused."""
     if isinstance(value, bool) or not isinstance(value, numbers.Integral):
         raise InputError(f"{name} must be a whole number; got {describe(value)}")
-    if value < minimum or (maximum is not None and value > maximum):
+    if value < minimum or (maximum is not None and value > maximum):  # type: ignore[operator]  # as in check_seed
         allowed = f"from {minimum} to {maximum}" if maximum is not None else f"at least {minimum}"
         raise InputError(f"{name} must be a whole number {allowed}; got {describe(value)}")
     return int(value)
 
 
-def check_shape(shape, *, name: str = "shape", dims=SUPPORTED_DIMS, even: bool = False) -> tuple[int, ...]:
+def check_shape(
+    shape: Any, *, name: str = "shape", dims: Sequence[int] = SUPPORTED_DIMS, even: bool = False
+) -> tuple[int, ...]:
     """`shape` (an int for one axis, or a sequence of ints) as a tuple with a supported number of axes.
 
     Sizes must be positive (even and at least 2 with `even`, as the wavelet filters need), and the
@@ -321,7 +335,7 @@ def available_memory() -> int | None:
         return None
 
 
-def import_optional(module: str, message: str, *, error: type[Exception] = ImportError):
+def import_optional(module: str, message: str, *, error: type[Exception] = ImportError) -> ModuleType:
     """`module` imported, or `error` with `message`, one line naming the extra that installs it."""
     try:
         # the top-level package first, as the import statement does: a submodule already loaded must not

@@ -17,14 +17,20 @@ In the command line they are loadable by name wherever a table file is taken: ``
 from __future__ import annotations
 
 import numbers
+import os
+from collections.abc import Mapping
 from importlib import resources
 from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from ._validation import InputError, check_choice, describe
 from .io.tables import load_table
 from .table import Table
+
+if TYPE_CHECKING:
+    from ._stabilize._result import StabilizationResult
 
 __all__ = [
     "DEFAULT_TABLE_SEEDS",
@@ -56,13 +62,13 @@ MEASURE_TOLERANCE = 0.05
 MEASURE_FLOOR = 1e-4
 
 
-def _check_dim(dim) -> int:
+def _check_dim(dim: object) -> int:
     if isinstance(dim, bool) or not isinstance(dim, numbers.Integral) or dim not in DEFAULT_TABLE_SHAPES:
         raise InputError(f"dim must be 1, 2, 3 or 4 (the shipped default tables); got {describe(dim)}")
     return int(dim)
 
 
-def _check_preset(preset) -> str:
+def _check_preset(preset: object) -> str:
     return check_choice(preset, SHIPPED_PRESETS, name="preset")
 
 
@@ -99,7 +105,7 @@ def default_table(dim: int = 2, preset: str = "default") -> Table:
     return loaded.replace(values=loaded.values.astype(np.float64, copy=False))
 
 
-def generate_default_table(dim: int, preset: str = "default"):
+def generate_default_table(dim: int, preset: str = "default") -> StabilizationResult:
     """Stabilize a shipped table from its fixed seed with the default method (what the file holds)."""
     from ._stabilize import stabilize  # the optimizer is needed only to regenerate
 
@@ -107,7 +113,7 @@ def generate_default_table(dim: int, preset: str = "default"):
     return stabilize(DEFAULT_TABLE_SHAPES[dim], rng=DEFAULT_TABLE_SEEDS[dim], preset=preset)
 
 
-def kernels_differ(metadata: dict) -> str | None:
+def kernels_differ(metadata: Mapping[str, Any]) -> str | None:
     """Why a table made with `metadata` is not expected here bit for bit; None when it is.
 
     It is when the kernels it records (``metadata["kernels"]``) are those of this machine
@@ -123,7 +129,7 @@ def kernels_differ(metadata: dict) -> str | None:
     return f"the table was made with other kernels: {'; '.join(changed)}" if changed else None
 
 
-def measures_differ(metadata: dict, result) -> list[str]:
+def measures_differ(metadata: Mapping[str, Any], result: StabilizationResult) -> list[str]:
     """The terms (CS, AC, BL) in which `result` misses the measures a table's `metadata` records.
 
     A term matches within :data:`MEASURE_TOLERANCE` of the recorded value, or within :data:`MEASURE_FLOOR`
@@ -139,7 +145,7 @@ def measures_differ(metadata: dict, result) -> list[str]:
     return missed
 
 
-def open_table(source) -> Table:
+def open_table(source: str | os.PathLike[str]) -> Table:
     """A table file (``.npy``/``.npz``), or a shipped table by name (``default-2d``, ``separable-3d``, ...).
 
     A name is taken as a shipped table only when no file of that name exists.

@@ -18,6 +18,7 @@ import dataclasses
 import types
 from collections.abc import Mapping
 from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -34,10 +35,13 @@ from ._validation import (
     describe,
 )
 
+if TYPE_CHECKING:
+    from numpy.typing import DTypeLike
+
 __all__ = ["Table", "as_table", "table_and_bounds"]
 
 #: The metadata of a table that declares nothing.
-_NOTHING = types.MappingProxyType({})
+_NOTHING: Mapping[str, Any] = types.MappingProxyType({})
 #: The fields that a plain array leaves None.
 _DECLARED = ("bounds", "periodic", "band_limit", "constraints", "path")
 
@@ -93,11 +97,11 @@ class Table:
     periodic: bool | None = None
     band_limit: str | None = None
     constraints: object | None = None
-    metadata: Mapping = dataclasses.field(default_factory=dict)
+    metadata: Mapping[str, Any] = dataclasses.field(default_factory=dict)
     path: Path | None = None
     stored_dtype: np.dtype | None = None
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         given = self.values
         values = check_table_values(given, name="Table values", even=False).view()
         values.setflags(write=False)
@@ -142,7 +146,7 @@ class Table:
     table = property(lambda self: self.values,
                      doc="The values, under the name tables read from files had before :class:`Table` (use values).")
 
-    def __array__(self, dtype=None, copy=None):
+    def __array__(self, dtype: DTypeLike | None = None, copy: bool | None = None) -> np.ndarray:
         """The values for numpy (``numpy.asarray(table)``), in `dtype` when given; a copy when `copy`."""
         if copy is False and dtype is not None and np.dtype(dtype) != self.values.dtype:
             raise ValueError(f"the values of a Table are {self.values.dtype}; {np.dtype(dtype)} needs a copy")
@@ -159,11 +163,13 @@ class Table:
         return (f"Table(shape={self.shape}, dtype={self.dtype}, bounds={bounds}, periodic={self.periodic}, "
                 f"band_limit={self.band_limit!r}{extra})")
 
-    def replace(self, **changes) -> Table:
+    def replace(self, **changes: Any) -> Table:
         """A copy with the fields in `changes` replaced (:func:`dataclasses.replace`), checked again."""
         return dataclasses.replace(self, **changes)
 
-    def resolve(self, bounds=None, periodic=None, band_limit=None) -> tuple[tuple[float, float], bool, str]:
+    def resolve(
+        self, bounds: object = None, periodic: object = None, band_limit: object = None
+    ) -> tuple[tuple[float, float], bool, str]:
         """The bounds, kind of AC and band limit to measure this table with.
 
         Each is the argument when given, else what the table declares, else the measures' default:
@@ -184,7 +190,7 @@ class Table:
         return bounds, periodic, band_limit
 
 
-def as_table(table, *, name: str = "table", even: bool = True) -> Table:
+def as_table(table: Any, *, name: str = "table", even: bool = True) -> Table:
     """`table` as a :class:`Table`: the one conversion every stage uses.
 
     Parameters
@@ -224,7 +230,9 @@ def as_table(table, *, name: str = "table", even: bool = True) -> Table:
     return Table._declaring_nothing(check_table_values(table, name=name, even=even), _dtype_of(table))
 
 
-def table_and_bounds(table, bounds=None, *, name: str = "table", even: bool = True) -> tuple[np.ndarray, tuple]:
+def table_and_bounds(
+    table: Any, bounds: object = None, *, name: str = "table", even: bool = True
+) -> tuple[np.ndarray, tuple[float, float]]:
     """The checked values of `table` (a :class:`Table` or an array) and its bounds.
 
     `bounds` given wins; else the bounds the table declares; else :data:`~stabnoise.DEFAULT_BOUNDS`
@@ -235,7 +243,7 @@ def table_and_bounds(table, bounds=None, *, name: str = "table", even: bool = Tr
     return declared.values, check_bounds(_first(bounds, declared.bounds, DEFAULT_BOUNDS), within=MAX_VALUE)
 
 
-def _first(*choices):
+def _first(*choices: Any) -> Any:
     """The first of `choices` that is not None (the last when all are)."""
     for choice in choices[:-1]:
         if choice is not None:
@@ -243,6 +251,6 @@ def _first(*choices):
     return choices[-1]
 
 
-def _dtype_of(values) -> np.dtype:
+def _dtype_of(values: object) -> np.dtype:
     """The dtype `values` have as given (an array's own, the one numpy picks for a list)."""
     return values.dtype if isinstance(values, (np.ndarray, Table)) else np.asarray(values).dtype

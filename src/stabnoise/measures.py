@@ -31,6 +31,8 @@ References
 from __future__ import annotations
 
 import dataclasses
+from collections.abc import Sequence
+from typing import Any, Literal, overload
 
 import numpy as np
 
@@ -79,6 +81,10 @@ VALUES_PER_BUCKET = 5
 #: before their autocorrelation: its squared sums would underflow or overflow (AC is scale-invariant).
 _SAFE_MAGNITUDE = (2.0**-200, 2.0**200)
 
+#: Bounds a measure is given (``(lo, hi)``, or None: the table's own); a measure with its gradient (table-shaped).
+_Bounds = Sequence[float] | None
+_Gradient = tuple[float, np.ndarray]
+
 
 @dataclasses.dataclass(frozen=True)
 class Measures:
@@ -121,7 +127,7 @@ class Measures:
         """``"periodic"`` or ``"aperiodic"``: which AC :attr:`ac` is."""
         return "periodic" if self.periodic else "aperiodic"
 
-    def as_dict(self) -> dict:
+    def as_dict(self) -> dict[str, Any]:
         """The five measures as a plain dict, each with the kind it is of.
 
         ``cs, ac, ac_kind, bl, band_limit, d2, p_value``: a number is never separated from its kind.
@@ -137,7 +143,9 @@ class Measures:
         }
 
 
-def _resolve(table, bounds=None, periodic=None, band_limit=None):
+def _resolve(
+    table: Any, bounds: object = None, periodic: object = None, band_limit: object = None
+) -> tuple[np.ndarray, tuple[float, float], bool, str]:
     """The values of `table` (a :class:`~stabnoise.Table` or an array), and its bounds, AC kind and band limit.
 
     Each is the argument when given, else what the table declares, else the default
@@ -147,7 +155,7 @@ def _resolve(table, bounds=None, periodic=None, band_limit=None):
     return (declared.values, *declared.resolve(bounds, periodic, band_limit))
 
 
-def bucket_count(table_size: int, buckets=None) -> int:
+def bucket_count(table_size: int, buckets: object = None) -> int:
     """Number of buckets K: `buckets` if given, else ``table_size // 5`` (at least 1)."""
     if buckets is None:
         return max(1, table_size // VALUES_PER_BUCKET)
@@ -158,14 +166,18 @@ def bucket_count(table_size: int, buckets=None) -> int:
     return int(buckets)
 
 
-def _bucket_positions(x: np.ndarray, bounds, buckets: int) -> np.ndarray:
+def _bucket_positions(x: np.ndarray, bounds: Sequence[float], buckets: int) -> np.ndarray:
     """Positions of the values in bucket units, 0 at `lo` and K at `hi`; refuses values outside."""
     check_within_bounds(x, bounds)
     lo, hi = bounds
     return (x.astype(np.float64).ravel() - lo) * (buckets / (hi - lo))
 
 
-def cs(table, *, bounds=None, buckets=None, gradient: bool = False):
+@overload
+def cs(table: Any, *, bounds: _Bounds = ..., buckets: int | None = ..., gradient: Literal[False] = ...) -> float: ...
+@overload
+def cs(table: Any, *, bounds: _Bounds = ..., buckets: int | None = ..., gradient: Literal[True]) -> _Gradient: ...
+def cs(table: Any, *, bounds: _Bounds = None, buckets: int | None = None, gradient: bool = False) -> float | _Gradient:
     """Smoothed chi-squared uniformity term CS (Yoon & Lee eq. 2).
 
     .. math:: CS(X) = \\sum_{j=1}^{K} \\Big(\\sum_i \\phi_j(x_i) - N/K\\Big)^2
@@ -214,7 +226,7 @@ def cs(table, *, bounds=None, buckets=None, gradient: bool = False):
     return value, grad.reshape(x.shape).astype(x.dtype, copy=False)
 
 
-def soft_bucket_counts(x: np.ndarray, bounds, buckets: int):
+def soft_bucket_counts(x: np.ndarray, bounds: Sequence[float], buckets: int) -> tuple[np.ndarray, ...]:
     """Smooth bucket counts of CS and their sparse derivative.
 
     Every value lands in two neighbouring buckets, ``left`` and ``right``; moving it up by ``dx`` moves
@@ -240,7 +252,7 @@ def soft_bucket_counts(x: np.ndarray, bounds, buckets: int):
     return counts, left, right, slope
 
 
-def chi_squared(table, *, bounds=None, buckets=None) -> tuple[float, float]:
+def chi_squared(table: Any, *, bounds: _Bounds = None, buckets: int | None = None) -> tuple[float, float]:
     """Plain chi-squared statistic D² (eq. 1) with K hard buckets, and its p-value.
 
     .. math:: D^2 = \\sum_j (m_j - N/K)^2 / (N/K)
@@ -264,7 +276,7 @@ def chi_squared(table, *, bounds=None, buckets=None) -> tuple[float, float]:
     return d2, p_value
 
 
-def _lag_shape(shape, periodic: bool):
+def _lag_shape(shape: Sequence[int], periodic: bool) -> tuple[int, ...]:
     return tuple(shape) if periodic else tuple(2 * n for n in shape)
 
 
@@ -291,7 +303,7 @@ def _centred(x: np.ndarray) -> tuple[np.ndarray, int]:
     return np.ldexp(centred, second), first + second
 
 
-def autocorrelation(table, *, periodic=None) -> np.ndarray:
+def autocorrelation(table: Any, *, periodic: bool | None = None) -> np.ndarray:
     """Autocorrelation ``autoc(k)`` (eq. 4) of a table at every offset vector.
 
     Returns an array in FFT lag order: entry ``k`` (indices modulo the array size) is the offset ``k``;
@@ -305,7 +317,7 @@ def autocorrelation(table, *, periodic=None) -> np.ndarray:
     return lags / lags.flat[0]
 
 
-def lag_products(centred: np.ndarray, periodic: bool):
+def lag_products(centred: np.ndarray, periodic: bool) -> tuple[np.ndarray, np.ndarray]:
     """``R_k = sum_i y_i y_{i+k}`` at every offset of a centred table, and its spectrum on the lag grid.
 
     The lag grid is the table's shape (periodic) or twice it per axis (zero-padded, with the offsets
@@ -322,17 +334,22 @@ def lag_products(centred: np.ndarray, periodic: bool):
     return lags, spectrum
 
 
-def _zero_padding_offsets(lags: np.ndarray, shape, periodic: bool) -> None:
+def _zero_padding_offsets(lags: np.ndarray, shape: Sequence[int], periodic: bool) -> None:
     """On the zero-padded grid, offset n along an axis is no offset of the table: set it to 0."""
     if periodic:
         return
     for axis, n in enumerate(shape):
-        index = [slice(None)] * len(shape)
+        index: list[slice | int] = [slice(None)] * len(shape)
         index[axis] = n
         lags[tuple(index)] = 0.0
 
 
-def ac(table, *, periodic=None, gradient: bool = False, smoothing: float = DEFAULT_AC_SMOOTHING):
+@overload
+def ac(table: Any, *, periodic: bool | None = ..., gradient: Literal[False] = ..., smoothing: float = ...) -> float: ...
+@overload
+def ac(table: Any, *, periodic: bool | None = ..., gradient: Literal[True], smoothing: float = ...) -> _Gradient: ...
+def ac(table: Any, *, periodic: bool | None = None, gradient: bool = False,
+       smoothing: float = DEFAULT_AC_SMOOTHING) -> float | _Gradient:
     """Autocorrelation term AC (Yoon & Lee eqs. 4-5): the sum of ``|autoc(k)|`` over offsets ``k != 0``.
 
     Parameters
@@ -383,7 +400,8 @@ def ac(table, *, periodic=None, gradient: bool = False, smoothing: float = DEFAU
     return value, np.ldexp(grad, exponent).astype(x.dtype, copy=False)
 
 
-def autocorrelation_vjp(centred, spectrum, weights, r, energy) -> np.ndarray:
+def autocorrelation_vjp(centred: np.ndarray, spectrum: np.ndarray, weights: np.ndarray, r: np.ndarray,
+                        energy: float) -> np.ndarray:
     """``sum_k weights_k d autoc(k) / dx`` for a table ``x`` with ``centred = x - mean(x)``.
 
     `spectrum`, `r` and `energy` (``R_0``) come from the same autocorrelation computation; `weights`
@@ -403,7 +421,8 @@ def autocorrelation_vjp(centred, spectrum, weights, r, energy) -> np.ndarray:
     return grad_y - grad_y.mean()
 
 
-def autocorrelation_jvp(centred, spectrum, direction, r, energy, periodic: bool) -> np.ndarray:
+def autocorrelation_jvp(centred: np.ndarray, spectrum: np.ndarray, direction: np.ndarray, r: np.ndarray,
+                        energy: float, periodic: bool) -> np.ndarray:
     """Directional derivative of ``autoc(k)`` at every offset along `direction` (table-shaped).
 
     ``dR_k = sum_i (v_i y_{i+k} + y_i v_{i+k})`` has the spectrum ``2 Re(conj(Y) V)``; offset 0 and the
@@ -421,7 +440,12 @@ def autocorrelation_jvp(centred, spectrum, direction, r, energy, periodic: bool)
     return d_r
 
 
-def bl(table, *, bounds=None, band_limit=None, gradient: bool = False):
+@overload
+def bl(table: Any, *, bounds: _Bounds = ..., band_limit: str | None = ..., gradient: Literal[False] = ...) -> float: ...
+@overload
+def bl(table: Any, *, bounds: _Bounds = ..., band_limit: str | None = ..., gradient: Literal[True]) -> _Gradient: ...
+def bl(table: Any, *, bounds: _Bounds = None, band_limit: str | None = None,
+       gradient: bool = False) -> float | _Gradient:
     """Band-limitation term BL (Yoon & Lee eq. 6): the energy of the table's low band.
 
     Parameters
@@ -470,7 +494,7 @@ def bl(table, *, bounds=None, band_limit=None, gradient: bool = False):
     return value, (2.0 * adjoint(low)).astype(x.dtype, copy=False)
 
 
-def _rfft_multiplicity(shape) -> np.ndarray:
+def _rfft_multiplicity(shape: Sequence[int]) -> np.ndarray:
     """How many frequencies of the full grid every rfftn entry stands for (1 or 2), last-axis shaped."""
     n = shape[-1]
     counts = np.full(n // 2 + 1, 2.0)
@@ -478,13 +502,16 @@ def _rfft_multiplicity(shape) -> np.ndarray:
     return counts
 
 
-def _about_centre(x: np.ndarray, bounds) -> np.ndarray:
+def _about_centre(x: np.ndarray, bounds: Sequence[float]) -> np.ndarray:
     """`x` minus the centre of `bounds` (untouched when the bounds are centred on 0)."""
     centre = (bounds[0] + bounds[1]) / 2.0
     return x - centre if centre else x
 
 
-def measure(table, *, bounds=None, periodic=None, buckets=None, band_limit=None) -> Measures:
+def measure(
+    table: Any, *, bounds: _Bounds = None, periodic: bool | None = None, buckets: int | None = None,
+    band_limit: str | None = None,
+) -> Measures:
     """All measures of a table in one call.
 
     Parameters
@@ -525,7 +552,8 @@ def measure(table, *, bounds=None, periodic=None, buckets=None, band_limit=None)
 
 
 def expected_terms(
-    shape, *, bounds=DEFAULT_BOUNDS, periodic: bool = False, buckets=None, band_limit: str = "separable"
+    shape: Sequence[int], *, bounds: Sequence[float] = DEFAULT_BOUNDS, periodic: bool = False,
+    buckets: int | None = None, band_limit: str = "separable",
 ) -> tuple[float, float, float]:
     """Expected CS, AC and BL of a table of independent values uniform in `bounds`.
 

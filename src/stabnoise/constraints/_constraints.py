@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import numbers
+from collections.abc import Sequence
+from typing import TYPE_CHECKING, Any, SupportsIndex
 
 import numpy as np
 
@@ -10,12 +12,15 @@ from .._validation import MAX_COORDINATE, MAX_VALUE, SUPPORTED_DIMS, InputError,
 from ._constants import AXES
 from ._system import ConstraintSystem
 
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike
+
 __all__ = ["Constraints"]
 
 _DIMS = f"{min(SUPPORTED_DIMS)} to {max(SUPPORTED_DIMS)}"  # for the messages
 
 
-def _real_array(value, name: str) -> np.ndarray:
+def _real_array(value: object, name: str) -> np.ndarray:
     """`value` as a float64 array, or a refusal naming `name` (text, objects, complex, booleans, ragged lists)."""
     try:
         array = np.asarray(value)
@@ -26,7 +31,7 @@ def _real_array(value, name: str) -> np.ndarray:
     return array.astype(np.float64)
 
 
-def _label(labels, j, default):
+def _label(labels: tuple[str, ...] | None, j: SupportsIndex, default: str) -> str:
     return labels[j] if labels is not None else f"{default} {j}"
 
 
@@ -55,11 +60,12 @@ class Constraints:
     """
 
     def __init__(
-        self, points=None, values=None, gradients=None, *, pinned=None, pinned_values=None,
-        point_labels=None, pin_labels=None,
-    ):
-        dims = set()
-        self.pinned_shape = None
+        self, points: ArrayLike | None = None, values: ArrayLike | None = None, gradients: ArrayLike | None = None,
+        *, pinned: ArrayLike | None = None, pinned_values: ArrayLike | None = None,
+        point_labels: Sequence[str] | None = None, pin_labels: Sequence[str] | None = None,
+    ) -> None:
+        dims: set[int] = set()
+        self.pinned_shape: tuple[int, ...] | None = None
         if np.ma.isMaskedArray(pinned):
             if pinned_values is not None:
                 raise InputError("pinned_values must be None when pinned is a masked array (its data are the values)")
@@ -89,7 +95,7 @@ class Constraints:
         self._check_finite()
 
     @staticmethod
-    def _pins(pinned, pinned_values):
+    def _pins(pinned: ArrayLike | None, pinned_values: ArrayLike | None) -> tuple[np.ndarray, np.ndarray]:
         if pinned is None:
             if pinned_values is not None:
                 raise InputError("pinned_values were given without pinned (the lattice indices they belong to)")
@@ -119,7 +125,9 @@ class Constraints:
         return index.astype(np.int64), values
 
     @staticmethod
-    def _points(points, values, gradients):
+    def _points(
+        points: ArrayLike | None, values: ArrayLike | None, gradients: Any
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         if points is None:
             if values is not None or gradients is not None:
                 raise InputError("values or gradients were given without points")
@@ -134,10 +142,10 @@ class Constraints:
         vals = _real_array(values, "values").reshape(-1)
         if vals.size != coords.shape[0]:
             raise InputError(f"points has {coords.shape[0]} points but values has {vals.size} values")
-        has = np.zeros(coords.shape[0], dtype=bool)
-        grads = np.zeros(coords.shape)
+        has: np.ndarray = np.zeros(coords.shape[0], dtype=bool)
+        grads: np.ndarray = np.zeros(coords.shape)
         if gradients is not None:
-            mask = np.ma.getmaskarray(gradients) if np.ma.isMaskedArray(gradients) else None
+            mask: np.ndarray | None = np.ma.getmaskarray(gradients) if np.ma.isMaskedArray(gradients) else None
             data = _real_array(gradients.data if mask is not None else gradients, "gradients")
             if data.ndim == 1 and coords.shape[1] == 1:
                 data = data[:, None]
@@ -147,11 +155,12 @@ class Constraints:
             if mask is not None and (mask.any(axis=1) != mask.all(axis=1)).any():
                 j = int(np.flatnonzero(mask.any(axis=1) != mask.all(axis=1))[0])
                 raise InputError(f"point constraint {j}: its gradient is partly masked; mask all of it or none")
-            has = np.ones(coords.shape[0], dtype=bool) if mask is None else ~mask.all(axis=1)
+            # ~mask.all(axis=1) of the 2-D mask is an array, which numpy's stubs do not tell from a scalar
+            has = np.ones(coords.shape[0], dtype=bool) if mask is None else ~mask.all(axis=1)  # type: ignore[assignment]
             grads = np.where(has[:, None], data, 0.0)
         return coords, vals, grads, has
 
-    def _check_finite(self):
+    def _check_finite(self) -> None:
         for j in range(len(self.values)):
             point = self.points[j]
             where = f"{self.point_name(j)}"
@@ -164,18 +173,18 @@ class Constraints:
                 raise InputError(f"{where} has value {float(self.values[j])}; values must be finite numbers")
             if self.has_gradient[j] and not np.isfinite(self.gradients[j]).all():
                 raise InputError(f"{where} has gradient {self.gradients[j].tolist()}; gradients must be finite")
-        for j in np.flatnonzero(~np.isfinite(self.pin_values)):
-            raise InputError(f"{self.pin_name(j)} has value {float(self.pin_values[j])}; values must be finite numbers")
+        for k in np.flatnonzero(~np.isfinite(self.pin_values)):
+            raise InputError(f"{self.pin_name(k)} has value {float(self.pin_values[k])}; values must be finite numbers")
 
     @staticmethod
-    def _coords(point) -> str:
+    def _coords(point: np.ndarray) -> str:
         return "(" + ", ".join(f"{a}={float(c):g}" for a, c in zip(AXES, point)) + ")"
 
-    def point_name(self, j: int) -> str:
+    def point_name(self, j: SupportsIndex) -> str:
         """How error messages name point constraint `j`: its label and its coordinates."""
         return f"{_label(self.point_labels, j, 'point constraint')} at {self._coords(self.points[j])}"
 
-    def pin_name(self, j: int) -> str:
+    def pin_name(self, j: SupportsIndex) -> str:
         """How error messages name pinned value `j`: its label and its lattice index."""
         return f"{_label(self.pin_labels, j, 'pinned value')} at index {tuple(self.pins[j].tolist())}"
 
@@ -187,7 +196,7 @@ class Constraints:
         return (f"Constraints({len(self.values)} points, {gradients} with gradients, "
                 f"{len(self.pin_values)} pinned values, dim={self.dim})")
 
-    def as_dict(self) -> dict:
+    def as_dict(self) -> dict[str, Any]:
         """The constraints as JSON-ready lists (the ``constraints`` entry of a table file's metadata)."""
         return {
             "dim": self.dim,
@@ -199,7 +208,7 @@ class Constraints:
         }
 
     @classmethod
-    def from_dict(cls, data, *, name: str = "constraints") -> Constraints:
+    def from_dict(cls, data: object, *, name: str = "constraints") -> Constraints:
         """The inverse of :meth:`as_dict` (refuses anything else with one line naming `name`)."""
         keys = {"dim", "points", "values", "gradients", "pinned", "pinned_values"}
         if not isinstance(data, dict) or not set(data) <= keys:
@@ -225,7 +234,7 @@ class Constraints:
             pinned=pins if len(pins) else None, pinned_values=data.get("pinned_values") if len(pins) else None,
         )
 
-    def system(self, shape, bounds) -> ConstraintSystem:
+    def system(self, shape: object, bounds: object) -> ConstraintSystem:
         """Check the constraints against a table of `shape` within `bounds` and build their equations."""
         return ConstraintSystem(self, check_shape(shape), check_bounds(bounds, within=MAX_VALUE))
 

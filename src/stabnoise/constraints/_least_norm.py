@@ -1,9 +1,16 @@
 """Least-norm solutions of one sparse system of equations, factored once."""
 
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
 import numpy as np
 
 from .._validation import InputError
 from ._constants import DENSE_EQUATIONS
+
+if TYPE_CHECKING:
+    from scipy.sparse import csr_matrix
 
 __all__ = ["LeastNorm"]
 
@@ -16,7 +23,7 @@ class LeastNorm:
     variables (columns) fixed, by a rank update of the Gram matrix.
     """
 
-    def __init__(self, matrix):
+    def __init__(self, matrix: csr_matrix) -> None:
         import scipy.sparse.linalg
 
         self.matrix, self.transposed = matrix, matrix.T.tocsr()
@@ -37,15 +44,16 @@ class LeastNorm:
                     f"{DENSE_EQUATIONS} of them each must be independent (remove repeated points)"
                 ) from None
 
-    def solve(self, residual, held=None) -> np.ndarray:
+    def solve(self, residual: np.ndarray, held: np.ndarray | None = None) -> np.ndarray:
         """The least-norm correction ``c`` with ``A c = r`` (and ``c = 0`` on the `held` columns)."""
         if held is not None:
             return self._solve_held(residual, held)
         if self.lu is not None:
             return self.transposed @ self.lu.solve(residual)
-        return self.dense.T @ (self.vectors @ (self.inverse * (self.vectors.T @ residual)))
+        # without an LU the dense factors are set, which the type checker cannot follow
+        return self.dense.T @ (self.vectors @ (self.inverse * (self.vectors.T @ residual)))  # type: ignore[union-attr]
 
-    def _solve_held(self, residual, held):
+    def _solve_held(self, residual: np.ndarray, held: np.ndarray) -> np.ndarray:
         import scipy.sparse.linalg
 
         if self.dense is not None:

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING, Any, SupportsIndex
+
 import numpy as np
 
 from .._validation import InputError
@@ -18,10 +20,17 @@ from ._constants import (
 )
 from ._least_norm import LeastNorm
 
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike
+    from scipy.sparse import csr_matrix, spmatrix
+
+    from ..measures import Measures
+    from ._constraints import Constraints
+
 __all__ = ["ConstraintSystem", "constraint_report", "slots_left"]
 
 
-def _point_matrix(points, shape, derivative_axis=None):
+def _point_matrix(points: np.ndarray, shape: tuple[int, ...], derivative_axis: int | None = None) -> csr_matrix:
     """Sparse ``(M, N)`` matrix of the noise (or its derivative along an axis) at `points`, in the table.
 
     Row ``j`` holds the ``3^d`` products of the per-axis B-spline weights of point ``j`` at the flat
@@ -62,7 +71,7 @@ class ConstraintSystem:
         the whole flat table; :attr:`rhs` the values they set, :attr:`owner` the point of each row.
     """
 
-    def __init__(self, constraints, shape, bounds):
+    def __init__(self, constraints: Constraints, shape: tuple[int, ...], bounds: tuple[float, float]) -> None:
         self.constraints, self.shape, self.bounds = constraints, shape, bounds
         self.size = int(np.prod(shape))
         self.width = bounds[1] - bounds[0]
@@ -87,9 +96,9 @@ class ConstraintSystem:
 
     # --- checks ------------------------------------------------------------------------------------
 
-    def _check_pins(self):
+    def _check_pins(self) -> None:
         c, (lo, hi) = self.constraints, self.bounds
-        first = {}
+        first: dict[int, int] = {}
         for j, (index, value) in enumerate(zip(c.pins, c.pin_values)):
             if len(index) != len(self.shape) or any(not 0 <= i < n for i, n in zip(index, self.shape)):
                 raise InputError(f"{c.pin_name(j)} lies outside a table of shape {self.shape} "
@@ -109,11 +118,14 @@ class ConstraintSystem:
         self.free = np.flatnonzero(is_free)
         self._is_free = is_free
 
-    def _build_equations(self):
+    def _build_equations(self) -> None:
         import scipy.sparse
 
         c = self.constraints
-        blocks, rhs, owner, component = [], [], [], []
+        blocks: list[csr_matrix] = []
+        rhs: list[np.ndarray] = []
+        owner: list[np.ndarray] = []
+        component: list[np.ndarray] = []
         if len(c.values):
             blocks.append(_point_matrix(c.points, self.shape))
             rhs.append(c.values)
@@ -134,12 +146,12 @@ class ConstraintSystem:
             self.matrix = scipy.sparse.csr_matrix((0, self.size))
             self.rhs, self.owner, self.component = np.zeros(0), np.zeros(0, dtype=np.int64), np.zeros(0, dtype=np.int64)
 
-    def _row_name(self, row: int) -> str:
+    def _row_name(self, row: SupportsIndex) -> str:
         axis = self.component[row]
         what = "value" if axis < 0 else f"gradient component g{AXES[axis]}"
         return f"{self.constraints.point_name(self.owner[row])} ({what} {self.rhs[row]:g})"
 
-    def _check_reach(self):
+    def _check_reach(self) -> None:
         """Each equation alone must be reachable by a table within the bounds, given the pins.
 
         Over the box, a row ``w`` reaches ``[Σ min(w lo, w hi), Σ max(w lo, w hi)]`` on its free values
@@ -171,7 +183,7 @@ class ConstraintSystem:
         self._active = np.flatnonzero((positive != 0) | (negative != 0))
         self.offset = self.rhs - pinned_part  # what the free values must give
 
-    def _prepare_projection(self):
+    def _prepare_projection(self) -> None:
         """The free values the equations touch (their support) and the factored Gram matrix there."""
         free_matrix = self.matrix[self._active] @ _diagonal(self._is_free.astype(float))
         self.support = np.unique(free_matrix.indices)
@@ -179,7 +191,7 @@ class ConstraintSystem:
         self._local_rhs = self.offset[self._active]
         self._solver = LeastNorm(self._local)
 
-    def _check_consistent(self):
+    def _check_consistent(self) -> None:
         """Refuse equations that contradict each other (ignoring the bounds: the projection tests those)."""
         if not len(self._active):
             return
@@ -200,14 +212,14 @@ class ConstraintSystem:
         """Whether any point constraint acts on free values (pins alone need no projection)."""
         return len(self._active) > 0
 
-    def embed(self, free_values) -> np.ndarray:
+    def embed(self, free_values: ArrayLike) -> np.ndarray:
         """The table with `free_values` at :attr:`free` and the pinned values at :attr:`pinned`."""
         out = np.empty(self.size)
         out[self.free] = free_values
         out[self.pinned] = self.pinned_values
         return out.reshape(self.shape)
 
-    def _high_pass_solver(self):
+    def _high_pass_solver(self) -> tuple[csr_matrix, np.ndarray, np.ndarray]:
         """Least-norm corrections with little low-band energy, local: ``c = K Aᵀ (A K Aᵀ)⁺ r``.
 
         ``K = I - S``, ``S`` the separable binomial smoothing ``[1, 4, 6, 4, 1] / 16`` along every axis
@@ -234,7 +246,7 @@ class ConstraintSystem:
             self._high_pass = (spread, vectors[:, keep], 1.0 / eigenvalues[keep])
         return self._high_pass
 
-    def project(self, table, *, high_pass: bool = False) -> np.ndarray:
+    def project(self, table: ArrayLike, *, high_pass: bool = False) -> np.ndarray:
         """A table near `table` (float64) that satisfies every constraint within the bounds.
 
         Pinned values are set. With `high_pass`, a first least-norm correction through a compact
@@ -282,10 +294,10 @@ class ConstraintSystem:
         x[self.support] = values
         return x.reshape(self.shape)
 
-    def _misses(self, values) -> np.ndarray:
+    def _misses(self, values: np.ndarray) -> np.ndarray:
         return np.abs(self._local @ values - self._local_rhs)
 
-    def _dykstra(self, values) -> np.ndarray:
+    def _dykstra(self, values: np.ndarray) -> np.ndarray:
         """Dykstra's alternating projections between the equations and the box, from `values`.
 
         They converge to the nearest point of the intersection; stopped once the residual is small,
@@ -303,7 +315,7 @@ class ConstraintSystem:
                 break
         return values
 
-    def _hold_at_bounds(self, values, held=None) -> np.ndarray:
+    def _hold_at_bounds(self, values: np.ndarray, held: np.ndarray | None = None) -> np.ndarray:
         """Least-norm corrections that hold the values leaving the bounds at the bound, until none does.
 
         The held set only grows, so the loop ends; it leaves a residual only when the values not held
@@ -321,7 +333,7 @@ class ConstraintSystem:
             held |= outside
         return np.clip(values, lo, hi)  # rounding only, once the loop has ended inside
 
-    def _apart_at_bounds(self, values, fresh, held) -> np.ndarray:
+    def _apart_at_bounds(self, values: np.ndarray, fresh: np.ndarray, held: np.ndarray) -> np.ndarray:
         """`values` with the `fresh` ones (on or past a bound) held apart inside it, the others clipped.
 
         Values held all on the bound would fill the outermost CS bucket beyond its share, which no
@@ -343,7 +355,7 @@ class ConstraintSystem:
         return out
 
 
-    def free_quantiles(self, quantiles) -> np.ndarray:
+    def free_quantiles(self, quantiles: ArrayLike) -> np.ndarray:
         """The sorted `quantiles` without the nearest free one to each pinned value, for the rank map.
 
         A rank-mapped table then holds the pinned values and the remaining quantiles: its histogram is
@@ -355,7 +367,7 @@ class ConstraintSystem:
             return quantiles
         return quantiles[slots_left(quantiles.size, np.searchsorted(quantiles, pins))]
 
-    def residuals(self, table) -> tuple[np.ndarray, np.ndarray]:
+    def residuals(self, table: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
         """Largest |residual| of every point constraint (over its value and gradient), and of every pin.
 
         Returns ``(point_residuals (M,), pin_residuals (P,))`` in the table's units, computed in float64
@@ -375,22 +387,22 @@ class ConstraintSystem:
             return np.zeros(0, dtype=np.int64)
         return np.ravel_multi_index(tuple(c.pins.T), self.shape)
 
-    def penalty(self, table) -> tuple[float, np.ndarray]:
+    def penalty(self, table: ArrayLike) -> tuple[float, np.ndarray]:
         """``PENALTY · Σ ((A x - b) / width)²`` and its gradient over the whole table (shape of `table`)."""
         residual = self.penalty_residuals(table)
         gradient = (2.0 * np.sqrt(PENALTY) / self.width) * (self.matrix.T @ residual)
         return float(residual @ residual), gradient.reshape(np.shape(table))
 
-    def penalty_residuals(self, table) -> np.ndarray:
+    def penalty_residuals(self, table: ArrayLike) -> np.ndarray:
         """``sqrt(PENALTY) (A x - b) / width``: the optimizers' equality residuals."""
         return (np.sqrt(PENALTY) / self.width) * (self.matrix @ np.asarray(table).reshape(-1) - self.rhs)
 
-    def penalty_jacobian(self):
+    def penalty_jacobian(self) -> csr_matrix:
         """The Jacobian of :meth:`penalty_residuals` over the free values (sparse)."""
         return (np.sqrt(PENALTY) / self.width) * self.matrix[:, self.free]
 
 
-def slots_left(count: int, wanted) -> np.ndarray:
+def slots_left(count: int, wanted: ArrayLike) -> np.ndarray:
     """Mask of the `count` slots left free when sorted held values take the slots `wanted` (increasing).
 
     Each held value takes a distinct slot: collisions are pushed up, then back down from the top end.
@@ -404,14 +416,17 @@ def slots_left(count: int, wanted) -> np.ndarray:
     return keep
 
 
-def _diagonal(values):
+def _diagonal(values: np.ndarray) -> spmatrix:
     import scipy.sparse
 
     return scipy.sparse.diags(values)
 
 
 
-def constraint_report(system: ConstraintSystem, table, unconstrained=None, unconstrained_elapsed=None) -> dict:
+def constraint_report(
+    system: ConstraintSystem, table: ArrayLike, unconstrained: Measures | None = None,
+    unconstrained_elapsed: float | None = None,
+) -> dict[str, Any]:
     """How well every constraint holds on `table`, and the unconstrained run's measures beside.
 
     Returns a JSON-ready dict: ``points`` and ``pins`` (counts), ``point_residuals`` and

@@ -59,7 +59,9 @@ def kernel_identity() -> dict[str, Any]:
     """
     import numpy as np
     import scipy
-    from threadpoolctl import threadpool_info  # type: ignore[import-untyped, import-not-found, unused-ignore]  # no stubs
+
+    # threadpoolctl ships no type information
+    from threadpoolctl import threadpool_info  # type: ignore[import-untyped, import-not-found, unused-ignore]
 
     load_optimizer_libraries()
     keys = ("internal_api", "version", "architecture")

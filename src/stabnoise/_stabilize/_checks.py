@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+from typing import Any, Literal, overload
+
 import numpy as np
 
 from .. import measures
@@ -31,7 +34,7 @@ __all__ = [
 ]
 
 
-def check_weights(weights):
+def check_weights(weights: Any) -> tuple[float, float, float]:
     """`weights` as three floats (w_cs, w_ac, w_bl) from 0 to MAX_WEIGHT, not all zero."""
     try:
         if isinstance(weights, (str, bytes)):  # "114" would iterate as (1, 1, 4)
@@ -53,7 +56,7 @@ def check_weights(weights):
     return values
 
 
-def check_width(bounds):
+def check_width(bounds: tuple[float, float]) -> tuple[float, float]:
     """`bounds` (checked already) when their width is within WIDTH_RANGE."""
     low, high = WIDTH_RANGE
     with np.errstate(over="ignore"):
@@ -66,7 +69,11 @@ def check_width(bounds):
     return bounds
 
 
-def check_limit(value, name, integer):
+@overload
+def check_limit(value: object, name: str, integer: Literal[True]) -> int | None: ...
+@overload
+def check_limit(value: object, name: str, integer: Literal[False]) -> float | None: ...
+def check_limit(value: object, name: str, integer: bool) -> int | float | None:
     """`value` of `max_iter` or `max_time`: None, or a number (whole when `integer`) greater than 0."""
     if value is None:
         return None
@@ -77,13 +84,13 @@ def check_limit(value, name, integer):
     return int(value) if integer else float(value)
 
 
-def is_shape(value) -> bool:
+def is_shape(value: object) -> bool:
     return isinstance(value, (tuple, list)) and all(
         isinstance(n, (int, np.integer)) and not isinstance(n, bool) for n in value
     )
 
 
-def check_table_shape(shape) -> tuple[int, ...]:
+def check_table_shape(shape: Sequence[int]) -> tuple[int, ...]:
     """`shape` as a tuple of 1 to 4 even sizes of at least MIN_SIZE each."""
     shape = tuple(int(n) for n in shape)
     if len(shape) not in SUPPORTED_DIMS:
@@ -93,14 +100,14 @@ def check_table_shape(shape) -> tuple[int, ...]:
     return shape
 
 
-def working_memory(shape, periodic: bool) -> int:
+def working_memory(shape: Sequence[int], periodic: bool) -> int:
     """Estimated peak bytes of stabilizing a table of `shape` (within a factor of about 1.5)."""
     size = int(np.prod([int(n) for n in shape], dtype=object))
     lag_values = size if periodic else size * 2 ** len(shape)
     return size * BYTES_PER_VALUE + lag_values * BYTES_PER_LAG
 
 
-def check_memory(shape, periodic: bool) -> None:
+def check_memory(shape: Sequence[int], periodic: bool) -> None:
     """Refuse, before allocating anything, a table whose stabilization would not fit in memory."""
     needed, available = working_memory(shape, periodic), available_memory()
     if available is not None and needed > available:
@@ -110,7 +117,9 @@ def check_memory(shape, periodic: bool) -> None:
         )
 
 
-def initial_table(initial_or_shape, rng, bounds, periodic):
+def initial_table(
+    initial_or_shape: Any, rng: object, bounds: tuple[float, float], periodic: bool
+) -> tuple[np.ndarray, int | None]:
     """The starting table: given, or uniform random in the bounds for a shape. Returns (table, seed)."""
     generator = as_generator(rng)  # checked even when a table is given: a bad rng is a mistake anyway
     if is_shape(initial_or_shape):
@@ -126,7 +135,7 @@ def initial_table(initial_or_shape, rng, bounds, periodic):
     return table, None
 
 
-def check_buckets(size: int, buckets, w_cs: float) -> int:
+def check_buckets(size: int, buckets: object, w_cs: float) -> int:
     """The number of CS buckets for a table of `size` values; at least 2 when CS weighs."""
     k = measures.bucket_count(size, buckets)
     if w_cs > 0 and k < 2:
@@ -139,7 +148,7 @@ def check_buckets(size: int, buckets, w_cs: float) -> int:
 
 
 
-def check_constraints(constraints) -> Constraints | None:
+def check_constraints(constraints: object) -> Constraints | None:
     """`constraints` as Constraints, or None when there are none."""
     if isinstance(constraints, dict):
         constraints = Constraints.from_dict(constraints)

@@ -2,16 +2,29 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
+from typing import TYPE_CHECKING
+
 import numpy as np
 
 from .. import measures
 from ..constraints._system import slots_left
 from ._constants import HISTOGRAM_GAIN, HISTOGRAM_HALVINGS, HISTOGRAM_ROUNDS, SLOPE_FLOOR
 
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike
+    from scipy.sparse.linalg import LinearOperator
+
+    from ..constraints import ConstraintSystem
+    from ._objective import Jacobian, Residuals
+
+#: An array to an array: a table from an optimizer's variables, or the variables of a table or gradient.
+_Map = Callable[[np.ndarray], np.ndarray]
+
 __all__ = ["constrained_views", "even_histogram", "with_equations"]
 
 
-def constrained_views(system, shape):
+def constrained_views(system: ConstraintSystem | None, shape: tuple[int, ...]) -> tuple[_Map, _Map, _Map]:
     """Maps between a table and an optimizer's variables: ``(table, variables, recorded)``.
 
     Without constraints the variables are the flat table. With them they are the free values:
@@ -23,25 +36,27 @@ def constrained_views(system, shape):
     return system.embed, (lambda array: array.ravel()[system.free]), (lambda flat: system.project(system.embed(flat)))
 
 
-def with_equations(residuals, jacobian, system):
+def with_equations(
+    residuals: Residuals, jacobian: Jacobian, system: ConstraintSystem
+) -> tuple[Residuals, Jacobian]:
     """The paper's residuals and Jacobian over the free values, with the constraints' equations appended."""
     import scipy.sparse.linalg
 
     equations = system.penalty_jacobian()
 
-    def constrained_residuals(free):
+    def constrained_residuals(free: np.ndarray) -> np.ndarray:
         table = system.embed(free)
         return np.concatenate([residuals(table.ravel()), system.penalty_residuals(table)])
 
-    def constrained_jacobian(free):
+    def constrained_jacobian(free: np.ndarray) -> LinearOperator:
         operator = jacobian(system.embed(free).ravel())
 
-        def matvec(v):
+        def matvec(v: ArrayLike) -> np.ndarray:
             full = np.zeros(system.size)
             full[system.free] = np.asarray(v).ravel()
             return np.concatenate([operator.matvec(full), equations @ np.asarray(v).ravel()])
 
-        def rmatvec(u):
+        def rmatvec(u: ArrayLike) -> np.ndarray:
             u = np.asarray(u).ravel()
             head = u[: operator.shape[0]]
             return operator.rmatvec(head)[system.free] + equations.T @ u[operator.shape[0]:]
@@ -52,7 +67,7 @@ def with_equations(residuals, jacobian, system):
     return constrained_residuals, constrained_jacobian
 
 
-def even_histogram(system, table, buckets: int) -> np.ndarray:
+def even_histogram(system: ConstraintSystem, table: ArrayLike, buckets: int) -> np.ndarray:
     """`table` with an even histogram again (CS near 0), moving only values no constraint touches.
 
     `system` is the table's :class:`~stabnoise.constraints.ConstraintSystem` and `buckets` the number
@@ -99,7 +114,7 @@ def even_histogram(system, table, buckets: int) -> np.ndarray:
     return (ranked if after < before else x).reshape(system.shape)
 
 
-def _gauss_newton_cs(system, x, movable, buckets) -> np.ndarray:
+def _gauss_newton_cs(system: ConstraintSystem, x: np.ndarray, movable: np.ndarray, buckets: int) -> np.ndarray:
     """Gauss-Newton rounds on CS over the `movable` values (see :func:`even_histogram`)."""
     from scipy.linalg import solveh_banded  # imported only when constraints are used (start-up time)
 

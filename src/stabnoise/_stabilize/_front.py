@@ -4,9 +4,13 @@ from __future__ import annotations
 
 import contextlib
 import dataclasses
+from collections.abc import Callable, Sequence
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
-from threadpoolctl import threadpool_limits
+
+# threadpoolctl ships no type information
+from threadpoolctl import threadpool_limits  # type: ignore[import-untyped, import-not-found, unused-ignore]
 
 from .. import measures
 from .._platform import kernel_identity, load_optimizer_libraries
@@ -30,13 +34,22 @@ from ._objective import Objective
 from ._paper import paper
 from ._result import StabilizationResult
 from ._spectral import spectral
-from ._tracker import Stop, Tracker
+from ._tracker import Iterate, Stop, Tracker
+
+if TYPE_CHECKING:
+    from ..constraints import ConstraintSystem
+
+#: A method: from the start table, with the objective, the tracker and the constraints' system (or None),
+#: its message and whether it finished by its own criterion.
+Method = Callable[[np.ndarray, Objective, Tracker, "ConstraintSystem | None"], tuple[str, bool]]
+#: The best table with the measures of the initial one and its own; and the message, success, interrupted.
+_Measured = tuple[tuple[np.ndarray, measures.Measures, measures.Measures], tuple[str, bool, bool]]
 
 __all__ = ["RUNS", "stabilize"]
 
 #: The methods (:data:`METHODS`) by name: each runs from the start table and returns its message and
 #: whether it finished by its own criterion, or raises :class:`~._tracker.Stop`.
-RUNS = {"spectral": spectral, "paper": paper}
+RUNS: dict[str, Method] = {"spectral": spectral, "paper": paper}
 
 
 @dataclasses.dataclass(frozen=True)
@@ -53,25 +66,25 @@ class _Settings:
     preset_band_limit: bool  # whether the band limit is the preset's (for a 1D table: "separable")
     max_iter: int | None
     max_time: float | None
-    callback: object
+    callback: Callable[[Iterate], object] | None
     constraints: Constraints | None
 
 
 def stabilize(
-    initial_or_shape,
+    initial_or_shape: Any,
     *,
-    weights=None,
-    bounds=None,
-    periodic=None,
-    band_limit=None,
+    weights: Sequence[float] | None = None,
+    bounds: Sequence[float] | None = None,
+    periodic: bool | None = None,
+    band_limit: str | None = None,
     preset: str = "default",
     method: str = "spectral",
-    rng=None,
-    buckets=None,
-    max_iter=None,
-    max_time=None,
-    callback=None,
-    constraints=None,
+    rng: Any = None,
+    buckets: int | None = None,
+    max_iter: int | None = None,
+    max_time: float | None = None,
+    callback: Callable[[Iterate], object] | None = None,
+    constraints: Constraints | dict[str, Any] | None = None,
     compare_unconstrained: bool = True,
 ) -> StabilizationResult:
     """Stabilize a random-number table (Yoon & Lee 2007, eq. 7).
@@ -163,7 +176,8 @@ def stabilize(
     parameters = _parameters(settings, objective, initial.shape, seed, after)
     report = None
     if system is not None:
-        parameters["constraints"] = settings.constraints.as_dict()
+        # a system is built only from constraints
+        parameters["constraints"] = settings.constraints.as_dict()  # type: ignore[union-attr]
         reference = None
         if compare_unconstrained and not interrupted:
             reference = _unconstrained(initial, settings, objective)
@@ -188,9 +202,9 @@ def stabilize(
 
 
 def _settings(
-    initial_or_shape, *, weights, bounds, periodic, band_limit, preset, method, max_iter, max_time, callback,
-    constraints,
-):
+    initial_or_shape: Any, *, weights: object, bounds: object, periodic: object, band_limit: object, preset: object,
+    method: object, max_iter: object, max_time: object, callback: object, constraints: object,
+) -> tuple[_Settings, Any]:
     """The checked arguments of :func:`stabilize`, and the table or shape to start from.
 
     A table that declares its bounds, kind of AC, band limit and constraints lends them as defaults;
@@ -225,7 +239,7 @@ def _settings(
     return settings, initial_or_shape
 
 
-def _objective(settings: _Settings, shape, buckets: int) -> Objective:
+def _objective(settings: _Settings, shape: tuple[int, ...], buckets: int) -> Objective:
     """The run's objective for tables of `shape`: the terms normalized by their random values, or raw."""
     scales = (
         measures.expected_terms(
@@ -235,12 +249,14 @@ def _objective(settings: _Settings, shape, buckets: int) -> Objective:
         else (1.0, 1.0, 1.0)
     )
     return Objective(
-        weights=settings.weights, scales=tuple(scales), bounds=settings.bounds, periodic=settings.periodic,
+        weights=settings.weights, scales=scales, bounds=settings.bounds, periodic=settings.periodic,
         buckets=buckets, band_limit=settings.band_limit,
     )
 
 
-def _run(method, start, objective: Objective, tracker: Tracker, system) -> tuple[str, bool, bool]:
+def _run(
+    method: Method, start: np.ndarray, objective: Objective, tracker: Tracker, system: ConstraintSystem | None
+) -> tuple[str, bool, bool]:
     """Run `method` (a row of :data:`RUNS`) from `start`: ``(message, success, interrupted)``.
 
     With constraints, the best table's histogram is evened last. Ctrl-C stops the run; the tracker
@@ -266,19 +282,21 @@ def _run(method, start, objective: Objective, tracker: Tracker, system) -> tuple
     return message, success, interrupted
 
 
-def _measured(initial, objective: Objective, tracker: Tracker, outcome):
+def _measured(
+    initial: np.ndarray, objective: Objective, tracker: Tracker, outcome: tuple[str, bool, bool]
+) -> _Measured:
     """``((table, before, after), outcome)``: the best table inside the bounds and the measures of both.
 
     Ctrl-C while measuring marks the run interrupted and measures again (a second one propagates).
     """
     message, success, interrupted = outcome
 
-    def measured():
+    def measured() -> tuple[np.ndarray, measures.Measures, measures.Measures]:
         """The best table inside the bounds, and the measures of the initial and the best table."""
         best = initial if tracker.best_table is None else tracker.best_table  # None: interrupted at once
         table = _inside_bounds(best, objective.bounds)  # rounding only: every iterate is inside the bounds
-        options = {"bounds": objective.bounds, "periodic": objective.periodic, "buckets": objective.buckets,
-                   "band_limit": objective.band_limit}
+        options: dict[str, Any] = {"bounds": objective.bounds, "periodic": objective.periodic,
+                                   "buckets": objective.buckets, "band_limit": objective.band_limit}
         return table, measures.measure(initial, **options), measures.measure(table, **options)
 
     try:
@@ -290,7 +308,9 @@ def _measured(initial, objective: Objective, tracker: Tracker, outcome):
         return measured(), (message, False, True)
 
 
-def _parameters(settings: _Settings, objective: Objective, shape, seed, after) -> dict:
+def _parameters(
+    settings: _Settings, objective: Objective, shape: tuple[int, ...], seed: int | None, after: measures.Measures
+) -> dict[str, Any]:
     """Every parameter of the run, as :attr:`StabilizationResult.parameters` holds them."""
     return {
         "shape": list(shape),
@@ -310,15 +330,15 @@ def _parameters(settings: _Settings, objective: Objective, shape, seed, after) -
     }
 
 
-def _unconstrained(initial, settings: _Settings, objective: Objective) -> StabilizationResult:
+def _unconstrained(initial: np.ndarray, settings: _Settings, objective: Objective) -> StabilizationResult:
     """The same run from the same initial table without the constraints (what they cost)."""
-    options = dict(weights=settings.weights, bounds=settings.bounds, periodic=settings.periodic,
+    options: dict[str, Any] = dict(weights=settings.weights, bounds=settings.bounds, periodic=settings.periodic,
                    band_limit=settings.band_limit, preset=settings.preset, method=settings.method,
                    buckets=objective.buckets, max_iter=settings.max_iter, max_time=settings.max_time)
     return stabilize(initial, constraints=Constraints(), compare_unconstrained=False, **options)
 
 
-def _blas_limited():
+def _blas_limited() -> contextlib.AbstractContextManager[object]:
     """Limit BLAS threads to :data:`OPTIMIZER_BLAS_THREADS` for one stabilization run (then restore them).
 
     The limit is read from the constants' module when the run starts, so that a change there (a
@@ -330,7 +350,7 @@ def _blas_limited():
     return threadpool_limits(limits=_constants.OPTIMIZER_BLAS_THREADS, user_api="blas")
 
 
-def _inside_bounds(table: np.ndarray, bounds) -> np.ndarray:
+def _inside_bounds(table: np.ndarray, bounds: Sequence[float]) -> np.ndarray:
     """`table` clipped to the bounds in its own dtype, to the nearest representable values inside.
 
     In float32 the bound itself may not be representable (float32(-0.1) < -0.1): clipping to it would

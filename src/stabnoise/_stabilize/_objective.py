@@ -3,13 +3,26 @@
 from __future__ import annotations
 
 import dataclasses
+from collections.abc import Callable, Sequence
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from .. import filters, measures
 from ._constants import AC_SMOOTHING
 
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike
+    from scipy.sparse.linalg import LinearOperator
+
 __all__ = ["Objective", "least_squares_problem", "shifted"]
+
+#: The residuals of a least-squares problem at a flat table, and their Jacobian there.
+Residuals = Callable[[np.ndarray], np.ndarray]
+Jacobian = Callable[[np.ndarray], "LinearOperator"]
+#: A linear operator on tables (a low band) and everything a Jacobian needs at one point.
+_Operator = Callable[[np.ndarray], np.ndarray]
+_Point = dict[str, Any]
 
 
 @dataclasses.dataclass(frozen=True)
@@ -45,7 +58,7 @@ class Objective:
         weights, scales = np.array(self.weights), np.array(self.scales)
         return np.divide(weights, scales, out=np.zeros(3), where=weights != 0)
 
-    def terms(self, table) -> tuple[float, float, float]:
+    def terms(self, table: ArrayLike) -> tuple[float, float, float]:
         """Exact CS, AC and BL of `table`."""
         return (
             measures.cs(table, bounds=self.bounds, buckets=self.buckets),
@@ -53,13 +66,13 @@ class Objective:
             measures.bl(table, bounds=self.bounds, band_limit=self.band_limit),
         )
 
-    def value(self, terms) -> float:
+    def value(self, terms: Sequence[float]) -> float:
         return float(self.factors @ np.asarray(terms))
 
-    def value_and_gradient(self, table, smoothing: float = AC_SMOOTHING):
+    def value_and_gradient(self, table: np.ndarray, smoothing: float = AC_SMOOTHING) -> tuple[float, np.ndarray]:
         """Objective with AC smoothed by `smoothing`, and its gradient (zero-weight terms skipped)."""
         total, grad = 0.0, np.zeros(table.shape)
-        parts = (
+        parts: tuple[Callable[[np.ndarray], tuple[float, np.ndarray]], ...] = (
             lambda t: measures.cs(t, bounds=self.bounds, buckets=self.buckets, gradient=True),
             lambda t: measures.ac(t, periodic=self.periodic, gradient=True, smoothing=smoothing),
             lambda t: measures.bl(t, bounds=self.bounds, band_limit=self.band_limit, gradient=True),
@@ -72,12 +85,12 @@ class Objective:
         return total, grad
 
 
-def shifted(y, by: float):
+def shifted(y: np.ndarray, by: float) -> np.ndarray:
     """``y + by``; `y` itself when `by` is 0, so that tables on bounds centred on 0 keep every bit."""
     return y + by if by else y
 
 
-def least_squares_problem(objective: Objective, shape):
+def least_squares_problem(objective: Objective, shape: tuple[int, ...]) -> tuple[Residuals, Jacobian]:
     """The paper's objective as residuals whose squares sum to it, with a LinearOperator Jacobian.
 
     Residuals: ``sqrt(f1) (m_j - N/K)`` for the K soft bucket counts (CS), ``sqrt(f2) sqrt(s(r_k))``
@@ -97,7 +110,7 @@ def least_squares_problem(objective: Objective, shape):
     low_band, low_band_adjoint = _low_band(objective.band_limit)
     linearize = _linearization(objective, shape, low_band)
 
-    def residuals(flat):
+    def residuals(flat: np.ndarray) -> np.ndarray:
         c = linearize(flat)
         return np.concatenate([
             roots[0] * (c["counts"] - size / k),
@@ -105,29 +118,29 @@ def least_squares_problem(objective: Objective, shape):
             roots[2] * c["low"].ravel(),
         ])
 
-    def jacobian(flat):
+    def jacobian(flat: np.ndarray) -> LinearOperator:
         return _jacobian(linearize(flat), roots, shape, objective.periodic, low_band, low_band_adjoint)
 
     return residuals, jacobian
 
 
-def _low_band(band_limit: str):
+def _low_band(band_limit: str) -> tuple[_Operator, _Operator]:
     """The operator ``M`` of ``BL = ||M(X - c)||²`` and its adjoint, for both band limits."""
     # BL = ||M(X - c)||² for both band limits; the radial M is symmetric
     radial = band_limit == "radial"
     return (filters.radial_low_band, filters.radial_low_band) if radial else (filters.down_up, filters.down_up_adjoint)
 
 
-def _linearization(objective: Objective, shape, low_band):
+def _linearization(objective: Objective, shape: tuple[int, ...], low_band: _Operator) -> Callable[[np.ndarray], _Point]:
     """``linearize(flat)``: everything the residuals and their Jacobian need at a point, as a dict."""
     import scipy.sparse  # imported only when a stabilization runs (start-up time)
     size = int(np.prod(shape))
     periodic, bounds, k = objective.periodic, objective.bounds, objective.buckets
     eps = AC_SMOOTHING
     centre = (bounds[0] + bounds[1]) / 2.0  # BL measures the table about it
-    cache = {}
+    cache: dict[str, _Point] = {}
 
-    def linearize(flat):
+    def linearize(flat: np.ndarray) -> _Point:
         """Everything the residuals and their Jacobian need at `flat` (kept for the last point).
 
         A fresh dict per point: a Jacobian built at one point keeps its own state.
@@ -161,13 +174,16 @@ def _linearization(objective: Objective, shape, low_band):
     return linearize
 
 
-def _jacobian(c, roots, shape, periodic: bool, low_band, low_band_adjoint):
+def _jacobian(
+    c: _Point, roots: np.ndarray, shape: tuple[int, ...], periodic: bool, low_band: _Operator,
+    low_band_adjoint: _Operator,
+) -> LinearOperator:
     """The residuals' Jacobian at the point `c` linearizes, as a LinearOperator."""
     import scipy.sparse.linalg
     size = int(np.prod(shape))
     n_cs, n_ac = c["cs_jacobian"].shape[0], c["r"].size
 
-    def matvec(v):
+    def matvec(v: ArrayLike) -> np.ndarray:
         v = np.asarray(v).reshape(shape)
         d_r = measures.autocorrelation_jvp(c["centred"], c["spectrum"], v, c["r"], c["energy"], periodic)
         return np.concatenate([
@@ -176,7 +192,7 @@ def _jacobian(c, roots, shape, periodic: bool, low_band, low_band_adjoint):
             roots[2] * low_band(v).ravel(),
         ])
 
-    def rmatvec(u):
+    def rmatvec(u: ArrayLike) -> np.ndarray:
         u = np.asarray(u).ravel()
         u_cs, u_ac, u_bl = u[:n_cs], u[n_cs : n_cs + n_ac], u[n_cs + n_ac :]
         weights = c["d_rho"] * u_ac.reshape(c["r"].shape)

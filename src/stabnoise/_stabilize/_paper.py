@@ -2,16 +2,26 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
+from typing import TYPE_CHECKING
+
 import numpy as np
 
 from ._constrained import constrained_views, with_equations
 from ._objective import Objective, least_squares_problem
 from ._tracker import Tracker
 
+if TYPE_CHECKING:
+    from scipy.sparse.linalg import LinearOperator
+
+    from ..constraints import ConstraintSystem
+
 __all__ = ["paper"]
 
 
-def paper(x0, objective: Objective, tracker: Tracker, system=None) -> tuple[str, bool]:
+def paper(
+    x0: np.ndarray, objective: Objective, tracker: Tracker, system: ConstraintSystem | None = None
+) -> tuple[str, bool]:
     """Scipy's trust-region reflective least squares (Coleman & Li) on the three terms as residuals.
 
     With constraints the variables are the free values (pinned ones fixed), the constraints' equations
@@ -25,13 +35,13 @@ def paper(x0, objective: Objective, tracker: Tracker, system=None) -> tuple[str,
     if system is not None:
         residuals, jacobian = with_equations(residuals, jacobian, system)
     _, variables, recorded = constrained_views(system, shape)
-    started = []
+    started: list[bool] = []
 
-    def counted_residuals(flat):
+    def counted_residuals(flat: np.ndarray) -> np.ndarray:
         tracker.evaluation()
         return residuals(flat)
 
-    def recorded_jacobian(flat):
+    def recorded_jacobian(flat: np.ndarray) -> LinearOperator:
         # trf evaluates the Jacobian once per accepted step: that is where an iteration ends.
         if started:
             tracker.record(recorded(flat), "trf")
@@ -39,8 +49,9 @@ def paper(x0, objective: Objective, tracker: Tracker, system=None) -> tuple[str,
         operator = jacobian(flat)
 
         # One trust-region step runs many products in lsmr: max_time is checked in each.
-        def timed(product):
-            return lambda vector: (tracker.check_time(), product(vector))[1]
+        def timed(product: Callable[[np.ndarray], np.ndarray]) -> Callable[[np.ndarray], np.ndarray]:
+            # (the tuple runs the check, which returns nothing, before the product)
+            return lambda vector: (tracker.check_time(), product(vector))[1]  # type: ignore[func-returns-value]
 
         return scipy.sparse.linalg.LinearOperator(
             operator.shape, matvec=timed(operator.matvec), rmatvec=timed(operator.rmatvec)

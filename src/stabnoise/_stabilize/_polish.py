@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 
 from ._constants import PATIENCE, POLISH_SMOOTHING, STAGE_GAIN
@@ -9,10 +11,15 @@ from ._constrained import constrained_views
 from ._objective import Objective
 from ._tracker import Stalled, Tracker
 
+if TYPE_CHECKING:
+    from ..constraints import ConstraintSystem
+
 __all__ = ["polish"]
 
 
-def polish(x, objective: Objective, tracker: Tracker, system=None) -> tuple[str, bool]:
+def polish(
+    x: np.ndarray, objective: Objective, tracker: Tracker, system: ConstraintSystem | None = None
+) -> tuple[str, bool]:
     """L-BFGS-B on the weighted objective within the bounds, in stages of decreasing AC smoothing.
 
     With constraints the variables are the free values (pinned ones are fixed), the objective carries
@@ -26,7 +33,7 @@ def polish(x, objective: Objective, tracker: Tracker, system=None) -> tuple[str,
         start = tracker.best_value
         phase = f"polish {smoothing:g}"
 
-        def function(flat, smoothing=smoothing):
+        def function(flat: np.ndarray, smoothing: float = smoothing) -> tuple[float, np.ndarray]:
             tracker.evaluation()
             value, grad = objective.value_and_gradient(table(flat), smoothing)
             if system is not None:
@@ -37,7 +44,8 @@ def polish(x, objective: Objective, tracker: Tracker, system=None) -> tuple[str,
         try:
             result = scipy.optimize.minimize(
                 function,
-                variables(tracker.best_table.astype(np.float64)),
+                # the method recorded its start: there is a best table
+                variables(tracker.best_table.astype(np.float64)),  # type: ignore[union-attr]
                 jac=True,
                 method="L-BFGS-B",
                 bounds=scipy.optimize.Bounds(*objective.bounds),
@@ -53,7 +61,7 @@ def polish(x, objective: Objective, tracker: Tracker, system=None) -> tuple[str,
 
 
 
-def _record_until_stalled(tracker: Tracker, table, phase: str) -> None:
+def _record_until_stalled(tracker: Tracker, table: np.ndarray, phase: str) -> None:
     tracker.record(table, phase)
     if tracker.stalled(phase):
         raise Stalled(f"converged: the objective stopped improving over {PATIENCE} iterations", success=True)

@@ -3,12 +3,16 @@
 from __future__ import annotations
 
 import dataclasses
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from .. import measures
 from ..constraints import Constraints
 from ..table import Table
+
+if TYPE_CHECKING:
+    from ._tracker import Iterate
 
 __all__ = ["StabilizationResult"]
 
@@ -56,15 +60,15 @@ class StabilizationResult:
     after: measures.Measures
     objective_before: float
     objective_after: float
-    history: list
+    history: list[Iterate]
     nit: int
     nfev: int
     elapsed: float
     success: bool
     interrupted: bool
     message: str
-    parameters: dict
-    constraint_report: dict | None = None
+    parameters: dict[str, Any]
+    constraint_report: dict[str, Any] | None = None
 
     @property
     def bounds(self) -> tuple[float, float]:
@@ -82,7 +86,7 @@ class StabilizationResult:
         return self.parameters["band_limit"]
 
     @property
-    def metadata(self) -> dict:
+    def metadata(self) -> dict[str, Any]:
         """What a table file stores beside the table: every parameter, the measures and the outcome.
 
         An attribute, as on :class:`~stabnoise.Table`, so exports take either. It holds no

@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -12,10 +14,13 @@ from ._objective import Objective, shifted
 from ._polish import polish
 from ._tracker import Tracker
 
+if TYPE_CHECKING:
+    from ..constraints import ConstraintSystem
+
 __all__ = ["spectral"]
 
 
-def _target_amplitude(lag_shape, band_limit) -> np.ndarray:
+def _target_amplitude(lag_shape: tuple[int, ...], band_limit: str | None) -> np.ndarray:
     """Target amplitude spectrum on the rfft grid of `lag_shape`, zero at frequency 0.
 
     Separable: the power is ``1 - prod_i L(ω_i)``, the share of white power outside the square low band.
@@ -54,7 +59,7 @@ def _equal_volume_scale(dim: int) -> float:
     return 2.0 / ball ** (1.0 / dim)
 
 
-def _round_after_interpolation(lag_shape) -> np.ndarray:
+def _round_after_interpolation(lag_shape: tuple[int, ...]) -> np.ndarray:
     """``sinc⁶(|ω|) / prod_i sinc⁶(ω_i)`` on the rfft grid: the weight that rounds the noise's spectrum.
 
     Noise interpolated with the quadratic B-spline has the table's power spectrum times the spline's
@@ -75,7 +80,9 @@ def _round_after_interpolation(lag_shape) -> np.ndarray:
     return np.minimum(np.sinc(np.sqrt(squared)) ** 6 / spline, 1.0)
 
 
-def _impose_spectrum(spectrum, target, lag_shape, shape):
+def _impose_spectrum(
+    spectrum: np.ndarray, target: np.ndarray, lag_shape: tuple[int, ...], shape: tuple[int, ...]
+) -> np.ndarray:
     """The table with the target amplitude spectrum (over-relaxed) and the phases of `spectrum`."""
     import scipy.fft  # on first use: most of the package's import time
     magnitude = np.abs(spectrum)
@@ -89,7 +96,7 @@ def _impose_spectrum(spectrum, target, lag_shape, shape):
     return out[tuple(slice(0, n) for n in shape)]
 
 
-def _uniform_by_rank(y, bounds, system=None):
+def _uniform_by_rank(y: np.ndarray, bounds: Sequence[float], system: ConstraintSystem | None = None) -> np.ndarray:
     """The table with exactly uniform values (the quantiles of the bounds) in the order of `y`.
 
     With constraints (a :class:`~stabnoise.constraints.ConstraintSystem`) the pinned values stay, and
@@ -107,7 +114,7 @@ def _uniform_by_rank(y, bounds, system=None):
     return out.reshape(y.shape)
 
 
-def _fit_into_bounds(y, bounds):
+def _fit_into_bounds(y: np.ndarray, bounds: Sequence[float]) -> np.ndarray:
     """Centre `y` in the bounds and shrink it to fit if needed (AC is unchanged by both)."""
     lo, hi = bounds
     middle, half = (lo + hi) / 2.0, (hi - lo) / 2.0
@@ -116,7 +123,9 @@ def _fit_into_bounds(y, bounds):
     return middle + centred * (min(1.0, half / extent) if extent > 0 else 0.0)
 
 
-def spectral(x0, objective: Objective, tracker: Tracker, system=None) -> tuple[str, bool]:
+def spectral(
+    x0: np.ndarray, objective: Objective, tracker: Tracker, system: ConstraintSystem | None = None
+) -> tuple[str, bool]:
     """The spectral method from `x0`: projections until they stop improving, then :func:`~._polish.polish`.
 
     Every iterate is recorded in `tracker`; with constraints (`system`) each is projected onto them.
@@ -153,5 +162,6 @@ def spectral(x0, objective: Objective, tracker: Tracker, system=None) -> tuple[s
         y = _uniform_by_rank(y, objective.bounds, system) if w_cs > 0 else _fit_into_bounds(y, objective.bounds)
         if system is not None:  # pins set again, the least-norm correction onto the equations
             y = system.project(y, high_pass=w_bl > 0)
-    return polish(tracker.best_table, objective, tracker, system)
+    # the start was recorded: there is a best table
+    return polish(tracker.best_table, objective, tracker, system)  # type: ignore[arg-type]
 

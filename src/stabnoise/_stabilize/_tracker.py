@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import dataclasses
 import time
+from collections.abc import Callable
 
 import numpy as np
 
@@ -11,6 +12,9 @@ from ._constants import PATIENCE, PROGRESS_TOLERANCE, STALL_TOLERANCE
 from ._objective import Objective
 
 __all__ = ["Iterate", "Stalled", "Stop", "Tracker"]
+
+#: CS, AC and BL of one table.
+_Terms = tuple[float, float, float]
 
 
 @dataclasses.dataclass(frozen=True)
@@ -30,7 +34,7 @@ class Iterate:
 class Stop(Exception):
     """Raised inside an optimizer to end it: a limit was reached or the callback asked to stop."""
 
-    def __init__(self, message: str, success: bool = False):
+    def __init__(self, message: str, success: bool = False) -> None:
         super().__init__(message)
         self.success = success
 
@@ -42,18 +46,22 @@ class Stalled(Stop):
 class Tracker:
     """Records every iterate, keeps the best table, enforces the limits and calls the callback."""
 
-    def __init__(self, objective: Objective, max_iter, max_time, callback, dtype):
+    def __init__(
+        self, objective: Objective, max_iter: int | None, max_time: float | None,
+        callback: Callable[[Iterate], object] | None, dtype: np.dtype,
+    ) -> None:
         self.objective, self.max_iter, self.max_time = objective, max_iter, max_time
         self.callback, self.dtype = callback, dtype
         self.start = time.perf_counter()
         self.history: list[Iterate] = []
-        self.best_table, self.best_value = None, np.inf
+        self.best_table: np.ndarray | None = None
+        self.best_value = np.inf
         self.nit = self.nfev = 0
 
     def elapsed(self) -> float:
         return time.perf_counter() - self.start
 
-    def record(self, table: np.ndarray, phase: str, terms=None, last: bool = False) -> float:
+    def record(self, table: np.ndarray, phase: str, terms: _Terms | None = None, last: bool = False) -> float:
         """Record `table` as the next iterate; raise Stop when a limit is reached.
 
         Its exact terms are computed unless given. The `last` iterate of a run, a final step after its
@@ -98,7 +106,7 @@ class Tracker:
         """
         cs_factor = self.objective.factors[0]
 
-        def judged(it):
+        def judged(it: Iterate) -> float:
             return it.objective - cs_factor * it.cs if without_cs else it.objective
 
         values = [judged(it) for it in self.history if it.phase == phase]

@@ -22,7 +22,9 @@ import dataclasses
 import json
 import math
 import os
+from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -35,6 +37,10 @@ from .noise import registry
 from .noise.registry import FRACTAL_MODES, KINDS, builtin_noise, fractal_noise, table_noise
 from .spectrum import check_spacing
 from .table import as_table
+
+if TYPE_CHECKING:
+    from .analysis._types import NoiseFactory, Pair
+    from .noise.base import Noise, Seed, TableLike
 
 __all__ = [
     "BASELINE_KINDS", "MAX_SAMPLES", "PROPERTIES", "Comparison", "check_kinds", "check_work", "compare",
@@ -87,8 +93,9 @@ class Property:
 
     label: str
     ideal: str
-    number: object  # NoiseAnalysis -> float: the score of one seed, averaged over the seeds
-    detail: object = None  # NoiseAnalysis -> str: more about the first seed, or None
+    # each of a NoiseAnalysis of a noise (analyze_noise sets every part of it, which its type leaves optional)
+    number: Callable[[Any], float]  # the score of one seed, averaged over the seeds
+    detail: Callable[[Any], str] | None = None  # more about the first seed, or None
 
     def estimate(self, result: analysis.SeededAnalysis) -> analysis.Estimate:
         """Mean and standard deviation of the score over the seeds of `result`."""
@@ -106,13 +113,13 @@ def _mean_std(estimate: analysis.Estimate) -> str:
     return f"{estimate.mean:.3g} ± {estimate.std:.2g}"
 
 
-def _periodicity_detail(n):
+def _periodicity_detail(n: Any) -> str:
     p = n.periodicity
     where = "over one period" if p.exact else f"over {p.field_samples}² cells"
     return f"peak {p.peak:.3f} at {tuple(p.peak_lag)}, correlation length {p.correlation_length}, {where}"
 
 
-def _bounded_score(n):
+def _bounded_score(n: Any) -> float:
     return n.amplitude.outside_range_fraction if n.amplitude.range else math.nan
 
 
@@ -161,7 +168,9 @@ def split_kind(kind: str) -> tuple[str, str | None]:
     return base, (mode if mode else None) if MODE_SEPARATOR in kind else None
 
 
-def noise_factory(kind: str, *, table=None, bounds=None):
+def noise_factory(
+    kind: str, *, table: TableLike = None, bounds: Pair | None = None
+) -> tuple[NoiseFactory, bool]:
     """A ``seed -> noise`` builder for a kind, and whether the noise depends on the seed.
 
     One rule: with `table` given the kind is built over that table, without it the kind is a baseline.
@@ -186,7 +195,7 @@ def noise_factory(kind: str, *, table=None, bounds=None):
     if mode is not None and mode not in FRACTAL_MODES:
         raise InputError(f"unknown mode {mode!r} in noise kind {kind!r}; choose from {', '.join(FRACTAL_MODES)}")
 
-    def combined(noise):
+    def combined(noise: Noise) -> Noise:
         return noise if mode is None else fractal_noise(mode, noise)
 
     if table is not None:
@@ -213,7 +222,7 @@ def _needed_table(role: str) -> str:
             "that was stabilized, or no TABLE for the shipped default-2d)")
 
 
-def check_kinds(kinds) -> None:
+def check_kinds(kinds: Sequence[str]) -> None:
     """Refuse, before any long work, unknown kinds and kinds whose optional package is missing."""
     for kind in _kind_list(kinds):
         base, mode = split_kind(kind)
@@ -224,7 +233,7 @@ def check_kinds(kinds) -> None:
             make(0)  # FastNoiseLite's kinds without pyfastnoiselite: a one-line error naming the extra
 
 
-def _source(kind: str, tables: dict):
+def _source(kind: str, tables: Mapping[str, TableLike]) -> TableLike:
     """The table a kind is built over (None for a baseline); a table row without a table it can use is refused."""
     base, _ = split_kind(kind)
     if base not in TABLE_ROWS:
@@ -241,7 +250,8 @@ def _source(kind: str, tables: dict):
     return source
 
 
-def check_work(kinds, *, table=None, stabilized=None, bounds=None, seeds: int = analysis.DEFAULT_SEEDS,
+def check_work(kinds: Sequence[str], *, table: TableLike = None, stabilized: TableLike = None,
+               bounds: Pair | None = None, seeds: int = analysis.DEFAULT_SEEDS,
                tiles: int = analysis.DEFAULT_TILES, size: int = analysis.DEFAULT_TILE_SIZE,
                spacing: float = analysis.DEFAULT_SPACING) -> int:
     """Refuse, before any work, a comparison of more than :data:`MAX_SAMPLES` noise samples; return its count.
@@ -284,8 +294,8 @@ class Comparison:
 
     before: analysis.TableAnalysis | None
     after: analysis.TableAnalysis | None
-    noises: dict  # kind -> analysis.SeededAnalysis
-    settings: dict
+    noises: dict[str, analysis.SeededAnalysis]  # by kind
+    settings: dict[str, Any]
 
     def findings(self) -> list[str]:
         """Plain sentences on what the numbers show, stabilized against unstabilized first.
@@ -294,7 +304,7 @@ class Comparison:
         combined standard error of the means (:func:`stabnoise.analysis.separated`); otherwise they are
         the same within uncertainty.
         """
-        lines = []
+        lines: list[str] = []
         if self.before is not None and self.after is not None:
             b, a = self.before, self.after
             for label, old, new in (
@@ -307,11 +317,11 @@ class Comparison:
                     for plain, stabilized, mechanism in STABILIZED_PAIRS for mode in FRACTAL_MODES]
         for plain, stabilized, mechanism in (*STABILIZED_PAIRS, *combined):  # before and after, also KIND+MODE
             if plain in self.noises and stabilized in self.noises:
-                old, new = self.noises[plain], self.noises[stabilized]
+                was, now = self.noises[plain], self.noises[stabilized]
                 for prop in PROPERTIES.values():
-                    verdict = _verdict(prop.estimate(old), prop.estimate(new))
+                    verdict = _verdict(prop.estimate(was), prop.estimate(now))
                     lines.append(
-                        f"{mechanism} {prop.label}: stabilized {prop.text(new)} vs table {prop.text(old)} — {verdict}."
+                        f"{mechanism} {prop.label}: stabilized {prop.text(now)} vs table {prop.text(was)} — {verdict}."
                     )
         for key, prop in PROPERTIES.items():
             scores = {name: prop.estimate(result) for name, result in self.noises.items()}
@@ -323,7 +333,7 @@ class Comparison:
                 lines.append(f"Best {prop.label} ({prop.ideal}): {best} ({_mean_std(scores[best])}){ties}.")
         return lines
 
-    def as_dict(self) -> dict:
+    def as_dict(self) -> dict[str, Any]:
         """The settings, the table's before and after, every noise's results and the findings, as plain JSON.
 
         Each noise has ``properties`` (mean, std, standard error and per-seed values of every score of
@@ -339,11 +349,11 @@ class Comparison:
         }
 
 
-def _noise_dict(result: analysis.SeededAnalysis) -> dict:
+def _noise_dict(result: analysis.SeededAnalysis) -> dict[str, Any]:
     return {
         "seeds": result.seeds,
         "seeded": result.seeded,
-        "sampling": result.first.setup.sampling,
+        "sampling": result.first.setup.sampling,  # type: ignore[union-attr]  # set for every noise analysed
         "properties": {key: prop.estimate(result).as_dict() for key, prop in PROPERTIES.items()},
         "first_seed": result.first.as_dict(),
     }
@@ -366,10 +376,11 @@ def _verdict(old: analysis.Estimate, new: analysis.Estimate) -> str:
     return "better after stabilization" if new.mean < old.mean else "WORSE after stabilization"
 
 
-def compare(kinds=(), *, table=None, stabilized=None, periodic: bool = True, bounds=None,
-            seeds: int = analysis.DEFAULT_SEEDS, tiles: int = analysis.DEFAULT_TILES,
-            size: int = analysis.DEFAULT_TILE_SIZE, spacing: float = analysis.DEFAULT_SPACING, rng=0,
-            progress=None) -> Comparison:
+def compare(kinds: Sequence[str] = (), *, table: TableLike = None, stabilized: TableLike = None,
+            periodic: bool = True, bounds: Pair | None = None, seeds: int = analysis.DEFAULT_SEEDS,
+            tiles: int = analysis.DEFAULT_TILES, size: int = analysis.DEFAULT_TILE_SIZE,
+            spacing: float = analysis.DEFAULT_SPACING, rng: Seed = 0,
+            progress: Callable[[str, int], object] | None = None) -> Comparison:
     """Analyse a table (before and after) and noise kinds with the same settings.
 
     Parameters
@@ -434,7 +445,9 @@ def compare(kinds=(), *, table=None, stabilized=None, periodic: bool = True, bou
     return Comparison(before=before, after=after, noises=noises, settings=settings)
 
 
-def _analyze_table(table, role: str, periodic: bool, bounds) -> analysis.TableAnalysis:
+def _analyze_table(
+    table: TableLike, role: str, periodic: bool, bounds: Pair | None
+) -> analysis.TableAnalysis:
     """:func:`stabnoise.analysis.analyze_table` of the table `role` (table or stabilized); a refusal names it."""
     try:
         return analysis.analyze_table(table, periodic=periodic, bounds=bounds)
@@ -444,7 +457,7 @@ def _analyze_table(table, role: str, periodic: bool, bounds) -> analysis.TableAn
         raise InputError(f"{role}: {error}") from None
 
 
-def _kind_list(kinds) -> list[str]:
+def _kind_list(kinds: object) -> list[str]:
     """`kinds` (a sequence of names) as a list without repeats; text alone and other items are refused."""
     if not isinstance(kinds, (list, tuple, np.ndarray)) or (isinstance(kinds, np.ndarray) and kinds.ndim != 1):
         raise TypeError(f"kinds must be a sequence of noise kind names, e.g. ['value']; got {describe(kinds)}")
@@ -454,7 +467,7 @@ def _kind_list(kinds) -> list[str]:
     return list(dict.fromkeys(str(kind) for kind in kinds))
 
 
-def _markdown(comparison: Comparison, figures: dict) -> str:
+def _markdown(comparison: Comparison, figures: Mapping[str, str]) -> str:
     lines = ["# Noise analysis", "", f"stabnoise {__version__}; settings: "
              + ", ".join(f"{k} = {v}" for k, v in comparison.settings.items()), ""]
     if comparison.before is not None:
@@ -469,9 +482,9 @@ def _markdown(comparison: Comparison, figures: dict) -> str:
     if comparison.noises:
         lines += ["## Noise kinds", "", "| kind | " + " | ".join(p.label for p in PROPERTIES.values())
                   + " | variance |", "|---" * (len(PROPERTIES) + 2) + "|"]
-        for name, result in comparison.noises.items():
-            cells = [prop.text(result) for prop in PROPERTIES.values()]
-            variance = _mean_std(result.estimate(lambda n: n.amplitude.variance))
+        for name, seeded in comparison.noises.items():
+            cells = [prop.text(seeded) for prop in PROPERTIES.values()]
+            variance = _mean_std(seeded.estimate(lambda n: n.amplitude.variance))
             lines.append(f"| {name} | " + " | ".join(cells) + f" | {variance} |")
         lines += ["", f"Every cell is the mean ± standard deviation over {comparison.settings['seeds']} seeds of a "
                   "score where lower is better (in brackets: more about the first seed). Sampling: "
@@ -484,13 +497,13 @@ def _markdown(comparison: Comparison, figures: dict) -> str:
 
 
 def _sampling(result: analysis.SeededAnalysis) -> str:
-    setup = result.first.setup
+    setup: analysis.AnalysisSetup = result.first.setup  # type: ignore[assignment]  # set for every noise analysed
     if setup.sampling == "period":
         return f"one whole period ({setup.size}² samples, no window)"
     return f"{setup.tiles} Hann-windowed tiles of {setup.size}²"
 
 
-def prepare_output_dir(output_dir, *, overwrite: bool = False) -> Path:
+def prepare_output_dir(output_dir: str | os.PathLike[str], *, overwrite: bool = False) -> Path:
     """Create `output_dir` if needed and refuse one holding a report already (unless `overwrite`).
 
     Call it before long work so that a bad folder fails at once.
@@ -508,7 +521,9 @@ def prepare_output_dir(output_dir, *, overwrite: bool = False) -> Path:
     return folder
 
 
-def write_report(comparison: Comparison, output_dir, *, overwrite: bool = False, figures: bool = True) -> dict:
+def write_report(
+    comparison: Comparison, output_dir: str | os.PathLike[str], *, overwrite: bool = False, figures: bool = True
+) -> dict[str, Path]:
     """Write ``report.json``, ``report.md``, the figures and ``spectra.npz`` into `output_dir`.
 
     The folder is created if needed. Existing outputs are refused unless `overwrite`. The files are one
@@ -539,10 +554,11 @@ def write_report(comparison: Comparison, output_dir, *, overwrite: bool = False,
             else:
                 figure = {"samples.png": draw.samples_figure, "spectra.png": draw.spectra_figure,
                           "radial.png": draw.radial_figure, "histograms.png": draw.histogram_figure}[name](results)
-            draw.write_png(figure, temporary[name])
+            draw.write_png(figure, temporary[name])  # type: ignore[arg-type]  # without a path: a Figure
         if comparison.noises:
             with open(temporary["spectra.npz"], "wb") as stream:
-                np.savez(stream, **{name.replace("-", "_"): r.first.spectrum.power
+                # (no kind is named as savez's own keyword allow_pickle)
+                np.savez(stream, **{name.replace("-", "_"): r.first.spectrum.power  # type: ignore[arg-type]
                                     for name, r in comparison.noises.items()})
         temporary["report.json"].write_text(json.dumps(comparison.as_dict(), indent=1, allow_nan=True),
                                             encoding="utf-8")

@@ -16,6 +16,8 @@ from __future__ import annotations
 import functools
 import math
 import numbers
+from collections.abc import Sequence
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -32,8 +34,11 @@ from .._validation import (
 from ..splines import bspline_weights  # the one weight rule, shared with the constraints
 from ..table import Table, as_table
 from . import _kernels
-from .base import Noise
-from .variants import Variant, variant_group
+from .base import Noise, Seed, TableLike
+from .variants import Variant, VariantGroup, variant_group
+
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike, DTypeLike
 
 __all__ = [
     "ORDERS",
@@ -56,7 +61,7 @@ _SPLINE_AUTOCORRELATION = {
 }
 
 
-def _check_order(order) -> int:
+def _check_order(order: object) -> int:
     if isinstance(order, bool) or not isinstance(order, numbers.Integral) or order not in ORDERS:
         raise InputError(f"order must be 2 (quadratic B-spline) or 3 (cubic); got {describe(order)}")
     return int(order)
@@ -64,7 +69,10 @@ def _check_order(order) -> int:
 
 
 # ------------------------------------------------------------------------------------- B-spline kernels
-def _bspline_sum(points, table, order, derivative_axis=None, dtype=np.float64):
+def _bspline_sum(
+    points: ArrayLike, table: np.ndarray, order: int, derivative_axis: int | None = None,
+    dtype: DTypeLike = np.float64,
+) -> np.ndarray:
     """Σ over the (order+1)^d neighbours of Π_k w_k · table, the plain-numpy reference.
 
     The weights are computed in float64 and the products and sums in `dtype` (float32 points).
@@ -84,7 +92,7 @@ def _bspline_sum(points, table, order, derivative_axis=None, dtype=np.float64):
     return total
 
 
-def bspline_value(points, table, *, order: int = 2) -> np.ndarray:
+def bspline_value(points: ArrayLike, table: ArrayLike, *, order: int = 2) -> np.ndarray:
     """B-spline interpolation of a periodic `table` at `points` (plain numpy, float64 result).
 
     Parameters
@@ -109,13 +117,15 @@ def bspline_value(points, table, *, order: int = 2) -> np.ndarray:
     return _bspline_sum(points, np.asarray(table), order)
 
 
-def bspline_gradient(points, table, *, order: int = 2) -> np.ndarray:
+def bspline_gradient(points: ArrayLike, table: ArrayLike, *, order: int = 2) -> np.ndarray:
     """Analytic gradient of :func:`bspline_value`, shape ``(N, d)`` (plain numpy, float64)."""
     table = np.asarray(table)
     return np.stack([_bspline_sum(points, table, order, derivative_axis=k) for k in range(table.ndim)], axis=-1)
 
 
-def _grid_operator(coords, order, n, dtype):
+def _grid_operator(
+    coords: np.ndarray, order: int, n: int, dtype: DTypeLike
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Cells one grid axis uses (wrapped, in order) and its taps as positions in that list, with weights.
 
     The coordinates increase along the axis, so the cells form the run ``first .. last`` (unwrapped);
@@ -133,7 +143,7 @@ def _grid_operator(coords, order, n, dtype):
     return used, np.ascontiguousarray(index), np.ascontiguousarray(weights, dtype=dtype)
 
 
-def contract_axis_reference(inp, index, weight) -> np.ndarray:
+def contract_axis_reference(inp: np.ndarray, index: np.ndarray, weight: np.ndarray) -> np.ndarray:
     """``out[p, r, q] = Σ_j weight[r, j] · inp[p, index[r, j], q]`` in plain numpy (test oracle)."""
     return np.einsum("rj,prjq->prq", weight, inp[:, index, :])
 
@@ -192,10 +202,13 @@ class TableNoise(Noise):
     (256, 256)
     """
 
-    def __init__(self, table, *, order: int = 2, bounds=None, rng=None):
+    def __init__(
+        self, table: TableLike, *, order: int = 2, bounds: Sequence[float] | None = None, rng: Seed = None
+    ) -> None:
         self._order = _check_order(order)
         declared = as_table(table, even=False)
-        self._range, *self._declared = declared.resolve(bounds)
+        self._range, periodic, band_limit = declared.resolve(bounds)
+        self._declared = (periodic, band_limit)  # what the variants of the table keep
         table = declared.values
         check_within_bounds(table, self._range)
         chosen = None if rng is None else self.variants_of(table).choose(rng, declared=declared.periodic is not None)
@@ -206,7 +219,7 @@ class TableNoise(Noise):
         self._period = self._table.shape
 
     @classmethod
-    def default(cls, dim: int = 2, *, order: int = 2, rng=None) -> TableNoise:
+    def default(cls, dim: int = 2, *, order: int = 2, rng: Seed = None) -> TableNoise:
         """Noise on the shipped stabilized table of `dim` dimensions (see :mod:`stabnoise.defaults`).
 
         `rng` picks one of its variants, as in :class:`TableNoise`.
@@ -221,7 +234,7 @@ class TableNoise(Noise):
     variant = property(lambda self: self._variant,
                        doc="The :class:`~stabnoise.noise.variants.Variant` of the table that `rng` chose, or None.")
 
-    def variants_of(self, table=None, *, proper: bool = True):
+    def variants_of(self, table: ArrayLike | None = None, *, proper: bool = True) -> VariantGroup:
         """The :class:`~stabnoise.noise.variants.VariantGroup` of this noise's table (or of `table`'s shape).
 
         `proper`: the variants seeds choose from (rotations of the lattice and shifts, whose noises are
@@ -273,14 +286,14 @@ class TableNoise(Noise):
             total += correlation[shift] * np.prod([lags[j] for j in combination])
         return float(total / x.size)
 
-    def _padded(self, dtype) -> np.ndarray:
+    def _padded(self, dtype: np.dtype) -> np.ndarray:
         """The table in `dtype`, extended periodically by ``order`` values per axis (compiled kernels)."""
         cache = self.__dict__.setdefault("_padded_tables", {})
         if dtype not in cache:
             cache[dtype] = _kernels.pad_table(self._table.astype(dtype, copy=False), self._order)
         return cache[dtype]
 
-    def _evaluate(self, flat):
+    def _evaluate(self, flat: np.ndarray) -> np.ndarray:
         lo, hi = self._range
         # Arithmetic in the points' dtype, as on grids: float32 points read a float32 copy of the table,
         # half the bytes of a float64 one (scattered 3D points wait on memory, not on arithmetic).
@@ -290,10 +303,10 @@ class TableNoise(Noise):
         _kernels.bspline_points(flat, self._padded(flat.dtype), self._order, lo, hi, out)
         return out
 
-    def _gradient(self, flat):
+    def _gradient(self, flat: np.ndarray) -> np.ndarray:
         return bspline_gradient(flat, self._table, order=self._order)
 
-    def _grid(self, axes, dtype):
+    def _grid(self, axes: Sequence[np.ndarray], dtype: np.dtype) -> np.ndarray:
         lo, hi = self._range
         # A grid that covers less than a period per axis needs only a block of the table: cut it out
         # first (a 128x128x64 grid at scale 1/8 reads 19x19x11 of a 128^3 table).
@@ -336,7 +349,10 @@ class ValueNoise(TableNoise):
         B-spline order.
     """
 
-    def __init__(self, shape=(128, 128), *, rng=None, bounds=None, order: int = 2):
+    def __init__(
+        self, shape: int | Sequence[int] = (128, 128), *, rng: Seed = None, bounds: Sequence[float] | None = None,
+        order: int = 2,
+    ) -> None:
         lo, hi = check_bounds(DEFAULT_BOUNDS if bounds is None else bounds, name="bounds", within=MAX_VALUE)
         table = as_generator(rng).uniform(lo, hi, check_shape(shape))
         super().__init__(table, order=order, bounds=(lo, hi))

@@ -29,9 +29,10 @@ import dataclasses
 import inspect
 import warnings
 from collections.abc import Callable
+from typing import Any
 
 from .._validation import SUPPORTED_DIMS, InputError, check_choice, check_count
-from .base import Noise
+from .base import Noise, Seed, TableLike
 from .bspline import TableNoise, ValueNoise
 from .cellular import CellularNoise
 from .fastnoiselite import FastNoiseLiteNoise
@@ -59,25 +60,27 @@ class NoiseKind:
     options: tuple[str, ...] = ()
 
 
-def _value(*, dim, rng, period=DEFAULT_PERIOD, order=2):
+def _value(*, dim: int, rng: Seed, period: int = DEFAULT_PERIOD, order: int = 2) -> ValueNoise:
     return ValueNoise((check_count(period, name="period"),) * dim, rng=rng, order=order)
 
 
-def _wavelet(*, dim, rng, period=DEFAULT_PERIOD, order=2):
+def _wavelet(*, dim: int, rng: Seed, period: int = DEFAULT_PERIOD, order: int = 2) -> WaveletNoise:
     return WaveletNoise((check_count(period, name="period"),) * dim, rng=rng, order=order)
 
 
-def _cellular(*, dim, rng, cell_return="f1", distance="euclidean", jitter=1.0):
+def _cellular(
+    *, dim: int, rng: Seed, cell_return: str = "f1", distance: str = "euclidean", jitter: float = 1.0
+) -> CellularNoise:
     from ..defaults import default_table  # the shipped tables are read only when asked for
 
     return CellularNoise(default_table(dim), cell_return=cell_return, distance=distance, jitter=jitter, rng=rng)
 
 
-def _perlin(kind):
+def _perlin(kind: str) -> Callable[..., Noise]:
     return lambda *, dim, rng: PerlinNoise(dim=dim, kind=kind, rng=rng)
 
 
-def _fastnoiselite(kind):
+def _fastnoiselite(kind: str) -> Callable[..., Noise]:
     # pyfastnoiselite is imported when such a noise is made, and refused then if missing
     return lambda *, dim, rng: FastNoiseLiteNoise(kind, dim=dim, rng=rng)
 
@@ -119,7 +122,7 @@ TABLE_KINDS = {
 }
 
 
-def _options(kind: NoiseKind, options: dict) -> dict:
+def _options(kind: NoiseKind, options: dict[str, Any]) -> dict[str, Any]:
     """The options given (None means not given), refusing those the kind does not take."""
     given = {name: value for name, value in options.items() if value is not None}
     unused = [name for name in given if name not in kind.options]
@@ -129,7 +132,7 @@ def _options(kind: NoiseKind, options: dict) -> dict:
     return given
 
 
-def builtin_noise(name: str, *, dim: int = 2, rng=None, **options) -> Noise:
+def builtin_noise(name: str, *, dim: int = 2, rng: Seed = None, **options: Any) -> Noise:
     """The noise kind `name` of :data:`KINDS` (a kind that needs no table) in `dim` dimensions.
 
     Parameters
@@ -149,14 +152,14 @@ def builtin_noise(name: str, *, dim: int = 2, rng=None, **options) -> Noise:
     return kind.build(dim=dim, rng=rng, **_options(kind, options))
 
 
-def make_noise(name: str, *, dim: int = 2, rng=None, **options) -> Noise:
+def make_noise(name: str, *, dim: int = 2, rng: Seed = None, **options: Any) -> Noise:
     """Deprecated spelling of :func:`builtin_noise` (0.2.x); it warns and returns the same noise."""
     warnings.warn("make_noise is deprecated and will be removed after 0.2.x: call builtin_noise (the same noise)",
                   DeprecationWarning, stacklevel=2)
     return builtin_noise(name, dim=dim, rng=rng, **options)
 
 
-def table_noise(name: str, table, **options) -> Noise:
+def table_noise(name: str, table: TableLike, **options: Any) -> Noise:
     """The table-fed kind `name` of :data:`TABLE_KINDS` on `table` (an array or a table with bounds)."""
     kind = TABLE_KINDS[check_choice(name, tuple(TABLE_KINDS), name="kind")]
     return kind.build(table, **_options(kind, options))
@@ -199,7 +202,7 @@ MODES = {
 FRACTAL_MODES = tuple(MODES)
 
 
-def fractal_noise(mode: str, source: Noise, **options) -> Noise:
+def fractal_noise(mode: str, source: Noise, **options: Any) -> Noise:
     """The combinator `mode` of :data:`FRACTAL_MODES` over `source`; options as its class, None meaning the default.
 
     ``fbm``/``turbulence``: :class:`FractalNoise`; ``ridged``/``billow``/``hybrid``/``pingpong``:
@@ -213,7 +216,9 @@ def fractal_noise(mode: str, source: Noise, **options) -> Noise:
     if "offset" in options:
         warnings.warn("fractal_noise(offset=) is deprecated and will be removed after 0.2.x: pass signal_offset= "
                       "(offset is the first point of a grid)", DeprecationWarning, stacklevel=2)
-    kind = DomainWarpNoise if mode == "warp" else FractalNoise if mode in SUM_MODES else MultifractalNoise
+    kind: Callable[..., Noise] = (
+        DomainWarpNoise if mode == "warp" else FractalNoise if mode in SUM_MODES else MultifractalNoise
+    )
     takes = [_SPELLINGS.get(name, name) for name in inspect.signature(kind).parameters
              if name not in ("source", "warp", "mode")]
     unused = [name for name in options if _SPELLINGS.get(name, name) not in takes]

@@ -37,10 +37,17 @@ from __future__ import annotations
 import dataclasses
 import itertools
 import math
+from collections.abc import Iterator, Sequence
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from .._validation import InputError, as_generator, check_band_limit, check_periodic, describe
+
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike
+
+    from .base import Seed
 
 __all__ = [
     "SHIFT_STEP",
@@ -70,9 +77,9 @@ class Variant:
         Cyclic shift of variant axis ``k``, in cells (``numpy.roll``).
     """
 
-    axes: tuple
-    flips: tuple
-    shift: tuple
+    axes: tuple[int, ...]
+    flips: tuple[bool, ...]
+    shift: tuple[int, ...]
 
     @classmethod
     def identity(cls, dim: int) -> Variant:
@@ -94,7 +101,7 @@ class Variant:
             out = np.roll(out, self.shift, axis=tuple(range(out.ndim)))
         return np.ascontiguousarray(out)
 
-    def source_points(self, points, shape) -> np.ndarray:
+    def source_points(self, points: ArrayLike, shape: Sequence[int]) -> np.ndarray:
         """Where the original table's noise takes the values the variant's noise has at `points`.
 
         For a B-spline noise ``N`` of the table (a symmetric kernel on the lattice) and ``N'`` of the
@@ -121,13 +128,13 @@ class Variant:
         return ", ".join(parts) or "identity"
 
 
-def _determinant(axes, flips) -> int:
+def _determinant(axes: Sequence[int], flips: Sequence[bool]) -> int:
     """Determinant (+1 or -1) of the signed permutation matrix of an axis order and reflections."""
     inversions = sum(1 for i, j in itertools.combinations(range(len(axes)), 2) if axes[i] > axes[j])
     return (-1) ** (inversions + sum(flips))
 
 
-def _offered(axes, flips) -> bool:
+def _offered(axes: tuple[int, ...], flips: Sequence[bool]) -> bool:
     """Whether seeds choose this orientation: rotations whose noise is uncorrelated with the others' (measured).
 
     1D: none but the identity (a reflection fixes two points of a 1D period). 2D: the rotations
@@ -141,7 +148,7 @@ def _offered(axes, flips) -> bool:
     return not any(flips) and any(axes == tuple((k + j) % dim for k in range(dim)) for j in range(dim))
 
 
-def _shift_positions(n: int, periodic: bool) -> tuple:
+def _shift_positions(n: int, periodic: bool) -> tuple[int, ...]:
     """Cyclic shifts offered along an axis of `n` cells: even, and at least :data:`SHIFT_STEP` apart."""
     if not periodic:
         return (0,)
@@ -176,20 +183,20 @@ class VariantGroup:
         correlation is within sampling error.
     """
 
-    shape: tuple
+    shape: tuple[int, ...]
     periodic: bool
     band_limit: str
     proper: bool = True
 
     @property
-    def permutations(self) -> tuple:
+    def permutations(self) -> tuple[tuple[int, ...], ...]:
         """Axis orders that map every axis to one of the same size (identity first)."""
         dim = len(self.shape)
         return tuple(p for p in itertools.permutations(range(dim)) if all(self.shape[a] == self.shape[k]
                                                                            for k, a in enumerate(p)))
 
     @property
-    def reflections(self) -> tuple:
+    def reflections(self) -> tuple[tuple[bool, ...], ...]:
         """Reflection patterns offered (all False first): every subset of axes for the radial band limit."""
         dim = len(self.shape)
         if self.band_limit != "radial":
@@ -197,40 +204,40 @@ class VariantGroup:
         return tuple(tuple(bool(bit) for bit in bits) for bits in itertools.product((0, 1), repeat=dim))
 
     @property
-    def orientations(self) -> tuple:
+    def orientations(self) -> tuple[tuple[tuple[int, ...], tuple[bool, ...]], ...]:
         """The ``(axes, flips)`` pairs offered: every combination, or with :attr:`proper` the rotations only."""
         pairs = itertools.product(self.permutations, self.reflections)
         return tuple((axes, flips) for axes, flips in pairs if not self.proper or _offered(axes, flips))
 
     @property
-    def shifts(self) -> tuple:
+    def shifts(self) -> tuple[tuple[int, ...], ...]:
         """The shifts offered along each axis."""
         return tuple(_shift_positions(n, self.periodic) for n in self.shape)
 
     def __len__(self) -> int:
         return len(self.orientations) * math.prod(len(s) for s in self.shifts)
 
-    def __getitem__(self, index) -> Variant:
+    def __getitem__(self, index: int | np.integer) -> Variant:
         size = len(self)
         if isinstance(index, bool) or not isinstance(index, (int, np.integer)) or not -size <= index < size:
             raise IndexError(f"variant index must be an integer from 0 to {size - 1}; got {index!r}")
         index = int(index) % size
-        shift = []
+        shift: list[int] = []
         for positions in reversed(self.shifts):
             index, j = divmod(index, len(positions))
             shift.append(positions[j])
         axes, flips = self.orientations[index]
         return Variant(axes, flips, tuple(reversed(shift)))
 
-    def __contains__(self, variant) -> bool:
+    def __contains__(self, variant: object) -> bool:
         return (isinstance(variant, Variant) and (variant.axes, variant.flips) in self.orientations
                 and len(variant.shift) == len(self.shape)
                 and all(s in positions for s, positions in zip(variant.shift, self.shifts)))
 
-    def __iter__(self):
+    def __iter__(self) -> Iterator[Variant]:
         return (self[i] for i in range(len(self)))
 
-    def choose(self, rng, *, name: str = "rng", declared: bool = True) -> Variant:
+    def choose(self, rng: Seed, *, name: str = "rng", declared: bool = True) -> Variant:
         """The variant a seed or Generator picks (uniformly; the same seed, the same variant).
 
         A group with only the identity refuses: a seed would change nothing. `declared`: whether the
@@ -251,13 +258,13 @@ class VariantGroup:
         return self[int(generator.integers(len(self)))]
 
 
-def variant_group(shape, *, periodic: bool, band_limit: str, proper: bool = True) -> VariantGroup:
+def variant_group(shape: Sequence[int], *, periodic: bool, band_limit: str, proper: bool = True) -> VariantGroup:
     """The :class:`VariantGroup` of a table of `shape` with the given kind of AC and band limit."""
     return VariantGroup(tuple(int(n) for n in shape), check_periodic(periodic), check_band_limit(band_limit),
                         bool(proper))
 
 
-def spread_variants(group: VariantGroup, count: int) -> list:
+def spread_variants(group: VariantGroup, count: int) -> list[Variant]:
     """`count` variants of `group` for the bands of a fractal: the identity first, then ones spread evenly.
 
     Variant ``b`` is number ``floor(frac(b / φ) · len(group))`` (φ the golden ratio, the additive

@@ -11,7 +11,8 @@ shipped tables.
 
 import os
 
-import lazy_loader
+# lazy_loader ships no type information
+import lazy_loader  # type: ignore[import-untyped, import-not-found, unused-ignore]
 
 # The public names are declared once, in the stub beside this file (__init__.pyi): each is imported on
 # first use, so ``import stabnoise`` costs almost nothing and a command-line run loads only what it needs

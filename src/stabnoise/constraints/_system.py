@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Any, SupportsIndex
+from typing import TYPE_CHECKING, Any, Protocol, SupportsIndex
 
 import numpy as np
 
@@ -25,9 +25,24 @@ if TYPE_CHECKING:
     from scipy.sparse import csr_matrix, spmatrix
 
     from ..measures import Measures
-    from ._constraints import Constraints
 
 __all__ = ["ConstraintSystem", "constraint_report", "slots_left"]
+
+
+class _Constraints(Protocol):
+    """What a system reads of the :class:`~stabnoise.constraints.Constraints` it is built from."""
+
+    dim: int | None
+    pinned_shape: tuple[int, ...] | None
+    pins: np.ndarray
+    pin_values: np.ndarray
+    points: np.ndarray
+    values: np.ndarray
+    gradients: np.ndarray
+    has_gradient: np.ndarray
+
+    def point_name(self, j: SupportsIndex) -> str: ...
+    def pin_name(self, j: SupportsIndex) -> str: ...
 
 
 def _point_matrix(points: np.ndarray, shape: tuple[int, ...], derivative_axis: int | None = None) -> csr_matrix:
@@ -71,7 +86,7 @@ class ConstraintSystem:
         the whole flat table; :attr:`rhs` the values they set, :attr:`owner` the point of each row.
     """
 
-    def __init__(self, constraints: Constraints, shape: tuple[int, ...], bounds: tuple[float, float]) -> None:
+    def __init__(self, constraints: _Constraints, shape: tuple[int, ...], bounds: tuple[float, float]) -> None:
         self.constraints, self.shape, self.bounds = constraints, shape, bounds
         self.size = int(np.prod(shape))
         self.width = bounds[1] - bounds[0]

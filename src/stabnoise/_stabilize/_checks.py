@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import Any, Literal, overload
+from typing import TYPE_CHECKING, Any, Literal, overload
 
 import numpy as np
 
@@ -19,6 +19,9 @@ from .._validation import (
 )
 from ..constraints import Constraints
 from ._constants import BYTES_PER_LAG, BYTES_PER_VALUE, MAX_WEIGHT, MIN_SIZE, WIDTH_RANGE
+
+if TYPE_CHECKING:
+    from ..noise.base import Seed
 
 __all__ = [
     "check_buckets",
@@ -118,7 +121,7 @@ def check_memory(shape: Sequence[int], periodic: bool) -> None:
 
 
 def initial_table(
-    initial_or_shape: Any, rng: object, bounds: tuple[float, float], periodic: bool
+    initial_or_shape: Any, rng: Seed, bounds: tuple[float, float], periodic: bool
 ) -> tuple[np.ndarray, int | None]:
     """The starting table: given, or uniform random in the bounds for a shape. Returns (table, seed)."""
     generator = as_generator(rng)  # checked even when a table is given: a bad rng is a mistake anyway

@@ -38,6 +38,7 @@ from ._tracker import Iterate, Stop, Tracker
 
 if TYPE_CHECKING:
     from ..constraints import ConstraintSystem
+    from ..noise.base import Seed
 
 #: A method: from the start table, with the objective, the tracker and the constraints' system (or None),
 #: its message and whether it finished by its own criterion.
@@ -79,7 +80,7 @@ def stabilize(
     band_limit: str | None = None,
     preset: str = "default",
     method: str = "spectral",
-    rng: Any = None,
+    rng: Seed = None,
     buckets: int | None = None,
     max_iter: int | None = None,
     max_time: float | None = None,

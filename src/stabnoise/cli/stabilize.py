@@ -305,7 +305,7 @@ def command(
     constrained = constraints is not None or (initial and start.constraints is not None)
     periodic = autocorrelation == "periodic" if autocorrelation else start.periodic if initial else None
     if not initial:
-        _check_shape(shape)  # what the run would refuse first, before its estimate
+        _check_shape(table_shape)  # what the run would refuse first, before its estimate
     _check_memory(table_shape, PRESETS[preset].periodic if periodic is None else periodic)
     seconds = check_duration(given, table_shape, method, 2 if constrained and not no_compare else 1, max_time,
                              max_iter)

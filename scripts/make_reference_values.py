@@ -57,7 +57,7 @@ NUMPY_ULPS = 16
 #: The combinator calls of the exports, as (function, its arguments after the point, mode, the library's options).
 COMBINATOR_CASES = [
     ("ridged", "4, 2.0, 0.5, 1.0, 2.0", "ridged", {"octaves": 4}),
-    ("ridged", "3, 1.7, 0.8, 0.6, 1.3", "ridged", {"octaves": 3, "lacunarity": 1.7, "gain": 0.8, "offset": 0.6,
+    ("ridged", "3, 1.7, 0.8, 0.6, 1.3", "ridged", {"octaves": 3, "lacunarity": 1.7, "gain": 0.8, "signal_offset": 0.6,
                                                    "ridge_gain": 1.3}),
     ("billow", "5, 2.0, 0.5", "billow", {"octaves": 5}),
     ("hybrid", "4, 2.0, 0.6, 0.7", "hybrid", {"octaves": 4, "gain": 0.6}),

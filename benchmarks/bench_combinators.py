@@ -27,7 +27,7 @@ def main() -> None:
     parser.add_argument("--repeat", type=int, default=3, help="timed runs per grid (best is kept)")
     parser.add_argument("--points", type=int, default=10**6, help="random points for the extremes")
     args = parser.parse_args()
-    source = stabnoise.TableNoise(stabnoise.default_table(2).table)
+    source = stabnoise.TableNoise(stabnoise.default_table(2).values)
     points = np.random.default_rng(11).uniform(-500, 500, (args.points, 2))
     lines = [
         f"Over `TableNoise(default_table(2))`, defaults of each mode; extremes of {args.points:,} random points in "

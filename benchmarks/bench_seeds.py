@@ -70,10 +70,10 @@ def main() -> None:
         table = stabnoise.default_table(dim)
         variant_time = best_time(lambda t=table: stabnoise.TableNoise(t, rng=12345), repeat=5)
         count = len(stabnoise.TableNoise(table).variants_of())
-        shape = "x".join(map(str, table.table.shape))
+        shape = "x".join(map(str, table.values.shape))
         if dim < 3:
             start = time.perf_counter()
-            stabnoise.stabilize(table.table.shape, rng=1, preset="default")
+            stabnoise.stabilize(table.values.shape, rng=1, preset="default")
             stabilize_time = f"{time.perf_counter() - start:.2f} s"
         else:
             stabilize_time = "not run (tens of seconds)"
@@ -104,7 +104,7 @@ def main() -> None:
                 zs = np.concatenate(zs)
                 totals[variants].append(zs)
                 row[variants] = (float(np.sqrt(np.mean(zs**2))), float(np.max(np.abs(zs))), float(np.mean(errors)))
-            shape = "x".join(map(str, table.table.shape))
+            shape = "x".join(map(str, table.values.shape))
             cells = " | ".join(f"{r:.2f} | {m:.2f} | {e:.4f}" for r, m, e in (row[False], row[True]))
             lines.append(f"| {preset} {shape} | {seeds} | {cells} |")
             print(lines[-1], flush=True)

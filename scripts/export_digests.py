@@ -74,7 +74,7 @@ def export_all(folder: Path) -> list[str]:
     for preset in SHIPPED_PRESETS:
         for dim in (1, 2, 3, 4):
             loaded = stabnoise.default_table(dim, preset)
-            plain = np.array(loaded.table)
+            plain = np.array(loaded.values)
             for format in EXPORT_FORMATS:
                 if not accepts(format, dim):
                     continue

@@ -56,7 +56,7 @@ def _replace(path: Path, values: np.ndarray, result) -> bool:
     """Whether the regenerated table replaces the shipped one at `path` (which it may only round off)."""
     shipped = load_table(path)
     reason = kernels_differ(shipped.metadata)
-    if reason is None or np.array_equal(values, shipped.table):
+    if reason is None or np.array_equal(values, shipped.values):
         return True
     missed = measures_differ(shipped.metadata, result)
     if missed:
@@ -90,7 +90,7 @@ def write_readme():
             b, a = loaded.metadata["before"], loaded.metadata["after"]
             cells = [f"{b[k]:.4g} → {a[k]:.4g} ({a[k] / b[k]:.2g})" for k in ("cs", "ac", "bl")]
             lines.append(
-                f"| `{path.name}` {'x'.join(map(str, loaded.table.shape))} | {DEFAULT_TABLE_SEEDS[dim]} | "
+                f"| `{path.name}` {'x'.join(map(str, loaded.values.shape))} | {DEFAULT_TABLE_SEEDS[dim]} | "
                 f"{loaded.band_limit} | {' | '.join(cells)} | {a['d2']:.4g} ({a['p_value']:.3g}) |"
             )
     with atomic_write(DATA / "README.md", overwrite=True) as temporary:

@@ -137,7 +137,7 @@ def test_the_shipped_tables_are_tables():
     table = stabnoise.default_table(4)
     assert isinstance(table, Table) and table.dtype == np.float64 and table.stored_dtype == np.float32
     assert table.periodic is True and table.band_limit == "radial" and table.bounds == (-1.0, 1.0)
-    assert table.table is table.values  # the name loaded tables had
+    assert not hasattr(table, "table")  # one name for the values: .values (.table is a result's, a noise's)
 
 
 # --- every stage uses what the table declares -------------------------------------------------------

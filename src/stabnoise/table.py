@@ -139,8 +139,6 @@ class Table:
     ndim = property(lambda self: self.values.ndim, doc="The number of axes.")
     dtype = property(lambda self: self.values.dtype, doc="The dtype of the values (float32 or float64).")
     size = property(lambda self: self.values.size, doc="The number of values.")
-    table = property(lambda self: self.values,
-                     doc="The values, under the name tables read from files had before :class:`Table` (use values).")
 
     def __array__(self, dtype=None, copy=None):
         """The values for numpy (``numpy.asarray(table)``), in `dtype` when given; a copy when `copy`."""

@@ -1,4 +1,4 @@
-"""Draw docs/controllable.png, the README's picture of constraints (run: python scripts/make_controllable_figure.py).
+"""Draw docs/controllable.png, the constraints page's picture (run: python scripts/make_controllable_figure.py).
 
 A 2D 128x128 table stabilized from seed 3 without constraints and with four set by hand — three peaks
 (noise value 0.8, gradient 0) and a valley (-0.8, gradient 0) — as height fields of its quadratic

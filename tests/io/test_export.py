@@ -766,7 +766,7 @@ def test_every_template_file_is_package_data():
 
     The exports read their templates and the web page from the installed package, so a file no pattern
     matches would be missing from a wheel. (The sdist and wheel themselves are listed by `python -m build`;
-    see the README.)
+    see the packaging note of docs/guide/install.md.)
     """
     tomllib = pytest.importorskip("tomllib", reason="tomllib is in the standard library from Python 3.11")
     patterns = tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"]["setuptools"]["package-data"]["stabnoise"]

@@ -501,9 +501,10 @@ def test_wavelet_variance_2d_matches_cook_derose():
 def test_wavelet_variance_3d_value_measured():
     """3D single-band variance for unit Gaussian input: 0.195 ± 0.003 over the whole period (32³ tiles).
 
-    Cook & DeRose 2005 (section 5) publish 0.210; the README's Limitations say why we believe our tile is
-    faithful (it equals a loop-by-loop transcription of their appendix, and the same tiles reproduce
-    their 2D 0.265 and projected 0.296). Random points agree with the exact period average.
+    Cook & DeRose 2005 (section 5) publish 0.210; the Limitations page of the documentation
+    (docs/results/limitations.md) says why we believe our tile is faithful (it equals a loop-by-loop
+    transcription of their appendix, and the same tiles reproduce their 2D 0.265 and projected 0.296).
+    Random points agree with the exact period average.
     """
     values = [stabnoise.WaveletNoise((32, 32, 32), rng=seed).variance for seed in range(3)]
     # Seed-to-seed spread of the exact variance on 32³ is about 0.003: 2σ tolerance.

@@ -22,7 +22,7 @@ from ..io.files import atomic_write_group, check_path_text
 from ..io.images import save_png16, to_uint16
 from ..io.tables import save_table
 from ..noise import FractalNoise, TableNoise
-from .options import ProgressBar, require_extra
+from .options import ProgressBar, overwrite_option, require_extra
 from .stabilize import results_table
 
 #: The paper's Table 1 (1D tables of 128 values, mean of 100): before, and after the composite run.
@@ -75,7 +75,7 @@ def _render(table, bounds, name: str, into: dict) -> None:
 @click.option("--output-dir", default="demo", show_default=True, type=click.Path(file_okay=False),
               help="Folder for the tables, images and figure.")
 @click.option("--no-figures", is_flag=True, help="Skip figure4.png (no matplotlib needed).")
-@click.option("--overwrite", is_flag=True, help="Replace the files of an earlier demo in the folder.")
+@overwrite_option("Replace the files of an earlier demo in the folder.")
 def command(output_dir, no_figures, overwrite):
     """Stabilize a 2D table, compare with the paper's Table 1, render noise and draw Fig. 4."""
     if not no_figures:

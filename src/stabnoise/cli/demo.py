@@ -23,7 +23,7 @@ from ..io.files import atomic_write_group, check_path_text
 from ..io.images import save_png16, to_uint16
 from ..io.tables import save_table
 from ..noise import FractalNoise, TableNoise
-from .options import ProgressBar, require_extra
+from .options import ProgressBar, overwrite_option, require_extra
 from .stabilize import results_table
 
 if TYPE_CHECKING:
@@ -79,7 +79,7 @@ def _render(table: ArrayLike, bounds: tuple[float, float], name: str, into: dict
 @click.option("--output-dir", default="demo", show_default=True, type=click.Path(file_okay=False),
               help="Folder for the tables, images and figure.")
 @click.option("--no-figures", is_flag=True, help="Skip figure4.png (no matplotlib needed).")
-@click.option("--overwrite", is_flag=True, help="Replace the files of an earlier demo in the folder.")
+@overwrite_option("Replace the files of an earlier demo in the folder.")
 def command(output_dir: str, no_figures: bool, overwrite: bool) -> None:
     """Stabilize a 2D table, compare with the paper's Table 1, render noise and draw Fig. 4."""
     if not no_figures:

@@ -181,7 +181,7 @@ def figure4(before: TableLike, after: TableLike, path: FileName | None = None, *
 
     Parameters
     ----------
-    before, after : array_like, object with ``.table`` and ``.bounds``, or TableAnalysis
+    before, after : array_like, Table, StabilizationResult or TableAnalysis
         Two 1D, 2D or 3D tables (3D tables are shown by their central slices).
     path : str or Path, optional
         Output ``.png`` file; its folder must exist. None: return the drawn figure.

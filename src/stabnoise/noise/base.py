@@ -62,7 +62,7 @@ NONPERIODIC_DEFAULT_SPACING = 0.125
 DEFAULT_CHUNK_SAMPLES = 2**22
 #: A seed: an integer, a numpy SeedSequence or Generator, or None for a fresh one (SPEC 7).
 Seed = int | np.integer | np.random.SeedSequence | np.random.Generator | None
-#: A table: an array, or an object with ``.table`` and ``.bounds`` (a stabilization result, a loaded table).
+#: A table: an array, a :class:`~stabnoise.Table` or a stabilization result (what :func:`~stabnoise.as_table` takes).
 TableLike = Any
 #: Block sizes of a blocked grid: one for every axis, one per axis, or each axis's sizes (None: the default).
 Chunks = int | Sequence[int | Sequence[int]] | None

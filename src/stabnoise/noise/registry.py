@@ -3,12 +3,12 @@
 Two families:
 
 - :data:`KINDS` — noises that need no table (value, wavelet, Perlin's, and FastNoiseLite's OpenSimplex2
-  and Perlin from the optional ``peers`` extra): ``make_noise(name, dim=..., rng=...)``, with the options
+  and Perlin from the optional ``peers`` extra): ``builtin_noise(name, dim=..., rng=...)``, with the options
   each takes (table ``period``, B-spline ``order``);
 - :data:`TABLE_KINDS` — noises fed by a given table (B-spline table noise, gradient noise with angles
   from the table, cellular noise with its feature points from the table): ``table_noise(name, table)``.
 
-``cellular`` is in both: over a given table, or (``make_noise``) over the shipped stabilized table of
+``cellular`` is in both: over a given table, or (``builtin_noise``) over the shipped stabilized table of
 the dimension (:func:`stabnoise.default_table`), whose evenly filled cells are the point of it, with
 ``rng`` drawing the table shifts of the point components (:class:`~stabnoise.noise.CellularNoise`): a
 new pattern from the same stabilized table, at no cost.

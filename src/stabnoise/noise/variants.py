@@ -249,7 +249,7 @@ class VariantGroup:
             how = ("shifts need a table that declares a circular AC, as stabilized tables and table files do"
                    if declared else
                    "a plain array declares no AC kind; pass stabnoise.Table(values, periodic=True, ...) for a table "
-                   "made for a circular AC, or read its file with stabnoise.io.load_table")
+                   "made for a circular AC, or read its file with stabnoise.io.tables.load_table")
             raise InputError(
                 f"{name} {describe(rng)}: a table of shape {self.shape} with {kind} "
                 f"AC and the {self.band_limit} band limit has no variant besides itself that keeps its measures and "

@@ -58,8 +58,12 @@ def case_zarr(shape, mode: str, folder: str, scheduler: str = "threads") -> dict
     field = noise.to_dask(tuple(shape), dtype="float32")
     with open_scheduler(scheduler) as where:
         # a small render first, so that the workers have imported stabnoise and zarr before the clock starts
-        write_zarr(noise.to_dask((64,) * len(shape), dtype="float32"), Path(folder) / "warm.zarr", attributes={},
-                   scheduler=where)
+        write_zarr(
+            noise.to_dask((64,) * len(shape), dtype="float32"),
+            Path(folder) / "warm.zarr",
+            attributes={},
+            scheduler=where,
+        )
         start = time.perf_counter()
         write_zarr(field, Path(folder) / "field.zarr", attributes={}, scheduler=where)
         seconds = time.perf_counter() - start
@@ -158,12 +162,22 @@ def main() -> None:
     cpu_speedup = sum(one["worker_cpu"]) / max(two["worker_cpu"])
     rows = [
         ("in-memory `FractalNoise.grid`, fBm 6 octaves, float32", f"{grid2d}²", grid, "-", "(reference)"),
-        ("Zarr, fBm 6 octaves, float32, threads", f"{big2d}²", zarr2d, "≤ 1.5 GB, ≥ 70% of the grid's rate",
-         f"{ratio:.0%} of the grid's rate"),
+        (
+            "Zarr, fBm 6 octaves, float32, threads",
+            f"{big2d}²",
+            zarr2d,
+            "≤ 1.5 GB, ≥ 70% of the grid's rate",
+            f"{ratio:.0%} of the grid's rate",
+        ),
         ("Zarr, noise, float32, threads", f"{volume}³", zarr3d, "≤ 2 GB", ""),
         ("Zarr, fBm, LocalCluster 1 worker process", f"{cluster2d}²", one, "-", ""),
-        ("Zarr, fBm, LocalCluster 2 worker processes", f"{cluster2d}²", two, "≥ 1.7x of 1 worker",
-         f"{speedup:.2f}x of 1 worker"),
+        (
+            "Zarr, fBm, LocalCluster 2 worker processes",
+            f"{cluster2d}²",
+            two,
+            "≥ 1.7x of 1 worker",
+            f"{speedup:.2f}x of 1 worker",
+        ),
         ("`stabnoise render --mode fbm`, 16-bit PNG", f"{png}²", image, "≤ 0.5 GB", ""),
     ]
     lines = [
@@ -174,8 +188,10 @@ def main() -> None:
         "|---|---:|---:|---:|---:|---|---|",
     ]
     for name, size, result, goal, measured in rows:
-        lines.append(f"| {name} | {size} | {result['seconds']:.1f} | {rate(result):.0f} | "
-                     f"{result['peak'] / gib:.2f} | {goal} | {measured} |")
+        lines.append(
+            f"| {name} | {size} | {result['seconds']:.1f} | {rate(result):.0f} | "
+            f"{result['peak'] / gib:.2f} | {goal} | {measured} |"
+        )
     lines += [
         "",
         f"Zarr stores: {zarr2d['chunks']} and {zarr3d['chunks']} chunks (the default, about 4 million samples "
@@ -190,8 +206,10 @@ def main() -> None:
         f"CPU s, so on two idle cores the 2-worker render would take its busiest worker's time: "
         f"{cpu_speedup:.2f}x of 1 worker.",
         "",
-        "Run: `python benchmarks/bench_big.py" + (" --quick" if args.quick else "")
-        + (f" --repeat {args.repeat}" if args.repeat != 2 else "") + "`.",
+        "Run: `python benchmarks/bench_big.py"
+        + (" --quick" if args.quick else "")
+        + (f" --repeat {args.repeat}" if args.repeat != 2 else "")
+        + "`.",
     ]
     write_results("big", "Big fields: chunked rendering into Zarr and PNG", lines)
 

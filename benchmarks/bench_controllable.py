@@ -104,14 +104,17 @@ def goal_residuals(paper_time):
     pinned[5, 5], pinned[20, 7], pinned[30, 30] = 0.9, -1.0, 0.123456789
     constraints = Constraints(points, rng.uniform(-0.5, 0.5, 12), gradients, pinned=pinned)
     rows = []
-    cases = [("spectral, 2D 32², 12 points (4 with gradients), 3 pins", dict(method="spectral")),
-             (f"paper, 2D 32², same constraints (max {paper_time:g} s)", dict(method="paper", max_time=paper_time))]
+    cases = [
+        ("spectral, 2D 32², 12 points (4 with gradients), 3 pins", dict(method="spectral")),
+        (f"paper, 2D 32², same constraints (max {paper_time:g} s)", dict(method="paper", max_time=paper_time)),
+    ]
     for label, options in cases:
         result = stabnoise.stabilize((32, 32), rng=1, constraints=constraints, compare_unconstrained=False, **options)
         report = result.constraint_report
         pins_exact = bool(np.all(result.table[pinned.mask == 0] == pinned.compressed()))
-        rows.append((label, report["largest_relative"], max(report["point_residuals"]), pins_exact,
-                     result.nit, result.message))
+        rows.append(
+            (label, report["largest_relative"], max(report["point_residuals"]), pins_exact, result.nit, result.message)
+        )
     return rows
 
 
@@ -125,27 +128,35 @@ def main():
     stabnoise.stabilize((16, 16), rng=0, constraints=Constraints([[1.0, 1.0]], [0.0]))  # imports, first calls
 
     load = os.getloadavg()[0]  # the machine may be shared: the times below are side by side, not alone
-    lines = [f"Run {datetime.date.today().isoformat()}: `python benchmarks/bench_controllable.py --seeds "
-             f"{args.seeds} --paper-time {args.paper_time:g} --repeat {args.repeat}` ({machine()}; load average "
-             f"{load:.1f} at the start).",
-             ""]
+    lines = [
+        f"Run {datetime.date.today().isoformat()}: `python benchmarks/bench_controllable.py --seeds "
+        f"{args.seeds} --paper-time {args.paper_time:g} --repeat {args.repeat}` ({machine()}; load average "
+        f"{load:.1f} at the start).",
+        "",
+    ]
 
-    lines += ["## 1. Residuals (goal: <= 1e-9 of the range; pinned values exact)", "",
-              "| run | largest residual / range | largest point residual | pins exact | iterations | message |",
-              "|---|---|---|---|---|---|"]
+    lines += [
+        "## 1. Residuals (goal: <= 1e-9 of the range; pinned values exact)",
+        "",
+        "| run | largest residual / range | largest point residual | pins exact | iterations | message |",
+        "|---|---|---|---|---|---|",
+    ]
     for label, relative, point, exact, nit, message in goal_residuals(args.paper_time):
         lines.append(f"| {label} | {relative:.3g} | {point:.3g} | {'yes' if exact else 'NO'} | {nit} | {message} |")
 
     points, clustered = random_points(), cluster()
     distance = _distance_to_points(clustered.points)
-    lines += ["", "## 2. 160 random point constraints on 2D 128² (goal: CS, AC, BL within 2x; time within 1.5x)",
-              "", "Times: wall seconds and the process's CPU seconds (all threads), each the least of the "
-              "--repeat runs. The goal is judged on the CPU time, the work a run does; the wall time also "
-              "counts the time a run waited for a core, which a shared machine's load changes from run to run.",
-              "",
-              "| seed | CS unconstrained → constrained | AC | BL | wall time (s) | CPU time (s) "
-              "| largest residual / range |",
-              "|---|---|---|---|---|---|---|"]
+    lines += [
+        "",
+        "## 2. 160 random point constraints on 2D 128² (goal: CS, AC, BL within 2x; time within 1.5x)",
+        "",
+        "Times: wall seconds and the process's CPU seconds (all threads), each the least of the "
+        "--repeat runs. The goal is judged on the CPU time, the work a run does; the wall time also "
+        "counts the time a run waited for a core, which a shared machine's load changes from run to run.",
+        "",
+        "| seed | CS unconstrained → constrained | AC | BL | wall time (s) | CPU time (s) | largest residual / range |",
+        "|---|---|---|---|---|---|---|",
+    ]
     ratios, leak, residuals, plain_rings = [], [], [], []
     for seed in seeds:
         runs = {}
@@ -157,9 +168,13 @@ def main():
                 result, seconds = timed(rng=seed, constraints=constraints)
                 runs[kind] = (result, np.minimum(seconds, runs[kind][1]) if kind in runs else seconds)
         (plain, plain_time), (constrained, constrained_time) = runs["plain"], runs["points"]
-        ratio = [constrained.after.cs / plain.after.cs, constrained.after.ac / plain.after.ac,
-                 constrained.after.bl / plain.after.bl, constrained_time[0] / plain_time[0],
-                 constrained_time[1] / plain_time[1]]
+        ratio = [
+            constrained.after.cs / plain.after.cs,
+            constrained.after.ac / plain.after.ac,
+            constrained.after.bl / plain.after.bl,
+            constrained_time[0] / plain_time[0],
+            constrained_time[1] / plain_time[1],
+        ]
         ratios.append(ratio)
         residuals.append(constrained.constraint_report["largest_relative"])
         lines.append(
@@ -177,9 +192,11 @@ def main():
     median, worst = np.median(ratios, axis=0), ratios.max(axis=0)
     met = ["yes" if (ratios[:, k] <= limit).all() else "no" for k, limit in ((0, 2), (1, 2), (2, 2), (4, 1.5))]
     met.insert(3, "(not judged)")
-    lines += ["| median | " + " | ".join(f"{m:.2f}x" for m in median) + " | |",
-              "| worst | " + " | ".join(f"{w:.2f}x" for w in worst) + f" | {max(residuals):.2g} |",
-              "| goal met on every seed | " + " | ".join(met) + " | |"]
+    lines += [
+        "| median | " + " | ".join(f"{m:.2f}x" for m in median) + " | |",
+        "| worst | " + " | ".join(f"{w:.2f}x" for w in worst) + f" | {max(residuals):.2g} |",
+        "| goal met on every seed | " + " | ".join(met) + " | |",
+    ]
 
     leak, plain_rings = np.array(leak), np.array(plain_rings)
     mean, error = leak.mean(axis=0), leak.std(axis=0, ddof=1) / np.sqrt(len(seeds))
@@ -191,19 +208,24 @@ def main():
     taken = -(counts[near] * mean[:-1][near]).sum() / counts[~near].sum()
     title = f"## 3. 20 constraints within 1.5 cells of one point: local variance by ring ({len(seeds)} seeds)"
     title += " (ring: distance to the nearest constraint)"
-    lines += ["", title, "",
-              "Ring variance of the constrained minus the unconstrained noise of the same seed, over the seeds: "
-              "its mean, standard error and the paired z = mean / standard error. Beside it the sampling error "
-              "of one field's ring variance (the standard deviation over the seeds of the unconstrained ring "
-              "variances) and the mean difference in units of it. **Within sampling error** here means: within "
-              "two of one field's sampling errors, the difference a comparison of one constrained field with "
-              "unconstrained noise could resolve. The paired z detects far smaller, systematic changes. "
-              "\"Taken evenly\": the change of every ring outside 4 cells if the variance the constraints add "
-              "within 4 cells (samples times mean difference) were taken evenly from the rest of the period, "
-              "as a fixed histogram implies (the last row: the whole period's variance).", "",
-              "| ring (cells) | samples | unconstrained variance | mean difference | standard error | z "
-              "| one field's sampling error | difference / it | within sampling error | taken evenly |",
-              "|---|---|---|---|---|---|---|---|---|---|"]
+    lines += [
+        "",
+        title,
+        "",
+        "Ring variance of the constrained minus the unconstrained noise of the same seed, over the seeds: "
+        "its mean, standard error and the paired z = mean / standard error. Beside it the sampling error "
+        "of one field's ring variance (the standard deviation over the seeds of the unconstrained ring "
+        "variances) and the mean difference in units of it. **Within sampling error** here means: within "
+        "two of one field's sampling errors, the difference a comparison of one constrained field with "
+        "unconstrained noise could resolve. The paired z detects far smaller, systematic changes. "
+        '"Taken evenly": the change of every ring outside 4 cells if the variance the constraints add '
+        "within 4 cells (samples times mean difference) were taken evenly from the rest of the period, "
+        "as a fixed histogram implies (the last row: the whole period's variance).",
+        "",
+        "| ring (cells) | samples | unconstrained variance | mean difference | standard error | z "
+        "| one field's sampling error | difference / it | within sampling error | taken evenly |",
+        "|---|---|---|---|---|---|---|---|---|---|",
+    ]
     plain_mean = plain_rings.mean(axis=0)
     labels = [f"{a}–{b}" for a, b in RINGS] + ["whole period"]
     for k, (label, v, m, e, one) in enumerate(zip(labels, plain_mean, mean, error, spread)):
@@ -213,8 +235,10 @@ def main():
         verdict = ("yes" if abs(m) < 2 * one else "no") if outside else "(inside 4 cells)"
         if k == len(RINGS):
             verdict = ""
-        lines.append(f"| {label} | {samples} | {v:.4f} | {m:+.3g} | {e:.2g} | {z:+.2f} | {one:.2g} | {m / one:+.2f} "
-                     f"| {verdict} | {f'{taken:+.2g}' if outside else ''} |")
+        lines.append(
+            f"| {label} | {samples} | {v:.4f} | {m:+.3g} | {e:.2g} | {z:+.2f} | {one:.2g} | {m / one:+.2f} "
+            f"| {verdict} | {f'{taken:+.2g}' if outside else ''} |"
+        )
     lines += ["", f"Load average at the end: {os.getloadavg()[0]:.1f}."]
     write_results("controllable", "Controllable noise: constraints and what they cost", lines)
 

@@ -77,11 +77,13 @@ def run(dim: int, size: int, seeds: int) -> list[str]:
         if dim == 3:
             volume[name] = analysis.analyze_volume(make, seeds=seeds, rng=dim)
         print(f"{dim}D {name}: {time.perf_counter() - start:.1f} s", flush=True)
-    lines = [f"## {dim}D, {'x'.join(map(str, shape))} tables, {seeds} seeds", "",
-             "| kind | " + " | ".join(PROPERTIES[key].label for key in COMPARED) + " |",
-             "|---" * (len(COMPARED) + 1) + "|"]
-    estimates = {name: {key: PROPERTIES[key].estimate(result) for key in COMPARED}
-                 for name, result in results.items()}
+    lines = [
+        f"## {dim}D, {'x'.join(map(str, shape))} tables, {seeds} seeds",
+        "",
+        "| kind | " + " | ".join(PROPERTIES[key].label for key in COMPARED) + " |",
+        "|---" * (len(COMPARED) + 1) + "|",
+    ]
+    estimates = {name: {key: PROPERTIES[key].estimate(result) for key in COMPARED} for name, result in results.items()}
     for name, row in estimates.items():
         cells = [f"{row[key].mean:.4f} ± {row[key].std:.4f}" for key in COMPARED]
         lines.append(f"| {name} | " + " | ".join(cells) + " |")
@@ -89,39 +91,57 @@ def run(dim: int, size: int, seeds: int) -> list[str]:
     lines += ["", "Isotropic against separable (better/worse only beyond twice the combined standard error):", ""]
     for key in COMPARED:
         a, b = iso[key], sep[key]
-        verdict = ("same within uncertainty" if not analysis.separated(a, b)
-                   else "better" if a.mean < b.mean else "worse")
+        verdict = (
+            "same within uncertainty" if not analysis.separated(a, b) else "better" if a.mean < b.mean else "worse"
+        )
         ratio = a.mean / b.mean if b.mean else float("nan")
         lines.append(f"- {PROPERTIES[key].label}: {a.mean:.4f} against {b.mean:.4f} ({ratio:.2f}x) — {verdict}")
     if volume:
         lines += volume_lines(volume)
-    lines += ["", "| preset | stabilization time (median) | CS after/before (max) | AC after/before (max) |",
-              "|---|---:|---:|---:|"]
+    lines += [
+        "",
+        "| preset | stabilization time (median) | CS after/before (max) | AC after/before (max) |",
+        "|---|---:|---:|---:|",
+    ]
     for preset, record in records.items():
-        lines.append(f"| {preset} | {np.median(record['seconds']):.2f} s | {max(record['cs']):.2g} | "
-                     f"{max(record['ac']):.3f} |")
+        lines.append(
+            f"| {preset} | {np.median(record['seconds']):.2f} s | {max(record['cs']):.2g} | {max(record['ac']):.3f} |"
+        )
     return lines + [""]
 
 
 def volume_lines(volume: dict) -> list[str]:
     """Anisotropy and band limitation on the full 3D spectrum per kind, and isotropic against separable."""
-    lines = ["", "On the full 3D spectrum (`stabnoise.analysis.analyze_volume`: anisotropy over 18 cells of equal "
-             "solid angle, and the share of energy outside the best octave [f, 2f]; periodic noises exactly "
-             "over one period at 4 samples per cell, others from 16 Hann-windowed 64³ cubes), mean ± standard "
-             "deviation over the seeds:", "",
-             "| kind | 3D anisotropy | 3D energy outside the best octave | its f (cycles per unit) |",
-             "|---|---:|---:|---:|"]
-    lines += [f"| {name} | {v.anisotropy.mean:.4f} ± {v.anisotropy.std:.4f} | "
-              f"{v.band_outside.mean:.4f} ± {v.band_outside.std:.4f} | {v.best_low.mean:.3f} |"
-              for name, v in volume.items()]
+    lines = [
+        "",
+        "On the full 3D spectrum (`stabnoise.analysis.analyze_volume`: anisotropy over 18 cells of equal "
+        "solid angle, and the share of energy outside the best octave [f, 2f]; periodic noises exactly "
+        "over one period at 4 samples per cell, others from 16 Hann-windowed 64³ cubes), mean ± standard "
+        "deviation over the seeds:",
+        "",
+        "| kind | 3D anisotropy | 3D energy outside the best octave | its f (cycles per unit) |",
+        "|---|---:|---:|---:|",
+    ]
+    lines += [
+        f"| {name} | {v.anisotropy.mean:.4f} ± {v.anisotropy.std:.4f} | "
+        f"{v.band_outside.mean:.4f} ± {v.band_outside.std:.4f} | {v.best_low.mean:.3f} |"
+        for name, v in volume.items()
+    ]
     lines.append("")
     for label, attribute in (("3D anisotropy", "anisotropy"), ("3D energy outside the best octave", "band_outside")):
         iso = getattr(volume["stabilized isotropic"], attribute)
         sep = getattr(volume["stabilized separable"], attribute)
-        verdict = ("same within uncertainty" if not analysis.separated(iso, sep)
-                   else "better" if iso.mean < sep.mean else "worse")
-        lines.append(f"- {label}, isotropic against separable: {iso.mean:.4f} against {sep.mean:.4f} "
-                     f"({iso.mean / sep.mean:.2f}x, {100 * (iso.mean - sep.mean):+.1f} points) — {verdict}")
+        verdict = (
+            "same within uncertainty"
+            if not analysis.separated(iso, sep)
+            else "better"
+            if iso.mean < sep.mean
+            else "worse"
+        )
+        lines.append(
+            f"- {label}, isotropic against separable: {iso.mean:.4f} against {sep.mean:.4f} "
+            f"({iso.mean / sep.mean:.2f}x, {100 * (iso.mean - sep.mean):+.1f} points) — {verdict}"
+        )
     return lines
 
 
@@ -144,11 +164,14 @@ def main() -> None:
     parser.add_argument("--size-3d", type=int, default=64)
     parser.add_argument("--skip-2d", action="store_true", help="keep the 2D section of the existing results")
     args = parser.parse_args()
-    lines = ["Anisotropy and the other noise properties of `stabnoise.report.PROPERTIES` (lower is better), "
-             "mean ± standard deviation over independent seeds (`stabnoise.analysis.analyze_seeds`; "
-             "periodic noises exactly over one period at 4 samples per cell, others from averaged tiles). "
-             f"Command: `python3 benchmarks/bench_isotropy.py --seeds {args.seeds} --size {args.size} "
-             f"--seeds-3d {args.seeds_3d} --size-3d {args.size_3d}`.", ""]
+    lines = [
+        "Anisotropy and the other noise properties of `stabnoise.report.PROPERTIES` (lower is better), "
+        "mean ± standard deviation over independent seeds (`stabnoise.analysis.analyze_seeds`; "
+        "periodic noises exactly over one period at 4 samples per cell, others from averaged tiles). "
+        f"Command: `python3 benchmarks/bench_isotropy.py --seeds {args.seeds} --size {args.size} "
+        f"--seeds-3d {args.seeds_3d} --size-3d {args.size_3d}`.",
+        "",
+    ]
     lines += previous_section(2) if args.skip_2d else run(2, args.size, args.seeds)
     if args.seeds_3d > 0:
         lines += run(3, args.size_3d, args.seeds_3d)

@@ -113,12 +113,16 @@ def four_d_section(rng) -> list[str]:
         grid = best_time(lambda: noise.grid(GRID_4D, spacing=SPACING_4D, dtype=np.float32), 5)
         scattered = best_time(lambda: noise(points), 5)
         ratio = f"{peer / grid:.0f}x" if peer is not None else "(opensimplex not installed)"
-        lines.append(f"| stabnoise TableNoise.default(4) (32^4) | {threads} | {samples / grid / 1e6:.0f} | "
-                     f"{POINTS / scattered / 1e6:.1f} | {ratio} |")
+        lines.append(
+            f"| stabnoise TableNoise.default(4) (32^4) | {threads} | {samples / grid / 1e6:.0f} | "
+            f"{POINTS / scattered / 1e6:.1f} | {ratio} |"
+        )
     if peer is not None:
         compiled = "numba" if opensimplex.internals.njit.__module__.startswith("numba") else "pure Python"
-        lines.append(f"| opensimplex {opensimplex.__version__ if hasattr(opensimplex, '__version__') else ''} "
-                     f"noise4array ({compiled}) | 1 | {samples / peer / 1e6:.2f} | | 1x |")
+        lines.append(
+            f"| opensimplex {opensimplex.__version__ if hasattr(opensimplex, '__version__') else ''} "
+            f"noise4array ({compiled}) | 1 | {samples / peer / 1e6:.2f} | | 1x |"
+        )
     return lines
 
 
@@ -169,10 +173,12 @@ def main():
     if _kernels.AVAILABLE:
         compiler = sysconfig.get_config_var("CC") or "the platform's C compiler"
         kernels = f"the C extension ({compiler.split()[0]}, flags of setup.py)"
-    lines.append(f"Compiled kernels: {kernels}; threads set with STABNOISE_NUM_THREADS (ours) and numWorkers "
-                 f"(pyfastnoisesimd); pyfastnoiselite grid = its scattered call on the grid's points (it has no "
-                 f"grid call). Timings depend on other load on the machine (load average {load:.1f} at the start): the "
-                 f"two-thread rows need both cores idle.")
+    lines.append(
+        f"Compiled kernels: {kernels}; threads set with STABNOISE_NUM_THREADS (ours) and numWorkers "
+        f"(pyfastnoisesimd); pyfastnoiselite grid = its scattered call on the grid's points (it has no "
+        f"grid call). Timings depend on other load on the machine (load average {load:.1f} at the start): the "
+        f"two-thread rows need both cores idle."
+    )
     lines += four_d_section(rng)
     lines += cellular_section(rng)
     write_results("noise", "Noise evaluation speed (million points per second)", lines)
@@ -202,12 +208,18 @@ def cellular_lite(dim, rng):
 
 def cellular_section(rng) -> list[str]:
     """Cellular noise against pyfastnoiselite's, same run (issue 15's goal: at least its speed)."""
-    lines = ["", "## Cellular noise", "",
-             "F1 with the euclidean distance (the square root taken, as FastNoiseLite's Distance return, which is "
-             "F1 - 1), feature points with jitter 1, unit cells, 1M uniform float32 points, best of 5. Ours: "
-             "`CellularNoise` on the shipped stabilized tables (128x128, 64x64x64), exact search (every cell that "
-             "can hold F1 or F2); FastNoiseLite searches the 3^d block of cells around the point.", "",
-             "| noise | threads | 2D points | 3D points | ratio 2D | ratio 3D |", "|---|---:|---:|---:|---:|---:|"]
+    lines = [
+        "",
+        "## Cellular noise",
+        "",
+        "F1 with the euclidean distance (the square root taken, as FastNoiseLite's Distance return, which is "
+        "F1 - 1), feature points with jitter 1, unit cells, 1M uniform float32 points, best of 5. Ours: "
+        "`CellularNoise` on the shipped stabilized tables (128x128, 64x64x64), exact search (every cell that "
+        "can hold F1 or F2); FastNoiseLite searches the 3^d block of cells around the point.",
+        "",
+        "| noise | threads | 2D points | 3D points | ratio 2D | ratio 3D |",
+        "|---|---:|---:|---:|---:|---:|",
+    ]
     lite_rates = None
     if FastNoiseLite is not None:  # it holds the GIL: one thread only
         lite_rates = {d: POINTS / best_time(cellular_lite(d, rng), 5) / 1e6 for d in (2, 3)}
@@ -216,10 +228,11 @@ def cellular_section(rng) -> list[str]:
         os.environ["STABNOISE_NUM_THREADS"] = str(threads)
         ours = {d: POINTS / best_time(cellular_ours(d, rng), 5) / 1e6 for d in (2, 3)}
         ratios = [f"{ours[d] / lite_rates[d]:.2f}" if lite_rates else "-" for d in (2, 3)]
-        lines.append(f"| stabnoise CellularNoise | {threads} | {ours[2]:.1f} | {ours[3]:.1f} | " + " | ".join(ratios)
-                     + " |")
+        lines.append(
+            f"| stabnoise CellularNoise | {threads} | {ours[2]:.1f} | {ours[3]:.1f} | " + " | ".join(ratios) + " |"
+        )
     if lite_rates is None:
-        lines.append("pyfastnoiselite is not installed (`pip install \"stabnoise[peers]\"`): no ratio.")
+        lines.append('pyfastnoiselite is not installed (`pip install "stabnoise[peers]"`): no ratio.')
     lines += ["", "Ratio: our rate / pyfastnoiselite's in this run. Command: `python benchmarks/bench_noise.py`."]
     return lines
 

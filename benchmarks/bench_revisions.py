@@ -29,21 +29,39 @@ from _common import write_results
 
 #: The cases: name → (statement run once to set up, statement timed, what it does).
 CASES = {
-    "grid 2D": ("n = stabnoise.TableNoise.default(2)", "n.grid((1024, 1024), spacing=0.125, dtype=np.float32)",
-                "1024² grid of TableNoise.default(2), float32"),
-    "points 2D": ("n = stabnoise.TableNoise.default(2); p = rng.uniform(0, 512, (10**6, 2)).astype(np.float32)",
-                  "n(p)", "1M scattered 2D points"),
-    "points 3D": ("n = stabnoise.TableNoise.default(3); p = rng.uniform(0, 256, (10**6, 3)).astype(np.float32)",
-                  "n(p)", "1M scattered 3D points"),
-    "cellular 2D": ("n = stabnoise.CellularNoise(stabnoise.default_table(2)); "
-                    "p = rng.uniform(0, 512, (2 * 10**5, 2)).astype(np.float32)", "n(p)", "200k cellular 2D points"),
-    "fBm grid 2D": ("n = stabnoise.FractalNoise(stabnoise.TableNoise.default(2))",
-                    "n.grid((512, 512), spacing=0.125, dtype=np.float32)", "512² grid of 6-octave fBm"),
+    "grid 2D": (
+        "n = stabnoise.TableNoise.default(2)",
+        "n.grid((1024, 1024), spacing=0.125, dtype=np.float32)",
+        "1024² grid of TableNoise.default(2), float32",
+    ),
+    "points 2D": (
+        "n = stabnoise.TableNoise.default(2); p = rng.uniform(0, 512, (10**6, 2)).astype(np.float32)",
+        "n(p)",
+        "1M scattered 2D points",
+    ),
+    "points 3D": (
+        "n = stabnoise.TableNoise.default(3); p = rng.uniform(0, 256, (10**6, 3)).astype(np.float32)",
+        "n(p)",
+        "1M scattered 3D points",
+    ),
+    "cellular 2D": (
+        "n = stabnoise.CellularNoise(stabnoise.default_table(2)); "
+        "p = rng.uniform(0, 512, (2 * 10**5, 2)).astype(np.float32)",
+        "n(p)",
+        "200k cellular 2D points",
+    ),
+    "fBm grid 2D": (
+        "n = stabnoise.FractalNoise(stabnoise.TableNoise.default(2))",
+        "n.grid((512, 512), spacing=0.125, dtype=np.float32)",
+        "512² grid of 6-octave fBm",
+    ),
     "measure": ("t = rng.uniform(-1, 1, (128, 128))", "stabnoise.measure(t)", "the three measures of a 128² table"),
     "stabilize": ("", "stabnoise.stabilize((64, 64), rng=1)", "a 64² stabilization (spectral)"),
-    "export glsl": ("t = stabnoise.default_table(2); d = tempfile.mkdtemp()",
-                    "stabnoise.export_table(t, os.path.join(d, 'n.glsl'), overwrite=True)",
-                    "GLSL export of the shipped 2D table"),
+    "export glsl": (
+        "t = stabnoise.default_table(2); d = tempfile.mkdtemp()",
+        "stabnoise.export_table(t, os.path.join(d, 'n.glsl'), overwrite=True)",
+        "GLSL export of the shipped 2D table",
+    ),
 }
 
 #: What one fresh process runs for one case: set up, one warm-up call, then the best of `repeat` calls.
@@ -69,10 +87,21 @@ print(json.dumps({"best": min(times), "import": imported}))
 
 def run_case(tree: Path, setup: str, statement: str, repeat: int) -> dict:
     """One fresh process of `tree`'s package: the best time of the statement, and the import time."""
-    environment = {**os.environ, "PYTHONPATH": str(tree / "src"), "STABNOISE_NUM_THREADS": "1",
-                   "OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1"}
-    output = subprocess.run([sys.executable, "-c", WORKER, setup, statement, str(repeat)], env=environment,
-                            capture_output=True, text=True, check=True, cwd=tree).stdout
+    environment = {
+        **os.environ,
+        "PYTHONPATH": str(tree / "src"),
+        "STABNOISE_NUM_THREADS": "1",
+        "OMP_NUM_THREADS": "1",
+        "OPENBLAS_NUM_THREADS": "1",
+    }
+    output = subprocess.run(
+        [sys.executable, "-c", WORKER, setup, statement, str(repeat)],
+        env=environment,
+        capture_output=True,
+        text=True,
+        check=True,
+        cwd=tree,
+    ).stdout
     return json.loads(output.splitlines()[-1])
 
 
@@ -111,8 +140,10 @@ def main() -> None:
     for name, by_tree in times.items():
         base, head = (statistics.median(by_tree[tree]) for tree in ("base", "head"))
         ratios = [h / b for b, h in zip(by_tree["base"], by_tree["head"])]
-        lines.append(f"| {descriptions[name]} | {base * 1e3:.2f} | {head * 1e3:.2f} | {head / base:.3f} | "
-                     f"{min(ratios):.2f}–{max(ratios):.2f} |")
+        lines.append(
+            f"| {descriptions[name]} | {base * 1e3:.2f} | {head * 1e3:.2f} | {head / base:.3f} | "
+            f"{min(ratios):.2f}–{max(ratios):.2f} |"
+        )
     write_results("revisions", "Two revisions side by side", lines)
 
 

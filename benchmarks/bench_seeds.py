@@ -64,8 +64,12 @@ def main() -> None:
     parser.add_argument("--octaves", type=int, default=4)
     args = parser.parse_args()
 
-    lines = ["## What a seed costs", "",
-             "| table | variants offered | `TableNoise(table, rng=seed)` | new stabilization |", "|---|---|---|---|"]
+    lines = [
+        "## What a seed costs",
+        "",
+        "| table | variants offered | `TableNoise(table, rng=seed)` | new stabilization |",
+        "|---|---|---|---|",
+    ]
     for dim in (1, 2, 3):
         table = stabnoise.default_table(dim)
         variant_time = best_time(lambda t=table: stabnoise.TableNoise(t, rng=12345), repeat=5)
@@ -79,13 +83,18 @@ def main() -> None:
             stabilize_time = "not run (tens of seconds)"
         lines.append(f"| default {shape} | {count} | {variant_time * 1e3:.2f} ms | {stabilize_time} |")
 
-    lines += ["", f"## fBm bands: offsets only against a variant per band ({args.octaves} octaves, lacunarity 2, "
-              "gain 0.5)", "",
-              "Per table: over the source seeds, the RMS and the largest |correlation| of the pairs of bands (all "
-              "pairs in 1D and 2D, adjacent ones in 3D) in units of σ, the sampling error of independent fields "
-              "(exact over one period), and the mean |fBm variance / (σ² Σ w²) - 1|.", "",
-              "| table | seeds | offsets: RMS z | offsets: max z | offsets: var. error | variants: RMS z | "
-              "variants: max z | variants: var. error |", "|---|---|---|---|---|---|---|---|"]
+    lines += [
+        "",
+        f"## fBm bands: offsets only against a variant per band ({args.octaves} octaves, lacunarity 2, gain 0.5)",
+        "",
+        "Per table: over the source seeds, the RMS and the largest |correlation| of the pairs of bands (all "
+        "pairs in 1D and 2D, adjacent ones in 3D) in units of σ, the sampling error of independent fields "
+        "(exact over one period), and the mean |fBm variance / (σ² Σ w²) - 1|.",
+        "",
+        "| table | seeds | offsets: RMS z | offsets: max z | offsets: var. error | variants: RMS z | "
+        "variants: max z | variants: var. error |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
     totals = {False: [], True: []}
     for preset in ("default", "separable"):
         for dim in (1, 2, 3):
@@ -112,11 +121,17 @@ def main() -> None:
     rms = {key: float(np.sqrt(np.mean(np.concatenate(value) ** 2))) for key, value in totals.items()}
     error = 1.0 / math.sqrt(2 * np.concatenate(totals[True]).size)
     better = rms[True] < rms[False] - 2 * error
-    lines += ["", f"RMS z over every table and seed: offsets only {rms[False]:.2f}, variants per band "
-              f"{rms[True]:.2f} (independent fields: 1 ± {error:.2f}). "
-              + ("Per-band variants decorrelate the bands better." if better else
-                 "Per-band variants do not decorrelate the bands better than the offsets (not by two standard "
-                 "errors): the default stays offsets only (`band_variants=False`).")]
+    lines += [
+        "",
+        f"RMS z over every table and seed: offsets only {rms[False]:.2f}, variants per band "
+        f"{rms[True]:.2f} (independent fields: 1 ± {error:.2f}). "
+        + (
+            "Per-band variants decorrelate the bands better."
+            if better
+            else "Per-band variants do not decorrelate the bands better than the offsets (not by two standard "
+            "errors): the default stays offsets only (`band_variants=False`)."
+        ),
+    ]
     write_results("seeds", "Seeds that cost nothing", lines)
 
 

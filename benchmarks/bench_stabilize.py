@@ -82,8 +82,10 @@ def table1(seeds, method, max_time=None):
     composites = (
         ("composite, paper weights", {}),
         # the paper's band limit, so that BL compares with its Table 1
-        ("composite, default weights",
-         {"weights": (1, 1, 4), "preset": "separable", "bounds": HALF, "periodic": False}),
+        (
+            "composite, default weights",
+            {"weights": (1, 1, 4), "preset": "separable", "bounds": HALF, "periodic": False},
+        ),
     )
     for label, extra in composites:
         merged = {**options, **extra}
@@ -100,8 +102,10 @@ def table1(seeds, method, max_time=None):
 
 def table1_lines(rows, method, count):
     lines = [
-        f"**method={method!r}**, mean of {count} seeds:", "",
-        "| setting | CS | AC | BL | time |", "|---|---:|---:|---:|---:|",
+        f"**method={method!r}**, mean of {count} seeds:",
+        "",
+        "| setting | CS | AC | BL | time |",
+        "|---|---:|---:|---:|---:|",
     ]
     for term in SEPARATE:
         before, after, seconds = rows[f"separate {term}"]
@@ -216,9 +220,11 @@ def four_d_rows(preset: str, runs: int) -> list[str]:
 def four_d_lines(runs: int) -> list[str]:
     load = os.getloadavg()[0]
     lines = [
-        "## 4D 32x32x32x32 (default method, both presets)", "",
+        "## 4D 32x32x32x32 (default method, both presets)",
+        "",
         f"`python benchmarks/bench_stabilize.py --4d-only --4d-runs {runs}`, each run in a fresh process; "
-        f"load average {load:.1f} at the start (the machine is shared: other work slows the runs).", "",
+        f"load average {load:.1f} at the start (the machine is shared: other work slows the runs).",
+        "",
         "| table | preset | paper (2007 Core2) | stabnoise | speed-up | goal | CS | AC | BL |",
         "|---|---|---:|---:|---:|---:|---:|---:|---:|",
     ]
@@ -260,7 +266,9 @@ def main():
     paper_rows = table1(range(args.paper_seeds), "paper", max_time=args.paper_time)
     lines += table1_lines(paper_rows, "paper", args.paper_seeds)
     lines += [
-        "", f"(the paper's method is stopped after {args.paper_time:g} s per table where it has not converged)", ""
+        "",
+        f"(the paper's method is stopped after {args.paper_time:g} s per table where it has not converged)",
+        "",
     ]
 
     goals = [
@@ -269,7 +277,8 @@ def main():
     ]
 
     lines += [
-        "## Table 2: time per table (default method; the default preset and the separable one)", "",
+        "## Table 2: time per table (default method; the default preset and the separable one)",
+        "",
         "| table | preset | paper (2007 Core2) | stabnoise | speed-up | goal | CS | AC | BL |",
         "|---|---|---:|---:|---:|---:|---:|---:|---:|",
     ]
@@ -301,17 +310,26 @@ def main():
             )
         if not args.skip_4d:
             lines += four_d_rows(preset, 1)
-    lines += ["", "CS, AC, BL: after/before, mean over the runs; BL under each preset's own band limit (the "
-              "radial one cannot fall near 0: a spectrum that fills the band keeps energy where the round "
-              "low band's response is between 0 and 1).", ""]
+    lines += [
+        "",
+        "CS, AC, BL: after/before, mean over the runs; BL under each preset's own band limit (the "
+        "radial one cannot fall near 0: a spectrum that fills the band keeps energy where the round "
+        "low band's response is between 0 and 1).",
+        "",
+    ]
     lines += ["Time of the default (isotropic) preset against the separable one, same seeds (goal <= 1.5x):", ""]
-    lines += [f"- {label}: {seconds_of[label, 'default'] / seconds_of[label, 'separable']:.2f}x"
-              for label in PAPER_TABLE2 if (label, "separable") in seconds_of]
+    lines += [
+        f"- {label}: {seconds_of[label, 'default'] / seconds_of[label, 'separable']:.2f}x"
+        for label in PAPER_TABLE2
+        if (label, "separable") in seconds_of
+    ]
     lines.append("")
 
     lines += [
-        "## Quality goals (after/before, mean over seeds)", "",
-        "| setting | CS | AC | BL | goal CS / AC / BL | met |", "|---|---:|---:|---:|---|---|",
+        "## Quality goals (after/before, mean over seeds)",
+        "",
+        "| setting | CS | AC | BL | goal CS / AC / BL | met |",
+        "|---|---:|---:|---:|---|---|",
     ]
     for label, values, goal in goals:
         met = all(v <= g for v, g in zip(values, goal))
@@ -320,13 +338,20 @@ def main():
             f"{' / '.join(f'{g:g}' for g in goal)} | {'yes' if met else 'NO'} |"
         )
 
-    lines += ["", "## Side by side: the default method against the paper's, same objective and seed", "",
-              "The paper's method runs twice: with 50 times the default method's time, and with a long limit.", "",
-              "| table, preset | default: objective, time | paper's in 50x the time | paper's, long run "
-              "| goal met (lower than the paper's in 50x the time) |",
-              "|---|---|---|---|---|"]
+    lines += [
+        "",
+        "## Side by side: the default method against the paper's, same objective and seed",
+        "",
+        "The paper's method runs twice: with 50 times the default method's time, and with a long limit.",
+        "",
+        "| table, preset | default: objective, time | paper's in 50x the time | paper's, long run "
+        "| goal met (lower than the paper's in 50x the time) |",
+        "|---|---|---|---|---|",
+    ]
     for label, shape, preset in (
-        ("1D 128", (128,), "paper"), ("1D 128", (128,), "default"), ("2D 128x128", (128, 128), "default")
+        ("1D 128", (128,), "paper"),
+        ("1D 128", (128,), "default"),
+        ("2D 128x128", (128, 128), "default"),
     ):
         fast, given, longer = side_by_side(shape, preset, args.paper_time * (5 if len(shape) > 1 else 2))
         progress(f"side by side: {label}, {preset}")

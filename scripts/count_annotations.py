@@ -20,8 +20,10 @@ def _arguments(function: ast.FunctionDef | ast.AsyncFunctionDef, method: bool) -
     """The parameters of `function` that an annotation would describe (``self``/``cls`` of a method left out)."""
     arguments = function.args
     positional = arguments.posonlyargs + arguments.args
-    if method and positional and not any(
-        isinstance(d, ast.Name) and d.id == "staticmethod" for d in function.decorator_list
+    if (
+        method
+        and positional
+        and not any(isinstance(d, ast.Name) and d.id == "staticmethod" for d in function.decorator_list)
     ):
         positional = positional[1:]
     extra = [a for a in (arguments.vararg, arguments.kwarg) if a is not None]

@@ -27,8 +27,20 @@ from stabnoise.io.export import EXPORT_FORMATS, c_header, export_table, glsl_sou
 from stabnoise.io.osl import osl_source
 
 #: Usual suffix of each format's output (``web`` writes a folder).
-SUFFIXES = {"npy": ".npy", "raw": ".raw", "png": ".png", "exr": ".exr", "c": ".h", "glsl": ".glsl",
-            "glsl-vulkan": ".glsl", "hlsl": ".hlsl", "wgsl": ".wgsl", "osl": ".osl", "dds": ".dds", "web": ""}
+SUFFIXES = {
+    "npy": ".npy",
+    "raw": ".raw",
+    "png": ".png",
+    "exr": ".exr",
+    "c": ".h",
+    "glsl": ".glsl",
+    "glsl-vulkan": ".glsl",
+    "hlsl": ".hlsl",
+    "wgsl": ".wgsl",
+    "osl": ".osl",
+    "dds": ".dds",
+    "web": "",
+}
 CODE_FORMATS = ("c", "glsl", "glsl-vulkan", "hlsl", "wgsl", "osl", "web")
 BOUND_FORMATS = ("glsl-vulkan", "wgsl")
 

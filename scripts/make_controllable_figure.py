@@ -57,8 +57,10 @@ def main():
     for (row, column), value in [*PEAKS, VALLEY]:
         axes[1].plot(column, row, marker="^" if value > 0 else "v", color="red", markersize=9, fillstyle="none")
     figure.colorbar(image, ax=axes, shrink=0.8, label="noise value")
-    figure.suptitle(f"Point constraints n(p) = v, ∇n(p) = 0 hold to {report['largest_relative']:.1g} of the range; "
-                    f"{constrained.elapsed:.1f} s against {report['unconstrained_elapsed']:.1f} s unconstrained")
+    figure.suptitle(
+        f"Point constraints n(p) = v, ∇n(p) = 0 hold to {report['largest_relative']:.1g} of the range; "
+        f"{constrained.elapsed:.1f} s against {report['unconstrained_elapsed']:.1f} s unconstrained"
+    )
     with atomic_write(OUTPUT, overwrite=True) as temporary:
         figure.savefig(temporary, format="png")
     print(f"unconstrained: {numbers(plain)}")

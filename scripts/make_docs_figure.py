@@ -56,8 +56,11 @@ def main():
         axes[1, column].set_title(f"power spectrum, mean of {TABLES} (log10)")
         axes[1, column].set_xlabel("cycles per lattice cell")
         for edge in (0.25, 0.5):
-            mark = (Circle((0, 0), edge, fill=False, color="cyan", linewidth=0.8) if preset == "default"
-                    else Rectangle((-edge, -edge), 2 * edge, 2 * edge, fill=False, color="cyan", linewidth=0.8))
+            mark = (
+                Circle((0, 0), edge, fill=False, color="cyan", linewidth=0.8)
+                if preset == "default"
+                else Rectangle((-edge, -edge), 2 * edge, 2 * edge, fill=False, color="cyan", linewidth=0.8)
+            )
             axes[1, column].add_patch(mark)
     figure.colorbar(image, ax=axes[1, :], shrink=0.8)
     with atomic_write(OUTPUT, overwrite=True) as temporary:

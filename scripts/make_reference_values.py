@@ -57,8 +57,12 @@ NUMPY_ULPS = 16
 #: The combinator calls of the exports, as (function, its arguments after the point, mode, the library's options).
 COMBINATOR_CASES = [
     ("ridged", "4, 2.0, 0.5, 1.0, 2.0", "ridged", {"octaves": 4}),
-    ("ridged", "3, 1.7, 0.8, 0.6, 1.3", "ridged", {"octaves": 3, "lacunarity": 1.7, "gain": 0.8, "signal_offset": 0.6,
-                                                   "ridge_gain": 1.3}),
+    (
+        "ridged",
+        "3, 1.7, 0.8, 0.6, 1.3",
+        "ridged",
+        {"octaves": 3, "lacunarity": 1.7, "gain": 0.8, "signal_offset": 0.6, "ridge_gain": 1.3},
+    ),
     ("billow", "5, 2.0, 0.5", "billow", {"octaves": 5}),
     ("hybrid", "4, 2.0, 0.6, 0.7", "hybrid", {"octaves": 4, "gain": 0.6}),
     ("pingpong", "4, 2.0, 0.5, 2.0", "pingpong", {"octaves": 4}),
@@ -71,8 +75,14 @@ OTHER_FBM = (3, 1.9, 0.6)
 #: Every cellular return type and metric at jitter 1 and 0.6 (the C header's test).
 CELLULAR_C_CASES = [(r, d, j) for r in CELL_RETURNS for d in DISTANCES for j in (1.0, 0.6)]
 #: The return/metric pairs the shader and OSL drivers write.
-CELLULAR_SHADER_CASES = [("f1", "euclidean"), ("f2", "manhattan"), ("f2-f1", "chebyshev"),
-                         ("value", "euclidean"), ("f1", "chebyshev"), ("f2", "euclidean")]
+CELLULAR_SHADER_CASES = [
+    ("f1", "euclidean"),
+    ("f2", "manhattan"),
+    ("f2-f1", "chebyshev"),
+    ("value", "euclidean"),
+    ("f1", "chebyshev"),
+    ("f2", "euclidean"),
+]
 #: The OSL renders' grids per dimension (origin, column step, row step, resolution): dyadic steps, so that
 #: a float32 shader computes the points exactly; negative coordinates and more than one period.
 OSL_GRIDS = {
@@ -193,8 +203,19 @@ def cellular_stack(table, points, cases, jitter=None) -> np.ndarray:
 
 def cellular_widths(table, cases, jitter=None) -> np.ndarray:
     """The output range's width of each case of :func:`cellular_stack`."""
-    return np.array([np.ptp(CellularNoise(table.astype(np.float64), cell_return=case[0], distance=case[1],
-                                          jitter=case[2] if jitter is None else jitter).range) for case in cases])
+    return np.array(
+        [
+            np.ptp(
+                CellularNoise(
+                    table.astype(np.float64),
+                    cell_return=case[0],
+                    distance=case[1],
+                    jitter=case[2] if jitter is None else jitter,
+                ).range
+            )
+            for case in cases
+        ]
+    )
 
 
 def combinators(source) -> list:
@@ -204,12 +225,25 @@ def combinators(source) -> list:
 
 #: What the recorded calls may name.
 NAMESPACE = {
-    "np": np, "CellularNoise": CellularNoise, "FractalNoise": FractalNoise, "LoopNoise": LoopNoise,
-    "TableNoise": TableNoise, "default_table": default_table, "fbm": fbm, "fractal_noise": fractal_noise,
-    "turbulence": turbulence, "CELLULAR_C_CASES": CELLULAR_C_CASES, "CELLULAR_SHADER_CASES": CELLULAR_SHADER_CASES,
-    "OSL_COARSE_RESOLUTION": OSL_COARSE_RESOLUTION, "cellular_stack": cellular_stack,
-    "cellular_widths": cellular_widths, "combinators": combinators, "osl_points": osl_points, "region": region,
-    "render_8bit": render_8bit, "to_8bit": to_8bit,
+    "np": np,
+    "CellularNoise": CellularNoise,
+    "FractalNoise": FractalNoise,
+    "LoopNoise": LoopNoise,
+    "TableNoise": TableNoise,
+    "default_table": default_table,
+    "fbm": fbm,
+    "fractal_noise": fractal_noise,
+    "turbulence": turbulence,
+    "CELLULAR_C_CASES": CELLULAR_C_CASES,
+    "CELLULAR_SHADER_CASES": CELLULAR_SHADER_CASES,
+    "OSL_COARSE_RESOLUTION": OSL_COARSE_RESOLUTION,
+    "cellular_stack": cellular_stack,
+    "cellular_widths": cellular_widths,
+    "combinators": combinators,
+    "osl_points": osl_points,
+    "region": region,
+    "render_8bit": render_8bit,
+    "to_8bit": to_8bit,
 }
 
 
@@ -221,9 +255,12 @@ def shipped_groups() -> dict:
     for preset in ("default", "separable"):
         for dim in (1, 2, 3, 4):
             define = {"table": f"default_table({dim}, preset={preset!r})", "noise": "TableNoise(table)"}
-            outputs = {"value": "noise(points)", "value_float32": "noise(points.astype(np.float32))",
-                       "gradient_float32": "noise.gradient(points.astype(np.float32))",
-                       "gradient": "noise.gradient(points)"}
+            outputs = {
+                "value": "noise(points)",
+                "value_float32": "noise(points.astype(np.float32))",
+                "gradient_float32": "noise.gradient(points.astype(np.float32))",
+                "gradient": "noise.gradient(points)",
+            }
             if dim <= 3:
                 outputs.update({"fbm": "fbm(noise, points)", "turbulence": "turbulence(noise, points)"})
                 outputs.update({mode: f"fractal_noise({mode!r}, noise)(points)" for mode in BROWSER_MODES})
@@ -233,8 +270,12 @@ def shipped_groups() -> dict:
             outputs.update({f"variant_{seed}": f"TableNoise(table, rng={seed})(points)" for seed in (1, 2, 12345)})
             libm = ["fbm", "turbulence", *BROWSER_MODES, "loop"]
             shape = stabnoise.defaults.DEFAULT_TABLE_SHAPES[dim]
-            groups[f"shipped_{preset}_{dim}d"] = {"inputs": {"points": shipped_points(shape)}, "define": define,
-                                                  "outputs": outputs, "libm": libm}
+            groups[f"shipped_{preset}_{dim}d"] = {
+                "inputs": {"points": shipped_points(shape)},
+                "define": define,
+                "outputs": outputs,
+                "libm": libm,
+            }
     return groups
 
 
@@ -245,15 +286,23 @@ def shader_groups() -> dict:
         rng = np.random.default_rng(SEED + len(shape))
         table = rng.uniform(-1.0, 1.0, shape)
         # the library's noise of the float32-rounded table, which the shaders and the C header store
-        define = {"p": "points.astype(np.float64)",
-                  "noise": "TableNoise(table.astype(np.float32).astype(np.float64), bounds=(-1.0, 1.0))",
-                  "other": "FractalNoise(noise, octaves=3, lacunarity=1.9, gain=0.6)"}
-        outputs = {"value": "noise(p)", "fbm": "FractalNoise(noise)(p)", "fbm_other": "other(p)",
-                   "gradient": "noise.gradient(p)",
-                   "widths": "np.array([2.0, np.ptp(FractalNoise(noise).range), np.ptp(other.range)])"}
+        define = {
+            "p": "points.astype(np.float64)",
+            "noise": "TableNoise(table.astype(np.float32).astype(np.float64), bounds=(-1.0, 1.0))",
+            "other": "FractalNoise(noise, octaves=3, lacunarity=1.9, gain=0.6)",
+        }
+        outputs = {
+            "value": "noise(p)",
+            "fbm": "FractalNoise(noise)(p)",
+            "fbm_other": "other(p)",
+            "gradient": "noise.gradient(p)",
+            "widths": "np.array([2.0, np.ptp(FractalNoise(noise).range), np.ptp(other.range)])",
+        }
         groups[f"shader_{len(shape)}d"] = {
             "inputs": {"table": table, "points": shader_points(shape, rng, 450, 75), "far": np.array(75)},
-            "define": define, "outputs": outputs, "libm": [k for k in outputs if k.startswith("fbm")] + ["widths"],
+            "define": define,
+            "outputs": outputs,
+            "libm": [k for k in outputs if k.startswith("fbm")] + ["widths"],
         }
     return groups
 
@@ -266,35 +315,50 @@ def c_groups() -> dict:
         rng = np.random.default_rng(SEED + 10 + d)
         groups[f"c_header_{d}d"] = {
             "inputs": {"table": rng.uniform(-1.0, 1.0, shape), "points": c_header_points(shape, rng)},
-            "define": {}, "libm": [],
+            "define": {},
+            "libm": [],
             "outputs": {"value": "TableNoise(table.astype(np.float32).astype(np.float64))(points)"},
         }
         table = rng.uniform(-1, 1, shape).astype(np.float32)
         points = rng.uniform(-3.0, 3.0, (100, d)) * np.array(shape)
         points[:20] += 1000.0 * np.array(shape)
         points[20:40] -= 1000.0 * np.array(shape)
-        groups[f"cellular_c_{d}d"] = {"inputs": {"table": table, "points": points}, "define": {}, "libm": [],
-                                      "outputs": {"values": "cellular_stack(table, points, CELLULAR_C_CASES)"}}
+        groups[f"cellular_c_{d}d"] = {
+            "inputs": {"table": table, "points": points},
+            "define": {},
+            "libm": [],
+            "outputs": {"values": "cellular_stack(table, points, CELLULAR_C_CASES)"},
+        }
         table = quarter_step_table(shape, rng)
         near = rng.uniform(-2.0, 2.0, (300, d)) * np.array(shape)
         far = np.round(rng.uniform(-3.0, 3.0, (50, d)) * np.array(shape)) + 0.25 + 1000.0 * np.array(shape)
         points = np.concatenate([near, far]).astype(np.float32)
         groups[f"cellular_shader_{d}d"] = {
-            "inputs": {"table": table, "points": points}, "define": {"p": "points.astype(np.float64)"}, "libm": [],
+            "inputs": {"table": table, "points": points},
+            "define": {"p": "points.astype(np.float64)"},
+            "libm": [],
             # float32 values: the shaders compute in float32 and the tests allow 1e-5 of the range
-            "outputs": {f"values_{j}": f"cellular_stack(table, p, CELLULAR_SHADER_CASES, jitter={j}).astype(np.float32)"
-                        for j in (1.0, 0.5)}
-            | {f"widths_{jitter}": f"cellular_widths(table, CELLULAR_SHADER_CASES, jitter={jitter})"
-               for jitter in (1.0, 0.5)},
+            "outputs": {
+                f"values_{j}": f"cellular_stack(table, p, CELLULAR_SHADER_CASES, jitter={j}).astype(np.float32)"
+                for j in (1.0, 0.5)
+            }
+            | {
+                f"widths_{jitter}": f"cellular_widths(table, CELLULAR_SHADER_CASES, jitter={jitter})"
+                for jitter in (1.0, 0.5)
+            },
         }
         points = rng.uniform(-2.0, 2.0, (400, d)) * np.array(shape)
         points[:40] = np.round(points[:40])  # lattice points
         groups[f"combinators_{d}d"] = {
             "inputs": {"table": rng.uniform(-1, 1, shape), "points": points.astype(np.float32)},
-            "define": {"source": "TableNoise(table.astype(np.float32).astype(np.float64))",
-                       "p": "points.astype(np.float64)"},
-            "outputs": {"values": "np.stack([noise(p) for noise in combinators(source)])",
-                        "widths": "np.array([np.ptp(noise.range) for noise in combinators(source)])"},
+            "define": {
+                "source": "TableNoise(table.astype(np.float32).astype(np.float64))",
+                "p": "points.astype(np.float64)",
+            },
+            "outputs": {
+                "values": "np.stack([noise(p) for noise in combinators(source)])",
+                "widths": "np.array([np.ptp(noise.range) for noise in combinators(source)])",
+            },
             "libm": ["values", "widths"],
         }
     return groups
@@ -304,26 +368,41 @@ def browser_group() -> dict:
     """tests/test_browser.py and the WebGL test of tests/test_cellular_export.py: the 8-bit levels compared."""
     rng = np.random.default_rng(SEED + 20)
     size = ("--size", f"{BROWSER_SIZE[0]}x{BROWSER_SIZE[1]}", "--spacing", str(BROWSER_SPACING))
-    inputs = {"plane": rng.uniform(-1, 1, (16, 12)), "volume": rng.uniform(-1, 1, (6, 8, 10)),
-              "cells": rng.uniform(-1, 1, (16, 12))}
-    define = {"plane_noise": "TableNoise(plane)", "volume_noise": "TableNoise(volume)",
-              "width": "np.ptp(plane_noise.range)"}
+    inputs = {
+        "plane": rng.uniform(-1, 1, (16, 12)),
+        "volume": rng.uniform(-1, 1, (6, 8, 10)),
+        "cells": rng.uniform(-1, 1, (16, 12)),
+    }
+    define = {
+        "plane_noise": "TableNoise(plane)",
+        "volume_noise": "TableNoise(volume)",
+        "width": "np.ptp(plane_noise.range)",
+    }
     outputs = {
         "value": f"render_8bit(plane, *{size})",
         "fbm": f"render_8bit(plane, *{size}, '--offset', '-9.3', '--mode', 'fbm')",
         "slice": "to_8bit(np.rint((volume_noise(region((0.2, 1.7), z=-3.3)) - volume_noise.range[0])"
-                 " / np.ptp(volume_noise.range) * 65535))",
+        " / np.ptp(volume_noise.range) * 65535))",
         "cellular": f"render_8bit(cells, *{size}, '--offset', '-3,2', '--mode', 'cellular')",
     }
     for axis in (0, 1):
-        outputs[f"gradient_{axis}"] = (f"np.rint((plane_noise.gradient(region((-2.6, 5.1)))[..., {axis}] + width)"
-                                       " / (2 * width) * 255).astype(np.uint8)")
+        outputs[f"gradient_{axis}"] = (
+            f"np.rint((plane_noise.gradient(region((-2.6, 5.1)))[..., {axis}] + width)"
+            " / (2 * width) * 255).astype(np.uint8)"
+        )
     for mode in BROWSER_MODES:
         outputs[mode] = f"render_8bit(plane, *{size}, '--offset', '-4.1,2.3', '--mode', {mode!r})"
-        outputs[f"range_{mode}"] = (f"np.array(fractal_noise({mode!r}, "
-                                    "TableNoise(plane.astype(np.float32).astype(np.float64))).range)")
-    return {"browser": {"inputs": inputs, "define": define, "outputs": outputs,
-                        "libm": ["fbm", *BROWSER_MODES, *(f"range_{mode}" for mode in BROWSER_MODES)]}}
+        outputs[f"range_{mode}"] = (
+            f"np.array(fractal_noise({mode!r}, TableNoise(plane.astype(np.float32).astype(np.float64))).range)"
+        )
+    return {
+        "browser": {
+            "inputs": inputs,
+            "define": define,
+            "outputs": outputs,
+            "libm": ["fbm", *BROWSER_MODES, *(f"range_{mode}" for mode in BROWSER_MODES)],
+        }
+    }
 
 
 def osl_groups() -> dict:
@@ -334,19 +413,32 @@ def osl_groups() -> dict:
         inputs = {"table": table, "cells": quarter_step_table(OSL_SHAPES[dim], np.random.default_rng(dim))}
         # float32 values: Cycles computes in float32 and the tests allow 1e-5 of the range (rounding: 6e-8)
         outputs = {
-            "value": "noise(points)", "gradient": "noise.gradient(points)",
-            "fbm": "fbm(noise, points, octaves=5, lacunarity=1.875, gain=0.6)", "fbm_default": "fbm(noise, points)",
+            "value": "noise(points)",
+            "gradient": "noise.gradient(points)",
+            "fbm": "fbm(noise, points, octaves=5, lacunarity=1.875, gain=0.6)",
+            "fbm_default": "fbm(noise, points)",
             "combinators": "np.stack([c(coarse) for c in combinators(TableNoise(table.astype(np.float64)))])",
             "cellular": "cellular_stack(cells, coarse, CELLULAR_SHADER_CASES, jitter=1.0)",
         }
         outputs = {name: f"({expression}).astype(np.float32)" for name, expression in outputs.items()}
-        outputs.update({"range": "np.array(noise.range)",
-                        "combinator_widths": "np.array([np.ptp(c.range) for c in combinators(noise)])",
-                        "cellular_widths": "cellular_widths(cells, CELLULAR_SHADER_CASES, jitter=1.0)"})
-        define = {"noise": "TableNoise(table)", "points": f"osl_points({dim})",
-                  "coarse": f"osl_points({dim}, OSL_COARSE_RESOLUTION)"}
-        groups[f"osl_{dim}d"] = {"inputs": inputs, "define": define, "outputs": outputs,
-                                 "libm": ["fbm", "fbm_default", "combinators"]}
+        outputs.update(
+            {
+                "range": "np.array(noise.range)",
+                "combinator_widths": "np.array([np.ptp(c.range) for c in combinators(noise)])",
+                "cellular_widths": "cellular_widths(cells, CELLULAR_SHADER_CASES, jitter=1.0)",
+            }
+        )
+        define = {
+            "noise": "TableNoise(table)",
+            "points": f"osl_points({dim})",
+            "coarse": f"osl_points({dim}, OSL_COARSE_RESOLUTION)",
+        }
+        groups[f"osl_{dim}d"] = {
+            "inputs": inputs,
+            "define": define,
+            "outputs": outputs,
+            "libm": ["fbm", "fbm_default", "combinators"],
+        }
     return groups
 
 
@@ -368,26 +460,47 @@ def evaluate(group: dict, inputs: dict) -> dict:
 
 def provenance() -> dict:
     try:
-        commit = subprocess.run(["git", "rev-parse", "HEAD"], cwd=ROOT, capture_output=True, text=True,
-                                check=True).stdout.strip()
+        commit = subprocess.run(
+            ["git", "rev-parse", "HEAD"], cwd=ROOT, capture_output=True, text=True, check=True
+        ).stdout.strip()
     except (OSError, subprocess.CalledProcessError):
         commit = None
-    return {"stabnoise": stabnoise.__version__, "git_commit": commit, "numpy": np.__version__,
-            "python": sys.version.split()[0], "call": "python scripts/make_reference_values.py", "seed": SEED}
+    return {
+        "stabnoise": stabnoise.__version__,
+        "git_commit": commit,
+        "numpy": np.__version__,
+        "python": sys.version.split()[0],
+        "call": "python scripts/make_reference_values.py",
+        "seed": SEED,
+    }
 
 
 def write() -> None:
-    arrays, record = {}, {"provenance": provenance(), "libm_tolerance": LIBM_TOLERANCE,
-                          "combinator_cases": COMBINATOR_CASES, "other_fbm": OTHER_FBM,
-                          "cellular_c_cases": CELLULAR_C_CASES, "cellular_shader_cases": CELLULAR_SHADER_CASES,
-                          "osl_grids": OSL_GRIDS, "osl_resolution": OSL_RESOLUTION,
-                          "osl_coarse_resolution": OSL_COARSE_RESOLUTION, "groups": {}}
+    arrays, record = (
+        {},
+        {
+            "provenance": provenance(),
+            "libm_tolerance": LIBM_TOLERANCE,
+            "combinator_cases": COMBINATOR_CASES,
+            "other_fbm": OTHER_FBM,
+            "cellular_c_cases": CELLULAR_C_CASES,
+            "cellular_shader_cases": CELLULAR_SHADER_CASES,
+            "osl_grids": OSL_GRIDS,
+            "osl_resolution": OSL_RESOLUTION,
+            "osl_coarse_resolution": OSL_COARSE_RESOLUTION,
+            "groups": {},
+        },
+    )
     for name, group in groups().items():
         outputs = evaluate(group, group["inputs"])
         for key, value in {**group["inputs"], **outputs}.items():
             arrays[f"{name}.{key}"] = value
-        record["groups"][name] = {"inputs": sorted(group["inputs"]), "define": group["define"],
-                                  "outputs": group["outputs"], "libm": [k for k in group["libm"] if k in outputs]}
+        record["groups"][name] = {
+            "inputs": sorted(group["inputs"]),
+            "define": group["define"],
+            "outputs": group["outputs"],
+            "libm": [k for k in group["libm"] if k in outputs],
+        }
     VALUES.parent.mkdir(parents=True, exist_ok=True)
     np.savez_compressed(VALUES, **arrays)
     RECORD.write_text(json.dumps(record, indent=1) + "\n")

@@ -51,8 +51,18 @@ def blender_python() -> str | None:
 MISSING = _tools.TOOLS["blender-python"].missing
 
 
-def render(folder: Path, shader: Path, *, inputs: dict, outputs: list[str], origin, column_step, row_step,
-           resolution: int = 32, cwd: Path | None = None):
+def render(
+    folder: Path,
+    shader: Path,
+    *,
+    inputs: dict,
+    outputs: list[str],
+    origin,
+    column_step,
+    row_step,
+    resolution: int = 32,
+    cwd: Path | None = None,
+):
     """Render `shader` (an OSL file with its point input ``Vector``) once per output; the pixels back.
 
     Parameters
@@ -72,9 +82,15 @@ def render(folder: Path, shader: Path, *, inputs: dict, outputs: list[str], orig
     import numpy as np
 
     job = {
-        "shader": str(shader), "grid_point": str(folder / "grid_point.osl"), "inputs": inputs,
-        "outputs": outputs, "origin": list(origin), "column_step": list(column_step),
-        "row_step": list(row_step), "resolution": resolution, "folder": str(folder),
+        "shader": str(shader),
+        "grid_point": str(folder / "grid_point.osl"),
+        "inputs": inputs,
+        "outputs": outputs,
+        "origin": list(origin),
+        "column_step": list(column_step),
+        "row_step": list(row_step),
+        "resolution": resolution,
+        "folder": str(folder),
     }
     (folder / "grid_point.osl").write_text(GRID_POINT_OSL)
     (folder / "job.json").write_text(json.dumps(job))
@@ -95,8 +111,9 @@ def render(folder: Path, shader: Path, *, inputs: dict, outputs: list[str], orig
 def compile_osl(folder: Path, shaders: list[Path]) -> None:
     """Compile each of `shaders` with Blender's OSL compiler; an AssertionError with oslc's messages if one fails."""
     (folder / "compile.json").write_text(json.dumps({"compile": [str(path) for path in shaders]}))
-    result = subprocess.run([blender_python(), __file__, str(folder / "compile.json")], capture_output=True,
-                            text=True, timeout=600)
+    result = subprocess.run(
+        [blender_python(), __file__, str(folder / "compile.json")], capture_output=True, text=True, timeout=600
+    )
     if result.returncode != 0:
         raise AssertionError(f"oslc failed ({result.returncode}):\n{result.stdout[-4000:]}\n{result.stderr[-4000:]}")
 
@@ -180,8 +197,9 @@ def _blender_main(job_file: str) -> None:
     points = _script_node(nodes, job["grid_point"], report)
     points.inputs["Resolution"].default_value = n
     for socket in ("Origin", "ColumnStep", "RowStep"):
-        points.inputs[socket].default_value = job[{"Origin": "origin", "ColumnStep": "column_step",
-                                                    "RowStep": "row_step"}[socket]]
+        points.inputs[socket].default_value = job[
+            {"Origin": "origin", "ColumnStep": "column_step", "RowStep": "row_step"}[socket]
+        ]
     noise = _script_node(nodes, job["shader"], report)
     links.new(points.outputs["Point"], noise.inputs["Vector"])
     for socket, value in job["inputs"].items():

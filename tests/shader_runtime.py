@@ -63,7 +63,9 @@ def wgsl_driver(module: str, dim: int, name: str = "stabnoise") -> str:
     """A compute entry point ``main`` after the exported WGSL `module`."""
     octaves, lacunarity, gain = OTHER_FBM
     upper = name.upper()
-    return module + f"""
+    return (
+        module
+        + f"""
 @group(0) @binding(0) var<storage, read> points: array<vec4<f32>>;
 @group(0) @binding(1) var<storage, read_write> results: array<vec4<f32>>;
 
@@ -77,6 +79,7 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {{
     results[2u * i + 1u] = {_padded(dim, f"{name}_gradient(p)", "wgsl")};
 }}
 """
+    )
 
 
 def glsl_driver(snippet: str, dim: int, name: str = "stabnoise") -> str:
@@ -158,12 +161,16 @@ def run_compute(shader, table, points, *, group: int, binding: int, raw: bool = 
     height = table.shape[-2] if dim >= 2 else 1
     depth = table.shape[0] if dim == 3 else 1
     texture = gpu.create_texture(
-        size=(width, height, depth), format=wgpu.TextureFormat.r32float,
-        dimension="3d" if dim == 3 else "2d", usage=wgpu.TextureUsage.TEXTURE_BINDING | wgpu.TextureUsage.COPY_DST,
+        size=(width, height, depth),
+        format=wgpu.TextureFormat.r32float,
+        dimension="3d" if dim == 3 else "2d",
+        usage=wgpu.TextureUsage.TEXTURE_BINDING | wgpu.TextureUsage.COPY_DST,
     )
     gpu.queue.write_texture(
-        {"texture": texture, "mip_level": 0, "origin": (0, 0, 0)}, table.tobytes(),
-        {"offset": 0, "bytes_per_row": width * 4, "rows_per_image": height}, (width, height, depth),
+        {"texture": texture, "mip_level": 0, "origin": (0, 0, 0)},
+        table.tobytes(),
+        {"offset": 0, "bytes_per_row": width * 4, "rows_per_image": height},
+        (width, height, depth),
     )
     flat = np.zeros((len(points), 4), dtype="<f4")
     flat[:, :dim] = points

@@ -230,8 +230,8 @@ def test_grid_equals_points(order, path, rng):
 def test_grid_of_a_whole_period_tiles(path, rng):
     noise = stabnoise.TableNoise(_table(rng))
     grid = noise.grid(tuple(2 * n for n in SHAPE), spacing=1.0)
-    np.testing.assert_allclose(grid[: SHAPE[0]], grid[SHAPE[0]:], atol=1e-14)
-    np.testing.assert_allclose(grid[..., : SHAPE[3]], grid[..., SHAPE[3]:], atol=1e-14)
+    np.testing.assert_allclose(grid[: SHAPE[0]], grid[SHAPE[0] :], atol=1e-14)
+    np.testing.assert_allclose(grid[..., : SHAPE[3]], grid[..., SHAPE[3] :], atol=1e-14)
 
 
 def _numeric_gradient(noise, points, h=1e-6):
@@ -277,8 +277,7 @@ def test_grids_of_other_noises_equal_points(name, path, rng):
     spacing, offset = rng.uniform(0.3, 1.2, noise.dim), rng.uniform(-10, 10, noise.dim)
     axes = [o + np.arange(n) * s for n, s, o in zip(shape, spacing, offset)]
     points = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1)
-    np.testing.assert_allclose(noise.grid(shape, spacing=spacing, offset=offset), noise(points), rtol=1e-12,
-                               atol=1e-13)
+    np.testing.assert_allclose(noise.grid(shape, spacing=spacing, offset=offset), noise(points), rtol=1e-12, atol=1e-13)
 
 
 def test_output_stays_within_the_range(rng):
@@ -406,16 +405,18 @@ def test_render_measure_stabilize_in_4d(tmp_path, capsys):
     np.testing.assert_array_equal(np.load(volume), expected)
 
 
-
 def test_analyze_a_4d_table_on_2d_slices(tmp_path, capsys):
     # 4D noise is analysed on 2D slices, as 3D noise is: the table's measures and its noise's properties
     out_dir = tmp_path / "report"
-    code, out, err = run(["analyze", "default-4d", "--stabilized", "default-4d", "--seeds", "2", "--no-figures",
-                          "-o", str(out_dir)], capsys)
+    code, out, err = run(
+        ["analyze", "default-4d", "--stabilized", "default-4d", "--seeds", "2", "--no-figures", "-o", str(out_dir)],
+        capsys,
+    )
     assert code == 0, err
     report = json.loads((out_dir / "report.json").read_text())
     assert set(report["noises"]) == {"table", "stabilized", "table-cellular", "stabilized-cellular"}
     assert report["noises"]["stabilized"]["first_seed"]["setup"]["dim"] == 4
+
 
 @pytest.mark.parametrize(
     "argv, message",

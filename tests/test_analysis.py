@@ -156,10 +156,9 @@ def test_spectrum_rejects_bad_input(rng):
 def test_white_noise_level_matches_monte_carlo(rng, periodic):
     """The std of autoc(k) over many white tables is level/3 (aperiodic lags with few pairs included)."""
     shape = (16, 16)
-    samples = np.array([
-        np.fft.fftshift(stabnoise.autocorrelation(rng.normal(size=shape), periodic=periodic))
-        for _ in range(3000)
-    ])
+    samples = np.array(
+        [np.fft.fftshift(stabnoise.autocorrelation(rng.normal(size=shape), periodic=periodic)) for _ in range(3000)]
+    )
     if not periodic:
         samples = samples[:, 1:, 1:]
     level = white_noise_level(shape, periodic=periodic)
@@ -315,8 +314,9 @@ def test_noise_analysis_finds_the_period_and_lattice_zeros():
     assert numbers.amplitude.outside_range_fraction == 0
     # bilinear: variance at the lattice σ² against (4/9)σ² on average over a cell → std ratio 1.5
     assert numbers.lattice.lattice_std_ratio == pytest.approx(1.5, rel=0.1)
-    zero = analyze_noise(lambda seed: BilinearTableNoise(seed, zero_on_lattice=True), tiles=4, size=32,
-                         periodicity_size=64)
+    zero = analyze_noise(
+        lambda seed: BilinearTableNoise(seed, zero_on_lattice=True), tiles=4, size=32, periodicity_size=64
+    )
     assert zero.lattice.lattice_std_ratio < 1e-9
 
 
@@ -327,8 +327,15 @@ def test_field_analysis_of_white_and_gaussian_fields(rng):
     assert white.amplitude.variance == pytest.approx(1.0, rel=0.02)
     assert white.stationarity.local_variance_cv < 0.2
     assert white.periodicity is None  # needs the noise function, not just tiles
-    assert set(white.as_dict()) == {"name", "spectrum", "band", "anisotropy", "axis_energy_ratio", "amplitude",
-                                    "stationarity"}
+    assert set(white.as_dict()) == {
+        "name",
+        "spectrum",
+        "band",
+        "anisotropy",
+        "axis_energy_ratio",
+        "amplitude",
+        "stationarity",
+    }
     uniform = analyze_fields(rng.uniform(-1, 1, (16, 64, 64)), bounds=(-1, 1))
     assert uniform.amplitude.excess_kurtosis == pytest.approx(-1.2, abs=0.05)
     assert uniform.amplitude.outside_range_fraction == 0
@@ -478,7 +485,8 @@ def test_isotropy_separates_a_field_stretched_by_a_fifth():
     """An isotropic Gaussian spectrum and the same stretched 1.2× along one axis differ beyond the uncertainty."""
     isotropic = _anisotropy_over_seeds(lambda s: gaussian_field(np.random.default_rng(s), 4, 128, width=0.15))
     stretched = _anisotropy_over_seeds(
-        lambda s: gaussian_field(np.random.default_rng(100 + s), 4, 128, width=0.15, stretch=1.2))
+        lambda s: gaussian_field(np.random.default_rng(100 + s), 4, 128, width=0.15, stretch=1.2)
+    )
     assert stretched.mean > isotropic.mean
     assert separated(isotropic, stretched, factor=4.0)  # clearly: beyond twice the factor the report uses
 
@@ -538,8 +546,10 @@ def test_spectrum_cells_find_the_direction_of_a_stretched_volume(rng):
     assert np.ptp(cells[0]) < 0.3 * cells[0].mean()  # and evenly around the pole
 
 
-@pytest.mark.parametrize("wedges, message", [(17, "2 b² for b bands"), (1, "wedges must be a whole number from 2"),
-                                             (2.0, "wedges must be a whole number")])
+@pytest.mark.parametrize(
+    "wedges, message",
+    [(17, "2 b² for b bands"), (1, "wedges must be a whole number from 2"), (2.0, "wedges must be a whole number")],
+)
 def test_3d_cells_refuse_bad_counts(rng, wedges, message):
     white = spectrum.power_spectrum(rng.normal(size=(4, 8, 8, 8)))
     with pytest.raises(stabnoise.InputError, match=message):
@@ -547,9 +557,11 @@ def test_3d_cells_refuse_bad_counts(rng, wedges, message):
 
 
 def _volume_over_seeds(stretch, root):
-    return volume_anisotropy(lambda seed: SampledField(gaussian_volume(np.random.default_rng(seed), 32,
-                                                                      stretch=stretch), 0.25),
-                             seeds=6, rng=root)
+    return volume_anisotropy(
+        lambda seed: SampledField(gaussian_volume(np.random.default_rng(seed), 32, stretch=stretch), 0.25),
+        seeds=6,
+        rng=root,
+    )
 
 
 def test_volume_anisotropy_separates_a_3d_field_stretched_by_a_fifth():
@@ -561,6 +573,7 @@ def test_volume_anisotropy_separates_a_3d_field_stretched_by_a_fifth():
 
 def test_volume_anisotropy_of_two_independent_white_tables_agrees_within_the_uncertainty():
     """3D value noise on a new white 16³ table per seed, from two root seeds: the same within the uncertainty."""
+
     def make(seed):
         return stabnoise.builtin_noise("value", dim=3, rng=seed, period=16)
 
@@ -579,14 +592,17 @@ def test_volume_anisotropy_of_2d_noise_is_that_of_its_2d_spectrum(options):
     assert {run.setup.sampling for run in planar.runs} == {"tiles" if options else "period"}
 
 
-@pytest.mark.parametrize("options, message", [
-    ({"spacing": 0}, "spacing must be a positive number"),
-    ({"spacing": "1"}, "spacing must be a positive number"),
-    ({"seeds": 0}, "seeds must be"),
-    ({"tiles": 0}, "tiles must be"),
-    ({"size": 4}, "size must be"),
-    ({"wedges": 5}, "2 b² for b bands"),
-])
+@pytest.mark.parametrize(
+    "options, message",
+    [
+        ({"spacing": 0}, "spacing must be a positive number"),
+        ({"spacing": "1"}, "spacing must be a positive number"),
+        ({"seeds": 0}, "seeds must be"),
+        ({"tiles": 0}, "tiles must be"),
+        ({"size": 4}, "size must be"),
+        ({"wedges": 5}, "2 b² for b bands"),
+    ],
+)
 def test_volume_anisotropy_refuses_bad_input(options, message):
     def make(seed):
         return stabnoise.builtin_noise("value", dim=3, rng=seed, period=8)
@@ -629,6 +645,7 @@ def test_stationarity_blocks_follow_the_noise_scale_not_the_tile():
     same blocks and score.
     """
     from stabnoise.analysis import STATIONARITY_WAVELENGTHS
+
     period = stabnoise.TableNoise.default(dim=2).grid((512, 512), spacing=0.25)
     one, tiled = (analyze_fields(f[None], spacing=0.25, window="none") for f in (period, np.tile(period, (2, 2))))
     assert one.stationarity.block_samples == tiled.stationarity.block_samples

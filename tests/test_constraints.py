@@ -140,8 +140,9 @@ def _check_holds(result, constraints, atol=1e-9):
     if len(constraints.values):
         np.testing.assert_allclose(noise(constraints.points), constraints.values, rtol=0, atol=atol * (hi - lo))
         has = constraints.has_gradient
-        np.testing.assert_allclose(noise.gradient(constraints.points[has]), constraints.gradients[has], rtol=0,
-                                   atol=atol * (hi - lo))
+        np.testing.assert_allclose(
+            noise.gradient(constraints.points[has]), constraints.gradients[has], rtol=0, atol=atol * (hi - lo)
+        )
     if len(constraints.pin_values):
         pinned = result.table[tuple(constraints.pins.T)]
         np.testing.assert_array_equal(pinned, constraints.pin_values)  # exactly
@@ -170,8 +171,16 @@ def test_spectral_method_keeps_the_constraints_and_reports_the_cost():
 
 def test_paper_method_keeps_the_constraints():
     constraints = _example(dim=1, size=32)
-    result = stabnoise.stabilize((32,), rng=2, preset="paper", bounds=(-1, 1), method="paper", constraints=constraints,
-                                 max_iter=15, compare_unconstrained=False)
+    result = stabnoise.stabilize(
+        (32,),
+        rng=2,
+        preset="paper",
+        bounds=(-1, 1),
+        method="paper",
+        constraints=constraints,
+        max_iter=15,
+        compare_unconstrained=False,
+    )
     _check_holds(result, constraints)
     assert result.constraint_report["unconstrained"] is None
     assert result.objective_after < result.objective_before
@@ -182,11 +191,13 @@ def test_pins_alone_with_either_method():
     pinned[2, 3], pinned[9, 9] = 0.75, -1.0  # a value on the bound is allowed
     constraints = Constraints(pinned=pinned)
     for method in ("spectral", "paper"):
-        result = stabnoise.stabilize((16, 16), rng=1, method=method, constraints=constraints, max_iter=8,
-                                     compare_unconstrained=False)
+        result = stabnoise.stabilize(
+            (16, 16), rng=1, method=method, constraints=constraints, max_iter=8, compare_unconstrained=False
+        )
         assert result.table[2, 3] == 0.75 and result.table[9, 9] == -1.0
-    without_cs = stabnoise.stabilize((16, 16), rng=1, weights=(0, 1, 1), constraints=constraints, max_iter=8,
-                                     compare_unconstrained=False)  # no rank map: the pins are set again
+    without_cs = stabnoise.stabilize(
+        (16, 16), rng=1, weights=(0, 1, 1), constraints=constraints, max_iter=8, compare_unconstrained=False
+    )  # no rank map: the pins are set again
     assert without_cs.table[2, 3] == 0.75 and without_cs.table[9, 9] == -1.0
 
 
@@ -216,23 +227,35 @@ def test_a_table_file_carries_its_constraints_into_the_next_run(tmp_path):
     "make, message",
     [
         (lambda: Constraints([[1.0, 2.0]], [1.5]), "point constraint 0 at (x=1, y=2) (value 1.5) cannot hold: outside"),
-        (lambda: Constraints(pinned=[[1, 1]], pinned_values=[-1.2]), "pinned value 0 at index (1, 1) sets -1.2, "
-         "outside"),
+        (
+            lambda: Constraints(pinned=[[1, 1]], pinned_values=[-1.2]),
+            "pinned value 0 at index (1, 1) sets -1.2, outside",
+        ),
         (lambda: Constraints(pinned=[[1, 1], [1, 1]], pinned_values=[0.5, 0.6]), "same lattice point"),
         (lambda: Constraints(pinned=[[16, 0]], pinned_values=[0.5]), "lies outside a table of shape (16, 16)"),
-        (lambda: Constraints([[1.0, 2.0], [1.0, 2.0]], [0.5, 0.6]), "point constraint 1 at (x=1, y=2) (value 0.6) "
-         "contradicts the other constraints"),
+        (
+            lambda: Constraints([[1.0, 2.0], [1.0, 2.0]], [0.5, 0.6]),
+            "point constraint 1 at (x=1, y=2) (value 0.6) contradicts the other constraints",
+        ),
         (lambda: Constraints([[np.nan, 2.0]], [0.5]), "point constraint 0 at (x=nan, y=2) has coordinates"),
         (lambda: Constraints([[1.0, 2.0]], [np.nan]), "point constraint 0 at (x=1, y=2) has value nan"),
         (lambda: Constraints([[1.0, 2.0]], [0.5], [[np.nan, 0.0]]), "has gradient [nan, 0.0]"),
         (lambda: Constraints(pinned=[[1, 1]], pinned_values=[np.nan]), "pinned value 0 at index (1, 1) has value nan"),
-        (lambda: Constraints([[1.0, 2.0]], [0.5], [[5.0, 0.0]]), "gradient component gx 5) cannot hold: but a table "
-         "within the bounds [-1, 1] reaches only"),
+        (
+            lambda: Constraints([[1.0, 2.0]], [0.5], [[5.0, 0.0]]),
+            "gradient component gx 5) cannot hold: but a table within the bounds [-1, 1] reaches only",
+        ),
         (lambda: Constraints([[3.0]], [0.5]), "constraints are 1D but the table has shape (16, 16)"),
-        (lambda: Constraints([[2.0, 2.0]], [0.5], pinned=[[i, j] for i in (1, 2, 3) for j in (1, 2, 3)],
-                             pinned_values=[0.0] * 9), "its B-spline weights fall only on pinned values, which give 0"),
-        (lambda: Constraints(np.random.default_rng(0).uniform(0, 16, (200, 2)), np.zeros(200),
-                             np.zeros((200, 2))), "600 equations"),
+        (
+            lambda: Constraints(
+                [[2.0, 2.0]], [0.5], pinned=[[i, j] for i in (1, 2, 3) for j in (1, 2, 3)], pinned_values=[0.0] * 9
+            ),
+            "its B-spline weights fall only on pinned values, which give 0",
+        ),
+        (
+            lambda: Constraints(np.random.default_rng(0).uniform(0, 16, (200, 2)), np.zeros(200), np.zeros((200, 2))),
+            "600 equations",
+        ),
     ],
 )
 def test_bad_constraints_are_refused_before_the_run(make, message):
@@ -316,8 +339,9 @@ def test_bad_csv_files(tmp_path, text, message):
 def test_cli_round_trip(tmp_path, capsys):
     csv_path, output = tmp_path / "c.csv", tmp_path / "t.npz"
     csv_path.write_text(CSV)
-    code, out, _ = run(["stabilize", "--shape", "16,16", "--seed", "3", "--constraints", str(csv_path), "-o",
-                        str(output)], capsys)
+    code, out, _ = run(
+        ["stabilize", "--shape", "16,16", "--seed", "3", "--constraints", str(csv_path), "-o", str(output)], capsys
+    )
     assert code == 0
     assert "largest residual" in out and "unconstrained" in out and f"{csv_path} line 3 at (x=4.5, y=4.5)" in out
     loaded = load_table(output)
@@ -336,8 +360,9 @@ def test_cli_refuses_bad_constraints_with_one_line_and_writes_nothing(tmp_path, 
     code, _, err = run(["stabilize", "--shape", "16,16", "--constraints", str(csv_path), "-o", str(output)], capsys)
     assert code == 2 and len(err.strip().splitlines()) == 1 and "line 3 at index (1, 2) sets 0.6" in err
     assert not output.exists()
-    code, _, err = run(["stabilize", "--shape", "16,16", "--constraints", str(tmp_path / "no.csv"), "-o",
-                        str(output)], capsys)
+    code, _, err = run(
+        ["stabilize", "--shape", "16,16", "--constraints", str(tmp_path / "no.csv"), "-o", str(output)], capsys
+    )
     assert code == 2 and "does not exist" in err and not output.exists()
 
 
@@ -350,7 +375,7 @@ def test_csv_with_a_byte_order_mark(tmp_path):
     assert load_constraints(marked).as_dict() == load_constraints(plain).as_dict()
 
 
-@pytest.mark.parametrize("coordinate", [2.0**50 + 2**3, 1e300, -2.0**60])
+@pytest.mark.parametrize("coordinate", [2.0**50 + 2**3, 1e300, -(2.0**60)])
 def test_points_beyond_the_coordinate_limit_are_refused(coordinate):
     """A point beyond 2**50 (where its B-spline cell index overflowed int64 and the constraint looked held)."""
     with pytest.raises(InputError, match=r"point constraint 0 at .* beyond the coordinate limit 1.13e\+15"):
@@ -361,12 +386,21 @@ def test_points_beyond_the_coordinate_limit_are_refused(coordinate):
 def test_pinned_indices_beyond_the_coordinate_limit_are_refused(index):
     """A pinned index too large for int64 is refused before the cast, which would wrap it into the table."""
     with pytest.raises(InputError, match=r"pinned value 0: index .* beyond the coordinate limit"):
-        Constraints(pinned=np.array([[1, index]], dtype=np.uint64 if isinstance(index, int) else float),
-                    pinned_values=[0.25])
+        Constraints(
+            pinned=np.array([[1, index]], dtype=np.uint64 if isinstance(index, int) else float), pinned_values=[0.25]
+        )
 
 
-@pytest.mark.parametrize("points, values", [([["a", 1.0]], [0.1]), ([[1.5, 2.5]], ["high"]), ([[1.5, 1j]], [0.1]),
-                                            ([[1.5, [2.0]]], [0.1]), ([[True, False]], [0.1])])
+@pytest.mark.parametrize(
+    "points, values",
+    [
+        ([["a", 1.0]], [0.1]),
+        ([[1.5, 2.5]], ["high"]),
+        ([[1.5, 1j]], [0.1]),
+        ([[1.5, [2.0]]], [0.1]),
+        ([[True, False]], [0.1]),
+    ],
+)
 def test_points_and_values_that_are_not_numbers(points, values):
     with pytest.raises(InputError, match=r"(points|values) must hold real numbers"):
         Constraints(points, values)

@@ -90,8 +90,9 @@ def test_kernels_of_a_result_are_this_machines():
     assert kernels_differ(result.metadata) is None
     identity = result.metadata["kernels"]
     assert identity == kernel_identity() and identity["numpy"] == np.__version__
-    assert identity["blas"] and all(set(core) == {"internal_api", "version", "architecture"}
-                                    for core in identity["blas"])
+    assert identity["blas"] and all(
+        set(core) == {"internal_api", "version", "architecture"} for core in identity["blas"]
+    )
     assert "no kernel identity" in kernels_differ({})
     other = {**identity, "numpy_simd": {"baseline": [], "dispatched": []}}
     assert kernels_differ({"kernels": other}).startswith("the table was made with other kernels: numpy_simd ")

@@ -54,14 +54,17 @@ def test_figure4_with_the_stabilizer(tmp_path, rng):
 
 
 def test_noise_figures(tmp_path, rng):
-    analyses = [analyze_fields(rng.normal(size=(4, 32, 32)) * (k + 1), name=f"field {k}", bounds=(-9, 9))
-                for k in range(5)]
+    analyses = [
+        analyze_fields(rng.normal(size=(4, 32, 32)) * (k + 1), name=f"field {k}", bounds=(-9, 9)) for k in range(5)
+    ]
     expected = figures.grid_pixels(5)
     assert expected == (4 * figures.PANEL_PIXELS, 2 * figures.PANEL_PIXELS)
     for draw in (figures.spectra_figure, figures.histogram_figure, figures.samples_figure):
         check_png(draw(analyses, tmp_path / f"{draw.__name__}.png"), expected)
-    check_png(figures.radial_figure(analyses, tmp_path / "radial.png"),
-              (2 * figures.PANEL_PIXELS, figures.PANEL_PIXELS * 3 // 2))
+    check_png(
+        figures.radial_figure(analyses, tmp_path / "radial.png"),
+        (2 * figures.PANEL_PIXELS, figures.PANEL_PIXELS * 3 // 2),
+    )
 
 
 def test_without_a_path_a_figure_is_returned_for_a_group_to_write(tmp_path, rng):

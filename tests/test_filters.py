@@ -160,19 +160,32 @@ def test_radial_response_needs_one_to_four_even_sizes(shape):
         filters.radial_half_band_response(shape)
 
 
-@pytest.mark.parametrize("operator", [filters.downsample, filters.upsample, filters.down_up, filters.down_up_adjoint,
-                                      filters.band_limit_projection, filters.radial_low_band,
-                                      filters.downsample_adjoint, filters.upsample_adjoint])
-@pytest.mark.parametrize("x, message", [
-    (np.full((4, 4), np.nan), "x contains 16 NaN or infinite value"),
-    (None, "x must hold real numbers"),
-    ("text", "x must hold real numbers"),
-    (np.ones((4, 4), dtype=bool), "x must hold real numbers; got dtype bool"),
-    (np.ones((4, 4), dtype=complex), "x must hold real numbers; got dtype complex128"),
-    (np.array(2.0), "x has 0 dimensions"),
-    (np.zeros((2,) * 5), "x has 5 dimensions"),
-    (np.array([]), "x is empty"),
-])
+@pytest.mark.parametrize(
+    "operator",
+    [
+        filters.downsample,
+        filters.upsample,
+        filters.down_up,
+        filters.down_up_adjoint,
+        filters.band_limit_projection,
+        filters.radial_low_band,
+        filters.downsample_adjoint,
+        filters.upsample_adjoint,
+    ],
+)
+@pytest.mark.parametrize(
+    "x, message",
+    [
+        (np.full((4, 4), np.nan), "x contains 16 NaN or infinite value"),
+        (None, "x must hold real numbers"),
+        ("text", "x must hold real numbers"),
+        (np.ones((4, 4), dtype=bool), "x must hold real numbers; got dtype bool"),
+        (np.ones((4, 4), dtype=complex), "x must hold real numbers; got dtype complex128"),
+        (np.array(2.0), "x has 0 dimensions"),
+        (np.zeros((2,) * 5), "x has 5 dimensions"),
+        (np.array([]), "x is empty"),
+    ],
+)
 def test_filters_refuse_what_is_not_a_finite_real_table(operator, x, message):
     """NaN passed through, None and text raised raw numpy errors; every public filter checks its input alike."""
     with pytest.raises(InputError, match=message):

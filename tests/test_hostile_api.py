@@ -71,8 +71,7 @@ TINY = {"seeds": 1, "tiles": 1, "size": 16}
 @functools.cache
 def _analysis():
     """A noise analysis of a tiny tile, for the figures."""
-    return analysis.analyze_noise(lambda seed: stabnoise.ValueNoise((8, 8), rng=seed), name="value", tiles=1,
-                                  size=16)
+    return analysis.analyze_noise(lambda seed: stabnoise.ValueNoise((8, 8), rng=seed), name="value", tiles=1, size=16)
 
 
 @functools.cache
@@ -204,40 +203,64 @@ def _slots(tmp):
         ("TableGradientNoise.tables", "table", lambda v: stabnoise.TableGradientNoise([TABLE_2D, v]), _finite),
         ("FractalNoise.source", "source", lambda v: stabnoise.FractalNoise(v), _finite),
         ("FractalNoise.octaves", "octaves", lambda v: stabnoise.FractalNoise(S, octaves=v), _finite),
-        ("FractalNoise.lacunarity", "lacunarity", lambda v: stabnoise.FractalNoise(S, octaves=3, lacunarity=v),
-         _finite),
+        (
+            "FractalNoise.lacunarity",
+            "lacunarity",
+            lambda v: stabnoise.FractalNoise(S, octaves=3, lacunarity=v),
+            _finite,
+        ),
         ("FractalNoise.gain", "gain", lambda v: stabnoise.FractalNoise(S, octaves=3, gain=v), _finite),
-        ("FractalNoise.weights", "weights", lambda v: stabnoise.FractalNoise(S, octaves=2, weights=[1.0, v]),
-         _finite),
+        ("FractalNoise.weights", "weights", lambda v: stabnoise.FractalNoise(S, octaves=2, weights=[1.0, v]), _finite),
         ("FractalNoise.weights-array", "weights", lambda v: stabnoise.FractalNoise(S, octaves=2, weights=v), _finite),
-        ("FractalNoise.variance", "variance",
-         lambda v: stabnoise.FractalNoise(S, octaves=2, normalize=True, variance=v), _finite),
+        (
+            "FractalNoise.variance",
+            "variance",
+            lambda v: stabnoise.FractalNoise(S, octaves=2, normalize=True, variance=v),
+            _finite,
+        ),
         ("FractalNoise.mode", "mode", lambda v: stabnoise.FractalNoise(S, mode=v), _finite),
         ("ridged.offset", "offset", lambda v: stabnoise.MultifractalNoise(S, octaves=3, offset=v), _finite),
-        ("ridged.ridge_gain", "ridge_gain", lambda v: stabnoise.MultifractalNoise(S, octaves=3, ridge_gain=v),
-         _finite),
-        ("hybrid.offset", "offset", lambda v: stabnoise.MultifractalNoise(S, mode="hybrid", octaves=3, offset=v),
-         _finite),
-        ("pingpong.strength", "strength",
-         lambda v: stabnoise.MultifractalNoise(S, mode="pingpong", octaves=3, strength=v), _finite),
+        ("ridged.ridge_gain", "ridge_gain", lambda v: stabnoise.MultifractalNoise(S, octaves=3, ridge_gain=v), _finite),
+        (
+            "hybrid.offset",
+            "offset",
+            lambda v: stabnoise.MultifractalNoise(S, mode="hybrid", octaves=3, offset=v),
+            _finite,
+        ),
+        (
+            "pingpong.strength",
+            "strength",
+            lambda v: stabnoise.MultifractalNoise(S, mode="pingpong", octaves=3, strength=v),
+            _finite,
+        ),
         ("billow.gain", "gain", lambda v: stabnoise.MultifractalNoise(S, mode="billow", octaves=3, gain=v), _finite),
-        ("DomainWarpNoise.amplitude", "amplitude", lambda v: stabnoise.DomainWarpNoise(S, octaves=2, amplitude=v),
-         _finite),
-        ("DomainWarpNoise.warp", "warp", lambda v: stabnoise.DomainWarpNoise(S, v if v is not None else 1),
-         _finite),
+        (
+            "DomainWarpNoise.amplitude",
+            "amplitude",
+            lambda v: stabnoise.DomainWarpNoise(S, octaves=2, amplitude=v),
+            _finite,
+        ),
+        ("DomainWarpNoise.warp", "warp", lambda v: stabnoise.DomainWarpNoise(S, v if v is not None else 1), _finite),
         ("LoopNoise.source", "source", lambda v: stabnoise.LoopNoise(v), _finite),
         ("LoopNoise.length", "length", lambda v: stabnoise.LoopNoise(NOISES["table-3d"], length=v), _finite),
         # functional forms and the registry
         ("fbm.points", "points", lambda v: stabnoise.fbm(S, v, octaves=2), _in_range(NOISES["fbm"])),
         ("turbulence.octaves", "octaves", lambda v: stabnoise.turbulence(S, P, octaves=v), _finite),
-        ("ridged_multifractal.points", "points", lambda v: stabnoise.ridged_multifractal(S, v, octaves=2),
-         _in_range(NOISES["ridged"])),
+        (
+            "ridged_multifractal.points",
+            "points",
+            lambda v: stabnoise.ridged_multifractal(S, v, octaves=2),
+            _in_range(NOISES["ridged"]),
+        ),
         ("billow.points", "points", lambda v: stabnoise.billow(S, v, octaves=2), _finite),
-        ("hybrid_multifractal.offset", "offset", lambda v: stabnoise.hybrid_multifractal(S, P, octaves=2, offset=v),
-         _finite),
+        (
+            "hybrid_multifractal.offset",
+            "offset",
+            lambda v: stabnoise.hybrid_multifractal(S, P, octaves=2, offset=v),
+            _finite,
+        ),
         ("pingpong.points", "points", lambda v: stabnoise.pingpong(S, v, octaves=2), _in_range(NOISES["pingpong"])),
-        ("domain_warp.amplitude", "amplitude", lambda v: stabnoise.domain_warp(S, P, octaves=1, amplitude=v),
-         _finite),
+        ("domain_warp.amplitude", "amplitude", lambda v: stabnoise.domain_warp(S, P, octaves=1, amplitude=v), _finite),
         ("builtin_noise.name", "name", lambda v: stabnoise.builtin_noise(v), _finite),
         ("builtin_noise.dim", "dim", lambda v: stabnoise.builtin_noise("value", dim=v, period=8), _finite),
         ("builtin_noise.period", "period", lambda v: stabnoise.builtin_noise("value", period=v), _finite),
@@ -264,16 +287,27 @@ def _slots(tmp):
         # the stabilizer, on tiny tables with few iterations
         ("stabilize.initial", "initial", lambda v: stabnoise.stabilize(v, max_iter=2, rng=0), _finite),
         ("stabilize.shape", "initial", lambda v: stabnoise.stabilize((16, v), max_iter=2, rng=0), _finite),
-        ("stabilize.weights", "weights", lambda v: stabnoise.stabilize((16,), weights=(1.0, 1.0, v), max_iter=2,
-                                                                         rng=0), _finite),
-        ("stabilize.weights-all", "weights", lambda v: stabnoise.stabilize((16,), weights=(v, v, v), max_iter=2,
-                                                                             rng=0), _finite),
-        ("stabilize.bounds", "bounds", lambda v: stabnoise.stabilize((16,), bounds=(-1.0, v), max_iter=2, rng=0),
-         _finite),
+        (
+            "stabilize.weights",
+            "weights",
+            lambda v: stabnoise.stabilize((16,), weights=(1.0, 1.0, v), max_iter=2, rng=0),
+            _finite,
+        ),
+        (
+            "stabilize.weights-all",
+            "weights",
+            lambda v: stabnoise.stabilize((16,), weights=(v, v, v), max_iter=2, rng=0),
+            _finite,
+        ),
+        (
+            "stabilize.bounds",
+            "bounds",
+            lambda v: stabnoise.stabilize((16,), bounds=(-1.0, v), max_iter=2, rng=0),
+            _finite,
+        ),
         ("stabilize.max_iter", "max_iter", lambda v: stabnoise.stabilize((16,), max_iter=v, rng=0), _finite),
         ("stabilize.rng", "rng", lambda v: stabnoise.stabilize((16,), max_iter=2, rng=v), _finite),
-        ("stabilize.buckets", "buckets", lambda v: stabnoise.stabilize((16,), max_iter=2, rng=0, buckets=v),
-         _finite),
+        ("stabilize.buckets", "buckets", lambda v: stabnoise.stabilize((16,), max_iter=2, rng=0, buckets=v), _finite),
         ("stabilize.method", "method", lambda v: stabnoise.stabilize((16,), max_iter=2, rng=0, method=v), _finite),
         ("stabilize.preset", "preset", lambda v: stabnoise.stabilize((16,), max_iter=2, rng=0, preset=v), _finite),
         # filters and spectra
@@ -293,82 +327,187 @@ def _slots(tmp):
         ("Constraints.points", "points", lambda v: stabnoise.Constraints(v, [0.1]), _finite),
         ("Constraints.point-coordinate", "point", lambda v: stabnoise.Constraints([[1.5, v]], [0.1]), _finite),
         ("Constraints.values", "value", lambda v: stabnoise.Constraints([[1.5, 2.5]], v), _finite),
-        ("Constraints.gradients", "gradient", lambda v: stabnoise.Constraints([[1.5, 2.5]], [0.1], [[0.0, v]]),
-         _finite),
+        (
+            "Constraints.gradients",
+            "gradient",
+            lambda v: stabnoise.Constraints([[1.5, 2.5]], [0.1], [[0.0, v]]),
+            _finite,
+        ),
         ("Constraints.pinned", "pinned", lambda v: stabnoise.Constraints(pinned=v, pinned_values=[0.1]), _finite),
-        ("Constraints.pinned-index", "pinned", lambda v: stabnoise.Constraints(pinned=[[1, v]], pinned_values=[0.1]),
-         _finite),
-        ("Constraints.system", "constraints",
-         lambda v: stabnoise.Constraints([[1.5, v]], [0.1]).system((8, 8), (-1.0, 1.0)), lambda result: None),
+        (
+            "Constraints.pinned-index",
+            "pinned",
+            lambda v: stabnoise.Constraints(pinned=[[1, v]], pinned_values=[0.1]),
+            _finite,
+        ),
+        (
+            "Constraints.system",
+            "constraints",
+            lambda v: stabnoise.Constraints([[1.5, v]], [0.1]).system((8, 8), (-1.0, 1.0)),
+            lambda result: None,
+        ),
         ("Constraints.from_dict", "constraints", lambda v: stabnoise.Constraints.from_dict(v), _finite),
         # exports and reports
-        ("export_table.table", "table", lambda v: stabnoise.export_table(v, tmp / "t.npy", overwrite=True),
-         lambda result: None),
-        ("export_table.format", "format",
-         lambda v: stabnoise.export_table(T, tmp / "t.npy", format=v, overwrite=True), lambda result: None),
-        ("export_table.bounds", "bounds",
-         lambda v: stabnoise.export_table(T, tmp / "t.npy", bounds=(-1.0, v), overwrite=True), lambda result: None),
-        ("write_report.comparison", "comparison", lambda v: stabnoise.write_report(v, tmp / "report"),
-         lambda result: None),
-        ("export_table.name", "name", lambda v: stabnoise.export_table(T, tmp / "t.glsl", name=v, overwrite=True),
-         lambda result: None),
-        ("export_table.binding", "binding",
-         lambda v: stabnoise.export_table(T, tmp / "t.wgsl", binding=v, overwrite=True), lambda result: None),
-        ("export_table.output", "output", lambda v: stabnoise.export_table(T, v, format="npy", overwrite=True),
-         lambda result: None),
+        (
+            "export_table.table",
+            "table",
+            lambda v: stabnoise.export_table(v, tmp / "t.npy", overwrite=True),
+            lambda result: None,
+        ),
+        (
+            "export_table.format",
+            "format",
+            lambda v: stabnoise.export_table(T, tmp / "t.npy", format=v, overwrite=True),
+            lambda result: None,
+        ),
+        (
+            "export_table.bounds",
+            "bounds",
+            lambda v: stabnoise.export_table(T, tmp / "t.npy", bounds=(-1.0, v), overwrite=True),
+            lambda result: None,
+        ),
+        (
+            "write_report.comparison",
+            "comparison",
+            lambda v: stabnoise.write_report(v, tmp / "report"),
+            lambda result: None,
+        ),
+        (
+            "export_table.name",
+            "name",
+            lambda v: stabnoise.export_table(T, tmp / "t.glsl", name=v, overwrite=True),
+            lambda result: None,
+        ),
+        (
+            "export_table.binding",
+            "binding",
+            lambda v: stabnoise.export_table(T, tmp / "t.wgsl", binding=v, overwrite=True),
+            lambda result: None,
+        ),
+        (
+            "export_table.output",
+            "output",
+            lambda v: stabnoise.export_table(T, v, format="npy", overwrite=True),
+            lambda result: None,
+        ),
         ("load_constraints.path", "constraints", lambda v: constraint_files.load_constraints(v), _finite),
         # analyses, on tiny fields
         ("analyze_fields.fields", "fields", lambda v: stabnoise.analyze_fields(v), _finite),
         ("analyze_fields.spacing", "spacing", lambda v: stabnoise.analyze_fields(FIELDS, spacing=v), _finite),
         ("analyze_fields.band", "band", lambda v: stabnoise.analyze_fields(FIELDS, band=(0.1, v)), _finite),
         ("analyze_fields.bounds", "bounds", lambda v: stabnoise.analyze_fields(FIELDS, bounds=(-5.0, v)), _finite),
-        ("Constraints.system-shape", "shape",
-         lambda v: stabnoise.Constraints([[1.5, 2.5]], [0.1]).system((8, v), (-1.0, 1.0)), lambda result: None),
-        ("Constraints.system-bounds", "bounds",
-         lambda v: stabnoise.Constraints([[1.5, 2.5]], [0.1]).system((8, 8), (-1.0, v)), lambda result: None),
+        (
+            "Constraints.system-shape",
+            "shape",
+            lambda v: stabnoise.Constraints([[1.5, 2.5]], [0.1]).system((8, v), (-1.0, 1.0)),
+            lambda result: None,
+        ),
+        (
+            "Constraints.system-bounds",
+            "bounds",
+            lambda v: stabnoise.Constraints([[1.5, 2.5]], [0.1]).system((8, 8), (-1.0, v)),
+            lambda result: None,
+        ),
         ("TableNoise.with_variant", "variant", lambda v: S.with_variant(v), _finite),
         # table files
         ("save_table.path", "path", lambda v: tables.save_table(v, T), _loads_back),
         ("save_table.table", "table", lambda v: tables.save_table(tmp / "t.npz", v, overwrite=True), _loads_back),
         ("save_table.table-npy", "table", lambda v: tables.save_table(tmp / "t.npy", v, overwrite=True), _loads_back),
-        ("save_table.metadata", "metadata", lambda v: tables.save_table(tmp / "t.npz", T, v, overwrite=True),
-         _loads_back),
-        ("save_table.metadata-npy", "metadata", lambda v: tables.save_table(tmp / "t.npy", T, v, overwrite=True),
-         _loads_back),
-        ("save_table.metadata-value", "metadata",
-         lambda v: tables.save_table(tmp / "t.npz", T, {"seed": v}, overwrite=True), _loads_back),
-        ("save_table.metadata-key", "metadata",
-         lambda v: tables.save_table(tmp / "t.npz", T, {"seed": 1, v: 2} if _hashable(v) else {"x": [v]},
-                                     overwrite=True), _loads_back),
+        (
+            "save_table.metadata",
+            "metadata",
+            lambda v: tables.save_table(tmp / "t.npz", T, v, overwrite=True),
+            _loads_back,
+        ),
+        (
+            "save_table.metadata-npy",
+            "metadata",
+            lambda v: tables.save_table(tmp / "t.npy", T, v, overwrite=True),
+            _loads_back,
+        ),
+        (
+            "save_table.metadata-value",
+            "metadata",
+            lambda v: tables.save_table(tmp / "t.npz", T, {"seed": v}, overwrite=True),
+            _loads_back,
+        ),
+        (
+            "save_table.metadata-key",
+            "metadata",
+            lambda v: tables.save_table(
+                tmp / "t.npz", T, {"seed": 1, v: 2} if _hashable(v) else {"x": [v]}, overwrite=True
+            ),
+            _loads_back,
+        ),
         ("save_table.overwrite", "overwrite", lambda v: tables.save_table(tmp / "o.npz", T, overwrite=v), _loads_back),
         ("load_table.path", "path", lambda v: tables.load_table(v), _finite),
-        ("save_constraints.path", "constraints",
-         lambda v: constraint_files.save_constraints(v, stabnoise.Constraints([[1.5, 2.5]], [0.1])),
-         lambda result: None),
-        ("save_constraints.constraints", "constraints",
-         lambda v: constraint_files.save_constraints(tmp / "c.csv", v, overwrite=True), lambda result: None),
-        ("save_constraints.overwrite", "overwrite",
-         lambda v: constraint_files.save_constraints(tmp / "o.csv", stabnoise.Constraints([[1.5, 2.5]], [0.1]),
-                                                     overwrite=v), lambda result: None),
+        (
+            "save_constraints.path",
+            "constraints",
+            lambda v: constraint_files.save_constraints(v, stabnoise.Constraints([[1.5, 2.5]], [0.1])),
+            lambda result: None,
+        ),
+        (
+            "save_constraints.constraints",
+            "constraints",
+            lambda v: constraint_files.save_constraints(tmp / "c.csv", v, overwrite=True),
+            lambda result: None,
+        ),
+        (
+            "save_constraints.overwrite",
+            "overwrite",
+            lambda v: constraint_files.save_constraints(
+                tmp / "o.csv", stabnoise.Constraints([[1.5, 2.5]], [0.1]), overwrite=v
+            ),
+            lambda result: None,
+        ),
         # the other parameters of export_table
-        ("export_table.metadata", "metadata",
-         lambda v: stabnoise.export_table(T, tmp / "t.npy", metadata=v, overwrite=True), lambda result: None),
-        ("export_table.metadata-value", "metadata",
-         lambda v: stabnoise.export_table(T, tmp / "t.npy", metadata={"seed": v}, overwrite=True), _strict_sidecar),
-        ("export_table.dim", "dim", lambda v: stabnoise.export_table(T, tmp / "t.npy", dim=v, overwrite=True),
-         lambda result: None),
-        ("export_table.group", "group", lambda v: stabnoise.export_table(T, tmp / "t.wgsl", group=v, overwrite=True),
-         lambda result: None),
-        ("export_table.group-npy", "group", lambda v: stabnoise.export_table(T, tmp / "t.npy", group=v, overwrite=True),
-         lambda result: None),
-        ("export_table.overwrite", "overwrite", lambda v: stabnoise.export_table(T, tmp / "o.npy", overwrite=v),
-         lambda result: None),
+        (
+            "export_table.metadata",
+            "metadata",
+            lambda v: stabnoise.export_table(T, tmp / "t.npy", metadata=v, overwrite=True),
+            lambda result: None,
+        ),
+        (
+            "export_table.metadata-value",
+            "metadata",
+            lambda v: stabnoise.export_table(T, tmp / "t.npy", metadata={"seed": v}, overwrite=True),
+            _strict_sidecar,
+        ),
+        (
+            "export_table.dim",
+            "dim",
+            lambda v: stabnoise.export_table(T, tmp / "t.npy", dim=v, overwrite=True),
+            lambda result: None,
+        ),
+        (
+            "export_table.group",
+            "group",
+            lambda v: stabnoise.export_table(T, tmp / "t.wgsl", group=v, overwrite=True),
+            lambda result: None,
+        ),
+        (
+            "export_table.group-npy",
+            "group",
+            lambda v: stabnoise.export_table(T, tmp / "t.npy", group=v, overwrite=True),
+            lambda result: None,
+        ),
+        (
+            "export_table.overwrite",
+            "overwrite",
+            lambda v: stabnoise.export_table(T, tmp / "o.npy", overwrite=v),
+            lambda result: None,
+        ),
         # comparisons and reports, tiny
         ("compare.kinds", "kinds", lambda v: stabnoise.compare(v, **TINY), _finite),
         ("compare.kind", "kind", lambda v: stabnoise.compare(["value", v], **TINY), _finite),
         ("compare.table", "table", lambda v: stabnoise.compare(table=v, **TINY), _finite),
-        ("compare.stabilized", "stabilized", lambda v: stabnoise.compare(["stabilized"], table=T, stabilized=v, **TINY),
-         _finite),
+        (
+            "compare.stabilized",
+            "stabilized",
+            lambda v: stabnoise.compare(["stabilized"], table=T, stabilized=v, **TINY),
+            _finite,
+        ),
         ("compare.stabilized-table", "stabilized", lambda v: stabnoise.compare(table=T, stabilized=v, **TINY), _finite),
         ("compare.periodic", "periodic", lambda v: stabnoise.compare(table=T, periodic=v, **TINY), _finite),
         ("compare.bounds", "bounds", lambda v: stabnoise.compare(table=T, bounds=(-1.0, v), **TINY), _finite),
@@ -377,8 +516,12 @@ def _slots(tmp):
         ("compare.tiles", "tiles", lambda v: stabnoise.compare(["value"], seeds=1, tiles=v, size=16), _finite),
         ("compare.size", "size", lambda v: stabnoise.compare(["value"], seeds=1, tiles=1, size=v), _finite),
         # 4 tiles: a spacing that does not tile the period samples tiles, and fewer than 4 are warned about
-        ("compare.spacing", "spacing", lambda v: stabnoise.compare(["value"], seeds=1, tiles=4, size=16, spacing=v),
-         _finite),
+        (
+            "compare.spacing",
+            "spacing",
+            lambda v: stabnoise.compare(["value"], seeds=1, tiles=4, size=16, spacing=v),
+            _finite,
+        ),
         ("compare.spacing-table", "spacing", lambda v: stabnoise.compare(table=T, spacing=v, **TINY), _finite),
         ("compare.rng", "rng", lambda v: stabnoise.compare(["value"], rng=v, **TINY), _finite),
         ("compare.progress", "progress", lambda v: stabnoise.compare(["value"], progress=v, **TINY), _finite),
@@ -388,15 +531,30 @@ def _slots(tmp):
         ("split_kind.kind", "kind", lambda v: stabnoise.report.split_kind(v), lambda result: None),
         ("noise_factory.kind", "kind", lambda v: stabnoise.report.noise_factory(v), lambda result: None),
         ("noise_factory.table", "table", lambda v: stabnoise.report.noise_factory("table", table=v)[0](0), _finite),
-        ("prepare_output_dir.output_dir", "output_dir",
-         lambda v: stabnoise.report.prepare_output_dir(v, overwrite=True), lambda result: None),
-        ("write_report.output_dir", "output_dir", lambda v: stabnoise.write_report(_comparison(), v, overwrite=True),
-         lambda result: None),
-        ("write_report.overwrite", "overwrite",
-         lambda v: stabnoise.write_report(_comparison(), tmp / "o-report", overwrite=v), lambda result: None),
-        ("write_report.figures", "figures",
-         lambda v: stabnoise.write_report(_comparison(), tmp / "report", overwrite=True, figures=v),
-         lambda result: None),
+        (
+            "prepare_output_dir.output_dir",
+            "output_dir",
+            lambda v: stabnoise.report.prepare_output_dir(v, overwrite=True),
+            lambda result: None,
+        ),
+        (
+            "write_report.output_dir",
+            "output_dir",
+            lambda v: stabnoise.write_report(_comparison(), v, overwrite=True),
+            lambda result: None,
+        ),
+        (
+            "write_report.overwrite",
+            "overwrite",
+            lambda v: stabnoise.write_report(_comparison(), tmp / "o-report", overwrite=v),
+            lambda result: None,
+        ),
+        (
+            "write_report.figures",
+            "figures",
+            lambda v: stabnoise.write_report(_comparison(), tmp / "report", overwrite=True, figures=v),
+            lambda result: None,
+        ),
         # figures, of tiny tables and analyses
         ("figure4.before", "before", lambda v: figures.figure4(v, T), lambda result: None),
         ("figure4.after", "after", lambda v: figures.figure4(T, v), lambda result: None),
@@ -423,14 +581,21 @@ def _slots(tmp):
             (f"{kind}.gradient", "points", lambda v, n=noise: n.gradient(v), _finite_gradient),
             (f"{kind}.grid.shape", "shape", lambda v, n=noise: n.grid(v), _in_range(noise)),
             (f"{kind}.grid.size", "shape", lambda v, n=noise: n.grid((3,) * (n.dim - 1) + (v,)), _in_range(noise)),
-            (f"{kind}.__call__.coordinate", "points", lambda v, n=noise: n([[0.5] * (n.dim - 1) + [v]]),
-             _in_range(noise)),
+            (
+                f"{kind}.__call__.coordinate",
+                "points",
+                lambda v, n=noise: n([[0.5] * (n.dim - 1) + [v]]),
+                _in_range(noise),
+            ),
             (f"{kind}.grid.spacing", "spacing", lambda v, n=noise: n.grid((3,) * n.dim, spacing=v), _in_range(noise)),
             (f"{kind}.grid.offset", "offset", lambda v, n=noise: n.grid((3,) * n.dim, offset=v), _in_range(noise)),
             (f"{kind}.grid.dtype", "dtype", lambda v, n=noise: n.grid((3,) * n.dim, dtype=v), _in_range(noise)),
-            (f"{kind}.grid_blocks.chunks", "chunks",
-             lambda v, n=noise: np.concatenate([b.ravel() for _, b in n.grid_blocks((3,) * n.dim, chunks=v)]),
-             _in_range(noise)),
+            (
+                f"{kind}.grid_blocks.chunks",
+                "chunks",
+                lambda v, n=noise: np.concatenate([b.ravel() for _, b in n.grid_blocks((3,) * n.dim, chunks=v)]),
+                _in_range(noise),
+            ),
         ]
     return slots
 
@@ -490,15 +655,17 @@ def test_hostile_value(slots, label, value_name):
 
 
 # ------------------------------------------------------------------------------------------ hypothesis
-_PROPERTY = settings(max_examples=60, deadline=None, derandomize=True, database=None,
-                     suppress_health_check=[HealthCheck.too_slow])
+_PROPERTY = settings(
+    max_examples=60, deadline=None, derandomize=True, database=None, suppress_health_check=[HealthCheck.too_slow]
+)
 
 
 @_PROPERTY
 @given(
     points=st.sampled_from([np.float32, np.float64, np.int64, np.uint64]).flatmap(
-        lambda dtype: hnp.arrays(dtype, hnp.array_shapes(min_dims=1, max_dims=3, min_side=0, max_side=3).map(
-            lambda shape: (*shape, 2)))
+        lambda dtype: hnp.arrays(
+            dtype, hnp.array_shapes(min_dims=1, max_dims=3, min_side=0, max_side=3).map(lambda shape: (*shape, 2))
+        )
     ),
     kind=st.sampled_from(sorted(k for k, n in NOISES.items() if n.dim == 2)),
 )
@@ -516,8 +683,12 @@ def test_noise_at_any_points(points, kind):
 def test_multifractal_parameters(mode, value):
     """Any float for a multifractal's offset or strength: a noise whose values stay in range, or a refusal."""
     parameter = "strength" if mode == "pingpong" else "offset"
-    slot = (mode, parameter,
-            lambda v: stabnoise.MultifractalNoise(_source(), mode=mode, octaves=3, **{parameter: v}), _finite)
+    slot = (
+        mode,
+        parameter,
+        lambda v: stabnoise.MultifractalNoise(_source(), mode=mode, octaves=3, **{parameter: v}),
+        _finite,
+    )
     _run_case(slot, value)
 
 
@@ -525,14 +696,27 @@ def test_multifractal_parameters(mode, value):
 @given(value=st.floats(allow_nan=True, allow_infinity=True))
 def test_warp_amplitude(value):
     """Any float amplitude: a warp whose values stay in the source's range, or a refusal."""
-    _run_case(("warp", "amplitude", lambda v: stabnoise.DomainWarpNoise(_source(), octaves=1, amplitude=v), _finite),
-              value)
+    _run_case(
+        ("warp", "amplitude", lambda v: stabnoise.DomainWarpNoise(_source(), octaves=1, amplitude=v), _finite), value
+    )
 
 
 # ------------------------------------------------------------------------------------ named regressions
-@pytest.mark.parametrize("format, name", [("npy", "t.npy"), ("raw", "t.raw"), ("png", "t.png"), ("c", "t.h"),
-                                          ("glsl", "t.glsl"), ("hlsl", "t.hlsl"), ("wgsl", "t.wgsl"),
-                                          ("osl", "t.osl"), ("dds", "t.dds"), ("web", "web")])
+@pytest.mark.parametrize(
+    "format, name",
+    [
+        ("npy", "t.npy"),
+        ("raw", "t.raw"),
+        ("png", "t.png"),
+        ("c", "t.h"),
+        ("glsl", "t.glsl"),
+        ("hlsl", "t.hlsl"),
+        ("wgsl", "t.wgsl"),
+        ("osl", "t.osl"),
+        ("dds", "t.dds"),
+        ("web", "web"),
+    ],
+)
 def test_constant_tables_can_be_exported(tmp_path, format, name):
     """A constant table is a table (a flat noise); its sidecar has no measures, as its AC is undefined (0/0)."""
     import json
@@ -542,17 +726,20 @@ def test_constant_tables_can_be_exported(tmp_path, format, name):
     assert json.loads(sidecar.read_text())["measures"] is None
 
 
-@pytest.mark.parametrize("value", [2**1100, -(2**1100), 2**20000, (8, 2**20000)],
-                         ids=["2**1100", "-2**1100", "2**20000", "shape-2**20000"])
+@pytest.mark.parametrize(
+    "value", [2**1100, -(2**1100), 2**20000, (8, 2**20000)], ids=["2**1100", "-2**1100", "2**20000", "shape-2**20000"]
+)
 @pytest.mark.parametrize("check", ["count", "real", "shape", "seed"])
 def test_integers_beyond_float64_and_beyond_printing_are_refused_in_one_line(check, value):
     """Integers beyond float64 overflowed in the checks; one of over 4300 digits could not be printed."""
     from stabnoise import _validation
 
-    call = {"count": lambda v: _validation.check_count(v, name="octaves", maximum=64),
-            "real": lambda v: _validation.check_real(v, name="gain"),
-            "shape": lambda v: _validation.check_shape(v),
-            "seed": lambda v: _validation.as_generator(v)}[check]
+    call = {
+        "count": lambda v: _validation.check_count(v, name="octaves", maximum=64),
+        "real": lambda v: _validation.check_real(v, name="gain"),
+        "shape": lambda v: _validation.check_shape(v),
+        "seed": lambda v: _validation.as_generator(v),
+    }[check]
     with pytest.raises(InputError) as refusal:
         call(value)
     message = str(refusal.value)
@@ -573,14 +760,19 @@ def test_stabilizer_weights_at_their_limits_give_strict_json(weights):
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         result = stabnoise.stabilize((16,), weights=weights, max_iter=2, rng=0)
-    json.dumps({"parameters": result.parameters, "objective": [result.objective_before, result.objective_after]},
-               allow_nan=False)
+    json.dumps(
+        {"parameters": result.parameters, "objective": [result.objective_before, result.objective_after]},
+        allow_nan=False,
+    )
 
 
 @_PROPERTY
 @given(
-    x=hnp.arrays(np.float64, hnp.array_shapes(min_dims=0, max_dims=5, min_side=0, max_side=6),
-                 elements=st.floats(allow_nan=True, allow_infinity=True) | st.sampled_from([1e308, -1e308, 1e-308])),
+    x=hnp.arrays(
+        np.float64,
+        hnp.array_shapes(min_dims=0, max_dims=5, min_side=0, max_side=6),
+        elements=st.floats(allow_nan=True, allow_infinity=True) | st.sampled_from([1e308, -1e308, 1e-308]),
+    ),
     operator=st.sampled_from(["down_up", "band_limit_projection", "downsample", "upsample", "radial_low_band"]),
 )
 def test_filters_on_any_array(x, operator):
@@ -589,9 +781,13 @@ def test_filters_on_any_array(x, operator):
 
 
 @_PROPERTY
-@given(fields=hnp.arrays(np.float64, st.tuples(st.integers(4, 5), st.integers(7, 9), st.integers(7, 9)),
-                         elements=st.floats(allow_nan=True, allow_infinity=True)
-                         | st.sampled_from([1e308, -1e308, 1e-308])))
+@given(
+    fields=hnp.arrays(
+        np.float64,
+        st.tuples(st.integers(4, 5), st.integers(7, 9), st.integers(7, 9)),
+        elements=st.floats(allow_nan=True, allow_infinity=True) | st.sampled_from([1e308, -1e308, 1e-308]),
+    )
+)
 def test_power_spectrum_of_any_fields(fields):
     """Any float64 tiles (at least 4, so that no warning about the average is due): finite power, or a refusal."""
     _run_case(("power_spectrum", "fields", stabnoise.power_spectrum, _finite), fields)
@@ -599,8 +795,9 @@ def test_power_spectrum_of_any_fields(fields):
 
 @_PROPERTY
 @given(
-    table=hnp.arrays(st.sampled_from([np.float32, np.float64]),
-                     hnp.array_shapes(min_dims=0, max_dims=5, min_side=0, max_side=6)),
+    table=hnp.arrays(
+        st.sampled_from([np.float32, np.float64]), hnp.array_shapes(min_dims=0, max_dims=5, min_side=0, max_side=6)
+    ),
     term=st.sampled_from(["ac", "ac-gradient", "autocorrelation", "measure-own-bounds"]),
 )
 def test_measures_of_any_table(table, term):
@@ -649,9 +846,21 @@ if importlib.util.find_spec("pyfastnoiselite") is not None:  # the optional Fast
 
 #: Seeds beyond the range, and values that are not seeds.
 BAD_SEEDS = {
-    "2**64": 2**64, "2**200": 2**200, "2**20000": 2**20000, "-1": -1, "-2**64": -(2**64), "int8 -1": np.int8(-1),
-    "1.5": 1.5, "2.0": 2.0, "float64": np.float64(3.0), "nan": math.nan, "True": True, "numpy True": np.True_,
-    "text": "3", "0-d array": np.array(3), "list": [1, 2],
+    "2**64": 2**64,
+    "2**200": 2**200,
+    "2**20000": 2**20000,
+    "-1": -1,
+    "-2**64": -(2**64),
+    "int8 -1": np.int8(-1),
+    "1.5": 1.5,
+    "2.0": 2.0,
+    "float64": np.float64(3.0),
+    "nan": math.nan,
+    "True": True,
+    "numpy True": np.True_,
+    "text": "3",
+    "0-d array": np.array(3),
+    "list": [1, 2],
 }
 
 
@@ -697,4 +906,5 @@ def test_the_library_and_the_command_line_take_the_same_seeds():
 
     assert options.MAX_SEED == MAX_SEED == 2**64 - 1
     assert stabnoise._validation.as_generator(MAX_SEED).integers(2**63, size=4).tolist() == (
-        np.random.default_rng(MAX_SEED).integers(2**63, size=4).tolist())  # the seed is used whole, not reduced
+        np.random.default_rng(MAX_SEED).integers(2**63, size=4).tolist()
+    )  # the seed is used whole, not reduced

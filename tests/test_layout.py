@@ -94,8 +94,14 @@ def test_each_public_name_is_defined_in_one_module():
 
 def test_top_level_exports_what_users_call():
     """The top-level namespace holds the user's API, not optimizer plumbing."""
-    plumbing = {"autocorrelation_jvp", "autocorrelation_vjp", "lag_products", "soft_bucket_counts", "Objective",
-                "least_squares_problem"}
+    plumbing = {
+        "autocorrelation_jvp",
+        "autocorrelation_vjp",
+        "lag_products",
+        "soft_bucket_counts",
+        "Objective",
+        "least_squares_problem",
+    }
     assert not plumbing & set(stabnoise.__all__)
     for name in stabnoise.__all__:
         assert hasattr(stabnoise, name)
@@ -114,8 +120,9 @@ def test_top_level_names_survive_importing_every_module():
 def test_public_names_are_declared_once_in_the_stub():
     """``__all__``, ``dir()`` and the lazy loading all come from ``__init__.pyi``, its only declaration."""
     stub = ast.parse((PACKAGE / "__init__.pyi").read_text(encoding="utf-8"))
-    declared = {alias.asname or alias.name for node in stub.body if isinstance(node, ast.ImportFrom)
-                for alias in node.names}
+    declared = {
+        alias.asname or alias.name for node in stub.body if isinstance(node, ast.ImportFrom) for alias in node.names
+    }
     subpackages = {name for name in declared if f"stabnoise.{name}" in _modules()}
     assert subpackages and set(stabnoise.__all__) == declared - subpackages
     assert set(dir(stabnoise)) == declared

@@ -1,6 +1,5 @@
 """The measures CS, AC, BL and D² against mathematics and against the paper's Table 1."""
 
-
 import numpy as np
 import pytest
 import scipy.stats
@@ -219,8 +218,13 @@ def test_float32_gives_float32_accuracy(periodic, rng):
 def test_measure_returns_all_fields(rng):
     m = stabnoise.measure(rng.uniform(-1, 1, (16, 16)), periodic=True)
     assert m.as_dict() == {
-        "cs": m.cs, "ac": m.ac, "ac_kind": "periodic", "bl": m.bl, "band_limit": "separable",
-        "d2": m.d2, "p_value": m.p_value,
+        "cs": m.cs,
+        "ac": m.ac,
+        "ac_kind": "periodic",
+        "bl": m.bl,
+        "band_limit": "separable",
+        "d2": m.d2,
+        "p_value": m.p_value,
     }
     assert m.bounds == DEFAULT_BOUNDS and m.buckets == 51 and m.periodic
     assert 0.0 <= m.p_value <= 1.0
@@ -431,8 +435,10 @@ def test_radial_band_limit_flows_through_the_measures(rng):
     assert stabnoise.measure(declared, band_limit="separable").bl == stabnoise.bl(table)  # the argument wins
 
 
-@pytest.mark.parametrize("measure", [stabnoise.measure, stabnoise.cs, stabnoise.ac, stabnoise.bl, stabnoise.chi_squared,
-                                     stabnoise.TableNoise])
+@pytest.mark.parametrize(
+    "measure",
+    [stabnoise.measure, stabnoise.cs, stabnoise.ac, stabnoise.bl, stabnoise.chi_squared, stabnoise.TableNoise],
+)
 def test_boolean_tables_are_refused(measure):
     """A boolean array is a mask, not a table of values (it was measured as 0.0 and 1.0)."""
     table = np.random.default_rng(0).uniform(size=(8, 8)) > 0.5
@@ -440,9 +446,17 @@ def test_boolean_tables_are_refused(measure):
         measure(table)
 
 
-@pytest.mark.parametrize("smoothing, message", [(1e-308, "smoothing must be >= 1e-150"), (1e308, "at most 1"),
-                                                (2.0, "at most 1"), (np.ones(2), "a finite number"),
-                                                ("small", "a finite number"), (2**64, "at most 1")])
+@pytest.mark.parametrize(
+    "smoothing, message",
+    [
+        (1e-308, "smoothing must be >= 1e-150"),
+        (1e308, "at most 1"),
+        (2.0, "at most 1"),
+        (np.ones(2), "a finite number"),
+        ("small", "a finite number"),
+        (2**64, "at most 1"),
+    ],
+)
 def test_ac_smoothing_range(smoothing, message):
     """ε below 1e-150 gave 0/0 (a RuntimeWarning and NaN), above 1e154 an overflow; both are refused."""
     table = np.random.default_rng(1).uniform(-1, 1, (8, 8))

@@ -27,9 +27,9 @@ SHAPES = st.one_of(
     st.tuples(EVEN, EVEN),
     st.tuples(EVEN, EVEN, st.sampled_from([2, 4])),
 )
-BOUNDS = st.tuples(
-    st.floats(-1e6, 1e6, allow_nan=False), st.floats(1e-3, 1e6, allow_nan=False)
-).map(lambda corner_width: (corner_width[0], corner_width[0] + corner_width[1]))
+BOUNDS = st.tuples(st.floats(-1e6, 1e6, allow_nan=False), st.floats(1e-3, 1e6, allow_nan=False)).map(
+    lambda corner_width: (corner_width[0], corner_width[0] + corner_width[1])
+)
 
 
 @st.composite
@@ -103,7 +103,8 @@ def test_gradients_agree_with_finite_differences(case, periodic, seed):
     functions = (
         lambda t, g: stabnoise.cs(t, bounds=bounds, gradient=g),
         lambda t, g: (
-            stabnoise.ac(t, periodic=periodic, gradient=g, smoothing=smoothing) if g
+            stabnoise.ac(t, periodic=periodic, gradient=g, smoothing=smoothing)
+            if g
             else stabnoise.ac(t, periodic=periodic, gradient=True, smoothing=smoothing)[0]
         ),
         lambda t, g: stabnoise.bl(t, bounds=bounds, gradient=g),
@@ -116,8 +117,10 @@ def test_gradients_agree_with_finite_differences(case, periodic, seed):
         numeric = (above - below) / (2 * step)
         length = np.linalg.norm(direction)
         scale = np.linalg.norm(grad) * length
-        curvature = np.linalg.norm(function(table + step * direction, True)[1]
-                                   - function(table - step * direction, True)[1]) * length
+        curvature = (
+            np.linalg.norm(function(table + step * direction, True)[1] - function(table - step * direction, True)[1])
+            * length
+        )
         rounding = eps * max(abs(bounds[0]), abs(bounds[1])) / step
         values_rounding = 8 * eps * max(abs(value), abs(above), abs(below)) / step
         tolerance = (1e-4 + 10 * rounding) * scale + curvature + values_rounding + 1e-12

@@ -184,23 +184,28 @@ def _run_commands(commands, folder, capsys, monkeypatch):
                         patch.setenv(name, value)
                     code, out, err = run(command.argv, capsys)
                 if code != 0:
-                    failures.append(f"{command.page} line {command.line}: {command.text!r} exited {code}: "
-                                    f"{err.strip()[-500:]}")
+                    failures.append(
+                        f"{command.page} line {command.line}: {command.text!r} exited {code}: {err.strip()[-500:]}"
+                    )
             elif command.kind == "script":
                 for path in set(_script_paths(command)) - checked:
                     checked.add(path)
-                    done = subprocess.run([sys.executable, str(path), "--help"], capture_output=True, text=True,
-                                          timeout=300, check=False)
+                    done = subprocess.run(
+                        [sys.executable, str(path), "--help"], capture_output=True, text=True, timeout=300, check=False
+                    )
                     if done.returncode != 0 or not done.stdout.startswith("usage:"):
-                        failures.append(f"{command.page} line {command.line}: {path.name} --help exited "
-                                        f"{done.returncode}: {(done.stdout + done.stderr).strip()[-500:]}")
+                        failures.append(
+                            f"{command.page} line {command.line}: {path.name} --help exited "
+                            f"{done.returncode}: {(done.stdout + done.stderr).strip()[-500:]}"
+                        )
             elif command.kind == "background":
                 services.append(_start_service(command))
             elif command.kind == "bash":
                 done = subprocess.run(["bash", "-c", command.text], capture_output=True, text=True, check=False)
                 if done.returncode != 0:
-                    failures.append(f"{command.page} line {command.line}: {command.text.splitlines()[0]!r}: "
-                                    f"{done.stderr.strip()}")
+                    failures.append(
+                        f"{command.page} line {command.line}: {command.text.splitlines()[0]!r}: {done.stderr.strip()}"
+                    )
     finally:
         for service in services:
             with contextlib.suppress(ProcessLookupError):
@@ -219,11 +224,15 @@ def _start_service(command: Command, timeout: float = 120.0) -> subprocess.Popen
     A scheduler is ready when it prints where it listens, workers when each has registered with it.
     """
     log = tempfile.TemporaryFile()
-    service = subprocess.Popen(["bash", "-c", command.text.rstrip().rstrip("&")], stdout=log, stderr=log,
-                               start_new_session=True)
+    service = subprocess.Popen(
+        ["bash", "-c", command.text.rstrip().rstrip("&")], stdout=log, stderr=log, start_new_session=True
+    )
     argv = command.argv
-    ready, count = ("Scheduler at:", 1) if argv[0] == "scheduler" else (
-        "Registered to:", int(argv[argv.index("--nworkers") + 1]) if "--nworkers" in argv else 1)
+    ready, count = (
+        ("Scheduler at:", 1)
+        if argv[0] == "scheduler"
+        else ("Registered to:", int(argv[argv.index("--nworkers") + 1]) if "--nworkers" in argv else 1)
+    )
     deadline = time.monotonic() + timeout
     while time.monotonic() < deadline and service.poll() is None:
         log.seek(0)
@@ -231,8 +240,9 @@ def _start_service(command: Command, timeout: float = 120.0) -> subprocess.Popen
             return service
         time.sleep(0.2)
     log.seek(0)
-    raise AssertionError(f"{command.page} line {command.line}: {command.text!r} did not get ready: "
-                         f"{log.read()[-500:]!r}")
+    raise AssertionError(
+        f"{command.page} line {command.line}: {command.text!r} did not get ready: {log.read()[-500:]!r}"
+    )
 
 
 def quick_commands(commands: list[Command]) -> list[Command]:
@@ -261,16 +271,35 @@ def test_readme_commands_are_found_with_their_kinds():
 
 
 def test_synthetic_readme_is_parsed_into_its_commands():
-    text = "\n".join([
-        "Run `stabnoise measure default-2d --json`, not `stabnoise render TABLE -o x.png`.", "",
-        "```sh", "# a comment", "stabnoise render default-2d \\", "  --size 8x8 -o a.png   # the same",
-        "cat > marks.csv <<'EOF'", "x,value", "EOF", "dask scheduler --port 1 &",
-        "pip install x && stabnoise export a.npy -o b.h", "```", "",
-        "```python", "stabnoise render x -o python.png", "```",
-    ])
+    text = "\n".join(
+        [
+            "Run `stabnoise measure default-2d --json`, not `stabnoise render TABLE -o x.png`.",
+            "",
+            "```sh",
+            "# a comment",
+            "stabnoise render default-2d \\",
+            "  --size 8x8 -o a.png   # the same",
+            "cat > marks.csv <<'EOF'",
+            "x,value",
+            "EOF",
+            "dask scheduler --port 1 &",
+            "pip install x && stabnoise export a.npy -o b.h",
+            "```",
+            "",
+            "```python",
+            "stabnoise render x -o python.png",
+            "```",
+        ]
+    )
     commands = readme_commands(text)
     assert [(c.kind, c.line) for c in commands] == [
-        ("stabnoise", 1), ("stabnoise", 5), ("bash", 7), ("background", 10), ("skip", 11), ("stabnoise", 11)]
+        ("stabnoise", 1),
+        ("stabnoise", 5),
+        ("bash", 7),
+        ("background", 10),
+        ("skip", 11),
+        ("stabnoise", 11),
+    ]
     assert commands[1].argv == ["render", "default-2d", "--size", "8x8", "-o", "a.png"]
     assert commands[2].text == "cat > marks.csv <<'EOF'\nx,value\nEOF"
     with pytest.raises(AssertionError, match="no rule to run 'cargo build'"):
@@ -341,8 +370,9 @@ def test_readme_hlsl_snippet_compiles_with_the_file_its_command_writes(tmp_path,
     The include is made by the command of the block's page that writes it; the block's declarations stay global and
     its statements go into the entry point, at a point ``p`` of the texture's dimension.
     """
-    blocks = [(page, block) for page in PAGES for block in re.findall(r"^```hlsl\n(.*?)^```", page.read_text(),
-                                                                     re.S | re.M)]
+    blocks = [
+        (page, block) for page in PAGES for block in re.findall(r"^```hlsl\n(.*?)^```", page.read_text(), re.S | re.M)
+    ]
     assert blocks, "the pages have no HLSL example"
     for k, (page, block) in enumerate(blocks):
         included = re.findall(r'#include "(.+?)"', block)
@@ -355,11 +385,36 @@ def test_readme_hlsl_snippet_compiles_with_the_file_its_command_writes(tmp_path,
         declarations = [line for line in lines if line.startswith("#") or re.fullmatch(r"[\w<>]+ \w+;", line)]
         statements = [line for line in lines if line not in declarations]
         point = "float3" if "Texture3D" in block else "float2"
-        (folder / "shader.hlsl").write_text("\n".join([
-            *declarations, "float4 main(float4 position : SV_Position) : SV_Target", "{",
-            f"    {point} p = position.{'xyz' if point == 'float3' else 'xy'};", *statements,
-            "    return float4(0.0, 0.0, 0.0, 1.0);", "}", ""]))
-        done = subprocess.run([GLSLANG, "-D", "-V", "-S", "frag", "-e", "main", "--auto-map-bindings", "-o",
-                               str(folder / "shader.spv"), str(folder / "shader.hlsl")],
-                              capture_output=True, text=True, check=False)
+        (folder / "shader.hlsl").write_text(
+            "\n".join(
+                [
+                    *declarations,
+                    "float4 main(float4 position : SV_Position) : SV_Target",
+                    "{",
+                    f"    {point} p = position.{'xyz' if point == 'float3' else 'xy'};",
+                    *statements,
+                    "    return float4(0.0, 0.0, 0.0, 1.0);",
+                    "}",
+                    "",
+                ]
+            )
+        )
+        done = subprocess.run(
+            [
+                GLSLANG,
+                "-D",
+                "-V",
+                "-S",
+                "frag",
+                "-e",
+                "main",
+                "--auto-map-bindings",
+                "-o",
+                str(folder / "shader.spv"),
+                str(folder / "shader.hlsl"),
+            ],
+            capture_output=True,
+            text=True,
+            check=False,
+        )
         assert done.returncode == 0, done.stdout + done.stderr

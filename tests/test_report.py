@@ -40,8 +40,9 @@ def test_the_two_cellular_rows_of_a_comparison_differ_and_match_their_tables(two
     rows = comparison.noises
     assert not np.array_equal(rows["table-cellular"].first.sample, rows["stabilized-cellular"].first.sample)
     for row, table in (("table-cellular", before), ("stabilized-cellular", after)):
-        expected = analysis.analyze_seeds(lambda seed, table=table: CellularNoise(table), name=row, seeded=False,
-                                          rng=0, **SMALL)
+        expected = analysis.analyze_seeds(
+            lambda seed, table=table: CellularNoise(table), name=row, seeded=False, rng=0, **SMALL
+        )
         np.testing.assert_array_equal(rows[row].first.sample, expected.first.sample, err_msg=row)
     assert any(line.startswith("Cellular noise") for line in comparison.findings())
 
@@ -51,10 +52,13 @@ def test_a_baseline_takes_no_table(two_tables):
         noise_factory("value", table=two_tables[0])
 
 
-@pytest.mark.parametrize(("kind", "ways"), [
-    ("stabilized", ["stabilized=", "stabnoise.default_table(2)", "--stabilized FILE", "no TABLE"]),
-    ("table-gradient+ridged", ["table=", "TABLE", "no TABLE"]),
-])
+@pytest.mark.parametrize(
+    ("kind", "ways"),
+    [
+        ("stabilized", ["stabilized=", "stabnoise.default_table(2)", "--stabilized FILE", "no TABLE"]),
+        ("table-gradient+ridged", ["table=", "TABLE", "no TABLE"]),
+    ],
+)
 def test_a_table_row_without_its_table_names_the_ways_to_give_one(kind, ways):
     with pytest.raises(stabnoise.InputError) as error:
         compare([kind], **SMALL)
@@ -65,8 +69,15 @@ def test_a_table_row_without_its_table_names_the_ways_to_give_one(kind, ways):
 def test_progress_is_told_every_analysis_as_it_starts(two_tables):
     before, after = two_tables
     told = []
-    compare(["table", "stabilized"], table=before, stabilized=after, seeds=2, tiles=1, size=16,
-            progress=lambda kind, index: told.append((kind, index)))
+    compare(
+        ["table", "stabilized"],
+        table=before,
+        stabilized=after,
+        seeds=2,
+        tiles=1,
+        size=16,
+        progress=lambda kind, index: told.append((kind, index)),
+    )
     assert told == [("table", 0), ("table", 1), ("stabilized", 0), ("stabilized", 1)]
 
 

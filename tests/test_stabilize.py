@@ -329,15 +329,24 @@ def test_blas_threads_are_limited_in_a_fresh_processs_first_run(method, phase, m
     Each run is a fresh process (a test in this one would find every library loaded already), started
     with two BLAS threads by default so that the limit to one can be seen.
     """
-    environment = {**os.environ, **{name: "2" for name in ("OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS",
-                                                            "BLIS_NUM_THREADS", "OMP_NUM_THREADS")}}
-    done = subprocess.run([sys.executable, "-c", FRESH_PROCESS_RUN, method, phase, str(max_iter)], env=environment,
-                          capture_output=True, text=True, check=True)
+    environment = {
+        **os.environ,
+        **{name: "2" for name in ("OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "BLIS_NUM_THREADS", "OMP_NUM_THREADS")},
+    }
+    done = subprocess.run(
+        [sys.executable, "-c", FRESH_PROCESS_RUN, method, phase, str(max_iter)],
+        env=environment,
+        capture_output=True,
+        text=True,
+        check=True,
+    )
     seen = json.loads(done.stdout)
     default = max(seen["start"], default=0)  # numpy's BLAS, which importing numpy loads
     if default < 2:
-        pytest.skip(f"BLAS starts with {default} threads here (one core, or none threadpoolctl sees): a limit to "
-                    "one thread cannot be told apart")
+        pytest.skip(
+            f"BLAS starts with {default} threads here (one core, or none threadpoolctl sees): a limit to "
+            "one thread cannot be told apart"
+        )
     assert seen["during"], f"no iterate of the {phase} phase"
     loaded = len(seen["after"])  # numpy's BLAS and scipy's (one library when they share it)
     assert all(threads == [1] * loaded for threads in seen["during"]), seen
@@ -423,9 +432,7 @@ def test_band_limit_argument_and_declared_band_limit():
 @pytest.mark.parametrize("method", ["spectral", "paper"])
 def test_radial_band_limit_with_bl_alone(method):
     """BL alone under the radial band limit: the table keeps little of its low band, inside its bounds."""
-    result = stabnoise.stabilize(
-        (16, 16), rng=4, weights=(0, 0, 1), band_limit="radial", method=method, max_time=20
-    )
+    result = stabnoise.stabilize((16, 16), rng=4, weights=(0, 0, 1), band_limit="radial", method=method, max_time=20)
     assert result.after.bl < 0.25 * result.before.bl
     assert -1 <= result.table.min() and result.table.max() <= 1
 
@@ -435,6 +442,7 @@ def test_radial_band_limit_with_bl_alone(method):
 
 def _target_power(shape, band_limit):
     from stabnoise._stabilize._spectral import _target_amplitude
+
     return _target_amplitude(shape, band_limit) ** 2
 
 
@@ -442,6 +450,7 @@ def _target_power(shape, band_limit):
 def test_radial_target_hole_has_the_volume_of_the_separable_one(shape):
     """The round hole (radius s/4, where L(|f| / s) is 1/2) holds as many frequencies as the square |f_i| < 1/4."""
     from stabnoise._stabilize._spectral import _equal_volume_scale
+
     assert [_equal_volume_scale(d) for d in (1, 2, 3)] == pytest.approx([1.0, 2 / np.sqrt(np.pi), 1.2407], abs=1e-4)
     scale = _equal_volume_scale(len(shape))
     grids = np.meshgrid(*[np.fft.fftfreq(n) for n in shape], indexing="ij")
@@ -452,16 +461,20 @@ def test_radial_target_hole_has_the_volume_of_the_separable_one(shape):
     assert low[round(4096 * scale / 4)] == pytest.approx(0.5, abs=3e-3)  # within one bin of 1/4096
 
 
-@pytest.mark.parametrize(("shape", "same_radius"), [
-    ((64, 64), [(3, 4), (4, 3), (5, 0), (0, 5), (-4, 3)]),
-    ((32, 32, 32), [(2, 3, 6), (6, 2, 3), (-3, 6, 2), (7, 0, 0), (0, 0, 7)]),
-])
+@pytest.mark.parametrize(
+    ("shape", "same_radius"),
+    [
+        ((64, 64), [(3, 4), (4, 3), (5, 0), (0, 5), (-4, 3)]),
+        ((32, 32, 32), [(2, 3, 6), (6, 2, 3), (-3, 6, 2), (7, 0, 0), (0, 0, 7)]),
+    ],
+)
 def test_radial_target_makes_the_interpolated_noise_spectrum_round(shape, same_radius):
     """Target power times the B-spline's transfer prod sinc⁶(f_i) depends on |f| only: a round noise spectrum.
 
     The weight is 1 on the axes (there the target is 1 - L(|f| / s) itself) and below 1 off them.
     """
     from stabnoise._stabilize._spectral import _equal_volume_scale, _round_after_interpolation
+
     power = _target_power(shape, "radial")
     weight = _round_after_interpolation(shape)
     noise = [power[index] * np.prod([np.sinc(k / n) ** 6 for k, n in zip(index, shape)]) for index in same_radius]

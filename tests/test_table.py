@@ -70,14 +70,17 @@ def test_the_repr_shows_what_the_table_declares_not_its_values(rng):
     assert text == "Table(shape=(16, 16), dtype=float64, bounds=(0.0, 1.0), periodic=True, band_limit='radial')"
 
 
-@pytest.mark.parametrize(("fields", "message"), [
-    ({"values": np.full((4, 4), np.nan)}, r"^Table values contains 16 NaN"),
-    ({"values": np.zeros((2,) * 5)}, r"^Table values has 5 dimensions"),
-    ({"values": np.zeros((4, 4)), "bounds": (1.0, 0.0)}, r"^bounds must satisfy lo < hi"),
-    ({"values": np.zeros((4, 4)), "periodic": "yes"}, r"^periodic must be True or False"),
-    ({"values": np.zeros((4, 4)), "band_limit": "round"}, r"^band_limit must be one of 'separable', 'radial'"),
-    ({"values": np.zeros((4, 4)), "metadata": [1]}, r"^metadata must be a mapping"),
-])
+@pytest.mark.parametrize(
+    ("fields", "message"),
+    [
+        ({"values": np.full((4, 4), np.nan)}, r"^Table values contains 16 NaN"),
+        ({"values": np.zeros((2,) * 5)}, r"^Table values has 5 dimensions"),
+        ({"values": np.zeros((4, 4)), "bounds": (1.0, 0.0)}, r"^bounds must satisfy lo < hi"),
+        ({"values": np.zeros((4, 4)), "periodic": "yes"}, r"^periodic must be True or False"),
+        ({"values": np.zeros((4, 4)), "band_limit": "round"}, r"^band_limit must be one of 'separable', 'radial'"),
+        ({"values": np.zeros((4, 4)), "metadata": [1]}, r"^metadata must be a mapping"),
+    ],
+)
 def test_a_table_checks_what_it_declares(fields, message):
     with pytest.raises(InputError, match=message):
         Table(**fields)
@@ -121,8 +124,13 @@ def test_a_stabilization_result_gives_its_table(result):
 def test_a_loaded_npz_keeps_every_declared_field(tmp_path, rng):
     constraints = Constraints(pinned=[[2, 3]], pinned_values=[0.25])
     values = rng.uniform(0.0, 1.0, (8, 8)).astype(np.float32)
-    metadata = {"bounds": [0.0, 1.0], "periodic": True, "band_limit": "radial", "seed": 7,
-                "constraints": constraints.as_dict()}
+    metadata = {
+        "bounds": [0.0, 1.0],
+        "periodic": True,
+        "band_limit": "radial",
+        "seed": 7,
+        "constraints": constraints.as_dict(),
+    }
     path = save_table(tmp_path / "t.npz", values, metadata)
     loaded = load_table(path)
     assert isinstance(loaded, Table) and loaded.path == path
@@ -147,16 +155,23 @@ def test_measure_uses_the_declared_fields(rng):
     table = _declared(rng)
     explicit = stabnoise.measure(table.values, bounds=(0.0, 1.0), periodic=True, band_limit="radial")
     assert stabnoise.measure(table) == explicit
-    assert stabnoise.measure(table, periodic=False) == stabnoise.measure(table.values, bounds=(0.0, 1.0),
-                                                                          band_limit="radial")
+    assert stabnoise.measure(table, periodic=False) == stabnoise.measure(
+        table.values, bounds=(0.0, 1.0), band_limit="radial"
+    )
 
 
 def test_stabilize_uses_the_declared_fields(rng):
     table = _declared(rng, band_limit="separable", constraints=Constraints(pinned=[[1, 1]], pinned_values=[0.5]))
     options = {"rng": 0, "max_iter": 3, "compare_unconstrained": False}
     declared = stabnoise.stabilize(table, **options)
-    explicit = stabnoise.stabilize(table.values, bounds=(0.0, 1.0), periodic=True, band_limit="separable",
-                                   constraints=Constraints(pinned=[[1, 1]], pinned_values=[0.5]), **options)
+    explicit = stabnoise.stabilize(
+        table.values,
+        bounds=(0.0, 1.0),
+        periodic=True,
+        band_limit="separable",
+        constraints=Constraints(pinned=[[1, 1]], pinned_values=[0.5]),
+        **options,
+    )
     assert np.array_equal(declared.table, explicit.table) and declared.parameters == explicit.parameters
     assert declared.table[1, 1] == 0.5
 
@@ -176,8 +191,11 @@ def test_table_noise_uses_the_declared_fields(rng):
 
 def test_a_plain_array_refuses_variants_and_says_how_to_declare(rng):
     values = rng.uniform(-1, 1, (16, 16))
-    with pytest.raises(InputError, match=r"a plain array declares no AC kind; pass stabnoise\.Table\(values, "
-                                         r"periodic=True, \.\.\.\) .* stabnoise\.io\.load_table"):
+    with pytest.raises(
+        InputError,
+        match=r"a plain array declares no AC kind; pass stabnoise\.Table\(values, "
+        r"periodic=True, \.\.\.\) .* stabnoise\.io\.load_table",
+    ):
         stabnoise.TableNoise(values, rng=1)
     assert stabnoise.TableNoise(Table(values, periodic=True), rng=1).variant is not None
     with pytest.raises(InputError, match=r"shifts need a table that declares a circular AC"):
@@ -187,8 +205,9 @@ def test_a_plain_array_refuses_variants_and_says_how_to_declare(rng):
 def test_export_table_uses_the_declared_fields(tmp_path, rng):
     table = _declared(rng, metadata={"seed": 3})
     declared = stabnoise.export_table(table, tmp_path / "declared.h", format="c")
-    explicit = stabnoise.export_table(table.values, tmp_path / "explicit.h", format="c", bounds=(0.0, 1.0),
-                                      metadata={"seed": 3})
+    explicit = stabnoise.export_table(
+        table.values, tmp_path / "explicit.h", format="c", bounds=(0.0, 1.0), metadata={"seed": 3}
+    )
     for one, other in zip(declared, explicit):
         assert one.read_bytes() == other.read_bytes().replace(b"explicit", b"declared")
 

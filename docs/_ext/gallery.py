@@ -119,8 +119,9 @@ class NoiseGallery(Directive):
             result.append(nodes.rubric(text=kind))
             figures = nodes.container(classes=["noise-gallery"])
             for mode, name in pictures:
-                figures += nodes.image(uri=f"{relative}/{name}", alt=f"{kind}, {mode}: noise and radial spectrum",
-                                       width="240px")
+                figures += nodes.image(
+                    uri=f"{relative}/{name}", alt=f"{kind}, {mode}: noise and radial spectrum", width="240px"
+                )
             result.append(figures)
         return result
 

@@ -129,9 +129,7 @@ def check_table_values(
     except Exception as error:  # ragged lists and other objects numpy cannot hold
         raise InputError(f"{name} must be a numeric array; got {describe(table)} ({error})") from error
     if array.dtype.kind not in "iuf":  # booleans too: a mask is not a table of values
-        raise InputError(
-            f"{name} must hold real numbers; got dtype {array.dtype} (allowed: integer or float arrays)"
-        )
+        raise InputError(f"{name} must hold real numbers; got dtype {array.dtype} (allowed: integer or float arrays)")
     if array.size == 0:
         raise InputError(f"{name} is empty (shape {array.shape}); a table needs at least 2 values per axis")
     if array.ndim not in dims:
@@ -191,7 +189,10 @@ def check_bounds(bounds: Any, *, name: str = "bounds", within: float | None = No
 
 
 def check_within_bounds(
-    array: np.ndarray, bounds: Sequence[float], *, name: str = "table",
+    array: np.ndarray,
+    bounds: Sequence[float],
+    *,
+    name: str = "table",
     hint: str = "pass bounds that contain every value",
 ) -> None:
     """Refuse an array with values outside ``bounds = (lo, hi)``: values are never clamped."""
@@ -245,13 +246,19 @@ def check_seed(seed: Any, *, name: str = "rng") -> int:
             f"numpy.random.Generator; got {describe(seed)}"
         )
     if not 0 <= seed <= MAX_SEED:  # type: ignore[operator]  # the stubs of numbers.Integral declare no comparison
-        raise InputError(f"{name} must be a seed >= 0 and at most 2**64-1 (a 64-bit unsigned integer); got "
-                         f"{describe(seed)}")
+        raise InputError(
+            f"{name} must be a seed >= 0 and at most 2**64-1 (a 64-bit unsigned integer); got {describe(seed)}"
+        )
     return int(seed)
 
 
 def check_real(
-    value: Any, *, name: str, low: float | None = None, low_open: bool = True, high: float | None = None,
+    value: Any,
+    *,
+    name: str,
+    low: float | None = None,
+    low_open: bool = True,
+    high: float | None = None,
     why: str = "",
 ) -> float:
     """`value` as a finite float, above `low` (or at it unless `low_open`) and at most `high` when given.

@@ -124,8 +124,9 @@ def kernels_differ(metadata: Mapping[str, Any]) -> str | None:
     recorded, current = metadata.get("kernels"), kernel_identity()
     if recorded is None:
         return "the table records no kernel identity (it was made before tables recorded one)"
-    changed = [f"{key} {recorded.get(key)} here {value}" for key, value in current.items()
-               if recorded.get(key) != value]
+    changed = [
+        f"{key} {recorded.get(key)} here {value}" for key, value in current.items() if recorded.get(key) != value
+    ]
     return f"the table was made with other kernels: {'; '.join(changed)}" if changed else None
 
 

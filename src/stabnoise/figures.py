@@ -160,8 +160,14 @@ def _draw_energy(axes: Axes, result: TableAnalysis, limits: Pair) -> None:
         return
     e2 = np.log10(np.maximum(_slice_2d(energy), limits[0]))
     f0, f1 = result.frequencies[0], result.frequencies[1]
-    axes.imshow(e2, cmap="magma", vmin=np.log10(limits[0]), vmax=np.log10(limits[1]),
-                extent=(f1[0], f1[-1], f0[-1], f0[0]), interpolation="nearest")
+    axes.imshow(
+        e2,
+        cmap="magma",
+        vmin=np.log10(limits[0]),
+        vmax=np.log10(limits[1]),
+        extent=(f1[0], f1[-1], f0[-1], f0[0]),
+        interpolation="nearest",
+    )
     axes.plot([-0.25, 0.25, 0.25, -0.25, -0.25], [-0.25, -0.25, 0.25, 0.25, -0.25], color="cyan", lw=0.8)
     axes.set_xlabel("f₂ (cycles per cell)")
     axes.set_ylabel("f₁")
@@ -175,8 +181,15 @@ def _draw_table_histogram(axes: Axes, result: TableAnalysis) -> None:
     axes.legend(loc="lower right", fontsize=7)
 
 
-def figure4(before: TableLike, after: TableLike, path: FileName | None = None, *, periodic: bool = False,
-            bounds: Pair | None = None, overwrite: bool = False) -> Path | Figure:
+def figure4(
+    before: TableLike,
+    after: TableLike,
+    path: FileName | None = None,
+    *,
+    periodic: bool = False,
+    bounds: Pair | None = None,
+    overwrite: bool = False,
+) -> Path | Figure:
     """Write the paper's Fig. 4 for two tables: before and after stabilization.
 
     Parameters
@@ -225,7 +238,8 @@ def figure4(before: TableLike, after: TableLike, path: FileName | None = None, *
         slice_note = ", central slice" if result.energy.ndim == 3 else ""
         panels[0, column].set_title(
             f"({'ab'[column]}) {label}: {shape}{slice_note}\nAC {m.ac:.4g}, {result.marked_count} marked "
-            f"(chance ≈ {result.expected_white_marks:.0f})", fontsize=9,
+            f"(chance ≈ {result.expected_white_marks:.0f})",
+            fontsize=9,
         )
         _draw_autocorrelation(panels[0, column], result, limit)
         panels[1, column].set_title(
@@ -244,8 +258,9 @@ def _check_analyses(analyses: object) -> list[NoiseAnalysis]:
         raise InputError("analyses is empty; give at least one noise analysis to draw")
     for analysis in analyses:
         if not isinstance(analysis, NoiseAnalysis):
-            raise TypeError(f"analyses must hold noise analyses (NoiseAnalysis, as analyze_noise returns); got "
-                            f"{describe(analysis)}")
+            raise TypeError(
+                f"analyses must hold noise analyses (NoiseAnalysis, as analyze_noise returns); got {describe(analysis)}"
+            )
     if len(analyses) > MAX_PANELS:
         raise InputError(f"analyses holds {len(analyses)} noise analyses; a figure draws at most {MAX_PANELS}")
     return list(analyses)
@@ -260,8 +275,9 @@ def _panels(count: int) -> tuple[Figure, np.ndarray]:
     return figure, axes[:count]
 
 
-def spectra_figure(analyses: Sequence[NoiseAnalysis], path: FileName | None = None, *,
-                   overwrite: bool = False) -> Path | Figure:
+def spectra_figure(
+    analyses: Sequence[NoiseAnalysis], path: FileName | None = None, *, overwrite: bool = False
+) -> Path | Figure:
     """Power spectra (log10, a shared colour scale) of each noise, with its octaves outlined.
 
     The fixed octave is a cyan square (the lattice's band); the noise's best octave ``[f, 2f]`` a
@@ -280,14 +296,17 @@ def spectra_figure(analyses: Sequence[NoiseAnalysis], path: FileName | None = No
         angle = np.linspace(0.0, 2.0 * np.pi, 181)
         for radius in (analysis.band.best_low, 2.0 * analysis.band.best_low):
             ax.plot(radius * np.cos(angle), radius * np.sin(angle), color="white", lw=0.6, ls="--")
-        ax.set_title(f"{analysis.name}\noutside band {analysis.band.outside:.1%}, "
-                     f"best octave {analysis.band.best_outside:.1%}", fontsize=9)
+        ax.set_title(
+            f"{analysis.name}\noutside band {analysis.band.outside:.1%}, best octave {analysis.band.best_outside:.1%}",
+            fontsize=9,
+        )
         ax.set_xlabel("cycles per unit", fontsize=8)
     return _save(figure, path, overwrite)
 
 
-def radial_figure(analyses: Sequence[NoiseAnalysis], path: FileName | None = None, *,
-                  overwrite: bool = False) -> Path | Figure:
+def radial_figure(
+    analyses: Sequence[NoiseAnalysis], path: FileName | None = None, *, overwrite: bool = False
+) -> Path | Figure:
     """Radially averaged power of every noise on one plot (each scaled to its peak), the octave shaded."""
     _output(path, overwrite)
     analyses = _check_analyses(analyses)
@@ -306,8 +325,9 @@ def radial_figure(analyses: Sequence[NoiseAnalysis], path: FileName | None = Non
     return _save(figure, path, overwrite)
 
 
-def histogram_figure(analyses: Sequence[NoiseAnalysis], path: FileName | None = None, *,
-                     overwrite: bool = False) -> Path | Figure:
+def histogram_figure(
+    analyses: Sequence[NoiseAnalysis], path: FileName | None = None, *, overwrite: bool = False
+) -> Path | Figure:
     """Amplitude histogram of each noise against the Gaussian of the same mean and variance and its bounds."""
     _output(path, overwrite)
     analyses = _check_analyses(analyses)
@@ -323,13 +343,15 @@ def histogram_figure(analyses: Sequence[NoiseAnalysis], path: FileName | None = 
         ax.plot(x, np.exp(-0.5 * ((x - amplitude.mean) / std) ** 2) / (std * math.sqrt(2 * math.pi)), "r-", lw=1)
         for bound in amplitude.range or ():
             ax.axvline(bound, color="blue", lw=0.8, ls="--")
-        ax.set_title(f"{analysis.name}\nvar {amplitude.variance:.3g}, KS {amplitude.gaussian_ks_distance:.3f}",
-                     fontsize=9)
+        ax.set_title(
+            f"{analysis.name}\nvar {amplitude.variance:.3g}, KS {amplitude.gaussian_ks_distance:.3f}", fontsize=9
+        )
     return _save(figure, path, overwrite)
 
 
-def samples_figure(analyses: Sequence[NoiseAnalysis], path: FileName | None = None, *,
-                   overwrite: bool = False) -> Path | Figure:
+def samples_figure(
+    analyses: Sequence[NoiseAnalysis], path: FileName | None = None, *, overwrite: bool = False
+) -> Path | Figure:
     """One sampled tile of each noise, grey from its minimum to its maximum."""
     _output(path, overwrite)
     analyses = _check_analyses(analyses)

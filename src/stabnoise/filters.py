@@ -50,12 +50,42 @@ __all__ = [
 
 #: Analysis (downsampling) filter taps a_{-16} ... a_{15}, exactly as printed by Cook & DeRose,
 #: including the slight asymmetry 0.003545 / 0.003546.
-ANALYSIS_COEFFS = np.array([
-    0.000334, -0.001528, 0.000410, 0.003545, -0.000938, -0.008233, 0.002172, 0.019120,
-    -0.005040, -0.044412, 0.011655, 0.103311, -0.025936, -0.243780, 0.033979, 0.655340,
-    0.655340, 0.033979, -0.243780, -0.025936, 0.103311, 0.011655, -0.044412, -0.005040,
-    0.019120, 0.002172, -0.008233, -0.000938, 0.003546, 0.000410, -0.001528, 0.000334,
-])
+ANALYSIS_COEFFS = np.array(
+    [
+        0.000334,
+        -0.001528,
+        0.000410,
+        0.003545,
+        -0.000938,
+        -0.008233,
+        0.002172,
+        0.019120,
+        -0.005040,
+        -0.044412,
+        0.011655,
+        0.103311,
+        -0.025936,
+        -0.243780,
+        0.033979,
+        0.655340,
+        0.655340,
+        0.033979,
+        -0.243780,
+        -0.025936,
+        0.103311,
+        0.011655,
+        -0.044412,
+        -0.005040,
+        0.019120,
+        0.002172,
+        -0.008233,
+        -0.000938,
+        0.003546,
+        0.000410,
+        -0.001528,
+        0.000334,
+    ]
+)
 _ANALYSIS_RADIUS = 16  # a[k] is ANALYSIS_COEFFS[k + 16]
 
 #: Refinement (upsampling) filter of the quadratic B-spline: p_{-2}, p_{-1}, p_0, p_1.
@@ -79,8 +109,10 @@ def _checked(x: ArrayLike, *, even: bool = False) -> np.ndarray:
     x = check_table_values(x, name="x", even=even)
     top = max(-float(x.min()), float(x.max()))
     if top > MAX_VALUE:
-        raise InputError(f"x holds a value of magnitude {top:.3g}; at most {MAX_VALUE:g} is allowed (the filters "
-                         f"sum up to 2**31 values)")
+        raise InputError(
+            f"x holds a value of magnitude {top:.3g}; at most {MAX_VALUE:g} is allowed (the filters "
+            f"sum up to 2**31 values)"
+        )
     return x
 
 
@@ -88,8 +120,10 @@ def _along(x: ArrayLike, axis: int, *, even: bool = True) -> tuple[np.ndarray, i
     """`x` checked and `axis` as one of its axes (a non-negative int), of even length with `even`."""
     x = _checked(x)
     if isinstance(axis, (bool, np.bool_)) or not isinstance(axis, numbers.Integral) or not -x.ndim <= axis < x.ndim:
-        raise InputError(f"axis must be a whole number from {-x.ndim} to {x.ndim - 1} (x has {x.ndim} "
-                         f"dimensions); got {describe(axis)}")
+        raise InputError(
+            f"axis must be a whole number from {-x.ndim} to {x.ndim - 1} (x has {x.ndim} "
+            f"dimensions); got {describe(axis)}"
+        )
     axis = int(axis) % x.ndim
     if even:
         _check_axis_length(x, axis)
@@ -220,6 +254,7 @@ def downsample(x: ArrayLike, axis: int = -1) -> np.ndarray:
 
 def _downsample(x: np.ndarray, axis: int) -> np.ndarray:
     import scipy.fft  # on first use: most of the package's import time
+
     n = x.shape[axis]
     # c[k] = sum_d a[d] x[k + d] is a circular correlation: conj of the kernel spectrum.
     spectrum = scipy.fft.rfft(x, axis=axis, workers=-1) * np.conj(_spectrum_along(n, axis, x.ndim))
@@ -238,6 +273,7 @@ def downsample_adjoint(y: ArrayLike, axis: int = -1) -> np.ndarray:
 
 def _downsample_adjoint(y: np.ndarray, axis: int) -> np.ndarray:
     import scipy.fft  # on first use: most of the package's import time
+
     n = 2 * y.shape[axis]
     shape = list(y.shape)
     shape[axis] = n

@@ -324,6 +324,7 @@ def lag_products(centred: np.ndarray, periodic: bool) -> tuple[np.ndarray, np.nd
     ``n`` set to 0). Returns ``(lags, spectrum)``; ``spectrum`` is the rfftn of `centred` on that grid.
     """
     import scipy.fft  # on first use: most of the package's import time
+
     if not np.any(centred):
         raise InputError("table is constant; its autocorrelation is undefined (eq. 4 divides by its variance)")
     shape = _lag_shape(centred.shape, periodic)
@@ -348,8 +349,9 @@ def _zero_padding_offsets(lags: np.ndarray, shape: Sequence[int], periodic: bool
 def ac(table: Any, *, periodic: bool | None = ..., gradient: Literal[False] = ..., smoothing: float = ...) -> float: ...
 @overload
 def ac(table: Any, *, periodic: bool | None = ..., gradient: Literal[True], smoothing: float = ...) -> _Gradient: ...
-def ac(table: Any, *, periodic: bool | None = None, gradient: bool = False,
-       smoothing: float = DEFAULT_AC_SMOOTHING) -> float | _Gradient:
+def ac(
+    table: Any, *, periodic: bool | None = None, gradient: bool = False, smoothing: float = DEFAULT_AC_SMOOTHING
+) -> float | _Gradient:
     """Autocorrelation term AC (Yoon & Lee eqs. 4-5): the sum of ``|autoc(k)|`` over offsets ``k != 0``.
 
     Parameters
@@ -400,8 +402,9 @@ def ac(table: Any, *, periodic: bool | None = None, gradient: bool = False,
     return value, np.ldexp(grad, exponent).astype(x.dtype, copy=False)
 
 
-def autocorrelation_vjp(centred: np.ndarray, spectrum: np.ndarray, weights: np.ndarray, r: np.ndarray,
-                        energy: float) -> np.ndarray:
+def autocorrelation_vjp(
+    centred: np.ndarray, spectrum: np.ndarray, weights: np.ndarray, r: np.ndarray, energy: float
+) -> np.ndarray:
     """``sum_k weights_k d autoc(k) / dx`` for a table ``x`` with ``centred = x - mean(x)``.
 
     `spectrum`, `r` and `energy` (``R_0``) come from the same autocorrelation computation; `weights`
@@ -411,6 +414,7 @@ def autocorrelation_vjp(centred: np.ndarray, spectrum: np.ndarray, weights: np.n
     the result sum to zero.
     """
     import scipy.fft  # on first use: most of the package's import time
+
     shape = r.shape
     axes = tuple(range(centred.ndim))
     u_spectrum = scipy.fft.rfftn(weights, s=shape, axes=axes, workers=-1)
@@ -421,14 +425,16 @@ def autocorrelation_vjp(centred: np.ndarray, spectrum: np.ndarray, weights: np.n
     return grad_y - grad_y.mean()
 
 
-def autocorrelation_jvp(centred: np.ndarray, spectrum: np.ndarray, direction: np.ndarray, r: np.ndarray,
-                        energy: float, periodic: bool) -> np.ndarray:
+def autocorrelation_jvp(
+    centred: np.ndarray, spectrum: np.ndarray, direction: np.ndarray, r: np.ndarray, energy: float, periodic: bool
+) -> np.ndarray:
     """Directional derivative of ``autoc(k)`` at every offset along `direction` (table-shaped).
 
     ``dR_k = sum_i (v_i y_{i+k} + y_i v_{i+k})`` has the spectrum ``2 Re(conj(Y) V)``; offset 0 and the
     padding offsets are set to 0 to match the terms of AC.
     """
     import scipy.fft  # on first use: most of the package's import time
+
     shape = r.shape
     axes = tuple(range(centred.ndim))
     v = direction - direction.mean()
@@ -444,8 +450,9 @@ def autocorrelation_jvp(centred: np.ndarray, spectrum: np.ndarray, direction: np
 def bl(table: Any, *, bounds: _Bounds = ..., band_limit: str | None = ..., gradient: Literal[False] = ...) -> float: ...
 @overload
 def bl(table: Any, *, bounds: _Bounds = ..., band_limit: str | None = ..., gradient: Literal[True]) -> _Gradient: ...
-def bl(table: Any, *, bounds: _Bounds = None, band_limit: str | None = None,
-       gradient: bool = False) -> float | _Gradient:
+def bl(
+    table: Any, *, bounds: _Bounds = None, band_limit: str | None = None, gradient: bool = False
+) -> float | _Gradient:
     """Band-limitation term BL (Yoon & Lee eq. 6): the energy of the table's low band.
 
     Parameters
@@ -509,7 +516,11 @@ def _about_centre(x: np.ndarray, bounds: Sequence[float]) -> np.ndarray:
 
 
 def measure(
-    table: Any, *, bounds: _Bounds = None, periodic: bool | None = None, buckets: int | None = None,
+    table: Any,
+    *,
+    bounds: _Bounds = None,
+    periodic: bool | None = None,
+    buckets: int | None = None,
     band_limit: str | None = None,
 ) -> Measures:
     """All measures of a table in one call.
@@ -552,8 +563,12 @@ def measure(
 
 
 def expected_terms(
-    shape: Sequence[int], *, bounds: Sequence[float] = DEFAULT_BOUNDS, periodic: bool = False,
-    buckets: int | None = None, band_limit: str = "separable",
+    shape: Sequence[int],
+    *,
+    bounds: Sequence[float] = DEFAULT_BOUNDS,
+    periodic: bool = False,
+    buckets: int | None = None,
+    band_limit: str = "separable",
 ) -> tuple[float, float, float]:
     """Expected CS, AC and BL of a table of independent values uniform in `bounds`.
 

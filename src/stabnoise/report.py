@@ -43,8 +43,17 @@ if TYPE_CHECKING:
     from .noise.base import Noise, Seed, TableLike
 
 __all__ = [
-    "BASELINE_KINDS", "MAX_SAMPLES", "PROPERTIES", "Comparison", "check_kinds", "check_work", "compare",
-    "noise_factory", "prepare_output_dir", "split_kind", "write_report",
+    "BASELINE_KINDS",
+    "MAX_SAMPLES",
+    "PROPERTIES",
+    "Comparison",
+    "check_kinds",
+    "check_work",
+    "compare",
+    "noise_factory",
+    "prepare_output_dir",
+    "split_kind",
+    "write_report",
 ]
 
 #: Noise kinds that need no table (:data:`stabnoise.noise.KINDS`), with what they are.
@@ -70,8 +79,11 @@ TABLE_KINDS = {
     "stabilized-cellular": "cellular (Worley) noise, F1, with feature points from the stabilized table",
 }
 #: Pairs compared in the findings: before and after stabilization, for each mechanism.
-STABILIZED_PAIRS = (("table", "stabilized", "Noise"), ("table-gradient", "stabilized-gradient", "Gradient noise"),
-                    ("table-cellular", "stabilized-cellular", "Cellular noise"))
+STABILIZED_PAIRS = (
+    ("table", "stabilized", "Noise"),
+    ("table-gradient", "stabilized-gradient", "Gradient noise"),
+    ("table-cellular", "stabilized-cellular", "Cellular noise"),
+)
 
 #: A kind ``KIND+MODE`` is the combinator MODE of :data:`stabnoise.noise.FRACTAL_MODES` (ridged, warp, ...)
 #: with its default settings over the noise KIND (a baseline or a table row): ``value+ridged``,
@@ -126,35 +138,45 @@ def _bounded_score(n: Any) -> float:
 #: The properties of the paper's section 1, each scored so that lower is better.
 PROPERTIES = {
     "reproducible": Property(
-        "reproducible", "same seed, same bytes (score 0)",
+        "reproducible",
+        "same seed, same bytes (score 0)",
         lambda n: 0.0 if n.reproducibility.same_seed_identical else 1.0,
     ),
     "bounded": Property(
-        "bounded", "no sample outside the documented range",
+        "bounded",
+        "no sample outside the documented range",
         _bounded_score,
         lambda n: f"uses {n.amplitude.range_used:.0%} of it" if n.amplitude.range else "no range declared",
     ),
     "band_limited": Property(
-        "band-limited", "no energy outside the best octave [f, 2f]",
+        "band-limited",
+        "no energy outside the best octave [f, 2f]",
         lambda n: n.band.best_outside,
-        lambda n: (f"f = {n.band.best_low:.3g}; {n.band.outside:.1%} outside [{n.band.low:g}, {n.band.high:g}]"),
+        lambda n: f"f = {n.band.best_low:.3g}; {n.band.outside:.1%} outside [{n.band.low:g}, {n.band.high:g}]",
     ),
     "non_periodic": Property(
-        "non-periodic", "no autocorrelation peak beyond the correlation length above the level (score < 1)",
-        lambda n: n.periodicity.peak_over_level, _periodicity_detail,
+        "non-periodic",
+        "no autocorrelation peak beyond the correlation length above the level (score < 1)",
+        lambda n: n.periodicity.peak_over_level,
+        _periodicity_detail,
     ),
     "stationary": Property(
-        "stationary", "equal local variance everywhere (CV of block variances)",
+        "stationary",
+        "equal local variance everywhere (CV of block variances)",
         lambda n: n.stationarity.local_variance_cv,
     ),
     "isotropic": Property(
-        "isotropic", "equal power in every direction (CV of wedge powers)",
+        "isotropic",
+        "equal power in every direction (CV of wedge powers)",
         lambda n: n.anisotropy.value,
     ),
     "lattice": Property(
-        "lattice-free", "lattice points like any other (|log std ratio| + |log axis energy|)",
-        lambda n: abs(math.log(max(n.lattice.lattice_std_ratio, 1e-12)))
-        + abs(math.log(max(n.lattice.axis_energy_ratio, 1e-12))),
+        "lattice-free",
+        "lattice points like any other (|log std ratio| + |log axis energy|)",
+        lambda n: (
+            abs(math.log(max(n.lattice.lattice_std_ratio, 1e-12)))
+            + abs(math.log(max(n.lattice.axis_energy_ratio, 1e-12)))
+        ),
         lambda n: f"std {n.lattice.lattice_std_ratio:.2f}, axes {n.lattice.axis_energy_ratio:.2f}",
     ),
 }
@@ -168,9 +190,7 @@ def split_kind(kind: str) -> tuple[str, str | None]:
     return base, (mode if mode else None) if MODE_SEPARATOR in kind else None
 
 
-def noise_factory(
-    kind: str, *, table: TableLike = None, bounds: Pair | None = None
-) -> tuple[NoiseFactory, bool]:
+def noise_factory(kind: str, *, table: TableLike = None, bounds: Pair | None = None) -> tuple[NoiseFactory, bool]:
     """A ``seed -> noise`` builder for a kind, and whether the noise depends on the seed.
 
     One rule: with `table` given the kind is built over that table, without it the kind is a baseline.
@@ -217,9 +237,11 @@ def _needed_table(role: str) -> str:
     """What a table row needs, and the ways to give it."""
     if role == "table":
         return "a table: pass table= to compare (stabnoise analyze: TABLE, or no TABLE for the shipped default-2d)"
-    return ("a stabilized table: pass stabilized= to compare, e.g. stabnoise.default_table(2) or "
-            "stabnoise.stabilize(table) (stabnoise analyze: --stabilized FILE, a TABLE it stabilizes or "
-            "that was stabilized, or no TABLE for the shipped default-2d)")
+    return (
+        "a stabilized table: pass stabilized= to compare, e.g. stabnoise.default_table(2) or "
+        "stabnoise.stabilize(table) (stabnoise analyze: --stabilized FILE, a TABLE it stabilizes or "
+        "that was stabilized, or no TABLE for the shipped default-2d)"
+    )
 
 
 def check_kinds(kinds: Sequence[str]) -> None:
@@ -250,10 +272,17 @@ def _source(kind: str, tables: Mapping[str, TableLike]) -> TableLike:
     return source
 
 
-def check_work(kinds: Sequence[str], *, table: TableLike = None, stabilized: TableLike = None,
-               bounds: Pair | None = None, seeds: int = analysis.DEFAULT_SEEDS,
-               tiles: int = analysis.DEFAULT_TILES, size: int = analysis.DEFAULT_TILE_SIZE,
-               spacing: float = analysis.DEFAULT_SPACING) -> int:
+def check_work(
+    kinds: Sequence[str],
+    *,
+    table: TableLike = None,
+    stabilized: TableLike = None,
+    bounds: Pair | None = None,
+    seeds: int = analysis.DEFAULT_SEEDS,
+    tiles: int = analysis.DEFAULT_TILES,
+    size: int = analysis.DEFAULT_TILE_SIZE,
+    spacing: float = analysis.DEFAULT_SPACING,
+) -> int:
     """Refuse, before any work, a comparison of more than :data:`MAX_SAMPLES` noise samples; return its count.
 
     Parameters
@@ -308,13 +337,18 @@ class Comparison:
         if self.before is not None and self.after is not None:
             b, a = self.before, self.after
             for label, old, new in (
-                ("CS", b.measures.cs, a.measures.cs), ("AC", b.measures.ac, a.measures.ac),
-                ("BL", b.measures.bl, a.measures.bl), ("marked periodic offsets", b.marked_count, a.marked_count),
+                ("CS", b.measures.cs, a.measures.cs),
+                ("AC", b.measures.ac, a.measures.ac),
+                ("BL", b.measures.bl, a.measures.bl),
+                ("marked periodic offsets", b.marked_count, a.marked_count),
                 ("energy below half Nyquist", b.low_frequency_fraction, a.low_frequency_fraction),
             ):
                 lines.append(f"Table {label}: {old:.4g} before, {new:.4g} after — {_table_verdict(old, new)}.")
-        combined = [(f"{plain}{MODE_SEPARATOR}{mode}", f"{stabilized}{MODE_SEPARATOR}{mode}", f"{mechanism} ({mode})")
-                    for plain, stabilized, mechanism in STABILIZED_PAIRS for mode in FRACTAL_MODES]
+        combined = [
+            (f"{plain}{MODE_SEPARATOR}{mode}", f"{stabilized}{MODE_SEPARATOR}{mode}", f"{mechanism} ({mode})")
+            for plain, stabilized, mechanism in STABILIZED_PAIRS
+            for mode in FRACTAL_MODES
+        ]
         for plain, stabilized, mechanism in (*STABILIZED_PAIRS, *combined):  # before and after, also KIND+MODE
             if plain in self.noises and stabilized in self.noises:
                 was, now = self.noises[plain], self.noises[stabilized]
@@ -342,8 +376,9 @@ class Comparison:
         return {
             "stabnoise_version": __version__,
             "settings": self.settings,
-            "table": None if self.before is None else {
-                "before": self.before.as_dict(), "after": None if self.after is None else self.after.as_dict()},
+            "table": None
+            if self.before is None
+            else {"before": self.before.as_dict(), "after": None if self.after is None else self.after.as_dict()},
             "noises": {name: _noise_dict(result) for name, result in self.noises.items()},
             "findings": self.findings(),
         }
@@ -376,11 +411,20 @@ def _verdict(old: analysis.Estimate, new: analysis.Estimate) -> str:
     return "better after stabilization" if new.mean < old.mean else "WORSE after stabilization"
 
 
-def compare(kinds: Sequence[str] = (), *, table: TableLike = None, stabilized: TableLike = None,
-            periodic: bool = True, bounds: Pair | None = None, seeds: int = analysis.DEFAULT_SEEDS,
-            tiles: int = analysis.DEFAULT_TILES, size: int = analysis.DEFAULT_TILE_SIZE,
-            spacing: float = analysis.DEFAULT_SPACING, rng: Seed = 0,
-            progress: Callable[[str, int], object] | None = None) -> Comparison:
+def compare(
+    kinds: Sequence[str] = (),
+    *,
+    table: TableLike = None,
+    stabilized: TableLike = None,
+    periodic: bool = True,
+    bounds: Pair | None = None,
+    seeds: int = analysis.DEFAULT_SEEDS,
+    tiles: int = analysis.DEFAULT_TILES,
+    size: int = analysis.DEFAULT_TILE_SIZE,
+    spacing: float = analysis.DEFAULT_SPACING,
+    rng: Seed = 0,
+    progress: Callable[[str, int], object] | None = None,
+) -> Comparison:
     """Analyse a table (before and after) and noise kinds with the same settings.
 
     Parameters
@@ -428,26 +472,43 @@ def compare(kinds: Sequence[str] = (), *, table: TableLike = None, stabilized: T
         raise TypeError(f"progress must be a callable (kind, seed index) -> None, or None; got {describe(progress)}")
     seed = analysis.root_seed(rng)  # one seed for every kind, recorded in the settings
     tables = {"table": table, "stabilized": stabilized}
-    check_work(kinds, table=table, stabilized=stabilized, bounds=bounds, seeds=seeds, tiles=tiles, size=size,
-               spacing=spacing)
+    check_work(
+        kinds, table=table, stabilized=stabilized, bounds=bounds, seeds=seeds, tiles=tiles, size=size, spacing=spacing
+    )
     seeds = check_count(seeds, name="seeds", maximum=MAX_SAMPLES)  # without kinds too: a seed is work
-    before, after = (None if source is None else _analyze_table(source, role, periodic, bounds)
-                     for role, source in tables.items())
+    before, after = (
+        None if source is None else _analyze_table(source, role, periodic, bounds) for role, source in tables.items()
+    )
     noises = {}
     for kind in kinds:
         make, seeded = noise_factory(kind, table=_source(kind, tables), bounds=bounds)
         told = (lambda index, kind=kind: progress(kind, index)) if progress else None
-        noises[kind] = analysis.analyze_seeds(make, seeds=seeds, name=kind, tiles=tiles, size=size,
-                                              spacing=spacing, rng=seed, seeded=seeded, progress=told)
+        noises[kind] = analysis.analyze_seeds(
+            make,
+            seeds=seeds,
+            name=kind,
+            tiles=tiles,
+            size=size,
+            spacing=spacing,
+            rng=seed,
+            seeded=seeded,
+            progress=told,
+        )
     shape = None if table is None else list(as_table(table).shape)
-    settings = {"kinds": kinds, "periodic": periodic, "seeds": seeds, "tiles": tiles, "size": size,
-                "spacing": spacing, "seed": seed, "table_shape": shape}
+    settings = {
+        "kinds": kinds,
+        "periodic": periodic,
+        "seeds": seeds,
+        "tiles": tiles,
+        "size": size,
+        "spacing": spacing,
+        "seed": seed,
+        "table_shape": shape,
+    }
     return Comparison(before=before, after=after, noises=noises, settings=settings)
 
 
-def _analyze_table(
-    table: TableLike, role: str, periodic: bool, bounds: Pair | None
-) -> analysis.TableAnalysis:
+def _analyze_table(table: TableLike, role: str, periodic: bool, bounds: Pair | None) -> analysis.TableAnalysis:
     """:func:`stabnoise.analysis.analyze_table` of the table `role` (table or stabilized); a refusal names it."""
     try:
         return analysis.analyze_table(table, periodic=periodic, bounds=bounds)
@@ -468,28 +529,48 @@ def _kind_list(kinds: object) -> list[str]:
 
 
 def _markdown(comparison: Comparison, figures: Mapping[str, str]) -> str:
-    lines = ["# Noise analysis", "", f"stabnoise {__version__}; settings: "
-             + ", ".join(f"{k} = {v}" for k, v in comparison.settings.items()), ""]
+    lines = [
+        "# Noise analysis",
+        "",
+        f"stabnoise {__version__}; settings: " + ", ".join(f"{k} = {v}" for k, v in comparison.settings.items()),
+        "",
+    ]
     if comparison.before is not None:
-        lines += ["## The table", "", "| | CS | AC | BL | marked offsets (chance) | energy below 1/4 |",
-                  "|---|---:|---:|---:|---:|---:|"]
+        lines += [
+            "## The table",
+            "",
+            "| | CS | AC | BL | marked offsets (chance) | energy below 1/4 |",
+            "|---|---:|---:|---:|---:|---:|",
+        ]
         for label, result in (("before", comparison.before), ("after", comparison.after)):
             if result is not None:
                 m = result.measures
-                lines.append(f"| {label} | {m.cs:.4g} | {m.ac:.4g} | {m.bl:.4g} | {result.marked_count} "
-                             f"({result.expected_white_marks:.0f}) | {result.low_frequency_fraction:.1%} |")
+                lines.append(
+                    f"| {label} | {m.cs:.4g} | {m.ac:.4g} | {m.bl:.4g} | {result.marked_count} "
+                    f"({result.expected_white_marks:.0f}) | {result.low_frequency_fraction:.1%} |"
+                )
         lines.append("")
     if comparison.noises:
-        lines += ["## Noise kinds", "", "| kind | " + " | ".join(p.label for p in PROPERTIES.values())
-                  + " | variance |", "|---" * (len(PROPERTIES) + 2) + "|"]
+        lines += [
+            "## Noise kinds",
+            "",
+            "| kind | " + " | ".join(p.label for p in PROPERTIES.values()) + " | variance |",
+            "|---" * (len(PROPERTIES) + 2) + "|",
+        ]
         for name, seeded in comparison.noises.items():
             cells = [prop.text(seeded) for prop in PROPERTIES.values()]
             variance = _mean_std(seeded.estimate(lambda n: n.amplitude.variance))
             lines.append(f"| {name} | " + " | ".join(cells) + f" | {variance} |")
-        lines += ["", f"Every cell is the mean ± standard deviation over {comparison.settings['seeds']} seeds of a "
-                  "score where lower is better (in brackets: more about the first seed). Sampling: "
-                  + "; ".join(f"{name} {_sampling(result)}" for name, result in comparison.noises.items()) + ".",
-                  "", "Ideal: " + "; ".join(f"{p.label}: {p.ideal}" for p in PROPERTIES.values()) + ".", ""]
+        lines += [
+            "",
+            f"Every cell is the mean ± standard deviation over {comparison.settings['seeds']} seeds of a "
+            "score where lower is better (in brackets: more about the first seed). Sampling: "
+            + "; ".join(f"{name} {_sampling(result)}" for name, result in comparison.noises.items())
+            + ".",
+            "",
+            "Ideal: " + "; ".join(f"{p.label}: {p.ideal}" for p in PROPERTIES.values()) + ".",
+            "",
+        ]
     lines += ["## What the numbers show", ""] + [f"- {line}" for line in comparison.findings()] + [""]
     for title, name in figures.items():
         lines += [f"## {title}", "", f"![{title}]({name})", ""]
@@ -542,8 +623,14 @@ def write_report(
         if comparison.before is not None and comparison.after is not None:
             drawn["Fig. 4: the table before and after stabilization"] = "figure4.png"
         if comparison.noises:
-            drawn.update({"Sample tiles": "samples.png", "Averaged power spectra": "spectra.png",
-                          "Radially averaged power": "radial.png", "Amplitude histograms": "histograms.png"})
+            drawn.update(
+                {
+                    "Sample tiles": "samples.png",
+                    "Averaged power spectra": "spectra.png",
+                    "Radially averaged power": "radial.png",
+                    "Amplitude histograms": "histograms.png",
+                }
+            )
     names = ["report.json", "report.md", *(["spectra.npz"] if comparison.noises else []), *drawn.values()]
     results = [result.first for result in comparison.noises.values()]
     with atomic_write_group([folder / name for name in names], overwrite=overwrite) as temporaries:
@@ -552,15 +639,25 @@ def write_report(
             if name == "figure4.png":
                 figure = draw.figure4(comparison.before, comparison.after)
             else:
-                figure = {"samples.png": draw.samples_figure, "spectra.png": draw.spectra_figure,
-                          "radial.png": draw.radial_figure, "histograms.png": draw.histogram_figure}[name](results)
+                figure = {
+                    "samples.png": draw.samples_figure,
+                    "spectra.png": draw.spectra_figure,
+                    "radial.png": draw.radial_figure,
+                    "histograms.png": draw.histogram_figure,
+                }[name](results)
             draw.write_png(figure, temporary[name])  # type: ignore[arg-type]  # without a path: a Figure
         if comparison.noises:
             with open(temporary["spectra.npz"], "wb") as stream:
                 # (no kind is named as savez's own keyword allow_pickle)
-                np.savez(stream, **{name.replace("-", "_"): r.first.spectrum.power  # type: ignore[arg-type]
-                                    for name, r in comparison.noises.items()})
-        temporary["report.json"].write_text(json.dumps(comparison.as_dict(), indent=1, allow_nan=True),
-                                            encoding="utf-8")
+                np.savez(
+                    stream,
+                    **{
+                        name.replace("-", "_"): r.first.spectrum.power  # type: ignore[arg-type]
+                        for name, r in comparison.noises.items()
+                    },
+                )
+        temporary["report.json"].write_text(
+            json.dumps(comparison.as_dict(), indent=1, allow_nan=True), encoding="utf-8"
+        )
         temporary["report.md"].write_text(_markdown(comparison, drawn), encoding="utf-8")
     return {name: folder / name for name in names}

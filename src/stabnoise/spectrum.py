@@ -177,13 +177,12 @@ def power_spectrum(fields: ArrayLike, *, spacing: float = 1.0, window: str = "ha
     about ``1/sqrt(T)``.
     """
     import scipy.fft  # on first use: most of the package's import time
+
     window = check_choice(window, WINDOWS, name="window")
     spacing = check_spacing(spacing)
     array = np.asarray(fields)
     if array.dtype.kind not in "biuf" or array.ndim not in (2, 3, 4):
-        raise InputError(
-            f"fields must be real tiles of shape (tiles, n1[, n2[, n3]]); got {describe(array)}"
-        )
+        raise InputError(f"fields must be real tiles of shape (tiles, n1[, n2[, n3]]); got {describe(array)}")
     shape = array.shape[1:]
     if min(shape) < MIN_TILE_SIZE:
         raise InputError(
@@ -193,8 +192,10 @@ def power_spectrum(fields: ArrayLike, *, spacing: float = 1.0, window: str = "ha
         raise InputError("fields contain NaN or infinite values; every sample must be finite")
     top = max(-float(array.min()), float(array.max()))
     if top > MAX_VALUE:  # the power squares the samples' sums
-        raise InputError(f"fields hold a sample of magnitude {top:.3g}; at most {MAX_VALUE:g} is allowed (the power "
-                         f"squares sums of the samples)")
+        raise InputError(
+            f"fields hold a sample of magnitude {top:.3g}; at most {MAX_VALUE:g} is allowed (the power "
+            f"squares sums of the samples)"
+        )
     if array.shape[0] < MIN_TILES_WARNING:
         warnings.warn(
             f"averaging only {array.shape[0]} tile(s): each spectrum bin has a relative error of about "
@@ -208,8 +209,11 @@ def power_spectrum(fields: ArrayLike, *, spacing: float = 1.0, window: str = "ha
     power = np.mean(np.abs(transform) ** 2, axis=0) / np.sum(taper * taper)
     frequencies = tuple(np.fft.fftshift(np.fft.fftfreq(n, d=float(spacing))) for n in shape)
     return PowerSpectrum(
-        power=np.fft.fftshift(power), frequencies=frequencies, tiles=int(array.shape[0]),
-        spacing=float(spacing), window=window,
+        power=np.fft.fftshift(power),
+        frequencies=frequencies,
+        tiles=int(array.shape[0]),
+        spacing=float(spacing),
+        window=window,
     )
 
 
@@ -355,8 +359,9 @@ def wedge_power(spectrum: PowerSpectrum, *, wedges: int | None = None) -> np.nda
         angle = np.mod(np.arctan2(f1, f0), np.pi)
         index = np.minimum((angle / (np.pi / wedges)).astype(np.int64), wedges - 1)[inside]
     else:
-        wedges = check_count(DEFAULT_CELLS_3D if wedges is None else wedges, name="wedges", minimum=2,
-                             maximum=2 * 64**2)
+        wedges = check_count(
+            DEFAULT_CELLS_3D if wedges is None else wedges, name="wedges", minimum=2, maximum=2 * 64**2
+        )
         bands = int(round(np.sqrt(wedges / 2)))
         if 2 * bands * bands != wedges:
             raise InputError(f"wedges of a 3D spectrum must be 2 b² for b bands (2, 8, 18, 32, ...); got {wedges}")

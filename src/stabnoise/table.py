@@ -158,8 +158,10 @@ class Table:
         bounds = None if self.bounds is None else tuple(self.bounds)
         extra = "" if self.constraints is None else ", constraints=..."
         extra += "" if self.path is None else f", path={str(self.path)!r}"
-        return (f"Table(shape={self.shape}, dtype={self.dtype}, bounds={bounds}, periodic={self.periodic}, "
-                f"band_limit={self.band_limit!r}{extra})")
+        return (
+            f"Table(shape={self.shape}, dtype={self.dtype}, bounds={bounds}, periodic={self.periodic}, "
+            f"band_limit={self.band_limit!r}{extra})"
+        )
 
     def replace(self, **changes: Any) -> Table:
         """A copy with the fields in `changes` replaced (:func:`dataclasses.replace`), checked again."""

@@ -35,13 +35,28 @@ def test_table_report(tmp_path, tables, capsys):
     main(["analyze", str(before), "--stabilized", str(after), "--compare", "value", "-o", str(out_dir), *FAST])
     out = capsys.readouterr().out
     assert "Table AC:" in out and "wrote" in out
-    names = {"report.json", "report.md", "spectra.npz", "figure4.png", "samples.png", "spectra.png",
-             "radial.png", "histograms.png"}
+    names = {
+        "report.json",
+        "report.md",
+        "spectra.npz",
+        "figure4.png",
+        "samples.png",
+        "spectra.png",
+        "radial.png",
+        "histograms.png",
+    }
     assert names <= {p.name for p in out_dir.iterdir()}
     report = json.loads((out_dir / "report.json").read_text())
     # the kinds named, then the table's rows: a 2D table also feeds gradient noise, before and after stabilization
-    assert list(report["noises"]) == ["value", "table", "stabilized", "table-gradient", "stabilized-gradient",
-                                      "table-cellular", "stabilized-cellular"]
+    assert list(report["noises"]) == [
+        "value",
+        "table",
+        "stabilized",
+        "table-gradient",
+        "stabilized-gradient",
+        "table-cellular",
+        "stabilized-cellular",
+    ]
     assert any(line.startswith("Gradient noise band-limited") for line in report["findings"])
     assert report["table"]["before"]["measures"]["ac"] == pytest.approx(stabnoise.ac(np.load(before), periodic=True))
     markdown = (out_dir / "report.md").read_text()
@@ -153,6 +168,7 @@ def test_figures_without_matplotlib_fail_before_writing(tmp_path, rng, capsys, m
 
 def _no_stabilizing(monkeypatch):
     """Make a call of the stabilizer fail the test."""
+
     def refuse(*args, **kwargs):
         raise AssertionError("the table was stabilized again")
 
@@ -165,8 +181,10 @@ def test_a_shipped_table_is_compared_as_it_is_against_its_plain_before(tmp_path,
     shipped = stabnoise.default_table(1)
     code, out, err = run(["analyze", "default-1d", "--no-figures", "-o", str(tmp_path / "r")], capsys)
     assert code == 0, err
-    assert out.startswith("Compared: default-1d, stabilized already, compared as it is against its plain before: "
-                          "a uniform 128 table in [-1, 1] from seed 1 (the seed its stabilization started from).")
+    assert out.startswith(
+        "Compared: default-1d, stabilized already, compared as it is against its plain before: "
+        "a uniform 128 table in [-1, 1] from seed 1 (the seed its stabilization started from)."
+    )
     report = json.loads((tmp_path / "r" / "report.json").read_text())
     assert report["settings"]["compared"] in out
     # the plain before is the very table the shipped one was stabilized from: the same measures as it records
@@ -193,19 +211,33 @@ def test_a_stabilized_file_is_compared_against_its_plain_before(tmp_path, capsys
     report = json.loads((tmp_path / "r" / "report.json").read_text())
     assert report["table"]["before"]["measures"]["cs"] == pytest.approx(result.before.cs, rel=1e-9)
     assert report["table"]["after"]["measures"]["cs"] == pytest.approx(result.after.cs, rel=1e-9)
-    assert list(report["noises"]) == ["table", "stabilized", "table-gradient", "stabilized-gradient",
-                                      "table-cellular", "stabilized-cellular"]
+    assert list(report["noises"]) == [
+        "table",
+        "stabilized",
+        "table-gradient",
+        "stabilized-gradient",
+        "table-cellular",
+        "stabilized-cellular",
+    ]
 
 
 @pytest.mark.slow  # seven noises analysed over the shipped 128² tables (about 10 s)
 def test_without_a_table_the_shipped_stabilized_table_is_compared(tmp_path, capsys):
-    code, out, err = run(["analyze", "--compare", "value", "--seeds", "1", "--no-figures", "-o", str(tmp_path / "r")],
-                         capsys)
+    code, out, err = run(
+        ["analyze", "--compare", "value", "--seeds", "1", "--no-figures", "-o", str(tmp_path / "r")], capsys
+    )
     assert code == 0, err
     assert out.startswith("Compared: default-2d (the shipped stabilized table: no TABLE given), stabilized already")
     report = json.loads((tmp_path / "r" / "report.json").read_text())
-    assert list(report["noises"]) == ["value", "table", "stabilized", "table-gradient", "stabilized-gradient",
-                                      "table-cellular", "stabilized-cellular"]
+    assert list(report["noises"]) == [
+        "value",
+        "table",
+        "stabilized",
+        "table-gradient",
+        "stabilized-gradient",
+        "table-cellular",
+        "stabilized-cellular",
+    ]
     shipped = stabnoise.default_table(2)
     assert report["table"]["after"]["measures"]["ac"] == pytest.approx(shipped.metadata["after"]["ac"], rel=1e-9)
     assert report["table"]["before"]["measures"]["ac"] == pytest.approx(shipped.metadata["before"]["ac"], rel=1e-9)
@@ -222,18 +254,25 @@ def test_help_says_what_is_compared_and_the_work_limit(capsys):
     code, out, _ = run(["analyze", "--help"], capsys)
     text = " ".join(out.split())
     assert code == 0
-    for words in ("Without TABLE the shipped stabilized default-2d is compared", "against its plain before",
-                  "is not stabilized again", "1.1e+09 (2**30) noise samples"):
+    for words in (
+        "Without TABLE the shipped stabilized default-2d is compared",
+        "against its plain before",
+        "is not stabilized again",
+        "1.1e+09 (2**30) noise samples",
+    ):
         assert words in text, words
 
 
 # ------------------------------------------------------------------------------------- long runs
 
 
-@pytest.mark.parametrize(("argv", "seeds"), [
-    (["--compare", "value", "--seeds", "1000000000"], "1000000000"),
-    (["--seeds", "1000", "--tiles", "1", "--size", "8"], "1000"),  # tiny tiles: every seed still costs its checks
-])
+@pytest.mark.parametrize(
+    ("argv", "seeds"),
+    [
+        (["--compare", "value", "--seeds", "1000000000"], "1000000000"),
+        (["--seeds", "1000", "--tiles", "1", "--size", "8"], "1000"),  # tiny tiles: every seed still costs its checks
+    ],
+)
 def test_hours_of_work_are_refused_at_once(argv, seeds, tmp_path, capsys):
     code, _, err = run(["analyze", "--no-figures", "-o", str(tmp_path / "r"), *argv], capsys)
     assert code == 2 and err.count("\n") == 1, err
@@ -247,8 +286,9 @@ def test_a_terminal_shows_a_progress_bar_with_the_time_left(tmp_path, tables, ca
     from tqdm import tqdm
 
     monkeypatch.setattr(tqdm, "__init__", _without_delay(tqdm.__init__))
-    code, _, err = run(["analyze", str(before), "--stabilized", str(after), "--no-figures", "-o", str(tmp_path / "r"),
-                        *FAST], capsys)
+    code, _, err = run(
+        ["analyze", str(before), "--stabilized", str(after), "--no-figures", "-o", str(tmp_path / "r"), *FAST], capsys
+    )
     assert code == 0, err
     # 6 rows × 2 seeds, [elapsed<left, rate] (analysis/s, or s/analysis on a slow machine)
     assert "/12 [" in err and "<" in err and "analysis" in err, err
@@ -272,7 +312,8 @@ def test_a_full_disk_is_one_line_and_leaves_no_report(tmp_path, rng, capsys, mon
     monkeypatch.setattr(matplotlib.figure.Figure, "savefig", full)
     np.save(tmp_path / "t.npy", rng.uniform(-1, 1, 64))
     np.save(tmp_path / "s.npy", np.linspace(-0.99, 0.99, 64))
-    code, _, err = run(["analyze", str(tmp_path / "t.npy"), "--stabilized", str(tmp_path / "s.npy"),
-                        "-o", str(tmp_path / "r")], capsys)
+    code, _, err = run(
+        ["analyze", str(tmp_path / "t.npy"), "--stabilized", str(tmp_path / "s.npy"), "-o", str(tmp_path / "r")], capsys
+    )
     assert code == 2 and "the disk is full" in err and err.count("\n") == 1, err
     assert list((tmp_path / "r").iterdir()) == []

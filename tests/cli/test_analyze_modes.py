@@ -39,8 +39,25 @@ def test_report_rows_for_combinators_stay_within_their_ranges(tmp_path, rng, cap
     np.save(tmp_path / "t.npy", table)
     out_dir = tmp_path / "report"
     kinds = "table+ridged,stabilized+ridged,table+pingpong,stabilized+warp,table+hybrid"  # one period of 32² each
-    main(["analyze", str(tmp_path / "t.npy"), "--stabilized", str(tmp_path / "t.npy"), "--compare", kinds,
-          "--no-figures", "-o", str(out_dir), "--seeds", "1", "--tiles", "2", "--size", "32"])
+    main(
+        [
+            "analyze",
+            str(tmp_path / "t.npy"),
+            "--stabilized",
+            str(tmp_path / "t.npy"),
+            "--compare",
+            kinds,
+            "--no-figures",
+            "-o",
+            str(out_dir),
+            "--seeds",
+            "1",
+            "--tiles",
+            "2",
+            "--size",
+            "32",
+        ]
+    )
     report = json.loads((out_dir / "report.json").read_text())
     for kind in kinds.split(","):
         bounded = report["noises"][kind]["properties"]["bounded"]

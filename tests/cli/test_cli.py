@@ -134,15 +134,31 @@ def _stabnoise(args, cwd, **popen):
     """Start ``python -m stabnoise.cli.main ARGS`` on this source tree."""
     source = Path(stabnoise.__file__).parents[1]
     env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(source), os.environ.get("PYTHONPATH", "")])}
-    return subprocess.Popen([sys.executable, *args], cwd=cwd, env=env, stdout=subprocess.PIPE,
-                            stderr=subprocess.PIPE, text=True, **popen)
+    return subprocess.Popen(
+        [sys.executable, *args], cwd=cwd, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, **popen
+    )
 
 
 @pytest.mark.parametrize("signum", [signal.SIGINT, signal.SIGTERM])
 def test_signal_stops_with_status_130_and_one_line(signum, tmp_path):
     # a run of several seconds that says on stderr when its long part starts
-    process = _stabnoise(["-m", "stabnoise.cli.main", "analyze", "--compare", "perlin", "--tiles", "64",
-                          "--size", "256", "--no-figures", "-o", "r"], tmp_path)
+    process = _stabnoise(
+        [
+            "-m",
+            "stabnoise.cli.main",
+            "analyze",
+            "--compare",
+            "perlin",
+            "--tiles",
+            "64",
+            "--size",
+            "256",
+            "--no-figures",
+            "-o",
+            "r",
+        ],
+        tmp_path,
+    )
     assert process.stderr.readline().startswith("analysing perlin")
     process.send_signal(signum)
     _, err = process.communicate(timeout=120)
@@ -224,9 +240,14 @@ def test_an_array_smaller_than_its_header_says_is_refused(tmp_path, capsys):
     assert code == 2 and err.count("\n") == 1 and "damaged or crafted" in err, err
 
 
-@pytest.mark.parametrize("argv", [["export", "default-2d", "--format", "glsl", "-o", "noise.glsl"],
-                                  ["stabilize", "--shape", "8,8", "--max-iter", "2", "-q", "-o", "t.npz"],
-                                  ["render", "--kind", "perlin", "--size", "8x8", "-o", "n.npy"]])
+@pytest.mark.parametrize(
+    "argv",
+    [
+        ["export", "default-2d", "--format", "glsl", "-o", "noise.glsl"],
+        ["stabilize", "--shape", "8,8", "--max-iter", "2", "-q", "-o", "t.npz"],
+        ["render", "--kind", "perlin", "--size", "8x8", "-o", "n.npy"],
+    ],
+)
 def test_a_full_disk_is_one_line_and_leaves_nothing(argv, tmp_path, capsys, monkeypatch):
     """ENOSPC on the first data written: the export's group (shader, texture, sidecar) and single files alike."""
     import builtins
@@ -251,8 +272,16 @@ def test_a_full_disk_is_one_line_and_leaves_nothing(argv, tmp_path, capsys, monk
     assert "Errno" not in err and list(tmp_path.iterdir()) == []
 
 
-@pytest.mark.parametrize("error", [RecursionError("maximum recursion depth exceeded"), OverflowError("(34, 'x')"),
-                                   TypeError("bad operand"), KeyError("k"), ZeroDivisionError("division by zero")])
+@pytest.mark.parametrize(
+    "error",
+    [
+        RecursionError("maximum recursion depth exceeded"),
+        OverflowError("(34, 'x')"),
+        TypeError("bad operand"),
+        KeyError("k"),
+        ZeroDivisionError("division by zero"),
+    ],
+)
 def test_an_unforeseen_error_is_one_line_with_status_1(error, table_file, capsys, monkeypatch):
     """No exception a check did not foresee escapes as a traceback; the line names it for a report."""
     from stabnoise.cli import measure
@@ -271,8 +300,10 @@ def test_the_entry_point_loads_nothing_heavy_before_its_signal_handlers():
     code = "import sys, stabnoise.cli.main; print(sorted({'click', 'numpy', 'scipy'} & set(sys.modules)))"
     source = Path(stabnoise.__file__).parents[1]
     env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(source), os.environ.get("PYTHONPATH", "")])}
-    assert subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True,
-                          check=True).stdout.strip() == "[]"
+    assert (
+        subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True).stdout.strip()
+        == "[]"
+    )
 
 
 def test_render_help_lists_every_registered_kind_and_mode(capsys):
@@ -281,8 +312,11 @@ def test_render_help_lists_every_registered_kind_and_mode(capsys):
 
     code, out, _ = run(["render", "--help"], capsys)
     words = set(out.replace("(", " ").replace(")", " ").split())
-    helps = {param.name: (param.help, param.type.choices) for param in cli.get_command(None, "render").params
-             if param.name in ("kind", "mode")}
+    helps = {
+        param.name: (param.help, param.type.choices)
+        for param in cli.get_command(None, "render").params
+        if param.name in ("kind", "mode")
+    }
     for name, kind in stabnoise.noise.KINDS.items():
         assert f"{name}: {kind.description}" in helps["kind"][0] and name in helps["kind"][1], name
         for option in kind.options:
@@ -311,8 +345,10 @@ def test_periodic_flag_is_the_deprecated_spelling_of_autocorrelation(command, ta
     code, new, err = run([*argv, "--autocorrelation", "aperiodic"], capsys)
     assert code == 0 and not err, err
     code, old, err = run([*argv, "--aperiodic", *(["--overwrite"] if command == "analyze" else [])], capsys)
-    assert code == 0 and err.endswith("note: --periodic/--aperiodic is deprecated and will be removed after 0.2.x; "
-                                      "use --autocorrelation periodic|aperiodic\n"), err
+    assert code == 0 and err.endswith(
+        "note: --periodic/--aperiodic is deprecated and will be removed after 0.2.x; "
+        "use --autocorrelation periodic|aperiodic\n"
+    ), err
     if command == "measure":
         assert json.loads(old) == json.loads(new) and json.loads(new)["ac_kind"] == "aperiodic"
     code, _, err = run([*argv, "--aperiodic", "--autocorrelation", "periodic"], capsys)

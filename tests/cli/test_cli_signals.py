@@ -22,8 +22,15 @@ def _start(tmp_path, **popen):
     # the console script's own two lines (pip's wrapper), on a render that takes a few seconds
     script = "import sys\nfrom stabnoise.cli.main import main\nsys.exit(main())\n"
     argv = ["render", "--kind", "perlin", "--mode", "fbm", "--octaves", "8", "--size", "1500x1500", "-o", "x.npy"]
-    return subprocess.Popen([sys.executable, "-c", script, *argv], cwd=tmp_path, env=env, stdout=subprocess.PIPE,
-                            stderr=subprocess.PIPE, text=True, **popen)
+    return subprocess.Popen(
+        [sys.executable, "-c", script, *argv],
+        cwd=tmp_path,
+        env=env,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        **popen,
+    )
 
 
 @pytest.mark.slow

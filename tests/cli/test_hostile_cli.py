@@ -36,6 +36,7 @@ HUGE = str(2**64)
 #: Exception class names that must never reach a user (a message may name InputError's meaning, not it).
 RAW_EXCEPTION = re.compile(r"\b(?:[A-Z][a-z]+)+(?:Error|Exception|Warning)\b|Traceback|^Error: unexpected ")
 
+
 def ref(name: str) -> str:
     """The placeholder of input file `name` in a case's command line."""
     return "{" + name + "}"
@@ -214,20 +215,86 @@ NOT_NUMBERS = ["", "abc", "1,2", "0x10", "1e", "--", " ", "\x00"]
 OTHER_DIGITS = ["１", "٣"]
 FLOAT_EDGES = ["nan", "-nan", "inf", "-inf", "1e308", "-1e308", "1e-308", "5e-324", "0", "-0", "-1", HUGE]
 INT_EDGES = ["0", "-1", "1.5", "1e3", HUGE, str(2**63), "nan", "inf", *OTHER_DIGITS]
-FILES = ["nul", "fifo", "loop", "device", "unreadable", "t1", "t3", "t4", "t5", "f32", "ints", "bools", "constant",
-         "odd", "tiny", "empty", "scalar", "nan", "inf", "huge_values", "complex", "strings", "objects",
-         "big_endian", "fortran", "lying", "huge_header", "garbage", "text", "empty_file", "wrong_suffix", "folder",
-         "missing", "z2", "z_bare", "z_no_table", "z_not_json", "z_list_metadata", "z_nested", "z_nan_metadata",
-         "z_bounds_reversed", "z_bounds_text", "z_bounds_bools", "z_bounds_narrow", "z_bounds_huge",
-         "z_periodic_text", "z_band_limit", "z_constraints", "z_constraints_list", "z_metadata_array", "z_pickled",
-         "z_stored", "z_lying", "z_bare_npy", "z_garbage", "z_truncated"]
+FILES = [
+    "nul",
+    "fifo",
+    "loop",
+    "device",
+    "unreadable",
+    "t1",
+    "t3",
+    "t4",
+    "t5",
+    "f32",
+    "ints",
+    "bools",
+    "constant",
+    "odd",
+    "tiny",
+    "empty",
+    "scalar",
+    "nan",
+    "inf",
+    "huge_values",
+    "complex",
+    "strings",
+    "objects",
+    "big_endian",
+    "fortran",
+    "lying",
+    "huge_header",
+    "garbage",
+    "text",
+    "empty_file",
+    "wrong_suffix",
+    "folder",
+    "missing",
+    "z2",
+    "z_bare",
+    "z_no_table",
+    "z_not_json",
+    "z_list_metadata",
+    "z_nested",
+    "z_nan_metadata",
+    "z_bounds_reversed",
+    "z_bounds_text",
+    "z_bounds_bools",
+    "z_bounds_narrow",
+    "z_bounds_huge",
+    "z_periodic_text",
+    "z_band_limit",
+    "z_constraints",
+    "z_constraints_list",
+    "z_metadata_array",
+    "z_pickled",
+    "z_stored",
+    "z_lying",
+    "z_bare_npy",
+    "z_garbage",
+    "z_truncated",
+]
 #: Files whose table is fine (with a dimension each command may or may not take).
 GOOD_FILES = {"t1", "t2", "t3", "t4", "f32", "big_endian", "fortran", "z2", "z_bare", "z_stored"}
 #: Input files that are tables of nothing but are valid (a constant table, say): the outcome may go either way.
 MAYBE_FILES = {"unreadable", "bools", "huge_values", "z_bounds_narrow", "z_bounds_huge", "t5", "ints", "constant"}
-BAD_OUTPUTS = ["", "\x00.npy", "out\x00/x.npy", "/", ".", "..", "out/", "missing/folder/out.npy", "/proc/out.npy",
-               "exists.npy", "exists.png",
-               "a" * 300 + ".npy", "out.NPY", "out", "out.npy.npz", "folder.npy"]
+BAD_OUTPUTS = [
+    "",
+    "\x00.npy",
+    "out\x00/x.npy",
+    "/",
+    ".",
+    "..",
+    "out/",
+    "missing/folder/out.npy",
+    "/proc/out.npy",
+    "exists.npy",
+    "exists.png",
+    "a" * 300 + ".npy",
+    "out.NPY",
+    "out",
+    "out.npy.npz",
+    "folder.npy",
+]
 
 
 def _measure_cases():
@@ -236,17 +303,26 @@ def _measure_cases():
         expect = OK if name in GOOD_FILES else EITHER if name in MAYBE_FILES else ERROR
         cases.append(Case(["measure", ref(name)], expect=expect))
         cases.append(Case(["measure", ref(name), "--json", "--periodic"], expect=expect))
-    for value in NOT_NUMBERS + FLOAT_EDGES + ["1,0", "0,0", "-1,1", "-2,2", "nan,1", "-inf,inf", "-1e308,1e308",
-                                              "0,1e-300", "1,2,3", "0.5,1"]:
+    for value in (
+        NOT_NUMBERS
+        + FLOAT_EDGES
+        + ["1,0", "0,0", "-1,1", "-2,2", "nan,1", "-inf,inf", "-1e308,1e308", "0,1e-300", "1,2,3", "0.5,1"]
+    ):
         cases.append(Case(["measure", "{t2}", f"--bounds={value}"]))
     for value in NOT_NUMBERS + INT_EDGES + ["1", "2", "64", "65", "100000"]:
         cases.append(Case(["measure", "{t2}", f"--buckets={value}"]))
     for value in ["", "radial", "separable", "RADIAL", "square", "none"]:
         cases.append(Case(["measure", "{t2}", f"--band-limit={value}"]))
-    cases += [Case(["measure"], expect=ERROR), Case(["measure", "{t2}", "{t2}"], expect=ERROR),
-              Case(["measure", "{t2}", "--periodic", "--aperiodic"]), Case(["measure", "default-2d", "--json"]),
-              Case(["measure", "default-9d"], expect=ERROR), Case(["measure", ""], expect=ERROR),
-              Case(["measure", "{t2}", "--unknown"], expect=ERROR), Case(["measure", "-"], expect=ERROR)]
+    cases += [
+        Case(["measure"], expect=ERROR),
+        Case(["measure", "{t2}", "{t2}"], expect=ERROR),
+        Case(["measure", "{t2}", "--periodic", "--aperiodic"]),
+        Case(["measure", "default-2d", "--json"]),
+        Case(["measure", "default-9d"], expect=ERROR),
+        Case(["measure", ""], expect=ERROR),
+        Case(["measure", "{t2}", "--unknown"], expect=ERROR),
+        Case(["measure", "-"], expect=ERROR),
+    ]
     return cases
 
 
@@ -257,47 +333,118 @@ def _stabilize_cases():
     out = ["-o", "s.npz"]
     base = ["stabilize", "--shape", "8,8", *STABILIZE]
     cases = [Case([*base, *out], ["s.npz"], OK), Case([*base, "-o", "s.npy"], ["s.npy"], OK)]
-    for value in NOT_NUMBERS + ["0", "1", "3", "7,8", "8,0", "-8,8", "8.5,8", "8,8,8,8,8", "2**64", HUGE,
-                                "100000,100000", "1e9,1e9", "nan,8", "inf", "8,8,", ",8", "2", "4,4,4,4", "1e308"]:
+    for value in NOT_NUMBERS + [
+        "0",
+        "1",
+        "3",
+        "7,8",
+        "8,0",
+        "-8,8",
+        "8.5,8",
+        "8,8,8,8,8",
+        "2**64",
+        HUGE,
+        "100000,100000",
+        "1e9,1e9",
+        "nan,8",
+        "inf",
+        "8,8,",
+        ",8",
+        "2",
+        "4,4,4,4",
+        "1e308",
+    ]:
         cases.append(Case(["stabilize", f"--shape={value}", *STABILIZE, *out], ["s.npz"]))
-    for dim, size in [("0", "8"), ("5", "4"), ("1", "0"), ("1", "-8"), ("2", HUGE), ("3", "100000"), ("1", "8"),
-                      ("nan", "8"), ("2", "7"), ("2", "")]:
+    for dim, size in [
+        ("0", "8"),
+        ("5", "4"),
+        ("1", "0"),
+        ("1", "-8"),
+        ("2", HUGE),
+        ("3", "100000"),
+        ("1", "8"),
+        ("nan", "8"),
+        ("2", "7"),
+        ("2", ""),
+    ]:
         cases.append(Case(["stabilize", f"--dim={dim}", f"--size={size}", *STABILIZE, *out], ["s.npz"]))
-    cases += [Case(["stabilize", "--dim=2", *STABILIZE, *out], expect=ERROR),
-              Case(["stabilize", "--size=8", *STABILIZE, *out], expect=ERROR),
-              Case(["stabilize", *STABILIZE, *out], expect=ERROR),
-              Case(["stabilize", "--shape=8,8", "--dim=2", "--size=8", *STABILIZE, *out], expect=ERROR)]
+    cases += [
+        Case(["stabilize", "--dim=2", *STABILIZE, *out], expect=ERROR),
+        Case(["stabilize", "--size=8", *STABILIZE, *out], expect=ERROR),
+        Case(["stabilize", *STABILIZE, *out], expect=ERROR),
+        Case(["stabilize", "--shape=8,8", "--dim=2", "--size=8", *STABILIZE, *out], expect=ERROR),
+    ]
     for value in NOT_NUMBERS + INT_EDGES + [str(2**64 - 1), "00", "+3"]:
         cases.append(Case([*base, f"--seed={value}", *out], ["s.npz"]))
-    for value in NOT_NUMBERS + ["1,1,1", "0,0,0", "-1,1,1", "nan,1,1", "inf,1,1", "1e308,1e308,1e308",
-                                "1e-308,1,1", "1,1", "1,1,1,1", HUGE + ",1,1", "5e-324,0,0"]:
+    for value in NOT_NUMBERS + [
+        "1,1,1",
+        "0,0,0",
+        "-1,1,1",
+        "nan,1,1",
+        "inf,1,1",
+        "1e308,1e308,1e308",
+        "1e-308,1,1",
+        "1,1",
+        "1,1,1,1",
+        HUGE + ",1,1",
+        "5e-324,0,0",
+    ]:
         cases.append(Case([*base, f"--weights={value}", *out], ["s.npz"]))
-    for value in NOT_NUMBERS + ["1,0", "0,0", "-1,1", "0,1", "-1e308,1e308", "nan,1", "-inf,0", "0,1e-300",
-                                "1e300,1e301"]:
+    for value in NOT_NUMBERS + [
+        "1,0",
+        "0,0",
+        "-1,1",
+        "0,1",
+        "-1e308,1e308",
+        "nan,1",
+        "-inf,0",
+        "0,1e-300",
+        "1e300,1e301",
+    ]:
         cases.append(Case([*base, f"--bounds={value}", *out], ["s.npz"]))
     for value in NOT_NUMBERS + INT_EDGES + ["1", "1000000000"]:
-        cases.append(Case(["stabilize", "--shape", "8,8", "-q", "--no-compare", f"--max-iter={value}", *out],
-                          ["s.npz"]))
+        cases.append(
+            Case(["stabilize", "--shape", "8,8", "-q", "--no-compare", f"--max-iter={value}", *out], ["s.npz"])
+        )
     for value in NOT_NUMBERS + FLOAT_EDGES + ["1e-9", "0.001"]:
         cases.append(Case([*base, f"--max-time={value}", *out], ["s.npz"]))
-    for option, values in (("--preset", ["", "fast", "paper", "separable", "DEFAULT"]),
-                           ("--method", ["", "newton", "paper", "spectral"]),
-                           ("--autocorrelation", ["", "both", "periodic", "aperiodic"]),
-                           ("--band-limit", ["", "square", "radial", "separable"])):
+    for option, values in (
+        ("--preset", ["", "fast", "paper", "separable", "DEFAULT"]),
+        ("--method", ["", "newton", "paper", "spectral"]),
+        ("--autocorrelation", ["", "both", "periodic", "aperiodic"]),
+        ("--band-limit", ["", "square", "radial", "separable"]),
+    ):
         for value in values:
             cases.append(Case([*base, f"{option}={value}", *out], ["s.npz"]))
     for name in FILES:
         expect = EITHER if name in GOOD_FILES | MAYBE_FILES else ERROR
         cases.append(Case(["stabilize", "--initial", ref(name), *STABILIZE, *out], ["s.npz"], expect))
-    for name in ["csv_good", "csv_bom", "csv_nan", "csv_inf", "csv_huge", "csv_outside", "csv_header_only",
-                 "csv_empty", "csv_binary", "csv_three_d", "csv_unknown_column", "csv_many", "missing", "t2",
-                 "folder"]:
+    for name in [
+        "csv_good",
+        "csv_bom",
+        "csv_nan",
+        "csv_inf",
+        "csv_huge",
+        "csv_outside",
+        "csv_header_only",
+        "csv_empty",
+        "csv_binary",
+        "csv_three_d",
+        "csv_unknown_column",
+        "csv_many",
+        "missing",
+        "t2",
+        "folder",
+    ]:
         expect = OK if name == "csv_good" else EITHER
         cases.append(Case([*base, "--constraints", ref(name), *out], ["s.npz"], expect))
     for value in BAD_OUTPUTS + ["s.npy/", "s.npz/", "s.png"]:
         cases.append(Case([*base, "-o", value], [value]))
-    cases += [Case([*base, "-o", "exists.npy", "--overwrite"], ["exists.npy"], OK),
-              Case([*base], expect=ERROR), Case([*base, "-o"], expect=ERROR)]
+    cases += [
+        Case([*base, "-o", "exists.npy", "--overwrite"], ["exists.npy"], OK),
+        Case([*base], expect=ERROR),
+        Case([*base, "-o"], expect=ERROR),
+    ]
     return cases
 
 
@@ -309,27 +456,71 @@ def _render_cases():
     for name in FILES:
         expect = EITHER if name in GOOD_FILES | MAYBE_FILES else ERROR
         cases.append(Case(["render", ref(name), "--size", "8x8", "-o", "r.npy"], ["r.npy"], expect))
-    for name in ["value", "wavelet", "perlin", "perlin-classic", "opensimplex2", "fnl-perlin", "cellular", "VALUE",
-                 "", "simplex"]:
+    for name in [
+        "value",
+        "wavelet",
+        "perlin",
+        "perlin-classic",
+        "opensimplex2",
+        "fnl-perlin",
+        "cellular",
+        "VALUE",
+        "",
+        "simplex",
+    ]:
         cases.append(Case(["render", "--kind", name, "--size", "8x8", "-o", "r.npy"], ["r.npy"]))
-    for value in NOT_NUMBERS + ["0x0", "0x8", "8x0", "-8x8", "8", "8x8x8", "8x8x8x8", "8x8x8x8x8", "1e9x1e9",
-                                "100000x100000", HUGE + "x8", "8x8x", "x8", "8X8", "8 x 8", "8.5x8", "1x1", "2x1",
-                                "10000000x10000000x10000000"]:
+    for value in NOT_NUMBERS + [
+        "0x0",
+        "0x8",
+        "8x0",
+        "-8x8",
+        "8",
+        "8x8x8",
+        "8x8x8x8",
+        "8x8x8x8x8",
+        "1e9x1e9",
+        "100000x100000",
+        HUGE + "x8",
+        "8x8x",
+        "x8",
+        "8X8",
+        "8 x 8",
+        "8.5x8",
+        "1x1",
+        "2x1",
+        "10000000x10000000x10000000",
+    ]:
         cases.append(Case(["render", "--kind", "perlin", f"--size={value}", "-o", "r.npy"], ["r.npy"]))
     for value in NOT_NUMBERS + FLOAT_EDGES + ["0.25", "0.25,0.5", "1,2,3", "0,1", "1e-300", "1e15", "0.5,nan"]:
         cases.append(Case([*base, f"--spacing={value}", *png], ["r.png"]))
-        cases.append(Case(["render", "--kind", "perlin", "--size", "8x8", f"--spacing={value}", "-o", "r.npy"],
-                          ["r.npy"]))
+        cases.append(
+            Case(["render", "--kind", "perlin", "--size", "8x8", f"--spacing={value}", "-o", "r.npy"], ["r.npy"])
+        )
     for value in NOT_NUMBERS + FLOAT_EDGES + ["3,5", "1,2,3", "1e15", "1e16", "-1e15,1e15", "4503599627370496"]:
         cases.append(Case([*base, f"--offset={value}", *png], ["r.png"]))
-        cases.append(Case(["render", "--kind", "perlin", "--size", "8x8", f"--offset={value}", "-o", "r.npy"],
-                          ["r.npy"]))
-    for mode in ["noise", "fbm", "turbulence", "ridged", "billow", "hybrid", "pingpong", "warp", "cellular", "FBM",
-                 "", "simplex"]:
+        cases.append(
+            Case(["render", "--kind", "perlin", "--size", "8x8", f"--offset={value}", "-o", "r.npy"], ["r.npy"])
+        )
+    for mode in [
+        "noise",
+        "fbm",
+        "turbulence",
+        "ridged",
+        "billow",
+        "hybrid",
+        "pingpong",
+        "warp",
+        "cellular",
+        "FBM",
+        "",
+        "simplex",
+    ]:
         cases.append(Case([*base, f"--mode={mode}", *png], ["r.png"]))
-    for option, values in (("--octaves", NOT_NUMBERS + INT_EDGES + ["1", "64", "1000", "100000"]),
-                           ("--lacunarity", NOT_NUMBERS + FLOAT_EDGES + ["1", "2", "1e10", "0.5"]),
-                           ("--gain", NOT_NUMBERS + FLOAT_EDGES + ["1", "2", "1e10", "-2"])):
+    for option, values in (
+        ("--octaves", NOT_NUMBERS + INT_EDGES + ["1", "64", "1000", "100000"]),
+        ("--lacunarity", NOT_NUMBERS + FLOAT_EDGES + ["1", "2", "1e10", "0.5"]),
+        ("--gain", NOT_NUMBERS + FLOAT_EDGES + ["1", "2", "1e10", "-2"]),
+    ):
         for value in values:
             cases.append(Case([*base, "--mode", "fbm", f"{option}={value}", *png], ["r.png"]))
     for mode in ("ridged", "hybrid"):
@@ -341,22 +532,29 @@ def _render_cases():
         cases.append(Case([*base, "--mode", "pingpong", f"--pingpong-strength={value}", *png], ["r.png"]))
     for value in NOT_NUMBERS + FLOAT_EDGES + ["1e14", "1e15", "1e16", "-3"]:
         cases.append(Case([*base, "--mode", "warp", f"--warp-amplitude={value}", *png], ["r.png"]))
-    for option, values in (("--cell-return", ["", "f1", "f2", "f2-f1", "value", "F1", "f3"]),
-                           ("--distance", ["", "euclidean", "manhattan", "chebyshev", "hyperbolic"]),
-                           ("--jitter", NOT_NUMBERS + FLOAT_EDGES + ["0.5", "1", "1.0000001"])):
+    for option, values in (
+        ("--cell-return", ["", "f1", "f2", "f2-f1", "value", "F1", "f3"]),
+        ("--distance", ["", "euclidean", "manhattan", "chebyshev", "hyperbolic"]),
+        ("--jitter", NOT_NUMBERS + FLOAT_EDGES + ["0.5", "1", "1.0000001"]),
+    ):
         for value in values:
             cases.append(Case([*base, "--mode", "cellular", f"{option}={value}", *png], ["r.png"]))
-            cases.append(Case(["render", "--kind", "cellular", "--size", "8x8", f"{option}={value}", "-o", "r.npy"],
-                              ["r.npy"]))
+            cases.append(
+                Case(["render", "--kind", "cellular", "--size", "8x8", f"{option}={value}", "-o", "r.npy"], ["r.npy"])
+            )
         cases.append(Case([*base, f"{option}={values[1]}", *png], expect=ERROR))  # no cellular noise drawn
     for value in NOT_NUMBERS + INT_EDGES + ["2", "3", "4096", "4097", "8", "65536"]:
-        cases.append(Case(["render", "--kind", "value", f"--period={value}", "--size", "8x8", "-o", "r.npy"],
-                          ["r.npy"]))
-        cases.append(Case(["render", "--kind", "wavelet", f"--period={value}", "--size", "8x8", "-o", "r.npy"],
-                          ["r.npy"]))
-    cases += [Case(["render", "--kind", "value", "--period", "4096", "--size", "8x8x8", "-o", "r.npy"], ["r.npy"]),
-              Case(["render", "--kind", "value", "--period", "4096", "--size", "8x8x8x8", "-o", "r.npy"], ["r.npy"]),
-              Case([*base, "--period", "8", *png], expect=ERROR)]
+        cases.append(
+            Case(["render", "--kind", "value", f"--period={value}", "--size", "8x8", "-o", "r.npy"], ["r.npy"])
+        )
+        cases.append(
+            Case(["render", "--kind", "wavelet", f"--period={value}", "--size", "8x8", "-o", "r.npy"], ["r.npy"])
+        )
+    cases += [
+        Case(["render", "--kind", "value", "--period", "4096", "--size", "8x8x8", "-o", "r.npy"], ["r.npy"]),
+        Case(["render", "--kind", "value", "--period", "4096", "--size", "8x8x8x8", "-o", "r.npy"], ["r.npy"]),
+        Case([*base, "--period", "8", *png], expect=ERROR),
+    ]
     for value in ["", "1", "2", "3", "4", "0", "2.0"]:
         cases.append(Case([*kind, f"--order={value}", "-o", "r.npy"], ["r.npy"]))
     for value in NOT_NUMBERS + INT_EDGES + [str(2**64 - 1)]:
@@ -373,26 +571,38 @@ def _render_cases():
             cases.append(Case([*base, f"--scheduler={value}", "-o", output], [output]))
     for value in BAD_OUTPUTS + ["r.jpg", "r.png/", "r.tif/", "r.TIFF", "r.zarr/", "exists.zarr"]:
         cases.append(Case([*base, "-o", value], [value]))
-    cases += [Case([*base, "-o", "exists.png", "--overwrite"], ["exists.png"], OK),
-              Case([*base, "-o", "r.tif"], ["r.tif"], OK), Case([*base, "-o", "r.zarr"], ["r.zarr"], OK),
-              Case([*base, "--size", "8x8x8", "-o", "r.png"], expect=ERROR),
-              Case(["render", "{t3}", "--size", "8x8x8", "-o", "r.png"], [f"r_{k:04d}.png" for k in range(8)], OK),
-              Case(["render", "{t3}", "--size", "8x8", "-o", "r.png"], ["r.png"], OK),
-              Case(["render", "{t4}", "--size", "4x4x4", "-o", "r.npy"], ["r.npy"], OK),
-              Case(["render", "{t2}", "--kind", "value", "--size", "8x8", "-o", "r.npy"], expect=ERROR),
-              Case(["render", "--size", "8x8", "-o", "r.npy"], expect=ERROR),
-              Case(["render", "--kind", "perlin", "--size", "8x8"], expect=ERROR),
-              Case(["render", "--kind", "perlin", "--mode", "cellular", "--size", "8x8", "-o", "r.npy"],
-                   expect=ERROR),
-              Case(["render", "--kind", "perlin", "--octaves", "3", "--size", "8x8", "-o", "r.npy"], expect=ERROR)]
+    cases += [
+        Case([*base, "-o", "exists.png", "--overwrite"], ["exists.png"], OK),
+        Case([*base, "-o", "r.tif"], ["r.tif"], OK),
+        Case([*base, "-o", "r.zarr"], ["r.zarr"], OK),
+        Case([*base, "--size", "8x8x8", "-o", "r.png"], expect=ERROR),
+        Case(["render", "{t3}", "--size", "8x8x8", "-o", "r.png"], [f"r_{k:04d}.png" for k in range(8)], OK),
+        Case(["render", "{t3}", "--size", "8x8", "-o", "r.png"], ["r.png"], OK),
+        Case(["render", "{t4}", "--size", "4x4x4", "-o", "r.npy"], ["r.npy"], OK),
+        Case(["render", "{t2}", "--kind", "value", "--size", "8x8", "-o", "r.npy"], expect=ERROR),
+        Case(["render", "--size", "8x8", "-o", "r.npy"], expect=ERROR),
+        Case(["render", "--kind", "perlin", "--size", "8x8"], expect=ERROR),
+        Case(["render", "--kind", "perlin", "--mode", "cellular", "--size", "8x8", "-o", "r.npy"], expect=ERROR),
+        Case(["render", "--kind", "perlin", "--octaves", "3", "--size", "8x8", "-o", "r.npy"], expect=ERROR),
+    ]
     return cases
 
 
 def _export_cases():
     cases = []
-    for format_, suffix in [("npy", ".npy"), ("raw", ".raw"), ("png", ".png"), ("c", ".h"), ("glsl", ".glsl"),
-                            ("glsl-vulkan", ".glsl"), ("hlsl", ".hlsl"), ("wgsl", ".wgsl"), ("osl", ".osl"),
-                            ("dds", ".dds"), ("exr", ".exr")]:
+    for format_, suffix in [
+        ("npy", ".npy"),
+        ("raw", ".raw"),
+        ("png", ".png"),
+        ("c", ".h"),
+        ("glsl", ".glsl"),
+        ("glsl-vulkan", ".glsl"),
+        ("hlsl", ".hlsl"),
+        ("wgsl", ".wgsl"),
+        ("osl", ".osl"),
+        ("dds", ".dds"),
+        ("exr", ".exr"),
+    ]:
         cases.append(Case(["export", "{t2}", "--format", format_, "-o", f"e{suffix}"], [f"e{suffix}"]))
         cases.append(Case(["export", "{t3}", "--format", format_, "-o", f"e{suffix}"], [f"e{suffix}"]))
         cases.append(Case(["export", "{t1}", "-o", f"e{suffix}"], [f"e{suffix}"]))
@@ -410,18 +620,39 @@ def _export_cases():
         cases.append(Case(["export", "{t2}", f"--bounds={value}", "-o", "e.h"], ["e.h"]))
     for value in NOT_NUMBERS + INT_EDGES + ["1", "2", "3", "4"]:
         cases.append(Case(["export", "{t2}", f"--dim={value}", "-o", "e.glsl"], ["e.glsl"]))
-    for value in ["", "int", "float", "main", "texture", "1abc", "a-b", "é", "a" * 300, "__reserved", "noise",
-                  "my_table", " ", "a b", "fn", "var", "shader"]:
+    for value in [
+        "",
+        "int",
+        "float",
+        "main",
+        "texture",
+        "1abc",
+        "a-b",
+        "é",
+        "a" * 300,
+        "__reserved",
+        "noise",
+        "my_table",
+        " ",
+        "a b",
+        "fn",
+        "var",
+        "shader",
+    ]:
         cases.append(Case(["export", "{t2}", f"--name={value}", "-o", "e.h"], ["e.h"]))
         cases.append(Case(["export", "{t2}", f"--name={value}", "-o", "e.wgsl"], ["e.wgsl"]))
     for option in ("--group", "--binding"):
         for value in NOT_NUMBERS + INT_EDGES + ["3", "4", "999", "1000"]:
             cases.append(Case(["export", "{t2}", f"{option}={value}", "-o", "e.wgsl"], ["e.wgsl"]))
-            cases.append(Case(["export", "{t2}", "--format", "glsl-vulkan", f"{option}={value}", "-o", "e.glsl"],
-                              ["e.glsl"]))
+            cases.append(
+                Case(["export", "{t2}", "--format", "glsl-vulkan", f"{option}={value}", "-o", "e.glsl"], ["e.glsl"])
+            )
         cases.append(Case(["export", "{t2}", f"{option}=1", "-o", "e.h"], expect=ERROR))  # C has no bindings
-    cases += [Case(["export", "{t2}", "-o", "exists.h", "--overwrite"], ["exists.h"], OK),
-              Case(["export", "{t2}"], expect=ERROR), Case(["export", "-o", "e.h"], expect=ERROR)]
+    cases += [
+        Case(["export", "{t2}", "-o", "exists.h", "--overwrite"], ["exists.h"], OK),
+        Case(["export", "{t2}"], expect=ERROR),
+        Case(["export", "-o", "e.h"], expect=ERROR),
+    ]
     return cases
 
 
@@ -430,14 +661,33 @@ ANALYZE_BASE = ["--seeds", "1", "--tiles", "1", "--size", "8", "--no-figures", "
 
 def _analyze_cases():
     cases = []
-    for value in ["", "value", "simplex", "value,value", "value+ridged", "value+simplex", "table", "stabilized",
-                  ",", "perlin,", "VALUE", "cellular"]:
-        cases.append(Case(["analyze", f"--compare={value}", *ANALYZE_BASE], ["report"], slow=value in (
-            "value", "value,value", "value+ridged", "perlin,", "VALUE", "cellular")))
-    for option, values in (("--seeds", NOT_NUMBERS + OTHER_DIGITS + ["0", "-1", HUGE, "1.5"]),
-                           ("--tiles", NOT_NUMBERS + OTHER_DIGITS + ["0", "-1", HUGE, "1.5"]),
-                           ("--size", NOT_NUMBERS + OTHER_DIGITS + ["0", "7", "-8", HUGE, "1.5"]),
-                           ("--seed", NOT_NUMBERS + OTHER_DIGITS + ["-1", "1.5", HUGE])):
+    for value in [
+        "",
+        "value",
+        "simplex",
+        "value,value",
+        "value+ridged",
+        "value+simplex",
+        "table",
+        "stabilized",
+        ",",
+        "perlin,",
+        "VALUE",
+        "cellular",
+    ]:
+        cases.append(
+            Case(
+                ["analyze", f"--compare={value}", *ANALYZE_BASE],
+                ["report"],
+                slow=value in ("value", "value,value", "value+ridged", "perlin,", "VALUE", "cellular"),
+            )
+        )
+    for option, values in (
+        ("--seeds", NOT_NUMBERS + OTHER_DIGITS + ["0", "-1", HUGE, "1.5"]),
+        ("--tiles", NOT_NUMBERS + OTHER_DIGITS + ["0", "-1", HUGE, "1.5"]),
+        ("--size", NOT_NUMBERS + OTHER_DIGITS + ["0", "7", "-8", HUGE, "1.5"]),
+        ("--seed", NOT_NUMBERS + OTHER_DIGITS + ["-1", "1.5", HUGE]),
+    ):
         for value in values:
             argv = ["analyze", "--compare", "value", *ANALYZE_BASE, f"{option}={value}"]
             cases.append(Case(argv, expect=EITHER if value in OTHER_DIGITS else ERROR))
@@ -449,9 +699,10 @@ def _analyze_cases():
             cases.append(Case(["analyze", "{t2}", "--stabilized", ref(name), *ANALYZE_BASE], expect=ERROR))
     for value in ["", "exists.npy", "report/", "missing/folder/report", "/proc/report"]:
         cases.append(Case(["analyze", "--compare", "value", *ANALYZE_BASE[:-2], "-o", value]))
-    cases += [Case(["analyze", "--compare", "value", "--seeds", "1000000000", *ANALYZE_BASE[2:]], expect=ERROR,
-                   slow=True),
-              Case(["analyze", "--compare", "value", *ANALYZE_BASE[:-2]], expect=ERROR)]
+    cases += [
+        Case(["analyze", "--compare", "value", "--seeds", "1000000000", *ANALYZE_BASE[2:]], expect=ERROR, slow=True),
+        Case(["analyze", "--compare", "value", *ANALYZE_BASE[:-2]], expect=ERROR),
+    ]
     return cases
 
 
@@ -459,25 +710,49 @@ def _demo_cases():
     cases = []
     for value in ["", "exists.npy", "demo/../exists.npy", "/proc/demo", "missing/\x00", "a" * 300]:
         cases.append(Case(["demo", "--output-dir", value, "--no-figures"], expect=ERROR))
-    cases += [Case(["demo", "--output-dir", "filled", "--no-figures"], expect=ERROR),
-              Case(["demo", "--no-figures", "--unknown"], expect=ERROR),
-              Case(["demo", "--output-dir", "demo", "--no-figures"], ["demo/plain.npy", "demo/stabilized.npz",
-                                                                       "demo/README.md"], OK, slow=True)]
+    cases += [
+        Case(["demo", "--output-dir", "filled", "--no-figures"], expect=ERROR),
+        Case(["demo", "--no-figures", "--unknown"], expect=ERROR),
+        Case(
+            ["demo", "--output-dir", "demo", "--no-figures"],
+            ["demo/plain.npy", "demo/stabilized.npz", "demo/README.md"],
+            OK,
+            slow=True,
+        ),
+    ]
     return cases
 
 
 def _help_cases():
-    cases = [Case(["--help"], expect=OK), Case(["-h"], expect=OK), Case(["--version"], expect=OK),
-             Case([], expect=ERROR), Case(["simplex"], expect=ERROR), Case(["--bogus"], expect=ERROR),
-             Case(["--version", "render"], expect=OK), Case([""], expect=ERROR)]
+    cases = [
+        Case(["--help"], expect=OK),
+        Case(["-h"], expect=OK),
+        Case(["--version"], expect=OK),
+        Case([], expect=ERROR),
+        Case(["simplex"], expect=ERROR),
+        Case(["--bogus"], expect=ERROR),
+        Case(["--version", "render"], expect=OK),
+        Case([""], expect=ERROR),
+    ]
     for name in ("measure", "stabilize", "render", "export", "analyze", "demo"):
-        cases += [Case([name, "--help"], expect=OK), Case([name, "-h"], expect=OK),
-                  Case([name, "--help", "--bogus"]), Case([name, "--bogus"], expect=ERROR)]
+        cases += [
+            Case([name, "--help"], expect=OK),
+            Case([name, "-h"], expect=OK),
+            Case([name, "--help", "--bogus"]),
+            Case([name, "--bogus"], expect=ERROR),
+        ]
     return cases
 
 
-CASES = (_measure_cases() + _stabilize_cases() + _render_cases() + _export_cases() + _analyze_cases()
-         + _demo_cases() + _help_cases())
+CASES = (
+    _measure_cases()
+    + _stabilize_cases()
+    + _render_cases()
+    + _export_cases()
+    + _analyze_cases()
+    + _demo_cases()
+    + _help_cases()
+)
 
 
 # ----------------------------------------------------------------------------------------------------------
@@ -529,8 +804,9 @@ def _on_alarm(signum, frame):
 def test_hostile_invocation(case, inputs, runner, tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
     _prepare(tmp_path)
-    argv = [part.format(**{name: str(path) for name, path in inputs.items()}) if "{" in part else part
-            for part in case.argv]
+    argv = [
+        part.format(**{name: str(path) for name, path in inputs.items()}) if "{" in part else part for part in case.argv
+    ]
     before = _listing(tmp_path)
     previous = signal.signal(signal.SIGALRM, _on_alarm)
     signal.alarm(HANG_SECONDS)

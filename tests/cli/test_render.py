@@ -67,8 +67,25 @@ def test_whole_periods_tile_seamlessly(kind, tmp_path):
 def test_same_seed_same_bytes(tmp_path):
     a, b = tmp_path / "a.png", tmp_path / "b.png"
     for path in (a, b):
-        main(["render", "--kind", "wavelet", "--seed", "5", "--period", "16", "--size", "32x32", "--mode", "fbm",
-              "--octaves", "3", "-o", str(path)])
+        main(
+            [
+                "render",
+                "--kind",
+                "wavelet",
+                "--seed",
+                "5",
+                "--period",
+                "16",
+                "--size",
+                "32x32",
+                "--mode",
+                "fbm",
+                "--octaves",
+                "3",
+                "-o",
+                str(path),
+            ]
+        )
     assert a.read_bytes() == b.read_bytes()
 
 
@@ -87,8 +104,25 @@ def test_3d_volume_npy_and_png_stack(tmp_path):
 
 def test_turbulence_mode_and_scale(tmp_path):
     out = tmp_path / "t.npy"
-    main(["render", "--kind", "perlin", "--size", "8x8", "--spacing", "0.3", "--offset", "2", "--mode", "turbulence",
-          "--octaves", "2", "-o", str(out)])
+    main(
+        [
+            "render",
+            "--kind",
+            "perlin",
+            "--size",
+            "8x8",
+            "--spacing",
+            "0.3",
+            "--offset",
+            "2",
+            "--mode",
+            "turbulence",
+            "--octaves",
+            "2",
+            "-o",
+            str(out),
+        ]
+    )
     turbulence = stabnoise.FractalNoise(stabnoise.PerlinNoise(dim=2), mode="turbulence", octaves=2)
     expected = turbulence.grid((8, 8), spacing=0.3, offset=2.0)
     np.testing.assert_allclose(np.load(out), expected)
@@ -200,8 +234,25 @@ def test_available_memory_is_read_from_the_machine():
 
 def test_offset_and_spacing_per_axis(tmp_path):
     out = tmp_path / "n.png"
-    main(["render", "--kind", "value", "--seed", "1", "--period", "8", "--size", "8x6", "--offset", "3,5",
-          "--spacing", "0.5,0.25", "-o", str(out)])
+    main(
+        [
+            "render",
+            "--kind",
+            "value",
+            "--seed",
+            "1",
+            "--period",
+            "8",
+            "--size",
+            "8x6",
+            "--offset",
+            "3,5",
+            "--spacing",
+            "0.5,0.25",
+            "-o",
+            str(out),
+        ]
+    )
     pixels, text = read_png(out)
     assert json.loads(text["stabnoise:offset"]) == [3.0, 5.0] and json.loads(text["stabnoise:spacing"]) == [0.5, 0.25]
     noise = stabnoise.ValueNoise((8, 8), rng=1)
@@ -213,8 +264,25 @@ def test_offset_and_spacing_per_axis(tmp_path):
 def test_png_range_is_finite_for_a_large_finite_gain(tmp_path):
     """A gain whose sum stays finite is accepted, and the PNG states a finite range (not ±Infinity)."""
     out = tmp_path / "n.png"
-    main(["render", "--kind", "value", "--period", "8", "--size", "8x8", "--mode", "fbm", "--octaves", "3",
-          "--gain", "1e100", "-o", str(out)])
+    main(
+        [
+            "render",
+            "--kind",
+            "value",
+            "--period",
+            "8",
+            "--size",
+            "8x8",
+            "--mode",
+            "fbm",
+            "--octaves",
+            "3",
+            "--gain",
+            "1e100",
+            "-o",
+            str(out),
+        ]
+    )
     _, text = read_png(out)
     assert all(np.isfinite(json.loads(text["stabnoise:range"])))
 
@@ -237,25 +305,37 @@ def test_seed_with_a_table_is_the_deprecated_spelling_of_variant(tmp_path, capsy
         output = str(tmp_path / f"{option}.npy")
         code, out, err = run(["render", "default-2d", option, "4", "--size", "16x16", "-o", output], capsys)
         assert code == 0 and "variant 4" in out, err
-        assert err == ("note: --seed with a TABLE is deprecated and will be removed after 0.2.x; use --variant\n"
-                       if option == "--seed" else "")
+        assert err == (
+            "note: --seed with a TABLE is deprecated and will be removed after 0.2.x; use --variant\n"
+            if option == "--seed"
+            else ""
+        )
     assert (tmp_path / "--seed.npy").read_bytes() == (tmp_path / "--variant.npy").read_bytes()
-    code, _, err = run(["render", "default-2d", "--seed", "4", "--variant", "4", "--size", "16x16", "-o",
-                        str(tmp_path / "x.npy")], capsys)
+    code, _, err = run(
+        ["render", "default-2d", "--seed", "4", "--variant", "4", "--size", "16x16", "-o", str(tmp_path / "x.npy")],
+        capsys,
+    )
     assert code == 2 and err.count("\n") == 1 and "give either --variant or --seed" in err
-    code, _, err = run(["render", "--kind", "value", "--variant", "4", "--size", "16x16", "-o",
-                        str(tmp_path / "x.npy")], capsys)
+    code, _, err = run(
+        ["render", "--kind", "value", "--variant", "4", "--size", "16x16", "-o", str(tmp_path / "x.npy")], capsys
+    )
     assert code == 2 and err.count("\n") == 1 and "--variant 4 does not apply to --kind value" in err
 
 
-@pytest.mark.parametrize(("option", "value", "message"),
-                         [("--variant", "x", "'--variant'"), ("--variant", "-1", "'--variant'"),
-                          ("--variant", "3", "--variant 3: a table of shape (16,)"),
-                          ("--seed", "3", "--seed 3: a table of shape (16,)")])
+@pytest.mark.parametrize(
+    ("option", "value", "message"),
+    [
+        ("--variant", "x", "'--variant'"),
+        ("--variant", "-1", "'--variant'"),
+        ("--variant", "3", "--variant 3: a table of shape (16,)"),
+        ("--seed", "3", "--seed 3: a table of shape (16,)"),
+    ],
+)
 def test_a_variant_a_table_cannot_have_is_refused(option, value, message, tmp_path, capsys, rng):
     np.save(tmp_path / "t.npy", rng.uniform(-1, 1, 16))  # a plain 1D array: no variant keeps its measures
-    code, _, err = run(["render", str(tmp_path / "t.npy"), option, value, "--size", "16", "-o",
-                        str(tmp_path / "x.npy")], capsys)
+    code, _, err = run(
+        ["render", str(tmp_path / "t.npy"), option, value, "--size", "16", "-o", str(tmp_path / "x.npy")], capsys
+    )
     assert code == 2 and message in err and err.count("\n") == 1, err
     assert not (tmp_path / "x.npy").exists()
 
@@ -309,13 +389,16 @@ def test_a_later_write_removes_the_temporaries_of_a_killed_writer(tmp_path, caps
         "from stabnoise.cli.main import main\n"
         "main(['render', '--kind', 'perlin', '--size', '8x8x8', '-o', sys.argv[1]])\n"
     )
-    env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(Path(stabnoise.__file__).parents[1]),
-                                                        os.environ.get("PYTHONPATH", "")])}
+    env = {
+        **os.environ,
+        "PYTHONPATH": os.pathsep.join([str(Path(stabnoise.__file__).parents[1]), os.environ.get("PYTHONPATH", "")]),
+    }
     killed = subprocess.Popen([sys.executable, "-c", script, str(tmp_path / "v.png")], env=env)
     assert killed.wait(timeout=120) == -signal.SIGKILL
     left = sorted(p.name for p in tmp_path.iterdir())
-    assert len(left) == 8 and all(name.startswith(".v_") and f"{TEMPORARY_MARK}{killed.pid}-{_HOST}." in name
-                                for name in left)
+    assert len(left) == 8 and all(
+        name.startswith(".v_") and f"{TEMPORARY_MARK}{killed.pid}-{_HOST}." in name for name in left
+    )
     # a temporary of a running writer (this process) and one of the dead pid on another host stay
     running = tmp_path / f".w.npy{TEMPORARY_MARK}{os.getpid()}-{_HOST}.1.npy"
     elsewhere = tmp_path / f".w.npy{TEMPORARY_MARK}{killed.pid}-another_host.2.npy"

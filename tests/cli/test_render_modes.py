@@ -15,11 +15,17 @@ from stabnoise.cli.main import main
     ("argv", "mode", "options"),
     [
         (["--mode", "ridged"], "ridged", {}),
-        (["--mode", "ridged", "--signal-offset", "0.8", "--ridge-gain", "1.5", "--octaves", "4"], "ridged",
-         {"signal_offset": 0.8, "ridge_gain": 1.5, "octaves": 4}),
+        (
+            ["--mode", "ridged", "--signal-offset", "0.8", "--ridge-gain", "1.5", "--octaves", "4"],
+            "ridged",
+            {"signal_offset": 0.8, "ridge_gain": 1.5, "octaves": 4},
+        ),
         (["--mode", "billow", "--gain", "0.6"], "billow", {"gain": 0.6}),
-        (["--mode", "hybrid", "--signal-offset", "0.5", "--lacunarity", "3"], "hybrid",
-         {"signal_offset": 0.5, "lacunarity": 3}),
+        (
+            ["--mode", "hybrid", "--signal-offset", "0.5", "--lacunarity", "3"],
+            "hybrid",
+            {"signal_offset": 0.5, "lacunarity": 3},
+        ),
         (["--mode", "pingpong", "--pingpong-strength", "1.5"], "pingpong", {"strength": 1.5}),
         (["--mode", "warp", "--warp-amplitude", "4", "--octaves", "3"], "warp", {"amplitude": 4.0, "octaves": 3}),
         (["--mode", "WARP"], "warp", {}),
@@ -46,10 +52,14 @@ def test_png_states_the_mode_its_settings_and_range(tmp_path):
 @pytest.mark.parametrize(
     ("argv", "message"),
     [
-        (["--mode", "warp", "--warp-amplitude", "nan"],
-         "--warp-amplitude must be a finite number (lattice units); got nan"),
-        (["--mode", "warp", "--warp-amplitude", "inf"],
-         "--warp-amplitude must be a finite number (lattice units); got inf"),
+        (
+            ["--mode", "warp", "--warp-amplitude", "nan"],
+            "--warp-amplitude must be a finite number (lattice units); got nan",
+        ),
+        (
+            ["--mode", "warp", "--warp-amplitude", "inf"],
+            "--warp-amplitude must be a finite number (lattice units); got inf",
+        ),
         (["--mode", "warp", "--warp-amplitude", "-inf"], "--warp-amplitude must be a finite number"),
         (["--mode", "warp", "--warp-amplitude", "1e300"], "amplitude must be at most 2.23393e+12"),
         (["--mode", "billow", "--warp-amplitude", "2"], "--warp-amplitude 2.0 does not apply to --mode billow"),

@@ -47,10 +47,26 @@ def test_same_seed_same_bytes(tmp_path, capsys):
 
 def test_options_reach_the_optimizer(tmp_path, capsys):
     output = tmp_path / "t.npy"
-    main([
-        "stabilize", "--shape", "32", "--weights", "1,2,3", "--bounds", "0,1", "--autocorrelation", "aperiodic",
-        "--method", "paper", "--max-iter", "3", "-q", "-o", str(output),
-    ])
+    main(
+        [
+            "stabilize",
+            "--shape",
+            "32",
+            "--weights",
+            "1,2,3",
+            "--bounds",
+            "0,1",
+            "--autocorrelation",
+            "aperiodic",
+            "--method",
+            "paper",
+            "--max-iter",
+            "3",
+            "-q",
+            "-o",
+            str(output),
+        ]
+    )
     table = np.load(output)
     assert table.shape == (32,) and 0 <= table.min() and table.max() <= 1
 
@@ -154,9 +170,19 @@ def test_initial_table_lends_its_declared_bounds(tmp_path, capsys):
     main(["stabilize", "--initial", str(initial), "--max-iter", "4", "-q", "-o", str(output)])
     loaded = load_table(output)
     assert loaded.bounds == (0.0, 1.0) and loaded.periodic is False
-    main([
-        "stabilize", "--initial", str(initial), "--bounds=-1,1", "--max-iter", "4", "-q", "-o", str(tmp_path / "b.npz")
-    ])
+    main(
+        [
+            "stabilize",
+            "--initial",
+            str(initial),
+            "--bounds=-1,1",
+            "--max-iter",
+            "4",
+            "-q",
+            "-o",
+            str(tmp_path / "b.npz"),
+        ]
+    )
     assert load_table(tmp_path / "b.npz").bounds == (-1.0, 1.0)  # --bounds wins
 
 
@@ -174,8 +200,10 @@ def _npz(path, members):
         (lambda p: np.save(open(p, "wb"), np.zeros((8, 8))), "bare .npy array, not an .npz archive"),
         (lambda p: _npz(p, {"table": np.zeros((8, 8)), "metadata": np.array("[1, 2]")}), "it must be a JSON object"),
         (lambda p: _npz(p, {"table": np.zeros((8, 8)), "metadata": np.array("{nope")}), "metadata that is not JSON"),
-        (lambda p: _npz(p, {"table": np.zeros((8, 8)), "metadata": np.array('{"bounds": [false, true]}')}),
-         "two numbers"),
+        (
+            lambda p: _npz(p, {"table": np.zeros((8, 8)), "metadata": np.array('{"bounds": [false, true]}')}),
+            "two numbers",
+        ),
         (lambda p: _npz(p, {"table": np.zeros((8, 8)), "metadata": np.array('{"periodic": "no"}')}), "periodic in"),
         (lambda p: _npz(p, {"table": np.zeros((8, 8)), "metadata": np.array('{"band_limit": 3}')}), "band_limit in"),
     ],
@@ -258,8 +286,20 @@ def test_isotropic_preset_and_band_limit_reach_the_file_and_measure(tmp_path, ca
     code, out, _ = run(["measure", str(output), "--json", "--band-limit", "separable"], capsys)
     assert json.loads(out)["bl"] == pytest.approx(stabnoise.bl(loaded.values), rel=1e-12)
     separable = tmp_path / "s.npz"
-    main(["stabilize", "--initial", str(output), "--band-limit", "separable", "--max-iter", "2", "-q", "-o",
-          str(separable)])
+    main(
+        [
+            "stabilize",
+            "--initial",
+            str(output),
+            "--band-limit",
+            "separable",
+            "--max-iter",
+            "2",
+            "-q",
+            "-o",
+            str(separable),
+        ]
+    )
     assert load_table(separable).band_limit == "separable"  # the option beats the initial table's
 
 
@@ -271,8 +311,13 @@ def test_measure_refuses_an_unknown_band_limit(tmp_path, capsys):
     assert len(err.strip().splitlines()) == 1
 
 
-@pytest.mark.parametrize("command", [["stabilize", "--shape", "8,8", "--max-iter", "1", "-q", "-o", "t.npy"],
-                                     ["render", "--kind", "value", "--period", "8", "--size", "8x8", "-o", "t.npy"]])
+@pytest.mark.parametrize(
+    "command",
+    [
+        ["stabilize", "--shape", "8,8", "--max-iter", "1", "-q", "-o", "t.npy"],
+        ["render", "--kind", "value", "--period", "8", "--size", "8x8", "-o", "t.npy"],
+    ],
+)
 def test_seeds_beyond_64_bits_are_refused_with_the_range(command, tmp_path, capsys, monkeypatch):
     monkeypatch.chdir(tmp_path)
     code, _, err = run([*command, "--seed", str(2**64)], capsys)
@@ -285,11 +330,15 @@ def test_seeds_beyond_64_bits_are_refused_with_the_range(command, tmp_path, caps
 @pytest.mark.parametrize(
     ("argv", "message"),
     [
-        (["--shape", "128,128", "--method", "paper"],
-         "--shape 128,128: stabilizing a 128x128 table with method paper would take about 31 hours, beyond the 3 "
-         "hours allowed without a limit; give --max-time SECONDS or --max-iter N"),
-        (["--dim", "2", "--size", "32768"],  # as if the memory were there
-         "--dim 2 --size 32768: stabilizing a 32768x32768 table with method spectral would take about 8.9 hours"),
+        (
+            ["--shape", "128,128", "--method", "paper"],
+            "--shape 128,128: stabilizing a 128x128 table with method paper would take about 31 hours, beyond the 3 "
+            "hours allowed without a limit; give --max-time SECONDS or --max-iter N",
+        ),
+        (
+            ["--dim", "2", "--size", "32768"],  # as if the memory were there
+            "--dim 2 --size 32768: stabilizing a 32768x32768 table with method spectral would take about 8.9 hours",
+        ),
     ],
 )
 def test_a_run_estimated_beyond_hours_is_refused_before_it_starts(argv, message, tmp_path, capsys, monkeypatch):
@@ -305,11 +354,14 @@ def test_a_run_estimated_beyond_hours_is_refused_before_it_starts(argv, message,
 
 def test_a_run_estimated_beyond_hours_runs_with_a_limit_and_says_its_estimate(tmp_path, capsys):
     output = tmp_path / "t.npz"
-    code, out, err = run(["stabilize", "--shape", "128,128", "--method", "paper", "--max-time", "0.2", "-o",
-                          str(output)], capsys)
+    code, out, err = run(
+        ["stabilize", "--shape", "128,128", "--method", "paper", "--max-time", "0.2", "-o", str(output)], capsys
+    )
     assert code == 0, err
-    assert err.splitlines()[0] == ("stabilizing a 128x128 table, estimated 31 hours, at most 0.2 s (--max-time) "
-                                   "(Ctrl-C stops and saves the best so far)")
+    assert err.splitlines()[0] == (
+        "stabilizing a 128x128 table, estimated 31 hours, at most 0.2 s (--max-time) "
+        "(Ctrl-C stops and saves the best so far)"
+    )
     assert "reached max_time=0.2 s" in out and f"saved {output}" in out
     loaded = load_table(output)
     assert loaded.values.shape == (128, 128) and loaded.metadata["max_time"] == 0.2
@@ -322,4 +374,10 @@ def test_the_estimate_is_shown_for_large_tables_only():
     assert estimated_seconds((16, 16), "paper") > estimated_seconds((256, 256), "spectral")  # the paper's is slower
     assert estimated_seconds((64, 64), "spectral", runs=2) == 2 * estimated_seconds((64, 64), "spectral")
     assert [duration(s) for s in (4.2, 42, 420, 4200, 42000, 420000)] == [
-        "4.2 s", "42 s", "7 min", "70 min", "12 hours", "4.9 days"]
+        "4.2 s",
+        "42 s",
+        "7 min",
+        "70 min",
+        "12 hours",
+        "4.9 days",
+    ]

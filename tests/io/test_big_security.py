@@ -48,8 +48,7 @@ def _pickled(marker, field="x", **fields):
 HANDSHAKE = {"compression": None, "python": [3, 11, 0], "pickle-protocol": 5}
 REPLIES = {
     "a pickle in the handshake": lambda marker: [_pickled(marker, **HANDSHAKE)] * 2,
-    "a pickle in the identity": lambda marker: [_message(msgpack.dumps(HANDSHAKE)),
-                                                 _pickled(marker, field="type")],
+    "a pickle in the identity": lambda marker: [_message(msgpack.dumps(HANDSHAKE)), _pickled(marker, field="type")],
     "a worker": lambda marker: [_message(msgpack.dumps(HANDSHAKE)), _message(msgpack.dumps({"type": "Worker"}))],
     "a web server": lambda marker: [b"HTTP/1.1 400 Bad Request\r\nContent-Length: 0\r\n\r\n"],
 }
@@ -84,8 +83,9 @@ def listener():
 def test_what_answers_at_a_wrong_address_is_refused_without_running_what_it_sends(kind, listener, tmp_path, capsys):
     marker = tmp_path / "ran"
     address = listener(REPLIES[kind](marker))
-    code, _, err = run(["render", "default-2d", "--size", "32x32", "--scheduler", address,
-                        "-o", str(tmp_path / "f.zarr")], capsys)
+    code, _, err = run(
+        ["render", "default-2d", "--size", "32x32", "--scheduler", address, "-o", str(tmp_path / "f.zarr")], capsys
+    )
     assert not marker.exists(), "the probe deserialized a pickle sent by the listener"
     assert code == 2 and f"--scheduler {address}: what answers there is not a Dask scheduler" in err, err
     assert err.count("\n") == 1
@@ -95,8 +95,9 @@ def test_what_answers_at_a_wrong_address_is_refused_without_running_what_it_send
 def test_the_probe_reads_a_real_schedulers_identity():
     from stabnoise.io.schedulers import probe_scheduler
 
-    with distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=False, protocol="tcp://",
-                                  host="127.0.0.1", dashboard_address=":0") as cluster:
+    with distributed.LocalCluster(
+        n_workers=1, threads_per_worker=1, processes=False, protocol="tcp://", host="127.0.0.1", dashboard_address=":0"
+    ) as cluster:
         identity = probe_scheduler(cluster.scheduler_address)
     assert identity["type"] == "Scheduler" and identity["address"] == cluster.scheduler_address
 
@@ -104,6 +105,7 @@ def test_the_probe_reads_a_real_schedulers_identity():
 # -------------------------------------------------------------------------------------------- stalls
 def _read_message(connection):
     """The first frame of the next message a client sends, as msgpack (None if it is not plain msgpack)."""
+
     def exactly(size):
         data = b""
         while len(data) < size:
@@ -136,8 +138,14 @@ def stalling_scheduler():
     """
     server = socket.create_server(("127.0.0.1", 0))
     address = f"tcp://127.0.0.1:{server.getsockname()[1]}"
-    identity = {"type": "Scheduler", "id": "Scheduler-fake", "address": address, "services": {}, "started": 0.0,
-                "workers": {}}
+    identity = {
+        "type": "Scheduler",
+        "id": "Scheduler-fake",
+        "address": address,
+        "services": {},
+        "started": 0.0,
+        "workers": {},
+    }
     stop, connections = threading.Event(), []
 
     def handle(connection, first, stall):
@@ -206,8 +214,9 @@ def test_a_scheduler_that_stalls_after_the_probe_is_an_error_within_the_timeout(
 
     error = _within(60, connect).get("error")  # "after the registration" hung for ever
     assert isinstance(error, stabnoise.InputError), repr(error)
-    assert str(error).startswith(f"--scheduler {address}: the scheduler answered who it is, then did not complete "
-                                 f"the connection within 1 s"), error
+    assert str(error).startswith(
+        f"--scheduler {address}: the scheduler answered who it is, then did not complete the connection within 1 s"
+    ), error
 
 
 @pytest.mark.slow
@@ -215,14 +224,27 @@ def test_a_render_on_a_stalled_scheduler_is_a_one_line_error_and_writes_nothing(
     """The command as its user runs it, with the default timeout (5 s): no hang, a line naming the address."""
     address = stalling_scheduler("after the registration")
     code = "import sys; from stabnoise.cli.main import main; sys.argv[0] = 'stabnoise'; main()"
-    argv = [sys.executable, "-c", code, "render", "default-2d", "--size", "32x32", "--scheduler", address,
-            "-o", str(tmp_path / "f.zarr")]
+    argv = [
+        sys.executable,
+        "-c",
+        code,
+        "render",
+        "default-2d",
+        "--size",
+        "32x32",
+        "--scheduler",
+        address,
+        "-o",
+        str(tmp_path / "f.zarr"),
+    ]
     env = {**os.environ, "PYTHONPATH": os.pathsep.join(sys.path)}
     done = subprocess.run(argv, capture_output=True, text=True, env=env, timeout=120)  # it used to hang for ever
     assert done.returncode == 2, (done.stdout, done.stderr)
     assert done.stderr.count("\n") == 1, done.stderr
-    assert f"--scheduler {address}: the scheduler answered who it is, then did not complete the connection " \
-           f"within 5 s" in done.stderr
+    assert (
+        f"--scheduler {address}: the scheduler answered who it is, then did not complete the connection "
+        f"within 5 s" in done.stderr
+    )
     assert not list(tmp_path.iterdir())
 
 
@@ -243,14 +265,37 @@ def tls_cluster(tmp_path_factory):
     folder = tmp_path_factory.mktemp("tls") / "certificates"
     names = _write_certificates(security, folder)
     (folder / "security.yaml").write_text("".join(f"{key}: {name}\n" for key, name in names.items()))
-    with distributed.LocalCluster(n_workers=1, threads_per_worker=2, processes=False, protocol="tls://",
-                                  security=security, host="127.0.0.1", dashboard_address=":0") as cluster:
+    with distributed.LocalCluster(
+        n_workers=1,
+        threads_per_worker=2,
+        processes=False,
+        protocol="tls://",
+        security=security,
+        host="127.0.0.1",
+        dashboard_address=":0",
+    ) as cluster:
         yield cluster.scheduler_address, folder
 
 
 def _render(capsys, out, *options):
-    return run(["render", "default-2d", "--mode", "fbm", "--octaves", "3", "--size", "96x80", "--chunks", "32",
-                "-o", str(out), *options], capsys)
+    return run(
+        [
+            "render",
+            "default-2d",
+            "--mode",
+            "fbm",
+            "--octaves",
+            "3",
+            "--size",
+            "96x80",
+            "--chunks",
+            "32",
+            "-o",
+            str(out),
+            *options,
+        ],
+        capsys,
+    )
 
 
 def _same_store(first, second):
@@ -261,8 +306,9 @@ def _same_store(first, second):
 def test_tls_render_with_a_security_file_equals_the_render_here(tls_cluster, tmp_path, capsys):
     address, folder = tls_cluster
     assert address.startswith("tls://")
-    code, stdout, err = _render(capsys, tmp_path / "tls.zarr", "--scheduler", address,
-                                "--scheduler-security", str(folder / "security.yaml"))
+    code, stdout, err = _render(
+        capsys, tmp_path / "tls.zarr", "--scheduler", address, "--scheduler-security", str(folder / "security.yaml")
+    )
     assert code == 0, err
     assert "in 9 chunks" in stdout
     assert _render(capsys, tmp_path / "here.zarr")[0] == 0
@@ -276,18 +322,30 @@ def test_tls_render_with_the_dask_config_and_a_json_file(tls_cluster, tmp_path, 
     import dask
 
     address, folder = tls_cluster
-    config = {"distributed.comm.tls.ca-file": str(folder / "ca.pem"),
-              "distributed.comm.tls.client.cert": str(folder / "client.pem"),
-              "distributed.comm.tls.client.key": str(folder / "client.key")}
+    config = {
+        "distributed.comm.tls.ca-file": str(folder / "ca.pem"),
+        "distributed.comm.tls.client.cert": str(folder / "client.pem"),
+        "distributed.comm.tls.client.key": str(folder / "client.key"),
+    }
     with dask.config.set(config):
         code, _, err = _render(capsys, tmp_path / "config.zarr", "--scheduler", address)
     assert code == 0, err
     settings = tmp_path / "security.json"
-    settings.write_text(json.dumps({key: str(folder / name) for key, name in
-                                    [("tls_ca_file", "ca.pem"), ("tls_client_cert", "client.pem"),
-                                     ("tls_client_key", "client.key")]}))
-    code, _, err = _render(capsys, tmp_path / "json.zarr", "--scheduler", address, "--scheduler-security",
-                           str(settings))
+    settings.write_text(
+        json.dumps(
+            {
+                key: str(folder / name)
+                for key, name in [
+                    ("tls_ca_file", "ca.pem"),
+                    ("tls_client_cert", "client.pem"),
+                    ("tls_client_key", "client.key"),
+                ]
+            }
+        )
+    )
+    code, _, err = _render(
+        capsys, tmp_path / "json.zarr", "--scheduler", address, "--scheduler-security", str(settings)
+    )
     assert code == 0, err
     assert _same_store(tmp_path / "config.zarr", tmp_path / "json.zarr")
 
@@ -305,10 +363,13 @@ def test_tls_without_certificates_is_a_one_line_error(tls_cluster, tmp_path, cap
 def test_tls_with_a_wrong_certificate_is_a_one_line_error(wrong, tls_cluster, tmp_path, capsys):
     address, folder = tls_cluster
     other = _write_certificates(distributed.Security.temporary(), tmp_path / "other")
-    right = {"tls_ca_file": folder / "ca.pem", "tls_client_cert": folder / "client.pem",
-             "tls_client_key": folder / "client.key"}
+    right = {
+        "tls_ca_file": folder / "ca.pem",
+        "tls_client_cert": folder / "client.pem",
+        "tls_client_key": folder / "client.key",
+    }
     files = dict(right)
-    for key in (["tls_ca_file"] if wrong == "the certificate authority" else ["tls_client_cert", "tls_client_key"]):
+    for key in ["tls_ca_file"] if wrong == "the certificate authority" else ["tls_client_cert", "tls_client_key"]:
         files[key] = tmp_path / "other" / other[key]
     settings = tmp_path / "security.yaml"
     settings.write_text("".join(f"{key}: {value}\n" for key, value in files.items()))
@@ -321,16 +382,28 @@ def test_tls_with_a_wrong_certificate_is_a_one_line_error(wrong, tls_cluster, tm
 @pytest.mark.parametrize(
     ("text", "scheduler", "message"),
     [
-        ("tls_ca_file: ca.pem\ntls_client_cert: client.pem\n", "tcp://127.0.0.1:8786",
-         "--scheduler-security applies to a tls:// --scheduler address; got --scheduler tcp://127.0.0.1:8786"),
-        ("tls_ca_file: ca.pem\ntls_client_cert: client.pem\n", None,
-         "--scheduler-security applies to a tls:// --scheduler address; got --scheduler threads"),
+        (
+            "tls_ca_file: ca.pem\ntls_client_cert: client.pem\n",
+            "tcp://127.0.0.1:8786",
+            "--scheduler-security applies to a tls:// --scheduler address; got --scheduler tcp://127.0.0.1:8786",
+        ),
+        (
+            "tls_ca_file: ca.pem\ntls_client_cert: client.pem\n",
+            None,
+            "--scheduler-security applies to a tls:// --scheduler address; got --scheduler threads",
+        ),
         ("- ca.pem\n", "tls://127.0.0.1:8786", "must be a mapping naming tls_ca_file and tls_client_cert"),
         ("tls_ca_file: [unclosed\n", "tls://127.0.0.1:8786", "cannot be read as YAML or JSON"),
-        ("tls_ca_file: ca.pem\ntls_client_cert: client.pem\ntls_worker_key: k\n", "tls://127.0.0.1:8786",
-         "names tls_worker_key; it may name only tls_ca_file, tls_client_cert, tls_client_key"),
-        ("tls_ca_file: ca.pem\ntls_client_cert: missing.pem\n", "tls://127.0.0.1:8786",
-         "tls_client_cert 'missing.pem' is not a file"),
+        (
+            "tls_ca_file: ca.pem\ntls_client_cert: client.pem\ntls_worker_key: k\n",
+            "tls://127.0.0.1:8786",
+            "names tls_worker_key; it may name only tls_ca_file, tls_client_cert, tls_client_key",
+        ),
+        (
+            "tls_ca_file: ca.pem\ntls_client_cert: missing.pem\n",
+            "tls://127.0.0.1:8786",
+            "tls_client_cert 'missing.pem' is not a file",
+        ),
     ],
 )
 def test_bad_security_files_are_one_line_errors(text, scheduler, message, tmp_path, capsys):
@@ -338,15 +411,40 @@ def test_bad_security_files_are_one_line_errors(text, scheduler, message, tmp_pa
     (tmp_path / "client.pem").write_text("x")
     settings = tmp_path / "security.yaml"
     settings.write_text(text)
-    code, _, err = run(["render", "default-2d", "--size", "32x32", *(["--scheduler", scheduler] if scheduler else []),
-                        "--scheduler-security", str(settings), "-o", str(tmp_path / "f.zarr")], capsys)
+    code, _, err = run(
+        [
+            "render",
+            "default-2d",
+            "--size",
+            "32x32",
+            *(["--scheduler", scheduler] if scheduler else []),
+            "--scheduler-security",
+            str(settings),
+            "-o",
+            str(tmp_path / "f.zarr"),
+        ],
+        capsys,
+    )
     assert code == 2 and message in err and err.count("\n") == 1, err
     assert not (tmp_path / "f.zarr").exists()
 
 
 def test_a_missing_security_file_is_a_one_line_error(tmp_path, capsys):
-    code, _, err = run(["render", "default-2d", "--size", "32x32", "--scheduler", "tls://127.0.0.1:8786",
-                        "--scheduler-security", str(tmp_path / "none.yaml"), "-o", str(tmp_path / "f.zarr")], capsys)
+    code, _, err = run(
+        [
+            "render",
+            "default-2d",
+            "--size",
+            "32x32",
+            "--scheduler",
+            "tls://127.0.0.1:8786",
+            "--scheduler-security",
+            str(tmp_path / "none.yaml"),
+            "-o",
+            str(tmp_path / "f.zarr"),
+        ],
+        capsys,
+    )
     assert code == 2 and "none.yaml' cannot be read as YAML or JSON (FileNotFoundError" in err, err
     assert err.count("\n") == 1
 

@@ -55,8 +55,20 @@ def site(tmp_path):
     tables = {"stabnoise": expected["plane"], "volume": expected["volume"]}
     for (name, table), folder, prefix in zip(tables.items(), ("plane", "volume"), ("stabnoise", "volume")):
         np.save(tmp_path / f"{name}.npy", table)
-        main(["export", str(tmp_path / f"{name}.npy"), "--format", "web", "--dim", str(table.ndim),
-              "--name", prefix, "--output", str(tmp_path / folder)])
+        main(
+            [
+                "export",
+                str(tmp_path / f"{name}.npy"),
+                "--format",
+                "web",
+                "--dim",
+                str(table.ndim),
+                "--name",
+                prefix,
+                "--output",
+                str(tmp_path / folder),
+            ]
+        )
     server = http.server.ThreadingHTTPServer(
         ("127.0.0.1", 0), functools.partial(_QuietHandler, directory=str(tmp_path))
     )
@@ -73,9 +85,19 @@ def site(tmp_path):
 def render_in_browser(url: str, profile: Path) -> np.ndarray:
     """The page's pixels as a (height, width) uint8 array, or a failure with the page's status."""
     command = [
-        CHROMIUM, "--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
-        "--disable-background-networking", "--disable-component-update", "--disable-sync",
-        f"--user-data-dir={profile}", "--virtual-time-budget=30000", "--dump-dom", url,
+        CHROMIUM,
+        "--headless",
+        "--no-sandbox",
+        "--disable-gpu",
+        "--disable-quic",
+        "--no-first-run",
+        "--disable-background-networking",
+        "--disable-component-update",
+        "--disable-sync",
+        f"--user-data-dir={profile}",
+        "--virtual-time-budget=30000",
+        "--dump-dom",
+        url,
     ]
     done = subprocess.run(command, capture_output=True, text=True, timeout=180)
     status = re.search(r'<p id="status">(.*?)</p>', done.stdout, re.S)

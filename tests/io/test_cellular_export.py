@@ -61,7 +61,7 @@ _GLSL_CASES = [tuple(case) for case in record()["cellular_shader_cases"]]
 
 def _glsl_cellular_driver(snippet, dim, jitter):
     call = [f"stabnoise_cellular(p, {CELL_RETURNS.index(r)}, {DISTANCES.index(d)}, {jitter!r})" for r, d in _GLSL_CASES]
-    second = ", ".join(call[3:3 + dim] + ["0.0"] * (4 - dim))
+    second = ", ".join(call[3 : 3 + dim] + ["0.0"] * (4 - dim))
     return f"""#version 450
 {snippet}
 layout(local_size_x = 64) in;
@@ -81,8 +81,10 @@ void main()
 
 def _wgsl_cellular_driver(module, dim, jitter):
     call = [f"stabnoise_cellular(p, {CELL_RETURNS.index(r)}, {DISTANCES.index(d)}, {jitter!r})" for r, d in _GLSL_CASES]
-    second = ", ".join(call[3:3 + dim] + ["0.0"] * (4 - dim))
-    return module + f"""
+    second = ", ".join(call[3 : 3 + dim] + ["0.0"] * (4 - dim))
+    return (
+        module
+        + f"""
 @group(0) @binding(0) var<storage, read> points: array<vec4<f32>>;
 @group(0) @binding(1) var<storage, read_write> results: array<vec4<f32>>;
 
@@ -95,13 +97,16 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {{
     results[2u * i + 1u] = vec4<f32>({second});
 }}
 """
+    )
 
 
 def _hlsl_cellular_driver(include, dim, jitter, group, binding):
-    call = [f"stabnoise_cellular(noise_texture, p, {CELL_RETURNS.index(r)}, {DISTANCES.index(d)}, {jitter!r})"
-            for r, d in _GLSL_CASES]
+    call = [
+        f"stabnoise_cellular(noise_texture, p, {CELL_RETURNS.index(r)}, {DISTANCES.index(d)}, {jitter!r})"
+        for r, d in _GLSL_CASES
+    ]
     call[0] = call[0].replace("noise_texture, ", "")  # one call through STABNOISE_TABLE
-    second = ", ".join(call[3:3 + dim] + ["0.0"] * (4 - dim))
+    second = ", ".join(call[3 : 3 + dim] + ["0.0"] * (4 - dim))
     texture = "Texture3D<float>" if dim == 3 else "Texture2D<float>"
     return f"""[[vk::binding({binding}, {group})]] {texture} noise_texture;
 #define STABNOISE_TABLE noise_texture
@@ -160,7 +165,7 @@ def test_shader_cellular_runs_on_vulkan_and_matches_the_library(tmp_path, shape,
     first, second = shader_runtime.run_compute(shader, table, points, group=group, binding=binding)
     got = np.concatenate([first, second], axis=1)
     expected, widths = case[f"values_{jitter}"], case[f"widths_{jitter}"]
-    for column, (cell_return, distance) in enumerate(_GLSL_CASES[:3 + dim]):
+    for column, (cell_return, distance) in enumerate(_GLSL_CASES[: 3 + dim]):
         largest = np.abs(got[:, column] - expected[column]).max() / widths[column]
         assert largest <= 1e-5, (language, cell_return, distance, largest)
 
@@ -192,8 +197,10 @@ def test_osl_cellular_rendered_by_cycles_matches_the_library(tmp_path, dim):
     point = "Vector[0]" if dim == 1 else "Vector"
     names = [f"C{k}" for k in range(len(_GLSL_CASES))]
     outputs = ", ".join(f"output float {n} = 0.0" for n in names)
-    body = "\n".join(f"    {n} = stabnoise_cellular({point}, {CELL_RETURNS.index(r)}, {DISTANCES.index(d)}, 1.0);"
-                     for n, (r, d) in zip(names, _GLSL_CASES))
+    body = "\n".join(
+        f"    {n} = stabnoise_cellular({point}, {CELL_RETURNS.index(r)}, {DISTANCES.index(d)}, 1.0);"
+        for n, (r, d) in zip(names, _GLSL_CASES)
+    )
     user = tmp_path / "user.osl"
     user.write_text(_OSL_USER_SHADER.format(texture=texture, outputs=outputs, body=body))
     columns, rows, out = blender_osl.render(tmp_path, user, inputs={}, outputs=names, **coarse_grid(dim))
@@ -226,8 +233,10 @@ def test_webgl_cellular_matches_library_render(tmp_path, tmp_path_factory):
     thread.start()
     try:
         rows, columns = SIZE
-        url = (f"http://127.0.0.1:{server.server_address[1]}/plane/index.html?size={rows}x{columns}"
-               f"&spacing={SPACING}&offset=-3,2&mode=cellular")
+        url = (
+            f"http://127.0.0.1:{server.server_address[1]}/plane/index.html?size={rows}x{columns}"
+            f"&spacing={SPACING}&offset=-3,2&mode=cellular"
+        )
         browser = render_in_browser(url, tmp_path_factory.mktemp("profile"))
     finally:
         server.shutdown()

@@ -196,8 +196,22 @@ def compile_c(folder, driver: str):
     (folder / "driver.c").write_text(driver)
     program = folder / "driver"
     done = subprocess.run(
-        [GCC, "-std=c99", "-O2", "-Wall", "-Wextra", "-Werror", "-pedantic", str(folder / "driver.c"),
-         "-o", str(program), "-lm"], capture_output=True, text=True, check=False,
+        [
+            GCC,
+            "-std=c99",
+            "-O2",
+            "-Wall",
+            "-Wextra",
+            "-Werror",
+            "-pedantic",
+            str(folder / "driver.c"),
+            "-o",
+            str(program),
+            "-lm",
+        ],
+        capture_output=True,
+        text=True,
+        check=False,
     )
     assert done.returncode == 0, done.stderr
     return program
@@ -220,8 +234,11 @@ def test_c_header_compiles_and_its_function_matches_the_library(tmp_path, shape)
     arguments = ", ".join(f"p[{k}]" for k in range(len(shape)))
     program = compile_c(tmp_path, _C_DRIVER.replace("%ARGS%", arguments))
     done = subprocess.run(
-        [str(program)], input="\n".join(" ".join(repr(float(v)) for v in p) for p in points),
-        check=True, capture_output=True, text=True,
+        [str(program)],
+        input="\n".join(" ".join(repr(float(v)) for v in p) for p in points),
+        check=True,
+        capture_output=True,
+        text=True,
     )
     from_c = np.array(done.stdout.split(), dtype=np.float64)
     np.testing.assert_allclose(from_c, case["value"], rtol=0, atol=1e-12)
@@ -289,8 +306,10 @@ EDGE_TABLES = {
     "integer-valued at the bounds": ([-1.0, 1.0, 0.0, -0.0, 1.0, -1.0, 0.5, -0.5], (-1.0, 1.0)),
     "integer-valued wide": ([-3.0, 2.0, 0.0, 1.0, -2.0, 3.0, 100000000.0, -1e9], (-1e9, 1e9)),
     "tiny": ([1e-30, -1e-30, _TINY, -_TINY, 0.0, -0.0, 3 * _TINY, 1e-38], (-1e-30, 1e-30)),
-    "huge": ([3e38, -3e38, 1e38, 0.0, -0.0, 1.0, -2.5e38, float(np.finfo(np.float32).max)],
-             (-float(np.finfo(np.float32).max), float(np.finfo(np.float32).max))),
+    "huge": (
+        [3e38, -3e38, 1e38, 0.0, -0.0, 1.0, -2.5e38, float(np.finfo(np.float32).max)],
+        (-float(np.finfo(np.float32).max), float(np.finfo(np.float32).max)),
+    ),
 }
 
 _C_VALUES_DRIVER = r"""
@@ -370,8 +389,12 @@ def test_sidecars_are_strict_json_and_keep_the_bounds_exactly(tmp_path, case):
 @pytest.mark.parametrize(
     "seed",
     [
-        "a */ int broken; /* b", "line\nbreak", "trailing backslash \\", "\u00fcn\u00efcode \u2014 text",
-        "*/\n#error x", "tab\there",
+        "a */ int broken; /* b",
+        "line\nbreak",
+        "trailing backslash \\",
+        "\u00fcn\u00efcode \u2014 text",
+        "*/\n#error x",
+        "tab\there",
     ],
 )
 def test_seed_text_cannot_break_the_code_comments(tmp_path, rng, seed):
@@ -392,8 +415,28 @@ def test_seed_text_cannot_break_the_code_comments(tmp_path, rng, seed):
         check_glsl(tmp_path, shader.read_text(), 2, "300 es")
 
 
-@pytest.mark.parametrize("name", ["int", "static", "sin", "vec2", "main", "texture", "value", "float", "ceil",
-                                  "texelFetch", "sampler2D", "gl_noise", "gl", "_noise", "my__noise", "NAN", "class"])
+@pytest.mark.parametrize(
+    "name",
+    [
+        "int",
+        "static",
+        "sin",
+        "vec2",
+        "main",
+        "texture",
+        "value",
+        "float",
+        "ceil",
+        "texelFetch",
+        "sampler2D",
+        "gl_noise",
+        "gl",
+        "_noise",
+        "my__noise",
+        "NAN",
+        "class",
+    ],
+)
 def test_names_c_or_glsl_cannot_take_are_refused_in_one_line(tmp_path, table_file, capsys, name):
     code, out, err = run(
         ["export", str(table_file), "--format", "glsl", "--name", name, "-o", str(tmp_path / "n.glsl")], capsys
@@ -417,8 +460,13 @@ def test_other_names_compile_in_c_and_glsl(tmp_path, rng, name):
 def test_exports_contain_only_their_dimension_and_no_template_fields(rng):
     for shape in SHAPES:
         table = rng.uniform(-1, 1, shape)
-        for text in (c_header(table), glsl_source(table), glsl_source(table, vulkan=True), hlsl_source(table),
-                     wgsl_source(table)):
+        for text in (
+            c_header(table),
+            glsl_source(table),
+            glsl_source(table, vulkan=True),
+            hlsl_source(table),
+            wgsl_source(table),
+        ):
             assert "DIM ==" not in text and "${" not in text
 
 
@@ -480,6 +528,7 @@ def test_a_failure_while_writing_leaves_no_file_behind(tmp_path, rng, monkeypatc
     The texture fails after the shader and the sidecar were written to temporaries: nothing of the three
     files (and no temporary) may remain.
     """
+
     def broken(path, table):
         path.write_bytes(b"half")
         raise OSError("disk full")
@@ -517,17 +566,25 @@ def test_api_checks(tmp_path, rng, kwargs, message):
         (lambda t, d: export_table(t, None), r"output must be a file name \(a str or a path\); got None"),
         (lambda t, d: export_table(t, 3.5), "output must be a file name"),
         (lambda t, d: export_table(t, d / "t.raw", metadata={"when": object()}), r"metadata\['when'\] is <object"),
-        (lambda t, d: export_table(t, d / "t.raw", metadata={"tags": {1, 2}}),
-         r"metadata\['tags'\] is \{1, 2\} \(set\)"),
-        (lambda t, d: export_table(t, d / "t.raw", metadata={"a": [1, {"b": b"x"}]}),
-         r"metadata\['a'\]\[1\]\['b'\] is b'x' \(bytes\)"),
-        (lambda t, d: export_table(t, d / "t.raw", metadata={(1, 2): 3}),
-         r"metadata has key \(1, 2\); keys must be text"),
+        (
+            lambda t, d: export_table(t, d / "t.raw", metadata={"tags": {1, 2}}),
+            r"metadata\['tags'\] is \{1, 2\} \(set\)",
+        ),
+        (
+            lambda t, d: export_table(t, d / "t.raw", metadata={"a": [1, {"b": b"x"}]}),
+            r"metadata\['a'\]\[1\]\['b'\] is b'x' \(bytes\)",
+        ),
+        (
+            lambda t, d: export_table(t, d / "t.raw", metadata={(1, 2): 3}),
+            r"metadata has key \(1, 2\); keys must be text",
+        ),
         (lambda t, d: export_table(t, d / "t.raw", metadata=[1, 2]), r"metadata must be a dict; got \[1, 2\]"),
         (lambda t, d: export_table(t, d / "t.h", name="int"), "name 'int' is a C"),
         (lambda t, d: export_table(t, d / "t.glsl", bounds=(-1e39, 1)), "bounds .* do not fit the float32"),
-        (lambda t, d: export_table(t * 1e39, d / "t.raw", bounds=(-1e39, 1e39)),
-         "table values reach 1e\\+39; format 'raw' stores float32"),
+        (
+            lambda t, d: export_table(t * 1e39, d / "t.raw", bounds=(-1e39, 1e39)),
+            "table values reach 1e\\+39; format 'raw' stores float32",
+        ),
         (lambda t, d: export_table(t, d / "site", format="web"), "format 'web' shows 2D tables"),
     ],
 )
@@ -670,7 +727,17 @@ def test_an_interrupted_3d_png_stack_render_leaves_no_slice_and_the_rerun_works(
         save(path, image, text)
 
     argv = [
-        "render", "--kind", "value", "--seed", "1", "--period", "8", "--size", "8x8x16", "-o", str(tmp_path / "v.png")
+        "render",
+        "--kind",
+        "value",
+        "--seed",
+        "1",
+        "--period",
+        "8",
+        "--size",
+        "8x8x16",
+        "-o",
+        str(tmp_path / "v.png"),
     ]
     monkeypatch.setattr(render.formats, "save_png16", interrupted)
     code, _, _ = run(argv, capsys)

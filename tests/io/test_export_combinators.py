@@ -52,19 +52,42 @@ def test_c_combinators_compile_and_match_the_library(tmp_path, shape):
     assert table.shape == shape
     export_table(table, tmp_path / "table.h")
     point = ", ".join(f"p[{k}]" for k in range(len(shape)))
-    calls = "\n".join(f'        printf("%.17g\\n", stabnoise_{function}({point}, {arguments}));'
-                      for function, arguments, _, _ in CASES)
+    calls = "\n".join(
+        f'        printf("%.17g\\n", stabnoise_{function}({point}, {arguments}));'
+        for function, arguments, _, _ in CASES
+    )
     (tmp_path / "driver.c").write_text(_DRIVER.replace("%CALLS%", calls))
     program = tmp_path / "driver"
-    done = subprocess.run([GCC, "-std=c99", "-O2", "-Wall", "-Wextra", "-Werror", "-pedantic",
-                           str(tmp_path / "driver.c"), "-o", str(program), "-lm"], capture_output=True, text=True)
+    done = subprocess.run(
+        [
+            GCC,
+            "-std=c99",
+            "-O2",
+            "-Wall",
+            "-Wextra",
+            "-Werror",
+            "-pedantic",
+            str(tmp_path / "driver.c"),
+            "-o",
+            str(program),
+            "-lm",
+        ],
+        capture_output=True,
+        text=True,
+    )
     assert done.returncode == 0, done.stderr
-    done = subprocess.run([str(program)], input="\n".join(" ".join(repr(float(v)) for v in p) for p in points),
-                          check=True, capture_output=True, text=True)
+    done = subprocess.run(
+        [str(program)],
+        input="\n".join(" ".join(repr(float(v)) for v in p) for p in points),
+        check=True,
+        capture_output=True,
+        text=True,
+    )
     from_c = np.array(done.stdout.split(), dtype=np.float64).reshape(len(points), len(CASES))
     for column, (function, arguments, _, _) in enumerate(CASES):
-        np.testing.assert_allclose(from_c[:, column], case["values"][column], rtol=0, atol=1e-11,
-                                   err_msg=f"{function}({arguments})")
+        np.testing.assert_allclose(
+            from_c[:, column], case["values"][column], rtol=0, atol=1e-11, err_msg=f"{function}({arguments})"
+        )
 
 
 def test_c_header_declares_the_combinators(rng):
@@ -79,8 +102,11 @@ def test_c_header_declares_the_combinators(rng):
         "double strength)",
         "static inline double tile_warp(double x0, double x1, double amplitude, int octaves, double lacunarity, "
         "double gain)",
-        "#define TILE_RIDGED_OFFSET 1.0", "#define TILE_RIDGE_GAIN 2.0", "#define TILE_HYBRID_OFFSET 0.7",
-        "#define TILE_PINGPONG_STRENGTH 2.0", "#define TILE_WARP_AMPLITUDE 1.0",
+        "#define TILE_RIDGED_OFFSET 1.0",
+        "#define TILE_RIDGE_GAIN 2.0",
+        "#define TILE_HYBRID_OFFSET 0.7",
+        "#define TILE_PINGPONG_STRENGTH 2.0",
+        "#define TILE_WARP_AMPLITUDE 1.0",
     ):
         assert declaration in text, declaration
 
@@ -100,8 +126,10 @@ def _calls(language: str, name: str = "stabnoise") -> list[str]:
 
     HLSL passes the texture first in every other case, and the others read it through ``NAME_TABLE``.
     """
-    return [f"{name}_{function}({'noise_texture, ' if language == 'hlsl' and i % 2 == 0 else ''}p, {arguments})"
-            for i, (function, arguments, _, _) in enumerate(CASES)]
+    return [
+        f"{name}_{function}({'noise_texture, ' if language == 'hlsl' and i % 2 == 0 else ''}p, {arguments})"
+        for i, (function, arguments, _, _) in enumerate(CASES)
+    ]
 
 
 def _driver(language: str, source: str, dim: int) -> str:
@@ -109,7 +137,9 @@ def _driver(language: str, source: str, dim: int) -> str:
     calls = _calls(language)
     swizzle = shader_runtime._swizzle(dim)
     if language == "wgsl":
-        return source + f"""
+        return (
+            source
+            + f"""
 @group(0) @binding(0) var<storage, read> points: array<vec4<f32>>;
 @group(0) @binding(1) var<storage, read_write> results: array<vec4<f32>>;
 
@@ -122,6 +152,7 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {{
     results[2u * i + 1u] = vec4<f32>({", ".join(calls[4:])});
 }}
 """
+        )
     if language == "glsl-vulkan":
         return f"""#version 450
 {source}
@@ -168,8 +199,9 @@ def shader_values(language: str, table, points, folder) -> np.ndarray:
         pytest.skip(reason)
     dim = table.ndim
     if language == "wgsl":
-        return shader_runtime.run_compute(_driver("wgsl", wgsl_source(table, group=1, binding=2), dim), table,
-                                          points, group=1, binding=2, raw=True)
+        return shader_runtime.run_compute(
+            _driver("wgsl", wgsl_source(table, group=1, binding=2), dim), table, points, group=1, binding=2, raw=True
+        )
     if shader_runtime.GLSLANG is None:
         pytest.skip("glslangValidator not found (Debian package glslang-tools): cannot make the SPIR-V")
     if language == "glsl-vulkan":
@@ -191,8 +223,10 @@ def test_shader_combinators_run_on_vulkan_and_match_the_library(tmp_path, shape,
     for column, (function, arguments, _, _) in enumerate(CASES):
         difference = np.abs(values[:, column] - case["values"][column]).max()
         largest[f"{function}({arguments})"] = difference / case["widths"][column]
-    print(f"{language} {len(shape)}D largest differences / range: "
-          + ", ".join(f"{k} {v:.2e}" for k, v in largest.items()))
+    print(
+        f"{language} {len(shape)}D largest differences / range: "
+        + ", ".join(f"{k} {v:.2e}" for k, v in largest.items())
+    )
     assert max(largest.values()) <= SHADER_TOLERANCE, largest
 
 
@@ -223,19 +257,25 @@ def test_osl_combinators_rendered_by_cycles_match_the_library(tmp_path, dim):
     _, _, texture = export_table(case["table"], tmp_path / "noise.osl")
     names = [f"Case{k}" for k in range(len(CASES))]
     user = tmp_path / "user.osl"
-    user.write_text(_OSL_USER.format(
-        texture=texture,
-        outputs=", ".join(f"output float {name} = 0.0" for name in names),
-        point="    float p = Vector[0];" if dim == 1 else "    point p = Vector;",
-        assignments="\n".join(f"    {name} = stabnoise_{function}(p, {arguments});"
-                              for name, (function, arguments, _, _) in zip(names, CASES)),
-    ))
+    user.write_text(
+        _OSL_USER.format(
+            texture=texture,
+            outputs=", ".join(f"output float {name} = 0.0" for name in names),
+            point="    float p = Vector[0];" if dim == 1 else "    point p = Vector;",
+            assignments="\n".join(
+                f"    {name} = stabnoise_{function}(p, {arguments});"
+                for name, (function, arguments, _, _) in zip(names, CASES)
+            ),
+        )
+    )
     columns, rows, out = blender_osl.render(tmp_path, user, inputs={}, outputs=names, **coarse_grid(dim))
     index = coarse_index(columns, rows)
     largest = {}
     for column, (name, (function, arguments, _, _)) in enumerate(zip(names, CASES)):
         difference = np.abs(out[name] - case["combinators"][column][index]).max()
         largest[f"{function}({arguments})"] = difference / case["combinator_widths"][column]
-    print(f"OSL {dim}D combinators in Cycles, largest differences / range: "
-          + ", ".join(f"{k} {v:.2e}" for k, v in largest.items()))
+    print(
+        f"OSL {dim}D combinators in Cycles, largest differences / range: "
+        + ", ".join(f"{k} {v:.2e}" for k, v in largest.items())
+    )
     assert max(largest.values()) <= SHADER_TOLERANCE, largest

@@ -30,6 +30,7 @@ _skip_without_blender = _tools.needs("blender-python")
 def needs_blender(test):
     return pytest.mark.blender(_skip_without_blender(test))
 
+
 #: Grids of points per dimension (origin, column step, row step) at RESOLUTION pixels a side: dyadic
 #: steps, so that the shader's float32 arithmetic Origin + Column * ColumnStep + Row * RowStep gives the
 #: points exactly; they cover negative coordinates and more than one period of the frozen tables.
@@ -48,8 +49,12 @@ def coarse_grid(dim) -> dict:
     """The :func:`blender_osl.render` grid arguments of the coarse grid of `dim` dimensions."""
     origin, column_step, row_step = GRIDS[dim]
     scale = RESOLUTION // COARSE_RESOLUTION
-    return {"origin": origin, "column_step": [scale * v for v in column_step],
-            "row_step": [scale * v for v in row_step], "resolution": COARSE_RESOLUTION}
+    return {
+        "origin": origin,
+        "column_step": [scale * v for v in column_step],
+        "row_step": [scale * v for v in row_step],
+        "resolution": COARSE_RESOLUTION,
+    }
 
 
 def coarse_index(columns, rows):
@@ -105,8 +110,24 @@ def table_file(tmp_path, rng):
     return save_table(tmp_path / "t.npy", rng.uniform(-1, 1, (8, 6)))
 
 
-@pytest.mark.parametrize("name", ["color", "noise", "texture", "P", "shader", "point", "output", "value",
-                                  "gradient", "_noise", "my__noise", "9lives", "mod"])
+@pytest.mark.parametrize(
+    "name",
+    [
+        "color",
+        "noise",
+        "texture",
+        "P",
+        "shader",
+        "point",
+        "output",
+        "value",
+        "gradient",
+        "_noise",
+        "my__noise",
+        "9lives",
+        "mod",
+    ],
+)
 def test_names_osl_cannot_take_are_refused_in_one_line(tmp_path, table_file, capsys, name):
     code, out, err = run(
         ["export", str(table_file), "--format", "osl", "--name", name, "-o", str(tmp_path / "n.osl")], capsys
@@ -145,8 +166,12 @@ def test_osl_shader_rendered_by_cycles_matches_the_library(tmp_path, dim):
     octaves, lacunarity, gain = 5, 1.875, 0.6
     components = [f"Gradient.{k}" for k in range(dim)]
     columns, rows, out = blender_osl.render(
-        tmp_path, shader, inputs={"Table": str(texture), "Octaves": octaves, "Lacunarity": lacunarity, "Gain": gain},
-        outputs=["Value", *components, "Fbm"], origin=GRIDS[dim][0], column_step=GRIDS[dim][1],
+        tmp_path,
+        shader,
+        inputs={"Table": str(texture), "Octaves": octaves, "Lacunarity": lacunarity, "Gain": gain},
+        outputs=["Value", *components, "Fbm"],
+        origin=GRIDS[dim][0],
+        column_step=GRIDS[dim][1],
         row_step=GRIDS[dim][2],
     )
     index = grid_index(columns, rows)
@@ -165,9 +190,17 @@ def test_osl_shader_finds_its_texture_by_the_default_relative_name(tmp_path):
     """Dropped in as it is (Table left at its default file name), it finds the texture in the working directory."""
     case = frozen("osl_2d")
     shader, _, _ = export_table(case["table"], tmp_path / "noise.osl")
-    columns, rows, out = blender_osl.render(tmp_path, shader, inputs={}, outputs=["Value"], origin=GRIDS[2][0],
-                                            column_step=GRIDS[2][1], row_step=GRIDS[2][2], resolution=8,
-                                            cwd=tmp_path)  # the first 8 columns and rows of the grid
+    columns, rows, out = blender_osl.render(
+        tmp_path,
+        shader,
+        inputs={},
+        outputs=["Value"],
+        origin=GRIDS[2][0],
+        column_step=GRIDS[2][1],
+        row_step=GRIDS[2][2],
+        resolution=8,
+        cwd=tmp_path,
+    )  # the first 8 columns and rows of the grid
     assert np.abs(out["Value"] - case["value"][grid_index(columns, rows)]).max() <= _tolerance(case["range"])
 
 
@@ -175,9 +208,11 @@ def test_osl_shader_finds_its_texture_by_the_default_relative_name(tmp_path):
 def test_osl_compiles_with_any_accepted_name_and_any_seed_text(tmp_path, rng):
     """Names next to reserved ones and seed text that would end a comment or a string still compile."""
     table = rng.uniform(-1, 1, (4, 6))
-    shaders = [export_table(table, tmp_path / f"{name}.osl", name=name)[0]
-               for name in ("tile", "noise_int", "Stab2", "color_noise", "x")]
-    for k, seed in enumerate(["a\n// b", "*/ \\ \"q\"", "émile"]):
+    shaders = [
+        export_table(table, tmp_path / f"{name}.osl", name=name)[0]
+        for name in ("tile", "noise_int", "Stab2", "color_noise", "x")
+    ]
+    for k, seed in enumerate(["a\n// b", '*/ \\ "q"', "émile"]):
         shaders.append(export_table(table, tmp_path / f"seed{k}.osl", metadata={"seed": seed})[0])
     for shape in ((16,), (6, 4, 8)):
         shaders.append(export_table(rng.uniform(-1, 1, shape), tmp_path / f"d{len(shape)}.osl", name="rock")[0])
@@ -209,8 +244,13 @@ def test_osl_functions_included_in_a_users_shader_match_the_library(tmp_path):
     user = tmp_path / "user.osl"
     user.write_text(USER_SHADER.format(texture=texture))
     columns, rows, out = blender_osl.render(
-        tmp_path, user, inputs={}, outputs=["Value", "Gradient.0", "Gradient.1", "Twice", "Fbm"],
-        origin=GRIDS[2][0], column_step=GRIDS[2][1], row_step=GRIDS[2][2],
+        tmp_path,
+        user,
+        inputs={},
+        outputs=["Value", "Gradient.0", "Gradient.1", "Twice", "Fbm"],
+        origin=GRIDS[2][0],
+        column_step=GRIDS[2][1],
+        row_step=GRIDS[2][2],
     )
     index = grid_index(columns, rows)
     errors = {

@@ -80,8 +80,12 @@ def largest_differences(case, values, gradients):
     difference = np.abs(values - expected_values(case)) / case["widths"]
     difference[len(case["points"]) - int(case["far"]) :, 1:] = 0.0  # no fBm at far points (see the module docstring)
     gradient = np.abs(gradients - case["gradient"]).max() / 2.0  # the slope's bound is hi - lo = 2
-    return {"value": difference[:, 0].max(), "fbm": difference[:, 1].max(), "fbm_other": difference[:, 2].max(),
-            "gradient": gradient}
+    return {
+        "value": difference[:, 0].max(),
+        "fbm": difference[:, 1].max(),
+        "fbm_other": difference[:, 2].max(),
+        "gradient": gradient,
+    }
 
 
 def compile_or_fail(command, *, cwd=None):
@@ -148,8 +152,10 @@ def test_c_gradient_and_fbm_compile_strictly_and_match_the_library(tmp_path, sha
     other = ", ".join(map(str, shader_runtime.OTHER_FBM))
     (tmp_path / "driver.c").write_text(_C_DRIVER.replace("%OTHER%", other))
     language = ["-x", "c", "-std=c99"] if compiler == "gcc" else ["-x", "c++", "-std=c++11"]
-    compile_or_fail([path, *language, "-O2", "-Wall", "-Wextra", "-Werror", "-pedantic", "driver.c", "-o", "driver",
-                     "-lm"], cwd=tmp_path)
+    compile_or_fail(
+        [path, *language, "-O2", "-Wall", "-Wextra", "-Werror", "-pedantic", "driver.c", "-o", "driver", "-lm"],
+        cwd=tmp_path,
+    )
     points = case["points"].astype(np.float64)
     lines = "\n".join(" ".join(repr(float(v)) for v in p) for p in points)
     done = subprocess.run([str(tmp_path / "driver")], input=lines, capture_output=True, text=True, check=True)
@@ -194,8 +200,12 @@ def test_vulkan_glsl_compiles_with_glslang_v(tmp_path, rng, shape, combined):
         driver = driver.replace("#version 450\n", "#version 450\n#define STABNOISE_COMBINED_SAMPLER\n", 1)
     (tmp_path / "driver.comp").write_text(driver)
     compile_or_fail([GLSLANG, "-V", "-o", str(tmp_path / "driver.spv"), str(tmp_path / "driver.comp")])
-    disassembly = subprocess.run([GLSLANG, "-V", "-H", "-o", str(tmp_path / "d.spv"), str(tmp_path / "driver.comp")],
-                                 capture_output=True, text=True, check=True).stdout
+    disassembly = subprocess.run(
+        [GLSLANG, "-V", "-H", "-o", str(tmp_path / "d.spv"), str(tmp_path / "driver.comp")],
+        capture_output=True,
+        text=True,
+        check=True,
+    ).stdout
     assert (" TypeSampledImage " in disassembly) == combined  # glslang's -H listing drops the Op prefix
     assert " ImageFetch " in disassembly and " ImageSample" not in disassembly  # integer texel loads only
 
@@ -215,8 +225,10 @@ def test_vulkan_glsl_compiles_without_a_warning(tmp_path, rng, shape, combined, 
         shader = shader_runtime.glsl_driver(snippet, len(shape))
     else:
         point = {1: "0.3", 2: "vec2(0.3, -1.2)", 3: "vec3(0.3, -1.2, 7.5)"}[len(shape)]
-        shader = (f"#version 450\n{snippet}\nlayout(location = 0) out vec4 color;\n"
-                  f"void main() {{ color = vec4(stabnoise({point}), stabnoise_fbm({point}), 0.0, 1.0); }}\n")
+        shader = (
+            f"#version 450\n{snippet}\nlayout(location = 0) out vec4 color;\n"
+            f"void main() {{ color = vec4(stabnoise({point}), stabnoise_fbm({point}), 0.0, 1.0); }}\n"
+        )
     if combined:
         shader = shader.replace("#version 450\n", "#version 450\n#define STABNOISE_COMBINED_SAMPLER\n", 1)
     path = tmp_path / f"driver.{stage}"
@@ -242,21 +254,58 @@ def test_hlsl_include_compiles_with_glslangs_hlsl_front_end(tmp_path, rng, shape
     texture = "Texture3D<float>" if dim == 3 else "Texture2D<float>"
     include = hlsl_source(table_for(shape, rng))
     p = _HLSL_POINT[dim]
-    calls = (f"stabnoise(table, {p}) + stabnoise_fbm(table, {p}) + stabnoise_fbm(table, {p}, 3, 1.9, 0.6)"
-             f" + stabnoise_fbm({p}, 4) + length(stabnoise_gradient(table, {p})) + length(stabnoise_gradient({p}))")
+    calls = (
+        f"stabnoise(table, {p}) + stabnoise_fbm(table, {p}) + stabnoise_fbm(table, {p}, 3, 1.9, 0.6)"
+        f" + stabnoise_fbm({p}, 4) + length(stabnoise_gradient(table, {p})) + length(stabnoise_gradient({p}))"
+    )
     if stage == "comp":
-        entry = (f"RWStructuredBuffer<float> result;\n[numthreads(1, 1, 1)]\nvoid main(uint3 id : SV_DispatchThreadID)"
-                 f" {{ result[id.x] = {calls}; }}\n")
+        entry = (
+            f"RWStructuredBuffer<float> result;\n[numthreads(1, 1, 1)]\nvoid main(uint3 id : SV_DispatchThreadID)"
+            f" {{ result[id.x] = {calls}; }}\n"
+        )
     else:
         entry = f"float4 main(float4 position : SV_Position) : SV_Target {{ return float4({calls}, 0, 0, 1); }}\n"
     (tmp_path / "shader.hlsl").write_text(f"{texture} table;\n#define STABNOISE_TABLE table\n{include}\n{entry}")
-    compile_or_fail([GLSLANG, "-D", "-V", "-S", stage, "-e", "main", "--target-env", target, "--auto-map-bindings",
-                     "-o", str(tmp_path / "shader.spv"), str(tmp_path / "shader.hlsl")])
+    compile_or_fail(
+        [
+            GLSLANG,
+            "-D",
+            "-V",
+            "-S",
+            stage,
+            "-e",
+            "main",
+            "--target-env",
+            target,
+            "--auto-map-bindings",
+            "-o",
+            str(tmp_path / "shader.spv"),
+            str(tmp_path / "shader.hlsl"),
+        ]
+    )
     # the texture-argument form alone, without the global
-    (tmp_path / "plain.hlsl").write_text(f"{texture} table;\n{include}\n{entry.replace(f'stabnoise_fbm({p}, 4)', '0')}"
-                                         .replace(f"length(stabnoise_gradient({p}))", "0"))
-    compile_or_fail([GLSLANG, "-D", "-V", "-S", stage, "-e", "main", "--target-env", target, "--auto-map-bindings",
-                     "-o", str(tmp_path / "plain.spv"), str(tmp_path / "plain.hlsl")])
+    (tmp_path / "plain.hlsl").write_text(
+        f"{texture} table;\n{include}\n{entry.replace(f'stabnoise_fbm({p}, 4)', '0')}".replace(
+            f"length(stabnoise_gradient({p}))", "0"
+        )
+    )
+    compile_or_fail(
+        [
+            GLSLANG,
+            "-D",
+            "-V",
+            "-S",
+            stage,
+            "-e",
+            "main",
+            "--target-env",
+            target,
+            "--auto-map-bindings",
+            "-o",
+            str(tmp_path / "plain.spv"),
+            str(tmp_path / "plain.hlsl"),
+        ]
+    )
 
 
 # --- executed on a Vulkan device through wgpu, compared with the library ------------------------------
@@ -296,21 +345,26 @@ def test_shader_runs_on_vulkan_and_matches_the_library(tmp_path, shape, language
     case = shader_case(shape)
     values, gradients = _run(language, case["table"].astype(np.float32), case["points"], tmp_path)
     largest = largest_differences(case, values, gradients)
-    print(f"{language} {len(shape)}D largest differences / range: "
-          + ", ".join(f"{k} {v:.2e}" for k, v in largest.items()))
+    print(
+        f"{language} {len(shape)}D largest differences / range: "
+        + ", ".join(f"{k} {v:.2e}" for k, v in largest.items())
+    )
     assert max(largest.values()) <= TOLERANCE, largest
 
 
 # --- bad input ----------------------------------------------------------------------------------------
 
 
-@pytest.mark.parametrize("format, shape", [
-    ("wgsl", (TEXTURE_LIMITS["wgsl"][0] + 2,)),
-    ("wgsl", (TEXTURE_LIMITS["wgsl"][1] + 2, 2, 2)),
-    ("hlsl", (TEXTURE_LIMITS["hlsl"][0] + 2,)),
-    ("glsl-vulkan", (TEXTURE_LIMITS["glsl-vulkan"][1] + 2, 2, 2)),
-    ("glsl-vulkan", (2, TEXTURE_LIMITS["glsl-vulkan"][0] + 2)),
-])
+@pytest.mark.parametrize(
+    "format, shape",
+    [
+        ("wgsl", (TEXTURE_LIMITS["wgsl"][0] + 2,)),
+        ("wgsl", (TEXTURE_LIMITS["wgsl"][1] + 2, 2, 2)),
+        ("hlsl", (TEXTURE_LIMITS["hlsl"][0] + 2,)),
+        ("glsl-vulkan", (TEXTURE_LIMITS["glsl-vulkan"][1] + 2, 2, 2)),
+        ("glsl-vulkan", (2, TEXTURE_LIMITS["glsl-vulkan"][0] + 2)),
+    ],
+)
 def test_a_table_beyond_the_targets_texture_limits_is_refused_naming_the_limit(tmp_path, capsys, format, shape):
     path = tmp_path / "big.npy"
     np.save(path, np.zeros(shape))
@@ -322,18 +376,24 @@ def test_a_table_beyond_the_targets_texture_limits_is_refused_naming_the_limit(t
     assert sorted(p.name for p in tmp_path.iterdir()) == ["big.npy"]
 
 
-@pytest.mark.parametrize("argv_tail, message", [
-    (["--format", "wgsl", "--group", "4", "-o", "n.wgsl"], "group must be a whole number from 0 to 3; got 4"),
-    (["--format", "wgsl", "--binding", "1000", "-o", "n.wgsl"], "binding must be a whole number from 0 to 999"),
-    (["--format", "glsl-vulkan", "--binding", "-1", "-o", "n.glsl"], "binding must be a whole number from 0 to 999"),
-    (["--format", "hlsl", "--group", "1", "-o", "n.hlsl"], "group is for formats 'glsl-vulkan' and 'wgsl'"),
-    (["--format", "glsl", "--binding", "1", "-o", "n.glsl"], "binding is for formats 'glsl-vulkan' and 'wgsl'"),
-    (["--format", "wgsl", "-o", "n.hlsl"], r"must end in \.wgsl for format 'wgsl'"),
-    (["--format", "hlsl", "--name", "lerp", "-o", "n.hlsl"], "name 'lerp' is an HLSL intrinsic function"),
-    (["--format", "wgsl", "--name", "fn", "-o", "n.wgsl"], "name 'fn' is a WGSL keyword or reserved word"),
-    (["--format", "c", "--name", "float2", "-o", "n.h"], "name 'float2' is an HLSL keyword"),
-    (["--format", "glsl-vulkan", "--name", "textureLoad", "-o", "n.glsl"], "WGSL predeclared type or built-in"),
-])
+@pytest.mark.parametrize(
+    "argv_tail, message",
+    [
+        (["--format", "wgsl", "--group", "4", "-o", "n.wgsl"], "group must be a whole number from 0 to 3; got 4"),
+        (["--format", "wgsl", "--binding", "1000", "-o", "n.wgsl"], "binding must be a whole number from 0 to 999"),
+        (
+            ["--format", "glsl-vulkan", "--binding", "-1", "-o", "n.glsl"],
+            "binding must be a whole number from 0 to 999",
+        ),
+        (["--format", "hlsl", "--group", "1", "-o", "n.hlsl"], "group is for formats 'glsl-vulkan' and 'wgsl'"),
+        (["--format", "glsl", "--binding", "1", "-o", "n.glsl"], "binding is for formats 'glsl-vulkan' and 'wgsl'"),
+        (["--format", "wgsl", "-o", "n.hlsl"], r"must end in \.wgsl for format 'wgsl'"),
+        (["--format", "hlsl", "--name", "lerp", "-o", "n.hlsl"], "name 'lerp' is an HLSL intrinsic function"),
+        (["--format", "wgsl", "--name", "fn", "-o", "n.wgsl"], "name 'fn' is a WGSL keyword or reserved word"),
+        (["--format", "c", "--name", "float2", "-o", "n.h"], "name 'float2' is an HLSL keyword"),
+        (["--format", "glsl-vulkan", "--name", "textureLoad", "-o", "n.glsl"], "WGSL predeclared type or built-in"),
+    ],
+)
 def test_bad_shader_options_are_one_line_exit_2_and_write_nothing(tmp_path, capsys, monkeypatch, argv_tail, message):
     monkeypatch.chdir(tmp_path)
     np.save(tmp_path / "t.npy", np.zeros((4, 6)))
@@ -345,8 +405,11 @@ def test_bad_shader_options_are_one_line_exit_2_and_write_nothing(tmp_path, caps
 
 def test_shader_exports_write_their_texture_and_say_where_it_is_bound(tmp_path, rng):
     table = table_for((4, 6, 8), rng)
-    for format, output, binding in (("wgsl", "n.wgsl", {"group": 1, "binding": 5}), ("hlsl", "n.hlsl", {}),
-                                    ("glsl-vulkan", "v.glsl", {"group": 3, "binding": 0})):
+    for format, output, binding in (
+        ("wgsl", "n.wgsl", {"group": 1, "binding": 5}),
+        ("hlsl", "n.hlsl", {}),
+        ("glsl-vulkan", "v.glsl", {"group": 3, "binding": 0}),
+    ):
         written = export_table(table, tmp_path / output, format=format, **binding)
         assert [p.name for p in written] == [output, output + ".json", output + ".raw"]
         np.testing.assert_array_equal(np.fromfile(written[2], "<f4").reshape(table.shape), table)
@@ -363,8 +426,12 @@ def test_shader_exports_write_their_texture_and_say_where_it_is_bound(tmp_path, 
 def test_one_name_serves_every_language(rng):
     """`name` prefixes every exported function, in each language, with the same three functions."""
     table = table_for((4, 6), rng)
-    texts = {"c": c_header(table, name="tile"), "glsl": glsl_source(table, name="tile"),
-             "hlsl": hlsl_source(table, name="tile"), "wgsl": wgsl_source(table, name="tile")}
+    texts = {
+        "c": c_header(table, name="tile"),
+        "glsl": glsl_source(table, name="tile"),
+        "hlsl": hlsl_source(table, name="tile"),
+        "wgsl": wgsl_source(table, name="tile"),
+    }
     for language, text in texts.items():
         for function in ("tile", "tile_gradient", "tile_fbm"):
             assert re.search(rf"\b{function}\(", text), (language, function)
@@ -379,9 +446,11 @@ def test_edge_literals_compile_in_every_shader_language(tmp_path, case):
         (tmp_path / "n.wgsl").write_text(shader_runtime.wgsl_driver(wgsl_source(table, bounds=bounds, group=1), 2))
         compile_or_fail([NAGA, str(tmp_path / "n.wgsl")])
     if GLSLANG is not None:
-        shader_runtime.spirv(shader_runtime.glsl_driver(glsl_source(table, bounds=bounds, vulkan=True, group=1), 2),
-                             tmp_path, hlsl=False)
-        shader_runtime.spirv(shader_runtime.hlsl_driver(hlsl_source(table, bounds=bounds), 2, 1, 0), tmp_path,
-                             hlsl=True)
+        shader_runtime.spirv(
+            shader_runtime.glsl_driver(glsl_source(table, bounds=bounds, vulkan=True, group=1), 2), tmp_path, hlsl=False
+        )
+        shader_runtime.spirv(
+            shader_runtime.hlsl_driver(hlsl_source(table, bounds=bounds), 2, 1, 0), tmp_path, hlsl=True
+        )
     if NAGA is None or GLSLANG is None:
         pytest.skip("naga or glslangValidator not found: only the other languages' literals were compiled")

@@ -22,8 +22,22 @@ def test_stabilize_with_constraints_writes_the_same_bytes_twice(tmp_path, capsys
     csv_path.write_text(CONSTRAINTS)
     outputs = [tmp_path / f"t{run_number}.npz" for run_number in (1, 2)]
     for output in outputs:
-        code, out, _ = run(["stabilize", "--shape", "16,16", "--seed", "3", "--max-iter", "30", "--constraints",
-                            str(csv_path), "-o", str(output)], capsys)
+        code, out, _ = run(
+            [
+                "stabilize",
+                "--shape",
+                "16,16",
+                "--seed",
+                "3",
+                "--max-iter",
+                "30",
+                "--constraints",
+                str(csv_path),
+                "-o",
+                str(output),
+            ],
+            capsys,
+        )
         assert code == 0 and "\nseconds " in out  # the times are on the console
     assert outputs[0].read_bytes() == outputs[1].read_bytes()
     report = load_table(outputs[0]).metadata["constraint_report"]
@@ -48,10 +62,19 @@ def test_export_sidecar_of_a_3d_table_does_not_depend_on_the_blas_threads(tmp_pa
     for threads in ("1", "2"):
         folder = tmp_path / threads
         folder.mkdir()
-        environment = {**os.environ, "OPENBLAS_NUM_THREADS": threads, "MKL_NUM_THREADS": threads,
-                       "OMP_NUM_THREADS": threads}
-        subprocess.run([sys.executable, "-m", "stabnoise.cli.main", "export", "default-3d", "-o", "t.raw"],
-                       cwd=folder, env=environment, capture_output=True, check=True)
+        environment = {
+            **os.environ,
+            "OPENBLAS_NUM_THREADS": threads,
+            "MKL_NUM_THREADS": threads,
+            "OMP_NUM_THREADS": threads,
+        }
+        subprocess.run(
+            [sys.executable, "-m", "stabnoise.cli.main", "export", "default-3d", "-o", "t.raw"],
+            cwd=folder,
+            env=environment,
+            capture_output=True,
+            check=True,
+        )
         sidecars.append((folder / "t.raw.json").read_bytes())
     assert sidecars[0] == sidecars[1]
     assert json.loads(sidecars[0])["measures"]["cs"] > 0

@@ -34,7 +34,7 @@ def test_raw_sidecar_states_where_each_texel_is(tmp_path, rng, shape):
     for z, y, x in [(0, 0, 0), (depth - 1, height - 1, width - 1), (depth // 2, height - 1, 1)]:
         offset = 4 * (x + width * (y + height * z))  # the sidecar's byte_offset, evaluated
         value = np.frombuffer(data, "<f4", count=1, offset=offset)[0]
-        index = (z, y, x)[3 - len(shape):]
+        index = (z, y, x)[3 - len(shape) :]
         assert value == np.float32(table[index])
     settings = texture["import_settings"]
     assert settings["mipmaps"].startswith("none") and settings["filter"].startswith("point")
@@ -65,8 +65,9 @@ def dds_reader():
 def test_dds_reads_back_in_a_dds_reader_as_an_r32_float_texture(tmp_path, rng, dds_reader, shape):
     table = rng.uniform(-1, 1, shape)
     export_table(table, tmp_path / "t.dds")
-    found = json.loads(subprocess.run([dds_reader, tmp_path / "t.dds"], capture_output=True, text=True,
-                                      check=True).stdout)
+    found = json.loads(
+        subprocess.run([dds_reader, tmp_path / "t.dds"], capture_output=True, text=True, check=True).stdout
+    )
     layout = texture_layout(shape)
     assert found["format"] == "R32_Float" and found["dimension"] == f"Texture{len(shape)}D"
     assert (found["width"], found["height"], found["depth"]) == (layout["width"], layout["height"], layout["depth"])

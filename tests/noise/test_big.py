@@ -98,8 +98,27 @@ def test_to_dask_without_dask_names_the_extra(monkeypatch):
 # ------------------------------------------------------------------------------------------ render CLI
 def test_render_zarr_equals_the_grid_and_carries_its_metadata(tmp_path, capsys):
     out = tmp_path / "field.zarr"
-    code, stdout, err = run(["render", "default-2d", "--mode", "fbm", "--octaves", "4", "--size", "300x200",
-                             "--spacing", "0.25,0.5", "--offset", "3,-5", "--chunks", "64x50", "-o", str(out)], capsys)
+    code, stdout, err = run(
+        [
+            "render",
+            "default-2d",
+            "--mode",
+            "fbm",
+            "--octaves",
+            "4",
+            "--size",
+            "300x200",
+            "--spacing",
+            "0.25,0.5",
+            "--offset",
+            "3,-5",
+            "--chunks",
+            "64x50",
+            "-o",
+            str(out),
+        ],
+        capsys,
+    )
     assert code == 0, err
     assert "field.zarr: 300x200 float32 in 20 chunks, fbm" in stdout
     noise = FractalNoise(stabnoise.TableNoise.default(dim=2), octaves=4)
@@ -119,8 +138,24 @@ def test_render_zarr_equals_the_grid_and_carries_its_metadata(tmp_path, capsys):
 
 def test_render_zarr_3d_uint16_maps_the_range(tmp_path, capsys):
     out = tmp_path / "volume.zarr"
-    code, _, err = run(["render", "--kind", "value", "--period", "16", "--size", "20x18x10", "--chunks", "8",
-                        "--dtype", "uint16", "-o", str(out)], capsys)
+    code, _, err = run(
+        [
+            "render",
+            "--kind",
+            "value",
+            "--period",
+            "16",
+            "--size",
+            "20x18x10",
+            "--chunks",
+            "8",
+            "--dtype",
+            "uint16",
+            "-o",
+            str(out),
+        ],
+        capsys,
+    )
     assert code == 0, err
     noise = builtin_noise("value", dim=3, rng=0, period=16)
     array = zarr.open_array(str(out), mode="r")
@@ -133,8 +168,24 @@ def test_render_zarr_3d_uint16_maps_the_range(tmp_path, capsys):
 @pytest.mark.parametrize("dtype", ["float32", "uint16"])
 def test_render_tiff_is_a_tiled_bigtiff_equal_to_the_grid(tmp_path, capsys, dtype):
     out = tmp_path / "field.tif"
-    code, _, err = run(["render", "--kind", "perlin", "--size", "100x300", "--spacing", "0.05", "--chunks", "32x64",
-                        "--dtype", dtype, "-o", str(out)], capsys)
+    code, _, err = run(
+        [
+            "render",
+            "--kind",
+            "perlin",
+            "--size",
+            "100x300",
+            "--spacing",
+            "0.05",
+            "--chunks",
+            "32x64",
+            "--dtype",
+            dtype,
+            "-o",
+            str(out),
+        ],
+        capsys,
+    )
     assert code == 0, err
     noise = builtin_noise("perlin", dim=2)
     expected = noise.grid((100, 300), spacing=0.05, dtype="float32" if dtype == "float32" else None)
@@ -152,8 +203,10 @@ def test_render_tiff_is_a_tiled_bigtiff_equal_to_the_grid(tmp_path, capsys, dtyp
 
 def test_render_zarr_on_dask_processes(tmp_path, capsys):
     out = tmp_path / "field.zarr"
-    code, _, err = run(["render", "default-2d", "--size", "64x80", "--chunks", "32", "--scheduler", "processes",
-                        "-o", str(out)], capsys)
+    code, _, err = run(
+        ["render", "default-2d", "--size", "64x80", "--chunks", "32", "--scheduler", "processes", "-o", str(out)],
+        capsys,
+    )
     assert code == 0, err
     expected = stabnoise.TableNoise.default(dim=2).grid((64, 80), dtype="float32")
     assert zarr.open_array(str(out), mode="r")[...].tobytes() == expected.tobytes()
@@ -238,8 +291,19 @@ def test_unreachable_scheduler_is_a_clear_error_within_seconds(listening, tmp_pa
         holder.close()
     try:
         start = time.monotonic()
-        code, _, err = run(["render", "default-2d", "--size", "32x32", "--scheduler", f"tcp://127.0.0.1:{port}",
-                            "-o", str(tmp_path / "f.zarr")], capsys)
+        code, _, err = run(
+            [
+                "render",
+                "default-2d",
+                "--size",
+                "32x32",
+                "--scheduler",
+                f"tcp://127.0.0.1:{port}",
+                "-o",
+                str(tmp_path / "f.zarr"),
+            ],
+            capsys,
+        )
         elapsed = time.monotonic() - start
     finally:
         holder.close()
@@ -355,17 +419,30 @@ def scheduler(request):
         yield "threads"
         return
     distributed = pytest.importorskip("distributed", reason="dask.distributed (the big extra) is not installed")
-    with distributed.LocalCluster(n_workers=1, threads_per_worker=2, processes=False, protocol="tcp://",
-                                  host="127.0.0.1", dashboard_address=":0") as cluster:
+    with distributed.LocalCluster(
+        n_workers=1, threads_per_worker=2, processes=False, protocol="tcp://", host="127.0.0.1", dashboard_address=":0"
+    ) as cluster:
         yield cluster.scheduler_address
 
 
-@pytest.mark.parametrize(("existing", "scheduler"), [(False, "threads"), (True, "threads"), (False, "cluster")],
-                         indirect=["scheduler"])
+@pytest.mark.parametrize(
+    ("existing", "scheduler"), [(False, "threads"), (True, "threads"), (False, "cluster")], indirect=["scheduler"]
+)
 def test_a_full_disk_during_chunk_writes_leaves_no_store(existing, scheduler, tmp_path, capsys, monkeypatch):
     out = tmp_path / "field.zarr"
-    argv = ["render", "default-2d", "--size", "64x64", "--chunks", "16", "--scheduler", scheduler, "-o", str(out),
-            "--overwrite"]
+    argv = [
+        "render",
+        "default-2d",
+        "--size",
+        "64x64",
+        "--chunks",
+        "16",
+        "--scheduler",
+        scheduler,
+        "-o",
+        str(out),
+        "--overwrite",
+    ]
     if existing:
         assert run(argv, capsys)[0] == 0
     written = _full_disk_after(monkeypatch, 3)

@@ -22,16 +22,35 @@ distributed = pytest.importorskip("distributed", reason="dask.distributed (the b
 @pytest.fixture(scope="module")
 def cluster():
     """A LocalCluster of 2 worker processes, one thread each, on loopback only."""
-    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None,
-                                  host="127.0.0.1") as local:
+    with distributed.LocalCluster(
+        n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None, host="127.0.0.1"
+    ) as local:
         yield local
 
 
 def test_cluster_render_into_zarr_equals_the_grid_and_keeps_its_attributes(cluster, tmp_path, capsys):
     out = tmp_path / "field.zarr"
-    code, stdout, err = run(["render", "default-2d", "--mode", "fbm", "--octaves", "3", "--size", "256x192",
-                             "--offset", "1.5,-2", "--chunks", "64", "--scheduler", cluster.scheduler_address,
-                             "-o", str(out)], capsys)
+    code, stdout, err = run(
+        [
+            "render",
+            "default-2d",
+            "--mode",
+            "fbm",
+            "--octaves",
+            "3",
+            "--size",
+            "256x192",
+            "--offset",
+            "1.5,-2",
+            "--chunks",
+            "64",
+            "--scheduler",
+            cluster.scheduler_address,
+            "-o",
+            str(out),
+        ],
+        capsys,
+    )
     assert code == 0, err
     assert "in 12 chunks" in stdout
     noise = FractalNoise(stabnoise.TableNoise.default(dim=2), octaves=3)
@@ -54,8 +73,13 @@ def test_to_dask_computes_on_the_cluster(cluster):
 
 
 def _start_render(argv, cwd):
-    return subprocess.Popen([sys.executable, "-m", "stabnoise.cli.main", "render", *argv], cwd=cwd,
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    return subprocess.Popen(
+        [sys.executable, "-m", "stabnoise.cli.main", "render", *argv],
+        cwd=cwd,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
 
 
 def _chunk_files(store):
@@ -66,8 +90,22 @@ def _chunk_files(store):
 def test_interrupted_zarr_render_leaves_finished_chunks_in_a_store_marked_incomplete(scheduler, tmp_path):
     store = tmp_path / "field.zarr"
     total = 32 * 32
-    process = _start_render(["default-2d", "--mode", "fbm", "--size", "2048x2048", "--chunks", "64",
-                             "--scheduler", scheduler, "-o", str(store)], tmp_path)
+    process = _start_render(
+        [
+            "default-2d",
+            "--mode",
+            "fbm",
+            "--size",
+            "2048x2048",
+            "--chunks",
+            "64",
+            "--scheduler",
+            scheduler,
+            "-o",
+            str(store),
+        ],
+        tmp_path,
+    )
     deadline = time.monotonic() + 120
     while len(_chunk_files(store)) < 3 and process.poll() is None and time.monotonic() < deadline:
         time.sleep(0.05)
@@ -91,8 +129,9 @@ def test_interrupted_zarr_render_leaves_finished_chunks_in_a_store_marked_incomp
 
 def test_interrupted_tiff_render_leaves_nothing(tmp_path):
     out = tmp_path / "field.tif"
-    process = _start_render(["default-2d", "--mode", "fbm", "--size", "4096x4096", "--chunks", "64",
-                             "-o", str(out)], tmp_path)
+    process = _start_render(
+        ["default-2d", "--mode", "fbm", "--size", "4096x4096", "--chunks", "64", "-o", str(out)], tmp_path
+    )
     deadline = time.monotonic() + 120
     while not any(p.name.startswith(".field.tif") for p in tmp_path.iterdir()) and time.monotonic() < deadline:
         time.sleep(0.05)
@@ -112,12 +151,29 @@ def test_concurrent_writers_of_one_store_leave_it_complete_with_exactly_one_rend
     noise = stabnoise.TableNoise.default(dim=2)
     renders = {offset: noise.grid((256, 256), offset=offset, dtype="float32").tobytes() for offset in offsets}
     for _ in range(3):
-        writers = [_start_render(["default-2d", "--size", "256x256", "--chunks", "32", "--offset", str(offset),
-                                  "--overwrite", "-o", str(store)], tmp_path) for offset in offsets]
+        writers = [
+            _start_render(
+                [
+                    "default-2d",
+                    "--size",
+                    "256x256",
+                    "--chunks",
+                    "32",
+                    "--offset",
+                    str(offset),
+                    "--overwrite",
+                    "-o",
+                    str(store),
+                ],
+                tmp_path,
+            )
+            for offset in offsets
+        ]
         for writer in writers:
             _, err = writer.communicate(timeout=120)
-            assert writer.returncode == 0 or (writer.returncode == 2 and err.count("\n") == 1
-                                              and "is being written by another render" in err), err
+            assert writer.returncode == 0 or (
+                writer.returncode == 2 and err.count("\n") == 1 and "is being written by another render" in err
+            ), err
         array = zarr.open_array(str(store), mode="r")
         assert array.attrs["complete"] is True
         assert array[...].tobytes() == renders[array.attrs["offset"][0]]

@@ -23,8 +23,10 @@ from stabnoise.noise import CellularNoise, builtin_noise, table_noise
 from stabnoise.noise import cellular as cell
 
 DIMS = [d for d in SUPPORTED_DIMS if d >= 2]  # 4D runs once the core supports it
-needs_compiled = pytest.mark.skipif(not cell.COMPILED, reason="the cellular C extension is not built (or "
-                                    "STABNOISE_PURE_NUMPY is set): only the numpy reference runs")
+needs_compiled = pytest.mark.skipif(
+    not cell.COMPILED,
+    reason="the cellular C extension is not built (or STABNOISE_PURE_NUMPY is set): only the numpy reference runs",
+)
 
 
 @pytest.fixture
@@ -61,8 +63,19 @@ def compiled(points, noise_args, cell_return):
     """The compiled kernel on (N, d) float64 points, for any dimension the kernel supports (1 to 4)."""
     positions, values, period, qmin, qmax, metric = noise_args
     out = np.empty(points.shape[0])
-    cell._ccellular.points(np.ascontiguousarray(points, dtype=np.float64), positions, values, period, qmin, qmax,
-                           metric, cell.CELL_RETURNS.index(cell_return), out, 0, points.shape[0])
+    cell._ccellular.points(
+        np.ascontiguousarray(points, dtype=np.float64),
+        positions,
+        values,
+        period,
+        qmin,
+        qmax,
+        metric,
+        cell.CELL_RETURNS.index(cell_return),
+        out,
+        0,
+        points.shape[0],
+    )
     return out
 
 
@@ -70,8 +83,14 @@ def kernel_arguments(table, distance, jitter=1.0, bounds=(-1.0, 1.0)):
     """What CellularNoise gives the kernels, built from a table of any dimension (4D before the core has it)."""
     codes, values = cell.feature_table(table, bounds, jitter, cell.default_shifts(table.shape))
     positions = codes / cell.POSITION_STEPS
-    return (codes, values, np.array(table.shape, dtype=np.int64), float(positions.min()), float(positions.max()),
-            cell.DISTANCES.index(distance)), positions
+    return (
+        codes,
+        values,
+        np.array(table.shape, dtype=np.int64),
+        float(positions.min()),
+        float(positions.max()),
+        cell.DISTANCES.index(distance),
+    ), positions
 
 
 # ------------------------------------------------------------------------------------------ correctness
@@ -140,8 +159,10 @@ def test_extension_is_built():
 
 
 def test_pure_numpy_variable_selects_the_reference(tmp_path):
-    code = ("import numpy as np; from stabnoise.noise import cellular as c; assert not c.COMPILED; "
-            "n = c.CellularNoise(np.linspace(-1, 1, 64).reshape(8, 8)); print(float(n([[1.5, 2.25]])[0]))")
+    code = (
+        "import numpy as np; from stabnoise.noise import cellular as c; assert not c.COMPILED; "
+        "n = c.CellularNoise(np.linspace(-1, 1, 64).reshape(8, 8)); print(float(n([[1.5, 2.25]])[0]))"
+    )
     env = {**os.environ, "STABNOISE_PURE_NUMPY": "1"}
     out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True).stdout
     table = np.linspace(-1, 1, 64).reshape(8, 8)
@@ -307,8 +328,9 @@ def test_stabilized_table_fills_cells_evenly(dim, margin):
         return float(distances[:, 1].mean())
 
     ours = nearest(CellularNoise(stabilized))
-    randoms = [nearest(CellularNoise(np.random.default_rng(seed).uniform(-1, 1, stabilized.values.shape)))
-               for seed in range(5)]
+    randoms = [
+        nearest(CellularNoise(np.random.default_rng(seed).uniform(-1, 1, stabilized.values.shape))) for seed in range(5)
+    ]
     assert ours > max(randoms) + margin, (ours, randoms)
 
 
@@ -338,23 +360,32 @@ def test_registry_kinds_and_their_options():
 
 def test_analysis_compares_cellular_noise_before_and_after_stabilization(rng):
     before = rng.uniform(-1, 1, (32, 32))
-    comparison = stabnoise.compare(["table-cellular", "stabilized-cellular", "cellular"], table=before,
-                                   stabilized=stabnoise.default_table(2).values[:32, :32], seeds=2, size=64, tiles=1)
+    comparison = stabnoise.compare(
+        ["table-cellular", "stabilized-cellular", "cellular"],
+        table=before,
+        stabilized=stabnoise.default_table(2).values[:32, :32],
+        seeds=2,
+        size=64,
+        tiles=1,
+    )
     assert set(comparison.noises) == {"table-cellular", "stabilized-cellular", "cellular"}
     assert any(line.startswith("Cellular noise") for line in comparison.findings())
 
 
 # ------------------------------------------------------------------------------------------ bad input
-@pytest.mark.parametrize("kwargs, match", [
-    ({"cell_return": "f3"}, "cell_return must be one of 'f1', 'f2', 'f2-f1', 'value'; got 'f3'"),
-    ({"distance": "minkowski"}, "distance must be one of 'euclidean', 'manhattan', 'chebyshev'"),
-    ({"jitter": 1.5}, "jitter must be a number from 0 .* got 1.5"),
-    ({"jitter": float("nan")}, "jitter must be a number from 0"),
-    ({"jitter": True}, "jitter must be a number from 0"),
-    ({"rng": -1}, "rng must be a seed >= 0"),
-    ({"rng": "seed"}, "rng must be None, an integer seed"),
-    ({"bounds": (0, 0.5)}, "outside bounds"),
-])
+@pytest.mark.parametrize(
+    "kwargs, match",
+    [
+        ({"cell_return": "f3"}, "cell_return must be one of 'f1', 'f2', 'f2-f1', 'value'; got 'f3'"),
+        ({"distance": "minkowski"}, "distance must be one of 'euclidean', 'manhattan', 'chebyshev'"),
+        ({"jitter": 1.5}, "jitter must be a number from 0 .* got 1.5"),
+        ({"jitter": float("nan")}, "jitter must be a number from 0"),
+        ({"jitter": True}, "jitter must be a number from 0"),
+        ({"rng": -1}, "rng must be a seed >= 0"),
+        ({"rng": "seed"}, "rng must be None, an integer seed"),
+        ({"bounds": (0, 0.5)}, "outside bounds"),
+    ],
+)
 def test_bad_parameters_raise(kwargs, match, rng):
     with pytest.raises(InputError, match=match):
         CellularNoise(rng.uniform(-1, 1, (8, 8)), **kwargs)
@@ -389,15 +420,46 @@ def test_extension_refuses_bad_arrays(rng):
 # ------------------------------------------------------------------------------------------ command line
 def test_render_mode_cellular_writes_the_noise(tmp_path):
     out = tmp_path / "c.npy"
-    main(["render", "default-2d", "--mode", "cellular", "--cell-return", "f2-f1", "--distance", "manhattan",
-          "--jitter", "0.7", "--size", "32x24", "-o", str(out)])
+    main(
+        [
+            "render",
+            "default-2d",
+            "--mode",
+            "cellular",
+            "--cell-return",
+            "f2-f1",
+            "--distance",
+            "manhattan",
+            "--jitter",
+            "0.7",
+            "--size",
+            "32x24",
+            "-o",
+            str(out),
+        ]
+    )
     expected = CellularNoise(stabnoise.default_table(2), cell_return="f2-f1", distance="manhattan", jitter=0.7)
     np.testing.assert_array_equal(np.load(out), expected.grid((32, 24)))
 
 
 def test_render_kind_cellular_with_fbm_and_png(tmp_path):
-    main(["render", "--kind", "cellular", "--seed", "4", "--mode", "fbm", "--octaves", "2", "--size", "16x16",
-          "-o", str(tmp_path / "f.npy")])
+    main(
+        [
+            "render",
+            "--kind",
+            "cellular",
+            "--seed",
+            "4",
+            "--mode",
+            "fbm",
+            "--octaves",
+            "2",
+            "--size",
+            "16x16",
+            "-o",
+            str(tmp_path / "f.npy"),
+        ]
+    )
     noise = stabnoise.FractalNoise(builtin_noise("cellular", rng=4), mode="fbm", octaves=2)
     np.testing.assert_allclose(np.load(tmp_path / "f.npy"), noise.grid((16, 16)), atol=1e-12)
     main(["render", "default-2d", "--mode", "cellular", "--size", "16x16", "-o", str(tmp_path / "c.png")])
@@ -407,17 +469,20 @@ def test_render_kind_cellular_with_fbm_and_png(tmp_path):
         assert image.text["stabnoise:mode"] == "cellular" and "cellular noise (f1" in image.text["stabnoise:kind"]
 
 
-@pytest.mark.parametrize("args, message", [
-    (["default-2d", "--distance", "manhattan"], "--distance manhattan does not apply to this noise"),
-    (["--kind", "value", "--jitter", "0.5"], "--jitter 0.5 does not apply to this noise"),
-    (["--kind", "value", "--mode", "cellular"], "--mode cellular reads its feature points from a TABLE"),
-    (["--kind", "cellular", "--mode", "cellular"], "--kind cellular is cellular noise already"),
-    (["default-2d", "--mode", "cellular", "--octaves", "3"], "--octaves 3 does not apply to cellular noise"),
-    (["default-2d", "--mode", "cellular", "--order", "3"], "--order 3 does not apply to cellular noise"),
-    (["--kind", "cellular", "--period", "16"], "--period 16 does not apply to cellular noise"),
-    (["default-2d", "--mode", "cellular", "--cell-return", "f3"], "Invalid value for '--cell-return'"),
-    (["default-2d", "--mode", "cellular", "--jitter", "2"], "Invalid value for '--jitter'"),
-])
+@pytest.mark.parametrize(
+    "args, message",
+    [
+        (["default-2d", "--distance", "manhattan"], "--distance manhattan does not apply to this noise"),
+        (["--kind", "value", "--jitter", "0.5"], "--jitter 0.5 does not apply to this noise"),
+        (["--kind", "value", "--mode", "cellular"], "--mode cellular reads its feature points from a TABLE"),
+        (["--kind", "cellular", "--mode", "cellular"], "--kind cellular is cellular noise already"),
+        (["default-2d", "--mode", "cellular", "--octaves", "3"], "--octaves 3 does not apply to cellular noise"),
+        (["default-2d", "--mode", "cellular", "--order", "3"], "--order 3 does not apply to cellular noise"),
+        (["--kind", "cellular", "--period", "16"], "--period 16 does not apply to cellular noise"),
+        (["default-2d", "--mode", "cellular", "--cell-return", "f3"], "Invalid value for '--cell-return'"),
+        (["default-2d", "--mode", "cellular", "--jitter", "2"], "Invalid value for '--jitter'"),
+    ],
+)
 def test_render_refuses_cellular_options_that_do_not_apply(args, message, tmp_path, capsys):
     out = tmp_path / "x.npy"
     code, _, err = run(["render", *args, "--size", "8x8", "-o", str(out)], capsys)

@@ -93,7 +93,8 @@ def test_ranges_are_reached_by_constant_sources():
     np.testing.assert_allclose(ridged(points), ridged.range[1])
     assert ridged.range == pytest.approx((0.0, 1.875))
     assert MultifractalNoise(zero, mode="ridged", octaves=4, ridge_gain=0.5).range == pytest.approx(
-        (0.0, 1 + 0.5 * 0.5 + 0.25 * 0.25 + 0.125 * 0.125))
+        (0.0, 1 + 0.5 * 0.5 + 0.25 * 0.25 + 0.125 * 0.125)
+    )
 
 
 def test_triangle_bounds_are_exact():
@@ -132,8 +133,12 @@ def test_definitions_band_by_band(rng):
         hybrid += weight * signal
         weight *= signal
     expected["hybrid"] = hybrid
-    extra = {"ridged": {"offset": 0.9, "ridge_gain": 1.7}, "hybrid": {"offset": 0.6}, "pingpong": {"strength": 1.5},
-             "billow": {}}
+    extra = {
+        "ridged": {"offset": 0.9, "ridge_gain": 1.7},
+        "hybrid": {"offset": 0.6},
+        "pingpong": {"strength": 1.5},
+        "billow": {},
+    }
     for mode, values in expected.items():
         noise = MultifractalNoise(source, mode=mode, octaves=4, gain=0.6, **extra[mode])
         np.testing.assert_allclose(noise(points), values, atol=1e-13, err_msg=mode)
@@ -160,8 +165,9 @@ def test_gradient_matches_finite_differences_away_from_kinks(mode, source_name, 
         smooth = np.all(np.abs(forward - backward) < 1e-3 * (1 + np.abs(forward)), axis=1)  # no kink within h
         assert smooth.mean() > 0.9, (settings, smooth.mean())  # the test compares most points
         central = (forward + backward) / 2
-        np.testing.assert_allclose(noise.gradient(points)[smooth], central[smooth], atol=5e-5, rtol=1e-4,
-                                   err_msg=str(settings))
+        np.testing.assert_allclose(
+            noise.gradient(points)[smooth], central[smooth], atol=5e-5, rtol=1e-4, err_msg=str(settings)
+        )
 
 
 def test_gradient_at_kinks_takes_the_documented_side():
@@ -226,8 +232,11 @@ def test_bands_are_read_through_band_source(rng):
         bands = [sources[b](noise._band_points(points, b)) for b in range(3)]
         expected = noise._combine(iter(bands))
         np.testing.assert_allclose(noise(points), expected, atol=1e-14)
-        np.testing.assert_allclose(noise.grid((8, 8)), noise(np.stack(np.meshgrid(
-            np.arange(8) * 2.0, np.arange(8) * 2.0, indexing="ij"), -1)), atol=1e-12)
+        np.testing.assert_allclose(
+            noise.grid((8, 8)),
+            noise(np.stack(np.meshgrid(np.arange(8) * 2.0, np.arange(8) * 2.0, indexing="ij"), -1)),
+            atol=1e-12,
+        )
 
 
 def test_warp_is_the_source_at_displaced_points(rng):
@@ -296,12 +305,18 @@ def test_source_must_be_a_noise():
 def test_functions_and_names(rng):
     source = SOURCES["default-2d"]
     points = rng.uniform(-9, 9, (20, 2))
-    for function, mode in ((stabnoise.ridged_multifractal, "ridged"), (stabnoise.billow, "billow"),
-                           (stabnoise.hybrid_multifractal, "hybrid"), (stabnoise.pingpong, "pingpong")):
-        np.testing.assert_array_equal(function(source, points, octaves=3),
-                                      MultifractalNoise(source, mode=mode, octaves=3)(points))
-    np.testing.assert_array_equal(stabnoise.domain_warp(source, points, amplitude=2.0),
-                                  DomainWarpNoise(source, amplitude=2.0)(points))
+    for function, mode in (
+        (stabnoise.ridged_multifractal, "ridged"),
+        (stabnoise.billow, "billow"),
+        (stabnoise.hybrid_multifractal, "hybrid"),
+        (stabnoise.pingpong, "pingpong"),
+    ):
+        np.testing.assert_array_equal(
+            function(source, points, octaves=3), MultifractalNoise(source, mode=mode, octaves=3)(points)
+        )
+    np.testing.assert_array_equal(
+        stabnoise.domain_warp(source, points, amplitude=2.0), DomainWarpNoise(source, amplitude=2.0)(points)
+    )
     assert set(MODES) <= set(stabnoise.noise.FRACTAL_MODES)
     noise = MultifractalNoise(source, mode="ridged")
     assert noise.mode == "ridged" and noise.offset == 1.0 and noise.ridge_gain == 2.0 and noise.strength is None

@@ -198,14 +198,32 @@ def test_compiled_contraction_matches_numpy_reference(order, after, dtype, rng):
         (lambda t, p, o: _ckernels().points(p, t[:2], 2, -1, 1, o, 0, 10), ValueError, "more than 2 needed"),
         (lambda t, p, o: _ckernels().points(p, t, 2, -1, 1, o, 5, 11), ValueError, "outside"),
         (lambda t, p, o: _ckernels().points(p, t, 2, -1, 1, o.view(np.int64), 0, 10), TypeError, "out"),
-        (lambda t, p, o: _ckernels().points(p, t, 2, -1, 1, np.empty(10).tobytes(), 0, 10),
-         BufferError, "not writable"),
-        (lambda t, p, o: _ckernels().contract(t[None], np.array([[0, 1, 9]]), np.ones((1, 3)), -1, 1,
-                                              np.empty((1, 1, 8)), 0, 1), ValueError, "index 9 outside"),
-        (lambda t, p, o: _ckernels().contract(t[None], np.array([[0, 1, 2]], np.int32), np.ones((1, 3)), -1, 1,
-                                              np.empty((1, 1, 8)), 0, 1), TypeError, "int64"),
-        (lambda t, p, o: _ckernels().contract(t[None], np.array([[0, 1]]), np.ones((1, 2)), -1, 1,
-                                              np.empty((1, 1, 8)), 0, 1), ValueError, "shapes disagree"),
+        (
+            lambda t, p, o: _ckernels().points(p, t, 2, -1, 1, np.empty(10).tobytes(), 0, 10),
+            BufferError,
+            "not writable",
+        ),
+        (
+            lambda t, p, o: _ckernels().contract(
+                t[None], np.array([[0, 1, 9]]), np.ones((1, 3)), -1, 1, np.empty((1, 1, 8)), 0, 1
+            ),
+            ValueError,
+            "index 9 outside",
+        ),
+        (
+            lambda t, p, o: _ckernels().contract(
+                t[None], np.array([[0, 1, 2]], np.int32), np.ones((1, 3)), -1, 1, np.empty((1, 1, 8)), 0, 1
+            ),
+            TypeError,
+            "int64",
+        ),
+        (
+            lambda t, p, o: _ckernels().contract(
+                t[None], np.array([[0, 1]]), np.ones((1, 2)), -1, 1, np.empty((1, 1, 8)), 0, 1
+            ),
+            ValueError,
+            "shapes disagree",
+        ),
     ],
 )
 def test_extension_refuses_bad_arrays(call, error, match):
@@ -357,9 +375,7 @@ def test_gradient_matches_finite_differences(shape, order, rng):
     noise = stabnoise.TableNoise(table, order=order)
     points = _points(rng, 200, len(shape))
     h = 1e-6
-    numeric = np.stack(
-        [(noise(points + h * e) - noise(points - h * e)) / (2 * h) for e in np.eye(len(shape))], axis=-1
-    )
+    numeric = np.stack([(noise(points + h * e) - noise(points - h * e)) / (2 * h) for e in np.eye(len(shape))], axis=-1)
     np.testing.assert_allclose(noise.gradient(points), numeric, atol=1e-6)
     np.testing.assert_allclose(noise.gradient(points), bspline_gradient(points, table, order=order), rtol=1e-13)
 
@@ -551,9 +567,12 @@ def _projected_by_appendix_loops(table, point, normal):
             t = (c[i] + normal[i] * dot / 2) - (point[i] - 1.5)
             t1, t2, t3 = t - 1, 2 - t, 3 - t
             weight *= (
-                0 if (t <= 0 or t >= 3)
-                else t * t / 2 if t < 1
-                else 1 - (t1 * t1 + t2 * t2) / 2 if t < 2
+                0
+                if (t <= 0 or t >= 3)
+                else t * t / 2
+                if t < 1
+                else 1 - (t1 * t1 + t2 * t2) / 2
+                if t < 2
                 else t3 * t3 / 2
             )
         result += weight * table[c[0] % n, c[1] % n, c[2] % n]
@@ -686,8 +705,11 @@ def test_bad_tables_raise(rng):
         (lambda: stabnoise.WaveletNoise((8, 7)), stabnoise.InputError, "even integers"),
         (lambda: stabnoise.WaveletNoise((8, 8), rng=True), stabnoise.InputError, "rng must be None"),
         (lambda: stabnoise.TableGradientNoise.from_angles(np.zeros((4, 4, 4))), stabnoise.InputError, "2 dimensions"),
-        (lambda: stabnoise.TableGradientNoise.from_angles(np.full((4, 4), 3.0)),
-         stabnoise.InputError, "outside bounds"),
+        (
+            lambda: stabnoise.TableGradientNoise.from_angles(np.full((4, 4), 3.0)),
+            stabnoise.InputError,
+            "outside bounds",
+        ),
         (lambda: stabnoise.builtin_noise("simplex"), stabnoise.InputError, "kind must be one of"),
         (lambda: stabnoise.builtin_noise("perlin", order=3), stabnoise.InputError, "order does not apply to perlin"),
     ],
@@ -725,8 +747,9 @@ def test_registry_builds_each_kind_and_refuses_unused_options():
     assert np.array_equal(stabnoise.builtin_noise("value", rng=4).table, stabnoise.ValueNoise((128, 128), rng=4).table)
 
 
-@pytest.mark.parametrize("call", [lambda n, p: n(p), lambda n, p: n.gradient(p),
-                                  lambda n, p: n.grid((2, 2), dtype=np.float32)])
+@pytest.mark.parametrize(
+    "call", [lambda n, p: n(p), lambda n, p: n.gradient(p), lambda n, p: n.grid((2, 2), dtype=np.float32)]
+)
 def test_float32_is_refused_for_a_range_float32_cannot_hold(call):
     """A table of values beyond float32's largest: float32 points or grids overflowed to inf and NaN."""
     table = np.random.default_rng(0).uniform(-1, 1, (8, 8)) * 1e39

@@ -28,18 +28,23 @@ PRESETS = ["default", "separable"]
 @pytest.fixture(scope="module")
 def small_tables():
     """Small stabilized tables, by (shape, preset) (few iterations: the measures need not be optimal)."""
-    return {(shape, preset): stabnoise.stabilize(shape, rng=0, preset=preset, max_iter=30, compare_unconstrained=False)
-            for shape in SHAPES for preset in PRESETS}
+    return {
+        (shape, preset): stabnoise.stabilize(shape, rng=0, preset=preset, max_iter=30, compare_unconstrained=False)
+        for shape in SHAPES
+        for preset in PRESETS
+    }
 
 
 def declared_terms(table, result):
     """CS, AC (the declared kind) and BL (the declared band limit) of `table` measured as `result` declares."""
-    return np.array([
-        measures.cs(table, bounds=result.bounds),
-        measures.ac(table, periodic=result.periodic),
-        measures.bl(table, bounds=result.bounds, band_limit=result.band_limit),
-        measures.chi_squared(table, bounds=result.bounds)[0],
-    ])
+    return np.array(
+        [
+            measures.cs(table, bounds=result.bounds),
+            measures.ac(table, periodic=result.periodic),
+            measures.bl(table, bounds=result.bounds, band_limit=result.band_limit),
+            measures.chi_squared(table, bounds=result.bounds)[0],
+        ]
+    )
 
 
 def assert_same_to_rounding(actual, expected, what):
@@ -116,10 +121,16 @@ def test_the_rearrangements_left_out_change_a_measure(small_tables, shape, prese
 
     def relative_change(table, **declared):
         kinds = {"periodic": result.periodic, "band_limit": result.band_limit} | declared
-        terms = [measures.cs(table, bounds=result.bounds), measures.ac(table, periodic=kinds["periodic"]),
-                 measures.bl(table, bounds=result.bounds, band_limit=kinds["band_limit"])]
-        before = [expected[0], measures.ac(x, periodic=kinds["periodic"]),
-                  measures.bl(x, bounds=result.bounds, band_limit=kinds["band_limit"])]
+        terms = [
+            measures.cs(table, bounds=result.bounds),
+            measures.ac(table, periodic=kinds["periodic"]),
+            measures.bl(table, bounds=result.bounds, band_limit=kinds["band_limit"]),
+        ]
+        before = [
+            expected[0],
+            measures.ac(x, periodic=kinds["periodic"]),
+            measures.bl(x, bounds=result.bounds, band_limit=kinds["band_limit"]),
+        ]
         return np.abs(np.array(terms) - before) / np.abs(before)
 
     odd = np.roll(x, 1, axis=0)
@@ -165,8 +176,7 @@ def test_variant_noise_is_the_table_noise_at_mapped_points(dim, preset, order, r
     for seed in range(5):
         noise = stabnoise.TableNoise(table, order=order, rng=seed)
         assert noise.period == base.period and noise.range == base.range
-        np.testing.assert_allclose(noise(points), base(noise.variant.source_points(points, noise.period)),
-                                   atol=1e-12)
+        np.testing.assert_allclose(noise(points), base(noise.variant.source_points(points, noise.period)), atol=1e-12)
         # the compiled grid agrees with the points (the table itself is rearranged, so every path sees it)
         grid = noise.grid((32,) * dim, spacing=0.75, offset=-5.0)
         axes = np.meshgrid(*[-5.0 + 0.75 * np.arange(32)] * dim, indexing="ij")
@@ -316,8 +326,9 @@ def test_fbm_band_variants_give_each_band_its_own_variant(rng):
     assert [b.variant for b in bands[1:]] == spread_variants(source.variants_of(), 5)[1:]
     assert len({b.variant for b in bands[1:]}) == 4 and fractal.period == source.period
     points = rng.uniform(-50, 50, (500, 2))
-    expected = sum(w * band(points * f + o) for w, band, f, o in
-                   zip(fractal.weights, bands, fractal.frequencies, fractal.offsets))
+    expected = sum(
+        w * band(points * f + o) for w, band, f, o in zip(fractal.weights, bands, fractal.frequencies, fractal.offsets)
+    )
     np.testing.assert_allclose(fractal(points), expected, atol=1e-12)
     axes = np.meshgrid(*[0.37 * np.arange(24)] * 2, indexing="ij")
     np.testing.assert_allclose(fractal.grid((24, 24), spacing=0.37), fractal(np.stack(axes, -1)), atol=1e-12)

@@ -150,7 +150,6 @@ def check_buckets(size: int, buckets: object, w_cs: float) -> int:
     return k
 
 
-
 def check_constraints(constraints: object) -> Constraints | None:
     """`constraints` as Constraints, or None when there are none."""
     if isinstance(constraints, dict):

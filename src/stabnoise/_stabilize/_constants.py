@@ -78,4 +78,3 @@ HISTOGRAM_HALVINGS = 10
 HISTOGRAM_GAIN = 1e-3
 #: The least slope of a CS bucket weight the Gauss-Newton rounds assume, as a share of the largest.
 SLOPE_FLOOR = 0.5
-

@@ -36,9 +36,7 @@ def constrained_views(system: ConstraintSystem | None, shape: tuple[int, ...]) -
     return system.embed, (lambda array: array.ravel()[system.free]), (lambda flat: system.project(system.embed(flat)))
 
 
-def with_equations(
-    residuals: Residuals, jacobian: Jacobian, system: ConstraintSystem
-) -> tuple[Residuals, Jacobian]:
+def with_equations(residuals: Residuals, jacobian: Jacobian, system: ConstraintSystem) -> tuple[Residuals, Jacobian]:
     """The paper's residuals and Jacobian over the free values, with the constraints' equations appended."""
     import scipy.sparse.linalg
 
@@ -59,7 +57,7 @@ def with_equations(
         def rmatvec(u: ArrayLike) -> np.ndarray:
             u = np.asarray(u).ravel()
             head = u[: operator.shape[0]]
-            return operator.rmatvec(head)[system.free] + equations.T @ u[operator.shape[0]:]
+            return operator.rmatvec(head)[system.free] + equations.T @ u[operator.shape[0] :]
 
         rows = operator.shape[0] + equations.shape[0]
         return scipy.sparse.linalg.LinearOperator((rows, system.free.size), matvec=matvec, rmatvec=rmatvec)
@@ -154,4 +152,3 @@ def _gauss_newton_cs(system: ConstraintSystem, x: np.ndarray, movable: np.ndarra
         if gain <= HISTOGRAM_GAIN * best:
             break
     return x
-

@@ -159,8 +159,17 @@ def stabilize(
     everywhere else and are restored after each call.
     """
     settings, initial_or_shape = _settings(
-        initial_or_shape, weights=weights, bounds=bounds, periodic=periodic, band_limit=band_limit, preset=preset,
-        method=method, max_iter=max_iter, max_time=max_time, callback=callback, constraints=constraints,
+        initial_or_shape,
+        weights=weights,
+        bounds=bounds,
+        periodic=periodic,
+        band_limit=band_limit,
+        preset=preset,
+        method=method,
+        max_iter=max_iter,
+        max_time=max_time,
+        callback=callback,
+        constraints=constraints,
     )
     initial, seed = initial_table(initial_or_shape, rng, settings.bounds, settings.periodic)
     if settings.preset_band_limit and initial.ndim == 1:
@@ -203,8 +212,18 @@ def stabilize(
 
 
 def _settings(
-    initial_or_shape: Any, *, weights: object, bounds: object, periodic: object, band_limit: object, preset: object,
-    method: object, max_iter: object, max_time: object, callback: object, constraints: object,
+    initial_or_shape: Any,
+    *,
+    weights: object,
+    bounds: object,
+    periodic: object,
+    band_limit: object,
+    preset: object,
+    method: object,
+    max_iter: object,
+    max_time: object,
+    callback: object,
+    constraints: object,
 ) -> tuple[_Settings, Any]:
     """The checked arguments of :func:`stabilize`, and the table or shape to start from.
 
@@ -233,9 +252,18 @@ def _settings(
         raise InputError(f"callback must be callable or None; got {describe(callback)}")
 
     settings = _Settings(
-        preset=preset_name, normalized=chosen.normalized, method=method, weights=weights, bounds=bounds,
-        periodic=periodic, band_limit=band_limit, preset_band_limit=preset_band_limit, max_iter=max_iter,
-        max_time=max_time, callback=callback, constraints=check_constraints(constraints),
+        preset=preset_name,
+        normalized=chosen.normalized,
+        method=method,
+        weights=weights,
+        bounds=bounds,
+        periodic=periodic,
+        band_limit=band_limit,
+        preset_band_limit=preset_band_limit,
+        max_iter=max_iter,
+        max_time=max_time,
+        callback=callback,
+        constraints=check_constraints(constraints),
     )
     return settings, initial_or_shape
 
@@ -250,8 +278,12 @@ def _objective(settings: _Settings, shape: tuple[int, ...], buckets: int) -> Obj
         else (1.0, 1.0, 1.0)
     )
     return Objective(
-        weights=settings.weights, scales=scales, bounds=settings.bounds, periodic=settings.periodic,
-        buckets=buckets, band_limit=settings.band_limit,
+        weights=settings.weights,
+        scales=scales,
+        bounds=settings.bounds,
+        periodic=settings.periodic,
+        buckets=buckets,
+        band_limit=settings.band_limit,
     )
 
 
@@ -296,8 +328,12 @@ def _measured(
         """The best table inside the bounds, and the measures of the initial and the best table."""
         best = initial if tracker.best_table is None else tracker.best_table  # None: interrupted at once
         table = _inside_bounds(best, objective.bounds)  # rounding only: every iterate is inside the bounds
-        options: dict[str, Any] = {"bounds": objective.bounds, "periodic": objective.periodic,
-                                   "buckets": objective.buckets, "band_limit": objective.band_limit}
+        options: dict[str, Any] = {
+            "bounds": objective.bounds,
+            "periodic": objective.periodic,
+            "buckets": objective.buckets,
+            "band_limit": objective.band_limit,
+        }
         return table, measures.measure(initial, **options), measures.measure(table, **options)
 
     try:
@@ -333,9 +369,17 @@ def _parameters(
 
 def _unconstrained(initial: np.ndarray, settings: _Settings, objective: Objective) -> StabilizationResult:
     """The same run from the same initial table without the constraints (what they cost)."""
-    options: dict[str, Any] = dict(weights=settings.weights, bounds=settings.bounds, periodic=settings.periodic,
-                   band_limit=settings.band_limit, preset=settings.preset, method=settings.method,
-                   buckets=objective.buckets, max_iter=settings.max_iter, max_time=settings.max_time)
+    options: dict[str, Any] = dict(
+        weights=settings.weights,
+        bounds=settings.bounds,
+        periodic=settings.periodic,
+        band_limit=settings.band_limit,
+        preset=settings.preset,
+        method=settings.method,
+        buckets=objective.buckets,
+        max_iter=settings.max_iter,
+        max_time=settings.max_time,
+    )
     return stabilize(initial, constraints=Constraints(), compare_unconstrained=False, **options)
 
 

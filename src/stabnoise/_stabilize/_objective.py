@@ -112,11 +112,13 @@ def least_squares_problem(objective: Objective, shape: tuple[int, ...]) -> tuple
 
     def residuals(flat: np.ndarray) -> np.ndarray:
         c = linearize(flat)
-        return np.concatenate([
-            roots[0] * (c["counts"] - size / k),
-            roots[1] * c["rho"].ravel(),
-            roots[2] * c["low"].ravel(),
-        ])
+        return np.concatenate(
+            [
+                roots[0] * (c["counts"] - size / k),
+                roots[1] * c["rho"].ravel(),
+                roots[2] * c["low"].ravel(),
+            ]
+        )
 
     def jacobian(flat: np.ndarray) -> LinearOperator:
         return _jacobian(linearize(flat), roots, shape, objective.periodic, low_band, low_band_adjoint)
@@ -134,6 +136,7 @@ def _low_band(band_limit: str) -> tuple[_Operator, _Operator]:
 def _linearization(objective: Objective, shape: tuple[int, ...], low_band: _Operator) -> Callable[[np.ndarray], _Point]:
     """``linearize(flat)``: everything the residuals and their Jacobian need at a point, as a dict."""
     import scipy.sparse  # imported only when a stabilization runs (start-up time)
+
     size = int(np.prod(shape))
     periodic, bounds, k = objective.periodic, objective.bounds, objective.buckets
     eps = AC_SMOOTHING
@@ -166,8 +169,16 @@ def _linearization(objective: Objective, shape: tuple[int, ...], low_band: _Oper
             shape=(k, size),
         )
         cache["last"] = dict(
-            x=flat.copy(), counts=counts, cs_jacobian=cs_jacobian, centred=centred, spectrum=spectrum,
-            energy=energy, r=r, rho=rho, d_rho=d_rho, low=low_band(shifted(x, -centre)),
+            x=flat.copy(),
+            counts=counts,
+            cs_jacobian=cs_jacobian,
+            centred=centred,
+            spectrum=spectrum,
+            energy=energy,
+            r=r,
+            rho=rho,
+            d_rho=d_rho,
+            low=low_band(shifted(x, -centre)),
         )
         return cache["last"]
 
@@ -175,31 +186,36 @@ def _linearization(objective: Objective, shape: tuple[int, ...], low_band: _Oper
 
 
 def _jacobian(
-    c: _Point, roots: np.ndarray, shape: tuple[int, ...], periodic: bool, low_band: _Operator,
+    c: _Point,
+    roots: np.ndarray,
+    shape: tuple[int, ...],
+    periodic: bool,
+    low_band: _Operator,
     low_band_adjoint: _Operator,
 ) -> LinearOperator:
     """The residuals' Jacobian at the point `c` linearizes, as a LinearOperator."""
     import scipy.sparse.linalg
+
     size = int(np.prod(shape))
     n_cs, n_ac = c["cs_jacobian"].shape[0], c["r"].size
 
     def matvec(v: ArrayLike) -> np.ndarray:
         v = np.asarray(v).reshape(shape)
         d_r = measures.autocorrelation_jvp(c["centred"], c["spectrum"], v, c["r"], c["energy"], periodic)
-        return np.concatenate([
-            roots[0] * (c["cs_jacobian"] @ v.ravel()),
-            roots[1] * (c["d_rho"] * d_r).ravel(),
-            roots[2] * low_band(v).ravel(),
-        ])
+        return np.concatenate(
+            [
+                roots[0] * (c["cs_jacobian"] @ v.ravel()),
+                roots[1] * (c["d_rho"] * d_r).ravel(),
+                roots[2] * low_band(v).ravel(),
+            ]
+        )
 
     def rmatvec(u: ArrayLike) -> np.ndarray:
         u = np.asarray(u).ravel()
         u_cs, u_ac, u_bl = u[:n_cs], u[n_cs : n_cs + n_ac], u[n_cs + n_ac :]
         weights = c["d_rho"] * u_ac.reshape(c["r"].shape)
         grad = roots[0] * (c["cs_jacobian"].T @ u_cs).reshape(shape)
-        grad = grad + roots[1] * measures.autocorrelation_vjp(
-            c["centred"], c["spectrum"], weights, c["r"], c["energy"]
-        )
+        grad = grad + roots[1] * measures.autocorrelation_vjp(c["centred"], c["spectrum"], weights, c["r"], c["energy"])
         return (grad + roots[2] * low_band_adjoint(u_bl.reshape(shape))).ravel()
 
     return scipy.sparse.linalg.LinearOperator((n_cs + n_ac + size, size), matvec=matvec, rmatvec=rmatvec)

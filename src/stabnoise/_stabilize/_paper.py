@@ -30,6 +30,7 @@ def paper(
     """
     import scipy.optimize  # most of a second to import: only the optimizers need it
     import scipy.sparse.linalg
+
     shape = x0.shape
     residuals, jacobian = least_squares_problem(objective, shape)
     if system is not None:
@@ -65,4 +66,3 @@ def paper(
         counted_residuals, start, jac=recorded_jacobian, bounds=(lo, hi), method="trf", tr_solver="lsmr"
     )
     return f"converged: {result.message}", True
-

@@ -26,6 +26,7 @@ def polish(
     the constraints' penalty, and every recorded iterate is projected exactly onto the constraints.
     """
     import scipy.optimize  # most of a second to import: only the optimizers need it
+
     shape = x.shape
     table, variables, recorded = constrained_views(system, shape)
     message = "converged"
@@ -58,7 +59,6 @@ def polish(
         if tracker.best_value > start * (1.0 - STAGE_GAIN):
             break
     return message, True
-
 
 
 def _record_until_stalled(tracker: Tracker, table: np.ndarray, phase: str) -> None:

@@ -117,5 +117,11 @@ class StabilizationResult:
 
     def as_table(self) -> Table:
         """The stabilized table as a :class:`~stabnoise.Table`, with what it was made for and its metadata."""
-        return Table(self.table, bounds=self.bounds, periodic=self.periodic, band_limit=self.band_limit,
-                     constraints=self.constraints, metadata=self.metadata)
+        return Table(
+            self.table,
+            bounds=self.bounds,
+            periodic=self.periodic,
+            band_limit=self.band_limit,
+            constraints=self.constraints,
+            metadata=self.metadata,
+        )

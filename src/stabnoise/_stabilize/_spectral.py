@@ -72,7 +72,7 @@ def _round_after_interpolation(lag_shape: tuple[int, ...]) -> np.ndarray:
     spline = np.ones(rfft_shape)
     squared = np.zeros(rfft_shape)
     for axis, m in enumerate(lag_shape):
-        frequency = (np.fft.rfftfreq(m) if axis == len(lag_shape) - 1 else np.fft.fftfreq(m))
+        frequency = np.fft.rfftfreq(m) if axis == len(lag_shape) - 1 else np.fft.fftfreq(m)
         view = [1] * len(lag_shape)
         view[axis] = rfft_shape[axis]
         spline = spline * np.sinc(frequency).reshape(view) ** 6
@@ -85,6 +85,7 @@ def _impose_spectrum(
 ) -> np.ndarray:
     """The table with the target amplitude spectrum (over-relaxed) and the phases of `spectrum`."""
     import scipy.fft  # on first use: most of the package's import time
+
     magnitude = np.abs(spectrum)
     target = target * np.sqrt(np.sum(magnitude**2) / np.sum(target**2))
     with np.errstate(divide="ignore", invalid="ignore"):
@@ -164,4 +165,3 @@ def spectral(
             y = system.project(y, high_pass=w_bl > 0)
     # the start was recorded: there is a best table
     return polish(tracker.best_table, objective, tracker, system)  # type: ignore[arg-type]
-

@@ -30,7 +30,6 @@ class Iterate:
     elapsed: float
 
 
-
 class Stop(Exception):
     """Raised inside an optimizer to end it: a limit was reached or the callback asked to stop."""
 
@@ -47,8 +46,12 @@ class Tracker:
     """Records every iterate, keeps the best table, enforces the limits and calls the callback."""
 
     def __init__(
-        self, objective: Objective, max_iter: int | None, max_time: float | None,
-        callback: Callable[[Iterate], object] | None, dtype: np.dtype,
+        self,
+        objective: Objective,
+        max_iter: int | None,
+        max_time: float | None,
+        callback: Callable[[Iterate], object] | None,
+        dtype: np.dtype,
     ) -> None:
         self.objective, self.max_iter, self.max_time = objective, max_iter, max_time
         self.callback, self.dtype = callback, dtype

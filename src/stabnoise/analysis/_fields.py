@@ -30,12 +30,17 @@ def _amplitude(values: np.ndarray, bounds: Pair | None) -> Amplitude:
         outside = float(np.count_nonzero((values < bounds[0]) | (values > bounds[1]))) / values.size
         used = float((values.max() - values.min()) / (bounds[1] - bounds[0]))
     return Amplitude(
-        min=float(values.min()), max=float(values.max()), mean=mean, variance=std * std,
-        skewness=float(scipy.stats.skew(values)), excess_kurtosis=float(scipy.stats.kurtosis(values)),
+        min=float(values.min()),
+        max=float(values.max()),
+        mean=mean,
+        variance=std * std,
+        skewness=float(scipy.stats.skew(values)),
+        excess_kurtosis=float(scipy.stats.kurtosis(values)),
         gaussian_ks_distance=gaussian,
         histogram={"counts": counts.astype(int).tolist(), "edges": edges.tolist()},
         range=None if bounds is None else [float(bounds[0]), float(bounds[1])],
-        outside_range_fraction=outside, range_used=used,
+        outside_range_fraction=outside,
+        range_used=used,
     )
 
 
@@ -62,14 +67,21 @@ def _stationarity(fields: np.ndarray, side: int) -> Stationarity:
 def _band_limitation(power: _spectrum.PowerSpectrum, band: Pair) -> BandLimitation:
     fractions = _spectrum.band_fractions(power, band)
     best_low, best_inside = _spectrum.best_octave(power)
-    return BandLimitation(low=float(band[0]), high=float(band[1]), **fractions, best_low=best_low,
-                          best_outside=1.0 - best_inside)
+    return BandLimitation(
+        low=float(band[0]), high=float(band[1]), **fractions, best_low=best_low, best_outside=1.0 - best_inside
+    )
 
 
-def analyze_fields(fields: ArrayLike, *, spacing: float = DEFAULT_SPACING, band: Pair = (0.25, 0.5),
-                   bounds: Pair | None = None,
-                   name: str = "fields", block_wavelengths: float = STATIONARITY_WAVELENGTHS,
-                   window: str = "hann") -> NoiseAnalysis:
+def analyze_fields(
+    fields: ArrayLike,
+    *,
+    spacing: float = DEFAULT_SPACING,
+    band: Pair = (0.25, 0.5),
+    bounds: Pair | None = None,
+    name: str = "fields",
+    block_wavelengths: float = STATIONARITY_WAVELENGTHS,
+    window: str = "hann",
+) -> NoiseAnalysis:
     """Spectral and statistical properties of square tiles of samples.
 
     Parameters
@@ -106,14 +118,18 @@ def analyze_fields(fields: ArrayLike, *, spacing: float = DEFAULT_SPACING, band:
     bounds = None if bounds is None else check_bounds(bounds, within=MAX_VALUE)
     power = _spectrum.power_spectrum(array, spacing=spacing, window=window)
     band_limitation = _band_limitation(power, band)
-    side = _block_side(array.shape[1], array.shape[0], 1.0 / (band_limitation.best_low * power.spacing),
-                       float(block_wavelengths))
+    side = _block_side(
+        array.shape[1], array.shape[0], 1.0 / (band_limitation.best_low * power.spacing), float(block_wavelengths)
+    )
     frequency, radial, _ = _spectrum.radial_profile(power)
     values = np.asarray(array, dtype=np.float64)
     return NoiseAnalysis(
-        name=name, spectrum=power, sample=values[0],
-        radial=RadialSpectrum(frequency=frequency.tolist(), power=radial.tolist(), tiles=power.tiles,
-                              window=power.window),
+        name=name,
+        spectrum=power,
+        sample=values[0],
+        radial=RadialSpectrum(
+            frequency=frequency.tolist(), power=radial.tolist(), tiles=power.tiles, window=power.window
+        ),
         band=band_limitation,
         anisotropy=Anisotropy(value=_spectrum.anisotropy(power), wedges=_spectrum.wedge_power(power).tolist()),
         axis_energy_ratio=_spectrum.axis_energy_ratio(power),

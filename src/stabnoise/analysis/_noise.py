@@ -43,10 +43,18 @@ def _lattice(noise: Noise, rng: np.random.Generator, spectrum: _spectrum.PowerSp
     )
 
 
-def analyze_noise(make_noise: NoiseFactory, *, name: str = "noise", tiles: int = DEFAULT_TILES,
-                  size: int = DEFAULT_TILE_SIZE, spacing: float = DEFAULT_SPACING, rng: Seed = 0,
-                  band: Pair = (0.25, 0.5), periodicity_size: int = DEFAULT_PERIODICITY_SIZE,
-                  seeded: bool = True) -> NoiseAnalysis:
+def analyze_noise(
+    make_noise: NoiseFactory,
+    *,
+    name: str = "noise",
+    tiles: int = DEFAULT_TILES,
+    size: int = DEFAULT_TILE_SIZE,
+    spacing: float = DEFAULT_SPACING,
+    rng: Seed = 0,
+    band: Pair = (0.25, 0.5),
+    periodicity_size: int = DEFAULT_PERIODICITY_SIZE,
+    seeded: bool = True,
+) -> NoiseAnalysis:
     """Measure every property of section 1 of the paper on a noise, for one seed.
 
     Parameters
@@ -90,22 +98,30 @@ def analyze_noise(make_noise: NoiseFactory, *, name: str = "noise", tiles: int =
     exact = fields is not None
     if fields is None:
         if tiles < _spectrum.MIN_TILES_WARNING:
-            warnings.warn(f"tiles={tiles} gives a noisy spectrum; use at least {_spectrum.MIN_TILES_WARNING}",
-                          stacklevel=2)
+            warnings.warn(
+                f"tiles={tiles} gives a noisy spectrum; use at least {_spectrum.MIN_TILES_WARNING}", stacklevel=2
+            )
         fields = sample_tiles(make_noise, tiles=tiles, size=size, spacing=spacing, rng=seed)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # one exact period, or a tile count already warned about
-        result = analyze_fields(fields, spacing=spacing, band=band, bounds=noise.range, name=name,
-                                window="none" if exact else "hann")
+        result = analyze_fields(
+            fields, spacing=spacing, band=band, bounds=noise.range, name=name, window="none" if exact else "hann"
+        )
     generator = np.random.default_rng(np.random.SeedSequence([seed, 1]))
     return dataclasses.replace(
         result,
         periodicity=_periodicity(noise, periodicity_size, generator),
         lattice=_lattice(noise, generator, result.spectrum),
         reproducibility=_reproducibility(make_noise, seed, spacing, seeded),
-        setup=AnalysisSetup(dim=dim, tiles=fields.shape[0], size=fields.shape[1], spacing=float(spacing),
-                            seed=seed, seconds=time.perf_counter() - start,
-                            sampling="period" if exact else "tiles"),
+        setup=AnalysisSetup(
+            dim=dim,
+            tiles=fields.shape[0],
+            size=fields.shape[1],
+            spacing=float(spacing),
+            seed=seed,
+            seconds=time.perf_counter() - start,
+            sampling="period" if exact else "tiles",
+        ),
     )
 
 
@@ -116,8 +132,14 @@ REPRODUCIBILITY_SAMPLES = 64
 FIXED_SAMPLES = 2 * LATTICE_POINTS + 3 * REPRODUCIBILITY_SAMPLES**2
 
 
-def analysis_samples(noise: Noise, *, tiles: int = DEFAULT_TILES, size: int = DEFAULT_TILE_SIZE,
-                     spacing: float = DEFAULT_SPACING, periodicity_size: int = DEFAULT_PERIODICITY_SIZE) -> int:
+def analysis_samples(
+    noise: Noise,
+    *,
+    tiles: int = DEFAULT_TILES,
+    size: int = DEFAULT_TILE_SIZE,
+    spacing: float = DEFAULT_SPACING,
+    periodicity_size: int = DEFAULT_PERIODICITY_SIZE,
+) -> int:
     """Noise samples one run of :func:`analyze_noise` evaluates on `noise` with these settings: its work.
 
     One whole period when it is sampled exactly (else `tiles` tiles of `size`² samples), the periodicity
@@ -140,5 +162,6 @@ def _reproducibility(make_noise: NoiseFactory, seed: int, spacing: float, seeded
         return _grid_slice(make_noise(for_seed), REPRODUCIBILITY_SAMPLES, spacing, origin).tobytes()
 
     first = grid(seed)
-    return Reproducibility(same_seed_identical=grid(seed) == first,
-                           other_seed_differs=grid(seed ^ 1) != first if seeded else None)  # within 64 bits
+    return Reproducibility(
+        same_seed_identical=grid(seed) == first, other_seed_differs=grid(seed ^ 1) != first if seeded else None
+    )  # within 64 bits

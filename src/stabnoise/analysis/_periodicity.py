@@ -103,7 +103,10 @@ def _periodicity(noise: Noise, size: int, rng: np.random.Generator) -> Periodici
         period_peak = float(np.abs(r[tiling]).max()) if np.any(tiling) else None
     count = int(np.count_nonzero(candidates))
     return Periodicity(
-        field_samples=n, exact=exact, correlation_length=int(length), sigmas=sigmas,
+        field_samples=n,
+        exact=exact,
+        correlation_length=int(length),
+        sigmas=sigmas,
         peak=float(np.abs(r[at])) if count else 0.0,
         peak_lag=[int(k0[at]), int(k1[at])],
         peak_over_level=float(excess[at]),

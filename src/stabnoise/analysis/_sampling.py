@@ -48,8 +48,14 @@ def _grid_slice(noise: Noise, size: int, spacing: float, offset: Iterable[float]
     return np.asarray(values, dtype=np.float64).reshape(size, size)
 
 
-def sample_tiles(make_noise: NoiseFactory, *, tiles: int = DEFAULT_TILES, size: int = DEFAULT_TILE_SIZE,
-                 spacing: float = DEFAULT_SPACING, rng: Seed = 0) -> np.ndarray:
+def sample_tiles(
+    make_noise: NoiseFactory,
+    *,
+    tiles: int = DEFAULT_TILES,
+    size: int = DEFAULT_TILE_SIZE,
+    spacing: float = DEFAULT_SPACING,
+    rng: Seed = 0,
+) -> np.ndarray:
     """Sample `tiles` independent square tiles of a noise.
 
     Parameters

@@ -43,8 +43,12 @@ class Estimate:
 
     def as_dict(self) -> dict:
         """Mean, standard deviation, standard error of the mean and the per-seed values."""
-        return {"mean": self.mean, "std": self.std, "standard_error": float(self.standard_error),
-                "values": list(self.values)}
+        return {
+            "mean": self.mean,
+            "std": self.std,
+            "standard_error": float(self.standard_error),
+            "values": list(self.values),
+        }
 
 
 def separated(a: Estimate, b: Estimate, *, factor: float = 2.0) -> bool:
@@ -104,9 +108,16 @@ def seed_sequence(rng: Seed, seeds: int) -> list[int]:
     return [int(child.generate_state(1)[0]) for child in children]
 
 
-def analyze_seeds(make_noise: NoiseFactory, *, seeds: int = DEFAULT_SEEDS, name: str = "noise", rng: Seed = 0,
-                  seeded: bool = True, progress: Callable[[int], object] | None = None,
-                  **options: Any) -> SeededAnalysis:
+def analyze_seeds(
+    make_noise: NoiseFactory,
+    *,
+    seeds: int = DEFAULT_SEEDS,
+    name: str = "noise",
+    rng: Seed = 0,
+    seeded: bool = True,
+    progress: Callable[[int], object] | None = None,
+    **options: Any,
+) -> SeededAnalysis:
     """:func:`analyze_noise` for `seeds` independent seeds spawned from `rng`.
 
     Parameters

@@ -91,13 +91,17 @@ class TableAnalysis:
             "peak_autocorrelation": self.peak,
             "marked": offsets.astype(int).tolist(),
             "low_frequency_fraction": self.low_frequency_fraction,
-            "histogram": {"counts": self.histogram.astype(int).tolist(), "edges": self.edges.tolist(),
-                          "expected_per_bin": expected},
+            "histogram": {
+                "counts": self.histogram.astype(int).tolist(),
+                "edges": self.edges.tolist(),
+                "expected_per_bin": expected,
+            },
         }
 
 
-def analyze_table(table: TableLike, *, periodic: bool | None = None, bounds: Pair | None = None,
-                  sigmas: float = DEFAULT_SIGMAS) -> TableAnalysis:
+def analyze_table(
+    table: TableLike, *, periodic: bool | None = None, bounds: Pair | None = None, sigmas: float = DEFAULT_SIGMAS
+) -> TableAnalysis:
     """Autocorrelation, spectrum, histogram and measures of a table (the paper's Fig. 4).
 
     Parameters
@@ -139,7 +143,16 @@ def analyze_table(table: TableLike, *, periodic: bool | None = None, bounds: Pai
     total = float(energy.sum())
     histogram, edges = np.histogram(x, bins=HISTOGRAM_BINS, range=result.bounds)
     return TableAnalysis(
-        autocorrelation=r, lags=tuple(_lag_vectors(x.shape, periodic)), level=level, marked=marked,
-        energy=energy, frequencies=frequencies, low_frequency_fraction=float(energy[low].sum()) / total,
-        histogram=histogram, edges=edges, measures=result, periodic=bool(periodic), sigmas=float(sigmas),
+        autocorrelation=r,
+        lags=tuple(_lag_vectors(x.shape, periodic)),
+        level=level,
+        marked=marked,
+        energy=energy,
+        frequencies=frequencies,
+        low_frequency_fraction=float(energy[low].sum()) / total,
+        histogram=histogram,
+        edges=edges,
+        measures=result,
+        periodic=bool(periodic),
+        sigmas=float(sigmas),
     )

@@ -39,13 +39,13 @@ def _whole_volume(noise: Noise, limit: int, step: float) -> int | None:
 
 def _grid_volume(noise: Noise, size: int, spacing: float, offset: Iterable[float]) -> np.ndarray:
     """A cube (square in 2D) of ``size`` samples per side over every axis of the noise."""
-    values = noise.grid((size,) * noise.dim, spacing=(spacing,) * noise.dim,
-                        offset=tuple(float(o) for o in offset))
+    values = noise.grid((size,) * noise.dim, spacing=(spacing,) * noise.dim, offset=tuple(float(o) for o in offset))
     return np.asarray(values, dtype=np.float64)
 
 
-def _volume_spectrum(make_noise: NoiseFactory, seed: int, *, tiles: int, size: int | None,
-                     spacing: float) -> _spectrum.PowerSpectrum:
+def _volume_spectrum(
+    make_noise: NoiseFactory, seed: int, *, tiles: int, size: int | None, spacing: float
+) -> _spectrum.PowerSpectrum:
     """The full-dimensional spectrum of the noise of one seed: over one whole period, else averaged tiles.
 
     Origins and tile seeds are drawn as :func:`analyze_noise` and :func:`sample_tiles` draw them, so a 2D
@@ -58,8 +58,9 @@ def _volume_spectrum(make_noise: NoiseFactory, seed: int, *, tiles: int, size: i
         origin = _offset(noise, np.random.default_rng(np.random.SeedSequence([seed, 2])))
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")  # one whole period: exact, not a noisy average of one tile
-            return _spectrum.power_spectrum(_grid_volume(noise, side, spacing, origin)[None], spacing=spacing,
-                                            window="none")
+            return _spectrum.power_spectrum(
+                _grid_volume(noise, side, spacing, origin)[None], spacing=spacing, window="none"
+            )
     if size is None:
         size = DEFAULT_VOLUME_SIZE if dim == 3 else DEFAULT_TILE_SIZE
     fields = []
@@ -91,9 +92,16 @@ class VolumeAnalysis:
     best_low: Estimate
 
 
-def analyze_volume(make_noise: NoiseFactory, *, seeds: int = DEFAULT_SEEDS, spacing: float = DEFAULT_SPACING,
-                   rng: Seed = 0,
-                   tiles: int = DEFAULT_TILES, size: int | None = None, wedges: int | None = None) -> VolumeAnalysis:
+def analyze_volume(
+    make_noise: NoiseFactory,
+    *,
+    seeds: int = DEFAULT_SEEDS,
+    spacing: float = DEFAULT_SPACING,
+    rng: Seed = 0,
+    tiles: int = DEFAULT_TILES,
+    size: int | None = None,
+    wedges: int | None = None,
+) -> VolumeAnalysis:
     """Anisotropy and band limitation of a noise from its spectrum over all its dimensions, over seeds.
 
     :func:`analyze_noise` measures a 3D noise on 2D slices, whose spectrum is the 3D spectrum integrated
@@ -139,8 +147,9 @@ def analyze_volume(make_noise: NoiseFactory, *, seeds: int = DEFAULT_SEEDS, spac
         low, inside = _spectrum.best_octave(spectrum)
         outside.append(1.0 - inside)
         lows.append(low)
-    return VolumeAnalysis(anisotropy=Estimate.of(anisotropy), band_outside=Estimate.of(outside),
-                          best_low=Estimate.of(lows))
+    return VolumeAnalysis(
+        anisotropy=Estimate.of(anisotropy), band_outside=Estimate.of(outside), best_low=Estimate.of(lows)
+    )
 
 
 def volume_anisotropy(make_noise: NoiseFactory, **options: Any) -> Estimate:

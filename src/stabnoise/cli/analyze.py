@@ -103,8 +103,14 @@ def _was_stabilized(loaded: Table) -> bool:
 
 
 def _tables(
-    table: str | None, loaded: Table, stabilized_path: str | None, stabilized: Table | None, periodic: bool,
-    bounds: tuple[float, float] | None, seed: int, echo: Callable[[str], None],
+    table: str | None,
+    loaded: Table,
+    stabilized_path: str | None,
+    stabilized: Table | None,
+    periodic: bool,
+    bounds: tuple[float, float] | None,
+    seed: int,
+    echo: Callable[[str], None],
 ) -> tuple[np.ndarray, np.ndarray, str]:
     """The tables compared, before and after stabilization, and a sentence saying what they are."""
     name = DEFAULT_TABLE if table is None else table
@@ -123,8 +129,14 @@ def _tables(
     plain = as_generator(start).uniform(lo, hi, loaded.values.shape)  # as the stabilizer draws its start
     where = "the seed its stabilization started from" if start is recorded else "--seed: the table records none"
     given = f"{name} (the shipped stabilized table: no TABLE given)" if table is None else name
-    return plain, loaded.values, (f"{given}, stabilized already, compared as it is against its plain before: a "
-                                 f"uniform {shape} table in [{lo:g}, {hi:g}] from seed {start} ({where})")
+    return (
+        plain,
+        loaded.values,
+        (
+            f"{given}, stabilized already, compared as it is against its plain before: a "
+            f"uniform {shape} table in [{lo:g}, {hi:g}] from seed {start} ({where})"
+        ),
+    )
 
 
 class _Progress:
@@ -155,37 +167,72 @@ class _Progress:
 
 @click.command("analyze")
 @table_argument(required=False)
-@click.option("--compare", "kinds", callback=parse_kinds, metavar="KINDS",
-              help=f"Comma-separated noise kinds to compare: {', '.join(BASELINE_KINDS)}"
-                   " (default: all of them when no TABLE is given), followed by the rows of the table before and "
-                   "after stabilization (table, stabilized; for a 2D table -gradient; -cellular); KIND+MODE "
-                   "compares a combinator over it with its default settings, MODE one of "
-                   f"{', '.join(FRACTAL_MODES)} (e.g. value+ridged, table+warp).")
-@click.option("--stabilized", "stabilized_path", type=click.Path(dir_okay=False),
-              help="The stabilized version of TABLE. Default: TABLE itself when it was stabilized already "
-                   "(a shipped table, or a file whose metadata says so), against its plain before (the uniform "
-                   "table of its shape, bounds and seed); any other TABLE is stabilized now.")
-@output_option("Folder for report.json, report.md, spectra.npz and the PNG figures (created if needed).",
-               names=("--output-dir", "-o"), type=click.Path(file_okay=False))
-@click.option("--seeds", default=analysis.DEFAULT_SEEDS, show_default=True, type=click.IntRange(min=1),
-              help="Independent seeds of every property's mean ± standard deviation. A run of more than "
-                   f"{MAX_SAMPLES:.2g} (2**30) noise samples over all kinds and seeds, a quarter of an hour to an "
-                   "hour of work, is refused at once with the most seeds allowed.")
-@click.option("--tiles", default=analysis.DEFAULT_TILES, show_default=True, type=click.IntRange(min=1),
-              help="Independent tiles averaged per spectrum of a noise not measured over one whole period.")
-@size_option("Samples per side of each tile.", default=analysis.DEFAULT_TILE_SIZE, show_default=True,
-             type=click.IntRange(min=8))
+@click.option(
+    "--compare",
+    "kinds",
+    callback=parse_kinds,
+    metavar="KINDS",
+    help=f"Comma-separated noise kinds to compare: {', '.join(BASELINE_KINDS)}"
+    " (default: all of them when no TABLE is given), followed by the rows of the table before and "
+    "after stabilization (table, stabilized; for a 2D table -gradient; -cellular); KIND+MODE "
+    "compares a combinator over it with its default settings, MODE one of "
+    f"{', '.join(FRACTAL_MODES)} (e.g. value+ridged, table+warp).",
+)
+@click.option(
+    "--stabilized",
+    "stabilized_path",
+    type=click.Path(dir_okay=False),
+    help="The stabilized version of TABLE. Default: TABLE itself when it was stabilized already "
+    "(a shipped table, or a file whose metadata says so), against its plain before (the uniform "
+    "table of its shape, bounds and seed); any other TABLE is stabilized now.",
+)
+@output_option(
+    "Folder for report.json, report.md, spectra.npz and the PNG figures (created if needed).",
+    names=("--output-dir", "-o"),
+    type=click.Path(file_okay=False),
+)
+@click.option(
+    "--seeds",
+    default=analysis.DEFAULT_SEEDS,
+    show_default=True,
+    type=click.IntRange(min=1),
+    help="Independent seeds of every property's mean ± standard deviation. A run of more than "
+    f"{MAX_SAMPLES:.2g} (2**30) noise samples over all kinds and seeds, a quarter of an hour to an "
+    "hour of work, is refused at once with the most seeds allowed.",
+)
+@click.option(
+    "--tiles",
+    default=analysis.DEFAULT_TILES,
+    show_default=True,
+    type=click.IntRange(min=1),
+    help="Independent tiles averaged per spectrum of a noise not measured over one whole period.",
+)
+@size_option(
+    "Samples per side of each tile.", default=analysis.DEFAULT_TILE_SIZE, show_default=True, type=click.IntRange(min=8)
+)
 @seed_option(f"Seed of every sample (0 to {MAX_SEED}).", default=0, show_default=True)
-@autocorrelation_option("Kind of AC of the tables: periodic, circular (tiles that wrap; the default), or aperiodic, "
-                        "the paper's zero-padded one.")
+@autocorrelation_option(
+    "Kind of AC of the tables: periodic, circular (tiles that wrap; the default), or aperiodic, "
+    "the paper's zero-padded one."
+)
 @periodic_flag
 @bounds_option
 @click.option("--no-figures", is_flag=True, help="Write the numbers only.")
 @overwrite_option("Replace existing report files.")
 def command(
-    table: str | None, kinds: list[str] | None, stabilized_path: str | None, output_dir: str, seeds: int, tiles: int,
-    size: int, seed: int, autocorrelation: str | None, periodic: bool | None, bounds: tuple[float, float] | None,
-    no_figures: bool, overwrite: bool,
+    table: str | None,
+    kinds: list[str] | None,
+    stabilized_path: str | None,
+    output_dir: str,
+    seeds: int,
+    tiles: int,
+    size: int,
+    seed: int,
+    autocorrelation: str | None,
+    periodic: bool | None,
+    bounds: tuple[float, float] | None,
+    no_figures: bool,
+    overwrite: bool,
 ) -> None:
     """Analyse TABLE before and after stabilization (the paper's Fig. 4) beside noise kinds.
 
@@ -198,6 +245,7 @@ def command(
     against its plain before, the uniform table of its shape, bounds and seed; any other TABLE is
     stabilized now, unless --stabilized FILE gives the after. The output says which.
     """
+
     def echo(message: str) -> None:
         click.echo(message, err=True)
 
@@ -211,8 +259,10 @@ def command(
     needed = (SPECTRUM_VALUES_PER_SAMPLE * samples + POINTWISE_VALUES_PER_SAMPLE * size**2) * FLOAT64_BYTES
     check_memory(needed, f"--tiles {tiles} of --size {size}x{size}")
     if stabilized_path is not None and table is None:
-        raise InputError(f"--stabilized {stabilized_path!r} is the stabilized version of TABLE: give TABLE too, or "
-                         "give the file as TABLE to compare it against its plain before")
+        raise InputError(
+            f"--stabilized {stabilized_path!r} is the stabilized version of TABLE: give TABLE too, or "
+            "give the file as TABLE to compare it against its plain before"
+        )
     if kinds is not None:
         check_kinds(kinds)  # a kind whose optional package is missing fails before anything is written
     loaded = open_table(DEFAULT_TABLE if table is None else table)
@@ -222,15 +272,32 @@ def command(
         kinds = [] if table is not None else _default_kinds(echo)
     kinds = list(dict.fromkeys([k for k in kinds if k not in TABLE_KINDS] + _table_rows(loaded.values.ndim)))
     # the stabilized table has TABLE's shape, which is all the estimate needs
-    check_work(kinds, table=loaded.values, stabilized=loaded.values, bounds=bounds or loaded.bounds, seeds=seeds,
-               tiles=tiles, size=size)
+    check_work(
+        kinds,
+        table=loaded.values,
+        stabilized=loaded.values,
+        bounds=bounds or loaded.bounds,
+        seeds=seeds,
+        tiles=tiles,
+        size=size,
+    )
     prepare_output_dir(output_dir, overwrite=overwrite)
     before, after, compared = _tables(table, loaded, stabilized_path, stabilized, periodic, bounds, seed, echo)
     start = time.perf_counter()
     progress = _Progress(kinds, seeds, echo)
     try:
-        comparison = compare(kinds, table=before, stabilized=after, periodic=periodic, bounds=bounds or loaded.bounds,
-                             seeds=seeds, tiles=tiles, size=size, rng=seed, progress=progress)
+        comparison = compare(
+            kinds,
+            table=before,
+            stabilized=after,
+            periodic=periodic,
+            bounds=bounds or loaded.bounds,
+            seeds=seeds,
+            tiles=tiles,
+            size=size,
+            rng=seed,
+            progress=progress,
+        )
     finally:
         progress.close()
     if kinds:

@@ -35,14 +35,14 @@ DEMO_SEED = 2007
 TABLE1_SEEDS = range(10)
 IMAGE_SIZE = (512, 512)
 FILES = {
-    "plain.npy": "the plain uniform random table (the paper's \"before\")",
+    "plain.npy": 'the plain uniform random table (the paper\'s "before")',
     "stabilized.npz": "the stabilized table with its metadata (seed, weights, measures before and after)",
     "noise-plain.png": "quadratic B-spline noise of the plain table (one period, tiles seamlessly)",
     "noise-stabilized.png": "the same noise of the stabilized table",
     "fbm-plain.png": "fBm (6 octaves, lacunarity 2, gain 1/2) of the plain table",
     "fbm-stabilized.png": "the same fBm of the stabilized table",
     "figure4.png": "the paper's Fig. 4: autocorrelation over all offsets (unstable offsets marked) and energy "
-                   "spectrum, before and after",
+    "spectrum, before and after",
 }
 
 
@@ -76,8 +76,13 @@ def _render(table: ArrayLike, bounds: tuple[float, float], name: str, into: dict
 
 
 @click.command("demo")
-@click.option("--output-dir", default="demo", show_default=True, type=click.Path(file_okay=False),
-              help="Folder for the tables, images and figure.")
+@click.option(
+    "--output-dir",
+    default="demo",
+    show_default=True,
+    type=click.Path(file_okay=False),
+    help="Folder for the tables, images and figure.",
+)
 @click.option("--no-figures", is_flag=True, help="Skip figure4.png (no matplotlib needed).")
 @overwrite_option("Replace the files of an earlier demo in the folder.")
 def command(output_dir: str, no_figures: bool, overwrite: bool) -> None:
@@ -141,7 +146,6 @@ def command(output_dir: str, no_figures: bool, overwrite: bool) -> None:
         if not no_figures:
             from .. import figures
 
-            figures.figure4(plain, result.table, into["figure4.png"], periodic=True, bounds=(-1.0, 1.0),
-                            overwrite=True)
+            figures.figure4(plain, result.table, into["figure4.png"], periodic=True, bounds=(-1.0, 1.0), overwrite=True)
         into["README.md"].write_text("\n".join(readme), encoding="utf-8")
     click.echo(f"\nWrote {', '.join(written)} and README.md to {folder}/")

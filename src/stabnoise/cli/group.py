@@ -28,18 +28,27 @@ from .options import take_deprecations
 #: command list shows (short enough not to be cut) and the example ending its ``--help``. The shipped
 #: tables default-1d/2d/3d/4d and separable-1d/2d/3d/4d stand for a table file wherever a command takes TABLE.
 COMMANDS = {
-    "stabilize": ("Optimize a random-number table and save it.",
-                  "stabnoise stabilize --shape 128,128 --seed 1 -o table.npz"),
-    "measure": ("Print CS, AC, BL, D² and p-value of a table.",
-                "stabnoise measure default-2d --autocorrelation periodic --json"),
-    "render": ("Render noise to PNG, .npy, Zarr or tiled TIFF.",
-               "stabnoise render default-2d --mode fbm --size 512x512 -o fbm.png"),
-    "export": ("Write a table for shaders and engines (C, GLSL...).",
-               "stabnoise export default-2d --format glsl -o noise.glsl"),
-    "analyze": ("Measure a table and noise kinds; write a report.",
-                "stabnoise analyze default-2d --compare value,perlin -o report"),
-    "demo": ("Run the whole pipeline on a 128x128 table.",
-             "stabnoise demo --output-dir demo"),
+    "stabilize": (
+        "Optimize a random-number table and save it.",
+        "stabnoise stabilize --shape 128,128 --seed 1 -o table.npz",
+    ),
+    "measure": (
+        "Print CS, AC, BL, D² and p-value of a table.",
+        "stabnoise measure default-2d --autocorrelation periodic --json",
+    ),
+    "render": (
+        "Render noise to PNG, .npy, Zarr or tiled TIFF.",
+        "stabnoise render default-2d --mode fbm --size 512x512 -o fbm.png",
+    ),
+    "export": (
+        "Write a table for shaders and engines (C, GLSL...).",
+        "stabnoise export default-2d --format glsl -o noise.glsl",
+    ),
+    "analyze": (
+        "Measure a table and noise kinds; write a report.",
+        "stabnoise analyze default-2d --compare value,perlin -o report",
+    ),
+    "demo": ("Run the whole pipeline on a 128x128 table.", "stabnoise demo --output-dir demo"),
 }
 
 TABLE_HELP = "TABLE is a .npy or .npz file, or a shipped table: default-1d/2d/3d/4d or separable-1d/2d/3d/4d."
@@ -68,8 +77,12 @@ class _Commands(click.Group):
         return command
 
     def main(
-        self, args: Sequence[str] | None = None, prog_name: str | None = None, complete_var: str | None = None,
-        standalone_mode: bool = True, **extra: Any,
+        self,
+        args: Sequence[str] | None = None,
+        prog_name: str | None = None,
+        complete_var: str | None = None,
+        standalone_mode: bool = True,
+        **extra: Any,
     ) -> Any:
         """Run as a program: every failure becomes one line on stderr and a non-zero exit status."""
         if not standalone_mode:
@@ -114,8 +127,9 @@ def run(argv: Sequence[str] | None = None, *, prog_name: str | None = "stabnoise
             nul = next((argument for argument in argv or () if "\x00" in str(argument)), None)
             if nul is not None:
                 raise InputError(f"argument {nul!r} holds a NUL character, which no value or file name may hold")
-            status = click.Group.main(cli, args=argv, prog_name=prog_name or "stabnoise", standalone_mode=False,
-                                      **extra)
+            status = click.Group.main(
+                cli, args=argv, prog_name=prog_name or "stabnoise", standalone_mode=False, **extra
+            )
         except click.exceptions.Abort:  # click's form of KeyboardInterrupt (and of EOF at a prompt)
             raise KeyboardInterrupt from None
         except click.ClickException as error:
@@ -125,8 +139,11 @@ def run(argv: Sequence[str] | None = None, *, prog_name: str | None = "stabnoise
         except MemoryError as error:  # what the up-front estimates did not foresee
             return _fail(f"Error: not enough memory ({error or 'allocation failed'}); try smaller sizes", USAGE_STATUS)
         except Exception as error:  # no check foresaw it: still one line, naming it for a report
-            return _fail(f"Error: unexpected {type(error).__name__} ({error}); please report this with the command "
-                         "line that caused it", UNEXPECTED_STATUS)
+            return _fail(
+                f"Error: unexpected {type(error).__name__} ({error}); please report this with the command "
+                "line that caused it",
+                UNEXPECTED_STATUS,
+            )
     except KeyboardInterrupt:
         return _fail(_interrupts.stopped_line(), _interrupts.INTERRUPTED_STATUS)
     if _interrupts.received() is not None:  # the command caught the interrupt, saved its work and returned

@@ -34,20 +34,27 @@ def _json_number(value: object) -> object:
 
 @click.command("measure")
 @table_argument()
-@autocorrelation_option("Kind of AC: periodic, circular (for wrapping tiles), or aperiodic, the paper's zero-padded "
-                        "one (default: the kind the table declares, else aperiodic).")
+@autocorrelation_option(
+    "Kind of AC: periodic, circular (for wrapping tiles), or aperiodic, the paper's zero-padded "
+    "one (default: the kind the table declares, else aperiodic)."
+)
 @periodic_flag
 @click.option(
-    "--band-limit", type=click.Choice(BAND_LIMITS),
-    help="Band limit of BL: separable (the paper's X↓↑) or radial (default: the table's declared one, "
-    "else separable).",
+    "--band-limit",
+    type=click.Choice(BAND_LIMITS),
+    help="Band limit of BL: separable (the paper's X↓↑) or radial (default: the table's declared one, else separable).",
 )
 @bounds_option
 @click.option("--buckets", type=click.IntRange(min=1), help="Number of buckets K for CS and D² (default N/5).")
 @json_option
 def command(
-    table: str, autocorrelation: str | None, periodic: bool | None, band_limit: str | None,
-    bounds: tuple[float, float] | None, buckets: int | None, as_json: bool,
+    table: str,
+    autocorrelation: str | None,
+    periodic: bool | None,
+    band_limit: str | None,
+    bounds: tuple[float, float] | None,
+    buckets: int | None,
+    as_json: bool,
 ) -> None:
     """Print the measures CS, AC, BL, D² and its p-value of TABLE (.npy or .npz, or a shipped table such as default-2d).
 

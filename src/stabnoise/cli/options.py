@@ -42,7 +42,10 @@ POINTWISE_VALUES_PER_SAMPLE = 48
 
 
 def parse_numbers(
-    value: str | None, param: click.Parameter | None, count: int | None = None, example: str = "1,2",
+    value: str | None,
+    param: click.Parameter | None,
+    count: int | None = None,
+    example: str = "1,2",
 ) -> tuple[float, ...] | None:
     """``A,B,...`` → tuple of floats (exactly `count` of them when given), or None."""
     if value is None:
@@ -95,7 +98,8 @@ def require_extra(module: str, *, extra: str, needed_for: str, instead: str) -> 
         How to run the command without it (``"pass --no-figures"``).
     """
     import_optional(
-        module, f'{needed_for} needs {module}, which is not installed: pip install "stabnoise[{extra}]" (or {instead})',
+        module,
+        f'{needed_for} needs {module}, which is not installed: pip install "stabnoise[{extra}]" (or {instead})',
         error=InputError,
     )
 

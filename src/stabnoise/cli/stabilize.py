@@ -100,7 +100,12 @@ def duration(seconds: float) -> str:
 
 
 def check_duration(
-    given: str, shape: Sequence[int], method: str, runs: int, max_time: float | None, max_iter: int | None,
+    given: str,
+    shape: Sequence[int],
+    method: str,
+    runs: int,
+    max_time: float | None,
+    max_iter: int | None,
 ) -> float:
     """The estimate of the run (:func:`estimated_seconds`); refuse one beyond :data:`ESTIMATE_LIMIT` without a limit.
 
@@ -189,7 +194,11 @@ class _Interrupts:
 
 
 def _requested_shape(
-    shape: tuple[int, ...] | None, dim: int | None, size: int | None, initial: str | None, output: str,
+    shape: tuple[int, ...] | None,
+    dim: int | None,
+    size: int | None,
+    initial: str | None,
+    output: str,
 ) -> tuple[int, ...] | None:
     """The table shape --shape or --dim with --size ask for (None with --initial); refuse other combinations."""
     if sum(x is not None for x in (shape, initial)) + (dim is not None or size is not None) != 1:
@@ -204,17 +213,25 @@ def _requested_shape(
 
 
 def _announcing(
-    progress: ProgressBar, quiet: bool, table_shape: Sequence[int], seconds: float, max_time: float | None,
+    progress: ProgressBar,
+    quiet: bool,
+    table_shape: Sequence[int],
+    seconds: float,
+    max_time: float | None,
 ) -> Callable[[Iterate], bool]:
     """The stabilizer's callback: one line on stderr as the run begins (with its estimate), then `progress`."""
+
     def callback(iterate: Iterate) -> bool:
         if iterate.iteration == 0 and not quiet:  # the checks have passed and the run begins
             estimate = ""
             if seconds >= ESTIMATE_SHOWN:
                 limit = f", at most {duration(max_time)} (--max-time)" if max_time and max_time < seconds else ""
                 estimate = f", estimated {duration(seconds)}{limit}"
-            click.echo(f"stabilizing a {'x'.join(map(str, table_shape))} table{estimate} (Ctrl-C stops and saves "
-                       f"the best so far)", err=True)
+            click.echo(
+                f"stabilizing a {'x'.join(map(str, table_shape))} table{estimate} (Ctrl-C stops and saves "
+                f"the best so far)",
+                err=True,
+            )
         return progress(iterate)
 
     return callback
@@ -224,9 +241,11 @@ def _print_summary(result: StabilizationResult, method: str, preset: str, constr
     """What the run did: its settings and length, the measures before and after, the constraints' residuals."""
     shape_text = "x".join(map(str, result.table.shape))
     periodic = "periodic" if result.parameters["periodic"] else "aperiodic"
-    click.echo(f"{shape_text} table, method {method}, preset {preset}, {periodic} AC, "
-               f"{result.band_limit} band limit, {result.nit} iterations in {result.elapsed:.2f} s: "
-               f"{result.message}")
+    click.echo(
+        f"{shape_text} table, method {method}, preset {preset}, {periodic} AC, "
+        f"{result.band_limit} band limit, {result.nit} iterations in {result.elapsed:.2f} s: "
+        f"{result.message}"
+    )
     click.echo(results_table(result))
     if result.constraint_report is not None:
         # a constrained result has its constraints
@@ -238,50 +257,78 @@ def _print_summary(result: StabilizationResult, method: str, preset: str, constr
 @dim_option("Number of dimensions (with --size).")
 @size_option("Size of every axis (with --dim).", type=click.IntRange(min=1))
 @click.option(
-    "--initial", type=click.Path(dir_okay=False),
+    "--initial",
+    type=click.Path(dir_okay=False),
     help="Start from this table (.npy/.npz, or a shipped table such as default-2d) instead of a random one; "
     "it lends its declared bounds and kind of AC.",
 )
 @seed_option("Seed of the random initial table (0 to 2**64-1).", default=0, show_default=True)
 @click.option(
-    "--preset", type=click.Choice(sorted(PRESETS)), default="default", show_default=True,
+    "--preset",
+    type=click.Choice(sorted(PRESETS)),
+    default="default",
+    show_default=True,
     help="default (= isotropic): normalized terms, [-1, 1], periodic AC, radial band limit; separable: "
     "the same with the paper's separable band limit; paper: the paper's Table 1 setting.",
 )
 @click.option(
-    "--weights", callback=lambda c, p, v: parse_numbers(v, p, count=3, example="1,1,4"), metavar="W1,W2,W3",
+    "--weights",
+    callback=lambda c, p, v: parse_numbers(v, p, count=3, example="1,1,4"),
+    metavar="W1,W2,W3",
     help="Weights of CS, AC, BL (default: the preset's).",
 )
 @click.option(
-    "--method", type=click.Choice(METHODS), default="spectral", show_default=True,
+    "--method",
+    type=click.Choice(METHODS),
+    default="spectral",
+    show_default=True,
     help="spectral: fast alternating projections + polish; paper: trust-region reflective least squares.",
 )
 @bounds_option
 @autocorrelation_option("Kind of AC (default: the initial table's, else the preset's).")
 @click.option(
-    "--band-limit", type=click.Choice(BAND_LIMITS),
+    "--band-limit",
+    type=click.Choice(BAND_LIMITS),
     help="Band limit of BL: separable (a square low band) or radial (a round one); "
     "default: the initial table's, else the preset's.",
 )
 @click.option("--max-time", type=click.FloatRange(min=0, min_open=True), help="Stop after this many seconds.")
 @click.option("--max-iter", type=click.IntRange(min=1), help="Stop after this many iterations.")
 @click.option(
-    "--constraints", "constraints_file", type=click.Path(dir_okay=False), metavar="FILE.csv",
+    "--constraints",
+    "constraints_file",
+    type=click.Path(dir_okay=False),
+    metavar="FILE.csv",
     help="Values the table must hold: a CSV file with a header (kind,x[,y[,z]],value[,gx..]): noise values "
     "and gradients at points, and pinned table values (kind pin). Default: the initial table's.",
 )
 @click.option(
-    "--no-compare", is_flag=True,
+    "--no-compare",
+    is_flag=True,
     help="With constraints, skip the unconstrained run from the same table that the summary compares with.",
 )
 @output_option("Output table: FILE.npy (bare) or FILE.npz (with metadata).", type=click.Path(dir_okay=False))
 @overwrite_option("Replace an existing output file.")
 @click.option("--quiet", "-q", is_flag=True, help="No progress bar and no table.")
 def command(
-    shape: tuple[int, ...] | None, dim: int | None, size: int | None, initial: str | None, seed: int, preset: str,
-    weights: tuple[float, ...] | None, method: str, bounds: tuple[float, float] | None, autocorrelation: str | None,
-    band_limit: str | None, max_time: float | None, max_iter: int | None, constraints_file: str | None,
-    no_compare: bool, output: str, overwrite: bool, quiet: bool,
+    shape: tuple[int, ...] | None,
+    dim: int | None,
+    size: int | None,
+    initial: str | None,
+    seed: int,
+    preset: str,
+    weights: tuple[float, ...] | None,
+    method: str,
+    bounds: tuple[float, float] | None,
+    autocorrelation: str | None,
+    band_limit: str | None,
+    max_time: float | None,
+    max_iter: int | None,
+    constraints_file: str | None,
+    no_compare: bool,
+    output: str,
+    overwrite: bool,
+    quiet: bool,
 ) -> None:
     """Stabilize a random-number table (minimize w1·CS + w2·AC + w3·BL within the bounds).
 
@@ -300,15 +347,19 @@ def command(
     constraints = load_constraints(constraints_file) if constraints_file else None
     # without --initial, the shape asked for (_requested_shape gives it)
     table_shape: tuple[int, ...] = start.values.shape if initial else shape  # type: ignore[assignment]
-    given = f"--initial {initial}" if initial else f"--shape {','.join(map(str, table_shape))}" if size is None else \
-        f"--dim {dim} --size {size}"
+    given = (
+        f"--initial {initial}"
+        if initial
+        else f"--shape {','.join(map(str, table_shape))}"
+        if size is None
+        else f"--dim {dim} --size {size}"
+    )
     constrained = constraints is not None or (initial and start.constraints is not None)
     periodic = autocorrelation == "periodic" if autocorrelation else start.periodic if initial else None
     if not initial:
         _check_shape(table_shape)  # what the run would refuse first, before its estimate
     _check_memory(table_shape, PRESETS[preset].periodic if periodic is None else periodic)
-    seconds = check_duration(given, table_shape, method, 2 if constrained and not no_compare else 1, max_time,
-                             max_iter)
+    seconds = check_duration(given, table_shape, method, 2 if constrained and not no_compare else 1, max_time, max_iter)
     with _Interrupts() as interrupts:
         progress = ProgressBar(enabled=not quiet, total=max_iter)
         callback = _announcing(progress, quiet, table_shape, seconds, max_time)

@@ -60,9 +60,15 @@ class Constraints:
     """
 
     def __init__(
-        self, points: ArrayLike | None = None, values: ArrayLike | None = None, gradients: ArrayLike | None = None,
-        *, pinned: ArrayLike | None = None, pinned_values: ArrayLike | None = None,
-        point_labels: Sequence[str] | None = None, pin_labels: Sequence[str] | None = None,
+        self,
+        points: ArrayLike | None = None,
+        values: ArrayLike | None = None,
+        gradients: ArrayLike | None = None,
+        *,
+        pinned: ArrayLike | None = None,
+        pinned_values: ArrayLike | None = None,
+        point_labels: Sequence[str] | None = None,
+        pin_labels: Sequence[str] | None = None,
     ) -> None:
         dims: set[int] = set()
         self.pinned_shape: tuple[int, ...] | None = None
@@ -86,8 +92,10 @@ class Constraints:
         self.dim = dims.pop() if dims else None
         self.point_labels = None if point_labels is None else tuple(point_labels)
         self.pin_labels = None if pin_labels is None else tuple(pin_labels)
-        for labels, count, name in ((self.point_labels, len(self.values), "point_labels"),
-                                    (self.pin_labels, len(self.pin_values), "pin_labels")):
+        for labels, count, name in (
+            (self.point_labels, len(self.values), "point_labels"),
+            (self.pin_labels, len(self.pin_values), "pin_labels"),
+        ):
             if labels is not None and len(labels) != count:
                 raise InputError(f"{name} has {len(labels)} labels for {count} constraints")
         for array in (self.pins, self.pin_values, self.points, self.values, self.gradients, self.has_gradient):
@@ -115,13 +123,17 @@ class Constraints:
         bad = ~np.isfinite(index).all(axis=1) | (index != np.round(index)).any(axis=1)
         if bad.any():
             j = int(np.flatnonzero(bad)[0])
-            raise InputError(f"pinned value {j}: index {tuple(index[j].tolist())} is not a lattice point "
-                             f"(pins need whole-number indices)")
+            raise InputError(
+                f"pinned value {j}: index {tuple(index[j].tolist())} is not a lattice point "
+                f"(pins need whole-number indices)"
+            )
         far = (np.abs(index) > MAX_COORDINATE).any(axis=1)
         if far.any():  # before the cast to int64, which would wrap them
             j = int(np.flatnonzero(far)[0])
-            raise InputError(f"pinned value {j}: index {tuple(index[j].tolist())} is beyond the coordinate limit "
-                             f"{MAX_COORDINATE:.3g} (2**50)")
+            raise InputError(
+                f"pinned value {j}: index {tuple(index[j].tolist())} is beyond the coordinate limit "
+                f"{MAX_COORDINATE:.3g} (2**50)"
+            )
         return index.astype(np.int64), values
 
     @staticmethod
@@ -167,8 +179,10 @@ class Constraints:
             if not np.isfinite(point).all():
                 raise InputError(f"{where} has coordinates {self._coords(point)}; coordinates must be finite")
             if np.abs(point).max() > MAX_COORDINATE:
-                raise InputError(f"{where} is beyond the coordinate limit {MAX_COORDINATE:.3g} (2**50), where a "
-                                 f"float64 no longer resolves a lattice cell")
+                raise InputError(
+                    f"{where} is beyond the coordinate limit {MAX_COORDINATE:.3g} (2**50), where a "
+                    f"float64 no longer resolves a lattice cell"
+                )
             if not np.isfinite(self.values[j]):
                 raise InputError(f"{where} has value {float(self.values[j])}; values must be finite numbers")
             if self.has_gradient[j] and not np.isfinite(self.gradients[j]).all():
@@ -193,8 +207,10 @@ class Constraints:
 
     def __repr__(self) -> str:
         gradients = int(self.has_gradient.sum())
-        return (f"Constraints({len(self.values)} points, {gradients} with gradients, "
-                f"{len(self.pin_values)} pinned values, dim={self.dim})")
+        return (
+            f"Constraints({len(self.values)} points, {gradients} with gradients, "
+            f"{len(self.pin_values)} pinned values, dim={self.dim})"
+        )
 
     def as_dict(self) -> dict[str, Any]:
         """The constraints as JSON-ready lists (the ``constraints`` entry of a table file's metadata)."""
@@ -223,18 +239,20 @@ class Constraints:
             pins = np.asarray(data.get("pinned") or np.zeros((0, dim or 1)), dtype=np.float64)
             gradient_rows = data.get("gradients") or [None] * len(points)
             mask = np.array([row is None for row in gradient_rows], dtype=bool)
-            gradient_data = np.array([row if row is not None else [0.0] * points.shape[-1] for row in gradient_rows],
-                                     dtype=np.float64).reshape(points.shape)
+            gradient_data = np.array(
+                [row if row is not None else [0.0] * points.shape[-1] for row in gradient_rows], dtype=np.float64
+            ).reshape(points.shape)
         except (TypeError, ValueError) as error:
             raise InputError(f"{name} holds values that are not numbers: {error}") from None
         gradients = np.ma.masked_array(gradient_data, mask=np.repeat(mask[:, None], points.shape[-1], axis=1))
         return cls(
-            points if len(points) else None, data.get("values") if len(points) else None,
+            points if len(points) else None,
+            data.get("values") if len(points) else None,
             gradients if len(points) and (~mask).any() else None,
-            pinned=pins if len(pins) else None, pinned_values=data.get("pinned_values") if len(pins) else None,
+            pinned=pins if len(pins) else None,
+            pinned_values=data.get("pinned_values") if len(pins) else None,
         )
 
     def system(self, shape: object, bounds: object) -> ConstraintSystem:
         """Check the constraints against a table of `shape` within `bounds` and build their equations."""
         return ConstraintSystem(self, check_shape(shape), check_bounds(bounds, within=MAX_VALUE))
-

@@ -70,4 +70,3 @@ class LeastNorm:
             correction = self.transposed @ y
         correction[held] = 0.0
         return correction
-

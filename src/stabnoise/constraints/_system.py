@@ -92,9 +92,7 @@ class ConstraintSystem:
         self.width = bounds[1] - bounds[0]
         self.tolerance = HOLD_TOLERANCE * self.width
         if constraints.dim is not None and constraints.dim != len(shape):
-            raise InputError(
-                f"constraints are {constraints.dim}D but the table has shape {shape} ({len(shape)}D)"
-            )
+            raise InputError(f"constraints are {constraints.dim}D but the table has shape {shape} ({len(shape)}D)")
         if constraints.pinned_shape is not None and constraints.pinned_shape != shape:
             raise InputError(f"the pinned masked array has shape {constraints.pinned_shape}; the table has {shape}")
         self._check_pins()
@@ -116,15 +114,18 @@ class ConstraintSystem:
         first: dict[int, int] = {}
         for j, (index, value) in enumerate(zip(c.pins, c.pin_values)):
             if len(index) != len(self.shape) or any(not 0 <= i < n for i, n in zip(index, self.shape)):
-                raise InputError(f"{c.pin_name(j)} lies outside a table of shape {self.shape} "
-                                 f"(indices 0 to n - 1 per axis)")
+                raise InputError(
+                    f"{c.pin_name(j)} lies outside a table of shape {self.shape} (indices 0 to n - 1 per axis)"
+                )
             if not lo <= value <= hi:
                 raise InputError(f"{c.pin_name(j)} sets {value:g}, outside the bounds [{lo:g}, {hi:g}]")
             flat = int(np.ravel_multi_index(tuple(index), self.shape))
             if flat in first and c.pin_values[first[flat]] != value:
                 k = first[flat]
-                raise InputError(f"{c.pin_name(j)} sets {value:g} but {c.pin_name(k)} sets "
-                                 f"{c.pin_values[k]:g} for the same lattice point")
+                raise InputError(
+                    f"{c.pin_name(j)} sets {value:g} but {c.pin_name(k)} sets "
+                    f"{c.pin_values[k]:g} for the same lattice point"
+                )
             first.setdefault(flat, j)
         self.pinned = np.array(sorted(first), dtype=np.int64)
         self.pinned_values = np.array([c.pin_values[first[i]] for i in self.pinned.tolist()])
@@ -190,8 +191,10 @@ class ConstraintSystem:
             elif positive[row] == 0 and negative[row] == 0:
                 why = f"but its B-spline weights fall only on pinned values, which give {pinned_part[row]:.6g}"
             else:
-                why = f"but a table within the bounds [{lo:g}, {hi:g}] reaches only [{low[row]:.6g}, " \
-                      f"{high[row]:.6g}] there"
+                why = (
+                    f"but a table within the bounds [{lo:g}, {hi:g}] reaches only [{low[row]:.6g}, "
+                    f"{high[row]:.6g}] there"
+                )
                 why += " with the pinned values around it" if pinned_part[row] else ""
             raise InputError(f"{self._row_name(row)} cannot hold: {why}")
         # equations on pinned values only hold already (checked above): they drop out of the projection
@@ -369,7 +372,6 @@ class ConstraintSystem:
             out[farthest_first] = bound + side * (taken + np.arange(new.size) + 0.5) * spacing
         return out
 
-
     def free_quantiles(self, quantiles: ArrayLike) -> np.ndarray:
         """The sorted `quantiles` without the nearest free one to each pinned value, for the rank map.
 
@@ -437,9 +439,10 @@ def _diagonal(values: np.ndarray) -> spmatrix:
     return scipy.sparse.diags(values)
 
 
-
 def constraint_report(
-    system: ConstraintSystem, table: ArrayLike, unconstrained: Measures | None = None,
+    system: ConstraintSystem,
+    table: ArrayLike,
+    unconstrained: Measures | None = None,
     unconstrained_elapsed: float | None = None,
 ) -> dict[str, Any]:
     """How well every constraint holds on `table`, and the unconstrained run's measures beside.

@@ -36,9 +36,7 @@ _MATH_FUNCTIONS = """
     ceil floor nearbyint rint lrint llrint round lround llround trunc fmod remainder remquo copysign nan
     nextafter nexttoward fdim fmax fmin fma j0 j1 jn y0 y1 yn gamma drem significand finite scalb sincos
 """
-C_MATH = frozenset(
-    {f + suffix for f in _MATH_FUNCTIONS.split() for suffix in ("", "f", "l")}
-) | _words("""
+C_MATH = frozenset({f + suffix for f in _MATH_FUNCTIONS.split() for suffix in ("", "f", "l")}) | _words("""
     isnan isinf isfinite isnormal fpclassify signbit isgreater isgreaterequal isless islessequal
     islessgreater isunordered signgam float_t double_t HUGE_VAL HUGE_VALF HUGE_VALL INFINITY NAN
     NULL EOF errno assert offsetof
@@ -83,8 +81,25 @@ GLSL_BUILTINS = _words("""
 """)
 
 
-_HLSL_SCALARS = ("bool", "int", "uint", "dword", "half", "float", "double", "min16float", "min10float",
-                 "min16int", "min12int", "min16uint", "int16_t", "uint16_t", "float16_t", "int64_t", "uint64_t")
+_HLSL_SCALARS = (
+    "bool",
+    "int",
+    "uint",
+    "dword",
+    "half",
+    "float",
+    "double",
+    "min16float",
+    "min10float",
+    "min16int",
+    "min12int",
+    "min16uint",
+    "int16_t",
+    "uint16_t",
+    "float16_t",
+    "int64_t",
+    "uint64_t",
+)
 HLSL_KEYWORDS = frozenset(
     {f"{t}{n}" for t in _HLSL_SCALARS for n in "1234"}
     | {f"{t}{r}x{c}" for t in _HLSL_SCALARS for r in "1234" for c in "1234"}

@@ -190,7 +190,10 @@ def _comment_text(value: object) -> str:
 
 
 def _common_fields(
-    table: np.ndarray, bounds: tuple[float, float], name: str, metadata: Mapping[str, Any] | None,
+    table: np.ndarray,
+    bounds: tuple[float, float],
+    name: str,
+    metadata: Mapping[str, Any] | None,
 ) -> dict:
     """The fields both templates share: the table's description, its sizes and the names."""
     seed = (metadata or {}).get("seed")
@@ -211,8 +214,10 @@ def _common_fields(
 def _vector_rows(rows: Iterable[Sequence[float]], vector: str | None, separator: str) -> str:
     """Rows of vectors as initializer lines: ``{a, b}`` (C, `vector` None), ``vec2(a, b)``, or ``a`` in 1D."""
     items = [separator.join(_float_literal(v) for v in row) for row in rows]
-    lines = ["{" + item + "}" if vector is None else item if len(row) == 1 else f"{vector}({item})"
-             for item, row in zip(items, rows)]
+    lines = [
+        "{" + item + "}" if vector is None else item if len(row) == 1 else f"{vector}({item})"
+        for item, row in zip(items, rows)
+    ]
     return ",\n".join(f"    {line}" for line in lines)
 
 
@@ -245,7 +250,10 @@ def _combinator_fields(dim: int, vector: str | None, separator: str = ", ") -> d
 
 
 def c_header(
-    table: TableLike, *, bounds: tuple[float, float] | None = None, name: str = DEFAULT_EXPORT_NAME,
+    table: TableLike,
+    *,
+    bounds: tuple[float, float] | None = None,
+    name: str = DEFAULT_EXPORT_NAME,
     metadata: dict | None = None,
 ) -> str:
     """C header holding `table` and reference functions evaluating its noise, gradient and fBm.
@@ -279,8 +287,7 @@ def c_header(
     _check_float32(table, "c")
     values = np.asarray(table, dtype=np.float32).ravel()
     rows = [
-        "    " + " ".join(f"{_c_float(v)}," for v in values[start : start + 8])
-        for start in range(0, values.size, 8)
+        "    " + " ".join(f"{_c_float(v)}," for v in values[start : start + 8]) for start in range(0, values.size, 8)
     ]
     fields = {
         **_common_fields(table, bounds, name, metadata),
@@ -303,10 +310,18 @@ class _Shader:
 
 _SHADERS = {
     "glsl": _Shader("noise.glsl", ("float", "vec2", "vec3"), ("sampler2D", "sampler3D"), ("vec2", "vec3", "vec4")),
-    "hlsl": _Shader("noise.hlsl", ("float", "float2", "float3"), ("Texture2D<float>", "Texture3D<float>"),
-                    ("float2", "float3", "float4")),
-    "wgsl": _Shader("noise.wgsl", ("f32", "vec2<f32>", "vec3<f32>"), ("texture_2d<f32>", "texture_3d<f32>"),
-                    ("vec2<f32>", "vec3<f32>", "vec4<f32>")),
+    "hlsl": _Shader(
+        "noise.hlsl",
+        ("float", "float2", "float3"),
+        ("Texture2D<float>", "Texture3D<float>"),
+        ("float2", "float3", "float4"),
+    ),
+    "wgsl": _Shader(
+        "noise.wgsl",
+        ("f32", "vec2<f32>", "vec3<f32>"),
+        ("texture_2d<f32>", "texture_3d<f32>"),
+        ("vec2<f32>", "vec3<f32>", "vec4<f32>"),
+    ),
 }
 
 #: Largest texture side each shader format accepts, for tables stored as 2D textures (1D and 2D tables)
@@ -344,8 +359,15 @@ def check_binding(group: int, binding: int) -> tuple[int, int]:
 
 
 def _shader_source(
-    table: TableLike, language: str, *, bounds: tuple[float, float] | None, name: str,
-    metadata: Mapping[str, Any] | None, texture_file: str | None, format: str, **extra: object,
+    table: TableLike,
+    language: str,
+    *,
+    bounds: tuple[float, float] | None,
+    name: str,
+    metadata: Mapping[str, Any] | None,
+    texture_file: str | None,
+    format: str,
+    **extra: object,
 ) -> str:
     """The `language` template for `table`: the fields every shader shares, plus `extra`."""
     table, bounds = table_and_bounds(table, bounds)
@@ -365,7 +387,8 @@ def _shader_source(
         "texture": shader.textures[dim == 3],
         "texture_file": f" ({_comment_text(texture_file)})" if texture_file else "",
         "texture_size": (
-            f"width {shape[-1]}, height {shape[0] if dim == 2 else 1}" if dim < 3
+            f"width {shape[-1]}, height {shape[0] if dim == 2 else 1}"
+            if dim < 3
             else f"width {shape[2]}, height {shape[1]}, depth {shape[0]}"
         ),
         **extra,
@@ -374,8 +397,14 @@ def _shader_source(
 
 
 def glsl_source(
-    table: TableLike, *, bounds: tuple[float, float] | None = None, name: str = DEFAULT_EXPORT_NAME,
-    metadata: dict | None = None, texture_file: str | None = None, vulkan: bool = False, group: int = 0,
+    table: TableLike,
+    *,
+    bounds: tuple[float, float] | None = None,
+    name: str = DEFAULT_EXPORT_NAME,
+    metadata: dict | None = None,
+    texture_file: str | None = None,
+    vulkan: bool = False,
+    group: int = 0,
     binding: int = 0,
 ) -> str:
     """Self-contained GLSL snippet evaluating the noise of `table` on the GPU (GLSL ES 3.00 / 3.30, or Vulkan).
@@ -446,14 +475,26 @@ def glsl_source(
         declaration = f"uniform highp {sampler} {name}_table;"
         note = "GLSL ES 3.00 and GLSL 3.30: put `#version 300 es` or `#version 330` before this snippet."
     return _shader_source(
-        table, "glsl", bounds=bounds, name=name, metadata=metadata, texture_file=texture_file,
-        format="glsl-vulkan" if vulkan else "glsl", table_declaration=declaration, version_note=note, texture=texture,
+        table,
+        "glsl",
+        bounds=bounds,
+        name=name,
+        metadata=metadata,
+        texture_file=texture_file,
+        format="glsl-vulkan" if vulkan else "glsl",
+        table_declaration=declaration,
+        version_note=note,
+        texture=texture,
     )
 
 
 def hlsl_source(
-    table: TableLike, *, bounds: tuple[float, float] | None = None, name: str = DEFAULT_EXPORT_NAME,
-    metadata: dict | None = None, texture_file: str | None = None,
+    table: TableLike,
+    *,
+    bounds: tuple[float, float] | None = None,
+    name: str = DEFAULT_EXPORT_NAME,
+    metadata: dict | None = None,
+    texture_file: str | None = None,
 ) -> str:
     """HLSL include (Shader Model 5.0 and later: Unity, Unreal) evaluating the noise of `table`.
 
@@ -477,13 +518,20 @@ def hlsl_source(
     The texture holds the table as ``R32_FLOAT``, its width along the last table axis, and is read with
     ``Load``, so no sampler state applies. Values, gradient and fBm as :func:`glsl_source` states them.
     """
-    return _shader_source(table, "hlsl", bounds=bounds, name=name, metadata=metadata, texture_file=texture_file,
-                          format="hlsl")
+    return _shader_source(
+        table, "hlsl", bounds=bounds, name=name, metadata=metadata, texture_file=texture_file, format="hlsl"
+    )
 
 
 def wgsl_source(
-    table: TableLike, *, bounds: tuple[float, float] | None = None, name: str = DEFAULT_EXPORT_NAME,
-    metadata: dict | None = None, texture_file: str | None = None, group: int = 0, binding: int = 0,
+    table: TableLike,
+    *,
+    bounds: tuple[float, float] | None = None,
+    name: str = DEFAULT_EXPORT_NAME,
+    metadata: dict | None = None,
+    texture_file: str | None = None,
+    group: int = 0,
+    binding: int = 0,
 ) -> str:
     """WGSL module (WebGPU, wgpu, Bevy) evaluating the noise of `table`.
 
@@ -511,8 +559,17 @@ def wgsl_source(
     read with ``textureLoad``. Values, gradient and fBm as :func:`glsl_source` states them.
     """
     group, binding = check_binding(group, binding)
-    return _shader_source(table, "wgsl", bounds=bounds, name=name, metadata=metadata, texture_file=texture_file,
-                          format="wgsl", group=group, binding=binding)
+    return _shader_source(
+        table,
+        "wgsl",
+        bounds=bounds,
+        name=name,
+        metadata=metadata,
+        texture_file=texture_file,
+        format="wgsl",
+        group=group,
+        binding=binding,
+    )
 
 
 def _check_float32(table: np.ndarray, format: str, bounds: tuple[float, float] | None = None) -> None:

@@ -57,8 +57,10 @@ def _columns(header: Sequence[str], where: str) -> tuple[dict[str, int], int, bo
         raise InputError(f"{where}: a column 'value' is needed")
     gradients = [name for name in _GRADIENTS if name in names]
     if gradients and gradients != list(_GRADIENTS[:dim]):
-        raise InputError(f"{where}: gradient columns must be {', '.join(_GRADIENTS[:dim])} (one per coordinate); "
-                         f"got {', '.join(gradients)}")
+        raise InputError(
+            f"{where}: gradient columns must be {', '.join(_GRADIENTS[:dim])} (one per coordinate); "
+            f"got {', '.join(gradients)}"
+        )
     return {name: names.index(name) for name in names}, dim, bool(gradients)
 
 
@@ -82,8 +84,11 @@ def load_constraints(path: str | os.PathLike[str]) -> Constraints:
     try:
         # utf-8-sig: a byte-order mark (what spreadsheet programs write) is read past, as it should be
         with open(path, newline="", encoding="utf-8-sig") as stream:
-            lines = [(number, row) for number, row in enumerate(csv.reader(stream), start=1)
-                     if row and any(cell.strip() for cell in row) and not row[0].lstrip().startswith("#")]
+            lines = [
+                (number, row)
+                for number, row in enumerate(csv.reader(stream), start=1)
+                if row and any(cell.strip() for cell in row) and not row[0].lstrip().startswith("#")
+            ]
     except (OSError, UnicodeDecodeError, csv.Error) as error:
         raise InputError(f"constraints file {str(path)!r} cannot be read as CSV: {error}") from None
     if not lines:
@@ -121,11 +126,16 @@ def load_constraints(path: str | os.PathLike[str]) -> Constraints:
         point_labels.append(where)
     if not points and not pins:
         raise InputError(f"constraints file {str(path)!r} has a header but no constraints")
-    masked = np.ma.masked_array(np.array(gradients).reshape(-1, dim),
-                                mask=np.repeat(~np.array(has_gradient, dtype=bool)[:, None], dim, axis=1))
+    masked = np.ma.masked_array(
+        np.array(gradients).reshape(-1, dim), mask=np.repeat(~np.array(has_gradient, dtype=bool)[:, None], dim, axis=1)
+    )
     return Constraints(
-        points or None, values or None, masked if any(has_gradient) else None,
-        pinned=pins or None, pinned_values=pin_values or None, point_labels=point_labels or None,
+        points or None,
+        values or None,
+        masked if any(has_gradient) else None,
+        pinned=pins or None,
+        pinned_values=pin_values or None,
+        point_labels=point_labels or None,
         pin_labels=pin_labels or None,
     )
 
@@ -142,8 +152,9 @@ def save_constraints(path: str | os.PathLike[str], constraints: Constraints, *, 
     gradients = bool(constraints.has_gradient.any())
     header = ["kind", *AXES[:dim], "value", *(_GRADIENTS[:dim] if gradients else ())]
     rows = []
-    for point, value, gradient, has in zip(constraints.points, constraints.values, constraints.gradients,
-                                           constraints.has_gradient):
+    for point, value, gradient, has in zip(
+        constraints.points, constraints.values, constraints.gradients, constraints.has_gradient
+    ):
         tail = [repr(float(g)) for g in gradient] if has else [""] * dim
         rows.append(["point", *map(repr, map(float, point)), repr(float(value)), *(tail if gradients else ())])
     for index, value in zip(constraints.pins, constraints.pin_values):

@@ -48,8 +48,16 @@ try:
 except ImportError:  # Windows
     fcntl = None  # type: ignore[assignment]  # no fcntl module here: held_lock checks for None
 
-__all__ = ["DiskFullError", "atomic_write", "atomic_write_group", "check_file_name", "check_folder", "check_output",
-           "check_path_text", "held_lock"]
+__all__ = [
+    "DiskFullError",
+    "atomic_write",
+    "atomic_write_group",
+    "check_file_name",
+    "check_folder",
+    "check_output",
+    "check_path_text",
+    "held_lock",
+]
 
 #: Name of the lock file that serializes the renames of stabnoise writers in one folder.
 LOCK_NAME = ".stabnoise.lock"
@@ -72,8 +80,10 @@ class DiskFullError(OSError):
         super().__init__(errno.ENOSPC, os.strerror(errno.ENOSPC), str(path))
         group = f" (none of the {count} outputs of the group was written)" if count > 1 else ""
         left = f"; the {kept} existing output(s) are as they were" if kept else ""
-        self.message = (f"the disk is full: no space left on device while writing {str(path)!r}{group}; its temporary "
-                        f"files were removed{left}")
+        self.message = (
+            f"the disk is full: no space left on device while writing {str(path)!r}{group}; its temporary "
+            f"files were removed{left}"
+        )
 
     def __str__(self) -> str:
         return self.message
@@ -154,7 +164,9 @@ def atomic_write_group(paths: Iterable[str | os.PathLike[str]], *, overwrite: bo
 
 @contextlib.contextmanager
 def _atomic_group(
-    paths: Iterable[str | os.PathLike[str]], overwrite: bool, suffixes: Sequence[str] | None = None,
+    paths: Iterable[str | os.PathLike[str]],
+    overwrite: bool,
+    suffixes: Sequence[str] | None = None,
 ) -> Iterator[list[Path]]:
     paths = [check_output(path, overwrite=True) for path in paths]
     if len({path.resolve() for path in paths}) < len(paths):
@@ -169,8 +181,11 @@ def _atomic_group(
     try:
         for path, suffix in zip(paths, suffixes or [""] * len(paths)):
             # the output's name is cut so that the temporary's stays within the file system's limit (255)
-            handle, temporary = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name[:120]}{TEMPORARY_MARK}"
-                                                 f"{os.getpid()}-{_HOST}.", suffix=(suffix or path.suffix)[:40])
+            handle, temporary = tempfile.mkstemp(
+                dir=path.parent,
+                prefix=f".{path.name[:120]}{TEMPORARY_MARK}{os.getpid()}-{_HOST}.",
+                suffix=(suffix or path.suffix)[:40],
+            )
             os.close(handle)
             temporaries.append(Path(temporary))
         yield list(temporaries)
@@ -186,8 +201,9 @@ def _atomic_group(
     except OSError as error:
         if error.errno not in _FULL:
             raise
-        written = dict(zip(map(str, temporaries), paths)).get(str(error.filename), paths[0] if len(paths) == 1 else
-                                                                None)
+        written = dict(zip(map(str, temporaries), paths)).get(
+            str(error.filename), paths[0] if len(paths) == 1 else None
+        )
         raise DiskFullError(written or paths[0], len(paths), len(existing)) from error
     finally:
         for temporary in temporaries:

@@ -54,7 +54,8 @@ OSL_TEMPLATE = "noise.osl"
 # The OSL language specification (1.14): keywords, reserved words, shader types, global variables and
 # the standard library's functions and closures (stdosl.h), which a function of the same name would
 # shadow or clash with.
-_OSL_WORDS = frozenset("""
+_OSL_WORDS = frozenset(
+    """
     and break closure color continue do else emit float for if illuminance illuminate int matrix normal
     not or output point public return string struct vector void while
     bool case catch char class const delete default double enum extern false friend goto inline long new
@@ -74,7 +75,8 @@ _OSL_WORDS = frozenset("""
     regex_search regex_match random emission background diffuse oren_nayar phong ward microfacet
     reflection refraction transparent translucent holdout debug displace bump arraylength
     M_PI M_PI_2 M_PI_4 M_2_PI M_2_SQRTPI M_E M_LN2 M_LN10 M_LOG2E M_LOG10E M_SQRT2 M_SQRT1_2
-""".split())
+""".split()
+)
 
 
 @functools.cache
@@ -89,8 +91,7 @@ def check_osl_name(name: object) -> str:
     """`name` if every name the OSL export derives from it (``name``, ``name_fbm``, ``NAME_LO``...) is valid."""
     if not isinstance(name, str) or not _IDENTIFIER.match(name):
         raise InputError(
-            "name must be an OSL identifier (letters, digits and '_', not starting with a digit); "
-            f"got {describe(name)}"
+            f"name must be an OSL identifier (letters, digits and '_', not starting with a digit); got {describe(name)}"
         )
     if name in _OSL_WORDS:
         reason = "an OSL keyword, reserved word, global or standard function"
@@ -100,8 +101,10 @@ def check_osl_name(name: object) -> str:
         reason = "reserved in OSL (names starting with '_' or containing '__' are the implementation's)"
     else:
         return name
-    raise InputError(f"name {name!r} is {reason}, so the exported shader would not compile; choose another, "
-                     f"for example {'_'.join(['noise', *re.findall('[A-Za-z0-9]+', name)])!r}")
+    raise InputError(
+        f"name {name!r} is {reason}, so the exported shader would not compile; choose another, "
+        f"for example {'_'.join(['noise', *re.findall('[A-Za-z0-9]+', name)])!r}"
+    )
 
 
 def osl_texture_description(shape: Sequence[int]) -> dict:
@@ -123,8 +126,12 @@ def osl_texture_description(shape: Sequence[int]) -> dict:
 
 
 def osl_source(
-    table: TableLike, *, bounds: tuple[float, float] | None = None, name: str = DEFAULT_EXPORT_NAME,
-    metadata: dict | None = None, texture_file: str = "stabnoise.osl.tif",
+    table: TableLike,
+    *,
+    bounds: tuple[float, float] | None = None,
+    name: str = DEFAULT_EXPORT_NAME,
+    metadata: dict | None = None,
+    texture_file: str = "stabnoise.osl.tif",
 ) -> str:
     """OSL shader and function file evaluating the noise of `table`, its gradient and its fBm.
 
@@ -170,11 +177,13 @@ def osl_source(
     dim = table.ndim
     point = "float" if dim == 1 else "point"
     rows = octave_offsets(MAX_OCTAVES, dim)
-    offsets, shifts = ([
-        _float_literal(row[0]) if dim == 1
-        else f"point({', '.join(_float_literal(v) for v in (*row, 0.0)[:3])})"
-        for row in vectors
-    ] for vectors in (rows, warp_shifts(dim)))
+    offsets, shifts = (
+        [
+            _float_literal(row[0]) if dim == 1 else f"point({', '.join(_float_literal(v) for v in (*row, 0.0)[:3])})"
+            for row in vectors
+        ]
+        for vectors in (rows, warp_shifts(dim))
+    )
     layout = atlas_layout(table.shape)
     (height, width), columns = layout["image_shape"], layout["tiles"][1]
     fields = {

@@ -55,8 +55,18 @@ if TYPE_CHECKING:
     #: A local scheduler's ``get(graph, keys, progress)``: the results of the tasks `keys`, in their order.
     LocalGet = Callable[[HighLevelGraph, list[Key], Callable[[int], object] | None], Any]
 
-__all__ = ["CONNECT_TIMEOUT", "LOCAL_SCHEDULERS", "SECURITY_KEYS", "Scheduler", "block_tasks", "check_scheduler",
-           "local_workers", "open_scheduler", "probe_scheduler", "scheduler_security"]
+__all__ = [
+    "CONNECT_TIMEOUT",
+    "LOCAL_SCHEDULERS",
+    "SECURITY_KEYS",
+    "Scheduler",
+    "block_tasks",
+    "check_scheduler",
+    "local_workers",
+    "open_scheduler",
+    "probe_scheduler",
+    "scheduler_security",
+]
 
 #: dask's local schedulers by name.
 LOCAL_SCHEDULERS = ("threads", "processes")
@@ -72,8 +82,11 @@ SETTLE_TIMEOUT = 120.0
 
 # tcp:// or tls:// and a host:port (an IPv6 host in brackets), or host:port (tcp)
 _ADDRESS = re.compile(r"^(?:(?:tcp|tls)://)?(?:\[[0-9a-fA-F:.]+\]|[\w.-]+):\d+$")
-_CONFIG_TLS = {"tls_ca_file": "distributed.comm.tls.ca-file", "tls_client_cert": "distributed.comm.tls.client.cert",
-               "tls_client_key": "distributed.comm.tls.client.key"}
+_CONFIG_TLS = {
+    "tls_ca_file": "distributed.comm.tls.ca-file",
+    "tls_client_cert": "distributed.comm.tls.client.cert",
+    "tls_client_key": "distributed.comm.tls.client.key",
+}
 
 
 def check_scheduler(spec: str) -> str:
@@ -92,7 +105,10 @@ def check_scheduler(spec: str) -> str:
 
 
 def block_tasks(
-    array: da.Array, name: str, function: Callable[..., Any], *args: object,
+    array: da.Array,
+    name: str,
+    function: Callable[..., Any],
+    *args: object,
 ) -> tuple[HighLevelGraph, list[Key]]:
     """A graph with one task ``function(block, region, *args)`` per block of the dask `array`, and their keys.
 
@@ -134,13 +150,21 @@ class Scheduler:
     _client: Any  # a distributed Client, or None for a local pool
 
     def __init__(
-        self, name: str, workers: int, get: LocalGet | None, client: Client | None = None,
+        self,
+        name: str,
+        workers: int,
+        get: LocalGet | None,
+        client: Client | None = None,
         pool: _ThreadPool | _ProcessPool | None = None,
     ) -> None:
         self.name, self.workers, self._get, self._client, self._pool = name, workers, get, client, pool
 
     def results(
-        self, graph: HighLevelGraph, keys: Iterable[Key], *, window: int | None = None,
+        self,
+        graph: HighLevelGraph,
+        keys: Iterable[Key],
+        *,
+        window: int | None = None,
         progress: Callable[[int], object] | None = None,
     ) -> Iterator[Any]:
         """Yield the results of the tasks `keys` of `graph`, in the order of `keys`.
@@ -163,7 +187,11 @@ class Scheduler:
             raise
 
     def _cluster_results(
-        self, graph: HighLevelGraph, keys: list[Key], window: int, progress: Callable[[int], object] | None,
+        self,
+        graph: HighLevelGraph,
+        keys: list[Key],
+        window: int,
+        progress: Callable[[int], object] | None,
     ) -> Iterator[Any]:
         pending: list[Any] = []  # futures in the order of keys
         submitted = 0
@@ -200,8 +228,10 @@ async def _wait_for_tasks(names: Collection[str], timeout: float, dask_worker: A
     deadline = time.monotonic() + timeout
 
     def running() -> bool:
-        return any(str(task.key[0] if isinstance(task.key, tuple) else task.key) in names
-                   for task in dask_worker.state.all_running_tasks)
+        return any(
+            str(task.key[0] if isinstance(task.key, tuple) else task.key) in names
+            for task in dask_worker.state.all_running_tasks
+        )
 
     while running() and time.monotonic() < deadline:
         await asyncio.sleep(0.02)  # the loop must run for the worker to see its tasks end
@@ -258,8 +288,9 @@ def _local_get(scheduler: str, pool: _ThreadPool | _ProcessPool, workers: int) -
         wanted = set(keys)
         callbacks: tuple[Callback, ...] = ()
         if progress is not None:  # called by dask in this thread as each task's result comes back
-            callbacks = (Callback(posttask=lambda key, result, dsk, state, worker: progress(1) if key in wanted
-                                  else None),)
+            callbacks = (
+                Callback(posttask=lambda key, result, dsk, state, worker: progress(1) if key in wanted else None),
+            )
         with contextlib.ExitStack() as stack:
             for callback in callbacks:
                 stack.enter_context(callback)
@@ -324,8 +355,9 @@ def _security_file(path: Path) -> dict:
         raise InputError(f"{name} cannot be read as YAML or JSON ({_one_line(error)})") from None
     if not isinstance(settings, dict) or not {"tls_ca_file", "tls_client_cert"} <= set(settings):
         got = list(settings) if isinstance(settings, dict) else type(settings).__name__
-        raise InputError(f"{name} must be a mapping naming tls_ca_file and tls_client_cert (and tls_client_key); "
-                         f"got {got}")
+        raise InputError(
+            f"{name} must be a mapping naming tls_ca_file and tls_client_cert (and tls_client_key); got {got}"
+        )
     unknown = sorted(map(str, set(settings) - set(SECURITY_KEYS)))
     if unknown:
         raise InputError(f"{name} names {', '.join(unknown)}; it may name only {', '.join(SECURITY_KEYS)}")
@@ -380,12 +412,20 @@ def probe_scheduler(address: str, timeout: float = CONNECT_TIMEOUT, *, security:
         context = (security or scheduler_security(address)).get_connection_args("client")["ssl_context"]  # type: ignore[union-attr]
 
     async def identify() -> Any:
-        reader, writer = await asyncio.open_connection(host, port, ssl=context,
-                                                       server_hostname=host if context else None)
+        reader, writer = await asyncio.open_connection(
+            host, port, ssl=context, server_hostname=host if context else None
+        )
         try:
             # the handshake a client sends (the pickle protocol is a number it offers; nothing is unpickled)
-            writer.write(_frames({"compression": None, "python": list(sys.version_info[:3]),
-                                  "pickle-protocol": pickle.HIGHEST_PROTOCOL}))
+            writer.write(
+                _frames(
+                    {
+                        "compression": None,
+                        "python": list(sys.version_info[:3]),
+                        "pickle-protocol": pickle.HIGHEST_PROTOCOL,
+                    }
+                )
+            )
             writer.write(_frames({"op": "identity", "n_workers": 0, "reply": True}))
             await writer.drain()
             handshake = await _read_message(reader)
@@ -401,10 +441,13 @@ def probe_scheduler(address: str, timeout: float = CONNECT_TIMEOUT, *, security:
             return reply
         except (asyncio.IncompleteReadError, ConnectionResetError, BrokenPipeError):
             if context:  # a TLS 1.3 server checks the client's certificate after the client's handshake ends
-                raise ssl.SSLError("the other end closed the connection after the handshake: it does not accept "
-                                   "this client's certificate, or it is not a Dask scheduler") from None
-            raise ConnectionError("it closed the connection without answering as a scheduler; a TLS scheduler "
-                                  "needs a tls:// address") from None
+                raise ssl.SSLError(
+                    "the other end closed the connection after the handshake: it does not accept "
+                    "this client's certificate, or it is not a Dask scheduler"
+                ) from None
+            raise ConnectionError(
+                "it closed the connection without answering as a scheduler; a TLS scheduler needs a tls:// address"
+            ) from None
         finally:
             writer.transport.abort()
 
@@ -462,7 +505,10 @@ def _one_line(error: BaseException) -> str:
 
 @contextlib.contextmanager
 def open_scheduler(
-    spec: str, *, timeout: float = CONNECT_TIMEOUT, security: str | os.PathLike[str] | Security | None = None,
+    spec: str,
+    *,
+    timeout: float = CONNECT_TIMEOUT,
+    security: str | os.PathLike[str] | Security | None = None,
 ) -> Iterator[Scheduler]:
     """Yield a :class:`Scheduler` for `spec` (see :func:`check_scheduler`); its pool or client is closed after.
 
@@ -498,8 +544,10 @@ def open_scheduler(
     except ConnectionRefusedError as error:
         raise _no_answer(spec, timeout, error) from None
     except ConnectionError as error:
-        raise InputError(f"--scheduler {spec}: what answers there is not a Dask scheduler ({error}); "
-                         f"give the address of a dask scheduler, or use threads or processes") from None
+        raise InputError(
+            f"--scheduler {spec}: what answers there is not a Dask scheduler ({error}); "
+            f"give the address of a dask scheduler, or use threads or processes"
+        ) from None
     except OSError as error:  # unreachable, timed out
         raise _no_answer(spec, timeout, error) from None
     try:

@@ -71,7 +71,11 @@ def _json_default(value: object) -> Any:
 
 
 def save_table(
-    path: str | os.PathLike[str], table: TableLike, metadata: dict | None = None, *, overwrite: bool = False,
+    path: str | os.PathLike[str],
+    table: TableLike,
+    metadata: dict | None = None,
+    *,
+    overwrite: bool = False,
 ) -> Path:
     """Write a table as ``.npy`` (bare) or ``.npz`` (with `metadata` as JSON), atomically.
 
@@ -167,9 +171,7 @@ def load_table(path: str | os.PathLike[str]) -> Table:
     """
     path = _table_path(path, "path (TABLE)")
     if path.suffix not in TABLE_SUFFIXES:
-        raise InputError(
-            f"TABLE {str(path)!r} must be a .npy or .npz file; got suffix {path.suffix!r}"
-        )
+        raise InputError(f"TABLE {str(path)!r} must be a .npy or .npz file; got suffix {path.suffix!r}")
     if not path.is_file():
         raise InputError(f"TABLE {str(path)!r} does not exist or is not a file")
     where = f"TABLE {str(path)!r}"
@@ -238,11 +240,15 @@ def _check_npy(stream: IO[bytes], size: int, limit: int, where: str) -> None:
     shape, _, dtype = read_header(stream)
     data = math.prod(shape) * dtype.itemsize
     if data > limit:
-        raise InputError(f"{where} holds an array of shape {shape} and dtype {dtype} ({data:,} bytes); at most "
-                         f"{limit:,} bytes are allowed")
+        raise InputError(
+            f"{where} holds an array of shape {shape} and dtype {dtype} ({data:,} bytes); at most "
+            f"{limit:,} bytes are allowed"
+        )
     if stream.tell() + data != size:
-        raise InputError(f"{where} declares an array of shape {shape} and dtype {dtype} ({data:,} bytes) in "
-                         f"{size - stream.tell():,} bytes of data: the file is damaged or crafted")
+        raise InputError(
+            f"{where} declares an array of shape {shape} and dtype {dtype} ({data:,} bytes) in "
+            f"{size - stream.tell():,} bytes of data: the file is damaged or crafted"
+        )
 
 
 def _nesting(text: str) -> int:

@@ -47,8 +47,7 @@ IMPORT_SETTINGS = {
         "TextureWrapMode.Repeat, SetPixelData(the .raw bytes, 0), Apply(false)",
         "Unreal": "texture settings: Filter Nearest, Mip Gen Settings NoMipmaps, sRGB off, Compression "
         "Settings Single Float (R32F) (HDR where that is not offered), Address Wrap",
-        "WebGPU/Bevy": "TextureFormat r32float, dimension 1d/2d/3d, one mip level, read with textureLoad "
-        "(no sampler)",
+        "WebGPU/Bevy": "TextureFormat r32float, dimension 1d/2d/3d, one mip level, read with textureLoad (no sampler)",
         "Vulkan": "VK_FORMAT_R32_SFLOAT, VK_IMAGE_TYPE_1D/2D/3D, mipLevels 1, read with texelFetch",
         "OpenGL/WebGL2": "internal format R32F, format RED, type FLOAT, GL_NEAREST, no mipmaps",
     },
@@ -88,8 +87,9 @@ def texture_layout(shape: Sequence[int]) -> dict:
         "width": width,
         "height": height,
         "depth": depth,
-        "texel": {1: "texel x is table[x]", 2: "texel (x, y) is table[y, x]",
-                  3: "texel (x, y, z) is table[z, y, x]"}[dim],
+        "texel": {1: "texel x is table[x]", 2: "texel (x, y) is table[y, x]", 3: "texel (x, y, z) is table[z, y, x]"}[
+            dim
+        ],
         "byte_offset": f"4 * (x + {width} * (y + {height} * z)) (x fastest, then y, then z: the table in C order)",
         "texel_format": "float32, little-endian, no padding between rows or slices",
     }
@@ -120,9 +120,19 @@ def dds_bytes(table: ArrayLike) -> bytes:
     pixel_format = struct.pack("<II4s5I", 32, _DDPF_FOURCC, b"DX10", 0, 0, 0, 0, 0)
     header = struct.pack(
         "<7I44x32s5I",
-        124, flags | (_DDSD_DEPTH if volume else 0), height, width, 4 * width, depth if volume else 0, 1,
+        124,
+        flags | (_DDSD_DEPTH if volume else 0),
+        height,
+        width,
+        4 * width,
+        depth if volume else 0,
+        1,
         pixel_format,
-        _DDSCAPS_TEXTURE | (_DDSCAPS_COMPLEX if volume else 0), _DDSCAPS2_VOLUME if volume else 0, 0, 0, 0,
+        _DDSCAPS_TEXTURE | (_DDSCAPS_COMPLEX if volume else 0),
+        _DDSCAPS2_VOLUME if volume else 0,
+        0,
+        0,
+        0,
     )
     dx10 = struct.pack("<5I", _DXGI_FORMAT_R32_FLOAT, _RESOURCE_DIMENSION[table.ndim], 0, 1, 0)
     return b"DDS " + header + dx10 + np.ascontiguousarray(table, dtype="<f4").tobytes()

@@ -70,8 +70,15 @@ def _tile_block(block: np.ndarray, region: tuple[slice, ...], tile: tuple[int, i
 
 
 def write_tiff(
-    array: da.Array, path: str | os.PathLike[str], *, tile: Iterable[int], metadata: dict, scheduler: Scheduler,
-    overwrite: bool = False, progress: Callable[[int], object] | None = None, software: str = "stabnoise",
+    array: da.Array,
+    path: str | os.PathLike[str],
+    *,
+    tile: Iterable[int],
+    metadata: dict,
+    scheduler: Scheduler,
+    overwrite: bool = False,
+    progress: Callable[[int], object] | None = None,
+    software: str = "stabnoise",
 ) -> None:
     """Compute the 2D dask `array` into a tiled BigTIFF at `path`.
 
@@ -109,6 +116,13 @@ def write_tiff(
 
     with atomic_write(path, overwrite=overwrite) as temporary:
         tifffile.imwrite(
-            temporary, data=tiles(), shape=array.shape, dtype=array.dtype, tile=(rows, cols), bigtiff=True,
-            photometric="minisblack", metadata={**metadata, "axes": "YX"}, software=software,
+            temporary,
+            data=tiles(),
+            shape=array.shape,
+            dtype=array.dtype,
+            tile=(rows, cols),
+            bigtiff=True,
+            photometric="minisblack",
+            metadata={**metadata, "axes": "YX"},
+            software=software,
         )

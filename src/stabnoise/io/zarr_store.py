@@ -102,7 +102,12 @@ def store_block(block: np.ndarray, region: tuple[slice, ...], path: str) -> None
 
 
 def write_zarr(
-    array: da.Array, path: str | os.PathLike[str], *, attributes: dict, scheduler: Scheduler, overwrite: bool = False,
+    array: da.Array,
+    path: str | os.PathLike[str],
+    *,
+    attributes: dict,
+    scheduler: Scheduler,
+    overwrite: bool = False,
     progress: Callable[[int], object] | None = None,
 ) -> Any:
     """Compute the dask `array` block by block into a new Zarr v3 store at `path`.
@@ -172,7 +177,10 @@ def write_zarr(
                     _remove(path)
             if isinstance(error, OSError) and error.errno is not None:
                 left = "could not be removed" if path.exists() or path.is_symlink() else "was removed"
-                raise OSError(error.errno, f"{error.strerror} ({error.filename or path}); the store {str(path)!r} "
-                                           f"could not be completed and {left}") from error
+                raise OSError(
+                    error.errno,
+                    f"{error.strerror} ({error.filename or path}); the store {str(path)!r} "
+                    f"could not be completed and {left}",
+                ) from error
             raise
     return target

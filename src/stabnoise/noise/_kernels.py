@@ -115,8 +115,7 @@ def pad_table(table: np.ndarray, order: int) -> np.ndarray:
     return np.ascontiguousarray(np.pad(table, [(0, order)] * table.ndim, mode="wrap"))
 
 
-def bspline_points(points: np.ndarray, padded: np.ndarray, order: int, lo: float, hi: float,
-                   out: np.ndarray) -> None:
+def bspline_points(points: np.ndarray, padded: np.ndarray, order: int, lo: float, hi: float, out: np.ndarray) -> None:
     """Evaluate the B-spline at ``points`` (N, d) from a :func:`pad_table` table into ``out`` (N,).
 
     ``points``, ``padded`` and ``out`` share one dtype (float32 or float64), the arithmetic's; results
@@ -125,8 +124,9 @@ def bspline_points(points: np.ndarray, padded: np.ndarray, order: int, lo: float
     _run(_ckernels.points, (points, padded, order, float(lo), float(hi), out), points.shape[0], GRAIN)
 
 
-def contract_axis(inp: np.ndarray, index: np.ndarray, weight: np.ndarray, out: np.ndarray, lo: float = -np.inf,
-                  hi: float = np.inf) -> None:
+def contract_axis(
+    inp: np.ndarray, index: np.ndarray, weight: np.ndarray, out: np.ndarray, lo: float = -np.inf, hi: float = np.inf
+) -> None:
     """``out[p, r, q] = sum_j weight[r, j] * inp[p, index[r, j], q]`` clipped to ``[lo, hi]`` (C-contiguous).
 
     ``index`` (int64) and ``weight`` have 3 (quadratic) or 4 (cubic) taps per output; ``inp``,

@@ -127,8 +127,14 @@ def default_spacing(period: Sequence[float] | None, shape: Sequence[int]) -> lis
     return [p / n for p, n in zip(period, shape)]
 
 
-def grid_coordinates(shape: Sequence[int], dim: int, period: Sequence[float] | None, *,
-                     spacing: ArrayLike | None = None, offset: ArrayLike | None = None) -> list[np.ndarray]:
+def grid_coordinates(
+    shape: Sequence[int],
+    dim: int,
+    period: Sequence[float] | None,
+    *,
+    spacing: ArrayLike | None = None,
+    offset: ArrayLike | None = None,
+) -> list[np.ndarray]:
     """Per-axis sample coordinates ``offset_k + i * spacing_k`` (float64) of a regular grid.
 
     Parameters
@@ -215,8 +221,11 @@ def check_chunks(chunks: Any, shape: Sequence[int], *, name: str = "chunks") -> 
             sizes = tuple(chunk)
         except TypeError:
             sizes = None
-        if (not sizes or not all(isinstance(c, numbers.Integral) and not isinstance(c, bool) and c >= 1 for c in sizes)  # type: ignore[operator]
-                or sum(sizes) != size):
+        if (
+            not sizes
+            or not all(isinstance(c, numbers.Integral) and not isinstance(c, bool) and c >= 1 for c in sizes)  # type: ignore[operator]
+            or sum(sizes) != size
+        ):
             raise InputError(
                 f"{name} on axis {k} must be a block size from 1 to {size} or positive block sizes summing to "
                 f"{size}; got {describe(chunk)}"
@@ -295,8 +304,14 @@ class Noise:
         _check_dtype(flat.dtype, None, self)
         return self._gradient(flat).astype(flat.dtype, copy=False).reshape(lead + (self.dim,))
 
-    def grid(self, shape: Sequence[int], *, spacing: ArrayLike | None = None, offset: ArrayLike | None = None,
-             dtype: DTypeLike | None = None) -> np.ndarray:
+    def grid(
+        self,
+        shape: Sequence[int],
+        *,
+        spacing: ArrayLike | None = None,
+        offset: ArrayLike | None = None,
+        dtype: DTypeLike | None = None,
+    ) -> np.ndarray:
         """Noise on a regular grid: sample ``i`` is the point ``offset + i * spacing`` (per axis).
 
         Parameters
@@ -319,9 +334,15 @@ class Noise:
         axes = grid_coordinates(shape, self.dim, self.period, spacing=spacing, offset=offset)
         return self._grid(axes, _check_dtype(dtype, self.grid_dtype, self))
 
-    def grid_blocks(self, shape: Sequence[int], *, chunks: Chunks = None, spacing: ArrayLike | None = None,
-                    offset: ArrayLike | None = None,
-                    dtype: DTypeLike | None = None) -> Iterator[tuple[tuple[slice, ...], np.ndarray]]:
+    def grid_blocks(
+        self,
+        shape: Sequence[int],
+        *,
+        chunks: Chunks = None,
+        spacing: ArrayLike | None = None,
+        offset: ArrayLike | None = None,
+        dtype: DTypeLike | None = None,
+    ) -> Iterator[tuple[tuple[slice, ...], np.ndarray]]:
         """The grid of :meth:`grid`, one block at a time: yields ``(region, values)`` in C order.
 
         `region` is a tuple of slices of the whole grid; ``grid(...)[region]`` equals `values` bit for
@@ -333,8 +354,15 @@ class Noise:
         for _, region in block_regions(check_chunks(chunks, shape)):
             yield region, grid_block(self, dtype, *(a[r] for a, r in zip(axes, region)))
 
-    def to_dask(self, shape: Sequence[int], *, chunks: Chunks = None, spacing: ArrayLike | None = None,
-                offset: ArrayLike | None = None, dtype: DTypeLike | None = None) -> Any:
+    def to_dask(
+        self,
+        shape: Sequence[int],
+        *,
+        chunks: Chunks = None,
+        spacing: ArrayLike | None = None,
+        offset: ArrayLike | None = None,
+        dtype: DTypeLike | None = None,
+    ) -> Any:
         """The grid of :meth:`grid` as a lazy ``dask.array``, one task per block (``pip install "stabnoise[big]"``).
 
         Parameters

@@ -67,10 +67,12 @@ def _check_order(order: object) -> int:
     return int(order)
 
 
-
 # ------------------------------------------------------------------------------------- B-spline kernels
 def _bspline_sum(
-    points: ArrayLike, table: np.ndarray, order: int, derivative_axis: int | None = None,
+    points: ArrayLike,
+    table: np.ndarray,
+    order: int,
+    derivative_axis: int | None = None,
     dtype: DTypeLike = np.float64,
 ) -> np.ndarray:
     """Σ over the (order+1)^d neighbours of Π_k w_k · table, the plain-numpy reference.
@@ -231,8 +233,10 @@ class TableNoise(Noise):
     table = property(lambda self: self._table, doc="The table (read-only).")
     order = property(lambda self: self._order, doc="B-spline order (2 or 3).")
     grid_dtype = property(lambda self: self._table.dtype, doc="Default grid dtype: the table's.")
-    variant = property(lambda self: self._variant,
-                       doc="The :class:`~stabnoise.noise.variants.Variant` of the table that `rng` chose, or None.")
+    variant = property(
+        lambda self: self._variant,
+        doc="The :class:`~stabnoise.noise.variants.Variant` of the table that `rng` chose, or None.",
+    )
 
     def variants_of(self, table: ArrayLike | None = None, *, proper: bool = True) -> VariantGroup:
         """The :class:`~stabnoise.noise.variants.VariantGroup` of this noise's table (or of `table`'s shape).
@@ -350,11 +354,13 @@ class ValueNoise(TableNoise):
     """
 
     def __init__(
-        self, shape: int | Sequence[int] = (128, 128), *, rng: Seed = None, bounds: Sequence[float] | None = None,
+        self,
+        shape: int | Sequence[int] = (128, 128),
+        *,
+        rng: Seed = None,
+        bounds: Sequence[float] | None = None,
         order: int = 2,
     ) -> None:
         lo, hi = check_bounds(DEFAULT_BOUNDS if bounds is None else bounds, name="bounds", within=MAX_VALUE)
         table = as_generator(rng).uniform(lo, hi, check_shape(shape))
         super().__init__(table, order=order, bounds=(lo, hi))
-
-

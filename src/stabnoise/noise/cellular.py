@@ -167,8 +167,9 @@ def _check_shifts(shifts: ArrayLike, shape: Sequence[int]) -> np.ndarray:
 POSITION_STEPS = 2**8
 
 
-def feature_table(table: np.ndarray, bounds: tuple[float, float], jitter: float,
-                  shifts: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def feature_table(
+    table: np.ndarray, bounds: tuple[float, float], jitter: float, shifts: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
     """Each cell's feature point within the cell and its cell value: (cells, d) uint8 and (cells,) float64.
 
     Row ``i`` is the cell of flat (C-order) index ``i`` of the table's lattice. Column ``k`` of the
@@ -220,8 +221,10 @@ def _first_shell(frac: np.ndarray) -> list[np.ndarray]:
     """
     side = np.where(frac >= 0.5, 1, -1)
     choices = (np.zeros_like(side), side, -side)
-    return [np.stack([choices[k][:, a] for a, k in enumerate(digits)], axis=1)
-            for digits in itertools.product(range(3), repeat=frac.shape[1])]
+    return [
+        np.stack([choices[k][:, a] for a, k in enumerate(digits)], axis=1)
+        for digits in itertools.product(range(3), repeat=frac.shape[1])
+    ]
 
 
 def _measure(delta_sum: np.ndarray, delta: np.ndarray, distance: str) -> np.ndarray:
@@ -233,8 +236,15 @@ def _measure(delta_sum: np.ndarray, delta: np.ndarray, distance: str) -> np.ndar
     return np.maximum(delta_sum, np.abs(delta))
 
 
-def cellular_reference(points: ArrayLike, positions: ArrayLike, values: np.ndarray, period: ArrayLike,
-                       distance: str, *, vectors: bool = False) -> tuple[np.ndarray, ...]:
+def cellular_reference(
+    points: ArrayLike,
+    positions: ArrayLike,
+    values: np.ndarray,
+    period: ArrayLike,
+    distance: str,
+    *,
+    vectors: bool = False,
+) -> tuple[np.ndarray, ...]:
     """Nearest and second-nearest feature distances and the nearest cell's value, in plain numpy.
 
     Parameters
@@ -257,13 +267,16 @@ def cellular_reference(points: ArrayLike, positions: ArrayLike, values: np.ndarr
     """
     points = np.asarray(points, dtype=np.float64)
     positions = np.asarray(positions, dtype=np.float64)
-    parts = [_reference_block(points[s : s + _NUMPY_BLOCK], positions, values, period, distance, vectors)
-             for s in range(0, max(points.shape[0], 1), _NUMPY_BLOCK)]
+    parts = [
+        _reference_block(points[s : s + _NUMPY_BLOCK], positions, values, period, distance, vectors)
+        for s in range(0, max(points.shape[0], 1), _NUMPY_BLOCK)
+    ]
     return tuple(np.concatenate(column) for column in zip(*parts))
 
 
-def _reference_block(points: np.ndarray, positions: np.ndarray, values: np.ndarray, period: ArrayLike,
-                     distance: str, vectors: bool) -> tuple[np.ndarray, ...]:
+def _reference_block(
+    points: np.ndarray, positions: np.ndarray, values: np.ndarray, period: ArrayLike, distance: str, vectors: bool
+) -> tuple[np.ndarray, ...]:
     n, dim = points.shape
     period = np.array(period, dtype=np.int64)
     strides = np.array([math.prod(period[a + 1 :]) for a in range(dim)], dtype=np.int64)
@@ -288,7 +301,7 @@ def _reference_block(points: np.ndarray, positions: np.ndarray, values: np.ndarr
         f, c = frac[active], cell[active]
         b1, b2 = best1[active], best2[active]
         i1, i2, o1, o2 = index1[active], index2[active], offset1[active], offset2[active]
-        for offset in (_first_shell(f) if radius == 1 else _shell(radius, dim)):
+        for offset in _first_shell(f) if radius == 1 else _shell(radius, dim):
             offset = np.broadcast_to(offset, f.shape)
             flat = np.zeros(active.size, dtype=np.int64)
             for a in range(dim):
@@ -369,9 +382,16 @@ class CellularNoise(Noise):
     (128, 128)
     """
 
-    def __init__(self, table: TableLike, *, cell_return: str = "f1", distance: str = "euclidean",
-                 jitter: float = DEFAULT_JITTER, bounds: tuple[float, float] | None = None,
-                 rng: Seed = None) -> None:
+    def __init__(
+        self,
+        table: TableLike,
+        *,
+        cell_return: str = "f1",
+        distance: str = "euclidean",
+        jitter: float = DEFAULT_JITTER,
+        bounds: tuple[float, float] | None = None,
+        rng: Seed = None,
+    ) -> None:
         self._return = check_choice(cell_return, CELL_RETURNS, name="cell_return")
         self._distance = check_choice(distance, DISTANCES, name="distance")
         self._jitter = _check_jitter(jitter)
@@ -403,15 +423,20 @@ class CellularNoise(Noise):
     distance = property(lambda self: self._distance, doc="'euclidean', 'manhattan' or 'chebyshev'.")
     jitter = property(lambda self: self._jitter, doc="Jitter amount in [0, 1].")
     shifts = property(lambda self: self._shifts, doc="Table shifts of the point components and the cell value.")
-    positions = property(lambda self: self._positions,
-                         doc="Per cell (C order): its feature point's position within the cell, (cells, d), in cells.")
-    position_codes = property(lambda self: self._codes,
-                              doc="The same positions in units of 2^-8 of a cell, (cells, d) uint8 (the kernels').")
+    positions = property(
+        lambda self: self._positions,
+        doc="Per cell (C order): its feature point's position within the cell, (cells, d), in cells.",
+    )
+    position_codes = property(
+        lambda self: self._codes, doc="The same positions in units of 2^-8 of a cell, (cells, d) uint8 (the kernels')."
+    )
     values = property(lambda self: self._values, doc="Per cell (C order): its cell value, (cells,) float64.")
 
     def __repr__(self) -> str:
-        return (f"CellularNoise(table of shape {self.period}, cell_return={self._return!r}, "
-                f"distance={self._distance!r}, jitter={self._jitter:g})")
+        return (
+            f"CellularNoise(table of shape {self.period}, cell_return={self._return!r}, "
+            f"distance={self._distance!r}, jitter={self._jitter:g})"
+        )
 
     _cells = property(lambda self: (self._positions, self._values))
 
@@ -434,8 +459,14 @@ class CellularNoise(Noise):
 
     def _kernel_args(self) -> tuple[Any, ...]:
         period = np.array(self._period, dtype=np.int64)
-        return (self._codes, self._values, period, *self._stop, DISTANCES.index(self._distance),
-                CELL_RETURNS.index(self._return))
+        return (
+            self._codes,
+            self._values,
+            period,
+            *self._stop,
+            DISTANCES.index(self._distance),
+            CELL_RETURNS.index(self._return),
+        )
 
     def _gradient(self, flat: np.ndarray) -> np.ndarray:
         if self._return == "value":

@@ -27,8 +27,13 @@ def import_dask_array() -> Any:
     return import_optional("dask.array", MISSING_DASK)
 
 
-def dask_grid(block: Callable[..., np.ndarray], noise: object, axes: Sequence[np.ndarray], dtype: np.dtype,
-              blocks: tuple[tuple[int, ...], ...]) -> Any:
+def dask_grid(
+    block: Callable[..., np.ndarray],
+    noise: object,
+    axes: Sequence[np.ndarray],
+    dtype: np.dtype,
+    blocks: tuple[tuple[int, ...], ...],
+) -> Any:
     """The dask array whose block ``index`` is ``block(noise, dtype, *slices of axes)``.
 
     Parameters
@@ -52,7 +57,7 @@ def dask_grid(block: Callable[..., np.ndarray], noise: object, axes: Sequence[np
     starts = [np.concatenate([[0], np.cumsum(sizes)]).astype(int) for sizes in blocks]
     layer = {}
     for index in np.ndindex(*(len(sizes) for sizes in blocks)):
-        pieces = [axis[s[i]:s[i + 1]].copy() for axis, s, i in zip(axes, starts, index)]
+        pieces = [axis[s[i] : s[i + 1]].copy() for axis, s, i in zip(axes, starts, index)]
         layer[(name,) + index] = (block, source, dtype.str, *pieces)
     graph = HighLevelGraph({source: {source: noise}, name: layer}, {source: set(), name: {source}})
     return da.Array(graph, name, chunks=blocks, dtype=dtype, meta=np.empty((0,) * len(blocks), dtype=dtype))

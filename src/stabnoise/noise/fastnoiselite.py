@@ -23,7 +23,12 @@ from .._validation import InputError, as_generator, check_choice, import_optiona
 from .base import Noise, Seed
 
 __all__ = [
-    "DEFAULT_SEED", "EXTRA", "FASTNOISELITE_KINDS", "MAX_FASTNOISELITE_COORDINATE", "FastNoiseLiteNoise", "available",
+    "DEFAULT_SEED",
+    "EXTRA",
+    "FASTNOISELITE_KINDS",
+    "MAX_FASTNOISELITE_COORDINATE",
+    "FastNoiseLiteNoise",
+    "available",
 ]
 
 #: The optional extra that installs ``pyfastnoiselite``.

@@ -175,10 +175,21 @@ class FractalNoise(Noise):
     (each band then repeats on the source period), else None.
     """
 
-    def __init__(self, source: Noise, *, mode: str = "fbm", octaves: int = DEFAULT_OCTAVES,
-                 lacunarity: float = DEFAULT_LACUNARITY, gain: float = DEFAULT_GAIN, weights: ArrayLike | None = None,
-                 offset_octaves: bool = True, rotate: bool = False, normalize: bool = False,
-                 variance: float | None = None, band_variants: bool = False) -> None:
+    def __init__(
+        self,
+        source: Noise,
+        *,
+        mode: str = "fbm",
+        octaves: int = DEFAULT_OCTAVES,
+        lacunarity: float = DEFAULT_LACUNARITY,
+        gain: float = DEFAULT_GAIN,
+        weights: ArrayLike | None = None,
+        offset_octaves: bool = True,
+        rotate: bool = False,
+        normalize: bool = False,
+        variance: float | None = None,
+        band_variants: bool = False,
+    ) -> None:
         self._source = _check_source(source)
         self._mode = check_choice(mode, MODES, name="mode")
         self._octaves = check_count(octaves, name="octaves", minimum=1, maximum=MAX_OCTAVES)
@@ -281,8 +292,10 @@ class FractalNoise(Noise):
             f"lacunarity={self.lacunarity}{', band_variants=True' if self.band_variants else ''})"
         )
 
-    band_variants = property(lambda self: self._band_sources is not None,
-                             doc="Whether band b > 0 reads its own variant of the table (:attr:`band_sources`).")
+    band_variants = property(
+        lambda self: self._band_sources is not None,
+        doc="Whether band b > 0 reads its own variant of the table (:attr:`band_sources`).",
+    )
 
     @property
     def band_sources(self) -> tuple:
@@ -355,4 +368,3 @@ def turbulence(source: Noise, points: ArrayLike, **options: Any) -> np.ndarray:
     ``[0, max(|lo|, |hi|) Σ_b |w_b|]``.
     """
     return FractalNoise(source, mode="turbulence", **options)(points)
-

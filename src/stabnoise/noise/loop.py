@@ -69,9 +69,14 @@ class LoopNoise(Noise):
             raise InputError(f"a loop needs a source of at least 2 dimensions; got a {source.dim}D {describe(source)}")
         if length is None:
             length = float(source.period[-1]) if source.period is not None else 32.0
-        self._length = check_real(length, name="length", low=0.0, high=MAX_LENGTH,
-                                  why="lattice units per loop; the circle of radius length / (2 pi) must stay within "
-                                      "the coordinate limit 2**50")
+        self._length = check_real(
+            length,
+            name="length",
+            low=0.0,
+            high=MAX_LENGTH,
+            why="lattice units per loop; the circle of radius length / (2 pi) must stay within "
+            "the coordinate limit 2**50",
+        )
         self._source = source
         self._dim = source.dim - 1
         self._range = source.range

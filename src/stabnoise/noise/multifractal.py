@@ -63,9 +63,12 @@ DEFAULT_PINGPONG_STRENGTH = 2.0
 
 #: Which of the parameters each mode takes (the others are refused rather than ignored).
 _PARAMETERS = {"ridged": ("offset", "ridge_gain"), "billow": (), "hybrid": ("offset",), "pingpong": ("strength",)}
-_DEFAULTS = {"ridged": {"offset": DEFAULT_RIDGED_OFFSET, "ridge_gain": DEFAULT_RIDGE_GAIN},
-             "billow": {}, "hybrid": {"offset": DEFAULT_HYBRID_OFFSET},
-             "pingpong": {"strength": DEFAULT_PINGPONG_STRENGTH}}
+_DEFAULTS = {
+    "ridged": {"offset": DEFAULT_RIDGED_OFFSET, "ridge_gain": DEFAULT_RIDGE_GAIN},
+    "billow": {},
+    "hybrid": {"offset": DEFAULT_HYBRID_OFFSET},
+    "pingpong": {"strength": DEFAULT_PINGPONG_STRENGTH},
+}
 
 
 def _magnitudes(lo: float, hi: float) -> tuple[float, float]:
@@ -152,10 +155,21 @@ class MultifractalNoise(FractalNoise):
     _ridge_gain: Any
     _strength: Any
 
-    def __init__(self, source: Noise, *, mode: str = "ridged", octaves: int = DEFAULT_OCTAVES,
-                 lacunarity: float = DEFAULT_LACUNARITY, gain: float = DEFAULT_GAIN, weights: ArrayLike | None = None,
-                 offset_octaves: bool = True, rotate: bool = False, offset: float | None = None,
-                 ridge_gain: float | None = None, strength: float | None = None) -> None:
+    def __init__(
+        self,
+        source: Noise,
+        *,
+        mode: str = "ridged",
+        octaves: int = DEFAULT_OCTAVES,
+        lacunarity: float = DEFAULT_LACUNARITY,
+        gain: float = DEFAULT_GAIN,
+        weights: ArrayLike | None = None,
+        offset_octaves: bool = True,
+        rotate: bool = False,
+        offset: float | None = None,
+        ridge_gain: float | None = None,
+        strength: float | None = None,
+    ) -> None:
         mode = check_choice(mode, MULTIFRACTAL_MODES, name="mode")
         given = {"offset": offset, "ridge_gain": ridge_gain, "strength": strength}
         for name, value in given.items():
@@ -169,24 +183,44 @@ class MultifractalNoise(FractalNoise):
         lo, hi = _check_source(source).range
         if "offset" in values:
             width = hi - lo
-            self._offset = check_real(values["offset"], name="offset", low=-MAX_RESOLVED * width, low_open=False,
-                                      high=MAX_RESOLVED * width,
-                                      why=f"in magnitude 2**42 times the source's range width {width:g}, beyond "
-                                          f"which n + c no longer resolves the noise")
+            self._offset = check_real(
+                values["offset"],
+                name="offset",
+                low=-MAX_RESOLVED * width,
+                low_open=False,
+                high=MAX_RESOLVED * width,
+                why=f"in magnitude 2**42 times the source's range width {width:g}, beyond "
+                f"which n + c no longer resolves the noise",
+            )
         if "ridge_gain" in values:
             m, top = _magnitudes(lo, hi)
             q_hi = max((self._offset - m) * (self._offset - m), (self._offset - top) * (self._offset - top))
-            self._ridge_gain = check_real(values["ridge_gain"], name="ridge_gain", low=0.0, low_open=False,
-                                          high=MAX_VALUE / q_hi if q_hi else None,
-                                          why=f"g (c - |n|)^2 must stay within {MAX_VALUE:g}; the largest ridge "
-                                              f"(c - |n|)^2 is {q_hi:g}")
+            self._ridge_gain = check_real(
+                values["ridge_gain"],
+                name="ridge_gain",
+                low=0.0,
+                low_open=False,
+                high=MAX_VALUE / q_hi if q_hi else None,
+                why=f"g (c - |n|)^2 must stay within {MAX_VALUE:g}; the largest ridge (c - |n|)^2 is {q_hi:g}",
+            )
         if "strength" in values:
             reach = max(abs(lo + 1), abs(hi + 1))
-            self._strength = check_real(values["strength"], name="strength", low=0.0, high=MAX_RESOLVED / reach,
-                                        why="t = k (n + 1) must stay within 2**42 over the source's range; "
-                                            "beyond, the folds are not resolved")
-        super().__init__(source, octaves=octaves, lacunarity=lacunarity, gain=gain, weights=weights,
-                         offset_octaves=offset_octaves, rotate=rotate)
+            self._strength = check_real(
+                values["strength"],
+                name="strength",
+                low=0.0,
+                high=MAX_RESOLVED / reach,
+                why="t = k (n + 1) must stay within 2**42 over the source's range; beyond, the folds are not resolved",
+            )
+        super().__init__(
+            source,
+            octaves=octaves,
+            lacunarity=lacunarity,
+            gain=gain,
+            weights=weights,
+            offset_octaves=offset_octaves,
+            rotate=rotate,
+        )
         self._mode = mode
 
     def _parameters(self) -> str:
@@ -199,8 +233,10 @@ class MultifractalNoise(FractalNoise):
 
     def __repr__(self) -> str:
         extra = "".join(f", {name}={getattr(self, name)!r}" for name in _PARAMETERS[self._combination])
-        return (f"MultifractalNoise({self.source!r}, mode={self._combination!r}, octaves={self.octaves}, "
-                f"lacunarity={self.lacunarity}{extra})")
+        return (
+            f"MultifractalNoise({self.source!r}, mode={self._combination!r}, octaves={self.octaves}, "
+            f"lacunarity={self.lacunarity}{extra})"
+        )
 
     # ------------------------------------------------------------------------------------------ range
     def _bounds(self, source_range: tuple[float, float]) -> tuple[float, float]:
@@ -296,8 +332,9 @@ class MultifractalNoise(FractalNoise):
                 else:
                     weight = np.minimum(state, 1.0)
                     if g is not None:
-                        term_gradient = (((state < 1.0) * signal)[..., None] * state_gradient
-                                         + (weight * w)[..., None] * g)
+                        term_gradient = ((state < 1.0) * signal)[..., None] * state_gradient + (weight * w)[
+                            ..., None
+                        ] * g
                     term = np.multiply(weight, signal, out=signal)
                 state, state_gradient = term, term_gradient
             if mode in ("billow", "pingpong") and g is not None:

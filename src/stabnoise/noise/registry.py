@@ -43,8 +43,21 @@ from .perlin import PerlinNoise, TableGradientNoise
 from .warp import DomainWarpNoise
 from .wavelet import WaveletNoise
 
-__all__ = ["BAND_OPTIONS", "CELLULAR_OPTIONS", "DEFAULT_PERIOD", "FRACTAL_MODES", "KINDS", "MODES", "TABLE_KINDS",
-           "NoiseKind", "NoiseMode", "builtin_noise", "fractal_noise", "make_noise", "table_noise"]
+__all__ = [
+    "BAND_OPTIONS",
+    "CELLULAR_OPTIONS",
+    "DEFAULT_PERIOD",
+    "FRACTAL_MODES",
+    "KINDS",
+    "MODES",
+    "TABLE_KINDS",
+    "NoiseKind",
+    "NoiseMode",
+    "builtin_noise",
+    "fractal_noise",
+    "make_noise",
+    "table_noise",
+]
 
 #: Table side of the seeded table kinds (value, wavelet) when no period is given.
 DEFAULT_PERIOD = 128
@@ -92,16 +105,25 @@ CELLULAR_OPTIONS = ("cell_return", "distance", "jitter")
 KINDS = {
     kind.name: kind
     for kind in (
-        NoiseKind("value", "value noise: quadratic B-spline of a uniform random table (the paper's before)",
-                  _value, ("period", "order")),
+        NoiseKind(
+            "value",
+            "value noise: quadratic B-spline of a uniform random table (the paper's before)",
+            _value,
+            ("period", "order"),
+        ),
         NoiseKind("wavelet", "wavelet noise (Cook & DeRose 2005)", _wavelet, ("period", "order")),
         NoiseKind("perlin", "Perlin's improved noise (2002)", _perlin("improved")),
         NoiseKind("perlin-classic", "Perlin's classic noise (1985)", _perlin("classic")),
-        NoiseKind("opensimplex2", "FastNoiseLite's OpenSimplex2 (needs the peers extra)",
-                  _fastnoiselite("opensimplex2")),
+        NoiseKind(
+            "opensimplex2", "FastNoiseLite's OpenSimplex2 (needs the peers extra)", _fastnoiselite("opensimplex2")
+        ),
         NoiseKind("fnl-perlin", "FastNoiseLite's Perlin noise (needs the peers extra)", _fastnoiselite("fnl-perlin")),
-        NoiseKind("cellular", "cellular (Worley) noise, feature points from the shipped stabilized table",
-                  _cellular, CELLULAR_OPTIONS),
+        NoiseKind(
+            "cellular",
+            "cellular (Worley) noise, feature points from the shipped stabilized table",
+            _cellular,
+            CELLULAR_OPTIONS,
+        ),
     )
 }
 
@@ -109,15 +131,24 @@ KINDS = {
 TABLE_KINDS = {
     kind.name: kind
     for kind in (
-        NoiseKind("table", "quadratic B-spline of the table",
-                  lambda table, *, bounds=None, order=2: TableNoise(table, bounds=bounds, order=order),
-                  ("bounds", "order")),
-        NoiseKind("table-gradient", "gradient noise with lattice gradient angles from the 2D table",
-                  lambda table, *, bounds=None: TableGradientNoise.from_angles(table, bounds=bounds),
-                  ("bounds",)),
-        NoiseKind("cellular", "cellular (Worley) noise with feature points and cell values from the table",
-                  lambda table, *, bounds=None, **options: CellularNoise(table, bounds=bounds, **options),
-                  ("bounds", *CELLULAR_OPTIONS)),
+        NoiseKind(
+            "table",
+            "quadratic B-spline of the table",
+            lambda table, *, bounds=None, order=2: TableNoise(table, bounds=bounds, order=order),
+            ("bounds", "order"),
+        ),
+        NoiseKind(
+            "table-gradient",
+            "gradient noise with lattice gradient angles from the 2D table",
+            lambda table, *, bounds=None: TableGradientNoise.from_angles(table, bounds=bounds),
+            ("bounds",),
+        ),
+        NoiseKind(
+            "cellular",
+            "cellular (Worley) noise with feature points and cell values from the table",
+            lambda table, *, bounds=None, **options: CellularNoise(table, bounds=bounds, **options),
+            ("bounds", *CELLULAR_OPTIONS),
+        ),
     )
 }
 
@@ -154,8 +185,11 @@ def builtin_noise(name: str, *, dim: int = 2, rng: Seed = None, **options: Any) 
 
 def make_noise(name: str, *, dim: int = 2, rng: Seed = None, **options: Any) -> Noise:
     """Deprecated spelling of :func:`builtin_noise` (0.2.x); it warns and returns the same noise."""
-    warnings.warn("make_noise is deprecated and will be removed after 0.2.x: call builtin_noise (the same noise)",
-                  DeprecationWarning, stacklevel=2)
+    warnings.warn(
+        "make_noise is deprecated and will be removed after 0.2.x: call builtin_noise (the same noise)",
+        DeprecationWarning,
+        stacklevel=2,
+    )
     return builtin_noise(name, dim=dim, rng=rng, **options)
 
 
@@ -183,18 +217,34 @@ class NoiseMode:
 MODES = {
     mode.name: mode
     for mode in (
-        NoiseMode("fbm", "fractional Brownian motion, the sum of the bands, band b at frequency lacunarity**b "
-                         "with amplitude gain**b"),
+        NoiseMode(
+            "fbm",
+            "fractional Brownian motion, the sum of the bands, band b at frequency lacunarity**b "
+            "with amplitude gain**b",
+        ),
         NoiseMode("turbulence", "the same sum of the bands' absolute values (Perlin's turbulence)"),
-        NoiseMode("ridged", "Musgrave's ridged multifractal of the bands ((offset - |n|)^2, each band weighted by "
-                            "the one before through the ridge gain)", (*BAND_OPTIONS, "signal_offset", "ridge_gain")),
+        NoiseMode(
+            "ridged",
+            "Musgrave's ridged multifractal of the bands ((offset - |n|)^2, each band weighted by "
+            "the one before through the ridge gain)",
+            (*BAND_OPTIONS, "signal_offset", "ridge_gain"),
+        ),
         NoiseMode("billow", "the sum of the bands' 2|n| - 1 (billowy clouds)"),
-        NoiseMode("hybrid", "Musgrave's hybrid multifractal (smooth valleys, rough peaks; n + offset)",
-                  (*BAND_OPTIONS, "signal_offset")),
-        NoiseMode("pingpong", "the sum of the bands folded by a triangle wave (FastNoiseLite's ping-pong)",
-                  (*BAND_OPTIONS, "strength")),
-        NoiseMode("warp", "the single band at points displaced by amplitude times an fBm of the same noise (the "
-                          "bands set that fBm)", ("amplitude", *BAND_OPTIONS)),
+        NoiseMode(
+            "hybrid",
+            "Musgrave's hybrid multifractal (smooth valleys, rough peaks; n + offset)",
+            (*BAND_OPTIONS, "signal_offset"),
+        ),
+        NoiseMode(
+            "pingpong",
+            "the sum of the bands folded by a triangle wave (FastNoiseLite's ping-pong)",
+            (*BAND_OPTIONS, "strength"),
+        ),
+        NoiseMode(
+            "warp",
+            "the single band at points displaced by amplitude times an fBm of the same noise (the bands set that fBm)",
+            ("amplitude", *BAND_OPTIONS),
+        ),
     )
 }
 
@@ -214,13 +264,20 @@ def fractal_noise(mode: str, source: Noise, **options: Any) -> Noise:
     mode = check_choice(mode, FRACTAL_MODES, name="mode")
     options = {name: value for name, value in options.items() if value is not None}
     if "offset" in options:
-        warnings.warn("fractal_noise(offset=) is deprecated and will be removed after 0.2.x: pass signal_offset= "
-                      "(offset is the first point of a grid)", DeprecationWarning, stacklevel=2)
+        warnings.warn(
+            "fractal_noise(offset=) is deprecated and will be removed after 0.2.x: pass signal_offset= "
+            "(offset is the first point of a grid)",
+            DeprecationWarning,
+            stacklevel=2,
+        )
     kind: Callable[..., Noise] = (
         DomainWarpNoise if mode == "warp" else FractalNoise if mode in SUM_MODES else MultifractalNoise
     )
-    takes = [_SPELLINGS.get(name, name) for name in inspect.signature(kind).parameters
-             if name not in ("source", "warp", "mode")]
+    takes = [
+        _SPELLINGS.get(name, name)
+        for name in inspect.signature(kind).parameters
+        if name not in ("source", "warp", "mode")
+    ]
     unused = [name for name in options if _SPELLINGS.get(name, name) not in takes]
     if unused:
         raise InputError(f"{unused[0]} does not apply to {mode} (it takes {', '.join(takes)})")

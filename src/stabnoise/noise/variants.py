@@ -192,8 +192,11 @@ class VariantGroup:
     def permutations(self) -> tuple[tuple[int, ...], ...]:
         """Axis orders that map every axis to one of the same size (identity first)."""
         dim = len(self.shape)
-        return tuple(p for p in itertools.permutations(range(dim)) if all(self.shape[a] == self.shape[k]
-                                                                           for k, a in enumerate(p)))
+        return tuple(
+            p
+            for p in itertools.permutations(range(dim))
+            if all(self.shape[a] == self.shape[k] for k, a in enumerate(p))
+        )
 
     @property
     def reflections(self) -> tuple[tuple[bool, ...], ...]:
@@ -230,9 +233,12 @@ class VariantGroup:
         return Variant(axes, flips, tuple(reversed(shift)))
 
     def __contains__(self, variant: object) -> bool:
-        return (isinstance(variant, Variant) and (variant.axes, variant.flips) in self.orientations
-                and len(variant.shift) == len(self.shape)
-                and all(s in positions for s, positions in zip(variant.shift, self.shifts)))
+        return (
+            isinstance(variant, Variant)
+            and (variant.axes, variant.flips) in self.orientations
+            and len(variant.shift) == len(self.shape)
+            and all(s in positions for s, positions in zip(variant.shift, self.shifts))
+        )
 
     def __iter__(self) -> Iterator[Variant]:
         return (self[i] for i in range(len(self)))
@@ -246,10 +252,12 @@ class VariantGroup:
         generator = as_generator(rng, name=name)
         if len(self) == 1:
             kind = "circular" if self.periodic else "zero-padded"
-            how = ("shifts need a table that declares a circular AC, as stabilized tables and table files do"
-                   if declared else
-                   "a plain array declares no AC kind; pass stabnoise.Table(values, periodic=True, ...) for a table "
-                   "made for a circular AC, or read its file with stabnoise.io.tables.load_table")
+            how = (
+                "shifts need a table that declares a circular AC, as stabilized tables and table files do"
+                if declared
+                else "a plain array declares no AC kind; pass stabnoise.Table(values, periodic=True, ...) for a table "
+                "made for a circular AC, or read its file with stabnoise.io.tables.load_table"
+            )
             raise InputError(
                 f"{name} {describe(rng)}: a table of shape {self.shape} with {kind} "
                 f"AC and the {self.band_limit} band limit has no variant besides itself that keeps its measures and "
@@ -260,8 +268,9 @@ class VariantGroup:
 
 def variant_group(shape: Sequence[int], *, periodic: bool, band_limit: str, proper: bool = True) -> VariantGroup:
     """The :class:`VariantGroup` of a table of `shape` with the given kind of AC and band limit."""
-    return VariantGroup(tuple(int(n) for n in shape), check_periodic(periodic), check_band_limit(band_limit),
-                        bool(proper))
+    return VariantGroup(
+        tuple(int(n) for n in shape), check_periodic(periodic), check_band_limit(band_limit), bool(proper)
+    )
 
 
 def spread_variants(group: VariantGroup, count: int) -> list[Variant]:

@@ -95,9 +95,16 @@ class DomainWarpNoise(Noise):
     the source at the displaced points.
     """
 
-    def __init__(self, source: Noise, warp: Noise | None = None, *, amplitude: float = DEFAULT_WARP_AMPLITUDE,
-                 octaves: int = DEFAULT_OCTAVES, lacunarity: float = DEFAULT_LACUNARITY,
-                 gain: float = DEFAULT_GAIN) -> None:
+    def __init__(
+        self,
+        source: Noise,
+        warp: Noise | None = None,
+        *,
+        amplitude: float = DEFAULT_WARP_AMPLITUDE,
+        octaves: int = DEFAULT_OCTAVES,
+        lacunarity: float = DEFAULT_LACUNARITY,
+        gain: float = DEFAULT_GAIN,
+    ) -> None:
         self._source = _check_source(source)
         warp = self._source if warp is None else _check_source(warp, "warp")
         if warp.dim != source.dim:
@@ -105,9 +112,14 @@ class DomainWarpNoise(Noise):
         self._field = FractalNoise(warp, octaves=octaves, lacunarity=lacunarity, gain=gain)
         reach = max(abs(end) for end in self._field.range)
         limit = MAX_RESOLVED / reach if reach else None
-        self._amplitude = check_real(amplitude, name="amplitude", low=None if limit is None else -limit, low_open=False,
-                                     high=limit,
-                                     why=f"in magnitude 2**42 lattice units over the warp field's reach {reach:g}")
+        self._amplitude = check_real(
+            amplitude,
+            name="amplitude",
+            low=None if limit is None else -limit,
+            low_open=False,
+            high=limit,
+            why=f"in magnitude 2**42 lattice units over the warp field's reach {reach:g}",
+        )
         self._dim = source.dim
         self._shifts = warp_shifts(self._dim)
         self._shifts.setflags(write=False)

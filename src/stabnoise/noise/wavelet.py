@@ -24,6 +24,7 @@ if TYPE_CHECKING:
 
 __all__ = ["WaveletNoise", "projected_bspline_value", "wavelet_tile"]
 
+
 # ---------------------------------------------------------------------------------------- wavelet noise
 def wavelet_tile(shape: int | Sequence[int], *, rng: Seed = None) -> np.ndarray:
     """Cook & DeRose's wavelet-noise tile: band-limited, periodic, from Gaussian random numbers.

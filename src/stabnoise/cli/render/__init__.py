@@ -81,75 +81,162 @@ if TYPE_CHECKING:
 @click.command("render")
 @table_argument(required=False)
 @click.option("--kind", type=click.Choice(KINDS, case_sensitive=False), help=kind_help())
-@seed_option(f"Seed of --kind (value/wavelet default {DEFAULT_TABLE_SEED}; perlin default: Perlin's permutation), "
-             "0 to 2**64-1. With a TABLE: the deprecated spelling of --variant.")
-@click.option("--variant", type=SEED,
-              help="One of TABLE's variants that keep its measures (cyclic shifts and rotations of the lattice; "
-                   "default: the table as it is), 0 to 2**64-1.")
-@click.option("--period", type=click.IntRange(min=2, max=4096),
-              help=f"Table size per axis of --kind value and wavelet (even for wavelet; default {DEFAULT_PERIOD}, "
-                   f"{DEFAULT_PERIOD_4D} in 4D).")
-@click.option("--order", type=click.Choice(["2", "3"]),
-              help=f"B-spline order of table noise: 2 quadratic (the paper's), 3 cubic (default {DEFAULT_ORDER}).")
-@size_option(default="1024x1024", show_default=True, callback=parse_size,
-             help="Samples per axis, axis 0 first: ROWSxCOLS, ROWSxCOLSxSLICES or four sizes (4D). With one "
-                   "axis fewer than TABLE, a looping animation: the last size is frames, time running once "
-                   "around a circle through the table's last two axes, the others tiling (default-4d --size "
-                   "256x256x64: 64 frames of a 256x256 texture that tiles and loops).")
-@click.option("--spacing", callback=parse_spacing, metavar="S[,S...]",
-              help="Lattice units per sample, one for all axes or one per axis (default: one whole period over the "
-                   f"image, so it tiles; {NONPERIODIC_DEFAULT_SPACING} for noise without a period).")
-@click.option("--offset", default="0", show_default=True, callback=parse_offset,
-              metavar="X[,X...]", help="Coordinate of sample 0, one for all axes or one per axis (e.g. 3,5).")
-@click.option("--mode", default="noise", show_default=True, type=click.Choice(list(MODES), case_sensitive=False),
-              help=mode_help())
-@click.option("--octaves", type=click.IntRange(1, MAX_OCTAVES),
-              help=f"Bands of the fractal modes, 1 to {MAX_OCTAVES} (default {DEFAULT_OCTAVES}).")
-@click.option("--lacunarity", type=click.FloatRange(min=0, min_open=True),
-              help=f"Frequency ratio of successive bands (default {DEFAULT_LACUNARITY:g}).")
+@seed_option(
+    f"Seed of --kind (value/wavelet default {DEFAULT_TABLE_SEED}; perlin default: Perlin's permutation), "
+    "0 to 2**64-1. With a TABLE: the deprecated spelling of --variant."
+)
+@click.option(
+    "--variant",
+    type=SEED,
+    help="One of TABLE's variants that keep its measures (cyclic shifts and rotations of the lattice; "
+    "default: the table as it is), 0 to 2**64-1.",
+)
+@click.option(
+    "--period",
+    type=click.IntRange(min=2, max=4096),
+    help=f"Table size per axis of --kind value and wavelet (even for wavelet; default {DEFAULT_PERIOD}, "
+    f"{DEFAULT_PERIOD_4D} in 4D).",
+)
+@click.option(
+    "--order",
+    type=click.Choice(["2", "3"]),
+    help=f"B-spline order of table noise: 2 quadratic (the paper's), 3 cubic (default {DEFAULT_ORDER}).",
+)
+@size_option(
+    default="1024x1024",
+    show_default=True,
+    callback=parse_size,
+    help="Samples per axis, axis 0 first: ROWSxCOLS, ROWSxCOLSxSLICES or four sizes (4D). With one "
+    "axis fewer than TABLE, a looping animation: the last size is frames, time running once "
+    "around a circle through the table's last two axes, the others tiling (default-4d --size "
+    "256x256x64: 64 frames of a 256x256 texture that tiles and loops).",
+)
+@click.option(
+    "--spacing",
+    callback=parse_spacing,
+    metavar="S[,S...]",
+    help="Lattice units per sample, one for all axes or one per axis (default: one whole period over the "
+    f"image, so it tiles; {NONPERIODIC_DEFAULT_SPACING} for noise without a period).",
+)
+@click.option(
+    "--offset",
+    default="0",
+    show_default=True,
+    callback=parse_offset,
+    metavar="X[,X...]",
+    help="Coordinate of sample 0, one for all axes or one per axis (e.g. 3,5).",
+)
+@click.option(
+    "--mode", default="noise", show_default=True, type=click.Choice(list(MODES), case_sensitive=False), help=mode_help()
+)
+@click.option(
+    "--octaves",
+    type=click.IntRange(1, MAX_OCTAVES),
+    help=f"Bands of the fractal modes, 1 to {MAX_OCTAVES} (default {DEFAULT_OCTAVES}).",
+)
+@click.option(
+    "--lacunarity",
+    type=click.FloatRange(min=0, min_open=True),
+    help=f"Frequency ratio of successive bands (default {DEFAULT_LACUNARITY:g}).",
+)
 @click.option("--gain", type=float, help=f"Amplitude ratio of successive bands (default {DEFAULT_GAIN:g}).")
-@click.option("--signal-offset", type=float,
-              help=f"Offset c of --mode ridged ((c - |n|)^2, default {DEFAULT_RIDGED_OFFSET:g}) and hybrid (n + c, "
-                   f"default {DEFAULT_HYBRID_OFFSET:g}).")
-@click.option("--ridge-gain", type=click.FloatRange(min=0),
-              help=f"Musgrave's gain of --mode ridged: band b is weighted by clamp(gain * band b-1, 0, 1) "
-                   f"(default {DEFAULT_RIDGE_GAIN:g}).")
-@click.option("--pingpong-strength", type=click.FloatRange(min=0, min_open=True),
-              help=f"Strength k of --mode pingpong: bands folded at k (n + 1) (default {DEFAULT_PINGPONG_STRENGTH:g}).")
-@click.option("--warp-amplitude", type=float,
-              help=f"Displacement of --mode warp in lattice units (default {DEFAULT_WARP_AMPLITUDE:g}).")
-@click.option("--cell-return", type=click.Choice(CELL_RETURNS, case_sensitive=False),
-              help="What cellular noise returns: f1 (distance to the nearest feature point, default), f2 (the second "
-                   "nearest), f2-f1, or value (the nearest point's cell value from the table).")
-@click.option("--distance", type=click.Choice(DISTANCES, case_sensitive=False),
-              help="Distance metric of cellular noise (default euclidean).")
-@click.option("--jitter", type=click.FloatRange(0, 1),
-              help="How far cellular feature points stray from their cell centres, 0 to 1 "
-                   f"(default {DEFAULT_JITTER:g}: anywhere in the cell).")
-@click.option("--dtype", type=click.Choice(DTYPES, case_sensitive=False),
-              help="Sample type: uint16 maps the noise's range to 0..65535 (PNG: the only one); float32 or float64 "
-                   "keep the values. Default: float32 for .zarr and .tif, the noise's own for .npy.")
-@click.option("--chunks", callback=parse_chunks, metavar="N[xN...]",
-              help="Block shape, one size for all axes or one per axis (sizes from 1 to --size): the Zarr chunks, "
-                   f"the TIFF tiles (multiples of 16; default {DEFAULT_TILE}x{DEFAULT_TILE}) or the blocks a PNG is "
-                   "computed in. Default: about 4 million samples (2048x2048, 128x128x128).")
-@click.option("--scheduler", metavar="threads|processes|ADDRESS",
-              help="Where .zarr and .tif blocks are computed: threads (default), processes, or the address of a "
-                   "running dask.distributed scheduler (tcp://host:8786, tls://host:8786), which is trusted: a "
-                   "scheduler runs code on its clients.")
-@click.option("--scheduler-security", type=click.Path(dir_okay=False), metavar="FILE",
-              help="Certificates of a tls:// --scheduler: a YAML or JSON file naming tls_ca_file, tls_client_cert "
-                   "and tls_client_key (paths from the file's folder). Default: Dask's config "
-                   "(distributed.comm.tls.*).")
+@click.option(
+    "--signal-offset",
+    type=float,
+    help=f"Offset c of --mode ridged ((c - |n|)^2, default {DEFAULT_RIDGED_OFFSET:g}) and hybrid (n + c, "
+    f"default {DEFAULT_HYBRID_OFFSET:g}).",
+)
+@click.option(
+    "--ridge-gain",
+    type=click.FloatRange(min=0),
+    help=f"Musgrave's gain of --mode ridged: band b is weighted by clamp(gain * band b-1, 0, 1) "
+    f"(default {DEFAULT_RIDGE_GAIN:g}).",
+)
+@click.option(
+    "--pingpong-strength",
+    type=click.FloatRange(min=0, min_open=True),
+    help=f"Strength k of --mode pingpong: bands folded at k (n + 1) (default {DEFAULT_PINGPONG_STRENGTH:g}).",
+)
+@click.option(
+    "--warp-amplitude",
+    type=float,
+    help=f"Displacement of --mode warp in lattice units (default {DEFAULT_WARP_AMPLITUDE:g}).",
+)
+@click.option(
+    "--cell-return",
+    type=click.Choice(CELL_RETURNS, case_sensitive=False),
+    help="What cellular noise returns: f1 (distance to the nearest feature point, default), f2 (the second "
+    "nearest), f2-f1, or value (the nearest point's cell value from the table).",
+)
+@click.option(
+    "--distance",
+    type=click.Choice(DISTANCES, case_sensitive=False),
+    help="Distance metric of cellular noise (default euclidean).",
+)
+@click.option(
+    "--jitter",
+    type=click.FloatRange(0, 1),
+    help="How far cellular feature points stray from their cell centres, 0 to 1 "
+    f"(default {DEFAULT_JITTER:g}: anywhere in the cell).",
+)
+@click.option(
+    "--dtype",
+    type=click.Choice(DTYPES, case_sensitive=False),
+    help="Sample type: uint16 maps the noise's range to 0..65535 (PNG: the only one); float32 or float64 "
+    "keep the values. Default: float32 for .zarr and .tif, the noise's own for .npy.",
+)
+@click.option(
+    "--chunks",
+    callback=parse_chunks,
+    metavar="N[xN...]",
+    help="Block shape, one size for all axes or one per axis (sizes from 1 to --size): the Zarr chunks, "
+    f"the TIFF tiles (multiples of 16; default {DEFAULT_TILE}x{DEFAULT_TILE}) or the blocks a PNG is "
+    "computed in. Default: about 4 million samples (2048x2048, 128x128x128).",
+)
+@click.option(
+    "--scheduler",
+    metavar="threads|processes|ADDRESS",
+    help="Where .zarr and .tif blocks are computed: threads (default), processes, or the address of a "
+    "running dask.distributed scheduler (tcp://host:8786, tls://host:8786), which is trusted: a "
+    "scheduler runs code on its clients.",
+)
+@click.option(
+    "--scheduler-security",
+    type=click.Path(dir_okay=False),
+    metavar="FILE",
+    help="Certificates of a tls:// --scheduler: a YAML or JSON file naming tls_ca_file, tls_client_cert "
+    "and tls_client_key (paths from the file's folder). Default: Dask's config "
+    "(distributed.comm.tls.*).",
+)
 @output_option("image.png (16-bit), volume.npy, field.zarr (Zarr v3, chunked) or field.tif (tiled BigTIFF, 2D).")
 @overwrite_option()
 def command(
-    table: str | None, kind: str | None, seed: int | None, variant: int | None, period: int | None,
-    order: str | int | None, size: tuple[int, ...], spacing: tuple[float, ...] | None, offset: tuple[float, ...],
-    mode: str, octaves: int | None, lacunarity: float | None, gain: float | None, signal_offset: float | None,
-    ridge_gain: float | None, pingpong_strength: float | None, warp_amplitude: float | None, cell_return: str | None,
-    distance: str | None, jitter: float | None, dtype: str | None, chunks: tuple[int, ...] | None,
-    scheduler: str | None, scheduler_security: str | None, output: str | Path, overwrite: bool,
+    table: str | None,
+    kind: str | None,
+    seed: int | None,
+    variant: int | None,
+    period: int | None,
+    order: str | int | None,
+    size: tuple[int, ...],
+    spacing: tuple[float, ...] | None,
+    offset: tuple[float, ...],
+    mode: str,
+    octaves: int | None,
+    lacunarity: float | None,
+    gain: float | None,
+    signal_offset: float | None,
+    ridge_gain: float | None,
+    pingpong_strength: float | None,
+    warp_amplitude: float | None,
+    cell_return: str | None,
+    distance: str | None,
+    jitter: float | None,
+    dtype: str | None,
+    chunks: tuple[int, ...] | None,
+    scheduler: str | None,
+    scheduler_security: str | None,
+    output: str | Path,
+    overwrite: bool,
 ) -> None:
     """Render noise from TABLE or --kind to a 16-bit PNG (a stack for 3D), .npy, Zarr or tiled BigTIFF."""
     form, output = output_format(output)
@@ -157,35 +244,70 @@ def command(
     dtype = check_options(form, dim, dtype and dtype.lower(), chunks, scheduler)
     check_target(form, output, dim, overwrite)
     mode, kind = mode.lower(), kind and kind.lower()
-    cellular = {"cell_return": cell_return and cell_return.lower(), "distance": distance and distance.lower(),
-                "jitter": jitter}
+    cellular = {
+        "cell_return": cell_return and cell_return.lower(),
+        "distance": distance and distance.lower(),
+        "jitter": jitter,
+    }
     bands = {"octaves": octaves, "lacunarity": lacunarity, "gain": gain}
-    check_sources(table, kind, seed, period, order, mode, bands, cellular,
-                  {"--signal-offset": signal_offset, "--ridge-gain": ridge_gain,
-                   "--pingpong-strength": pingpong_strength, "--warp-amplitude": warp_amplitude})
+    check_sources(
+        table,
+        kind,
+        seed,
+        period,
+        order,
+        mode,
+        bands,
+        cellular,
+        {
+            "--signal-offset": signal_offset,
+            "--ridge-gain": ridge_gain,
+            "--pingpong-strength": pingpong_strength,
+            "--warp-amplitude": warp_amplitude,
+        },
+    )
     variant, variant_option = check_variant(table, kind, seed, variant)
     check_counts(dim, spacing=spacing, offset=offset, chunks=chunks)
     blocks = block_sizes(form, size, chunks)
     security = check_resources(form, size, scheduler, scheduler_security)
     period = (DEFAULT_PERIOD if dim < 4 else DEFAULT_PERIOD_4D) if period is None else period
     order = DEFAULT_ORDER if order is None else int(order)
-    bands = {"octaves": DEFAULT_OCTAVES if octaves is None else octaves,
-             "lacunarity": DEFAULT_LACUNARITY if lacunarity is None else lacunarity,
-             "gain": DEFAULT_GAIN if gain is None else gain}
+    bands = {
+        "octaves": DEFAULT_OCTAVES if octaves is None else octaves,
+        "lacunarity": DEFAULT_LACUNARITY if lacunarity is None else lacunarity,
+        "gain": DEFAULT_GAIN if gain is None else gain,
+    }
     check_render_memory(form, kind, table is not None, size, blocks, period, mode_values(mode), scheduler)
 
     cellular = {name: value for name, value in cellular.items() if value is not None}
-    source, description, table_text = build_source(table, kind, seed, period, order, dim, cellular, variant,
-                                                   variant_option)
+    source, description, table_text = build_source(
+        table, kind, seed, period, order, dim, cellular, variant, variant_option
+    )
     spacing = None if spacing is None else (spacing * dim if len(spacing) == 1 else spacing)
     offset = offset * dim if len(offset) == 1 else offset
-    modal = {"signal_offset": signal_offset, "ridge_gain": ridge_gain, "strength": pingpong_strength,
-             "amplitude": warp_amplitude}
+    modal = {
+        "signal_offset": signal_offset,
+        "ridge_gain": ridge_gain,
+        "strength": pingpong_strength,
+        "amplitude": warp_amplitude,
+    }
     noise, description = build_noise(source, description, mode, size, spacing, offset, cellular, bands, modal)
     spacing_used = default_spacing(noise.period, size) if spacing is None else list(spacing)
-    line, to_stderr = form.write(Render(
-        output, noise, size, {"spacing": spacing, "offset": offset}, blocks, dtype, mode, description,
-        metadata(noise, kind, table_text, description, mode, bands, spacing_used, offset, dtype), chunks, scheduler,
-        security, overwrite,
-    ))
+    line, to_stderr = form.write(
+        Render(
+            output,
+            noise,
+            size,
+            {"spacing": spacing, "offset": offset},
+            blocks,
+            dtype,
+            mode,
+            description,
+            metadata(noise, kind, table_text, description, mode, bands, spacing_used, offset, dtype),
+            chunks,
+            scheduler,
+            security,
+            overwrite,
+        )
+    )
     click.echo(line, err=to_stderr)

@@ -45,8 +45,10 @@ MODES = {
     "cellular": ("cellular (Worley) noise whose feature points and cell values come from TABLE", CELLULAR_OPTIONS),
 }
 #: The options of the combinators beyond the bands', and the modes that take each.
-MODE_OPTIONS = {option_name(name): tuple(mode for mode in FRACTAL_MODES if name in FRACTAL_MODE_RECORDS[mode].options)
-                for name in ("signal_offset", "ridge_gain", "strength", "amplitude")}
+MODE_OPTIONS = {
+    option_name(name): tuple(mode for mode in FRACTAL_MODES if name in FRACTAL_MODE_RECORDS[mode].options)
+    for name in ("signal_offset", "ridge_gain", "strength", "amplitude")
+}
 #: Seed of --kind value and wavelet when --seed is not given (Perlin then uses his own permutation).
 DEFAULT_TABLE_SEED = 0
 #: Table size per axis of --kind value and wavelet when --period is not given (4D: 32, as default-4d;
@@ -113,8 +115,15 @@ def parse_chunks(ctx: click.Context, param: click.Parameter, value: str | None) 
 
 
 def check_sources(
-    table: str | None, kind: str | None, seed: int | None, period: int | None, order: str | int | None, mode: str,
-    bands: Mapping[str, float | int | None], cellular: Mapping[str, object], modal: Mapping[str, float | None],
+    table: str | None,
+    kind: str | None,
+    seed: int | None,
+    period: int | None,
+    order: str | int | None,
+    mode: str,
+    bands: Mapping[str, float | int | None],
+    cellular: Mapping[str, object],
+    modal: Mapping[str, float | None],
 ) -> None:
     """Refuse what the chosen source and mode would ignore: cellular options, then the sources, then the modes'.
 
@@ -130,8 +139,10 @@ def check_sources(
 def check_variant(table: str | None, kind: str | None, seed: int | None, variant: int | None) -> tuple[int | None, str]:
     """The variant of TABLE asked for (or None) and the option that asked: --seed is its deprecated spelling."""
     if variant is not None and table is None:
-        raise InputError(f"--variant {variant} does not apply to --kind {kind}: it picks one of a TABLE's variants "
-                         "(--seed seeds a --kind)")
+        raise InputError(
+            f"--variant {variant} does not apply to --kind {kind}: it picks one of a TABLE's variants "
+            "(--seed seeds a --kind)"
+        )
     if table is None or seed is None:
         return variant, "--variant"
     if variant is not None:
@@ -141,8 +152,15 @@ def check_variant(table: str | None, kind: str | None, seed: int | None, variant
 
 
 def check_combination(
-    table: str | None, kind: str | None, seed: int | None, period: int | None, order: str | int | None, mode: str,
-    octaves: int | None, lacunarity: float | None, gain: float | None,
+    table: str | None,
+    kind: str | None,
+    seed: int | None,
+    period: int | None,
+    order: str | int | None,
+    mode: str,
+    octaves: int | None,
+    lacunarity: float | None,
+    gain: float | None,
 ) -> None:
     """Refuse options that the chosen source or mode would silently ignore."""
     if table is not None and kind is not None:
@@ -153,11 +171,15 @@ def check_combination(
     if table is not None:
         ignored += [("--period", period, "a TABLE", "the period of a table is its shape")]
     elif "period" not in NOISE_KINDS[kind].options:  # type: ignore[index]  # Perlin's kinds (a --kind: no TABLE)
-        ignored += [("--period", period, f"--kind {kind}", "Perlin noise has period 256"),
-                    ("--order", order, f"--kind {kind}", "Perlin noise is gradient noise, not a B-spline of a table")]
+        ignored += [
+            ("--period", period, f"--kind {kind}", "Perlin noise has period 256"),
+            ("--order", order, f"--kind {kind}", "Perlin noise is gradient noise, not a B-spline of a table"),
+        ]
     if mode == "noise":
-        ignored += [(name, value, "--mode noise", f"it needs --mode {' or '.join(FRACTAL_MODES)}")
-                    for name, value in (("--octaves", octaves), ("--lacunarity", lacunarity), ("--gain", gain))]
+        ignored += [
+            (name, value, "--mode noise", f"it needs --mode {' or '.join(FRACTAL_MODES)}")
+            for name, value in (("--octaves", octaves), ("--lacunarity", lacunarity), ("--gain", gain))
+        ]
     for name, value, target, reason in ignored:
         if value is not None:
             raise InputError(f"{name} {value} does not apply to {target}: {reason}")
@@ -167,34 +189,52 @@ def check_mode_options(mode: str, given: Mapping[str, float | None]) -> None:
     """Refuse the combinators' own options (`given`: option -> value or None) that `mode` does not use."""
     for name, value in given.items():
         if value is not None and mode not in MODE_OPTIONS[name]:
-            raise InputError(f"{name} {value} does not apply to --mode {mode}: it is an option of --mode "
-                             f"{' and '.join(MODE_OPTIONS[name])}")
+            raise InputError(
+                f"{name} {value} does not apply to --mode {mode}: it is an option of --mode "
+                f"{' and '.join(MODE_OPTIONS[name])}"
+            )
     amplitude = given.get("--warp-amplitude")
     if amplitude is not None and not math.isfinite(amplitude):
         raise InputError(f"--warp-amplitude must be a finite number (lattice units); got {amplitude}")
 
 
 def check_cellular(
-    table: str | None, kind: str | None, mode: str, period: int | None, order: str | int | None, octaves: int | None,
-    lacunarity: float | None, gain: float | None, cellular: Mapping[str, object],
+    table: str | None,
+    kind: str | None,
+    mode: str,
+    period: int | None,
+    order: str | int | None,
+    octaves: int | None,
+    lacunarity: float | None,
+    gain: float | None,
+    cellular: Mapping[str, object],
 ) -> None:
     """Refuse the cellular options where no cellular noise is drawn, and what cellular noise does not use."""
     drawn = mode == "cellular" or kind == "cellular"
     given = {name: value for name, value in cellular.items() if value is not None}
     if not drawn and given:
         name, value = next(iter(given.items()))
-        raise InputError(f"--{name.replace('_', '-')} {value} does not apply to this noise: it needs --mode cellular "
-                         "(with a TABLE) or --kind cellular")
+        raise InputError(
+            f"--{name.replace('_', '-')} {value} does not apply to this noise: it needs --mode cellular "
+            "(with a TABLE) or --kind cellular"
+        )
     if mode == "cellular" and table is None:
-        raise InputError("--mode cellular reads its feature points from a TABLE (e.g. default-2d); "
-                         + ("--kind cellular is cellular noise already (use it with --mode noise, fbm or turbulence)"
-                            if kind == "cellular" else f"--kind {kind} has none"))
+        raise InputError(
+            "--mode cellular reads its feature points from a TABLE (e.g. default-2d); "
+            + (
+                "--kind cellular is cellular noise already (use it with --mode noise, fbm or turbulence)"
+                if kind == "cellular"
+                else f"--kind {kind} has none"
+            )
+        )
     unused: list[tuple[str, object, str]] = [("--order", order, "it is not a B-spline")]
     if kind == "cellular":
         unused.append(("--period", period, "it reads the shipped stabilized table, whose shape is its period"))
     if mode == "cellular":
-        unused += [(name, value, "it needs --mode fbm or turbulence")
-                   for name, value in (("--octaves", octaves), ("--lacunarity", lacunarity), ("--gain", gain))]
+        unused += [
+            (name, value, "it needs --mode fbm or turbulence")
+            for name, value in (("--octaves", octaves), ("--lacunarity", lacunarity), ("--gain", gain))
+        ]
     for name, value, reason in unused:
         if drawn and value is not None:
             raise InputError(f"{name} {value} does not apply to cellular noise: {reason}")
@@ -211,7 +251,12 @@ def check_counts(dim: int, **given: Sequence[object] | None) -> None:
 
 
 def check_fractal(
-    octaves: int, lacunarity: float, gain: float, source_range: Iterable[float], extent: float, dim: int,
+    octaves: int,
+    lacunarity: float,
+    gain: float,
+    source_range: Iterable[float],
+    extent: float,
+    dim: int,
 ) -> None:
     """Refuse fBm/turbulence settings whose range or band coordinates overflow, before building them.
 

@@ -91,7 +91,11 @@ class OutputFormat:
 
 
 def check_options(
-    form: OutputFormat, dim: int, dtype: str | None, chunks: tuple[int, ...] | None, scheduler: str | None,
+    form: OutputFormat,
+    dim: int,
+    dtype: str | None,
+    chunks: tuple[int, ...] | None,
+    scheduler: str | None,
 ) -> str | None:
     """Refuse --dtype, --chunks and --scheduler where `form` cannot use them; return the dtype."""
     if form.dims is not None and dim not in form.dims:
@@ -116,15 +120,22 @@ def check_target(form: OutputFormat, output: Path, dim: int, overwrite: bool) ->
 
 
 def check_resources(
-    form: OutputFormat, size: Sequence[int], scheduler: str | None, security_file: str | None,
+    form: OutputFormat,
+    size: Sequence[int],
+    scheduler: str | None,
+    security_file: str | None,
 ) -> Security | None:
     """Refuse, before any work, a format whose extra is missing or a PNG too big to open; return the security."""
     if form.modules:
         for module in ("dask.array", *form.modules):
             require_extra(module, extra="big", needed_for=form.title, instead="write .npy or .png")
         if scheduler is not None and check_scheduler(scheduler) not in LOCAL_SCHEDULERS:
-            require_extra("distributed", extra="big", needed_for=f"--scheduler {scheduler}",
-                          instead="use --scheduler threads or processes")
+            require_extra(
+                "distributed",
+                extra="big",
+                needed_for=f"--scheduler {scheduler}",
+                instead="use --scheduler threads or processes",
+            )
     security = load_security(scheduler or "threads", security_file)  # checked before any work
     if form.name == "png" and size[0] * size[1] > PNG_MAX_PIXELS:
         raise InputError(
@@ -159,10 +170,17 @@ def tiff_tile(chunks: tuple[int, ...] | None, size: Sequence[int]) -> tuple[int,
 
 
 def check_render_memory(
-    form: OutputFormat, kind: str | None, is_table: bool, size: Sequence[int], blocks: Sequence[Sequence[int]],
-    period: int, fractal: int, scheduler: str | None,
+    form: OutputFormat,
+    kind: str | None,
+    is_table: bool,
+    size: Sequence[int],
+    blocks: Sequence[Sequence[int]],
+    period: int,
+    fractal: int,
+    scheduler: str | None,
 ) -> None:
     """Refuse, before any work, a render whose estimated memory exceeds what is available."""
+
     def per_sample(samples: int) -> float:
         return estimate_memory(kind, is_table, samples, period, fractal)
 
@@ -173,8 +191,15 @@ def check_render_memory(
 
 
 def metadata(
-    noise: Noise, kind: str | None, table_text: str, description: str, mode: str, bands: Mapping[str, object],
-    spacing: Iterable[float], offset: Iterable[float], dtype: str | None,
+    noise: Noise,
+    kind: str | None,
+    table_text: str,
+    description: str,
+    mode: str,
+    bands: Mapping[str, object],
+    spacing: Iterable[float],
+    offset: Iterable[float],
+    dtype: str | None,
 ) -> dict:
     """What a PNG, Zarr store or TIFF records about its noise and grid."""
     return {
@@ -217,12 +242,19 @@ def write_npy(render: Render) -> tuple[str, bool]:
 
 def write_png(render: Render) -> tuple[str, bool]:
     """Compute the grid block by block into 16-bit pixels and write them as a PNG (or a stack for 3D)."""
-    output, noise, size, mode, description, meta = (render.output, render.noise, render.size, render.mode,
-                                                    render.description, render.metadata)
+    output, noise, size, mode, description, meta = (
+        render.output,
+        render.noise,
+        render.size,
+        render.mode,
+        render.description,
+        render.metadata,
+    )
     text = {
         "Software": meta["software"],
         "stabnoise:kind": description,
-        "stabnoise:mode": mode if mode not in FRACTAL_MODES
+        "stabnoise:mode": mode
+        if mode not in FRACTAL_MODES
         else f"{mode}, {meta['octaves']} octaves, lacunarity {meta['lacunarity']}, gain {meta['gain']}"
         + "".join(f", {name.replace('_', ' ')} {meta[name]:g}" for name in mode_settings(noise, mode)),
         "stabnoise:range": json.dumps(meta["range"]),
@@ -245,18 +277,28 @@ def write_png(render: Render) -> tuple[str, bool]:
     with atomic_write_group(paths, overwrite=render.overwrite) as temporaries:  # every slice or none
         for k, temporary in enumerate(temporaries):
             save_png16(temporary, pixels[:, :, k], {**text, "stabnoise:slice": f"axis 2 index {k} of {len(paths)}"})
-    return (f"{paths[0]} .. {paths[-1].name}: {len(paths)} slices of {size[0]}x{size[1]}, 16-bit, {mode} of "
-            f"{description}"), False
+    return (
+        f"{paths[0]} .. {paths[-1].name}: {len(paths)} slices of {size[0]}x{size[1]}, 16-bit, {mode} of {description}"
+    ), False
 
 
 def _store_zarr(render: Render, field: da.Array, where: Scheduler, progress: Callable[[int], object]) -> None:
-    write_zarr(field, render.output, attributes=render.metadata, scheduler=where, overwrite=render.overwrite,
-               progress=progress)
+    write_zarr(
+        field, render.output, attributes=render.metadata, scheduler=where, overwrite=render.overwrite, progress=progress
+    )
 
 
 def _store_tiff(render: Render, field: da.Array, where: Scheduler, progress: Callable[[int], object]) -> None:
-    write_tiff(field, render.output, tile=tiff_tile(render.chunks, render.size), metadata=render.metadata,
-               scheduler=where, overwrite=render.overwrite, progress=progress, software=render.metadata["software"])
+    write_tiff(
+        field,
+        render.output,
+        tile=tiff_tile(render.chunks, render.size),
+        metadata=render.metadata,
+        scheduler=where,
+        overwrite=render.overwrite,
+        progress=progress,
+        software=render.metadata["software"],
+    )
 
 
 #: Writes a render's dask field on a scheduler, calling the progress with each count of chunks finished.
@@ -283,8 +325,10 @@ def write_chunked(render: Render, store: Store) -> tuple[str, bool]:
         bar.close()
         if store is not _store_zarr or not (output / "zarr.json").is_file():
             raise
-        return (f"{output}: interrupted after {done[0]} of {bar.total} chunks; the store is marked incomplete "
-                f"(attribute complete: false)"), True
+        return (
+            f"{output}: interrupted after {done[0]} of {bar.total} chunks; the store is marked incomplete "
+            f"(attribute complete: false)"
+        ), True
     bar.close()
     shape_text = "x".join(map(str, render.size))
     return f"{output}: {shape_text} {dtype} in {bar.total} chunks, {render.mode} of {render.description}", False
@@ -295,30 +339,65 @@ def _in_one_piece(samples: int, block: int, per_sample: Callable[[int], float], 
 
 
 def _pixels_and_a_block(  # the 16-bit image and one block in floats
-    samples: int, block: int, per_sample: Callable[[int], float], scheduler: str | None,
+    samples: int,
+    block: int,
+    per_sample: Callable[[int], float],
+    scheduler: str | None,
 ) -> float:
     return PNG_BYTES_PER_PIXEL * samples + per_sample(block)
 
 
 def _blocks_in_flight(  # on this machine (a cluster's workers have their own)
-    samples: int, block: int, per_sample: Callable[[int], float], scheduler: str | None,
+    samples: int,
+    block: int,
+    per_sample: Callable[[int], float],
+    scheduler: str | None,
 ) -> float:
     local = scheduler is None or check_scheduler(scheduler) in LOCAL_SCHEDULERS
     return BLOCKS_IN_FLIGHT * (local_workers() if local else 0) * per_sample(block)
 
 
-_NPY = OutputFormat("npy", (".npy",), None, _in_one_piece, write_npy,
-                    chunks_error="--chunks does not apply to .npy: it is written in one piece (write .zarr for chunks)")
-_PNG = OutputFormat("png", (".png",), "uint16", _pixels_and_a_block, write_png, dims=(2, 3),
-                    dims_error="--size {dim}D: a PNG needs 2 or 3 axes (write .npy or .zarr instead)",
-                    dtype_error="--dtype {dtype} does not apply to a PNG: it holds 16-bit pixels (write .tif or .zarr)")
-_ZARR = OutputFormat("zarr", (".zarr",), "float32", _blocks_in_flight,
-                     lambda render: write_chunked(render, _store_zarr), scheduled=True, modules=("zarr",),
-                     title="Zarr output", folder=True)
-_TIF = OutputFormat("tif", (".tif", ".tiff"), "float32", _blocks_in_flight,
-                    lambda render: write_chunked(render, _store_tiff), dims=(2,),
-                    dims_error="--size has {dim} axes; a TIFF holds a 2D field (write .zarr for {dim}D)",
-                    scheduled=True, modules=("tifffile",), title="TIFF output")
+_NPY = OutputFormat(
+    "npy",
+    (".npy",),
+    None,
+    _in_one_piece,
+    write_npy,
+    chunks_error="--chunks does not apply to .npy: it is written in one piece (write .zarr for chunks)",
+)
+_PNG = OutputFormat(
+    "png",
+    (".png",),
+    "uint16",
+    _pixels_and_a_block,
+    write_png,
+    dims=(2, 3),
+    dims_error="--size {dim}D: a PNG needs 2 or 3 axes (write .npy or .zarr instead)",
+    dtype_error="--dtype {dtype} does not apply to a PNG: it holds 16-bit pixels (write .tif or .zarr)",
+)
+_ZARR = OutputFormat(
+    "zarr",
+    (".zarr",),
+    "float32",
+    _blocks_in_flight,
+    lambda render: write_chunked(render, _store_zarr),
+    scheduled=True,
+    modules=("zarr",),
+    title="Zarr output",
+    folder=True,
+)
+_TIF = OutputFormat(
+    "tif",
+    (".tif", ".tiff"),
+    "float32",
+    _blocks_in_flight,
+    lambda render: write_chunked(render, _store_tiff),
+    dims=(2,),
+    dims_error="--size has {dim} axes; a TIFF holds a 2D field (write .zarr for {dim}D)",
+    scheduled=True,
+    modules=("tifffile",),
+    title="TIFF output",
+)
 #: The output formats by name; .zarr and .tif need the ``big`` extra.
 OUTPUT_FORMATS = {form.name: form for form in (_PNG, _NPY, _ZARR, _TIF)}
 #: The format of each output suffix.

@@ -54,8 +54,15 @@ def table_memory(kind: str | None, period: int, dim: int) -> float:
 
 
 def build_source(
-    table: str | None, kind: str | None, seed: int | None, period: int, order: int, dim: int,
-    cellular: Mapping[str, Any] | None = None, variant: int | None = None, variant_option: str = "--variant",
+    table: str | None,
+    kind: str | None,
+    seed: int | None,
+    period: int,
+    order: int,
+    dim: int,
+    cellular: Mapping[str, Any] | None = None,
+    variant: int | None = None,
+    variant_option: str = "--variant",
 ) -> tuple[Noise, str, str]:
     """The single-band noise named by the options, its description, and what its table is (for metadata).
 
@@ -105,14 +112,24 @@ def mode_settings(noise: Noise, mode: str) -> dict:
     """The combinator's own settings as used (ridged/hybrid offset, ridge gain, ping-pong strength, warp amplitude)."""
     if mode in ("noise", "fbm", "turbulence", "cellular"):
         return {}
-    names = ({"warp_amplitude": "amplitude"} if mode == "warp"
-             else {"signal_offset": "offset", "ridge_gain": "ridge_gain", "pingpong_strength": "strength"})
+    names = (
+        {"warp_amplitude": "amplitude"}
+        if mode == "warp"
+        else {"signal_offset": "offset", "ridge_gain": "ridge_gain", "pingpong_strength": "strength"}
+    )
     return {key: float(getattr(noise, name)) for key, name in names.items() if getattr(noise, name) is not None}
 
 
 def build_noise(
-    source: Noise, description: str, mode: str, size: Sequence[int], spacing: Sequence[float] | None,
-    offset: Sequence[float], cellular: Mapping[str, Any], bands: Mapping[str, Any], modal: Mapping[str, Any],
+    source: Noise,
+    description: str,
+    mode: str,
+    size: Sequence[int],
+    spacing: Sequence[float] | None,
+    offset: Sequence[float],
+    cellular: Mapping[str, Any],
+    bands: Mapping[str, Any],
+    modal: Mapping[str, Any],
 ) -> tuple[Noise, str]:
     """The noise `mode` draws over `source` on the grid of `size`, and its description.
 

@@ -52,7 +52,8 @@ class Export(Protocol):
 def openexr() -> ModuleType:
     """The OpenEXR module, or the InputError saying how to install it."""
     return import_optional(
-        "OpenEXR", "format 'exr' needs the optional OpenEXR package; install it with pip install 'stabnoise[exr]'",
+        "OpenEXR",
+        "format 'exr' needs the optional OpenEXR package; install it with pip install 'stabnoise[exr]'",
         error=InputError,
     )
 
@@ -74,10 +75,22 @@ def write_png(path: Path, table: np.ndarray, bounds: tuple[float, float], sideca
     """`table` (3D: its atlas of slices) as a 16-bit grayscale PNG mapping `bounds` onto 0 to :data:`PNG_MAX`."""
     lo, hi = bounds
     levels = to_uint16(table_to_atlas(np.asarray(table, dtype=np.float64)), bounds)
-    save_png16(path, levels, {"stabnoise": json.dumps({
-        "shape": list(table.shape), "bounds": [lo, hi], "sidecar": sidecar_name,
-        "encoding": f"value = lo + (hi - lo) * pixel / {PNG_MAX}", "version": __version__,
-    }, sort_keys=True)})
+    save_png16(
+        path,
+        levels,
+        {
+            "stabnoise": json.dumps(
+                {
+                    "shape": list(table.shape),
+                    "bounds": [lo, hi],
+                    "sidecar": sidecar_name,
+                    "encoding": f"value = lo + (hi - lo) * pixel / {PNG_MAX}",
+                    "version": __version__,
+                },
+                sort_keys=True,
+            )
+        },
+    )
 
 
 def write_exr(path: Path, table: ArrayLike) -> None:

@@ -40,8 +40,7 @@ def write_page_file(path: Path, file_name: str) -> None:
 
 
 def _source_options(job: Export) -> dict:
-    return {"bounds": job.bounds, "name": job.name, "metadata": job.metadata,
-            "texture_file": job.paths["texture"].name}
+    return {"bounds": job.bounds, "name": job.name, "metadata": job.metadata, "texture_file": job.paths["texture"].name}
 
 
 def _shader_files(job: Export, shader: str) -> Writers:
@@ -64,8 +63,13 @@ def glsl_files(job: Export) -> Writers:
 def glsl_vulkan_files(job: Export) -> Writers:
     """``glsl-vulkan``: the Vulkan GLSL snippet (``layout(set, binding)``) and its texture."""
     # the export of a format with a texture binding has its group and binding (None only without one)
-    shader = glsl_source(job.table, vulkan=True, group=job.group, binding=job.binding,  # type: ignore[arg-type]
-                         **_source_options(job))
+    shader = glsl_source(
+        job.table,
+        vulkan=True,
+        group=job.group,
+        binding=job.binding,  # type: ignore[arg-type]
+        **_source_options(job),
+    )
     return _shader_files(job, shader)
 
 
@@ -83,8 +87,10 @@ def wgsl_files(job: Export) -> Writers:
 def osl_files(job: Export) -> Writers:
     """``osl``: the OSL shader and function file and its float32 TIFF texture."""
     shader = osl_source(job.table, **_source_options(job))
-    return {"shader": lambda path: write_text(path, shader),
-            "texture": lambda path: _binary.write_tiff(path, job.table)}
+    return {
+        "shader": lambda path: write_text(path, shader),
+        "texture": lambda path: _binary.write_tiff(path, job.table),
+    }
 
 
 def web_files(job: Export) -> Writers:

@@ -54,8 +54,14 @@ class _Export:
 
 
 def export_metadata(
-    table: np.ndarray, *, bounds: tuple[float, float], format: str, files: dict, metadata: dict | None = None,
-    name: str | None = None, binding: tuple[int, int] | None = None,
+    table: np.ndarray,
+    *,
+    bounds: tuple[float, float],
+    format: str,
+    files: dict,
+    metadata: dict | None = None,
+    name: str | None = None,
+    binding: tuple[int, int] | None = None,
 ) -> dict:
     """The JSON sidecar of an export.
 
@@ -88,12 +94,15 @@ def export_metadata(
     """
     if format not in FORMATS:
         raise InputError(f"format must be one of {', '.join(EXPORT_FORMATS)}; got {describe(format)}")
-    return sidecar_document(FORMATS[format], table, bounds=bounds, files=files, metadata=metadata, name=name,
-                            binding=binding)
+    return sidecar_document(
+        FORMATS[format], table, bounds=bounds, files=files, metadata=metadata, name=name, binding=binding
+    )
 
 
 def _table_of(
-    source: TableLike, bounds: tuple[float, float] | None, metadata: dict | None,
+    source: TableLike,
+    bounds: tuple[float, float] | None,
+    metadata: dict | None,
 ) -> tuple[np.ndarray, tuple[float, float], dict, np.ndarray]:
     """The table's values, bounds and metadata as `source` brings them, and the table in its own dtype."""
     declared = as_table(source)
@@ -132,7 +141,10 @@ def _check_axes(record: ExportFormat, table: np.ndarray, dim: int | None) -> Non
 
 
 def _check_code_options(
-    record: ExportFormat, name: str, group: int | None, binding: int | None,
+    record: ExportFormat,
+    name: str,
+    group: int | None,
+    binding: int | None,
 ) -> tuple[str | None, tuple[int, int] | None]:
     """The checked name of the code (None without code) and texture binding (None unbound) of the export."""
     if record.check_name is not None:
@@ -158,9 +170,17 @@ def _check_values(record: ExportFormat, table: np.ndarray, bounds: tuple[float, 
 
 
 def export_table(
-    table: TableLike, output: str | os.PathLike[str], *, format: str | None = None,
-    bounds: tuple[float, float] | None = None, metadata: dict | None = None, dim: int | None = None,
-    name: str = DEFAULT_EXPORT_NAME, group: int | None = None, binding: int | None = None, overwrite: bool = False,
+    table: TableLike,
+    output: str | os.PathLike[str],
+    *,
+    format: str | None = None,
+    bounds: tuple[float, float] | None = None,
+    metadata: dict | None = None,
+    dim: int | None = None,
+    name: str = DEFAULT_EXPORT_NAME,
+    group: int | None = None,
+    binding: int | None = None,
+    overwrite: bool = False,
 ) -> list[Path]:
     """Write `table` for use outside Python, with a JSON sidecar, all files together or none.
 
@@ -223,8 +243,15 @@ def export_table(
     _check_values(record, table, bounds)
     paths = record.paths(output)
     files = {role: path.name for role, path in paths.items() if role != "sidecar"}
-    sidecar = sidecar_document(record, own if record.own_dtype else table, bounds=bounds, files=files,
-                               metadata=metadata, name=name, binding=bound)
+    sidecar = sidecar_document(
+        record,
+        own if record.own_dtype else table,
+        bounds=bounds,
+        files=files,
+        metadata=metadata,
+        name=name,
+        binding=bound,
+    )
     # `bound or (None, None)` is two values: the group and the binding
     export = _Export(table, own, bounds, name, metadata, *(bound or (None, None)), paths)  # type: ignore[call-arg]
     writers = {"sidecar": lambda path: write_text(path, json_text(sidecar)), **record.write(export)}

@@ -103,8 +103,9 @@ def _shader_texture(flat: str, volume: str, texel: str, read: str) -> Callable[.
     return functools.partial(_sidecar.shader_texture_entries, texture=ShaderTexture(flat, volume, texel, read))
 
 
-_GLSL_TEXTURE = _shader_texture("TEXTURE_2D (sampler2D)", "TEXTURE_3D (sampler3D)", "R32F (format RED, type FLOAT)",
-                                "texelFetch")
+_GLSL_TEXTURE = _shader_texture(
+    "TEXTURE_2D (sampler2D)", "TEXTURE_3D (sampler3D)", "R32F (format RED, type FLOAT)", "texelFetch"
+)
 
 
 def _size_limit(format: str) -> Callable[[Sequence[int]], None]:
@@ -117,63 +118,132 @@ def _openexr_present(shape: Sequence[int]) -> None:
 
 _FORMAT_LIST = (
     ExportFormat(
-        "npy", "the table in its own dtype", (".npy",), _DATA, _binary.npy_files, dims=None, float32=False,
+        "npy",
+        "the table in its own dtype",
+        (".npy",),
+        _DATA,
+        _binary.npy_files,
+        dims=None,
+        float32=False,
         own_dtype=True,
     ),
     ExportFormat(
-        "raw", "little-endian float32, C order", (".raw", ".f32", ".bin"), _DATA, _binary.raw_files,
+        "raw",
+        "little-endian float32, C order",
+        (".raw", ".f32", ".bin"),
+        _DATA,
+        _binary.raw_files,
         sidecar=_sidecar.file_texture_entries,
     ),
     ExportFormat(
-        "png", "16-bit grayscale (3D as an atlas of slices)", (".png",), _DATA, _binary.png_files, float32=False,
-        sidecar=functools.partial(_sidecar.image_entries,
-                                  encoding=f"16-bit grayscale; value = lo + (hi - lo) * pixel / {PNG_MAX}"),
+        "png",
+        "16-bit grayscale (3D as an atlas of slices)",
+        (".png",),
+        _DATA,
+        _binary.png_files,
+        float32=False,
+        sidecar=functools.partial(
+            _sidecar.image_entries, encoding=f"16-bit grayscale; value = lo + (hi - lo) * pixel / {PNG_MAX}"
+        ),
     ),
     ExportFormat(
-        "exr", 'the same image as float32 (pip install "stabnoise[exr]")', (".exr",), _DATA, _binary.exr_files,
+        "exr",
+        'the same image as float32 (pip install "stabnoise[exr]")',
+        (".exr",),
+        _DATA,
+        _binary.exr_files,
         sidecar=functools.partial(_sidecar.image_entries, encoding="one float32 channel 'Y' holding the table values"),
         check_size=_openexr_present,
     ),
     ExportFormat(
-        "c", "a C/C++ header with reference functions (noise, gradient, fBm)", (".h",), _DATA, _code_files.c_files,
+        "c",
+        "a C/C++ header with reference functions (noise, gradient, fBm)",
+        (".h",),
+        _DATA,
+        _code_files.c_files,
         check_name=_check_name,
     ),
     ExportFormat(
-        "glsl", "a GLSL ES 3.00/3.30 snippet and its .raw texture", (".glsl",), _SHADER, _code_files.glsl_files,
-        sidecar=_GLSL_TEXTURE, **_CODE,
+        "glsl",
+        "a GLSL ES 3.00/3.30 snippet and its .raw texture",
+        (".glsl",),
+        _SHADER,
+        _code_files.glsl_files,
+        sidecar=_GLSL_TEXTURE,
+        **_CODE,
     ),
     ExportFormat(
-        "glsl-vulkan", "the snippet for Vulkan (#version 450, layout(set, binding))", (".glsl",), _SHADER,
-        _code_files.glsl_vulkan_files, binding_key="set", check_size=_size_limit("glsl-vulkan"), **_CODE,
-        sidecar=_shader_texture("VK_IMAGE_TYPE_2D (texture2D)", "VK_IMAGE_TYPE_3D (texture3D)", "VK_FORMAT_R32_SFLOAT",
-                                "texelFetch"),
+        "glsl-vulkan",
+        "the snippet for Vulkan (#version 450, layout(set, binding))",
+        (".glsl",),
+        _SHADER,
+        _code_files.glsl_vulkan_files,
+        binding_key="set",
+        check_size=_size_limit("glsl-vulkan"),
+        **_CODE,
+        sidecar=_shader_texture(
+            "VK_IMAGE_TYPE_2D (texture2D)", "VK_IMAGE_TYPE_3D (texture3D)", "VK_FORMAT_R32_SFLOAT", "texelFetch"
+        ),
     ),
     ExportFormat(
-        "hlsl", "an HLSL include for Unity and Unreal", (".hlsl", ".hlsli", ".ush"), _SHADER, _code_files.hlsl_files,
-        check_size=_size_limit("hlsl"), **_CODE,
+        "hlsl",
+        "an HLSL include for Unity and Unreal",
+        (".hlsl", ".hlsli", ".ush"),
+        _SHADER,
+        _code_files.hlsl_files,
+        check_size=_size_limit("hlsl"),
+        **_CODE,
         sidecar=_shader_texture("Texture2D<float>", "Texture3D<float>", "R32_FLOAT (DXGI_FORMAT_R32_FLOAT)", "Load"),
     ),
     ExportFormat(
-        "wgsl", "a WGSL module for WebGPU", (".wgsl",), _SHADER, _code_files.wgsl_files, binding_key="group",
-        check_size=_size_limit("wgsl"), **_CODE,
-        sidecar=_shader_texture("texture_2d<f32>", "texture_3d<f32>", "r32float (sample type unfilterable-float)",
-                                "textureLoad"),
+        "wgsl",
+        "a WGSL module for WebGPU",
+        (".wgsl",),
+        _SHADER,
+        _code_files.wgsl_files,
+        binding_key="group",
+        check_size=_size_limit("wgsl"),
+        **_CODE,
+        sidecar=_shader_texture(
+            "texture_2d<f32>", "texture_3d<f32>", "r32float (sample type unfilterable-float)", "textureLoad"
+        ),
     ),
     ExportFormat(
-        "osl", "an OSL shader and function file and its float32 .tif texture", (".osl",),
-        (("shader", ""), ("sidecar", ".json"), ("texture", ".tif")), _code_files.osl_files,
-        sidecar=_sidecar.osl_entries, check_name=check_osl_name, float32_bounds=True,
+        "osl",
+        "an OSL shader and function file and its float32 .tif texture",
+        (".osl",),
+        (("shader", ""), ("sidecar", ".json"), ("texture", ".tif")),
+        _code_files.osl_files,
+        sidecar=_sidecar.osl_entries,
+        check_name=check_osl_name,
+        float32_bounds=True,
     ),
     ExportFormat(
-        "dds", "an R32F 1D/2D/3D DDS texture", (".dds",), _DATA, _binary.dds_files,
-        sidecar=_sidecar.file_texture_entries, check_size=check_dds_size,
+        "dds",
+        "an R32F 1D/2D/3D DDS texture",
+        (".dds",),
+        _DATA,
+        _binary.dds_files,
+        sidecar=_sidecar.file_texture_entries,
+        check_size=check_dds_size,
     ),
     ExportFormat(
-        "web", "a folder with a WebGL2 page that renders the GLSL export", (),
-        (("page", _code_files.WEB_PAGE[0]), ("script", _code_files.WEB_PAGE[1]), ("shader", _code_files.WEB_SHADER),
-         ("sidecar", _code_files.WEB_SHADER + ".json"), ("texture", _code_files.WEB_SHADER + ".raw")),
-        _code_files.web_files, sidecar=_GLSL_TEXTURE, dims=(2, 3), dims_text="shows 2D tables and slices of 3D ones",
-        folder=True, **_CODE,
+        "web",
+        "a folder with a WebGL2 page that renders the GLSL export",
+        (),
+        (
+            ("page", _code_files.WEB_PAGE[0]),
+            ("script", _code_files.WEB_PAGE[1]),
+            ("shader", _code_files.WEB_SHADER),
+            ("sidecar", _code_files.WEB_SHADER + ".json"),
+            ("texture", _code_files.WEB_SHADER + ".raw"),
+        ),
+        _code_files.web_files,
+        sidecar=_GLSL_TEXTURE,
+        dims=(2, 3),
+        dims_text="shows 2D tables and slices of 3D ones",
+        folder=True,
+        **_CODE,
     ),
 )
 
@@ -194,8 +264,7 @@ def format_for(output: Path, format: str | None) -> ExportFormat:
                 return FORMATS[choice]
         known = ", ".join(f"{s} ({f})" for f, ss in FORMAT_SUFFIXES.items() for s in ss)
         raise InputError(
-            f"format not given and output suffix {output.suffix!r} is not one of {known} "
-            "(a folder needs format 'web')"
+            f"format not given and output suffix {output.suffix!r} is not one of {known} (a folder needs format 'web')"
         )
     record = FORMATS[check_choice(format, EXPORT_FORMATS, name="format")]
     if not record.folder and output.suffix.lower() not in record.suffixes:

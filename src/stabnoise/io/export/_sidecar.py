@@ -57,8 +57,14 @@ class _Format(Protocol):
 
 
 def sidecar_document(
-    record: _Format, table: np.ndarray, *, bounds: tuple[float, float], files: dict, metadata: dict | None,
-    name: str | None, binding: tuple[int, int] | None,
+    record: _Format,
+    table: np.ndarray,
+    *,
+    bounds: tuple[float, float],
+    files: dict,
+    metadata: dict | None,
+    name: str | None,
+    binding: tuple[int, int] | None,
 ) -> dict:
     """The sidecar of an export in the format `record` (see :func:`~stabnoise.io.export.export_metadata`)."""
     metadata = dict(metadata or {})
@@ -73,7 +79,9 @@ def sidecar_document(
         "bounds": [lo, hi],
         "seed": metadata.get("seed"),
         # a constant table has no measures (AC divides by its variance, 0) but is a table all the same
-        "measures": None if np.ptp(table) == 0 else measure(
+        "measures": None
+        if np.ptp(table) == 0
+        else measure(
             table, bounds=bounds, periodic=metadata.get("periodic"), band_limit=metadata.get("band_limit")
         ).as_dict(),
         "evaluation": _EVALUATION,
@@ -108,7 +116,10 @@ def osl_entries(shape: Sequence[int], binding: Mapping[str, int] | None = None) 
 
 
 def shader_texture_entries(
-    shape: Sequence[int], binding: Mapping[str, int] | None = None, *, texture: ShaderTexture,
+    shape: Sequence[int],
+    binding: Mapping[str, int] | None = None,
+    *,
+    texture: ShaderTexture,
 ) -> dict:
     """How a shader export expects its ``.raw`` texture to be uploaded (and, if bound, where)."""
     if len(shape) == 3:
@@ -119,8 +130,7 @@ def shader_texture_entries(
         "target": target,
         "internal_format": texture.texel,
         **size,
-        "note": f"the last table axis runs along the texture width; read with {texture.read}, no filtering or "
-        "mipmaps",
+        "note": f"the last table axis runs along the texture width; read with {texture.read}, no filtering or mipmaps",
     }
     description.update(binding or {})
     return {"texture": description}

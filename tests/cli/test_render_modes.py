@@ -49,6 +49,24 @@ def test_png_states_the_mode_its_settings_and_range(tmp_path):
     assert json.loads(text["stabnoise:range"]) == pytest.approx(list(noise.range))
 
 
+@pytest.mark.parametrize("suffix", [".npy", ".png"])
+@pytest.mark.parametrize("mode", ["ridged", "billow", "pingpong", "warp"])
+def test_a_looping_combinator_renders_and_states_its_settings(mode, suffix, tmp_path):
+    """A 3D table with two sizes loops through its last axes; the combinator's settings are those of the loop's."""
+    out = tmp_path / f"loop{suffix}"
+    main(["render", "default-3d", "--size", "12x10", "--mode", mode, "--octaves", "2", "-o", str(out)])
+    source = stabnoise.TableNoise(stabnoise.default_table(3).values)
+    looped = stabnoise.fractal_noise(mode, source, octaves=2)
+    expected = stabnoise.LoopNoise(looped).grid((12, 10))
+    if suffix == ".npy":
+        np.testing.assert_array_equal(np.load(out), expected)
+        return
+    with Image.open(out) as image:
+        text = dict(image.text)
+    setting = {"ridged": "signal offset 1", "billow": "", "pingpong": "pingpong strength", "warp": "warp amplitude"}
+    assert text["stabnoise:mode"].startswith(f"{mode}, 2 octaves") and setting[mode] in text["stabnoise:mode"]
+
+
 @pytest.mark.parametrize(
     ("argv", "message"),
     [

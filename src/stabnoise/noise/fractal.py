@@ -133,6 +133,21 @@ def _band_variant_sources(source: Any, octaves: int, band_variants: bool) -> tup
     return (source,) + tuple(source.with_variant(variant) for variant in chosen[1:])
 
 
+def _band_weights(weights: ArrayLike | None, gain: float, octaves: int) -> np.ndarray:
+    """The weight of each band: `weights` checked (one finite number per octave), else ``gain**b``."""
+    if weights is None:
+        gain = check_real(gain, name="gain")
+        with np.errstate(over="ignore"):  # an overflowing weight is refused later, by the range check
+            return gain ** np.arange(octaves)
+    try:
+        checked = np.asarray(weights, dtype=float) if np.ndim(weights) == 1 else None
+    except (TypeError, ValueError):  # text, complex numbers, objects
+        checked = None
+    if checked is None or checked.size != octaves or not np.all(np.isfinite(checked)):
+        raise InputError(f"weights must be {octaves} finite numbers (one per octave); got {describe(checked)}")
+    return checked
+
+
 class FractalNoise(Noise):
     """fBm or turbulence of a noise `source`, itself a noise object (callable, ``.grid``, ``.gradient``).
 
@@ -201,19 +216,7 @@ class FractalNoise(Noise):
                 f"{self._octaves - 1}, beyond {MAX_COORDINATE:.3g} (where a float64 cannot resolve a lattice cell); "
                 f"with {self._octaves} octaves it must be at most {top:.6g}"
             )
-        if weights is None:
-            gain = check_real(gain, name="gain")
-            with np.errstate(over="ignore"):  # an overflowing weight is refused below, by the range check
-                weights = gain ** np.arange(self._octaves)
-        else:
-            try:
-                weights = np.asarray(weights, dtype=float) if np.ndim(weights) == 1 else None
-            except (TypeError, ValueError):  # text, complex numbers, objects
-                weights = None
-            if weights is None or weights.size != self._octaves or not np.all(np.isfinite(weights)):
-                raise InputError(
-                    f"weights must be {self._octaves} finite numbers (one per octave); got {describe(weights)}"
-                )
+        weights = _band_weights(weights, gain, self._octaves)
         self._dim = source.dim
         self._band_sources = _band_variant_sources(source, self._octaves, band_variants)
         self._weights = _frozen(weights)

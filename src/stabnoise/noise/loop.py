@@ -85,6 +85,7 @@ class LoopNoise(Noise):
     source = property(lambda self: self._source, doc="The noise the loop runs through.")
     length = property(lambda self: self._length, doc="Loop length L (lattice units): the period along time.")
     radius = property(lambda self: self._length / (2.0 * math.pi), doc="Radius r = L / (2π) of the circle.")
+    source = property(lambda self: self._source, doc="The looped noise, of one axis more.")
 
     @property
     def grid_dtype(self) -> np.dtype:  # type: ignore[override]  # the source's

@@ -28,7 +28,8 @@ values, the help generated from the noise-kind registry, the checks of what woul
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
+import dataclasses
+from typing import TYPE_CHECKING, Any
 
 import click
 
@@ -63,6 +64,7 @@ from .arguments import (
 from .formats import (
     DEFAULT_TILE,
     DTYPES,
+    OutputFormat,
     Render,
     block_sizes,
     check_options,
@@ -76,6 +78,57 @@ from .source import build_noise, build_source, mode_values
 
 if TYPE_CHECKING:
     from pathlib import Path
+
+
+@dataclasses.dataclass(frozen=True)
+class _Options:
+    """The command's options as click parsed them (each None when not given, unless it has a default)."""
+
+    table: str | None
+    kind: str | None
+    seed: int | None
+    variant: int | None
+    period: int | None
+    order: str | None
+    size: tuple[int, ...]
+    spacing: tuple[float, ...] | None
+    offset: tuple[float, ...]
+    mode: str
+    octaves: int | None
+    lacunarity: float | None
+    gain: float | None
+    signal_offset: float | None
+    ridge_gain: float | None
+    pingpong_strength: float | None
+    warp_amplitude: float | None
+    cell_return: str | None
+    distance: str | None
+    jitter: float | None
+    dtype: str | None
+    chunks: tuple[int, ...] | None
+    scheduler: str | None
+    scheduler_security: str | None
+    output: str
+    overwrite: bool
+
+
+@dataclasses.dataclass(frozen=True)
+class _Plan:
+    """What the checks settle before any noise is computed."""
+
+    form: OutputFormat
+    output: Path
+    dtype: str | None
+    mode: str
+    kind: str | None
+    cellular: dict[str, Any]
+    bands: dict[str, Any]
+    variant: int | None
+    variant_option: str
+    blocks: Any
+    security: Any
+    period: int
+    order: int
 
 
 @click.command("render")
@@ -210,104 +263,85 @@ if TYPE_CHECKING:
 )
 @output_option("image.png (16-bit), volume.npy, field.zarr (Zarr v3, chunked) or field.tif (tiled BigTIFF, 2D).")
 @overwrite_option()
-def command(
-    table: str | None,
-    kind: str | None,
-    seed: int | None,
-    variant: int | None,
-    period: int | None,
-    order: str | int | None,
-    size: tuple[int, ...],
-    spacing: tuple[float, ...] | None,
-    offset: tuple[float, ...],
-    mode: str,
-    octaves: int | None,
-    lacunarity: float | None,
-    gain: float | None,
-    signal_offset: float | None,
-    ridge_gain: float | None,
-    pingpong_strength: float | None,
-    warp_amplitude: float | None,
-    cell_return: str | None,
-    distance: str | None,
-    jitter: float | None,
-    dtype: str | None,
-    chunks: tuple[int, ...] | None,
-    scheduler: str | None,
-    scheduler_security: str | None,
-    output: str | Path,
-    overwrite: bool,
-) -> None:
+def command(**options: Any) -> None:
     """Render noise from TABLE or --kind to a 16-bit PNG (a stack for 3D), .npy, Zarr or tiled BigTIFF."""
-    form, output = output_format(output)
-    dim = len(size)
-    dtype = check_options(form, dim, dtype and dtype.lower(), chunks, scheduler)
-    check_target(form, output, dim, overwrite)
-    mode, kind = mode.lower(), kind and kind.lower()
-    cellular = {
-        "cell_return": cell_return and cell_return.lower(),
-        "distance": distance and distance.lower(),
-        "jitter": jitter,
-    }
-    bands = {"octaves": octaves, "lacunarity": lacunarity, "gain": gain}
-    check_sources(
-        table,
-        kind,
-        seed,
-        period,
-        order,
-        mode,
-        bands,
-        cellular,
-        {
-            "--signal-offset": signal_offset,
-            "--ridge-gain": ridge_gain,
-            "--pingpong-strength": pingpong_strength,
-            "--warp-amplitude": warp_amplitude,
-        },
-    )
-    variant, variant_option = check_variant(table, kind, seed, variant)
-    check_counts(dim, spacing=spacing, offset=offset, chunks=chunks)
-    blocks = block_sizes(form, size, chunks)
-    security = check_resources(form, size, scheduler, scheduler_security)
-    period = (DEFAULT_PERIOD if dim < 4 else DEFAULT_PERIOD_4D) if period is None else period
-    order = DEFAULT_ORDER if order is None else int(order)
-    bands = {
-        "octaves": DEFAULT_OCTAVES if octaves is None else octaves,
-        "lacunarity": DEFAULT_LACUNARITY if lacunarity is None else lacunarity,
-        "gain": DEFAULT_GAIN if gain is None else gain,
-    }
-    check_render_memory(form, kind, table is not None, size, blocks, period, mode_values(mode), scheduler)
-
-    cellular = {name: value for name, value in cellular.items() if value is not None}
-    source, description, table_text = build_source(
-        table, kind, seed, period, order, dim, cellular, variant, variant_option
-    )
-    spacing = None if spacing is None else (spacing * dim if len(spacing) == 1 else spacing)
-    offset = offset * dim if len(offset) == 1 else offset
-    modal = {
-        "signal_offset": signal_offset,
-        "ridge_gain": ridge_gain,
-        "strength": pingpong_strength,
-        "amplitude": warp_amplitude,
-    }
-    noise, description = build_noise(source, description, mode, size, spacing, offset, cellular, bands, modal)
-    spacing_used = default_spacing(noise.period, size) if spacing is None else list(spacing)
-    line, to_stderr = form.write(
-        Render(
-            output,
-            noise,
-            size,
-            {"spacing": spacing, "offset": offset},
-            blocks,
-            dtype,
-            mode,
-            description,
-            metadata(noise, kind, table_text, description, mode, bands, spacing_used, offset, dtype),
-            chunks,
-            scheduler,
-            security,
-            overwrite,
-        )
-    )
+    given = _Options(**options)
+    line, to_stderr = _write(given, _plan(given))
     click.echo(line, err=to_stderr)
+
+
+def _plan(o: _Options) -> _Plan:
+    """Every check, in the order the messages are pinned, before any noise is computed."""
+    form, output = output_format(o.output)
+    dim = len(o.size)
+    dtype = check_options(form, dim, o.dtype and o.dtype.lower(), o.chunks, o.scheduler)
+    check_target(form, output, dim, o.overwrite)
+    mode, kind = o.mode.lower(), o.kind and o.kind.lower()
+    cellular = {
+        "cell_return": o.cell_return and o.cell_return.lower(),
+        "distance": o.distance and o.distance.lower(),
+        "jitter": o.jitter,
+    }
+    bands = {"octaves": o.octaves, "lacunarity": o.lacunarity, "gain": o.gain}
+    modal = {
+        "--signal-offset": o.signal_offset,
+        "--ridge-gain": o.ridge_gain,
+        "--pingpong-strength": o.pingpong_strength,
+        "--warp-amplitude": o.warp_amplitude,
+    }
+    check_sources(o.table, kind, o.seed, o.period, o.order, mode, bands, cellular, modal)
+    variant, variant_option = check_variant(o.table, kind, o.seed, o.variant)
+    check_counts(dim, spacing=o.spacing, offset=o.offset, chunks=o.chunks)
+    blocks = block_sizes(form, o.size, o.chunks)
+    security = check_resources(form, o.size, o.scheduler, o.scheduler_security)
+    period = (DEFAULT_PERIOD if dim < 4 else DEFAULT_PERIOD_4D) if o.period is None else o.period
+    order = DEFAULT_ORDER if o.order is None else int(o.order)
+    bands = {
+        "octaves": DEFAULT_OCTAVES if o.octaves is None else o.octaves,
+        "lacunarity": DEFAULT_LACUNARITY if o.lacunarity is None else o.lacunarity,
+        "gain": DEFAULT_GAIN if o.gain is None else o.gain,
+    }
+    check_render_memory(form, kind, o.table is not None, o.size, blocks, period, mode_values(mode), o.scheduler)
+    cellular = {name: value for name, value in cellular.items() if value is not None}
+    return _Plan(
+        form, output, dtype, mode, kind, cellular, bands, variant, variant_option, blocks, security, period, order
+    )
+
+
+def _write(o: _Options, plan: _Plan) -> tuple[str, bool]:
+    """Build the noise of a checked plan and write it; the line to print and whether it goes to stderr."""
+    dim = len(o.size)
+    source, description, table_text = build_source(
+        o.table, plan.kind, o.seed, plan.period, plan.order, dim, plan.cellular, plan.variant, plan.variant_option
+    )
+    spacing = None if o.spacing is None else (o.spacing * dim if len(o.spacing) == 1 else o.spacing)
+    offset = o.offset * dim if len(o.offset) == 1 else o.offset
+    modal = {
+        "signal_offset": o.signal_offset,
+        "ridge_gain": o.ridge_gain,
+        "strength": o.pingpong_strength,
+        "amplitude": o.warp_amplitude,
+    }
+    noise, description = build_noise(
+        source, description, plan.mode, o.size, spacing, offset, plan.cellular, plan.bands, modal
+    )
+    spacing_used = default_spacing(noise.period, o.size) if spacing is None else list(spacing)
+    settings = metadata(
+        noise, plan.kind, table_text, description, plan.mode, plan.bands, spacing_used, offset, plan.dtype
+    )
+    render = Render(
+        plan.output,
+        noise,
+        o.size,
+        {"spacing": spacing, "offset": offset},
+        plan.blocks,
+        plan.dtype,
+        plan.mode,
+        description,
+        settings,
+        o.chunks,
+        o.scheduler,
+        plan.security,
+        o.overwrite,
+    )
+    return plan.form.write(render)

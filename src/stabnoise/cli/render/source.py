@@ -112,6 +112,8 @@ def mode_settings(noise: Noise, mode: str) -> dict:
     """The combinator's own settings as used (ridged/hybrid offset, ridge gain, ping-pong strength, warp amplitude)."""
     if mode in ("noise", "fbm", "turbulence", "cellular"):
         return {}
+    if isinstance(noise, LoopNoise):  # a looping animation: the settings are the looped combinator's
+        noise = noise.source
     names = (
         {"warp_amplitude": "amplitude"}
         if mode == "warp"

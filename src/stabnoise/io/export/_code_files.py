@@ -66,7 +66,7 @@ def glsl_vulkan_files(job: Export) -> Writers:
     shader = glsl_source(
         job.table,
         vulkan=True,
-        group=job.group,
+        group=job.group,  # type: ignore[arg-type]
         binding=job.binding,  # type: ignore[arg-type]
         **_source_options(job),
     )

@@ -7,16 +7,11 @@ name is the address of a running ``dask.distributed`` scheduler (``tcp://host:87
 certificates), reached with a connect timeout so that an address where nothing answers fails in seconds
 instead of hanging, and one that answers who it is but then stalls fails within as many seconds again.
 
-A scheduler address is trusted code: dask.distributed's scheduler sends its clients pickled results and
-functions, which the client runs. Before a client is made, the address is asked who it is
-(:func:`probe_scheduler`) over a plain socket, reading the reply as raw frames of msgpack with no pickle
-and no extension types, so that whatever answers at a wrong address is refused without running
-anything it sends. Only a reply that says it is a Dask scheduler leads to a client.
-
-A ``tls://`` scheduler needs certificates: a file naming them (:func:`scheduler_security`, YAML or JSON
-with ``tls_ca_file``, ``tls_client_cert`` and ``tls_client_key``) or Dask's config
-(``distributed.comm.tls.ca-file``, ``distributed.comm.tls.client.cert``, ``distributed.comm.tls.client.key``),
-made into a ``distributed.security.Security``.
+What ``--scheduler`` names is checked, and the certificates of a ``tls://`` address found, in
+:mod:`~stabnoise.io._scheduler_address` (:func:`~stabnoise.io._scheduler_address.check_scheduler`,
+:func:`~stabnoise.io._scheduler_address.scheduler_security`); before a client is made, the address is
+asked who it is without running anything it sends, in :mod:`~stabnoise.io._scheduler_probe`
+(:func:`~stabnoise.io._scheduler_probe.probe_scheduler`). Their public names are importable from here too.
 
 Interrupting a run (Ctrl-C) or a task that fails stops handing out tasks: local pools drop the tasks
 not started, a cluster cancels what it has not finished, and in both the tasks already running are
@@ -31,19 +26,20 @@ import concurrent.futures
 import contextlib
 import multiprocessing
 import os
-import pickle
-import re
 import ssl
-import struct
-import sys
 import threading
 import time
 from collections.abc import Callable, Collection, Iterable, Iterator
-from pathlib import Path
-from types import ModuleType
 from typing import TYPE_CHECKING, Any
 
-from .._validation import InputError, import_optional
+from .._validation import InputError
+from ._scheduler_address import CONNECT_TIMEOUT as CONNECT_TIMEOUT
+from ._scheduler_address import LOCAL_SCHEDULERS as LOCAL_SCHEDULERS
+from ._scheduler_address import SECURITY_KEYS as SECURITY_KEYS
+from ._scheduler_address import _import_distributed, _one_line
+from ._scheduler_address import check_scheduler as check_scheduler
+from ._scheduler_address import scheduler_security as scheduler_security
+from ._scheduler_probe import probe_scheduler as probe_scheduler
 
 if TYPE_CHECKING:
     import dask.array as da
@@ -55,53 +51,10 @@ if TYPE_CHECKING:
     #: A local scheduler's ``get(graph, keys, progress)``: the results of the tasks `keys`, in their order.
     LocalGet = Callable[[HighLevelGraph, list[Key], Callable[[int], object] | None], Any]
 
-__all__ = [
-    "CONNECT_TIMEOUT",
-    "LOCAL_SCHEDULERS",
-    "SECURITY_KEYS",
-    "Scheduler",
-    "block_tasks",
-    "check_scheduler",
-    "local_workers",
-    "open_scheduler",
-    "probe_scheduler",
-    "scheduler_security",
-]
+__all__ = ["Scheduler", "block_tasks", "local_workers", "open_scheduler"]
 
-#: dask's local schedulers by name.
-LOCAL_SCHEDULERS = ("threads", "processes")
-#: Seconds to wait for a distributed scheduler to answer before giving up.
-CONNECT_TIMEOUT = 5.0
-
-#: Bytes of a reply the address probe reads at most (a scheduler's identity without its workers is small).
-PROBE_LIMIT = 1 << 20
-#: What a --scheduler-security file names: the client's settings of ``distributed.security.Security``.
-SECURITY_KEYS = ("tls_ca_file", "tls_client_cert", "tls_client_key")
 #: Seconds a failed run waits at most for a cluster's running tasks of its graph to end.
 SETTLE_TIMEOUT = 120.0
-
-# tcp:// or tls:// and a host:port (an IPv6 host in brackets), or host:port (tcp)
-_ADDRESS = re.compile(r"^(?:(?:tcp|tls)://)?(?:\[[0-9a-fA-F:.]+\]|[\w.-]+):\d+$")
-_CONFIG_TLS = {
-    "tls_ca_file": "distributed.comm.tls.ca-file",
-    "tls_client_cert": "distributed.comm.tls.client.cert",
-    "tls_client_key": "distributed.comm.tls.client.key",
-}
-
-
-def check_scheduler(spec: str) -> str:
-    """`spec` as ``"threads"``, ``"processes"`` or a scheduler address; anything else is refused."""
-    if not isinstance(spec, str) or not spec.strip():
-        raise InputError(f"--scheduler must be threads, processes or a scheduler address; got {spec!r}")
-    spec = spec.strip()
-    if spec.lower() in LOCAL_SCHEDULERS:
-        return spec.lower()
-    if not _ADDRESS.match(spec):
-        raise InputError(
-            f"--scheduler must be threads, processes or the address of a dask.distributed scheduler "
-            f"(tcp://host:port or tls://host:port, such as tcp://127.0.0.1:8786); got {spec!r}"
-        )
-    return spec
 
 
 def block_tasks(
@@ -297,210 +250,6 @@ def _local_get(scheduler: str, pool: _ThreadPool | _ProcessPool, workers: int) -
             return get(graph, keys, pool=pool, num_workers=workers)
 
     return run
-
-
-def scheduler_security(spec: str, security: str | os.PathLike[str] | Security | None = None) -> Security | None:
-    """The ``distributed.security.Security`` to reach the scheduler `spec` with, or None for a ``tcp://`` one.
-
-    Parameters
-    ----------
-    spec : str
-        The scheduler (see :func:`check_scheduler`).
-    security : str, Path or distributed.security.Security, optional
-        A ``Security``, or a YAML or JSON file that names the client's certificates by the keys of
-        :data:`SECURITY_KEYS` (``tls_client_key`` may be left out when the certificate file holds the
-        key; relative paths are taken from the file's folder). Without it, a ``tls://`` scheduler is
-        reached with Dask's config (``distributed.comm.tls.*``).
-
-    Raises
-    ------
-    InputError
-        `security` for a scheduler that is not ``tls://``, a file that cannot be read or names other
-        keys or missing files, or a ``tls://`` scheduler without certificates.
-    """
-    address = check_scheduler(spec)
-    tls = address.startswith("tls://")
-    if security is not None and not tls:
-        raise InputError(f"--scheduler-security applies to a tls:// --scheduler address; got --scheduler {spec}")
-    if not tls:
-        return None
-    distributed = _import_distributed(spec)
-    if isinstance(security, distributed.security.Security):
-        return security
-    # a Security has been returned above: what is left is a file name
-    settings = None if security is None else _security_file(Path(security))  # type: ignore[arg-type]
-    if settings is None:
-        import dask
-
-        settings = {key: dask.config.get(name, None) for key, name in _CONFIG_TLS.items()}
-        if not (settings["tls_ca_file"] and settings["tls_client_cert"]):
-            raise InputError(
-                f"--scheduler {spec} needs certificates: give --scheduler-security FILE (naming "
-                f"{', '.join(SECURITY_KEYS)}) or set Dask's config {', '.join(_CONFIG_TLS.values())}"
-            )
-    try:
-        return distributed.security.Security(require_encryption=True, **settings)
-    except Exception as error:  # a TLS version or cipher of Dask's config that this ssl refuses
-        raise InputError(f"--scheduler {spec}: {_one_line(error)}") from None
-
-
-def _security_file(path: Path) -> dict:
-    """The certificate files named by the --scheduler-security file `path`, checked."""
-    import yaml  # type: ignore[import-untyped]  # no type stubs are installed for PyYAML
-
-    name = f"--scheduler-security {str(path)!r}"
-    try:
-        settings = yaml.safe_load(path.read_text(encoding="utf-8"))
-    except (OSError, UnicodeDecodeError, yaml.YAMLError) as error:
-        raise InputError(f"{name} cannot be read as YAML or JSON ({_one_line(error)})") from None
-    if not isinstance(settings, dict) or not {"tls_ca_file", "tls_client_cert"} <= set(settings):
-        got = list(settings) if isinstance(settings, dict) else type(settings).__name__
-        raise InputError(
-            f"{name} must be a mapping naming tls_ca_file and tls_client_cert (and tls_client_key); got {got}"
-        )
-    unknown = sorted(map(str, set(settings) - set(SECURITY_KEYS)))
-    if unknown:
-        raise InputError(f"{name} names {', '.join(unknown)}; it may name only {', '.join(SECURITY_KEYS)}")
-    files = {}
-    for key, value in settings.items():
-        file = path.parent / str(value) if isinstance(value, str) and value else None
-        if file is None or not file.is_file():
-            raise InputError(f"{name}: {key} {value!r} is not a file")
-        files[key] = str(file)
-    return files
-
-
-def probe_scheduler(address: str, timeout: float = CONNECT_TIMEOUT, *, security: Security | None = None) -> dict:
-    """Ask `address` who it is, all within `timeout` seconds, deserializing nothing it sends.
-
-    The exchange is dask.distributed's handshake and an ``identity`` request, written and read as its
-    frames on a plain socket (TLS for ``tls://``); only the first frame of each reply is decoded, as
-    msgpack without extension types or object hooks, so no pickle and no code from the other end runs.
-    ``distributed.Client`` would also unpickle what answers, and bounds the connection but not the
-    handshake after it (a port held by something else or a stuck process would hang it).
-
-    Parameters
-    ----------
-    address : str
-        A ``tcp://`` or ``tls://`` address (see :func:`check_scheduler`).
-    timeout : float
-        Seconds for the whole exchange.
-    security : distributed.security.Security, optional
-        The certificates of a ``tls://`` address (see :func:`scheduler_security`).
-
-    Returns
-    -------
-    dict
-        The scheduler's identity (its ``type`` is ``"Scheduler"``).
-
-    Raises
-    ------
-    TimeoutError
-        Nothing answered within `timeout`.
-    ssl.SSLError
-        The TLS handshake failed (a certificate the other end or this one does not accept).
-    ConnectionError
-        What answers is not a Dask scheduler (the message says why), or the connection was refused.
-    """
-    from distributed.comm.addressing import parse_address, parse_host_port
-
-    scheme, location = parse_address(check_scheduler(address))
-    host, port = parse_host_port(location)
-    context = None
-    if scheme == "tls":
-        # scheduler_security gives every tls:// address a Security (or refuses it)
-        context = (security or scheduler_security(address)).get_connection_args("client")["ssl_context"]  # type: ignore[union-attr]
-
-    async def identify() -> Any:
-        reader, writer = await asyncio.open_connection(
-            host, port, ssl=context, server_hostname=host if context else None
-        )
-        try:
-            # the handshake a client sends (the pickle protocol is a number it offers; nothing is unpickled)
-            writer.write(
-                _frames(
-                    {
-                        "compression": None,
-                        "python": list(sys.version_info[:3]),
-                        "pickle-protocol": pickle.HIGHEST_PROTOCOL,
-                    }
-                )
-            )
-            writer.write(_frames({"op": "identity", "n_workers": 0, "reply": True}))
-            await writer.drain()
-            handshake = await _read_message(reader)
-            if not isinstance(handshake, dict) or "pickle-protocol" not in handshake:
-                raise ConnectionError("its first reply is not dask's handshake")
-            reply = await _read_message(reader)
-            if isinstance(reply, dict) and reply.get("status") == "uncaught-error":
-                # an older scheduler takes no n_workers (distributed 2024.8, the lowest the big extra
-                # allows): ask again without it (its identity then lists its workers, within PROBE_LIMIT)
-                writer.write(_frames({"op": "identity", "reply": True}))
-                await writer.drain()
-                reply = await _read_message(reader)
-            return reply
-        except (asyncio.IncompleteReadError, ConnectionResetError, BrokenPipeError):
-            if context:  # a TLS 1.3 server checks the client's certificate after the client's handshake ends
-                raise ssl.SSLError(
-                    "the other end closed the connection after the handshake: it does not accept "
-                    "this client's certificate, or it is not a Dask scheduler"
-                ) from None
-            raise ConnectionError(
-                "it closed the connection without answering as a scheduler; a TLS scheduler needs a tls:// address"
-            ) from None
-        finally:
-            writer.transport.abort()
-
-    try:
-        reply = asyncio.run(asyncio.wait_for(identify(), timeout))
-    except asyncio.TimeoutError:
-        raise TimeoutError(f"no answer after {timeout:g} s") from None
-    kind = reply.get("type") if isinstance(reply, dict) else None
-    if kind != "Scheduler":
-        raise ConnectionError(f"it answered as {kind if isinstance(kind, str) else 'something else'}")
-    return reply
-
-
-def _frames(message: object) -> bytes:
-    """`message` as one dask.distributed message on the wire: its size, its frame count and size, its msgpack."""
-    import msgpack  # type: ignore[import-untyped]  # msgpack ships no type information
-
-    body = msgpack.dumps(message, use_bin_type=True)
-    prelude = struct.pack("QQ", 1, len(body))
-    return struct.pack("Q", len(prelude) + len(body)) + prelude + body
-
-
-async def _read_message(reader: asyncio.StreamReader) -> Any:
-    """The first frame of the next dask.distributed message from `reader`, decoded as plain msgpack."""
-    import msgpack
-
-    (size,) = struct.unpack("Q", await reader.readexactly(8))
-    if not 16 <= size <= PROBE_LIMIT:
-        raise ConnectionError("its reply is not a dask message")
-    data = await reader.readexactly(size)
-    (count,) = struct.unpack_from("Q", data)
-    if not 1 <= count <= size // 8 - 1:
-        raise ConnectionError("its reply is not a dask message")
-    first = struct.unpack_from("Q", data, 8)[0]
-    start = 8 * (1 + count)
-    if start + first > size:
-        raise ConnectionError("its reply is not a dask message")
-    try:  # no object_hook and no ext_hook: dask's pickled and serialized objects stay inert data
-        return msgpack.loads(data[start : start + first], raw=False, strict_map_key=False)
-    except Exception:
-        raise ConnectionError("its reply is not msgpack") from None
-
-
-def _import_distributed(spec: str) -> ModuleType:
-    return import_optional(
-        "distributed",
-        f'--scheduler {spec} needs dask.distributed, which is not installed: pip install "stabnoise[big]"',
-        error=InputError,
-    )
-
-
-def _one_line(error: BaseException) -> str:
-    return f"{type(error).__name__}: {' '.join(str(error).split())[:160]}"
 
 
 @contextlib.contextmanager

@@ -194,7 +194,7 @@ def test_a_plain_array_refuses_variants_and_says_how_to_declare(rng):
     with pytest.raises(
         InputError,
         match=r"a plain array declares no AC kind; pass stabnoise\.Table\(values, "
-        r"periodic=True, \.\.\.\) .* stabnoise\.io\.load_table",
+        r"periodic=True, \.\.\.\) .* stabnoise\.io\.tables\.load_table",
     ):
         stabnoise.TableNoise(values, rng=1)
     assert stabnoise.TableNoise(Table(values, periodic=True), rng=1).variant is not None

@@ -12,8 +12,14 @@ import math
 from collections.abc import Callable, Sequence
 from typing import TYPE_CHECKING, Any
 
-from . import analysis
-from ._report_kinds import (
+from .. import analysis
+from .._validation import MAX_VALUE, InputError, check_bounds, check_count, describe
+from .._version import __version__
+from ..measures import check_periodic
+from ..noise.registry import FRACTAL_MODES
+from ..spectrum import check_spacing
+from ..table import as_table
+from ._kinds import (
     MAX_SAMPLES,
     MODE_SEPARATOR,
     STABILIZED_PAIRS,
@@ -23,17 +29,11 @@ from ._report_kinds import (
     check_work,
     noise_factory,
 )
-from ._report_properties import PROPERTIES, _mean_std
-from ._validation import MAX_VALUE, InputError, check_bounds, check_count, describe
-from ._version import __version__
-from .measures import check_periodic
-from .noise.registry import FRACTAL_MODES
-from .spectrum import check_spacing
-from .table import as_table
+from ._properties import PROPERTIES, _mean_std
 
 if TYPE_CHECKING:
-    from .analysis._types import Pair
-    from .noise.base import Seed, TableLike
+    from ..analysis._types import Pair
+    from ..noise.base import Seed, TableLike
 
 __all__ = ["Comparison", "compare"]
 

@@ -14,15 +14,15 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from . import analysis
-from ._validation import InputError, check_count, describe
-from .noise import registry
-from .noise.registry import FRACTAL_MODES, KINDS, builtin_noise, fractal_noise, table_noise
-from .table import as_table
+from .. import analysis
+from .._validation import InputError, check_count, describe
+from ..noise import registry
+from ..noise.registry import FRACTAL_MODES, KINDS, builtin_noise, fractal_noise, table_noise
+from ..table import as_table
 
 if TYPE_CHECKING:
-    from .analysis._types import NoiseFactory, Pair
-    from .noise.base import Noise, TableLike
+    from ..analysis._types import NoiseFactory, Pair
+    from ..noise.base import Noise, TableLike
 
 __all__ = [
     "BASELINE_KINDS",

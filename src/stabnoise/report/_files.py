@@ -13,12 +13,12 @@ from pathlib import Path
 
 import numpy as np
 
-from . import analysis
-from ._report_comparison import Comparison
-from ._report_properties import PROPERTIES, _mean_std
-from ._validation import InputError, check_flag, describe
-from ._version import __version__
-from .io.files import atomic_write_group
+from .. import analysis
+from .._validation import InputError, check_flag, describe
+from .._version import __version__
+from ..io.files import atomic_write_group
+from ._comparison import Comparison
+from ._properties import PROPERTIES, _mean_std
 
 __all__ = ["prepare_output_dir", "write_report"]
 
@@ -113,7 +113,7 @@ def write_report(
     folder = prepare_output_dir(output_dir, overwrite=overwrite)
     drawn = {}
     if figures:
-        from . import figures as draw
+        from .. import figures as draw
 
         if comparison.before is not None and comparison.after is not None:
             drawn["Fig. 4: the table before and after stabilization"] = "figure4.png"

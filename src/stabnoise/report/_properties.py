@@ -11,7 +11,7 @@ import math
 from collections.abc import Callable
 from typing import Any
 
-from . import analysis
+from .. import analysis
 
 __all__ = ["PROPERTIES"]
 

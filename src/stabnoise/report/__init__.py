@@ -16,16 +16,16 @@ They are written as one group, all or none. A comparison of more than :data:`MAX
 is refused before any work (:func:`check_work`).
 
 This module is the home of these names; the work is done in private modules beside it, one job each:
-the noise kinds a comparison names, their builders and the work limit (``_report_kinds``), the
-properties it scores (``_report_properties``), the comparison and its findings (``_report_comparison``)
-and the report's files (``_report_files``).
+the noise kinds a comparison names, their builders and the work limit (``_kinds``), the
+properties it scores (``_properties``), the comparison and its findings (``_comparison``)
+and the report's files (``_files``).
 """
 
 # Besides the names of __all__, the tables of kinds and the Property class stay attributes of the
 # module, as ``report.TABLE_KINDS``, which callers read.
-from ._report_comparison import Comparison, compare
-from ._report_files import prepare_output_dir, write_report
-from ._report_kinds import (  # noqa: F401
+from ._comparison import Comparison, compare
+from ._files import prepare_output_dir, write_report
+from ._kinds import (  # noqa: F401
     BASELINE_KINDS,
     BASELINE_TABLE_SIZE,
     MAX_SAMPLES,
@@ -38,7 +38,7 @@ from ._report_kinds import (  # noqa: F401
     noise_factory,
     split_kind,
 )
-from ._report_properties import PROPERTIES, Property  # noqa: F401
+from ._properties import PROPERTIES, Property  # noqa: F401
 
 __all__ = [
     "BASELINE_KINDS",

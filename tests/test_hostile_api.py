@@ -14,6 +14,7 @@ import importlib.util
 import json
 import math
 import os
+import tempfile
 import warnings
 
 import numpy as np
@@ -617,13 +618,20 @@ ALIASES = {
 SLOT_NAMES = [slot[0] for slot in _slots(None)]
 
 
-@pytest.fixture(scope="module", autouse=True)
-def _in_a_temporary_folder(tmp_path_factory):
-    """The cases run in a folder of their own: a hostile text value is a valid relative file name."""
+@pytest.fixture(autouse=True)
+def _in_a_temporary_folder():
+    """Each case runs in a folder of its own, whatever order the cases run in.
+
+    A hostile text value is a valid relative file name, and what one case leaves under it (a file, a
+    folder) must not meet another case.
+    """
     before = os.getcwd()
-    os.chdir(tmp_path_factory.mktemp("cwd"))
-    yield
-    os.chdir(before)
+    with tempfile.TemporaryDirectory() as folder:
+        os.chdir(folder)
+        try:
+            yield
+        finally:
+            os.chdir(before)
 
 
 @pytest.fixture(scope="module")

@@ -105,6 +105,23 @@ def run_case(tree: Path, setup: str, statement: str, repeat: int) -> dict:
     return json.loads(output.splitlines()[-1])
 
 
+def label(tree: Path) -> str:
+    """The tree's commit (short hash), with a mark when it has changes not committed; else its folder name."""
+    try:
+        commit = subprocess.run(
+            ["git", "-C", str(tree), "rev-parse", "--short", "HEAD"], capture_output=True, text=True, check=True
+        ).stdout.strip()
+        dirty = subprocess.run(
+            ["git", "-C", str(tree), "status", "--porcelain", "--untracked-files=no"],
+            capture_output=True,
+            text=True,
+            check=True,
+        ).stdout.strip()
+    except (OSError, subprocess.CalledProcessError):
+        return tree.name
+    return f"{commit}{' with uncommitted changes' if dirty else ''}"
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("base", type=Path)
@@ -127,7 +144,7 @@ def main() -> None:
                     times["import"][tree].append(result["import"])
     load_after = os.getloadavg()
     lines = [
-        f"BASE: `{trees['base'].name}`, HEAD: `{trees['head'].name}`. {arguments.rounds} rounds, each case in a "
+        f"BASE: `{label(trees['base'])}`, HEAD: `{label(trees['head'])}`. {arguments.rounds} rounds, each case in a "
         f"fresh process per tree (alternating which goes first), best of {arguments.repeat} calls after a "
         "warm-up, one thread; medians over the rounds.",
         f"Load average (1, 5, 15 min) before: {', '.join(f'{x:.2f}' for x in load_before)}; after: "

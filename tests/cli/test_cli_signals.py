@@ -1,6 +1,7 @@
 """SIGINT and SIGTERM at any moment of a command's start: one line naming the signal, status 130, no traceback."""
 
 import os
+import re
 import signal
 import subprocess
 import sys
@@ -41,16 +42,22 @@ def test_a_signal_during_start_up_is_one_line_with_its_name(signum, moment, tmp_
     time.sleep(moment)
     process.send_signal(signum)
     _, err = process.communicate(timeout=120)
-    if process.returncode == -signum:
+    if "Traceback" in err and not _package_frames(err):
+        # the signal came before the first line of the package ran (while the interpreter started, site's
+        # .pth files, or the import system looked for the package): Python's own KeyboardInterrupt, with no
+        # frame of the package in it; it ends the process with the signal's status (or 1)
+        assert err.rstrip().endswith("KeyboardInterrupt") and process.returncode in (-signum, 1), err
+    elif process.returncode == -signum:
         # the signal came before the interpreter had handlers: the system's default action ended it
         assert err == ""
-    elif "Traceback" in err and "stabnoise" not in err.replace("from stabnoise.cli.main import main", ""):
-        # the signal came while the interpreter itself started (site's .pth files of this Python),
-        # before the first line of the program: no frame of the package may be in it
-        assert err.rstrip().endswith("KeyboardInterrupt") and "<frozen site>" in err, err
     else:
         assert process.returncode == 130 and err.strip().splitlines() == [f"Interrupted ({signum.name})."], err
     assert not list(tmp_path.iterdir())
+
+
+def _package_frames(err: str) -> list[str]:
+    """The files of the package that a traceback passes through."""
+    return [path for path in re.findall(r'File "([^"]+)"', err) if f"{os.sep}stabnoise{os.sep}" in path]
 
 
 def _block_stopping_signals():

@@ -141,7 +141,6 @@ def test_shader_cellular_runs_on_vulkan_and_matches_the_library(tmp_path, shape,
     """
     import shader_runtime
     from stabnoise.io.code import glsl_source, hlsl_source, wgsl_source
-    from test_shader_exports import GLSLANG
 
     reason = shader_runtime.device()
     if isinstance(reason, str):
@@ -153,8 +152,7 @@ def test_shader_cellular_runs_on_vulkan_and_matches_the_library(tmp_path, shape,
     if language == "wgsl":
         shader, group, binding = _wgsl_cellular_driver(wgsl_source(table, group=1, binding=2), dim, jitter), 1, 2
     else:
-        if GLSLANG is None:
-            pytest.skip("glslangValidator not found (Debian package glslang-tools): cannot make the SPIR-V")
+        _tools.require("glslang")  # to make the SPIR-V
         if language == "hlsl":
             group, binding = 1, 3
             source = _hlsl_cellular_driver(hlsl_source(table), dim, jitter, group, binding)

@@ -17,9 +17,9 @@ import blender_osl
 import shader_runtime
 import stabnoise
 from stabnoise.io.export import export_table
+from test_export import compile_c
 from test_reference_values import frozen, record
 
-GCC = _tools.path("gcc")
 SHAPES = [(16,), (8, 6), (4, 6, 8)]
 
 #: Each exported combinator call, as (function, its arguments after the point, the library's mode and options):
@@ -56,26 +56,7 @@ def test_c_combinators_compile_and_match_the_library(tmp_path, shape):
         f'        printf("%.17g\\n", stabnoise_{function}({point}, {arguments}));'
         for function, arguments, _, _ in CASES
     )
-    (tmp_path / "driver.c").write_text(_DRIVER.replace("%CALLS%", calls))
-    program = tmp_path / "driver"
-    done = subprocess.run(
-        [
-            GCC,
-            "-std=c99",
-            "-O2",
-            "-Wall",
-            "-Wextra",
-            "-Werror",
-            "-pedantic",
-            str(tmp_path / "driver.c"),
-            "-o",
-            str(program),
-            "-lm",
-        ],
-        capture_output=True,
-        text=True,
-    )
-    assert done.returncode == 0, done.stderr
+    program = compile_c(tmp_path, _DRIVER.replace("%CALLS%", calls))
     done = subprocess.run(
         [str(program)],
         input="\n".join(" ".join(repr(float(v)) for v in p) for p in points),
@@ -202,8 +183,7 @@ def shader_values(language: str, table, points, folder) -> np.ndarray:
         return shader_runtime.run_compute(
             _driver("wgsl", wgsl_source(table, group=1, binding=2), dim), table, points, group=1, binding=2, raw=True
         )
-    if shader_runtime.GLSLANG is None:
-        pytest.skip("glslangValidator not found (Debian package glslang-tools): cannot make the SPIR-V")
+    _tools.require("glslang")  # to make the SPIR-V
     if language == "glsl-vulkan":
         source, group, binding = glsl_source(table, vulkan=True, group=2, binding=0), 2, 0
     else:

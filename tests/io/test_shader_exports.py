@@ -265,47 +265,22 @@ def test_hlsl_include_compiles_with_glslangs_hlsl_front_end(tmp_path, rng, shape
         )
     else:
         entry = f"float4 main(float4 position : SV_Position) : SV_Target {{ return float4({calls}, 0, 0, 1); }}\n"
+
+    def to_spirv(name: str) -> None:
+        """Compile ``name.hlsl`` through glslang's HLSL front end to SPIR-V for the stage and target."""
+        hlsl, spirv = str(tmp_path / f"{name}.hlsl"), str(tmp_path / f"{name}.spv")
+        command = [GLSLANG, "-D", "-V", "-S", stage, "-e", "main", "--target-env", target, "--auto-map-bindings"]
+        compile_or_fail([*command, "-o", spirv, hlsl])
+
     (tmp_path / "shader.hlsl").write_text(f"{texture} table;\n#define STABNOISE_TABLE table\n{include}\n{entry}")
-    compile_or_fail(
-        [
-            GLSLANG,
-            "-D",
-            "-V",
-            "-S",
-            stage,
-            "-e",
-            "main",
-            "--target-env",
-            target,
-            "--auto-map-bindings",
-            "-o",
-            str(tmp_path / "shader.spv"),
-            str(tmp_path / "shader.hlsl"),
-        ]
-    )
+    to_spirv("shader")
     # the texture-argument form alone, without the global
     (tmp_path / "plain.hlsl").write_text(
         f"{texture} table;\n{include}\n{entry.replace(f'stabnoise_fbm({p}, 4)', '0')}".replace(
             f"length(stabnoise_gradient({p}))", "0"
         )
     )
-    compile_or_fail(
-        [
-            GLSLANG,
-            "-D",
-            "-V",
-            "-S",
-            stage,
-            "-e",
-            "main",
-            "--target-env",
-            target,
-            "--auto-map-bindings",
-            "-o",
-            str(tmp_path / "plain.spv"),
-            str(tmp_path / "plain.hlsl"),
-        ]
-    )
+    to_spirv("plain")
 
 
 # --- executed on a Vulkan device through wgpu, compared with the library ------------------------------
@@ -321,8 +296,7 @@ def _run(language, table, points, tmp_path):
         shader = shader_runtime.wgsl_driver(wgsl_source(table, group=1, binding=2), dim)
         group, binding = 1, 2
     else:
-        if GLSLANG is None:
-            pytest.skip("glslangValidator not found (Debian package glslang-tools): cannot make the SPIR-V")
+        _tools.require("glslang")  # to make the SPIR-V
         if language == "glsl-vulkan":
             source = shader_runtime.glsl_driver(glsl_source(table, vulkan=True, group=2, binding=0), dim)
             group, binding = 2, 0
@@ -452,5 +426,6 @@ def test_edge_literals_compile_in_every_shader_language(tmp_path, case):
         shader_runtime.spirv(
             shader_runtime.hlsl_driver(hlsl_source(table, bounds=bounds), 2, 1, 0), tmp_path, hlsl=True
         )
-    if NAGA is None or GLSLANG is None:
-        pytest.skip("naga or glslangValidator not found: only the other languages' literals were compiled")
+    missing = _tools.missing("naga", "glslang")
+    if missing:
+        pytest.skip(f"{missing}: only the other languages' literals were compiled")
